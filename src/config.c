@@ -1,0 +1,98 @@
+/* config.c - scenario defaults and the checks that span modules. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+void fs_config_init(fs_config *c)
+{
+	memset(c, 0, sizeof *c);
+	fs_model_init(&c->model);
+	fs_thrust_spec_default(&c->thrust);
+	fs_stab_spec_default(&c->stabilizer);
+	c->reference.e = 1.0;
+	c->reference.f = 1.0;
+	c->run.mode = FS_MODE_STAND;
+	c->run.duration_s = 1.0;
+	c->run.output_rate_hz = 1000.0;
+	c->run.rtol = 1e-8;
+	c->run.atol = 1e-12;
+	c->run.max_step_s = 0.0;
+	c->run.max_steps = 100000;
+}
+
+static const char *const mode_names[] = {"stand", "flight", "analog"};
+
+const char *fs_mode_name(fs_mode m)
+{
+	return (unsigned)m < 3 ? mode_names[m] : "?";
+}
+
+bool fs_mode_parse(const char *s, fs_mode *out)
+{
+	for (int i = 0; i < 3; i++)
+		if (strcmp(s, mode_names[i]) == 0) {
+			*out = (fs_mode)i;
+			return true;
+		}
+	return false;
+}
+
+static bool pos(double x) { return isfinite(x) && x > 0; }
+
+static fs_status check_run(const fs_run_spec *r, fs_error *err)
+{
+	if (!pos(r->duration_s))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.duration: must be a positive time in s (got %g)",
+			r->duration_s);
+	if (!pos(r->output_rate_hz))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.output_rate: must be a positive rate in Hz (got %g)",
+			r->output_rate_hz);
+	if (r->duration_s * r->output_rate_hz > 5e7)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run: %g samples is too many (duration x output_rate must "
+			"stay below 5e7)", r->duration_s * r->output_rate_hz);
+	if (!pos(r->rtol) || r->rtol >= 1)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.rtol: must be in (0, 1) (got %g)", r->rtol);
+	if (!pos(r->atol))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.atol: must be > 0 (got %g)", r->atol);
+	if (!isfinite(r->max_step_s) || r->max_step_s < 0)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.max_step: must be >= 0 s, 0 = no limit (got %g)",
+			r->max_step_s);
+	if (r->max_steps < 1)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.max_steps: must be >= 1 (got %ld)", r->max_steps);
+	return FS_OK;
+}
+
+static fs_status check_stab(const fs_config *c, fs_error *err)
+{
+	const fs_stab_spec *s = &c->stabilizer;
+	if (!s->enabled)
+		return FS_OK;
+	if (s->attach < 0 || s->attach >= c->model.n_masses)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"stabilizer.attach: must name one of the vehicle masses");
+	if (!isfinite(s->sk) || !isfinite(s->sc) || !isfinite(s->omega) ||
+	    !isfinite(s->zeta) || s->k_ref < 0 || s->c_ref < 0 || s->mvm < 0)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"stabilizer: coefficients must be finite and k_ref, c_ref, "
+			"mvm >= 0");
+	return FS_OK;
+}
+
+fs_status fs_config_validate(const fs_config *c, fs_error *err)
+{
+	fs_status s;
+	if ((s = check_run(&c->run, err)) || (s = check_stab(c, err)))
+		return s;
+	if (!isfinite(c->reference.e) || !isfinite(c->reference.f))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"reference: e and f must be finite numbers");
+	return FS_OK;
+}

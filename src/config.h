@@ -1,0 +1,71 @@
+/*
+ * config.h - one scenario as the core sees it: a model plus thrust,
+ * stabilizer, reference (e, f), run settings and checks.  preset.c fills it
+ * from YAML; the simulation, sweep, tuning and live code read it.
+ */
+#ifndef FS_CONFIG_H
+#define FS_CONFIG_H
+
+#include <stdbool.h>
+
+#include "model.h"
+#include "stabilizer.h"
+#include "thrust.h"
+
+#define FS_MAX_CHECKS 32
+
+typedef enum {
+	FS_MODE_STAND,  /* hybrid: physical motor on strut + vehicle analog     */
+	FS_MODE_FLIGHT, /* free flight, absolute coordinates                    */
+	FS_MODE_ANALOG  /* motor and vehicle both in the analog, x_g = eT/ΣM    */
+} fs_mode;
+
+typedef struct {
+	double e; /* reference tuning parameter (eq. 6.25), 1 in theory         */
+	double f; /* motor-mass (inertial force) parameter (eq. B.2), 1         */
+} fs_reference;
+
+typedef struct {
+	fs_mode mode;
+	double duration_s;
+	double output_rate_hz;
+	double rtol;        /* CVODE relative tolerance                         */
+	double atol;        /* CVODE absolute tolerance (length units)          */
+	double max_step_s;  /* 0 = no limit                                     */
+	long max_steps;     /* CVODE mxstep between outputs                     */
+} fs_run_spec;
+
+typedef struct {
+	char metric[FS_NAME_MAX];
+	bool has_min, has_max;
+	double min, max;
+	int line; /* line in the preset, for messages; 0 if unknown */
+} fs_check;
+
+typedef struct {
+	char name[FS_NAME_MAX * 2];
+	char path[FS_PATH_MAX];       /* the preset file, "" if built in code  */
+	char model_path[FS_PATH_MAX]; /* the model file, "" if inline           */
+	fs_model model;
+	fs_thrust_spec thrust;
+	fs_stab_spec stabilizer;
+	fs_reference reference;
+	fs_run_spec run;
+	int n_checks;
+	fs_check checks[FS_MAX_CHECKS];
+} fs_config;
+
+/* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no
+ * mass (must be set), e = f = 1, stand mode, 1 s at 1 kHz, rtol 1e-8,
+ * atol 1e-12. */
+void fs_config_init(fs_config *c);
+
+/* Validates the parts the model does not cover (run, reference,
+ * stabilizer) after fs_model_finish; err names the field. */
+fs_status fs_config_validate(const fs_config *c, fs_error *err);
+
+const char *fs_mode_name(fs_mode m);
+/* Parses "stand", "flight", "analog"; returns false if unknown. */
+bool fs_mode_parse(const char *s, fs_mode *out /* OUT */);
+
+#endif

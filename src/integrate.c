@@ -1,0 +1,240 @@
+/*
+ * integrate.c - the CVODE wrapper of integrate.h (SUNDIALS 6.4 API).
+ */
+#include "integrate.h"
+
+#include <cvode/cvode.h>
+#include <math.h>
+#include <stdbool.h>
+#include <nvector/nvector_serial.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+struct fs_integ {
+	int n;
+	fs_rhs_fn rhs;
+	fs_jac_fn jac;
+	fs_segment_fn seg;
+	void *ud;
+	fs_integ_opts opts;
+	SUNContext ctx;
+	void *cv;
+	N_Vector y;
+	SUNMatrix A;
+	SUNLinearSolver LS;
+	double *jbuf;      /* row-major Jacobian from the user            */
+	double *bp;
+	size_t n_bp, next_bp;
+	double t;          /* time of the last solution (or stop)         */
+	bool started;
+	long restarts;
+	long steps_before; /* CVODE counters reset on ReInit; keep totals */
+	long rhs_before, jac_before, lsetup_before, etf_before;
+};
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+	fs_integ *in = ud;
+	return in->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), in->ud);
+}
+
+static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
+		  void *ud, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+	(void)y, (void)fy, (void)t1, (void)t2, (void)t3;
+	fs_integ *in = ud;
+	int rc = in->jac(t, in->jbuf, in->ud);
+	if (rc)
+		return rc;
+	int n = in->n;
+	for (int j = 0; j < n; j++) {
+		sunrealtype *col = SUNDenseMatrix_Column(J, j);
+		for (int i = 0; i < n; i++)
+			col[i] = in->jbuf[i * n + j];
+	}
+	return 0;
+}
+
+static fs_status setup(fs_integ *in, fs_error *err)
+{
+	int n = in->n;
+	if (SUNContext_Create(NULL, &in->ctx))
+		return fs_error_set(err, FS_ERR_SOLVER, "CVODE: no SUNContext");
+	in->y = N_VNew_Serial(n, in->ctx);
+	in->A = SUNDenseMatrix(n, n, in->ctx);
+	in->LS = in->A ? SUNLinSol_Dense(in->y, in->A, in->ctx) : NULL;
+	in->cv = CVodeCreate(CV_BDF, in->ctx);
+	in->jbuf = malloc(sizeof(double) * (size_t)n * (size_t)n);
+	if (!in->y || !in->A || !in->LS || !in->cv || !in->jbuf)
+		return fs_error_set(err, FS_ERR_NOMEM, "CVODE: out of memory");
+	N_VConst(0.0, in->y);
+	int rc = CVodeInit(in->cv, cv_rhs, 0.0, in->y);
+	rc = rc ? rc : CVodeSetUserData(in->cv, in);
+	rc = rc ? rc : CVodeSStolerances(in->cv, in->opts.rtol, in->opts.atol);
+	rc = rc ? rc : CVodeSetLinearSolver(in->cv, in->LS, in->A);
+	rc = rc ? rc : CVodeSetMaxNumSteps(in->cv, in->opts.max_steps);
+	if (!rc && in->jac)
+		rc = CVodeSetJacFn(in->cv, cv_jac);
+	if (!rc && in->opts.max_step > 0)
+		rc = CVodeSetMaxStep(in->cv, in->opts.max_step);
+	if (rc)
+		return fs_error_set(err, FS_ERR_SOLVER,
+			"CVODE set-up failed (flag %d)", rc);
+	return FS_OK;
+}
+
+/* Silences CVODE's own printing: the core never prints. */
+static void quiet(int code, const char *module, const char *fn, char *msg,
+		  void *ud)
+{
+	(void)code, (void)module, (void)fn, (void)msg, (void)ud;
+}
+
+fs_status fs_integ_create(int n, fs_rhs_fn rhs, fs_jac_fn jac,
+			  fs_segment_fn seg, void *ud,
+			  const fs_integ_opts *opts, fs_integ **out,
+			  fs_error *err)
+{
+	*out = NULL;
+	if (n < 1 || !rhs || !opts)
+		return fs_error_set(err, FS_ERR_INPUT, "integrator: bad arguments");
+	fs_integ *in = calloc(1, sizeof *in);
+	if (!in)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	in->n = n;
+	in->rhs = rhs;
+	in->jac = jac;
+	in->seg = seg;
+	in->ud = ud;
+	in->opts = *opts;
+	fs_status s = setup(in, err);
+	if (s) {
+		fs_integ_free(&in);
+		return s;
+	}
+	CVodeSetErrHandlerFn(in->cv, quiet, NULL);
+	*out = in;
+	return FS_OK;
+}
+
+static void bank_stats(fs_integ *in)
+{
+	long v;
+	CVodeGetNumSteps(in->cv, &v), in->steps_before += v;
+	CVodeGetNumRhsEvals(in->cv, &v), in->rhs_before += v;
+	CVodeGetNumJacEvals(in->cv, &v), in->jac_before += v;
+	CVodeGetNumLinSolvSetups(in->cv, &v), in->lsetup_before += v;
+	CVodeGetNumErrTestFails(in->cv, &v), in->etf_before += v;
+}
+
+/* Times closer than this are the same instant (breakpoints and output
+ * times computed by different sums differ in the last bits). */
+static double time_eps(double t)
+{
+	return 1e-12 * fmax(1.0, fabs(t));
+}
+
+static double segment_end(const fs_integ *in)
+{
+	return in->next_bp < in->n_bp ? in->bp[in->next_bp] : INFINITY;
+}
+
+/* Restarts CVODE at time t with the current y and enters the next segment. */
+static fs_status restart(fs_integ *in, double t, fs_error *err)
+{
+	if (in->started)
+		bank_stats(in);
+	while (in->next_bp < in->n_bp && in->bp[in->next_bp] <= t + time_eps(t))
+		in->next_bp++;
+	if (in->seg)
+		in->seg(t, segment_end(in), in->ud);
+	int rc = CVodeReInit(in->cv, t, in->y);
+	if (!rc && isfinite(segment_end(in)))
+		rc = CVodeSetStopTime(in->cv, segment_end(in));
+	if (rc)
+		return fs_error_set(err, FS_ERR_SOLVER,
+			"CVODE restart at t = %g s failed (flag %d)", t, rc);
+	in->t = t;
+	in->started = true;
+	return FS_OK;
+}
+
+fs_status fs_integ_init(fs_integ *in, double t0, const double *y0,
+			const double *bp, size_t n_bp, fs_error *err)
+{
+	free(in->bp);
+	in->bp = NULL;
+	in->n_bp = in->next_bp = 0;
+	if (n_bp) {
+		in->bp = malloc(sizeof(double) * n_bp);
+		if (!in->bp)
+			return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+		memcpy(in->bp, bp, sizeof(double) * n_bp);
+		in->n_bp = n_bp;
+	}
+	memcpy(N_VGetArrayPointer(in->y), y0, sizeof(double) * (size_t)in->n);
+	return restart(in, t0, err);
+}
+
+fs_status fs_integ_advance(fs_integ *in, double tout, double *y, fs_error *err)
+{
+	while (in->t < tout - time_eps(tout)) {
+		double stop = segment_end(in);
+		if (fabs(stop - tout) <= time_eps(tout))
+			stop = tout;
+		double target = stop <= tout ? stop : tout;
+		sunrealtype tret;
+		int rc = CVode(in->cv, target, in->y, &tret, CV_NORMAL);
+		if (rc < 0)
+			return fs_error_set(err, FS_ERR_SOLVER,
+				"CVODE failed near t = %.6g s (flag %d: %s); try a "
+				"looser run.rtol or a larger run.max_steps",
+				(double)tret, rc, CVodeGetReturnFlagName(rc));
+		in->t = tret;
+		if (stop <= tout && (rc == CV_TSTOP_RETURN || tret >= stop - time_eps(stop))) {
+			fs_status s = restart(in, stop, err);
+			if (s)
+				return s;
+			in->restarts++;
+		}
+		if (stop > tout)
+			break;
+	}
+	memcpy(y, N_VGetArrayPointer(in->y), sizeof(double) * (size_t)in->n);
+	return FS_OK;
+}
+
+void fs_integ_get_stats(const fs_integ *in, fs_integ_stats *st)
+{
+	long v;
+	memset(st, 0, sizeof *st);
+	CVodeGetNumSteps(in->cv, &v), st->steps = in->steps_before + v;
+	CVodeGetNumRhsEvals(in->cv, &v), st->rhs_evals = in->rhs_before + v;
+	CVodeGetNumJacEvals(in->cv, &v), st->jac_evals = in->jac_before + v;
+	CVodeGetNumLinSolvSetups(in->cv, &v), st->lin_setups = in->lsetup_before + v;
+	CVodeGetNumErrTestFails(in->cv, &v), st->err_test_fails = in->etf_before + v;
+	st->restarts = in->restarts;
+}
+
+void fs_integ_free(fs_integ **pin)
+{
+	if (!pin || !*pin)
+		return;
+	fs_integ *in = *pin;
+	if (in->cv)
+		CVodeFree(&in->cv);
+	if (in->LS)
+		SUNLinSolFree(in->LS);
+	if (in->A)
+		SUNMatDestroy(in->A);
+	if (in->y)
+		N_VDestroy(in->y);
+	if (in->ctx)
+		SUNContext_Free(&in->ctx);
+	free(in->jbuf);
+	free(in->bp);
+	free(in);
+	*pin = NULL;
+}

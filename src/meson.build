@@ -1,0 +1,17 @@
+# libflightstand: the shared core.  Never prints, never includes curses.
+fs_sources = files(
+  'config.c',
+  'integrate.c',
+  'model.c',
+  'preset.c',
+  'run.c',
+  'stabilizer.c',
+  'status.c',
+  'system.c',
+  'thrust.c',
+)
+libflightstand = static_library('flightstand', fs_sources,
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, m_dep])
+flightstand_dep = declare_dependency(link_with : libflightstand,
+  include_directories : include_directories('.'),
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, m_dep])

@@ -1,0 +1,956 @@
+/*
+ * preset.c - YAML model and preset files (libfyaml document API) and dotted
+ * path overrides.  One table of scalar fields serves both: a YAML section is
+ * read by looking each table entry up in its mapping, and --set finds the
+ * same entry by its path.
+ */
+#include "preset.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <libfyaml.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "run.h"
+
+typedef enum {
+	F_NUM,     /* any finite number              */
+	F_POS,     /* finite, > 0                    */
+	F_NONNEG,  /* finite, >= 0                   */
+	F_BOOL,
+	F_LONG,    /* integer >= 1                   */
+	F_STR,
+	F_PATH,    /* string, relative to the file   */
+	F_ENUM,
+	F_MASS     /* name of a vehicle mass -> index */
+} field_type;
+
+typedef struct {
+	const char *path;   /* dotted path, also section.key in YAML  */
+	field_type type;
+	size_t off;         /* offset in fs_config                    */
+	const char *const *names; /* F_ENUM values, NULL-terminated   */
+	const char *unit;   /* for messages                           */
+} field;
+
+static const char *const shape_names[] = {"step", "pulse", "trapezoid", "table", NULL};
+static const char *const interp_names[] = {"linear", "steffen", NULL};
+static const char *const stab_names[] = {"damper", "simple", NULL};
+static const char *const mode_names[] = {"stand", "flight", "analog", NULL};
+static const char *const units_names[] = {"lbf-in-s", "N-m-s", NULL};
+
+#define OFF(member) offsetof(fs_config, member)
+
+static const field fields[] = {
+	{"units.system", F_ENUM, OFF(model.units), units_names, ""},
+	{"units.g", F_POS, OFF(model.g), NULL, "length/s^2"},
+	{"vehicle.attach", F_MASS, OFF(model.attach), NULL, ""},
+	{"motor.mass", F_POS, OFF(model.motor.m0), NULL, "mass"},
+	{"motor.isp", F_POS, OFF(model.motor.isp_s), NULL, "s"},
+	{"motor.burn_rate", F_NONNEG, OFF(model.motor.burn_rate), NULL, "mass/s"},
+	{"motor.propellant_mass", F_NONNEG, OFF(model.motor.m_prop), NULL, "mass"},
+	{"motor.link.k", F_POS, OFF(model.motor_link_k), NULL, "force/length"},
+	{"motor.link.c", F_NONNEG, OFF(model.motor_link_c), NULL, "force*s/length"},
+	{"strut.transducer_k", F_POS, OFF(model.transducer_k), NULL, "force/length"},
+	{"strut.actuator_k", F_POS, OFF(model.actuator_k), NULL, "force/length"},
+	{"strut.k", F_POS, OFF(model.strut_k), NULL, "force/length"},
+	{"strut.analog_link.k", F_POS, OFF(model.analog_k), NULL, "force/length"},
+	{"strut.analog_link.c", F_NONNEG, OFF(model.analog_c), NULL, "force*s/length"},
+	{"thrust.shape", F_ENUM, OFF(thrust.shape), shape_names, ""},
+	{"thrust.start", F_NONNEG, OFF(thrust.start_s), NULL, "s"},
+	{"thrust.peak", F_POS, OFF(thrust.peak), NULL, "force"},
+	{"thrust.rise", F_POS, OFF(thrust.rise_s), NULL, "s"},
+	{"thrust.fall", F_POS, OFF(thrust.fall_s), NULL, "s"},
+	{"thrust.impulse", F_POS, OFF(thrust.impulse), NULL, "force*s"},
+	{"thrust.burn_time", F_POS, OFF(thrust.burn_time_s), NULL, "s"},
+	{"thrust.duration", F_POS, OFF(thrust.duration_s), NULL, "s"},
+	{"thrust.file", F_PATH, OFF(thrust.file), NULL, ""},
+	{"thrust.motor", F_STR, OFF(thrust.motor), NULL, ""},
+	{"thrust.interp", F_ENUM, OFF(thrust.interp), interp_names, ""},
+	{"thrust.scale", F_POS, OFF(thrust.scale), NULL, ""},
+	{"thrust.time_scale", F_POS, OFF(thrust.time_scale), NULL, ""},
+	{"stabilizer.kind", F_ENUM, OFF(stabilizer.kind), stab_names, ""},
+	{"stabilizer.enabled", F_BOOL, OFF(stabilizer.enabled), NULL, ""},
+	{"stabilizer.attach", F_MASS, OFF(stabilizer.attach), NULL, ""},
+	{"stabilizer.omega", F_POS, OFF(stabilizer.omega), NULL, "rad/s"},
+	{"stabilizer.sk", F_NUM, OFF(stabilizer.sk), NULL, ""},
+	{"stabilizer.zeta", F_POS, OFF(stabilizer.zeta), NULL, ""},
+	{"stabilizer.mvm", F_POS, OFF(stabilizer.mvm), NULL, "mass"},
+	{"stabilizer.sc", F_NUM, OFF(stabilizer.sc), NULL, ""},
+	{"stabilizer.k_ref", F_POS, OFF(stabilizer.k_ref), NULL, "force/length"},
+	{"stabilizer.c_ref", F_NONNEG, OFF(stabilizer.c_ref), NULL, "force*s/length"},
+	{"reference.e", F_NUM, OFF(reference.e), NULL, ""},
+	{"reference.f", F_NUM, OFF(reference.f), NULL, ""},
+	{"run.mode", F_ENUM, OFF(run.mode), mode_names, ""},
+	{"run.duration", F_POS, OFF(run.duration_s), NULL, "s"},
+	{"run.output_rate", F_POS, OFF(run.output_rate_hz), NULL, "Hz"},
+	{"run.rtol", F_POS, OFF(run.rtol), NULL, ""},
+	{"run.atol", F_POS, OFF(run.atol), NULL, "length"},
+	{"run.max_step", F_NONNEG, OFF(run.max_step_s), NULL, "s"},
+	{"run.max_steps", F_LONG, OFF(run.max_steps), NULL, ""},
+};
+#define N_FIELDS (sizeof fields / sizeof fields[0])
+
+/* Where a value came from, for messages: "file:line:col: " or "--set ". */
+typedef struct {
+	char where[FS_PATH_MAX + 32];
+	const char *dir; /* directory for relative paths */
+} origin;
+
+/* --------------------------------------------------------- value parse */
+
+static bool parse_number(const char *s, double *out)
+{
+	char *end;
+	errno = 0;
+	double v = strtod(s, &end);
+	while (end && isspace((unsigned char)*end))
+		end++;
+	if (end == s || *end || errno == ERANGE)
+		return false;
+	*out = v;
+	return true;
+}
+
+static bool parse_bool(const char *s, bool *out)
+{
+	static const char *const t[] = {"true", "yes", "on", "1"};
+	static const char *const f[] = {"false", "no", "off", "0"};
+	for (int i = 0; i < 4; i++) {
+		if (strcmp(s, t[i]) == 0) return (*out = true), true;
+		if (strcmp(s, f[i]) == 0) return (*out = false), true;
+	}
+	return false;
+}
+
+static void list_names(const char *const *names, char *buf, size_t n)
+{
+	buf[0] = '\0';
+	for (int i = 0; names[i]; i++) {
+		size_t l = strlen(buf);
+		snprintf(buf + l, n - l, "%s%s", i ? ", " : "", names[i]);
+	}
+}
+
+static void list_masses(const fs_model *m, char *buf, size_t n)
+{
+	buf[0] = '\0';
+	for (int i = 0; i < m->n_masses; i++) {
+		size_t l = strlen(buf);
+		snprintf(buf + l, n - l, "%s%s", i ? ", " : "", m->masses[i].name);
+	}
+}
+
+static fs_status bad(const origin *o, const field *f, fs_error *err,
+		     const char *what, const char *text)
+{
+	return fs_error_set(err, FS_ERR_INPUT, "%s%s: %s (got '%s')", o->where,
+			    f->path, what, text);
+}
+
+static fs_status set_number(const field *f, double *dst, const char *text,
+			    const origin *o, fs_error *err)
+{
+	double v;
+	char what[128];
+	snprintf(what, sizeof what, "expected a %snumber%s%s",
+		 f->type == F_POS ? "positive finite " :
+		 f->type == F_NONNEG ? "finite non-negative " : "finite ",
+		 *f->unit ? " in " : "", f->unit);
+	if (!parse_number(text, &v) || !isfinite(v) ||
+	    (f->type == F_POS && v <= 0) || (f->type == F_NONNEG && v < 0))
+		return bad(o, f, err, what, text);
+	*dst = v;
+	return FS_OK;
+}
+
+static fs_status set_enum(const field *f, fs_config *c, const char *text,
+			  const origin *o, fs_error *err)
+{
+	for (int i = 0; f->names[i]; i++)
+		if (strcmp(text, f->names[i]) == 0) {
+			*(int *)((char *)c + f->off) = i;
+			if (f->off == OFF(model.units))
+				c->model.g = i == FS_UNITS_N_M_S ? FS_G_M_PER_S2 : FS_G_IN_PER_S2;
+			return FS_OK;
+		}
+	char list[256], what[300];
+	list_names(f->names, list, sizeof list);
+	snprintf(what, sizeof what, "expected one of %s", list);
+	return bad(o, f, err, what, text);
+}
+
+static fs_status set_mass(const field *f, fs_config *c, const char *text,
+			  const origin *o, fs_error *err)
+{
+	int i = fs_model_find_mass(&c->model, text);
+	if (i < 0) {
+		char list[1024], what[1100];
+		list_masses(&c->model, list, sizeof list);
+		snprintf(what, sizeof what, "unknown mass; expected one of %s", list);
+		return bad(o, f, err, what, text);
+	}
+	*(int *)((char *)c + f->off) = i;
+	return FS_OK;
+}
+
+static fs_status set_string(const field *f, fs_config *c, const char *text,
+			    const origin *o, fs_error *err)
+{
+	char *dst = (char *)c + f->off;
+	size_t cap = f->off == OFF(thrust.file) ? FS_PATH_MAX : FS_NAME_MAX;
+	int n;
+	if (f->type == F_PATH && text[0] != '/' && o->dir && *o->dir)
+		n = snprintf(dst, cap, "%s/%s", o->dir, text);
+	else
+		n = snprintf(dst, cap, "%s", text);
+	if (n < 0 || (size_t)n >= cap)
+		return bad(o, f, err, "too long", text);
+	return FS_OK;
+}
+
+static fs_status set_field(const field *f, fs_config *c, const char *text,
+			   const origin *o, fs_error *err)
+{
+	bool b;
+	double v;
+	switch (f->type) {
+	case F_NUM:
+	case F_POS:
+	case F_NONNEG:
+		return set_number(f, (double *)((char *)c + f->off), text, o, err);
+	case F_BOOL:
+		if (!parse_bool(text, &b))
+			return bad(o, f, err, "expected true or false", text);
+		*(bool *)((char *)c + f->off) = b;
+		return FS_OK;
+	case F_LONG:
+		if (!parse_number(text, &v) || v < 1 || v > 1e12 || v != floor(v))
+			return bad(o, f, err, "expected a whole number >= 1", text);
+		*(long *)((char *)c + f->off) = (long)v;
+		return FS_OK;
+	case F_ENUM:
+		return set_enum(f, c, text, o, err);
+	case F_MASS:
+		return set_mass(f, c, text, o, err);
+	case F_STR:
+	case F_PATH:
+		return set_string(f, c, text, o, err);
+	}
+	return FS_ERR_INPUT;
+}
+
+static const field *find_field(const char *path)
+{
+	for (size_t i = 0; i < N_FIELDS; i++)
+		if (strcmp(fields[i].path, path) == 0)
+			return &fields[i];
+	return NULL;
+}
+
+/* ------------------------------------------------------------- YAML walk */
+
+typedef struct {
+	const char *file;
+	const char *dir;
+	fs_error *err;
+} yctx;
+
+/* 1-based line and column of a node (the first scalar in it). */
+static void node_pos(struct fy_node *n, int *line, int *col)
+{
+	*line = *col = 0;
+	while (n) {
+		if (fy_node_get_type(n) == FYNT_SCALAR) {
+			struct fy_token *t = fy_node_get_scalar_token(n);
+			const struct fy_mark *m = t ? fy_token_start_mark(t) : NULL;
+			if (m) {
+				*line = m->line + 1;
+				*col = m->column + 1;
+			}
+			return;
+		}
+		void *it = NULL;
+		if (fy_node_get_type(n) == FYNT_MAPPING) {
+			struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
+			n = p ? fy_node_pair_key(p) : NULL;
+		} else {
+			n = fy_node_sequence_iterate(n, &it);
+		}
+	}
+}
+
+static fs_status yerr(const yctx *y, struct fy_node *at, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 3, 4)))
+#endif
+	;
+
+static fs_status yerr(const yctx *y, struct fy_node *at, const char *fmt, ...)
+{
+	char msg[FS_ERROR_MSG_MAX];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	int line, col;
+	node_pos(at, &line, &col);
+	return fs_error_set(y->err, FS_ERR_INPUT, "%s:%d:%d: %s", y->file, line,
+			    col, msg);
+}
+
+static void yorigin(const yctx *y, struct fy_node *at, origin *o)
+{
+	int line, col;
+	node_pos(at, &line, &col);
+	snprintf(o->where, sizeof o->where, "%s:%d:%d: ", y->file, line, col);
+	o->dir = y->dir;
+}
+
+static const char *type_name(struct fy_node *n)
+{
+	switch (fy_node_get_type(n)) {
+	case FYNT_SCALAR: return "a scalar";
+	case FYNT_SEQUENCE: return "a list";
+	case FYNT_MAPPING: return "a mapping";
+	}
+	return "?";
+}
+
+/* Requires n to be a mapping; `what` names it for the message. */
+static fs_status need_map(const yctx *y, struct fy_node *n, struct fy_node *at,
+			  const char *what)
+{
+	if (n && fy_node_get_type(n) == FYNT_MAPPING)
+		return FS_OK;
+	return yerr(y, n ? n : at, "%s: wrong type: expected a mapping, got %s",
+		    what, n ? type_name(n) : "nothing");
+}
+
+/* Unknown-key check: every key of map must be in allowed (NULL-ended). */
+static fs_status check_keys(const yctx *y, struct fy_node *map,
+			    const char *section, const char *const *allowed)
+{
+	void *it = NULL;
+	struct fy_node_pair *p;
+	while ((p = fy_node_mapping_iterate(map, &it))) {
+		struct fy_node *k = fy_node_pair_key(p);
+		const char *key = k ? fy_node_get_scalar0(k) : NULL;
+		bool ok = false;
+		for (int i = 0; key && allowed[i]; i++)
+			ok |= strcmp(key, allowed[i]) == 0;
+		if (!ok) {
+			char list[512];
+			list_names(allowed, list, sizeof list);
+			return yerr(y, k, "%s%s%s: unknown key (expected one of %s)",
+				    section, *section ? "." : "", key ? key : "?", list);
+		}
+	}
+	return FS_OK;
+}
+
+static struct fy_node *key_node(struct fy_node *map, const char *key)
+{
+	void *it = NULL;
+	struct fy_node_pair *p;
+	while ((p = fy_node_mapping_iterate(map, &it))) {
+		const char *k = fy_node_get_scalar0(fy_node_pair_key(p));
+		if (k && strcmp(k, key) == 0)
+			return fy_node_pair_key(p);
+	}
+	return NULL;
+}
+
+static const char *scalar(const yctx *y, struct fy_node *v, struct fy_node *at,
+			  const char *path, fs_status *st)
+{
+	if (!v || fy_node_get_type(v) != FYNT_SCALAR) {
+		*st = yerr(y, v ? v : at, "%s: wrong type: expected a value, got %s",
+			   path, v ? type_name(v) : "nothing");
+		return NULL;
+	}
+	*st = FS_OK;
+	const char *s = fy_node_get_scalar0(v);
+	return s ? s : "";
+}
+
+/* Reads every table field under `section` that map holds (table order). */
+static fs_status read_fields(const yctx *y, struct fy_node *map,
+			     const char *section, fs_config *c)
+{
+	size_t sl = strlen(section);
+	for (size_t i = 0; i < N_FIELDS; i++) {
+		const field *f = &fields[i];
+		if (strncmp(f->path, section, sl) || f->path[sl] != '.' ||
+		    strchr(f->path + sl + 1, '.'))
+			continue;
+		const char *key = f->path + sl + 1;
+		struct fy_node *v = fy_node_mapping_lookup_by_string(map, key, FY_NT);
+		if (!v)
+			continue;
+		fs_status st;
+		const char *text = scalar(y, v, key_node(map, key), f->path, &st);
+		if (st)
+			return st;
+		origin o;
+		yorigin(y, v, &o);
+		if ((st = set_field(f, c, text, &o, y->err)))
+			return st;
+	}
+	return FS_OK;
+}
+
+/* The allowed keys of a section, from the table plus extra ones. */
+static fs_status section(const yctx *y, struct fy_node *map, const char *name,
+			 const char *const *extra, fs_config *c)
+{
+	const char *allowed[64];
+	int n = 0;
+	size_t sl = strlen(name);
+	for (size_t i = 0; i < N_FIELDS && n < 48; i++) {
+		const char *p = fields[i].path;
+		if (!strncmp(p, name, sl) && p[sl] == '.' && !strchr(p + sl + 1, '.'))
+			allowed[n++] = p + sl + 1;
+	}
+	for (int i = 0; extra && extra[i] && n < 63; i++)
+		allowed[n++] = extra[i];
+	allowed[n] = NULL;
+	fs_status st = check_keys(y, map, name, allowed);
+	return st ? st : read_fields(y, map, name, c);
+}
+
+static fs_status sub_section(const yctx *y, struct fy_node *parent,
+			     const char *key, const char *path, fs_config *c)
+{
+	struct fy_node *n = fy_node_mapping_lookup_by_string(parent, key, FY_NT);
+	if (!n)
+		return FS_OK;
+	fs_status st = need_map(y, n, key_node(parent, key), path);
+	return st ? st : section(y, n, path, NULL, c);
+}
+
+/* ------------------------------------------------------------ the model */
+
+static fs_status num_key(const yctx *y, struct fy_node *map, const char *key,
+			 const char *path, field_type t, double *out, bool need)
+{
+	struct fy_node *v = fy_node_mapping_lookup_by_string(map, key, FY_NT);
+	if (!v) {
+		if (need)
+			return yerr(y, map, "%s: missing field '%s'", path, key);
+		return FS_OK;
+	}
+	fs_status st;
+	const char *text = scalar(y, v, map, path, &st);
+	if (st)
+		return st;
+	field f = {path, t, 0, NULL, ""};
+	origin o;
+	yorigin(y, v, &o);
+	return set_number(&f, out, text, &o, y->err);
+}
+
+static fs_status read_mass(const yctx *y, struct fy_node *item, int i,
+			   fs_model *m)
+{
+	static const char *const keys[] = {"name", "m", "weight", NULL};
+	char path[64];
+	snprintf(path, sizeof path, "vehicle.masses[%d]", i);
+	fs_status st = need_map(y, item, item, path);
+	if (st || (st = check_keys(y, item, path, keys)))
+		return st;
+	struct fy_node *nn = fy_node_mapping_lookup_by_string(item, "name", FY_NT);
+	if (!nn)
+		return yerr(y, item, "%s: missing field 'name'", path);
+	const char *name = scalar(y, nn, item, path, &st);
+	if (st)
+		return st;
+	if (!*name || strlen(name) >= FS_NAME_MAX || strcmp(name, "ground") == 0 ||
+	    fs_model_find_mass(m, name) >= 0)
+		return yerr(y, nn, "%s.name: '%s' must be a new, non-empty name "
+			    "other than 'ground' (at most %d characters)", path,
+			    name, FS_NAME_MAX - 1);
+	snprintf(m->masses[i].name, FS_NAME_MAX, "%s", name);
+	bool has_m = fy_node_mapping_lookup_by_string(item, "m", FY_NT);
+	bool has_w = fy_node_mapping_lookup_by_string(item, "weight", FY_NT);
+	if (has_m == has_w)
+		return yerr(y, item, "%s: give exactly one of 'm' (mass) and "
+			    "'weight' (force; m = weight / units.g)", path);
+	double v = 0;
+	snprintf(path + strlen(path), sizeof path - strlen(path), ".%s",
+		 has_m ? "m" : "weight");
+	st = num_key(y, item, has_m ? "m" : "weight", path, F_POS, &v, true);
+	m->masses[i].m = has_m ? v : v / m->g;
+	return st;
+}
+
+static fs_status mass_ref(const yctx *y, struct fy_node *item, const char *key,
+			  const char *path, const fs_model *m, bool ground_ok,
+			  int *out)
+{
+	struct fy_node *v = fy_node_mapping_lookup_by_string(item, key, FY_NT);
+	if (!v)
+		return yerr(y, item, "%s: missing field '%s'", path, key);
+	fs_status st;
+	const char *name = scalar(y, v, item, path, &st);
+	if (st)
+		return st;
+	if (ground_ok && strcmp(name, "ground") == 0) {
+		*out = FS_GROUND;
+		return FS_OK;
+	}
+	*out = fs_model_find_mass(m, name);
+	if (*out >= 0)
+		return FS_OK;
+	char list[1024];
+	list_masses(m, list, sizeof list);
+	return yerr(y, v, "%s.%s: unknown mass '%s' (expected one of %s%s)", path,
+		    key, name, list, ground_ok ? ", ground" : "");
+}
+
+static fs_status read_link(const yctx *y, struct fy_node *item, int i,
+			   fs_model *m)
+{
+	static const char *const keys[] = {"a", "b", "k", "c", NULL};
+	char path[64], sub[80];
+	snprintf(path, sizeof path, "vehicle.links[%d]", i);
+	fs_link *l = &m->links[i];
+	fs_status st = need_map(y, item, item, path);
+	if (st || (st = check_keys(y, item, path, keys)) ||
+	    (st = mass_ref(y, item, "a", path, m, false, &l->a)) ||
+	    (st = mass_ref(y, item, "b", path, m, true, &l->b)))
+		return st;
+	if (l->a == l->b)
+		return yerr(y, item, "%s: a link must join two different masses", path);
+	snprintf(sub, sizeof sub, "%s.k", path);
+	if ((st = num_key(y, item, "k", sub, F_POS, &l->k, true)))
+		return st;
+	snprintf(sub, sizeof sub, "%s.c", path);
+	l->c = 0;
+	return num_key(y, item, "c", sub, F_NONNEG, &l->c, false);
+}
+
+typedef fs_status (*item_fn)(const yctx *, struct fy_node *, int, fs_model *);
+
+static fs_status read_list(const yctx *y, struct fy_node *map, const char *key,
+			   int max, int *count, item_fn fn, fs_model *m)
+{
+	struct fy_node *seq = fy_node_mapping_lookup_by_string(map, key, FY_NT);
+	if (!seq)
+		return yerr(y, map, "vehicle: missing field '%s'", key);
+	if (fy_node_get_type(seq) != FYNT_SEQUENCE)
+		return yerr(y, seq, "vehicle.%s: wrong type: expected a list, got %s",
+			    key, type_name(seq));
+	int n = fy_node_sequence_item_count(seq);
+	if (n > max)
+		return yerr(y, seq, "vehicle.%s: %d items, at most %d allowed", key, n, max);
+	*count = 0;
+	void *it = NULL;
+	struct fy_node *item;
+	while ((item = fy_node_sequence_iterate(seq, &it))) {
+		fs_status st = fn(y, item, *count, m);
+		if (st)
+			return st;
+		(*count)++;
+	}
+	return FS_OK;
+}
+
+static fs_status read_vehicle(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	static const char *const keys[] = {"masses", "links", "attach", NULL};
+	struct fy_node *v = fy_node_mapping_lookup_by_string(root, "vehicle", FY_NT);
+	fs_status st = need_map(y, v, root, "vehicle");
+	if (st || (st = check_keys(y, v, "vehicle", keys)))
+		return st;
+	fs_model *m = &c->model;
+	if ((st = read_list(y, v, "masses", FS_MAX_MASSES, &m->n_masses, read_mass, m)) ||
+	    (st = read_list(y, v, "links", FS_MAX_LINKS, &m->n_links, read_link, m)))
+		return st;
+	if (m->n_masses < 1)
+		return yerr(y, v, "vehicle.masses: need at least one mass");
+	if (!fy_node_mapping_lookup_by_string(v, "attach", FY_NT))
+		return yerr(y, v, "vehicle: missing field 'attach' (the mass that "
+			    "carries the motor)");
+	return read_fields(y, v, "vehicle", c);
+}
+
+static fs_status read_units(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	struct fy_node *u = fy_node_mapping_lookup_by_string(root, "units", FY_NT);
+	if (!u)
+		return FS_OK;
+	fs_status st = need_map(y, u, key_node(root, "units"), "units");
+	return st ? st : section(y, u, "units", NULL, c);
+}
+
+static fs_status read_motor(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	static const char *const extra[] = {"link", "weight", NULL};
+	struct fy_node *mo = fy_node_mapping_lookup_by_string(root, "motor", FY_NT);
+	fs_status st = need_map(y, mo, root, "motor");
+	if (st || (st = section(y, mo, "motor", extra, c)) ||
+	    (st = sub_section(y, mo, "link", "motor.link", c)))
+		return st;
+	fs_deplete *d = &c->model.motor;
+	double w = 0;
+	if ((st = num_key(y, mo, "weight", "motor.weight", F_POS, &w, false)))
+		return st;
+	if (w > 0 && d->m0 > 0)
+		return yerr(y, mo, "motor: give one of 'mass' and 'weight', not both");
+	if (w > 0)
+		d->m0 = w / c->model.g;
+	if (!(d->m0 > 0))
+		return yerr(y, mo, "motor: missing field 'mass' (or 'weight')");
+	int kinds = (d->isp_s > 0) + (d->burn_rate > 0) + (d->m_prop > 0);
+	if (kinds > 1)
+		return yerr(y, mo, "motor: give at most one of isp, burn_rate and "
+			    "propellant_mass");
+	return FS_OK;
+}
+
+static fs_status read_strut(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	static const char *const extra[] = {"analog_link", NULL};
+	struct fy_node *s = fy_node_mapping_lookup_by_string(root, "strut", FY_NT);
+	fs_status st = need_map(y, s, root, "strut");
+	if (st || (st = section(y, s, "strut", extra, c)) ||
+	    (st = sub_section(y, s, "analog_link", "strut.analog_link", c)))
+		return st;
+	const fs_model *m = &c->model;
+	if (!(m->strut_k > 0) && !(m->transducer_k > 0 && m->actuator_k > 0))
+		return yerr(y, s, "strut: missing field: give transducer_k and "
+			    "actuator_k, or k");
+	if (!(m->motor_link_k > 0) && !(m->analog_k > 0))
+		return yerr(y, s, "strut: give motor.link.k (the flight link) or "
+			    "strut.analog_link.k");
+	return FS_OK;
+}
+
+static fs_status read_model_map(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	static const char *const keys[] = {"name", "description", "units",
+					   "vehicle", "motor", "strut", NULL};
+	fs_status st = check_keys(y, root, "", keys);
+	if (st || (st = read_units(y, root, c)) || (st = read_vehicle(y, root, c)) ||
+	    (st = read_motor(y, root, c)) || (st = read_strut(y, root, c)))
+		return st;
+	return FS_OK;
+}
+
+/* ------------------------------------------------------------ documents */
+
+typedef struct {
+	struct fy_document *doc;
+	struct fy_diag *diag;
+} ydoc;
+
+static void ydoc_free(ydoc *d)
+{
+	fy_document_destroy(d->doc);
+	fy_diag_destroy(d->diag);
+	d->doc = NULL;
+	d->diag = NULL;
+}
+
+/* Parses a YAML file; syntax errors become one-line fs_errors. */
+static fs_status ydoc_load(const char *path, ydoc *d, fs_error *err)
+{
+	FILE *fp = fopen(path, "r");
+	if (!fp)
+		return fs_error_set(err, FS_ERR_INPUT, "%s: cannot open: %s", path,
+				    strerror(errno));
+	fclose(fp);
+	struct fy_diag_cfg dc;
+	fy_diag_cfg_default(&dc);
+	dc.fp = NULL;
+	dc.colorize = false;
+	d->diag = fy_diag_create(&dc);
+	if (d->diag)
+		fy_diag_set_collect_errors(d->diag, true);
+	struct fy_parse_cfg pc = {.flags = FYPCF_QUIET, .diag = d->diag};
+	d->doc = fy_document_build_from_file(&pc, path);
+	if (d->doc && fy_document_root(d->doc))
+		return FS_OK;
+	void *it = NULL;
+	struct fy_diag_error *e = d->diag ? fy_diag_errors_iterate(d->diag, &it) : NULL;
+	fs_status st = e ? fs_error_set(err, FS_ERR_INPUT,
+					"%s:%d:%d: YAML syntax error: %s", path,
+					e->line + 1, e->column + 1, e->msg)
+			 : fs_error_set(err, FS_ERR_INPUT,
+					"%s: empty or unreadable YAML document", path);
+	ydoc_free(d);
+	return st;
+}
+
+static void dir_of(const char *path, char *dir, size_t n)
+{
+	snprintf(dir, n, "%s", path);
+	char *slash = strrchr(dir, '/');
+	if (slash)
+		*slash = '\0';
+	else
+		snprintf(dir, n, ".");
+}
+
+static fs_status load_model_file(const yctx *y, struct fy_node *v, fs_config *c)
+{
+	fs_status st;
+	const char *rel = scalar(y, v, v, "model", &st);
+	if (st)
+		return st;
+	if (rel[0] == '/' || !y->dir)
+		snprintf(c->model_path, sizeof c->model_path, "%s", rel);
+	else
+		snprintf(c->model_path, sizeof c->model_path, "%s/%s", y->dir, rel);
+	ydoc d;
+	if ((st = ydoc_load(c->model_path, &d, y->err)))
+		return st;
+	char dir[FS_PATH_MAX];
+	dir_of(c->model_path, dir, sizeof dir);
+	yctx my = {c->model_path, dir, y->err};
+	struct fy_node *root = fy_document_root(d.doc);
+	st = need_map(&my, root, root, "model file");
+	if (!st)
+		st = read_model_map(&my, root, c);
+	ydoc_free(&d);
+	return st;
+}
+
+static fs_status read_model(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	struct fy_node *v = fy_node_mapping_lookup_by_string(root, "model", FY_NT);
+	if (!v)
+		return yerr(y, root, "missing field 'model' (a model file path "
+			    "relative to the preset, or an inline model)");
+	if (fy_node_get_type(v) == FYNT_MAPPING)
+		return read_model_map(y, v, c);
+	return load_model_file(y, v, c);
+}
+
+static fs_status read_check(const yctx *y, struct fy_node *item, int i,
+			    fs_config *c)
+{
+	static const char *const keys[] = {"metric", "min", "max", NULL};
+	char path[64];
+	snprintf(path, sizeof path, "checks[%d]", i);
+	fs_check *k = &c->checks[i];
+	fs_status st = need_map(y, item, item, path);
+	if (st || (st = check_keys(y, item, path, keys)))
+		return st;
+	struct fy_node *mn = fy_node_mapping_lookup_by_string(item, "metric", FY_NT);
+	if (!mn)
+		return yerr(y, item, "%s: missing field 'metric'", path);
+	const char *name = scalar(y, mn, item, path, &st);
+	if (st)
+		return st;
+	fs_summary dummy = {0};
+	double v;
+	if (!fs_summary_metric(&dummy, name, &v))
+		return yerr(y, mn, "%s.metric: unknown metric '%s' (expected one of %s)",
+			    path, name, fs_summary_metric_names());
+	snprintf(k->metric, sizeof k->metric, "%s", name);
+	int line, col;
+	node_pos(mn, &line, &col);
+	k->line = line;
+	char sub[80];
+	k->has_min = fy_node_mapping_lookup_by_string(item, "min", FY_NT) != NULL;
+	k->has_max = fy_node_mapping_lookup_by_string(item, "max", FY_NT) != NULL;
+	if (!k->has_min && !k->has_max)
+		return yerr(y, item, "%s: give min, max or both", path);
+	snprintf(sub, sizeof sub, "%s.min", path);
+	if ((st = num_key(y, item, "min", sub, F_NUM, &k->min, false)))
+		return st;
+	snprintf(sub, sizeof sub, "%s.max", path);
+	return num_key(y, item, "max", sub, F_NUM, &k->max, false);
+}
+
+static fs_status read_checks(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	struct fy_node *seq = fy_node_mapping_lookup_by_string(root, "checks", FY_NT);
+	if (!seq)
+		return FS_OK;
+	if (fy_node_get_type(seq) != FYNT_SEQUENCE)
+		return yerr(y, seq, "checks: wrong type: expected a list, got %s",
+			    type_name(seq));
+	if (fy_node_sequence_item_count(seq) > FS_MAX_CHECKS)
+		return yerr(y, seq, "checks: at most %d checks", FS_MAX_CHECKS);
+	void *it = NULL;
+	struct fy_node *item;
+	c->n_checks = 0;
+	while ((item = fy_node_sequence_iterate(seq, &it))) {
+		fs_status st = read_check(y, item, c->n_checks, c);
+		if (st)
+			return st;
+		c->n_checks++;
+	}
+	return FS_OK;
+}
+
+static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	static const char *const keys[] = {"name", "description", "model", "thrust",
+					   "stabilizer", "reference", "run",
+					   "checks", NULL};
+	static const char *const sections[] = {"thrust", "stabilizer", "reference",
+					       "run"};
+	fs_status st = need_map(y, root, root, "preset");
+	if (st || (st = check_keys(y, root, "", keys)) || (st = read_model(y, root, c)))
+		return st;
+	struct fy_node *nm = fy_node_mapping_lookup_by_string(root, "name", FY_NT);
+	if (nm && fy_node_get_type(nm) == FYNT_SCALAR)
+		snprintf(c->name, sizeof c->name, "%s", fy_node_get_scalar0(nm));
+	for (int i = 0; i < 4; i++) {
+		struct fy_node *s = fy_node_mapping_lookup_by_string(root, sections[i], FY_NT);
+		if (!s) {
+			if (i == 0)
+				return yerr(y, root, "missing field 'thrust'");
+			continue;
+		}
+		if ((st = need_map(y, s, key_node(root, sections[i]), sections[i])) ||
+		    (st = section(y, s, sections[i], NULL, c)))
+			return st;
+	}
+	return read_checks(y, root, c);
+}
+
+fs_status fs_preset_parse(const char *path, fs_config *cfg, fs_error *err)
+{
+	fs_config_init(cfg);
+	snprintf(cfg->path, sizeof cfg->path, "%s", path);
+	ydoc d;
+	fs_status st = ydoc_load(path, &d, err);
+	if (st)
+		return st;
+	char dir[FS_PATH_MAX];
+	dir_of(path, dir, sizeof dir);
+	yctx y = {path, dir, err};
+	st = read_preset(&y, fy_document_root(d.doc), cfg);
+	ydoc_free(&d);
+	return st;
+}
+
+fs_status fs_preset_load(const char *path, fs_config *cfg, fs_error *err)
+{
+	fs_status st = fs_preset_parse(path, cfg, err);
+	return st ? st : fs_preset_finish(cfg, err);
+}
+
+/* ------------------------------------------------------------ overrides */
+
+/* vehicle.masses.NAME.m, vehicle.links.A-B.k|c */
+static fs_status set_vehicle(fs_config *c, const char *path, const char *val,
+			     const origin *o, fs_error *err)
+{
+	char name[2 * FS_NAME_MAX + 2], key[8];
+	field f = {path, F_POS, 0, NULL, ""};
+	if (sscanf(path, "vehicle.masses.%129[^.].%7s", name, key) == 2 &&
+	    strcmp(key, "m") == 0) {
+		int i = fs_model_find_mass(&c->model, name);
+		if (i < 0)
+			return fs_error_set(err, FS_ERR_INPUT, "%s%s: unknown mass '%s'",
+					    o->where, path, name);
+		return set_number(&f, &c->model.masses[i].m, val, o, err);
+	}
+	if (sscanf(path, "vehicle.links.%129[^.].%7s", name, key) == 2 &&
+	    (!strcmp(key, "k") || !strcmp(key, "c"))) {
+		char *dash = strchr(name, '-');
+		if (dash)
+			*dash++ = '\0';
+		int a = fs_model_find_mass(&c->model, name);
+		int b = dash && strcmp(dash, "ground") == 0 ? FS_GROUND
+			: dash ? fs_model_find_mass(&c->model, dash) : -2;
+		for (int i = 0; a >= 0 && b >= -1 && i < c->model.n_links; i++) {
+			fs_link *l = &c->model.links[i];
+			if ((l->a == a && l->b == b) || (l->a == b && l->b == a)) {
+				f.type = key[0] == 'k' ? F_POS : F_NONNEG;
+				return set_number(&f, key[0] == 'k' ? &l->k : &l->c,
+						  val, o, err);
+			}
+		}
+		return fs_error_set(err, FS_ERR_INPUT, "%s%s: no link between the "
+				    "named masses (write vehicle.links.A-B.k)",
+				    o->where, path);
+	}
+	return FS_ERR_RANGE; /* not a vehicle path */
+}
+
+fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
+{
+	const char *eq = strchr(assignment, '=');
+	char path[128];
+	if (!eq || eq == assignment || (size_t)(eq - assignment) >= sizeof path)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"--set '%s': expected PATH=VALUE, e.g. reference.e=0.998",
+			assignment);
+	memcpy(path, assignment, (size_t)(eq - assignment));
+	path[eq - assignment] = '\0';
+	origin o = {"--set ", NULL};
+	const field *f = find_field(path);
+	if (f) {
+		/* a newly given depletion parameter replaces the other ones */
+		fs_deplete *d = &cfg->model.motor;
+		if (!strcmp(path, "motor.isp") || !strcmp(path, "motor.burn_rate") ||
+		    !strcmp(path, "motor.propellant_mass"))
+			d->isp_s = d->burn_rate = d->m_prop = 0;
+		return set_field(f, cfg, eq + 1, &o, err);
+	}
+	fs_status st = set_vehicle(cfg, path, eq + 1, &o, err);
+	if (st != FS_ERR_RANGE)
+		return st;
+	return fs_error_set(err, FS_ERR_INPUT,
+		"--set %s: unknown field (known: %s)", path, fs_preset_paths());
+}
+
+const char *fs_preset_paths(void)
+{
+	static char buf[2048];
+	if (buf[0])
+		return buf;
+	for (size_t i = 0; i < N_FIELDS; i++) {
+		size_t l = strlen(buf);
+		snprintf(buf + l, sizeof buf - l, "%s ", fields[i].path);
+	}
+	size_t l = strlen(buf);
+	snprintf(buf + l, sizeof buf - l, "vehicle.masses.NAME.m vehicle.links.A-B.k "
+		 "vehicle.links.A-B.c");
+	return buf;
+}
+
+fs_status fs_preset_finish(fs_config *cfg, fs_error *err)
+{
+	fs_deplete *d = &cfg->model.motor;
+	d->kind = d->isp_s > 0 ? FS_DEPLETE_ISP
+		  : d->burn_rate > 0 ? FS_DEPLETE_BURN_RATE
+		  : d->m_prop > 0 ? FS_DEPLETE_PROPELLANT : FS_DEPLETE_NONE;
+	const char *where = cfg->model_path[0] ? cfg->model_path : cfg->path;
+	fs_status st = fs_model_finish(&cfg->model, err);
+	if (st) {
+		char msg[FS_ERROR_MSG_MAX];
+		snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+		return fs_error_set(err, st, "%s: %s", where, msg);
+	}
+	if ((st = fs_config_validate(cfg, err))) {
+		char msg[FS_ERROR_MSG_MAX];
+		snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+		return fs_error_set(err, st, "%s: %s", cfg->path, msg);
+	}
+	fs_thrust *th = NULL;
+	if ((st = fs_thrust_create(&cfg->thrust, &th, err)) ||
+	    (st = fs_motor_mass_check(d, th, err))) {
+		char msg[FS_ERROR_MSG_MAX];
+		snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+		fs_thrust_free(&th);
+		/* table errors already name their file:line */
+		if (strncmp(msg, cfg->thrust.file, strlen(cfg->thrust.file)) == 0 &&
+		    cfg->thrust.file[0])
+			return fs_error_set(err, st, "%s", msg);
+		return fs_error_set(err, st, "%s: %s", cfg->path, msg);
+	}
+	fs_thrust_free(&th);
+	return FS_OK;
+}

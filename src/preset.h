@@ -1,0 +1,39 @@
+/*
+ * preset.h - model and preset files (YAML, libfyaml) into an fs_config, and
+ * `--set PATH=VALUE` overrides by dotted path (DESIGN §6.1).
+ *
+ * Every problem is FS_ERR_INPUT with one line "file:line:col: field: what
+ * was wrong; what would be right": unknown keys, missing fields, wrong types,
+ * non-positive or non-finite masses and stiffnesses, links or stabilizers on
+ * unknown masses, bad thrust tables.
+ */
+#ifndef FS_PRESET_H
+#define FS_PRESET_H
+
+#include "config.h"
+#include "status.h"
+
+/* Loads a preset (which names or inlines its model) into cfg and finishes
+ * it (fs_preset_finish).  cfg is initialised first. */
+fs_status fs_preset_load(const char *path, fs_config *cfg /* OUT */,
+			 fs_error *err);
+
+/* Loads a preset without finishing it, so that overrides can follow. */
+fs_status fs_preset_parse(const char *path, fs_config *cfg /* OUT */,
+			  fs_error *err);
+
+/* Applies one "PATH=VALUE" override: any numeric, boolean or enum field by
+ * its dotted path (reference.e, thrust.shape, stabilizer.attach, run.mode,
+ * motor.link.k, vehicle.masses.M1.m, vehicle.links.M1-M2.k, ...).  Call
+ * fs_preset_finish afterwards. */
+fs_status fs_preset_set(fs_config *cfg, const char *assignment,
+			fs_error *err);
+
+/* Derives and validates: fs_model_finish, fs_config_validate, the motor's
+ * depletion kind, and the thrust curve (built once to check it). */
+fs_status fs_preset_finish(fs_config *cfg, fs_error *err);
+
+/* Space-separated list of the paths fs_preset_set accepts (static). */
+const char *fs_preset_paths(void);
+
+#endif

@@ -1,0 +1,216 @@
+/*
+ * run.c - the firing driver and the run summary (run.h).
+ */
+#include "run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+struct fs_run {
+	fs_system *sys;
+	fs_integ *integ;
+	fs_trace trace;
+	double *y;
+	double dt, duration;
+	size_t n_total, next;   /* samples in all, index of the next one */
+	double wall_ns;
+	double thrust_peak;
+};
+
+static double now_ns(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1e9 + ts.tv_nsec;
+}
+
+static fs_status make_integ(fs_run *r, const fs_config *cfg, fs_error *err)
+{
+	fs_integ_opts o = {cfg->run.rtol, cfg->run.atol, cfg->run.max_step_s,
+			   cfg->run.max_steps};
+	fs_status s = fs_integ_create(fs_system_dim(r->sys), fs_system_rhs,
+				      fs_system_jacobian, fs_system_segment,
+				      r->sys, &o, &r->integ, err);
+	if (s)
+		return s;
+	const double *bp;
+	size_t nbp = fs_thrust_breakpoints(fs_system_thrust(r->sys), &bp);
+	fs_system_initial_state(r->sys, r->y);
+	return fs_integ_init(r->integ, 0.0, r->y, bp, nbp, err);
+}
+
+fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
+			fs_error *err)
+{
+	*out = NULL;
+	fs_run *r = calloc(1, sizeof *r);
+	if (!r)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	fs_status s = fs_system_create(cfg, mode, &r->sys, err);
+	if (s)
+		goto fail;
+	r->duration = cfg->run.duration_s;
+	r->dt = 1.0 / cfg->run.output_rate_hz;
+	r->n_total = (size_t)floor(r->duration * cfg->run.output_rate_hz + 1e-9) + 1;
+	r->trace.n_ch = fs_system_n_channels(r->sys);
+	r->trace.capacity = r->n_total;
+	r->trace.data = malloc(sizeof(double) * r->n_total * (size_t)r->trace.n_ch);
+	r->y = malloc(sizeof(double) * (size_t)fs_system_dim(r->sys));
+	if (!r->trace.data || !r->y) {
+		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory for %zu samples",
+				 r->n_total);
+		goto fail;
+	}
+	r->thrust_peak = fs_thrust_peak(fs_system_thrust(r->sys));
+	if ((s = make_integ(r, cfg, err)))
+		goto fail;
+	*out = r;
+	return FS_OK;
+fail:
+	fs_run_free(&r);
+	return s;
+}
+
+void fs_run_free(fs_run **run)
+{
+	if (!run || !*run)
+		return;
+	fs_run *r = *run;
+	fs_integ_free(&r->integ);
+	fs_system_free(&r->sys);
+	free(r->trace.data);
+	free(r->y);
+	free(r);
+	*run = NULL;
+}
+
+bool fs_run_done(const fs_run *run) { return run->next >= run->n_total; }
+const fs_trace *fs_run_trace(const fs_run *run) { return &run->trace; }
+const fs_system *fs_run_system(const fs_run *run) { return run->sys; }
+
+fs_status fs_run_step(fs_run *r, fs_error *err)
+{
+	if (fs_run_done(r))
+		return FS_OK;
+	double t0 = now_ns();
+	double t = (double)r->next * r->dt;
+	if (r->next > 0) {
+		fs_status s = fs_integ_advance(r->integ, t, r->y, err);
+		if (s)
+			return s;
+	}
+	double *row = r->trace.data + r->next * (size_t)r->trace.n_ch;
+	fs_system_outputs(r->sys, t, r->y, row);
+	r->next++;
+	r->trace.n_samples = r->next;
+	r->wall_ns += now_ns() - t0;
+	return FS_OK;
+}
+
+fs_status fs_run_all(fs_run *r, volatile const int *cancel, fs_error *err)
+{
+	while (!fs_run_done(r)) {
+		if (cancel && *cancel)
+			return fs_error_set(err, FS_ERR_CANCELLED,
+				"run cancelled at t = %g s", (double)r->next * r->dt);
+		fs_status s = fs_run_step(r, err);
+		if (s)
+			return s;
+	}
+	return FS_OK;
+}
+
+/* min and max of one channel over the trace */
+static void range(const fs_trace *tr, int ch, double *lo, double *hi)
+{
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	for (size_t i = 0; i < tr->n_samples; i++) {
+		double v = tr->data[i * (size_t)tr->n_ch + (size_t)ch];
+		if (v < *lo) *lo = v;
+		if (v > *hi) *hi = v;
+	}
+}
+
+void fs_run_summary(const fs_run *r, fs_summary *out)
+{
+	memset(out, 0, sizeof *out);
+	const fs_trace *tr = &r->trace;
+	if (tr->n_samples == 0)
+		return;
+	int cx0 = fs_system_channel_index(r->sys, "x0");
+	int cxm = fs_system_channel_index(r->sys, "x_m");
+	int cF = fs_system_channel_index(r->sys, "F");
+	int cT = fs_system_channel_index(r->sys, "T");
+	int cTi = fs_system_channel_index(r->sys, "T_ind");
+	double lo, hi;
+	range(tr, cx0, &lo, &hi);
+	out->x0_pp = hi - lo;
+	out->x0_max_abs = fmax(fabs(lo), fabs(hi));
+	out->x0_final = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch + (size_t)cx0];
+	range(tr, cxm, &lo, &hi);
+	out->xm_pp = hi - lo;
+	range(tr, cF, &lo, &hi);
+	out->F_max = hi;
+	for (size_t i = 0; i < tr->n_samples; i++) {
+		const double *row = tr->data + i * (size_t)tr->n_ch;
+		double e = fabs(row[cTi] - row[cT]);
+		if (e > out->T_ind_err_max)
+			out->T_ind_err_max = e;
+	}
+	out->T_ind_err_rel = r->thrust_peak > 0 ? out->T_ind_err_max / r->thrust_peak : 0;
+	out->duration = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch];
+	out->samples = tr->n_samples;
+	out->wall_ms = r->wall_ns / 1e6;
+	fs_integ_get_stats(r->integ, &out->stats);
+}
+
+#define FS_METRICS(X) X(x0_pp) X(x0_max_abs) X(x0_final) X(F_max) \
+	X(T_ind_err_max) X(T_ind_err_rel) X(xm_pp) X(duration) X(wall_ms)
+
+bool fs_summary_metric(const fs_summary *s, const char *name, double *value)
+{
+#define FS_METRIC_CASE(m)                                                     \
+	if (strcmp(name, #m) == 0) {                                          \
+		*value = s->m;                                                \
+		return true;                                                  \
+	}
+	FS_METRICS(FS_METRIC_CASE)
+#undef FS_METRIC_CASE
+	if (strcmp(name, "samples") == 0) {
+		*value = (double)s->samples;
+		return true;
+	}
+	return false;
+}
+
+const char *fs_summary_metric_names(void)
+{
+#define FS_METRIC_NAME(m) #m " "
+	return FS_METRICS(FS_METRIC_NAME) "samples";
+#undef FS_METRIC_NAME
+}
+
+fs_status fs_checks_eval(const fs_config *cfg, const fs_summary *s,
+			 fs_check_result *out, fs_error *err)
+{
+	memset(out, 0, sizeof *out);
+	out->n = cfg->n_checks;
+	out->all_passed = true;
+	for (int i = 0; i < cfg->n_checks; i++) {
+		const fs_check *c = &cfg->checks[i];
+		double v;
+		if (!fs_summary_metric(s, c->metric, &v))
+			return fs_error_set(err, FS_ERR_INPUT,
+				"%s:%d: checks[%d].metric: unknown metric '%s' "
+				"(one of: %s)", cfg->path, c->line, i, c->metric,
+				fs_summary_metric_names());
+		bool ok = (!c->has_min || v >= c->min) && (!c->has_max || v <= c->max);
+		out->value[i] = v;
+		out->passed[i] = ok;
+		out->all_passed &= ok;
+	}
+	return FS_OK;
+}

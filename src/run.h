@@ -1,0 +1,78 @@
+/*
+ * run.h - one simulated firing: builds the system of a mode, integrates it
+ * with CVODE from rest, samples every output channel at run.output_rate
+ * into a trace, and reduces the trace to the run summary and the checks.
+ *
+ * Step-level: fs_run_step advances one output sample, so a front end can
+ * show progress and cancel; fs_run_all loops with a cancel flag.
+ */
+#ifndef FS_RUN_H
+#define FS_RUN_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "config.h"
+#include "integrate.h"
+#include "system.h"
+
+typedef struct {
+	int n_ch;
+	size_t n_samples, capacity;
+	double *data; /* row-major: sample i, channel j at data[i * n_ch + j] */
+} fs_trace;
+
+typedef struct {
+	double x0_pp;          /* peak-to-peak actuator position, length    */
+	double x0_max_abs;     /* largest |x0|                              */
+	double x0_final;       /* x0 at the end                             */
+	double F_max;          /* largest strut force                       */
+	double T_ind_err_max;  /* max |T_ind − T|                           */
+	double T_ind_err_rel;  /* T_ind_err_max / peak T                    */
+	double xm_pp;          /* peak-to-peak motor position               */
+	double duration;       /* s simulated                               */
+	size_t samples;
+	double wall_ms;        /* wall time of the integration              */
+	fs_integ_stats stats;
+} fs_summary;
+
+typedef struct fs_run fs_run;
+
+fs_status fs_run_create(const fs_config *cfg, fs_mode mode,
+			fs_run **out /* OUT */, fs_error *err);
+void fs_run_free(fs_run **run);
+
+/* Advances by one output sample (the first call records t = 0). */
+fs_status fs_run_step(fs_run *run, fs_error *err);
+bool fs_run_done(const fs_run *run);
+/* Runs to the end; stops with FS_ERR_CANCELLED when *cancel becomes
+ * non-zero (cancel may be NULL), keeping the samples so far. */
+fs_status fs_run_all(fs_run *run, volatile const int *cancel, fs_error *err);
+
+const fs_trace *fs_run_trace(const fs_run *run);
+const fs_system *fs_run_system(const fs_run *run);
+/* Summary of the samples so far. */
+void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
+
+/* Value of a summary metric by name (x0_pp, x0_max_abs, x0_final, F_max,
+ * T_ind_err_max, T_ind_err_rel, xm_pp, duration, samples, wall_ms); false
+ * when the name is unknown. */
+bool fs_summary_metric(const fs_summary *s, const char *name,
+		       double *value /* OUT */);
+/* Space-separated list of the metric names, for messages. */
+const char *fs_summary_metric_names(void);
+
+/* Check results: passed[i] for cfg->checks[i], values[i] the metric. */
+typedef struct {
+	int n;
+	bool passed[FS_MAX_CHECKS];
+	double value[FS_MAX_CHECKS];
+	bool all_passed;
+} fs_check_result;
+
+/* Evaluates cfg's checks on summary s; FS_ERR_INPUT if a check names an
+ * unknown metric. */
+fs_status fs_checks_eval(const fs_config *cfg, const fs_summary *s,
+			 fs_check_result *out /* OUT */, fs_error *err);
+
+#endif

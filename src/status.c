@@ -1,0 +1,40 @@
+/* status.c - status descriptions and the error record (see status.h). */
+#include "status.h"
+
+#include <stdio.h>
+#include <string.h>
+
+const char *fs_strerror(fs_status s)
+{
+	switch (s) {
+#define FS_STATUS_CASE(name, value, text)                                     \
+	case name:                                                            \
+		return text;
+		FS_STATUS_LIST(FS_STATUS_CASE)
+#undef FS_STATUS_CASE
+	}
+	return "unknown status";
+}
+
+void fs_error_clear(fs_error *err)
+{
+	if (!err)
+		return;
+	err->status = FS_OK;
+	err->msg[0] = '\0';
+}
+
+fs_status fs_error_set(fs_error *err, fs_status s, const char *fmt, ...)
+{
+	if (!err)
+		return s;
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+	va_end(ap);
+	for (char *p = err->msg; *p; p++)
+		if (*p == '\n')
+			*p = ' ';
+	err->status = s;
+	return s;
+}

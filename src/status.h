@@ -1,0 +1,53 @@
+/*
+ * status.h - the one status code list of libflightstand, and the error record
+ * that carries a human-readable, one-line message with it.
+ *
+ * Every core call that can fail returns fs_status; calls that read user input
+ * also fill an fs_error whose message names file:line:col, the field, what was
+ * wrong and what would be right.  The library never prints and never exits.
+ */
+#ifndef FS_STATUS_H
+#define FS_STATUS_H
+
+#include <stdarg.h>
+
+/* X-macro: name, value, description. */
+#define FS_STATUS_LIST(X)                                                     \
+	X(FS_OK, 0, "success")                                                \
+	X(FS_ERR_INPUT, 1, "bad input")                                       \
+	X(FS_ERR_NOMEM, 2, "out of memory")                                   \
+	X(FS_ERR_IO, 3, "input/output error")                                 \
+	X(FS_ERR_SOLVER, 4, "numerical solver failure")                       \
+	X(FS_ERR_CANCELLED, 5, "cancelled")                                   \
+	X(FS_ERR_RANGE, 6, "value out of range")
+
+typedef enum {
+#define FS_STATUS_ENUM(name, value, text) name = value,
+	FS_STATUS_LIST(FS_STATUS_ENUM)
+#undef FS_STATUS_ENUM
+} fs_status;
+
+/* Returns a static description of a status code (never NULL). */
+const char *fs_strerror(fs_status s);
+
+#define FS_ERROR_MSG_MAX 512
+
+/* The last error of a call: status and a one-line message (no newline). */
+typedef struct {
+	fs_status status;
+	char msg[FS_ERROR_MSG_MAX];
+} fs_error;
+
+/* Clears err (status FS_OK, empty message).  err may be NULL. */
+void fs_error_clear(fs_error *err);
+
+/* Sets err to status s with a printf-style message and returns s, so that a
+ * caller can write `return fs_error_set(err, FS_ERR_INPUT, "...")`.  err may
+ * be NULL, in which case only s is returned. */
+fs_status fs_error_set(fs_error *err, fs_status s, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 3, 4)))
+#endif
+	;
+
+#endif

@@ -1,0 +1,460 @@
+/*
+ * system.c - assembly of the stand, analog and flight equations (system.h)
+ * and their right-hand side, Jacobian and output channels.
+ */
+#include "system.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define FS_MAX_CHANNELS (8 + 2 * FS_MAX_MASSES + 4)
+#define FS_CHAN_NAME_MAX (FS_NAME_MAX + 8)
+
+struct fs_system {
+	fs_mode mode;
+	int n, nv;             /* state dimension, vehicle masses             */
+	double *A0, *A1, *A2;  /* n x n, row-major                            */
+	double *b0, *b1, *b2;  /* n                                           */
+	bool has_w, has_g;     /* A1/b1, A2/b2 non-zero                       */
+	fs_thrust *thrust;
+	fs_deplete dep;
+	double mv;             /* vehicle mass M_v                            */
+	double e, f;
+	double kom;            /* strut stiffness K_om                        */
+	double klink, clink;   /* flight link (analog and flight modes)       */
+	double stab_k, stab_sk;/* damper: F_out = sk k x_in − k x_s           */
+	double mass[FS_MAX_MASSES];
+	int attach;
+	/* current integration segment: thrust at and after seg_hi is taken as
+	   the segment's left limit, so a jump at seg_hi is not seen early */
+	double seg_hi, thrust_left_hi;
+	/* state layout (-1 where absent) */
+	int ixm, ivm, iq, ip, ix0, ixs, ivs;
+	int n_ch;
+	char ch_name[FS_MAX_CHANNELS][FS_CHAN_NAME_MAX];
+	char ch_unit[FS_MAX_CHANNELS][16];
+	char mass_name[FS_MAX_MASSES][FS_NAME_MAX];
+};
+
+/* ---------------------------------------------------------------- build */
+
+static double *mat(fs_system *s, double *m, int i, int j)
+{
+	return &m[i * s->n + j];
+}
+
+static void layout(fs_system *s, const fs_config *c)
+{
+	bool stab = c->stabilizer.enabled && s->mode != FS_MODE_FLIGHT &&
+		    c->stabilizer.kind == FS_STAB_DAMPER;
+	s->nv = c->model.n_masses;
+	s->ixm = 0;
+	s->ivm = 1;
+	s->iq = 2;
+	s->ip = 2 + s->nv;
+	int k = 2 + 2 * s->nv;
+	s->ix0 = s->mode == FS_MODE_STAND ? k++ : -1;
+	s->ixs = stab ? k++ : -1;
+	s->ivs = stab ? k++ : -1;
+	s->n = k;
+}
+
+static fs_status alloc_arrays(fs_system *s)
+{
+	size_t nn = (size_t)s->n * (size_t)s->n;
+	s->A0 = calloc(nn, sizeof(double));
+	s->A1 = calloc(nn, sizeof(double));
+	s->A2 = calloc(nn, sizeof(double));
+	s->b0 = calloc((size_t)s->n, sizeof(double));
+	s->b1 = calloc((size_t)s->n, sizeof(double));
+	s->b2 = calloc((size_t)s->n, sizeof(double));
+	if (!s->A0 || !s->A1 || !s->A2 || !s->b0 || !s->b1 || !s->b2)
+		return FS_ERR_NOMEM;
+	return FS_OK;
+}
+
+/* Vehicle rows: q_i' = p_i,  M_i p_i' = −(K q + C p)_i  (Appendix A). */
+static void vehicle_rows(fs_system *s, const fs_model *m, double *K, double *C)
+{
+	int nv = s->nv;
+	for (int i = 0; i < nv; i++) {
+		*mat(s, s->A0, s->iq + i, s->ip + i) = 1.0;
+		for (int j = 0; j < nv; j++) {
+			*mat(s, s->A0, s->ip + i, s->iq + j) -= K[i * nv + j] / m->masses[i].m;
+			*mat(s, s->A0, s->ip + i, s->ip + j) -= C[i * nv + j] / m->masses[i].m;
+		}
+	}
+}
+
+/* Stabilizer force F_out acting as −F_out on mass `in` (eq. 6.69, 6.12). */
+static fs_status stabilizer_rows(fs_system *s, const fs_config *c, fs_error *err)
+{
+	const fs_stab_spec *st = &c->stabilizer;
+	if (!st->enabled || s->mode == FS_MODE_FLIGHT)
+		return FS_OK;
+	int in = st->attach;
+	double mi = c->model.masses[in].m;
+	int rq = s->ip + in;
+	if (st->kind == FS_STAB_SIMPLE) {
+		/* eq. 6.12: (S_k − 1) K x_1 + (S_c − 1) C x_1' to the reference */
+		double kr = st->k_ref, cr = st->c_ref;
+		for (int i = 0; i < c->model.n_links; i++) {
+			const fs_link *l = &c->model.links[i];
+			if (l->a == in || l->b == in) {
+				if (st->k_ref == 0) kr += l->k;
+				if (st->c_ref == 0) cr += l->c;
+			}
+		}
+		*mat(s, s->A0, rq, s->iq + in) -= (st->sk - 1) * kr / mi;
+		*mat(s, s->A0, rq, s->ip + in) -= (st->sc - 1) * cr / mi;
+		return FS_OK;
+	}
+	double mvm = st->mvm > 0 ? st->mvm
+		     : fs_model_vehicle_mass(&c->model) + c->model.motor.m0;
+	fs_stab_design d;
+	fs_status rc = fs_stabilizer_design(st->omega, mvm, st->sk, st->zeta, &d, err);
+	if (rc)
+		return rc;
+	s->stab_k = d.k;
+	s->stab_sk = d.sk;
+	/* x_s'' = a^2 (x_in − x_s) − (C/M_s) x_s'   (eq. 6.68) */
+	*mat(s, s->A0, s->ixs, s->ivs) = 1.0;
+	*mat(s, s->A0, s->ivs, s->iq + in) += d.a * d.a;
+	*mat(s, s->A0, s->ivs, s->ixs) -= d.a * d.a;
+	*mat(s, s->A0, s->ivs, s->ivs) -= d.c / d.ms;
+	/* F_out = S_k K x_in − K x_s acts on M_in as −F_out (eq. 7.8) */
+	*mat(s, s->A0, rq, s->iq + in) -= d.sk * d.k / mi;
+	*mat(s, s->A0, rq, s->ixs) += d.k / mi;
+	return FS_OK;
+}
+
+static void stand_rows(fs_system *s, const fs_model *m)
+{
+	int a = m->attach;
+	double kom = m->kom, kao = m->kao, cao = m->cao;
+	double ke = s->e * (1 - s->f) / s->mv; /* x_r'' per unit F */
+	/* motor: x_m'' = (T − K_om (x_m − x0)) / M_m */
+	*mat(s, s->A0, s->ixm, s->ivm) = 1.0;
+	*mat(s, s->A1, s->ivm, s->ixm) = -kom;
+	*mat(s, s->A1, s->ivm, s->ix0) = kom;
+	s->b1[s->ivm] = 1.0;
+	for (int i = 0; i < s->nv; i++) {
+		int r = s->ip + i;
+		double fi = (i == a ? kom / m->masses[i].m : 0.0) - ke * kom;
+		*mat(s, s->A0, r, s->ixm) += fi;  /* [i = a] F / M_i − e(1−f)F/M_v */
+		*mat(s, s->A0, r, s->ix0) -= fi;
+		s->b0[r] = -s->e * s->f / s->mv;  /* − e f T / M_v */
+	}
+	/* point O: x0' = q_a' + (F − K_aO (x0 − q_a)) / C_aO */
+	int r = s->ix0;
+	*mat(s, s->A0, r, s->ip + a) += 1.0;
+	*mat(s, s->A0, r, s->ixm) += kom / cao;
+	*mat(s, s->A0, r, s->ix0) -= (kom + kao) / cao;
+	*mat(s, s->A0, r, s->iq + a) += kao / cao;
+}
+
+/* Analog and flight: motor on its flight link; reference e T g. */
+static void free_rows(fs_system *s, const fs_model *m, double e)
+{
+	int a = m->attach;
+	double k = m->kam, c = m->cam;
+	/* link force F = k (x_m − x_a) + c (v_m − v_a) */
+	double fcoef[4] = {k, -k, c, -c};
+	int fcol[4] = {s->ixm, s->iq + a, s->ivm, s->ip + a};
+	*mat(s, s->A0, s->ixm, s->ivm) = 1.0;
+	for (int j = 0; j < 4; j++) {
+		*mat(s, s->A1, s->ivm, fcol[j]) -= fcoef[j];
+		*mat(s, s->A0, s->ip + a, fcol[j]) += fcoef[j] / m->masses[a].m;
+	}
+	s->b1[s->ivm] = 1.0;
+	s->b2[s->ivm] = -e;
+	for (int i = 0; i < s->nv; i++)
+		s->b2[s->ip + i] = -e;
+}
+
+static void add_channel(fs_system *s, const char *name, const char *unit)
+{
+	snprintf(s->ch_name[s->n_ch], FS_CHAN_NAME_MAX, "%s", name);
+	snprintf(s->ch_unit[s->n_ch], sizeof s->ch_unit[0], "%s", unit);
+	s->n_ch++;
+}
+
+static void channels(fs_system *s, const fs_model *m)
+{
+	bool si = m->units == FS_UNITS_N_M_S;
+	const char *F = si ? "N" : "lbf", *L = si ? "m" : "in";
+	const char *A = si ? "m/s^2" : "in/s^2";
+	char buf[FS_CHAN_NAME_MAX];
+	add_channel(s, "t", "s");
+	add_channel(s, "T", F);
+	add_channel(s, "F", F);
+	add_channel(s, "T_ind", F);
+	add_channel(s, "x0", L);
+	add_channel(s, "x_m", L);
+	add_channel(s, "xdd_m", A);
+	for (int i = 0; i < s->nv; i++) {
+		snprintf(buf, sizeof buf, "x_%s", s->mass_name[i]);
+		add_channel(s, buf, L);
+	}
+	add_channel(s, "x_s", L);
+	add_channel(s, "xdd_r", A);
+	if (s->mode != FS_MODE_FLIGHT)
+		return;
+	add_channel(s, "x_m_abs", L);
+	for (int i = 0; i < s->nv; i++) {
+		snprintf(buf, sizeof buf, "x_%s_abs", s->mass_name[i]);
+		add_channel(s, buf, L);
+	}
+}
+
+static void flags(fs_system *s)
+{
+	size_t nn = (size_t)s->n * (size_t)s->n;
+	s->has_w = s->has_g = false;
+	for (size_t i = 0; i < nn; i++) {
+		s->has_w |= s->A1[i] != 0;
+		s->has_g |= s->A2[i] != 0;
+	}
+	for (int i = 0; i < s->n; i++) {
+		s->has_w |= s->b1[i] != 0;
+		s->has_g |= s->b2[i] != 0;
+	}
+}
+
+static fs_status assemble(fs_system *s, const fs_config *c, fs_error *err)
+{
+	const fs_model *m = &c->model;
+	int nv = s->nv;
+	double *K = malloc(sizeof(double) * (size_t)(nv * nv));
+	double *C = malloc(sizeof(double) * (size_t)(nv * nv));
+	if (!K || !C) {
+		free(K);
+		free(C);
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	}
+	fs_model_assemble(m, FS_ASM_VEHICLE, NULL, C, K);
+	vehicle_rows(s, m, K, C);
+	free(K);
+	free(C);
+	if (s->mode == FS_MODE_STAND)
+		stand_rows(s, m);
+	else
+		free_rows(s, m, s->mode == FS_MODE_ANALOG ? s->e : 0.0);
+	fs_status rc = stabilizer_rows(s, c, err);
+	flags(s);
+	return rc;
+}
+
+fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
+			   fs_system **out, fs_error *err)
+{
+	*out = NULL;
+	fs_system *s = calloc(1, sizeof *s);
+	if (!s)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	const fs_model *m = &cfg->model;
+	s->mode = mode;
+	s->e = cfg->reference.e;
+	s->f = cfg->reference.f;
+	s->mv = fs_model_vehicle_mass(m);
+	s->kom = m->kom;
+	s->klink = m->kam;
+	s->clink = m->cam;
+	s->dep = m->motor;
+	s->attach = m->attach;
+	for (int i = 0; i < m->n_masses; i++) {
+		s->mass[i] = m->masses[i].m;
+		snprintf(s->mass_name[i], FS_NAME_MAX, "%s", m->masses[i].name);
+	}
+	s->seg_hi = INFINITY;
+	layout(s, cfg);
+	fs_status rc = alloc_arrays(s);
+	if (rc) {
+		fs_error_set(err, rc, "out of memory");
+	} else if (!(rc = fs_thrust_create(&cfg->thrust, &s->thrust, err)) &&
+		   !(rc = fs_motor_mass_check(&s->dep, s->thrust, err)) &&
+		   !(rc = assemble(s, cfg, err))) {
+		channels(s, m);
+		*out = s;
+		return FS_OK;
+	}
+	fs_system_free(&s);
+	return rc;
+}
+
+void fs_system_free(fs_system **sys)
+{
+	if (!sys || !*sys)
+		return;
+	fs_system *s = *sys;
+	free(s->A0);
+	free(s->A1);
+	free(s->A2);
+	free(s->b0);
+	free(s->b1);
+	free(s->b2);
+	fs_thrust_free(&s->thrust);
+	free(s);
+	*sys = NULL;
+}
+
+/* ------------------------------------------------------------ evaluate */
+
+int fs_system_dim(const fs_system *sys) { return sys->n; }
+fs_mode fs_system_mode(const fs_system *sys) { return sys->mode; }
+const fs_thrust *fs_system_thrust(const fs_system *sys) { return sys->thrust; }
+
+double fs_system_motor_mass(const fs_system *sys, double t)
+{
+	return fs_motor_mass(&sys->dep, sys->thrust, t);
+}
+
+static void weights(const fs_system *s, double t, double *T, double *w, double *g)
+{
+	double mm = fs_system_motor_mass(s, t);
+	*T = t >= s->seg_hi ? s->thrust_left_hi : fs_thrust_eval(s->thrust, t);
+	*w = 1.0 / mm;
+	*g = 1.0 / (s->mv + mm);
+}
+
+static void matvec_add(int n, const double *A, double a, const double *y,
+		       double *out)
+{
+	for (int i = 0; i < n; i++) {
+		const double *row = A + (size_t)i * (size_t)n;
+		double acc = 0;
+		for (int j = 0; j < n; j++)
+			acc += row[j] * y[j];
+		out[i] += a * acc;
+	}
+}
+
+void fs_system_segment(double t_lo, double t_hi, void *user_data)
+{
+	fs_system *s = user_data;
+	s->seg_hi = t_hi;
+	s->thrust_left_hi = 0;
+	if (!isfinite(t_hi))
+		return;
+	/* T is linear (or a Steffen cubic) inside a segment: extrapolate to
+	   its end from two interior points; exact for linear pieces */
+	double d = (t_hi - t_lo) / 4;
+	s->thrust_left_hi = 2 * fs_thrust_eval(s->thrust, t_hi - d) -
+			    fs_thrust_eval(s->thrust, t_hi - 2 * d);
+}
+
+int fs_system_rhs(double t, const double *y, double *ydot, void *user_data)
+{
+	const fs_system *s = user_data;
+	double T, w, g;
+	weights(s, t, &T, &w, &g);
+	int n = s->n;
+	for (int i = 0; i < n; i++)
+		ydot[i] = T * (s->b0[i] + w * s->b1[i] + g * s->b2[i]);
+	matvec_add(n, s->A0, 1.0, y, ydot);
+	if (s->has_w)
+		matvec_add(n, s->A1, w, y, ydot);
+	if (s->has_g)
+		matvec_add(n, s->A2, g, y, ydot);
+	return 0;
+}
+
+int fs_system_jacobian(double t, double *J, void *user_data)
+{
+	const fs_system *s = user_data;
+	double T, w, g;
+	weights(s, t, &T, &w, &g);
+	size_t nn = (size_t)s->n * (size_t)s->n;
+	for (size_t i = 0; i < nn; i++)
+		J[i] = s->A0[i] + w * s->A1[i] + g * s->A2[i];
+	return 0;
+}
+
+void fs_system_initial_state(const fs_system *sys, double *y0)
+{
+	memset(y0, 0, sizeof(double) * (size_t)sys->n);
+}
+
+int fs_system_n_channels(const fs_system *sys) { return sys->n_ch; }
+
+const char *fs_system_channel_name(const fs_system *sys, int i)
+{
+	return i >= 0 && i < sys->n_ch ? sys->ch_name[i] : NULL;
+}
+
+const char *fs_system_channel_unit(const fs_system *sys, int i)
+{
+	return i >= 0 && i < sys->n_ch ? sys->ch_unit[i] : NULL;
+}
+
+int fs_system_channel_index(const fs_system *sys, const char *name)
+{
+	for (int i = 0; i < sys->n_ch; i++)
+		if (strcmp(sys->ch_name[i], name) == 0)
+			return i;
+	return -1;
+}
+
+int fs_system_state_index(const fs_system *sys, const char *name)
+{
+	static const char *fixed[] = {"x_m", "v_m", "x0", "x_s", "v_s"};
+	const int idx[] = {sys->ixm, sys->ivm, sys->ix0, sys->ixs, sys->ivs};
+	for (int i = 0; i < 5; i++)
+		if (strcmp(name, fixed[i]) == 0)
+			return idx[i];
+	if ((name[0] == 'q' || name[0] == 'p') && name[1] == '_')
+		for (int i = 0; i < sys->nv; i++)
+			if (strcmp(name + 2, sys->mass_name[i]) == 0)
+				return (name[0] == 'q' ? sys->iq : sys->ip) + i;
+	return -1;
+}
+
+/* Strut or link force F for the mode (positive in compression). */
+static double strut_force(const fs_system *s, const double *y)
+{
+	if (s->mode == FS_MODE_STAND)
+		return s->kom * (y[s->ixm] - y[s->ix0]);
+	int a = s->attach;
+	return s->klink * (y[s->ixm] - y[s->iq + a]) +
+	       s->clink * (y[s->ivm] - y[s->ip + a]);
+}
+
+void fs_system_outputs(const fs_system *s, double t, const double *y,
+		       double *out)
+{
+	double T, w, g;
+	weights(s, t, &T, &w, &g);
+	double F = strut_force(s, y);
+	double xcm = 0; /* flight: centre of mass, for the vibratory part */
+	if (s->mode == FS_MODE_FLIGHT) {
+		double mm = 1.0 / w;
+		xcm = mm * y[s->ixm];
+		for (int i = 0; i < s->nv; i++)
+			xcm += s->mass[i] * y[s->iq + i];
+		xcm *= g;
+	}
+	int k = 0;
+	out[k++] = t;
+	out[k++] = T;
+	out[k++] = F;
+	/* T_ind = F + f M_m x_m''(absolute) = F + f (T − F)   (eq. B.26) */
+	out[k++] = F + s->f * (T - F);
+	double xm = y[s->ixm] - xcm;
+	out[k++] = s->mode == FS_MODE_STAND ? y[s->ix0] : xm - F / s->kom;
+	out[k++] = xm;
+	out[k++] = w * (T - F); /* absolute motor acceleration, measured */
+	for (int i = 0; i < s->nv; i++)
+		out[k++] = y[s->iq + i] - xcm;
+	out[k++] = s->ixs >= 0 ? y[s->ixs] : 0.0;
+	if (s->mode == FS_MODE_STAND)
+		out[k++] = s->e * ((1 - s->f) * F + s->f * T) / s->mv;
+	else
+		out[k++] = (s->mode == FS_MODE_ANALOG ? s->e : 1.0) * T * g;
+	if (s->mode != FS_MODE_FLIGHT)
+		return;
+	out[k++] = y[s->ixm];
+	for (int i = 0; i < s->nv; i++)
+		out[k++] = y[s->iq + i];
+}

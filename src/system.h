@@ -1,0 +1,80 @@
+/*
+ * system.h - the equations of one mode (stand, flight, analog) as a linear
+ * time-varying system
+ *
+ *     y' = (A0 + w(t) A1 + g(t) A2) y + T(t) (b0 + w(t) b1 + g(t) b2),
+ *     w = 1 / M_m(t),   g = 1 / (M_v + M_m(t)),
+ *
+ * assembled once from the model, the reference (e, f) and the stabilizer.
+ * The motor mass M_m(t) follows the impulse of the thrust curve (eq. 7.14),
+ * so the only time dependence is through T(t) and M_m(t).  The right-hand
+ * side and the exact Jacobian have CVODE's callback shape, so the same
+ * system serves CVODE (offline), the fixed-step live stepper and the
+ * analyses (A at a frozen time).
+ *
+ * Stand (DESIGN §4.2, Table 7-1), state [x_m, v_m, q_1..q_n, p_1..p_n, x0,
+ * (x_s, v_s)]:
+ *   M_m x_m'' = T − F,                 F = K_om (x_m − x0)
+ *   K_aO (x0 − q_a) + C_aO (x0' − q_a') = F                (point O)
+ *   M_i q_i'' + (C q' + K q)_i = −M_i x_r'' + [i = a] F − [i = s] F_out
+ *   x_r'' = e (F + f M_m x_m'') / M_v = e ((1 − f) F + f T) / M_v  (6.9, B.2)
+ * Analog (eq. B.1), state [x_m, v_m, q, p, (x_s, v_s)]: motor in the analog
+ * on its flight link, reference x_g'' = e T / (M_v + M_m).
+ * Flight (§4.9), state [x_m, v_m, x, v]: absolute coordinates, no reference,
+ * no stabilizer; vibratory channels are x − x_cm.
+ */
+#ifndef FS_SYSTEM_H
+#define FS_SYSTEM_H
+
+#include <stddef.h>
+
+#include "config.h"
+#include "status.h"
+#include "thrust.h"
+
+typedef struct fs_system fs_system;
+
+/* Builds the system of cfg in mode.  cfg must have passed fs_model_finish
+ * and fs_config_validate.  The thrust curve is built from cfg->thrust. */
+fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
+			   fs_system **out /* OUT */, fs_error *err);
+
+void fs_system_free(fs_system **sys);
+
+int fs_system_dim(const fs_system *sys);
+fs_mode fs_system_mode(const fs_system *sys);
+const fs_thrust *fs_system_thrust(const fs_system *sys);
+
+/* Motor mass at t. */
+double fs_system_motor_mass(const fs_system *sys, double t);
+
+/* CVODE-shaped right-hand side; user_data is the fs_system.  Returns 0. */
+int fs_system_rhs(double t, const double *y, double *ydot, void *user_data);
+
+/* Segment callback for fs_integ (integrate.h): between breakpoints t_lo and
+ * t_hi the thrust is evaluated as that segment's one-sided limit. */
+void fs_system_segment(double t_lo, double t_hi, void *user_data);
+
+/* The exact Jacobian A(t), row-major n x n.  Returns 0. */
+int fs_system_jacobian(double t, double *J /* OUT */, void *user_data);
+
+/* Initial state (all zero: the stand at rest before ignition). */
+void fs_system_initial_state(const fs_system *sys, double *y0 /* OUT */);
+
+/* Output channels: t, T, F, T_ind, x0, x_m, xdd_m, x_<mass>..., x_s,
+ * xdd_r, and in flight mode also x_m_abs, x_<mass>_abs. */
+int fs_system_n_channels(const fs_system *sys);
+const char *fs_system_channel_name(const fs_system *sys, int i);
+const char *fs_system_channel_unit(const fs_system *sys, int i);
+/* Index of a channel by name, or -1. */
+int fs_system_channel_index(const fs_system *sys, const char *name);
+
+/* Evaluates every channel at (t, y) into out[n_channels]. */
+void fs_system_outputs(const fs_system *sys, double t, const double *y,
+		       double *out /* OUT */);
+
+/* Index of a named state in y ("x_m", "v_m", "x0", "x_s", "v_s", "q_<mass>",
+ * "p_<mass>"), or -1 when the mode has no such state. */
+int fs_system_state_index(const fs_system *sys, const char *name);
+
+#endif

@@ -1,0 +1,136 @@
+/*
+ * thrust.h - thrust curves T(t) and motor mass depletion M_m(t).
+ *
+ * Shapes of Kroeger's Figure 7-4 (step, pulse, trapezoid of rise/plateau/fall),
+ * tables from CSV (time, thrust) and RASP .eng files, evaluated with linear or
+ * monotone-cubic (GSL Steffen) interpolation.  Every curve knows its exact
+ * impulse integral I(t) = ∫0^t T dt (closed form for shapes, gsl_spline
+ * integral for tables) and its breakpoints (times where T or dT/dt jumps), so
+ * that an integrator can stop on them instead of smearing them.
+ *
+ * Motor mass (Chapter VII, eq. 7.14):  M_m(t) = M_m0 − I(t) / (I_sp g), or an
+ * explicit burn rate, or a propellant mass spread over the impulse.
+ */
+#ifndef FS_THRUST_H
+#define FS_THRUST_H
+
+#include <stddef.h>
+
+#include "status.h"
+
+#define FS_PATH_MAX 1024
+#define FS_NAME_MAX 64
+
+typedef enum {
+	FS_THRUST_STEP,      /* T = peak for t >= start                      */
+	FS_THRUST_PULSE,     /* T = peak for start <= t < start + duration   */
+	FS_THRUST_TRAPEZOID, /* linear rise, plateau, linear fall            */
+	FS_THRUST_TABLE      /* CSV or RASP .eng points                      */
+} fs_thrust_shape;
+
+typedef enum { FS_INTERP_LINEAR, FS_INTERP_STEFFEN } fs_interp;
+
+/* What a preset says about the thrust (units of the preset). */
+typedef struct {
+	fs_thrust_shape shape;
+	double start_s;     /* ignition time                                   */
+	double peak;        /* force: step, pulse, trapezoid plateau           */
+	double rise_s;      /* trapezoid rise time (> 0)                       */
+	double fall_s;      /* trapezoid fall time (> 0)                       */
+	double impulse;     /* trapezoid total impulse, force*s (0 = unset)    */
+	double burn_time_s; /* trapezoid rise+plateau+fall (0 = unset)         */
+	double duration_s;  /* pulse length                                    */
+	char file[FS_PATH_MAX]; /* table: .csv or .eng path (absolute or as given) */
+	char motor[FS_NAME_MAX]; /* table, .eng: motor name ("" = first)       */
+	fs_interp interp;   /* table interpolation                             */
+	double scale;       /* table: multiply the file's thrust by this (1)   */
+	double time_scale;  /* table: multiply the file's times by this (1)    */
+} fs_thrust_spec;
+
+/* Header of a RASP .eng motor (units as in the file: mm, kg, N, s). */
+typedef struct {
+	char name[FS_NAME_MAX];
+	double diameter_mm, length_mm;
+	char delays[FS_NAME_MAX];
+	double prop_mass_kg, total_mass_kg;
+	char manufacturer[FS_NAME_MAX];
+} fs_eng_info;
+
+typedef struct fs_thrust fs_thrust;
+
+/* Fills spec with defaults: step of peak 0 at t = 0, linear, scale 1. */
+void fs_thrust_spec_default(fs_thrust_spec *spec);
+
+/* Builds a curve from spec.  Trapezoid: exactly one of impulse and
+ * burn_time_s must be set, and the plateau they imply must be >= 0.
+ * On failure *out is NULL and err says which field is wrong. */
+fs_status fs_thrust_create(const fs_thrust_spec *spec, fs_thrust **out /* OUT */,
+			   fs_error *err);
+
+/* Builds a table curve from n >= 2 points with strictly increasing times and
+ * finite, non-negative thrust.  Arrays are copied. */
+fs_status fs_thrust_create_table(const double *t_s, const double *thrust,
+				 size_t n, fs_interp interp,
+				 fs_thrust **out /* OUT */, fs_error *err);
+
+/* Reads a CSV of "time,thrust" rows (optional header line, '#' comments).
+ * Errors name path:line and the field. */
+fs_status fs_thrust_load_csv(const char *path, fs_interp interp,
+			     fs_thrust **out /* OUT */, fs_error *err);
+
+/* Reads the motor `motor` ("" or NULL = first) of a RASP .eng file: ';'
+ * comments, a 7-field header, (time, thrust) points with an implicit (0, 0)
+ * start and a last point of zero thrust, several motors per file.  Rejects
+ * duplicate or decreasing times and propellant mass above total mass.
+ * info (may be NULL) receives the header. */
+fs_status fs_thrust_load_eng(const char *path, const char *motor,
+			     fs_interp interp, fs_thrust **out /* OUT */,
+			     fs_eng_info *info /* OUT */, fs_error *err);
+
+/* Thrust at time t (force units).  Right-continuous at jumps. */
+double fs_thrust_eval(const fs_thrust *th, double t);
+
+/* Exact impulse ∫0^t T dt (force*s). */
+double fs_thrust_impulse(const fs_thrust *th, double t);
+
+double fs_thrust_total_impulse(const fs_thrust *th); /* force*s       */
+double fs_thrust_peak(const fs_thrust *th);          /* max T          */
+double fs_thrust_burn_start(const fs_thrust *th);    /* s              */
+/* End of the burn (s); +INFINITY for a step. */
+double fs_thrust_burn_end(const fs_thrust *th);
+
+/* Times where T or dT/dt is discontinuous, ascending.  *bp points into th. */
+size_t fs_thrust_breakpoints(const fs_thrust *th, const double **bp /* OUT */);
+
+/* Returns a deep copy of th, or NULL when out of memory. */
+fs_thrust *fs_thrust_clone(const fs_thrust *th);
+
+void fs_thrust_free(fs_thrust **th);
+
+/* --- motor mass depletion ----------------------------------------------- */
+
+typedef enum {
+	FS_DEPLETE_NONE,      /* constant mass                                  */
+	FS_DEPLETE_ISP,       /* M = M0 − I(t) / (isp g)           (eq. 7.14)   */
+	FS_DEPLETE_BURN_RATE, /* M = M0 − rate * (time burning)                 */
+	FS_DEPLETE_PROPELLANT /* M = M0 − m_prop * I(t) / I_total  (RASP data)  */
+} fs_deplete_kind;
+
+typedef struct {
+	fs_deplete_kind kind;
+	double m0;        /* initial motor mass                                */
+	double isp_s;     /* specific impulse, s                               */
+	double g;         /* gravity in the preset's length units per s^2      */
+	double burn_rate; /* mass per second while burning                     */
+	double m_prop;    /* propellant mass                                   */
+} fs_deplete;
+
+/* Motor mass at t for curve th. */
+double fs_motor_mass(const fs_deplete *d, const fs_thrust *th, double t);
+
+/* Checks that the mass stays positive over the whole burn; returns
+ * FS_ERR_INPUT with a message naming the final mass otherwise. */
+fs_status fs_motor_mass_check(const fs_deplete *d, const fs_thrust *th,
+			      fs_error *err);
+
+#endif

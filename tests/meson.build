@@ -1,0 +1,19 @@
+# One test executable per module; paths of models/ and presets/ reach the
+# tests through a generated header.
+test_conf = configuration_data()
+test_conf.set_quoted('FS_SOURCE_ROOT', meson.project_source_root())
+test_conf.set_quoted('FS_MODELS_DIR', meson.project_source_root() / 'models')
+test_conf.set_quoted('FS_PRESETS_DIR', meson.project_source_root() / 'presets')
+test_conf.set_quoted('FS_TESTDATA_DIR', meson.current_source_dir() / 'data')
+configure_file(output : 'test-config.h', configuration : test_conf)
+test_inc = include_directories('.')
+
+unit_tests = [
+  'thrust',
+]
+foreach t : unit_tests
+  exe = executable('test-' + t, 'test_' + t + '.c',
+    include_directories : test_inc,
+    dependencies : [flightstand_dep, cmocka_dep])
+  test(t, exe, suite : 'unit')
+endforeach

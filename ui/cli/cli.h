@@ -1,0 +1,29 @@
+/*
+ * cli.h - shared pieces of the headless front end: exit codes, output files
+ * ("-" = stdout) and the subcommand entry points.
+ */
+#ifndef FS_CLI_H
+#define FS_CLI_H
+
+#include <stdio.h>
+
+#include "status.h"
+
+enum {
+	CLI_OK = 0,         /* success                                 */
+	CLI_CHECK_FAIL = 1, /* a check failed                          */
+	CLI_BAD_INPUT = 2,  /* bad input: one-line message on stderr   */
+	CLI_FAILURE = 3     /* solver or I/O failure                   */
+};
+
+/* Prints "flightstand: msg" on stderr and returns the exit code of s. */
+int cli_fail(fs_status s, const char *msg);
+
+/* Opens path for writing ("-" = stdout); NULL with a message on failure. */
+FILE *cli_open_out(const char *path);
+void cli_close_out(FILE *fp);
+
+int cmd_run(int argc, char **argv);        /* run and check */
+int cmd_stabilizer(int argc, char **argv);
+
+#endif

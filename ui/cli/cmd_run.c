@@ -1,0 +1,220 @@
+/*
+ * cmd_run.c - `flightstand run` and `flightstand check`: load a preset,
+ * apply --set overrides, simulate, print the summary, write CSV (every
+ * channel) and JSON (the summary), and for check evaluate the checks.
+ */
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "json.h"
+#include "preset.h"
+#include "run.h"
+
+#define MAX_SETS 64
+
+typedef struct {
+	bool check;
+	const char *preset, *csv, *json, *mode;
+	const char *sets[MAX_SETS];
+	int n_sets;
+} run_args;
+
+static int parse(int argc, char **argv, run_args *a)
+{
+	memset(a, 0, sizeof *a);
+	a->check = strcmp(argv[0], "check") == 0;
+	for (int i = 1; i < argc; i++) {
+		const char *o = argv[i];
+		bool val = i + 1 < argc;
+		if (!strcmp(o, "--set") && val && a->n_sets < MAX_SETS)
+			a->sets[a->n_sets++] = argv[++i];
+		else if (!strcmp(o, "--mode") && val)
+			a->mode = argv[++i];
+		else if (!strcmp(o, "--csv") && val)
+			a->csv = argv[++i];
+		else if (!strcmp(o, "--json") && val)
+			a->json = argv[++i];
+		else if (o[0] != '-' && !a->preset)
+			a->preset = o;
+		else {
+			fprintf(stderr, "flightstand %s: unexpected argument '%s' "
+				"(usage: flightstand %s PRESET [--set PATH=VALUE]... "
+				"[--mode stand|flight|analog] [--csv FILE] [--json FILE])\n",
+				argv[0], o, argv[0]);
+			return CLI_BAD_INPUT;
+		}
+	}
+	if (!a->preset) {
+		fprintf(stderr, "flightstand %s: missing PRESET file\n", argv[0]);
+		return CLI_BAD_INPUT;
+	}
+	return CLI_OK;
+}
+
+static fs_status load(const run_args *a, fs_config *cfg, fs_error *err)
+{
+	fs_status s = fs_preset_parse(a->preset, cfg, err);
+	for (int i = 0; !s && i < a->n_sets; i++)
+		s = fs_preset_set(cfg, a->sets[i], err);
+	if (!s && a->mode && !fs_mode_parse(a->mode, &cfg->run.mode))
+		s = fs_error_set(err, FS_ERR_INPUT, "--mode %s: expected stand, "
+				 "flight or analog", a->mode);
+	return s ? s : fs_preset_finish(cfg, err);
+}
+
+static void write_csv(FILE *fp, const fs_run *run)
+{
+	const fs_system *sys = fs_run_system(run);
+	const fs_trace *tr = fs_run_trace(run);
+	for (int j = 0; j < tr->n_ch; j++)
+		fprintf(fp, "%s%s", j ? "," : "", fs_system_channel_name(sys, j));
+	fputc('\n', fp);
+	for (size_t i = 0; i < tr->n_samples; i++) {
+		const double *row = tr->data + i * (size_t)tr->n_ch;
+		for (int j = 0; j < tr->n_ch; j++)
+			fprintf(fp, "%s%.9g", j ? "," : "", row[j]);
+		fputc('\n', fp);
+	}
+}
+
+static const char *unit_of(const fs_config *c, char kind)
+{
+	bool si = c->model.units == FS_UNITS_N_M_S;
+	return kind == 'L' ? (si ? "m" : "in") : (si ? "N" : "lbf");
+}
+
+static void print_summary(const fs_config *c, const fs_summary *s)
+{
+	const char *L = unit_of(c, 'L'), *F = unit_of(c, 'F');
+	printf("%s (%s mode)\n", c->name[0] ? c->name : c->path,
+	       fs_mode_name(c->run.mode));
+	printf("  x0 peak to peak   %10.5f %s\n", s->x0_pp, L);
+	printf("  max |x0|          %10.5f %s\n", s->x0_max_abs, L);
+	printf("  x0 final          %10.5f %s\n", s->x0_final, L);
+	printf("  x_m peak to peak  %10.5f %s\n", s->xm_pp, L);
+	printf("  F max             %10.1f %s\n", s->F_max, F);
+	printf("  T_ind error max   %10.2f %s (%.2f %% of peak thrust)\n",
+	       s->T_ind_err_max, F, 100 * s->T_ind_err_rel);
+	printf("  %.3f s simulated, %zu samples, %ld steps, %.1f ms\n",
+	       s->duration, s->samples, s->stats.steps, s->wall_ms);
+}
+
+static void print_checks(const fs_config *c, const fs_check_result *r)
+{
+	for (int i = 0; i < r->n; i++) {
+		const fs_check *k = &c->checks[i];
+		char bounds[96] = "";
+		if (k->has_min && k->has_max)
+			snprintf(bounds, sizeof bounds, "in [%g, %g]", k->min, k->max);
+		else if (k->has_min)
+			snprintf(bounds, sizeof bounds, ">= %g", k->min);
+		else
+			snprintf(bounds, sizeof bounds, "<= %g", k->max);
+		printf("  %s  %-14s = %-12.6g (want %s)\n", r->passed[i] ? "PASS" : "FAIL",
+		       k->metric, r->value[i], bounds);
+	}
+	printf("%s: %d check%s, %s\n", c->path, r->n, r->n == 1 ? "" : "s",
+	       r->all_passed ? "all passed" : "FAILED");
+}
+
+static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
+		       const fs_check_result *r)
+{
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "preset", c->path);
+	json_str(&w, "mode", fs_mode_name(c->run.mode));
+	json_num(&w, "x0_pp", s->x0_pp);
+	json_num(&w, "x0_max_abs", s->x0_max_abs);
+	json_num(&w, "x0_final", s->x0_final);
+	json_num(&w, "F_max", s->F_max);
+	json_num(&w, "T_ind_err_max", s->T_ind_err_max);
+	json_num(&w, "T_ind_err_rel", s->T_ind_err_rel);
+	json_num(&w, "xm_pp", s->xm_pp);
+	json_num(&w, "duration", s->duration);
+	json_int(&w, "samples", (long)s->samples);
+	json_num(&w, "wall_ms", s->wall_ms);
+	json_int(&w, "steps", s->stats.steps);
+	json_int(&w, "rhs_evals", s->stats.rhs_evals);
+	json_obj_open(&w, "units");
+	json_str(&w, "length", unit_of(c, 'L'));
+	json_str(&w, "force", unit_of(c, 'F'));
+	json_obj_close(&w);
+	if (r) {
+		json_arr_open(&w, "checks");
+		for (int i = 0; i < r->n; i++) {
+			json_obj_open(&w, NULL);
+			json_str(&w, "metric", c->checks[i].metric);
+			json_num(&w, "value", r->value[i]);
+			if (c->checks[i].has_min) json_num(&w, "min", c->checks[i].min);
+			if (c->checks[i].has_max) json_num(&w, "max", c->checks[i].max);
+			json_bool(&w, "passed", r->passed[i]);
+			json_obj_close(&w);
+		}
+		json_arr_close(&w);
+		json_bool(&w, "passed", r->all_passed);
+	}
+	json_obj_close(&w);
+	json_end(&w);
+}
+
+static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
+		   const fs_summary *s, const fs_check_result *r)
+{
+	bool quiet = (a->csv && !strcmp(a->csv, "-")) || (a->json && !strcmp(a->json, "-"));
+	if (!quiet) {
+		print_summary(cfg, s);
+		if (r)
+			print_checks(cfg, r);
+	}
+	if (a->csv) {
+		FILE *fp = cli_open_out(a->csv);
+		if (!fp)
+			return CLI_FAILURE;
+		write_csv(fp, run);
+		cli_close_out(fp);
+	}
+	if (a->json) {
+		FILE *fp = cli_open_out(a->json);
+		if (!fp)
+			return CLI_FAILURE;
+		write_json(fp, cfg, s, r);
+		cli_close_out(fp);
+	}
+	return r && !r->all_passed ? CLI_CHECK_FAIL : CLI_OK;
+}
+
+int cmd_run(int argc, char **argv)
+{
+	run_args a;
+	int rc = parse(argc, argv, &a);
+	if (rc)
+		return rc;
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_error_clear(&err);
+	fs_run *run = NULL;
+	fs_status s = cfg ? load(&a, cfg, &err) : FS_ERR_NOMEM;
+	if (!s)
+		s = fs_run_create(cfg, cfg->run.mode, &run, &err);
+	if (!s)
+		s = fs_run_all(run, NULL, &err);
+	if (s) {
+		rc = cli_fail(s, cfg ? err.msg : "out of memory");
+	} else {
+		fs_summary sum;
+		fs_check_result res;
+		fs_run_summary(run, &sum);
+		if (a.check && (s = fs_checks_eval(cfg, &sum, &res, &err)))
+			rc = cli_fail(s, err.msg);
+		else
+			rc = outputs(&a, cfg, run, &sum, a.check ? &res : NULL);
+	}
+	fs_run_free(&run);
+	free(cfg);
+	return rc;
+}

@@ -1,0 +1,72 @@
+/*
+ * main.c - the flightstand binary: dispatches the headless subcommands
+ * (DESIGN §6.2).  The front end parses arguments and formats results; every
+ * number comes from the core library.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+static const char usage[] =
+	"usage: flightstand COMMAND [ARGS]\n"
+	"\n"
+	"commands:\n"
+	"  run PRESET [--set PATH=VALUE]... [--mode stand|flight|analog]\n"
+	"             [--csv FILE] [--json FILE]   simulate a firing\n"
+	"  check PRESET [--set PATH=VALUE]... [--mode M] [--json FILE]\n"
+	"             run and evaluate the preset's checks (exit 1 on failure)\n"
+	"  stabilizer [--omega W] [--mvm M] [--json FILE]\n"
+	"             design the stabilizer-damper (eqs. 6.62-6.73)\n"
+	"\n"
+	"FILE '-' is standard output.  Exit: 0 ok, 1 check failed, 2 bad input,\n"
+	"3 solver or I/O failure.\n";
+
+int cli_fail(fs_status s, const char *msg)
+{
+	fprintf(stderr, "flightstand: %s\n", msg);
+	if (s == FS_ERR_INPUT || s == FS_ERR_RANGE)
+		return CLI_BAD_INPUT;
+	return CLI_FAILURE;
+}
+
+FILE *cli_open_out(const char *path)
+{
+	if (strcmp(path, "-") == 0)
+		return stdout;
+	FILE *fp = fopen(path, "w");
+	if (!fp)
+		fprintf(stderr, "flightstand: %s: cannot write: %s\n", path,
+			strerror(errno));
+	return fp;
+}
+
+void cli_close_out(FILE *fp)
+{
+	if (fp && fp != stdout)
+		fclose(fp);
+	else if (fp)
+		fflush(fp);
+}
+
+int main(int argc, char **argv)
+{
+	if (argc < 2) {
+		fputs(usage, isatty(STDOUT_FILENO) ? stdout : stderr);
+		return argc < 2 ? CLI_BAD_INPUT : CLI_OK;
+	}
+	const char *cmd = argv[1];
+	if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
+		fputs(usage, stdout);
+		return CLI_OK;
+	}
+	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
+		return cmd_run(argc - 1, argv + 1);
+	if (!strcmp(cmd, "stabilizer"))
+		return cmd_stabilizer(argc - 1, argv + 1);
+	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
+		"stabilizer; see flightstand --help)\n", cmd);
+	return CLI_BAD_INPUT;
+}
