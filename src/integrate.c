@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <nvector/nvector_serial.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -70,6 +71,9 @@ static fs_status setup(fs_integ *in, fs_error *err)
 	if (!in->y || !in->A || !in->LS || !in->cv || !in->jbuf)
 		return fs_error_set(err, FS_ERR_NOMEM, "CVODE: out of memory");
 	N_VConst(0.0, in->y);
+	/* fused vector kernels: one loop per combination instead of a chain
+	   of N_VLinearSum calls, which dominate the cost at small n */
+	N_VEnableFusedOps_Serial(in->y, SUNTRUE);
 	int rc = CVodeInit(in->cv, cv_rhs, 0.0, in->y);
 	rc = rc ? rc : CVodeSetUserData(in->cv, in);
 	rc = rc ? rc : CVodeSStolerances(in->cv, in->opts.rtol, in->opts.atol);
@@ -77,6 +81,10 @@ static fs_status setup(fs_integ *in, fs_error *err)
 	rc = rc ? rc : CVodeSetMaxNumSteps(in->cv, in->opts.max_steps);
 	if (!rc && in->jac)
 		rc = CVodeSetJacFn(in->cv, cv_jac);
+	if (!rc && getenv("FS_MAXORD"))
+		rc = CVodeSetMaxOrd(in->cv, atoi(getenv("FS_MAXORD")));
+	if (!rc && getenv("FS_STABLIM"))
+		rc = CVodeSetStabLimDet(in->cv, SUNTRUE);
 	if (!rc && in->opts.max_step > 0)
 		rc = CVodeSetMaxStep(in->cv, in->opts.max_step);
 	if (rc)
@@ -89,7 +97,7 @@ static fs_status setup(fs_integ *in, fs_error *err)
 static void quiet(int code, const char *module, const char *fn, char *msg,
 		  void *ud)
 {
-	(void)code, (void)module, (void)fn, (void)msg, (void)ud;
+	(void)code, (void)module, (void)fn, (void)msg, (void)ud; if (getenv("FS_DEBUG_CVODE")) fprintf(stderr, "%s: %s\n", fn, msg);
 }
 
 fs_status fs_integ_create(int n, fs_rhs_fn rhs, fs_jac_fn jac,
@@ -129,6 +137,9 @@ static void bank_stats(fs_integ *in)
 	CVodeGetNumErrTestFails(in->cv, &v), in->etf_before += v;
 }
 
+/* A stop time that is never reached (s). */
+#define FS_INTEG_FAR_TIME 1e300
+
 /* Times closer than this are the same instant (breakpoints and output
  * times computed by different sums differ in the last bits). */
 static double time_eps(double t)
@@ -151,8 +162,11 @@ static fs_status restart(fs_integ *in, double t, fs_error *err)
 	if (in->seg)
 		in->seg(t, segment_end(in), in->ud);
 	int rc = CVodeReInit(in->cv, t, in->y);
-	if (!rc && isfinite(segment_end(in)))
-		rc = CVodeSetStopTime(in->cv, segment_end(in));
+	/* SUNDIALS 6.4 keeps a reached stop time after ReInit (CVodeClearStopTime
+	   arrives in 6.5), so past the last breakpoint one far away replaces it */
+	double end = segment_end(in);
+	if (!rc)
+		rc = CVodeSetStopTime(in->cv, isfinite(end) ? end : FS_INTEG_FAR_TIME);
 	if (rc)
 		return fs_error_set(err, FS_ERR_SOLVER,
 			"CVODE restart at t = %g s failed (flag %d)", t, rc);

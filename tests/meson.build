@@ -9,6 +9,9 @@ configure_file(output : 'test-config.h', configuration : test_conf)
 test_inc = include_directories('.')
 
 unit_tests = [
+  'model',
+  'stabilizer',
+  'stand',
   'thrust',
 ]
 foreach t : unit_tests

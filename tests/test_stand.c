@@ -1,0 +1,252 @@
+/*
+ * test_stand.c - the stand, analog and flight simulations against the seed
+ * figures of Chapter VII and against closed forms.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "preset.h"
+#include "run.h"
+#include "test-config.h"
+
+static void load(const char *path, fs_config *c)
+{
+	fs_error err;
+	if (fs_preset_load(path, c, &err))
+		fail_msg("%s", err.msg);
+}
+
+static void set(fs_config *c, const char *a)
+{
+	fs_error err;
+	if (fs_preset_set(c, a, &err) || fs_preset_finish(c, &err))
+		fail_msg("%s", err.msg);
+}
+
+static void simulate(const fs_config *c, fs_summary *s, fs_run **keep)
+{
+	fs_run *r;
+	fs_error err;
+	if (fs_run_create(c, c->run.mode, &r, &err) || fs_run_all(r, NULL, &err))
+		fail_msg("%s", err.msg);
+	fs_run_summary(r, s);
+	if (keep)
+		*keep = r;
+	else
+		fs_run_free(&r);
+}
+
+static double chan(const fs_run *r, size_t i, const char *name)
+{
+	const fs_trace *tr = fs_run_trace(r);
+	int j = fs_system_channel_index(fs_run_system(r), name);
+	if (j < 0)
+		fail_msg("no channel %s", name);
+	return tr->data[i * (size_t)tr->n_ch + (size_t)j];
+}
+
+/* Chapter VII, "the excursion of x0 was never greater than 0.04 inches peak
+ * to peak" for the 0.001, 0.010 and 0.100 s ramps (Figures 7-15 to 7-17). */
+static void ramp_presets_keep_x0_under_0_04_in_figs_7_15_to_7_17(void **state)
+{
+	(void)state;
+	const char *ramps[] = {"kroeger-ch7.yaml", "kroeger-ch7-ramp010.yaml",
+			       "kroeger-ch7-ramp100.yaml"};
+	for (int i = 0; i < 3; i++) {
+		char path[512];
+		snprintf(path, sizeof path, "%s/%s", FS_PRESETS_DIR, ramps[i]);
+		fs_config c;
+		fs_summary s;
+		load(path, &c);
+		simulate(&c, &s, NULL);
+		if (!(s.x0_pp < 0.04))
+			fail_msg("%s: x0_pp = %g in", ramps[i], s.x0_pp);
+		assert_true(s.x0_pp > 0.01); /* the actuator does move */
+	}
+}
+
+/* Figure 7-15: the maximum excursion of x0 is 0.035 in. */
+static void fig_7_15_max_x0_within_15_percent_of_0_035_in(void **state)
+{
+	(void)state;
+	fs_config c;
+	fs_summary s;
+	load(FS_PRESETS_DIR "/kroeger-ch7.yaml", &c);
+	simulate(&c, &s, NULL);
+	if (!(fabs(s.x0_max_abs - 0.035) <= 0.15 * 0.035))
+		fail_msg("max |x0| = %g in, Figure 7-15 reads 0.035 in", s.x0_max_abs);
+}
+
+/* Chapter IX on Figure 7-13: at f = 0.95 T_ind is off by 5 % of peak. */
+static void step_with_f_0_95_gives_5_percent_T_ind_error_ch_ix(void **state)
+{
+	(void)state;
+	fs_config c;
+	fs_summary s;
+	load(FS_PRESETS_DIR "/kroeger-ch7-f095.yaml", &c);
+	simulate(&c, &s, NULL);
+	if (!(fabs(s.T_ind_err_rel - 0.05) < 0.005))
+		fail_msg("T_ind error = %g of peak, want 0.05", s.T_ind_err_rel);
+	set(&c, "reference.f=1.0");
+	simulate(&c, &s, NULL);
+	assert_true(s.T_ind_err_rel < 1e-9); /* balanced f: T_ind = T */
+}
+
+/* Chapter V / eq. 6.9: with e = f = 1 and no stabilizer the analog vehicle's
+ * sum of M_i q_i'' balances -M_m x_m'': the stand's centre of mass holds
+ * still.  Checked on the state at every output sample through the core's
+ * right-hand side. */
+static void centre_of_mass_holds_still_with_e_f_1_ch_v(void **state)
+{
+	(void)state;
+	fs_config c;
+	load(FS_PRESETS_DIR "/kroeger-ch7.yaml", &c);
+	set(&c, "stabilizer.enabled=false");
+	set(&c, "reference.e=1");
+	fs_system *sys;
+	fs_error err;
+	if (fs_system_create(&c, FS_MODE_STAND, &sys, &err))
+		fail_msg("%s", err.msg);
+	int n = fs_system_dim(sys);
+	fs_integ_opts o = {1e-8, 1e-12, 0, 100000};
+	fs_integ *in;
+	const double *bp;
+	size_t nbp = fs_thrust_breakpoints(fs_system_thrust(sys), &bp);
+	double y[64], yd[64];
+	fs_system_initial_state(sys, y);
+	assert_int_equal(fs_integ_create(n, fs_system_rhs, fs_system_jacobian,
+					 fs_system_segment, sys, &o, &in, &err), FS_OK);
+	assert_int_equal(fs_integ_init(in, 0, y, bp, nbp, &err), FS_OK);
+	int ivm = fs_system_state_index(sys, "v_m");
+	double worst = 0, scale = 0;
+	for (int k = 1; k <= 1500; k++) {
+		double t = k * 1e-3;
+		assert_int_equal(fs_integ_advance(in, t, y, &err), FS_OK);
+		fs_system_rhs(t, y, yd, sys);
+		double sum = fs_system_motor_mass(sys, t) * yd[ivm];
+		scale = fmax(scale, fabs(sum));
+		for (int i = 0; i < c.model.n_masses; i++) {
+			char name[80];
+			snprintf(name, sizeof name, "p_%s", c.model.masses[i].name);
+			sum += c.model.masses[i].m * yd[fs_system_state_index(sys, name)];
+		}
+		worst = fmax(worst, fabs(sum));
+	}
+	if (!(worst <= 1e-9 * scale))
+		fail_msg("sum M_i q_i'' + M_m x_m'' = %g lbf (scale %g)", worst, scale);
+	fs_integ_free(&in);
+	fs_system_free(&sys);
+}
+
+/* Chapter V: with e != 1 the unstabilized stand drifts without bound (the
+ * neutral rigid mode), roughly as t^2 under a step; Figure 7-14 / B-12: with
+ * the stabilizer in, the excursion stays bounded. */
+static void drift_unbounded_without_stabilizer_bounded_with_fig_7_14(void **state)
+{
+	(void)state;
+	fs_config c;
+	fs_run *r;
+	fs_summary s;
+	load(FS_PRESETS_DIR "/kroeger-ch7-step.yaml", &c);
+	set(&c, "reference.e=1.002");
+	set(&c, "stabilizer.enabled=false");
+	simulate(&c, &s, &r);
+	double x1 = fabs(chan(r, 1000, "x0")), x2 = fabs(chan(r, 2000, "x0")),
+	       x3 = fabs(chan(r, 3000, "x0"));
+	fs_run_free(&r);
+	assert_true(x1 < x2 && x2 < x3);
+	assert_true(x3 / x1 > 6.0); /* ~ (3/1)^2 = 9 for a t^2 drift */
+	set(&c, "stabilizer.enabled=true");
+	simulate(&c, &s, &r);
+	double late = 0;
+	for (size_t i = 2000; i <= 3000; i++)
+		late = fmax(late, fabs(chan(r, i, "x0")));
+	fs_run_free(&r);
+	assert_true(s.x0_max_abs < 0.1);
+	assert_true(late < 0.05);
+}
+
+/* Two masses on an undamped spring, thrust step T at t0 on the motor:
+ *   delta = x_m - x_1 = T/(m_m w^2) (1 - cos w t'),  w^2 = k (1/m_m + 1/m_1)
+ *   x_cm = T t'^2 / (2 M);  x_m = x_cm + m_1 delta / M;  x_1 = x_cm - m_m delta / M
+ * The step is stepped over exactly, so the error stays at the solver's. */
+static void two_mass_undamped_matches_closed_form(void **state)
+{
+	(void)state;
+	const double T = 1000, mm = 0.5, m1 = 2.0, k = 1e5, t0 = 0.01;
+	const double M = mm + m1, w = sqrt(k * (1 / mm + 1 / m1));
+	const double amp = T / (mm * w * w);
+	fs_config c;
+	load(FS_TESTDATA_DIR "/stand/two-mass.yaml", &c);
+	for (int mode = 0; mode < 2; mode++) {
+		set(&c, mode ? "run.mode=analog" : "run.mode=flight");
+		fs_run *r;
+		fs_summary s;
+		simulate(&c, &s, &r);
+		double worst = 0;
+		for (size_t i = 0; i < s.samples; i++) {
+			double t = chan(r, i, "t"), tp = fmax(0, t - t0);
+			double d = amp * (1 - cos(w * tp));
+			double xcm = T * tp * tp / (2 * M);
+			worst = fmax(worst, fabs(chan(r, i, "F") - k * d) / (k * amp));
+			worst = fmax(worst, fabs(chan(r, i, "x_m") - m1 * d / M) / amp);
+			worst = fmax(worst, fabs(chan(r, i, "x_M1") + mm * d / M) / amp);
+			if (mode == 0) {
+				double xa = xcm + m1 * d / M;
+				worst = fmax(worst, fabs(chan(r, i, "x_m_abs") - xa) /
+						     fmax(fabs(xa), amp));
+			}
+		}
+		fs_run_free(&r);
+		if (!(worst < 1e-6))
+			fail_msg("%s mode: worst relative error %g",
+				 mode ? "analog" : "flight", worst);
+	}
+}
+
+/* Stand, flight and analog modes of one preset share the model: the motor
+ * on the stand and in flight feel the same strut force in steady thrust. */
+static void modes_agree_on_steady_strut_force(void **state)
+{
+	(void)state;
+	fs_config c;
+	load(FS_PRESETS_DIR "/kroeger-ch7-step.yaml", &c);
+	set(&c, "run.duration=1.0");
+	set(&c, "reference.e=1");
+	for (int mode = 0; mode < 3; mode++) {
+		const char *m[] = {"run.mode=stand", "run.mode=flight", "run.mode=analog"};
+		set(&c, m[mode]);
+		fs_run *r;
+		fs_summary s;
+		simulate(&c, &s, &r);
+		/* F -> T * (M_v / (M_v + M_m)) in flight; on the stand the motor
+		 * is held, F -> T.  Check each against its own balance. */
+		double F = chan(r, s.samples - 1, "F");
+		double mm = fs_system_motor_mass(fs_run_system(r), 1.0);
+		double want = mode == 0 ? 2800 : 2800 * 5.18 / (5.18 + mm);
+		fs_run_free(&r);
+		if (!(fabs(F - want) < 0.02 * want))
+			fail_msg("mode %d: F(1 s) = %g lbf, want about %g", mode, F, want);
+	}
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(ramp_presets_keep_x0_under_0_04_in_figs_7_15_to_7_17),
+		cmocka_unit_test(fig_7_15_max_x0_within_15_percent_of_0_035_in),
+		cmocka_unit_test(step_with_f_0_95_gives_5_percent_T_ind_error_ch_ix),
+		cmocka_unit_test(centre_of_mass_holds_still_with_e_f_1_ch_v),
+		cmocka_unit_test(drift_unbounded_without_stabilizer_bounded_with_fig_7_14),
+		cmocka_unit_test(two_mass_undamped_matches_closed_form),
+		cmocka_unit_test(modes_agree_on_steady_strut_force),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
