@@ -1,1 +1,2 @@
-# benchmarks
+# Benchmarks: built, not run by the test suite.
+executable('bench-run', 'bench_run.c', dependencies : [flightstand_dep])

@@ -7,7 +7,6 @@
 #include <math.h>
 #include <stdbool.h>
 #include <nvector/nvector_serial.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -30,6 +29,7 @@ struct fs_integ {
 	size_t n_bp, next_bp;
 	double t;          /* time of the last solution (or stop)         */
 	bool started;
+	bool at_breakpoint; /* the last step ended on a breakpoint        */
 	long restarts;
 	long steps_before; /* CVODE counters reset on ReInit; keep totals */
 	long rhs_before, jac_before, lsetup_before, etf_before;
@@ -81,10 +81,6 @@ static fs_status setup(fs_integ *in, fs_error *err)
 	rc = rc ? rc : CVodeSetMaxNumSteps(in->cv, in->opts.max_steps);
 	if (!rc && in->jac)
 		rc = CVodeSetJacFn(in->cv, cv_jac);
-	if (!rc && getenv("FS_MAXORD"))
-		rc = CVodeSetMaxOrd(in->cv, atoi(getenv("FS_MAXORD")));
-	if (!rc && getenv("FS_STABLIM"))
-		rc = CVodeSetStabLimDet(in->cv, SUNTRUE);
 	if (!rc && in->opts.max_step > 0)
 		rc = CVodeSetMaxStep(in->cv, in->opts.max_step);
 	if (rc)
@@ -97,7 +93,7 @@ static fs_status setup(fs_integ *in, fs_error *err)
 static void quiet(int code, const char *module, const char *fn, char *msg,
 		  void *ud)
 {
-	(void)code, (void)module, (void)fn, (void)msg, (void)ud; if (getenv("FS_DEBUG_CVODE")) fprintf(stderr, "%s: %s\n", fn, msg);
+	(void)code, (void)module, (void)fn, (void)msg, (void)ud;
 }
 
 fs_status fs_integ_create(int n, fs_rhs_fn rhs, fs_jac_fn jac,
@@ -189,34 +185,63 @@ fs_status fs_integ_init(fs_integ *in, double t0, const double *y0,
 		in->n_bp = n_bp;
 	}
 	memcpy(N_VGetArrayPointer(in->y), y0, sizeof(double) * (size_t)in->n);
+	in->at_breakpoint = false;
 	return restart(in, t0, err);
+}
+
+/* One internal step toward the segment's end; restarts on reaching it. */
+static fs_status one_step(fs_integ *in, double tout, fs_error *err)
+{
+	double stop = segment_end(in);
+	sunrealtype tret;
+	/* in ONE_STEP mode tout only sets the direction and, after a restart,
+	   the scale of CVODE's first-step estimate */
+	int rc = CVode(in->cv, fmin(stop, tout), in->y, &tret, CV_ONE_STEP);
+	if (rc < 0)
+		return fs_error_set(err, FS_ERR_SOLVER,
+			"CVODE failed near t = %.6g s (flag %d: %s); try a "
+			"looser run.rtol or a larger run.max_steps",
+			(double)tret, rc, CVodeGetReturnFlagName(rc));
+	in->t = tret;
+	/* the restart waits until an output beyond the breakpoint is asked
+	   for, so that outputs before it can still be interpolated */
+	in->at_breakpoint = isfinite(stop) &&
+			    (rc == CV_TSTOP_RETURN || tret >= stop - time_eps(stop));
+	return FS_OK;
 }
 
 fs_status fs_integ_advance(fs_integ *in, double tout, double *y, fs_error *err)
 {
+	/* Step until the last step covers tout, then read the solution off
+	   CVODE's interpolating polynomial (no restriction on the steps). */
+	long guard = 0;
 	while (in->t < tout - time_eps(tout)) {
-		double stop = segment_end(in);
-		if (fabs(stop - tout) <= time_eps(tout))
-			stop = tout;
-		double target = stop <= tout ? stop : tout;
-		sunrealtype tret;
-		int rc = CVode(in->cv, target, in->y, &tret, CV_NORMAL);
-		if (rc < 0)
+		if (++guard > in->opts.max_steps)
 			return fs_error_set(err, FS_ERR_SOLVER,
-				"CVODE failed near t = %.6g s (flag %d: %s); try a "
-				"looser run.rtol or a larger run.max_steps",
-				(double)tret, rc, CVodeGetReturnFlagName(rc));
-		in->t = tret;
-		if (stop <= tout && (rc == CV_TSTOP_RETURN || tret >= stop - time_eps(stop))) {
-			fs_status s = restart(in, stop, err);
-			if (s)
-				return s;
+				"CVODE took more than run.max_steps = %ld steps "
+				"before t = %.6g s", in->opts.max_steps, tout);
+		fs_status s = FS_OK;
+		if (in->at_breakpoint) {
+			in->at_breakpoint = false;
 			in->restarts++;
+			s = restart(in, segment_end(in), err);
 		}
-		if (stop > tout)
-			break;
+		if (!s)
+			s = one_step(in, tout, err);
+		if (s)
+			return s;
 	}
-	memcpy(y, N_VGetArrayPointer(in->y), sizeof(double) * (size_t)in->n);
+	if (fabs(in->t - tout) <= time_eps(tout)) {
+		memcpy(y, N_VGetArrayPointer(in->y), sizeof(double) * (size_t)in->n);
+		return FS_OK;
+	}
+	N_Vector v = N_VMake_Serial(in->n, y, in->ctx);
+	int rc = v ? CVodeGetDky(in->cv, tout, 0, v) : CV_MEM_FAIL;
+	if (v)
+		N_VDestroy(v);
+	if (rc)
+		return fs_error_set(err, FS_ERR_SOLVER,
+			"CVODE interpolation at t = %.6g s failed (flag %d)", tout, rc);
 	return FS_OK;
 }
 

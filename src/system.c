@@ -18,6 +18,10 @@ struct fs_system {
 	double *A0, *A1, *A2;  /* n x n, row-major                            */
 	double *b0, *b1, *b2;  /* n                                           */
 	bool has_w, has_g;     /* A1/b1, A2/b2 non-zero                       */
+	/* A0, A1, A2 in compressed rows for the right-hand side (most of a
+	   lumped model's entries are zero) */
+	int *row0, *col0, *row1, *col1, *row2, *col2;
+	double *val0, *val1, *val2;
 	fs_thrust *thrust;
 	fs_deplete dep;
 	double mv;             /* vehicle mass M_v                            */
@@ -209,6 +213,41 @@ static void channels(fs_system *s, const fs_model *m)
 	}
 }
 
+/* Compressed-row copy of a dense n x n matrix. */
+static fs_status compress(int n, const double *A, int **row, int **col,
+			  double **val)
+{
+	int nnz = 0;
+	for (int i = 0; i < n * n; i++)
+		nnz += A[i] != 0;
+	*row = malloc(sizeof(int) * (size_t)(n + 1));
+	*col = malloc(sizeof(int) * (size_t)(nnz ? nnz : 1));
+	*val = malloc(sizeof(double) * (size_t)(nnz ? nnz : 1));
+	if (!*row || !*col || !*val)
+		return FS_ERR_NOMEM;
+	int k = 0;
+	for (int i = 0; i < n; i++) {
+		(*row)[i] = k;
+		for (int j = 0; j < n; j++)
+			if (A[i * n + j] != 0) {
+				(*col)[k] = j;
+				(*val)[k++] = A[i * n + j];
+			}
+	}
+	(*row)[n] = k;
+	return FS_OK;
+}
+
+static fs_status compress_all(fs_system *s)
+{
+	fs_status st = compress(s->n, s->A0, &s->row0, &s->col0, &s->val0);
+	if (!st)
+		st = compress(s->n, s->A1, &s->row1, &s->col1, &s->val1);
+	if (!st)
+		st = compress(s->n, s->A2, &s->row2, &s->col2, &s->val2);
+	return st;
+}
+
 static void flags(fs_system *s)
 {
 	size_t nn = (size_t)s->n * (size_t)s->n;
@@ -244,6 +283,8 @@ static fs_status assemble(fs_system *s, const fs_config *c, fs_error *err)
 		free_rows(s, m, s->mode == FS_MODE_ANALOG ? s->e : 0.0);
 	fs_status rc = stabilizer_rows(s, c, err);
 	flags(s);
+	if (!rc && compress_all(s))
+		rc = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	return rc;
 }
 
@@ -295,6 +336,9 @@ void fs_system_free(fs_system **sys)
 	free(s->b0);
 	free(s->b1);
 	free(s->b2);
+	free(s->row0), free(s->col0), free(s->val0);
+	free(s->row1), free(s->col1), free(s->val1);
+	free(s->row2), free(s->col2), free(s->val2);
 	fs_thrust_free(&s->thrust);
 	free(s);
 	*sys = NULL;
@@ -319,14 +363,13 @@ static void weights(const fs_system *s, double t, double *T, double *w, double *
 	*g = 1.0 / (s->mv + mm);
 }
 
-static void matvec_add(int n, const double *A, double a, const double *y,
-		       double *out)
+static void matvec_add(int n, const int *row, const int *col,
+		       const double *val, double a, const double *y, double *out)
 {
 	for (int i = 0; i < n; i++) {
-		const double *row = A + (size_t)i * (size_t)n;
 		double acc = 0;
-		for (int j = 0; j < n; j++)
-			acc += row[j] * y[j];
+		for (int k = row[i]; k < row[i + 1]; k++)
+			acc += val[k] * y[col[k]];
 		out[i] += a * acc;
 	}
 }
@@ -353,11 +396,11 @@ int fs_system_rhs(double t, const double *y, double *ydot, void *user_data)
 	int n = s->n;
 	for (int i = 0; i < n; i++)
 		ydot[i] = T * (s->b0[i] + w * s->b1[i] + g * s->b2[i]);
-	matvec_add(n, s->A0, 1.0, y, ydot);
+	matvec_add(n, s->row0, s->col0, s->val0, 1.0, y, ydot);
 	if (s->has_w)
-		matvec_add(n, s->A1, w, y, ydot);
+		matvec_add(n, s->row1, s->col1, s->val1, w, y, ydot);
 	if (s->has_g)
-		matvec_add(n, s->A2, g, y, ydot);
+		matvec_add(n, s->row2, s->col2, s->val2, g, y, ydot);
 	return 0;
 }
 
