@@ -210,6 +210,16 @@ static fs_status set_string(const field *f, fs_config *c, const char *text,
 		n = snprintf(dst, cap, "%s", text);
 	if (n < 0 || (size_t)n >= cap)
 		return bad(o, f, err, "too long", text);
+	if (f->type == F_PATH) {
+		FILE *fp = fopen(dst, "r");
+		if (!fp) {
+			char what[300];
+			snprintf(what, sizeof what, "cannot open '%s': %s", dst,
+				 strerror(errno));
+			return bad(o, f, err, what, text);
+		}
+		fclose(fp);
+	}
 	return FS_OK;
 }
 
@@ -261,7 +271,7 @@ typedef struct {
 } yctx;
 
 /* 1-based line and column of a node (the first scalar in it). */
-static void node_pos(struct fy_node *n, int *line, int *col)
+static void node_pos_own(struct fy_node *n, int *line, int *col)
 {
 	*line = *col = 0;
 	while (n) {
@@ -281,6 +291,26 @@ static void node_pos(struct fy_node *n, int *line, int *col)
 		} else {
 			n = fy_node_sequence_iterate(n, &it);
 		}
+	}
+}
+
+/* As node_pos_own; a node with no scalar token of its own (a null value,
+ * {} or []) takes the position of the mapping key that holds it, or of an
+ * enclosing one. */
+static void node_pos(struct fy_node *n, int *line, int *col)
+{
+	node_pos_own(n, line, col);
+	for (struct fy_node *c = n; c && !*line; c = fy_node_get_parent(c)) {
+		struct fy_node *p = fy_node_get_parent(c);
+		if (!p || fy_node_get_type(p) != FYNT_MAPPING)
+			continue;
+		void *it = NULL;
+		struct fy_node_pair *pr;
+		while ((pr = fy_node_mapping_iterate(p, &it)))
+			if (fy_node_pair_value(pr) == c) {
+				node_pos_own(fy_node_pair_key(pr), line, col);
+				break;
+			}
 	}
 }
 
@@ -680,7 +710,7 @@ static fs_status ydoc_load(const char *path, ydoc *d, fs_error *err)
 	struct fy_diag_error *e = d->diag ? fy_diag_errors_iterate(d->diag, &it) : NULL;
 	fs_status st = e ? fs_error_set(err, FS_ERR_INPUT,
 					"%s:%d:%d: YAML syntax error: %s", path,
-					e->line + 1, e->column + 1, e->msg)
+					e->line, e->column, e->msg)
 			 : fs_error_set(err, FS_ERR_INPUT,
 					"%s: empty or unreadable YAML document", path);
 	ydoc_free(d);
@@ -707,6 +737,11 @@ static fs_status load_model_file(const yctx *y, struct fy_node *v, fs_config *c)
 		snprintf(c->model_path, sizeof c->model_path, "%s", rel);
 	else
 		snprintf(c->model_path, sizeof c->model_path, "%s/%s", y->dir, rel);
+	FILE *fp = fopen(c->model_path, "r");
+	if (!fp)
+		return yerr(y, v, "model: cannot open model file '%s': %s",
+			    c->model_path, strerror(errno));
+	fclose(fp);
 	ydoc d;
 	if ((st = ydoc_load(c->model_path, &d, y->err)))
 		return st;
@@ -879,6 +914,25 @@ static fs_status set_vehicle(fs_config *c, const char *path, const char *val,
 	return FS_ERR_RANGE; /* not a vehicle path */
 }
 
+/* The known paths of path's section ("reference.e reference.f"), or of all
+ * sections when the section is unknown. */
+static const char *section_paths(const char *path)
+{
+	static char buf[1024];
+	size_t sl = strcspn(path, ".");
+	buf[0] = '\0';
+	for (size_t i = 0; i < N_FIELDS; i++) {
+		if (strncmp(fields[i].path, path, sl) || fields[i].path[sl] != '.')
+			continue;
+		size_t l = strlen(buf);
+		snprintf(buf + l, sizeof buf - l, "%s%s", l ? " " : "known: ", fields[i].path);
+	}
+	if (!buf[0])
+		snprintf(buf, sizeof buf, "sections: units vehicle motor strut thrust "
+			 "stabilizer reference run");
+	return buf;
+}
+
 fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
 {
 	const char *eq = strchr(assignment, '=');
@@ -902,8 +956,8 @@ fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
 	fs_status st = set_vehicle(cfg, path, eq + 1, &o, err);
 	if (st != FS_ERR_RANGE)
 		return st;
-	return fs_error_set(err, FS_ERR_INPUT,
-		"--set %s: unknown field (known: %s)", path, fs_preset_paths());
+	return fs_error_set(err, FS_ERR_INPUT, "--set %s: unknown field (%s)", path,
+			    section_paths(path));
 }
 
 const char *fs_preset_paths(void)

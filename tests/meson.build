@@ -10,6 +10,7 @@ test_inc = include_directories('.')
 
 unit_tests = [
   'model',
+  'preset',
   'stabilizer',
   'stand',
   'thrust',
@@ -20,3 +21,8 @@ foreach t : unit_tests
     dependencies : [flightstand_dep, cmocka_dep])
   test(t, exe, suite : 'unit')
 endforeach
+
+# The CLI, driven as a user would: real commands, exit codes, files.
+test('cli', find_program('bash'),
+  args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 120)

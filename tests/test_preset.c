@@ -97,7 +97,8 @@ static void expect_bad_in(const char *name, const char *file, int line,
 {
 	const char *path = fixture(name);
 	const char *where = file ? file : path;
-	fs_config *cfg = new_config();
+	static fs_config cfg_; /* static: a failing check does not leak it */
+	fs_config *cfg = &cfg_;
 	fs_error err;
 	fs_error_clear(&err);
 	fs_status st = fs_preset_load(path, cfg, &err);
@@ -136,7 +137,6 @@ static void expect_bad_in(const char *name, const char *file, int line,
 	}
 	for (int i = 0; needles && needles[i]; i++)
 		assert_contains(err.msg, needles[i]);
-	free(cfg);
 }
 
 #define NEEDLES(...) ((const char *const[]){__VA_ARGS__, NULL})
@@ -200,6 +200,18 @@ BAD_AT(yaml_syntax_error_is_reported_at_libfyamls_position,
 /* The missing model file is the preset's fault: its 'model' value. */
 BAD_AT(missing_model_file_is_reported_at_the_model_value,
        "missing-model-file.yaml", 2, 8, "model", "no-such-model.yaml")
+
+/* A null value has no token of its own: the position is its key's. */
+BAD_AT(null_thrust_is_a_wrong_type_reported_at_its_key,
+       "wrong-type-thrust-null.yaml", 3, 1, "thrust", "wrong type")
+
+static void missing_table_file_is_input_error_naming_it(void **state)
+{
+	(void)state;
+	/* a bad thrust table is bad input (preset.h), not an I/O failure */
+	expect_bad_in("table-missing-file.yaml", NULL, 3, 30, 30,
+		      NEEDLES("thrust.file", "no-such-table.csv", "cannot open"));
+}
 
 static void duration_as_a_string_is_rejected_at_its_value(void **state)
 {
@@ -745,6 +757,7 @@ int main(void)
 		cmocka_unit_test(thrust_as_a_list_is_a_wrong_type),
 		cmocka_unit_test(peak_as_a_mapping_is_a_wrong_type),
 		cmocka_unit_test(duration_as_a_string_is_rejected_at_its_value),
+		cmocka_unit_test(null_thrust_is_a_wrong_type_reported_at_its_key),
 		cmocka_unit_test(zero_mass_is_rejected_at_its_value),
 		cmocka_unit_test(negative_mass_is_rejected_at_its_value),
 		cmocka_unit_test(infinite_mass_is_rejected_at_its_value),
@@ -754,6 +767,7 @@ int main(void)
 		cmocka_unit_test(link_to_unknown_mass_names_the_mass_and_the_choices),
 		cmocka_unit_test(stabilizer_on_unknown_mass_names_the_mass_and_the_choices),
 		cmocka_unit_test(nonincreasing_table_time_is_reported_at_the_csv_line),
+		cmocka_unit_test(missing_table_file_is_input_error_naming_it),
 		cmocka_unit_test(unknown_thrust_shape_lists_the_shapes),
 		cmocka_unit_test(yaml_syntax_error_is_reported_at_libfyamls_position),
 		cmocka_unit_test(missing_model_file_is_reported_at_the_model_value),

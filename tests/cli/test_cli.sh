@@ -1,0 +1,205 @@
+#!/usr/bin/env bash
+# test_cli.sh - end-to-end tests of the flightstand binary: exit codes, one-line
+# error messages naming file and field, the JSON summary, check PASS/FAIL, CSV
+# output and the stabilizer design.
+#
+# usage: tests/cli/test_cli.sh path/to/flightstand SOURCE_ROOT
+# Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
+set -u
+
+if [ $# -ne 2 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
+	exit 2
+fi
+FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+ROOT=$2
+[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
+cd "$ROOT" || exit 2
+command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-cli-test.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+
+failed=0
+n=0
+pass() { n=$((n + 1)); echo "ok - $1"; }
+flunk() {
+	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
+	shift
+	for l in "$@"; do echo "#   $l"; done
+}
+
+# run_fs ARGS...: runs the binary, stdout -> $TMP/out, stderr -> $TMP/err,
+# exit status -> $rc.
+run_fs() {
+	"$FS" "$@" >"$TMP/out" 2>"$TMP/err"
+	rc=$?
+}
+
+# bad_input NAME FIXTURE NEEDLE...: `run FIXTURE` exits 2 with one stderr
+# line that names the fixture file and contains every needle.
+bad_input() {
+	local name=$1 file=$2
+	shift 2
+	run_fs run "$file"
+	local lines why=""
+	lines=$(wc -l <"$TMP/err")
+	[ "$rc" -eq 2 ] || why="exit $rc, expected 2"
+	[ -z "$why" ] && [ "$lines" -ne 1 ] && why="stderr has $lines lines, expected 1"
+	[ -z "$why" ] && ! grep -qF -- "$file:" "$TMP/err" && why="stderr does not name $file"
+	for needle in "$@"; do
+		[ -z "$why" ] && ! grep -qF -- "$needle" "$TMP/err" && why="stderr lacks '$needle'"
+	done
+	if [ -z "$why" ]; then pass "$name"; else flunk "$name" "$why" "stderr: $(head -c 400 "$TMP/err")"; fi
+}
+
+P=tests/preset
+bad_input "run: unknown thrust key exits 2 naming file:line:col and thrust.peek" \
+	$P/unknown-key-thrust.yaml "$P/unknown-key-thrust.yaml:6:3:" "thrust.peek" "unknown key"
+bad_input "run: link to unknown mass exits 2 naming the link and 'M9'" \
+	$P/link-unknown-mass.yaml "vehicle.links[0].b" "unknown mass 'M9'"
+bad_input "run: infinite mass exits 2 naming vehicle.masses[1].m" \
+	$P/mass-inf.yaml "$P/mass-inf.yaml:6:23:" "vehicle.masses[1].m"
+bad_input "run: unknown thrust shape exits 2 naming thrust.shape" \
+	$P/unknown-shape.yaml "$P/unknown-shape.yaml:4:10:" "thrust.shape" "square"
+bad_input "run: string run.duration exits 2 naming run.duration" \
+	$P/wrong-type-duration.yaml "run.duration" "fast"
+bad_input "run: stabilizer on unknown mass exits 2 naming stabilizer.attach" \
+	$P/stabilizer-unknown-mass.yaml "stabilizer.attach" "M9"
+bad_input "run: missing thrust section exits 2 naming 'thrust'" \
+	$P/missing-thrust.yaml "missing field 'thrust'"
+bad_input "run: YAML syntax error exits 2 on one line" \
+	$P/syntax-error.yaml "YAML syntax error"
+bad_input "run: empty file exits 2 naming the file" \
+	$P/empty.yaml "empty"
+
+# --- run --json - --------------------------------------------------------------
+run_fs run presets/kroeger-ch7.yaml --json -
+if [ "$rc" -ne 0 ]; then
+	flunk "run kroeger-ch7 --json - exits 0" "exit $rc" "$(head -c 400 "$TMP/err")"
+else
+	pass "run kroeger-ch7 --json - exits 0"
+	if why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+keys = "x0_pp x0_max_abs x0_final F_max T_ind_err_max T_ind_err_rel xm_pp duration samples wall_ms".split()
+missing = [k for k in keys if k not in d]
+if missing: sys.exit("missing keys: %s" % missing)
+bad = [k for k in keys if not isinstance(d[k], (int, float)) or isinstance(d[k], bool)]
+if bad: sys.exit("not numbers: %s" % bad)
+if d["samples"] != 30001: sys.exit("samples = %r, expected 30001" % d["samples"])
+if abs(d["duration"] - 3.0) > 1e-9: sys.exit("duration = %r" % d["duration"])
+if not 0 < d["x0_pp"] <= 0.04: sys.exit("x0_pp = %r not in (0, 0.04]" % d["x0_pp"])
+' "$TMP/out" 2>&1); then
+		pass "run --json - is JSON with every summary key as a number"
+	else
+		flunk "run --json - is JSON with every summary key as a number" "$why"
+	fi
+fi
+
+# --- check ---------------------------------------------------------------------
+run_fs check presets/kroeger-ch7.yaml
+if [ "$rc" -eq 0 ] && grep -q "PASS" "$TMP/out" && ! grep -q "FAIL" "$TMP/out"; then
+	pass "check kroeger-ch7 exits 0 and prints PASS"
+else
+	flunk "check kroeger-ch7 exits 0 and prints PASS" "exit $rc" "$(head -c 400 "$TMP/out" "$TMP/err")"
+fi
+
+run_fs check presets/kroeger-ch7.yaml --set run.duration=0.002 --set thrust.peak=1e6
+if [ "$rc" -eq 1 ] && grep -q "FAIL" "$TMP/out"; then
+	pass "check with thrust.peak=1e6 exits 1 and prints FAIL (x0_pp > 0.04)"
+else
+	flunk "check with thrust.peak=1e6 exits 1 and prints FAIL (x0_pp > 0.04)" "exit $rc" \
+		"$(head -c 400 "$TMP/out" "$TMP/err")"
+fi
+
+run_fs check presets/kroeger-ch7.yaml --set run.duration=0.002 --set thrust.peak=1e6 --json -
+if [ "$rc" -eq 1 ] && python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["passed"] is False and d["checks"][0]["passed"] is False
+assert d["checks"][0]["metric"] == "x0_pp" and d["checks"][0]["value"] > 0.04
+' "$TMP/out" 2>/dev/null; then
+	pass "check --json - reports the failed x0_pp check"
+else
+	flunk "check --json - reports the failed x0_pp check" "exit $rc" "$(head -c 400 "$TMP/out" "$TMP/err")"
+fi
+
+# --- bad overrides and arguments -----------------------------------------------
+expect_exit2() { # NAME NEEDLE ARGS...
+	local name=$1 needle=$2
+	shift 2
+	run_fs "$@"
+	local lines
+	lines=$(wc -l <"$TMP/err")
+	if [ "$rc" -eq 2 ] && [ "$lines" -ge 1 ] && grep -qF -- "$needle" "$TMP/err"; then
+		pass "$name"
+	else
+		flunk "$name" "exit $rc, stderr lines $lines" "stderr: $(head -c 400 "$TMP/err")"
+	fi
+}
+expect_exit2 "run --set bogus.path=1 exits 2 naming the path" "bogus.path" \
+	run presets/kroeger-ch7.yaml --set bogus.path=1
+expect_exit2 "run --set reference.e=abc exits 2 naming reference.e" "reference.e" \
+	run presets/kroeger-ch7.yaml --set reference.e=abc
+expect_exit2 "run --set without '=' exits 2" "PATH=VALUE" \
+	run presets/kroeger-ch7.yaml --set reference.e
+expect_exit2 "run --set vehicle.masses.M9.m exits 2 naming M9" "M9" \
+	run presets/kroeger-ch7.yaml --set vehicle.masses.M9.m=2
+expect_exit2 "run --mode orbit exits 2" "--mode" \
+	run presets/kroeger-ch7.yaml --mode orbit
+expect_exit2 "run of a missing preset file exits 2 naming it" "no-such-preset.yaml" \
+	run $P/no-such-preset.yaml
+expect_exit2 "run without a preset exits 2" "PRESET" run
+expect_exit2 "unknown command exits 2" "frobnicate" frobnicate
+
+# --- --csv ---------------------------------------------------------------------
+run_fs run presets/kroeger-ch7.yaml --set run.duration=0.05 --csv "$TMP/run.csv"
+if [ "$rc" -ne 0 ] || [ ! -s "$TMP/run.csv" ]; then
+	flunk "run --csv FILE writes a CSV" "exit $rc" "$(head -c 400 "$TMP/err")"
+else
+	pass "run --csv FILE writes a CSV"
+	if why=$(python3 -c '
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+head, data = rows[0], rows[1:]
+want = "t,T,F,T_ind,x0,x_m,xdd_m".split(",")
+if head[:len(want)] != want: sys.exit("header %s does not start with %s" % (head, want))
+n = int(round(0.05 * 10000)) + 1
+if len(data) != n: sys.exit("%d data rows, expected %d" % (len(data), n))
+if any(len(r) != len(head) for r in data): sys.exit("ragged rows")
+t = [float(r[0]) for r in data]
+if t[0] != 0 or abs(t[-1] - 0.05) > 1e-9: sys.exit("t runs %g..%g" % (t[0], t[-1]))
+if any(b <= a for a, b in zip(t, t[1:])): sys.exit("t not increasing")
+' "$TMP/run.csv" 2>&1); then
+		pass "CSV header starts t,T,F,T_ind,x0,x_m,xdd_m with duration*rate+1 rows"
+	else
+		flunk "CSV header starts t,T,F,T_ind,x0,x_m,xdd_m with duration*rate+1 rows" "$why"
+	fi
+fi
+
+# --- stabilizer ----------------------------------------------------------------
+run_fs stabilizer --omega 20 --mvm 5.698 --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+def near(k, v, tol):
+    if abs(d[k] - v) > tol: sys.exit("%s = %r, expected %r" % (k, d[k], v))
+near("u_over_a", 0.21074, 5e-5)
+near("b2_over_a2", 0.36625, 5e-5)
+near("omega", 20, 0); near("mvm", 5.698, 0)
+r = d["roots"]
+if not (isinstance(r, list) and len(r) == 4): sys.exit("roots is not a list of 4")
+for x in r:
+    if set(x) != {"re", "im"} or not all(isinstance(x[k], (int, float)) for k in x):
+        sys.exit("root %r is not {re, im}" % x)
+' "$TMP/out" 2>&1); then
+	pass "stabilizer --omega 20 --mvm 5.698 --json - gives u/a 0.21074, b2/a2 0.36625, 4 roots"
+else
+	flunk "stabilizer --omega 20 --mvm 5.698 --json - gives u/a 0.21074, b2/a2 0.36625, 4 roots" \
+		"exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "stabilizer --omega abc exits 2" "--omega" stabilizer --omega abc
+
+echo "# $((n - failed))/$n passed"
+[ "$failed" -eq 0 ]
