@@ -28,8 +28,9 @@ typedef struct {
 	double zeta;     /* damper: damping ratio of M_s (1 in Kroeger)        */
 	double mvm;      /* damper: M_vm for the design; 0 = vehicle + motor   */
 	double sc;       /* simple: damping stability coefficient S_c          */
-	double k_ref;    /* simple: K of eq. 6.12; 0 = links touching attach   */
-	double c_ref;    /* simple: C of eq. 6.12; 0 = links touching attach   */
+	double k_ref;    /* simple: K of eq. 6.12; 0 = the links touching the
+			    mass, the motor's flight link included            */
+	double c_ref;    /* simple: C of eq. 6.12; 0 = as k_ref               */
 } fs_stab_spec;
 
 /* The dimensionless design (units of a = sqrt(K/M_s)). */

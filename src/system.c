@@ -104,13 +104,16 @@ static fs_status stabilizer_rows(fs_system *s, const fs_config *c, fs_error *err
 	if (st->kind == FS_STAB_SIMPLE) {
 		/* eq. 6.12: (S_k − 1) K x_1 + (S_c − 1) C x_1' to the reference */
 		double kr = st->k_ref, cr = st->c_ref;
+		double ks = 0, cs = 0; /* links touching x_in, the motor's too */
 		for (int i = 0; i < c->model.n_links; i++) {
 			const fs_link *l = &c->model.links[i];
-			if (l->a == in || l->b == in) {
-				if (st->k_ref == 0) kr += l->k;
-				if (st->c_ref == 0) cr += l->c;
-			}
+			if (l->a == in || l->b == in)
+				ks += l->k, cs += l->c;
 		}
+		if (in == c->model.attach)
+			ks += c->model.kam, cs += c->model.cam;
+		if (kr == 0) kr = ks;
+		if (cr == 0) cr = cs;
 		*mat(s, s->A0, rq, s->iq + in) -= (st->sk - 1) * kr / mi;
 		*mat(s, s->A0, rq, s->ip + in) -= (st->sc - 1) * cr / mi;
 		return FS_OK;

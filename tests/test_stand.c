@@ -3,6 +3,9 @@
  * figures of Chapter VII and against closed forms.
  */
 #include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -237,6 +240,48 @@ static void modes_agree_on_steady_strut_force(void **state)
 	}
 }
 
+/* Appendix B (after Table B-1): with the simple stabilizer of eq. 6.12 the
+ * unbalanced reference (e != 1) starts the low-frequency stabilizer mode,
+ * omega_n = sqrt(K (S_k - 1) / (M1 + M2)), about the static offset the
+ * stabilizer spring needs, (e - 1) P / ((S_k - 1) K) behind the reference. */
+static void analog_simple_stabilizer_mode_matches_appendix_b(void **state)
+{
+	(void)state;
+	fs_config c;
+	load(FS_PRESETS_DIR "/kroeger-appb-analog.yaml", &c);
+	set(&c, "thrust.shape=step");
+	set(&c, "run.duration=2.0");
+	fs_run *r;
+	fs_summary s;
+	simulate(&c, &s, &r);
+	const double K = 5e5, sk = 1.012, e = 1.0026, P = 2800;
+	const double M = 2000 / 386.0, wn = sqrt(K * (sk - 1) / M);
+	double mean = 0;
+	size_t i0 = s.samples / 4, n = s.samples - i0;
+	for (size_t i = i0; i < s.samples; i++)
+		mean += chan(r, i, "x_M1") / (double)n;
+	double first = -1, last = -1;
+	int crossings = 0;
+	for (size_t i = i0 + 1; i < s.samples; i++) {
+		double a = chan(r, i - 1, "x_M1") - mean, b = chan(r, i, "x_M1") - mean;
+		if (a < 0 && b >= 0) {
+			double t = chan(r, i - 1, "t") + (chan(r, i, "t") - chan(r, i - 1, "t")) * (-a) / (b - a);
+			if (first < 0)
+				first = t;
+			last = t;
+			crossings++;
+		}
+	}
+	fs_run_free(&r);
+	assert_true(crossings >= 5);
+	double period = (last - first) / (crossings - 1);
+	if (!(fabs(period - 2 * M_PI / wn) < 0.02 * 2 * M_PI / wn))
+		fail_msg("period %g s, Appendix B gives %g s", period, 2 * M_PI / wn);
+	double offset = -(e - 1) * P / ((sk - 1) * K);
+	if (!(fabs(mean - offset) < 0.1 * fabs(offset)))
+		fail_msg("mean x_M1 %g in, stabilizer bias %g in", mean, offset);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -247,6 +292,7 @@ int main(void)
 		cmocka_unit_test(drift_unbounded_without_stabilizer_bounded_with_fig_7_14),
 		cmocka_unit_test(two_mass_undamped_matches_closed_form),
 		cmocka_unit_test(modes_agree_on_steady_strut_force),
+		cmocka_unit_test(analog_simple_stabilizer_mode_matches_appendix_b),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
