@@ -53,8 +53,8 @@ int main(int argc, char **argv)
 	qsort(ms, (size_t)reps, sizeof *ms, cmp);
 	struct rusage ru;
 	getrusage(RUSAGE_SELF, &ru);
-	printf("%s: %zu samples, %ld steps, %ld rhs evals, x0_pp %.5f\n", path,
-	       s.samples, s.stats.steps, s.stats.rhs_evals, s.x0_pp);
+	printf("%s: %zu samples, %ld steps, %ld rhs evals, %ld error-test failures, %ld LU setups, x0_pp %.5f\n", path,
+	       s.samples, s.stats.steps, s.stats.rhs_evals, s.stats.err_test_fails, s.stats.lin_setups, s.x0_pp);
 	printf("wall per run (create + integrate + summary), %d runs: min %.2f ms, "
 	       "median %.2f ms, max %.2f ms\n", reps, ms[0], ms[reps / 2], ms[reps - 1]);
 	printf("peak resident memory: %.1f MiB\n", ru.ru_maxrss / 1024.0);

@@ -10,15 +10,12 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "test-util.h"
+
 #include "model.h"
 #include "preset.h"
 #include "test-config.h"
 
-static void assert_rel(double got, double want, double rel)
-{
-	if (!(fabs(got - want) <= rel * fabs(want)))
-		fail_msg("got %.8g, want %.8g (rel %.1e)", got, want, rel);
-}
 
 /* Table 7-1 prints four to five digits. */
 #define TABLE_7_1 5e-4

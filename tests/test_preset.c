@@ -20,6 +20,7 @@
 
 #include "test-config.h"
 #include "preset.h"
+#include "test-util.h"
 
 #define FS_PRESET_TEST_DIR FS_SOURCE_ROOT "/tests/preset"
 
@@ -27,38 +28,14 @@
 
 static const char *fixture(const char *name)
 {
-	static char buf[4][FS_PATH_MAX];
-	static int k;
-	k = (k + 1) % 4;
-	snprintf(buf[k], sizeof buf[k], "%s/%s", FS_PRESET_TEST_DIR, name);
-	return buf[k];
+	return fs_test_path(FS_PRESET_TEST_DIR, name);
 }
 
 static const char *preset(const char *name)
 {
-	static char buf[4][FS_PATH_MAX];
-	static int k;
-	k = (k + 1) % 4;
-	snprintf(buf[k], sizeof buf[k], "%s/%s", FS_PRESETS_DIR, name);
-	return buf[k];
+	return fs_test_path(FS_PRESETS_DIR, name);
 }
 
-static int rel_close(double a, double b, double tol)
-{
-	if (a == b)
-		return 1;
-	return fabs(a - b) <= tol * fmax(fabs(a), fabs(b));
-}
-
-#define assert_rel(a, b, tol)                                                 \
-	do {                                                                  \
-		double a_ = (a), b_ = (b);                                    \
-		if (!rel_close(a_, b_, (tol))) {                              \
-			print_error("%s = %.17g, expected %.17g (rel tol %g)\n", \
-				    #a, a_, b_, (double)(tol));               \
-			fail();                                               \
-		}                                                             \
-	} while (0)
 
 #define assert_contains(haystack, needle)                                     \
 	do {                                                                  \

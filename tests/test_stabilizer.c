@@ -10,14 +10,10 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "test-util.h"
+
 #include "stabilizer.h"
 
-/* |got - want| <= rel |want| */
-static void assert_rel(double got, double want, double rel)
-{
-	if (!(fabs(got - want) <= rel * fabs(want)))
-		fail_msg("got %.8g, want %.8g (rel %.1e)", got, want, rel);
-}
 
 /* The seed prints five significant digits; its K and M_s follow from the
  * rounded b^2 = 0.36625 (0.73250 / 3 = 0.244167 where the quintic gives

@@ -17,35 +17,15 @@
 
 #include "test-config.h"
 #include "thrust.h"
+#include "test-util.h"
 
 /* ---- helpers ------------------------------------------------------------ */
 
 static const char *data_path(const char *name)
 {
-	static char buf[4][FS_PATH_MAX];
-	static int k;
-	k = (k + 1) % 4;
-	snprintf(buf[k], sizeof buf[k], "%s/thrust/%s", FS_TESTDATA_DIR, name);
-	return buf[k];
+	return fs_test_path(FS_TESTDATA_DIR "/thrust", name);
 }
 
-static int rel_close(double a, double b, double tol)
-{
-	if (a == b)
-		return 1;
-	double scale = fmax(fabs(a), fabs(b));
-	return fabs(a - b) <= tol * scale;
-}
-
-#define assert_rel(a, b, tol)                                                 \
-	do {                                                                  \
-		double a_ = (a), b_ = (b);                                    \
-		if (!rel_close(a_, b_, (tol))) {                              \
-			print_error("%s = %.17g, expected %.17g (rel tol %g)\n", \
-				    #a, a_, b_, (double)(tol));               \
-			fail();                                               \
-		}                                                             \
-	} while (0)
 
 #define assert_contains(haystack, needle)                                     \
 	do {                                                                  \

@@ -1,0 +1,42 @@
+/*
+ * test-util.h - helpers shared by the unit tests: relative comparison in the
+ * manner of GSL's gsl_test_rel, and paths into the source tree.
+ * Include after <cmocka.h>.
+ */
+#ifndef FS_TEST_UTIL_H
+#define FS_TEST_UTIL_H
+
+#include <math.h>
+#include <stdio.h>
+
+#include "thrust.h" /* FS_PATH_MAX */
+
+/* True when a and b agree to tol relative to the larger of the two. */
+static inline int fs_test_rel_close(double a, double b, double tol)
+{
+	if (a == b)
+		return 1;
+	return fabs(a - b) <= tol * fmax(fabs(a), fabs(b));
+}
+
+/* Fails the test unless got agrees with want to rel of |want|. */
+#define assert_rel(got, want, rel)                                            \
+	do {                                                                  \
+		double g_ = (got), w_ = (want);                               \
+		if (!(fabs(g_ - w_) <= (rel) * fabs(w_)))                     \
+			fail_msg("%s = %.8g, want %.8g (rel %.1e)", #got, g_, \
+				 w_, (double)(rel));                          \
+	} while (0)
+
+/* dir/name in one of four rotating static buffers, so that a call can take
+ * a few of them at once. */
+static inline const char *fs_test_path(const char *dir, const char *name)
+{
+	static char buf[4][FS_PATH_MAX];
+	static int k;
+	k = (k + 1) % 4;
+	snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
+	return buf[k];
+}
+
+#endif
