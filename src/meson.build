@@ -1,5 +1,6 @@
 # libflightstand: the shared core.  Never prints, never includes curses.
 fs_sources = files(
+  'analysis/modes.c',
   'config.c',
   'integrate.c',
   'model.c',
@@ -11,7 +12,8 @@ fs_sources = files(
   'thrust.c',
 )
 libflightstand = static_library('flightstand', fs_sources,
+  include_directories : include_directories('.', 'analysis'),
   dependencies : [gsl_dep, fyaml_dep, cvode_dep, m_dep])
 flightstand_dep = declare_dependency(link_with : libflightstand,
-  include_directories : include_directories('.'),
+  include_directories : include_directories('.', 'analysis'),
   dependencies : [gsl_dep, fyaml_dep, cvode_dep, m_dep])

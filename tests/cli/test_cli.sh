@@ -201,5 +201,27 @@ else
 fi
 expect_exit2 "stabilizer --omega abc exits 2" "--omega" stabilizer --omega abc
 
+# --- modes ---------------------------------------------------------------------
+run_fs modes "$ROOT/presets/kroeger-ch7.yaml" --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+m = d["modes"]
+for x in m:
+    if not {"freq_hz", "zeta", "re", "im", "kind"} <= set(x): sys.exit("mode %r lacks a key" % x)
+kinds = [x["kind"] for x in d["stand_no_stabilizer"]]
+if kinds.count("rigid") != 2: sys.exit("stand without stabilizer: %r, want 2 rigid" % kinds)
+osc = [x for x in m if "stabilizer_shift_hz" in x]
+if len(osc) != 5: sys.exit("%d vehicle modes with a shift, want 5" % len(osc))
+worst = max(abs(x["stabilizer_shift_hz"]) / x["freq_hz"] for x in osc)
+if worst > 0.005: sys.exit("stabilizer shifts a vehicle mode by %.3g of its frequency" % worst)
+' "$TMP/out" 2>&1); then
+	pass "modes --json - lists modes, 2 rigid without stabilizer, vehicle modes shift < 0.5 %"
+else
+	flunk "modes --json - lists modes, 2 rigid without stabilizer, vehicle modes shift < 0.5 %" \
+		"exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "modes without a preset exits 2" "PRESET" modes
+
 echo "# $((n - failed))/$n passed"
 [ "$failed" -eq 0 ]

@@ -7,6 +7,7 @@
 
 #include <stdio.h>
 
+#include "config.h"
 #include "status.h"
 
 enum {
@@ -23,7 +24,13 @@ int cli_fail(fs_status s, const char *msg);
 FILE *cli_open_out(const char *path);
 void cli_close_out(FILE *fp);
 
+/* Loads a preset, applies n_sets "PATH=VALUE" overrides and an optional
+ * --mode (NULL = the preset's), then finishes it (preset.h). */
+fs_status cli_load_preset(const char *path, const char *const *sets, int n_sets,
+			  const char *mode, fs_config *cfg, fs_error *err);
+
 int cmd_run(int argc, char **argv);        /* run and check */
+int cmd_modes(int argc, char **argv);
 int cmd_stabilizer(int argc, char **argv);
 
 #endif

@@ -54,17 +54,6 @@ static int parse(int argc, char **argv, run_args *a)
 	return CLI_OK;
 }
 
-static fs_status load(const run_args *a, fs_config *cfg, fs_error *err)
-{
-	fs_status s = fs_preset_parse(a->preset, cfg, err);
-	for (int i = 0; !s && i < a->n_sets; i++)
-		s = fs_preset_set(cfg, a->sets[i], err);
-	if (!s && a->mode && !fs_mode_parse(a->mode, &cfg->run.mode))
-		s = fs_error_set(err, FS_ERR_INPUT, "--mode %s: expected stand, "
-				 "flight or analog", a->mode);
-	return s ? s : fs_preset_finish(cfg, err);
-}
-
 static void write_csv(FILE *fp, const fs_run *run)
 {
 	const fs_system *sys = fs_run_system(run);
@@ -198,7 +187,8 @@ int cmd_run(int argc, char **argv)
 	fs_error err;
 	fs_error_clear(&err);
 	fs_run *run = NULL;
-	fs_status s = cfg ? load(&a, cfg, &err) : FS_ERR_NOMEM;
+	fs_status s = cfg ? cli_load_preset(a.preset, a.sets, a.n_sets, a.mode, cfg, &err)
+			 : FS_ERR_NOMEM;
 	if (!s)
 		s = fs_run_create(cfg, cfg->run.mode, &run, &err);
 	if (!s)

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "preset.h"
 
 static const char usage[] =
 	"usage: flightstand COMMAND [ARGS]\n"
@@ -18,6 +19,9 @@ static const char usage[] =
 	"             [--csv FILE] [--json FILE]   simulate a firing\n"
 	"  check PRESET [--set PATH=VALUE]... [--mode M] [--json FILE]\n"
 	"             run and evaluate the preset's checks (exit 1 on failure)\n"
+	"  modes PRESET [--set PATH=VALUE]... [--at T] [--json FILE]\n"
+	"             eigenvalues of the stand (with and without stabilizer)\n"
+	"             and of the free-free vehicle in flight\n"
 	"  stabilizer [--omega W] [--mvm M] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73)\n"
 	"\n"
@@ -51,6 +55,18 @@ void cli_close_out(FILE *fp)
 		fflush(fp);
 }
 
+fs_status cli_load_preset(const char *path, const char *const *sets, int n_sets,
+			  const char *mode, fs_config *cfg, fs_error *err)
+{
+	fs_status s = fs_preset_parse(path, cfg, err);
+	for (int i = 0; !s && i < n_sets; i++)
+		s = fs_preset_set(cfg, sets[i], err);
+	if (!s && mode && !fs_mode_parse(mode, &cfg->run.mode))
+		s = fs_error_set(err, FS_ERR_INPUT, "--mode %s: expected stand, "
+				 "flight or analog", mode);
+	return s ? s : fs_preset_finish(cfg, err);
+}
+
 int main(int argc, char **argv)
 {
 	if (argc < 2) {
@@ -64,9 +80,11 @@ int main(int argc, char **argv)
 	}
 	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
 		return cmd_run(argc - 1, argv + 1);
+	if (!strcmp(cmd, "modes"))
+		return cmd_modes(argc - 1, argv + 1);
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"stabilizer; see flightstand --help)\n", cmd);
+		"modes, stabilizer; see flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }

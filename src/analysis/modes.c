@@ -1,0 +1,159 @@
+/*
+ * modes.c - eigen-analysis of the frozen system matrix (modes.h) with GSL's
+ * real nonsymmetric eigensolver.
+ */
+#include "modes.h"
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "system.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* A complex eigenvalue whose imaginary part is below this fraction of its
+ * magnitude is taken as real (the solver's rounding). */
+#define FS_MODES_REAL_TOL 1e-10
+
+const char *fs_mode_kind_name(fs_mode_kind k)
+{
+	static const char *const names[] = {"rigid", "real", "oscillatory"};
+	return (unsigned)k < 3 ? names[k] : "?";
+}
+
+static int by_freq(const void *pa, const void *pb)
+{
+	const fs_mode_info *a = pa, *b = pb;
+	if (a->freq_hz != b->freq_hz)
+		return a->freq_hz < b->freq_hz ? -1 : 1;
+	return (a->re > b->re) - (a->re < b->re);
+}
+
+static void classify(double re, double im, double rigid_tol, fs_mode_info *m)
+{
+	double mag = hypot(re, im);
+	m->re = re;
+	m->im = fabs(im);
+	m->freq_hz = mag / (2 * M_PI);
+	m->zeta = mag > 0 ? -re / mag : 0;
+	m->multiplicity = 1;
+	if (mag <= rigid_tol) {
+		m->kind = FS_MODE_KIND_RIGID;
+		if (fabs(im) > FS_MODES_REAL_TOL * mag)
+			m->multiplicity = 2; /* split into a tiny complex pair */
+	} else if (fabs(im) <= FS_MODES_REAL_TOL * mag) {
+		m->kind = FS_MODE_KIND_REAL;
+		m->im = 0;
+	} else {
+		m->kind = FS_MODE_KIND_OSCILLATORY;
+		m->multiplicity = 2;
+	}
+}
+
+/* Eigenvalues of the n x n row-major A into (re, im) pairs. */
+static fs_status eigenvalues(int n, double *A, double *re, double *im,
+			     fs_error *err)
+{
+	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	gsl_matrix_view m = gsl_matrix_view_array(A, (size_t)n, (size_t)n);
+	gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
+	gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)n);
+	int rc = ev && w ? gsl_eigen_nonsymm(&m.matrix, ev, w) : GSL_ENOMEM;
+	for (int i = 0; rc == GSL_SUCCESS && i < n; i++) {
+		gsl_complex z = gsl_vector_complex_get(ev, (size_t)i);
+		re[i] = GSL_REAL(z);
+		im[i] = GSL_IMAG(z);
+	}
+	gsl_eigen_nonsymm_free(w);
+	gsl_vector_complex_free(ev);
+	gsl_set_error_handler(old);
+	if (rc != GSL_SUCCESS)
+		return fs_error_set(err, FS_ERR_SOLVER, "modes: eigenvalues failed (%s)",
+				    gsl_strerror(rc));
+	return FS_OK;
+}
+
+fs_status fs_modes_compute(const fs_config *cfg, fs_mode mode, double t_s,
+			   double rigid_rel, fs_mode_list *out, fs_error *err)
+{
+	memset(out, 0, sizeof *out);
+	fs_system *sys;
+	fs_status st = fs_system_create(cfg, mode, &sys, err);
+	if (st)
+		return st;
+	int n = fs_system_dim(sys);
+	double *A = malloc(sizeof(double) * (size_t)(n * n + 2 * n));
+	out->mode = malloc(sizeof(fs_mode_info) * (size_t)n);
+	if (!A || !out->mode) {
+		st = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+		goto done;
+	}
+	double *re = A + n * n, *im = re + n;
+	fs_system_jacobian(t_s, A, sys);
+	if ((st = eigenvalues(n, A, re, im, err)))
+		goto done;
+	double biggest = 0;
+	for (int i = 0; i < n; i++)
+		biggest = fmax(biggest, hypot(re[i], im[i]));
+	/* a defective double root at zero splits by ~sqrt(eps) |A| in the
+	   solver, so "zero" is relative to the largest eigenvalue */
+	double tol = rigid_rel * biggest;
+	for (int i = 0; i < n; i++) {
+		if (im[i] < 0 && fabs(im[i]) > FS_MODES_REAL_TOL * hypot(re[i], im[i]))
+			continue; /* the conjugate of a listed pair */
+		classify(re[i], im[i], tol, &out->mode[out->n++]);
+	}
+	qsort(out->mode, out->n, sizeof *out->mode, by_freq);
+done:
+	free(A);
+	fs_system_free(&sys);
+	if (st)
+		fs_modes_free(out);
+	return st;
+}
+
+void fs_modes_free(fs_mode_list *list)
+{
+	free(list->mode);
+	list->mode = NULL;
+	list->n = 0;
+}
+
+/* Index of the oscillatory mode of l nearest to m, or -1. */
+static long nearest(const fs_mode_list *l, const fs_mode_info *m)
+{
+	long best = -1;
+	double bd = INFINITY;
+	for (size_t j = 0; j < l->n; j++) {
+		const fs_mode_info *o = &l->mode[j];
+		double d = hypot(o->re - m->re, o->im - m->im);
+		if (o->kind == FS_MODE_KIND_OSCILLATORY && d < bd) {
+			bd = d;
+			best = (long)j;
+		}
+	}
+	return best;
+}
+
+void fs_modes_shift(const fs_mode_list *ref, const fs_mode_list *other,
+		    double *shift_hz, double *shift_zeta)
+{
+	for (size_t i = 0; i < ref->n; i++) {
+		const fs_mode_info *r = &ref->mode[i];
+		shift_hz[i] = shift_zeta[i] = NAN;
+		if (r->kind != FS_MODE_KIND_OSCILLATORY)
+			continue;
+		/* only mutual nearest neighbours are the same mode; a mode
+		   that one system has and the other lacks stays unmatched */
+		long j = nearest(other, r);
+		if (j < 0 || nearest(ref, &other->mode[j]) != (long)i)
+			continue;
+		shift_hz[i] = other->mode[j].freq_hz - r->freq_hz;
+		shift_zeta[i] = other->mode[j].zeta - r->zeta;
+	}
+}

@@ -1,0 +1,59 @@
+/*
+ * modes.h - eigenvalues of a mode's system (stand, flight, analog) frozen at
+ * a time t: natural frequency, damping ratio and kind of every mode.  The
+ * matrix is the exact Jacobian of system.h, so the modes are those of the
+ * equations the simulation integrates.
+ *
+ * Kroeger's claim (Chapter VI, eqs. 6.50-6.66) is that a well-designed
+ * stabilizer adds its own roots (-0.24177 a, -1.33675 a, -u ± i a/sqrt 3)
+ * and leaves the vehicle's modes where they were: fs_modes_shift matches
+ * the modes of two systems and reports the shift of each.
+ */
+#ifndef FS_MODES_H
+#define FS_MODES_H
+
+#include <stddef.h>
+
+#include "config.h"
+#include "status.h"
+
+typedef enum {
+	FS_MODE_KIND_RIGID,       /* |lambda| ~ 0: neutral (drift) mode       */
+	FS_MODE_KIND_REAL,        /* real, decaying or growing                */
+	FS_MODE_KIND_OSCILLATORY  /* complex pair; listed once, im > 0        */
+} fs_mode_kind;
+
+typedef struct {
+	double re, im;      /* eigenvalue, 1/s (im >= 0)                      */
+	double freq_hz;     /* natural frequency |lambda| / 2 pi              */
+	double zeta;        /* damping ratio -re / |lambda| (1 for real < 0)  */
+	fs_mode_kind kind;
+	int multiplicity;   /* 2 for a listed complex pair                    */
+} fs_mode_info;
+
+typedef struct {
+	size_t n;           /* modes listed                                   */
+	fs_mode_info *mode; /* ascending natural frequency                    */
+} fs_mode_list;
+
+/* Modes of cfg's system in `mode` at time t_s (the motor mass of then).
+ * Eigenvalues with |lambda| below rigid_rel times the largest |lambda| are
+ * rigid (1e-6 suits double precision).  The list is
+ * allocated; release it with fs_modes_free. */
+fs_status fs_modes_compute(const fs_config *cfg, fs_mode mode, double t_s,
+			   double rigid_rel, fs_mode_list *out /* OUT */,
+			   fs_error *err);
+
+void fs_modes_free(fs_mode_list *list);
+
+const char *fs_mode_kind_name(fs_mode_kind k);
+
+/* For each oscillatory mode of `ref` that has a counterpart in `other` (the
+ * two are each other's nearest oscillatory mode in the complex plane):
+ * shift_hz[i] = f_other − f_ref and shift_zeta[i] = zeta_other − zeta_ref;
+ * NAN for a mode without counterpart (a stabilizer's own mode, say).
+ * Arrays have ref->n entries. */
+void fs_modes_shift(const fs_mode_list *ref, const fs_mode_list *other,
+		    double *shift_hz /* OUT */, double *shift_zeta /* OUT */);
+
+#endif

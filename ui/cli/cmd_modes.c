@@ -1,0 +1,163 @@
+/*
+ * cmd_modes.c - `flightstand modes`: the modes of the linearised stand with
+ * its stabilizer, without it, and of the free-free vehicle in flight, with
+ * the shift of each stand mode caused by the stabilizer and its distance
+ * from the flight mode it simulates (Kroeger: a good stabilizer leaves the
+ * free-free modes undistorted).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "json.h"
+#include "modes.h"
+
+#define MAX_SETS 64
+/* |lambda| below this fraction of the largest is a rigid (neutral) mode */
+#define RIGID_REL 1e-6
+
+typedef struct {
+	fs_mode_list stand, bare, flight;
+	double *stab_hz, *stab_zeta, *flight_hz, *flight_zeta;
+} modes_result;
+
+static void print_list(const char *title, const fs_mode_list *l,
+		       const double *d1, const double *d2)
+{
+	printf("%s\n", title);
+	printf("  %10s %9s %12s %12s  %-11s%s\n", "f (Hz)", "zeta", "re (1/s)",
+	       "im (rad/s)", "kind", d1 ? "  stab. shift  vs flight" : "");
+	for (size_t i = 0; i < l->n; i++) {
+		const fs_mode_info *m = &l->mode[i];
+		printf("  %10.4f %9.5f %12.4f %12.4f  %-11s", m->freq_hz, m->zeta,
+		       m->re, m->im, fs_mode_kind_name(m->kind));
+		if (d1 && isfinite(d1[i]))
+			printf("  %+9.4f Hz  %+8.4f Hz", d1[i], d2[i]);
+		printf("\n");
+	}
+}
+
+static void json_list(json_writer *w, const char *key, const fs_mode_list *l,
+		      const double *sh, const double *sz, const double *fh)
+{
+	json_arr_open(w, key);
+	for (size_t i = 0; i < l->n; i++) {
+		const fs_mode_info *m = &l->mode[i];
+		json_obj_open(w, NULL);
+		json_num(w, "freq_hz", m->freq_hz);
+		json_num(w, "zeta", m->zeta);
+		json_num(w, "re", m->re);
+		json_num(w, "im", m->im);
+		json_str(w, "kind", fs_mode_kind_name(m->kind));
+		if (sh && isfinite(sh[i])) {
+			json_num(w, "stabilizer_shift_hz", sh[i]);
+			json_num(w, "stabilizer_shift_zeta", sz[i]);
+			json_num(w, "flight_shift_hz", fh[i]);
+		}
+		json_obj_close(w);
+	}
+	json_arr_close(w);
+}
+
+static fs_status compute(fs_config *cfg, double t, modes_result *r, fs_error *err)
+{
+	fs_status s = fs_modes_compute(cfg, FS_MODE_STAND, t, RIGID_REL, &r->stand, err);
+	bool had = cfg->stabilizer.enabled;
+	cfg->stabilizer.enabled = false;
+	if (!s)
+		s = fs_modes_compute(cfg, FS_MODE_STAND, t, RIGID_REL, &r->bare, err);
+	cfg->stabilizer.enabled = had;
+	if (!s)
+		s = fs_modes_compute(cfg, FS_MODE_FLIGHT, t, RIGID_REL, &r->flight, err);
+	if (s)
+		return s;
+	size_t n = r->stand.n;
+	r->stab_hz = malloc(4 * n * sizeof(double));
+	if (!r->stab_hz)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	r->stab_zeta = r->stab_hz + n;
+	r->flight_hz = r->stab_zeta + n;
+	r->flight_zeta = r->flight_hz + n;
+	/* shifts are "stand with stabilizer" minus the other system */
+	fs_modes_shift(&r->stand, &r->bare, r->stab_hz, r->stab_zeta);
+	fs_modes_shift(&r->stand, &r->flight, r->flight_hz, r->flight_zeta);
+	for (size_t i = 0; i < 4 * n; i++)
+		r->stab_hz[i] = -r->stab_hz[i];
+	return FS_OK;
+}
+
+static int report(const char *json, const fs_config *cfg, double t,
+		  const modes_result *r)
+{
+	if (!json || strcmp(json, "-")) {
+		printf("%s: modes at t = %g s (motor mass as then)\n",
+		       cfg->name[0] ? cfg->name : cfg->path, t);
+		print_list("stand, with stabilizer", &r->stand, r->stab_hz, r->flight_hz);
+		print_list("stand, stabilizer off", &r->bare, NULL, NULL);
+		print_list("flight, free-free", &r->flight, NULL, NULL);
+	}
+	if (!json)
+		return CLI_OK;
+	FILE *fp = cli_open_out(json);
+	if (!fp)
+		return CLI_FAILURE;
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "preset", cfg->path);
+	json_num(&w, "t", t);
+	json_list(&w, "modes", &r->stand, r->stab_hz, r->stab_zeta, r->flight_hz);
+	json_list(&w, "stand_no_stabilizer", &r->bare, NULL, NULL, NULL);
+	json_list(&w, "flight", &r->flight, NULL, NULL, NULL);
+	json_obj_close(&w);
+	json_end(&w);
+	cli_close_out(fp);
+	return CLI_OK;
+}
+
+int cmd_modes(int argc, char **argv)
+{
+	const char *preset = NULL, *json = NULL, *sets[MAX_SETS];
+	int n_sets = 0;
+	double t = 0;
+	for (int i = 1; i < argc; i++) {
+		const char *o = argv[i];
+		bool val = i + 1 < argc;
+		char *end = NULL;
+		if (!strcmp(o, "--set") && val && n_sets < MAX_SETS)
+			sets[n_sets++] = argv[++i];
+		else if (!strcmp(o, "--json") && val)
+			json = argv[++i];
+		else if (!strcmp(o, "--at") && val && (t = strtod(argv[++i], &end), *end == 0) &&
+			 t >= 0)
+			;
+		else if (o[0] != '-' && !preset)
+			preset = o;
+		else {
+			fprintf(stderr, "flightstand modes: unexpected argument '%s' "
+				"(usage: flightstand modes PRESET [--set PATH=VALUE]... "
+				"[--at T] [--json FILE])\n", o);
+			return CLI_BAD_INPUT;
+		}
+	}
+	if (!preset) {
+		fprintf(stderr, "flightstand modes: missing PRESET file\n");
+		return CLI_BAD_INPUT;
+	}
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	modes_result r = {0};
+	fs_status s = cfg ? cli_load_preset(preset, sets, n_sets, NULL, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		s = compute(cfg, t, &r, &err);
+	int rc = s ? cli_fail(s, err.msg) : report(json, cfg, t, &r);
+	fs_modes_free(&r.stand);
+	fs_modes_free(&r.bare);
+	fs_modes_free(&r.flight);
+	free(r.stab_hz);
+	free(cfg);
+	return rc;
+}
