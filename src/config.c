@@ -15,7 +15,7 @@ void fs_config_init(fs_config *c)
 	c->run.mode = FS_MODE_STAND;
 	c->run.duration_s = 1.0;
 	c->run.output_rate_hz = 1000.0;
-	c->run.rtol = 1e-6;
+	c->run.rtol = 1e-5;
 	c->run.atol = 1e-9;
 	c->run.max_step_s = 0.0;
 	c->run.max_steps = 100000;

@@ -56,8 +56,8 @@ typedef struct {
 } fs_config;
 
 /* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no
- * mass (must be set), e = f = 1, stand mode, 1 s at 1 kHz, rtol 1e-6,
- * atol 1e-9 (length units). */
+ * mass (must be set), e = f = 1, stand mode, 1 s at 1 kHz, rtol 1e-5,
+ * atol 1e-9 (length units): x0 to about 1e-5 of its excursion. */
 void fs_config_init(fs_config *c);
 
 /* Validates the parts the model does not cover (run, reference,

@@ -2,6 +2,7 @@
  * integrate.c - the CVODE wrapper of integrate.h (SUNDIALS 6.4 API).
  */
 #include "integrate.h"
+#include "fastops.h"
 
 #include <cvode/cvode.h>
 #include <math.h>
@@ -22,6 +23,7 @@ struct fs_integ {
 	SUNContext ctx;
 	void *cv;
 	N_Vector y;
+	N_Vector out;      /* wraps the caller's array for CVodeGetDky      */
 	SUNMatrix A;
 	SUNLinearSolver LS;
 	double *jbuf;      /* row-major Jacobian from the user            */
@@ -65,15 +67,19 @@ static fs_status setup(fs_integ *in, fs_error *err)
 		return fs_error_set(err, FS_ERR_SOLVER, "CVODE: no SUNContext");
 	in->y = N_VNew_Serial(n, in->ctx);
 	in->A = SUNDenseMatrix(n, n, in->ctx);
-	in->LS = in->A ? SUNLinSol_Dense(in->y, in->A, in->ctx) : NULL;
+	in->LS = fs_fastops_dense_solver(n, in->ctx);
 	in->cv = CVodeCreate(CV_BDF, in->ctx);
 	in->jbuf = malloc(sizeof(double) * (size_t)n * (size_t)n);
-	if (!in->y || !in->A || !in->LS || !in->cv || !in->jbuf)
+	in->out = in->jbuf ? N_VMake_Serial(n, in->jbuf, in->ctx) : NULL;
+	if (!in->y || !in->A || !in->LS || !in->cv || !in->jbuf || !in->out)
 		return fs_error_set(err, FS_ERR_NOMEM, "CVODE: out of memory");
 	N_VConst(0.0, in->y);
-	/* fused vector kernels: one loop per combination instead of a chain
-	   of N_VLinearSum calls, which dominate the cost at small n */
+	/* fused combinations, then plain loops for them and the other hot
+	   kernels; CVODE's vectors are cloned from this one (fastops.h) */
 	N_VEnableFusedOps_Serial(in->y, SUNTRUE);
+	fs_fastops_vector(in->y);
+	N_VEnableFusedOps_Serial(in->out, SUNTRUE);
+	fs_fastops_vector(in->out);
 	int rc = CVodeInit(in->cv, cv_rhs, 0.0, in->y);
 	rc = rc ? rc : CVodeSetUserData(in->cv, in);
 	rc = rc ? rc : CVodeSStolerances(in->cv, in->opts.rtol, in->opts.atol);
@@ -235,10 +241,8 @@ fs_status fs_integ_advance(fs_integ *in, double tout, double *y, fs_error *err)
 		memcpy(y, N_VGetArrayPointer(in->y), sizeof(double) * (size_t)in->n);
 		return FS_OK;
 	}
-	N_Vector v = N_VMake_Serial(in->n, y, in->ctx);
-	int rc = v ? CVodeGetDky(in->cv, tout, 0, v) : CV_MEM_FAIL;
-	if (v)
-		N_VDestroy(v);
+	N_VSetArrayPointer(y, in->out);
+	int rc = CVodeGetDky(in->cv, tout, 0, in->out);
 	if (rc)
 		return fs_error_set(err, FS_ERR_SOLVER,
 			"CVODE interpolation at t = %.6g s failed (flag %d)", tout, rc);
@@ -270,6 +274,8 @@ void fs_integ_free(fs_integ **pin)
 		SUNMatDestroy(in->A);
 	if (in->y)
 		N_VDestroy(in->y);
+	if (in->out)
+		N_VDestroy(in->out);
 	if (in->ctx)
 		SUNContext_Free(&in->ctx);
 	free(in->jbuf);

@@ -2,6 +2,7 @@
 fs_sources = files(
   'analysis/modes.c',
   'config.c',
+  'fastops.c',
   'integrate.c',
   'model.c',
   'preset.c',

@@ -36,6 +36,7 @@ struct fs_system {
 	double seg_hi, thrust_left_hi;
 	/* state layout (-1 where absent) */
 	int ixm, ivm, iq, ip, ix0, ixs, ivs;
+	int ixg, ivg; /* flight: the rigid-body path x_g, x_g' = T/(M_v+M_m) */
 	int n_ch;
 	char ch_name[FS_MAX_CHANNELS][FS_CHAN_NAME_MAX];
 	char ch_unit[FS_MAX_CHANNELS][16];
@@ -62,6 +63,8 @@ static void layout(fs_system *s, const fs_config *c)
 	s->ix0 = s->mode == FS_MODE_STAND ? k++ : -1;
 	s->ixs = stab ? k++ : -1;
 	s->ivs = stab ? k++ : -1;
+	s->ixg = s->mode == FS_MODE_FLIGHT ? k++ : -1;
+	s->ivg = s->mode == FS_MODE_FLIGHT ? k++ : -1;
 	s->n = k;
 }
 
@@ -283,7 +286,16 @@ static fs_status assemble(fs_system *s, const fs_config *c, fs_error *err)
 	if (s->mode == FS_MODE_STAND)
 		stand_rows(s, m);
 	else
-		free_rows(s, m, s->mode == FS_MODE_ANALOG ? s->e : 0.0);
+		free_rows(s, m, s->mode == FS_MODE_ANALOG ? s->e : 1.0);
+	if (s->mode == FS_MODE_FLIGHT) {
+		/* Flight is integrated relative to the rigid-body path x_g of the
+		   centre of mass (x_g'' = T / (M_v + M_m)), which is carried as
+		   two decoupled states: in absolute coordinates the vibratory part
+		   (1e-2 in) would be the difference of positions of 1e2 in and
+		   lost to the relative tolerance. */
+		*mat(s, s->A0, s->ixg, s->ivg) = 1.0;
+		s->b2[s->ivg] = 1.0;
+	}
 	fs_status rc = stabilizer_rows(s, c, err);
 	flags(s);
 	if (!rc && compress_all(s))
@@ -350,6 +362,11 @@ void fs_system_free(fs_system **sys)
 /* ------------------------------------------------------------ evaluate */
 
 int fs_system_dim(const fs_system *sys) { return sys->n; }
+
+int fs_system_modal_dim(const fs_system *sys)
+{
+	return sys->ixg >= 0 ? sys->ixg : sys->n;
+}
 fs_mode fs_system_mode(const fs_system *sys) { return sys->mode; }
 const fs_thrust *fs_system_thrust(const fs_system *sys) { return sys->thrust; }
 
@@ -500,7 +517,7 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 		out[k++] = (s->mode == FS_MODE_ANALOG ? s->e : 1.0) * T * g;
 	if (s->mode != FS_MODE_FLIGHT)
 		return;
-	out[k++] = y[s->ixm];
+	out[k++] = y[s->ixm] + y[s->ixg];
 	for (int i = 0; i < s->nv; i++)
-		out[k++] = y[s->iq + i];
+		out[k++] = y[s->iq + i] + y[s->ixg];
 }

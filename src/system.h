@@ -20,8 +20,10 @@
  *   x_r'' = e (F + f M_m x_m'') / M_v = e ((1 − f) F + f T) / M_v  (6.9, B.2)
  * Analog (eq. B.1), state [x_m, v_m, q, p, (x_s, v_s)]: motor in the analog
  * on its flight link, reference x_g'' = e T / (M_v + M_m).
- * Flight (§4.9), state [x_m, v_m, x, v]: absolute coordinates, no reference,
- * no stabilizer; vibratory channels are x − x_cm.
+ * Flight (§4.9), state [x_m, v_m, q, p, x_g, v_g]: free flight, no
+ * stabilizer, integrated relative to the rigid-body path x_g'' = T/(M_v+M_m)
+ * (x_g and v_g are the last two states, decoupled from the rest); the
+ * vibratory channels are q − q_cm and the _abs channels q + x_g.
  */
 #ifndef FS_SYSTEM_H
 #define FS_SYSTEM_H
@@ -42,6 +44,9 @@ fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
 void fs_system_free(fs_system **sys);
 
 int fs_system_dim(const fs_system *sys);
+/* The leading states that carry the dynamics (all but flight's x_g, v_g):
+ * the modes are the eigenvalues of that leading block of the Jacobian. */
+int fs_system_modal_dim(const fs_system *sys);
 fs_mode fs_system_mode(const fs_system *sys);
 const fs_thrust *fs_system_thrust(const fs_system *sys);
 

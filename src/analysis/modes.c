@@ -95,6 +95,10 @@ fs_status fs_modes_compute(const fs_config *cfg, fs_mode mode, double t_s,
 	}
 	double *re = A + n * n, *im = re + n;
 	fs_system_jacobian(t_s, A, sys);
+	int nd = fs_system_modal_dim(sys);
+	for (int i = 0; i < nd; i++) /* the leading nd x nd block, in place */
+		memmove(A + i * nd, A + i * n, sizeof(double) * (size_t)nd);
+	n = nd;
 	if ((st = eigenvalues(n, A, re, im, err)))
 		goto done;
 	double biggest = 0;
