@@ -12,6 +12,9 @@ void fs_config_init(fs_config *c)
 	fs_stab_spec_default(&c->stabilizer);
 	c->reference.e = 1.0;
 	c->reference.f = 1.0;
+	c->actuator.kind = FS_ACT_IDEAL;
+	c->actuator.bandwidth_hz = 200.0;
+	c->actuator.zeta = 0.7;
 	c->run.mode = FS_MODE_STAND;
 	c->run.duration_s = 1.0;
 	c->run.output_rate_hz = 1000.0;
@@ -91,6 +94,10 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err)
 	fs_status s;
 	if ((s = check_run(&c->run, err)) || (s = check_stab(c, err)))
 		return s;
+	if (c->actuator.kind == FS_ACT_SECOND_ORDER &&
+	    (!pos(c->actuator.bandwidth_hz) || !pos(c->actuator.zeta)))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"actuator: bandwidth (Hz) and zeta must be positive");
 	if (!isfinite(c->reference.e) || !isfinite(c->reference.f))
 		return fs_error_set(err, FS_ERR_INPUT,
 			"reference: e and f must be finite numbers");

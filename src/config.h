@@ -35,6 +35,18 @@ typedef struct {
 	long max_steps;     /* CVODE mxstep between outputs                     */
 } fs_run_spec;
 
+typedef enum {
+	FS_ACT_IDEAL,        /* x0 actual = x0 command                        */
+	FS_ACT_SECOND_ORDER  /* w^2 / (s^2 + 2 zeta w s + w^2) (Chapter VIII) */
+} fs_actuator_kind;
+
+/* The servo actuator G(s) of Figure 8-1 (x0 command -> x0 actual). */
+typedef struct {
+	fs_actuator_kind kind;
+	double bandwidth_hz; /* natural frequency of the second-order servo   */
+	double zeta;         /* its damping ratio                            */
+} fs_actuator_spec;
+
 typedef struct {
 	char metric[FS_NAME_MAX];
 	bool has_min, has_max;
@@ -50,6 +62,7 @@ typedef struct {
 	fs_thrust_spec thrust;
 	fs_stab_spec stabilizer;
 	fs_reference reference;
+	fs_actuator_spec actuator;
 	fs_run_spec run;
 	int n_checks;
 	fs_check checks[FS_MAX_CHECKS];

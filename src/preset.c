@@ -42,6 +42,7 @@ static const char *const interp_names[] = {"linear", "steffen", NULL};
 static const char *const stab_names[] = {"damper", "simple", NULL};
 static const char *const mode_names[] = {"stand", "flight", "analog", NULL};
 static const char *const units_names[] = {"lbf-in-s", "N-m-s", NULL};
+static const char *const actuator_names[] = {"ideal", "second_order", NULL};
 
 #define OFF(member) offsetof(fs_config, member)
 
@@ -83,6 +84,9 @@ static const field fields[] = {
 	{"stabilizer.sc", F_NUM, OFF(stabilizer.sc), NULL, ""},
 	{"stabilizer.k_ref", F_POS, OFF(stabilizer.k_ref), NULL, "force/length"},
 	{"stabilizer.c_ref", F_NONNEG, OFF(stabilizer.c_ref), NULL, "force*s/length"},
+	{"actuator.kind", F_ENUM, OFF(actuator.kind), actuator_names, ""},
+	{"actuator.bandwidth", F_POS, OFF(actuator.bandwidth_hz), NULL, "Hz"},
+	{"actuator.zeta", F_POS, OFF(actuator.zeta), NULL, ""},
 	{"reference.e", F_NUM, OFF(reference.e), NULL, ""},
 	{"reference.f", F_NUM, OFF(reference.f), NULL, ""},
 	{"run.mode", F_ENUM, OFF(run.mode), mode_names, ""},
@@ -829,17 +833,17 @@ static fs_status read_checks(const yctx *y, struct fy_node *root, fs_config *c)
 static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 {
 	static const char *const keys[] = {"name", "description", "model", "thrust",
-					   "stabilizer", "reference", "run",
-					   "checks", NULL};
+					   "stabilizer", "reference", "actuator",
+					   "run", "checks", NULL};
 	static const char *const sections[] = {"thrust", "stabilizer", "reference",
-					       "run"};
+					       "actuator", "run"};
 	fs_status st = need_map(y, root, root, "preset");
 	if (st || (st = check_keys(y, root, "", keys)) || (st = read_model(y, root, c)))
 		return st;
 	struct fy_node *nm = fy_node_mapping_lookup_by_string(root, "name", FY_NT);
 	if (nm && fy_node_get_type(nm) == FYNT_SCALAR)
 		snprintf(c->name, sizeof c->name, "%s", fy_node_get_scalar0(nm));
-	for (int i = 0; i < 4; i++) {
+	for (int i = 0; i < 5; i++) {
 		struct fy_node *s = fy_node_mapping_lookup_by_string(root, sections[i], FY_NT);
 		if (!s) {
 			if (i == 0)
@@ -929,7 +933,7 @@ static const char *section_paths(const char *path)
 	}
 	if (!buf[0])
 		snprintf(buf, sizeof buf, "sections: units vehicle motor strut thrust "
-			 "stabilizer reference run");
+			 "stabilizer reference actuator run");
 	return buf;
 }
 

@@ -9,6 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 #define FS_MAX_CHANNELS (8 + 2 * FS_MAX_MASSES + 4)
 #define FS_CHAN_NAME_MAX (FS_NAME_MAX + 8)
 
@@ -37,6 +41,8 @@ struct fs_system {
 	/* state layout (-1 where absent) */
 	int ixm, ivm, iq, ip, ix0, ixs, ivs;
 	int ixg, ivg; /* flight: the rigid-body path x_g, x_g' = T/(M_v+M_m) */
+	int ixa, iva; /* stand: second-order actuator position and velocity */
+	double act_w, act_zeta; /* its natural frequency (rad/s), damping */
 	int n_ch;
 	char ch_name[FS_MAX_CHANNELS][FS_CHAN_NAME_MAX];
 	char ch_unit[FS_MAX_CHANNELS][16];
@@ -61,6 +67,9 @@ static void layout(fs_system *s, const fs_config *c)
 	s->ip = 2 + s->nv;
 	int k = 2 + 2 * s->nv;
 	s->ix0 = s->mode == FS_MODE_STAND ? k++ : -1;
+	bool act = s->mode == FS_MODE_STAND && c->actuator.kind == FS_ACT_SECOND_ORDER;
+	s->ixa = act ? k++ : -1;
+	s->iva = act ? k++ : -1;
 	s->ixs = stab ? k++ : -1;
 	s->ivs = stab ? k++ : -1;
 	s->ixg = s->mode == FS_MODE_FLIGHT ? k++ : -1;
@@ -140,29 +149,45 @@ static fs_status stabilizer_rows(fs_system *s, const fs_config *c, fs_error *err
 	return FS_OK;
 }
 
+/* Column of the actuator's actual position: its own state, or x0 itself
+ * for an ideal actuator. */
+static int actual_col(const fs_system *s)
+{
+	return s->ixa >= 0 ? s->ixa : s->ix0;
+}
+
 static void stand_rows(fs_system *s, const fs_model *m)
 {
-	int a = m->attach;
+	int a = m->attach, xa = actual_col(s);
 	double kom = m->kom, kao = m->kao, cao = m->cao;
 	double ke = s->e * (1 - s->f) / s->mv; /* x_r'' per unit F */
-	/* motor: x_m'' = (T − K_om (x_m − x0)) / M_m */
+	/* motor: x_m'' = (T − K_om (x_m − x0')) / M_m */
 	*mat(s, s->A0, s->ixm, s->ivm) = 1.0;
 	*mat(s, s->A1, s->ivm, s->ixm) = -kom;
-	*mat(s, s->A1, s->ivm, s->ix0) = kom;
+	*mat(s, s->A1, s->ivm, xa) = kom;
 	s->b1[s->ivm] = 1.0;
 	for (int i = 0; i < s->nv; i++) {
 		int r = s->ip + i;
 		double fi = (i == a ? kom / m->masses[i].m : 0.0) - ke * kom;
 		*mat(s, s->A0, r, s->ixm) += fi;  /* [i = a] F / M_i − e(1−f)F/M_v */
-		*mat(s, s->A0, r, s->ix0) -= fi;
+		*mat(s, s->A0, r, xa) -= fi;
 		s->b0[r] = -s->e * s->f / s->mv;  /* − e f T / M_v */
 	}
 	/* point O: x0' = q_a' + (F − K_aO (x0 − q_a)) / C_aO */
 	int r = s->ix0;
 	*mat(s, s->A0, r, s->ip + a) += 1.0;
 	*mat(s, s->A0, r, s->ixm) += kom / cao;
-	*mat(s, s->A0, r, s->ix0) -= (kom + kao) / cao;
+	*mat(s, s->A0, r, xa) -= kom / cao;
+	*mat(s, s->A0, r, s->ix0) -= kao / cao;
 	*mat(s, s->A0, r, s->iq + a) += kao / cao;
+	if (s->ixa < 0)
+		return;
+	/* servo actuator G(s) = w^2 / (s^2 + 2 zeta w s + w^2) (Figure 8-1) */
+	double w = s->act_w;
+	*mat(s, s->A0, s->ixa, s->iva) = 1.0;
+	*mat(s, s->A0, s->iva, s->ix0) += w * w;
+	*mat(s, s->A0, s->iva, s->ixa) -= w * w;
+	*mat(s, s->A0, s->iva, s->iva) -= 2 * s->act_zeta * w;
 }
 
 /* Analog and flight: motor on its flight link; reference e T g. */
@@ -210,6 +235,8 @@ static void channels(fs_system *s, const fs_model *m)
 	}
 	add_channel(s, "x_s", L);
 	add_channel(s, "xdd_r", A);
+	if (s->ixa >= 0)
+		add_channel(s, "x0_act", L); /* the servo's actual position */
 	if (s->mode != FS_MODE_FLIGHT)
 		return;
 	add_channel(s, "x_m_abs", L);
@@ -325,6 +352,8 @@ fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
 		snprintf(s->mass_name[i], FS_NAME_MAX, "%s", m->masses[i].name);
 	}
 	s->seg_hi = INFINITY;
+	s->act_w = 2 * M_PI * cfg->actuator.bandwidth_hz;
+	s->act_zeta = cfg->actuator.zeta;
 	layout(s, cfg);
 	fs_status rc = alloc_arrays(s);
 	if (rc) {
@@ -462,9 +491,11 @@ int fs_system_channel_index(const fs_system *sys, const char *name)
 
 int fs_system_state_index(const fs_system *sys, const char *name)
 {
-	static const char *fixed[] = {"x_m", "v_m", "x0", "x_s", "v_s"};
-	const int idx[] = {sys->ixm, sys->ivm, sys->ix0, sys->ixs, sys->ivs};
-	for (int i = 0; i < 5; i++)
+	static const char *fixed[] = {"x_m", "v_m", "x0", "x_s", "v_s", "x_a",
+				      "v_a", "x_g", "v_g"};
+	const int idx[] = {sys->ixm, sys->ivm, sys->ix0, sys->ixs, sys->ivs,
+			   sys->ixa, sys->iva, sys->ixg, sys->ivg};
+	for (int i = 0; i < 9; i++)
 		if (strcmp(name, fixed[i]) == 0)
 			return idx[i];
 	if ((name[0] == 'q' || name[0] == 'p') && name[1] == '_')
@@ -478,7 +509,7 @@ int fs_system_state_index(const fs_system *sys, const char *name)
 static double strut_force(const fs_system *s, const double *y)
 {
 	if (s->mode == FS_MODE_STAND)
-		return s->kom * (y[s->ixm] - y[s->ix0]);
+		return s->kom * (y[s->ixm] - y[actual_col(s)]);
 	int a = s->attach;
 	return s->klink * (y[s->ixm] - y[s->iq + a]) +
 	       s->clink * (y[s->ivm] - y[s->ip + a]);
@@ -515,9 +546,40 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 		out[k++] = s->e * ((1 - s->f) * F + s->f * T) / s->mv;
 	else
 		out[k++] = (s->mode == FS_MODE_ANALOG ? s->e : 1.0) * T * g;
+	if (s->ixa >= 0)
+		out[k++] = y[s->ixa];
 	if (s->mode != FS_MODE_FLIGHT)
 		return;
 	out[k++] = y[s->ixm] + y[s->ixg];
 	for (int i = 0; i < s->nv; i++)
 		out[k++] = y[s->iq + i] + y[s->ixg];
+}
+
+fs_status fs_system_open_loop(const fs_system *sys, double t, double *A,
+			      double *B, double *C, fs_error *err)
+{
+	if (sys->mode != FS_MODE_STAND)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"open loop: only the stand has an actuator loop (run.mode "
+			"stand)");
+	int n = sys->n;
+	fs_system_jacobian(t, A, (void *)sys);
+	memset(B, 0, sizeof(double) * (size_t)n);
+	memset(C, 0, sizeof(double) * (size_t)n);
+	C[sys->ix0] = 1.0;
+	if (sys->iva >= 0) {
+		/* the command enters only the actuator's row */
+		B[sys->iva] = A[sys->iva * n + sys->ix0];
+		A[sys->iva * n + sys->ix0] = 0;
+		return FS_OK;
+	}
+	/* ideal actuator: x0 acts through F = K_om (x_m − x0'); every row's
+	   x_m coefficient is its F coefficient, so the x0' part of column x0
+	   is the negated x_m column */
+	for (int r = 0; r < n; r++) {
+		double fc = A[r * n + sys->ixm];
+		B[r] = -fc;
+		A[r * n + sys->ix0] += fc;
+	}
+	return FS_OK;
 }

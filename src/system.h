@@ -82,4 +82,15 @@ void fs_system_outputs(const fs_system *sys, double t, const double *y,
  * "p_<mass>"), or -1 when the mode has no such state. */
 int fs_system_state_index(const fs_system *sys, const char *name);
 
+/* The stand's loop broken at the actuator command (Chapter VIII, Figures
+ * 8-1 to 8-3): x' = A x + B u, y = C x, with u the actuator command seen by
+ * the servo (x0 actual for an ideal actuator) and y the command x0 the
+ * analog computes.  Closing u = y gives back the stand's Jacobian, so the
+ * loop gain for unity negative feedback is L(s) = −C (sI − A)^-1 B.  A is
+ * n x n row-major (n = fs_system_dim), B and C have n entries; frozen at
+ * time t (motor mass of then).  FS_ERR_INPUT outside stand mode. */
+fs_status fs_system_open_loop(const fs_system *sys, double t, double *A /* OUT */,
+			      double *B /* OUT */, double *C /* OUT */,
+			      fs_error *err);
+
 #endif

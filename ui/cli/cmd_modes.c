@@ -34,7 +34,9 @@ static void print_list(const char *title, const fs_mode_list *l,
 		printf("  %10.4f %9.5f %12.4f %12.4f  %-11s", m->freq_hz, m->zeta,
 		       m->re, m->im, fs_mode_kind_name(m->kind));
 		if (d1 && isfinite(d1[i]))
-			printf("  %+9.4f Hz  %+8.4f Hz", d1[i], d2[i]);
+			printf("  %+9.4f Hz", d1[i]);
+		if (d1 && isfinite(d2[i]))
+			printf("%s%+8.4f Hz", isfinite(d1[i]) ? "  " : "  " "            ", d2[i]);
 		printf("\n");
 	}
 }
@@ -54,8 +56,9 @@ static void json_list(json_writer *w, const char *key, const fs_mode_list *l,
 		if (sh && isfinite(sh[i])) {
 			json_num(w, "stabilizer_shift_hz", sh[i]);
 			json_num(w, "stabilizer_shift_zeta", sz[i]);
-			json_num(w, "flight_shift_hz", fh[i]);
 		}
+		if (fh && isfinite(fh[i]))
+			json_num(w, "flight_shift_hz", fh[i]);
 		json_obj_close(w);
 	}
 	json_arr_close(w);

@@ -1,0 +1,75 @@
+/*
+ * loop.h - a single-input single-output open loop L for the stability
+ * analyses (SADSAP, seed 001 §3.2; Kroeger Chapter VIII, eqs. 8.1-8.2):
+ * a continuous rational or state-space part, optionally sampled at period
+ * T with an optional zero-order hold, and a transport lag D (any fraction
+ * or multiple of T), all exact (no Padé).
+ *
+ * Frequency response:
+ *   continuous:  L(jw) = G(jw) e^{-jwD}
+ *   sampled:     L(e^{jwT}) = the pulse transfer function of
+ *                [ZOH] -> G(s) -> e^{-sD} -> sampler, computed exactly from
+ *                the state-space form (modified z-transform for the
+ *                fractional part of D).
+ * The closed loop is L/(1 + L) with unity negative feedback; its stability
+ * is decided from its poles (continuous: a rational G with D = 0; sampled:
+ * the eigenvalues of the discrete closed-loop state matrix, delay states
+ * included).
+ */
+#ifndef FS_LOOP_H
+#define FS_LOOP_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "status.h"
+
+typedef struct fs_loop fs_loop;
+
+/* G(s) = num(s)/den(s), coefficients HIGHEST power first; deg num <= deg
+ * den (proper).  Copied. */
+fs_status fs_loop_create_tf(const double *num, int n_num, const double *den,
+			    int n_den, fs_loop **out /* OUT */, fs_error *err);
+
+/* G(s) = k prod(s - z_i) / prod(s - p_i); complex zeros and poles given as
+ * (re, im) pairs, conjugates listed both. */
+fs_status fs_loop_create_zpk(const double *zeros, int n_zeros,
+			     const double *poles, int n_poles, double k,
+			     fs_loop **out /* OUT */, fs_error *err);
+
+/* G(s) = C (sI - A)^-1 B + D, A n x n row-major, B n x 1, C 1 x n. */
+fs_status fs_loop_create_ss(int n, const double *A, const double *B,
+			    const double *C, double D, fs_loop **out /* OUT */,
+			    fs_error *err);
+
+/* Samples the loop at period ts_s (> 0) with (zoh) or without a zero-order
+ * hold (without: an impulse sampler, the loop must be strictly proper). */
+fs_status fs_loop_set_sampling(fs_loop *l, double ts_s, bool zoh,
+			       fs_error *err);
+
+/* Transport lag (s, >= 0). */
+fs_status fs_loop_set_delay(fs_loop *l, double delay_s, fs_error *err);
+
+/* Multiplies the loop by a gain k. */
+fs_status fs_loop_set_gain(fs_loop *l, double k, fs_error *err);
+
+bool fs_loop_is_sampled(const fs_loop *l);
+double fs_loop_sample_period(const fs_loop *l); /* 0 if continuous */
+
+/* L at angular frequency w (rad/s): re, im.  For a sampled loop w should be
+ * within (0, pi/T]; the response is periodic beyond. */
+void fs_loop_response(const fs_loop *l, double w, double *re /* OUT */,
+		      double *im /* OUT */);
+
+/* Closed-loop poles (s or z plane, as the loop is continuous or sampled)
+ * into a newly allocated (re, im) array of *n_out pairs; free() it. */
+fs_status fs_loop_closed_loop_poles(const fs_loop *l, double **poles /* OUT */,
+				    size_t *n_out /* OUT */, fs_error *err);
+
+/* Open-loop poles (unstable ones matter for the Nyquist count). */
+fs_status fs_loop_open_loop_poles(const fs_loop *l, double **poles /* OUT */,
+				  size_t *n_out /* OUT */, fs_error *err);
+
+void fs_loop_free(fs_loop **l);
+
+#endif

@@ -1,0 +1,329 @@
+/*
+ * cmd_routh.c - `flightstand routh`: the Routh–Hurwitz array of a polynomial
+ * given on the command line, or of the Appendix B two-mass quartic (eq. 6.18,
+ * M1 = 1800/386, M2 = 200/386, K = 5e5, C = 15) with its conditions
+ * 6.19–6.22, with the special cases, the right-half-plane count and the
+ * cross-check against the roots.  Every number comes from routh.h.
+ */
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "json.h"
+#include "routh.h"
+
+/* Appendix B properties (lb-sec^2/in, lb/in, lb-sec/in). */
+#define APPB_M1 (1800.0 / 386.0)
+#define APPB_M2 (200.0 / 386.0)
+#define APPB_K 5e5
+#define APPB_C 15.0
+
+static const char usage[] =
+	"usage: flightstand routh --poly \"c_n ... c_0\" | --appb --sk X --sc Y "
+	"[--no-scale] [--json FILE]";
+
+typedef struct {
+	const char *poly, *json;
+	bool appb, scale, have_sk, have_sc;
+	double sk, sc;
+} routh_args;
+
+static int bad_arg(const char *msg, const char *what)
+{
+	fprintf(stderr, "flightstand routh: %s%s\n", msg, what ? what : "");
+	return CLI_BAD_INPUT;
+}
+
+/* Coefficients separated by spaces or commas, highest power first. */
+static int parse_poly(const char *text, double *c, int *n_out)
+{
+	int n = 0;
+	const char *p = text;
+	for (;;) {
+		p += strspn(p, " \t\n,");
+		if (!*p)
+			break;
+		char *end;
+		double v = strtod(p, &end);
+		size_t len = strcspn(p, " \t\n,");
+		if (end == p || (size_t)(end - p) != len) {
+			fprintf(stderr, "flightstand routh: --poly: '%.*s' (coefficient "
+				"%d) is not a number; give c_n ... c_0 separated by "
+				"spaces, e.g. --poly \"1 2 3\"\n", (int)len, p, n + 1);
+			return CLI_BAD_INPUT;
+		}
+		if (n > FS_ROUTH_MAX_DEGREE) {
+			fprintf(stderr, "flightstand routh: --poly: more than %d "
+				"coefficients (degree limit %d)\n",
+				FS_ROUTH_MAX_DEGREE + 1, FS_ROUTH_MAX_DEGREE);
+			return CLI_BAD_INPUT;
+		}
+		if (!isfinite(v)) {
+			fprintf(stderr, "flightstand routh: --poly: '%.*s' (coefficient "
+				"%d) is not finite; coefficients must be finite "
+				"numbers\n", (int)len, p, n + 1);
+			return CLI_BAD_INPUT;
+		}
+		c[n++] = v;
+		p = end;
+	}
+	if (n < 2) {
+		fprintf(stderr, "flightstand routh: --poly: got %d coefficient%s, need "
+			"at least 2 (c_1 c_0), e.g. --poly \"1 2 3\"\n", n,
+			n == 1 ? "" : "s");
+		return CLI_BAD_INPUT;
+	}
+	*n_out = n;
+	return CLI_OK;
+}
+
+static int parse_number(const char *opt, const char *v, double *dst)
+{
+	char *end;
+	*dst = strtod(v, &end);
+	if (end == v || *end || !isfinite(*dst)) {
+		fprintf(stderr, "flightstand routh: %s: expected a finite number, got "
+			"'%s'\n", opt, v);
+		return CLI_BAD_INPUT;
+	}
+	return CLI_OK;
+}
+
+static int parse_args(int argc, char **argv, routh_args *a)
+{
+	*a = (routh_args){ .scale = true };
+	for (int i = 1; i < argc; i++) {
+		const char *o = argv[i];
+		bool takes = !strcmp(o, "--poly") || !strcmp(o, "--json") ||
+			     !strcmp(o, "--sk") || !strcmp(o, "--sc");
+		if (takes && i + 1 >= argc)
+			return bad_arg(o, " needs a value");
+		int rc = CLI_OK;
+		if (!strcmp(o, "--poly"))
+			a->poly = argv[++i];
+		else if (!strcmp(o, "--json"))
+			a->json = argv[++i];
+		else if (!strcmp(o, "--sk"))
+			rc = parse_number(o, argv[++i], &a->sk), a->have_sk = true;
+		else if (!strcmp(o, "--sc"))
+			rc = parse_number(o, argv[++i], &a->sc), a->have_sc = true;
+		else if (!strcmp(o, "--appb"))
+			a->appb = true;
+		else if (!strcmp(o, "--no-scale"))
+			a->scale = false;
+		else {
+			fprintf(stderr, "flightstand routh: unexpected argument '%s' "
+				"(%s)\n", o, usage + strlen("usage: "));
+			return CLI_BAD_INPUT;
+		}
+		if (rc)
+			return rc;
+	}
+	if (!a->poly == !a->appb)
+		return bad_arg("give exactly one of --poly \"c_n ... c_0\" and --appb",
+			       NULL);
+	if (a->appb && (!a->have_sk || !a->have_sc))
+		return bad_arg("--appb needs --sk X and --sc Y (the stabilizer "
+			       "coefficients of eq. 6.12)", NULL);
+	if (!a->appb && (a->have_sk || a->have_sc))
+		return bad_arg("--sk and --sc go with --appb", NULL);
+	return CLI_OK;
+}
+
+static void print_array(const fs_routh *r)
+{
+	int n = fs_routh_degree(r);
+	printf("Routh array (s = %.6g sigma, each row divided by its largest "
+	       "magnitude)\n", fs_routh_omega0(r));
+	const double *fc = fs_routh_first_column(r);
+	for (int i = 0; i <= n; i++) {
+		bool change = i > 0 && (fc[i] > 0) != (fc[i - 1] > 0);
+		printf("  s^%-3d %c |", n - i, fc[i] > 0 ? '+' : '-');
+		for (int j = 0; j < fs_routh_row_length(r, i); j++)
+			printf(" %13.6g", fs_routh_element(r, i, j));
+		for (int k = 0; k < fs_routh_special_count(r); k++) {
+			fs_routh_special sp = fs_routh_special_case(r, k);
+			if (sp.row == i)
+				printf("  [%s]", fs_routh_kind_name(sp.kind));
+		}
+		printf("%s\n", change ? "  <- sign change" : "");
+	}
+}
+
+static void print_summary(const fs_routh *r)
+{
+	int n = fs_routh_degree(r);
+	printf("first column: %d sign change%s -> %d root%s in the right half "
+	       "plane, %d on the imaginary axis\n", fs_routh_sign_changes(r),
+	       fs_routh_sign_changes(r) == 1 ? "" : "s", fs_routh_rhp(r),
+	       fs_routh_rhp(r) == 1 ? "" : "s", fs_routh_imag_axis(r));
+	for (int k = 0; k < fs_routh_special_count(r); k++) {
+		fs_routh_special sp = fs_routh_special_case(r, k);
+		if (sp.kind == FS_ROUTH_EPSILON)
+			printf("special case: row s^%d: zero first element replaced "
+			       "by epsilon (limit epsilon -> 0+)\n", n - sp.row);
+		else
+			printf("special case: row s^%d: row of zeros replaced by "
+			       "dA/ds, A(s) from row s^%d\n", n - sp.row, n - sp.row + 1);
+	}
+	printf("roots (check: %d right half plane, %d imaginary axis):\n",
+	       fs_routh_root_rhp(r), fs_routh_root_imag_axis(r));
+	for (int i = 0; i < fs_routh_root_count(r); i++) {
+		double re, im;
+		fs_routh_root(r, i, &re, &im);
+		printf("  %14.7g %+14.7gi\n", re, im);
+	}
+	if (!fs_routh_consistent(r))
+		printf("warning: %s\n", fs_routh_warning(r));
+}
+
+static void print_appb(const routh_args *a, const fs_routh_kroeger_cond *k)
+{
+	static const char *eq[4] = { "6.19 n1 > 0", "6.20 n2 - n3/n1 > 0",
+				     "6.21 n3 - n1 n4/m1 > 0", "6.22 n4 > 0" };
+	const double val[4] = { k->n[0], k->m1, k->m3, k->n[3] };
+	printf("Appendix B quartic (eq. 6.18), M1 = 1800/386, M2 = 200/386, K = %g, "
+	       "C = %g, S_k = %g, S_c = %g\n", APPB_K, APPB_C, a->sk, a->sc);
+	printf("  r^4 %+.8g r^3 %+.8g r^2 %+.8g r %+.8g\n", k->n[0], k->n[1],
+	       k->n[2], k->n[3]);
+	for (int i = 0; i < 4; i++)
+		printf("  %-24s %14.7g  %s\n", eq[i], val[i],
+		       k->holds[i] ? "holds" : "FAILS");
+	printf("  conditions 6.19-6.22: %s\n", k->stable ? "all hold (stable)"
+							: "not all hold (unstable)");
+}
+
+static void write_kroeger(json_writer *w, const routh_args *a,
+			  const fs_routh_kroeger_cond *k)
+{
+	json_obj_open(w, "kroeger");
+	json_num(w, "sk", a->sk);
+	json_num(w, "sc", a->sc);
+	json_arr_open(w, "n");
+	for (int i = 0; i < 4; i++)
+		json_num(w, NULL, k->n[i]);
+	json_arr_close(w);
+	json_num(w, "m1", k->m1);
+	json_num(w, "m3", k->m3);
+	json_bool(w, "eq_6_19", k->holds[0]);
+	json_bool(w, "eq_6_20", k->holds[1]);
+	json_bool(w, "eq_6_21", k->holds[2]);
+	json_bool(w, "eq_6_22", k->holds[3]);
+	json_bool(w, "stable", k->stable);
+	json_obj_close(w);
+}
+
+static void write_json(FILE *fp, const fs_routh *r, const routh_args *a,
+		       const fs_routh_kroeger_cond *k)
+{
+	int n = fs_routh_degree(r);
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_int(&w, "degree", n);
+	json_num(&w, "omega0", fs_routh_omega0(r));
+	json_arr_open(&w, "rows");
+	for (int i = 0; i <= n; i++) {
+		json_arr_open(&w, NULL);
+		for (int j = 0; j < fs_routh_row_length(r, i); j++)
+			json_num(&w, NULL, fs_routh_element(r, i, j));
+		json_arr_close(&w);
+	}
+	json_arr_close(&w);
+	json_arr_open(&w, "first_column");
+	for (int i = 0; i <= n; i++)
+		json_num(&w, NULL, fs_routh_first_column(r)[i]);
+	json_arr_close(&w);
+	json_int(&w, "sign_changes", fs_routh_sign_changes(r));
+	json_int(&w, "rhp", fs_routh_rhp(r));
+	json_int(&w, "imag_axis", fs_routh_imag_axis(r));
+	json_arr_open(&w, "special_cases");
+	for (int i = 0; i < fs_routh_special_count(r); i++) {
+		fs_routh_special sp = fs_routh_special_case(r, i);
+		json_obj_open(&w, NULL);
+		json_int(&w, "row", sp.row);
+		json_int(&w, "power", n - sp.row);
+		json_str(&w, "kind", fs_routh_kind_name(sp.kind));
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_arr_open(&w, "roots");
+	for (int i = 0; i < fs_routh_root_count(r); i++) {
+		double re, im;
+		fs_routh_root(r, i, &re, &im);
+		json_obj_open(&w, NULL);
+		json_num(&w, "re", re);
+		json_num(&w, "im", im);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_bool(&w, "consistent", fs_routh_consistent(r));
+	json_str(&w, "warning", fs_routh_warning(r));
+	if (k)
+		write_kroeger(&w, a, k);
+	json_obj_close(&w);
+	json_end(&w);
+}
+
+static int output(const fs_routh *r, const routh_args *a,
+		  const fs_routh_kroeger_cond *k)
+{
+	bool text = !a->json || strcmp(a->json, "-");
+	if (text) {
+		if (k)
+			print_appb(a, k);
+		print_array(r);
+		print_summary(r);
+	} else if (!fs_routh_consistent(r)) {
+		fprintf(stderr, "flightstand routh: warning: %s\n", fs_routh_warning(r));
+	}
+	if (a->json) {
+		FILE *fp = cli_open_out(a->json);
+		if (!fp)
+			return CLI_FAILURE;
+		write_json(fp, r, a, k);
+		cli_close_out(fp);
+	}
+	return CLI_OK;
+}
+
+int cmd_routh(int argc, char **argv)
+{
+	routh_args a;
+	int rc = parse_args(argc, argv, &a);
+	if (rc)
+		return rc;
+	static double c[FS_ROUTH_MAX_DEGREE + 1];
+	int nc = 5;
+	fs_routh_kroeger_cond k;
+	if (a.poly) {
+		rc = parse_poly(a.poly, c, &nc);
+		if (rc)
+			return rc;
+	} else {
+		fs_status s = fs_routh_kroeger_quartic(a.sk, a.sc, APPB_M1, APPB_M2,
+						       APPB_K, APPB_C, c);
+		if (!s)
+			s = fs_routh_kroeger_conditions(a.sk, a.sc, APPB_M1, APPB_M2,
+							APPB_K, APPB_C, &k);
+		if (s)
+			return cli_fail(s, "routh: Appendix B quartic: bad parameters");
+	}
+	fs_routh_opts o;
+	fs_routh_opts_default(&o);
+	o.scale = a.scale;
+	fs_routh *r;
+	fs_error err;
+	fs_status s = fs_routh_create_opts(c, nc - 1, &o, &r, &err);
+	if (s) {
+		char msg[FS_ERROR_MSG_MAX + 16];
+		snprintf(msg, sizeof msg, "%s%s", a.poly ? "--poly: " : "", err.msg);
+		return cli_fail(s, msg);
+	}
+	rc = output(r, &a, a.appb ? &k : NULL);
+	fs_routh_free(&r);
+	return rc;
+}
