@@ -223,5 +223,37 @@ else
 fi
 expect_exit2 "modes without a preset exits 2" "PRESET" modes
 
+# --- routh ----------------------------------------------------------------------
+run_fs routh --poly "1 2 2 4 11 10" --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("rows", "first_column", "sign_changes", "rhp", "imag_axis", "special_cases", "roots", "consistent"):
+    if k not in d: sys.exit("no key " + k)
+if d["rhp"] != 2 or not d["consistent"]: sys.exit("rhp %r consistent %r" % (d["rhp"], d["consistent"]))
+if [c["kind"] for c in d["special_cases"]] != ["epsilon"]: sys.exit("special cases %r" % d["special_cases"])
+' "$TMP/out" 2>&1); then
+	pass "routh --poly s5+2s4+2s3+4s2+11s+10 --json - has 2 RHP roots and an epsilon row"
+else
+	flunk "routh --poly s5+2s4+2s3+4s2+11s+10 --json - has 2 RHP roots and an epsilon row" \
+		"exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+run_fs routh --appb --sk-range 0.98:1.04:7 --sc-range 1.0:1.1:11 --csv -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+if len(rows) != 77: sys.exit("%d rows, want 77" % len(rows))
+for r in rows:
+    sk, st = float(r["sk"]), r["stable"] == "1"
+    if sk <= 1.0 and st: sys.exit("stable at S_k = %s: eq. 6.22 says S_k > 1 is necessary" % sk)
+if not any(r["stable"] == "1" for r in rows): sys.exit("no stable point")
+' "$TMP/out" 2>&1); then
+	pass "routh --appb stability map: no stable point with S_k <= 1 (eq. 6.22)"
+else
+	flunk "routh --appb stability map: no stable point with S_k <= 1 (eq. 6.22)" \
+		"exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "routh --poly with a word exits 2" "--poly" routh --poly "1 x 2"
+
 echo "# $((n - failed))/$n passed"
 [ "$failed" -eq 0 ]

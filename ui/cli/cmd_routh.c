@@ -23,12 +23,19 @@
 
 static const char usage[] =
 	"usage: flightstand routh --poly \"c_n ... c_0\" | --appb --sk X --sc Y "
-	"[--no-scale] [--json FILE]";
+	"[--no-scale] [--json FILE] | --appb --sk-range A:B:N --sc-range A:B:N "
+	"[--csv FILE]";
 
 typedef struct {
-	const char *poly, *json;
-	bool appb, scale, have_sk, have_sc;
+	double lo, hi;
+	int n;
+} grid_range;
+
+typedef struct {
+	const char *poly, *json, *csv;
+	bool appb, scale, have_sk, have_sc, map;
 	double sk, sc;
+	grid_range skr, scr; /* --sk-range, --sc-range: the stability map */
 } routh_args;
 
 static int bad_arg(const char *msg, const char *what)
@@ -92,13 +99,40 @@ static int parse_number(const char *opt, const char *v, double *dst)
 	return CLI_OK;
 }
 
+static int parse_range(const char *opt, const char *v, grid_range *r)
+{
+	char *e1, *e2, *e3;
+	r->lo = strtod(v, &e1);
+	if (*e1 == ':') {
+		r->hi = strtod(e1 + 1, &e2);
+		if (*e2 == ':') {
+			long n = strtol(e2 + 1, &e3, 10);
+			if (!*e3 && n >= 1 && n <= 1000 && isfinite(r->lo) &&
+			    isfinite(r->hi) && e2 != e1 + 1) {
+				r->n = (int)n;
+				return CLI_OK;
+			}
+		}
+	}
+	fprintf(stderr, "flightstand routh: %s '%s': expected START:STOP:N with "
+		"1 <= N <= 1000\n", opt, v);
+	return CLI_BAD_INPUT;
+}
+
+static double grid_at(const grid_range *r, int i)
+{
+	return r->n == 1 ? r->lo : r->lo + (r->hi - r->lo) * i / (r->n - 1);
+}
+
 static int parse_args(int argc, char **argv, routh_args *a)
 {
 	*a = (routh_args){ .scale = true };
 	for (int i = 1; i < argc; i++) {
 		const char *o = argv[i];
 		bool takes = !strcmp(o, "--poly") || !strcmp(o, "--json") ||
-			     !strcmp(o, "--sk") || !strcmp(o, "--sc");
+			     !strcmp(o, "--sk") || !strcmp(o, "--sc") ||
+			     !strcmp(o, "--csv") || !strcmp(o, "--sk-range") ||
+			     !strcmp(o, "--sc-range");
 		if (takes && i + 1 >= argc)
 			return bad_arg(o, " needs a value");
 		int rc = CLI_OK;
@@ -112,6 +146,12 @@ static int parse_args(int argc, char **argv, routh_args *a)
 			rc = parse_number(o, argv[++i], &a->sc), a->have_sc = true;
 		else if (!strcmp(o, "--appb"))
 			a->appb = true;
+		else if (!strcmp(o, "--csv"))
+			a->csv = argv[++i];
+		else if (!strcmp(o, "--sk-range"))
+			rc = parse_range(o, argv[++i], &a->skr), a->map = true;
+		else if (!strcmp(o, "--sc-range"))
+			rc = parse_range(o, argv[++i], &a->scr), a->map = true;
 		else if (!strcmp(o, "--no-scale"))
 			a->scale = false;
 		else {
@@ -125,7 +165,10 @@ static int parse_args(int argc, char **argv, routh_args *a)
 	if (!a->poly == !a->appb)
 		return bad_arg("give exactly one of --poly \"c_n ... c_0\" and --appb",
 			       NULL);
-	if (a->appb && (!a->have_sk || !a->have_sc))
+	if (a->map && (!a->appb || !a->skr.n || !a->scr.n))
+		return bad_arg("the stability map needs --appb with both --sk-range "
+			       "and --sc-range", NULL);
+	if (a->appb && !a->map && (!a->have_sk || !a->have_sc))
 		return bad_arg("--appb needs --sk X and --sc Y (the stabilizer "
 			       "coefficients of eq. 6.12)", NULL);
 	if (!a->appb && (a->have_sk || a->have_sc))
@@ -290,12 +333,54 @@ static int output(const fs_routh *r, const routh_args *a,
 	return CLI_OK;
 }
 
+/* The S_k x S_c map of conditions 6.19-6.22 (Appendix B): a CSV and a
+ * character map (+ stable, - unstable) on stdout. */
+static int stability_map(const routh_args *a)
+{
+	FILE *fp = a->csv ? cli_open_out(a->csv) : NULL;
+	if (a->csv && !fp)
+		return CLI_FAILURE;
+	if (fp)
+		fprintf(fp, "sk,sc,n1,n2,n3,n4,c6_19,c6_20,c6_21,c6_22,stable\n");
+	bool text = !a->csv || strcmp(a->csv, "-");
+	if (text)
+		printf("Appendix B stability (eqs. 6.19-6.22): rows S_k, columns S_c "
+		       "%g..%g; + stable, - unstable\n", a->scr.lo, a->scr.hi);
+	for (int i = 0; i < a->skr.n; i++) {
+		double sk = grid_at(&a->skr, i);
+		if (text)
+			printf("  S_k %9.5f  ", sk);
+		for (int j = 0; j < a->scr.n; j++) {
+			double sc = grid_at(&a->scr, j);
+			fs_routh_kroeger_cond k;
+			if (fs_routh_kroeger_conditions(sk, sc, APPB_M1, APPB_M2, APPB_K,
+							APPB_C, &k)) {
+				cli_close_out(fp);
+				fprintf(stderr, "flightstand routh: bad S_k, S_c %g, %g\n", sk, sc);
+				return CLI_BAD_INPUT;
+			}
+			if (fp)
+				fprintf(fp, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%d\n",
+					sk, sc, k.n[0], k.n[1], k.n[2], k.n[3], k.holds[0],
+					k.holds[1], k.holds[2], k.holds[3], k.stable);
+			if (text)
+				putchar(k.stable ? '+' : '-');
+		}
+		if (text)
+			putchar('\n');
+	}
+	cli_close_out(fp);
+	return CLI_OK;
+}
+
 int cmd_routh(int argc, char **argv)
 {
 	routh_args a;
 	int rc = parse_args(argc, argv, &a);
 	if (rc)
 		return rc;
+	if (a.map)
+		return stability_map(&a);
 	static double c[FS_ROUTH_MAX_DEGREE + 1];
 	int nc = 5;
 	fs_routh_kroeger_cond k;

@@ -22,6 +22,8 @@ static const char usage[] =
 	"  modes PRESET [--set PATH=VALUE]... [--at T] [--json FILE]\n"
 	"             eigenvalues of the stand (with and without stabilizer)\n"
 	"             and of the free-free vehicle in flight\n"
+	"  routh --poly \"c_n ... c_0\" | --appb --sk X --sc Y [--no-scale] [--json FILE]\n"
+	"             Routh-Hurwitz array, RHP count, special cases (eqs. 6.18-6.24)\n"
 	"  stabilizer [--omega W] [--mvm M] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73)\n"
 	"\n"
@@ -80,11 +82,13 @@ int main(int argc, char **argv)
 	}
 	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
 		return cmd_run(argc - 1, argv + 1);
+	if (!strcmp(cmd, "routh"))
+		return cmd_routh(argc - 1, argv + 1);
 	if (!strcmp(cmd, "modes"))
 		return cmd_modes(argc - 1, argv + 1);
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, stabilizer; see flightstand --help)\n", cmd);
+		"modes, routh, stabilizer; see flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }
