@@ -13,6 +13,7 @@
 
 #include "modes.h"
 #include "preset.h"
+#include "routh.h"
 #include "test-config.h"
 #include "test-util.h"
 
@@ -105,12 +106,38 @@ static void stand_elastic_modes_match_free_free_flight_modes(void **state)
 	fs_modes_free(&fl);
 }
 
+/* Issue 3 / Chapter V: Routh on det(sI - A) of the Chapter VII stand finds
+ * the neutral double root at zero without the stabilizer, and no right
+ * half-plane root with it. */
+static void routh_of_stand_double_root_at_zero_without_stabilizer(void **state)
+{
+	(void)state;
+	for (int stab = 0; stab < 2; stab++) {
+		fs_config c = cfg;
+		c.stabilizer.enabled = stab;
+		double coef[64];
+		int deg;
+		fs_error err;
+		if (fs_modes_charpoly(&c, FS_MODE_STAND, 0, 1e-6, 63, coef, &deg, &err))
+			fail_msg("%s", err.msg);
+		assert_int_equal(deg, stab ? 15 : 13);
+		fs_routh *r;
+		if (fs_routh_create(coef, deg, &r, &err))
+			fail_msg("%s", err.msg);
+		assert_int_equal(fs_routh_rhp(r), 0);
+		assert_int_equal(fs_routh_imag_axis(r), stab ? 0 : 2);
+		assert_true(fs_routh_consistent(r));
+		fs_routh_free(&r);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(stabilizer_roots_at_design_values_eq_6_66),
 		cmocka_unit_test(stand_without_stabilizer_has_double_root_at_zero_ch_v),
 		cmocka_unit_test(stand_elastic_modes_match_free_free_flight_modes),
+		cmocka_unit_test(routh_of_stand_double_root_at_zero_without_stabilizer),
 	};
 	return cmocka_run_group_tests(tests, load, NULL);
 }

@@ -7,6 +7,7 @@
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -160,4 +161,53 @@ void fs_modes_shift(const fs_mode_list *ref, const fs_mode_list *other,
 		shift_hz[i] = other->mode[j].freq_hz - r->freq_hz;
 		shift_zeta[i] = other->mode[j].zeta - r->zeta;
 	}
+}
+
+fs_status fs_modes_charpoly(const fs_config *cfg, fs_mode mode, double t_s,
+			    double rigid_rel, int max_degree, double *coef,
+			    int *degree, fs_error *err)
+{
+	fs_mode_list l;
+	fs_status st = fs_modes_compute(cfg, mode, t_s, rigid_rel, &l, err);
+	if (st)
+		return st;
+	int n = 0;
+	for (size_t i = 0; i < l.n; i++)
+		n += l.mode[i].multiplicity;
+	if (n > max_degree || n > 256) {
+		fs_modes_free(&l);
+		return fs_error_set(err, FS_ERR_RANGE,
+			"characteristic polynomial of degree %d exceeds %d", n,
+			max_degree);
+	}
+	/* multiply out (s - r) and (s^2 - 2 re s + |z|^2), lowest power first
+	   in a scratch array, then reverse */
+	double p[257] = {1};
+	int d = 0;
+	for (size_t i = 0; i < l.n; i++) {
+		const fs_mode_info *m = &l.mode[i];
+		bool rigid = m->kind == FS_MODE_KIND_RIGID;
+		double re = rigid ? 0 : m->re, im = rigid ? 0 : m->im;
+		double q[3] = {-re, 1, 0};
+		int dq = 1;
+		if (m->multiplicity == 2) {
+			q[0] = re * re + im * im;
+			q[1] = -2 * re;
+			q[2] = 1;
+			dq = 2;
+		}
+		for (int k = d + dq; k >= 0; k--) {
+			double acc = 0;
+			for (int j = 0; j <= dq; j++)
+				if (k - j >= 0 && k - j <= d)
+					acc += q[j] * p[k - j];
+			p[k] = acc;
+		}
+		d += dq;
+	}
+	fs_modes_free(&l);
+	for (int k = 0; k <= d; k++)
+		coef[k] = p[d - k];
+	*degree = d;
+	return FS_OK;
 }

@@ -56,4 +56,14 @@ const char *fs_mode_kind_name(fs_mode_kind k);
 void fs_modes_shift(const fs_mode_list *ref, const fs_mode_list *other,
 		    double *shift_hz /* OUT */, double *shift_zeta /* OUT */);
 
+/* The characteristic polynomial det(sI − A) of the same frozen system,
+ * coefficients highest power first into coef[0..n] (n = the modal
+ * dimension, at most max_degree).  Formed from the eigenvalues, with those
+ * below rigid_rel times the largest set to exactly zero, so that a neutral
+ * (rigid) mode gives exactly zero low-order coefficients for Routh. */
+fs_status fs_modes_charpoly(const fs_config *cfg, fs_mode mode, double t_s,
+			    double rigid_rel, int max_degree,
+			    double *coef /* OUT */, int *degree /* OUT */,
+			    fs_error *err);
+
 #endif

@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "json.h"
+#include "modes.h"
 #include "routh.h"
 
 /* Appendix B properties (lb-sec^2/in, lb/in, lb-sec/in). */
@@ -22,7 +23,8 @@
 #define APPB_C 15.0
 
 static const char usage[] =
-	"usage: flightstand routh --poly \"c_n ... c_0\" | --appb --sk X --sc Y "
+	"usage: flightstand routh --poly \"c_n ... c_0\" | --preset P [--set PATH=V]... "
+	"[--no-stabilizer] | --appb --sk X --sc Y "
 	"[--no-scale] [--json FILE] | --appb --sk-range A:B:N --sc-range A:B:N "
 	"[--csv FILE]";
 
@@ -32,8 +34,10 @@ typedef struct {
 } grid_range;
 
 typedef struct {
-	const char *poly, *json, *csv;
-	bool appb, scale, have_sk, have_sc, map;
+	const char *poly, *json, *csv, *preset;
+	const char *sets[64];
+	int n_sets;
+	bool appb, scale, have_sk, have_sc, map, no_stab;
 	double sk, sc;
 	grid_range skr, scr; /* --sk-range, --sc-range: the stability map */
 } routh_args;
@@ -132,7 +136,8 @@ static int parse_args(int argc, char **argv, routh_args *a)
 		bool takes = !strcmp(o, "--poly") || !strcmp(o, "--json") ||
 			     !strcmp(o, "--sk") || !strcmp(o, "--sc") ||
 			     !strcmp(o, "--csv") || !strcmp(o, "--sk-range") ||
-			     !strcmp(o, "--sc-range");
+			     !strcmp(o, "--sc-range") || !strcmp(o, "--preset") ||
+			     !strcmp(o, "--set");
 		if (takes && i + 1 >= argc)
 			return bad_arg(o, " needs a value");
 		int rc = CLI_OK;
@@ -148,6 +153,12 @@ static int parse_args(int argc, char **argv, routh_args *a)
 			a->appb = true;
 		else if (!strcmp(o, "--csv"))
 			a->csv = argv[++i];
+		else if (!strcmp(o, "--preset"))
+			a->preset = argv[++i];
+		else if (!strcmp(o, "--set") && a->n_sets < 64)
+			a->sets[a->n_sets++] = argv[++i];
+		else if (!strcmp(o, "--no-stabilizer"))
+			a->no_stab = true;
 		else if (!strcmp(o, "--sk-range"))
 			rc = parse_range(o, argv[++i], &a->skr), a->map = true;
 		else if (!strcmp(o, "--sc-range"))
@@ -162,9 +173,9 @@ static int parse_args(int argc, char **argv, routh_args *a)
 		if (rc)
 			return rc;
 	}
-	if (!a->poly == !a->appb)
-		return bad_arg("give exactly one of --poly \"c_n ... c_0\" and --appb",
-			       NULL);
+	if ((a->poly != NULL) + (a->preset != NULL) + a->appb != 1)
+		return bad_arg("give exactly one of --poly \"c_n ... c_0\", --preset P "
+			       "and --appb", NULL);
 	if (a->map && (!a->appb || !a->skr.n || !a->scr.n))
 		return bad_arg("the stability map needs --appb with both --sk-range "
 			       "and --sc-range", NULL);
@@ -373,6 +384,28 @@ static int stability_map(const routh_args *a)
 	return CLI_OK;
 }
 
+/* det(sI - A) of the linearised stand with the motor mass at its initial
+ * value (modes.h), with or without its stabilizer. */
+static int preset_poly(const routh_args *a, double *c, int *nc)
+{
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_status s = cfg ? cli_load_preset(a->preset, a->sets, a->n_sets, NULL, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	int deg = 0;
+	if (!s) {
+		if (a->no_stab)
+			cfg->stabilizer.enabled = false;
+		s = fs_modes_charpoly(cfg, FS_MODE_STAND, 0.0, 1e-6,
+				      FS_ROUTH_MAX_DEGREE, c, &deg, &err);
+	}
+	free(cfg);
+	if (s)
+		return cli_fail(s, err.msg);
+	*nc = deg + 1;
+	return CLI_OK;
+}
+
 int cmd_routh(int argc, char **argv)
 {
 	routh_args a;
@@ -386,6 +419,10 @@ int cmd_routh(int argc, char **argv)
 	fs_routh_kroeger_cond k;
 	if (a.poly) {
 		rc = parse_poly(a.poly, c, &nc);
+		if (rc)
+			return rc;
+	} else if (a.preset) {
+		rc = preset_poly(&a, c, &nc);
 		if (rc)
 			return rc;
 	} else {
