@@ -70,6 +70,13 @@ fs_status fs_loop_closed_loop_poles(const fs_loop *l, double **poles /* OUT */,
 fs_status fs_loop_open_loop_poles(const fs_loop *l, double **poles /* OUT */,
 				  size_t *n_out /* OUT */, fs_error *err);
 
+/* Zeros of the continuous part G(s) (s plane, whether or not the loop is
+ * sampled; the zeros of the pulse transfer function are not computed) into
+ * a newly allocated (re, im) array of *n_out pairs; free() it (NULL when
+ * there are none).  The frequency grids of margins.h are placed by them. */
+fs_status fs_loop_zeros(const fs_loop *l, double **zeros /* OUT */,
+			size_t *n_out /* OUT */, fs_error *err);
+
 void fs_loop_free(fs_loop **l);
 
 #endif

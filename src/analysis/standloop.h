@@ -1,0 +1,46 @@
+/*
+ * standloop.h - the simulator's own servo loop (Chapter VIII, eqs. 8.1-8.2,
+ * Figures 8-1 to 8-3) as an fs_loop: the stand broken at the actuator
+ * command, L(s) = −C (sI − A)^-1 B from fs_system_open_loop, optionally
+ * sampled as the live loop runs it (period T, zero-order hold, transport
+ * lag), and the study of the sample period at which that loop loses
+ * stability, found from the closed-loop poles and confirmed by a time
+ * simulation of the sampled loop with CVODE.
+ */
+#ifndef FS_STANDLOOP_H
+#define FS_STANDLOOP_H
+
+#include <stdbool.h>
+
+#include "config.h"
+#include "loop.h"
+#include "status.h"
+
+/* The continuous stand loop of cfg frozen at time t_s. */
+fs_status fs_standloop_create(const fs_config *cfg, double t_s,
+			      fs_loop **out /* OUT */, fs_error *err);
+
+/* The same loop sampled at ts_s with (zoh) a hold and a lag of delay_s. */
+fs_status fs_standloop_create_sampled(const fs_config *cfg, double t_s,
+				      double ts_s, bool zoh, double delay_s,
+				      fs_loop **out /* OUT */, fs_error *err);
+
+/* The longest sample period in [ts_lo, ts_hi] (s) at which the sampled
+ * loop (delay = delay_frac * T) is still stable, by bisection on the
+ * closed-loop poles to rel_tol.  FS_ERR_RANGE when the loop is unstable
+ * already at ts_lo, or still stable at ts_hi (*ts_crit is then that end). */
+fs_status fs_standloop_critical_period(const fs_config *cfg, bool zoh,
+				       double delay_frac, double ts_lo,
+				       double ts_hi, double rel_tol,
+				       double *ts_crit /* OUT */, fs_error *err);
+
+/* Time simulation of the sampled loop (CVODE between samples, the command
+ * sampled every ts_s and applied delay_s later, held in between), started
+ * from a unit disturbance of x0 with no thrust, for n_periods samples.
+ * *growth is the ratio of the largest |x0| over the last quarter of the run
+ * to that over the first quarter: above 1 the loop diverges. */
+fs_status fs_standloop_simulate(const fs_config *cfg, double ts_s,
+				double delay_s, int n_periods,
+				double *growth /* OUT */, fs_error *err);
+
+#endif
