@@ -54,6 +54,18 @@ typedef struct {
 	int line; /* line in the preset, for messages; 0 if unknown */
 } fs_check;
 
+#define FS_MAX_SWEEP_AXES 4
+#define FS_MAX_SWEEP_METRICS 16
+
+/* A preset's own sweep (`sweep:`), so that `flightstand sweep PRESET`
+ * alone reproduces a figure: axes as "PATH=START:STOP:N" or
+ * "PATH=v1,v2,...", and metric names. */
+typedef struct {
+	int n_params, n_metrics;
+	char params[FS_MAX_SWEEP_AXES][256];
+	char metrics[FS_MAX_SWEEP_METRICS][FS_NAME_MAX];
+} fs_sweep_spec;
+
 typedef struct {
 	char name[FS_NAME_MAX * 2];
 	char path[FS_PATH_MAX];       /* the preset file, "" if built in code  */
@@ -66,6 +78,7 @@ typedef struct {
 	fs_run_spec run;
 	int n_checks;
 	fs_check checks[FS_MAX_CHECKS];
+	fs_sweep_spec sweep;
 } fs_config;
 
 /* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no

@@ -9,13 +9,14 @@ fs_sources = files(
   'preset.c',
   'run.c',
   'stabilizer.c',
+  'sweep.c',
   'status.c',
   'system.c',
   'thrust.c',
 )
 libflightstand = static_library('flightstand', fs_sources,
   include_directories : include_directories('.', 'analysis'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, threads_dep, m_dep])
 flightstand_dep = declare_dependency(link_with : libflightstand,
   include_directories : include_directories('.', 'analysis'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, threads_dep, m_dep])

@@ -830,11 +830,66 @@ static fs_status read_checks(const yctx *y, struct fy_node *root, fs_config *c)
 	return FS_OK;
 }
 
+/* A list of strings under map[key] into dst rows of width w. */
+static fs_status string_list(const yctx *y, struct fy_node *map, const char *key,
+			     const char *path, int max, size_t w, char *dst,
+			     int *count)
+{
+	struct fy_node *seq = fy_node_mapping_lookup_by_string(map, key, FY_NT);
+	*count = 0;
+	if (!seq)
+		return FS_OK;
+	if (fy_node_get_type(seq) != FYNT_SEQUENCE)
+		return yerr(y, seq, "%s: wrong type: expected a list, got %s", path,
+			    type_name(seq));
+	void *it = NULL;
+	struct fy_node *item;
+	while ((item = fy_node_sequence_iterate(seq, &it))) {
+		fs_status st;
+		const char *v = scalar(y, item, seq, path, &st);
+		if (st)
+			return st;
+		if (*count >= max || strlen(v) >= w)
+			return yerr(y, item, "%s: at most %d entries of %zu characters",
+				    path, max, w - 1);
+		snprintf(dst + (size_t)*count * w, w, "%s", v);
+		(*count)++;
+	}
+	return FS_OK;
+}
+
+static fs_status read_sweep(const yctx *y, struct fy_node *root, fs_config *c)
+{
+	static const char *const keys[] = {"params", "metrics", NULL};
+	struct fy_node *sw = fy_node_mapping_lookup_by_string(root, "sweep", FY_NT);
+	if (!sw)
+		return FS_OK;
+	fs_status st = need_map(y, sw, key_node(root, "sweep"), "sweep");
+	if (st || (st = check_keys(y, sw, "sweep", keys)) ||
+	    (st = string_list(y, sw, "params", "sweep.params", FS_MAX_SWEEP_AXES,
+			      sizeof c->sweep.params[0], c->sweep.params[0],
+			      &c->sweep.n_params)))
+		return st;
+	st = string_list(y, sw, "metrics", "sweep.metrics", FS_MAX_SWEEP_METRICS,
+			 sizeof c->sweep.metrics[0], c->sweep.metrics[0],
+			 &c->sweep.n_metrics);
+	for (int i = 0; !st && i < c->sweep.n_metrics; i++) {
+		fs_summary dummy = {0};
+		double v;
+		if (strcmp(c->sweep.metrics[i], "stable") &&
+		    !fs_summary_metric(&dummy, c->sweep.metrics[i], &v))
+			st = yerr(y, sw, "sweep.metrics: unknown metric '%s' (expected "
+				  "one of %s stable)", c->sweep.metrics[i],
+				  fs_summary_metric_names());
+	}
+	return st;
+}
+
 static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 {
 	static const char *const keys[] = {"name", "description", "model", "thrust",
 					   "stabilizer", "reference", "actuator",
-					   "run", "checks", NULL};
+					   "run", "checks", "sweep", NULL};
 	static const char *const sections[] = {"thrust", "stabilizer", "reference",
 					       "actuator", "run"};
 	fs_status st = need_map(y, root, root, "preset");
@@ -854,7 +909,8 @@ static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 		    (st = section(y, s, sections[i], NULL, c)))
 			return st;
 	}
-	return read_checks(y, root, c);
+	fs_status st2 = read_checks(y, root, c);
+	return st2 ? st2 : read_sweep(y, root, c);
 }
 
 fs_status fs_preset_parse(const char *path, fs_config *cfg, fs_error *err)

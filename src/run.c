@@ -134,6 +134,37 @@ static void range(const fs_trace *tr, int ch, double *lo, double *hi)
 	}
 }
 
+/* Moving average of x0 over FS_DRIFT_WINDOW_S: the largest departure from
+ * its final value once the window has filled (drift_amplitude). */
+static double drift(const fs_trace *tr, int cx0, double dt, double final)
+{
+	size_t w = (size_t)ceil(FS_DRIFT_WINDOW_S / dt);
+	if (w < 1)
+		w = 1;
+	if (tr->n_samples <= w)
+		return 0;
+	double sum = 0, worst = 0;
+	for (size_t i = 0; i < tr->n_samples; i++) {
+		sum += tr->data[i * (size_t)tr->n_ch + (size_t)cx0];
+		if (i >= w)
+			sum -= tr->data[(i - w) * (size_t)tr->n_ch + (size_t)cx0];
+		if (i + 1 >= w)
+			worst = fmax(worst, fabs(sum / (double)w - final));
+	}
+	return worst;
+}
+
+/* Time after which |x0 − final| stays within band (0 if always). */
+static double settle(const fs_trace *tr, int cx0, double final, double band)
+{
+	for (size_t i = tr->n_samples; i-- > 0;) {
+		const double *row = tr->data + i * (size_t)tr->n_ch;
+		if (fabs(row[cx0] - final) > band)
+			return i + 1 < tr->n_samples ? tr->data[(i + 1) * (size_t)tr->n_ch] : row[0];
+	}
+	return 0;
+}
+
 void fs_run_summary(const fs_run *r, fs_summary *out)
 {
 	memset(out, 0, sizeof *out);
@@ -161,14 +192,24 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 			out->T_ind_err_max = e;
 	}
 	out->T_ind_err_rel = r->thrust_peak > 0 ? out->T_ind_err_max / r->thrust_peak : 0;
+	out->x0_final_abs = fabs(out->x0_final);
+	/* the final value of the low-passed x0 is the mean of its last window */
+	size_t w = (size_t)ceil(FS_DRIFT_WINDOW_S / r->dt);
+	w = w < 1 ? 1 : w > tr->n_samples ? tr->n_samples : w;
+	double fin = 0;
+	for (size_t i = tr->n_samples - w; i < tr->n_samples; i++)
+		fin += tr->data[i * (size_t)tr->n_ch + (size_t)cx0] / (double)w;
+	out->drift_amplitude = drift(tr, cx0, r->dt, fin);
+	out->settle_time = settle(tr, cx0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
 	out->duration = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch];
 	out->samples = tr->n_samples;
 	out->wall_ms = r->wall_ns / 1e6;
 	fs_integ_get_stats(r->integ, &out->stats);
 }
 
-#define FS_METRICS(X) X(x0_pp) X(x0_max_abs) X(x0_final) X(F_max) \
-	X(T_ind_err_max) X(T_ind_err_rel) X(xm_pp) X(duration) X(wall_ms)
+#define FS_METRICS(X) X(x0_pp) X(x0_max_abs) X(x0_final) X(x0_final_abs) \
+	X(drift_amplitude) X(settle_time) X(F_max) X(T_ind_err_max)        \
+	X(T_ind_err_rel) X(xm_pp) X(duration) X(wall_ms)
 
 bool fs_summary_metric(const fs_summary *s, const char *name, double *value)
 {

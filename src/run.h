@@ -30,11 +30,22 @@ typedef struct {
 	double T_ind_err_max;  /* max |T_ind − T|                           */
 	double T_ind_err_rel;  /* T_ind_err_max / peak T                    */
 	double xm_pp;          /* peak-to-peak motor position               */
+	double x0_final_abs;   /* |x0_final|: the actuator ends where it began */
+	double drift_amplitude;/* largest excursion of the low-passed x0 from
+				  its final value after the first window: the
+				  low-frequency stabilizer-mode drift (Fig. 7-14) */
+	double settle_time;    /* s after which |x0 − x0_final| stays within
+				  FS_SETTLE_FRACTION of x0_pp               */
 	double duration;       /* s simulated                               */
 	size_t samples;
 	double wall_ms;        /* wall time of the integration              */
 	fs_integ_stats stats;
 } fs_summary;
+
+/* Window of the moving average that separates the stabilizer-mode drift
+ * (a few Hz) from the vehicle modes (tens of Hz and up), s. */
+#define FS_DRIFT_WINDOW_S 0.02
+#define FS_SETTLE_FRACTION 0.05
 
 typedef struct fs_run fs_run;
 
@@ -54,9 +65,9 @@ const fs_system *fs_run_system(const fs_run *run);
 /* Summary of the samples so far. */
 void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
 
-/* Value of a summary metric by name (x0_pp, x0_max_abs, x0_final, F_max,
- * T_ind_err_max, T_ind_err_rel, xm_pp, duration, samples, wall_ms); false
- * when the name is unknown. */
+/* Value of a summary metric by name (x0_pp, x0_max_abs, x0_final,
+ * x0_final_abs, drift_amplitude, settle_time, F_max, T_ind_err_max,
+ * T_ind_err_rel, xm_pp, duration, samples, wall_ms); false when unknown. */
 bool fs_summary_metric(const fs_summary *s, const char *name,
 		       double *value /* OUT */);
 /* Space-separated list of the metric names, for messages. */

@@ -15,6 +15,7 @@ unit_tests = [
   'routh',
   'stabilizer',
   'stand',
+  'sweep',
   'thrust',
 ]
 foreach t : unit_tests

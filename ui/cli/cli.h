@@ -32,6 +32,7 @@ fs_status cli_load_preset(const char *path, const char *const *sets, int n_sets,
 int cmd_run(int argc, char **argv);        /* run and check */
 int cmd_modes(int argc, char **argv);
 int cmd_routh(int argc, char **argv);  /* Routh-Hurwitz array */
+int cmd_sweep(int argc, char **argv);
 int cmd_stabilizer(int argc, char **argv);
 
 #endif

@@ -83,6 +83,10 @@ static void print_summary(const fs_config *c, const fs_summary *s)
 	printf("  x0 peak to peak   %10.5f %s\n", s->x0_pp, L);
 	printf("  max |x0|          %10.5f %s\n", s->x0_max_abs, L);
 	printf("  x0 final          %10.5f %s\n", s->x0_final, L);
+	printf("  x0 drift          %10.5f %s (low-frequency excursion)\n",
+	       s->drift_amplitude, L);
+	printf("  x0 settles after  %10.3f s (within 5 %% of peak to peak)\n",
+	       s->settle_time);
 	printf("  x_m peak to peak  %10.5f %s\n", s->xm_pp, L);
 	printf("  F max             %10.1f %s\n", s->F_max, F);
 	printf("  T_ind error max   %10.2f %s (%.2f %% of peak thrust)\n",
@@ -124,6 +128,9 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_num(&w, "T_ind_err_max", s->T_ind_err_max);
 	json_num(&w, "T_ind_err_rel", s->T_ind_err_rel);
 	json_num(&w, "xm_pp", s->xm_pp);
+	json_num(&w, "x0_final_abs", s->x0_final_abs);
+	json_num(&w, "drift_amplitude", s->drift_amplitude);
+	json_num(&w, "settle_time", s->settle_time);
 	json_num(&w, "duration", s->duration);
 	json_int(&w, "samples", (long)s->samples);
 	json_num(&w, "wall_ms", s->wall_ms);

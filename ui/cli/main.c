@@ -24,6 +24,9 @@ static const char usage[] =
 	"             and of the free-free vehicle in flight\n"
 	"  routh --poly \"c_n ... c_0\" | --appb --sk X --sc Y [--no-scale] [--json FILE]\n"
 	"             Routh-Hurwitz array, RHP count, special cases (eqs. 6.18-6.24)\n"
+	"  sweep PRESET [--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M,...]\n"
+	"             [--set PATH=VALUE]... [--threads N] [--csv FILE] [--json FILE]\n"
+	"             a grid of runs on all cores (Ctrl-C keeps what finished)\n"
 	"  stabilizer [--omega W] [--mvm M] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73)\n"
 	"\n"
@@ -82,6 +85,8 @@ int main(int argc, char **argv)
 	}
 	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
 		return cmd_run(argc - 1, argv + 1);
+	if (!strcmp(cmd, "sweep"))
+		return cmd_sweep(argc - 1, argv + 1);
 	if (!strcmp(cmd, "routh"))
 		return cmd_routh(argc - 1, argv + 1);
 	if (!strcmp(cmd, "modes"))
@@ -89,6 +94,6 @@ int main(int argc, char **argv)
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, stabilizer; see flightstand --help)\n", cmd);
+		"modes, routh, sweep, stabilizer; see flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }

@@ -1,0 +1,737 @@
+/*
+ * margins.c - all crossings, margins, stability and Nichols locus of an open
+ * loop (margins.h; SADSAP, seed 001 §3.2).
+ *
+ * The scan: a logarithmic grid (plus the natural frequencies of lightly
+ * damped poles and zeros), refined by bisection in log w wherever the
+ * phase of L moves more than max_step_deg between neighbours, so that the
+ * unwrapped phase is continuous and no passage through -180 deg mod 360 is
+ * skipped even with a transport lag.  Each bracket is then solved with
+ * Brent's method on log|L| (gain crossover) or on sin(arg L + 180 deg)
+ * (phase crossover) of the exact response.
+ *
+ * Stability: from the closed-loop poles (loop.h) when they are finite in
+ * number; a continuous loop with a transport lag has infinitely many, so
+ * the Nyquist criterion decides: Z = P - W with W the counter-clockwise
+ * turns of 1 + L(jw) over -inf < w < inf, taken as twice the turn over
+ * 0 < w < inf, an indentation to the right around q poles at s = 0
+ * contributing -q pi.
+ */
+#include "margins.h"
+
+#include <complex.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define DEG (180.0 / M_PI)
+#define FS_MARGINS_INTEGRATOR_TOL 1e-8 /* |p| (or |z - 1|) below: at the origin */
+#define FS_MARGINS_RHP_TOL 1e-9        /* Re p > tol |p| (|z| > 1 + tol): RHP  */
+#define FS_MARGINS_CL_TOL 1e-10        /* closed-loop stability margin         */
+#define FS_MARGINS_DUP_REL 1e-7        /* crossings closer than this: one      */
+#define FS_MARGINS_LO_DECADES 3.0      /* grid below the smallest |p|, |z|     */
+#define FS_MARGINS_HI_DECADES 2.0      /* grid above the largest               */
+#define FS_MARGINS_MAX_DEPTH 60        /* bisections of one base interval      */
+#define FS_MARGINS_NYQ_BIG 1e4         /* |L| where the indentation starts     */
+#define FS_MARGINS_BRENT_ITER 200
+
+void fs_margins_opts_default(fs_margins_opts *o)
+{
+	*o = (fs_margins_opts){ .n_points = 2000, .max_step_deg = 30.0,
+				.max_refine = 200000, .xtol_rel = 1e-12,
+				.dc_tol = 1e-12 };
+}
+
+void fs_margins_clear(fs_margins *m)
+{
+	if (!m)
+		return;
+	free(m->gm);
+	free(m->pm);
+	memset(m, 0, sizeof *m);
+}
+
+/* ---- the loop as seen by the scan ------------------------------------ */
+
+typedef struct {
+	const fs_loop *l;
+	double ts, w_nyq;    /* 0 for a continuous loop                        */
+	size_t evals;
+	int q;               /* poles at s = 0 (z = 1)                          */
+	int p_rhp;           /* open-loop poles with Re s > 0 (|z| > 1)         */
+	int p_axis;          /* poles on the imaginary axis away from 0        */
+	double f_lo, f_hi;   /* smallest nonzero and largest |p|, |z|           */
+	double *res;         /* natural frequencies of light damping            */
+	size_t n_res;
+} scan_loop;
+
+static double complex eval(scan_loop *s, double w)
+{
+	double re, im;
+	fs_loop_response(s->l, w, &re, &im);
+	s->evals++;
+	if (s->ts > 0 && w == s->w_nyq)
+		im = 0; /* z = -1: real by symmetry, rounding removed */
+	return re + I * im;
+}
+
+/* Frequencies of a pole or zero p (s plane): magnitude and, for a complex
+ * one with damping below 0.5, the imaginary part. */
+static void note_freq(scan_loop *s, double re, double im)
+{
+	double mag = hypot(re, im);
+	if (!(mag > 0) || !isfinite(mag))
+		return;
+	s->f_lo = fmin(s->f_lo, mag);
+	s->f_hi = fmax(s->f_hi, mag);
+	if (fabs(im) > fabs(re))
+		s->res[s->n_res++] = fabs(im);
+}
+
+static fs_status scan_init(scan_loop *s, const fs_loop *l, fs_error *err)
+{
+	memset(s, 0, sizeof *s);
+	s->l = l;
+	s->ts = fs_loop_sample_period(l);
+	s->w_nyq = s->ts > 0 ? M_PI / s->ts : 0;
+	s->f_lo = INFINITY;
+	double *p = NULL, *z = NULL;
+	size_t np = 0, nz = 0;
+	fs_status st = fs_loop_open_loop_poles(l, &p, &np, err);
+	if (!st)
+		st = fs_loop_zeros(l, &z, &nz, err);
+	s->res = st ? NULL : malloc((np + nz + 1) * sizeof *s->res);
+	if (!st && !s->res)
+		st = fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
+	double pmax = 0;
+	for (size_t i = 0; !st && i < np; i++)
+		pmax = fmax(pmax, hypot(p[2 * i], p[2 * i + 1]));
+	for (size_t i = 0; !st && i < np; i++) {
+		double re = p[2 * i], im = p[2 * i + 1], mag = hypot(re, im);
+		if (s->ts > 0) {
+			double dz = hypot(re - 1, im);
+			if (dz <= FS_MARGINS_INTEGRATOR_TOL)
+				s->q++;
+			else if (mag > 1 + FS_MARGINS_RHP_TOL)
+				s->p_rhp++;
+			if (mag > 0 && dz > FS_MARGINS_INTEGRATOR_TOL) {
+				double complex sp = clog(re + I * im) / s->ts;
+				note_freq(s, creal(sp), cimag(sp));
+			}
+			continue;
+		}
+		if (mag <= FS_MARGINS_INTEGRATOR_TOL * fmax(1, pmax))
+			s->q++;
+		else if (re > FS_MARGINS_RHP_TOL * mag)
+			s->p_rhp++;
+		else if (fabs(re) <= FS_MARGINS_RHP_TOL * mag)
+			s->p_axis++;
+		if (mag > FS_MARGINS_INTEGRATOR_TOL * fmax(1, pmax))
+			note_freq(s, re, im);
+	}
+	for (size_t i = 0; !st && i < nz; i++)
+		note_freq(s, z[2 * i], z[2 * i + 1]);
+	free(p);
+	free(z);
+	if (!st && !isfinite(s->f_lo))
+		s->f_lo = s->f_hi = s->ts > 0 ? s->w_nyq / 10 : 1.0;
+	return st;
+}
+
+/* ---- sweeps: frequencies with responses, refined --------------------- */
+
+typedef struct {
+	double *w;
+	double complex *L;
+	size_t n, cap;
+	long budget;         /* refinement points left                          */
+	bool exhausted;
+} sweep;
+
+static int sw_push(sweep *sw, double w, double complex L)
+{
+	if (sw->n == sw->cap) {
+		size_t cap = sw->cap ? 2 * sw->cap : 1024;
+		double *nw = realloc(sw->w, cap * sizeof *nw);
+		if (!nw)
+			return -1;
+		sw->w = nw;
+		double complex *nl = realloc(sw->L, cap * sizeof *nl);
+		if (!nl)
+			return -1;
+		sw->L = nl;
+		sw->cap = cap;
+	}
+	sw->w[sw->n] = w;
+	sw->L[sw->n++] = L;
+	return 0;
+}
+
+static void sw_free(sweep *sw)
+{
+	free(sw->w);
+	free(sw->L);
+	memset(sw, 0, sizeof *sw);
+}
+
+/* Phase step from a to b (rad, (-pi, pi]); 0 if either is 0 or not
+ * finite. */
+static double arg_step(double complex a, double complex b)
+{
+	if (!isfinite(creal(a)) || !isfinite(cimag(a)) || !isfinite(creal(b)) ||
+	    !isfinite(cimag(b)) || a == 0 || b == 0)
+		return 0;
+	return carg(b * conj(a));
+}
+
+/* Pushes the points strictly inside (w0, w1) that bisection (geometric)
+ * needs to keep every step of arg(off + L) at most max_step. */
+static int refine(scan_loop *s, sweep *sw, double w0, double complex L0,
+		  double w1, double complex L1, double off, double max_step,
+		  int depth)
+{
+	if (fabs(arg_step(off + L0, off + L1)) <= max_step ||
+	    depth >= FS_MARGINS_MAX_DEPTH || w1 - w0 <= 1e-13 * w1)
+		return 0;
+	if (sw->budget <= 0) {
+		sw->exhausted = true;
+		return 0;
+	}
+	sw->budget--;
+	double wm = w0 > 0 ? sqrt(w0 * w1) : 0.5 * (w0 + w1);
+	double complex Lm = eval(s, wm);
+	if (refine(s, sw, w0, L0, wm, Lm, off, max_step, depth + 1) ||
+	    sw_push(sw, wm, Lm))
+		return -1;
+	return refine(s, sw, wm, Lm, w1, L1, off, max_step, depth + 1);
+}
+
+/* The sweep over the sorted base frequencies wb[0..nb). */
+static int sweep_run(scan_loop *s, const double *wb, size_t nb, double off,
+		     double max_step_deg, long budget, sweep *sw)
+{
+	memset(sw, 0, sizeof *sw);
+	sw->budget = budget;
+	double complex Lp = 0;
+	for (size_t i = 0; i < nb; i++) {
+		double complex L = eval(s, wb[i]);
+		if (i > 0 && refine(s, sw, wb[i - 1], Lp, wb[i], L, off,
+				    max_step_deg / DEG, 0))
+			return -1;
+		if (sw_push(sw, wb[i], L))
+			return -1;
+		Lp = L;
+	}
+	return 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+/* n log-spaced points lo ... hi, then the extras inside (lo, hi), sorted
+ * and without duplicates.  *nb receives the count. */
+static double *base_grid(double lo, double hi, int n, const double *extra,
+			 size_t n_extra, size_t *nb)
+{
+	double *g = malloc(((size_t)n + n_extra) * sizeof *g);
+	if (!g)
+		return NULL;
+	size_t k = 0;
+	double r = log(hi / lo);
+	for (int i = 0; i < n; i++)
+		g[k++] = i == n - 1 ? hi : lo * exp(r * i / (n - 1));
+	for (size_t i = 0; i < n_extra; i++)
+		if (extra[i] > lo && extra[i] < hi)
+			g[k++] = extra[i];
+	qsort(g, k, sizeof *g, cmp_double);
+	size_t u = 0;
+	for (size_t i = 0; i < k; i++)
+		if (u == 0 || g[i] > g[u - 1] * (1 + 1e-14))
+			g[u++] = g[i];
+	g[u - 1] = hi; /* exactly: pi/T is then recognised */
+	*nb = u;
+	return g;
+}
+
+/* Branch of arg(L) (deg) nearest -90 q. */
+static double start_phase(double complex L, int q)
+{
+	double ph = carg(L) * DEG, want = -90.0 * q;
+	return ph + 360.0 * round((want - ph) / 360.0);
+}
+
+/* ---- crossings ------------------------------------------------------- */
+
+typedef struct {
+	scan_loop *s;
+	int kind;            /* 0: log|L|, 1: sin(arg L - level)             */
+	double level_rad;
+} root_fn;
+
+static double root_f(double w, void *p)
+{
+	root_fn *r = p;
+	double complex L = eval(r->s, w);
+	if (r->kind == 0)
+		return log(cabs(L));
+	double a = cabs(L);
+	return a > 0 ? cimag(L * cexp(-I * r->level_rad)) / a : 0;
+}
+
+/* Root of the kind in [a, b] (sign change assumed). */
+static double brent(scan_loop *s, int kind, double level_rad, double a,
+		    double b, double xtol_rel)
+{
+	root_fn r = { s, kind, level_rad };
+	gsl_function F = { root_f, &r };
+	gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+	double x = 0.5 * (a + b);
+	if (!solver || gsl_root_fsolver_set(solver, &F, a, b)) {
+		gsl_root_fsolver_free(solver);
+		return x;
+	}
+	for (int it = 0; it < FS_MARGINS_BRENT_ITER; it++) {
+		if (gsl_root_fsolver_iterate(solver))
+			break;
+		x = gsl_root_fsolver_root(solver);
+		double lo = gsl_root_fsolver_x_lower(solver);
+		double hi = gsl_root_fsolver_x_upper(solver);
+		if (gsl_root_test_interval(lo, hi, 0, xtol_rel) == GSL_SUCCESS)
+			break;
+	}
+	gsl_root_fsolver_free(solver);
+	return x;
+}
+
+typedef struct {
+	double *w;
+	size_t n, cap;
+} wlist;
+
+static int wl_add(wlist *l, double w)
+{
+	if (l->n == l->cap) {
+		size_t cap = l->cap ? 2 * l->cap : 16;
+		double *nw = realloc(l->w, cap * sizeof *nw);
+		if (!nw)
+			return -1;
+		l->w = nw;
+		l->cap = cap;
+	}
+	l->w[l->n++] = w;
+	return 0;
+}
+
+/* Sorts and merges crossings closer than FS_MARGINS_DUP_REL. */
+static void wl_unique(wlist *l)
+{
+	qsort(l->w, l->n, sizeof *l->w, cmp_double);
+	size_t u = 0;
+	for (size_t i = 0; i < l->n; i++)
+		if (u == 0 || l->w[i] - l->w[u - 1] >
+				      FS_MARGINS_DUP_REL * fabs(l->w[i]))
+			l->w[u++] = l->w[i];
+	l->n = u;
+}
+
+static int gain_crossings(scan_loop *s, const sweep *sw, double xtol,
+			  wlist *out)
+{
+	for (size_t i = 0; i < sw->n; i++) {
+		double f1 = log(cabs(sw->L[i]));
+		if (f1 == 0 && wl_add(out, sw->w[i]))
+			return -1;
+		if (i == 0)
+			continue;
+		double f0 = log(cabs(sw->L[i - 1]));
+		if (isfinite(f0) && isfinite(f1) && f0 * f1 < 0 &&
+		    wl_add(out, brent(s, 0, 0, sw->w[i - 1], sw->w[i], xtol)))
+			return -1;
+	}
+	return 0;
+}
+
+/* Odd multiples of pi crossed by the unwrapped phase (rad) from p0 to p1;
+ * a point exactly on a level counts for the interval ending there. */
+static int phase_crossings(scan_loop *s, const sweep *sw, const double *ph,
+			   double xtol, wlist *out)
+{
+	for (size_t i = 1; i < sw->n; i++) {
+		double p0 = ph[i - 1], p1 = ph[i];
+		double lo = fmin(p0, p1), hi = fmax(p0, p1);
+		/* levels (2j + 1) pi in (lo, hi] or at p1 */
+		long j0 = (long)ceil((lo / M_PI - 1) / 2);
+		for (long j = j0; (2 * j + 1) * M_PI <= hi; j++) {
+			double lev = (2 * j + 1) * M_PI;
+			double w;
+			if (lev == p1)
+				w = sw->w[i];
+			else if (lev == p0 || lev < lo)
+				continue;
+			else {
+				root_fn r = { s, 1, lev };
+				double fa = root_f(sw->w[i - 1], &r);
+				double fb = root_f(sw->w[i], &r);
+				w = fa * fb < 0 ? brent(s, 1, lev, sw->w[i - 1],
+							sw->w[i], xtol)
+						: sw->w[i - 1] + (sw->w[i] - sw->w[i - 1]) *
+							(lev - p0) / (p1 - p0);
+			}
+			if (wl_add(out, w))
+				return -1;
+		}
+	}
+	return 0;
+}
+
+/* Unwrapped phase (rad) along the sweep; a sampled loop's pi/T point is set
+ * exactly on its level when L(-1) < 0. */
+static double *unwrap(const scan_loop *s, const sweep *sw)
+{
+	double *ph = malloc((sw->n ? sw->n : 1) * sizeof *ph);
+	if (!ph)
+		return NULL;
+	for (size_t i = 0; i < sw->n; i++)
+		ph[i] = i == 0 ? start_phase(sw->L[0], s->q) / DEG
+			       : ph[i - 1] + arg_step(sw->L[i - 1], sw->L[i]);
+	size_t e = sw->n - 1;
+	if (s->ts > 0 && sw->w[e] == s->w_nyq && creal(sw->L[e]) < 0)
+		ph[e] = M_PI * (2 * round((ph[e] / M_PI - 1) / 2) + 1);
+	return ph;
+}
+
+/* ---- Nyquist count (continuous loops) -------------------------------- */
+
+static double wrap_pi(double a)
+{
+	return a - 2 * M_PI * round(a / (2 * M_PI));
+}
+
+/* Z = P - W for a continuous loop, from w_lo ... w_hi extended down until
+ * |L| >= FS_MARGINS_NYQ_BIG when there are poles at 0.  *z_real is the
+ * unrounded count. */
+static int nyquist(scan_loop *s, const fs_margins_opts *o, double w_lo,
+		   double w_hi, double *z_real, bool *exhausted)
+{
+	double start = w_lo;
+	for (int k = 0; s->q > 0 && k < 40 &&
+			cabs(eval(s, start)) < FS_MARGINS_NYQ_BIG; k++)
+		start /= 10;
+	int n = o->n_points + (int)(50 * log10(w_lo / start));
+	size_t nb;
+	double *g = base_grid(start, w_hi, n, s->res, s->n_res, &nb);
+	sweep sw;
+	if (!g || sweep_run(s, g, nb, 1.0, o->max_step_deg, o->max_refine, &sw)) {
+		free(g);
+		sw_free(&sw);
+		return -1;
+	}
+	double total = 0;
+	for (size_t i = 1; i < sw.n; i++)
+		total += arg_step(1 + sw.L[i - 1], 1 + sw.L[i]);
+	if (s->q == 0) { /* from w = 0, where 1 + L is real */
+		double complex L0 = eval(s, 0);
+		total += wrap_pi(carg(1 + sw.L[0]) - carg(1 + creal(L0)));
+	}
+	double complex Le = sw.L[sw.n - 1]; /* on to w = inf: L real there */
+	total += wrap_pi(carg(1 + creal(Le)) - carg(1 + Le));
+	total = 2 * total - s->q * M_PI;
+	*z_real = s->p_rhp - total / (2 * M_PI);
+	*exhausted = sw.exhausted;
+	free(g);
+	sw_free(&sw);
+	return 0;
+}
+
+/* ---- margins --------------------------------------------------------- */
+
+static void scan_range(const scan_loop *s, const fs_margins_opts *o,
+		       double *lo, double *hi)
+{
+	*lo = o->w_min_rad_s > 0 ? o->w_min_rad_s
+				 : s->f_lo * pow(10, -FS_MARGINS_LO_DECADES);
+	if (s->ts > 0) {
+		*hi = o->w_max_rad_s > 0 ? fmin(o->w_max_rad_s, s->w_nyq)
+					 : s->w_nyq;
+		if (!(o->w_min_rad_s > 0))
+			*lo = fmin(*lo, s->w_nyq * 1e-4);
+	} else {
+		*hi = o->w_max_rad_s > 0 ? o->w_max_rad_s
+					 : s->f_hi * pow(10, FS_MARGINS_HI_DECADES);
+	}
+}
+
+static void fill_gm(scan_loop *s, const wlist *wl, fs_margins *m)
+{
+	m->gm_ratio = m->gm_db = INFINITY;
+	m->gm_w_rad_s = NAN;
+	for (size_t i = 0; i < wl->n; i++) {
+		double a = cabs(eval(s, wl->w[i]));
+		fs_margins_gm *g = &m->gm[m->n_gm++];
+		g->w_rad_s = wl->w[i];
+		g->ratio = 1 / a;
+		g->db = -20 * log10(a);
+		if (fabs(g->db) < fabs(m->gm_db) || isinf(m->gm_db)) {
+			m->gm_ratio = g->ratio;
+			m->gm_db = g->db;
+			m->gm_w_rad_s = g->w_rad_s;
+		}
+	}
+}
+
+static void fill_pm(scan_loop *s, const wlist *wl, fs_margins *m)
+{
+	m->pm_deg = m->pm_w_rad_s = NAN;
+	m->delay_margin_s = INFINITY;
+	for (size_t i = 0; i < wl->n; i++) {
+		double w = wl->w[i];
+		double pm = 180 + carg(eval(s, w)) * DEG;
+		if (pm > 180)
+			pm -= 360;
+		fs_margins_pm *p = &m->pm[m->n_pm++];
+		p->w_rad_s = w;
+		p->deg = pm;
+		double lag = pm < 0 ? pm + 360 : pm;
+		p->delay_s = w > 0 ? lag / DEG / w : INFINITY;
+		m->delay_margin_s = fmin(m->delay_margin_s, p->delay_s);
+		if (isnan(m->pm_deg) || fabs(pm) < fabs(m->pm_deg)) {
+			m->pm_deg = pm;
+			m->pm_w_rad_s = w;
+		}
+	}
+	m->delay_margin_samples = s->ts > 0 ? m->delay_margin_s / s->ts : NAN;
+}
+
+/* Closed-loop stability from the poles, or (continuous with a lag) from
+ * the Nyquist count; the count is kept as a cross-check either way. */
+static fs_status stability(scan_loop *s, const fs_margins_opts *o,
+			   double lo, double hi, fs_margins *m, fs_error *err)
+{
+	double *p = NULL;
+	size_t np = 0;
+	fs_error e2;
+	fs_status st = fs_loop_closed_loop_poles(s->l, &p, &np, &e2);
+	if (st && st != FS_ERR_INPUT)
+		return fs_error_set(err, st, "margins: %s", e2.msg);
+	m->nyquist_unstable = -1;
+	double zr = NAN;
+	bool exh = false;
+	if (s->ts <= 0 && nyquist(s, o, lo, hi, &zr, &exh))
+		return fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
+	if (isfinite(zr))
+		m->nyquist_unstable = (int)lround(zr);
+	if (!st) {
+		int bad = 0;
+		for (size_t i = 0; i < np; i++) {
+			double re = p[2 * i], im = p[2 * i + 1], mag = hypot(re, im);
+			if (s->ts > 0 ? mag >= 1 - FS_MARGINS_CL_TOL
+				      : re >= -FS_MARGINS_CL_TOL * fmax(mag, 1e-300))
+				bad++;
+		}
+		m->stability_from_poles = true;
+		m->closed_loop_unstable_poles = bad;
+	} else {
+		m->closed_loop_unstable_poles = m->nyquist_unstable;
+	}
+	free(p);
+	m->closed_loop_stable = m->closed_loop_unstable_poles == 0;
+	size_t len = strlen(m->note);
+	if (s->ts <= 0 && (exh || fabs(zr - round(zr)) > 0.1 || s->p_axis))
+		snprintf(m->note + len, sizeof m->note - len, "%sthe Nyquist count "
+			 "(%.2f) is not reliable%s.", len ? " " : "", zr,
+			 s->p_axis ? ": open-loop poles on the imaginary axis"
+				   : "");
+	return FS_OK;
+}
+
+static void unstable_note(const scan_loop *s, fs_margins *m)
+{
+	m->open_loop_unstable_poles = s->p_rhp;
+	m->open_loop_unstable = s->p_rhp > 0;
+	if (!m->open_loop_unstable)
+		return;
+	snprintf(m->note, sizeof m->note, "open loop unstable (%d pole%s %s): "
+		 "a gain margin below 0 dB is a lower limit - the gain may not be "
+		 "reduced below it any more than raised above the upper one; "
+		 "the closed loop is stable only within that band.", s->p_rhp,
+		 s->p_rhp == 1 ? "" : "s",
+		 s->ts > 0 ? "outside the unit circle" : "in the right half plane");
+}
+
+/* Crossings at w = 0: |L(0)| = 1 (gain) and L(0) < 0 (phase). */
+static int dc_crossings(scan_loop *s, const fs_margins_opts *o, wlist *gw,
+			wlist *pw)
+{
+	double complex L0 = eval(s, 0);
+	double a = cabs(L0);
+	if (!isfinite(a) || a > 1e300 || s->q > 0)
+		return 0;
+	if (fabs(a - 1) <= o->dc_tol && wl_add(gw, 0))
+		return -1;
+	if (creal(L0) < 0 && wl_add(pw, 0))
+		return -1;
+	return 0;
+}
+
+static fs_status check_opts(const fs_margins_opts *o, fs_error *err)
+{
+	if (o->n_points < 2 || o->n_points > 10000000)
+		return fs_error_set(err, FS_ERR_INPUT, "margins: %d grid points: "
+				    "give 2 ... 1e7", o->n_points);
+	if (!(o->max_step_deg > 0 && o->max_step_deg <= 90))
+		return fs_error_set(err, FS_ERR_INPUT, "margins: max_step_deg %g: "
+				    "give (0, 90]", o->max_step_deg);
+	if (!(o->w_min_rad_s >= 0) || !(o->w_max_rad_s >= 0) ||
+	    (o->w_min_rad_s > 0 && o->w_max_rad_s > 0 &&
+	     o->w_max_rad_s <= o->w_min_rad_s))
+		return fs_error_set(err, FS_ERR_INPUT, "margins: frequency range "
+				    "%g ... %g rad/s: give 0 < w_min < w_max (0 = "
+				    "automatic)", o->w_min_rad_s, o->w_max_rad_s);
+	if (!(o->xtol_rel > 0) || !(o->dc_tol >= 0) || o->max_refine < 0)
+		return fs_error_set(err, FS_ERR_INPUT, "margins: xtol_rel, dc_tol "
+				    "and max_refine must be positive");
+	return FS_OK;
+}
+
+static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
+			   double hi, wlist *gw, wlist *pw, bool *exhausted)
+{
+	size_t nb;
+	double *g = base_grid(lo, hi, o->n_points, s->res, s->n_res, &nb);
+	sweep sw = { 0 };
+	double *ph = NULL;
+	int rc = !g || sweep_run(s, g, nb, 0.0, o->max_step_deg, o->max_refine,
+				 &sw);
+	if (!rc)
+		rc = !(ph = unwrap(s, &sw));
+	if (!rc)
+		rc = dc_crossings(s, o, gw, pw) ||
+		     gain_crossings(s, &sw, o->xtol_rel, gw) ||
+		     phase_crossings(s, &sw, ph, o->xtol_rel, pw);
+	*exhausted = sw.exhausted;
+	free(g);
+	free(ph);
+	sw_free(&sw);
+	if (rc)
+		return FS_ERR_NOMEM;
+	wl_unique(gw);
+	wl_unique(pw);
+	return FS_OK;
+}
+
+fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
+			     fs_margins *m, fs_error *err)
+{
+	fs_error_clear(err);
+	if (!m)
+		return fs_error_set(err, FS_ERR_INPUT, "margins: m is NULL");
+	memset(m, 0, sizeof *m);
+	if (!l)
+		return fs_error_set(err, FS_ERR_INPUT, "margins: NULL loop");
+	fs_margins_opts def;
+	fs_margins_opts_default(&def);
+	if (!o)
+		o = &def;
+	fs_status st = check_opts(o, err);
+	scan_loop s;
+	if (st || (st = scan_init(&s, l, err)))
+		return st;
+	double lo, hi;
+	scan_range(&s, o, &lo, &hi);
+	if (!(lo > 0 && hi > lo)) {
+		free(s.res);
+		return fs_error_set(err, FS_ERR_INPUT, "margins: empty frequency "
+				    "range %g ... %g rad/s", lo, hi);
+	}
+	m->w_lo_rad_s = lo;
+	m->w_hi_rad_s = hi;
+	wlist gw = { 0 }, pw = { 0 };
+	bool exh = false;
+	st = crossings(&s, o, lo, hi, &gw, &pw, &exh);
+	if (!st) {
+		m->gm = malloc((pw.n + 1) * sizeof *m->gm);
+		m->pm = malloc((gw.n + 1) * sizeof *m->pm);
+		if (!m->gm || !m->pm)
+			st = FS_ERR_NOMEM;
+	}
+	if (st)
+		st = fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
+	if (!st) {
+		fill_gm(&s, &pw, m);
+		fill_pm(&s, &gw, m);
+		unstable_note(&s, m);
+		if (exh) {
+			size_t len = strlen(m->note);
+			snprintf(m->note + len, sizeof m->note - len, "%sthe "
+				 "refinement budget ran out: crossings may be "
+				 "missing.", len ? " " : "");
+		}
+		st = stability(&s, o, lo, hi, m, err);
+	}
+	m->n_evaluated = s.evals;
+	free(gw.w);
+	free(pw.w);
+	free(s.res);
+	if (st)
+		fs_margins_clear(m);
+	return st;
+}
+
+/* ---- Nichols --------------------------------------------------------- */
+
+fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
+			     int n, double *w, double *gain_db,
+			     double *phase_deg, fs_error *err)
+{
+	fs_error_clear(err);
+	if (!l || !w || !gain_db || !phase_deg)
+		return fs_error_set(err, FS_ERR_INPUT, "nichols: NULL argument");
+	double ts = fs_loop_sample_period(l);
+	if (ts > 0)
+		w_hi = fmin(w_hi, M_PI / ts);
+	if (n < 2 || !(w_lo > 0) || !(w_hi > w_lo) || !isfinite(w_hi))
+		return fs_error_set(err, FS_ERR_INPUT, "nichols: %d points over "
+				    "%g ... %g rad/s: need n >= 2 and 0 < w_lo < "
+				    "w_hi%s", n, w_lo, w_hi,
+				    ts > 0 ? " <= pi/T" : "");
+	scan_loop s;
+	fs_status st = scan_init(&s, l, err);
+	free(s.res);
+	s.res = NULL;
+	if (st)
+		return st;
+	double *g = base_grid(w_lo, w_hi, n, NULL, 0, &(size_t){ 0 });
+	fs_margins_opts o;
+	fs_margins_opts_default(&o);
+	sweep sw;
+	if (!g || sweep_run(&s, g, (size_t)n, 0.0, o.max_step_deg,
+			    o.max_refine, &sw)) {
+		free(g);
+		sw_free(&sw);
+		return fs_error_set(err, FS_ERR_NOMEM, "nichols: out of memory");
+	}
+	double ph = start_phase(sw.L[0], s.q);
+	int k = 0;
+	for (size_t i = 0; i < sw.n; i++) {
+		if (i > 0)
+			ph += arg_step(sw.L[i - 1], sw.L[i]) * DEG;
+		if (k < n && sw.w[i] == g[k]) {
+			w[k] = g[k];
+			gain_db[k] = 20 * log10(cabs(sw.L[i]));
+			phase_deg[k++] = ph;
+		}
+	}
+	free(g);
+	sw_free(&sw);
+	return FS_OK;
+}
