@@ -15,6 +15,8 @@ void fs_config_init(fs_config *c)
 	c->actuator.kind = FS_ACT_IDEAL;
 	c->actuator.bandwidth_hz = 200.0;
 	c->actuator.zeta = 0.7;
+	c->sensors.noise_bandwidth_hz = 500.0;
+	c->sensors.seed = 1;
 	c->run.mode = FS_MODE_STAND;
 	c->run.duration_s = 1.0;
 	c->run.output_rate_hz = 1000.0;
@@ -98,6 +100,15 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err)
 	    (!pos(c->actuator.bandwidth_hz) || !pos(c->actuator.zeta)))
 		return fs_error_set(err, FS_ERR_INPUT,
 			"actuator: bandwidth (Hz) and zeta must be positive");
+	const fs_sensor_spec *n = &c->sensors;
+	if (!isfinite(n->force_bias) || !isfinite(n->accel_bias) ||
+	    !(n->force_scale > -1) || !(n->accel_scale > -1) ||
+	    !(n->mass_error > -1) || !(n->force_noise >= 0) ||
+	    !(n->accel_noise >= 0) || !pos(n->noise_bandwidth_hz) ||
+	    !isfinite(n->force_scale + n->accel_scale + n->mass_error + n->seed))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"sensors: biases finite, scale and mass errors above -1, "
+			"noise RMS >= 0 and noise_bandwidth > 0 Hz");
 	if (!isfinite(c->reference.e) || !isfinite(c->reference.f))
 		return fs_error_set(err, FS_ERR_INPUT,
 			"reference: e and f must be finite numbers");

@@ -54,6 +54,23 @@ typedef struct {
 	int line; /* line in the preset, for messages; 0 if unknown */
 } fs_check;
 
+/* Instrument and analog imperfections (issue 4): what the analog is fed,
+ *   F_meas  = (1 + force_scale) F + force_bias + n_F(t)
+ *   a_meas  = (1 + accel_scale) x_m'' + accel_bias + n_a(t)
+ *   M_m est = (1 + mass_error) M_m
+ * The noises are smooth, band-limited and reproducible: a sum of
+ * FS_NOISE_TERMS sinusoids up to noise_bandwidth with phases from seed,
+ * scaled to the given RMS. */
+typedef struct {
+	double force_bias, force_scale, force_noise;  /* force, 1, force RMS */
+	double accel_bias, accel_scale, accel_noise;  /* accel, 1, accel RMS */
+	double mass_error;                            /* fraction            */
+	double noise_bandwidth_hz;
+	double seed;
+} fs_sensor_spec;
+
+#define FS_NOISE_TERMS 32
+
 #define FS_MAX_SWEEP_AXES 4
 #define FS_MAX_SWEEP_METRICS 16
 
@@ -75,6 +92,7 @@ typedef struct {
 	fs_stab_spec stabilizer;
 	fs_reference reference;
 	fs_actuator_spec actuator;
+	fs_sensor_spec sensors;
 	fs_run_spec run;
 	int n_checks;
 	fs_check checks[FS_MAX_CHECKS];

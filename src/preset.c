@@ -87,6 +87,15 @@ static const field fields[] = {
 	{"actuator.kind", F_ENUM, OFF(actuator.kind), actuator_names, ""},
 	{"actuator.bandwidth", F_POS, OFF(actuator.bandwidth_hz), NULL, "Hz"},
 	{"actuator.zeta", F_POS, OFF(actuator.zeta), NULL, ""},
+	{"sensors.force_bias", F_NUM, OFF(sensors.force_bias), NULL, "force"},
+	{"sensors.force_scale", F_NUM, OFF(sensors.force_scale), NULL, ""},
+	{"sensors.force_noise", F_NONNEG, OFF(sensors.force_noise), NULL, "force RMS"},
+	{"sensors.accel_bias", F_NUM, OFF(sensors.accel_bias), NULL, "length/s^2"},
+	{"sensors.accel_scale", F_NUM, OFF(sensors.accel_scale), NULL, ""},
+	{"sensors.accel_noise", F_NONNEG, OFF(sensors.accel_noise), NULL, "length/s^2 RMS"},
+	{"sensors.mass_error", F_NUM, OFF(sensors.mass_error), NULL, ""},
+	{"sensors.noise_bandwidth", F_POS, OFF(sensors.noise_bandwidth_hz), NULL, "Hz"},
+	{"sensors.seed", F_NUM, OFF(sensors.seed), NULL, ""},
 	{"reference.e", F_NUM, OFF(reference.e), NULL, ""},
 	{"reference.f", F_NUM, OFF(reference.f), NULL, ""},
 	{"run.mode", F_ENUM, OFF(run.mode), mode_names, ""},
@@ -889,16 +898,16 @@ static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 {
 	static const char *const keys[] = {"name", "description", "model", "thrust",
 					   "stabilizer", "reference", "actuator",
-					   "run", "checks", "sweep", NULL};
+					   "sensors", "run", "checks", "sweep", NULL};
 	static const char *const sections[] = {"thrust", "stabilizer", "reference",
-					       "actuator", "run"};
+					       "actuator", "sensors", "run"};
 	fs_status st = need_map(y, root, root, "preset");
 	if (st || (st = check_keys(y, root, "", keys)) || (st = read_model(y, root, c)))
 		return st;
 	struct fy_node *nm = fy_node_mapping_lookup_by_string(root, "name", FY_NT);
 	if (nm && fy_node_get_type(nm) == FYNT_SCALAR)
 		snprintf(c->name, sizeof c->name, "%s", fy_node_get_scalar0(nm));
-	for (int i = 0; i < 5; i++) {
+	for (int i = 0; i < 6; i++) {
 		struct fy_node *s = fy_node_mapping_lookup_by_string(root, sections[i], FY_NT);
 		if (!s) {
 			if (i == 0)
@@ -989,7 +998,7 @@ static const char *section_paths(const char *path)
 	}
 	if (!buf[0])
 		snprintf(buf, sizeof buf, "sections: units vehicle motor strut thrust "
-			 "stabilizer reference actuator run");
+			 "stabilizer reference actuator sensors run");
 	return buf;
 }
 

@@ -5,6 +5,7 @@
 #include "system.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +43,15 @@ struct fs_system {
 	int ixm, ivm, iq, ip, ix0, ixs, ivs;
 	int ixg, ivg; /* flight: the rigid-body path x_g, x_g' = T/(M_v+M_m) */
 	int ixa, iva; /* stand: second-order actuator position and velocity */
+	/* sensors (stand): forcing beyond T, per unit of each source */
+	double *bc;           /* constant (biases)                          */
+	double *bm;           /* x M_m(t) (acceleration bias in Fi)         */
+	double *vnf, *vna;    /* x n_F(t), x M_m(t) n_a(t)                  */
+	bool has_sensors;
+	fs_sensor_spec sens;
+	double sf, sfi;       /* F_meas per F; Fi per (T - F)               */
+	double nf_w[FS_NOISE_TERMS], nf_p[FS_NOISE_TERMS], nf_amp;
+	double na_w[FS_NOISE_TERMS], na_p[FS_NOISE_TERMS], na_amp;
 	double act_w, act_zeta; /* its natural frequency (rad/s), damping */
 	int n_ch;
 	char ch_name[FS_MAX_CHANNELS][FS_CHAN_NAME_MAX];
@@ -86,7 +96,13 @@ static fs_status alloc_arrays(fs_system *s)
 	s->b0 = calloc((size_t)s->n, sizeof(double));
 	s->b1 = calloc((size_t)s->n, sizeof(double));
 	s->b2 = calloc((size_t)s->n, sizeof(double));
-	if (!s->A0 || !s->A1 || !s->A2 || !s->b0 || !s->b1 || !s->b2)
+	s->bc = calloc((size_t)s->n * 4, sizeof(double));
+	if (s->bc) {
+		s->bm = s->bc + s->n;
+		s->vnf = s->bm + s->n;
+		s->vna = s->vnf + s->n;
+	}
+	if (!s->A0 || !s->A1 || !s->A2 || !s->b0 || !s->b1 || !s->b2 || !s->bc)
 		return FS_ERR_NOMEM;
 	return FS_OK;
 }
@@ -156,28 +172,46 @@ static int actual_col(const fs_system *s)
 	return s->ixa >= 0 ? s->ixa : s->ix0;
 }
 
+/* The analog's row r sees coef_m F_meas + coef_i Fi, with
+ *   F_meas = sf F + force_bias + n_F(t),     F = K_om (x_m − x0'),
+ *   Fi = f M_est a_meas = sfi (T − F) + f (1 + mass_error) M_m (accel_bias
+ *        + n_a(t)).
+ * The F coefficient is combined before it is stored, so that balanced
+ * instruments (sf = sfi) cancel exactly, as they do on paper. */
+static void measured_forces(fs_system *s, int r, double coef_m, double coef_i,
+			    int xa)
+{
+	double cf = (coef_m * s->sf - coef_i * s->sfi) * s->kom;
+	double fm = s->f * (1 + s->sens.mass_error);
+	*mat(s, s->A0, r, s->ixm) += cf;
+	*mat(s, s->A0, r, xa) -= cf;
+	s->b0[r] += coef_i * s->sfi;
+	s->bc[r] += coef_m * s->sens.force_bias;
+	s->vnf[r] += coef_m;
+	s->bm[r] += coef_i * fm * s->sens.accel_bias;
+	s->vna[r] += coef_i * fm;
+}
+
 static void stand_rows(fs_system *s, const fs_model *m)
 {
 	int a = m->attach, xa = actual_col(s);
 	double kom = m->kom, kao = m->kao, cao = m->cao;
-	double ke = s->e * (1 - s->f) / s->mv; /* x_r'' per unit F */
-	/* motor: x_m'' = (T − K_om (x_m − x0')) / M_m */
+	/* motor (physical, true F): x_m'' = (T − K_om (x_m − x0')) / M_m */
 	*mat(s, s->A0, s->ixm, s->ivm) = 1.0;
 	*mat(s, s->A1, s->ivm, s->ixm) = -kom;
 	*mat(s, s->A1, s->ivm, xa) = kom;
 	s->b1[s->ivm] = 1.0;
+	/* vehicle analog: [i = a] F_meas / M_i − x_r'',
+	   x_r'' = e (F_meas + Fi) / M_v  (eqs. 6.9, B.2) */
 	for (int i = 0; i < s->nv; i++) {
 		int r = s->ip + i;
-		double fi = (i == a ? kom / m->masses[i].m : 0.0) - ke * kom;
-		*mat(s, s->A0, r, s->ixm) += fi;  /* [i = a] F / M_i − e(1−f)F/M_v */
-		*mat(s, s->A0, r, xa) -= fi;
-		s->b0[r] = -s->e * s->f / s->mv;  /* − e f T / M_v */
+		measured_forces(s, r, (i == a ? 1.0 / m->masses[i].m : 0.0) - s->e / s->mv,
+				-s->e / s->mv, xa);
 	}
-	/* point O: x0' = q_a' + (F − K_aO (x0 − q_a)) / C_aO */
+	/* point O: x0' = q_a' + (F_meas − K_aO (x0 − q_a)) / C_aO */
 	int r = s->ix0;
 	*mat(s, s->A0, r, s->ip + a) += 1.0;
-	*mat(s, s->A0, r, s->ixm) += kom / cao;
-	*mat(s, s->A0, r, xa) -= kom / cao;
+	measured_forces(s, r, 1.0 / cao, 0.0, xa);
 	*mat(s, s->A0, r, s->ix0) -= kao / cao;
 	*mat(s, s->A0, r, s->iq + a) += kao / cao;
 	if (s->ixa < 0)
@@ -330,6 +364,46 @@ static fs_status assemble(fs_system *s, const fs_config *c, fs_error *err)
 	return rc;
 }
 
+/* A smooth reproducible noise: FS_NOISE_TERMS sinusoids at frequencies
+ * spread over (0, bandwidth], phases from a linear congruential sequence of
+ * the seed, amplitude so that the RMS is the one asked for. */
+static void noise_terms(double seed, double salt, double bw, double *w, double *p)
+{
+	uint64_t x = (uint64_t)(fabs(seed) * 1e6) * 6364136223846793005ULL +
+		     (uint64_t)salt * 1442695040888963407ULL + 1;
+	for (int i = 0; i < FS_NOISE_TERMS; i++) {
+		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+		double u = (double)(x >> 11) / 9007199254740992.0; /* [0, 1) */
+		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+		double v = (double)(x >> 11) / 9007199254740992.0;
+		w[i] = 2 * M_PI * bw * (i + u) / FS_NOISE_TERMS;
+		p[i] = 2 * M_PI * v;
+	}
+}
+
+static void noise_init(fs_system *s)
+{
+	double bw = s->sens.noise_bandwidth_hz;
+	noise_terms(s->sens.seed, 1, bw, s->nf_w, s->nf_p);
+	noise_terms(s->sens.seed, 2, bw, s->na_w, s->na_p);
+	/* a sum of N unit sinusoids of random phase has RMS sqrt(N/2) */
+	s->nf_amp = s->sens.force_noise / sqrt(FS_NOISE_TERMS / 2.0);
+	s->na_amp = s->sens.accel_noise / sqrt(FS_NOISE_TERMS / 2.0);
+	const fs_sensor_spec *n = &s->sens;
+	s->has_sensors = n->force_bias != 0 || n->force_noise != 0 ||
+			 n->accel_bias != 0 || n->accel_noise != 0;
+}
+
+static double noise(const double *w, const double *p, double amp, double t)
+{
+	if (amp == 0)
+		return 0;
+	double v = 0;
+	for (int i = 0; i < FS_NOISE_TERMS; i++)
+		v += sin(w[i] * t + p[i]);
+	return amp * v;
+}
+
 fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
 			   fs_system **out, fs_error *err)
 {
@@ -352,6 +426,11 @@ fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
 		snprintf(s->mass_name[i], FS_NAME_MAX, "%s", m->masses[i].name);
 	}
 	s->seg_hi = INFINITY;
+	s->sens = cfg->sensors;
+	s->sf = 1 + cfg->sensors.force_scale;
+	s->sfi = cfg->reference.f * (1 + cfg->sensors.mass_error) *
+		 (1 + cfg->sensors.accel_scale);
+	noise_init(s);
 	s->act_w = 2 * M_PI * cfg->actuator.bandwidth_hz;
 	s->act_zeta = cfg->actuator.zeta;
 	layout(s, cfg);
@@ -380,6 +459,7 @@ void fs_system_free(fs_system **sys)
 	free(s->b0);
 	free(s->b1);
 	free(s->b2);
+	free(s->bc);
 	free(s->row0), free(s->col0), free(s->val0);
 	free(s->row1), free(s->col1), free(s->val1);
 	free(s->row2), free(s->col2), free(s->val2);
@@ -445,6 +525,12 @@ int fs_system_rhs(double t, const double *y, double *ydot, void *user_data)
 	int n = s->n;
 	for (int i = 0; i < n; i++)
 		ydot[i] = T * (s->b0[i] + w * s->b1[i] + g * s->b2[i]);
+	if (s->has_sensors) {
+		double mm = 1.0 / w, nf = noise(s->nf_w, s->nf_p, s->nf_amp, t);
+		double na = mm * noise(s->na_w, s->na_p, s->na_amp, t);
+		for (int i = 0; i < n; i++)
+			ydot[i] += s->bc[i] + mm * s->bm[i] + nf * s->vnf[i] + na * s->vna[i];
+	}
 	matvec_add(n, s->row0, s->col0, s->val0, 1.0, y, ydot);
 	if (s->has_w)
 		matvec_add(n, s->row1, s->col1, s->val1, w, y, ydot);
@@ -533,8 +619,17 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 	out[k++] = t;
 	out[k++] = T;
 	out[k++] = F;
-	/* T_ind = F + f M_m x_m''(absolute) = F + f (T − F)   (eq. B.26) */
-	out[k++] = F + s->f * (T - F);
+	/* T_ind = F + f M_m x_m''(absolute) = F + f (T − F)   (eq. B.26), as
+	   the instruments see it: F_meas + f M_est a_meas */
+	if (s->mode == FS_MODE_STAND) {
+		double mm = 1.0 / w;
+		double fm = s->f * (1 + s->sens.mass_error);
+		out[k++] = s->sf * F + s->sens.force_bias +
+			   noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
+			   fm * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
+	} else {
+		out[k++] = F + s->f * (T - F);
+	}
 	double xm = y[s->ixm] - xcm;
 	out[k++] = s->mode == FS_MODE_STAND ? y[s->ix0] : xm - F / s->kom;
 	out[k++] = xm;

@@ -282,6 +282,36 @@ static void analog_simple_stabilizer_mode_matches_appendix_b(void **state)
 		fail_msg("mean x_M1 %g in, stabilizer bias %g in", mean, offset);
 }
 
+/* Chapter VIII eq. 8.3-8.4: the analog and T_ind see the instruments, not
+ * the truth.  A 1 % force-transducer scale error shows as about 1 % of peak
+ * in T_ind (steady F = T); a 2 % motor-mass error with a 2 % accelerometer
+ * error inflates the inertial term by 4.04 %, all of T at the step instant
+ * when F is still zero; the vehicle analog is
+ * driven by the same measured force, so x0 changes too. */
+static void sensor_errors_reach_T_ind_and_the_analog_eq_8_4(void **state)
+{
+	(void)state;
+	fs_config c;
+	fs_summary s0, s1, s2;
+	load(FS_PRESETS_DIR "/kroeger-ch7-step.yaml", &c);
+	set(&c, "run.duration=0.5");
+	simulate(&c, &s0, NULL);
+	set(&c, "sensors.force_scale=0.01");
+	simulate(&c, &s1, NULL);
+	if (!(fabs(s1.T_ind_err_rel - 0.01) < 0.0035))
+		fail_msg("T_ind error %g of peak, want about 0.01", s1.T_ind_err_rel);
+	assert_true(fabs(s1.x0_final - s0.x0_final) > 1e-5);
+	set(&c, "sensors.force_scale=0");
+	set(&c, "sensors.mass_error=0.02");
+	set(&c, "sensors.accel_scale=0.02");
+	simulate(&c, &s2, NULL);
+	/* at the step instant F = 0 and the whole thrust is inertial, so the
+	   error peaks at (1.02 x 1.02 − 1) of T */
+	double want = 1.02 * 1.02 - 1;
+	if (!(fabs(s2.T_ind_err_rel - want) < 0.2 * want))
+		fail_msg("T_ind error %g of peak, want about %g", s2.T_ind_err_rel, want);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -293,6 +323,7 @@ int main(void)
 		cmocka_unit_test(two_mass_undamped_matches_closed_form),
 		cmocka_unit_test(modes_agree_on_steady_strut_force),
 		cmocka_unit_test(analog_simple_stabilizer_mode_matches_appendix_b),
+		cmocka_unit_test(sensor_errors_reach_T_ind_and_the_analog_eq_8_4),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

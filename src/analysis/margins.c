@@ -83,7 +83,7 @@ static double complex eval(scan_loop *s, double w)
 }
 
 /* Frequencies of a pole or zero p (s plane): magnitude and, for a complex
- * one with damping below 0.5, the imaginary part. */
+ * one with damping below 0.707 (|Im| > |Re|), the imaginary part. */
 static void note_freq(scan_loop *s, double re, double im)
 {
 	double mag = hypot(re, im);
@@ -710,11 +710,12 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 	s.res = NULL;
 	if (st)
 		return st;
-	double *g = base_grid(w_lo, w_hi, n, NULL, 0, &(size_t){ 0 });
+	size_t nb = 0;
+	double *g = base_grid(w_lo, w_hi, n, NULL, 0, &nb);
 	fs_margins_opts o;
 	fs_margins_opts_default(&o);
-	sweep sw;
-	if (!g || sweep_run(&s, g, (size_t)n, 0.0, o.max_step_deg,
+	sweep sw = { 0 };
+	if (!g || nb != (size_t)n || sweep_run(&s, g, nb, 0.0, o.max_step_deg,
 			    o.max_refine, &sw)) {
 		free(g);
 		sw_free(&sw);

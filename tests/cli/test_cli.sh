@@ -209,8 +209,8 @@ d = json.load(open(sys.argv[1]))
 m = d["modes"]
 for x in m:
     if not {"freq_hz", "zeta", "re", "im", "kind"} <= set(x): sys.exit("mode %r lacks a key" % x)
-kinds = [x["kind"] for x in d["stand_no_stabilizer"]]
-if kinds.count("rigid") != 2: sys.exit("stand without stabilizer: %r, want 2 rigid" % kinds)
+rigid = sum(x["multiplicity"] for x in d["stand_no_stabilizer"] if x["kind"] == "rigid")
+if rigid != 2: sys.exit("stand without stabilizer: %d rigid roots, want 2" % rigid)
 osc = [x for x in m if "stabilizer_shift_hz" in x]
 if len(osc) != 5: sys.exit("%d vehicle modes with a shift, want 5" % len(osc))
 worst = max(abs(x["stabilizer_shift_hz"]) / x["freq_hz"] for x in osc)

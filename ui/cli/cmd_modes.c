@@ -53,6 +53,7 @@ static void json_list(json_writer *w, const char *key, const fs_mode_list *l,
 		json_num(w, "re", m->re);
 		json_num(w, "im", m->im);
 		json_str(w, "kind", fs_mode_kind_name(m->kind));
+		json_int(w, "multiplicity", m->multiplicity);
 		if (sh && isfinite(sh[i])) {
 			json_num(w, "stabilizer_shift_hz", sh[i]);
 			json_num(w, "stabilizer_shift_zeta", sz[i]);
