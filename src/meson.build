@@ -13,10 +13,11 @@ fs_sources = files(
   'status.c',
   'system.c',
   'thrust.c',
+  'tune.c',
 )
 libflightstand = static_library('flightstand', fs_sources,
   include_directories : include_directories('.', 'analysis'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, threads_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])
 flightstand_dep = declare_dependency(link_with : libflightstand,
   include_directories : include_directories('.', 'analysis'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, threads_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])

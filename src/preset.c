@@ -1029,6 +1029,26 @@ fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
 			    section_paths(path));
 }
 
+fs_status fs_preset_get(const fs_config *cfg, const char *path, double *value,
+			fs_error *err)
+{
+	const field *f = find_field(path);
+	if (f && (f->type == F_NUM || f->type == F_POS || f->type == F_NONNEG)) {
+		*value = *(const double *)((const char *)cfg + f->off);
+		return FS_OK;
+	}
+	char name[2 * FS_NAME_MAX + 2];
+	if (sscanf(path, "vehicle.masses.%129[^.].m", name) == 1) {
+		int i = fs_model_find_mass(&cfg->model, name);
+		if (i >= 0) {
+			*value = cfg->model.masses[i].m;
+			return FS_OK;
+		}
+	}
+	return fs_error_set(err, FS_ERR_INPUT, "%s: not a numeric field (%s)", path,
+			    section_paths(path));
+}
+
 const char *fs_preset_paths(void)
 {
 	static char buf[2048];
@@ -1076,4 +1096,59 @@ fs_status fs_preset_finish(fs_config *cfg, fs_error *err)
 	}
 	fs_thrust_free(&th);
 	return FS_OK;
+}
+
+/* ------------------------------------------------------------- writing */
+
+static fs_status set_in_doc(struct fy_document *doc, const char *path,
+			    double value, fs_error *err)
+{
+	static const char *const sections[] = {"thrust", "stabilizer", "reference",
+					       "actuator", "sensors", "run"};
+	char sec[64], key[64];
+	if (sscanf(path, "%63[^.].%63s", sec, key) != 2 || strchr(key, '.'))
+		return fs_error_set(err, FS_ERR_INPUT, "--write: '%s' is not SECTION.KEY",
+				    path);
+	bool ok = false;
+	for (int i = 0; i < 6; i++)
+		ok |= strcmp(sec, sections[i]) == 0;
+	if (!ok)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"--write: %s lives in the model file, not the preset; edit "
+			"the model instead", path);
+	struct fy_node *root = fy_document_root(doc);
+	struct fy_node *m = fy_node_mapping_lookup_by_string(root, sec, FY_NT);
+	if (!m) {
+		m = fy_node_create_mapping(doc);
+		if (!m || fy_node_mapping_append(root, fy_node_create_scalar_copy(doc, sec, FY_NT), m))
+			return fs_error_set(err, FS_ERR_NOMEM, "--write: out of memory");
+	}
+	char buf[64];
+	snprintf(buf, sizeof buf, "%.10g", value);
+	struct fy_node *v = fy_node_create_scalar_copy(doc, buf, FY_NT);
+	struct fy_node_pair *p = fy_node_mapping_lookup_pair_by_string(m, key, FY_NT);
+	int rc = !v ? -1 : p ? fy_node_pair_set_value(p, v)
+		 : fy_node_mapping_append(m, fy_node_create_scalar_copy(doc, key, FY_NT), v);
+	return rc ? fs_error_set(err, FS_ERR_IO, "--write: cannot set %s", path) : FS_OK;
+}
+
+fs_status fs_preset_write_values(const char *src, const char *dst,
+				 const char *const *paths, const double *values,
+				 int n, fs_error *err)
+{
+	struct fy_parse_cfg pc = {.flags = FYPCF_QUIET | FYPCF_PARSE_COMMENTS};
+	struct fy_document *doc = fy_document_build_from_file(&pc, src);
+	if (!doc || !fy_document_root(doc) ||
+	    fy_node_get_type(fy_document_root(doc)) != FYNT_MAPPING) {
+		fy_document_destroy(doc);
+		return fs_error_set(err, FS_ERR_INPUT, "%s: cannot read the preset", src);
+	}
+	fs_status st = FS_OK;
+	for (int i = 0; !st && i < n; i++)
+		st = set_in_doc(doc, paths[i], values[i], err);
+	if (!st && fy_emit_document_to_file(doc, FYECF_DEFAULT | FYECF_OUTPUT_COMMENTS, dst))
+		st = fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", dst,
+				  strerror(errno));
+	fy_document_destroy(doc);
+	return st;
 }

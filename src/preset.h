@@ -29,9 +29,23 @@ fs_status fs_preset_parse(const char *path, fs_config *cfg /* OUT */,
 fs_status fs_preset_set(fs_config *cfg, const char *assignment,
 			fs_error *err);
 
+/* The current value of a numeric field by dotted path (as fs_preset_set
+ * takes it); FS_ERR_INPUT naming the path when it is not a numeric field. */
+fs_status fs_preset_get(const fs_config *cfg, const char *path,
+			double *value /* OUT */, fs_error *err);
+
 /* Derives and validates: fs_model_finish, fs_config_validate, the motor's
  * depletion kind, and the thrust curve (built once to check it). */
 fs_status fs_preset_finish(fs_config *cfg, fs_error *err);
+
+/* Writes the preset src_path to dst_path (may be the same file) with the n
+ * dotted paths set to values, keeping comments where libfyaml allows.  The
+ * paths must be preset sections (thrust, stabilizer, reference, actuator,
+ * sensors, run); a missing key or section is added.  Model fields live in
+ * the model file and are refused (FS_ERR_INPUT). */
+fs_status fs_preset_write_values(const char *src_path, const char *dst_path,
+				 const char *const *paths, const double *values,
+				 int n, fs_error *err);
 
 /* Space-separated list of the paths fs_preset_set accepts (static). */
 const char *fs_preset_paths(void);

@@ -188,30 +188,41 @@ fs_status fs_stab_scheme_parse(const char *name, fs_stab_scheme *out,
 		name ? name : "(null)");
 }
 
-/* The printed forms: numerator / denominator of Keff/K + i omega Ceff/K. */
+/* Keff/K + i omega Ceff/K = c − 1/den: eq. 6.34 (6.37, and 6.49 with
+ * M_s = 0), 6.40 with 6.41 (6.42), 6.47 (6.48).  The printed quotients
+ * (S_k den − 1)/den etc. are the same numbers, but this form keeps the
+ * small imaginary part accurate at high beta (Tables C run to 6000). */
 static void scheme_parts(fs_stab_scheme scheme, double sk, double zeta,
-			 double beta, double complex *num, double complex *den)
+			 double beta, double *c, double complex *den)
 {
 	double complex damp = 2 * zeta * beta * I;
-	double complex d = 1 - beta * beta + damp; /* eq. 6.41 */
 	switch (scheme) {
 	case FS_STAB_EQ_6_37:
-		*num = (sk - beta * beta - 1) + damp;
+		*c = 1;
 		*den = (sk - beta * beta) + damp;
 		break;
 	case FS_STAB_EQ_6_42:
-		*num = sk * d - 1;
-		*den = d;
+		*c = sk;
+		*den = (1 - beta * beta) + damp; /* eq. 6.41 */
 		break;
-	case FS_STAB_EQ_6_48: /* 6.47: S_k − 1/(1 + 2i zeta* omega/omega_n*) */
-		*num = sk * (1 + damp) - 1;
+	case FS_STAB_EQ_6_48: /* zeta = zeta*, beta = omega/omega_n* */
+		*c = sk;
 		*den = 1 + damp;
 		break;
 	default: /* FS_STAB_EQ_6_49 */
-		*num = (sk - 1) + damp;
+		*c = 1;
 		*den = sk + damp;
 		break;
 	}
+}
+
+static double complex scheme_value(fs_stab_scheme scheme, double sk,
+				   double zeta, double beta)
+{
+	double c;
+	double complex den;
+	scheme_parts(scheme, sk, zeta, beta, &c, &den);
+	return c - 1 / den;
 }
 
 fs_status fs_stabilizer_scheme(fs_stab_scheme scheme, double sk, double zeta,
@@ -232,13 +243,14 @@ fs_status fs_stabilizer_scheme(fs_stab_scheme scheme, double sk, double zeta,
 		return fs_error_set(err, FS_ERR_INPUT,
 			"stabilizer scheme: beta must be finite and >= 0 (got %g)",
 			beta);
-	double complex num, den;
-	scheme_parts(scheme, sk, zeta, beta, &num, &den);
+	double c;
+	double complex den;
+	scheme_parts(scheme, sk, zeta, beta, &c, &den);
 	if (den == 0)
 		return fs_error_set(err, FS_ERR_RANGE,
 			"stabilizer scheme %s: pole at sk = %g, zeta = %g, beta = %g",
 			scheme_names[scheme], sk, zeta, beta);
-	double complex f = num / den;
+	double complex f = c - 1 / den;
 	*re = creal(f);
 	*im = cimag(f);
 	return FS_OK;
@@ -255,9 +267,7 @@ typedef struct {
 static double neg_dissipation(double beta, void *p)
 {
 	const sk_zeta *q = p;
-	double complex num, den;
-	scheme_parts(FS_STAB_EQ_6_42, q->sk, q->zeta, beta, &num, &den);
-	return -cimag(num / den);
+	return -cimag(scheme_value(FS_STAB_EQ_6_42, q->sk, q->zeta, beta));
 }
 
 /* d/dbeta Im(S_k − 1/D) = Im(D'/D^2), D' = −2 beta + 2i zeta. */
@@ -474,10 +484,9 @@ typedef struct {
 	int other_real;
 } u_candidate;
 
-static int candidate(double sk, double zeta, double w, const u_polys *P,
-		     double u, u_candidate *c)
+static int candidate(double zeta, double w, const u_polys *P, double u,
+		     u_candidate *c)
 {
-	(void)sk;
 	if (!(u > 0))
 		return 0;
 	double complex dc = cpoly_eval(P->dc, 3, u);
@@ -543,7 +552,7 @@ static fs_status solve_u(double sk, double zeta, double w, u_candidate *best,
 		if (fabs(ui) > FS_STAB_U_REAL_TOL * fmax(1.0, fabs(u)))
 			continue;
 		u_candidate c = {0};
-		if (!candidate(sk, zeta, w, &P, polish(q, 6, u), &c))
+		if (!candidate(zeta, w, &P, polish(q, 6, u), &c))
 			continue;
 		if (!found++ || better(&c, best))
 			*best = c;

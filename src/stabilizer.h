@@ -125,6 +125,8 @@ const char *fs_stab_scheme_name(fs_stab_scheme scheme);
  *   6.42: S_k − 1/D
  *   6.48: S_k − 1/(1 + 2i zeta beta)
  *   6.49: (S_k − 1 + 2i zeta beta) / (S_k + 2i zeta beta)
+ * (evaluated as c − 1/den, eqs. 6.34, 6.40, 6.47, which keeps the small
+ * imaginary part accurate up to the tables' beta = 6000).
  * FS_ERR_INPUT for an invalid scheme, non-finite or negative inputs, and
  * FS_ERR_RANGE at a pole (6.37 at zeta beta = 0 and beta^2 = S_k, 6.49 at
  * S_k = 0 and zeta beta = 0); *re, *im unchanged on failure. */

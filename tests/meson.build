@@ -17,6 +17,7 @@ unit_tests = [
   'stand',
   'sweep',
   'thrust',
+  'tune',
 ]
 foreach t : unit_tests
   exe = executable('test-' + t, 'test_' + t + '.c',

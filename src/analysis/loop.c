@@ -39,6 +39,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_poly.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,6 +49,7 @@
 #define FS_LOOP_CONJ_TOL 1e-9          /* conjugate match, relative        */
 #define FS_LOOP_ZERO_BETA_TOL 1e-9     /* QZ: |beta| below this = infinite */
 #define FS_LOOP_STACK_N 32             /* response workspace on the stack  */
+#define FS_LOOP_NOISE_FACTOR 10.0      /* rounding-error estimate x eps     */
 
 struct fs_loop {
 	int n;
@@ -503,7 +505,7 @@ fs_status fs_loop_create_zpk(const double *zeros, int n_zeros,
 		l->zeros = dalloc(2 * l->nz);
 		if (!l->zeros)
 			s = fs_error_set(err, FS_ERR_NOMEM, "loop: out of memory");
-		else
+		else if (l->nz)
 			memcpy(l->zeros, zeros, 2 * l->nz * sizeof(double));
 	}
 	free(sec);
@@ -860,24 +862,38 @@ double fs_loop_sample_period(const fs_loop *l)
 
 /* ---- response ------------------------------------------------------- */
 
+static inline double cabs1(double complex z)
+{
+	return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/* a * b without the C99 Annex G inf/nan recovery (a library call per
+ * product): the inner loops below are four times faster with it. */
+static inline double complex cmul(double complex a, double complex b)
+{
+	double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
+	return CMPLX(ar * br - ai * bi, ar * bi + ai * br);
+}
+
 /* c . x with (zI - H) x = b0 + w1 b1 (b1 may be NULL), H upper Hessenberg:
  * Gaussian elimination with partial pivoting between neighbouring rows,
- * O(n^2).  ws holds n * n + n complex values.  Infinite at a pole. */
+ * O(n^2).  ws holds n * n + n complex values.  *terms = sum |c_k x_k|.
+ * Infinite at a pole. */
 static double complex hess_solve(int n, const double *h, const double *b0,
 				 const double *b1, double complex w1,
 				 const double *c, double complex z,
-				 double complex *ws)
+				 double complex *ws, double *terms)
 {
 	double complex *M = ws, *x = ws + (size_t)n * (size_t)n;
 	for (int i = 0; i < n; i++) {
 		for (int j = i > 0 ? i - 1 : 0; j < n; j++)
 			M[i * n + j] = -h[i * n + j];
 		M[i * n + i] += z;
-		x[i] = b1 ? b0[i] + w1 * b1[i] : b0[i];
+		x[i] = b1 ? b0[i] + w1 * b1[i] : b0[i]; /* real * complex */
 	}
 	for (int k = 0; k + 1 < n; k++) {
 		double complex *rk = M + k * n, *r1 = M + (k + 1) * n;
-		if (cabs(r1[k]) > cabs(rk[k])) {
+		if (cabs1(r1[k]) > cabs1(rk[k])) {
 			for (int j = k; j < n; j++) {
 				double complex t = rk[j];
 				rk[j] = r1[j], r1[j] = t;
@@ -889,42 +905,54 @@ static double complex hess_solve(int n, const double *h, const double *b0,
 			continue;
 		double complex f = r1[k] / rk[k];
 		for (int j = k + 1; j < n; j++)
-			r1[j] -= f * rk[j];
-		x[k + 1] -= f * x[k];
+			r1[j] -= cmul(f, rk[j]);
+		x[k + 1] -= cmul(f, x[k]);
 	}
 	double complex y = 0;
+	double t = 0;
 	for (int k = n - 1; k >= 0; k--) {
 		double complex s = x[k];
 		for (int j = k + 1; j < n; j++)
-			s -= M[k * n + j] * x[j];
-		if (M[k * n + k] == 0)
+			s -= cmul(M[k * n + j], x[j]);
+		if (M[k * n + k] == 0) {
+			*terms = INFINITY;
 			return INFINITY;
+		}
 		x[k] = s / M[k * n + k];
 		y += c[k] * x[k];
+		t += fabs(c[k]) * cabs1(x[k]);
 	}
+	*terms = t;
 	return y;
 }
 
-void fs_loop_response(const fs_loop *l, double w, double *re, double *im)
+void fs_loop_response_noise(const fs_loop *l, double w, double *re,
+			    double *im, double *noise)
 {
 	double complex stack[FS_LOOP_STACK_N * (FS_LOOP_STACK_N + 1)];
 	double complex *ws = stack, L;
+	double terms;
 	int n = l->n;
 	if (n > FS_LOOP_STACK_N) {
 		ws = malloc((size_t)n * ((size_t)n + 1) * sizeof *ws);
 		if (!ws) {
 			*re = *im = NAN;
+			if (noise)
+				*noise = INFINITY;
 			return;
 		}
 	}
 	if (l->ts_s > 0) {
 		double complex z = cexp(I * w * l->ts_s), zi = conj(z);
-		L = hess_solve(n, l->ph, l->pb0, l->pb1, zi, l->pc, z, ws) +
+		L = hess_solve(n, l->ph, l->pb0, l->pb1, zi, l->pc, z, ws, &terms) +
 		    l->e0 + l->e1 * zi;
+		terms += fabs(l->e0) + fabs(l->e1);
 		if (l->m)
 			L *= cexp(-I * w * l->ts_s * l->m);
 	} else {
-		L = hess_solve(n, l->h, l->hb, NULL, 0, l->hc, I * w, ws) + l->d;
+		L = hess_solve(n, l->h, l->hb, NULL, 0, l->hc, I * w, ws, &terms) +
+		    l->d;
+		terms += fabs(l->d);
 		if (l->delay_s > 0)
 			L *= cexp(-I * w * l->delay_s);
 	}
@@ -933,6 +961,14 @@ void fs_loop_response(const fs_loop *l, double w, double *re, double *im)
 		free(ws);
 	*re = creal(L);
 	*im = cimag(L);
+	if (noise)
+		*noise = FS_LOOP_NOISE_FACTOR * (n + 1) * DBL_EPSILON *
+			 fabs(l->k) * terms;
+}
+
+void fs_loop_response(const fs_loop *l, double w, double *re, double *im)
+{
+	fs_loop_response_noise(l, w, re, im, NULL);
 }
 
 /* ---- poles ---------------------------------------------------------- */

@@ -61,6 +61,13 @@ double fs_loop_sample_period(const fs_loop *l); /* 0 if continuous */
 void fs_loop_response(const fs_loop *l, double w, double *re /* OUT */,
 		      double *im /* OUT */);
 
+/* As fs_loop_response, and *noise (may be NULL): an estimate of the
+ * rounding error of L there, from the magnitudes of the terms summed in
+ * C x.  Where |L| is not well above it (a sampled loop of high relative
+ * degree near pi/T), the phase of L is meaningless. */
+void fs_loop_response_noise(const fs_loop *l, double w, double *re /* OUT */,
+			    double *im /* OUT */, double *noise /* OUT */);
+
 /* Closed-loop poles (s or z plane, as the loop is continuous or sampled)
  * into a newly allocated (re, im) array of *n_out pairs; free() it. */
 fs_status fs_loop_closed_loop_poles(const fs_loop *l, double **poles /* OUT */,

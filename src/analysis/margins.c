@@ -41,6 +41,7 @@
 #define FS_MARGINS_MAX_DEPTH 60        /* bisections of one base interval      */
 #define FS_MARGINS_NYQ_BIG 1e4         /* |L| where the indentation starts     */
 #define FS_MARGINS_BRENT_ITER 200
+#define FS_MARGINS_SNR 1e3             /* |L| / rounding noise for a phase    */
 
 void fs_margins_opts_default(fs_margins_opts *o)
 {
@@ -72,14 +73,23 @@ typedef struct {
 	size_t n_res;
 } scan_loop;
 
-static double complex eval(scan_loop *s, double w)
+/* L(w); *ok (may be NULL) says whether |L| is well above its rounding
+ * noise, so that its phase means something. */
+static double complex eval_ok(scan_loop *s, double w, bool *ok)
 {
-	double re, im;
-	fs_loop_response(s->l, w, &re, &im);
+	double re, im, noise;
+	fs_loop_response_noise(s->l, w, &re, &im, &noise);
 	s->evals++;
 	if (s->ts > 0 && w == s->w_nyq)
 		im = 0; /* z = -1: real by symmetry, rounding removed */
+	if (ok)
+		*ok = hypot(re, im) > FS_MARGINS_SNR * noise;
 	return re + I * im;
+}
+
+static double complex eval(scan_loop *s, double w)
+{
+	return eval_ok(s, w, NULL);
 }
 
 /* Frequencies of a pole or zero p (s plane): magnitude and, for a complex
@@ -150,12 +160,13 @@ static fs_status scan_init(scan_loop *s, const fs_loop *l, fs_error *err)
 typedef struct {
 	double *w;
 	double complex *L;
-	size_t n, cap;
+	bool *ok;            /* |L| above its rounding noise                     */
+	size_t n, cap, n_noisy;
 	long budget;         /* refinement points left                          */
 	bool exhausted;
 } sweep;
 
-static int sw_push(sweep *sw, double w, double complex L)
+static int sw_push(sweep *sw, double w, double complex L, bool ok)
 {
 	if (sw->n == sw->cap) {
 		size_t cap = sw->cap ? 2 * sw->cap : 1024;
@@ -167,9 +178,15 @@ static int sw_push(sweep *sw, double w, double complex L)
 		if (!nl)
 			return -1;
 		sw->L = nl;
+		bool *no = realloc(sw->ok, cap * sizeof *no);
+		if (!no)
+			return -1;
+		sw->ok = no;
 		sw->cap = cap;
 	}
 	sw->w[sw->n] = w;
+	sw->ok[sw->n] = ok;
+	sw->n_noisy += !ok;
 	sw->L[sw->n++] = L;
 	return 0;
 }
@@ -178,6 +195,7 @@ static void sw_free(sweep *sw)
 {
 	free(sw->w);
 	free(sw->L);
+	free(sw->ok);
 	memset(sw, 0, sizeof *sw);
 }
 
@@ -192,12 +210,14 @@ static double arg_step(double complex a, double complex b)
 }
 
 /* Pushes the points strictly inside (w0, w1) that bisection (geometric)
- * needs to keep every step of arg(off + L) at most max_step. */
+ * needs to keep every step of arg(off + L) at most max_step; with off = 0,
+ * only where L is above its rounding noise at both ends. */
 static int refine(scan_loop *s, sweep *sw, double w0, double complex L0,
-		  double w1, double complex L1, double off, double max_step,
-		  int depth)
+		  bool ok0, double w1, double complex L1, bool ok1, double off,
+		  double max_step, int depth)
 {
-	if (fabs(arg_step(off + L0, off + L1)) <= max_step ||
+	if ((off == 0 && !(ok0 && ok1)) ||
+	    fabs(arg_step(off + L0, off + L1)) <= max_step ||
 	    depth >= FS_MARGINS_MAX_DEPTH || w1 - w0 <= 1e-13 * w1)
 		return 0;
 	if (sw->budget <= 0) {
@@ -206,11 +226,13 @@ static int refine(scan_loop *s, sweep *sw, double w0, double complex L0,
 	}
 	sw->budget--;
 	double wm = w0 > 0 ? sqrt(w0 * w1) : 0.5 * (w0 + w1);
-	double complex Lm = eval(s, wm);
-	if (refine(s, sw, w0, L0, wm, Lm, off, max_step, depth + 1) ||
-	    sw_push(sw, wm, Lm))
+	bool okm;
+	double complex Lm = eval_ok(s, wm, &okm);
+	if (refine(s, sw, w0, L0, ok0, wm, Lm, okm, off, max_step, depth + 1) ||
+	    sw_push(sw, wm, Lm, okm))
 		return -1;
-	return refine(s, sw, wm, Lm, w1, L1, off, max_step, depth + 1);
+	return refine(s, sw, wm, Lm, okm, w1, L1, ok1, off, max_step,
+		      depth + 1);
 }
 
 /* The sweep over the sorted base frequencies wb[0..nb). */
@@ -220,14 +242,17 @@ static int sweep_run(scan_loop *s, const double *wb, size_t nb, double off,
 	memset(sw, 0, sizeof *sw);
 	sw->budget = budget;
 	double complex Lp = 0;
+	bool okp = false;
 	for (size_t i = 0; i < nb; i++) {
-		double complex L = eval(s, wb[i]);
-		if (i > 0 && refine(s, sw, wb[i - 1], Lp, wb[i], L, off,
+		bool ok;
+		double complex L = eval_ok(s, wb[i], &ok);
+		if (i > 0 && refine(s, sw, wb[i - 1], Lp, okp, wb[i], L, ok, off,
 				    max_step_deg / DEG, 0))
 			return -1;
-		if (sw_push(sw, wb[i], L))
+		if (sw_push(sw, wb[i], L, ok))
 			return -1;
 		Lp = L;
+		okp = ok;
 	}
 	return 0;
 }
@@ -367,6 +392,8 @@ static int phase_crossings(scan_loop *s, const sweep *sw, const double *ph,
 			   double xtol, wlist *out)
 {
 	for (size_t i = 1; i < sw->n; i++) {
+		if (!sw->ok[i - 1] || !sw->ok[i])
+			continue; /* phase lost in rounding */
 		double p0 = ph[i - 1], p1 = ph[i];
 		double lo = fmin(p0, p1), hi = fmax(p0, p1);
 		/* levels (2j + 1) pi in (lo, hi] or at p1 */
@@ -604,7 +631,8 @@ static fs_status check_opts(const fs_margins_opts *o, fs_error *err)
 }
 
 static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
-			   double hi, wlist *gw, wlist *pw, bool *exhausted)
+			   double hi, wlist *gw, wlist *pw, bool *exhausted,
+			   double *w_noisy)
 {
 	size_t nb;
 	double *g = base_grid(lo, hi, o->n_points, s->res, s->n_res, &nb);
@@ -619,6 +647,12 @@ static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 		     gain_crossings(s, &sw, o->xtol_rel, gw) ||
 		     phase_crossings(s, &sw, ph, o->xtol_rel, pw);
 	*exhausted = sw.exhausted;
+	*w_noisy = NAN;
+	for (size_t i = 0; i < sw.n && sw.n_noisy; i++)
+		if (!sw.ok[i]) {
+			*w_noisy = sw.w[i];
+			break;
+		}
 	free(g);
 	free(ph);
 	sw_free(&sw);
@@ -657,7 +691,8 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 	m->w_hi_rad_s = hi;
 	wlist gw = { 0 }, pw = { 0 };
 	bool exh = false;
-	st = crossings(&s, o, lo, hi, &gw, &pw, &exh);
+	double w_noisy;
+	st = crossings(&s, o, lo, hi, &gw, &pw, &exh, &w_noisy);
 	if (!st) {
 		m->gm = malloc((pw.n + 1) * sizeof *m->gm);
 		m->pm = malloc((gw.n + 1) * sizeof *m->pm);
@@ -670,6 +705,13 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 		fill_gm(&s, &pw, m);
 		fill_pm(&s, &gw, m);
 		unstable_note(&s, m);
+		if (!isnan(w_noisy)) {
+			size_t len = strlen(m->note);
+			snprintf(m->note + len, sizeof m->note - len, "%s|L| is "
+				 "within rounding noise from %.4g rad/s: phase "
+				 "crossovers there are not reported.",
+				 len ? " " : "", w_noisy);
+		}
 		if (exh) {
 			size_t len = strlen(m->note);
 			snprintf(m->note + len, sizeof m->note - len, "%sthe "

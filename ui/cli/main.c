@@ -27,6 +27,9 @@ static const char usage[] =
 	"  sweep PRESET [--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M,...]\n"
 	"             [--set PATH=VALUE]... [--threads N] [--csv FILE] [--json FILE]\n"
 	"             a grid of runs on all cores (Ctrl-C keeps what finished)\n"
+	"  tune PRESET --vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI...\n"
+	"             [--algorithm bobyqa|cobyla|direct-l|crs2] [--write PRESET] [--json FILE]\n"
+	"             NLopt search for the balance that minimises a run metric\n"
 	"  stabilizer [--omega W] [--mvm M] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73)\n"
 	"\n"
@@ -85,6 +88,8 @@ int main(int argc, char **argv)
 	}
 	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
 		return cmd_run(argc - 1, argv + 1);
+	if (!strcmp(cmd, "tune"))
+		return cmd_tune(argc - 1, argv + 1);
 	if (!strcmp(cmd, "sweep"))
 		return cmd_sweep(argc - 1, argv + 1);
 	if (!strcmp(cmd, "routh"))
@@ -94,6 +99,6 @@ int main(int argc, char **argv)
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, sweep, stabilizer; see flightstand --help)\n", cmd);
+		"modes, routh, sweep, tune, stabilizer; see flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }

@@ -1,0 +1,68 @@
+/*
+ * tune.h - NLopt tuning of the pre-firing balance: vary preset fields by
+ * dotted path within bounds to minimise a run metric (Kroeger's "prefiring
+ * balance such that the servo actuator may be placed in an optimum initial
+ * position": x0_final_abs; least actuator travel: x0_max_abs; T_ind_err_rel).
+ * Bounded local derivative-free search (BOBYQA, COBYLA) by default, global
+ * (DIRECT-L, CRS2) for multimodal objectives.  Every evaluation is kept.
+ */
+#ifndef FS_TUNE_H
+#define FS_TUNE_H
+
+#include <stddef.h>
+
+#include "config.h"
+#include "status.h"
+
+#define FS_TUNE_MAX_VARS 8
+#define FS_TUNE_PATH_MAX 128
+
+typedef enum { FS_TUNE_BOBYQA, FS_TUNE_COBYLA, FS_TUNE_DIRECT_L, FS_TUNE_CRS2 } fs_tune_alg;
+
+typedef struct {
+	char path[FS_TUNE_PATH_MAX];
+	double lo, hi;  /* bounds                                    */
+	double start;   /* initial value (clamped into the bounds)   */
+} fs_tune_var;
+
+typedef struct {
+	double x[FS_TUNE_MAX_VARS];
+	double objective;
+} fs_tune_eval;
+
+typedef struct {
+	int n_vars;
+	double x_opt[FS_TUNE_MAX_VARS];
+	double objective;
+	int evaluations;
+	const char *reason;      /* NLopt's stopping reason, static text      */
+	size_t n_history;
+	fs_tune_eval *history;   /* every evaluation in order; owned          */
+} fs_tune_result;
+
+typedef struct {
+	fs_tune_alg algorithm;
+	double xtol_rel;     /* relative tolerance on the variables        */
+	double ftol_abs;     /* absolute tolerance on the objective        */
+	int max_evals;
+} fs_tune_opts;
+
+void fs_tune_opts_default(fs_tune_opts *o); /* BOBYQA, 1e-6, 0, 200 */
+
+/* Parses "bobyqa", "cobyla", "direct-l", "crs2"; false if unknown. */
+bool fs_tune_alg_parse(const char *s, fs_tune_alg *out /* OUT */);
+const char *fs_tune_alg_name(fs_tune_alg a);
+
+/* Minimises metric `objective` (a run summary metric name) of base with the
+ * variables set.  On success out holds the optimum and the history (free
+ * with fs_tune_result_free).  *cancel, when it becomes non-zero, stops the
+ * search after the current run (nlopt_force_stop); the best point so far is
+ * kept and the status is FS_ERR_CANCELLED. */
+fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n_vars,
+		      const char *objective, const fs_tune_opts *opts,
+		      volatile const int *cancel, fs_tune_result *out /* OUT */,
+		      fs_error *err);
+
+void fs_tune_result_free(fs_tune_result *r);
+
+#endif

@@ -1,0 +1,230 @@
+/*
+ * cmd_tune.c - `flightstand tune`: NLopt search of preset fields for the
+ * balance that minimises a run metric; prints the optimum, the objective,
+ * the evaluations and NLopt's stopping reason; JSON with the history;
+ * --write saves the tuned values into a preset.
+ */
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "json.h"
+#include "preset.h"
+#include "tune.h"
+
+#define MAX_SETS 64
+
+static volatile int interrupted;
+
+static void on_sigint(int sig)
+{
+	(void)sig;
+	interrupted = 1;
+}
+
+typedef struct {
+	const char *preset, *vary, *objective, *json, *write;
+	const char *sets[MAX_SETS], *bounds[FS_TUNE_MAX_VARS];
+	int n_sets, n_bounds;
+	fs_tune_opts opts;
+} tune_args;
+
+static int usage_error(const char *what)
+{
+	fprintf(stderr, "flightstand tune: %s (usage: flightstand tune PRESET "
+		"--vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI... "
+		"[--algorithm bobyqa|cobyla|direct-l|crs2] [--max-evals N] "
+		"[--xtol X] [--set PATH=VALUE]... [--write PRESET] [--json FILE])\n",
+		what);
+	return CLI_BAD_INPUT;
+}
+
+static int parse_opt(tune_args *a, const char *o, const char *v)
+{
+	char *end;
+	if (!strcmp(o, "--vary"))
+		a->vary = v;
+	else if (!strcmp(o, "--objective"))
+		a->objective = v;
+	else if (!strcmp(o, "--bounds") && a->n_bounds < FS_TUNE_MAX_VARS)
+		a->bounds[a->n_bounds++] = v;
+	else if (!strcmp(o, "--set") && a->n_sets < MAX_SETS)
+		a->sets[a->n_sets++] = v;
+	else if (!strcmp(o, "--json"))
+		a->json = v;
+	else if (!strcmp(o, "--write"))
+		a->write = v;
+	else if (!strcmp(o, "--algorithm")) {
+		if (!fs_tune_alg_parse(v, &a->opts.algorithm))
+			return usage_error("--algorithm: one of bobyqa, cobyla, direct-l, crs2");
+	} else if (!strcmp(o, "--max-evals")) {
+		long n = strtol(v, &end, 10);
+		if (*end || n < 1 || n > 1000000)
+			return usage_error("--max-evals: a whole number >= 1");
+		a->opts.max_evals = (int)n;
+	} else if (!strcmp(o, "--xtol")) {
+		a->opts.xtol_rel = strtod(v, &end);
+		if (*end || !(a->opts.xtol_rel > 0))
+			return usage_error("--xtol: a positive number");
+	} else {
+		char msg[160];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", o);
+		return usage_error(msg);
+	}
+	return CLI_OK;
+}
+
+static int parse(int argc, char **argv, tune_args *a)
+{
+	memset(a, 0, sizeof *a);
+	fs_tune_opts_default(&a->opts);
+	for (int i = 1; i < argc; i++) {
+		if (argv[i][0] != '-') {
+			if (a->preset)
+				return usage_error("more than one PRESET");
+			a->preset = argv[i];
+			continue;
+		}
+		if (i + 1 >= argc)
+			return usage_error("an option needs a value");
+		int rc = parse_opt(a, argv[i], argv[i + 1]);
+		if (rc)
+			return rc;
+		i++;
+	}
+	if (!a->preset || !a->vary || !a->objective)
+		return usage_error("give PRESET, --vary and --objective");
+	return CLI_OK;
+}
+
+/* --vary a,b and --bounds a=LO:HI into vars, starts from the preset. */
+static fs_status make_vars(const tune_args *a, const fs_config *cfg,
+			   fs_tune_var *v, int *n, fs_error *err)
+{
+	char list[1024];
+	snprintf(list, sizeof list, "%s", a->vary);
+	*n = 0;
+	for (char *tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
+		if (*n >= FS_TUNE_MAX_VARS)
+			return fs_error_set(err, FS_ERR_INPUT, "--vary: at most %d fields",
+					    FS_TUNE_MAX_VARS);
+		fs_tune_var *x = &v[(*n)++];
+		snprintf(x->path, sizeof x->path, "%s", tok);
+		fs_status s = fs_preset_get(cfg, x->path, &x->start, err);
+		if (s)
+			return s;
+		bool found = false;
+		for (int b = 0; b < a->n_bounds && !found; b++) {
+			size_t l = strlen(x->path);
+			if (!strncmp(a->bounds[b], x->path, l) && a->bounds[b][l] == '=') {
+				char *end;
+				x->lo = strtod(a->bounds[b] + l + 1, &end);
+				found = *end == ':' && (x->hi = strtod(end + 1, &end), !*end);
+				if (!found)
+					return fs_error_set(err, FS_ERR_INPUT,
+						"--bounds %s: expected PATH=LO:HI", a->bounds[b]);
+			}
+		}
+		if (!found)
+			return fs_error_set(err, FS_ERR_INPUT,
+				"--vary %s: give its range with --bounds %s=LO:HI",
+				x->path, x->path);
+	}
+	return FS_OK;
+}
+
+static void report(const tune_args *a, const fs_tune_var *v, int n,
+		   const fs_tune_result *r)
+{
+	if (a->json && !strcmp(a->json, "-"))
+		return;
+	printf("tune %s: minimise %s with %s\n", a->preset, a->objective,
+	       fs_tune_alg_name(a->opts.algorithm));
+	for (int i = 0; i < n; i++)
+		printf("  %-20s = %.10g  (bounds %g .. %g, started at %g)\n", v[i].path,
+		       r->x_opt[i], v[i].lo, v[i].hi, v[i].start);
+	printf("  %-20s = %.6g\n", a->objective, r->objective);
+	printf("  %d evaluations; %s\n", r->evaluations, r->reason);
+}
+
+static int write_json(const tune_args *a, const fs_tune_var *v, int n,
+		      const fs_tune_result *r)
+{
+	FILE *fp = cli_open_out(a->json);
+	if (!fp)
+		return CLI_FAILURE;
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "preset", a->preset);
+	json_str(&w, "algorithm", fs_tune_alg_name(a->opts.algorithm));
+	json_str(&w, "objective_metric", a->objective);
+	json_obj_open(&w, "optimum");
+	for (int i = 0; i < n; i++)
+		json_num(&w, v[i].path, r->x_opt[i]);
+	json_obj_close(&w);
+	json_num(&w, "objective", r->objective);
+	json_int(&w, "evaluations", r->evaluations);
+	json_str(&w, "reason", r->reason);
+	json_arr_open(&w, "history");
+	for (size_t k = 0; k < r->n_history; k++) {
+		json_obj_open(&w, NULL);
+		json_obj_open(&w, "x");
+		for (int i = 0; i < n; i++)
+			json_num(&w, v[i].path, r->history[k].x[i]);
+		json_obj_close(&w);
+		json_num(&w, "objective", r->history[k].objective);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_obj_close(&w);
+	json_end(&w);
+	cli_close_out(fp);
+	return CLI_OK;
+}
+
+int cmd_tune(int argc, char **argv)
+{
+	tune_args a;
+	int rc = parse(argc, argv, &a);
+	if (rc)
+		return rc;
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_tune_var v[FS_TUNE_MAX_VARS];
+	int n = 0;
+	fs_tune_result r = {0};
+	fs_status s = cfg ? cli_load_preset(a.preset, a.sets, a.n_sets, NULL, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		s = make_vars(&a, cfg, v, &n, &err);
+	if (!s) {
+		struct sigaction sa = {0}, old;
+		sa.sa_handler = on_sigint;
+		sigaction(SIGINT, &sa, &old);
+		s = fs_tune_run(cfg, v, n, a.objective, &a.opts, &interrupted, &r, &err);
+		sigaction(SIGINT, &old, NULL);
+	}
+	if (!s || (s == FS_ERR_CANCELLED && r.evaluations)) {
+		report(&a, v, n, &r);
+		rc = a.json ? write_json(&a, v, n, &r) : CLI_OK;
+		if (!rc && a.write) {
+			const char *paths[FS_TUNE_MAX_VARS];
+			for (int i = 0; i < n; i++)
+				paths[i] = v[i].path;
+			fs_status w = fs_preset_write_values(a.preset, a.write, paths,
+							     r.x_opt, n, &err);
+			rc = w ? cli_fail(w, err.msg) : rc;
+		}
+		if (s == FS_ERR_CANCELLED && !rc)
+			rc = 130;
+	} else {
+		rc = cli_fail(s, err.msg);
+	}
+	fs_tune_result_free(&r);
+	free(cfg);
+	return rc;
+}
