@@ -1146,7 +1146,7 @@ fs_status fs_preset_write_values(const char *src, const char *dst,
 	fs_status st = FS_OK;
 	for (int i = 0; !st && i < n; i++)
 		st = set_in_doc(doc, paths[i], values[i], err);
-	if (!st && fy_emit_document_to_file(doc, FYECF_DEFAULT | FYECF_OUTPUT_COMMENTS, dst))
+	if (!st && fy_emit_document_to_file(doc, FYECF_MODE_PRETTY | FYECF_OUTPUT_COMMENTS, dst))
 		st = fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", dst,
 				  strerror(errno));
 	fy_document_destroy(doc);

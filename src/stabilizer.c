@@ -252,7 +252,7 @@ fs_status fs_stabilizer_scheme(fs_stab_scheme scheme, double sk, double zeta,
 			scheme_names[scheme], sk, zeta, beta);
 	double complex f = c - 1 / den;
 	*re = creal(f);
-	*im = cimag(f);
+	*im = cimag(f) + 0.0; /* no "-0" at beta = 0 */
 	return FS_OK;
 }
 

@@ -255,5 +255,42 @@ else
 fi
 expect_exit2 "routh --poly with a word exits 2" "--poly" routh --poly "1 x 2"
 
+# --- sweep and tune -----------------------------------------------------------
+run_fs sweep "$ROOT/presets/kroeger-ch7-step.yaml" --param reference.e=0.99:1.01:5 --param stabilizer.omega=15,25 --metric x0_final,stable --set run.duration=1 --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+p = d["points"]
+if len(p) != 10: sys.exit("%d points, want 10" % len(p))
+if [x["params"]["stabilizer.omega"] for x in p[:2]] != [15, 25]: sys.exit("grid order: second axis must vary fastest")
+if set(p[0]["metrics"]) != {"x0_final", "stable"}: sys.exit("metrics %r" % p[0]["metrics"])
+' "$TMP/out" 2>&1); then
+	pass "sweep 5 x 2 grid --json - has 10 points in grid order"
+else
+	flunk "sweep 5 x 2 grid --json - has 10 points in grid order" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+run_fs sweep "$ROOT/presets/kroeger-ch7-step.yaml" --param reference.e=0.99:1.01:3 --metric x0_final --set run.duration=0.5 --csv -
+if [ "$rc" -eq 0 ] && [ "$(head -1 "$TMP/out")" = "reference.e,x0_final" ] && [ "$(wc -l < "$TMP/out")" -eq 4 ]; then
+	pass "sweep --csv - has a parameter column, a metric column and 3 rows"
+else
+	flunk "sweep --csv - has a parameter column, a metric column and 3 rows" "exit $rc" "$(head -c 300 "$TMP/out")"
+fi
+expect_exit2 "sweep with an unknown metric exits 2" "x0_peak" sweep "$ROOT/presets/kroeger-ch7-step.yaml" --param reference.e=1:2:3 --metric x0_peak
+cp "$ROOT/presets/kroeger-ch7-step.yaml" "$TMP/tune.yaml"
+sed -i "s|\.\./models|$ROOT/models|" "$TMP/tune.yaml"
+run_fs tune "$TMP/tune.yaml" --vary reference.e --objective x0_final_abs --bounds reference.e=0.99:1.02 --set run.duration=1 --write "$TMP/tuned.yaml" --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+e = d["optimum"]["reference.e"]
+if not 1.0 < e < 1.01: sys.exit("optimum e %r" % e)
+if d["evaluations"] != len(d["history"]) or d["evaluations"] > 60: sys.exit("evaluations %r" % d["evaluations"])
+' "$TMP/out" 2>&1) && grep -q "e: 1.00" "$TMP/tuned.yaml"; then
+	pass "tune e for x0_final_abs: optimum in (1, 1.01), history, --write saves it"
+else
+	flunk "tune e for x0_final_abs: optimum in (1, 1.01), history, --write saves it" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "tune without --bounds exits 2" "--bounds" tune "$TMP/tune.yaml" --vary reference.e --objective x0_pp
+
 echo "# $((n - failed))/$n passed"
 [ "$failed" -eq 0 ]
