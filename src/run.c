@@ -134,24 +134,40 @@ static void range(const fs_trace *tr, int ch, double *lo, double *hi)
 	}
 }
 
-/* Moving average of x0 over FS_DRIFT_WINDOW_S: the largest departure from
- * its final value once the window has filled (drift_amplitude). */
-static double drift(const fs_trace *tr, int cx0, double dt, double final)
+/* The stabilizer-mode drift of x0 (Figures 7-14, B-5 to B-7): x0 averaged
+ * over FS_DRIFT_WINDOW_S to drop the vehicle modes, taken about its mean
+ * over the second half of the run; the largest departure, signed as the
+ * first departure of half that size (the motion's "sense", which reverses
+ * as e passes the tuned value). */
+static double drift(const fs_trace *tr, int cx0, double dt)
 {
-	size_t w = (size_t)ceil(FS_DRIFT_WINDOW_S / dt);
+	size_t n = tr->n_samples, w = (size_t)ceil(FS_DRIFT_WINDOW_S / dt);
 	if (w < 1)
 		w = 1;
-	if (tr->n_samples <= w)
+	if (n < 2 * w + 2)
 		return 0;
-	double sum = 0, worst = 0;
-	for (size_t i = 0; i < tr->n_samples; i++) {
+	double *lp = malloc(sizeof(double) * n);
+	if (!lp)
+		return NAN;
+	double sum = 0, center = 0;
+	for (size_t i = 0; i < n; i++) {
 		sum += tr->data[i * (size_t)tr->n_ch + (size_t)cx0];
 		if (i >= w)
 			sum -= tr->data[(i - w) * (size_t)tr->n_ch + (size_t)cx0];
-		if (i + 1 >= w)
-			worst = fmax(worst, fabs(sum / (double)w - final));
+		lp[i] = sum / (double)(i + 1 < w ? i + 1 : w);
 	}
-	return worst;
+	for (size_t i = n / 2; i < n; i++)
+		center += lp[i] / (double)(n - n / 2);
+	double worst = 0, first = 0;
+	for (size_t i = w; i < n; i++)
+		worst = fmax(worst, fabs(lp[i] - center));
+	/* the sense: the sign of the first large (half-amplitude) departure,
+	   which the vehicle-mode ripple left by the average cannot reach */
+	for (size_t i = w; i < n && first == 0; i++)
+		if (fabs(lp[i] - center) >= 0.5 * worst)
+			first = lp[i] - center;
+	free(lp);
+	return first < 0 ? -worst : worst;
 }
 
 /* Time after which |x0 − final| stays within band (0 if always). */
@@ -193,13 +209,8 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 	}
 	out->T_ind_err_rel = r->thrust_peak > 0 ? out->T_ind_err_max / r->thrust_peak : 0;
 	out->x0_final_abs = fabs(out->x0_final);
-	/* the final value of the low-passed x0 is the mean of its last window */
-	size_t w = (size_t)ceil(FS_DRIFT_WINDOW_S / r->dt);
-	w = w < 1 ? 1 : w > tr->n_samples ? tr->n_samples : w;
-	double fin = 0;
-	for (size_t i = tr->n_samples - w; i < tr->n_samples; i++)
-		fin += tr->data[i * (size_t)tr->n_ch + (size_t)cx0] / (double)w;
-	out->drift_amplitude = drift(tr, cx0, r->dt, fin);
+	out->drift_signed = drift(tr, cx0, r->dt);
+	out->drift_amplitude = fabs(out->drift_signed);
 	out->settle_time = settle(tr, cx0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
 	out->duration = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch];
 	out->samples = tr->n_samples;
@@ -208,7 +219,7 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 }
 
 #define FS_METRICS(X) X(x0_pp) X(x0_max_abs) X(x0_final) X(x0_final_abs) \
-	X(drift_amplitude) X(settle_time) X(F_max) X(T_ind_err_max)        \
+	X(drift_amplitude) X(drift_signed) X(settle_time) X(F_max) X(T_ind_err_max)        \
 	X(T_ind_err_rel) X(xm_pp) X(duration) X(wall_ms)
 
 bool fs_summary_metric(const fs_summary *s, const char *name, double *value)

@@ -31,9 +31,10 @@ typedef struct {
 	double T_ind_err_rel;  /* T_ind_err_max / peak T                    */
 	double xm_pp;          /* peak-to-peak motor position               */
 	double x0_final_abs;   /* |x0_final|: the actuator ends where it began */
-	double drift_amplitude;/* largest excursion of the low-passed x0 from
-				  its final value after the first window: the
-				  low-frequency stabilizer-mode drift (Fig. 7-14) */
+	double drift_amplitude;/* largest excursion of the low-passed x0 about
+				  its late mean: the low-frequency stabilizer-
+				  mode drift (Figure 7-14)                    */
+	double drift_signed;   /* that excursion with its sign (Figure B-7)    */
 	double settle_time;    /* s after which |x0 − x0_final| stays within
 				  FS_SETTLE_FRACTION of x0_pp               */
 	double duration;       /* s simulated                               */

@@ -132,6 +132,41 @@ static void axis_syntax_and_errors(void **state)
 	fs_sweep_axis_free(&ax);
 }
 
+/* Figures B-5 to B-7: on the Appendix B two-mass model with the simple
+ * stabilizer, the low-frequency amplitude falls to zero and reverses sense
+ * as e passes the tuned value, for each S_k (an e x S_k grid). */
+static void appb_amplitude_reverses_sense_through_tuned_e_figs_b5_b7(void **state)
+{
+	(void)state;
+	fs_config c;
+	fs_error err;
+	if (fs_preset_load(FS_PRESETS_DIR "/kroeger-appb-stability.yaml", &c, &err))
+		fail_msg("%s", err.msg);
+	c.run.duration_s = 1.5;
+	fs_sweep_axis ax[2];
+	assert_int_equal(fs_sweep_axis_parse("stabilizer.sk=1.01,1.03", &ax[0], &err), FS_OK);
+	assert_int_equal(fs_sweep_axis_parse("reference.e=0.995:1.005:11", &ax[1], &err), FS_OK);
+	const char *m[] = {"drift_signed"};
+	fs_sweep *sw;
+	assert_int_equal(fs_sweep_create(&c, ax, 2, m, 1, &sw, &err), FS_OK);
+	assert_int_equal(fs_sweep_run(sw, 0, NULL, NULL, NULL, &err), FS_OK);
+	for (int k = 0; k < 2; k++) {
+		double prev = -INFINITY;
+		int changes = 0;
+		for (size_t j = 0; j < 11; j++) {
+			double a = fs_sweep_metric(sw, (size_t)k * 11 + j, 0);
+			assert_true(a > prev); /* monotone in e */
+			if (j && (a > 0) != (prev > 0))
+				changes++;
+			prev = a;
+		}
+		assert_int_equal(changes, 1);
+	}
+	fs_sweep_free(&sw);
+	fs_sweep_axis_free(&ax[0]);
+	fs_sweep_axis_free(&ax[1]);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -139,6 +174,7 @@ int main(void)
 		cmocka_unit_test(e_sweep_moves_drift_monotonically_fig_7_14),
 		cmocka_unit_test(cancel_keeps_finished_points),
 		cmocka_unit_test(axis_syntax_and_errors),
+		cmocka_unit_test(appb_amplitude_reverses_sense_through_tuned_e_figs_b5_b7),
 	};
 	return cmocka_run_group_tests(tests, load, NULL);
 }

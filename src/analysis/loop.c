@@ -860,6 +860,11 @@ double fs_loop_sample_period(const fs_loop *l)
 	return l ? l->ts_s : 0;
 }
 
+double fs_loop_delay(const fs_loop *l)
+{
+	return l ? l->delay_s : 0;
+}
+
 /* ---- response ------------------------------------------------------- */
 
 static inline double cabs1(double complex z)

@@ -55,6 +55,7 @@ fs_status fs_loop_set_gain(fs_loop *l, double k, fs_error *err);
 
 bool fs_loop_is_sampled(const fs_loop *l);
 double fs_loop_sample_period(const fs_loop *l); /* 0 if continuous */
+double fs_loop_delay(const fs_loop *l);         /* transport lag, s */
 
 /* L at angular frequency w (rad/s): re, im.  For a sampled loop w should be
  * within (0, pi/T]; the response is periodic beyond. */

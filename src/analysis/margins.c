@@ -69,6 +69,7 @@ typedef struct {
 	int p_rhp;           /* open-loop poles with Re s > 0 (|z| > 1)         */
 	int p_axis;          /* poles on the imaginary axis away from 0        */
 	double f_lo, f_hi;   /* smallest nonzero and largest |p|, |z|           */
+	double max_dw;       /* grid spacing the lag allows (0: no lag), rad/s  */
 	double *res;         /* natural frequencies of light damping            */
 	size_t n_res;
 } scan_loop;
@@ -153,6 +154,13 @@ static fs_status scan_init(scan_loop *s, const fs_loop *l, fs_error *err)
 	if (!st && !isfinite(s->f_lo))
 		s->f_lo = s->f_hi = s->ts > 0 ? s->w_nyq / 10 : 1.0;
 	return st;
+}
+
+/* The grid spacing for a lag of delay_s: max_step_deg of lag phase. */
+static void scan_lag(scan_loop *s, double max_step_deg)
+{
+	double d = fs_loop_delay(s->l);
+	s->max_dw = d > 0 ? max_step_deg / DEG / d : 0;
 }
 
 /* ---- sweeps: frequencies with responses, refined --------------------- */
@@ -264,11 +272,21 @@ static int cmp_double(const void *a, const void *b)
 }
 
 /* n log-spaced points lo ... hi, then the extras inside (lo, hi), sorted
- * and without duplicates.  *nb receives the count. */
+ * and without duplicates, then (max_dw > 0) evenly spaced points wherever
+ * neighbours are more than max_dw apart: a transport lag D turns the phase
+ * by D dw, which the refinement cannot see once it reaches 360 deg
+ * between neighbours.  *nb receives the count. */
 static double *base_grid(double lo, double hi, int n, const double *extra,
-			 size_t n_extra, size_t *nb)
+			 size_t n_extra, double max_dw, size_t *nb)
 {
-	double *g = malloc(((size_t)n + n_extra) * sizeof *g);
+	size_t n_lin = 0;
+	if (max_dw > 0) {
+		double r = pow(hi / lo, 1.0 / (n - 1));
+		/* the log grid is coarser than max_dw above w = max_dw/(r-1) */
+		double w0 = fmax(lo, max_dw / (r - 1));
+		n_lin = hi > w0 ? (size_t)ceil((hi - w0) / max_dw) + 1 : 0;
+	}
+	double *g = malloc(((size_t)n + n_extra + n_lin) * sizeof *g);
 	if (!g)
 		return NULL;
 	size_t k = 0;
@@ -278,6 +296,8 @@ static double *base_grid(double lo, double hi, int n, const double *extra,
 	for (size_t i = 0; i < n_extra; i++)
 		if (extra[i] > lo && extra[i] < hi)
 			g[k++] = extra[i];
+	for (size_t i = 0; i < n_lin; i++)
+		g[k++] = fmax(lo, hi - (double)i * max_dw);
 	qsort(g, k, sizeof *g, cmp_double);
 	size_t u = 0;
 	for (size_t i = 0; i < k; i++)
@@ -456,7 +476,7 @@ static int nyquist(scan_loop *s, const fs_margins_opts *o, double w_lo,
 		start /= 10;
 	int n = o->n_points + (int)(50 * log10(w_lo / start));
 	size_t nb;
-	double *g = base_grid(start, w_hi, n, s->res, s->n_res, &nb);
+	double *g = base_grid(start, w_hi, n, s->res, s->n_res, s->max_dw, &nb);
 	sweep sw;
 	if (!g || sweep_run(s, g, nb, 1.0, o->max_step_deg, o->max_refine, &sw)) {
 		free(g);
@@ -635,7 +655,8 @@ static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 			   double *w_noisy)
 {
 	size_t nb;
-	double *g = base_grid(lo, hi, o->n_points, s->res, s->n_res, &nb);
+	double *g = base_grid(lo, hi, o->n_points, s->res, s->n_res, s->max_dw,
+			      &nb);
 	sweep sw = { 0 };
 	double *ph = NULL;
 	int rc = !g || sweep_run(s, g, nb, 0.0, o->max_step_deg, o->max_refine,
@@ -680,6 +701,7 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 	scan_loop s;
 	if (st || (st = scan_init(&s, l, err)))
 		return st;
+	scan_lag(&s, o->max_step_deg);
 	double lo, hi;
 	scan_range(&s, o, &lo, &hi);
 	if (!(lo > 0 && hi > lo)) {
@@ -752,14 +774,18 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 	s.res = NULL;
 	if (st)
 		return st;
-	size_t nb = 0;
-	double *g = base_grid(w_lo, w_hi, n, NULL, 0, &nb);
 	fs_margins_opts o;
 	fs_margins_opts_default(&o);
+	scan_lag(&s, o.max_step_deg);
+	size_t nb = 0, nw = 0;
+	double *g = base_grid(w_lo, w_hi, n, NULL, 0, s.max_dw, &nb);
+	double *wo = base_grid(w_lo, w_hi, n, NULL, 0, 0, &nw);
 	sweep sw = { 0 };
-	if (!g || nb != (size_t)n || sweep_run(&s, g, nb, 0.0, o.max_step_deg,
+	if (!g || !wo || nw != (size_t)n ||
+	    sweep_run(&s, g, nb, 0.0, o.max_step_deg,
 			    o.max_refine, &sw)) {
 		free(g);
+		free(wo);
 		sw_free(&sw);
 		return fs_error_set(err, FS_ERR_NOMEM, "nichols: out of memory");
 	}
@@ -768,13 +794,15 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 	for (size_t i = 0; i < sw.n; i++) {
 		if (i > 0)
 			ph += arg_step(sw.L[i - 1], sw.L[i]) * DEG;
-		if (k < n && sw.w[i] == g[k]) {
-			w[k] = g[k];
+		if (k < n && sw.w[i] == wo[k]) {
+			w[k] = wo[k];
 			gain_db[k] = 20 * log10(cabs(sw.L[i]));
 			phase_deg[k++] = ph;
 		}
 	}
 	free(g);
+	free(wo);
 	sw_free(&sw);
-	return FS_OK;
+	return k == n ? FS_OK : fs_error_set(err, FS_ERR_SOLVER, "nichols: "
+					     "lost %d of the %d points", n - k, n);
 }

@@ -292,5 +292,19 @@ else
 fi
 expect_exit2 "tune without --bounds exits 2" "--bounds" tune "$TMP/tune.yaml" --vary reference.e --objective x0_pp
 
+# --- stabilizer schemes (Tables C-1 to C-4) --------------------------------------
+run_fs stabilizer --scheme 6.37 --sk 1.5 --zeta 1 --beta 1:1:1 --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+p = d["points"][0]
+if abs(p["real"] - 0.88235) > 5e-6 or abs(p["imag"] - 0.47059) > 5e-6: sys.exit("got %r" % p)
+' "$TMP/out" 2>&1); then
+	pass "stabilizer --scheme 6.37 at S_k 1.5, zeta 1, beta 1 gives 0.88235, 0.47059 (Table C-1)"
+else
+	flunk "stabilizer --scheme 6.37 at S_k 1.5, zeta 1, beta 1 gives 0.88235, 0.47059 (Table C-1)" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "stabilizer --scheme 6.99 exits 2" "--scheme" stabilizer --scheme 6.99 --sk 1.5 --zeta 1
+
 echo "# $((n - failed))/$n passed"
 [ "$failed" -eq 0 ]

@@ -130,6 +130,7 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_num(&w, "xm_pp", s->xm_pp);
 	json_num(&w, "x0_final_abs", s->x0_final_abs);
 	json_num(&w, "drift_amplitude", s->drift_amplitude);
+	json_num(&w, "drift_signed", s->drift_signed);
 	json_num(&w, "settle_time", s->settle_time);
 	json_num(&w, "duration", s->duration);
 	json_int(&w, "samples", (long)s->samples);

@@ -30,8 +30,10 @@ static const char usage[] =
 	"  tune PRESET --vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI...\n"
 	"             [--algorithm bobyqa|cobyla|direct-l|crs2] [--write PRESET] [--json FILE]\n"
 	"             NLopt search for the balance that minimises a run metric\n"
-	"  stabilizer [--omega W] [--mvm M] [--json FILE]\n"
-	"             design the stabilizer-damper (eqs. 6.62-6.73)\n"
+	"  stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE]\n"
+	"             design the stabilizer-damper (eqs. 6.62-6.73, any S_k, zeta)\n"
+	"  stabilizer --scheme 6.37|6.42|6.48|6.49 --sk S --zeta Z --beta A:B:N\n"
+	"             [--csv FILE] [--json FILE]  energy dissipation (Tables C-1..C-4)\n"
 	"\n"
 	"FILE '-' is standard output.  Exit: 0 ok, 1 check failed, 2 bad input,\n"
 	"3 solver or I/O failure.\n";
