@@ -18,6 +18,7 @@
 #include "preset.h"
 #include "run.h"
 #include "test-config.h"
+#include "test-util.h"
 
 static void load(const char *path, fs_config *c)
 {
@@ -312,6 +313,25 @@ static void sensor_errors_reach_T_ind_and_the_analog_eq_8_4(void **state)
 		fail_msg("T_ind error %g of peak, want about %g", s2.T_ind_err_rel, want);
 }
 
+/* Figure 7-13 / Chapter VII: "the fifty percent change in f caused only
+ * approximately a five percent change in the x0 amplitude", while T_ind
+ * carries the full error. */
+static void f_halved_moves_x0_a_few_percent_T_ind_fully_fig_7_13(void **state)
+{
+	(void)state;
+	fs_config c;
+	fs_summary s1, s05;
+	load(FS_PRESETS_DIR "/kroeger-ch7-f095.yaml", &c);
+	set(&c, "reference.f=1.0");
+	simulate(&c, &s1, NULL);
+	set(&c, "reference.f=0.5");
+	simulate(&c, &s05, NULL);
+	double dx = fabs(s05.x0_pp - s1.x0_pp) / s1.x0_pp;
+	if (!(dx > 0.005 && dx < 0.08))
+		fail_msg("x0 amplitude changed by %g, want a few percent", dx);
+	assert_rel(s05.T_ind_err_rel, 0.5, 1e-6);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -324,6 +344,7 @@ int main(void)
 		cmocka_unit_test(modes_agree_on_steady_strut_force),
 		cmocka_unit_test(analog_simple_stabilizer_mode_matches_appendix_b),
 		cmocka_unit_test(sensor_errors_reach_T_ind_and_the_analog_eq_8_4),
+		cmocka_unit_test(f_halved_moves_x0_a_few_percent_T_ind_fully_fig_7_13),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
