@@ -1,6 +1,7 @@
 # libflightstand: the shared core.  Never prints, never includes curses.
 fs_sources = files(
   'analysis/modes.c',
+  'analysis/psd.c',
   'analysis/routh.c',
   'config.c',
   'fastops.c',

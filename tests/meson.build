@@ -12,6 +12,7 @@ unit_tests = [
   'model',
   'modes',
   'preset',
+  'psd',
   'routh',
   'stabilizer',
   'stand',

@@ -42,6 +42,7 @@
 #define FS_MARGINS_NYQ_BIG 1e4         /* |L| where the indentation starts     */
 #define FS_MARGINS_BRENT_ITER 200
 #define FS_MARGINS_SNR 1e3             /* |L| / rounding noise for a phase    */
+#define FS_MARGINS_FAR 1e6             /* x w_hi: "infinite" frequency         */
 
 void fs_margins_opts_default(fs_margins_opts *o)
 {
@@ -380,6 +381,8 @@ static int wl_add(wlist *l, double w)
 /* Sorts and merges crossings closer than FS_MARGINS_DUP_REL. */
 static void wl_unique(wlist *l)
 {
+	if (l->n < 2)
+		return;
 	qsort(l->w, l->n, sizeof *l->w, cmp_double);
 	size_t u = 0;
 	for (size_t i = 0; i < l->n; i++)
@@ -392,13 +395,11 @@ static void wl_unique(wlist *l)
 static int gain_crossings(scan_loop *s, const sweep *sw, double xtol,
 			  wlist *out)
 {
-	for (size_t i = 0; i < sw->n; i++) {
-		double f1 = log(cabs(sw->L[i]));
-		if (f1 == 0 && wl_add(out, sw->w[i]))
+	for (size_t i = 1; i < sw->n; i++) {
+		double f0 = log(cabs(sw->L[i - 1])), f1 = log(cabs(sw->L[i]));
+		/* landing exactly on |L| = 1 counts once, staying there never */
+		if (f1 == 0 && f0 != 0 && wl_add(out, sw->w[i]))
 			return -1;
-		if (i == 0)
-			continue;
-		double f0 = log(cabs(sw->L[i - 1]));
 		if (isfinite(f0) && isfinite(f1) && f0 * f1 < 0 &&
 		    wl_add(out, brent(s, 0, 0, sw->w[i - 1], sw->w[i], xtol)))
 			return -1;
@@ -421,9 +422,9 @@ static int phase_crossings(scan_loop *s, const sweep *sw, const double *ph,
 		for (long j = j0; (2 * j + 1) * M_PI <= hi; j++) {
 			double lev = (2 * j + 1) * M_PI;
 			double w;
-			if (lev == p1)
+			if (lev == p1 && lev != p0)
 				w = sw->w[i];
-			else if (lev == p0 || lev < lo)
+			else if (lev == p0 || lev == p1 || lev < lo)
 				continue;
 			else {
 				root_fn r = { s, 1, lev };
@@ -593,6 +594,17 @@ static fs_status stability(scan_loop *s, const fs_margins_opts *o,
 	free(p);
 	m->closed_loop_stable = m->closed_loop_unstable_poles == 0;
 	size_t len = strlen(m->note);
+	double l_inf = cabs(eval(s, hi * FS_MARGINS_FAR));
+	if (s->ts <= 0 && fs_loop_delay(s->l) > 0 && l_inf >= 1) {
+		/* 1 + L(inf) e^{-sD}: a neutral delay equation, a chain of
+		 * closed-loop poles towards Re s = ln|L(inf)| / D >= 0 */
+		m->closed_loop_stable = false;
+		snprintf(m->note + len, sizeof m->note - len, "%s|L(inf)| = %.4g "
+			 ">= 1 with a transport lag: infinitely many closed-loop "
+			 "poles at Re s >= %.4g; the Nyquist count is meaningless.",
+			 len ? " " : "", l_inf, log(l_inf) / fs_loop_delay(s->l));
+		return FS_OK;
+	}
 	if (s->ts <= 0 && (exh || fabs(zr - round(zr)) > 0.1 || s->p_axis))
 		snprintf(m->note + len, sizeof m->note - len, "%sthe Nyquist count "
 			 "(%.2f) is not reliable%s.", len ? " " : "", zr,

@@ -11,7 +11,18 @@
  * crossover) is bracketed and refined with Brent's method on the exact
  * response.  Sampled loops are scanned up to the Nyquist frequency pi/T,
  * which is itself a phase crossover when L(-1) < 0; continuous ones up to
- * 100 times the largest pole or zero magnitude.
+ * 100 times the largest pole or zero magnitude.  A transport lag D adds
+ * grid points every max_step_deg / D rad/s, so that no 360 deg turn of the
+ * lag hides between neighbours.  At w = 0, |L(0)| = 1 (within dc_tol) is a
+ * gain crossover and L(0) < 0 a phase crossover.  Where |L| sinks into its
+ * own rounding noise (fs_loop_response_noise; a sampled loop of high
+ * relative degree near pi/T) its phase means nothing and no phase
+ * crossover is reported there (the note says from where).
+ *
+ * Known limits: a crossing that touches |L| = 1 or -180 deg without passing
+ * through it is not reported; an open-loop pole on the imaginary axis away
+ * from s = 0 makes the Nyquist count unreliable (the note says so; it only
+ * decides stability for a continuous loop with a lag).
  */
 #ifndef FS_MARGINS_H
 #define FS_MARGINS_H

@@ -34,6 +34,7 @@ int cmd_modes(int argc, char **argv);
 int cmd_routh(int argc, char **argv);  /* Routh-Hurwitz array */
 int cmd_sweep(int argc, char **argv);
 int cmd_tune(int argc, char **argv);
+int cmd_psd(int argc, char **argv);
 int cmd_stabilizer(int argc, char **argv);
 
 #endif

@@ -30,6 +30,8 @@ static const char usage[] =
 	"  tune PRESET --vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI...\n"
 	"             [--algorithm bobyqa|cobyla|direct-l|crs2] [--write PRESET] [--json FILE]\n"
 	"             NLopt search for the balance that minimises a run metric\n"
+	"  psd PRESET --channel NAME [--mode M] [--window W] [--segment N] [--bands LO:HI,...]\n"
+	"             [--from T] [--peaks K] [--csv FILE] [--json FILE]  vibration spectrum\n"
 	"  stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73, any S_k, zeta)\n"
 	"  stabilizer --scheme 6.37|6.42|6.48|6.49 --sk S --zeta Z --beta A:B:N\n"
@@ -90,6 +92,8 @@ int main(int argc, char **argv)
 	}
 	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
 		return cmd_run(argc - 1, argv + 1);
+	if (!strcmp(cmd, "psd"))
+		return cmd_psd(argc - 1, argv + 1);
 	if (!strcmp(cmd, "tune"))
 		return cmd_tune(argc - 1, argv + 1);
 	if (!strcmp(cmd, "sweep"))
@@ -101,6 +105,6 @@ int main(int argc, char **argv)
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, sweep, tune, stabilizer; see flightstand --help)\n", cmd);
+		"modes, routh, sweep, tune, psd, stabilizer; see flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }

@@ -1,0 +1,259 @@
+/*
+ * cmd_psd.c - `flightstand psd`: the vibration spectrum of any output
+ * channel of a simulated firing (Welch PSD, band RMS, peaks); accelerations
+ * in g^2/Hz.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "json.h"
+#include "psd.h"
+#include "run.h"
+
+#define MAX_SETS 64
+#define MAX_BANDS 32
+#define MAX_PEAKS 64
+
+typedef struct {
+	const char *preset, *channel, *mode, *csv, *json, *bands;
+	const char *sets[MAX_SETS];
+	int n_sets, n_peaks;
+	size_t segment;
+	double overlap, from;
+	fs_window win;
+} psd_args;
+
+static int usage_error(const char *what)
+{
+	fprintf(stderr, "flightstand psd: %s (usage: flightstand psd PRESET --channel "
+		"NAME [--mode M] [--set PATH=VALUE]... [--window hann|rect|hamming|"
+		"blackman] [--segment N] [--overlap F] [--from T] [--bands LO:HI,...] "
+		"[--peaks K] [--csv FILE] [--json FILE])\n", what);
+	return CLI_BAD_INPUT;
+}
+
+static int parse_opt(psd_args *a, const char *o, const char *v)
+{
+	char *end;
+	if (!strcmp(o, "--channel")) a->channel = v;
+	else if (!strcmp(o, "--mode")) a->mode = v;
+	else if (!strcmp(o, "--csv")) a->csv = v;
+	else if (!strcmp(o, "--json")) a->json = v;
+	else if (!strcmp(o, "--bands")) a->bands = v;
+	else if (!strcmp(o, "--set") && a->n_sets < MAX_SETS) a->sets[a->n_sets++] = v;
+	else if (!strcmp(o, "--window")) {
+		if (!fs_window_parse(v, &a->win))
+			return usage_error("--window: one of hann, rect, hamming, blackman");
+	} else if (!strcmp(o, "--segment")) {
+		long n = strtol(v, &end, 10);
+		if (*end || n < 8)
+			return usage_error("--segment: a whole number of samples >= 8");
+		a->segment = (size_t)n;
+	} else if (!strcmp(o, "--overlap")) {
+		a->overlap = strtod(v, &end);
+		if (*end || !(a->overlap >= 0 && a->overlap < 1))
+			return usage_error("--overlap: a fraction in [0, 1)");
+	} else if (!strcmp(o, "--from")) {
+		a->from = strtod(v, &end);
+		if (*end || !(a->from >= 0))
+			return usage_error("--from: a time >= 0 s");
+	} else if (!strcmp(o, "--peaks")) {
+		long n = strtol(v, &end, 10);
+		if (*end || n < 0 || n > MAX_PEAKS)
+			return usage_error("--peaks: 0 to 64");
+		a->n_peaks = (int)n;
+	} else {
+		char msg[160];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", o);
+		return usage_error(msg);
+	}
+	return CLI_OK;
+}
+
+static int parse(int argc, char **argv, psd_args *a)
+{
+	memset(a, 0, sizeof *a);
+	a->overlap = 0.5;
+	a->n_peaks = 5;
+	a->win = FS_WIN_HANN;
+	for (int i = 1; i < argc; i++) {
+		if (argv[i][0] != '-') {
+			if (a->preset)
+				return usage_error("more than one PRESET");
+			a->preset = argv[i];
+			continue;
+		}
+		if (i + 1 >= argc)
+			return usage_error("an option needs a value");
+		int rc = parse_opt(a, argv[i], argv[i + 1]);
+		if (rc)
+			return rc;
+		i++;
+	}
+	return a->preset && a->channel ? CLI_OK : usage_error("give PRESET and --channel");
+}
+
+/* "lo:hi,lo:hi" into bands; defaults are decades up to Nyquist. */
+static int parse_bands(const char *text, double nyq, double (*b)[2], int *n)
+{
+	*n = 0;
+	if (!text) {
+		double lo = 0;
+		for (double hi = 10; lo < nyq && *n < MAX_BANDS; hi *= 10) {
+			b[*n][0] = lo;
+			b[(*n)++][1] = fmin(hi, nyq);
+			lo = hi;
+		}
+		return CLI_OK;
+	}
+	const char *p = text;
+	while (*p && *n < MAX_BANDS) {
+		char *e1, *e2;
+		b[*n][0] = strtod(p, &e1);
+		if (*e1 != ':')
+			return usage_error("--bands: expected LO:HI[,LO:HI...] in Hz");
+		b[*n][1] = strtod(e1 + 1, &e2);
+		if (e2 == e1 + 1 || (*e2 && *e2 != ',') || !(b[*n][1] > b[*n][0]))
+			return usage_error("--bands: expected LO:HI[,LO:HI...] with LO < HI");
+		(*n)++;
+		p = *e2 ? e2 + 1 : e2;
+	}
+	return CLI_OK;
+}
+
+typedef struct {
+	const char *name, *unit;
+	double scale; /* to the reported unit (1/g for accelerations) */
+	bool in_g;
+} chan_info;
+
+static void report(const psd_args *a, const chan_info *ci, const fs_psd *p,
+		   double (*b)[2], int nb, const double *pf, const double *pv,
+		   size_t np, double rms)
+{
+	const char *u = ci->in_g ? "g" : ci->unit;
+	if (!((a->csv && !strcmp(a->csv, "-")) || (a->json && !strcmp(a->json, "-")))) {
+		static const char *const wn[] = {"Hann", "rectangular", "Hamming", "Blackman"};
+		printf("%s: Welch PSD of %s, %zu segments, df = %.4g Hz, %s window\n",
+		       a->preset, ci->name, p->segments, p->df, wn[a->win]);
+		printf("  RMS (all bands)        %12.5g %s\n", rms, u);
+		for (int i = 0; i < nb; i++)
+			printf("  RMS %8.1f-%-8.1f Hz %12.5g %s\n", b[i][0], b[i][1],
+			       fs_psd_band_rms(p, b[i][0], b[i][1]), u);
+		for (size_t i = 0; i < np; i++)
+			printf("  peak %10.3f Hz  %12.5g %s^2/Hz\n", pf[i], pv[i], u);
+	}
+	FILE *fp;
+	if (a->csv && (fp = cli_open_out(a->csv))) {
+		fprintf(fp, "freq_hz,psd\n");
+		for (size_t k = 0; k < p->n; k++)
+			fprintf(fp, "%.9g,%.9g\n", p->freq[k], p->psd[k]);
+		cli_close_out(fp);
+	}
+	if (a->json && (fp = cli_open_out(a->json))) {
+		json_writer w;
+		json_begin(&w, fp);
+		json_obj_open(&w, NULL);
+		json_str(&w, "channel", ci->name);
+		json_str(&w, "unit", ci->in_g ? "g^2/Hz" : "unit^2/Hz");
+		json_num(&w, "df", p->df);
+		json_int(&w, "segments", (long)p->segments);
+		json_num(&w, "rms", rms);
+		json_arr_open(&w, "bands");
+		for (int i = 0; i < nb; i++) {
+			json_obj_open(&w, NULL);
+			json_num(&w, "lo_hz", b[i][0]);
+			json_num(&w, "hi_hz", b[i][1]);
+			json_num(&w, "rms", fs_psd_band_rms(p, b[i][0], b[i][1]));
+			json_obj_close(&w);
+		}
+		json_arr_close(&w);
+		json_arr_open(&w, "peaks");
+		for (size_t i = 0; i < np; i++) {
+			json_obj_open(&w, NULL);
+			json_num(&w, "freq_hz", pf[i]);
+			json_num(&w, "psd", pv[i]);
+			json_obj_close(&w);
+		}
+		json_arr_close(&w);
+		json_obj_close(&w);
+		json_end(&w);
+		cli_close_out(fp);
+	}
+}
+
+/* Copies channel ci->name from t >= from out of the trace, scaled. */
+static fs_status extract(const fs_run *r, const psd_args *a, chan_info *ci,
+			 const fs_config *cfg, double **x, size_t *n, fs_error *err)
+{
+	const fs_system *sys = fs_run_system(r);
+	int j = fs_system_channel_index(sys, a->channel);
+	if (j < 0)
+		return fs_error_set(err, FS_ERR_INPUT, "--channel %s: no such channel "
+				    "(t, T, F, T_ind, x0, x_m, xdd_m, x_<mass>, x_s, xdd_r, ...)",
+				    a->channel);
+	ci->name = a->channel;
+	ci->unit = fs_system_channel_unit(sys, j);
+	ci->in_g = strstr(ci->unit, "/s^2") != NULL;
+	ci->scale = ci->in_g ? 1.0 / cfg->model.g : 1.0;
+	const fs_trace *tr = fs_run_trace(r);
+	*x = malloc(sizeof(double) * tr->n_samples);
+	if (!*x)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	*n = 0;
+	for (size_t i = 0; i < tr->n_samples; i++) {
+		const double *row = tr->data + i * (size_t)tr->n_ch;
+		if (row[0] >= a->from)
+			(*x)[(*n)++] = row[j] * ci->scale;
+	}
+	return FS_OK;
+}
+
+int cmd_psd(int argc, char **argv)
+{
+	psd_args a;
+	int rc = parse(argc, argv, &a);
+	if (rc)
+		return rc;
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_run *r = NULL;
+	double *x = NULL;
+	size_t n = 0;
+	chan_info ci = {0};
+	fs_psd p = {0};
+	fs_status s = cfg ? cli_load_preset(a.preset, a.sets, a.n_sets, a.mode, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		s = fs_run_create(cfg, cfg->run.mode, &r, &err);
+	if (!s)
+		s = fs_run_all(r, NULL, &err);
+	if (!s)
+		s = extract(r, &a, &ci, cfg, &x, &n, &err);
+	if (!s) {
+		size_t seg = a.segment;
+		if (!seg) /* a power of two giving about 8 segments */
+			for (seg = 8; seg * 16 <= n; seg *= 2)
+				;
+		s = fs_psd_welch(x, n, cfg->run.output_rate_hz, seg, a.overlap, a.win, &p, &err);
+	}
+	if (!s) {
+		double bands[MAX_BANDS][2], pf[MAX_PEAKS], pv[MAX_PEAKS];
+		int nb;
+		rc = parse_bands(a.bands, cfg->run.output_rate_hz / 2, bands, &nb);
+		size_t np = fs_psd_peaks(&p, (size_t)a.n_peaks, pf, pv);
+		if (!rc)
+			report(&a, &ci, &p, bands, nb, pf, pv, np,
+			       fs_psd_band_rms(&p, 0, cfg->run.output_rate_hz));
+	} else {
+		rc = cli_fail(s, err.msg);
+	}
+	fs_psd_free(&p);
+	free(x);
+	fs_run_free(&r);
+	free(cfg);
+	return rc;
+}
