@@ -1,11 +1,14 @@
 # libflightstand: the shared core.  Never prints, never includes curses.
 fs_sources = files(
+  'analysis/loop.c',
+  'analysis/margins.c',
   'analysis/modes.c',
   'analysis/psd.c',
   'analysis/routh.c',
   'config.c',
   'fastops.c',
   'integrate.c',
+  'lint.c',
   'model.c',
   'preset.c',
   'run.c',

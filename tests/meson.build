@@ -9,6 +9,8 @@ configure_file(output : 'test-config.h', configuration : test_conf)
 test_inc = include_directories('.')
 
 unit_tests = [
+  'loop',
+  'margins',
   'model',
   'modes',
   'preset',

@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "config.h"
+#include "loop.h"
 #include "status.h"
 
 enum {
@@ -35,6 +36,11 @@ int cmd_routh(int argc, char **argv);  /* Routh-Hurwitz array */
 int cmd_sweep(int argc, char **argv);
 int cmd_tune(int argc, char **argv);
 int cmd_psd(int argc, char **argv);
+int cmd_margins(int argc, char **argv);  /* every crossing, margins, stability */
+int cmd_nichols(int argc, char **argv);  /* Nichols locus */
+/* Margins of l printed (unless json is "-") and as JSON into json (NULL:
+ * none) over n_points frequencies (0: 2000); returns a CLI exit code. */
+int margins_report(fs_loop *l, const char *json, int n_points);
 int cmd_stabilizer(int argc, char **argv);
 
 #endif

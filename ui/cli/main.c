@@ -32,6 +32,12 @@ static const char usage[] =
 	"             NLopt search for the balance that minimises a run metric\n"
 	"  psd PRESET --channel NAME [--mode M] [--window W] [--segment N] [--bands LO:HI,...]\n"
 	"             [--from T] [--peaks K] [--csv FILE] [--json FILE]  vibration spectrum\n"
+	"  margins (--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]]\n"
+	"             [--delay D] [--gain K] [--points N] [--json FILE]\n"
+	"             every gain/phase crossing, margins, closed-loop stability\n"
+	"  nichols (--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]]\n"
+	"             [--delay D] [--gain K] [--points N] [--wmin W] [--wmax W]\n"
+	"             [--csv FILE] [--json FILE]   Nichols locus (gain, phase)\n"
 	"  stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73, any S_k, zeta)\n"
 	"  stabilizer --scheme 6.37|6.42|6.48|6.49 --sk S --zeta Z --beta A:B:N\n"
@@ -92,6 +98,10 @@ int main(int argc, char **argv)
 	}
 	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
 		return cmd_run(argc - 1, argv + 1);
+	if (!strcmp(cmd, "margins"))
+		return cmd_margins(argc - 1, argv + 1);
+	if (!strcmp(cmd, "nichols"))
+		return cmd_nichols(argc - 1, argv + 1);
 	if (!strcmp(cmd, "psd"))
 		return cmd_psd(argc - 1, argv + 1);
 	if (!strcmp(cmd, "tune"))
@@ -105,6 +115,7 @@ int main(int argc, char **argv)
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, sweep, tune, psd, stabilizer; see flightstand --help)\n", cmd);
+		"modes, routh, margins, nichols, sweep, tune, psd, stabilizer; see "
+		"flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }
