@@ -15,6 +15,7 @@ unit_tests = [
   'modes',
   'preset',
   'psd',
+  'rlocus',
   'routh',
   'stabilizer',
   'stand',

@@ -1150,3 +1150,8 @@ fs_status fs_loop_zeros(const fs_loop *l, double **zeros, size_t *n_out,
 	*n_out = l->nz;
 	return FS_OK;
 }
+
+double fs_loop_gain(const fs_loop *l)
+{
+	return l->k;
+}

@@ -53,6 +53,9 @@ fs_status fs_loop_set_delay(fs_loop *l, double delay_s, fs_error *err);
 /* Multiplies the loop by a gain k. */
 fs_status fs_loop_set_gain(fs_loop *l, double k, fs_error *err);
 
+/* The gain last set (1 for a new loop). */
+double fs_loop_gain(const fs_loop *l);
+
 bool fs_loop_is_sampled(const fs_loop *l);
 double fs_loop_sample_period(const fs_loop *l); /* 0 if continuous */
 double fs_loop_delay(const fs_loop *l);         /* transport lag, s */

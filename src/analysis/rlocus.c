@@ -13,8 +13,8 @@
 #define FS_RLOCUS_EDGE 1e-12
 
 typedef struct {
-	const fs_loop *base;
-	fs_loop *work;
+	fs_loop *work;      /* the caller's loop; its gain is put back after */
+	double k0;          /* its own gain                                   */
 	bool sampled;
 	double ts;
 } locus_ctx;
@@ -30,7 +30,7 @@ static bool unstable_pole(const locus_ctx *c, double re, double im)
 static fs_status poles_at(locus_ctx *c, double k, double **p, size_t *n,
 			  int *unstable, fs_error *err)
 {
-	fs_status s = fs_loop_set_gain(c->work, k, err);
+	fs_status s = fs_loop_set_gain(c->work, c->k0 * k, err);
 	if (!s)
 		s = fs_loop_closed_loop_poles(c->work, p, n, err);
 	if (s)
@@ -126,7 +126,7 @@ static fs_status sweep(locus_ctx *c, double k_lo, double k_hi, size_t ng,
 	return FS_OK;
 }
 
-fs_status fs_rlocus_compute(const fs_loop *l, double k_lo, double k_hi,
+fs_status fs_rlocus_compute(fs_loop *l, double k_lo, double k_hi,
 			    size_t n, double rel_tol, fs_rlocus *r,
 			    fs_error *err)
 {
@@ -135,14 +135,14 @@ fs_status fs_rlocus_compute(const fs_loop *l, double k_lo, double k_hi,
 		return fs_error_set(err, FS_ERR_INPUT,
 			"rlocus: gains must satisfy 0 < lo < hi and 2 <= points <= "
 			"100000");
-	locus_ctx c = {l, NULL, fs_loop_is_sampled(l), fs_loop_sample_period(l)};
+	locus_ctx c = {l, fs_loop_gain(l), fs_loop_is_sampled(l),
+		       fs_loop_sample_period(l)};
 	r->sampled = c.sampled;
-	c.work = fs_loop_clone(l);
 	r->gains = malloc(sizeof(double) * n);
 	r->unstable = malloc(sizeof(int) * n);
 	r->cross = malloc(sizeof(fs_rlocus_crossing) * n);
 	fs_status s = FS_OK;
-	if (!c.work || !r->gains || !r->unstable || !r->cross)
+	if (!r->gains || !r->unstable || !r->cross)
 		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = sweep(&c, k_lo, k_hi, n, r, err);
@@ -151,7 +151,8 @@ fs_status fs_rlocus_compute(const fs_loop *l, double k_lo, double k_hi,
 		if (r->unstable[g] != r->unstable[g - 1])
 			s = refine(&c, r->gains[g - 1], r->gains[g], r->unstable[g - 1],
 				   rel_tol, &r->cross[r->n_cross++], err);
-	fs_loop_free(&c.work);
+	fs_error ignore;
+	fs_loop_set_gain(l, c.k0, &ignore);
 	if (s)
 		fs_rlocus_free(r);
 	return s;

@@ -30,10 +30,10 @@ typedef struct {
 	bool sampled;
 } fs_rlocus;
 
-/* Root locus of l (its own gain taken as 1) for n gains log-spaced over
- * [k_lo, k_hi] (0 < k_lo < k_hi).  Crossings are refined to rel_tol in
- * gain.  Release with fs_rlocus_free. */
-fs_status fs_rlocus_compute(const fs_loop *l, double k_lo, double k_hi,
+/* Root locus of l for n gains K log-spaced over [k_lo, k_hi] (0 < k_lo <
+ * k_hi), each multiplying l's own gain, which is restored afterwards.
+ * Crossings are refined to rel_tol in gain.  Release with fs_rlocus_free. */
+fs_status fs_rlocus_compute(fs_loop *l, double k_lo, double k_hi,
 			    size_t n, double rel_tol, fs_rlocus *out /* OUT */,
 			    fs_error *err);
 

@@ -56,10 +56,11 @@ fs_status fs_standloop_create(const fs_config *cfg, double t_s, fs_loop **out,
 	fs_status s = open_loop_get(cfg, t_s, &o, err);
 	if (s)
 		return s;
+	/* unity negative feedback: L = −C (sI − A)^-1 B; the sign goes into C
+	   so that the loop's own gain stays 1 for the caller to set */
+	for (int i = 0; i < o.n; i++)
+		o.C[i] = -o.C[i];
 	s = fs_loop_create_ss(o.n, o.A, o.B, o.C, 0.0, out, err);
-	/* unity negative feedback: L = −C (sI − A)^-1 B */
-	if (!s)
-		s = fs_loop_set_gain(*out, -1.0, err);
 	open_loop_free(&o);
 	if (s)
 		fs_loop_free(out);
@@ -205,7 +206,7 @@ fs_status fs_standloop_simulate(const fs_config *cfg, double ts, double delay,
 		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = fs_integ_create(n, held_rhs, held_jac, NULL, &h, &opt, &in, err);
-	int ix0 = -1;
+	int ix0 = -1; /* C picks x0 itself here (open_loop_get, not negated) */
 	for (int i = 0; i < n; i++)
 		if (o.C[i] == 1.0)
 			ix0 = i;

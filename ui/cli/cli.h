@@ -38,6 +38,7 @@ int cmd_tune(int argc, char **argv);
 int cmd_psd(int argc, char **argv);
 int cmd_margins(int argc, char **argv);  /* every crossing, margins, stability */
 int cmd_nichols(int argc, char **argv);  /* Nichols locus */
+int cmd_rlocus(int argc, char **argv);   /* root locus against gain */
 /* Margins of l printed (unless json is "-") and as JSON into json (NULL:
  * none) over n_points frequencies (0: 2000); returns a CLI exit code. */
 int margins_report(fs_loop *l, const char *json, int n_points);

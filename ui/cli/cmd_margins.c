@@ -16,6 +16,8 @@
 #include "json.h"
 #include "loop.h"
 #include "margins.h"
+#include "rlocus.h"
+#include "standloop.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -26,16 +28,24 @@
 
 static const char usage_margins[] =
 	"flightstand margins (--num \"b_m ... b_0\" --den \"a_n ... a_0\" | "
-	"--zpk \"z1,z2;p1,p2;k\") [--ts T [--zoh]] [--delay D] [--gain K] "
-	"[--points N] [--json FILE]";
+	"--zpk \"z1,z2;p1,p2;k\" | --preset P [--set PATH=VALUE]... [--at T]) "
+	"[--ts T [--zoh]] [--delay D] [--gain K] [--points N] [--json FILE]";
 static const char usage_nichols[] =
 	"flightstand nichols (--num ... --den ... | --zpk ...) [--ts T [--zoh]] "
 	"[--delay D] [--gain K] [--points N] [--wmin W] [--wmax W] [--csv FILE] "
 	"[--json FILE]";
 
+#define MAX_SETS 64
+
 typedef struct {
-	const char *cmd, *num, *den, *zpk, *json, *csv;
-	double ts, delay, gain, wmin, wmax;
+	const char *cmd, *num, *den, *zpk, *json, *csv, *preset;
+	const char *sets[MAX_SETS];
+	int n_sets;
+	double ts, delay, gain, wmin, wmax, at;
+	double crit_lo, crit_hi, delay_frac; /* --critical LO:HI, --delay-frac */
+	double k_lo, k_hi;                   /* rlocus --gains LO:HI:N         */
+	int k_n;
+	bool critical;
 	bool have_ts, zoh;
 	int points;
 } loop_args;
@@ -200,10 +210,23 @@ static int build_tf(const loop_args *a, fs_loop **l)
 	return CLI_OK;
 }
 
+/* The stand's own loop broken at the actuator command (standloop.h). */
+static int build_preset(const loop_args *a, fs_loop **l)
+{
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_status s = cfg ? cli_load_preset(a->preset, a->sets, a->n_sets, NULL, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		s = fs_standloop_create(cfg, a->at, l, &err);
+	free(cfg);
+	return s ? cli_fail(s, err.msg) : CLI_OK;
+}
+
 /* The loop of the arguments, sampled, delayed and scaled. */
 static int build_loop(const loop_args *a, fs_loop **l)
 {
-	int rc = a->zpk ? build_zpk(a, l) : build_tf(a, l);
+	int rc = a->preset ? build_preset(a, l) : a->zpk ? build_zpk(a, l) : build_tf(a, l);
 	if (rc)
 		return rc;
 	fs_error err;
@@ -228,7 +251,8 @@ static int option(loop_args *a, int argc, char **argv, int *i)
 	const char *o = argv[*i];
 	static const char *const takes[] = { "--num", "--den", "--zpk", "--ts",
 		"--delay", "--gain", "--points", "--json", "--csv", "--wmin",
-		"--wmax" };
+		"--wmax", "--preset", "--set", "--at", "--critical", "--delay-frac",
+		"--gains" };
 	bool value = false;
 	for (size_t k = 0; k < sizeof takes / sizeof takes[0]; k++)
 		value = value || !strcmp(o, takes[k]);
@@ -242,6 +266,32 @@ static int option(loop_args *a, int argc, char **argv, int *i)
 		a->den = v;
 	else if (!strcmp(o, "--zpk"))
 		a->zpk = v;
+	else if (!strcmp(o, "--preset"))
+		a->preset = v;
+	else if (!strcmp(a->cmd, "rlocus") && !strcmp(o, "--gains")) {
+		char *e1, *e2, *e3;
+		a->k_lo = strtod(v, &e1);
+		a->k_hi = *e1 == ':' ? strtod(e1 + 1, &e2) : 0;
+		long n = *e1 == ':' && *e2 == ':' ? strtol(e2 + 1, &e3, 10) : 0;
+		if (!n || *e3 || n < 2 || n > 100000 || !(a->k_lo > 0) || !(a->k_hi > a->k_lo))
+			return bad(a, o, "expected LO:HI:N with 0 < LO < HI, 2 <= N <= 100000");
+		a->k_n = (int)n;
+	} else if (!strcmp(a->cmd, "rlocus") && !strcmp(o, "--csv"))
+		a->csv = v;
+	else if (!strcmp(o, "--delay-frac"))
+		return parse_number(a, o, v, &a->delay_frac);
+	else if (!strcmp(o, "--critical")) {
+		char *end;
+		a->crit_lo = strtod(v, &end);
+		a->critical = *end == ':' && (a->crit_hi = strtod(end + 1, &end), !*end) &&
+			      a->crit_lo > 0 && a->crit_hi > a->crit_lo;
+		if (!a->critical)
+			return bad(a, o, "expected LO:HI sample periods in s, 0 < LO < HI");
+	}
+	else if (!strcmp(o, "--set") && a->n_sets < MAX_SETS)
+		a->sets[a->n_sets++] = v;
+	else if (!strcmp(o, "--at"))
+		return parse_number(a, o, v, &a->at);
 	else if (!strcmp(o, "--json"))
 		a->json = v;
 	else if (!strcmp(o, "--zoh"))
@@ -281,13 +331,13 @@ static int parse_args(int argc, char **argv, loop_args *a)
 		if (rc)
 			return rc;
 	}
-	if (!a->zpk == !(a->num || a->den))
-		return bad(a, NULL, "give either --num and --den or --zpk "
-			   "\"zeros;poles;gain\"");
-	if (!a->zpk && (!a->num || !a->den))
+	if ((a->zpk != NULL) + (a->num || a->den) + (a->preset != NULL) != 1)
+		return bad(a, NULL, "give one of --num and --den, --zpk "
+			   "\"zeros;poles;gain\", or --preset P");
+	if (!a->zpk && !a->preset && (!a->num || !a->den))
 		return bad(a, a->num ? "--den" : "--num", "missing (--num and "
 			   "--den go together)");
-	if (a->zoh && !a->have_ts)
+	if (a->zoh && !a->have_ts && !a->critical)
 		return bad(a, "--zoh", "needs --ts T (the sample period)");
 	if (a->have_ts && !(a->ts > 0))
 		return bad(a, "--ts", "the sample period must be > 0 s");
@@ -446,11 +496,66 @@ int margins_report(fs_loop *l, const char *json, int n_points)
 	return rc;
 }
 
+/* The longest stable sample period of the stand's loop, confirmed by time
+ * simulations of the sampled loop either side of it. */
+static int critical_report(const loop_args *a)
+{
+	if (!a->preset)
+		return bad(a, "--critical", "needs --preset P (the stand's own loop)");
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	double tc = 0, g_lo = 0, g_hi = 0;
+	fs_status s = cfg ? cli_load_preset(a->preset, a->sets, a->n_sets, NULL, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		s = fs_standloop_critical_period(cfg, a->zoh, a->delay_frac, a->crit_lo,
+						 a->crit_hi, 1e-4, &tc, &err);
+	if (!s)
+		s = fs_standloop_simulate(cfg, 0.8 * tc, a->delay_frac * 0.8 * tc, 4000,
+					  &g_lo, &err);
+	if (!s)
+		s = fs_standloop_simulate(cfg, 1.25 * tc, a->delay_frac * 1.25 * tc, 4000,
+					  &g_hi, &err);
+	free(cfg);
+	if (s)
+		return cli_fail(s, err.msg);
+	bool to_stdout = a->json && !strcmp(a->json, "-");
+	if (!to_stdout) {
+		printf("stand loop sampled %s a hold, lag %.3g T\n",
+		       a->zoh ? "with" : "without", a->delay_frac);
+		printf("  longest stable sample period  %.6g s (%.1f Hz): from the "
+		       "closed-loop poles\n", tc, 1 / tc);
+		printf("  time simulation, T = 0.8 T_c:  late/early |x0| = %.3g (%s)\n",
+		       g_lo, g_lo < 1 ? "decays" : "does not decay");
+		printf("  time simulation, T = 1.25 T_c: late/early |x0| = %.3g (%s)\n",
+		       g_hi, g_hi > 1 ? "grows" : "does not grow");
+	}
+	if (a->json) {
+		FILE *fp = cli_open_out(a->json);
+		if (!fp)
+			return CLI_FAILURE;
+		json_writer w;
+		json_begin(&w, fp);
+		json_obj_open(&w, NULL);
+		json_num(&w, "critical_ts", tc);
+		json_num(&w, "critical_rate_hz", 1 / tc);
+		json_num(&w, "growth_below", g_lo);
+		json_num(&w, "growth_above", g_hi);
+		json_bool(&w, "confirmed", g_lo < 1 && g_hi > 1);
+		json_obj_close(&w);
+		json_end(&w);
+		cli_close_out(fp);
+	}
+	return g_lo < 1 && g_hi > 1 ? CLI_OK : CLI_CHECK_FAIL;
+}
+
 int cmd_margins(int argc, char **argv)
 {
 	loop_args a;
 	fs_loop *l = NULL;
 	int rc = parse_args(argc, argv, &a);
+	if (!rc && a.critical)
+		return critical_report(&a);
 	if (!rc)
 		rc = build_loop(&a, &l);
 	if (rc)
@@ -546,4 +651,99 @@ int cmd_nichols(int argc, char **argv)
 			    a.points ? a.points : NICHOLS_POINTS, a.csv, a.json);
 	fs_loop_free(&l);
 	return rc;
+}
+
+/* ---- root locus ------------------------------------------------------ */
+
+static void rlocus_text(const fs_rlocus *r)
+{
+	printf("root locus in the %s plane, %zu gains from %g to %g, %zu poles\n",
+	       r->sampled ? "z" : "s", r->n_gains, r->gains[0],
+	       r->gains[r->n_gains - 1], r->n_poles);
+	printf("unstable poles: %d at the lowest gain, %d at the highest\n",
+	       r->unstable[0], r->unstable[r->n_gains - 1]);
+	for (size_t i = 0; i < r->n_cross; i++)
+		printf("  gain %-12.6g a branch crosses %s at %.6g rad/s\n",
+		       r->cross[i].gain,
+		       r->cross[i].into_unstable ? "into instability" : "back to stability",
+		       r->cross[i].freq);
+	if (!r->n_cross)
+		printf("  no branch crosses the stability boundary in this range\n");
+}
+
+static void rlocus_csv(FILE *fp, const fs_rlocus *r)
+{
+	fprintf(fp, "gain,pole,re,im\n");
+	for (size_t g = 0; g < r->n_gains; g++)
+		for (size_t i = 0; i < r->n_poles; i++)
+			fprintf(fp, "%.10g,%zu,%.10g,%.10g\n", r->gains[g], i,
+				r->re[g * r->n_poles + i], r->im[g * r->n_poles + i]);
+}
+
+static void rlocus_json(FILE *fp, const fs_rlocus *r)
+{
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "plane", r->sampled ? "z" : "s");
+	json_arr_open(&w, "crossings");
+	for (size_t i = 0; i < r->n_cross; i++) {
+		json_obj_open(&w, NULL);
+		json_num(&w, "gain", r->cross[i].gain);
+		json_num(&w, "freq", r->cross[i].freq);
+		json_bool(&w, "into_unstable", r->cross[i].into_unstable);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_arr_open(&w, "points");
+	for (size_t g = 0; g < r->n_gains; g++) {
+		json_obj_open(&w, NULL);
+		json_num(&w, "gain", r->gains[g]);
+		json_int(&w, "unstable", r->unstable[g]);
+		json_arr_open(&w, "poles");
+		for (size_t i = 0; i < r->n_poles; i++) {
+			json_obj_open(&w, NULL);
+			json_num(&w, "re", r->re[g * r->n_poles + i]);
+			json_num(&w, "im", r->im[g * r->n_poles + i]);
+			json_obj_close(&w);
+		}
+		json_arr_close(&w);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_obj_close(&w);
+	json_end(&w);
+}
+
+int cmd_rlocus(int argc, char **argv)
+{
+	loop_args a;
+	fs_loop *l = NULL;
+	int rc = parse_args(argc, argv, &a);
+	if (!rc && !a.k_n)
+		rc = bad(&a, "--gains", "missing: give LO:HI:N");
+	if (!rc)
+		rc = build_loop(&a, &l);
+	if (rc)
+		return rc;
+	fs_rlocus r;
+	fs_error err;
+	fs_status s = fs_rlocus_compute(l, a.k_lo, a.k_hi, (size_t)a.k_n, 1e-6, &r, &err);
+	fs_loop_free(&l);
+	if (s)
+		return cli_fail(s, err.msg);
+	bool quiet = (a.json && !strcmp(a.json, "-")) || (a.csv && !strcmp(a.csv, "-"));
+	if (!quiet)
+		rlocus_text(&r);
+	FILE *fp;
+	if (a.csv && (fp = cli_open_out(a.csv))) {
+		rlocus_csv(fp, &r);
+		cli_close_out(fp);
+	}
+	if (a.json && (fp = cli_open_out(a.json))) {
+		rlocus_json(fp, &r);
+		cli_close_out(fp);
+	}
+	fs_rlocus_free(&r);
+	return CLI_OK;
 }

@@ -38,6 +38,9 @@ static const char usage[] =
 	"  nichols (--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]]\n"
 	"             [--delay D] [--gain K] [--points N] [--wmin W] [--wmax W]\n"
 	"             [--csv FILE] [--json FILE]   Nichols locus (gain, phase)\n"
+	"  rlocus (--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]]\n"
+	"             [--delay D] --gains LO:HI:N [--csv FILE] [--json FILE]\n"
+	"             closed-loop poles against gain, stability crossings\n"
 	"  stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73, any S_k, zeta)\n"
 	"  stabilizer --scheme 6.37|6.42|6.48|6.49 --sk S --zeta Z --beta A:B:N\n"
@@ -100,6 +103,8 @@ int main(int argc, char **argv)
 		return cmd_run(argc - 1, argv + 1);
 	if (!strcmp(cmd, "margins"))
 		return cmd_margins(argc - 1, argv + 1);
+	if (!strcmp(cmd, "rlocus"))
+		return cmd_rlocus(argc - 1, argv + 1);
 	if (!strcmp(cmd, "nichols"))
 		return cmd_nichols(argc - 1, argv + 1);
 	if (!strcmp(cmd, "psd"))
@@ -115,7 +120,7 @@ int main(int argc, char **argv)
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, margins, nichols, sweep, tune, psd, stabilizer; see "
+		"modes, routh, margins, nichols, rlocus, sweep, tune, psd, stabilizer; see "
 		"flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }
