@@ -8,8 +8,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <complex.h>
+#include <gsl/gsl_complex_math.h>
+#include <gsl/gsl_linalg.h>
+
 #include "integrate.h"
 #include "system.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 typedef struct {
 	int n;
@@ -232,5 +240,86 @@ fs_status fs_standloop_simulate(const fs_config *cfg, double ts, double delay,
 	free(y);
 	free(queue);
 	open_loop_free(&o);
+	return s;
+}
+
+/* ------------------------------------------------ Kroeger's form, 8.2 */
+
+/* I(jw) = e_x0' (jw − A_aa)^-1 b_F over the analog's states, where b_F is
+ * each analog row's coefficient of F (its x_m column over K_om). */
+static double complex analog_response(const open_loop *o, const int *idx, int na,
+				      int ix0, int ixm, double kom, double w,
+				      gsl_matrix_complex *M, gsl_vector_complex *b,
+				      gsl_vector_complex *x, gsl_permutation *perm)
+{
+	int n = o->n, row0 = -1;
+	for (int i = 0; i < na; i++) {
+		for (int j = 0; j < na; j++) {
+			double a = o->A[idx[i] * n + idx[j]];
+			gsl_matrix_complex_set(M, (size_t)i, (size_t)j,
+				gsl_complex_rect(-a, i == j ? w : 0));
+		}
+		gsl_vector_complex_set(b, (size_t)i,
+			gsl_complex_rect(o->A[idx[i] * n + ixm] / kom, 0));
+		if (idx[i] == ix0)
+			row0 = i;
+	}
+	int sgn;
+	if (gsl_linalg_complex_LU_decomp(M, perm, &sgn) ||
+	    gsl_linalg_complex_LU_solve(M, perm, b, x) || row0 < 0)
+		return NAN;
+	gsl_complex v = gsl_vector_complex_get(x, (size_t)row0);
+	return GSL_REAL(v) + I * GSL_IMAG(v);
+}
+
+fs_status fs_standloop_kroeger(const fs_config *cfg, double t, const double *w,
+			       size_t n, double *ai, double *ag, double *ah,
+			       double *ajh, fs_error *err)
+{
+	fs_config c = *cfg;
+	c.actuator.kind = FS_ACT_IDEAL; /* the analog alone; G is applied below */
+	fs_system *sys;
+	fs_status s = fs_system_create(&c, FS_MODE_STAND, &sys, err);
+	if (s)
+		return s;
+	open_loop o = {0};
+	o.n = fs_system_dim(sys);
+	o.A = malloc(sizeof(double) * (size_t)(o.n * o.n));
+	int *idx = malloc(sizeof(int) * (size_t)o.n);
+	int ixm = fs_system_state_index(sys, "x_m"), ivm = fs_system_state_index(sys, "v_m");
+	int ix0 = fs_system_state_index(sys, "x0"), na = 0;
+	double mm = fs_system_motor_mass(sys, t), kom = cfg->model.kom;
+	if (!o.A || !idx)
+		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		fs_system_jacobian(t, o.A, sys);
+	for (int i = 0; !s && i < o.n; i++)
+		if (i != ixm && i != ivm)
+			idx[na++] = i;
+	gsl_matrix_complex *M = gsl_matrix_complex_alloc((size_t)na, (size_t)na);
+	gsl_vector_complex *b = gsl_vector_complex_alloc((size_t)na);
+	gsl_vector_complex *x = gsl_vector_complex_alloc((size_t)na);
+	gsl_permutation *perm = gsl_permutation_alloc((size_t)na);
+	double wa = 2 * M_PI * cfg->actuator.bandwidth_hz, za = cfg->actuator.zeta;
+	for (size_t k = 0; !s && k < n; k++) {
+		double complex Iw = analog_response(&o, idx, na, ix0, ixm, kom, w[k], M, b,
+						    x, perm);
+		double complex G = cfg->actuator.kind == FS_ACT_SECOND_ORDER
+				   ? wa * wa / (wa * wa - w[k] * w[k] + 2 * I * za * wa * w[k])
+				   : 1.0;
+		double complex H = kom / (kom - mm * w[k] * w[k]);
+		double complex KIG = kom * Iw * G;
+		ai[k] = cabs(Iw);
+		ag[k] = cabs(G);
+		ah[k] = cabs(H);
+		ajh[k] = cabs(KIG / (KIG + 1) * H);
+	}
+	gsl_matrix_complex_free(M);
+	gsl_vector_complex_free(b);
+	gsl_vector_complex_free(x);
+	gsl_permutation_free(perm);
+	free(idx);
+	free(o.A);
+	fs_system_free(&sys);
 	return s;
 }

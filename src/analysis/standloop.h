@@ -43,4 +43,14 @@ fs_status fs_standloop_simulate(const fs_config *cfg, double ts_s,
 				double delay_s, int n_periods,
 				double *growth /* OUT */, fs_error *err);
 
+/* Kroeger's form of the loop (eqs. 8.1-8.2): at each w (rad/s) the vehicle
+ * analog I(jw) = x0/F (the analog alone, driven by the measured F with its
+ * inertial term), the servo G(jw) = x0'/x0, the motor on the strut
+ * H(jw) = x_m/x0' = K/(K − M_m w^2), J = K I G/(K I G + 1) and |J H|, which
+ * Kroeger asks to stay below unity.  Arrays of n entries. */
+fs_status fs_standloop_kroeger(const fs_config *cfg, double t_s, const double *w,
+			       size_t n, double *abs_i /* OUT */,
+			       double *abs_g /* OUT */, double *abs_h /* OUT */,
+			       double *abs_jh /* OUT */, fs_error *err);
+
 #endif

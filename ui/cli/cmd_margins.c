@@ -44,6 +44,7 @@ typedef struct {
 	double ts, delay, gain, wmin, wmax, at;
 	double crit_lo, crit_hi, delay_frac; /* --critical LO:HI, --delay-frac */
 	double k_lo, k_hi;                   /* rlocus --gains LO:HI:N         */
+	bool kroeger;                        /* --kroeger: eq. 8.2's |J H|     */
 	int k_n;
 	bool critical;
 	bool have_ts, zoh;
@@ -278,6 +279,8 @@ static int option(loop_args *a, int argc, char **argv, int *i)
 		a->k_n = (int)n;
 	} else if (!strcmp(a->cmd, "rlocus") && !strcmp(o, "--csv"))
 		a->csv = v;
+	else if (!strcmp(o, "--kroeger"))
+		a->kroeger = true;
 	else if (!strcmp(o, "--delay-frac"))
 		return parse_number(a, o, v, &a->delay_frac);
 	else if (!strcmp(o, "--critical")) {
@@ -549,6 +552,38 @@ static int critical_report(const loop_args *a)
 	return g_lo < 1 && g_hi > 1 ? CLI_OK : CLI_CHECK_FAIL;
 }
 
+/* Eq. 8.2 as Kroeger states it: |J H| over frequency, and its largest. */
+static int kroeger_report(const loop_args *a)
+{
+	if (!a->preset)
+		return bad(a, "--kroeger", "needs --preset P");
+	enum { N = 400 };
+	double w[N], ai[N], ag[N], ah[N], ajh[N];
+	for (int k = 0; k < N; k++)
+		w[k] = pow(10, -1 + 6.0 * k / (N - 1)); /* 0.1 .. 1e5 rad/s */
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_status s = cfg ? cli_load_preset(a->preset, a->sets, a->n_sets, NULL, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		s = fs_standloop_kroeger(cfg, a->at, w, N, ai, ag, ah, ajh, &err);
+	free(cfg);
+	if (s)
+		return cli_fail(s, err.msg);
+	int worst = 0;
+	for (int k = 1; k < N; k++)
+		if (ajh[k] > ajh[worst])
+			worst = k;
+	printf("eq. 8.2, J H = K H I G / (K I G + 1), 0.1 .. 1e5 rad/s:\n");
+	printf("  largest |J H| = %.5g at %.5g rad/s (%.4g Hz); %s\n", ajh[worst],
+	       w[worst], w[worst] / (2 * M_PI),
+	       ajh[worst] < 1 ? "below unity everywhere" : "reaches unity: Kroeger's "
+	       "criterion fails there");
+	printf("  there |I| = %.4g in/lbf, |G| = %.4g, |H| = %.4g\n", ai[worst],
+	       ag[worst], ah[worst]);
+	return CLI_OK;
+}
+
 int cmd_margins(int argc, char **argv)
 {
 	loop_args a;
@@ -556,6 +591,8 @@ int cmd_margins(int argc, char **argv)
 	int rc = parse_args(argc, argv, &a);
 	if (!rc && a.critical)
 		return critical_report(&a);
+	if (!rc && a.kroeger)
+		return kroeger_report(&a);
 	if (!rc)
 		rc = build_loop(&a, &l);
 	if (rc)
