@@ -36,6 +36,7 @@ int cmd_routh(int argc, char **argv);  /* Routh-Hurwitz array */
 int cmd_sweep(int argc, char **argv);
 int cmd_tune(int argc, char **argv);
 int cmd_psd(int argc, char **argv);
+int cmd_thrust(int argc, char **argv);
 int cmd_margins(int argc, char **argv);  /* every crossing, margins, stability */
 int cmd_nichols(int argc, char **argv);  /* Nichols locus */
 int cmd_rlocus(int argc, char **argv);   /* root locus against gain */

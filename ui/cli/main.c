@@ -41,6 +41,8 @@ static const char usage[] =
 	"  rlocus (--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]]\n"
 	"             [--delay D] --gains LO:HI:N [--csv FILE] [--json FILE]\n"
 	"             closed-loop poles against gain, stability crossings\n"
+	"  thrust CURVE.csv|CURVE.eng|PRESET.yaml [--motor NAME] [--check] [--json FILE]\n"
+	"             impulse, burn time, peak, average; --check lists every problem\n"
 	"  stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73, any S_k, zeta)\n"
 	"  stabilizer --scheme 6.37|6.42|6.48|6.49 --sk S --zeta Z --beta A:B:N\n"
@@ -107,6 +109,8 @@ int main(int argc, char **argv)
 		return cmd_rlocus(argc - 1, argv + 1);
 	if (!strcmp(cmd, "nichols"))
 		return cmd_nichols(argc - 1, argv + 1);
+	if (!strcmp(cmd, "thrust"))
+		return cmd_thrust(argc - 1, argv + 1);
 	if (!strcmp(cmd, "psd"))
 		return cmd_psd(argc - 1, argv + 1);
 	if (!strcmp(cmd, "tune"))
@@ -120,7 +124,7 @@ int main(int argc, char **argv)
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, margins, nichols, rlocus, sweep, tune, psd, stabilizer; see "
+		"modes, routh, margins, nichols, rlocus, sweep, tune, psd, thrust, stabilizer; see "
 		"flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }
