@@ -1152,3 +1152,179 @@ fs_status fs_preset_write_values(const char *src, const char *dst,
 	fy_document_destroy(doc);
 	return st;
 }
+
+/* ------------------------------------------------------ saving a preset */
+
+/* The shortest decimal that reads back to x exactly, in one of sixteen
+ * rotating buffers (one fprintf takes up to nine). */
+static const char *D(double x)
+{
+	static char buf[16][32];
+	static int k;
+	k = (k + 1) % 16;
+	for (int prec = 6; prec <= 17; prec++) {
+		snprintf(buf[k], sizeof buf[k], "%.*g", prec, x);
+		if (strtod(buf[k], NULL) == x)
+			break;
+	}
+	return buf[k];
+}
+
+static void yaml_str(FILE *fp, const char *s)
+{
+	fputc('"', fp);
+	for (; *s; s++) {
+		if (*s == '"' || *s == '\\')
+			fputc('\\', fp);
+		fputc(*s, fp);
+	}
+	fputc('"', fp);
+}
+
+static const char *mass_name(const fs_model *m, int i)
+{
+	return i == FS_GROUND ? "ground" : m->masses[i].name;
+}
+
+static void save_model(FILE *fp, const fs_model *m)
+{
+	fprintf(fp, "model:\n  units: {system: %s, g: %s}\n  vehicle:\n    masses:\n",
+		units_names[m->units], D(m->g));
+	for (int i = 0; i < m->n_masses; i++) {
+		fprintf(fp, "      - {name: ");
+		yaml_str(fp, m->masses[i].name);
+		fprintf(fp, ", m: %s}\n", D(m->masses[i].m));
+	}
+	fprintf(fp, "    links:%s\n", m->n_links ? "" : " []");
+	for (int i = 0; i < m->n_links; i++) {
+		const fs_link *l = &m->links[i];
+		fprintf(fp, "      - {a: ");
+		yaml_str(fp, mass_name(m, l->a));
+		fprintf(fp, ", b: ");
+		yaml_str(fp, mass_name(m, l->b));
+		fprintf(fp, ", k: %s, c: %s}\n", D(l->k), D(l->c));
+	}
+	fprintf(fp, "    attach: ");
+	yaml_str(fp, m->masses[m->attach].name);
+	fprintf(fp, "\n  motor:\n    mass: %s\n", D(m->motor.m0));
+	if (m->motor.isp_s > 0)
+		fprintf(fp, "    isp: %s\n", D(m->motor.isp_s));
+	if (m->motor.burn_rate > 0)
+		fprintf(fp, "    burn_rate: %s\n", D(m->motor.burn_rate));
+	if (m->motor.m_prop > 0)
+		fprintf(fp, "    propellant_mass: %s\n", D(m->motor.m_prop));
+	if (m->motor_link_k > 0)
+		fprintf(fp, "    link: {k: %s, c: %s}\n", D(m->motor_link_k), D(m->motor_link_c));
+	fprintf(fp, "  strut:\n");
+	if (m->strut_k > 0)
+		fprintf(fp, "    k: %s\n", D(m->strut_k));
+	else
+		fprintf(fp, "    transducer_k: %s\n    actuator_k: %s\n", D(m->transducer_k), D(m->actuator_k));
+	if (m->analog_k > 0)
+		fprintf(fp, "    analog_link: {k: %s, c: %s}\n", D(m->analog_k), D(m->analog_c));
+}
+
+static void save_thrust(FILE *fp, const fs_thrust_spec *t)
+{
+	fprintf(fp, "thrust:\n  shape: %s\n  start: %s\n", shape_names[t->shape], D(t->start_s));
+	switch (t->shape) {
+	case FS_THRUST_STEP:
+		fprintf(fp, "  peak: %s\n", D(t->peak));
+		break;
+	case FS_THRUST_PULSE:
+		fprintf(fp, "  peak: %s\n  duration: %s\n", D(t->peak), D(t->duration_s));
+		break;
+	case FS_THRUST_TRAPEZOID:
+		fprintf(fp, "  peak: %s\n  rise: %s\n  fall: %s\n", D(t->peak), D(t->rise_s), D(t->fall_s));
+		if (t->impulse > 0)
+			fprintf(fp, "  impulse: %s\n", D(t->impulse));
+		else
+			fprintf(fp, "  burn_time: %s\n", D(t->burn_time_s));
+		break;
+	case FS_THRUST_TABLE:
+		fprintf(fp, "  file: ");
+		yaml_str(fp, t->file);
+		if (t->motor[0]) {
+			fprintf(fp, "\n  motor: ");
+			yaml_str(fp, t->motor);
+		}
+		fprintf(fp, "\n  interp: %s\n", interp_names[t->interp]);
+		if (t->scale > 0)
+			fprintf(fp, "  scale: %s\n", D(t->scale));
+		if (t->time_scale > 0)
+			fprintf(fp, "  time_scale: %s\n", D(t->time_scale));
+		break;
+	}
+}
+
+static void save_rest(FILE *fp, const fs_config *c)
+{
+	const fs_stab_spec *s = &c->stabilizer;
+	fprintf(fp, "stabilizer:\n  kind: %s\n  enabled: %s\n", stab_names[s->kind],
+		s->enabled ? "true" : "false");
+	if (s->attach >= 0) {
+		fprintf(fp, "  attach: ");
+		yaml_str(fp, c->model.masses[s->attach].name);
+		fputc('\n', fp);
+	}
+	fprintf(fp, "  omega: %s\n  sk: %s\n  zeta: %s\n  sc: %s\n", D(s->omega), D(s->sk), D(s->zeta), D(s->sc));
+	if (s->mvm > 0) fprintf(fp, "  mvm: %s\n", D(s->mvm));
+	if (s->k_ref > 0) fprintf(fp, "  k_ref: %s\n", D(s->k_ref));
+	if (s->c_ref > 0) fprintf(fp, "  c_ref: %s\n", D(s->c_ref));
+	fprintf(fp, "reference: {e: %s, f: %s}\n", D(c->reference.e), D(c->reference.f));
+	fprintf(fp, "actuator: {kind: %s, bandwidth: %s, zeta: %s}\n",
+		actuator_names[c->actuator.kind], D(c->actuator.bandwidth_hz), D(c->actuator.zeta));
+	const fs_sensor_spec *n = &c->sensors;
+	fprintf(fp, "sensors: {force_bias: %s, force_scale: %s, force_noise: %s, "
+		"accel_bias: %s, accel_scale: %s, accel_noise: %s, mass_error: "
+		"%s, noise_bandwidth: %s, seed: %s}\n", D(n->force_bias), D(n->force_scale), D(n->force_noise), D(n->accel_bias), D(n->accel_scale), D(n->accel_noise), D(n->mass_error), D(n->noise_bandwidth_hz), D(n->seed));
+	const fs_run_spec *r = &c->run;
+	fprintf(fp, "run: {mode: %s, duration: %s, output_rate: %s, rtol: %s, "
+		"atol: %s, max_step: %s, max_steps: %ld}\n", mode_names[r->mode], D(r->duration_s), D(r->output_rate_hz), D(r->rtol), D(r->atol), D(r->max_step_s),
+		r->max_steps);
+	if (c->n_checks)
+		fprintf(fp, "checks:\n");
+	for (int i = 0; i < c->n_checks; i++) {
+		const fs_check *k = &c->checks[i];
+		fprintf(fp, "  - {metric: %s", k->metric);
+		if (k->has_min) fprintf(fp, ", min: %s", D(k->min));
+		if (k->has_max) fprintf(fp, ", max: %s", D(k->max));
+		fprintf(fp, "}\n");
+	}
+	if (c->sweep.n_params || c->sweep.n_metrics) {
+		fprintf(fp, "sweep:\n  params: [");
+		for (int i = 0; i < c->sweep.n_params; i++) {
+			fprintf(fp, "%s", i ? ", " : "");
+			yaml_str(fp, c->sweep.params[i]);
+		}
+		fprintf(fp, "]\n  metrics: [");
+		for (int i = 0; i < c->sweep.n_metrics; i++)
+			fprintf(fp, "%s%s", i ? ", " : "", c->sweep.metrics[i]);
+		fprintf(fp, "]\n");
+	}
+}
+
+fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
+{
+	if (cfg->model.attach < 0 || cfg->model.attach >= cfg->model.n_masses)
+		return fs_error_set(err, FS_ERR_INPUT, "save: the model has no attach mass");
+	char tmp[FS_PATH_MAX + 8];
+	snprintf(tmp, sizeof tmp, "%s.tmp", path);
+	FILE *fp = fopen(tmp, "w");
+	if (!fp)
+		return fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+	fprintf(fp, "# written by flightstand; the model is inline\nname: ");
+	yaml_str(fp, cfg->name[0] ? cfg->name : "flightstand preset");
+	fputc('\n', fp);
+	save_model(fp, &cfg->model);
+	save_thrust(fp, &cfg->thrust);
+	save_rest(fp, cfg);
+	bool ok = !ferror(fp);
+	ok &= fclose(fp) == 0;
+	/* write then rename, so that a failed save loses nothing */
+	if (!ok || rename(tmp, path)) {
+		remove(tmp);
+		return fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+	}
+	return FS_OK;
+}

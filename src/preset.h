@@ -47,6 +47,12 @@ fs_status fs_preset_write_values(const char *src_path, const char *dst_path,
 				 const char *const *paths, const double *values,
 				 int n, fs_error *err);
 
+/* Writes cfg as a complete preset with its model inline (YAML that
+ * fs_preset_load reads back to the same configuration): units, vehicle,
+ * motor, strut, thrust, stabilizer, reference, actuator, sensors, run,
+ * checks, sweep.  Table thrust files are written as the path cfg holds. */
+fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err);
+
 /* Space-separated list of the paths fs_preset_set accepts (static). */
 const char *fs_preset_paths(void);
 

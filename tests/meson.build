@@ -18,6 +18,7 @@ unit_tests = [
   'psd',
   'rlocus',
   'routh',
+  'save',
   'stabilizer',
   'stand',
   'sweep',
