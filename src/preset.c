@@ -746,10 +746,11 @@ static fs_status load_model_file(const yctx *y, struct fy_node *v, fs_config *c)
 	const char *rel = scalar(y, v, v, "model", &st);
 	if (st)
 		return st;
-	if (rel[0] == '/' || !y->dir)
-		snprintf(c->model_path, sizeof c->model_path, "%s", rel);
-	else
-		snprintf(c->model_path, sizeof c->model_path, "%s/%s", y->dir, rel);
+	int len = rel[0] == '/' || !y->dir
+		  ? snprintf(c->model_path, sizeof c->model_path, "%s", rel)
+		  : snprintf(c->model_path, sizeof c->model_path, "%s/%s", y->dir, rel);
+	if (len < 0 || (size_t)len >= sizeof c->model_path)
+		return yerr(y, v, "model: path longer than %d characters", FS_PATH_MAX - 1);
 	FILE *fp = fopen(c->model_path, "r");
 	if (!fp)
 		return yerr(y, v, "model: cannot open model file '%s': %s",
