@@ -1,5 +1,6 @@
 # libflightstand: the shared core.  Never prints, never includes curses.
 fs_sources = files(
+  'analysis/fourier.c',
   'analysis/loop.c',
   'analysis/margins.c',
   'analysis/modes.c',

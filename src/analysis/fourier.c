@@ -72,7 +72,7 @@ typedef struct {
 	int i;
 } rotor;
 
-static void rotor_init(rotor *r, double theta)
+static inline void rotor_init(rotor *r, double theta)
 {
 	r->theta = theta;
 	r->c1 = r->c = cos(theta);
@@ -80,7 +80,7 @@ static void rotor_init(rotor *r, double theta)
 	r->i = 1;
 }
 
-static void rotor_next(rotor *r)
+static inline void rotor_next(rotor *r)
 {
 	r->i++;
 	if (r->i % FOURIER_RESEED == 0) {
@@ -109,8 +109,10 @@ static fs_status make_polyline(const double *x, const double *y, size_t n,
 	if (!pl->tau || !pl->y)
 		return FS_ERR_NOMEM;
 	double x0 = x[0];
-	size_t m = 0;
-	for (size_t k = 0; k < n && x[k] - x0 <= P; k++) {
+	size_t m = 1;
+	pl->tau[0] = 0;
+	pl->y[0] = y[0];
+	for (size_t k = 1; k < n && x[k] - x0 <= P; k++) {
 		pl->tau[m] = x[k] - x0;
 		pl->y[m++] = y[k];
 	}
@@ -137,32 +139,34 @@ static void euler_coefficients(const polyline *pl, double P, int N,
 	for (size_t k = 0; k + 1 < pl->m; k++)
 		s += (pl->tau[k + 1] - pl->tau[k]) * (pl->y[k] + pl->y[k + 1]);
 	*a0 = s / P; /* (2/P) ∫ f: trapezoids are exact on a polyline */
-	for (int i = 1; i <= N; i++) {
-		al[i] = 0;     /* jump × sin(w · 0)  */
-		bl[i] = -jump; /* -jump × cos(w · 0) */
-	}
+	/* al, bl first collect sum_k (dy_k / z_k) sin(i z_k) {-sin, cos}(i w c_k)
+	 * = i × the segment sums: the 1/i of sinc(i z) is applied at the end */
+	for (int i = 1; i <= N; i++)
+		al[i] = bl[i] = 0;
 	for (size_t k = 0; k + 1 < pl->m; k++) {
 		double dy = pl->y[k + 1] - pl->y[k];
 		if (dy == 0)
 			continue; /* a flat segment only feeds the bracket */
 		double h = pl->tau[k + 1] - pl->tau[k];
 		double z = 0.5 * w1 * h;
+		double g = z > 0 ? dy / z : 0; /* z = 0: underflow, sinc = 1 */
 		rotor mid, half;
 		rotor_init(&mid, w1 * (pl->tau[k] + 0.5 * h));
 		rotor_init(&half, z);
 		for (int i = 1; i <= N; i++) {
-			/* sinc(i z); the recurrence keeps sin(i z) to
-			 * relative precision for small i z as well */
-			double g = dy * (z > 0 ? half.s / (i * z) : 1.0);
-			al[i] -= g * mid.s;
-			bl[i] += g * mid.c;
+			/* the recurrence keeps sin(i z) to relative precision
+			 * for small i z as well */
+			double gs = z > 0 ? g * half.s : dy * i;
+			al[i] -= gs * mid.s;
+			bl[i] += gs * mid.c;
 			rotor_next(&mid);
 			rotor_next(&half);
 		}
 	}
-	for (int i = 1; i <= N; i++) { /* × (2/P)/w_i = 1/(pi i) */
-		al[i] /= 0.5 * TWO_PI * i;
-		bl[i] /= 0.5 * TWO_PI * i;
+	for (int i = 1; i <= N; i++) { /* (2/P)/w_i = 1/(pi i); bracket: jump */
+		double k = 0.5 * TWO_PI * i;
+		al[i] = al[i] / i / k;
+		bl[i] = (bl[i] / i - jump) / k;
 	}
 }
 
@@ -362,14 +366,17 @@ fs_status fs_fourier_sample(const fs_fourier *f, double t0, double t1,
 				    "finite t0 < t1 and step > 0 (got %g, %g, %g)",
 				    t0, t1, step);
 	double steps = (t1 - t0) / step;
-	if (!(steps < (double)max_samples))
+	size_t whole = 0, m = 0;
+	if (steps < (double)max_samples) { /* also keeps the cast in range */
+		whole = (size_t)floor(steps + SAMPLE_REL_SLACK);
+		m = whole + 1;
+		if (t0 + (double)whole * step < t1 - SAMPLE_REL_SLACK * step)
+			m++; /* t1 is not on the grid: end on it */
+	}
+	if (m == 0 || m > max_samples)
 		return fs_error_set(err, FS_ERR_RANGE, "fourier: sampling %g to %g "
 				    "every %g needs more than %zu samples", t0,
 				    t1, step, max_samples);
-	size_t whole = (size_t)floor(steps + SAMPLE_REL_SLACK);
-	size_t m = whole + 1;
-	if (t0 + whole * step < t1 - SAMPLE_REL_SLACK * step)
-		m++; /* t1 is not on the grid: end on it */
 	*t = malloc(sizeof **t * m);
 	*y = malloc(sizeof **y * m);
 	if (!*t || !*y) {
@@ -380,7 +387,7 @@ fs_status fs_fourier_sample(const fs_fourier *f, double t0, double t1,
 				    "for %zu samples", m);
 	}
 	for (size_t k = 0; k < m; k++) {
-		(*t)[k] = k + 1 == m ? t1 : t0 + k * step;
+		(*t)[k] = k + 1 == m ? t1 : t0 + (double)k * step;
 		(*y)[k] = fs_fourier_eval(f, (*t)[k]);
 	}
 	*n = m;

@@ -306,5 +306,38 @@ else
 fi
 expect_exit2 "stabilizer --scheme 6.99 exits 2" "--scheme" stabilizer --scheme 6.99 --sk 1.5 --zeta 1
 
+# --- fit (seed 002 Appendix A) and psd -------------------------------------------
+run_fs fit "$ROOT/tests/data/fourier/wes_test_points.csv" --terms 25 --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+if abs(d["a0"] - (-0.7642855)) > 1e-5: sys.exit("a0 %r" % d["a0"])
+if len(d["terms"]) != 25 or abs(d["terms"][0]["c"] - 2.639392) > 1e-5: sys.exit("c1 %r" % d["terms"][0])
+if len(d["points"]) != 71: sys.exit("%d points" % len(d["points"]))
+' "$TMP/out" 2>&1); then
+	pass "fit of the 1965 test listing: a0 -0.7642855, c1 2.639392, 71 points"
+else
+	flunk "fit of the 1965 test listing: a0 -0.7642855, c1 2.639392, 71 points" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "fit of a file with a duplicate x exits 2" "duplicate" fit "$ROOT/tests/data/fourier/bad_duplicate.csv" --terms 5
+run_fs psd "$ROOT/presets/kroeger-ch7.yaml" --channel xdd_m --set run.duration=1 --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+f = d["peaks"][0]["freq_hz"]
+if not 40 < f < 60: sys.exit("largest peak at %r Hz, want the 49 Hz first vehicle mode" % f)
+if d["unit"] != "g^2/Hz": sys.exit("unit %r" % d["unit"])
+' "$TMP/out" 2>&1); then
+	pass "psd of the motor acceleration peaks at the 49 Hz vehicle mode, in g^2/Hz"
+else
+	flunk "psd of the motor acceleration peaks at the 49 Hz vehicle mode, in g^2/Hz" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+run_fs thrust "$ROOT/tests/data/lint/many-problems.eng" --check
+if [ "$rc" -eq 1 ] && grep -q "many-problems.eng:7: error: propellant mass" "$TMP/out"; then
+	pass "thrust --check lists the problems with file:line and exits 1"
+else
+	flunk "thrust --check lists the problems with file:line and exits 1" "exit $rc" "$(head -c 400 "$TMP/out")"
+fi
+
 echo "# $((n - failed))/$n passed"
 [ "$failed" -eq 0 ]

@@ -43,6 +43,8 @@ static const char usage[] =
 	"             closed-loop poles against gain, stability crossings\n"
 	"  thrust CURVE.csv|CURVE.eng|PRESET.yaml [--motor NAME] [--check] [--json FILE]\n"
 	"             impulse, burn time, peak, average; --check lists every problem\n"
+	"  fit POINTS.csv --terms N [--period P] [--csv FILE] [--json FILE]\n"
+	"             Fourier series of unequally spaced x,y points (seed 002 App. A)\n"
 	"  stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE]\n"
 	"             design the stabilizer-damper (eqs. 6.62-6.73, any S_k, zeta)\n"
 	"  stabilizer --scheme 6.37|6.42|6.48|6.49 --sk S --zeta Z --beta A:B:N\n"
@@ -109,6 +111,8 @@ int main(int argc, char **argv)
 		return cmd_rlocus(argc - 1, argv + 1);
 	if (!strcmp(cmd, "nichols"))
 		return cmd_nichols(argc - 1, argv + 1);
+	if (!strcmp(cmd, "fit"))
+		return cmd_fit(argc - 1, argv + 1);
 	if (!strcmp(cmd, "thrust"))
 		return cmd_thrust(argc - 1, argv + 1);
 	if (!strcmp(cmd, "psd"))
@@ -124,7 +128,7 @@ int main(int argc, char **argv)
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
 	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, margins, nichols, rlocus, sweep, tune, psd, thrust, stabilizer; see "
+		"modes, routh, margins, nichols, rlocus, sweep, tune, psd, thrust, fit, stabilizer; see "
 		"flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }
