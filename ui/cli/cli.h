@@ -30,6 +30,18 @@ void cli_close_out(FILE *fp);
 fs_status cli_load_preset(const char *path, const char *const *sets, int n_sets,
 			  const char *mode, fs_config *cfg, fs_error *err);
 
+/* Walks "PRESET --opt VALUE ..." arguments: the one positional argument
+ * into *preset, each option and its value to opt(ud, option, value).
+ * Problems go to usage(message); returns a CLI exit code. */
+typedef int (*cli_opt_fn)(void *ud, const char *opt, const char *value);
+int cli_parse_pairs(int argc, char **argv, const char **preset, cli_opt_fn opt,
+		    void *ud, int (*usage)(const char *msg));
+
+/* Ctrl-C for long work: while armed, SIGINT sets the returned flag (for a
+ * core cancel argument) instead of killing the process. */
+volatile int *cli_sigint_arm(void);
+void cli_sigint_disarm(void);
+
 int cmd_run(int argc, char **argv);        /* run and check */
 int cmd_modes(int argc, char **argv);
 int cmd_routh(int argc, char **argv);  /* Routh-Hurwitz array */

@@ -73,26 +73,20 @@ static int parse_opt(psd_args *a, const char *o, const char *v)
 	return CLI_OK;
 }
 
+static int opt_cb(void *ud, const char *o, const char *v)
+{
+	return parse_opt(ud, o, v);
+}
+
 static int parse(int argc, char **argv, psd_args *a)
 {
 	memset(a, 0, sizeof *a);
 	a->overlap = 0.5;
 	a->n_peaks = 5;
 	a->win = FS_WIN_HANN;
-	for (int i = 1; i < argc; i++) {
-		if (argv[i][0] != '-') {
-			if (a->preset)
-				return usage_error("more than one PRESET");
-			a->preset = argv[i];
-			continue;
-		}
-		if (i + 1 >= argc)
-			return usage_error("an option needs a value");
-		int rc = parse_opt(a, argv[i], argv[i + 1]);
-		if (rc)
-			return rc;
-		i++;
-	}
+	int rc = cli_parse_pairs(argc, argv, &a->preset, opt_cb, a, usage_error);
+	if (rc)
+		return rc;
 	return a->preset && a->channel ? CLI_OK : usage_error("give PRESET and --channel");
 }
 

@@ -4,7 +4,6 @@
  * stops cleanly and keeps the finished points.
  */
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,14 +14,6 @@
 #include "sweep.h"
 
 #define MAX_SETS 64
-
-static volatile int interrupted;
-
-static void on_sigint(int sig)
-{
-	(void)sig;
-	interrupted = 1;
-}
 
 typedef struct {
 	const char *preset, *csv, *json, *metric_list;
@@ -227,12 +218,10 @@ int cmd_sweep(int argc, char **argv)
 	if (!s)
 		s = make_sweep(&a, cfg, &sw, &err);
 	if (!s) {
-		struct sigaction sa = {0}, old;
-		sa.sa_handler = on_sigint;
-		sigaction(SIGINT, &sa, &old);
-		s = fs_sweep_run(sw, a.threads, &interrupted,
+		volatile int *interrupted = cli_sigint_arm();
+		s = fs_sweep_run(sw, a.threads, interrupted,
 				 isatty(STDERR_FILENO) ? progress : NULL, NULL, &err);
-		sigaction(SIGINT, &old, NULL);
+		cli_sigint_disarm();
 		if (s == FS_ERR_CANCELLED)
 			fprintf(stderr, "\nflightstand sweep: %s; writing what finished\n",
 				err.msg);

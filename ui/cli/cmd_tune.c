@@ -5,7 +5,6 @@
  * --write saves the tuned values into a preset.
  */
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,14 +15,6 @@
 #include "tune.h"
 
 #define MAX_SETS 64
-
-static volatile int interrupted;
-
-static void on_sigint(int sig)
-{
-	(void)sig;
-	interrupted = 1;
-}
 
 typedef struct {
 	const char *preset, *vary, *objective, *json, *write;
@@ -77,24 +68,18 @@ static int parse_opt(tune_args *a, const char *o, const char *v)
 	return CLI_OK;
 }
 
+static int opt_cb(void *ud, const char *o, const char *v)
+{
+	return parse_opt(ud, o, v);
+}
+
 static int parse(int argc, char **argv, tune_args *a)
 {
 	memset(a, 0, sizeof *a);
 	fs_tune_opts_default(&a->opts);
-	for (int i = 1; i < argc; i++) {
-		if (argv[i][0] != '-') {
-			if (a->preset)
-				return usage_error("more than one PRESET");
-			a->preset = argv[i];
-			continue;
-		}
-		if (i + 1 >= argc)
-			return usage_error("an option needs a value");
-		int rc = parse_opt(a, argv[i], argv[i + 1]);
-		if (rc)
-			return rc;
-		i++;
-	}
+	int rc = cli_parse_pairs(argc, argv, &a->preset, opt_cb, a, usage_error);
+	if (rc)
+		return rc;
 	if (!a->preset || !a->vary || !a->objective)
 		return usage_error("give PRESET, --vary and --objective");
 	return CLI_OK;
@@ -202,11 +187,9 @@ int cmd_tune(int argc, char **argv)
 	if (!s)
 		s = make_vars(&a, cfg, v, &n, &err);
 	if (!s) {
-		struct sigaction sa = {0}, old;
-		sa.sa_handler = on_sigint;
-		sigaction(SIGINT, &sa, &old);
-		s = fs_tune_run(cfg, v, n, a.objective, &a.opts, &interrupted, &r, &err);
-		sigaction(SIGINT, &old, NULL);
+		volatile int *interrupted = cli_sigint_arm();
+		s = fs_tune_run(cfg, v, n, a.objective, &a.opts, interrupted, &r, &err);
+		cli_sigint_disarm();
 	}
 	if (!s || (s == FS_ERR_CANCELLED && r.evaluations)) {
 		report(&a, v, n, &r);

@@ -4,6 +4,7 @@
  * number comes from the core library.
  */
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -90,6 +91,49 @@ fs_status cli_load_preset(const char *path, const char *const *sets, int n_sets,
 		s = fs_error_set(err, FS_ERR_INPUT, "--mode %s: expected stand, "
 				 "flight or analog", mode);
 	return s ? s : fs_preset_finish(cfg, err);
+}
+
+int cli_parse_pairs(int argc, char **argv, const char **preset, cli_opt_fn opt,
+		    void *ud, int (*usage)(const char *msg))
+{
+	for (int i = 1; i < argc; i++) {
+		if (argv[i][0] != '-') {
+			if (*preset)
+				return usage("more than one PRESET");
+			*preset = argv[i];
+			continue;
+		}
+		if (i + 1 >= argc)
+			return usage("an option needs a value");
+		int rc = opt(ud, argv[i], argv[i + 1]);
+		if (rc)
+			return rc;
+		i++;
+	}
+	return CLI_OK;
+}
+
+static volatile int interrupted;
+static struct sigaction old_sigint;
+
+static void on_sigint(int sig)
+{
+	(void)sig;
+	interrupted = 1;
+}
+
+volatile int *cli_sigint_arm(void)
+{
+	struct sigaction sa = {0};
+	sa.sa_handler = on_sigint;
+	interrupted = 0;
+	sigaction(SIGINT, &sa, &old_sigint);
+	return &interrupted;
+}
+
+void cli_sigint_disarm(void)
+{
+	sigaction(SIGINT, &old_sigint, NULL);
 }
 
 int main(int argc, char **argv)
