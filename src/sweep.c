@@ -341,10 +341,14 @@ fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
 		worker(sw); /* no threads to be had: run here */
 	for (int t = 0; t < started; t++)
 		pthread_join(th[t], NULL);
-	if (cancel && *cancel)
+	if (cancel && *cancel) {
+		size_t finished = 0;
+		for (size_t i = 0; i < sw->n_points; i++)
+			finished += sw->done[i];
 		return fs_error_set(err, FS_ERR_CANCELLED,
-			"sweep cancelled: %zu of %zu points done", sw->n_done,
+			"sweep cancelled: %zu of %zu points finished", finished,
 			sw->n_points);
+	}
 	return FS_OK;
 }
 
