@@ -8,6 +8,7 @@ fs_sources = files(
   'analysis/rlocus.c',
   'analysis/routh.c',
   'analysis/standloop.c',
+  'analysis/tsti.c',
   'config.c',
   'fastops.c',
   'integrate.c',

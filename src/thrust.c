@@ -1069,6 +1069,19 @@ size_t fs_thrust_breakpoints(const fs_thrust *th, const double **bp)
 	return th ? th->nbp : 0;
 }
 
+size_t fs_thrust_knots(const fs_thrust *th, const double **t_s,
+		       const double **thrust, fs_interp *interp)
+{
+	int table = th && th->shape == FS_THRUST_TABLE;
+	if (t_s)
+		*t_s = table ? th->t : NULL;
+	if (thrust)
+		*thrust = table ? th->f : NULL;
+	if (interp)
+		*interp = table ? th->interp : FS_INTERP_LINEAR;
+	return table ? th->n : 0;
+}
+
 fs_thrust *fs_thrust_clone(const fs_thrust *th)
 {
 	if (!th)

@@ -102,6 +102,15 @@ double fs_thrust_burn_end(const fs_thrust *th);
 /* Times where T or dT/dt is discontinuous, ascending.  *bp points into th. */
 size_t fs_thrust_breakpoints(const fs_thrust *th, const double **bp /* OUT */);
 
+/* The knots of a table curve (for analyses that need its exact pieces, such
+ * as tsti.c): returns n and points *t_s and *thrust (may be NULL) into th
+ * (times and thrust after scaling, valid while th lives); *interp (may be
+ * NULL) receives the interpolation.  Returns 0 for a shape (step, pulse,
+ * trapezoid), which is linear between its breakpoints. */
+size_t fs_thrust_knots(const fs_thrust *th, const double **t_s /* OUT */,
+		       const double **thrust /* OUT */,
+		       fs_interp *interp /* OUT */);
+
 /* Returns a deep copy of th, or NULL when out of memory. */
 fs_thrust *fs_thrust_clone(const fs_thrust *th);
 

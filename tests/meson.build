@@ -24,6 +24,7 @@ unit_tests = [
   'stand',
   'sweep',
   'thrust',
+  'tsti',
   'tune',
 ]
 foreach t : unit_tests

@@ -339,5 +339,22 @@ else
 	flunk "thrust --check lists the problems with file:line and exits 1" "exit $rc" "$(head -c 400 "$TMP/out")"
 fi
 
+# --- tsti (Chapter X) -------------------------------------------------------------
+run_fs tsti "$ROOT/presets/kroeger-ch7.yaml" --fn 1:10000:50 --log --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+p = d["points"]
+for x in p:
+    s = math.pi * x["fn_hz"] * 0.001   # w tau / 2 with tau = 0.001 s
+    want = 1 + abs(math.sin(s) / s)    # eq. 10.7, the ramp of the rise
+    if abs(x["tsti"] - want) > 1e-6: sys.exit("fn %g: %r, eq. 10.7 gives %r" % (x["fn_hz"], x["tsti"], want))
+' "$TMP/out" 2>&1); then
+	pass "tsti of the Figure 7-15 trapezoid equals eq. 10.7 for its 1 ms ramp"
+else
+	flunk "tsti of the Figure 7-15 trapezoid equals eq. 10.7 for its 1 ms ramp" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "tsti with a bad --zeta exits 2" "--zeta" tsti "$ROOT/presets/kroeger-ch7.yaml" --zeta -1
+
 echo "# $((n - failed))/$n passed"
 [ "$failed" -eq 0 ]

@@ -50,6 +50,7 @@ int cmd_tune(int argc, char **argv);
 int cmd_psd(int argc, char **argv);
 int cmd_thrust(int argc, char **argv);
 int cmd_fit(int argc, char **argv);  /* Fourier fit of x,y points */
+int cmd_tsti(int argc, char **argv);  /* TSTI, eq. 10.13 band, eq. 8.5 budget */
 int cmd_margins(int argc, char **argv);  /* every crossing, margins, stability */
 int cmd_nichols(int argc, char **argv);  /* Nichols locus */
 int cmd_rlocus(int argc, char **argv);   /* root locus against gain */

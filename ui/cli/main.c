@@ -11,11 +11,15 @@
 
 #include "cli.h"
 #include "preset.h"
+#include "tui.h"
 
 static const char usage[] =
 	"usage: flightstand COMMAND [ARGS]\n"
+	"       flightstand            (on a terminal: the TUI on presets/kroeger-ch7.yaml)\n"
 	"\n"
 	"commands:\n"
+	"  tui [PRESET] [--ascii] [--keys FILE [--dump FILE]] [--size COLSxLINES]\n"
+	"             the interactive workbench (scripted with --keys)\n"
 	"  run PRESET [--set PATH=VALUE]... [--mode stand|flight|analog]\n"
 	"             [--csv FILE] [--json FILE]   simulate a firing\n"
 	"  check PRESET [--set PATH=VALUE]... [--mode M] [--json FILE]\n"
@@ -44,6 +48,10 @@ static const char usage[] =
 	"             closed-loop poles against gain, stability crossings\n"
 	"  thrust CURVE.csv|CURVE.eng|PRESET.yaml [--motor NAME] [--check] [--json FILE]\n"
 	"             impulse, burn time, peak, average; --check lists every problem\n"
+	"  tsti CURVE.csv|CURVE.eng|PRESET.yaml [--zeta Z] [--fn A:B:N | --wn A:B:N] [--log]\n"
+	"             [--rated T] [--interp linear|steffen] [--motor NAME]\n"
+	"             [--budget ef=E,ea=E,em=E,mu=M[,target=E]] [--csv FILE] [--json FILE]\n"
+	"             thrust spectral transient intensity, band vs eq. 10.13, eq. 8.5 budget\n"
 	"  fit POINTS.csv --terms N [--period P] [--csv FILE] [--json FILE]\n"
 	"             Fourier series of unequally spaced x,y points (seed 002 App. A)\n"
 	"  stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE]\n"
@@ -138,6 +146,12 @@ void cli_sigint_disarm(void)
 
 int main(int argc, char **argv)
 {
+	static const char default_preset[] = "presets/kroeger-ch7.yaml";
+	if (argc < 2 && isatty(STDIN_FILENO) && isatty(STDOUT_FILENO) &&
+	    access(default_preset, R_OK) == 0) {
+		char *targv[] = {"tui", (char *)default_preset, NULL};
+		return fs_tui_main(2, targv);
+	}
 	if (argc < 2) {
 		fputs(usage, isatty(STDOUT_FILENO) ? stdout : stderr);
 		return argc < 2 ? CLI_BAD_INPUT : CLI_OK;
@@ -147,6 +161,8 @@ int main(int argc, char **argv)
 		fputs(usage, stdout);
 		return CLI_OK;
 	}
+	if (!strcmp(cmd, "tui"))
+		return fs_tui_main(argc - 1, argv + 1);
 	if (!strcmp(cmd, "run") || !strcmp(cmd, "check"))
 		return cmd_run(argc - 1, argv + 1);
 	if (!strcmp(cmd, "margins"))
@@ -155,6 +171,8 @@ int main(int argc, char **argv)
 		return cmd_rlocus(argc - 1, argv + 1);
 	if (!strcmp(cmd, "nichols"))
 		return cmd_nichols(argc - 1, argv + 1);
+	if (!strcmp(cmd, "tsti"))
+		return cmd_tsti(argc - 1, argv + 1);
 	if (!strcmp(cmd, "fit"))
 		return cmd_fit(argc - 1, argv + 1);
 	if (!strcmp(cmd, "thrust"))
@@ -171,8 +189,8 @@ int main(int argc, char **argv)
 		return cmd_modes(argc - 1, argv + 1);
 	if (!strcmp(cmd, "stabilizer"))
 		return cmd_stabilizer(argc - 1, argv + 1);
-	fprintf(stderr, "flightstand: unknown command '%s' (run, check, "
-		"modes, routh, margins, nichols, rlocus, sweep, tune, psd, thrust, fit, stabilizer; see "
+	fprintf(stderr, "flightstand: unknown command '%s' (tui, run, check, "
+		"modes, routh, margins, nichols, rlocus, sweep, tune, psd, thrust, tsti, fit, stabilizer; see "
 		"flightstand --help)\n", cmd);
 	return CLI_BAD_INPUT;
 }

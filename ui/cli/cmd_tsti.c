@@ -1,0 +1,437 @@
+/*
+ * cmd_tsti.c - `flightstand tsti`: the Thrust Spectral Transient Intensity
+ * of a thrust curve (Kroeger Chapter X, eq. 10.5, Appendix C) over a grid of
+ * stand natural frequencies, its 1.1-1.9 band beside Kroeger's estimate
+ * (eq. 10.13), and the error budget of eq. 8.5 with the lowest frequency
+ * that meets a target.  Every number comes from tsti.h.
+ */
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cli.h"
+#include "json.h"
+#include "preset.h"
+#include "thrust.h"
+#include "tsti.h"
+
+#define TWO_PI 6.28318530717958647692
+#define MAX_POINTS 100000
+
+static const char usage[] =
+	"usage: flightstand tsti CURVE.csv|CURVE.eng|PRESET.yaml [--zeta Z] "
+	"[--fn START:STOP:N | --wn START:STOP:N] [--log] [--rated T] "
+	"[--interp linear|steffen] [--motor NAME] "
+	"[--budget ef=E,ea=E,em=E,mu=M[,target=E]] [--csv FILE] [--json FILE]";
+
+typedef struct {
+	const char *curve, *csv, *json, *motor;
+	double zeta, rated;
+	double lo, hi; /* grid, Hz */
+	int n;
+	bool log, have_grid;
+	fs_interp interp;
+	bool budget, have_target;
+	fs_tsti_budget b;
+	double target;
+} tsti_args;
+
+typedef struct {
+	size_t n;
+	double *wn, *y, *tp;
+	fs_tsti_cross band_r[2];
+	double band_wn[2]; /* 1.9 (lo) and 1.1 (hi) crossings, rad/s */
+	fs_tsti_eq_10_13 k;
+	fs_tsti_cross min_r;
+	double min_wn;
+} tsti_result;
+
+static int bad(const char *opt, const char *msg, const char *val)
+{
+	fprintf(stderr, "flightstand tsti: %s: %s%s%s\n", opt, msg,
+		val ? " " : "", val ? val : "");
+	return CLI_BAD_INPUT;
+}
+
+static int parse_num(const char *opt, const char *v, double *dst)
+{
+	char *end;
+	*dst = strtod(v, &end);
+	if (end == v || *end || !isfinite(*dst))
+		return bad(opt, "expected a finite number, got", v);
+	return CLI_OK;
+}
+
+static int parse_grid(const char *opt, const char *v, double scale,
+		      tsti_args *a)
+{
+	char *e1, *e2, *e3;
+	double lo = strtod(v, &e1), hi = NAN;
+	long n = 0;
+	if (*e1 == ':' && e1 != v) {
+		hi = strtod(e1 + 1, &e2);
+		if (*e2 == ':' && e2 != e1 + 1)
+			n = strtol(e2 + 1, &e3, 10);
+		if (n && *e3)
+			n = 0;
+	}
+	if (!(n >= 1 && n <= MAX_POINTS && isfinite(lo) && isfinite(hi) &&
+	      lo > 0 && hi >= lo && (n == 1 || hi > lo)))
+		return bad(opt, "expected START:STOP:N with 0 < START < STOP and "
+			   "1 <= N <= 100000 (START = STOP when N = 1), got", v);
+	if (a->have_grid)
+		return bad(opt, "give one grid, --fn or --wn", NULL);
+	a->lo = lo * scale;
+	a->hi = hi * scale;
+	a->n = (int)n;
+	a->have_grid = true;
+	return CLI_OK;
+}
+
+/* One "key=value" of --budget: the key's index (0..4) into *seen's bits. */
+static int budget_term(const char *item, tsti_args *a, int *seen)
+{
+	static const char *const keys[5] = { "ef", "ea", "em", "mu", "target" };
+	double *dst[5] = { &a->b.eps_f, &a->b.eps_a, &a->b.eps_m, &a->b.mu,
+			   &a->target };
+	const char *eq = strchr(item, '=');
+	for (int k = 0; eq && k < 5; k++) {
+		if (strncmp(item, keys[k], (size_t)(eq - item)) ||
+		    strlen(keys[k]) != (size_t)(eq - item))
+			continue;
+		char *end;
+		*dst[k] = strtod(eq + 1, &end);
+		if (end == eq + 1 || *end || !isfinite(*dst[k]) || *dst[k] < 0)
+			return bad("--budget", "expected a finite number >= 0 in",
+				   item);
+		*seen |= 1 << k;
+		return CLI_OK;
+	}
+	return bad("--budget", "unknown term (ef, ea, em, mu, target):", item);
+}
+
+static int parse_budget(const char *v, tsti_args *a)
+{
+	char buf[512];
+	if (strlen(v) >= sizeof buf)
+		return bad("--budget", "value too long", NULL);
+	strcpy(buf, v);
+	int seen = 0;
+	for (char *save, *t = strtok_r(buf, ",", &save); t;
+	     t = strtok_r(NULL, ",", &save)) {
+		int r = budget_term(t, a, &seen);
+		if (r)
+			return r;
+	}
+	if ((seen & 15) != 15)
+		return bad("--budget", "needs ef=, ea=, em= and mu= (target= "
+			   "optional), got", v);
+	a->budget = true;
+	a->have_target = seen & 16;
+	return CLI_OK;
+}
+
+static int parse_option(int argc, char **argv, int *i, tsti_args *a)
+{
+	const char *o = argv[*i];
+	static const char *const takes[] = { "--zeta", "--fn", "--wn", "--rated",
+					     "--budget", "--csv", "--json",
+					     "--interp", "--motor" };
+	bool known = false;
+	for (size_t k = 0; k < sizeof takes / sizeof *takes; k++)
+		known |= !strcmp(o, takes[k]);
+	if (!strcmp(o, "--log")) {
+		a->log = true;
+		return CLI_OK;
+	}
+	if (!known)
+		return bad(o, "unknown option;", usage + strlen("usage: "));
+	if (*i + 1 >= argc)
+		return bad(o, "needs a value", NULL);
+	const char *v = argv[++*i];
+	if (!strcmp(o, "--zeta")) {
+		int rc = parse_num(o, v, &a->zeta);
+		return rc ? rc : a->zeta < 0 ? bad(o, "must be >= 0, got", v) : 0;
+	}
+	if (!strcmp(o, "--rated")) {
+		int rc = parse_num(o, v, &a->rated);
+		return rc ? rc : a->rated <= 0 ? bad(o, "must be > 0, got", v) : 0;
+	}
+	if (!strcmp(o, "--fn"))
+		return parse_grid(o, v, 1.0, a);
+	if (!strcmp(o, "--wn"))
+		return parse_grid(o, v, 1 / TWO_PI, a);
+	if (!strcmp(o, "--budget"))
+		return parse_budget(v, a);
+	if (!strcmp(o, "--csv"))
+		return a->csv = v, CLI_OK;
+	if (!strcmp(o, "--json"))
+		return a->json = v, CLI_OK;
+	if (!strcmp(o, "--interp")) {
+		if (!strcmp(v, "linear") || !strcmp(v, "steffen")) {
+			a->interp = *v == 's' ? FS_INTERP_STEFFEN : FS_INTERP_LINEAR;
+			return CLI_OK;
+		}
+		return bad(o, "expected linear or steffen, got", v);
+	}
+	if (!strcmp(o, "--motor"))
+		a->motor = v;
+	return CLI_OK;
+}
+
+static int parse_args(int argc, char **argv, tsti_args *a)
+{
+	*a = (tsti_args){ .lo = 1, .hi = 1000, .n = 200, .log = true,
+			  .interp = FS_INTERP_LINEAR };
+	bool explicit_log = false;
+	for (int i = 1; i < argc; i++) {
+		if (argv[i][0] == '-' && argv[i][1]) {
+			explicit_log |= !strcmp(argv[i], "--log");
+			int rc = parse_option(argc, argv, &i, a);
+			if (rc)
+				return rc;
+		} else if (!a->curve) {
+			a->curve = argv[i];
+		} else {
+			return bad(argv[i], "a second curve; give one CURVE", NULL);
+		}
+	}
+	if (!a->curve)
+		return bad("CURVE", "missing;", usage + strlen("usage: "));
+	if (a->have_grid && !explicit_log)
+		a->log = false; /* an explicit grid is linear unless --log */
+	if (a->have_target && !a->budget)
+		return bad("--budget", "target needs the budget terms", NULL);
+	return CLI_OK;
+}
+
+/* ---- loading ------------------------------------------------------------ */
+
+static bool ends_with(const char *s, const char *suffix)
+{
+	size_t n = strlen(s), m = strlen(suffix);
+	return n >= m && !strcasecmp(s + n - m, suffix);
+}
+
+static fs_status load_curve(const tsti_args *a, fs_thrust **th, fs_error *err)
+{
+	if (ends_with(a->curve, ".csv"))
+		return fs_thrust_load_csv(a->curve, a->interp, th, err);
+	if (ends_with(a->curve, ".eng"))
+		return fs_thrust_load_eng(a->curve, a->motor, a->interp, th, NULL,
+					  err);
+	if (ends_with(a->curve, ".yaml") || ends_with(a->curve, ".yml")) {
+		static fs_config cfg;
+		fs_status s = fs_preset_load(a->curve, &cfg, err);
+		return s ? s : fs_thrust_create(&cfg.thrust, th, err);
+	}
+	return fs_error_set(err, FS_ERR_INPUT,
+			    "tsti: CURVE %s: expected a .csv or .eng thrust file "
+			    "or a .yaml preset", a->curve);
+}
+
+/* ---- computing -------------------------------------------------------------- */
+
+static double grid_hz(const tsti_args *a, size_t i)
+{
+	if (a->n == 1)
+		return a->lo;
+	double u = (double)i / (a->n - 1);
+	return a->log ? a->lo * pow(a->hi / a->lo, u) : a->lo + (a->hi - a->lo) * u;
+}
+
+static fs_status compute(fs_tsti *ts, const tsti_args *a, tsti_result *r,
+			 fs_error *err)
+{
+	r->n = (size_t)a->n;
+	for (size_t i = 0; i < r->n; i++) {
+		r->wn[i] = TWO_PI * grid_hz(a, i);
+		fs_status s = fs_tsti_eval(ts, r->wn[i], &r->y[i], &r->tp[i], err);
+		if (s)
+			return s;
+	}
+	const double level[2] = { FS_TSTI_BAND_LO_LEVEL, FS_TSTI_BAND_HI_LEVEL };
+	for (int k = 0; k < 2; k++) {
+		fs_status s = fs_tsti_crossing(ts, r->wn, r->y, r->n, level[k],
+					       &r->band_r[k], &r->band_wn[k], err);
+		if (s)
+			return s;
+		if (r->band_r[k] != FS_TSTI_CROSS_FOUND)
+			r->band_wn[k] = NAN;
+	}
+	fs_tsti_kroeger_band(ts, &r->k);
+	r->min_wn = NAN;
+	if (a->have_target)
+		return fs_tsti_min_wn(ts, r->wn, r->y, r->n, &a->b, a->target,
+				      &r->min_r, &r->min_wn, err);
+	return FS_OK;
+}
+
+/* ---- output ------------------------------------------------------------------- */
+
+static const char *cross_note(fs_tsti_cross c)
+{
+	return c == FS_TSTI_CROSS_FOUND ? ""
+	       : c == FS_TSTI_CROSS_ABOVE ? " (already above at the grid's top)"
+					  : " (not reached on the grid)";
+}
+
+static void print_table(const tsti_args *a, const fs_tsti *ts,
+			const tsti_result *r)
+{
+	printf("TSTI of %s: zeta = %g, T_rated = %g (peak %g)\n", a->curve,
+	       a->zeta, fs_tsti_rated(ts), fs_tsti_peak(ts));
+	printf("%14s %12s %14s%s\n", "fn_hz", "tsti", "t_peak_s",
+	       a->budget ? "        eps_max" : "");
+	for (size_t i = 0; i < r->n; i++) {
+		printf("%14.6g %12.8f %14.8g", r->wn[i] / TWO_PI, r->y[i], r->tp[i]);
+		if (a->budget)
+			printf(" %14.6g", fs_tsti_eps_max(&a->b, r->y[i]));
+		putchar('\n');
+	}
+	printf("band (TSTI 1.9 -> 1.1, from the top down): %.6g .. %.6g Hz%s%s\n",
+	       r->band_wn[0] / TWO_PI, r->band_wn[1] / TWO_PI,
+	       cross_note(r->band_r[0]), cross_note(r->band_r[1]));
+	printf("eq. 10.13: tau = T_max / (dT/dt)_max = %.6g s: %.6g .. %.6g Hz\n",
+	       r->k.tau_s, r->k.lo_hz, r->k.hi_hz);
+	if (a->have_target) {
+		printf("eq. 8.5: eps_max <= %g needs TSTI <= %.6g: ", a->target,
+		       fs_tsti_allowed(&a->b, a->target));
+		if (r->min_r == FS_TSTI_CROSS_ABOVE)
+			printf("not met even at %.6g Hz\n", r->wn[r->n - 1] / TWO_PI);
+		else
+			printf("fn >= %.6g Hz%s\n", r->min_wn / TWO_PI,
+			       r->min_r == FS_TSTI_CROSS_BELOW
+				       ? " (the whole grid passes)" : "");
+	}
+}
+
+static void write_json(FILE *fp, const tsti_args *a, const fs_tsti *ts,
+		       const tsti_result *r)
+{
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "curve", a->curve);
+	json_num(&w, "zeta", a->zeta);
+	json_num(&w, "t_rated", fs_tsti_rated(ts));
+	json_arr_open(&w, "points");
+	for (size_t i = 0; i < r->n; i++) {
+		json_obj_open(&w, NULL);
+		json_num(&w, "fn_hz", r->wn[i] / TWO_PI);
+		json_num(&w, "tsti", r->y[i]);
+		json_num(&w, "t_peak", r->tp[i]);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_obj_open(&w, "band");
+	json_num(&w, "lo_hz", r->band_wn[0] / TWO_PI);
+	json_num(&w, "hi_hz", r->band_wn[1] / TWO_PI);
+	json_num(&w, "lo_level", FS_TSTI_BAND_LO_LEVEL);
+	json_num(&w, "hi_level", FS_TSTI_BAND_HI_LEVEL);
+	json_obj_close(&w);
+	json_obj_open(&w, "eq_10_13");
+	json_num(&w, "tau_s", r->k.tau_s);
+	json_num(&w, "dtdt_max", r->k.dtdt_max);
+	json_num(&w, "lo_hz", r->k.lo_hz);
+	json_num(&w, "hi_hz", r->k.hi_hz);
+	json_obj_close(&w);
+	if (a->budget) {
+		json_obj_open(&w, "budget");
+		json_num(&w, "eps_f", a->b.eps_f);
+		json_num(&w, "eps_a", a->b.eps_a);
+		json_num(&w, "eps_m", a->b.eps_m);
+		json_num(&w, "mu", a->b.mu);
+		json_arr_open(&w, "points");
+		for (size_t i = 0; i < r->n; i++) {
+			json_obj_open(&w, NULL);
+			json_num(&w, "fn_hz", r->wn[i] / TWO_PI);
+			json_num(&w, "eps_max", fs_tsti_eps_max(&a->b, r->y[i]));
+			json_obj_close(&w);
+		}
+		json_arr_close(&w);
+		if (a->have_target) {
+			json_num(&w, "target", a->target);
+			json_num(&w, "tsti_allowed", fs_tsti_allowed(&a->b, a->target));
+		}
+		json_num(&w, "min_fn_hz", r->min_wn / TWO_PI);
+		json_obj_close(&w);
+	}
+	json_obj_close(&w);
+	json_end(&w);
+}
+
+static void write_csv(FILE *fp, const tsti_args *a, const tsti_result *r)
+{
+	fprintf(fp, "fn_hz,tsti,t_peak%s\n", a->budget ? ",eps_max" : "");
+	for (size_t i = 0; i < r->n; i++) {
+		fprintf(fp, "%.17g,%.17g,%.17g", r->wn[i] / TWO_PI, r->y[i], r->tp[i]);
+		if (a->budget)
+			fprintf(fp, ",%.17g", fs_tsti_eps_max(&a->b, r->y[i]));
+		fputc('\n', fp);
+	}
+}
+
+static int emit(const tsti_args *a, const fs_tsti *ts, const tsti_result *r)
+{
+	bool to_stdout = (a->json && !strcmp(a->json, "-")) ||
+			 (a->csv && !strcmp(a->csv, "-"));
+	if (!to_stdout)
+		print_table(a, ts, r);
+	if (a->csv) {
+		FILE *fp = cli_open_out(a->csv);
+		if (!fp)
+			return CLI_FAILURE;
+		write_csv(fp, a, r);
+		cli_close_out(fp);
+	}
+	if (a->json) {
+		FILE *fp = cli_open_out(a->json);
+		if (!fp)
+			return CLI_FAILURE;
+		write_json(fp, a, ts, r);
+		cli_close_out(fp);
+	}
+	return CLI_OK;
+}
+
+int cmd_tsti(int argc, char **argv)
+{
+	tsti_args a;
+	int rc = parse_args(argc, argv, &a);
+	if (rc)
+		return rc;
+	fs_error err;
+	fs_error_clear(&err);
+	fs_thrust *th = NULL;
+	fs_tsti *ts = NULL;
+	tsti_result r = { 0 };
+	fs_status s = load_curve(&a, &th, &err);
+	if (s == FS_ERR_IO) /* a CURVE that cannot be read is bad input */
+		return fprintf(stderr, "flightstand tsti: %s\n", err.msg),
+		       CLI_BAD_INPUT;
+	if (!s)
+		s = fs_tsti_create(th, &ts, &err);
+	if (!s)
+		s = fs_tsti_set_zeta(ts, a.zeta, &err);
+	if (!s)
+		s = fs_tsti_set_rated(ts, a.rated, &err);
+	if (!s) {
+		r.wn = calloc(3 * (size_t)a.n, sizeof *r.wn);
+		if (!r.wn)
+			s = fs_error_set(&err, FS_ERR_NOMEM, "tsti: out of memory");
+	}
+	if (!s) {
+		r.y = r.wn + a.n;
+		r.tp = r.y + a.n;
+		s = compute(ts, &a, &r, &err);
+	}
+	rc = s ? cli_fail(s, err.msg) : emit(&a, ts, &r);
+	free(r.wn);
+	fs_tsti_free(&ts);
+	fs_thrust_free(&th);
+	return rc;
+}
