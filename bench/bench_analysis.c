@@ -1,19 +1,26 @@
 /*
  * bench_analysis.c - the speed figures of the analyses (issue 3): modes of
  * the Chapter VII stand, a Routh array of order 30, margins of a 20th-order
- * sampled loop with a delay over 2,000 frequencies.  A benchmark, not a
- * test: build/bench/bench-analysis [PRESETS_DIR]
+ * sampled loop with a delay over 2,000 frequencies (issue 3); TSTI and the
+ * Fourier fit (issue 5).  A benchmark, not a test:
+ * build/bench/bench-analysis [PRESETS_DIR]
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#include "fourier.h"
 #include "loop.h"
 #include "margins.h"
 #include "modes.h"
 #include "preset.h"
 #include "routh.h"
+#include "tsti.h"
 
 static double now_ms(void)
 {
@@ -108,6 +115,55 @@ static fs_loop *order20_sampled(void)
 	return l;
 }
 
+typedef struct {
+	fs_thrust *th;
+	double wn[500], out[500];
+} tsti_job;
+
+static void run_tsti(void *arg)
+{
+	tsti_job *j = arg;
+	fs_error err;
+	fs_tsti_compute(j->th, 0.05, 0, j->wn, 500, j->out, NULL, &err);
+}
+
+static double fx[100], fy[100];
+
+static void run_fit(void *arg)
+{
+	(void)arg;
+	fs_fourier *f;
+	fs_error err;
+	if (!fs_fourier_create(fx, fy, 100, 52, 0, &f, &err))
+		fs_fourier_free(&f);
+}
+
+/* TSTI of a 1,000-segment table at 500 frequencies; a 52-term fit of 100
+ * unequally spaced points (issue 5). */
+static void bench_thrust_tools(void)
+{
+	static double t[1001], T[1001];
+	for (int i = 0; i <= 1000; i++) {
+		t[i] = 0.002 * i;
+		T[i] = i == 1000 ? 0 : 1000 * (1 - exp(-t[i] / 0.05)) * (1 + 0.1 * sin(40 * t[i]));
+	}
+	tsti_job j;
+	fs_error err;
+	if (fs_thrust_create_table(t, T, 1001, FS_INTERP_LINEAR, &j.th, &err))
+		return;
+	for (int i = 0; i < 500; i++)
+		j.wn[i] = 2 * M_PI * pow(10, 3.0 * i / 499); /* 1 Hz .. 1 kHz */
+	printf("TSTI, 1000-segment table, 500 frequencies:      %.3f ms (target 50 ms)\n",
+	       time_median(run_tsti, &j, 11));
+	fs_thrust_free(&j.th);
+	for (int k = 0; k < 100; k++) {
+		fx[k] = k + 0.3 * sin(1.7 * k);
+		fy[k] = sin(0.2 * k) + 0.1 * k;
+	}
+	printf("Fourier fit, 52 terms of 100 points:            %.3f ms (target 1 ms)\n",
+	       time_median(run_fit, NULL, 51));
+}
+
 int main(int argc, char **argv)
 {
 	const char *dir = argc > 1 ? argv[1] : "presets";
@@ -131,5 +187,6 @@ int main(int argc, char **argv)
 	       "  2000 frequencies:                             %.3f ms (target 5 ms)\n",
 	       time_median(run_margins, l, 21));
 	fs_loop_free(&l);
+	bench_thrust_tools();
 	return 0;
 }
