@@ -1,1 +1,2 @@
+subdir('tui')
 subdir('cli')

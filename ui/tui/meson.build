@@ -1,0 +1,21 @@
+# fs_tui: the ncurses workbench (issue 6), a static library the flightstand
+# binary links; it reaches the core only through its headers.
+fsmod = import('fs')
+
+tui_args = []
+# The TSTI chart needs src/analysis/tsti.c compiled into libflightstand;
+# tsti.h alone (being written elsewhere) leaves a labelled placeholder.
+src_root = meson.project_source_root() / 'src'
+if fsmod.exists(src_root / 'analysis/tsti.c') and fsmod.read(src_root / 'meson.build').contains('tsti.c')
+  tui_args += '-DFS_TUI_HAVE_TSTI=1'
+endif
+
+fs_tui_lib = static_library('fs_tui',
+  'apply.c', 'chart.c', 'draw.c', 'edit.c', 'keymap.c', 'term.c', 'tui.c',
+  'screen_model.c', 'screen_stabilizer.c', 'screen_thrust.c', 'screen_run.c',
+  'screen_sweep.c', 'screen_stability.c',
+  c_args : tui_args,
+  dependencies : [flightstand_dep, ncursesw_dep, threads_dep])
+fs_tui_dep = declare_dependency(link_with : fs_tui_lib,
+  include_directories : include_directories('.'),
+  dependencies : [flightstand_dep, ncursesw_dep, threads_dep])

@@ -1,0 +1,480 @@
+/*
+ * screen_model.c - the Model screen: the vehicle's mass and link tables
+ * (Appendix A's lumped model), the motor and strut fields, and the derived
+ * values of the stand (M_v, M_vm, K_om, K_5m, K_5O, C_5O of eq. 7.7 and
+ * Table 7-1) from fs_model_finish, recomputed on a copy as the user types.
+ * Every edit goes through fs_preset_set (numbers) or a copy of the tables
+ * (names, link ends, rows) and fs_preset_finish; a refused edit shows the
+ * core's message and keeps the old value.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model.h"
+#include "preset.h"
+#include "tui.h"
+
+enum { SEC_MASSES, SEC_LINKS, SEC_FIELDS, N_SEC };
+
+static const tui_field fields[] = {
+	{"motor on (attach)", "vehicle.attach", ""},
+	{"motor mass M_m0", "motor.mass", "mass"},
+	{"motor I_sp", "motor.isp", "s"},
+	{"motor link k (K_5m)", "motor.link.k", "force/length"},
+	{"motor link c (C_5m)", "motor.link.c", "force*s/length"},
+	{"transducer k", "strut.transducer_k", "force/length"},
+	{"actuator k", "strut.actuator_k", "force/length"},
+	{"strut k (0: series)", "strut.k", "force/length"},
+	{"gravity g", "units.g", "length/s^2"},
+};
+#define N_FIELDS ((int)(sizeof fields / sizeof fields[0]))
+
+typedef struct {
+	int sec;
+	int row[N_SEC], col[N_SEC];
+	fs_config *cand;     /* scratch for edits and the live preview */
+	bool previewing, preview_ok;
+	char preview_err[FS_ERROR_MSG_MAX];
+} model_state;
+
+static void *model_create(tui_app *app)
+{
+	(void)app;
+	model_state *s = calloc(1, sizeof *s);
+	if (s && !(s->cand = malloc(sizeof *s->cand))) {
+		free(s);
+		return NULL;
+	}
+	return s;
+}
+
+static void model_destroy(void *p)
+{
+	model_state *s = p;
+	free(s->cand);
+	free(s);
+}
+
+static int n_rows(const tui_app *app, int sec)
+{
+	return sec == SEC_MASSES ? app->cfg.model.n_masses
+	       : sec == SEC_LINKS ? app->cfg.model.n_links : N_FIELDS;
+}
+
+static int n_cols(int sec)
+{
+	return sec == SEC_MASSES ? 2 : sec == SEC_LINKS ? 4 : 1;
+}
+
+/* -------------------------------------------------------- candidates */
+
+static bool fail(char *err, size_t n, const char *msg)
+{
+	snprintf(err, n, "%s", msg);
+	return false;
+}
+
+/* Sets link row's k or c through fs_preset_set (its checks and message);
+ * that path names the first link between the two masses, so the value is
+ * moved to the row when the row is a parallel duplicate. */
+static bool set_link_value(fs_config *c, int row, int col, const char *text,
+			   char *err, size_t n)
+{
+	fs_model *m = &c->model;
+	fs_link keep = m->links[row];
+	const char *a = m->masses[keep.a].name;
+	const char *b = keep.b == FS_GROUND ? "ground" : m->masses[keep.b].name;
+	char assign[320];
+	snprintf(assign, sizeof assign, "vehicle.links.%s-%s.%c=%s", a, b,
+		 col == 2 ? 'k' : 'c', text);
+	fs_link before[FS_MAX_LINKS];
+	memcpy(before, m->links, sizeof before);
+	fs_error e;
+	if (fs_preset_set(c, assign, &e))
+		return fail(err, n, e.msg);
+	for (int j = 0; j < m->n_links; j++)
+		if (j != row && memcmp(&before[j], &m->links[j], sizeof before[j])) {
+			double v = col == 2 ? m->links[j].k : m->links[j].c;
+			m->links[j] = before[j];
+			if (col == 2) m->links[row].k = v; else m->links[row].c = v;
+		}
+	return true;
+}
+
+static bool set_link_end(fs_config *c, int row, int col, const char *text,
+			 char *err, size_t n)
+{
+	fs_model *m = &c->model;
+	int i = fs_model_find_mass(m, text);
+	bool ground = col == 1 && !strcmp(text, "ground");
+	if (ground)
+		i = FS_GROUND;
+	else if (i < 0) {
+		char msg[FS_ERROR_MSG_MAX];
+		snprintf(msg, sizeof msg, "unknown mass '%s' (a mass name%s)", text,
+			 col == 1 ? " or ground" : "");
+		return fail(err, n, msg);
+	}
+	if (col == 0) m->links[row].a = i; else m->links[row].b = i;
+	return true;
+}
+
+static bool set_mass_name(fs_config *c, int row, const char *text, char *err,
+			  size_t n)
+{
+	fs_model *m = &c->model;
+	if (!*text || strlen(text) >= FS_NAME_MAX || strchr(text, '-') ||
+	    strchr(text, ' ') || !strcmp(text, "ground"))
+		return fail(err, n, "a mass name is 1-63 characters without '-' or "
+			    "spaces, and not 'ground'");
+	int j = fs_model_find_mass(m, text);
+	if (j >= 0 && j != row)
+		return fail(err, n, "that name is taken by another mass");
+	snprintf(m->masses[row].name, FS_NAME_MAX, "%s", text);
+	return true;
+}
+
+/* Builds the candidate of editing cell (sec, row, col) to text into
+ * s->cand (not finished); false with a message in err. */
+static bool build(tui_app *app, model_state *s, int tag, const char *text,
+		  char *err, size_t n)
+{
+	int sec = tag / 10000, row = tag / 10 % 1000, col = tag % 10;
+	fs_config *c = s->cand;
+	*c = app->cfg;
+	fs_error e;
+	char assign[400];
+	if (sec == SEC_FIELDS)
+		snprintf(assign, sizeof assign, "%s=%s", fields[row].path, text);
+	else if (sec == SEC_MASSES && col == 1)
+		snprintf(assign, sizeof assign, "vehicle.masses.%s.m=%s",
+			 c->model.masses[row].name, text);
+	else if (sec == SEC_MASSES)
+		return set_mass_name(c, row, text, err, n);
+	else if (col >= 2)
+		return set_link_value(c, row, col, text, err, n);
+	else
+		return set_link_end(c, row, col, text, err, n);
+	if (fs_preset_set(c, assign, &e))
+		return fail(err, n, e.msg);
+	return true;
+}
+
+static void model_edit_change(tui_app *app, void *p, int tag, const char *text)
+{
+	model_state *s = p;
+	fs_error e;
+	s->previewing = true;
+	s->preview_ok = build(app, s, tag, text, s->preview_err, sizeof s->preview_err);
+	if (s->preview_ok && fs_preset_finish(s->cand, &e)) {
+		s->preview_ok = false;
+		snprintf(s->preview_err, sizeof s->preview_err, "%s", e.msg);
+	}
+}
+
+static int model_edit_done(tui_app *app, void *p, int tag, const char *text)
+{
+	model_state *s = p;
+	char err[FS_ERROR_MSG_MAX], what[400];
+	s->previewing = false;
+	if (!build(app, s, tag, text, err, sizeof err)) {
+		tui_msg(app, true, "%s", err);
+		return TUI_REDRAW;
+	}
+	snprintf(what, sizeof what, "set %s", text);
+	tui_apply_config(app, s->cand, what);
+	return TUI_REDRAW;
+}
+
+/* ------------------------------------------------------------ rows */
+
+/* A new mass linked to the selected one (its first link's k and c). */
+static void insert_mass(tui_app *app, model_state *s)
+{
+	fs_config *c = s->cand;
+	*c = app->cfg;
+	fs_model *m = &c->model;
+	if (m->n_masses >= FS_MAX_MASSES || m->n_links >= FS_MAX_LINKS) {
+		tui_msg(app, true, "the model is full (%d masses, %d links)",
+			FS_MAX_MASSES, FS_MAX_LINKS);
+		return;
+	}
+	int sel = s->row[SEC_MASSES] < m->n_masses ? s->row[SEC_MASSES] : m->n_masses - 1;
+	int n = m->n_masses;
+	fs_mass *nm = &m->masses[n];
+	for (int k = n + 1;; k++) {
+		snprintf(nm->name, FS_NAME_MAX, "M%d", k);
+		if (fs_model_find_mass(m, nm->name) < 0)
+			break;
+	}
+	nm->m = sel >= 0 ? m->masses[sel].m : 1.0;
+	m->n_masses++;
+	if (sel >= 0) {
+		fs_link l = {sel, n, 1e5, 0};
+		for (int j = 0; j < m->n_links; j++)
+			if (m->links[j].a == sel || m->links[j].b == sel) {
+				l.k = m->links[j].k, l.c = m->links[j].c;
+				break;
+			}
+		m->links[m->n_links++] = l;
+	}
+	char what[128];
+	snprintf(what, sizeof what, "added mass %s (linked to %s)", nm->name,
+		 sel >= 0 ? m->masses[sel].name : "nothing");
+	if (tui_apply_config(app, c, what))
+		s->row[SEC_MASSES] = n;
+}
+
+static void delete_mass(tui_app *app, model_state *s)
+{
+	fs_config *c = s->cand;
+	*c = app->cfg;
+	fs_model *m = &c->model;
+	int i = s->row[SEC_MASSES];
+	if (i >= m->n_masses)
+		return;
+	if (i == m->attach || i == c->stabilizer.attach) {
+		tui_msg(app, true, "%s carries the %s: move it first", m->masses[i].name,
+			i == m->attach ? "motor (vehicle.attach)" : "stabilizer");
+		return;
+	}
+	char what[128];
+	snprintf(what, sizeof what, "deleted mass %s and its links", m->masses[i].name);
+	int k = 0;
+	for (int j = 0; j < m->n_links; j++) {
+		fs_link l = m->links[j];
+		if (l.a == i || l.b == i)
+			continue;
+		if (l.a > i) l.a--;
+		if (l.b > i) l.b--;
+		m->links[k++] = l;
+	}
+	m->n_links = k;
+	memmove(&m->masses[i], &m->masses[i + 1], (size_t)(m->n_masses - i - 1) * sizeof m->masses[0]);
+	m->n_masses--;
+	if (m->attach > i) m->attach--;
+	if (c->stabilizer.attach > i) c->stabilizer.attach--;
+	if (tui_apply_config(app, c, what) && s->row[SEC_MASSES] >= m->n_masses)
+		s->row[SEC_MASSES] = m->n_masses - 1;
+}
+
+static void insert_link(tui_app *app, model_state *s)
+{
+	fs_config *c = s->cand;
+	*c = app->cfg;
+	fs_model *m = &c->model;
+	if (m->n_links >= FS_MAX_LINKS || m->n_links == 0) {
+		tui_msg(app, true, "cannot add a link here");
+		return;
+	}
+	int sel = s->row[SEC_LINKS] < m->n_links ? s->row[SEC_LINKS] : m->n_links - 1;
+	fs_link l = m->links[sel];
+	l.b = FS_GROUND;
+	m->links[m->n_links++] = l;
+	if (tui_apply_config(app, c, "added a link to ground (edit its ends, k and c)"))
+		s->row[SEC_LINKS] = m->n_links - 1;
+}
+
+static void delete_link(tui_app *app, model_state *s)
+{
+	fs_config *c = s->cand;
+	*c = app->cfg;
+	fs_model *m = &c->model;
+	int i = s->row[SEC_LINKS];
+	if (i >= m->n_links)
+		return;
+	memmove(&m->links[i], &m->links[i + 1], (size_t)(m->n_links - i - 1) * sizeof m->links[0]);
+	m->n_links--;
+	if (tui_apply_config(app, c, "deleted the link") && s->row[SEC_LINKS] >= m->n_links)
+		s->row[SEC_LINKS] = m->n_links > 0 ? m->n_links - 1 : 0;
+}
+
+/* ---------------------------------------------------------- actions */
+
+/* The text and prompt of the selected cell. */
+static void cell_text(tui_app *app, model_state *s, char *buf, size_t n,
+		      char *prompt, size_t pn)
+{
+	const fs_model *m = &app->cfg.model;
+	int row = s->row[s->sec], col = s->col[s->sec];
+	static const char *const lcol[] = {"from", "to", "k", "c"};
+	static const char *const lunit[] = {"", "", "force/length", "force*s/length"};
+	if (s->sec == SEC_FIELDS) {
+		tui_field_edit_text(&app->cfg, fields[row].path, buf, n);
+		snprintf(prompt, pn, "%s [%s]", fields[row].label,
+			 tui_unit(&app->cfg, fields[row].unit));
+	} else if (s->sec == SEC_MASSES) {
+		const fs_mass *ms = &m->masses[row];
+		if (col == 0) snprintf(buf, n, "%s", ms->name);
+		else snprintf(buf, n, "%.15g", ms->m);
+		snprintf(prompt, pn, "%s %s%s%s", ms->name, col ? "m [" : "name",
+			 col ? tui_unit(&app->cfg, "mass") : "", col ? "]" : "");
+	} else {
+		const fs_link *l = &m->links[row];
+		if (col == 0) snprintf(buf, n, "%s", m->masses[l->a].name);
+		else if (col == 1) snprintf(buf, n, "%s", l->b == FS_GROUND ? "ground" : m->masses[l->b].name);
+		else snprintf(buf, n, "%.15g", col == 2 ? l->k : l->c);
+		snprintf(prompt, pn, "link %d %s%s%s%s", row + 1, lcol[col],
+			 col >= 2 ? " [" : "", tui_unit(&app->cfg, lunit[col]),
+			 col >= 2 ? "]" : "");
+	}
+}
+
+static void begin_edit(tui_app *app, model_state *s)
+{
+	if (n_rows(app, s->sec) == 0)
+		return;
+	char buf[TUI_EDIT_MAX], prompt[96];
+	cell_text(app, s, buf, sizeof buf, prompt, sizeof prompt);
+	int tag = s->sec * 10000 + s->row[s->sec] * 10 + s->col[s->sec];
+	tui_edit_begin(app, tag, buf, NULL, "%s", prompt);
+	model_edit_change(app, s, tag, buf);
+}
+
+static void move_cursor(tui_app *app, model_state *s, int dr, int dc)
+{
+	int *r = &s->row[s->sec], *c = &s->col[s->sec];
+	int nr = n_rows(app, s->sec), nc = n_cols(s->sec);
+	*r += dr, *c += dc;
+	if (*r >= nr) *r = nr - 1;
+	if (*r < 0) *r = 0;
+	if (*c >= nc) *c = nc - 1;
+	if (*c < 0) *c = 0;
+}
+
+static int model_action(tui_app *app, void *p, tui_action a)
+{
+	model_state *s = p;
+	switch (a) {
+	case ACT_UP: move_cursor(app, s, -1, 0); break;
+	case ACT_DOWN: move_cursor(app, s, 1, 0); break;
+	case ACT_LEFT: move_cursor(app, s, 0, -1); break;
+	case ACT_RIGHT: move_cursor(app, s, 0, 1); break;
+	case ACT_NEXT: s->sec = (s->sec + 1) % N_SEC; break;
+	case ACT_PREV: s->sec = (s->sec + N_SEC - 1) % N_SEC; break;
+	case ACT_EDIT: begin_edit(app, s); break;
+	case ACT_INSERT:
+		if (s->sec == SEC_MASSES) insert_mass(app, s);
+		else if (s->sec == SEC_LINKS) insert_link(app, s);
+		break;
+	case ACT_DELETE:
+		if (s->sec == SEC_MASSES) delete_mass(app, s);
+		else if (s->sec == SEC_LINKS) delete_link(app, s);
+		break;
+	default: return 0;
+	}
+	return TUI_REDRAW;
+}
+
+/* ------------------------------------------------------------ draw */
+
+static attr_t cell_attr(const model_state *s, int sec, int row, int col)
+{
+	return s->sec == sec && s->row[sec] == row && s->col[sec] == col ? A_REVERSE : 0;
+}
+
+static int first_row(int sel, int visible)
+{
+	return sel >= visible ? sel - visible + 1 : 0;
+}
+
+static void draw_masses(tui_app *app, model_state *s, tui_rect r)
+{
+	const fs_model *m = &app->cfg.model;
+	tui_box(app, r, s->sec == SEC_MASSES ? "Masses *" : "Masses");
+	tui_rect in = tui_inner(r);
+	tui_print(in.y, in.x, in.w, A_BOLD, "%-3s%-10s m [%s]", "#", "name",
+		  tui_unit(&app->cfg, "mass"));
+	int vis = in.h - 1, f = first_row(s->row[SEC_MASSES], vis);
+	for (int i = f; i < m->n_masses && i - f < vis; i++) {
+		int y = in.y + 1 + i - f;
+		char v[24];
+		tui_print(y, in.x, 3, 0, "%-3d", i + 1);
+		tui_print(y, in.x + 3, 9, cell_attr(s, SEC_MASSES, i, 0), "%-9s", m->masses[i].name);
+		tui_print(y, in.x + 13, in.w - 13, cell_attr(s, SEC_MASSES, i, 1), "%-10s",
+			  tui_num(v, sizeof v, m->masses[i].m, 6));
+	}
+}
+
+static void draw_links(tui_app *app, model_state *s, tui_rect r)
+{
+	const fs_model *m = &app->cfg.model;
+	tui_box(app, r, s->sec == SEC_LINKS ? "Links *" : "Links");
+	tui_rect in = tui_inner(r);
+	char k[32], c[32];
+	snprintf(k, sizeof k, "k [%s]", tui_unit(&app->cfg, "force/length"));
+	snprintf(c, sizeof c, "c [%s]", tui_unit(&app->cfg, "force*s/length"));
+	tui_print(in.y, in.x, in.w, A_BOLD, "%-3s%-8s%-8s%-14s%s", "#", "from", "to", k, c);
+	int vis = in.h - 1, f = first_row(s->row[SEC_LINKS], vis);
+	for (int i = f; i < m->n_links && i - f < vis; i++) {
+		const fs_link *l = &m->links[i];
+		int y = in.y + 1 + i - f;
+		char k[24], c[24];
+		tui_print(y, in.x, 3, 0, "%-3d", i + 1);
+		tui_print(y, in.x + 3, 7, cell_attr(s, SEC_LINKS, i, 0), "%-7s", m->masses[l->a].name);
+		tui_print(y, in.x + 11, 7, cell_attr(s, SEC_LINKS, i, 1), "%-7s",
+			  l->b == FS_GROUND ? "ground" : m->masses[l->b].name);
+		tui_print(y, in.x + 19, 12, cell_attr(s, SEC_LINKS, i, 2), "%-12s", tui_num(k, sizeof k, l->k, 6));
+		tui_print(y, in.x + 33, in.w - 33, cell_attr(s, SEC_LINKS, i, 3), "%-10s", tui_num(c, sizeof c, l->c, 6));
+	}
+}
+
+static void derived_row(tui_app *app, int y, int x, int w, const char *label,
+			double v, const char *unit)
+{
+	char b[24];
+	tui_print(y, x, w, 0, "%-22s%-12s %s", label, tui_num(b, sizeof b, v, 6),
+		  tui_unit(&app->cfg, unit));
+}
+
+static void draw_derived(tui_app *app, model_state *s, tui_rect r)
+{
+	bool pre = s->previewing && app->edit.active && s->preview_ok;
+	const fs_config *c = pre ? s->cand : &app->cfg;
+	const fs_model *m = &c->model;
+	tui_box(app, r, pre ? "Derived (as typed)" : "Derived");
+	tui_rect in = tui_inner(r);
+	double mv = fs_model_vehicle_mass(m);
+	/* M_vm as the core's stand uses it (system.c): stabilizer.mvm, or
+	   vehicle plus motor */
+	double mvm = c->stabilizer.mvm > 0 ? c->stabilizer.mvm : mv + m->motor.m0;
+	int y = in.y;
+	derived_row(app, y++, in.x, in.w, "M_v   vehicle", mv, "mass");
+	derived_row(app, y++, in.x, in.w, "M_vm  vehicle+motor", mvm, "mass");
+	derived_row(app, y++, in.x, in.w, "K_om  strut", m->kom, "force/length");
+	derived_row(app, y++, in.x, in.w, "K_5m  flight link", m->kam, "force/length");
+	derived_row(app, y++, in.x, in.w, "C_5m  flight link", m->cam, "force*s/length");
+	derived_row(app, y++, in.x, in.w, "K_5O  analog link", m->kao, "force/length");
+	derived_row(app, y++, in.x, in.w, "C_5O  analog link", m->cao, "force*s/length");
+	if (s->previewing && app->edit.active && !s->preview_ok)
+		tui_print(y, in.x, in.w, A_BOLD | tui_color(app, TUI_C_ERROR),
+			  "as typed: %s", s->preview_err);
+}
+
+static void model_draw(tui_app *app, void *p, tui_rect r)
+{
+	model_state *s = p;
+	int bottom = N_FIELDS + 2;
+	int top = r.h - bottom;
+	tui_rect masses = {r.y, r.x, top, 30};
+	tui_rect links = {r.y, r.x + 30, top, r.w - 30};
+	tui_rect form = {r.y + top, r.x, bottom, 46};
+	tui_rect der = {r.y + top, r.x + 46, bottom, r.w - 46};
+	draw_masses(app, s, masses);
+	draw_links(app, s, links);
+	tui_box(app, form, s->sec == SEC_FIELDS ? "Motor and strut *" : "Motor and strut");
+	tui_form_draw(app, tui_inner(form), fields, N_FIELDS, NULL, s->row[SEC_FIELDS],
+		      s->sec == SEC_FIELDS);
+	draw_derived(app, s, der);
+}
+
+const tui_screen_ops tui_screen_model = {
+	.name = "Model",
+	.create = model_create,
+	.destroy = model_destroy,
+	.draw = model_draw,
+	.action = model_action,
+	.edit_change = model_edit_change,
+	.edit_done = model_edit_done,
+};

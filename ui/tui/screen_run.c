@@ -1,0 +1,388 @@
+/*
+ * screen_run.c - the Run screen: a simulated firing (run.h) drawn as
+ * stacked strip charts of x0, F and T_ind (channels can be added and
+ * removed) over one shared time axis, zoom and pan in time, the stand, the
+ * free flight or both overlaid, e and f nudged in fine or coarse steps
+ * with an immediate re-run, and the run summary and the preset's checks
+ * beside the charts.  The firing, the summary and the checks come from the
+ * core (fs_run_*, fs_checks_eval).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "run.h"
+#include "tui.h"
+
+#define MAX_STRIPS 6
+#define SUMMARY_W 31
+#define FINE_STEP 0.001
+#define COARSE_STEP 0.01
+
+enum { VIEW_STAND, VIEW_FLIGHT, VIEW_BOTH };
+enum { TAG_EF = 1, TAG_CHANNEL };
+
+typedef struct {
+	fs_run *run;
+	fs_summary sum;
+	unsigned long gen; /* app->gen it was run for; 0 = never     */
+	char err[FS_ERROR_MSG_MAX];
+	double ms;
+} firing;
+
+typedef struct {
+	firing stand, flight;
+	int view;
+	char ch[MAX_STRIPS][FS_NAME_MAX];
+	int n_ch, sel;
+	double t0, t1; /* time window; t1 <= t0: the whole run */
+	bool coarse;
+	const char *names[256]; /* channel names for completion */
+} run_state;
+
+static void *run_create(tui_app *app)
+{
+	(void)app;
+	run_state *s = calloc(1, sizeof *s);
+	if (!s)
+		return NULL;
+	static const char *const def[] = {"x0", "F", "T_ind"};
+	for (int i = 0; i < 3; i++)
+		snprintf(s->ch[i], sizeof s->ch[i], "%s", def[i]);
+	s->n_ch = 3;
+	return s;
+}
+
+static void run_destroy(void *p)
+{
+	run_state *s = p;
+	fs_run_free(&s->stand.run);
+	fs_run_free(&s->flight.run);
+	free(s);
+}
+
+static double now_ms(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+/* Runs cfg in mode into f (keeps the trace for the charts). */
+static void fire(tui_app *app, firing *f, fs_mode mode)
+{
+	fs_error err;
+	fs_error_clear(&err);
+	double t0 = now_ms();
+	fs_run_free(&f->run);
+	f->err[0] = '\0';
+	f->gen = app->gen + 1; /* stamped even on failure: no retry loop */
+	if (fs_run_create(&app->cfg, mode, &f->run, &err) ||
+	    fs_run_all(f->run, NULL, &err)) {
+		snprintf(f->err, sizeof f->err, "%s", err.msg);
+		fs_run_free(&f->run);
+		return;
+	}
+	fs_run_summary(f->run, &f->sum);
+	f->ms = now_ms() - t0;
+}
+
+static void run_update(tui_app *app, void *p)
+{
+	run_state *s = p;
+	if (s->view != VIEW_FLIGHT && s->stand.gen != app->gen + 1)
+		fire(app, &s->stand, FS_MODE_STAND);
+	if (s->view != VIEW_STAND && s->flight.gen != app->gen + 1)
+		fire(app, &s->flight, FS_MODE_FLIGHT);
+}
+
+/* ------------------------------------------------------------ draw */
+
+static const fs_system *any_system(const run_state *s)
+{
+	if (s->view != VIEW_FLIGHT && s->stand.run)
+		return fs_run_system(s->stand.run);
+	if (s->view != VIEW_STAND && s->flight.run)
+		return fs_run_system(s->flight.run);
+	return NULL;
+}
+
+static void window(const tui_app *app, const run_state *s, double *t0, double *t1)
+{
+	if (s->t1 > s->t0) {
+		*t0 = s->t0, *t1 = s->t1;
+	} else {
+		*t0 = 0, *t1 = app->cfg.run.duration_s;
+	}
+}
+
+/* A series of channel name from firing f (n = 0 if absent). */
+static tui_series series_of(const firing *f, const char *name, int color, char glyph)
+{
+	tui_series se = {NULL, NULL, 0, 1, color, glyph};
+	if (!f->run)
+		return se;
+	const fs_system *sys = fs_run_system(f->run);
+	const fs_trace *tr = fs_run_trace(f->run);
+	int c = fs_system_channel_index(sys, name), ct = fs_system_channel_index(sys, "t");
+	if (c < 0 || ct < 0)
+		return se;
+	se.x = tr->data + ct;
+	se.y = tr->data + c;
+	se.n = tr->n_samples;
+	se.stride = (size_t)tr->n_ch;
+	return se;
+}
+
+static void draw_strip(tui_app *app, run_state *s, int i, tui_rect r, bool last)
+{
+	const fs_system *sys = any_system(s);
+	int c = sys ? fs_system_channel_index(sys, s->ch[i]) : -1;
+	const char *unit = c >= 0 ? fs_system_channel_unit(sys, c) : "?";
+	attr_t a = i == s->sel ? A_BOLD | A_REVERSE : A_BOLD;
+	tui_print(r.y, r.x, 24, a, " %s [%s] ", s->ch[i], unit);
+	if (c < 0)
+		tui_print(r.y, r.x + 26, r.w - 26, tui_color(app, TUI_C_ERROR),
+			  "no channel '%s' in this mode", s->ch[i]);
+	tui_series se[2];
+	int n = 0;
+	if (s->view != VIEW_FLIGHT)
+		se[n++] = series_of(&s->stand, s->ch[i], TUI_C_S1, '*');
+	if (s->view != VIEW_STAND)
+		se[n++] = series_of(&s->flight, s->ch[i], TUI_C_S2, '+');
+	tui_axes ax = {0, 0, 0, 0, false, last, NULL, last ? "t [s]" : NULL};
+	window(app, s, &ax.xmin, &ax.xmax);
+	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, se, n, &ax);
+}
+
+static void draw_header(tui_app *app, run_state *s, tui_rect r)
+{
+	static const char *const views[] = {"stand", "flight", "stand (*) + flight (+)"};
+	char e[24], f[24], a[24], b[24];
+	double t0, t1;
+	window(app, s, &t0, &t1);
+	tui_print(r.y, r.x, r.w, 0, "mode %s  e = %s  f = %s  step %s (%s)  t %s..%s s",
+		  views[s->view], tui_num(e, sizeof e, app->cfg.reference.e, 6),
+		  tui_num(f, sizeof f, app->cfg.reference.f, 6),
+		  s->coarse ? "0.01" : "0.001", s->coarse ? "coarse" : "fine",
+		  tui_num(a, sizeof a, t0, 4), tui_num(b, sizeof b, t1, 4));
+}
+
+static void draw_strips(tui_app *app, run_state *s, tui_rect r)
+{
+	draw_header(app, s, r);
+	int avail = r.h - 2; /* header and the time labels */
+	if (s->n_ch == 0) {
+		tui_print(r.y + 2, r.x + 2, r.w - 4, 0, "no strips: press a to add a channel");
+		return;
+	}
+	int h = avail / s->n_ch;
+	int y = r.y + 1;
+	for (int i = 0; i < s->n_ch; i++) {
+		bool last = i == s->n_ch - 1;
+		int hh = last ? r.y + r.h - y : h;
+		draw_strip(app, s, i, (tui_rect){y, r.x, hh, r.w}, last);
+		y += h;
+	}
+}
+
+/* One summary row: label, stand value, flight value, unit. */
+static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
+		    const char *metric, const char *unit)
+{
+	char a[24], b[24];
+	double vs = NAN, vf = NAN;
+	if (s->stand.run) fs_summary_metric(&s->stand.sum, metric, &vs);
+	if (s->flight.run) fs_summary_metric(&s->flight.sum, metric, &vf);
+	const char *u = tui_unit(&app->cfg, unit);
+	if (s->view == VIEW_BOTH)
+		tui_print(y, x, SUMMARY_W - 2, 0, "%-9s%-9s %-9s%s", label,
+			  tui_num(a, sizeof a, vs, 6), tui_num(b, sizeof b, vf, 6), u);
+	else
+		tui_print(y, x, SUMMARY_W - 2, 0, "%-11s%-11s %s", label,
+			  tui_num(a, sizeof a, s->view == VIEW_STAND ? vs : vf, 6), u);
+}
+
+static void draw_checks(tui_app *app, const firing *f, int y, int x, int ymax)
+{
+	fs_check_result res;
+	fs_error err;
+	if (!f->run || app->cfg.n_checks == 0)
+		return;
+	if (fs_checks_eval(&app->cfg, &f->sum, &res, &err)) {
+		tui_print(y, x, SUMMARY_W - 2, tui_color(app, TUI_C_ERROR), "%s", err.msg);
+		return;
+	}
+	tui_print(y++, x, SUMMARY_W - 2, A_BOLD, "checks (stand): %s",
+		  res.all_passed ? "PASS" : "FAIL");
+	for (int i = 0; i < res.n && y < ymax; i++) {
+		const fs_check *c = &app->cfg.checks[i];
+		char v[24];
+		tui_print(y++, x, SUMMARY_W - 2,
+			  tui_color(app, res.passed[i] ? TUI_C_OK : TUI_C_ERROR),
+			  "%s %s %s", res.passed[i] ? "ok  " : "FAIL", c->metric,
+			  tui_num(v, sizeof v, res.value[i], 5));
+	}
+}
+
+static void draw_summary(tui_app *app, run_state *s, tui_rect r)
+{
+	tui_box(app, r, "Summary");
+	int x = r.x + 1, y = r.y + 1;
+	if (s->view == VIEW_BOTH)
+		tui_print(y++, x, r.w - 2, A_BOLD, "%-9s%-10s%s", "", "stand", "flight");
+	static const char *const rows[][3] = {
+		{"x0 p-p", "x0_pp", "length"}, {"max |x0|", "x0_max_abs", "length"},
+		{"x0 final", "x0_final", "length"}, {"F max", "F_max", "force"},
+		{"T_ind err", "T_ind_err_max", "force"}, {"T_ind rel", "T_ind_err_rel", ""},
+		{"xm p-p", "xm_pp", "length"}, {"drift", "drift_amplitude", "length"},
+		{"settle", "settle_time", "s"}, {"samples", "samples", ""}};
+	for (size_t i = 0; i < sizeof rows / sizeof rows[0] && y < r.y + r.h - 1; i++)
+		sum_row(app, s, y++, x, rows[i][0], rows[i][1], rows[i][2]);
+	const firing *f = s->view == VIEW_FLIGHT ? &s->flight : &s->stand;
+	if (!app->scripted && f->run && y < r.y + r.h - 1)
+		tui_print(y++, x, r.w - 2, 0, "%-11s%.0f ms", "run time", f->ms);
+	y++;
+	for (int k = 0; k < 2; k++) {
+		const firing *g = k ? &s->flight : &s->stand;
+		if (g->err[0] && y < r.y + r.h - 1)
+			tui_print(y++, x, r.w - 2, tui_color(app, TUI_C_ERROR), "%s: %s",
+				  k ? "flight" : "stand", g->err);
+	}
+	if (s->view != VIEW_FLIGHT)
+		draw_checks(app, &s->stand, y, x, r.y + r.h - 1);
+}
+
+static void run_draw(tui_app *app, void *p, tui_rect r)
+{
+	run_state *s = p;
+	tui_rect left = {r.y, r.x, r.h, r.w - SUMMARY_W - 1};
+	tui_rect right = {r.y, r.x + r.w - SUMMARY_W, r.h, SUMMARY_W};
+	draw_strips(app, s, left);
+	draw_summary(app, s, right);
+}
+
+/* ---------------------------------------------------------- actions */
+
+static void nudge(tui_app *app, run_state *s, const char *what, double v, int dir)
+{
+	double step = s->coarse ? COARSE_STEP : FINE_STEP;
+	/* keep the value on the step's decimal grid (no 0.9990000000000001) */
+	double nv = nearbyint((v + dir * step) * 1e9) / 1e9;
+	tui_apply_setf(app, "reference.%s=%.10g", what, nv);
+}
+
+static void zoom(tui_app *app, run_state *s, double factor)
+{
+	double t0, t1, dur = app->cfg.run.duration_s;
+	window(app, s, &t0, &t1);
+	double c = 0.5 * (t0 + t1), h = 0.5 * (t1 - t0) * factor;
+	if (h > 0.5 * dur)
+		h = 0.5 * dur;
+	if (c - h < 0) c = h;
+	if (c + h > dur) c = dur - h;
+	s->t0 = c - h, s->t1 = c + h;
+}
+
+static void pan(tui_app *app, run_state *s, int dir)
+{
+	double t0, t1, dur = app->cfg.run.duration_s;
+	window(app, s, &t0, &t1);
+	double d = 0.25 * (t1 - t0) * dir;
+	if (t0 + d < 0) d = -t0;
+	if (t1 + d > dur) d = dur - t1;
+	s->t0 = t0 + d, s->t1 = t1 + d;
+}
+
+static void channel_names(run_state *s)
+{
+	const fs_system *sys = any_system(s);
+	int n = sys ? fs_system_n_channels(sys) : 0, k = 0;
+	for (int i = 0; i < n && k < 255; i++)
+		s->names[k++] = fs_system_channel_name(sys, i);
+	s->names[k] = NULL;
+}
+
+static void complete_channel(tui_app *app, void *st, char *buf, size_t n)
+{
+	tui_complete_words(app, buf, n, ((run_state *)st)->names);
+}
+
+static int run_action(tui_app *app, void *p, tui_action a)
+{
+	run_state *s = p;
+	fs_reference *ref = &app->cfg.reference;
+	switch (a) {
+	case ACT_RUN: s->stand.gen = s->flight.gen = 0; tui_msg(app, false, "run again"); break;
+	case ACT_E_DOWN: nudge(app, s, "e", ref->e, -1); break;
+	case ACT_E_UP: nudge(app, s, "e", ref->e, +1); break;
+	case ACT_F_DOWN: nudge(app, s, "f", ref->f, -1); break;
+	case ACT_F_UP: nudge(app, s, "f", ref->f, +1); break;
+	case ACT_STEP: s->coarse = !s->coarse; break;
+	case ACT_MODE: s->view = (s->view + 1) % 3; break;
+	case ACT_ZOOM_IN: zoom(app, s, 0.5); break;
+	case ACT_ZOOM_OUT: zoom(app, s, 2.0); break;
+	case ACT_ZOOM_RESET: s->t0 = s->t1 = 0; break;
+	case ACT_LEFT: pan(app, s, -1); break;
+	case ACT_RIGHT: pan(app, s, +1); break;
+	case ACT_UP: if (s->sel > 0) s->sel--; break;
+	case ACT_DOWN: if (s->sel + 1 < s->n_ch) s->sel++; break;
+	case ACT_CH_DEL:
+		if (s->n_ch > 0) {
+			memmove(s->ch[s->sel], s->ch[s->sel + 1],
+				(size_t)(s->n_ch - s->sel - 1) * sizeof s->ch[0]);
+			s->n_ch--;
+			if (s->sel >= s->n_ch && s->sel > 0) s->sel--;
+		}
+		break;
+	case ACT_CH_ADD:
+		if (s->n_ch >= MAX_STRIPS) {
+			tui_msg(app, true, "at most %d strips: remove one with x", MAX_STRIPS);
+			break;
+		}
+		channel_names(s);
+		tui_edit_begin(app, TAG_CHANNEL, "", complete_channel, "add channel");
+		break;
+	case ACT_EDIT: {
+		char buf[64];
+		snprintf(buf, sizeof buf, "%.10g %.10g", ref->e, ref->f);
+		tui_edit_begin(app, TAG_EF, buf, NULL, "e f");
+		break;
+	}
+	default: return 0;
+	}
+	return TUI_REDRAW;
+}
+
+static int run_edit_done(tui_app *app, void *p, int tag, const char *text)
+{
+	run_state *s = p;
+	if (tag == TAG_CHANNEL) {
+		const fs_system *sys = any_system(s);
+		if (!sys || fs_system_channel_index(sys, text) < 0) {
+			channel_names(s);
+			tui_msg(app, true, "no channel '%s' (Tab completes)", text);
+		} else {
+			snprintf(s->ch[s->n_ch++], sizeof s->ch[0], "%s", text);
+			tui_msg(app, false, "added strip %s", text);
+		}
+		return TUI_REDRAW;
+	}
+	char e[64] = "", f[64] = "";
+	int n = sscanf(text, "%63s %63s", e, f);
+	if (n >= 1 && tui_apply_setf(app, "reference.e=%s", e) && n == 2)
+		tui_apply_setf(app, "reference.f=%s", f);
+	return TUI_REDRAW;
+}
+
+const tui_screen_ops tui_screen_run = {
+	.name = "Run",
+	.create = run_create,
+	.destroy = run_destroy,
+	.update = run_update,
+	.draw = run_draw,
+	.action = run_action,
+	.edit_done = run_edit_done,
+};

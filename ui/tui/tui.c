@@ -1,0 +1,472 @@
+/*
+ * tui.c - `flightstand tui`: argument parsing, the one main loop and the
+ * chrome around the screens (tab bar, status line, help, quit prompt,
+ * "terminal too small").  The loop is the only place that draws and the
+ * only place that handles KEY_RESIZE: it asks the current screen to update
+ * (recompute from the core when the configuration changed), draws
+ * everything from LINES/COLS, then blocks in getch -- with a timeout only
+ * while a screen has background work, so an idle TUI uses no CPU.
+ *
+ * Scripted mode (--keys FILE [--dump FILE]): the same loop on a virtual
+ * terminal, fed from the script; before each key it waits for background
+ * work to finish, so that a dump is deterministic.
+ */
+#include <langinfo.h>
+#include <locale.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "preset.h"
+#include "term.h"
+#include "tui.h"
+
+/* Until fs_preset_save links everywhere, a weak reference keeps the rest
+ * building; Ctrl-S says so when it is missing. */
+#if defined(__GNUC__)
+#pragma weak fs_preset_save
+#endif
+
+#define TAG_SAVE (-1)
+
+static const char usage[] =
+	"usage: flightstand tui [PRESET] [--ascii] [--keys FILE [--dump FILE]]\n"
+	"                       [--size COLSxLINES]\n"
+	"  PRESET       preset to open (default presets/kroeger-ch7.yaml)\n"
+	"  --ascii      plain ASCII charts and frames (no braille)\n"
+	"  --keys FILE  replay the keys of FILE headlessly (one key a line:\n"
+	"               F2, Enter, Down, Tab, Ctrl-S, q, text:1.6, resize:70x20)\n"
+	"  --dump FILE  write the final screen there as text\n"
+	"  --size WxH   size of the scripted terminal (default 100x30)\n";
+
+typedef struct {
+	const char *preset, *keys, *dump, *profile;
+	bool ascii;
+	int cols, lines;
+} options;
+
+void tui_msg(tui_app *app, bool error, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(app->msg, sizeof app->msg, fmt, ap);
+	va_end(ap);
+	app->msg_error = error;
+}
+
+static double now_ms(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+/* ----------------------------------------------------------- chrome */
+
+static bool too_small(void)
+{
+	return COLS < TUI_MIN_COLS || LINES < TUI_MIN_LINES;
+}
+
+static void draw_tabs(tui_app *app)
+{
+	attr_t bar = tui_color(app, TUI_C_TAB);
+	move(0, 0);
+	attron(bar);
+	for (int x = 0; x < COLS; x++)
+		addch(' ');
+	attroff(bar);
+	tui_print(0, 0, 13, bar | A_BOLD, " flightstand");
+	int x = 13;
+	for (int i = 0; i < TUI_N_SCREENS; i++) {
+		char tab[32];
+		snprintf(tab, sizeof tab, " %d %s ", i + 1, app->screens[i]->name);
+		attr_t a = i == app->cur ? (A_REVERSE | A_BOLD) : bar;
+		tui_print(0, x, COLS - x, a, "%s", tab);
+		x += (int)strlen(tab);
+	}
+	if (COLS - x > 12)
+		tui_print(0, COLS - 7, 7, bar, "F2-F7 ");
+}
+
+static void draw_status(tui_app *app)
+{
+	int y = LINES - 1;
+	if (app->edit.active) {
+		tui_edit_draw(app, y);
+		return;
+	}
+	attr_t bar = tui_color(app, TUI_C_STATUS);
+	move(y, 0);
+	attron(bar);
+	for (int x = 0; x < COLS; x++)
+		addch(' ');
+	attroff(bar);
+	const char *base = strrchr(app->path, '/');
+	base = base ? base + 1 : app->path;
+	char left[FS_PATH_MAX + 8];
+	snprintf(left, sizeof left, " %s%s ", base, app->modified ? " [+]" : "");
+	tui_print(y, 0, COLS, bar | A_BOLD, "%s", left);
+	int x = (int)strlen(left) + 1;
+	attr_t ma = app->msg_error ? (A_BOLD | tui_color(app, TUI_C_ERROR)) : bar;
+	if (app->quit_ask)
+		ma = A_BOLD | A_REVERSE;
+	if (app->msg_error && !app->color)
+		ma = A_BOLD;
+	const char *hint = "? help  q quit ";
+	int room = COLS - x - (int)strlen(hint) - 1;
+	tui_print(y, x, room, ma, "%s%s", app->msg_error ? "error: " : "", app->msg);
+	tui_print(y, COLS - (int)strlen(hint), (int)strlen(hint), bar, "%s", hint);
+}
+
+static void draw_help(tui_app *app, tui_rect body)
+{
+	tui_rect r = {body.y + 1, body.x + 2, body.h - 2, body.w - 4};
+	for (int y = r.y; y < r.y + r.h; y++) {
+		move(y, r.x);
+		for (int x = 0; x < r.w; x++)
+			addch(' ');
+	}
+	tui_box(app, r, "Help");
+	tui_keymap_draw_help(app, app->cur, (tui_rect){r.y + 1, r.x + 2, r.h - 2, r.w - 4});
+}
+
+static void draw_too_small(void)
+{
+	char a[80], b[80];
+	snprintf(a, sizeof a, "terminal too small: %dx%d", COLS, LINES);
+	snprintf(b, sizeof b, "needs at least %dx%d (q quits)", TUI_MIN_COLS, TUI_MIN_LINES);
+	int y = LINES / 2 - 1;
+	tui_print(y < 0 ? 0 : y, (COLS - (int)strlen(a)) / 2 > 0 ? (COLS - (int)strlen(a)) / 2 : 0,
+		  COLS, A_BOLD, "%s", a);
+	tui_print(y + 1, (COLS - (int)strlen(b)) / 2 > 0 ? (COLS - (int)strlen(b)) / 2 : 0,
+		  COLS, 0, "%s", b);
+}
+
+/* Draws everything from LINES/COLS (the one drawing place). */
+static void draw_all(tui_app *app)
+{
+	erase();
+	app->cursor_y = -1;
+	if (too_small()) {
+		draw_too_small();
+	} else {
+		tui_rect body = {1, 0, LINES - 2, COLS};
+		draw_tabs(app);
+		app->screens[app->cur]->draw(app, app->st[app->cur], body);
+		if (app->help)
+			draw_help(app, body);
+		draw_status(app);
+	}
+	if (app->cursor_y >= 0) {
+		curs_set(1);
+		move(app->cursor_y, app->cursor_x);
+	} else {
+		curs_set(0);
+	}
+	wnoutrefresh(stdscr);
+	doupdate();
+}
+
+/* --------------------------------------------------------- actions */
+
+static void save_to(tui_app *app, const char *path)
+{
+	fs_error err;
+	fs_error_clear(&err);
+	if (!fs_preset_save) {
+		tui_msg(app, true, "saving needs fs_preset_save, which this "
+			"libflightstand does not have yet");
+		return;
+	}
+	if (!*path) {
+		tui_msg(app, true, "save: no file name given");
+		return;
+	}
+	if (fs_preset_save(&app->cfg, path, &err)) {
+		tui_msg(app, true, "%s", err.msg);
+		return;
+	}
+	snprintf(app->path, sizeof app->path, "%s", path);
+	app->modified = false;
+	tui_msg(app, false, "saved %s", path);
+}
+
+/* The editor's accepted text when it was the TUI's own (tag < 0). */
+int tui_global_edit_done(tui_app *app, int tag, const char *text)
+{
+	if (tag == TAG_SAVE)
+		save_to(app, text);
+	return TUI_REDRAW;
+}
+
+static int global_action(tui_app *app, tui_action a)
+{
+	switch (a) {
+	case ACT_SCREEN1: case ACT_SCREEN2: case ACT_SCREEN3:
+	case ACT_SCREEN4: case ACT_SCREEN5: case ACT_SCREEN6:
+		app->cur = (int)(a - ACT_SCREEN1);
+		return TUI_REDRAW;
+	case ACT_HELP:
+		app->help = true;
+		return TUI_REDRAW;
+	case ACT_SAVE:
+		tui_edit_begin(app, TAG_SAVE, app->path, tui_complete_path,
+			       "save preset to");
+		return TUI_REDRAW;
+	case ACT_QUIT:
+		if (!app->modified)
+			return TUI_QUIT;
+		app->quit_ask = true;
+		tui_msg(app, false, "unsaved changes: quit without saving? (y/n)");
+		return TUI_REDRAW;
+	case ACT_REDRAW:
+		clearok(curscr, TRUE);
+		return TUI_REDRAW;
+	default:
+		return 0;
+	}
+}
+
+static int dispatch(tui_app *app, int key)
+{
+	if (key == KEY_RESIZE)
+		return TUI_RESIZE | TUI_REDRAW;
+	if (app->quit_ask) {
+		app->quit_ask = false;
+		if (key == 'y' || key == 'Y')
+			return TUI_QUIT;
+		tui_msg(app, false, "quit cancelled");
+		return TUI_REDRAW;
+	}
+	if (app->help) {
+		app->help = false;
+		return TUI_REDRAW;
+	}
+	if (app->edit.active)
+		return tui_edit_key(app, key);
+	tui_action a = tui_keymap_lookup(app->cur, key);
+	if (a == ACT_NONE)
+		return 0;
+	if (a <= ACT_REDRAW)
+		return global_action(app, a);
+	if (too_small())
+		return 0;
+	return app->screens[app->cur]->action(app, app->st[app->cur], a);
+}
+
+/* ------------------------------------------------------------ loop */
+
+static bool any_busy(tui_app *app)
+{
+	for (int i = 0; i < TUI_N_SCREENS; i++)
+		if (app->screens[i]->busy && app->screens[i]->busy(app->st[i]))
+			return true;
+	return false;
+}
+
+static int poll_all(tui_app *app)
+{
+	int mask = 0;
+	for (int i = 0; i < TUI_N_SCREENS; i++)
+		if (app->screens[i]->poll)
+			mask |= app->screens[i]->poll(app, app->st[i]);
+	return mask;
+}
+
+typedef struct {
+	tui_term *term;
+	tui_script *script; /* NULL: interactive                         */
+	FILE *profile;      /* per-key timings, or NULL                  */
+} loop_io;
+
+#define KEY_NONE (-2)
+#define KEY_EOF (-3)
+
+/* The next key: from the terminal (blocking, or 100 ms while busy), or
+ * from the script once every background job has finished. */
+static int next_key(tui_app *app, loop_io *io)
+{
+	if (!io->script) {
+		timeout(any_busy(app) ? 100 : -1);
+		int ch = getch();
+		return ch == ERR ? KEY_NONE : ch;
+	}
+	if (any_busy(app)) {
+		usleep(10000);
+		return KEY_NONE;
+	}
+	if (io->script->pos >= io->script->n)
+		return KEY_EOF;
+	tui_step st = io->script->steps[io->script->pos++];
+	if (st.kind == TUI_STEP_WAIT)
+		return KEY_NONE;
+	if (st.kind == TUI_STEP_RESIZE) {
+		tui_term_resize(io->term, st.cols, st.lines);
+		return KEY_RESIZE;
+	}
+	return st.key;
+}
+
+static void update_current(tui_app *app)
+{
+	const tui_screen_ops *ops = app->screens[app->cur];
+	if (ops->update && !too_small())
+		ops->update(app, app->st[app->cur]);
+}
+
+static void run_loop(tui_app *app, loop_io *io)
+{
+	int mask = TUI_REDRAW;
+	for (;;) {
+		update_current(app);
+		if (mask & (TUI_REDRAW | TUI_RESIZE))
+			draw_all(app);
+		int key = next_key(app, io);
+		if (key == KEY_EOF)
+			break;
+		if (key == KEY_NONE) {
+			mask = poll_all(app);
+			continue;
+		}
+		double t0 = now_ms();
+		mask = dispatch(app, key);
+		if (mask & TUI_QUIT)
+			break;
+		if (io->profile) {
+			update_current(app);
+			draw_all(app);
+			fprintf(io->profile, "key %d screen %s %.2f ms\n", key,
+				app->screens[app->cur]->name, now_ms() - t0);
+			mask = 0;
+		}
+	}
+}
+
+/* ----------------------------------------------------------- setup */
+
+static bool parse_size(const char *s, int *cols, int *lines)
+{
+	return sscanf(s, "%dx%d", cols, lines) == 2 && *cols > 0 && *lines > 0;
+}
+
+static int parse_args(int argc, char **argv, options *o)
+{
+	*o = (options){NULL, NULL, NULL, NULL, false, 100, 30};
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (!strcmp(a, "--ascii"))
+			o->ascii = true;
+		else if (!strcmp(a, "--keys") && i + 1 < argc)
+			o->keys = argv[++i];
+		else if (!strcmp(a, "--dump") && i + 1 < argc)
+			o->dump = argv[++i];
+		else if (!strcmp(a, "--size") && i + 1 < argc) {
+			if (!parse_size(argv[++i], &o->cols, &o->lines))
+				return fprintf(stderr, "flightstand: --size %s: expected "
+					       "COLSxLINES, e.g. 100x30\n", argv[i]), 2;
+		} else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
+			return fputs(usage, stdout), -1;
+		else if (a[0] == '-' || o->preset)
+			return fprintf(stderr, "flightstand: tui: unexpected '%s'\n%s",
+				       a, usage), 2;
+		else
+			o->preset = a;
+	}
+	if (o->dump && !o->keys)
+		return fprintf(stderr, "flightstand: tui: --dump needs --keys\n"), 2;
+	if (!o->preset)
+		o->preset = "presets/kroeger-ch7.yaml";
+	o->profile = getenv("FS_TUI_PROFILE");
+	return 0;
+}
+
+static bool utf8_locale(void)
+{
+	const char *cs = nl_langinfo(CODESET);
+	return cs && (!strcmp(cs, "UTF-8") || !strcmp(cs, "utf8"));
+}
+
+static bool create_screens(tui_app *app)
+{
+	const tui_screen_ops *list[TUI_N_SCREENS] = {
+		&tui_screen_model, &tui_screen_stabilizer, &tui_screen_thrust,
+		&tui_screen_run, &tui_screen_sweep, &tui_screen_stability};
+	for (int i = 0; i < TUI_N_SCREENS; i++) {
+		app->screens[i] = list[i];
+		app->st[i] = list[i]->create(app);
+		if (!app->st[i])
+			return false;
+	}
+	return true;
+}
+
+static void destroy_screens(tui_app *app)
+{
+	for (int i = 0; i < TUI_N_SCREENS; i++)
+		if (app->screens[i] && app->st[i])
+			app->screens[i]->destroy(app->st[i]);
+}
+
+/* Loads the preset, the script and the screens; an exit code or 0. */
+static int prepare(tui_app *app, const options *o, tui_script *script)
+{
+	fs_error err;
+	fs_error_clear(&err);
+	if (fs_preset_load(o->preset, &app->cfg, &err))
+		return fprintf(stderr, "flightstand: %s\n", err.msg), 2;
+	snprintf(app->path, sizeof app->path, "%s", o->preset);
+	char msg[600];
+	if (o->keys && !tui_script_load(o->keys, script, msg, sizeof msg))
+		return fprintf(stderr, "flightstand: %s\n", msg), 2;
+	app->ascii = o->ascii || !utf8_locale();
+	app->scripted = o->keys != NULL;
+	tui_msg(app, false, "%s%s", app->cfg.name[0] ? app->cfg.name : "preset loaded",
+		app->ascii && !o->ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
+	if (!create_screens(app))
+		return fprintf(stderr, "flightstand: out of memory\n"), 3;
+	return 0;
+}
+
+static int run_tui(tui_app *app, const options *o, tui_script *script)
+{
+	char msg[256];
+	loop_io io = {NULL, o->keys ? script : NULL, NULL};
+	io.term = o->keys ? tui_term_open_virtual(o->cols, o->lines, &app->color, msg, sizeof msg)
+			  : tui_term_open(&app->color, msg, sizeof msg);
+	if (!io.term)
+		return fprintf(stderr, "flightstand: tui: %s\n", msg), 3;
+	if (o->profile)
+		io.profile = fopen(o->profile, "a");
+	run_loop(app, &io);
+	bool dumped = !o->dump || tui_term_dump(o->dump);
+	tui_term_close(&io.term);
+	if (io.profile)
+		fclose(io.profile);
+	if (!dumped)
+		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->dump), 3;
+	return 0;
+}
+
+int fs_tui_main(int argc, char **argv)
+{
+	options o;
+	int rc = parse_args(argc, argv, &o);
+	if (rc)
+		return rc < 0 ? 0 : rc;
+	setlocale(LC_ALL, "");
+	tui_app *app = calloc(1, sizeof *app);
+	tui_script script = {NULL, 0, 0};
+	if (!app)
+		return fprintf(stderr, "flightstand: out of memory\n"), 3;
+	rc = prepare(app, &o, &script);
+	if (!rc)
+		rc = run_tui(app, &o, &script);
+	destroy_screens(app);
+	tui_script_free(&script);
+	free(app);
+	return rc;
+}

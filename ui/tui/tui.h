@@ -1,0 +1,290 @@
+/*
+ * tui.h - the ncurses workbench (issue 6): the application record shared by
+ * the main loop and the screens, the screen vtable, the key actions, and the
+ * drawing, form, chart and editor helpers the screens use.
+ *
+ * Shape (STYLE.md, "The TUI"): every screen is a const tui_screen_ops in its
+ * own file; its handlers return a TUI_* bitmask and never draw; the one main
+ * loop in tui.c recomputes (update), draws and handles KEY_RESIZE.  Keys are
+ * bound through the table in keymap.c, which also feeds the help screen.
+ * The TUI computes nothing itself: every number comes from libflightstand.
+ */
+#ifndef FS_TUI_H
+#define FS_TUI_H
+
+#ifndef NCURSES_WIDECHAR
+#define NCURSES_WIDECHAR 1
+#endif
+#include <curses.h>
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "config.h"
+#include "status.h"
+
+/* Entry point of `flightstand tui [PRESET] [--ascii] [--keys FILE --dump
+ * FILE] [--size COLSxLINES]`.  Returns a CLI exit code: 0 after a normal
+ * quit, 2 for bad arguments or a preset that does not load (message on
+ * stderr, before the terminal is touched), 3 when the terminal cannot be
+ * set up. */
+int fs_tui_main(int argc, char **argv);
+
+/* ------------------------------------------------------------ masks */
+
+enum {
+	TUI_REDRAW = 1 << 0, /* draw the screen again                      */
+	TUI_RESIZE = 1 << 1, /* the layout changed (LINES/COLS)            */
+	TUI_QUIT = 1 << 2    /* leave the main loop                        */
+};
+
+#define TUI_MIN_COLS 80
+#define TUI_MIN_LINES 24
+#define TUI_N_SCREENS 6
+
+/* ---------------------------------------------------------- actions */
+
+/* What a key does; keymap.c maps keys to these per scope. */
+typedef enum {
+	ACT_NONE = 0,
+	/* global */
+	ACT_SCREEN1, ACT_SCREEN2, ACT_SCREEN3, ACT_SCREEN4, ACT_SCREEN5, ACT_SCREEN6,
+	ACT_HELP, ACT_SAVE, ACT_QUIT, ACT_REDRAW,
+	/* shared by screens */
+	ACT_UP, ACT_DOWN, ACT_LEFT, ACT_RIGHT, ACT_PGUP, ACT_PGDN, ACT_HOME, ACT_END,
+	ACT_NEXT, ACT_PREV, ACT_EDIT, ACT_INSERT, ACT_DELETE,
+	/* run */
+	ACT_RUN, ACT_E_DOWN, ACT_E_UP, ACT_F_DOWN, ACT_F_UP, ACT_STEP, ACT_MODE,
+	ACT_ZOOM_IN, ACT_ZOOM_OUT, ACT_ZOOM_RESET, ACT_CH_ADD, ACT_CH_DEL,
+	/* sweep, thrust, stability */
+	ACT_CANCEL, ACT_LOAD, ACT_OPEN, ACT_TOGGLE
+} tui_action;
+
+/* Scope of a binding: a screen index, or every screen. */
+#define TUI_SCOPE_GLOBAL (-1)
+
+/* ---------------------------------------------------------- geometry */
+
+typedef struct {
+	int y, x, h, w;
+} tui_rect;
+
+/* ------------------------------------------------------------ editor */
+
+struct tui_app;
+
+/* Completion: given the text typed, replace it in buf (capacity n) with
+ * the longest unambiguous extension; may set the app message to list the
+ * candidates.  st is the current screen's state. */
+typedef void (*tui_complete_fn)(struct tui_app *app, void *st, char *buf,
+				size_t n);
+
+#define TUI_EDIT_MAX 256
+
+typedef struct {
+	bool active;
+	char prompt[96];
+	char buf[TUI_EDIT_MAX];
+	int len, cur;
+	int tag;                 /* screen's meaning of the edit           */
+	tui_complete_fn complete;
+} tui_edit;
+
+/* ------------------------------------------------------------ screen */
+
+typedef struct tui_screen_ops {
+	const char *name;  /* tab label                                   */
+	/* Allocates the screen's state (NULL on failure). */
+	void *(*create)(struct tui_app *app);
+	void (*destroy)(void *st);
+	/* Recomputes from the core when the configuration changed (app->gen)
+	 * or the screen's own inputs did; never draws. */
+	void (*update)(struct tui_app *app, void *st);
+	/* Draws into r of stdscr; no computation beyond formatting. */
+	void (*draw)(struct tui_app *app, void *st, tui_rect r);
+	/* A bound key; returns a TUI_* mask. */
+	int (*action)(struct tui_app *app, void *st, tui_action a);
+	/* The editor's text as typed (NULL: no live preview) and accepted. */
+	void (*edit_change)(struct tui_app *app, void *st, int tag, const char *text);
+	int (*edit_done)(struct tui_app *app, void *st, int tag, const char *text);
+	/* Background work: busy (NULL = never) and a poll returning a mask. */
+	bool (*busy)(void *st);
+	int (*poll)(struct tui_app *app, void *st);
+} tui_screen_ops;
+
+extern const tui_screen_ops tui_screen_model;
+extern const tui_screen_ops tui_screen_stabilizer;
+extern const tui_screen_ops tui_screen_thrust;
+extern const tui_screen_ops tui_screen_run;
+extern const tui_screen_ops tui_screen_sweep;
+extern const tui_screen_ops tui_screen_stability;
+
+/* ------------------------------------------------------------- app */
+
+typedef struct tui_app {
+	fs_config cfg;              /* the configuration being edited       */
+	char path[FS_PATH_MAX];     /* the preset it came from              */
+	bool modified;
+	unsigned long gen;          /* bumped by every accepted change      */
+	char msg[320];              /* last message (status line)           */
+	bool msg_error;
+	bool ascii, color, scripted;
+	int cur;                    /* current screen                       */
+	const tui_screen_ops *screens[TUI_N_SCREENS];
+	void *st[TUI_N_SCREENS];
+	tui_edit edit;
+	bool help, quit_ask;
+	int cursor_y, cursor_x;     /* where the editor wants the cursor    */
+} tui_app;
+
+/* Colour pairs (used only when app->color). */
+enum {
+	TUI_C_TAB = 1, TUI_C_STATUS, TUI_C_ERROR, TUI_C_OK, TUI_C_TITLE,
+	TUI_C_S1, TUI_C_S2, TUI_C_S3, TUI_C_S4, TUI_C_MARK,
+	TUI_C_HEAT0 /* .. TUI_C_HEAT0 + TUI_HEAT_LEVELS - 1 */
+};
+#define TUI_HEAT_LEVELS 6
+
+/* ---------------------------------------------------- tui.c helpers */
+
+/* Sets the status message (printf-style); error marks it as a refusal. */
+void tui_msg(tui_app *app, bool error, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 3, 4)))
+#endif
+	;
+
+/* The editor's accepted text for the TUI's own edits (tag < 0: the save
+ * prompt); returns a TUI_* mask. */
+int tui_global_edit_done(tui_app *app, int tag, const char *text);
+
+/* ---------------------------------------------------- keymap.c */
+
+/* The action bound to key on screen `screen` (its own bindings first,
+ * then the global ones); ACT_NONE when unbound. */
+tui_action tui_keymap_lookup(int screen, int key);
+/* Parses a script key name ("F2", "Enter", "Ctrl-S", "q", ...) into a
+ * curses key code; false when unknown. */
+bool tui_key_parse(const char *name, int *key /* OUT */);
+/* Draws the help for screen into r: its bindings, then the global ones. */
+void tui_keymap_draw_help(tui_app *app, int screen, tui_rect r);
+
+/* ---------------------------------------------------- apply.c */
+
+/* Applies "PATH=VALUE" to a copy of the configuration with fs_preset_set
+ * and fs_preset_finish; adopts it on success (modified, gen bumped, a
+ * message), otherwise keeps the old configuration and shows the core's
+ * message.  Returns true when adopted. */
+bool tui_apply_set(tui_app *app, const char *assignment);
+/* printf-style tui_apply_set. */
+bool tui_apply_setf(tui_app *app, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 2, 3)))
+#endif
+	;
+/* Finishes cand (an edited copy) and adopts it as tui_apply_set does;
+ * what names the change for the message. */
+bool tui_apply_config(tui_app *app, fs_config *cand, const char *what);
+/* The value of a field by its fs_preset_set path, as text (numbers with
+ * %.6g, enums by name, masses by name); "?" when unknown. */
+void tui_field_text(const fs_config *cfg, const char *path, char *buf, size_t n);
+/* As tui_field_text with 15 significant digits: the editor's starting
+ * text, so that accepting it unchanged keeps the value. */
+void tui_field_edit_text(const fs_config *cfg, const char *path, char *buf,
+			 size_t n);
+/* The unit of a unit class ("mass", "force", "force/length", "length",
+ * ...) in the model's unit system; other strings are returned as given. */
+const char *tui_unit(const fs_config *cfg, const char *cls);
+/* The enum names a path accepts (NULL-terminated) or NULL. */
+const char *const *tui_field_choices(const char *path);
+
+/* ---------------------------------------------------- draw.c */
+
+/* Prints at (y, x) clipped to w columns (plain ASCII text). */
+void tui_print(int y, int x, int w, attr_t attr, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 5, 6)))
+#endif
+	;
+/* A frame with a title; Unicode box lines, or +-| with app->ascii. */
+void tui_box(tui_app *app, tui_rect r, const char *title);
+/* The inside of a framed rect. */
+tui_rect tui_inner(tui_rect r);
+/* A colour pair's attribute, or 0 without colours. */
+attr_t tui_color(const tui_app *app, int pair);
+/* Puts one wide character (a braille cell, a box line). */
+void tui_put_wc(int y, int x, wchar_t wc, attr_t attr);
+/* Formats v with %.*g and sig significant digits into buf ("-" for NaN). */
+const char *tui_num(char *buf, size_t n, double v, int sig);
+
+/* A form row: label, value, unit; highlighted when selected. */
+typedef struct {
+	const char *label;
+	const char *path; /* fs_preset_set path, or NULL (screen-local)      */
+	const char *unit; /* unit class for tui_unit                         */
+} tui_field;
+
+/* Draws fields[0..n-1] in r with values from the configuration (or, for
+ * a NULL path, from local[i]); selected is highlighted when focus. */
+void tui_form_draw(tui_app *app, tui_rect r, const tui_field *fields, int n,
+		   const char *const *local, int selected, bool focus);
+
+/* ---------------------------------------------------- edit.c */
+
+/* Starts the line editor with a prompt and initial text; its keys go to
+ * it until Enter (the screen's edit_done) or Esc. */
+void tui_edit_begin(tui_app *app, int tag, const char *initial,
+		    tui_complete_fn complete, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 5, 6)))
+#endif
+	;
+/* One key into the active editor; returns a TUI_* mask. */
+int tui_edit_key(tui_app *app, int key);
+/* Draws the editor into the status row y. */
+void tui_edit_draw(tui_app *app, int y);
+/* Completion of file paths (readdir of the typed directory). */
+void tui_complete_path(tui_app *app, void *st, char *buf, size_t n);
+/* Completion from a word list (NULL-terminated) into buf. */
+void tui_complete_words(tui_app *app, char *buf, size_t n,
+			const char *const *words);
+
+/* ---------------------------------------------------- chart.c */
+
+typedef struct {
+	const double *x, *y; /* n points, x[i * stride], y[i * stride]       */
+	size_t n, stride;
+	int color;           /* colour pair (TUI_C_S1 ...)                    */
+	char glyph;          /* ASCII mode point glyph                        */
+} tui_series;
+
+typedef struct {
+	double xmin, xmax, ymin, ymax; /* ymin >= ymax: from the data       */
+	bool xlog;                     /* log10 x axis (x > 0)               */
+	bool x_labels;                 /* tick labels under the plot         */
+	const char *ylabel;            /* unit shown above the y labels      */
+	const char *xlabel;
+} tui_axes;
+
+/* Maps data to cells after tui_chart_lines: plot area and ranges used. */
+typedef struct {
+	tui_rect plot;
+	double xmin, xmax, ymin, ymax;
+	bool xlog;
+	int sx, sy; /* dots per cell */
+} tui_chart_map;
+
+/* Line chart of n series in r (y labels on the left, x labels under it
+ * when ax->x_labels); returns the mapping for markers. */
+tui_chart_map tui_chart_lines(tui_app *app, tui_rect r, const tui_series *s,
+			      int n, const tui_axes *ax);
+/* The cell of (x, y) in a chart; false when outside. */
+bool tui_chart_cell(const tui_chart_map *m, double x, double y, int *cy /* OUT */,
+		    int *cx /* OUT */);
+/* Heat map of z[iy * nx + ix] in r: rows iy (labelled with yv[iy]) top
+ * down, columns ix (xv[ix] under the first and last), NaN shown as '?',
+ * the cell (cur_y, cur_x) in reverse video, and a legend of the levels
+ * from the smallest to the largest finite z on the last row. */
+void tui_heatmap(tui_app *app, tui_rect r, const double *z, int nx, int ny,
+		 const double *xv, const double *yv, int cur_y, int cur_x);
+
+#endif
