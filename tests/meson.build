@@ -38,3 +38,11 @@ endforeach
 test('cli', find_program('bash'),
   args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
+
+# The TUI: golden screens of the scripted mode, and the real TUI in tmux.
+test('tui-golden', find_program('bash'),
+  args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'tui', timeout : 120)
+test('tui-tmux', find_program('bash'),
+  args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'tui', timeout : 120, is_parallel : false)

@@ -22,6 +22,10 @@ bool tui_apply_config(tui_app *app, fs_config *cand, const char *what)
 		tui_msg(app, true, "%s", err.msg);
 		return false;
 	}
+	if (!memcmp(cand, &app->cfg, sizeof *cand)) {
+		tui_msg(app, false, "unchanged");
+		return true;
+	}
 	app->cfg = *cand;
 	app->modified = true;
 	app->gen++;

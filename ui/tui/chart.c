@@ -202,8 +202,11 @@ static void draw_labels(const tui_app *app, const tui_chart_map *m,
 	tui_print(y, m->plot.x + pw / 2 - (int)strlen(b) / 2, 12, 0, "%s", b);
 	tui_num(b, sizeof b, m->xmax, 4);
 	tui_print(y, m->plot.x + pw - (int)strlen(b), 12, 0, "%s", b);
-	if (ax->xlabel)
-		tui_print(y, m->plot.x + pw / 4, pw / 4 - 1, 0, "%s", ax->xlabel);
+	/* the axis name between the middle and the right-hand label */
+	int xl = ax->xlabel ? (int)strlen(ax->xlabel) : 0;
+	int at = m->plot.x + pw - (int)strlen(b) - xl - 2;
+	if (xl && at > m->plot.x + pw / 2 + 7)
+		tui_print(y, at, xl, 0, "%s", ax->xlabel);
 }
 
 tui_chart_map tui_chart_lines(tui_app *app, tui_rect r, const tui_series *s,

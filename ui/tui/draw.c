@@ -108,8 +108,8 @@ void tui_form_draw(tui_app *app, tui_rect r, const tui_field *fields, int n,
 		attr_t a = (i == selected && focus) ? A_REVERSE : 0;
 		int y = r.y + i - first;
 		tui_print(y, r.x, lw + 1, 0, "%-*s", lw, fields[i].label);
-		tui_print(y, r.x + lw + 1, r.w - lw - 1, a, "%-12s", val);
-		int vx = r.x + lw + 1 + ((int)strlen(val) > 12 ? (int)strlen(val) : 12);
+		tui_print(y, r.x + lw + 1, r.w - lw - 1, a, "%-11s", val);
+		int vx = r.x + lw + 1 + ((int)strlen(val) > 11 ? (int)strlen(val) : 11);
 		const char *u = tui_unit(&app->cfg, fields[i].unit);
 		if (u && *u)
 			tui_print(y, vx + 1, r.x + r.w - vx - 1, 0, "%s", u);

@@ -35,8 +35,8 @@ static const binding bindings[] = {
 	{'6', TUI_SCOPE_GLOBAL, ACT_SCREEN6, NULL},
 	{'?', TUI_SCOPE_GLOBAL, ACT_HELP, "this help (any key closes it)"},
 	{KEY_F(1), TUI_SCOPE_GLOBAL, ACT_HELP, NULL},
-	{CTRL('s'), TUI_SCOPE_GLOBAL, ACT_SAVE, "save the preset (asks the file)"},
-	{'q', TUI_SCOPE_GLOBAL, ACT_QUIT, "quit (asks when there are unsaved edits)"},
+	{CTRL('s'), TUI_SCOPE_GLOBAL, ACT_SAVE, "save the preset (asks the file name)"},
+	{'q', TUI_SCOPE_GLOBAL, ACT_QUIT, "quit (asks if there are unsaved edits)"},
 	{CTRL('c'), TUI_SCOPE_GLOBAL, ACT_QUIT, NULL},
 	{CTRL('l'), TUI_SCOPE_GLOBAL, ACT_REDRAW, "redraw the terminal"},
 
@@ -70,8 +70,8 @@ static const binding bindings[] = {
 	{'E', 3, ACT_E_UP, "e up one step"},
 	{'f', 3, ACT_F_DOWN, "f down one step"},
 	{'F', 3, ACT_F_UP, "f up one step"},
-	{'s', 3, ACT_STEP, "step fine (0.001) / coarse (0.01)"},
-	{'m', 3, ACT_MODE, "mode: stand, flight, both overlaid"},
+	{'s', 3, ACT_STEP, "step: fine 0.001 / coarse 0.01"},
+	{'m', 3, ACT_MODE, "stand, flight, both overlaid"},
 	{'+', 3, ACT_ZOOM_IN, "zoom in (time)"},
 	{'=', 3, ACT_ZOOM_IN, NULL},
 	{'-', 3, ACT_ZOOM_OUT, "zoom out"},
@@ -194,9 +194,10 @@ static size_t entry_keys(size_t i, char *buf, size_t n)
 	return j;
 }
 
-/* Draws the entries of one scope from row *y of r. */
+/* Draws the entries of one scope in column r from row *y. */
 static void help_scope(tui_app *app, int scope, tui_rect r, int *y)
 {
+	int kw = r.w > 44 ? 12 : 10;
 	for (size_t i = 0; i < N_BINDINGS && *y < r.y + r.h;) {
 		if (bindings[i].scope != scope || !bindings[i].help) {
 			i++;
@@ -204,8 +205,8 @@ static void help_scope(tui_app *app, int scope, tui_rect r, int *y)
 		}
 		char keys[64];
 		size_t next = entry_keys(i, keys, sizeof keys);
-		tui_print(*y, r.x + 2, 22, tui_color(app, TUI_C_TITLE), "%s", keys);
-		tui_print(*y, r.x + 25, r.w - 26, 0, "%s", bindings[i].help);
+		tui_print(*y, r.x, kw - 1, A_BOLD | tui_color(app, TUI_C_TITLE), "%s", keys);
+		tui_print(*y, r.x + kw, r.w - kw, 0, "%s", bindings[i].help);
 		(*y)++;
 		i = next;
 	}
@@ -213,14 +214,15 @@ static void help_scope(tui_app *app, int scope, tui_rect r, int *y)
 
 void tui_keymap_draw_help(tui_app *app, int screen, tui_rect r)
 {
-	int y = r.y;
-	tui_print(y++, r.x, r.w, A_BOLD, "Keys on the %s screen",
-		  app->screens[screen]->name);
-	help_scope(app, screen, r, &y);
-	y++;
-	tui_print(y++, r.x, r.w, A_BOLD, "Everywhere");
-	help_scope(app, TUI_SCOPE_GLOBAL, r, &y);
-	y++;
-	tui_print(y, r.x, r.w, 0, "In the editor: Enter accepts, Esc cancels, "
-		  "Tab completes, Left/Right/Home/End move, Ctrl-U clears.");
+	int half = r.w / 2;
+	tui_rect left = {r.y, r.x, r.h - 2, half - 1};
+	tui_rect right = {r.y, r.x + half + 1, r.h - 2, r.w - half - 1};
+	int y = left.y;
+	tui_print(y++, left.x, left.w, A_BOLD, "On the %s screen", app->screens[screen]->name);
+	help_scope(app, screen, left, &y);
+	y = right.y;
+	tui_print(y++, right.x, right.w, A_BOLD, "Everywhere");
+	help_scope(app, TUI_SCOPE_GLOBAL, right, &y);
+	tui_print(r.y + r.h - 1, r.x, r.w, 0, "Editor: Enter accepts, Esc cancels, Tab "
+		  "completes, Left/Right/Home/End move, Ctrl-U clears.");
 }

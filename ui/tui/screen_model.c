@@ -182,7 +182,7 @@ static int model_edit_done(tui_app *app, void *p, int tag, const char *text)
 		tui_msg(app, true, "%s", err);
 		return TUI_REDRAW;
 	}
-	snprintf(what, sizeof what, "set %s", text);
+	snprintf(what, sizeof what, "%s = %s", app->edit.prompt, text);
 	tui_apply_config(app, s->cand, what);
 	return TUI_REDRAW;
 }
@@ -219,7 +219,7 @@ static void insert_mass(tui_app *app, model_state *s)
 			}
 		m->links[m->n_links++] = l;
 	}
-	char what[128];
+	char what[2 * FS_NAME_MAX + 32];
 	snprintf(what, sizeof what, "added mass %s (linked to %s)", nm->name,
 		 sel >= 0 ? m->masses[sel].name : "nothing");
 	if (tui_apply_config(app, c, what))
@@ -239,7 +239,7 @@ static void delete_mass(tui_app *app, model_state *s)
 			i == m->attach ? "motor (vehicle.attach)" : "stabilizer");
 		return;
 	}
-	char what[128];
+	char what[FS_NAME_MAX + 32];
 	snprintf(what, sizeof what, "deleted mass %s and its links", m->masses[i].name);
 	int k = 0;
 	for (int j = 0; j < m->n_links; j++) {
@@ -424,7 +424,7 @@ static void derived_row(tui_app *app, int y, int x, int w, const char *label,
 			double v, const char *unit)
 {
 	char b[24];
-	tui_print(y, x, w, 0, "%-22s%-12s %s", label, tui_num(b, sizeof b, v, 6),
+	tui_print(y, x, w, 0, "%-12s%-11s %s", label, tui_num(b, sizeof b, v, 6),
 		  tui_unit(&app->cfg, unit));
 }
 
@@ -440,13 +440,13 @@ static void draw_derived(tui_app *app, model_state *s, tui_rect r)
 	   vehicle plus motor */
 	double mvm = c->stabilizer.mvm > 0 ? c->stabilizer.mvm : mv + m->motor.m0;
 	int y = in.y;
-	derived_row(app, y++, in.x, in.w, "M_v   vehicle", mv, "mass");
-	derived_row(app, y++, in.x, in.w, "M_vm  vehicle+motor", mvm, "mass");
-	derived_row(app, y++, in.x, in.w, "K_om  strut", m->kom, "force/length");
-	derived_row(app, y++, in.x, in.w, "K_5m  flight link", m->kam, "force/length");
-	derived_row(app, y++, in.x, in.w, "C_5m  flight link", m->cam, "force*s/length");
-	derived_row(app, y++, in.x, in.w, "K_5O  analog link", m->kao, "force/length");
-	derived_row(app, y++, in.x, in.w, "C_5O  analog link", m->cao, "force*s/length");
+	derived_row(app, y++, in.x, in.w, "M_v", mv, "mass");
+	derived_row(app, y++, in.x, in.w, "M_vm", mvm, "mass");
+	derived_row(app, y++, in.x, in.w, "K_om strut", m->kom, "force/length");
+	derived_row(app, y++, in.x, in.w, "K_5m flight", m->kam, "force/length");
+	derived_row(app, y++, in.x, in.w, "C_5m flight", m->cam, "force*s/length");
+	derived_row(app, y++, in.x, in.w, "K_5O analog", m->kao, "force/length");
+	derived_row(app, y++, in.x, in.w, "C_5O analog", m->cao, "force*s/length");
 	if (s->previewing && app->edit.active && !s->preview_ok)
 		tui_print(y, in.x, in.w, A_BOLD | tui_color(app, TUI_C_ERROR),
 			  "as typed: %s", s->preview_err);
@@ -459,8 +459,8 @@ static void model_draw(tui_app *app, void *p, tui_rect r)
 	int top = r.h - bottom;
 	tui_rect masses = {r.y, r.x, top, 30};
 	tui_rect links = {r.y, r.x + 30, top, r.w - 30};
-	tui_rect form = {r.y + top, r.x, bottom, 46};
-	tui_rect der = {r.y + top, r.x + 46, bottom, r.w - 46};
+	tui_rect form = {r.y + top, r.x, bottom, 44};
+	tui_rect der = {r.y + top, r.x + 44, bottom, r.w - 44};
 	draw_masses(app, s, masses);
 	draw_links(app, s, links);
 	tui_box(app, form, s->sec == SEC_FIELDS ? "Motor and strut *" : "Motor and strut");

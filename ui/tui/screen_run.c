@@ -18,6 +18,7 @@
 
 #define MAX_STRIPS 6
 #define SUMMARY_W 31
+#define SUMMARY_W_BOTH 37 /* two columns of values */
 #define FINE_STEP 0.001
 #define COARSE_STEP 0.01
 
@@ -159,11 +160,11 @@ static void draw_strip(tui_app *app, run_state *s, int i, tui_rect r, bool last)
 
 static void draw_header(tui_app *app, run_state *s, tui_rect r)
 {
-	static const char *const views[] = {"stand", "flight", "stand (*) + flight (+)"};
+	static const char *const views[] = {"stand", "flight", "stand*+flight+"};
 	char e[24], f[24], a[24], b[24];
 	double t0, t1;
 	window(app, s, &t0, &t1);
-	tui_print(r.y, r.x, r.w, 0, "mode %s  e = %s  f = %s  step %s (%s)  t %s..%s s",
+	tui_print(r.y, r.x, r.w, 0, "mode %s  e = %s  f = %s  step %s %s  t %s..%s s",
 		  views[s->view], tui_num(e, sizeof e, app->cfg.reference.e, 6),
 		  tui_num(f, sizeof f, app->cfg.reference.f, 6),
 		  s->coarse ? "0.01" : "0.001", s->coarse ? "coarse" : "fine",
@@ -198,8 +199,8 @@ static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
 	if (s->flight.run) fs_summary_metric(&s->flight.sum, metric, &vf);
 	const char *u = tui_unit(&app->cfg, unit);
 	if (s->view == VIEW_BOTH)
-		tui_print(y, x, SUMMARY_W - 2, 0, "%-9s%-9s %-9s%s", label,
-			  tui_num(a, sizeof a, vs, 6), tui_num(b, sizeof b, vf, 6), u);
+		tui_print(y, x, SUMMARY_W_BOTH - 2, 0, "%-10s%-11s%-11s%s", label,
+			  tui_num(a, sizeof a, vs, 5), tui_num(b, sizeof b, vf, 5), u);
 	else
 		tui_print(y, x, SUMMARY_W - 2, 0, "%-11s%-11s %s", label,
 			  tui_num(a, sizeof a, s->view == VIEW_STAND ? vs : vf, 6), u);
@@ -232,7 +233,7 @@ static void draw_summary(tui_app *app, run_state *s, tui_rect r)
 	tui_box(app, r, "Summary");
 	int x = r.x + 1, y = r.y + 1;
 	if (s->view == VIEW_BOTH)
-		tui_print(y++, x, r.w - 2, A_BOLD, "%-9s%-10s%s", "", "stand", "flight");
+		tui_print(y++, x, r.w - 2, A_BOLD, "%-10s%-11s%s", "", "stand", "flight");
 	static const char *const rows[][3] = {
 		{"x0 p-p", "x0_pp", "length"}, {"max |x0|", "x0_max_abs", "length"},
 		{"x0 final", "x0_final", "length"}, {"F max", "F_max", "force"},
@@ -258,8 +259,9 @@ static void draw_summary(tui_app *app, run_state *s, tui_rect r)
 static void run_draw(tui_app *app, void *p, tui_rect r)
 {
 	run_state *s = p;
-	tui_rect left = {r.y, r.x, r.h, r.w - SUMMARY_W - 1};
-	tui_rect right = {r.y, r.x + r.w - SUMMARY_W, r.h, SUMMARY_W};
+	int sw = s->view == VIEW_BOTH ? SUMMARY_W_BOTH : SUMMARY_W;
+	tui_rect left = {r.y, r.x, r.h, r.w - sw - 1};
+	tui_rect right = {r.y, r.x + r.w - sw, r.h, sw};
 	draw_strips(app, s, left);
 	draw_summary(app, s, right);
 }

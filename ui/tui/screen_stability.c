@@ -1,6 +1,414 @@
+/*
+ * screen_stability.c - the Stability screen: the Routh array of the
+ * stand's characteristic polynomial (fs_modes_charpoly, fs_routh_*; Kroeger
+ * Appendix B) with the first column's signs and the right-half-plane count;
+ * the stand's modes with and without the stabilizer and the shift it causes
+ * (fs_modes_compute, fs_modes_shift; Chapter VI); and the Nichols chart of
+ * the stand's own loop broken at the actuator command (fs_standloop_*,
+ * fs_margins_*; Chapter VIII), continuous or sampled with a hold and a
+ * delay, with the critical point, the crossings and the margins.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "margins.h"
+#include "modes.h"
+#include "routh.h"
+#include "standloop.h"
 #include "tui.h"
-static void *cr(tui_app *a) { (void)a; static int x; return &x; }
-static void de(void *p) { (void)p; }
-static void dr(tui_app *a, void *p, tui_rect r) { (void)a; (void)p; tui_print(r.y, r.x, r.w, 0, "todo"); }
-static int ac(tui_app *a, void *p, tui_action x) { (void)a; (void)p; (void)x; return 0; }
-const tui_screen_ops tui_screen_stability = { .name = "stability", .create = cr, .destroy = de, .draw = dr, .action = ac };
+
+#define RIGID_REL 1e-6   /* as `flightstand modes` and `routh --preset` */
+#define MAX_DEGREE 256
+#define N_NICHOLS 600
+#define LEFT_W 36
+
+enum { F_TIME, F_TS, F_ZOH, F_DELAY, N_FIELDS };
+
+typedef struct {
+	unsigned long gen;
+	bool dirty;
+	double t_s, ts_s, delay_s;
+	bool zoh;
+	int field;
+	fs_routh *routh;
+	char routh_err[FS_ERROR_MSG_MAX];
+	fs_mode_list with, without;
+	double *shift_hz;
+	char modes_err[FS_ERROR_MSG_MAX];
+	fs_margins mg;
+	bool have_mg;
+	char mg_err[FS_ERROR_MSG_MAX];
+	double w[N_NICHOLS], gdb[N_NICHOLS], ph[N_NICHOLS];
+	int n_nichols;
+	fs_config *tmp;
+} stab_state;
+
+static void *stab_create(tui_app *app)
+{
+	(void)app;
+	stab_state *s = calloc(1, sizeof *s);
+	if (s && !(s->tmp = malloc(sizeof *s->tmp))) {
+		free(s);
+		return NULL;
+	}
+	if (s) {
+		s->dirty = true;
+		s->zoh = true;
+	}
+	return s;
+}
+
+static void clear_results(stab_state *s)
+{
+	fs_routh_free(&s->routh);
+	fs_modes_free(&s->with);
+	fs_modes_free(&s->without);
+	free(s->shift_hz);
+	s->shift_hz = NULL;
+	if (s->have_mg)
+		fs_margins_clear(&s->mg);
+	s->have_mg = false;
+	s->n_nichols = 0;
+	s->routh_err[0] = s->modes_err[0] = s->mg_err[0] = '\0';
+}
+
+static void stab_destroy(void *p)
+{
+	stab_state *s = p;
+	clear_results(s);
+	free(s->tmp);
+	free(s);
+}
+
+/* ---------------------------------------------------------- compute */
+
+static void compute_routh(tui_app *app, stab_state *s)
+{
+	double coef[MAX_DEGREE + 1];
+	int deg = 0;
+	fs_error err;
+	if (fs_modes_charpoly(&app->cfg, FS_MODE_STAND, s->t_s, RIGID_REL, MAX_DEGREE,
+			      coef, &deg, &err) ||
+	    fs_routh_create(coef, deg, &s->routh, &err))
+		snprintf(s->routh_err, sizeof s->routh_err, "%s", err.msg);
+}
+
+static void compute_modes(tui_app *app, stab_state *s)
+{
+	fs_error err;
+	*s->tmp = app->cfg;
+	s->tmp->stabilizer.enabled = false;
+	if (fs_modes_compute(&app->cfg, FS_MODE_STAND, s->t_s, RIGID_REL, &s->with, &err) ||
+	    fs_modes_compute(s->tmp, FS_MODE_STAND, s->t_s, RIGID_REL, &s->without, &err)) {
+		snprintf(s->modes_err, sizeof s->modes_err, "%s", err.msg);
+		return;
+	}
+	s->shift_hz = malloc(2 * (s->with.n + 1) * sizeof *s->shift_hz);
+	if (!s->shift_hz)
+		return;
+	fs_modes_shift(&s->with, &s->without, s->shift_hz, s->shift_hz + s->with.n);
+	/* shown as `flightstand modes` does: with minus without */
+	for (size_t i = 0; i < s->with.n; i++)
+		s->shift_hz[i] = -s->shift_hz[i];
+}
+
+/* The Nichols range: a decade around the gain crossovers (where the
+ * margins are), else the range the margins scanned. */
+static void nichols_range(const fs_margins *m, double *lo, double *hi)
+{
+	*lo = m->w_lo_rad_s, *hi = m->w_hi_rad_s;
+	if (m->n_pm > 0) {
+		*lo = fmax(*lo, 0.3 * m->pm[0].w_rad_s);
+		*hi = fmin(*hi, 3.0 * m->pm[m->n_pm - 1].w_rad_s);
+	}
+}
+
+static void compute_loop(tui_app *app, stab_state *s)
+{
+	fs_loop *l = NULL;
+	fs_error err;
+	fs_status st = s->ts_s > 0
+		? fs_standloop_create_sampled(&app->cfg, s->t_s, s->ts_s, s->zoh, s->delay_s, &l, &err)
+		: fs_standloop_create(&app->cfg, s->t_s, &l, &err);
+	if (!st && s->ts_s <= 0 && s->delay_s > 0)
+		st = fs_loop_set_delay(l, s->delay_s, &err);
+	if (!st)
+		st = fs_margins_compute(l, NULL, &s->mg, &err);
+	if (!st) {
+		s->have_mg = true;
+		double lo, hi;
+		nichols_range(&s->mg, &lo, &hi);
+		st = fs_margins_nichols(l, lo, hi, N_NICHOLS, s->w, s->gdb, s->ph, &err);
+		if (!st)
+			s->n_nichols = N_NICHOLS;
+	}
+	if (st)
+		snprintf(s->mg_err, sizeof s->mg_err, "%s", err.msg);
+	fs_loop_free(&l);
+}
+
+static void stab_update(tui_app *app, void *p)
+{
+	stab_state *s = p;
+	if (!s->dirty && s->gen == app->gen)
+		return;
+	clear_results(s);
+	compute_routh(app, s);
+	compute_modes(app, s);
+	compute_loop(app, s);
+	s->gen = app->gen;
+	s->dirty = false;
+}
+
+/* ------------------------------------------------------------ draw */
+
+static void draw_fields(stab_state *s, tui_rect r)
+{
+	char v[4][32], b[24];
+	snprintf(v[0], sizeof v[0], "t %s s", tui_num(b, sizeof b, s->t_s, 6));
+	if (s->ts_s > 0)
+		snprintf(v[1], sizeof v[1], "T %s s", tui_num(b, sizeof b, s->ts_s, 6));
+	else
+		snprintf(v[1], sizeof v[1], "T 0 (continuous)");
+	snprintf(v[2], sizeof v[2], "ZOH %s", s->zoh ? "on" : "off");
+	snprintf(v[3], sizeof v[3], "delay %s s", tui_num(b, sizeof b, s->delay_s, 6));
+	int x = r.x;
+	tui_print(r.y, x, 10, A_BOLD, "loop at");
+	x += 8;
+	for (int i = 0; i < N_FIELDS; i++) {
+		tui_print(r.y, x, r.x + r.w - x, i == s->field ? A_REVERSE : 0, "%s", v[i]);
+		x += (int)strlen(v[i]) + 3;
+	}
+}
+
+static void draw_routh(tui_app *app, stab_state *s, tui_rect r)
+{
+	tui_box(app, r, "Routh array (stand)");
+	tui_rect in = tui_inner(r);
+	if (!s->routh) {
+		tui_print(in.y, in.x, in.w, tui_color(app, TUI_C_ERROR), "%s", s->routh_err);
+		return;
+	}
+	int deg = fs_routh_degree(s->routh), rows = fs_routh_rows(s->routh);
+	const double *fc = fs_routh_first_column(s->routh);
+	char b[24];
+	tui_print(in.y, in.x, in.w, A_BOLD, "row    first column  sign");
+	int vis = in.h - 3, y = in.y + 1;
+	for (int i = 0; i < rows && i < vis; i++, y++) {
+		bool neg = fc[i] < 0;
+		bool change = i > 0 && (fc[i] < 0) != (fc[i - 1] < 0);
+		tui_print(y, in.x, in.w, 0, "s^%-4d %12s", deg - i, tui_num(b, sizeof b, fc[i], 6));
+		tui_print(y, in.x + 21, 3, A_BOLD | tui_color(app, neg ? TUI_C_ERROR : TUI_C_OK),
+			  "%s", neg ? "-" : "+");
+		if (change)
+			tui_print(y, in.x + 24, in.w - 24, A_BOLD | tui_color(app, TUI_C_ERROR), "<- change");
+	}
+	if (rows > vis)
+		tui_print(y++, in.x, in.w, 0, "... %d more rows", rows - vis);
+	int rhp = fs_routh_rhp(s->routh);
+	tui_print(in.y + in.h - 2, in.x, in.w, A_BOLD | tui_color(app, rhp ? TUI_C_ERROR : TUI_C_OK),
+		  "RHP roots: %d  (sign changes %d)", rhp, fs_routh_sign_changes(s->routh));
+	tui_print(in.y + in.h - 1, in.x, in.w, 0, "imag axis %d  %s", fs_routh_imag_axis(s->routh),
+		  fs_routh_consistent(s->routh) ? "roots agree" : fs_routh_warning(s->routh));
+}
+
+static void draw_modes(tui_app *app, stab_state *s, tui_rect r)
+{
+	tui_box(app, r, "Modes (stand, with stabilizer)");
+	tui_rect in = tui_inner(r);
+	if (s->modes_err[0]) {
+		tui_print(in.y, in.x, in.w, tui_color(app, TUI_C_ERROR), "%s", s->modes_err);
+		return;
+	}
+	tui_print(in.y, in.x, in.w, A_BOLD, "%9s %8s %-11s %s", "f [Hz]", "zeta", "kind",
+		  "stab. shift");
+	for (size_t i = 0; i < s->with.n && (int)i < in.h - 1; i++) {
+		const fs_mode_info *m = &s->with.mode[i];
+		char f[24], z[24], sh[32] = "";
+		if (s->shift_hz && !isnan(s->shift_hz[i]))
+			snprintf(sh, sizeof sh, "%+.4f Hz", s->shift_hz[i]);
+		else if (m->kind == FS_MODE_KIND_OSCILLATORY)
+			snprintf(sh, sizeof sh, "(its own)");
+		tui_print(in.y + 1 + (int)i, in.x, in.w, 0, "%9s %8s %-11s %s",
+			  tui_num(f, sizeof f, m->freq_hz, 6), tui_num(z, sizeof z, m->zeta, 4),
+			  fs_mode_kind_name(m->kind), sh);
+	}
+}
+
+/* Interpolates the Nichols locus at w (log w) into (phase, gain). */
+static bool locus_at(const stab_state *s, double w, double *ph, double *g)
+{
+	for (int i = 1; i < s->n_nichols; i++)
+		if (s->w[i - 1] <= w && w <= s->w[i]) {
+			double u = log(w / s->w[i - 1]) / log(s->w[i] / s->w[i - 1]);
+			*ph = s->ph[i - 1] + u * (s->ph[i] - s->ph[i - 1]);
+			*g = s->gdb[i - 1] + u * (s->gdb[i] - s->gdb[i - 1]);
+			return true;
+		}
+	return false;
+}
+
+static void mark(const tui_chart_map *m, double x, double y, char c, attr_t a)
+{
+	int cy, cx;
+	if (tui_chart_cell(m, x, y, &cy, &cx))
+		mvaddch(cy, cx, (chtype)c | a);
+}
+
+static void draw_marks(tui_app *app, stab_state *s, const tui_chart_map *m)
+{
+	attr_t a = A_BOLD | tui_color(app, TUI_C_MARK);
+	for (size_t i = 0; i < s->mg.n_pm; i++) {
+		double ph, g;
+		if (locus_at(s, s->mg.pm[i].w_rad_s, &ph, &g))
+			mark(m, ph, g, 'o', a);
+	}
+	for (size_t i = 0; i < s->mg.n_gm; i++) {
+		double ph, g;
+		if (locus_at(s, s->mg.gm[i].w_rad_s, &ph, &g))
+			mark(m, ph, g, '#', a);
+	}
+	/* the critical point -1: 0 dB at -180 deg + k 360, drawn last */
+	for (int k = -20; k <= 20; k++)
+		mark(m, -180.0 + 360.0 * k, 0.0, 'X', a);
+}
+
+/* The margins under the chart: two rows, or three when narrow; returns
+ * the rows used. */
+static int draw_margins(tui_app *app, stab_state *s, int y, int x, int w, bool narrow)
+{
+	const fs_margins *m = &s->mg;
+	char a[24], b[24], c[24], d[24];
+	attr_t st = A_BOLD | tui_color(app, m->closed_loop_stable ? TUI_C_OK : TUI_C_ERROR);
+	tui_num(a, sizeof a, m->gm_db, 4);
+	tui_num(b, sizeof b, m->gm_w_rad_s, 4);
+	tui_num(c, sizeof c, m->pm_deg, 4);
+	tui_num(d, sizeof d, m->pm_w_rad_s, 4);
+	if (narrow) {
+		tui_print(y, x, w, 0, "GM %s dB at %s rad/s", a, b);
+		tui_print(y + 1, x, w, 0, "PM %s deg at %s rad/s", c, d);
+	} else {
+		tui_print(y, x, w, 0, "GM %s dB at %s rad/s   PM %s deg at %s rad/s", a, b, c, d);
+	}
+	int r = narrow ? 2 : 1;
+	tui_num(b, sizeof b, m->delay_margin_s, 4);
+	if (narrow)
+		tui_print(y + r, x, w, st, "closed loop %s  DM %s s",
+			  m->closed_loop_stable ? "stable" : "UNSTABLE", b);
+	else
+		tui_print(y + r, x, w, st, "closed loop %s (%d unstable)  delay margin %s s",
+			  m->closed_loop_stable ? "stable" : "UNSTABLE",
+			  m->closed_loop_unstable_poles, b);
+	return r + 1;
+}
+
+/* The phase axis: the locus's range widened to the critical point
+ * (-180 deg + k 360) nearest to its middle. */
+static void phase_range(const stab_state *s, double *lo, double *hi)
+{
+	*lo = INFINITY, *hi = -INFINITY;
+	for (int i = 0; i < s->n_nichols; i++) {
+		if (s->ph[i] < *lo) *lo = s->ph[i];
+		if (s->ph[i] > *hi) *hi = s->ph[i];
+	}
+	double mid = 0.5 * (*lo + *hi);
+	double crit = -180.0 + 360.0 * floor((mid + 180.0) / 360.0 + 0.5);
+	*lo = fmin(*lo, crit - 10.0);
+	*hi = fmax(*hi, crit + 10.0);
+}
+
+static void draw_nichols(tui_app *app, stab_state *s, tui_rect r)
+{
+	tui_box(app, r, "Nichols: stand loop at the actuator command");
+	tui_rect in = tui_inner(r);
+	if (!s->have_mg || !s->n_nichols) {
+		tui_print(in.y, in.x, in.w, tui_color(app, TUI_C_ERROR), "%s", s->mg_err);
+		return;
+	}
+	double pmin, pmax;
+	phase_range(s, &pmin, &pmax);
+	tui_series se = {s->ph, s->gdb, (size_t)s->n_nichols, 1, TUI_C_S1, '*'};
+	tui_axes ax = {pmin, pmax, 0, 0, false, true, NULL, "phase [deg]"};
+	bool narrow = in.w < 60;
+	int mr = narrow ? 3 : 2;
+	tui_chart_map m = tui_chart_lines(app, (tui_rect){in.y + 1, in.x, in.h - 1 - mr, in.w}, &se, 1, &ax);
+	char w0[24], w1[24];
+	tui_print(in.y, in.x, in.w, 0, "dB; X -1  o |L|=1  # GM;  %s..%s rad/s",
+		  tui_num(w0, sizeof w0, s->w[0], 3), tui_num(w1, sizeof w1, s->w[s->n_nichols - 1], 3));
+	draw_marks(app, s, &m);
+	draw_margins(app, s, in.y + in.h - mr, in.x, in.w, narrow);
+}
+
+static void stab_draw(tui_app *app, void *p, tui_rect r)
+{
+	stab_state *s = p;
+	draw_fields(s, (tui_rect){r.y, r.x + 1, 1, r.w - 1});
+	draw_routh(app, s, (tui_rect){r.y + 1, r.x, r.h - 1, LEFT_W});
+	int mh = (int)s->with.n + 3;
+	if (mh > (r.h - 1) / 2 - 1)
+		mh = (r.h - 1) / 2 - 1;
+	if (mh < 4)
+		mh = 4;
+	tui_rect right = {r.y + 1, r.x + LEFT_W, r.h - 1, r.w - LEFT_W};
+	draw_modes(app, s, (tui_rect){right.y, right.x, mh, right.w});
+	draw_nichols(app, s, (tui_rect){right.y + mh, right.x, right.h - mh, right.w});
+}
+
+/* ---------------------------------------------------------- actions */
+
+static int stab_action(tui_app *app, void *p, tui_action a)
+{
+	stab_state *s = p;
+	char b[32];
+	static const char *const prompts[] = {"frozen at t [s]", "sample period T [s] (0 = continuous)",
+					      "ZOH", "delay [s]"};
+	switch (a) {
+	case ACT_UP: case ACT_LEFT: s->field = (s->field + N_FIELDS - 1) % N_FIELDS; break;
+	case ACT_DOWN: case ACT_RIGHT: s->field = (s->field + 1) % N_FIELDS; break;
+	case ACT_TOGGLE:
+		s->zoh = !s->zoh, s->dirty = true;
+		break;
+	case ACT_EDIT:
+		if (s->field == F_ZOH) {
+			s->zoh = !s->zoh, s->dirty = true;
+			break;
+		}
+		snprintf(b, sizeof b, "%.15g", s->field == F_TIME ? s->t_s
+			 : s->field == F_TS ? s->ts_s : s->delay_s);
+		tui_edit_begin(app, s->field, b, NULL, "%s", prompts[s->field]);
+		break;
+	default: return 0;
+	}
+	return TUI_REDRAW;
+}
+
+static int stab_edit_done(tui_app *app, void *p, int tag, const char *text)
+{
+	stab_state *s = p;
+	char *end;
+	double v = strtod(text, &end);
+	while (*end == ' ')
+		end++;
+	if (end == text || *end || !isfinite(v) || v < 0) {
+		tui_msg(app, true, "'%s': expected a number >= 0 (s)", text);
+		return TUI_REDRAW;
+	}
+	if (tag == F_TIME) s->t_s = v;
+	else if (tag == F_TS) s->ts_s = v;
+	else s->delay_s = v;
+	s->dirty = true;
+	tui_msg(app, false, "loop settings changed");
+	return TUI_REDRAW;
+}
+
+const tui_screen_ops tui_screen_stability = {
+	.name = "Stability",
+	.create = stab_create,
+	.destroy = stab_destroy,
+	.update = stab_update,
+	.draw = stab_draw,
+	.action = stab_action,
+	.edit_done = stab_edit_done,
+};

@@ -118,7 +118,21 @@ static void draw_status(tui_app *app)
 		ma = A_BOLD;
 	const char *hint = "? help  q quit ";
 	int room = COLS - x - (int)strlen(hint) - 1;
-	tui_print(y, x, room, ma, "%s%s", app->msg_error ? "error: " : "", app->msg);
+	char full[sizeof app->msg + 8];
+	snprintf(full, sizeof full, "%s%s", app->msg_error ? "error: " : "", app->msg);
+	if ((int)strlen(full) <= room) {
+		tui_print(y, x, room, ma, "%s", full);
+	} else {
+		/* a long message (the core's, say) gets the two rows above */
+		int w = COLS - 1, n = (int)strlen(full);
+		int rows = (n + w - 1) / w > 2 ? 2 : (n + w - 1) / w;
+		for (int k = 0; k < rows; k++) {
+			move(y - rows + k, 0);
+			clrtoeol();
+			tui_print(y - rows + k, 1, w, ma, "%.*s", w, full + k * w);
+		}
+		tui_print(y, x, room, ma, "%s", app->msg_error ? "error: see above" : "see above");
+	}
 	tui_print(y, COLS - (int)strlen(hint), (int)strlen(hint), bar, "%s", hint);
 }
 

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# test_golden.sh - golden-screen tests of the TUI's scripted mode: each
+# keys/NAME.keys is replayed headlessly on a 100x30 virtual terminal
+# (`flightstand tui PRESET --keys FILE --dump OUT`) and the dump is compared
+# with golden/NAME.txt.  A keys file's "# args: ..." line adds arguments.
+#
+# usage: tests/tui/test_golden.sh path/to/flightstand SOURCE_ROOT
+# FS_TUI_UPDATE_GOLDEN=1 rewrites the golden files instead of comparing.
+# Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
+set -u
+
+if [ $# -ne 2 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
+	exit 2
+fi
+FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+ROOT=$2
+cd "$ROOT" || exit 2
+DIR=tests/tui
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-tui-golden.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+# braille needs a UTF-8 locale; C.UTF-8 is always there on Debian
+export LC_ALL=C.UTF-8
+unset NO_COLOR
+
+failed=0
+for keys in "$DIR"/keys/*.keys; do
+	name=$(basename "$keys" .keys)
+	golden=$DIR/golden/$name.txt
+	args=$(sed -n 's/^# args: //p' "$keys")
+	# shellcheck disable=SC2086
+	"$FS" tui presets/kroeger-ch7.yaml $args --size 100x30 --keys "$keys" \
+		--dump "$TMP/$name.txt" 2>"$TMP/$name.err"
+	rc=$?
+	if [ "$rc" -ne 0 ]; then
+		failed=$((failed + 1))
+		echo "not ok - tui golden $name: exit $rc"
+		sed 's/^/#   /' "$TMP/$name.err"
+		continue
+	fi
+	if [ "${FS_TUI_UPDATE_GOLDEN:-0}" = 1 ]; then
+		cp "$TMP/$name.txt" "$golden"
+		echo "ok - tui golden $name (updated)"
+	elif [ ! -f "$golden" ]; then
+		failed=$((failed + 1))
+		echo "not ok - tui golden $name: no $golden (FS_TUI_UPDATE_GOLDEN=1 writes it)"
+	elif diff -u "$golden" "$TMP/$name.txt" >"$TMP/$name.diff"; then
+		echo "ok - tui golden $name"
+	else
+		failed=$((failed + 1))
+		echo "not ok - tui golden $name: the screen differs from $golden"
+		sed 's/^/#   /' "$TMP/$name.diff"
+	fi
+done
+
+# the script format: an unknown key name is refused with FILE:LINE
+printf 'F5\nNoSuchKey\n' >"$TMP/bad.keys"
+if "$FS" tui presets/kroeger-ch7.yaml --keys "$TMP/bad.keys" --dump "$TMP/bad.txt" 2>"$TMP/bad.err"; then
+	failed=$((failed + 1)); echo "not ok - tui script: an unknown key is refused"
+elif grep -q "bad.keys:2: unknown key 'NoSuchKey'" "$TMP/bad.err"; then
+	echo "ok - tui script: an unknown key is refused naming FILE:LINE"
+else
+	failed=$((failed + 1)); echo "not ok - tui script: an unknown key is refused naming FILE:LINE"
+	sed 's/^/#   /' "$TMP/bad.err"
+fi
+# a preset that does not load: exit 2 with the core's message, terminal untouched
+if "$FS" tui tests/tui/no-such-preset.yaml --keys "$DIR/keys/run.keys" 2>"$TMP/np.err"; then
+	failed=$((failed + 1)); echo "not ok - tui: a missing preset exits 2"
+elif [ "$(wc -l <"$TMP/np.err")" -eq 1 ] && grep -q "no-such-preset.yaml" "$TMP/np.err"; then
+	echo "ok - tui: a missing preset exits 2 with one line naming it"
+else
+	failed=$((failed + 1)); echo "not ok - tui: a missing preset exits 2 with one line naming it"
+	sed 's/^/#   /' "$TMP/np.err"
+fi
+# Ctrl-S saves through fs_preset_save a preset that `run` accepts and
+# that gives the edited firing
+cat >"$TMP/save.keys" <<KEYS
+F2
+Right
+Enter
+Ctrl-U
+text:1.6
+Enter
+Ctrl-S
+Ctrl-U
+text:$TMP/saved.yaml
+Enter
+KEYS
+"$FS" tui presets/kroeger-ch7.yaml --keys "$TMP/save.keys" --dump "$TMP/save.txt" 2>"$TMP/save.err"
+want=$("$FS" run presets/kroeger-ch7.yaml --set vehicle.masses.M1.m=1.6 --json - 2>/dev/null | grep '"x0_pp"')
+got=$("$FS" run "$TMP/saved.yaml" --json - 2>"$TMP/saved.err" | grep '"x0_pp"')
+if grep -q "saved $TMP/saved.yaml" "$TMP/save.txt" && [ -n "$got" ] && [ "$got" = "$want" ]; then
+	echo "ok - tui: Ctrl-S saves a preset that run reads back to the edited firing"
+else
+	failed=$((failed + 1))
+	echo "not ok - tui: Ctrl-S saves a preset that run reads back to the edited firing"
+	echo "#   want '$want' got '$got'"
+	tail -3 "$TMP/save.txt" | sed 's/^/#   | /'
+	sed 's/^/#   /' "$TMP/save.err" "$TMP/saved.err"
+fi
+exit $((failed > 0))
