@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# run.sh - install what is missing, build, and show flightstand on the
-# default preset (Kroeger's Figure 7-15).
+# run.sh - install what is missing, build, and open flightstand on the
+# default preset (Kroeger's Figure 7-15): the TUI on a terminal, a headless
+# demo otherwise.
 set -euo pipefail
 cd "$(dirname "$0")"
 . scripts/setup.sh
@@ -8,8 +9,10 @@ fs_install_missing
 fs_build build --buildtype=release
 FS=build/ui/cli/flightstand
 PRESET=presets/kroeger-ch7.yaml
-# The TUI is not built yet; until it is, both a terminal and a pipe get the
-# headless demo: the stabilizer design and a checked firing.
+if [ -t 0 ] && [ -t 1 ]; then
+	exec "$FS" tui "$PRESET"
+fi
+echo "== no terminal: the headless demo (run ./run.sh in a terminal for the TUI)"
 echo "== flightstand stabilizer --omega 20 --mvm 5.698"
 "$FS" stabilizer --omega 20 --mvm 5.698
 echo

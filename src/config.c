@@ -26,6 +26,12 @@ void fs_config_init(fs_config *c)
 	c->run.max_steps = 100000;
 }
 
+double fs_config_mvm(const fs_config *c)
+{
+	return c->stabilizer.mvm > 0 ? c->stabilizer.mvm
+	       : fs_model_vehicle_mass(&c->model) + c->model.motor.m0;
+}
+
 static const char *const mode_names[] = {"stand", "flight", "analog"};
 
 const char *fs_mode_name(fs_mode m)

@@ -108,6 +108,10 @@ void fs_config_init(fs_config *c);
  * stabilizer) after fs_model_finish; err names the field. */
 fs_status fs_config_validate(const fs_config *c, fs_error *err);
 
+/* M_vm for the stabilizer design: stabilizer.mvm when given, else the
+ * vehicle plus the motor's initial mass (Chapter VII: 5.698). */
+double fs_config_mvm(const fs_config *c);
+
 const char *fs_mode_name(fs_mode m);
 /* Parses "stand", "flight", "analog"; returns false if unknown. */
 bool fs_mode_parse(const char *s, fs_mode *out /* OUT */);

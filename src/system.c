@@ -146,8 +146,7 @@ static fs_status stabilizer_rows(fs_system *s, const fs_config *c, fs_error *err
 		*mat(s, s->A0, rq, s->ip + in) -= (st->sc - 1) * cr / mi;
 		return FS_OK;
 	}
-	double mvm = st->mvm > 0 ? st->mvm
-		     : fs_model_vehicle_mass(&c->model) + c->model.motor.m0;
+	double mvm = fs_config_mvm(c);
 	fs_stab_design d;
 	fs_status rc = fs_stabilizer_design(st->omega, mvm, st->sk, st->zeta, &d, err);
 	if (rc)

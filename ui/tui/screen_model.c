@@ -436,9 +436,7 @@ static void draw_derived(tui_app *app, model_state *s, tui_rect r)
 	tui_box(app, r, pre ? "Derived (as typed)" : "Derived");
 	tui_rect in = tui_inner(r);
 	double mv = fs_model_vehicle_mass(m);
-	/* M_vm as the core's stand uses it (system.c): stabilizer.mvm, or
-	   vehicle plus motor */
-	double mvm = c->stabilizer.mvm > 0 ? c->stabilizer.mvm : mv + m->motor.m0;
+	double mvm = fs_config_mvm(c);
 	int y = in.y;
 	derived_row(app, y++, in.x, in.w, "M_v", mv, "mass");
 	derived_row(app, y++, in.x, in.w, "M_vm", mvm, "mass");

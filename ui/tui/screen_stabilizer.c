@@ -76,9 +76,7 @@ static void stabi_update(tui_app *app, void *p)
 	s->gen = app->gen;
 	const fs_config *c = &app->cfg;
 	const fs_stab_spec *sp = &c->stabilizer;
-	/* M_vm as the stand's system.c takes it */
-	double mvm = sp->mvm > 0 ? sp->mvm
-		     : fs_model_vehicle_mass(&c->model) + c->model.motor.m0;
+	double mvm = fs_config_mvm(c);
 	fs_error err;
 	s->valid = fs_stabilizer_design(sp->omega, mvm, sp->sk, sp->zeta, &s->d, &err) == FS_OK;
 	if (!s->valid)
