@@ -37,6 +37,12 @@ typedef int (*cli_opt_fn)(void *ud, const char *opt, const char *value);
 int cli_parse_pairs(int argc, char **argv, const char **preset, cli_opt_fn opt,
 		    void *ud, int (*usage)(const char *msg));
 
+/* Parses polynomial coefficients (highest power first) separated by spaces
+ * or commas into c[0..max); at least min of them.  A bad token gets one
+ * line on stderr naming cmd, opt and the coefficient; returns a CLI code. */
+int cli_parse_poly(const char *cmd, const char *opt, const char *text,
+		   double *c, int max, int min, int *n_out);
+
 /* Ctrl-C for long work: while armed, SIGINT sets the returned flag (for a
  * core cancel argument) instead of killing the process. */
 volatile int *cli_sigint_arm(void);

@@ -73,39 +73,6 @@ static int parse_number(const loop_args *a, const char *opt, const char *v,
 	return CLI_OK;
 }
 
-/* Coefficients separated by spaces or commas, highest power first. */
-static int parse_poly(const loop_args *a, const char *opt, const char *text,
-		      double *c, int *n_out)
-{
-	int n = 0;
-	const char *p = text;
-	for (;;) {
-		p += strspn(p, " \t\n,");
-		if (!*p)
-			break;
-		char *end;
-		double v = strtod(p, &end);
-		size_t len = strcspn(p, " \t\n,");
-		if (end == p || (size_t)(end - p) != len || !isfinite(v)) {
-			fprintf(stderr, "flightstand %s: %s: '%.*s' (coefficient %d) "
-				"is not a finite number; give the coefficients "
-				"highest power first, e.g. %s \"1 2 3\"\n", a->cmd,
-				opt, (int)len, p, n + 1, opt);
-			return CLI_BAD_INPUT;
-		}
-		if (n == MAX_COEF) {
-			fprintf(stderr, "flightstand %s: %s: more than %d "
-				"coefficients\n", a->cmd, opt, MAX_COEF);
-			return CLI_BAD_INPUT;
-		}
-		c[n++] = v;
-		p = end;
-	}
-	if (n == 0)
-		return bad(a, opt, "no coefficients");
-	*n_out = n;
-	return CLI_OK;
-}
 
 /* One complex entry of --zpk: "x", "yj", "x+yj", "x-j" (i also accepted). */
 static bool parse_complex(const char *s, size_t len, double *re, double *im)
@@ -200,9 +167,9 @@ static int build_tf(const loop_args *a, fs_loop **l)
 {
 	static double num[MAX_COEF], den[MAX_COEF];
 	int nn, nd;
-	int rc = parse_poly(a, "--num", a->num, num, &nn);
+	int rc = cli_parse_poly(a->cmd, "--num", a->num, num, MAX_COEF, 1, &nn);
 	if (!rc)
-		rc = parse_poly(a, "--den", a->den, den, &nd);
+		rc = cli_parse_poly(a->cmd, "--den", a->den, den, MAX_COEF, 1, &nd);
 	if (rc)
 		return rc;
 	fs_error err;

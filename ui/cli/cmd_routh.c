@@ -48,48 +48,6 @@ static int bad_arg(const char *msg, const char *what)
 	return CLI_BAD_INPUT;
 }
 
-/* Coefficients separated by spaces or commas, highest power first. */
-static int parse_poly(const char *text, double *c, int *n_out)
-{
-	int n = 0;
-	const char *p = text;
-	for (;;) {
-		p += strspn(p, " \t\n,");
-		if (!*p)
-			break;
-		char *end;
-		double v = strtod(p, &end);
-		size_t len = strcspn(p, " \t\n,");
-		if (end == p || (size_t)(end - p) != len) {
-			fprintf(stderr, "flightstand routh: --poly: '%.*s' (coefficient "
-				"%d) is not a number; give c_n ... c_0 separated by "
-				"spaces, e.g. --poly \"1 2 3\"\n", (int)len, p, n + 1);
-			return CLI_BAD_INPUT;
-		}
-		if (n > FS_ROUTH_MAX_DEGREE) {
-			fprintf(stderr, "flightstand routh: --poly: more than %d "
-				"coefficients (degree limit %d)\n",
-				FS_ROUTH_MAX_DEGREE + 1, FS_ROUTH_MAX_DEGREE);
-			return CLI_BAD_INPUT;
-		}
-		if (!isfinite(v)) {
-			fprintf(stderr, "flightstand routh: --poly: '%.*s' (coefficient "
-				"%d) is not finite; coefficients must be finite "
-				"numbers\n", (int)len, p, n + 1);
-			return CLI_BAD_INPUT;
-		}
-		c[n++] = v;
-		p = end;
-	}
-	if (n < 2) {
-		fprintf(stderr, "flightstand routh: --poly: got %d coefficient%s, need "
-			"at least 2 (c_1 c_0), e.g. --poly \"1 2 3\"\n", n,
-			n == 1 ? "" : "s");
-		return CLI_BAD_INPUT;
-	}
-	*n_out = n;
-	return CLI_OK;
-}
 
 static int parse_number(const char *opt, const char *v, double *dst)
 {
@@ -418,7 +376,7 @@ int cmd_routh(int argc, char **argv)
 	int nc = 5;
 	fs_routh_kroeger_cond k;
 	if (a.poly) {
-		rc = parse_poly(a.poly, c, &nc);
+		rc = cli_parse_poly("routh", "--poly", a.poly, c, FS_ROUTH_MAX_DEGREE + 1, 2, &nc);
 		if (rc)
 			return rc;
 	} else if (a.preset) {

@@ -4,8 +4,10 @@
  * number comes from the core library.
  */
 #include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -118,6 +120,41 @@ int cli_parse_pairs(int argc, char **argv, const char **preset, cli_opt_fn opt,
 			return rc;
 		i++;
 	}
+	return CLI_OK;
+}
+
+int cli_parse_poly(const char *cmd, const char *opt, const char *text,
+		   double *c, int max, int min, int *n_out)
+{
+	int n = 0;
+	for (const char *p = text;;) {
+		p += strspn(p, " \t\n,");
+		if (!*p)
+			break;
+		char *end;
+		double v = strtod(p, &end);
+		size_t len = strcspn(p, " \t\n,");
+		if (end == p || (size_t)(end - p) != len || !isfinite(v)) {
+			fprintf(stderr, "flightstand %s: %s: '%.*s' (coefficient %d) is "
+				"not a finite number; give the coefficients highest power "
+				"first, e.g. %s \"1 2 3\"\n", cmd, opt, (int)len, p, n + 1, opt);
+			return CLI_BAD_INPUT;
+		}
+		if (n == max) {
+			fprintf(stderr, "flightstand %s: %s: more than %d coefficients\n",
+				cmd, opt, max);
+			return CLI_BAD_INPUT;
+		}
+		c[n++] = v;
+		p = end;
+	}
+	if (n < min) {
+		fprintf(stderr, "flightstand %s: %s: got %d coefficient%s, need at "
+			"least %d, e.g. %s \"1 2 3\"\n", cmd, opt, n, n == 1 ? "" : "s",
+			min, opt);
+		return CLI_BAD_INPUT;
+	}
+	*n_out = n;
 	return CLI_OK;
 }
 
