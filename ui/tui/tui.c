@@ -24,12 +24,6 @@
 #include "term.h"
 #include "tui.h"
 
-/* Until fs_preset_save links everywhere, a weak reference keeps the rest
- * building; Ctrl-S says so when it is missing. */
-#if defined(__GNUC__)
-#pragma weak fs_preset_save
-#endif
-
 #define TAG_SAVE (-1)
 
 static const char usage[] =
@@ -191,11 +185,6 @@ static void save_to(tui_app *app, const char *path)
 {
 	fs_error err;
 	fs_error_clear(&err);
-	if (!fs_preset_save) {
-		tui_msg(app, true, "saving needs fs_preset_save, which this "
-			"libflightstand does not have yet");
-		return;
-	}
 	if (!*path) {
 		tui_msg(app, true, "save: no file name given");
 		return;
