@@ -111,10 +111,11 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err)
 	    !(n->force_scale > -1) || !(n->accel_scale > -1) ||
 	    !(n->mass_error > -1) || !(n->force_noise >= 0) ||
 	    !(n->accel_noise >= 0) || !pos(n->noise_bandwidth_hz) ||
-	    !isfinite(n->force_scale + n->accel_scale + n->mass_error + n->seed))
+	    !isfinite(n->force_scale + n->accel_scale + n->mass_error) ||
+	    !(fabs(n->seed) <= 1e9))
 		return fs_error_set(err, FS_ERR_INPUT,
 			"sensors: biases finite, scale and mass errors above -1, "
-			"noise RMS >= 0 and noise_bandwidth > 0 Hz");
+			"noise RMS >= 0, noise_bandwidth > 0 Hz and |seed| <= 1e9");
 	if (!isfinite(c->reference.e) || !isfinite(c->reference.f))
 		return fs_error_set(err, FS_ERR_INPUT,
 			"reference: e and f must be finite numbers");

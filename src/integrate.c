@@ -203,11 +203,16 @@ static fs_status one_step(fs_integ *in, double tout, fs_error *err)
 	/* in ONE_STEP mode tout only sets the direction and, after a restart,
 	   the scale of CVODE's first-step estimate */
 	int rc = CVode(in->cv, fmin(stop, tout), in->y, &tret, CV_ONE_STEP);
-	if (rc < 0)
-		return fs_error_set(err, FS_ERR_SOLVER,
-			"CVODE failed near t = %.6g s (flag %d: %s); try a "
-			"looser run.rtol or a larger run.max_steps",
-			(double)tret, rc, CVodeGetReturnFlagName(rc));
+	if (rc < 0) {
+		/* SUNDIALS 6 allocates the flag's name */
+		char *name = CVodeGetReturnFlagName(rc);
+		fs_status st = fs_error_set(err, FS_ERR_SOLVER,
+			"CVODE failed near t = %.6g s (flag %d: %s); try a looser "
+			"run.rtol or a larger run.max_steps", (double)tret, rc,
+			name ? name : "?");
+		free(name);
+		return st;
+	}
 	in->t = tret;
 	/* the restart waits until an output beyond the breakpoint is asked
 	   for, so that outputs before it can still be interpolated */

@@ -4,11 +4,13 @@
  * read by looking each table entry up in its mapping, and --set finds the
  * same entry by its path.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "preset.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <libfyaml.h>
+#include <limits.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -1017,11 +1019,14 @@ fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
 	const field *f = find_field(path);
 	if (f) {
 		/* a newly given depletion parameter replaces the other ones */
-		fs_deplete *d = &cfg->model.motor;
+		fs_deplete *d = &cfg->model.motor, keep = *d;
 		if (!strcmp(path, "motor.isp") || !strcmp(path, "motor.burn_rate") ||
 		    !strcmp(path, "motor.propellant_mass"))
 			d->isp_s = d->burn_rate = d->m_prop = 0;
-		return set_field(f, cfg, eq + 1, &o, err);
+		fs_status st = set_field(f, cfg, eq + 1, &o, err);
+		if (st)
+			*d = keep; /* a refused value changes nothing */
+		return st;
 	}
 	fs_status st = set_vehicle(cfg, path, eq + 1, &o, err);
 	if (st != FS_ERR_RANGE)
@@ -1242,9 +1247,11 @@ static void save_thrust(FILE *fp, const fs_thrust_spec *t)
 		else
 			fprintf(fp, "  burn_time: %s\n", D(t->burn_time_s));
 		break;
-	case FS_THRUST_TABLE:
+	case FS_THRUST_TABLE: {
+		/* absolute, so that the saved preset reads it from anywhere */
+		char abs_path[PATH_MAX];
 		fprintf(fp, "  file: ");
-		yaml_str(fp, t->file);
+		yaml_str(fp, realpath(t->file, abs_path) ? abs_path : t->file);
 		if (t->motor[0]) {
 			fprintf(fp, "\n  motor: ");
 			yaml_str(fp, t->motor);
@@ -1255,6 +1262,7 @@ static void save_thrust(FILE *fp, const fs_thrust_spec *t)
 		if (t->time_scale > 0)
 			fprintf(fp, "  time_scale: %s\n", D(t->time_scale));
 		break;
+	}
 	}
 }
 

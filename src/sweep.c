@@ -291,8 +291,15 @@ static void *worker(void *arg)
 		size_t i = sw->next < sw->n_points && !(sw->cancel && *sw->cancel)
 			   ? sw->next++ : sw->n_points;
 		pthread_mutex_unlock(&sw->lock);
-		if (i >= sw->n_points || !c)
+		if (i >= sw->n_points)
 			break;
+		if (!c) { /* no scratch configuration: fail the point, say why */
+			pthread_mutex_lock(&sw->lock);
+			sw->errors[i] = strdup("out of memory");
+			sw->n_done++;
+			pthread_mutex_unlock(&sw->lock);
+			continue;
+		}
 		fs_error err;
 		fs_error_clear(&err);
 		fs_status s = run_point(sw, i, c, out, &err);

@@ -509,11 +509,10 @@ void fs_system_segment(double t_lo, double t_hi, void *user_data)
 	s->thrust_left_hi = 0;
 	if (!isfinite(t_hi))
 		return;
-	/* T is linear (or a Steffen cubic) inside a segment: extrapolate to
-	   its end from two interior points; exact for linear pieces */
-	double d = (t_hi - t_lo) / 4;
-	s->thrust_left_hi = 2 * fs_thrust_eval(s->thrust, t_hi - d) -
-			    fs_thrust_eval(s->thrust, t_hi - 2 * d);
+	/* the curve is continuous from the left inside a segment: its value
+	   one ulp before the end is the segment's limit there */
+	(void)t_lo;
+	s->thrust_left_hi = fs_thrust_eval(s->thrust, nextafter(t_hi, -INFINITY));
 }
 
 int fs_system_rhs(double t, const double *y, double *ydot, void *user_data)
@@ -605,6 +604,10 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 {
 	double T, w, g;
 	weights(s, t, &T, &w, &g);
+	/* an output on a breakpoint reports the thrust after the jump, as
+	   fs_thrust_eval is right-continuous (the integrator's segment limit
+	   applies to the right-hand side only) */
+	T = fs_thrust_eval(s->thrust, t);
 	double F = strut_force(s, y);
 	double xcm = 0; /* flight: centre of mass, for the vibratory part */
 	if (s->mode == FS_MODE_FLIGHT) {
@@ -632,12 +635,15 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 	double xm = y[s->ixm] - xcm;
 	out[k++] = s->mode == FS_MODE_STAND ? y[s->ix0] : xm - F / s->kom;
 	out[k++] = xm;
-	out[k++] = w * (T - F); /* absolute motor acceleration, measured */
+	out[k++] = w * (T - F); /* the motor's true absolute acceleration */
 	for (int i = 0; i < s->nv; i++)
 		out[k++] = y[s->iq + i] - xcm;
 	out[k++] = s->ixs >= 0 ? y[s->ixs] : 0.0;
-	if (s->mode == FS_MODE_STAND)
-		out[k++] = s->e * ((1 - s->f) * F + s->f * T) / s->mv;
+	if (s->mode == FS_MODE_STAND) /* as the analog applies it: e (F_meas + Fi) / M_v */
+		out[k++] = s->e * (s->sf * F + s->sens.force_bias +
+				   noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
+				   s->f * (1 + s->sens.mass_error) / w *
+				   (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t))) / s->mv;
 	else
 		out[k++] = (s->mode == FS_MODE_ANALOG ? s->e : 1.0) * T * g;
 	if (s->ixa >= 0)

@@ -125,12 +125,30 @@ static void critical_sample_period_confirmed_by_simulation(void **state)
 	assert_true(tcd < tc);
 }
 
+/* Eq. 8.1-8.2: at low frequency the motor follows the actuator, H -> 1,
+ * and the actuator nearly follows the motor: J(0) = K I(0)/(K I(0) + 1)
+ * with I(0) the analog's static compliance, set by the stabilizer's
+ * spring (S_k − 1) K_s = 835 lbf/in, so K_om I(0) is about 845 and
+ * |J H| is 1 − 1/846; near the strut resonance M_m w^2 = K (H undamped)
+ * it is large. */
+static void kroeger_jh_tends_to_one_at_low_frequency_eq_8_2(void **state)
+{
+	(void)state;
+	double w[2] = {0.1, 1163.0}, ai[2], ag[2], ah[2], ajh[2];
+	fs_error err;
+	assert_int_equal(fs_standloop_kroeger(&cfg, 0, w, 2, ai, ag, ah, ajh, &err), FS_OK);
+	assert_rel(ajh[0], 1.0 - 1.0 / 846, 2e-4);
+	assert_rel(ag[0], 1.0, 1e-12); /* ideal servo */
+	assert_true(ah[1] > 10);       /* near sqrt(K_om / M_m) = 1167 rad/s */
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(crossing_gains_equal_gain_margins_octave),
 		cmocka_unit_test(closed_stand_loop_poles_are_the_stand_modes_eq_8_1),
 		cmocka_unit_test(critical_sample_period_confirmed_by_simulation),
+		cmocka_unit_test(kroeger_jh_tends_to_one_at_low_frequency_eq_8_2),
 	};
 	return cmocka_run_group_tests(tests, load, NULL);
 }

@@ -116,11 +116,63 @@ static void saved_edit_runs_like_the_override(void **state)
 	assert_true(sa.x0_pp == sb.x0_pp);
 }
 
+static void write_file(const char *path, const char *text)
+{
+	FILE *fp = fopen(path, "w");
+	assert_non_null(fp);
+	fputs(text, fp);
+	fclose(fp);
+}
+
+/* A table thrust file given relative to its preset still loads after the
+ * preset is saved somewhere else. */
+static void saved_table_path_reloads_from_another_directory(void **state)
+{
+	(void)state;
+	char a[] = "/tmp/fs-save-a-XXXXXX", b[] = "/tmp/fs-save-b-XXXXXX";
+	assert_non_null(mkdtemp(a));
+	assert_non_null(mkdtemp(b));
+	char csv[600], pre[600], out[600];
+	snprintf(csv, sizeof csv, "%s/thr.csv", a);
+	snprintf(pre, sizeof pre, "%s/p.yaml", a);
+	snprintf(out, sizeof out, "%s/q.yaml", b);
+	write_file(csv, "time,thrust\n0,0\n0.01,100\n0.2,100\n0.21,0\n");
+	char text[1024];
+	snprintf(text, sizeof text, "model: %s/kroeger-ch7.yaml\nthrust: {shape: table, "
+		 "file: thr.csv}\nstabilizer: {attach: M2}\nrun: {duration: 0.1}\n",
+		 FS_MODELS_DIR);
+	write_file(pre, text);
+	static fs_config c1, c2;
+	fs_error err;
+	if (fs_preset_load(pre, &c1, &err))
+		fail_msg("%s", err.msg);
+	assert_int_equal(fs_preset_save(&c1, out, &err), FS_OK);
+	if (fs_preset_load(out, &c2, &err))
+		fail_msg("saved preset does not reload: %s", err.msg);
+	unlink(csv), unlink(pre), unlink(out), rmdir(a), rmdir(b);
+}
+
+/* A refused override changes nothing (the depletion kind survives). */
+static void refused_set_keeps_the_old_value(void **state)
+{
+	(void)state;
+	static fs_config c;
+	fs_error err;
+	assert_int_equal(fs_preset_load(FS_PRESETS_DIR "/kroeger-ch7.yaml", &c, &err), FS_OK);
+	double isp = c.model.motor.isp_s;
+	assert_int_equal(fs_preset_set(&c, "motor.burn_rate=-3", &err), FS_ERR_INPUT);
+	assert_true(c.model.motor.isp_s == isp);
+	assert_int_equal(fs_preset_finish(&c, &err), FS_OK);
+	assert_int_equal(c.model.motor.kind, FS_DEPLETE_ISP);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(every_preset_round_trips_through_save),
 		cmocka_unit_test(saved_edit_runs_like_the_override),
+		cmocka_unit_test(saved_table_path_reloads_from_another_directory),
+		cmocka_unit_test(refused_set_keeps_the_old_value),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

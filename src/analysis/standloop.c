@@ -284,22 +284,31 @@ fs_status fs_standloop_kroeger(const fs_config *cfg, double t, const double *w,
 		return s;
 	open_loop o = {0};
 	o.n = fs_system_dim(sys);
-	o.A = malloc(sizeof(double) * (size_t)(o.n * o.n));
+	o.A = malloc(sizeof(double) * (size_t)(o.n * o.n + 2 * o.n));
 	int *idx = malloc(sizeof(int) * (size_t)o.n);
 	int ixm = fs_system_state_index(sys, "x_m"), ivm = fs_system_state_index(sys, "v_m");
 	int ix0 = fs_system_state_index(sys, "x0"), na = 0;
 	double mm = fs_system_motor_mass(sys, t), kom = cfg->model.kom;
 	if (!o.A || !idx)
 		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
-	if (!s)
-		fs_system_jacobian(t, o.A, sys);
+	/* the loop broken at the actuator: x0 no longer feeds F back, so the
+	   analog block alone is I(s) (the Jacobian would close the strut loop
+	   once more) */
+	if (!s) {
+		o.B = o.A + o.n * o.n;
+		o.C = o.B + o.n;
+		s = fs_system_open_loop(sys, t, o.A, o.B, o.C, err);
+	}
 	for (int i = 0; !s && i < o.n; i++)
 		if (i != ixm && i != ivm)
 			idx[na++] = i;
-	gsl_matrix_complex *M = gsl_matrix_complex_alloc((size_t)na, (size_t)na);
-	gsl_vector_complex *b = gsl_vector_complex_alloc((size_t)na);
-	gsl_vector_complex *x = gsl_vector_complex_alloc((size_t)na);
-	gsl_permutation *perm = gsl_permutation_alloc((size_t)na);
+	size_t nalloc = na ? (size_t)na : 1;
+	gsl_matrix_complex *M = gsl_matrix_complex_alloc(nalloc, nalloc);
+	gsl_vector_complex *b = gsl_vector_complex_alloc(nalloc);
+	gsl_vector_complex *x = gsl_vector_complex_alloc(nalloc);
+	gsl_permutation *perm = gsl_permutation_alloc(nalloc);
+	if (!s && (!na || !M || !b || !x || !perm))
+		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	double wa = 2 * M_PI * cfg->actuator.bandwidth_hz, za = cfg->actuator.zeta;
 	for (size_t k = 0; !s && k < n; k++) {
 		double complex Iw = analog_response(&o, idx, na, ix0, ixm, kom, w[k], M, b,
