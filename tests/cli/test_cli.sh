@@ -356,5 +356,40 @@ else
 fi
 expect_exit2 "tsti with a bad --zeta exits 2" "--zeta" tsti "$ROOT/presets/kroeger-ch7.yaml" --zeta -1
 
+# --- margins, nichols, rlocus -------------------------------------------------------
+run_fs margins --num "25" --den "1 10 10 10" --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("gain_margins", "phase_margins", "gm_db", "pm_deg", "delay_margin", "closed_loop_stable"):
+    if k not in d: sys.exit("no key " + k)
+g, p = d["gain_margins"][0], d["phase_margins"][0]
+if abs(g["ratio"] - 3.6) > 1e-6 or abs(g["freq"] - 3.16228) > 1e-4: sys.exit("gm %r" % g)
+if abs(p["deg"] - 29.1104) > 1e-3 or abs(d["delay_margin"] - 0.2847) > 1e-3: sys.exit("pm %r dm %r" % (p, d["delay_margin"]))
+if d["closed_loop_stable"] is not True: sys.exit("not stable")
+' "$TMP/out" 2>&1); then
+	pass "margins of 25/(s^3+10s^2+10s+10): GM 3.6, PM 29.11 deg, delay margin 0.2847 s (MATLAB allmargin)"
+else
+	flunk "margins of 25/(s^3+10s^2+10s+10): GM 3.6, PM 29.11 deg, delay margin 0.2847 s (MATLAB allmargin)" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+run_fs nichols --num 24 --den "1 6 11 6" --points 50 --csv -
+if [ "$rc" -eq 0 ] && [ "$(head -1 "$TMP/out")" = "w_rad_s,gain_db,phase_deg" ] && [ "$(wc -l < "$TMP/out")" -eq 51 ]; then
+	pass "nichols --csv - writes w, gain dB and phase for every point"
+else
+	flunk "nichols --csv - writes w, gain dB and phase for every point" "exit $rc" "$(head -c 300 "$TMP/out")"
+fi
+run_fs rlocus --num 24 --den "1 6 11 6" --ts 0.3 --zoh --gains 0.1:10:100 --json -
+if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = d["crossings"]
+if d["plane"] != "z" or len(c) != 1 or abs(c[0]["gain"] - 1.41205) > 1e-4: sys.exit("crossings %r" % c)
+' "$TMP/out" 2>&1); then
+	pass "rlocus of the sampled Octave loop crosses at the gain margin 1.412"
+else
+	flunk "rlocus of the sampled Octave loop crosses at the gain margin 1.412" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
+fi
+expect_exit2 "margins with both --num and --zpk exits 2" "give one of" margins --num 1 --den "1 1" --zpk ";-1;1"
+
 echo "# $((n - failed))/$n passed"
 [ "$failed" -eq 0 ]
