@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "preset.h"
 #include "thrust.h" /* FS_PATH_MAX */
 
 /* True when a and b agree to tol relative to the larger of the two. */
@@ -37,6 +38,18 @@ static inline const char *fs_test_path(const char *dir, const char *name)
 	k = (k + 1) % 4;
 	snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
 	return buf[k];
+}
+
+/* Loads a preset for a group set-up: 0, or -1 with the core's message
+ * printed (cmocka then reports the set-up as failed). */
+static inline int fs_test_load_preset(const char *path, fs_config *cfg)
+{
+	fs_error err;
+	if (fs_preset_load(path, cfg, &err)) {
+		print_error("%s\n", err.msg);
+		return -1;
+	}
+	return 0;
 }
 
 #endif

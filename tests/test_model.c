@@ -25,12 +25,7 @@ static fs_config cfg;
 static int load_ch7(void **state)
 {
 	(void)state;
-	fs_error err;
-	if (fs_preset_load(FS_PRESETS_DIR "/kroeger-ch7.yaml", &cfg, &err)) {
-		print_error("%s\n", err.msg);
-		return -1;
-	}
-	return 0;
+	return fs_test_load_preset(FS_PRESETS_DIR "/kroeger-ch7.yaml", &cfg);
 }
 
 static void strut_and_analog_link_eq_7_6_7_7(void **state)

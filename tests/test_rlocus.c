@@ -59,12 +59,7 @@ static fs_config cfg;
 static int load(void **state)
 {
 	(void)state;
-	fs_error err;
-	if (fs_preset_load(FS_PRESETS_DIR "/kroeger-ch7.yaml", &cfg, &err)) {
-		print_error("%s\n", err.msg);
-		return -1;
-	}
-	return 0;
+	return fs_test_load_preset(FS_PRESETS_DIR "/kroeger-ch7.yaml", &cfg);
 }
 
 static int by_re_im(const void *a, const void *b)
