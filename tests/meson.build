@@ -39,6 +39,13 @@ test('cli', find_program('bash'),
   args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
 
+# The command table: help for every row, --version, suggestions, the
+# shared options.
+test('cli-commands', find_program('bash'),
+  args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
+          meson.project_version()],
+  suite : 'cli', timeout : 120)
+
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],

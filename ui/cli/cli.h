@@ -25,10 +25,65 @@ int cli_fail(fs_status s, const char *msg);
 FILE *cli_open_out(const char *path);
 void cli_close_out(FILE *fp);
 
-/* Loads a preset, applies n_sets "PATH=VALUE" overrides and an optional
- * --mode (NULL = the preset's), then finishes it (preset.h). */
-fs_status cli_load_preset(const char *path, const char *const *sets, int n_sets,
-			  const char *mode, fs_config *cfg, fs_error *err);
+/* ---- the command table (commands.c) ---------------------------------- */
+
+#define CLI_MAX_SETS 64
+
+/* The options several commands share, parsed once for every command by
+ * cli_dispatch() from the CLI_O_* bits of the command's row, and removed
+ * from argv before the handler runs.  Unset fields are NULL / 0. */
+enum {
+	CLI_O_SET = 1 << 0,     /* --set PATH=VALUE, repeatable              */
+	CLI_O_JSON = 1 << 1,    /* --json FILE                               */
+	CLI_O_CSV = 1 << 2,     /* --csv FILE                                */
+	CLI_O_MODE = 1 << 3,    /* --mode stand|flight|analog                */
+	CLI_O_THREADS = 1 << 4  /* --threads N                               */
+};
+
+typedef struct {
+	const char *sets[CLI_MAX_SETS]; /* "PATH=VALUE", in the order given */
+	int n_sets;
+	const char *json, *csv; /* output files, "-" = stdout               */
+	const char *mode;       /* checked by fs_mode_parse                 */
+	int threads;            /* 1 ... 256; 0 = one per core              */
+} cli_common;
+
+/* One option of a command: its name, the value it takes (NULL: a flag)
+ * and one line of help.  A command's list ends with { NULL }. */
+typedef struct {
+	const char *name, *arg, *help;
+} cli_opt;
+
+/* One row of the command table: dispatch, --help, `help CMD`, the command
+ * list, suggestions, the man page and the bash completion all read it.
+ * run gets argv[0] = the command's name and only the command's own
+ * options (the common ones are in *co); it returns a CLI exit code. */
+typedef struct cli_cmd {
+	const char *name;
+	int (*run)(int argc, char **argv, const cli_common *co);
+	const char *synopsis; /* the arguments after the name             */
+	const char *summary;  /* one line, lower case, no full stop       */
+	const cli_opt *options;
+	unsigned common;      /* the CLI_O_* options it takes             */
+} cli_cmd;
+
+/* The table, in the order of `flightstand --help`; NULL-terminated. */
+extern const cli_cmd *const cli_commands[];
+
+/* The row named name, or NULL. */
+const cli_cmd *cli_command_find(const char *name);
+
+/* Runs `flightstand ARGV...` (argv[0] = the program): --help, --version,
+ * help, the command; returns the process exit code. */
+int cli_dispatch(int argc, char **argv);
+
+/* Prints `flightstand NAME --help` of c on fp. */
+void cli_command_help(const cli_cmd *c, FILE *fp);
+
+/* Loads a preset, applies the --set overrides and --mode of co (co may be
+ * NULL), then finishes it (preset.h). */
+fs_status cli_load_preset(const char *path, const cli_common *co,
+			  fs_config *cfg, fs_error *err);
 
 /* Walks "PRESET --opt VALUE ..." arguments: the one positional argument
  * into *preset, each option and its value to opt(ud, option, value).
@@ -48,21 +103,8 @@ int cli_parse_poly(const char *cmd, const char *opt, const char *text,
 volatile int *cli_sigint_arm(void);
 void cli_sigint_disarm(void);
 
-int cmd_run(int argc, char **argv);        /* run and check */
-int cmd_modes(int argc, char **argv);
-int cmd_routh(int argc, char **argv);  /* Routh-Hurwitz array */
-int cmd_sweep(int argc, char **argv);
-int cmd_tune(int argc, char **argv);
-int cmd_psd(int argc, char **argv);
-int cmd_thrust(int argc, char **argv);
-int cmd_fit(int argc, char **argv);  /* Fourier fit of x,y points */
-int cmd_tsti(int argc, char **argv);  /* TSTI, eq. 10.13 band, eq. 8.5 budget */
-int cmd_margins(int argc, char **argv);  /* every crossing, margins, stability */
-int cmd_nichols(int argc, char **argv);  /* Nichols locus */
-int cmd_rlocus(int argc, char **argv);   /* root locus against gain */
 /* Margins of l printed (unless json is "-") and as JSON into json (NULL:
  * none) over n_points frequencies (0: 2000); returns a CLI exit code. */
 int margins_report(fs_loop *l, const char *json, int n_points);
-int cmd_stabilizer(int argc, char **argv);
 
 #endif

@@ -57,13 +57,13 @@ static int parse_period(const char *v, double *p)
 	return CLI_OK;
 }
 
-static int parse_args(int argc, char **argv, fit_args *a)
+static int parse_args(int argc, char **argv, const cli_common *co,
+		      fit_args *a)
 {
-	*a = (fit_args){ 0 };
+	*a = (fit_args){ .csv = co->csv, .json = co->json };
 	for (int i = 1; i < argc; i++) {
 		const char *o = argv[i];
-		bool takes = !strcmp(o, "--terms") || !strcmp(o, "--period") ||
-			     !strcmp(o, "--csv") || !strcmp(o, "--json");
+		bool takes = !strcmp(o, "--terms") || !strcmp(o, "--period");
 		if (takes && i + 1 >= argc)
 			return bad_arg(o, " needs a value");
 		int rc = CLI_OK;
@@ -71,10 +71,6 @@ static int parse_args(int argc, char **argv, fit_args *a)
 			rc = parse_terms(argv[++i], &a->terms);
 		else if (!strcmp(o, "--period"))
 			rc = parse_period(argv[++i], &a->period);
-		else if (!strcmp(o, "--csv"))
-			a->csv = argv[++i];
-		else if (!strcmp(o, "--json"))
-			a->json = argv[++i];
 		else if (o[0] == '-' && o[1])
 			return bad_arg("unknown option ", o);
 		else if (a->path)
@@ -198,10 +194,10 @@ static int write_out(const char *path, const fs_fourier *f,
 	return CLI_OK;
 }
 
-int cmd_fit(int argc, char **argv)
+static int cmd_fit(int argc, char **argv, const cli_common *co)
 {
 	fit_args a;
-	int rc = parse_args(argc, argv, &a);
+	int rc = parse_args(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	double *x, *y;
@@ -227,3 +223,16 @@ int cmd_fit(int argc, char **argv)
 	fs_fourier_free(&f);
 	return rc;
 }
+
+static const cli_opt fit_options[] = {
+	{ "--terms", "N", "harmonics in the series (required)" },
+	{ "--period", "P", "the period, in units of x (default: the span of x)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_fit = {
+	"fit", cmd_fit,
+	"POINTS.csv --terms N [--period P] [--csv FILE] [--json FILE]",
+	"Fourier series of unequally spaced x,y points (seed 002 App. A)",
+	fit_options, CLI_O_CSV | CLI_O_JSON
+};

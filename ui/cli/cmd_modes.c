@@ -14,7 +14,6 @@
 #include "json.h"
 #include "modes.h"
 
-#define MAX_SETS 64
 /* |lambda| below this fraction of the largest is a rigid (neutral) mode */
 #define RIGID_REL 1e-6
 
@@ -121,20 +120,15 @@ static int report(const char *json, const fs_config *cfg, double t,
 	return CLI_OK;
 }
 
-int cmd_modes(int argc, char **argv)
+static int cmd_modes(int argc, char **argv, const cli_common *co)
 {
-	const char *preset = NULL, *json = NULL, *sets[MAX_SETS];
-	int n_sets = 0;
+	const char *preset = NULL, *json = co->json;
 	double t = 0;
 	for (int i = 1; i < argc; i++) {
 		const char *o = argv[i];
 		bool val = i + 1 < argc;
 		char *end = NULL;
-		if (!strcmp(o, "--set") && val && n_sets < MAX_SETS)
-			sets[n_sets++] = argv[++i];
-		else if (!strcmp(o, "--json") && val)
-			json = argv[++i];
-		else if (!strcmp(o, "--at") && val && (t = strtod(argv[++i], &end), *end == 0) &&
+		if (!strcmp(o, "--at") && val && (t = strtod(argv[++i], &end), *end == 0) &&
 			 t >= 0)
 			;
 		else if (o[0] != '-' && !preset)
@@ -153,7 +147,7 @@ int cmd_modes(int argc, char **argv)
 	fs_config *cfg = malloc(sizeof *cfg);
 	fs_error err;
 	modes_result r = {0};
-	fs_status s = cfg ? cli_load_preset(preset, sets, n_sets, NULL, cfg, &err)
+	fs_status s = cfg ? cli_load_preset(preset, co, cfg, &err)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = compute(cfg, t, &r, &err);
@@ -165,3 +159,16 @@ int cmd_modes(int argc, char **argv)
 	free(cfg);
 	return rc;
 }
+
+static const cli_opt modes_options[] = {
+	{ "--at", "T", "the motor mass at time T s of the burn (default 0)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_modes = {
+	"modes", cmd_modes,
+	"PRESET [--set PATH=VALUE]... [--at T] [--json FILE]",
+	"eigenvalues of the stand (with and without stabilizer) and of the "
+	"free-free vehicle in flight",
+	modes_options, CLI_O_SET | CLI_O_JSON
+};

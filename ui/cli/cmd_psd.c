@@ -13,14 +13,12 @@
 #include "psd.h"
 #include "run.h"
 
-#define MAX_SETS 64
 #define MAX_BANDS 32
 #define MAX_PEAKS 64
 
 typedef struct {
-	const char *preset, *channel, *mode, *csv, *json, *bands;
-	const char *sets[MAX_SETS];
-	int n_sets, n_peaks;
+	const char *preset, *channel, *csv, *json, *bands;
+	int n_peaks;
 	size_t segment;
 	double overlap, from;
 	fs_window win;
@@ -39,11 +37,7 @@ static int parse_opt(psd_args *a, const char *o, const char *v)
 {
 	char *end;
 	if (!strcmp(o, "--channel")) a->channel = v;
-	else if (!strcmp(o, "--mode")) a->mode = v;
-	else if (!strcmp(o, "--csv")) a->csv = v;
-	else if (!strcmp(o, "--json")) a->json = v;
 	else if (!strcmp(o, "--bands")) a->bands = v;
-	else if (!strcmp(o, "--set") && a->n_sets < MAX_SETS) a->sets[a->n_sets++] = v;
 	else if (!strcmp(o, "--window")) {
 		if (!fs_window_parse(v, &a->win))
 			return usage_error("--window: one of hann, rect, hamming, blackman");
@@ -78,9 +72,11 @@ static int opt_cb(void *ud, const char *o, const char *v)
 	return parse_opt(ud, o, v);
 }
 
-static int parse(int argc, char **argv, psd_args *a)
+static int parse(int argc, char **argv, const cli_common *co, psd_args *a)
 {
 	memset(a, 0, sizeof *a);
+	a->csv = co->csv;
+	a->json = co->json;
 	a->overlap = 0.5;
 	a->n_peaks = 5;
 	a->win = FS_WIN_HANN;
@@ -206,10 +202,10 @@ static fs_status extract(const fs_run *r, const psd_args *a, chan_info *ci,
 	return FS_OK;
 }
 
-int cmd_psd(int argc, char **argv)
+static int cmd_psd(int argc, char **argv, const cli_common *co)
 {
 	psd_args a;
-	int rc = parse(argc, argv, &a);
+	int rc = parse(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	fs_config *cfg = malloc(sizeof *cfg);
@@ -219,7 +215,7 @@ int cmd_psd(int argc, char **argv)
 	size_t n = 0;
 	chan_info ci = {0};
 	fs_psd p = {0};
-	fs_status s = cfg ? cli_load_preset(a.preset, a.sets, a.n_sets, a.mode, cfg, &err)
+	fs_status s = cfg ? cli_load_preset(a.preset, co, cfg, &err)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = fs_run_create(cfg, cfg->run.mode, &r, &err);
@@ -251,3 +247,23 @@ int cmd_psd(int argc, char **argv)
 	free(cfg);
 	return rc;
 }
+
+static const cli_opt psd_options[] = {
+	{ "--channel", "NAME", "the output channel (t, T, F, T_ind, x0, x_m, xdd_m, ...)" },
+	{ "--window", "W", "hann (default), rect, hamming or blackman" },
+	{ "--segment", "N", "samples per Welch segment (default: about 8 segments)" },
+	{ "--overlap", "F", "segment overlap, a fraction in [0, 1) (default 0.5)" },
+	{ "--from", "T", "skip the samples before T s" },
+	{ "--bands", "LO:HI,...", "band RMS in these bands, Hz (default: decades)" },
+	{ "--peaks", "K", "list the K highest peaks (default 5)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_psd = {
+	"psd", cmd_psd,
+	"PRESET --channel NAME [--set PATH=VALUE]... [--mode M] [--window W] "
+	"[--segment N] [--overlap F] [--from T] [--bands LO:HI,...] [--peaks K] "
+	"[--csv FILE] [--json FILE]",
+	"vibration spectrum (Welch PSD, band RMS, peaks) of a channel",
+	psd_options, CLI_O_SET | CLI_O_MODE | CLI_O_CSV | CLI_O_JSON
+};

@@ -35,8 +35,7 @@ typedef struct {
 
 typedef struct {
 	const char *poly, *json, *csv, *preset;
-	const char *sets[64];
-	int n_sets;
+	const cli_common *co;
 	bool appb, scale, have_sk, have_sc, map, no_stab;
 	double sk, sc;
 	grid_range skr, scr; /* --sk-range, --sc-range: the stability map */
@@ -86,35 +85,29 @@ static double grid_at(const grid_range *r, int i)
 	return r->n == 1 ? r->lo : r->lo + (r->hi - r->lo) * i / (r->n - 1);
 }
 
-static int parse_args(int argc, char **argv, routh_args *a)
+static int parse_args(int argc, char **argv, const cli_common *co,
+		      routh_args *a)
 {
-	*a = (routh_args){ .scale = true };
+	*a = (routh_args){ .scale = true, .co = co, .json = co->json, .csv = co->csv };
 	for (int i = 1; i < argc; i++) {
 		const char *o = argv[i];
-		bool takes = !strcmp(o, "--poly") || !strcmp(o, "--json") ||
+		bool takes = !strcmp(o, "--poly") ||
 			     !strcmp(o, "--sk") || !strcmp(o, "--sc") ||
-			     !strcmp(o, "--csv") || !strcmp(o, "--sk-range") ||
-			     !strcmp(o, "--sc-range") || !strcmp(o, "--preset") ||
-			     !strcmp(o, "--set");
+			     !strcmp(o, "--sk-range") ||
+			     !strcmp(o, "--sc-range") || !strcmp(o, "--preset");
 		if (takes && i + 1 >= argc)
 			return bad_arg(o, " needs a value");
 		int rc = CLI_OK;
 		if (!strcmp(o, "--poly"))
 			a->poly = argv[++i];
-		else if (!strcmp(o, "--json"))
-			a->json = argv[++i];
 		else if (!strcmp(o, "--sk"))
 			rc = parse_number(o, argv[++i], &a->sk), a->have_sk = true;
 		else if (!strcmp(o, "--sc"))
 			rc = parse_number(o, argv[++i], &a->sc), a->have_sc = true;
 		else if (!strcmp(o, "--appb"))
 			a->appb = true;
-		else if (!strcmp(o, "--csv"))
-			a->csv = argv[++i];
 		else if (!strcmp(o, "--preset"))
 			a->preset = argv[++i];
-		else if (!strcmp(o, "--set") && a->n_sets < 64)
-			a->sets[a->n_sets++] = argv[++i];
 		else if (!strcmp(o, "--no-stabilizer"))
 			a->no_stab = true;
 		else if (!strcmp(o, "--sk-range"))
@@ -131,6 +124,8 @@ static int parse_args(int argc, char **argv, routh_args *a)
 		if (rc)
 			return rc;
 	}
+	if (co->n_sets && !a->preset)
+		return bad_arg("--set needs --preset P (it changes a preset field)", NULL);
 	if ((a->poly != NULL) + (a->preset != NULL) + a->appb != 1)
 		return bad_arg("give exactly one of --poly \"c_n ... c_0\", --preset P "
 			       "and --appb", NULL);
@@ -348,7 +343,7 @@ static int preset_poly(const routh_args *a, double *c, int *nc)
 {
 	fs_config *cfg = malloc(sizeof *cfg);
 	fs_error err;
-	fs_status s = cfg ? cli_load_preset(a->preset, a->sets, a->n_sets, NULL, cfg, &err)
+	fs_status s = cfg ? cli_load_preset(a->preset, a->co, cfg, &err)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	int deg = 0;
 	if (!s) {
@@ -364,10 +359,10 @@ static int preset_poly(const routh_args *a, double *c, int *nc)
 	return CLI_OK;
 }
 
-int cmd_routh(int argc, char **argv)
+static int cmd_routh(int argc, char **argv, const cli_common *co)
 {
 	routh_args a;
-	int rc = parse_args(argc, argv, &a);
+	int rc = parse_args(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	if (a.map)
@@ -407,3 +402,25 @@ int cmd_routh(int argc, char **argv)
 	fs_routh_free(&r);
 	return rc;
 }
+
+static const cli_opt routh_options[] = {
+	{ "--poly", "\"c_n ... c_0\"", "the polynomial, highest power first" },
+	{ "--preset", "P", "det(sI - A) of the preset's linearised stand" },
+	{ "--no-stabilizer", NULL, "with --preset: without its stabilizer" },
+	{ "--appb", NULL, "Kroeger's Appendix B quartic (two masses, a spring, a damper)" },
+	{ "--sk", "X", "with --appb: the stabilizer coefficient S_k (eq. 6.18)" },
+	{ "--sc", "Y", "with --appb: the stabilizer coefficient S_c (eq. 6.18)" },
+	{ "--no-scale", NULL, "build the array on the unscaled polynomial (s not scaled by omega0)" },
+	{ "--sk-range", "A:B:N", "with --appb and --sc-range: the stability map" },
+	{ "--sc-range", "A:B:N", "with --appb and --sk-range: the stability map" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_routh = {
+	"routh", cmd_routh,
+	"--poly \"c_n ... c_0\" | --preset P [--set PATH=VALUE]... [--no-stabilizer] "
+	"| --appb --sk X --sc Y [--no-scale] [--json FILE] | --appb --sk-range A:B:N "
+	"--sc-range A:B:N [--csv FILE]",
+	"Routh-Hurwitz array, RHP count, special cases (eqs. 6.18-6.24)",
+	routh_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV
+};

@@ -13,31 +13,22 @@
 #include "preset.h"
 #include "run.h"
 
-#define MAX_SETS 64
-
 typedef struct {
 	bool check;
-	const char *preset, *csv, *json, *mode;
-	const char *sets[MAX_SETS];
-	int n_sets;
+	const char *preset, *csv, *json;
+	const cli_common *co;
 } run_args;
 
-static int parse(int argc, char **argv, run_args *a)
+static int parse(int argc, char **argv, const cli_common *co, run_args *a)
 {
 	memset(a, 0, sizeof *a);
 	a->check = strcmp(argv[0], "check") == 0;
+	a->co = co;
+	a->csv = co->csv;
+	a->json = co->json;
 	for (int i = 1; i < argc; i++) {
 		const char *o = argv[i];
-		bool val = i + 1 < argc;
-		if (!strcmp(o, "--set") && val && a->n_sets < MAX_SETS)
-			a->sets[a->n_sets++] = argv[++i];
-		else if (!strcmp(o, "--mode") && val)
-			a->mode = argv[++i];
-		else if (!strcmp(o, "--csv") && val)
-			a->csv = argv[++i];
-		else if (!strcmp(o, "--json") && val)
-			a->json = argv[++i];
-		else if (o[0] != '-' && !a->preset)
+		if (o[0] != '-' && !a->preset)
 			a->preset = o;
 		else {
 			fprintf(stderr, "flightstand %s: unexpected argument '%s' "
@@ -185,17 +176,17 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 	return r && !r->all_passed ? CLI_CHECK_FAIL : CLI_OK;
 }
 
-int cmd_run(int argc, char **argv)
+static int cmd_run(int argc, char **argv, const cli_common *co)
 {
 	run_args a;
-	int rc = parse(argc, argv, &a);
+	int rc = parse(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	fs_config *cfg = malloc(sizeof *cfg);
 	fs_error err;
 	fs_error_clear(&err);
 	fs_run *run = NULL;
-	fs_status s = cfg ? cli_load_preset(a.preset, a.sets, a.n_sets, a.mode, cfg, &err)
+	fs_status s = cfg ? cli_load_preset(a.preset, co, cfg, &err)
 			 : FS_ERR_NOMEM;
 	if (!s)
 		s = fs_run_create(cfg, cfg->run.mode, &run, &err);
@@ -216,3 +207,20 @@ int cmd_run(int argc, char **argv)
 	free(cfg);
 	return rc;
 }
+
+static const cli_opt run_options[] = { { NULL, NULL, NULL } };
+
+const cli_cmd cli_cmd_run = {
+	"run", cmd_run,
+	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--csv FILE] "
+	"[--json FILE]",
+	"simulate a firing and print its summary",
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_CSV | CLI_O_JSON
+};
+
+const cli_cmd cli_cmd_check = {
+	"check", cmd_run,
+	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--json FILE]",
+	"run and evaluate the preset's checks (exit 1 on failure)",
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_CSV | CLI_O_JSON
+};

@@ -82,8 +82,7 @@ static int parse_args(int argc, char **argv, stab_args *a)
 		const char *o = argv[i];
 		double *dst = !strcmp(o, "--omega") ? &a->omega : !strcmp(o, "--mvm") ? &a->mvm
 			      : !strcmp(o, "--sk") ? &a->sk : !strcmp(o, "--zeta") ? &a->zeta : NULL;
-		const char **str = !strcmp(o, "--json") ? &a->json : !strcmp(o, "--csv") ? &a->csv
-				   : !strcmp(o, "--scheme") ? &a->scheme : NULL;
+		const char **str = !strcmp(o, "--scheme") ? &a->scheme : NULL;
 		bool beta = !strcmp(o, "--beta");
 		if (!dst && !str && !beta) {
 			fprintf(stderr, "flightstand stabilizer: unexpected argument "
@@ -333,9 +332,10 @@ static int run_scheme(const stab_args *a)
 	return rc;
 }
 
-int cmd_stabilizer(int argc, char **argv)
+static int cmd_stabilizer(int argc, char **argv, const cli_common *co)
 {
-	stab_args a = {.omega = 20, .mvm = 5.698, .sk = 1.5, .zeta = 1.0};
+	stab_args a = {.omega = 20, .mvm = 5.698, .sk = 1.5, .zeta = 1.0,
+		       .json = co->json, .csv = co->csv};
 	int rc = parse_args(argc, argv, &a);
 	if (rc)
 		return rc;
@@ -346,3 +346,25 @@ int cmd_stabilizer(int argc, char **argv)
 	}
 	return run_design(&a);
 }
+
+static const cli_opt stabilizer_options[] = {
+	{ "--omega", "W", "the operating frequency Omega, rad/s (default 20)" },
+	{ "--mvm", "M", "the vehicle-plus-motor mass M_vm (default 5.698)" },
+	{ "--sk", "S", "the stabilizer coefficient S_k (default 1.5)" },
+	{ "--zeta", "Z", "the damping ratio (default 1)" },
+	{ "--scheme", "6.37|6.42|6.48|6.49", "an energy-dissipation scheme of "
+	  "Appendix C instead of the design" },
+	{ "--beta", "START:STOP:N", "with --scheme: the frequency ratios "
+	  "(default 0.2:2:10, the rows of Tables C-1 to C-4)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_stabilizer = {
+	"stabilizer", cmd_stabilizer,
+	"[--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE] | "
+	"--scheme 6.37|6.42|6.48|6.49 [--sk S] [--zeta Z] [--beta START:STOP:N] "
+	"[--csv FILE] [--json FILE]",
+	"design the stabilizer-damper (eqs. 6.62-6.73), or a scheme's energy "
+	"dissipation (Tables C-1..C-4)",
+	stabilizer_options, CLI_O_CSV | CLI_O_JSON
+};

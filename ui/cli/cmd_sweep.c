@@ -13,12 +13,10 @@
 #include "json.h"
 #include "sweep.h"
 
-#define MAX_SETS 64
-
 typedef struct {
 	const char *preset, *csv, *json, *metric_list;
-	const char *sets[MAX_SETS], *params[FS_SWEEP_MAX_AXES];
-	int n_sets, n_params, threads;
+	const char *params[FS_SWEEP_MAX_AXES];
+	int n_params, threads;
 } sweep_args;
 
 static int usage_error(const char *what)
@@ -30,9 +28,12 @@ static int usage_error(const char *what)
 	return CLI_BAD_INPUT;
 }
 
-static int parse(int argc, char **argv, sweep_args *a)
+static int parse(int argc, char **argv, const cli_common *co, sweep_args *a)
 {
 	memset(a, 0, sizeof *a);
+	a->csv = co->csv;
+	a->json = co->json;
+	a->threads = co->threads;
 	for (int i = 1; i < argc; i++) {
 		const char *o = argv[i];
 		bool val = i + 1 < argc;
@@ -40,20 +41,8 @@ static int parse(int argc, char **argv, sweep_args *a)
 			if (a->n_params >= FS_SWEEP_MAX_AXES)
 				return usage_error("too many --param axes");
 			a->params[a->n_params++] = argv[++i];
-		} else if (!strcmp(o, "--set") && val && a->n_sets < MAX_SETS)
-			a->sets[a->n_sets++] = argv[++i];
-		else if (!strcmp(o, "--metric") && val)
+		} else if (!strcmp(o, "--metric") && val)
 			a->metric_list = argv[++i];
-		else if (!strcmp(o, "--threads") && val) {
-			char *end;
-			long t = strtol(argv[++i], &end, 10);
-			if (*end || t < 1 || t > 256)
-				return usage_error("--threads: expected 1 to 256");
-			a->threads = (int)t;
-		} else if (!strcmp(o, "--csv") && val)
-			a->csv = argv[++i];
-		else if (!strcmp(o, "--json") && val)
-			a->json = argv[++i];
 		else if (o[0] != '-' && !a->preset)
 			a->preset = o;
 		else {
@@ -204,16 +193,16 @@ static fs_status make_sweep(const sweep_args *a, const fs_config *cfg,
 	return s;
 }
 
-int cmd_sweep(int argc, char **argv)
+static int cmd_sweep(int argc, char **argv, const cli_common *co)
 {
 	sweep_args a;
-	int rc = parse(argc, argv, &a);
+	int rc = parse(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	fs_config *cfg = malloc(sizeof *cfg);
 	fs_error err;
 	fs_sweep *sw = NULL;
-	fs_status s = cfg ? cli_load_preset(a.preset, a.sets, a.n_sets, NULL, cfg, &err)
+	fs_status s = cfg ? cli_load_preset(a.preset, co, cfg, &err)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = make_sweep(&a, cfg, &sw, &err);
@@ -236,3 +225,19 @@ int cmd_sweep(int argc, char **argv)
 	free(cfg);
 	return rc;
 }
+
+static const cli_opt sweep_options[] = {
+	{ "--param", "PATH=START:STOP:N|PATH=v1,v2,...", "an axis of the grid "
+	  "over a preset field (repeatable; default: the preset's sweep:)" },
+	{ "--metric", "M[,M...]", "the run metrics to tabulate (default: the "
+	  "preset's sweep.metrics)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_sweep = {
+	"sweep", cmd_sweep,
+	"PRESET [--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M,...] "
+	"[--set PATH=VALUE]... [--mode M] [--threads N] [--csv FILE] [--json FILE]",
+	"a grid of runs on all cores (Ctrl-C keeps what finished)",
+	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_THREADS | CLI_O_CSV | CLI_O_JSON
+};

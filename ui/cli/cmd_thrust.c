@@ -29,18 +29,21 @@ static bool is_yaml(const char *p)
 	       (l > 4 && !strcasecmp(p + l - 4, ".yml"));
 }
 
-static fs_status load_curve(const char *path, const char *motor, fs_thrust **th,
-			    fs_error *err)
+static fs_status load_curve(const char *path, const char *motor,
+			    const cli_common *co, fs_thrust **th, fs_error *err)
 {
 	if (is_yaml(path)) {
 		fs_config *cfg = malloc(sizeof *cfg);
-		fs_status s = cfg ? fs_preset_load(path, cfg, err)
+		fs_status s = cfg ? cli_load_preset(path, co, cfg, err)
 				  : fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 		if (!s)
 			s = fs_thrust_create(&cfg->thrust, th, err);
 		free(cfg);
 		return s;
 	}
+	if (co->n_sets)
+		return fs_error_set(err, FS_ERR_INPUT, "--set %s: needs a PRESET.yaml, "
+				    "not a curve file (%s)", co->sets[0], path);
 	if (is_eng(path))
 		return fs_thrust_load_eng(path, motor, FS_INTERP_LINEAR, th, NULL, err);
 	return fs_thrust_load_csv(path, FS_INTERP_LINEAR, th, err);
@@ -55,15 +58,13 @@ static void figures(const fs_thrust *th, double *impulse, double *burn,
 	*avg = *burn > 0 ? *impulse / *burn : 0;
 }
 
-int cmd_thrust(int argc, char **argv)
+static int cmd_thrust(int argc, char **argv, const cli_common *co)
 {
-	const char *path = NULL, *json = NULL, *motor = NULL;
+	const char *path = NULL, *json = co->json, *motor = NULL;
 	bool check = false;
 	for (int i = 1; i < argc; i++) {
 		if (!strcmp(argv[i], "--check"))
 			check = true;
-		else if (!strcmp(argv[i], "--json") && i + 1 < argc)
-			json = argv[++i];
 		else if (!strcmp(argv[i], "--motor") && i + 1 < argc)
 			motor = argv[++i];
 		else if (argv[i][0] != '-' && !path)
@@ -85,7 +86,7 @@ int cmd_thrust(int argc, char **argv)
 	if (lint && fs_lint_file(path, &rep, &err))
 		return cli_fail(err.status, err.msg);
 	fs_thrust *th = NULL;
-	fs_status s = load_curve(path, motor, &th, &err);
+	fs_status s = load_curve(path, motor, co, &th, &err);
 	bool quiet = json && !strcmp(json, "-");
 	if (lint && !quiet) {
 		for (size_t i = 0; i < rep.n; i++)
@@ -141,3 +142,17 @@ int cmd_thrust(int argc, char **argv)
 	fs_thrust_free(&th);
 	return lint && rep.errors ? CLI_CHECK_FAIL : CLI_OK;
 }
+
+static const cli_opt thrust_options[] = {
+	{ "--motor", "NAME", "the motor of a multi-motor .eng file" },
+	{ "--check", NULL, "list every problem in the file with its line (exit 1 on an error)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_thrust = {
+	"thrust", cmd_thrust,
+	"CURVE.csv|CURVE.eng|PRESET.yaml [--set PATH=VALUE]... [--motor NAME] "
+	"[--check] [--json FILE]",
+	"impulse, burn time, peak, average; --check lists every problem",
+	thrust_options, CLI_O_SET | CLI_O_JSON
+};

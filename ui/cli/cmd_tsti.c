@@ -29,6 +29,7 @@ static const char usage[] =
 
 typedef struct {
 	const char *curve, *csv, *json, *motor;
+	const cli_common *co;
 	double zeta, rated;
 	double lo, hi; /* grid, Hz */
 	int n;
@@ -138,8 +139,7 @@ static int parse_option(int argc, char **argv, int *i, tsti_args *a)
 {
 	const char *o = argv[*i];
 	static const char *const takes[] = { "--zeta", "--fn", "--wn", "--rated",
-					     "--budget", "--csv", "--json",
-					     "--interp", "--motor" };
+					     "--budget", "--interp", "--motor" };
 	bool known = false;
 	for (size_t k = 0; k < sizeof takes / sizeof *takes; k++)
 		known |= !strcmp(o, takes[k]);
@@ -166,10 +166,6 @@ static int parse_option(int argc, char **argv, int *i, tsti_args *a)
 		return parse_grid(o, v, 1 / TWO_PI, a);
 	if (!strcmp(o, "--budget"))
 		return parse_budget(v, a);
-	if (!strcmp(o, "--csv"))
-		return a->csv = v, CLI_OK;
-	if (!strcmp(o, "--json"))
-		return a->json = v, CLI_OK;
 	if (!strcmp(o, "--interp")) {
 		if (!strcmp(v, "linear") || !strcmp(v, "steffen")) {
 			a->interp = *v == 's' ? FS_INTERP_STEFFEN : FS_INTERP_LINEAR;
@@ -182,10 +178,12 @@ static int parse_option(int argc, char **argv, int *i, tsti_args *a)
 	return CLI_OK;
 }
 
-static int parse_args(int argc, char **argv, tsti_args *a)
+static int parse_args(int argc, char **argv, const cli_common *co,
+		      tsti_args *a)
 {
 	*a = (tsti_args){ .lo = 1, .hi = 1000, .n = 200, .log = true,
-			  .interp = FS_INTERP_LINEAR };
+			  .interp = FS_INTERP_LINEAR, .co = co, .csv = co->csv,
+			  .json = co->json };
 	bool explicit_log = false;
 	for (int i = 1; i < argc; i++) {
 		if (argv[i][0] == '-' && argv[i][1]) {
@@ -218,14 +216,18 @@ static bool ends_with(const char *s, const char *suffix)
 
 static fs_status load_curve(const tsti_args *a, fs_thrust **th, fs_error *err)
 {
+	bool yaml = ends_with(a->curve, ".yaml") || ends_with(a->curve, ".yml");
+	if (a->co->n_sets && !yaml)
+		return fs_error_set(err, FS_ERR_INPUT, "--set %s: needs a PRESET.yaml, "
+				    "not a curve file (%s)", a->co->sets[0], a->curve);
 	if (ends_with(a->curve, ".csv"))
 		return fs_thrust_load_csv(a->curve, a->interp, th, err);
 	if (ends_with(a->curve, ".eng"))
 		return fs_thrust_load_eng(a->curve, a->motor, a->interp, th, NULL,
 					  err);
-	if (ends_with(a->curve, ".yaml") || ends_with(a->curve, ".yml")) {
+	if (yaml) {
 		static fs_config cfg;
-		fs_status s = fs_preset_load(a->curve, &cfg, err);
+		fs_status s = cli_load_preset(a->curve, a->co, &cfg, err);
 		return s ? s : fs_thrust_create(&cfg.thrust, th, err);
 	}
 	return fs_error_set(err, FS_ERR_INPUT,
@@ -398,10 +400,10 @@ static int emit(const tsti_args *a, const fs_tsti *ts, const tsti_result *r)
 	return CLI_OK;
 }
 
-int cmd_tsti(int argc, char **argv)
+static int cmd_tsti(int argc, char **argv, const cli_common *co)
 {
 	tsti_args a;
-	int rc = parse_args(argc, argv, &a);
+	int rc = parse_args(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	fs_error err;
@@ -435,3 +437,26 @@ int cmd_tsti(int argc, char **argv)
 	fs_thrust_free(&th);
 	return rc;
 }
+
+static const cli_opt tsti_options[] = {
+	{ "--zeta", "Z", "the stand's damping ratio (default 0)" },
+	{ "--fn", "START:STOP:N", "natural frequencies, Hz (default 1:1000:200, log)" },
+	{ "--wn", "START:STOP:N", "natural frequencies, rad/s" },
+	{ "--log", NULL, "space an explicit grid logarithmically" },
+	{ "--rated", "T", "the rated thrust the intensity is divided by (default: peak)" },
+	{ "--interp", "linear|steffen", "interpolation of the curve (default linear)" },
+	{ "--motor", "NAME", "the motor of a multi-motor .eng file" },
+	{ "--budget", "ef=E,ea=E,em=E,mu=M[,target=E]",
+	  "the error budget of eq. 8.5 and the lowest frequency meeting target" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_tsti = {
+	"tsti", cmd_tsti,
+	"CURVE.csv|CURVE.eng|PRESET.yaml [--set PATH=VALUE]... [--zeta Z] "
+	"[--fn A:B:N | --wn A:B:N] [--log] [--rated T] [--interp linear|steffen] "
+	"[--motor NAME] [--budget ef=E,ea=E,em=E,mu=M[,target=E]] [--csv FILE] "
+	"[--json FILE]",
+	"thrust spectral transient intensity, band vs eq. 10.13, eq. 8.5 budget",
+	tsti_options, CLI_O_SET | CLI_O_CSV | CLI_O_JSON
+};

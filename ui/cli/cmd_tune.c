@@ -14,12 +14,10 @@
 #include "preset.h"
 #include "tune.h"
 
-#define MAX_SETS 64
-
 typedef struct {
 	const char *preset, *vary, *objective, *json, *write;
-	const char *sets[MAX_SETS], *bounds[FS_TUNE_MAX_VARS];
-	int n_sets, n_bounds;
+	const char *bounds[FS_TUNE_MAX_VARS];
+	int n_bounds;
 	fs_tune_opts opts;
 } tune_args;
 
@@ -42,10 +40,6 @@ static int parse_opt(tune_args *a, const char *o, const char *v)
 		a->objective = v;
 	else if (!strcmp(o, "--bounds") && a->n_bounds < FS_TUNE_MAX_VARS)
 		a->bounds[a->n_bounds++] = v;
-	else if (!strcmp(o, "--set") && a->n_sets < MAX_SETS)
-		a->sets[a->n_sets++] = v;
-	else if (!strcmp(o, "--json"))
-		a->json = v;
 	else if (!strcmp(o, "--write"))
 		a->write = v;
 	else if (!strcmp(o, "--algorithm")) {
@@ -73,9 +67,10 @@ static int opt_cb(void *ud, const char *o, const char *v)
 	return parse_opt(ud, o, v);
 }
 
-static int parse(int argc, char **argv, tune_args *a)
+static int parse(int argc, char **argv, const cli_common *co, tune_args *a)
 {
 	memset(a, 0, sizeof *a);
+	a->json = co->json;
 	fs_tune_opts_default(&a->opts);
 	int rc = cli_parse_pairs(argc, argv, &a->preset, opt_cb, a, usage_error);
 	if (rc)
@@ -171,10 +166,10 @@ static int write_json(const tune_args *a, const fs_tune_var *v, int n,
 	return CLI_OK;
 }
 
-int cmd_tune(int argc, char **argv)
+static int cmd_tune(int argc, char **argv, const cli_common *co)
 {
 	tune_args a;
-	int rc = parse(argc, argv, &a);
+	int rc = parse(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	fs_config *cfg = malloc(sizeof *cfg);
@@ -182,7 +177,7 @@ int cmd_tune(int argc, char **argv)
 	fs_tune_var v[FS_TUNE_MAX_VARS];
 	int n = 0;
 	fs_tune_result r = {0};
-	fs_status s = cfg ? cli_load_preset(a.preset, a.sets, a.n_sets, NULL, cfg, &err)
+	fs_status s = cfg ? cli_load_preset(a.preset, co, cfg, &err)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = make_vars(&a, cfg, v, &n, &err);
@@ -211,3 +206,23 @@ int cmd_tune(int argc, char **argv)
 	free(cfg);
 	return rc;
 }
+
+static const cli_opt tune_options[] = {
+	{ "--vary", "PATH[,PATH...]", "the preset fields to adjust" },
+	{ "--objective", "METRIC", "the run metric to minimise" },
+	{ "--bounds", "PATH=LO:HI", "the range of a varied field (one per field)" },
+	{ "--algorithm", "A", "bobyqa (default), cobyla, direct-l or crs2" },
+	{ "--max-evals", "N", "stop after N runs" },
+	{ "--xtol", "X", "relative tolerance on the fields" },
+	{ "--write", "PRESET", "save the preset with the tuned values" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_tune = {
+	"tune", cmd_tune,
+	"PRESET --vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI... "
+	"[--algorithm bobyqa|cobyla|direct-l|crs2] [--max-evals N] [--xtol X] "
+	"[--set PATH=VALUE]... [--mode M] [--write PRESET] [--json FILE]",
+	"NLopt search for the balance that minimises a run metric",
+	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_JSON
+};

@@ -1,0 +1,185 @@
+#!/usr/bin/env bash
+# test_commands.sh - the command table (ui/cli/commands.c) as a user meets
+# it: `CMD --help` and `help CMD` for every row of the table (a loop over
+# `flightstand help --list`, so a new command is covered by itself),
+# --version against the meson project version, suggestions for mistyped
+# commands and options, and the one parser of the shared options (--set,
+# --json, --csv, --mode, --threads) on every command that takes them.
+#
+# usage: tests/cli/test_commands.sh path/to/flightstand SOURCE_ROOT VERSION
+# Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
+set -u
+
+if [ $# -ne 3 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT VERSION" >&2
+	exit 2
+fi
+FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+ROOT=$2
+VERSION=$3
+[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
+cd "$ROOT" || exit 2
+command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-cmd-test.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+
+failed=0
+n=0
+pass() { n=$((n + 1)); echo "ok - $1"; }
+flunk() {
+	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
+	shift
+	for l in "$@"; do echo "#   $l"; done
+}
+
+# run_fs ARGS...: stdout -> $TMP/out, stderr -> $TMP/err, status -> $rc.
+run_fs() {
+	"$FS" "$@" >"$TMP/out" 2>"$TMP/err" </dev/null
+	rc=$?
+}
+
+# bad NAME NEEDLE... -- ARGS...: exit 2, one stderr line with every needle.
+bad() {
+	local name=$1 why="" needles=()
+	shift
+	while [ "$1" != "--" ]; do needles+=("$1"); shift; done
+	shift
+	run_fs "$@"
+	[ "$rc" -eq 2 ] || why="exit $rc, expected 2"
+	[ -z "$why" ] && [ "$(wc -l <"$TMP/err")" -ne 1 ] && why="stderr is not one line"
+	for k in "${needles[@]}"; do
+		[ -z "$why" ] && ! grep -qF -- "$k" "$TMP/err" && why="stderr lacks '$k'"
+	done
+	if [ -z "$why" ]; then pass "$name"; else flunk "$name" "$why" "stderr: $(head -c 300 "$TMP/err")"; fi
+}
+
+# --- the table, every row -------------------------------------------------------
+run_fs help --list
+cp "$TMP/out" "$TMP/list"
+rows=$(wc -l <"$TMP/list")
+missing=""
+for c in tui run check modes routh sweep tune psd margins nichols rlocus thrust \
+	tsti fit stabilizer help; do
+	cut -f1 "$TMP/list" | grep -qx "$c" || missing="$missing $c"
+done
+if [ "$rc" -eq 0 ] && [ -z "$missing" ]; then
+	pass "help --list names every command ($rows rows)"
+else
+	flunk "help --list names every command" "exit $rc, missing:$missing"
+fi
+
+while IFS=$'\t' read -r name synopsis; do
+	run_fs "$name" --help
+	# The usage paragraph, wrapped for 80 columns, joined back into one line.
+	usage=$(python3 -c 'import sys
+text = open(sys.argv[1]).read().split("\n\n")[0]
+print(" ".join(text.split()))' "$TMP/out")
+	want=$(echo "usage: flightstand $name $synopsis" | python3 -c 'import sys; print(" ".join(sys.stdin.read().split()))')
+	why=""
+	[ "$rc" -eq 0 ] || why="exit $rc"
+	[ -z "$why" ] && [ -s "$TMP/err" ] && why="stderr not empty: $(head -c 200 "$TMP/err")"
+	[ -z "$why" ] && [ "$usage" != "$want" ] && why="usage is '$usage', want '$want'"
+	[ -z "$why" ] && ! grep -q '^options:$' "$TMP/out" && why="no options: section"
+	[ -z "$why" ] && ! grep -q '^  --help ' "$TMP/out" && why="--help not listed"
+	if [ -z "$why" ]; then pass "$name --help exits 0 with its synopsis"; else flunk "$name --help exits 0 with its synopsis" "$why"; fi
+	cp "$TMP/out" "$TMP/help1"
+	run_fs help "$name"
+	if [ "$rc" -eq 0 ] && cmp -s "$TMP/out" "$TMP/help1"; then
+		pass "help $name prints the same as $name --help"
+	else
+		flunk "help $name prints the same as $name --help" "exit $rc"
+	fi
+done <"$TMP/list"
+
+# -h anywhere among a command's arguments is help, not an error.
+run_fs sweep presets/kroeger-ch7.yaml --param strut.k=1:2:2 -h
+if [ "$rc" -eq 0 ] && head -1 "$TMP/out" | grep -q '^usage: flightstand sweep '; then
+	pass "sweep PRESET ... -h prints sweep's help"
+else
+	flunk "sweep PRESET ... -h prints sweep's help" "exit $rc"
+fi
+
+# --- the program ----------------------------------------------------------------
+run_fs --version
+if [ "$rc" -eq 0 ] && [ "$(cat "$TMP/out")" = "flightstand $VERSION" ]; then
+	pass "--version prints the meson project version ($VERSION)"
+else
+	flunk "--version prints the meson project version" "exit $rc, got '$(cat "$TMP/out")', want 'flightstand $VERSION'"
+fi
+
+run_fs --help
+if [ "$rc" -eq 0 ] && [ ! -s "$TMP/err" ] && [ "$(grep -c '^  [a-z]' "$TMP/out")" -ge "$rows" ]; then
+	pass "--help lists every command on stdout, exit 0"
+else
+	flunk "--help lists every command on stdout, exit 0" "exit $rc"
+fi
+
+run_fs
+if [ "$rc" -eq 2 ] && [ ! -s "$TMP/out" ] && grep -q '^usage: flightstand COMMAND' "$TMP/err"; then
+	pass "no command off a terminal: usage on stderr, exit 2"
+else
+	flunk "no command off a terminal: usage on stderr, exit 2" "exit $rc"
+fi
+
+bad "a mistyped command gets a suggestion" "unknown command 'swep'" "did you mean 'sweep'?" \
+	-- swep presets/kroeger-ch7.yaml
+bad "a cut-short command gets its completion" "did you mean 'stabilizer'?" -- stab
+bad "a far-off command gets no suggestion" "unknown command 'xyzzy'" "flightstand --help" -- xyzzy
+if grep -q "did you mean" "$TMP/err"; then flunk "no suggestion for xyzzy" "$(cat "$TMP/err")"; fi
+bad "help of an unknown command exits 2" "unknown command 'rlocs'" "'rlocus'" -- help rlocs
+
+# --- options: unknown, missing values, the shared parser ----------------------
+P=presets/kroeger-ch7.yaml
+bad "a mistyped option names it and suggests the right one" \
+	"flightstand sweep: --thread: unknown option" "did you mean '--threads'?" \
+	-- sweep $P --thread 2
+bad "an option of another command is unknown here" "flightstand modes: --csv: unknown option" \
+	-- modes $P --csv -
+bad "a missing value names the option and what it takes" \
+	"flightstand run: --json: needs a value (FILE)" -- run $P --json
+bad "--mode names itself and the choices" "flightstand psd: --mode: 'orbit'" \
+	"stand, flight or analog" -- psd $P --channel x0 --mode orbit
+bad "--threads names itself and the range" "flightstand sweep: --threads: '0'" "1 to 256" \
+	-- sweep $P --param strut.k=1e5:2e5:2 --metric x0_pp --threads 0
+bad "--set without = names itself" "flightstand tsti: --set: 'thrust.rise'" "PATH=VALUE" \
+	-- tsti $P --set thrust.rise
+bad "--json twice is refused" "flightstand run: --json: given twice" -- run $P --json a --json b
+bad "an unknown --set field names --set and the path" "--set thrust.nope" "unknown field" \
+	-- thrust $P --set thrust.nope=1
+bad "--set on a curve file says it needs a preset" "--set thrust.peak=1" "needs a PRESET.yaml" \
+	-- tsti tests/data/tsti/$(ls tests/data/tsti | grep -m1 '\.csv$') --set thrust.peak=1
+bad "--set on margins without --preset names both" "--set" "needs --preset" \
+	-- margins --num 1 --den "1 1" --set strut.k=1
+
+# tsti and thrust take --set now.  A linear ramp to a step of rise time tau
+# excites an undamped oscillator of circular frequency w to a peak of
+# 1 + |sin(w tau / 2)| / (w tau / 2) (the shock spectrum of a ramp-step,
+# Harris, Shock and Vibration Handbook ch. 8): at 10 Hz and tau = 0.05 s,
+# w tau / 2 = pi / 2 and the TSTI is 1 + 2/pi.
+run_fs tsti $P --fn 10:10:1 --set thrust.rise=0.05 --json -
+got=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["points"][0]["tsti"])' "$TMP/out" 2>/dev/null)
+if [ "$rc" -eq 0 ] && python3 -c 'import sys, math; g=float(sys.argv[1]); sys.exit(abs(g-(1+2/math.pi)) > 1e-6)' "${got:-nan}"; then
+	pass "tsti --set thrust.rise=0.05 at 10 Hz gives 1 + 2/pi (ramp-step shock spectrum)"
+else
+	flunk "tsti --set thrust.rise=0.05 at 10 Hz gives 1 + 2/pi" "exit $rc, tsti $got" "$(head -c 300 "$TMP/err")"
+fi
+run_fs thrust $P --set thrust.peak=5600 --json -
+got=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["peak"])' "$TMP/out" 2>/dev/null)
+if [ "$rc" -eq 0 ] && [ "$got" = "5600" ]; then
+	pass "thrust PRESET --set thrust.peak=5600 reports a 5600 peak"
+else
+	flunk "thrust PRESET --set thrust.peak=5600 reports a 5600 peak" "exit $rc, peak $got"
+fi
+# rlocus in its own file still shares the loop parser: --set reaches --preset.
+run_fs rlocus --preset $P --set strut.k=8e5 --gains 0.5:2:3 --json -
+a=$(cat "$TMP/out")
+run_fs rlocus --preset $P --gains 0.5:2:3 --json -
+if [ "$rc" -eq 0 ] && [ -n "$a" ] && [ "$a" != "$(cat "$TMP/out")" ]; then
+	pass "rlocus --preset P --set changes the loop"
+else
+	flunk "rlocus --preset P --set changes the loop" "exit $rc"
+fi
+
+echo "# $n tests, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,52 @@
+/*
+ * cli_loop.h - the open loop that `margins`, `nichols` and `rlocus` share:
+ * a transfer function given as num/den, zeros-poles-gain or a preset's own
+ * stand loop (standloop.h), optionally sampled with or without a zero-order
+ * hold, with a transport lag and a gain (SADSAP, seed 001 §3.2).
+ */
+#ifndef FS_CLI_LOOP_H
+#define FS_CLI_LOOP_H
+
+#include <stdbool.h>
+
+#include "cli.h"
+#include "loop.h"
+
+typedef struct {
+	const char *cmd, *num, *den, *zpk, *preset;
+	const cli_common *co;                /* --set, --json, --csv           */
+	double ts, delay, gain, wmin, wmax, at;
+	double crit_lo, crit_hi, delay_frac; /* --critical LO:HI, --delay-frac */
+	double k_lo, k_hi;                   /* rlocus --gains LO:HI:N         */
+	bool kroeger;                        /* --kroeger: eq. 8.2's |J H|     */
+	int k_n;
+	bool critical;
+	bool have_ts, zoh;
+	int points;
+} cli_loop_args;
+
+/* The option rows every loop command has, for its cli_cmd options list. */
+#define CLI_LOOP_OPTIONS \
+	{ "--num", "\"b_m ... b_0\"", "numerator coefficients, highest power first" }, \
+	{ "--den", "\"a_n ... a_0\"", "denominator coefficients, highest power first" }, \
+	{ "--zpk", "\"Z;P;K\"", "zeros;poles;gain, e.g. \";-1,-2+1j,-2-1j;10\"" }, \
+	{ "--preset", "P", "the stand's own loop, broken at the actuator command" }, \
+	{ "--at", "T", "with --preset: the motor mass at time T s (default 0)" }, \
+	{ "--ts", "T", "sample the loop with period T s" }, \
+	{ "--zoh", NULL, "with --ts: a zero-order hold before the plant" }, \
+	{ "--delay", "D", "transport lag D s" }, \
+	{ "--gain", "K", "scale the loop by K (default 1)" }
+
+/* Parses argv (argv[0] = the command) into *a; co is kept for the loader.
+ * Bad input gets one line on stderr naming the option; returns a CLI code. */
+int cli_loop_parse(int argc, char **argv, const cli_common *co,
+		   cli_loop_args *a);
+
+/* The loop of the arguments, sampled, delayed and scaled, into *l (OUT,
+ * the caller frees it with fs_loop_free); returns a CLI exit code. */
+int cli_loop_build(const cli_loop_args *a, fs_loop **l);
+
+/* "flightstand CMD: OPT: msg" on stderr; returns CLI_BAD_INPUT. */
+int cli_loop_bad(const cli_loop_args *a, const char *opt, const char *msg);
+
+#endif

@@ -1,0 +1,122 @@
+/*
+ * cmd_rlocus.c - `flightstand rlocus`: the closed-loop poles of an open
+ * loop (cli_loop.h) against a gain from LO to HI, the unstable count at
+ * each end and every gain where a branch crosses the stability boundary
+ * (the imaginary axis, or the unit circle when sampled).  Every number
+ * comes from rlocus.h.
+ */
+#include <stdbool.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cli_loop.h"
+#include "json.h"
+#include "rlocus.h"
+
+static void rlocus_text(const fs_rlocus *r)
+{
+	printf("root locus in the %s plane, %zu gains from %g to %g, %zu poles\n",
+	       r->sampled ? "z" : "s", r->n_gains, r->gains[0],
+	       r->gains[r->n_gains - 1], r->n_poles);
+	printf("unstable poles: %d at the lowest gain, %d at the highest\n",
+	       r->unstable[0], r->unstable[r->n_gains - 1]);
+	for (size_t i = 0; i < r->n_cross; i++)
+		printf("  gain %-12.6g a branch crosses %s at %.6g rad/s\n",
+		       r->cross[i].gain,
+		       r->cross[i].into_unstable ? "into instability" : "back to stability",
+		       r->cross[i].freq);
+	if (!r->n_cross)
+		printf("  no branch crosses the stability boundary in this range\n");
+}
+
+static void rlocus_csv(FILE *fp, const fs_rlocus *r)
+{
+	fprintf(fp, "gain,pole,re,im\n");
+	for (size_t g = 0; g < r->n_gains; g++)
+		for (size_t i = 0; i < r->n_poles; i++)
+			fprintf(fp, "%.10g,%zu,%.10g,%.10g\n", r->gains[g], i,
+				r->re[g * r->n_poles + i], r->im[g * r->n_poles + i]);
+}
+
+static void rlocus_json(FILE *fp, const fs_rlocus *r)
+{
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "plane", r->sampled ? "z" : "s");
+	json_arr_open(&w, "crossings");
+	for (size_t i = 0; i < r->n_cross; i++) {
+		json_obj_open(&w, NULL);
+		json_num(&w, "gain", r->cross[i].gain);
+		json_num(&w, "freq", r->cross[i].freq);
+		json_bool(&w, "into_unstable", r->cross[i].into_unstable);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_arr_open(&w, "points");
+	for (size_t g = 0; g < r->n_gains; g++) {
+		json_obj_open(&w, NULL);
+		json_num(&w, "gain", r->gains[g]);
+		json_int(&w, "unstable", r->unstable[g]);
+		json_arr_open(&w, "poles");
+		for (size_t i = 0; i < r->n_poles; i++) {
+			json_obj_open(&w, NULL);
+			json_num(&w, "re", r->re[g * r->n_poles + i]);
+			json_num(&w, "im", r->im[g * r->n_poles + i]);
+			json_obj_close(&w);
+		}
+		json_arr_close(&w);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_obj_close(&w);
+	json_end(&w);
+}
+
+static int cmd_rlocus(int argc, char **argv, const cli_common *co)
+{
+	cli_loop_args a;
+	fs_loop *l = NULL;
+	int rc = cli_loop_parse(argc, argv, co, &a);
+	if (!rc && !a.k_n)
+		rc = cli_loop_bad(&a, "--gains", "missing: give LO:HI:N");
+	if (!rc)
+		rc = cli_loop_build(&a, &l);
+	if (rc)
+		return rc;
+	fs_rlocus r;
+	fs_error err;
+	fs_status s = fs_rlocus_compute(l, a.k_lo, a.k_hi, (size_t)a.k_n, 1e-6, &r, &err);
+	fs_loop_free(&l);
+	if (s)
+		return cli_fail(s, err.msg);
+	bool quiet = (co->json && !strcmp(co->json, "-")) || (co->csv && !strcmp(co->csv, "-"));
+	if (!quiet)
+		rlocus_text(&r);
+	FILE *fp;
+	if (co->csv && (fp = cli_open_out(co->csv))) {
+		rlocus_csv(fp, &r);
+		cli_close_out(fp);
+	}
+	if (co->json && (fp = cli_open_out(co->json))) {
+		rlocus_json(fp, &r);
+		cli_close_out(fp);
+	}
+	fs_rlocus_free(&r);
+	return CLI_OK;
+}
+
+static const cli_opt rlocus_options[] = {
+	CLI_LOOP_OPTIONS,
+	{ "--gains", "LO:HI:N", "N gains from LO to HI (0 < LO < HI, N >= 2)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_rlocus = {
+	"rlocus", cmd_rlocus,
+	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]] "
+	"[--delay D] --gains LO:HI:N [--csv FILE] [--json FILE]",
+	"closed-loop poles against gain, stability crossings",
+	rlocus_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV
+};
