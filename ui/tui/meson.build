@@ -11,9 +11,20 @@ if fsmod.exists(src_root / 'analysis/tsti.c') and fsmod.read(src_root / 'meson.b
 endif
 
 fs_tui_lib = static_library('fs_tui',
-  'apply.c', 'chart.c', 'draw.c', 'edit.c', 'keymap.c', 'term.c', 'tui.c',
-  'screen_model.c', 'screen_stabilizer.c', 'screen_thrust.c', 'screen_run.c',
-  'screen_sweep.c', 'screen_stability.c',
+  'apply.c',
+  'chart.c',
+  'draw.c',
+  'edit.c',
+  'keymap.c',
+  'screens.c',
+  'term.c',
+  'tui.c',
+  'screen_model.c',
+  'screen_run.c',
+  'screen_stability.c',
+  'screen_stabilizer.c',
+  'screen_sweep.c',
+  'screen_thrust.c',
   c_args : tui_args,
   dependencies : [flightstand_dep, ncursesw_dep, threads_dep])
 fs_tui_dep = declare_dependency(link_with : fs_tui_lib,

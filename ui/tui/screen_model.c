@@ -467,7 +467,23 @@ static void model_draw(tui_app *app, void *p, tui_rect r)
 	draw_derived(app, s, der);
 }
 
+static const tui_binding model_keys[] = {
+	{KEY_UP, ACT_UP, "move the cursor"},
+	{KEY_DOWN, ACT_DOWN, NULL},
+	{KEY_LEFT, ACT_LEFT, NULL},
+	{KEY_RIGHT, ACT_RIGHT, NULL},
+	{'\t', ACT_NEXT, "next table (masses, links, motor/strut)"},
+	{KEY_BTAB, ACT_PREV, "previous table"},
+	{'\n', ACT_EDIT, "edit the cell (Esc cancels)"},
+	{'\r', ACT_EDIT, NULL},
+	{KEY_ENTER, ACT_EDIT, NULL},
+	{KEY_IC, ACT_INSERT, "add a mass (linked to this one) or a link"},
+	{KEY_DC, ACT_DELETE, "delete the row"},
+	{0, ACT_NONE, NULL}
+};
+
 const tui_screen_ops tui_screen_model = {
+	.keys = model_keys,
 	.name = "Model",
 	.create = model_create,
 	.destroy = model_destroy,

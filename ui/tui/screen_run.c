@@ -379,7 +379,32 @@ static int run_edit_done(tui_app *app, void *p, int tag, const char *text)
 	return TUI_REDRAW;
 }
 
+static const tui_binding run_keys[] = {
+	{'r', ACT_RUN, "run again"},
+	{'e', ACT_E_DOWN, "e down one step"},
+	{'E', ACT_E_UP, "e up one step"},
+	{'f', ACT_F_DOWN, "f down one step"},
+	{'F', ACT_F_UP, "f up one step"},
+	{'s', ACT_STEP, "step: fine 0.001 / coarse 0.01"},
+	{'m', ACT_MODE, "stand, flight, both overlaid"},
+	{'+', ACT_ZOOM_IN, "zoom in (time)"},
+	{'=', ACT_ZOOM_IN, NULL},
+	{'-', ACT_ZOOM_OUT, "zoom out"},
+	{'z', ACT_ZOOM_RESET, "whole run"},
+	{KEY_LEFT, ACT_LEFT, "pan in time"},
+	{KEY_RIGHT, ACT_RIGHT, NULL},
+	{KEY_UP, ACT_UP, "select a strip"},
+	{KEY_DOWN, ACT_DOWN, NULL},
+	{'a', ACT_CH_ADD, "add a channel (Tab completes)"},
+	{'x', ACT_CH_DEL, "remove the selected strip"},
+	{'\n', ACT_EDIT, "type e and f (\"0.998 1\")"},
+	{'\r', ACT_EDIT, NULL},
+	{KEY_ENTER, ACT_EDIT, NULL},
+	{0, ACT_NONE, NULL}
+};
+
 const tui_screen_ops tui_screen_run = {
+	.keys = run_keys,
 	.name = "Run",
 	.create = run_create,
 	.destroy = run_destroy,

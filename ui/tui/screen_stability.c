@@ -403,7 +403,18 @@ static int stab_edit_done(tui_app *app, void *p, int tag, const char *text)
 	return TUI_REDRAW;
 }
 
+static const tui_binding stability_keys[] = {
+	{KEY_UP, ACT_UP, "select a field"},
+	{KEY_DOWN, ACT_DOWN, NULL},
+	{'\n', ACT_EDIT, "edit the field (toggles ZOH)"},
+	{'\r', ACT_EDIT, NULL},
+	{KEY_ENTER, ACT_EDIT, NULL},
+	{'z', ACT_TOGGLE, "toggle the zero-order hold"},
+	{0, ACT_NONE, NULL}
+};
+
 const tui_screen_ops tui_screen_stability = {
+	.keys = stability_keys,
 	.name = "Stability",
 	.create = stab_create,
 	.destroy = stab_destroy,

@@ -209,7 +209,17 @@ static int stabi_edit_done(tui_app *app, void *p, int tag, const char *text)
 	return TUI_REDRAW;
 }
 
+static const tui_binding stabilizer_keys[] = {
+	{KEY_UP, ACT_UP, "select a field"},
+	{KEY_DOWN, ACT_DOWN, NULL},
+	{'\n', ACT_EDIT, "edit the field"},
+	{'\r', ACT_EDIT, NULL},
+	{KEY_ENTER, ACT_EDIT, NULL},
+	{0, ACT_NONE, NULL}
+};
+
 const tui_screen_ops tui_screen_stabilizer = {
+	.keys = stabilizer_keys,
 	.name = "Stabilizer",
 	.create = stabi_create,
 	.destroy = stabi_destroy,

@@ -470,7 +470,24 @@ static int sweep_action(tui_app *app, void *p, tui_action a)
 	return TUI_REDRAW;
 }
 
+static const tui_binding sweep_keys[] = {
+	{KEY_UP, ACT_UP, "select a field / grid point"},
+	{KEY_DOWN, ACT_DOWN, NULL},
+	{KEY_LEFT, ACT_LEFT, NULL},
+	{KEY_RIGHT, ACT_RIGHT, NULL},
+	{'\t', ACT_NEXT, "fields / results"},
+	{'\n', ACT_EDIT, "edit the field"},
+	{'\r', ACT_EDIT, NULL},
+	{KEY_ENTER, ACT_EDIT, NULL},
+	{'r', ACT_RUN, "run the sweep (on all cores)"},
+	{'c', ACT_CANCEL, "cancel the sweep"},
+	{27, ACT_CANCEL, NULL},
+	{'l', ACT_LOAD, "load the selected grid point"},
+	{0, ACT_NONE, NULL}
+};
+
 const tui_screen_ops tui_screen_sweep = {
+	.keys = sweep_keys,
 	.name = "Sweep",
 	.create = sweep_create,
 	.destroy = sweep_destroy,

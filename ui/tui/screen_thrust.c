@@ -325,7 +325,18 @@ static int thrust_edit_done(tui_app *app, void *p, int tag, const char *text)
 	return TUI_REDRAW;
 }
 
+static const tui_binding thrust_keys[] = {
+	{KEY_UP, ACT_UP, "select a field"},
+	{KEY_DOWN, ACT_DOWN, NULL},
+	{'\n', ACT_EDIT, "edit the field"},
+	{'\r', ACT_EDIT, NULL},
+	{KEY_ENTER, ACT_EDIT, NULL},
+	{'o', ACT_OPEN, "open a CSV/RASP file (Tab completes)"},
+	{0, ACT_NONE, NULL}
+};
+
 const tui_screen_ops tui_screen_thrust = {
+	.keys = thrust_keys,
 	.name = "Thrust",
 	.create = thrust_create,
 	.destroy = thrust_destroy,

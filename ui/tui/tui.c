@@ -75,15 +75,18 @@ static void draw_tabs(tui_app *app)
 	attroff(bar);
 	tui_print(0, 0, 13, bar | A_BOLD, " flightstand");
 	int x = 13;
-	for (int i = 0; i < TUI_N_SCREENS; i++) {
+	for (int i = 0; i < app->n_screens; i++) {
 		char tab[32];
 		snprintf(tab, sizeof tab, " %d %s ", i + 1, app->screens[i]->name);
 		attr_t a = i == app->cur ? (A_REVERSE | A_BOLD) : bar;
 		tui_print(0, x, COLS - x, a, "%s", tab);
 		x += (int)strlen(tab);
 	}
-	if (COLS - x > 12)
-		tui_print(0, COLS - 7, 7, bar, "F2-F7 ");
+	char keys[32];
+	snprintf(keys, sizeof keys, "F2-F%d ", app->n_screens + 1);
+	int kw = (int)strlen(keys);
+	if (COLS - x > kw + 6)
+		tui_print(0, COLS - kw - 1, kw + 1, bar, "%s", keys);
 }
 
 static void draw_status(tui_app *app)
@@ -206,12 +209,11 @@ int tui_global_edit_done(tui_app *app, int tag, const char *text)
 	return TUI_REDRAW;
 }
 
-static int global_action(tui_app *app, tui_action a)
+static int global_action(tui_app *app, tui_action a, int key)
 {
 	switch (a) {
-	case ACT_SCREEN1: case ACT_SCREEN2: case ACT_SCREEN3:
-	case ACT_SCREEN4: case ACT_SCREEN5: case ACT_SCREEN6:
-		app->cur = (int)(a - ACT_SCREEN1);
+	case ACT_SCREEN:
+		app->cur = tui_screen_for_key(key);
 		return TUI_REDRAW;
 	case ACT_HELP:
 		app->help = true;
@@ -255,7 +257,7 @@ static int dispatch(tui_app *app, int key)
 	if (a == ACT_NONE)
 		return 0;
 	if (a <= ACT_REDRAW)
-		return global_action(app, a);
+		return global_action(app, a, key);
 	if (too_small())
 		return 0;
 	return app->screens[app->cur]->action(app, app->st[app->cur], a);
@@ -265,7 +267,7 @@ static int dispatch(tui_app *app, int key)
 
 static bool any_busy(tui_app *app)
 {
-	for (int i = 0; i < TUI_N_SCREENS; i++)
+	for (int i = 0; i < app->n_screens; i++)
 		if (app->screens[i]->busy && app->screens[i]->busy(app->st[i]))
 			return true;
 	return false;
@@ -274,7 +276,7 @@ static bool any_busy(tui_app *app)
 static int poll_all(tui_app *app)
 {
 	int mask = 0;
-	for (int i = 0; i < TUI_N_SCREENS; i++)
+	for (int i = 0; i < app->n_screens; i++)
 		if (app->screens[i]->poll)
 			mask |= app->screens[i]->poll(app, app->st[i]);
 	return mask;
@@ -395,12 +397,10 @@ static bool utf8_locale(void)
 
 static bool create_screens(tui_app *app)
 {
-	const tui_screen_ops *list[TUI_N_SCREENS] = {
-		&tui_screen_model, &tui_screen_stabilizer, &tui_screen_thrust,
-		&tui_screen_run, &tui_screen_sweep, &tui_screen_stability};
-	for (int i = 0; i < TUI_N_SCREENS; i++) {
-		app->screens[i] = list[i];
-		app->st[i] = list[i]->create(app);
+	app->n_screens = tui_screen_count();
+	for (int i = 0; i < app->n_screens; i++) {
+		app->screens[i] = tui_screens[i];
+		app->st[i] = tui_screens[i]->create(app);
 		if (!app->st[i])
 			return false;
 	}
@@ -409,7 +409,7 @@ static bool create_screens(tui_app *app)
 
 static void destroy_screens(tui_app *app)
 {
-	for (int i = 0; i < TUI_N_SCREENS; i++)
+	for (int i = 0; i < app->n_screens; i++)
 		if (app->screens[i] && app->st[i])
 			app->screens[i]->destroy(app->st[i]);
 }

@@ -5,8 +5,10 @@
  *
  * Shape (STYLE.md, "The TUI"): every screen is a const tui_screen_ops in its
  * own file; its handlers return a TUI_* bitmask and never draw; the one main
- * loop in tui.c recomputes (update), draws and handles KEY_RESIZE.  Keys are
- * bound through the table in keymap.c, which also feeds the help screen.
+ * loop in tui.c recomputes (update), draws and handles KEY_RESIZE.  The
+ * screens are the rows of one table (screens.c); each carries its own key
+ * table, and keymap.c adds the global keys; the tab bar, the screen keys
+ * and the help all come from these tables.
  * The TUI computes nothing itself: every number comes from libflightstand.
  */
 #ifndef FS_TUI_H
@@ -39,16 +41,18 @@ enum {
 
 #define TUI_MIN_COLS 80
 #define TUI_MIN_LINES 24
-#define TUI_N_SCREENS 6
+/* At most this many screens: F2 ... F10 and the digits 1 ... 9 select them. */
+#define TUI_MAX_SCREENS 9
 
 /* ---------------------------------------------------------- actions */
 
-/* What a key does; keymap.c maps keys to these per scope. */
+/* What a key does: the global table in keymap.c and each screen's own key
+ * table map keys to these.  A screen with actions no other screen has may
+ * number them from ACT_SCREEN_OWN up in its own file. */
 typedef enum {
 	ACT_NONE = 0,
-	/* global */
-	ACT_SCREEN1, ACT_SCREEN2, ACT_SCREEN3, ACT_SCREEN4, ACT_SCREEN5, ACT_SCREEN6,
-	ACT_HELP, ACT_SAVE, ACT_QUIT, ACT_REDRAW,
+	/* global (the screen keys F2... and 1... come from the screens table) */
+	ACT_SCREEN, ACT_HELP, ACT_SAVE, ACT_QUIT, ACT_REDRAW,
 	/* shared by screens */
 	ACT_UP, ACT_DOWN, ACT_LEFT, ACT_RIGHT, ACT_PGUP, ACT_PGDN, ACT_HOME, ACT_END,
 	ACT_NEXT, ACT_PREV, ACT_EDIT, ACT_INSERT, ACT_DELETE,
@@ -56,11 +60,16 @@ typedef enum {
 	ACT_RUN, ACT_E_DOWN, ACT_E_UP, ACT_F_DOWN, ACT_F_UP, ACT_STEP, ACT_MODE,
 	ACT_ZOOM_IN, ACT_ZOOM_OUT, ACT_ZOOM_RESET, ACT_CH_ADD, ACT_CH_DEL,
 	/* sweep, thrust, stability */
-	ACT_CANCEL, ACT_LOAD, ACT_OPEN, ACT_TOGGLE
+	ACT_CANCEL, ACT_LOAD, ACT_OPEN, ACT_TOGGLE,
+	ACT_SCREEN_OWN = 64
 } tui_action;
 
-/* Scope of a binding: a screen index, or every screen. */
-#define TUI_SCOPE_GLOBAL (-1)
+/* One key binding of a key table (a screen's own, or the global one). */
+typedef struct {
+	int key;
+	tui_action action;
+	const char *help; /* NULL: a second key of the entry before         */
+} tui_binding;
 
 /* ---------------------------------------------------------- geometry */
 
@@ -93,6 +102,9 @@ typedef struct {
 
 typedef struct tui_screen_ops {
 	const char *name;  /* tab label                                   */
+	/* The screen's own keys, looked up before the global ones and
+	 * listed first in its help; ends with { 0, ACT_NONE, NULL }. */
+	const tui_binding *keys;
 	/* Allocates the screen's state (NULL on failure). */
 	void *(*create)(struct tui_app *app);
 	void (*destroy)(void *st);
@@ -111,12 +123,17 @@ typedef struct tui_screen_ops {
 	int (*poll)(struct tui_app *app, void *st);
 } tui_screen_ops;
 
-extern const tui_screen_ops tui_screen_model;
-extern const tui_screen_ops tui_screen_stabilizer;
-extern const tui_screen_ops tui_screen_thrust;
-extern const tui_screen_ops tui_screen_run;
-extern const tui_screen_ops tui_screen_sweep;
-extern const tui_screen_ops tui_screen_stability;
+/* The screens table (screens.c), in tab order, NULL-terminated: the tab
+ * bar, the screen keys (F2 + i, '1' + i), the help and the main loop all
+ * read it.  A new screen is its screen_NAME.c (a const tui_screen_ops
+ * tui_screen_NAME with its key table) plus its row there. */
+extern const tui_screen_ops *const tui_screens[];
+
+/* How many rows tui_screens has. */
+int tui_screen_count(void);
+
+/* The screen a key selects (F2 + i or '1' + i), or -1. */
+int tui_screen_for_key(int key);
 
 /* ------------------------------------------------------------- app */
 
@@ -129,8 +146,9 @@ typedef struct tui_app {
 	bool msg_error;
 	bool ascii, color, scripted;
 	int cur;                    /* current screen                       */
-	const tui_screen_ops *screens[TUI_N_SCREENS];
-	void *st[TUI_N_SCREENS];
+	int n_screens;              /* rows of tui_screens                  */
+	const tui_screen_ops *screens[TUI_MAX_SCREENS];
+	void *st[TUI_MAX_SCREENS];
 	tui_edit edit;
 	bool help, quit_ask;
 	int cursor_y, cursor_x;     /* where the editor wants the cursor    */
@@ -159,8 +177,9 @@ int tui_global_edit_done(tui_app *app, int tag, const char *text);
 
 /* ---------------------------------------------------- keymap.c */
 
-/* The action bound to key on screen `screen` (its own bindings first,
- * then the global ones); ACT_NONE when unbound. */
+/* The action bound to key on screen `screen`: its own key table first,
+ * then ACT_SCREEN for a screen key (tui_screen_for_key), then the global
+ * table; ACT_NONE when unbound. */
 tui_action tui_keymap_lookup(int screen, int key);
 /* Parses a script key name ("F2", "Enter", "Ctrl-S", "q", ...) into a
  * curses key code; false when unknown. */
