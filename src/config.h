@@ -13,6 +13,7 @@
 #include "thrust.h"
 
 #define FS_MAX_CHECKS 32
+#define FS_CHECK_NOTE_MAX 320
 
 typedef enum {
 	FS_MODE_STAND,  /* hybrid: physical motor on strut + vehicle analog     */
@@ -52,6 +53,9 @@ typedef struct {
 	bool has_min, has_max;
 	double min, max;
 	int line; /* line in the preset, for messages; 0 if unknown */
+	/* why the bound is what it is, or why the check fails (shown beside
+	   the result); "" if none */
+	char note[FS_CHECK_NOTE_MAX];
 } fs_check;
 
 /* Instrument and analog imperfections (issue 4): what the analog is fed,

@@ -786,7 +786,7 @@ static fs_status read_model(const yctx *y, struct fy_node *root, fs_config *c)
 static fs_status read_check(const yctx *y, struct fy_node *item, int i,
 			    fs_config *c)
 {
-	static const char *const keys[] = {"metric", "min", "max", NULL};
+	static const char *const keys[] = {"metric", "min", "max", "note", NULL};
 	char path[64];
 	snprintf(path, sizeof path, "checks[%d]", i);
 	fs_check *k = &c->checks[i];
@@ -805,10 +805,19 @@ static fs_status read_check(const yctx *y, struct fy_node *item, int i,
 		return yerr(y, mn, "%s.metric: unknown metric '%s' (expected one of %s)",
 			    path, name, fs_summary_metric_names());
 	snprintf(k->metric, sizeof k->metric, "%s", name);
+	struct fy_node *nt = fy_node_mapping_lookup_by_string(item, "note", FY_NT);
+	char sub[80];
+	snprintf(sub, sizeof sub, "%s.note", path);
+	const char *note = nt ? scalar(y, nt, item, sub, &st) : "";
+	if (st)
+		return st;
+	if (strlen(note) >= sizeof k->note)
+		return yerr(y, nt, "%s: too long (%zu characters; at most %zu)", sub,
+			    strlen(note), sizeof k->note - 1);
+	snprintf(k->note, sizeof k->note, "%s", note);
 	int line, col;
 	node_pos(mn, &line, &col);
 	k->line = line;
-	char sub[80];
 	k->has_min = fy_node_mapping_lookup_by_string(item, "min", FY_NT) != NULL;
 	k->has_max = fy_node_mapping_lookup_by_string(item, "max", FY_NT) != NULL;
 	if (!k->has_min && !k->has_max)
@@ -1298,6 +1307,10 @@ static void save_rest(FILE *fp, const fs_config *c)
 		fprintf(fp, "  - {metric: %s", k->metric);
 		if (k->has_min) fprintf(fp, ", min: %s", D(k->min));
 		if (k->has_max) fprintf(fp, ", max: %s", D(k->max));
+		if (k->note[0]) {
+			fprintf(fp, ", note: ");
+			yaml_str(fp, k->note);
+		}
 		fprintf(fp, "}\n");
 	}
 	if (c->sweep.n_params || c->sweep.n_metrics) {

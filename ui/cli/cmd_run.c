@@ -86,6 +86,27 @@ static void print_summary(const fs_config *c, const fs_summary *s)
 	       s->duration, s->samples, s->stats.steps, s->wall_ms);
 }
 
+/* A check's note, word-wrapped under its result (8 spaces in, 72 wide). */
+static void print_note(const char *note)
+{
+	const int indent = 8, width = 72;
+	int col = 0;
+	for (note += strspn(note, " "); *note; note += strspn(note, " ")) {
+		int w = (int)strcspn(note, " ");
+		if (col && col + 1 + w > width) {
+			putchar('\n');
+			col = 0;
+		}
+		if (col)
+			printf(" %.*s", w, note), col += 1 + w;
+		else
+			printf("%*s%.*s", indent, "", w, note), col = indent + w;
+		note += w;
+	}
+	if (col)
+		putchar('\n');
+}
+
 static void print_checks(const fs_config *c, const fs_check_result *r)
 {
 	for (int i = 0; i < r->n; i++) {
@@ -99,6 +120,8 @@ static void print_checks(const fs_config *c, const fs_check_result *r)
 			snprintf(bounds, sizeof bounds, "<= %g", k->max);
 		printf("  %s  %-14s = %-12.6g (want %s)\n", r->passed[i] ? "PASS" : "FAIL",
 		       k->metric, r->value[i], bounds);
+		if (k->note[0])
+			print_note(k->note);
 	}
 	printf("%s: %d check%s, %s\n", c->path, r->n, r->n == 1 ? "" : "s",
 	       r->all_passed ? "all passed" : "FAILED");
@@ -140,6 +163,7 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 			json_num(&w, "value", r->value[i]);
 			if (c->checks[i].has_min) json_num(&w, "min", c->checks[i].min);
 			if (c->checks[i].has_max) json_num(&w, "max", c->checks[i].max);
+			if (c->checks[i].note[0]) json_str(&w, "note", c->checks[i].note);
 			json_bool(&w, "passed", r->passed[i]);
 			json_obj_close(&w);
 		}
