@@ -1,4 +1,7 @@
-# Figure 7-17: 0.100 s rise time thrust curve, e = 0.998, f = 1.000, stabilizer on M2.
+# Figure 7-17: "Response of Vehicle to 0.100 Second Rise Time Thrust Curve.
+# Stabilized and Balanced at e = 0.998 and f = 1.000. Stabilizer on M2"
+# (Kroeger 1964).  Rise and fall 0.100 s, total impulse 2800 lbf*s (text on
+# Figure 7-4), Omega = 20 rad/s (eq. 7.17).
 name: Kroeger Figure 7-17 (0.100 s ramp)
 model: ../models/kroeger-ch7.yaml
 thrust:

@@ -1,5 +1,9 @@
-# Figure 7-15: response of the vehicle to a 0.001 s rise time thrust curve,
-# stabilized and balanced at e = 0.998, f = 1.000, stabilizer on M2.
+# Figure 7-15: "Response of Vehicle to 0.001 Second Rise Time Thrust Curve.
+# Stabilized and Balanced at e = 0.998 and f = 1.000. Stabilizer on M2"
+# (Kroeger 1964).  Text: the ramp curves ("positive ramp, constant thrust,
+# and negative ramp") "were all set at a total impulse of 2800
+# pound-seconds"; "The maximum excursion of x0 was seen to be 0.035 inches
+# from Figure 7-15" (flightstand: max |x0| 0.0317 in, peak to peak 0.0397).
 name: Kroeger Figure 7-15 (0.001 s ramp)
 model: ../models/kroeger-ch7.yaml
 thrust:

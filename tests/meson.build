@@ -9,6 +9,7 @@ configure_file(output : 'test-config.h', configuration : test_conf)
 test_inc = include_directories('.')
 
 unit_tests = [
+  'captions',
   'fourier',
   'lint',
   'loop',

@@ -307,7 +307,7 @@ static void ch7_preset_gives_table_7_1_strut_and_analog_link(void **state)
 	assert_false(cfg->checks[0].has_min);
 	assert_true(cfg->checks[0].has_max);
 	assert_rel(cfg->checks[0].max, 0.04, 1e-12);
-	assert_int_equal(cfg->checks[0].line, 21);
+	assert_int_equal(cfg->checks[0].line, 25);
 	assert_non_null(strstr(cfg->model_path, "kroeger-ch7.yaml"));
 	free(cfg);
 }
