@@ -1014,7 +1014,8 @@ static const char *section_paths(const char *path)
 	return buf;
 }
 
-fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
+/* One "PATH=VALUE" (the first '=' ends the path). */
+static fs_status set_one(fs_config *cfg, const char *assignment, fs_error *err)
 {
 	const char *eq = strchr(assignment, '=');
 	char path[128];
@@ -1042,6 +1043,42 @@ fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
 		return st;
 	return fs_error_set(err, FS_ERR_INPUT, "--set %s: unknown field (%s)", path,
 			    section_paths(path));
+}
+
+/* "PATH=PATH2=...=VALUE": every path to the one value (a sweep axis that
+ * moves two fields together, e.g. thrust.rise=thrust.fall), all or none. */
+static fs_status set_chained(fs_config *cfg, const char *assignment,
+			     const char *value, fs_error *err)
+{
+	fs_config *tmp = malloc(sizeof *tmp);
+	if (!tmp)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	*tmp = *cfg;
+	fs_status st = FS_OK;
+	for (const char *p = assignment; !st && p < value;) {
+		size_t n = strcspn(p, "=");
+		char one[192];
+		if (n == 0 || n + strlen(value) + 2 > sizeof one)
+			st = fs_error_set(err, FS_ERR_INPUT,
+				"--set '%s': expected PATH[=PATH...]=VALUE", assignment);
+		else {
+			snprintf(one, sizeof one, "%.*s=%s", (int)n, p, value);
+			st = set_one(tmp, one, err);
+		}
+		p += n + 1;
+	}
+	if (!st)
+		*cfg = *tmp;
+	free(tmp);
+	return st;
+}
+
+fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
+{
+	const char *first = strchr(assignment, '='), *last = strrchr(assignment, '=');
+	if (first && first != last)
+		return set_chained(cfg, assignment, last + 1, err);
+	return set_one(cfg, assignment, err);
 }
 
 fs_status fs_preset_get(const fs_config *cfg, const char *path, double *value,

@@ -24,7 +24,9 @@ fs_status fs_preset_parse(const char *path, fs_config *cfg /* OUT */,
 
 /* Applies one "PATH=VALUE" override: any numeric, boolean or enum field by
  * its dotted path (reference.e, thrust.shape, stabilizer.attach, run.mode,
- * motor.link.k, vehicle.masses.M1.m, vehicle.links.M1-M2.k, ...).  Call
+ * motor.link.k, vehicle.masses.M1.m, vehicle.links.M1-M2.k, ...).
+ * "PATH=PATH2=VALUE" sets every path to the value, all or none (e.g.
+ * thrust.rise=thrust.fall=0.01: one sweep axis for both edges).  Call
  * fs_preset_finish afterwards. */
 fs_status fs_preset_set(fs_config *cfg, const char *assignment,
 			fs_error *err);

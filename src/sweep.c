@@ -85,7 +85,9 @@ static fs_status parse_list(const char *v, fs_sweep_axis *a, fs_error *err)
 fs_status fs_sweep_axis_parse(const char *text, fs_sweep_axis *a, fs_error *err)
 {
 	memset(a, 0, sizeof *a);
-	const char *eq = strchr(text, '=');
+	/* the last '=' ends the path: "thrust.rise=thrust.fall=A:B:N" moves
+	   both fields together (fs_preset_set) */
+	const char *eq = strrchr(text, '=');
 	if (!eq || eq == text || (size_t)(eq - text) >= sizeof a->path)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"--param '%s': expected PATH=START:STOP:N or PATH=v1,v2,...",

@@ -27,7 +27,8 @@ typedef struct {
 } fs_sweep_axis;
 
 /* Parses "PATH=START:STOP:N" or "PATH=v1,v2,..." into axis (values
- * allocated; release with fs_sweep_axis_free). */
+ * allocated; release with fs_sweep_axis_free).  PATH may chain fields,
+ * "P1=P2=START:STOP:N", to move them together (fs_preset_set). */
 fs_status fs_sweep_axis_parse(const char *text, fs_sweep_axis *axis /* OUT */,
 			      fs_error *err);
 void fs_sweep_axis_free(fs_sweep_axis *axis);
