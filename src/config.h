@@ -34,6 +34,11 @@ typedef struct {
 	double atol;        /* CVODE absolute tolerance (length units)          */
 	double max_step_s;  /* 0 = no limit                                     */
 	long max_steps;     /* CVODE mxstep between outputs                     */
+	/* A chart recorder's pen: the first-order low-pass (corner frequency,
+	   Hz) through which the x0_pp_rec metric sees x0, outside the loop
+	   (Kroeger's recorder: 4 ms to 90 %, about 92 Hz in machine time,
+	   Chapter VII).  0 = none (x0_pp_rec = x0_pp). */
+	double record_filter_hz;
 } fs_run_spec;
 
 typedef enum {

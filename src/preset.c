@@ -107,6 +107,7 @@ static const field fields[] = {
 	{"run.atol", F_POS, OFF(run.atol), NULL, "length"},
 	{"run.max_step", F_NONNEG, OFF(run.max_step_s), NULL, "s"},
 	{"run.max_steps", F_LONG, OFF(run.max_steps), NULL, ""},
+	{"run.record_filter", F_NONNEG, OFF(run.record_filter_hz), NULL, "Hz"},
 };
 #define N_FIELDS (sizeof fields / sizeof fields[0])
 
@@ -1335,8 +1336,11 @@ static void save_rest(FILE *fp, const fs_config *c)
 		"%s, noise_bandwidth: %s, seed: %s}\n", D(n->force_bias), D(n->force_scale), D(n->force_noise), D(n->accel_bias), D(n->accel_scale), D(n->accel_noise), D(n->mass_error), D(n->noise_bandwidth_hz), D(n->seed));
 	const fs_run_spec *r = &c->run;
 	fprintf(fp, "run: {mode: %s, duration: %s, output_rate: %s, rtol: %s, "
-		"atol: %s, max_step: %s, max_steps: %ld}\n", mode_names[r->mode], D(r->duration_s), D(r->output_rate_hz), D(r->rtol), D(r->atol), D(r->max_step_s),
+		"atol: %s, max_step: %s, max_steps: %ld", mode_names[r->mode], D(r->duration_s), D(r->output_rate_hz), D(r->rtol), D(r->atol), D(r->max_step_s),
 		r->max_steps);
+	if (r->record_filter_hz > 0)
+		fprintf(fp, ", record_filter: %s", D(r->record_filter_hz));
+	fprintf(fp, "}\n");
 	if (c->n_checks)
 		fprintf(fp, "checks:\n");
 	for (int i = 0; i < c->n_checks; i++) {

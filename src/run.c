@@ -8,6 +8,10 @@
 #include <string.h>
 #include <time.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 struct fs_run {
 	fs_system *sys;
 	fs_integ *integ;
@@ -17,6 +21,7 @@ struct fs_run {
 	size_t n_total, next;   /* samples in all, index of the next one */
 	double wall_ns;
 	double thrust_peak;
+	double record_filter_hz; /* run.record_filter, 0 = none */
 };
 
 static double now_ns(void)
@@ -64,6 +69,7 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
 		goto fail;
 	}
 	r->thrust_peak = fs_thrust_peak(fs_system_thrust(r->sys));
+	r->record_filter_hz = cfg->run.record_filter_hz;
 	if ((s = make_integ(r, cfg, err)))
 		goto fail;
 	*out = r;
@@ -170,6 +176,27 @@ static double drift(const fs_trace *tr, int cx0, double dt)
 	return first < 0 ? -worst : worst;
 }
 
+/* Peak to peak of channel ch through the first-order low-pass
+ * tau y' + y = u of corner fc (Hz), started at rest at the first sample,
+ * stepped exactly for u linear between samples:
+ *   y1 = u1 − tau s + (y0 − u0 + tau s) e^(−h/tau),  s = (u1 − u0)/h.
+ * fc <= 0: the channel's own peak to peak. */
+static double recorded_pp(const fs_trace *tr, int ch, double dt, double fc)
+{
+	const double *d = tr->data;
+	size_t w = (size_t)tr->n_ch;
+	double tau = fc > 0 ? 1.0 / (2 * M_PI * fc) : 0, a = fc > 0 ? exp(-dt / tau) : 0;
+	double y = d[ch], lo = y, hi = y;
+	for (size_t i = 1; i < tr->n_samples; i++) {
+		double u0 = d[(i - 1) * w + (size_t)ch], u1 = d[i * w + (size_t)ch];
+		double ts = tau * (u1 - u0) / dt;
+		y = fc > 0 ? u1 - ts + (y - u0 + ts) * a : u1;
+		lo = fmin(lo, y);
+		hi = fmax(hi, y);
+	}
+	return hi - lo;
+}
+
 /* Time after which |x0 − final| stays within band (0 if always). */
 static double settle(const fs_trace *tr, int cx0, double final, double band)
 {
@@ -211,6 +238,7 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 	out->x0_final_abs = fabs(out->x0_final);
 	out->drift_signed = drift(tr, cx0, r->dt);
 	out->drift_amplitude = fabs(out->drift_signed);
+	out->x0_pp_rec = recorded_pp(tr, cx0, r->dt, r->record_filter_hz);
 	out->settle_time = settle(tr, cx0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
 	out->duration = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch];
 	out->samples = tr->n_samples;
@@ -218,7 +246,7 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 	fs_integ_get_stats(r->integ, &out->stats);
 }
 
-#define FS_METRICS(X) X(x0_pp) X(x0_max_abs) X(x0_final) X(x0_final_abs) \
+#define FS_METRICS(X) X(x0_pp) X(x0_pp_rec) X(x0_max_abs) X(x0_final) X(x0_final_abs) \
 	X(drift_amplitude) X(drift_signed) X(settle_time) X(F_max) X(T_ind_err_max)        \
 	X(T_ind_err_rel) X(xm_pp) X(duration) X(wall_ms)
 

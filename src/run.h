@@ -35,6 +35,9 @@ typedef struct {
 				  its late mean: the low-frequency stabilizer-
 				  mode drift (Figure 7-14)                    */
 	double drift_signed;   /* that excursion with its sign (Figure B-7)    */
+	double x0_pp_rec;      /* x0 peak to peak as a first-order recorder of
+				  run.record_filter Hz draws it (x0_pp when
+				  there is no filter)                         */
 	double settle_time;    /* s after which |x0 − x0_final| stays within
 				  FS_SETTLE_FRACTION of x0_pp               */
 	double duration;       /* s simulated                               */
@@ -66,7 +69,7 @@ const fs_system *fs_run_system(const fs_run *run);
 /* Summary of the samples so far. */
 void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
 
-/* Value of a summary metric by name (x0_pp, x0_max_abs, x0_final,
+/* Value of a summary metric by name (x0_pp, x0_pp_rec, x0_max_abs, x0_final,
  * x0_final_abs, drift_amplitude, settle_time, F_max, T_ind_err_max,
  * T_ind_err_rel, xm_pp, duration, samples, wall_ms); false when unknown. */
 bool fs_summary_metric(const fs_summary *s, const char *name,

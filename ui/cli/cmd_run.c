@@ -76,6 +76,9 @@ static void print_summary(const fs_config *c, const fs_summary *s)
 	printf("  x0 final          %10.5f %s\n", s->x0_final, L);
 	printf("  x0 drift          %10.5f %s (low-frequency excursion)\n",
 	       s->drift_amplitude, L);
+	if (c->run.record_filter_hz > 0)
+		printf("  x0 as recorded    %10.5f %s peak to peak (%g Hz first-order "
+		       "recorder)\n", s->x0_pp_rec, L, c->run.record_filter_hz);
 	printf("  x0 settles after  %10.3f s (within 5 %% of peak to peak)\n",
 	       s->settle_time);
 	printf("  x_m peak to peak  %10.5f %s\n", s->xm_pp, L);
@@ -145,6 +148,10 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_num(&w, "x0_final_abs", s->x0_final_abs);
 	json_num(&w, "drift_amplitude", s->drift_amplitude);
 	json_num(&w, "drift_signed", s->drift_signed);
+	if (c->run.record_filter_hz > 0) {
+		json_num(&w, "x0_pp_rec", s->x0_pp_rec);
+		json_num(&w, "record_filter", c->run.record_filter_hz);
+	}
 	json_num(&w, "settle_time", s->settle_time);
 	json_num(&w, "duration", s->duration);
 	json_int(&w, "samples", (long)s->samples);
