@@ -18,6 +18,7 @@ unit_tests = [
   'modes',
   'preset',
   'psd',
+  'pulse',
   'rlocus',
   'routh',
   'save',
