@@ -19,9 +19,10 @@ checks:
     max: 0.04
     note: >-
       Kroeger: "never greater than 0.04 inches peak to peak". Fails: the
-      exact equations give 0.0487 in; only an effective e of 1.0015 to
-      1.0028, a pulse edge of 14 ms or more, or a recorder below 17 Hz
-      would bring it under 0.04 (docs/physics.md, "The pulse case")
+      exact equations give 0.0487 in. Only an effective e of 1.0015 to
+      1.0027 (the dial reading 0.998), pulse edges of 13.8 ms or more, or
+      a recorder corner under 21 Hz would bring it under 0.04; none fits
+      the text (docs/physics.md, "The pulse case")
   # What flightstand computes (an independent model agrees to 4 digits).
   - metric: x0_pp
     min: 0.0482

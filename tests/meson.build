@@ -48,6 +48,11 @@ test('cli-commands', find_program('bash'),
           meson.project_version()],
   suite : 'cli', timeout : 120)
 
+# The pulse case of Figures 7-11/7-12 (docs/physics.md) from the command line.
+test('cli-pulse', find_program('bash'),
+  args : [files('cli/test_pulse.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 120)
+
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],

@@ -226,6 +226,30 @@ static void fig_7_11_no_omega_or_gain_brings_it_under(void **state)
 	assert_rel(y[3], 0.04923, 2e-3); /* Table 7-1's F_out = 2276.7 x1 - ... */
 }
 
+/* ... but S_k can: with zeta = 1 the design keeps eq. 7.17's x_s'' =
+ * 1200 (x_in - x_s) - 69.282 x_s' for any S_k, and S_k in about [1.15,
+ * 1.195] (F_out near 2250 x_in - 1920 x_s) reads under 0.04 in; Table
+ * 7-1's F_out = 2276.7 x1 - 1571.8 x_s is S_k = 1.45 (1.5 if 1571.8 is
+ * 1517.8 transposed), where it is 0.048 in. */
+static void fig_7_11_s_k_window(void **state)
+{
+	(void)state;
+	fs_config c;
+	load_m1(&c);
+	double x[32], y[32];
+	size_t n = sweep1(&c, "stabilizer.sk=1.10:1.30:21", "x0_pp", x, y, 32);
+	double in = first_fall_through(x, y, n, KROEGER_BOUND), out = NAN;
+	for (size_t i = 1; i < n; i++)
+		if (y[i - 1] <= KROEGER_BOUND && y[i] > KROEGER_BOUND)
+			out = x[i - 1] + (x[i] - x[i - 1]) * (KROEGER_BOUND - y[i - 1]) /
+						 (y[i] - y[i - 1]);
+	print_message("Figure 7-11: x0_pp <= 0.04 in for S_k in [%.4f, %.4f]\n", in, out);
+	if (!(in > 1.145 && in < 1.155 && out > 1.19 && out < 1.20))
+		fail_msg("window [%g, %g], expected [1.15, 1.195]", in, out);
+	n = sweep1(&c, "stabilizer.sk=1.45,1.5", "x0_pp", x, y, 32);
+	assert_true(y[0] > 0.046 && y[1] > 0.046);
+}
+
 /* The caption's e as a dial setting: if the analog's effective reference
  * gain was higher than its e pot read (Appendix B balanced at 1.0023 where
  * theory says 1.0000), x0_pp is under 0.04 in for effective e in about
@@ -312,6 +336,7 @@ int main(void)
 		cmocka_unit_test(fig_7_11_recorder_needs_a_21_hz_corner),
 		cmocka_unit_test(fig_7_11_a_lag_in_the_loop_never_reaches_0_04),
 		cmocka_unit_test(fig_7_11_no_omega_or_gain_brings_it_under),
+		cmocka_unit_test(fig_7_11_s_k_window),
 		cmocka_unit_test(fig_7_11_effective_e_window),
 		cmocka_unit_test(fig_7_12_under_the_bound_by_a_hair),
 		cmocka_unit_test(chained_set_moves_both_edges_or_neither),
