@@ -34,6 +34,8 @@ double fs_config_mvm(const fs_config *c)
 
 static const char *const mode_names[] = {"stand", "flight", "analog"};
 
+const char *const fs_compensation_names[] = {"none", "dalembert", NULL};
+
 const char *fs_mode_name(fs_mode m)
 {
 	return (unsigned)m < 3 ? mode_names[m] : "?";

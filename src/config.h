@@ -21,9 +21,22 @@ typedef enum {
 	FS_MODE_ANALOG  /* motor and vehicle both in the analog, x_g = eT/ΣM    */
 } fs_mode;
 
+/* Flight-fidelity compensation in the computer's equations (docs/
+ * fidelity.md).  NONE is Kroeger's analog.  DALEMBERT: the reference is the
+ * centre of mass of vehicle and motor, x_r'' = e T_ind / (M_v + M^_m), the
+ * analog's attach point receives F_meas − M^_m x_r'' (the strut force less
+ * the motor's rigid-body load) and the O point is moved back by the
+ * strut's deflection under that load, through the analog link's own time
+ * constant; M^_m = f (1 + sensors.mass_error) M_m(t). */
+typedef enum {
+	FS_COMP_NONE,
+	FS_COMP_DALEMBERT
+} fs_compensation;
+
 typedef struct {
 	double e; /* reference tuning parameter (eq. 6.25), 1 in theory         */
 	double f; /* motor-mass (inertial force) parameter (eq. B.2), 1         */
+	fs_compensation compensation; /* NONE by default                        */
 } fs_reference;
 
 typedef struct {
@@ -122,6 +135,8 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err);
 double fs_config_mvm(const fs_config *c);
 
 const char *fs_mode_name(fs_mode m);
+/* "none", "dalembert" (the preset's names; NULL-terminated table). */
+extern const char *const fs_compensation_names[];
 /* Parses "stand", "flight", "analog"; returns false if unknown. */
 bool fs_mode_parse(const char *s, fs_mode *out /* OUT */);
 

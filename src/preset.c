@@ -100,6 +100,8 @@ static const field fields[] = {
 	{"sensors.seed", F_NUM, OFF(sensors.seed), NULL, ""},
 	{"reference.e", F_NUM, OFF(reference.e), NULL, ""},
 	{"reference.f", F_NUM, OFF(reference.f), NULL, ""},
+	{"reference.compensation", F_ENUM, OFF(reference.compensation),
+	 fs_compensation_names, ""},
 	{"run.mode", F_ENUM, OFF(run.mode), mode_names, ""},
 	{"run.duration", F_POS, OFF(run.duration_s), NULL, "s"},
 	{"run.output_rate", F_POS, OFF(run.output_rate_hz), NULL, "Hz"},
@@ -1327,7 +1329,11 @@ static void save_rest(FILE *fp, const fs_config *c)
 	if (s->mvm > 0) fprintf(fp, "  mvm: %s\n", D(s->mvm));
 	if (s->k_ref > 0) fprintf(fp, "  k_ref: %s\n", D(s->k_ref));
 	if (s->c_ref > 0) fprintf(fp, "  c_ref: %s\n", D(s->c_ref));
-	fprintf(fp, "reference: {e: %s, f: %s}\n", D(c->reference.e), D(c->reference.f));
+	fprintf(fp, "reference: {e: %s, f: %s", D(c->reference.e), D(c->reference.f));
+	if (c->reference.compensation != FS_COMP_NONE)
+		fprintf(fp, ", compensation: %s",
+			fs_compensation_names[c->reference.compensation]);
+	fprintf(fp, "}\n");
 	fprintf(fp, "actuator: {kind: %s, bandwidth: %s, zeta: %s}\n",
 		actuator_names[c->actuator.kind], D(c->actuator.bandwidth_hz), D(c->actuator.zeta));
 	const fs_sensor_spec *n = &c->sensors;

@@ -95,6 +95,7 @@ void fs_run_free(fs_run **run)
 bool fs_run_done(const fs_run *run) { return run->next >= run->n_total; }
 const fs_trace *fs_run_trace(const fs_run *run) { return &run->trace; }
 const fs_system *fs_run_system(const fs_run *run) { return run->sys; }
+const double *fs_run_state(const fs_run *run) { return run->y; }
 
 fs_status fs_run_step(fs_run *r, fs_error *err)
 {

@@ -66,6 +66,9 @@ fs_status fs_run_all(fs_run *run, volatile const int *cancel, fs_error *err);
 
 const fs_trace *fs_run_trace(const fs_run *run);
 const fs_system *fs_run_system(const fs_run *run);
+/* The state y at the last recorded sample (fs_system_dim entries; the
+ * system's layout, see fs_system_state_index); owned by the run. */
+const double *fs_run_state(const fs_run *run);
 /* Summary of the samples so far. */
 void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
 

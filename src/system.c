@@ -21,12 +21,13 @@ struct fs_system {
 	fs_mode mode;
 	int n, nv;             /* state dimension, vehicle masses             */
 	double *A0, *A1, *A2;  /* n x n, row-major                            */
-	double *b0, *b1, *b2;  /* n                                           */
-	bool has_w, has_g;     /* A1/b1, A2/b2 non-zero                       */
+	double *A3;            /* x h = 1 / (M_v + M^_m(t)): the compensation  */
+	double *b0, *b1, *b2, *b3; /* n                                       */
+	bool has_w, has_g, has_h; /* A1/b1, A2/b2, A3/b3 non-zero             */
 	/* A0, A1, A2 in compressed rows for the right-hand side (most of a
 	   lumped model's entries are zero) */
-	int *row0, *col0, *row1, *col1, *row2, *col2;
-	double *val0, *val1, *val2;
+	int *row0, *col0, *row1, *col1, *row2, *col2, *row3, *col3;
+	double *val0, *val1, *val2, *val3;
 	fs_thrust *thrust;
 	fs_deplete dep;
 	double mv;             /* vehicle mass M_v                            */
@@ -47,7 +48,10 @@ struct fs_system {
 	double *bc;           /* constant (biases)                          */
 	double *bm;           /* x M_m(t) (acceleration bias in Fi)         */
 	double *vnf, *vna;    /* x n_F(t), x M_m(t) n_a(t)                  */
+	double *hbc, *hbm, *hvnf, *hvna; /* the same, each also x h(t)      */
 	bool has_sensors;
+	fs_compensation comp; /* stand mode only; NONE elsewhere             */
+	double fm_est;        /* M^_m / M_m = f (1 + mass_error)            */
 	fs_sensor_spec sens;
 	double sf, sfi;       /* F_meas per F; Fi per (T - F)               */
 	double nf_w[FS_NOISE_TERMS], nf_p[FS_NOISE_TERMS], nf_amp;
@@ -93,16 +97,23 @@ static fs_status alloc_arrays(fs_system *s)
 	s->A0 = calloc(nn, sizeof(double));
 	s->A1 = calloc(nn, sizeof(double));
 	s->A2 = calloc(nn, sizeof(double));
+	s->A3 = calloc(nn, sizeof(double));
 	s->b0 = calloc((size_t)s->n, sizeof(double));
 	s->b1 = calloc((size_t)s->n, sizeof(double));
 	s->b2 = calloc((size_t)s->n, sizeof(double));
-	s->bc = calloc((size_t)s->n * 4, sizeof(double));
+	s->b3 = calloc((size_t)s->n, sizeof(double));
+	s->bc = calloc((size_t)s->n * 8, sizeof(double));
 	if (s->bc) {
 		s->bm = s->bc + s->n;
 		s->vnf = s->bm + s->n;
 		s->vna = s->vnf + s->n;
+		s->hbc = s->vna + s->n;
+		s->hbm = s->hbc + s->n;
+		s->hvnf = s->hbm + s->n;
+		s->hvna = s->hvnf + s->n;
 	}
-	if (!s->A0 || !s->A1 || !s->A2 || !s->b0 || !s->b1 || !s->b2 || !s->bc)
+	if (!s->A0 || !s->A1 || !s->A2 || !s->A3 || !s->b0 || !s->b1 || !s->b2 ||
+	    !s->b3 || !s->bc)
 		return FS_ERR_NOMEM;
 	return FS_OK;
 }
@@ -177,18 +188,51 @@ static int actual_col(const fs_system *s)
  *        + n_a(t)).
  * The F coefficient is combined before it is stored, so that balanced
  * instruments (sf = sfi) cancel exactly, as they do on paper. */
+static void measured_forces_w(fs_system *s, bool h, int r, double coef_m,
+			      double coef_i, int xa)
+{
+	double cf = (coef_m * s->sf - coef_i * s->sfi) * s->kom;
+	double fm = s->fm_est;
+	double *A = h ? s->A3 : s->A0, *b = h ? s->b3 : s->b0;
+	*mat(s, A, r, s->ixm) += cf;
+	*mat(s, A, r, xa) -= cf;
+	b[r] += coef_i * s->sfi;
+	(h ? s->hbc : s->bc)[r] += coef_m * s->sens.force_bias;
+	(h ? s->hvnf : s->vnf)[r] += coef_m;
+	(h ? s->hbm : s->bm)[r] += coef_i * fm * s->sens.accel_bias;
+	(h ? s->hvna : s->vna)[r] += coef_i * fm;
+}
+
 static void measured_forces(fs_system *s, int r, double coef_m, double coef_i,
 			    int xa)
 {
-	double cf = (coef_m * s->sf - coef_i * s->sfi) * s->kom;
-	double fm = s->f * (1 + s->sens.mass_error);
-	*mat(s, s->A0, r, s->ixm) += cf;
-	*mat(s, s->A0, r, xa) -= cf;
-	s->b0[r] += coef_i * s->sfi;
-	s->bc[r] += coef_m * s->sens.force_bias;
-	s->vnf[r] += coef_m;
-	s->bm[r] += coef_i * fm * s->sens.accel_bias;
-	s->vna[r] += coef_i * fm;
+	measured_forces_w(s, false, r, coef_m, coef_i, xa);
+}
+
+/* Row r sees c1 T_ind + ch h(t) T_ind, T_ind = F_meas + Fi the computer's
+ * thrust estimate (eq. B.26). */
+static void thrust_estimate(fs_system *s, int r, double c1, double ch, int xa)
+{
+	measured_forces_w(s, false, r, c1, c1, xa);
+	measured_forces_w(s, true, r, ch, ch, xa);
+}
+
+/* The D'Alembert compensation (docs/fidelity.md): with R = e h T_ind the
+ * reference and L = M^_m R = e (1 − M_v h) T_ind the motor's rigid-body
+ * load, the vehicle rows get −R (all masses) and −L / M_a (attach), and
+ * the O point −(1 + K_aO / K_om) L / C_aO: the strut's extra deflection
+ * L / K_om taken back through the analog link. */
+static void compensation_rows(fs_system *s, const fs_model *m, int xa)
+{
+	int a = m->attach;
+	double e = s->e, mv = s->mv;
+	for (int i = 0; i < s->nv; i++) {
+		double mi = m->masses[i].m, la = i == a ? e / mi : 0.0;
+		/* −e h T_ind − [i = a] e (1 − M_v h) T_ind / M_a */
+		thrust_estimate(s, s->ip + i, -la, -e + la * mv, xa);
+	}
+	double ko = (1 + m->kao / m->kom) / m->cao;
+	thrust_estimate(s, s->ix0, -ko * e, ko * e * mv, xa);
 }
 
 static void stand_rows(fs_system *s, const fs_model *m)
@@ -201,16 +245,21 @@ static void stand_rows(fs_system *s, const fs_model *m)
 	*mat(s, s->A1, s->ivm, xa) = kom;
 	s->b1[s->ivm] = 1.0;
 	/* vehicle analog: [i = a] F_meas / M_i − x_r'',
-	   x_r'' = e (F_meas + Fi) / M_v  (eqs. 6.9, B.2) */
+	   x_r'' = e (F_meas + Fi) / M_v  (eqs. 6.9, B.2); compensated, the
+	   reference and the attach load are those of compensation_rows */
+	bool comp = s->comp == FS_COMP_DALEMBERT;
+	double er = comp ? 0.0 : s->e / s->mv;
 	for (int i = 0; i < s->nv; i++) {
 		int r = s->ip + i;
-		measured_forces(s, r, (i == a ? 1.0 / m->masses[i].m : 0.0) - s->e / s->mv,
-				-s->e / s->mv, xa);
+		measured_forces(s, r, (i == a ? 1.0 / m->masses[i].m : 0.0) - er,
+				-er, xa);
 	}
 	/* point O: x0' = q_a' + (F_meas − K_aO (x0 − q_a)) / C_aO */
 	int r = s->ix0;
 	*mat(s, s->A0, r, s->ip + a) += 1.0;
 	measured_forces(s, r, 1.0 / cao, 0.0, xa);
+	if (comp)
+		compensation_rows(s, m, xa);
 	*mat(s, s->A0, r, s->ix0) -= kao / cao;
 	*mat(s, s->A0, r, s->iq + a) += kao / cao;
 	if (s->ixa < 0)
@@ -270,6 +319,8 @@ static void channels(fs_system *s, const fs_model *m)
 	add_channel(s, "xdd_r", A);
 	if (s->ixa >= 0)
 		add_channel(s, "x0_act", L); /* the servo's actual position */
+	if (s->comp == FS_COMP_DALEMBERT)
+		add_channel(s, "F_rb", F); /* the motor's rigid-body load M^_m x_r'' */
 	if (s->mode != FS_MODE_FLIGHT)
 		return;
 	add_channel(s, "x_m_abs", L);
@@ -311,20 +362,24 @@ static fs_status compress_all(fs_system *s)
 		st = compress(s->n, s->A1, &s->row1, &s->col1, &s->val1);
 	if (!st)
 		st = compress(s->n, s->A2, &s->row2, &s->col2, &s->val2);
+	if (!st)
+		st = compress(s->n, s->A3, &s->row3, &s->col3, &s->val3);
 	return st;
 }
 
 static void flags(fs_system *s)
 {
 	size_t nn = (size_t)s->n * (size_t)s->n;
-	s->has_w = s->has_g = false;
+	s->has_w = s->has_g = s->has_h = false;
 	for (size_t i = 0; i < nn; i++) {
 		s->has_w |= s->A1[i] != 0;
 		s->has_g |= s->A2[i] != 0;
+		s->has_h |= s->A3[i] != 0;
 	}
 	for (int i = 0; i < s->n; i++) {
 		s->has_w |= s->b1[i] != 0;
 		s->has_g |= s->b2[i] != 0;
+		s->has_h |= s->b3[i] != 0;
 	}
 }
 
@@ -426,6 +481,8 @@ fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
 	}
 	s->seg_hi = INFINITY;
 	s->sens = cfg->sensors;
+	s->comp = mode == FS_MODE_STAND ? cfg->reference.compensation : FS_COMP_NONE;
+	s->fm_est = cfg->reference.f * (1 + cfg->sensors.mass_error);
 	s->sf = 1 + cfg->sensors.force_scale;
 	s->sfi = cfg->reference.f * (1 + cfg->sensors.mass_error) *
 		 (1 + cfg->sensors.accel_scale);
@@ -455,13 +512,16 @@ void fs_system_free(fs_system **sys)
 	free(s->A0);
 	free(s->A1);
 	free(s->A2);
+	free(s->A3);
 	free(s->b0);
 	free(s->b1);
 	free(s->b2);
+	free(s->b3);
 	free(s->bc);
 	free(s->row0), free(s->col0), free(s->val0);
 	free(s->row1), free(s->col1), free(s->val1);
 	free(s->row2), free(s->col2), free(s->val2);
+	free(s->row3), free(s->col3), free(s->val3);
 	fs_thrust_free(&s->thrust);
 	free(s);
 	*sys = NULL;
@@ -483,12 +543,14 @@ double fs_system_motor_mass(const fs_system *sys, double t)
 	return fs_motor_mass(&sys->dep, sys->thrust, t);
 }
 
-static void weights(const fs_system *s, double t, double *T, double *w, double *g)
+static void weights(const fs_system *s, double t, double *T, double *w, double *g,
+		    double *h)
 {
 	double mm = fs_system_motor_mass(s, t);
 	*T = t >= s->seg_hi ? s->thrust_left_hi : fs_thrust_eval(s->thrust, t);
 	*w = 1.0 / mm;
 	*g = 1.0 / (s->mv + mm);
+	*h = 1.0 / (s->mv + s->fm_est * mm); /* the computer's 1 / (M_v + M^_m) */
 }
 
 static void matvec_add(int n, const int *row, const int *col,
@@ -518,33 +580,37 @@ void fs_system_segment(double t_lo, double t_hi, void *user_data)
 int fs_system_rhs(double t, const double *y, double *ydot, void *user_data)
 {
 	const fs_system *s = user_data;
-	double T, w, g;
-	weights(s, t, &T, &w, &g);
+	double T, w, g, h;
+	weights(s, t, &T, &w, &g, &h);
 	int n = s->n;
 	for (int i = 0; i < n; i++)
-		ydot[i] = T * (s->b0[i] + w * s->b1[i] + g * s->b2[i]);
+		ydot[i] = T * (s->b0[i] + w * s->b1[i] + g * s->b2[i] + h * s->b3[i]);
 	if (s->has_sensors) {
 		double mm = 1.0 / w, nf = noise(s->nf_w, s->nf_p, s->nf_amp, t);
 		double na = mm * noise(s->na_w, s->na_p, s->na_amp, t);
 		for (int i = 0; i < n; i++)
-			ydot[i] += s->bc[i] + mm * s->bm[i] + nf * s->vnf[i] + na * s->vna[i];
+			ydot[i] += s->bc[i] + mm * s->bm[i] + nf * s->vnf[i] + na * s->vna[i] +
+				   h * (s->hbc[i] + mm * s->hbm[i] + nf * s->hvnf[i] +
+					na * s->hvna[i]);
 	}
 	matvec_add(n, s->row0, s->col0, s->val0, 1.0, y, ydot);
 	if (s->has_w)
 		matvec_add(n, s->row1, s->col1, s->val1, w, y, ydot);
 	if (s->has_g)
 		matvec_add(n, s->row2, s->col2, s->val2, g, y, ydot);
+	if (s->has_h)
+		matvec_add(n, s->row3, s->col3, s->val3, h, y, ydot);
 	return 0;
 }
 
 int fs_system_jacobian(double t, double *J, void *user_data)
 {
 	const fs_system *s = user_data;
-	double T, w, g;
-	weights(s, t, &T, &w, &g);
+	double T, w, g, h;
+	weights(s, t, &T, &w, &g, &h);
 	size_t nn = (size_t)s->n * (size_t)s->n;
 	for (size_t i = 0; i < nn; i++)
-		J[i] = s->A0[i] + w * s->A1[i] + g * s->A2[i];
+		J[i] = s->A0[i] + w * s->A1[i] + g * s->A2[i] + h * s->A3[i];
 	return 0;
 }
 
@@ -602,8 +668,8 @@ static double strut_force(const fs_system *s, const double *y)
 void fs_system_outputs(const fs_system *s, double t, const double *y,
 		       double *out)
 {
-	double T, w, g;
-	weights(s, t, &T, &w, &g);
+	double T, w, g, h;
+	weights(s, t, &T, &w, &g, &h);
 	/* an output on a breakpoint reports the thrust after the jump, as
 	   fs_thrust_eval is right-continuous (the integrator's segment limit
 	   applies to the right-hand side only) */
@@ -623,12 +689,14 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 	out[k++] = F;
 	/* T_ind = F + f M_m x_m''(absolute) = F + f (T − F)   (eq. B.26), as
 	   the instruments see it: F_meas + f M_est a_meas */
+	double tind = 0, xddr = 0; /* stand: T_ind and x_r'' as the analog has them */
 	if (s->mode == FS_MODE_STAND) {
 		double mm = 1.0 / w;
-		double fm = s->f * (1 + s->sens.mass_error);
-		out[k++] = s->sf * F + s->sens.force_bias +
-			   noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
-			   fm * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
+		tind = s->sf * F + s->sens.force_bias +
+		       noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
+		       s->fm_est * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
+		xddr = s->e * tind * (s->comp == FS_COMP_DALEMBERT ? h : 1.0 / s->mv);
+		out[k++] = tind;
 	} else {
 		out[k++] = F + s->f * (T - F);
 	}
@@ -640,14 +708,13 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 		out[k++] = y[s->iq + i] - xcm;
 	out[k++] = s->ixs >= 0 ? y[s->ixs] : 0.0;
 	if (s->mode == FS_MODE_STAND) /* as the analog applies it: e (F_meas + Fi) / M_v */
-		out[k++] = s->e * (s->sf * F + s->sens.force_bias +
-				   noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
-				   s->f * (1 + s->sens.mass_error) / w *
-				   (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t))) / s->mv;
+		out[k++] = xddr;
 	else
 		out[k++] = (s->mode == FS_MODE_ANALOG ? s->e : 1.0) * T * g;
 	if (s->ixa >= 0)
 		out[k++] = y[s->ixa];
+	if (s->comp == FS_COMP_DALEMBERT) /* L = M^_m x_r'' */
+		out[k++] = s->fm_est / w * xddr;
 	if (s->mode != FS_MODE_FLIGHT)
 		return;
 	out[k++] = y[s->ixm] + y[s->ixg];

@@ -2,8 +2,8 @@
  * system.h - the equations of one mode (stand, flight, analog) as a linear
  * time-varying system
  *
- *     y' = (A0 + w(t) A1 + g(t) A2) y + T(t) (b0 + w(t) b1 + g(t) b2),
- *     w = 1 / M_m(t),   g = 1 / (M_v + M_m(t)),
+ *     y' = (A0 + w A1 + g A2 + h A3) y + T(t) (b0 + w b1 + g b2 + h b3),
+ *     w = 1 / M_m(t),   g = 1 / (M_v + M_m(t)),   h = 1 / (M_v + M^_m(t)),
  *
  * assembled once from the model, the reference (e, f) and the stabilizer.
  * The motor mass M_m(t) follows the impulse of the thrust curve (eq. 7.14),
@@ -18,6 +18,12 @@
  *   K_aO (x0 − q_a) + C_aO (x0' − q_a') = F                (point O)
  *   M_i q_i'' + (C q' + K q)_i = −M_i x_r'' + [i = a] F − [i = s] F_out
  *   x_r'' = e (F + f M_m x_m'') / M_v = e ((1 − f) F + f T) / M_v  (6.9, B.2)
+ * Compensated (reference.compensation dalembert, docs/fidelity.md): with
+ * h = 1 / (M_v + M^_m(t)), M^_m = f (1 + mass_error) M_m, T_ind = F_meas + Fi
+ * and L = M^_m x_r'':
+ *   x_r'' = e h T_ind,  attach load F_meas − L,
+ *   K_aO (x0 − q_a) + C_aO (x0' − q_a') = F_meas − (1 + K_aO/K_om) L
+ * (a fourth term h(t) (A3 y + b3 T) in the system below).
  * Analog (eq. B.1), state [x_m, v_m, q, p, (x_s, v_s)]: motor in the analog
  * on its flight link, reference x_g'' = e T / (M_v + M_m).
  * Flight (§4.9), state [x_m, v_m, q, p, x_g, v_g]: free flight, no
@@ -67,7 +73,10 @@ int fs_system_jacobian(double t, double *J /* OUT */, void *user_data);
 void fs_system_initial_state(const fs_system *sys, double *y0 /* OUT */);
 
 /* Output channels: t, T, F, T_ind, x0, x_m, xdd_m, x_<mass>..., x_s,
- * xdd_r, and in flight mode also x_m_abs, x_<mass>_abs. */
+ * xdd_r, x0_act with a second-order actuator, F_rb (the motor's rigid-body
+ * load M^_m x_r'' the compensated analog applies) with
+ * reference.compensation dalembert, and in flight mode also x_m_abs,
+ * x_<mass>_abs. */
 int fs_system_n_channels(const fs_system *sys);
 const char *fs_system_channel_name(const fs_system *sys, int i);
 const char *fs_system_channel_unit(const fs_system *sys, int i);
