@@ -11,6 +11,7 @@ fs_sources = files(
   'analysis/tsti.c',
   'config.c',
   'fastops.c',
+  'fidelity.c',
   'integrate.c',
   'lint.c',
   'model.c',

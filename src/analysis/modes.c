@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model.h"
 #include "system.h"
 
 #ifndef M_PI
@@ -209,5 +210,52 @@ fs_status fs_modes_charpoly(const fs_config *cfg, fs_mode mode, double t_s,
 	for (int k = 0; k <= d; k++)
 		coef[k] = p[d - k];
 	*degree = d;
+	return FS_OK;
+}
+
+fs_status fs_modes_shapes(const fs_model *m, double *omega, double *phi,
+			  fs_error *err)
+{
+	int n = fs_model_dim(m, FS_ASM_FLIGHT);
+	size_t nn = (size_t)n * (size_t)n;
+	double *M = calloc(2 * nn, sizeof(double));
+	if (!M)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	double *K = M + nn;
+	fs_model_assemble(m, FS_ASM_FLIGHT, M, NULL, K);
+	double mdiag[FS_MAX_MASSES + 1];
+	for (int i = 0; i < n; i++)
+		mdiag[i] = M[i * n + i];
+	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	gsl_matrix_view a = gsl_matrix_view_array(K, (size_t)n, (size_t)n);
+	gsl_matrix_view b = gsl_matrix_view_array(M, (size_t)n, (size_t)n);
+	gsl_vector *ev = gsl_vector_alloc((size_t)n);
+	gsl_matrix *vec = gsl_matrix_alloc((size_t)n, (size_t)n);
+	gsl_eigen_gensymmv_workspace *w = gsl_eigen_gensymmv_alloc((size_t)n);
+	int rc = ev && vec && w ? gsl_eigen_gensymmv(&a.matrix, &b.matrix, ev, vec, w)
+				: GSL_ENOMEM;
+	if (rc == GSL_SUCCESS)
+		rc = gsl_eigen_gensymmv_sort(ev, vec, GSL_EIGEN_SORT_VAL_ASC);
+	for (int k = 0; rc == GSL_SUCCESS && k < n; k++) {
+		double lam = gsl_vector_get(ev, (size_t)k), norm = 0, big = 0;
+		omega[k] = lam > 0 ? sqrt(lam) : 0;
+		for (int j = 0; j < n; j++) {
+			double v = gsl_matrix_get(vec, (size_t)j, (size_t)k);
+			norm += mdiag[j] * v * v;
+			if (fabs(v) > fabs(big))
+				big = v;
+		}
+		double sc = (big < 0 ? -1.0 : 1.0) / sqrt(norm);
+		for (int j = 0; j < n; j++)
+			phi[k * n + j] = sc * gsl_matrix_get(vec, (size_t)j, (size_t)k);
+	}
+	gsl_eigen_gensymmv_free(w);
+	gsl_matrix_free(vec);
+	gsl_vector_free(ev);
+	gsl_set_error_handler(old);
+	free(M);
+	if (rc != GSL_SUCCESS)
+		return fs_error_set(err, FS_ERR_SOLVER, "mode shapes: eigenvectors "
+				    "failed (%s)", gsl_strerror(rc));
 	return FS_OK;
 }

@@ -66,4 +66,16 @@ fs_status fs_modes_charpoly(const fs_config *cfg, fs_mode mode, double t_s,
 			    double *coef /* OUT */, int *degree /* OUT */,
 			    fs_error *err);
 
+/* Undamped mode shapes of the free-free vehicle with the motor on its
+ * flight link (FS_ASM_FLIGHT, motor mass M_m0): K phi = omega^2 M phi by
+ * GSL's generalised symmetric eigensolver.  n = fs_model_dim(m,
+ * FS_ASM_FLIGHT) (vehicle masses, then the motor); omega[k] ascending
+ * (rad/s, the first the rigid mode, clamped at 0), shape k in
+ * phi[k * n .. k * n + n - 1], normalised to phi^T M phi = 1 with its
+ * largest entry positive.  The modal coordinate of positions x is
+ * eta_k = phi_k^T M x; the elastic modes (k >= 1) are M-orthogonal to a
+ * rigid translation.  omega and phi are the caller's (n and n * n). */
+fs_status fs_modes_shapes(const fs_model *m, double *omega /* OUT */,
+			  double *phi /* OUT */, fs_error *err);
+
 #endif

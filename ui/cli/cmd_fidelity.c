@@ -1,0 +1,165 @@
+/*
+ * cmd_fidelity.c - `flightstand fidelity`: the stand and the flight run of a
+ * preset compared channel by channel and per elastic mode, beside the
+ * ratio the theory predicts (docs/fidelity.md).  Every number comes from
+ * fs_fidelity_compute (fidelity.h).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "fidelity.h"
+#include "json.h"
+
+typedef struct {
+	const char *preset;
+} fid_args;
+
+static int usage_error(const char *what)
+{
+	fprintf(stderr, "flightstand fidelity: %s (usage: flightstand fidelity "
+		"PRESET [--set PATH=VALUE]... [--json FILE])\n", what);
+	return CLI_BAD_INPUT;
+}
+
+static int opt(void *ud, const char *o, const char *v)
+{
+	(void)ud;
+	(void)v;
+	char msg[256];
+	snprintf(msg, sizeof msg, "unexpected option '%s'", o);
+	return usage_error(msg);
+}
+
+static void print_report(const fs_config *c, const fs_fidelity *f)
+{
+	printf("%s: stand against flight, elastic parts (docs/fidelity.md)\n",
+	       c->name[0] ? c->name : c->path);
+	printf("  compensation %s, e = %g, f = %g, M^_m error %+g %%, M_m/M_v = %.5f\n",
+	       fs_compensation_names[f->compensation], f->e, f->f,
+	       100 * f->mass_error, f->mm_over_mv);
+	printf("  predicted ratio 1 + e (M_m - L^)/(M_v + L^) = %.5f at ignition, "
+	       "%.5f at burnout\n", f->predicted_ratio, f->predicted_ratio_end);
+	printf("  %-12s %-7s %11s %11s %8s %8s %8s %8s %9s\n", "channel", "unit",
+	       "stand pk", "flight pk", "r peak", "r p-p", "r rms", "nrmse", "lag (ms)");
+	for (int i = 0; i < f->n_channels; i++) {
+		const fs_fidelity_channel *h = &f->ch[i];
+		printf("  %-12s %-7s %11.5g %11.5g %8.5f %8.5f %8.5f %8.5f %9.4f\n",
+		       h->name, h->unit, h->stand_peak, h->flight_peak, h->ratio_peak,
+		       h->ratio_pp, h->ratio_rms, h->nrmse, 1e3 * h->lag_s);
+	}
+	printf("  %-4s %12s %12s %10s %10s %10s\n", "mode", "flight (Hz)",
+	       "stand (Hz)", "zeta fl.", "zeta st.", "amp ratio");
+	for (int k = 0; k < f->n_modes; k++) {
+		const fs_fidelity_mode *m = &f->mode[k];
+		printf("  %-4d %12.4f %12.4f %10.5f %10.5f %10.5f\n", k + 1,
+		       m->freq_flight_hz, m->freq_stand_hz, m->zeta_flight,
+		       m->zeta_stand, m->amplitude_ratio);
+	}
+	printf("  %.1f ms (both runs and the comparison)\n", f->wall_ms);
+}
+
+static void write_json(FILE *fp, const fs_config *c, const fs_fidelity *f)
+{
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "preset", c->path);
+	json_str(&w, "compensation", fs_compensation_names[f->compensation]);
+	json_num(&w, "e", f->e);
+	json_num(&w, "f", f->f);
+	json_num(&w, "mass_error", f->mass_error);
+	json_num(&w, "mm_over_mv", f->mm_over_mv);
+	json_num(&w, "predicted_ratio", f->predicted_ratio);
+	json_num(&w, "predicted_ratio_end", f->predicted_ratio_end);
+	json_arr_open(&w, "channels");
+	for (int i = 0; i < f->n_channels; i++) {
+		const fs_fidelity_channel *h = &f->ch[i];
+		json_obj_open(&w, NULL);
+		json_str(&w, "name", h->name);
+		json_str(&w, "unit", h->unit);
+		json_num(&w, "stand_peak", h->stand_peak);
+		json_num(&w, "flight_peak", h->flight_peak);
+		json_num(&w, "stand_pp", h->stand_pp);
+		json_num(&w, "flight_pp", h->flight_pp);
+		json_num(&w, "stand_rms", h->stand_rms);
+		json_num(&w, "flight_rms", h->flight_rms);
+		json_num(&w, "ratio_peak", h->ratio_peak);
+		json_num(&w, "ratio_pp", h->ratio_pp);
+		json_num(&w, "ratio_rms", h->ratio_rms);
+		json_num(&w, "nrmse", h->nrmse);
+		json_num(&w, "lag_s", h->lag_s);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_arr_open(&w, "modes");
+	for (int k = 0; k < f->n_modes; k++) {
+		const fs_fidelity_mode *m = &f->mode[k];
+		json_obj_open(&w, NULL);
+		json_num(&w, "freq_flight_hz", m->freq_flight_hz);
+		json_num(&w, "freq_stand_hz", m->freq_stand_hz);
+		json_num(&w, "zeta_flight", m->zeta_flight);
+		json_num(&w, "zeta_stand", m->zeta_stand);
+		json_num(&w, "freq_shape_hz", m->freq_shape_hz);
+		json_num(&w, "amp_flight", m->amp_flight);
+		json_num(&w, "amp_stand", m->amp_stand);
+		json_num(&w, "amplitude_ratio", m->amplitude_ratio);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_num(&w, "wall_ms", f->wall_ms);
+	json_obj_close(&w);
+	json_end(&w);
+}
+
+static int cmd_fidelity(int argc, char **argv, const cli_common *co)
+{
+	fid_args a = {0};
+	int rc = cli_parse_pairs(argc, argv, &a.preset, opt, &a, usage_error);
+	if (rc)
+		return rc;
+	if (!a.preset)
+		return usage_error("missing PRESET file");
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_fidelity *f = malloc(sizeof *f);
+	fs_error err;
+	fs_error_clear(&err);
+	fs_status s = cfg && f ? cli_load_preset(a.preset, co, cfg, &err)
+			      : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	volatile int *cancel = s ? NULL : cli_sigint_arm();
+	if (!s)
+		s = fs_fidelity_compute(cfg, cancel, f, &err);
+	if (cancel)
+		cli_sigint_disarm();
+	if (s) {
+		rc = cli_fail(s, err.msg);
+	} else {
+		const char *json = co->json;
+		if (!json || strcmp(json, "-"))
+			print_report(cfg, f);
+		FILE *fp = json ? cli_open_out(json) : NULL;
+		if (json && !fp)
+			rc = CLI_FAILURE;
+		else if (fp) {
+			write_json(fp, cfg, f);
+			cli_close_out(fp);
+		}
+	}
+	free(f);
+	free(cfg);
+	return rc;
+}
+
+static const cli_opt fidelity_options[] = {
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_fidelity = {
+	"fidelity", cmd_fidelity,
+	"PRESET [--set PATH=VALUE]... [--json FILE]",
+	"the stand against flight per channel and elastic mode, beside the "
+	"predicted ratio (docs/fidelity.md)",
+	fidelity_options, CLI_O_SET | CLI_O_JSON
+};
