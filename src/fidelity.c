@@ -162,7 +162,7 @@ static double best_lag(const double *s, const double *f, size_t n, int lmax)
 }
 
 static void channel_stats(const double *s, const double *f, size_t n, double dt,
-			  fs_fidelity_channel *c)
+			  double lag_max_s, fs_fidelity_channel *c)
 {
 	double slo = INFINITY, shi = -INFINITY, flo = INFINITY, fhi = -INFINITY;
 	double ss = 0, ff = 0, dd = 0;
@@ -183,7 +183,7 @@ static void channel_stats(const double *s, const double *f, size_t n, double dt,
 	c->ratio_pp = c->stand_pp / c->flight_pp;
 	c->ratio_rms = c->stand_rms / c->flight_rms;
 	c->nrmse = sqrt(dd / (double)n) / c->flight_rms;
-	int lmax = (int)ceil(FS_FIDELITY_LAG_MAX_S / dt);
+	int lmax = (int)ceil(lag_max_s / dt);
 	if ((size_t)lmax * 4 > n)
 		lmax = (int)(n / 4);
 	c->lag_s = best_lag(s, f, n, lmax) * dt;
@@ -254,14 +254,21 @@ static double now_ms(void)
 	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
-static void fill(const fs_config *cfg, const side *sd, fs_fidelity *out)
+static void fill(const fs_config *cfg, const side *sd, const double *omega,
+		 fs_fidelity *out)
 {
 	double dt = 1.0 / cfg->run.output_rate_hz;
 	size_t ns = sd[0].ns;
+	/* a lag window wider than half the shortest period could lock on a
+	   neighbouring cycle: a quarter of it, at most FS_FIDELITY_LAG_MAX_S */
+	double wmax = out->n_modes ? omega[out->n_modes] : 0;
+	double lag_max = wmax > 0 ? fmin(FS_FIDELITY_LAG_MAX_S, 0.25 * 2 * M_PI / wmax)
+				  : FS_FIDELITY_LAG_MAX_S;
+	out->lag_window_s = lag_max;
 	channel_names(cfg, out);
 	for (int c = 0; c < out->n_channels; c++)
 		channel_stats(sd[0].sig + (size_t)c * ns, sd[1].sig + (size_t)c * ns,
-			      ns, dt, &out->ch[c]);
+			      ns, dt, lag_max, &out->ch[c]);
 	for (int k = 0; k < out->n_modes; k++) {
 		const double *a = sd[0].sig + (size_t)(out->n_channels + k) * ns;
 		const double *b = sd[1].sig + (size_t)(out->n_channels + k) * ns;
@@ -332,7 +339,7 @@ fs_status fs_fidelity_compute(const fs_config *cfg, volatile const int *cancel,
 	if (!s)
 		s = mode_table(cfg, omega, out, err);
 	if (!s) {
-		fill(cfg, sd, out);
+		fill(cfg, sd, omega, out);
 		predictions(cfg, out);
 	}
 	free(sd[0].sig);

@@ -31,7 +31,10 @@
 #include "status.h"
 
 #define FS_FIDELITY_NAME_MAX (FS_NAME_MAX + 8)
-/* Half-width of the window searched for the lag of best alignment, s. */
+/* Largest half-width of the window searched for the lag of best
+ * alignment, s; the window is a quarter of the period of the highest
+ * elastic mode when that is shorter (a wider one could lock on a
+ * neighbouring cycle). */
 #define FS_FIDELITY_LAG_MAX_S 0.005
 
 typedef struct {
@@ -63,6 +66,7 @@ typedef struct {
 	double mm_over_mv;          /* M_m0 / M_v                            */
 	double predicted_ratio;     /* at ignition (M_m0)                    */
 	double predicted_ratio_end; /* at burnout (M_m after the impulse)     */
+	double lag_window_s;        /* half-width searched for lag_s          */
 	double wall_ms;             /* both runs and the comparison           */
 } fs_fidelity;
 

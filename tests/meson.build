@@ -10,6 +10,7 @@ test_inc = include_directories('.')
 
 unit_tests = [
   'captions',
+  'fidelity',
   'fourier',
   'lint',
   'loop',
