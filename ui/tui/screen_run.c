@@ -4,8 +4,11 @@
  * removed) over one shared time axis, zoom and pan in time, the stand, the
  * free flight or both overlaid, e and f nudged in fine or coarse steps
  * with an immediate re-run, and the run summary and the preset's checks
- * beside the charts.  The firing, the summary and the checks come from the
- * core (fs_run_*, fs_checks_eval).
+ * beside the charts; in "both" the fidelity of the stand to flight
+ * (fidelity.h) under the summary, with a key that toggles
+ * reference.compensation.  The firing, the summary, the checks and the
+ * fidelity come from the core (fs_run_*, fs_checks_eval,
+ * fs_fidelity_compute).
  */
 #include <math.h>
 #include <stdio.h>
@@ -13,12 +16,14 @@
 #include <string.h>
 #include <time.h>
 
+#include "fidelity.h"
 #include "run.h"
 #include "tui.h"
 
 #define MAX_STRIPS 6
 #define SUMMARY_W 31
 #define SUMMARY_W_BOTH 37 /* two columns of values */
+#define FIDELITY_H 10   /* rows of the fidelity box in "both"           */
 #define FINE_STEP 0.001
 #define COARSE_STEP 0.01
 
@@ -34,7 +39,14 @@ typedef struct {
 } firing;
 
 typedef struct {
+	fs_fidelity fid;
+	unsigned long gen; /* app->gen + 1 it was computed for; 0 = never */
+	char err[FS_ERROR_MSG_MAX];
+} fidelity_view;
+
+typedef struct {
 	firing stand, flight;
+	fidelity_view fid;
 	int view;
 	char ch[MAX_STRIPS][FS_NAME_MAX];
 	int n_ch, sel;
@@ -97,6 +109,14 @@ static void run_update(tui_app *app, void *p)
 		fire(app, &s->stand, FS_MODE_STAND);
 	if (s->view != VIEW_STAND && s->flight.gen != app->gen + 1)
 		fire(app, &s->flight, FS_MODE_FLIGHT);
+	if (s->view == VIEW_BOTH && s->fid.gen != app->gen + 1) {
+		fs_error err;
+		fs_error_clear(&err);
+		s->fid.gen = app->gen + 1;
+		s->fid.err[0] = '\0';
+		if (fs_fidelity_compute(&app->cfg, NULL, &s->fid.fid, &err))
+			snprintf(s->fid.err, sizeof s->fid.err, "%s", err.msg);
+	}
 }
 
 /* ------------------------------------------------------------ draw */
@@ -164,9 +184,11 @@ static void draw_header(tui_app *app, run_state *s, tui_rect r)
 	char e[24], f[24], a[24], b[24];
 	double t0, t1;
 	window(app, s, &t0, &t1);
-	tui_print(r.y, r.x, r.w, 0, "mode %s  e = %s  f = %s  step %s %s  t %s..%s s",
+	fs_compensation comp = app->cfg.reference.compensation;
+	tui_print(r.y, r.x, r.w, 0, "mode %s  e = %s  f = %s%s%s  step %s %s  t %s..%s s",
 		  views[s->view], tui_num(e, sizeof e, app->cfg.reference.e, 6),
 		  tui_num(f, sizeof f, app->cfg.reference.f, 6),
+		  comp ? "  comp " : "", comp ? fs_compensation_names[comp] : "",
 		  s->coarse ? "0.01" : "0.001", s->coarse ? "coarse" : "fine",
 		  tui_num(a, sizeof a, t0, 4), tui_num(b, sizeof b, t1, 4));
 }
@@ -256,6 +278,54 @@ static void draw_summary(tui_app *app, run_state *s, tui_rect r)
 		draw_checks(app, &s->stand, y, x, r.y + r.h - 1);
 }
 
+/* One fidelity row: channel, stand/flight peak-to-peak ratio, NRMSE. */
+static void fid_row(const fs_fidelity_channel *c, int y, int x, int w)
+{
+	char a[24], b[24];
+	tui_print(y, x, w, 0, "%-12s%-11s%s", c->name, tui_num(a, sizeof a, c->ratio_pp, 5),
+		  tui_num(b, sizeof b, c->nrmse, 3));
+}
+
+/* The fidelity of item 1 and 2 of docs/fidelity.md: ratios stand/flight of
+ * the elastic parts, the prediction, the worst vehicle mass and the modes. */
+static void draw_fidelity(tui_app *app, run_state *s, tui_rect r)
+{
+	const fs_fidelity *f = &s->fid.fid;
+	char t[64], a[24];
+	snprintf(t, sizeof t, "Fidelity, comp %s (c)",
+		 fs_compensation_names[app->cfg.reference.compensation]);
+	tui_box(app, r, t);
+	int x = r.x + 1, w = r.w - 2, y = r.y + 1, ymax = r.y + r.h - 1;
+	if (s->fid.err[0]) {
+		tui_print(y, x, w, tui_color(app, TUI_C_ERROR), "%s", s->fid.err);
+		return;
+	}
+	if (s->fid.gen == 0 || f->n_channels < 3)
+		return;
+	tui_print(y++, x, w, 0, "predicted ratio %s", tui_num(a, sizeof a, f->predicted_ratio, 5));
+	tui_print(y++, x, w, A_BOLD, "%-12s%-11s%s", "elastic", "st/fl p-p", "nrmse");
+	for (int i = 0; i < 3 && y < ymax; i++)
+		fid_row(&f->ch[i], y++, x, w);
+	int worst = -1;
+	for (int i = 3; i < f->n_channels; i++)
+		if (worst < 0 || fabs(f->ch[i].ratio_pp - 1) > fabs(f->ch[worst].ratio_pp - 1))
+			worst = i;
+	if (worst >= 0 && y < ymax)
+		fid_row(&f->ch[worst], y++, x, w);
+	if (y >= ymax)
+		return;
+	tui_print(y++, x, w, A_BOLD, "modes 1-%d, amplitude st/fl", f->n_modes);
+	char line[128] = "";
+	for (int k = 0; k < f->n_modes; k++) {
+		size_t n = strlen(line);
+		if (n + 8 >= sizeof line)
+			break;
+		snprintf(line + n, sizeof line - n, " %.3f", f->mode[k].amplitude_ratio);
+	}
+	if (y < ymax)
+		tui_print(y, x, w, 0, "%s", line);
+}
+
 static void run_draw(tui_app *app, void *p, tui_rect r)
 {
 	run_state *s = p;
@@ -263,6 +333,10 @@ static void run_draw(tui_app *app, void *p, tui_rect r)
 	tui_rect left = {r.y, r.x, r.h, r.w - sw - 1};
 	tui_rect right = {r.y, r.x + r.w - sw, r.h, sw};
 	draw_strips(app, s, left);
+	if (s->view == VIEW_BOTH && r.h > 2 * FIDELITY_H) {
+		right.h -= FIDELITY_H;
+		draw_fidelity(app, s, (tui_rect){right.y + right.h, right.x, FIDELITY_H, sw});
+	}
 	draw_summary(app, s, right);
 }
 
@@ -324,6 +398,11 @@ static int run_action(tui_app *app, void *p, tui_action a)
 	case ACT_F_UP: nudge(app, s, "f", ref->f, +1); break;
 	case ACT_STEP: s->coarse = !s->coarse; break;
 	case ACT_MODE: s->view = (s->view + 1) % 3; break;
+	case ACT_TOGGLE:
+		tui_apply_setf(app, "reference.compensation=%s",
+			       fs_compensation_names[ref->compensation == FS_COMP_NONE
+						     ? FS_COMP_DALEMBERT : FS_COMP_NONE]);
+		break;
 	case ACT_ZOOM_IN: zoom(app, s, 0.5); break;
 	case ACT_ZOOM_OUT: zoom(app, s, 2.0); break;
 	case ACT_ZOOM_RESET: s->t0 = s->t1 = 0; break;
@@ -387,6 +466,7 @@ static const tui_binding run_keys[] = {
 	{'F', ACT_F_UP, "f up one step"},
 	{'s', ACT_STEP, "step: fine 0.001 / coarse 0.01"},
 	{'m', ACT_MODE, "stand, flight, both overlaid"},
+	{'c', ACT_TOGGLE, "compensation none / dalembert"},
 	{'+', ACT_ZOOM_IN, "zoom in (time)"},
 	{'=', ACT_ZOOM_IN, NULL},
 	{'-', ACT_ZOOM_OUT, "zoom out"},
