@@ -41,6 +41,9 @@ endforeach
 test('cli', find_program('bash'),
   args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
+test('cli-fidelity', find_program('bash'),
+  args : [files('cli/test_fidelity.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 120)
 
 # The command table: help for every row, --version, suggestions, the
 # shared options.

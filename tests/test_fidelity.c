@@ -18,7 +18,10 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 
 #include "fidelity.h"
@@ -223,6 +226,30 @@ static void test_kroeger_unchanged(void **state)
 	}
 }
 
+/* reference.compensation by --set, refused with the names it accepts, and
+ * through fs_preset_save / fs_preset_load. */
+static void test_preset_field(void **state)
+{
+	(void)state;
+	fs_config cfg, back;
+	fs_error err;
+	load("kroeger-ch7.yaml", &cfg);
+	assert_int_equal(fs_preset_set(&cfg, "reference.compensation=bogus", &err),
+			 FS_ERR_INPUT);
+	assert_non_null(strstr(err.msg, "reference.compensation"));
+	assert_non_null(strstr(err.msg, "dalembert"));
+	assert_int_equal(fs_preset_set(&cfg, "reference.compensation=dalembert", &err), FS_OK);
+	assert_int_equal(cfg.reference.compensation, FS_COMP_DALEMBERT);
+	char dir[] = "/tmp/fs-fidelity-XXXXXX", path[64];
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof path, "%s/saved.yaml", dir);
+	assert_int_equal(fs_preset_save(&cfg, path, &err), FS_OK);
+	assert_int_equal(fs_preset_load(path, &back, &err), FS_OK);
+	assert_int_equal(back.reference.compensation, FS_COMP_DALEMBERT);
+	remove(path);
+	rmdir(dir);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -232,6 +259,7 @@ int main(void)
 		cmocka_unit_test(test_compensated),
 		cmocka_unit_test(test_mass_error),
 		cmocka_unit_test(test_kroeger_unchanged),
+		cmocka_unit_test(test_preset_field),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
