@@ -33,7 +33,11 @@ typedef struct {
 	const double *phi; /* flight shapes, n_dof x n_dof, rigid one first */
 	int n_dof, n_sig, n_modes;
 	size_t ns;
-	double *sig;       /* n_sig x ns: channel c at sig[c * ns + i]      */
+	/* n_sig x ns: channel c at sig[c * ns + i], in float: a run's worth
+	   of samples is what the comparison costs in memory (and first-touch
+	   page faults), and 1e-7 relative is far below what it resolves */
+	float *sig;
+	double amp[FS_MAX_MASSES]; /* largest |eta_k| so far, k = 1.. */
 	fs_status st;
 	fs_error err;
 } side;
@@ -61,11 +65,11 @@ static void sample(side *sd, const fs_system *sys, const int *ix, double t,
 	double fi = row[cF] - (cRb >= 0 ? row[cRb] : 0.0);
 	size_t ns = sd->ns;
 	int c = 0;
-	sd->sig[c++ * ns + i] = fi;
-	sd->sig[c++ * ns + i] = y[ix[0]] - xcm - fi / m->kom;
-	sd->sig[c++ * ns + i] = ydot[ix[1]] - acm;
+	sd->sig[c++ * ns + i] = (float)fi;
+	sd->sig[c++ * ns + i] = (float)(y[ix[0]] - xcm - fi / m->kom);
+	sd->sig[c++ * ns + i] = (float)(ydot[ix[1]] - acm);
 	for (int j = 0; j < nv; j++)
-		sd->sig[c++ * ns + i] = ydot[ix[2 + nv + j]] - acm;
+		sd->sig[c++ * ns + i] = (float)(ydot[ix[2 + nv + j]] - acm);
 	/* eta_k = phi_k^T M x, positions in the assembly's order (vehicle,
 	   then motor); shapes are M-orthogonal to the rigid mode, so x's
 	   rigid part (the drift) drops out */
@@ -75,7 +79,8 @@ static void sample(side *sd, const fs_system *sys, const int *ix, double t,
 		double eta = p[nv] * m->motor.m0 * y[ix[0]];
 		for (int j = 0; j < nv; j++)
 			eta += p[j] * m->masses[j].m * y[ix[2 + j]];
-		sd->sig[c++ * ns + i] = eta;
+		if (fabs(eta) > sd->amp[k - 1])
+			sd->amp[k - 1] = fabs(eta);
 	}
 }
 
@@ -101,19 +106,19 @@ static fs_status run_side_steps(side *sd, fs_run *run, double *ydot)
 	state_indices(sys, &sd->cfg->model, ix);
 	int cF = fs_system_channel_index(sys, "F");
 	int cRb = fs_system_channel_index(sys, "F_rb");
-	for (size_t i = 0; !fs_run_done(run); i++) {
+	fs_status st = fs_run_set_streaming(run, true, &sd->err);
+	for (size_t i = 0; !st && !fs_run_done(run); i++) {
 		if (sd->cancel && *sd->cancel)
 			return fs_error_set(&sd->err, FS_ERR_CANCELLED,
 					    "fidelity cancelled");
-		fs_status st = fs_run_step(run, &sd->err);
-		if (st)
+		if ((st = fs_run_step(run, &sd->err)))
 			return st;
-		const double *row = tr->data + i * (size_t)tr->n_ch;
+		const double *row = tr->data; /* streaming: the latest sample */
 		const double *y = fs_run_state(run);
 		fs_system_rhs(row[0], y, ydot, (void *)sys);
 		sample(sd, sys, ix, row[0], y, ydot, row, cF, cRb, i);
 	}
-	return FS_OK;
+	return st;
 }
 
 static void *run_side(void *arg)
@@ -134,7 +139,7 @@ static void *run_side(void *arg)
 
 /* Lag L (samples, |L| <= lmax) maximising sum s[i] f[i − L], refined by a
  * parabola through the best three; 0 when out of memory. */
-static double best_lag(const double *s, const double *f, size_t n, int lmax)
+static double best_lag(const float *s, const float *f, size_t n, int lmax)
 {
 	double *c = malloc(sizeof(double) * (size_t)(2 * lmax + 1));
 	if (!c)
@@ -142,10 +147,10 @@ static double best_lag(const double *s, const double *f, size_t n, int lmax)
 	int bl = 0;
 	for (int l = -lmax; l <= lmax; l++) {
 		size_t lo = l > 0 ? (size_t)l : 0, hi = l < 0 ? n - (size_t)-l : n;
-		const double *fl = f - l;
+		const float *fl = f - l;
 		double acc = 0;
 		for (size_t i = lo; i < hi; i++)
-			acc += s[i] * fl[i];
+			acc += (double)s[i] * fl[i];
 		c[l + lmax] = acc;
 		if (l == -lmax || acc > c[bl + lmax])
 			bl = l;
@@ -161,17 +166,20 @@ static double best_lag(const double *s, const double *f, size_t n, int lmax)
 	return lag;
 }
 
-static void channel_stats(const double *s, const double *f, size_t n, double dt,
+static void channel_stats(const float *s, const float *f, size_t n, double dt,
 			  double lag_max_s, fs_fidelity_channel *c)
 {
 	double slo = INFINITY, shi = -INFINITY, flo = INFINITY, fhi = -INFINITY;
 	double ss = 0, ff = 0, dd = 0;
 	for (size_t i = 0; i < n; i++) {
-		slo = fmin(slo, s[i]), shi = fmax(shi, s[i]);
-		flo = fmin(flo, f[i]), fhi = fmax(fhi, f[i]);
-		ss += s[i] * s[i];
-		ff += f[i] * f[i];
-		dd += (s[i] - f[i]) * (s[i] - f[i]);
+		double a = s[i], b = f[i];
+		if (a < slo) slo = a;
+		if (a > shi) shi = a;
+		if (b < flo) flo = b;
+		if (b > fhi) fhi = b;
+		ss += a * a;
+		ff += b * b;
+		dd += (a - b) * (a - b);
 	}
 	c->stand_peak = fmax(fabs(slo), fabs(shi));
 	c->flight_peak = fmax(fabs(flo), fabs(fhi));
@@ -270,14 +278,9 @@ static void fill(const fs_config *cfg, const side *sd, const double *omega,
 		channel_stats(sd[0].sig + (size_t)c * ns, sd[1].sig + (size_t)c * ns,
 			      ns, dt, lag_max, &out->ch[c]);
 	for (int k = 0; k < out->n_modes; k++) {
-		const double *a = sd[0].sig + (size_t)(out->n_channels + k) * ns;
-		const double *b = sd[1].sig + (size_t)(out->n_channels + k) * ns;
-		double pa = 0, pb = 0;
-		for (size_t i = 0; i < ns; i++)
-			pa = fmax(pa, fabs(a[i])), pb = fmax(pb, fabs(b[i]));
-		out->mode[k].amp_stand = pa;
-		out->mode[k].amp_flight = pb;
-		out->mode[k].amplitude_ratio = pa / pb;
+		out->mode[k].amp_stand = sd[0].amp[k];
+		out->mode[k].amp_flight = sd[1].amp[k];
+		out->mode[k].amplitude_ratio = sd[0].amp[k] / sd[1].amp[k];
 	}
 }
 
@@ -316,11 +319,11 @@ fs_status fs_fidelity_compute(const fs_config *cfg, volatile const int *cancel,
 	out->n_modes = n - 1;
 	side sd[2];
 	memset(sd, 0, sizeof sd);
-	int n_sig = 3 + cfg->model.n_masses + out->n_modes;
+	int n_sig = 3 + cfg->model.n_masses;
 	for (int k = 0; k < 2; k++) {
 		sd[k] = (side){cfg, k ? FS_MODE_FLIGHT : FS_MODE_STAND, cancel,
-			       omega + n, n, n_sig, out->n_modes, ns, NULL, FS_OK, {0}};
-		sd[k].sig = malloc(sizeof(double) * ns * (size_t)n_sig);
+			       omega + n, n, n_sig, out->n_modes, ns, NULL, {0}, FS_OK, {0}};
+		sd[k].sig = malloc(sizeof(float) * ns * (size_t)n_sig);
 		if (!sd[k].sig && !s)
 			s = fs_error_set(err, FS_ERR_NOMEM, "out of memory for %zu samples", ns);
 	}

@@ -22,6 +22,7 @@ struct fs_run {
 	double wall_ns;
 	double thrust_peak;
 	double record_filter_hz; /* run.record_filter, 0 = none */
+	bool streaming;         /* trace holds only the latest sample */
 };
 
 static double now_ns(void)
@@ -108,11 +109,21 @@ fs_status fs_run_step(fs_run *r, fs_error *err)
 		if (s)
 			return s;
 	}
-	double *row = r->trace.data + r->next * (size_t)r->trace.n_ch;
+	size_t at = r->streaming ? 0 : r->next;
+	double *row = r->trace.data + at * (size_t)r->trace.n_ch;
 	fs_system_outputs(r->sys, t, r->y, row);
 	r->next++;
-	r->trace.n_samples = r->next;
+	r->trace.n_samples = at + 1;
 	r->wall_ns += now_ns() - t0;
+	return FS_OK;
+}
+
+fs_status fs_run_set_streaming(fs_run *r, bool on, fs_error *err)
+{
+	if (r->next > 0)
+		return fs_error_set(err, FS_ERR_INPUT, "run: streaming must be set "
+				    "before the first sample");
+	r->streaming = on;
 	return FS_OK;
 }
 

@@ -57,6 +57,13 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode,
 			fs_run **out /* OUT */, fs_error *err);
 void fs_run_free(fs_run **run);
 
+/* Streaming: the trace keeps only the latest sample (n_samples 1, row 0),
+ * for a caller that reduces each sample as it comes (fidelity.h) and so
+ * need not touch the memory of a whole run.  Call before the first
+ * fs_run_step (FS_ERR_INPUT after); fs_run_summary then sees that one
+ * sample only. */
+fs_status fs_run_set_streaming(fs_run *run, bool on, fs_error *err);
+
 /* Advances by one output sample (the first call records t = 0). */
 fs_status fs_run_step(fs_run *run, fs_error *err);
 bool fs_run_done(const fs_run *run);
