@@ -292,7 +292,9 @@ static void predictions(const fs_config *cfg, fs_fidelity *out)
 	fs_thrust *th = NULL;
 	fs_error e2;
 	if (!fs_thrust_create(&cfg->thrust, &th, &e2)) {
-		m1 = fs_motor_mass(&m->motor, th, fs_thrust_burn_end(th));
+		/* a curve that never ends (a step) burns to the end of the run */
+		double te = fmin(fs_thrust_burn_end(th), cfg->run.duration_s);
+		m1 = fs_motor_mass(&m->motor, th, te);
 		fs_thrust_free(&th);
 	}
 	bool comp = cfg->reference.compensation == FS_COMP_DALEMBERT;

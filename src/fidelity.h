@@ -65,7 +65,8 @@ typedef struct {
 	double e, f, mass_error;
 	double mm_over_mv;          /* M_m0 / M_v                            */
 	double predicted_ratio;     /* at ignition (M_m0)                    */
-	double predicted_ratio_end; /* at burnout (M_m after the impulse)     */
+	double predicted_ratio_end; /* at burnout, or at the end of the run if
+				       the curve burns longer (M_m then)    */
 	double lag_window_s;        /* half-width searched for lag_s          */
 	double wall_ms;             /* both runs and the comparison           */
 } fs_fidelity;
