@@ -58,7 +58,6 @@ static void print_report(const fs_config *c, const fs_fidelity *f)
 		       m->freq_flight_hz, m->freq_stand_hz, m->zeta_flight,
 		       m->zeta_stand, m->amplitude_ratio);
 	}
-	printf("  %.1f ms (both runs and the comparison)\n", f->wall_ms);
 }
 
 static void write_json(FILE *fp, const fs_config *c, const fs_fidelity *f)
