@@ -250,6 +250,24 @@ static void test_preset_field(void **state)
 	rmdir(dir);
 }
 
+/* Uncompensated the analog carries no motor mass (L^ = 0 in eq. F.8), so
+ * an error in M^_m leaves the ratio at 1 + e M_m / M_v; it only feeds
+ * 5 % of M_m x_m'' into the reference. */
+static void test_mass_error_uncompensated(void **state)
+{
+	(void)state;
+	fs_config cfg;
+	fs_fidelity f0, f1;
+	load(ramps[0], &cfg);
+	compute(&cfg, &f0);
+	cfg.sensors.mass_error = 0.05;
+	compute(&cfg, &f1);
+	assert_rel(f1.predicted_ratio, f0.predicted_ratio, 1e-15);
+	const char *names[] = {"F_interface", "x0"};
+	for (int i = 0; i < 2; i++)
+		assert_rel(ch(&f1, names[i])->ratio_rms, ch(&f0, names[i])->ratio_rms, 5e-4);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -258,6 +276,7 @@ int main(void)
 		cmocka_unit_test(test_uncompensated),
 		cmocka_unit_test(test_compensated),
 		cmocka_unit_test(test_mass_error),
+		cmocka_unit_test(test_mass_error_uncompensated),
 		cmocka_unit_test(test_kroeger_unchanged),
 		cmocka_unit_test(test_preset_field),
 	};
