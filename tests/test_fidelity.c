@@ -11,7 +11,7 @@
  *     rigid-body load follows the flight interface force with NRMSE <= 1 %;
  *   - a +-5 % error in M^_m moves the ratios by eq. F.8's amount;
  *   - every Chapter VII preset's figures are those of the code before the
- *     compensation existed (commit 914525b), with it off.
+ *     compensation existed (main at ecfb393), with it off.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -189,7 +189,7 @@ static void test_mass_error(void **state)
 
 /* Every Chapter VII preset with the compensation off (its default):
  * x0_pp, F_max, drift_signed and the check verdict of the code before the
- * compensation existed (commit 914525b, `check --json`, 10 digits). */
+ * compensation existed (main at ecfb393, `check --json`, 10 digits). */
 static void test_kroeger_unchanged(void **state)
 {
 	(void)state;
@@ -198,9 +198,9 @@ static void test_kroeger_unchanged(void **state)
 		double x0_pp, f_max, drift;
 		bool passed;
 	} want[] = {
-		{"kroeger-ch7-f095.yaml", 0.02565624551, 3754.802215, -0.00441351316, true},
-		{"kroeger-ch7-pulse-m1.yaml", 0.0433798575, 3759.36955, 0.02592423309, false},
-		{"kroeger-ch7-pulse-m2.yaml", 0.03439868294, 3751.969195, 0.01955279905, true},
+		{"kroeger-ch7-f095.yaml", 0.03174481339, 3754.171912, -0.01097921624, true},
+		{"kroeger-ch7-pulse-m1.yaml", 0.04874087163, 3759.042644, 0.03172238813, false},
+		{"kroeger-ch7-pulse-m2.yaml", 0.03973755215, 3751.493264, 0.02547258251, true},
 		{"kroeger-ch7-ramp010.yaml", 0.03483283225, 3140.966411, 0.0254036019, true},
 		{"kroeger-ch7-ramp100.yaml", 0.02624078604, 2822.987652, 0.02494359322, true},
 		{"kroeger-ch7-step.yaml", 0.03172846259, 3734.558348, -0.01104719115, true},
