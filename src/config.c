@@ -18,6 +18,9 @@ void fs_config_init(fs_config *c)
 	c->sensors.noise_bandwidth_hz = 500.0;
 	c->sensors.seed = 1;
 	c->run.mode = FS_MODE_STAND;
+	c->run.integrator = FS_INTEGRATOR_DISCRETE;
+	c->run.computer = FS_COMPUTER_CONTINUOUS;
+	c->run.mass_tol = 1e-9; /* FS_DSTEP_MASS_TOL */
 	c->run.duration_s = 1.0;
 	c->run.output_rate_hz = 1000.0;
 	c->run.rtol = 1e-5;
@@ -49,6 +52,11 @@ bool fs_mode_parse(const char *s, fs_mode *out)
 	return false;
 }
 
+const char *fs_integrator_name(fs_integrator i)
+{
+	return i == FS_INTEGRATOR_CVODE ? "cvode" : "discrete";
+}
+
 static bool pos(double x) { return isfinite(x) && x > 0; }
 
 static fs_status check_run(const fs_run_spec *r, fs_error *err)
@@ -75,6 +83,14 @@ static fs_status check_run(const fs_run_spec *r, fs_error *err)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"run.max_step: must be >= 0 s, 0 = no limit (got %g)",
 			r->max_step_s);
+	if (!pos(r->mass_tol) || r->mass_tol > 1e-3)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.mass_tol: must be in (0, 1e-3] (got %g)", r->mass_tol);
+	if (r->computer == FS_COMPUTER_SAMPLED &&
+	    (r->integrator != FS_INTEGRATOR_DISCRETE || r->mode != FS_MODE_STAND))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.computer: sampled needs run.integrator discrete and "
+			"run.mode stand");
 	if (r->max_steps < 1)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"run.max_steps: must be >= 1 (got %ld)", r->max_steps);

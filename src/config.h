@@ -26,8 +26,23 @@ typedef struct {
 	double f; /* motor-mass (inertial force) parameter (eq. B.2), 1         */
 } fs_reference;
 
+typedef enum {
+	FS_INTEGRATOR_DISCRETE, /* exact fixed-rate discretisation (discrete.h) */
+	FS_INTEGRATOR_CVODE     /* adaptive BDF (integrate.h)                   */
+} fs_integrator;
+
+typedef enum {
+	FS_COMPUTER_CONTINUOUS, /* the analog as a continuous system           */
+	FS_COMPUTER_SAMPLED     /* the analog sampled at the output rate as the
+				   live computer runs it (discrete only)       */
+} fs_computer_kind;
+
 typedef struct {
 	fs_mode mode;
+	fs_integrator integrator;
+	fs_computer_kind computer;
+	double mass_tol;    /* discrete: per-sample transition error from the
+			       burning-mass interpolation (discrete.h)       */
 	double duration_s;
 	double output_rate_hz;
 	double rtol;        /* CVODE relative tolerance                         */
@@ -109,8 +124,10 @@ typedef struct {
 } fs_config;
 
 /* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no
- * mass (must be set), e = f = 1, stand mode, 1 s at 1 kHz, rtol 1e-5,
- * atol 1e-9 (length units): x0 to about 1e-5 of its excursion. */
+ * mass (must be set), e = f = 1, stand mode, the discrete integrator with
+ * a continuous computer and mass_tol FS_DSTEP_MASS_TOL, 1 s at 1 kHz;
+ * for CVODE rtol 1e-5, atol 1e-9 (length units): x0 to about 1e-5 of its
+ * excursion. */
 void fs_config_init(fs_config *c);
 
 /* Validates the parts the model does not cover (run, reference,
@@ -122,6 +139,7 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err);
 double fs_config_mvm(const fs_config *c);
 
 const char *fs_mode_name(fs_mode m);
+const char *fs_integrator_name(fs_integrator i);
 /* Parses "stand", "flight", "analog"; returns false if unknown. */
 bool fs_mode_parse(const char *s, fs_mode *out /* OUT */);
 

@@ -9,6 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 /* ============================================================ computer */
 
 struct fs_computer {
@@ -175,4 +179,775 @@ void fs_computer_free(fs_computer **pc)
 	free((*pc)->phi);
 	free(*pc);
 	*pc = NULL;
+}
+
+/* ============================================================== dstep */
+
+/* Breakpoints closer to a sample than this fraction of h are on it. */
+#define FS_DSTEP_GRID_EPS 1e-9
+/* First node spacing: relative change of w = 1/M_m per node interval. */
+#define FS_DSTEP_FIRST_DW 0.02
+
+typedef struct {
+	long k;          /* sample interval [t_k, t_{k+1}] it falls in        */
+	double tau;      /* its time, s                                       */
+	double *gam;     /* (deg + 1) x N: response to (r/sigma)^j / j! of the
+			    thrust from tau to t_{k+1}, sigma = t_{k+1} - tau */
+} event;
+
+struct fs_dstep {
+	const fs_system *sys;
+	const fs_thrust *th;
+	int n;           /* the system's states                              */
+	int N;           /* stepped states: n, or n + 3 (sampled computer)   */
+	int ni;          /* input columns                                    */
+	int deg;         /* thrust polynomial degree: 1, or 3 for Steffen    */
+	double h, duration;
+	fs_dstep_opts opts;
+	/* mass nodes, ascending in w = 1/M_m */
+	int nn;
+	double *w;
+	double *phi, *gam;    /* nn x N^2, nn x (deg+1) N ni               */
+	int ncol;             /* N + (deg + 1) ni                          */
+	double *m;            /* nn x [Phi | Gam] column-major N x ncol    */
+	/* off-grid breakpoints, by time */
+	event *ev;
+	int nev, next_ev;
+	/* knots of the thrust (breakpoints, and table knots), ascending */
+	double *knot;
+	size_t nknot, next_knot;
+	/* sampled computer */
+	fs_analog an;
+	double *crow;         /* the analog's x0 row of [Phi_c, Gam_c]     */
+	/* state */
+	double *z, *z1, *tmp, *c;
+	long k;
+	int cursor;           /* node interval of the last step            */
+	fs_dstep_stats st;
+};
+
+static double *dzalloc(size_t n)
+{
+	return calloc(n ? n : 1, sizeof(double));
+}
+
+/* A (N x N) and B (N x ni) of the stepped system at motor mass mm. */
+static void step_coeffs(const fs_dstep *d, double mm, double *A, double *B)
+{
+	int n = d->n, N = d->N, ni = d->ni;
+	if (!d->opts.sampled_computer) {
+		fs_system_coeffs(d->sys, mm, A, B);
+		return;
+	}
+	double *As = malloc(sizeof(double) * (size_t)n * (size_t)n);
+	double *Bs = malloc(sizeof(double) * (size_t)n * (size_t)fs_system_n_inputs(d->sys));
+	memset(A, 0, sizeof(double) * (size_t)N * (size_t)N);
+	memset(B, 0, sizeof(double) * (size_t)N * (size_t)ni);
+	if (!As || !Bs) {
+		free(As), free(Bs);
+		A[0] = NAN; /* surfaces as a discretisation failure */
+		return;
+	}
+	fs_system_coeffs(d->sys, mm, As, Bs);
+	int nis = fs_system_n_inputs(d->sys);
+	bool analog[FS_ANALOG_MAX * 2 + 8] = {false};
+	for (int i = 0; i < d->an.n; i++)
+		analog[d->an.state[i]] = true;
+	int ix0 = d->an.state[d->an.ix0];
+	/* plant rows: the actuator command is the held y_h (column n + 2) */
+	for (int r = 0; r < n; r++) {
+		if (analog[r])
+			continue;
+		for (int c = 0; c < n; c++)
+			A[r * N + c] = As[r * n + c];
+		A[r * N + n + 2] = As[r * n + ix0];
+		A[r * N + ix0] = 0;
+		B[r * ni] = Bs[r * nis];
+	}
+	/* analog rows: the analog alone, fed by the held u_h (n, n + 1) */
+	int na = d->an.n;
+	for (int i = 0; i < na; i++) {
+		int r = d->an.state[i];
+		for (int j = 0; j < na; j++)
+			A[r * N + d->an.state[j]] = d->an.A[i * na + j];
+		A[r * N + n] = d->an.B[2 * i];
+		A[r * N + n + 1] = d->an.B[2 * i + 1];
+	}
+	free(As), free(Bs);
+}
+
+static size_t gam_size(const fs_dstep *d)
+{
+	return (size_t)(d->deg + 1) * (size_t)d->N * (size_t)d->ni;
+}
+
+/* Phi, Gam at motor mass 1/w for period h. */
+static fs_status discretise_at(fs_dstep *d, double w, double h, int ni,
+			       double *phi, double *gam)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N;
+	double *A = malloc(sizeof(double) * NN);
+	double *B = malloc(sizeof(double) * (size_t)d->N * (size_t)d->ni);
+	fs_status s = A && B ? FS_OK : FS_ERR_NOMEM;
+	if (!s) {
+		step_coeffs(d, 1.0 / w, A, B);
+		if (ni < d->ni) /* only the first ni columns (the thrust) */
+			for (int i = 0; i < d->N; i++)
+				for (int j = 0; j < ni; j++)
+					B[i * ni + j] = B[i * d->ni + j];
+		s = fs_expm_hold(d->N, ni, A, B, h, d->deg, phi, gam);
+		d->st.expms++;
+	}
+	free(A), free(B);
+	return s;
+}
+
+static double norm_inf(int rows, int cols, const double *m)
+{
+	double worst = 0;
+	for (int i = 0; i < rows; i++) {
+		double r = 0;
+		for (int j = 0; j < cols; j++)
+			r += fabs(m[i * cols + j]);
+		worst = fmax(worst, r);
+	}
+	return worst;
+}
+
+/* Relative infinity-norm distance of (a + b)/2 from m, rows x cols. */
+static double mid_err(int rows, int cols, const double *a, const double *b,
+		      const double *m)
+{
+	double worst = 0, ref = norm_inf(rows, cols, m);
+	for (int i = 0; i < rows; i++) {
+		double r = 0;
+		for (int j = 0; j < cols; j++) {
+			size_t k = (size_t)i * (size_t)cols + (size_t)j;
+			r += fabs(0.5 * (a[k] + b[k]) - m[k]);
+		}
+		worst = fmax(worst, r);
+	}
+	return ref > 0 ? worst / ref : worst;
+}
+
+/* A growable list of nodes (w, phi, gam) kept sorted by w. */
+typedef struct {
+	int n, cap;
+	double *w, *phi, *gam;
+} nodes;
+
+static fs_status nodes_insert(nodes *L, const fs_dstep *d, int at, double w,
+			      const double *phi, const double *gam)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
+	if (L->n == L->cap) {
+		int cap = L->cap ? 2 * L->cap : 8;
+		double *nw = realloc(L->w, sizeof(double) * (size_t)cap);
+		if (nw)
+			L->w = nw;
+		double *np = nw ? realloc(L->phi, sizeof(double) * NN * (size_t)cap) : NULL;
+		if (np)
+			L->phi = np;
+		double *ng = np ? realloc(L->gam, sizeof(double) * G * (size_t)cap) : NULL;
+		if (!ng)
+			return FS_ERR_NOMEM;
+		L->gam = ng;
+		L->cap = cap;
+	}
+	size_t tail = (size_t)(L->n - at);
+	memmove(L->w + at + 1, L->w + at, sizeof(double) * tail);
+	memmove(L->phi + (size_t)(at + 1) * NN, L->phi + (size_t)at * NN,
+		sizeof(double) * NN * tail);
+	memmove(L->gam + (size_t)(at + 1) * G, L->gam + (size_t)at * G,
+		sizeof(double) * G * tail);
+	L->w[at] = w;
+	memcpy(L->phi + (size_t)at * NN, phi, sizeof(double) * NN);
+	memcpy(L->gam + (size_t)at * G, gam, sizeof(double) * G);
+	L->n++;
+	return FS_OK;
+}
+
+/* Phi and Gam as functions of w on [w_lo, w_hi]: the Chebyshev
+ * interpolant through p + 1 exact discretisations (first-kind points,
+ * barycentric form).  They are analytic in w and the burn changes w by a
+ * few per cent, so a low degree is exact to rounding; the interpolant is
+ * checked against exact discretisations at the ends and the middle and
+ * its degree doubled until it agrees within mass_tol / 4.  It feeds the
+ * linear nodes of the stepper, so that a fine node spacing costs no extra
+ * exponentials. */
+#define FS_DSTEP_CHEB_START 4
+#define FS_DSTEP_CHEB_MAX 32
+
+typedef struct {
+	int p;              /* degree                                    */
+	double lo, hi;
+	double x[FS_DSTEP_CHEB_MAX + 1], bw[FS_DSTEP_CHEB_MAX + 1];
+	double *val;        /* (p + 1) x (N^2 + G)                       */
+} cheb;
+
+static fs_status cheb_build(fs_dstep *d, cheb *c, int p, double lo, double hi)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N, S = NN + gam_size(d);
+	c->p = p;
+	c->lo = lo;
+	c->hi = hi;
+	free(c->val);
+	c->val = dzalloc(S * (size_t)(p + 1));
+	if (!c->val)
+		return FS_ERR_NOMEM;
+	fs_status s = FS_OK;
+	for (int i = 0; !s && i <= p; i++) {
+		double th = M_PI * (2 * i + 1) / (2.0 * (p + 1));
+		c->x[i] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * cos(th);
+		c->bw[i] = (i % 2 ? -1.0 : 1.0) * sin(th);
+		double *v = c->val + S * (size_t)i;
+		s = discretise_at(d, c->x[i], d->h, d->ni, v, v + NN);
+	}
+	return s;
+}
+
+static void cheb_eval(const fs_dstep *d, const cheb *c, double w, double *phi,
+		      double *gam)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d), S = NN + G;
+	double q[FS_DSTEP_CHEB_MAX + 1], sum = 0;
+	int hit = -1;
+	for (int i = 0; i <= c->p; i++) {
+		if (w == c->x[i])
+			hit = i;
+		q[i] = hit < 0 ? c->bw[i] / (w - c->x[i]) : 0;
+		sum += q[i];
+	}
+	if (hit >= 0) {
+		memcpy(phi, c->val + S * (size_t)hit, sizeof(double) * NN);
+		memcpy(gam, c->val + S * (size_t)hit + NN, sizeof(double) * G);
+		return;
+	}
+	for (size_t k = 0; k < S; k++) {
+		double acc = 0;
+		for (int i = 0; i <= c->p; i++)
+			acc += q[i] * c->val[S * (size_t)i + k];
+		if (k < NN)
+			phi[k] = acc / sum;
+		else
+			gam[k - NN] = acc / sum;
+	}
+}
+
+/* Relative distance of (phi, gam) from (rphi, rgam). */
+static double pair_err(const fs_dstep *d, const double *phi, const double *gam,
+		       const double *rphi, const double *rgam)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
+	double e = 0, rp = norm_inf(d->N, d->N, rphi);
+	double rg = norm_inf(d->N, (int)(G / (size_t)d->N), rgam);
+	for (size_t k = 0; k < NN; k++)
+		e = fmax(e, fabs(phi[k] - rphi[k]) / (rp > 0 ? rp : 1));
+	for (size_t k = 0; k < G; k++)
+		e = fmax(e, fabs(gam[k] - rgam[k]) / (rg > 0 ? rg : 1));
+	return e;
+}
+
+static fs_status cheb_make(fs_dstep *d, cheb *c, double lo, double hi)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
+	double *p1 = dzalloc(NN), *g1 = dzalloc(G), *p2 = dzalloc(NN), *g2 = dzalloc(G);
+	fs_status s = p1 && g1 && p2 && g2 ? FS_OK : FS_ERR_NOMEM;
+	const double at[3] = {lo, 0.5 * (lo + hi), hi};
+	for (int p = FS_DSTEP_CHEB_START; !s; p *= 2) {
+		s = cheb_build(d, c, p, lo, hi);
+		double e = 0;
+		for (int k = 0; !s && k < 3; k++) {
+			s = discretise_at(d, at[k], d->h, d->ni, p1, g1);
+			cheb_eval(d, c, at[k], p2, g2);
+			e = fmax(e, pair_err(d, p2, g2, p1, g1));
+		}
+		if (s || e <= 0.25 * d->opts.mass_tol || 2 * p > FS_DSTEP_CHEB_MAX) {
+			d->st.mass_err = fmax(d->st.mass_err, e);
+			break;
+		}
+	}
+	free(p1), free(g1), free(p2), free(g2);
+	return s;
+}
+
+/* The nodes over [w_lo, w_hi]: a uniform start, then every interval whose
+ * midpoint interpolation misses the exact discretisation by more than
+ * mass_tol is split at that midpoint (which is then a node). */
+static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, fs_error *err)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
+	double *phi = dzalloc(NN), *gam = dzalloc(G);
+	nodes L = {0};
+	cheb cb = {0};
+	fs_status s = phi && gam ? FS_OK : FS_ERR_NOMEM;
+	bool burn = w_hi > w_lo;
+	if (!s && burn)
+		s = cheb_make(d, &cb, w_lo, w_hi);
+	/* uniform nodes; linear interpolation errs as the spacing squared, so
+	   a failed check predicts the count that passes */
+	int K = burn ? (int)ceil((w_hi - w_lo) / w_lo / FS_DSTEP_FIRST_DW) : 0;
+	for (int tries = 0; !s; tries++) {
+		L.n = 0;
+		for (int i = 0; !s && i <= K; i++) {
+			double w = K ? w_lo + (w_hi - w_lo) * i / K : w_lo;
+			if (burn)
+				cheb_eval(d, &cb, w, phi, gam);
+			else
+				s = discretise_at(d, w, d->h, d->ni, phi, gam);
+			if (!s)
+				s = nodes_insert(&L, d, L.n, w, phi, gam);
+		}
+		double worst = 0;
+		for (int i = 0; !s && i + 1 < L.n; i++) {
+			double wm = 0.5 * (L.w[i] + L.w[i + 1]);
+			cheb_eval(d, &cb, wm, phi, gam);
+			double e1 = mid_err(d->N, d->N, L.phi + (size_t)i * NN,
+					    L.phi + (size_t)(i + 1) * NN, phi);
+			double e2 = mid_err(d->N, (int)(G / (size_t)d->N), L.gam + (size_t)i * G,
+					    L.gam + (size_t)(i + 1) * G, gam);
+			worst = fmax(worst, fmax(e1, e2));
+		}
+		if (s || worst <= d->opts.mass_tol || K + 1 >= FS_DSTEP_MAX_NODES ||
+		    tries > 8) {
+			d->st.mass_err = fmax(d->st.mass_err, worst);
+			break;
+		}
+		int next = (int)ceil(K * sqrt(worst / d->opts.mass_tol) * 1.15);
+		K = next > K ? (next < FS_DSTEP_MAX_NODES ? next : FS_DSTEP_MAX_NODES - 1)
+			     : 2 * K;
+	}
+	free(phi), free(gam);
+	free(cb.val);
+	if (s) {
+		free(L.w), free(L.phi), free(L.gam);
+		return fs_error_set(err, s, "discrete: discretisation at h = %g s "
+				    "failed (%s)", d->h, fs_strerror(s));
+	}
+	d->nn = L.n;
+	d->w = L.w;
+	d->phi = L.phi;
+	d->gam = L.gam;
+	d->st.mass_nodes = L.n;
+	/* the step matrices [Phi | Gam], column-major so that the step is
+	   axpy loops the compiler vectorises; differences to the next node */
+	int nc = d->N + (int)(G / (size_t)d->N);
+	size_t MS = (size_t)d->N * (size_t)nc;
+	d->ncol = nc;
+	d->m = malloc(sizeof(double) * MS * (size_t)L.n);
+	if (!d->m)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	int N = d->N, ni = d->ni;
+	for (int i = 0; i < L.n; i++) {
+		double *m = d->m + MS * (size_t)i;
+		const double *ph = L.phi + NN * (size_t)i, *ga = L.gam + G * (size_t)i;
+		for (int r = 0; r < N; r++) {
+			for (int c = 0; c < N; c++)
+				m[(size_t)c * N + r] = ph[(size_t)r * N + c];
+			for (int j = 0; j <= d->deg; j++)
+				for (int c = 0; c < ni; c++)
+					m[(size_t)(N + j * ni + c) * N + r] =
+						ga[(size_t)j * N * ni + (size_t)r * ni + c];
+		}
+	}
+	/* the nodes live on in m only */
+	free(L.phi), free(L.gam);
+	d->phi = d->gam = NULL;
+	return FS_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+/* Breakpoints and table knots, ascending, duplicates removed. */
+static fs_status make_knots(fs_dstep *d)
+{
+	const double *bp, *kt;
+	size_t nbp = fs_thrust_breakpoints(d->th, &bp);
+	size_t nk = fs_thrust_knots(d->th, &kt, NULL, NULL);
+	d->knot = dzalloc(nbp + nk);
+	if (!d->knot)
+		return FS_ERR_NOMEM;
+	size_t m = 0;
+	for (size_t i = 0; i < nbp; i++)
+		d->knot[m++] = bp[i];
+	for (size_t i = 0; i < nk; i++)
+		d->knot[m++] = kt[i];
+	qsort(d->knot, m, sizeof(double), cmp_double);
+	size_t u = 0;
+	for (size_t i = 0; i < m; i++)
+		if (u == 0 || d->knot[i] > d->knot[u - 1])
+			d->knot[u++] = d->knot[i];
+	d->nknot = u;
+	return FS_OK;
+}
+
+/* Is time t inside sample interval k, away from both ends? */
+static bool inside(const fs_dstep *d, double t, long *k)
+{
+	double x = t / d->h;
+	double kf = floor(x + FS_DSTEP_GRID_EPS);
+	if (x - kf <= FS_DSTEP_GRID_EPS || kf + 1 - x <= FS_DSTEP_GRID_EPS)
+		return false;
+	*k = (long)kf;
+	return true;
+}
+
+static double wmid(const fs_dstep *d, long k)
+{
+	return 1.0 / fs_system_motor_mass(d->sys, ((double)k + 0.5) * d->h);
+}
+
+/* One correction per knot strictly inside a sample (thrust column only,
+ * at that sample's mass). */
+static fs_status make_events(fs_dstep *d, fs_error *err)
+{
+	long total = (long)floor(d->duration / d->h + 1e-9);
+	size_t cap = d->nknot;
+	d->ev = calloc(cap ? cap : 1, sizeof *d->ev);
+	if (!d->ev)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	size_t G1 = (size_t)(d->deg + 1) * (size_t)d->N;
+	double *phi = dzalloc((size_t)d->N * (size_t)d->N);
+	if (!phi)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	fs_status s = FS_OK;
+	for (size_t i = 0; !s && i < d->nknot; i++) {
+		long k;
+		if (!inside(d, d->knot[i], &k) || k >= total || k < 0)
+			continue;
+		event *e = &d->ev[d->nev];
+		e->k = k;
+		e->tau = d->knot[i];
+		e->gam = dzalloc(G1);
+		if (!e->gam) {
+			s = FS_ERR_NOMEM;
+			break;
+		}
+		d->nev++;
+		double sigma = (double)(k + 1) * d->h - e->tau;
+		s = discretise_at(d, wmid(d, k), sigma, 1, phi, e->gam);
+	}
+	free(phi);
+	d->st.off_grid = d->nev;
+	if (s)
+		return fs_error_set(err, s, "discrete: breakpoint correction failed (%s)",
+				    fs_strerror(s));
+	return FS_OK;
+}
+
+static fs_status sampled_setup(fs_dstep *d, fs_error *err)
+{
+	int n = d->n;
+	d->an.A = dzalloc((size_t)n * (size_t)n);
+	d->an.B = dzalloc((size_t)n * 2);
+	if (!d->an.A || !d->an.B)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	fs_status s = fs_system_analog(d->sys, &d->an, err);
+	if (s)
+		return s;
+	int na = d->an.n;
+	double *pc = dzalloc((size_t)na * (size_t)na), *gc = dzalloc((size_t)na * 2);
+	d->crow = dzalloc((size_t)na + 2);
+	s = pc && gc && d->crow ? fs_expm_hold(na, 2, d->an.A, d->an.B, d->h, 0, pc, gc)
+		: FS_ERR_NOMEM;
+	if (!s) {
+		memcpy(d->crow, pc + (size_t)d->an.ix0 * (size_t)na, sizeof(double) * (size_t)na);
+		d->crow[na] = gc[2 * d->an.ix0];
+		d->crow[na + 1] = gc[2 * d->an.ix0 + 1];
+	}
+	free(pc), free(gc);
+	if (s)
+		return fs_error_set(err, s, "discrete: the sampled analog failed (%s)",
+				    fs_strerror(s));
+	return FS_OK;
+}
+
+static void dstep_range(const fs_dstep *d, double *w_lo, double *w_hi)
+{
+	/* M_m falls monotonically: its extremes are at the ends */
+	double a = 1.0 / fs_system_motor_mass(d->sys, 0.5 * d->h);
+	long last = (long)floor(d->duration / d->h + 1e-9);
+	double b = wmid(d, last > 0 ? last - 1 : 0);
+	*w_lo = fmin(a, b);
+	*w_hi = fmax(a, b);
+}
+
+fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
+			  const fs_dstep_opts *opts, fs_dstep **out, fs_error *err)
+{
+	*out = NULL;
+	if (!(h_s > 0) || !isfinite(h_s) || !(duration_s > 0))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"discrete: sample period and duration must be positive "
+			"(got h = %g s, duration %g s)", h_s, duration_s);
+	fs_dstep *d = calloc(1, sizeof *d);
+	if (!d)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	d->sys = sys;
+	d->th = fs_system_thrust(sys);
+	d->n = fs_system_dim(sys);
+	d->h = h_s;
+	d->duration = duration_s;
+	if (opts)
+		d->opts = *opts;
+	if (!(d->opts.mass_tol > 0))
+		d->opts.mass_tol = FS_DSTEP_MASS_TOL;
+	fs_interp ip;
+	fs_thrust_knots(d->th, NULL, NULL, &ip);
+	d->deg = ip == FS_INTERP_STEFFEN ? 3 : 1;
+	fs_status s = FS_OK;
+	if (d->opts.sampled_computer) {
+		if (fs_system_mode(sys) != FS_MODE_STAND)
+			s = fs_error_set(err, FS_ERR_INPUT, "discrete: a sampled "
+					 "computer needs run.mode stand");
+		else
+			s = sampled_setup(d, err);
+		d->N = d->n + 3;
+		d->ni = 1;
+	} else {
+		d->N = d->n;
+		d->ni = fs_system_n_inputs(sys);
+	}
+	double w_lo = 0, w_hi = 0;
+	if (!s) {
+		dstep_range(d, &w_lo, &w_hi);
+		s = make_nodes(d, w_lo, w_hi, err);
+	}
+	if (!s && make_knots(d))
+		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	if (!s)
+		s = make_events(d, err);
+	size_t N = (size_t)d->N;
+	if (!s) {
+		d->z = dzalloc(4 * N + 2 * (size_t)(d->deg + 1) * (size_t)d->ni);
+		if (!d->z)
+			s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	}
+	if (s) {
+		fs_dstep_free(&d);
+		return s;
+	}
+	d->z1 = d->z + N;
+	d->tmp = d->z1 + N;
+	d->c = d->tmp + 2 * N + (size_t)(d->deg + 1) * (size_t)d->ni;
+	*out = d;
+	return FS_OK;
+}
+
+void fs_dstep_reset(fs_dstep *d, const double *y0)
+{
+	memset(d->z, 0, sizeof(double) * (size_t)d->N);
+	memcpy(d->z, y0, sizeof(double) * (size_t)d->n);
+	d->k = 0;
+	d->next_ev = 0;
+	d->next_knot = 0;
+	d->cursor = 0;
+	d->st.steps = 0;
+}
+
+/* Thrust over [a, b] (a piece: no knot inside) as a polynomial in
+ * x = (s - t0) / h of degree deg: coefficients p[0..deg], from values at
+ * interior Chebyshev points (exact for the piece's own polynomial). */
+static void piece_poly(const fs_dstep *d, double a, double b, double t0,
+		       double *p)
+{
+	/* cos((2i + 1) pi / 2m) for m = 2 and m = 4 */
+	static const double ch2[2] = {0.70710678118654752, -0.70710678118654752};
+	static const double ch4[4] = {0.92387953251128674, 0.38268343236508977,
+				      -0.38268343236508977, -0.92387953251128674};
+	int m = d->deg + 1;
+	double x[4], v[4];
+	for (int i = 0; i < m; i++) {
+		double c = m == 2 ? ch2[i] : ch4[i];
+		double s = 0.5 * (a + b) + 0.5 * (b - a) * c;
+		x[i] = (s - t0) / d->h;
+		v[i] = fs_thrust_eval(d->th, s);
+	}
+	/* Newton divided differences, then to monomials */
+	for (int j = 1; j < m; j++)
+		for (int i = m - 1; i >= j; i--)
+			v[i] = (v[i] - v[i - 1]) / (x[i] - x[i - j]);
+	double q[4] = {0};
+	q[0] = v[m - 1];
+	int dq = 0;
+	for (int i = m - 2; i >= 0; i--) {
+		/* q <- q (x - x_i) + v_i */
+		for (int j = dq + 1; j >= 1; j--)
+			q[j] = q[j - 1] - x[i] * q[j];
+		q[0] = -x[i] * q[0] + v[i];
+		dq++;
+	}
+	for (int j = 0; j < m; j++)
+		p[j] = q[j];
+}
+
+/* Coefficients d_j of p in (r / sigma)^j / j!, r = s - tau, for p in
+ * x = (s - t0)/h: d_j = (sigma/h)^j p^{(j)}(x_tau) with x-derivatives. */
+static void shift_poly(int deg, const double *p, double x_tau, double ratio,
+		       double *out)
+{
+	double fact[4] = {1, 1, 2, 6}, rj = 1;
+	for (int j = 0; j <= deg; j++) {
+		double acc = 0;
+		for (int i = deg; i >= j; i--)
+			acc = acc * x_tau + p[i] * fact[i] / fact[i - j];
+		out[j] = acc * rj;
+		rj *= ratio;
+	}
+}
+
+/* y = ((1 - lambda) M + lambda D) x, M and D column-major N x ncol (D may
+ * be NULL: y = M x):
+ * axpy loops over columns, which the compiler vectorises (GCC's -O2 cost
+ * model does not for an unknown trip count, hence the attribute). */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic")))
+#endif
+static void step_kernel(int N, int ncol, const double *restrict M,
+			const double *restrict D, double lambda,
+			const double *restrict x, double *restrict y)
+{
+	for (int r = 0; r < N; r++)
+		y[r] = 0;
+	if (D) {
+		for (int j = 0; j < ncol; j++) {
+			double a = (1 - lambda) * x[j], b = lambda * x[j];
+			const double *restrict cm = M + (size_t)j * (size_t)N;
+			const double *restrict cd = D + (size_t)j * (size_t)N;
+			for (int r = 0; r < N; r++)
+				y[r] += cm[r] * a + cd[r] * b;
+		}
+		return;
+	}
+	for (int j = 0; j < ncol; j++) {
+		double a = x[j];
+		const double *restrict cm = M + (size_t)j * (size_t)N;
+		for (int r = 0; r < N; r++)
+			y[r] += cm[r] * a;
+	}
+}
+
+/* Locates the node interval of w, moving the cursor (w changes slowly). */
+static int locate(fs_dstep *d, double w, double *lambda)
+{
+	int i = d->cursor;
+	while (i + 1 < d->nn - 1 && w > d->w[i + 1])
+		i++;
+	while (i > 0 && w < d->w[i])
+		i--;
+	d->cursor = i;
+	if (d->nn < 2) {
+		*lambda = 0;
+		return 0;
+	}
+	double l = (w - d->w[i]) / (d->w[i + 1] - d->w[i]);
+	*lambda = fmin(1.0, fmax(0.0, l));
+	return i;
+}
+
+/* The reset of the sampled computer at t_k: u_h from the plant now, y_h
+ * the analog's x0 at t_{k+1}. */
+static void sampled_reset(fs_dstep *d, double t)
+{
+	int n = d->n, na = d->an.n;
+	double F, Fi;
+	fs_system_measured(d->sys, t, d->z, &F, &Fi);
+	double y = d->crow[na] * F + d->crow[na + 1] * Fi;
+	for (int i = 0; i < na; i++)
+		y += d->crow[i] * d->z[d->an.state[i]];
+	d->z[n] = F;
+	d->z[n + 1] = Fi;
+	d->z[n + 2] = y;
+}
+
+fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
+{
+	(void)err;
+	int N = d->N, ni = d->ni, deg = d->deg;
+	double h = d->h, t0 = (double)d->k * h, t1 = (double)(d->k + 1) * h;
+	if (d->opts.sampled_computer)
+		sampled_reset(d, t0);
+	/* the thrust's first piece, on [t0, first knot inside or t1] */
+	while (d->next_knot < d->nknot && d->knot[d->next_knot] <= t0 + FS_DSTEP_GRID_EPS * h)
+		d->next_knot++;
+	double a_end = t1;
+	if (d->next_knot < d->nknot && d->knot[d->next_knot] < t1 - FS_DSTEP_GRID_EPS * h)
+		a_end = d->knot[d->next_knot];
+	double p[4] = {0}, cj[4];
+	piece_poly(d, t0, a_end, t0, p);
+	shift_poly(deg, p, 0.0, 1.0, cj);
+	double *c = d->c; /* (deg + 1) x ni, block j at c + j ni */
+	memset(c, 0, sizeof(double) * (size_t)(deg + 1) * (size_t)ni);
+	for (int j = 0; j <= deg; j++)
+		c[j * ni] = cj[j];
+	if (ni > 1) { /* the other inputs with a first-order hold */
+		double u0[FS_SYSTEM_MAX_INPUTS], u1[FS_SYSTEM_MAX_INPUTS];
+		fs_system_inputs(d->sys, t0, u0);
+		fs_system_inputs(d->sys, t1, u1);
+		for (int m = 1; m < ni; m++) {
+			c[m] = u0[m];
+			c[ni + m] = u1[m] - u0[m];
+		}
+	}
+	double lambda;
+	int i = locate(d, wmid(d, d->k), &lambda);
+	/* z1 = (M_i + lambda D_i) [z; c] */
+	double *z1 = d->z1, *xe = d->tmp;
+	memcpy(xe, d->z, sizeof(double) * (size_t)N);
+	memcpy(xe + N, c, sizeof(double) * (size_t)(deg + 1) * (size_t)ni);
+	size_t MS = (size_t)N * (size_t)d->ncol;
+	const double *m = d->m + MS * (size_t)i;
+	step_kernel(N, d->ncol, m, lambda > 0 ? m + MS : NULL, lambda, xe, z1);
+	/* breakpoints inside: the jump of the polynomial, from there on */
+	while (d->next_ev < d->nev && d->ev[d->next_ev].k < d->k)
+		d->next_ev++;
+	double prev[4];
+	memcpy(prev, p, sizeof prev);
+	while (d->next_ev < d->nev && d->ev[d->next_ev].k == d->k) {
+		const event *e = &d->ev[d->next_ev++];
+		d->next_knot++;
+		double b_end = t1;
+		if (d->next_knot < d->nknot && d->knot[d->next_knot] < t1 - FS_DSTEP_GRID_EPS * h)
+			b_end = d->knot[d->next_knot];
+		double q[4] = {0}, dq[4], dp[4];
+		piece_poly(d, e->tau, b_end, t0, q);
+		double sigma = t1 - e->tau, xt = (e->tau - t0) / h;
+		shift_poly(deg, q, xt, sigma / h, dq);
+		shift_poly(deg, prev, xt, sigma / h, dp);
+		for (int j = 0; j <= deg; j++)
+			dq[j] -= dp[j];
+		for (int j = 0; j <= deg; j++)
+			for (int r = 0; r < N; r++)
+				z1[r] += e->gam[(size_t)j * (size_t)N + (size_t)r] * dq[j];
+		memcpy(prev, q, sizeof prev);
+	}
+	double *sw = d->z;
+	d->z = z1;
+	d->z1 = sw;
+	d->k++;
+	d->st.steps++;
+	memcpy(y, d->z, sizeof(double) * (size_t)d->n);
+	return FS_OK;
+}
+
+void fs_dstep_get_stats(const fs_dstep *d, fs_dstep_stats *st) { *st = d->st; }
+
+void fs_dstep_free(fs_dstep **pd)
+{
+	if (!pd || !*pd)
+		return;
+	fs_dstep *d = *pd;
+	free(d->w), free(d->phi), free(d->gam), free(d->m);
+	for (int i = 0; i < d->nev; i++)
+		free(d->ev[i].gam);
+	free(d->ev);
+	free(d->knot);
+	free(d->an.A), free(d->an.B), free(d->crow);
+	free(d->z);
+	free(d);
+	*pd = NULL;
 }

@@ -111,4 +111,49 @@ size_t fs_computer_footprint(const fs_computer *c);
 
 void fs_computer_free(fs_computer **c);
 
+/* ---- the whole system (offline runs) ------------------------------------ */
+
+/* Default bound on the relative error of one sample's transition from the
+ * burning-mass interpolation (run.mass_tol). */
+#define FS_DSTEP_MASS_TOL 1e-9
+/* Largest number of mass nodes the refinement may make. */
+#define FS_DSTEP_MAX_NODES 4096
+
+typedef struct {
+	double mass_tol;        /* see the file comment; 0 = the default     */
+	/* stand only: the computer sampled at h as fs_computer runs it (ZOH
+	   of F and Fi, x0 of t_{k+1} held over each sample) instead of the
+	   continuous analog.  At the samples the analog's x0 equals the
+	   command held over the sample before, so the outputs keep their
+	   meaning */
+	bool sampled_computer;
+} fs_dstep_opts;
+
+typedef struct {
+	int mass_nodes;          /* discretisations at distinct masses       */
+	double mass_err;         /* largest midpoint interpolation error seen */
+	int off_grid;            /* breakpoints or knots inside a sample     */
+	long expms;              /* matrix exponentials computed in all      */
+	long steps;
+} fs_dstep_stats;
+
+typedef struct fs_dstep fs_dstep;
+
+/* Discretises sys (which must outlive the stepper) at period h_s over
+ * [0, duration_s]: the mass nodes and the off-grid breakpoint corrections
+ * are all made here.  On failure *out is NULL. */
+fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
+			  const fs_dstep_opts *opts, fs_dstep **out /* OUT */,
+			  fs_error *err);
+
+/* Restarts at t = 0 from y0 (fs_system_dim values). */
+void fs_dstep_reset(fs_dstep *d, const double *y0);
+
+/* Advances one sample, t_k -> t_{k+1} = (k + 1) h, and writes y(t_{k+1}). */
+fs_status fs_dstep_advance(fs_dstep *d, double *y /* OUT */, fs_error *err);
+
+void fs_dstep_get_stats(const fs_dstep *d, fs_dstep_stats *st /* OUT */);
+
+void fs_dstep_free(fs_dstep **d);
+
 #endif

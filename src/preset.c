@@ -45,6 +45,8 @@ static const char *const stab_names[] = {"damper", "simple", NULL};
 static const char *const mode_names[] = {"stand", "flight", "analog", NULL};
 static const char *const units_names[] = {"lbf-in-s", "N-m-s", NULL};
 static const char *const actuator_names[] = {"ideal", "second_order", NULL};
+static const char *const integrator_names[] = {"discrete", "cvode", NULL};
+static const char *const computer_names[] = {"continuous", "sampled", NULL};
 
 #define OFF(member) offsetof(fs_config, member)
 
@@ -101,6 +103,9 @@ static const field fields[] = {
 	{"reference.e", F_NUM, OFF(reference.e), NULL, ""},
 	{"reference.f", F_NUM, OFF(reference.f), NULL, ""},
 	{"run.mode", F_ENUM, OFF(run.mode), mode_names, ""},
+	{"run.integrator", F_ENUM, OFF(run.integrator), integrator_names, ""},
+	{"run.computer", F_ENUM, OFF(run.computer), computer_names, ""},
+	{"run.mass_tol", F_POS, OFF(run.mass_tol), NULL, ""},
 	{"run.duration", F_POS, OFF(run.duration_s), NULL, "s"},
 	{"run.output_rate", F_POS, OFF(run.output_rate_hz), NULL, "Hz"},
 	{"run.rtol", F_POS, OFF(run.rtol), NULL, ""},
@@ -1335,8 +1340,11 @@ static void save_rest(FILE *fp, const fs_config *c)
 		"accel_bias: %s, accel_scale: %s, accel_noise: %s, mass_error: "
 		"%s, noise_bandwidth: %s, seed: %s}\n", D(n->force_bias), D(n->force_scale), D(n->force_noise), D(n->accel_bias), D(n->accel_scale), D(n->accel_noise), D(n->mass_error), D(n->noise_bandwidth_hz), D(n->seed));
 	const fs_run_spec *r = &c->run;
-	fprintf(fp, "run: {mode: %s, duration: %s, output_rate: %s, rtol: %s, "
-		"atol: %s, max_step: %s, max_steps: %ld", mode_names[r->mode], D(r->duration_s), D(r->output_rate_hz), D(r->rtol), D(r->atol), D(r->max_step_s),
+	fprintf(fp, "run: {mode: %s, integrator: %s, computer: %s, mass_tol: %s, "
+		"duration: %s, output_rate: %s, rtol: %s, "
+		"atol: %s, max_step: %s, max_steps: %ld", mode_names[r->mode],
+		integrator_names[r->integrator], computer_names[r->computer], D(r->mass_tol),
+		D(r->duration_s), D(r->output_rate_hz), D(r->rtol), D(r->atol), D(r->max_step_s),
 		r->max_steps);
 	if (r->record_filter_hz > 0)
 		fprintf(fp, ", record_filter: %s", D(r->record_filter_hz));

@@ -2,6 +2,7 @@
  * run.c - the firing driver and the run summary (run.h).
  */
 #include "run.h"
+#include "discrete.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -14,7 +15,8 @@
 
 struct fs_run {
 	fs_system *sys;
-	fs_integ *integ;
+	fs_integ *integ;       /* CVODE, or                             */
+	fs_dstep *dstep;       /* the exact discrete stepper            */
 	fs_trace trace;
 	double *y;
 	double dt, duration;
@@ -29,6 +31,20 @@ static double now_ns(void)
 	struct timespec ts;
 	clock_gettime(CLOCK_MONOTONIC, &ts);
 	return ts.tv_sec * 1e9 + ts.tv_nsec;
+}
+
+static fs_status make_dstep(fs_run *r, const fs_config *cfg, fs_mode mode,
+			    fs_error *err)
+{
+	fs_dstep_opts o = {cfg->run.mass_tol,
+			   cfg->run.computer == FS_COMPUTER_SAMPLED &&
+			   mode == FS_MODE_STAND};
+	fs_status s = fs_dstep_create(r->sys, r->dt, r->duration, &o, &r->dstep, err);
+	if (s)
+		return s;
+	fs_system_initial_state(r->sys, r->y);
+	fs_dstep_reset(r->dstep, r->y);
+	return FS_OK;
 }
 
 static fs_status make_integ(fs_run *r, const fs_config *cfg, fs_error *err)
@@ -70,7 +86,12 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
 	}
 	r->thrust_peak = fs_thrust_peak(fs_system_thrust(r->sys));
 	r->record_filter_hz = cfg->run.record_filter_hz;
-	if ((s = make_integ(r, cfg, err)))
+	double t0 = now_ns();
+	s = cfg->run.integrator == FS_INTEGRATOR_DISCRETE ? make_dstep(r, cfg, mode, err)
+							  : make_integ(r, cfg, err);
+	/* the discretisation is part of the run's cost */
+	r->wall_ns += now_ns() - t0;
+	if (s)
 		goto fail;
 	*out = r;
 	return FS_OK;
@@ -85,6 +106,7 @@ void fs_run_free(fs_run **run)
 		return;
 	fs_run *r = *run;
 	fs_integ_free(&r->integ);
+	fs_dstep_free(&r->dstep);
 	fs_system_free(&r->sys);
 	free(r->trace.data);
 	free(r->y);
@@ -96,14 +118,13 @@ bool fs_run_done(const fs_run *run) { return run->next >= run->n_total; }
 const fs_trace *fs_run_trace(const fs_run *run) { return &run->trace; }
 const fs_system *fs_run_system(const fs_run *run) { return run->sys; }
 
-fs_status fs_run_step(fs_run *r, fs_error *err)
+/* One sample, untimed. */
+static fs_status step(fs_run *r, fs_error *err)
 {
-	if (fs_run_done(r))
-		return FS_OK;
-	double t0 = now_ns();
 	double t = (double)r->next * r->dt;
 	if (r->next > 0) {
-		fs_status s = fs_integ_advance(r->integ, t, r->y, err);
+		fs_status s = r->dstep ? fs_dstep_advance(r->dstep, r->y, err)
+				       : fs_integ_advance(r->integ, t, r->y, err);
 		if (s)
 			return s;
 	}
@@ -111,21 +132,33 @@ fs_status fs_run_step(fs_run *r, fs_error *err)
 	fs_system_outputs(r->sys, t, r->y, row);
 	r->next++;
 	r->trace.n_samples = r->next;
-	r->wall_ns += now_ns() - t0;
 	return FS_OK;
+}
+
+fs_status fs_run_step(fs_run *r, fs_error *err)
+{
+	if (fs_run_done(r))
+		return FS_OK;
+	double t0 = now_ns();
+	fs_status s = step(r, err);
+	r->wall_ns += now_ns() - t0;
+	return s;
 }
 
 fs_status fs_run_all(fs_run *r, volatile const int *cancel, fs_error *err)
 {
-	while (!fs_run_done(r)) {
+	double t0 = now_ns();
+	fs_status s = FS_OK;
+	while (!s && !fs_run_done(r)) {
 		if (cancel && *cancel)
-			return fs_error_set(err, FS_ERR_CANCELLED,
+			s = fs_error_set(err, FS_ERR_CANCELLED,
 				"run cancelled at t = %g s", (double)r->next * r->dt);
-		fs_status s = fs_run_step(r, err);
-		if (s)
-			return s;
+		else
+			s = step(r, err);
 	}
-	return FS_OK;
+	/* one clock reading per run, not two per sample */
+	r->wall_ns += now_ns() - t0;
+	return s;
 }
 
 /* min and max of one channel over the trace */
@@ -243,7 +276,19 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 	out->duration = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch];
 	out->samples = tr->n_samples;
 	out->wall_ms = r->wall_ns / 1e6;
-	fs_integ_get_stats(r->integ, &out->stats);
+	if (r->integ) {
+		out->integrator = FS_INTEGRATOR_CVODE;
+		fs_integ_get_stats(r->integ, &out->stats);
+		return;
+	}
+	fs_dstep_stats ds;
+	fs_dstep_get_stats(r->dstep, &ds);
+	out->integrator = FS_INTEGRATOR_DISCRETE;
+	out->stats.steps = ds.steps;
+	out->mass_nodes = ds.mass_nodes;
+	out->off_grid = ds.off_grid;
+	out->expms = ds.expms;
+	out->mass_err = ds.mass_err;
 }
 
 #define FS_METRICS(X) X(x0_pp) X(x0_pp_rec) X(x0_max_abs) X(x0_final) X(x0_final_abs) \

@@ -1,7 +1,8 @@
 /*
  * run.h - one simulated firing: builds the system of a mode, integrates it
- * with CVODE from rest, samples every output channel at run.output_rate
- * into a trace, and reduces the trace to the run summary and the checks.
+ * from rest with the exact discrete stepper (discrete.h) or CVODE
+ * (run.integrator), samples every output channel at run.output_rate into a
+ * trace, and reduces the trace to the run summary and the checks.
  *
  * Step-level: fs_run_step advances one output sample, so a front end can
  * show progress and cancel; fs_run_all loops with a cancel flag.
@@ -42,8 +43,15 @@ typedef struct {
 				  FS_SETTLE_FRACTION of x0_pp               */
 	double duration;       /* s simulated                               */
 	size_t samples;
-	double wall_ms;        /* wall time of the integration              */
-	fs_integ_stats stats;
+	double wall_ms;        /* wall time of the integration (discrete: with
+				  its discretisation)                        */
+	fs_integ_stats stats;  /* CVODE's counters; discrete: steps only    */
+	fs_integrator integrator;
+	int mass_nodes;        /* discrete: masses discretised at           */
+	int off_grid;          /* discrete: breakpoints inside a sample     */
+	long expms;            /* discrete: matrix exponentials             */
+	double mass_err;       /* discrete: largest checked per-sample
+				  transition error of the mass update       */
 } fs_summary;
 
 /* Window of the moving average that separates the stabilizer-mode drift

@@ -776,3 +776,16 @@ fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
 	an->mv = s->mv;
 	return FS_OK;
 }
+
+void fs_system_measured(const fs_system *s, double t, const double *y,
+			double *F_meas, double *Fi)
+{
+	double T = fs_thrust_eval(s->thrust, t);
+	double F = strut_force(s, y);
+	double mm = fs_system_motor_mass(s, t);
+	double fm = s->f * (1 + s->sens.mass_error);
+	*F_meas = s->sf * F + s->sens.force_bias +
+		  noise(s->nf_w, s->nf_p, s->nf_amp, t);
+	*Fi = s->sfi * (T - F) +
+	      fm * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
+}

@@ -125,6 +125,11 @@ typedef struct {
 	double e, f, mv;  /* reference parameters, vehicle mass M_v          */
 } fs_analog;
 
+/* What the analog is fed at (t, y): F_meas = sf F + bias + n_F(t) and
+ * Fi = f M_est a_meas (system.c, measured_forces), F from y's actual x0. */
+void fs_system_measured(const fs_system *sys, double t, const double *y,
+			double *F_meas /* OUT */, double *Fi /* OUT */);
+
 /* Fills an (A and B set by the caller) from a stand-mode system;
  * FS_ERR_INPUT in other modes. */
 fs_status fs_system_analog(const fs_system *sys, fs_analog *an /* OUT */,
