@@ -148,6 +148,7 @@ fs_status fs_computer_step(fs_computer *c, double F, double a,
 	out->T_ind = t_ind;
 	out->xdd_r = c->e * t_ind / c->mv;
 	out->x0 = c->x[c->ix0];
+	out->x0_cmd = out->x0;
 	/* x_c <- Phi x_c + Gam [F, Fi] */
 	int n = c->n;
 	const double *phi = c->phi, *gam = c->gam, *x = c->x;
@@ -162,7 +163,6 @@ fs_status fs_computer_step(fs_computer *c, double F, double a,
 	c->tmp = c->x;
 	c->x = y;
 	c->k++;
-	out->x0_cmd = y[c->ix0];
 	return FS_OK;
 }
 
@@ -218,7 +218,8 @@ struct fs_dstep {
 	size_t nknot, next_knot;
 	/* sampled computer */
 	fs_analog an;
-	double *crow;         /* the analog's x0 row of [Phi_c, Gam_c]     */
+	int ix0;              /* the analog's x0 in the stand state        */
+	bool ideal;           /* ideal actuator: x0 actual = held command  */
 	/* state */
 	double *z, *z1, *tmp, *c;
 	long k;
@@ -649,20 +650,10 @@ static fs_status sampled_setup(fs_dstep *d, fs_error *err)
 	fs_status s = fs_system_analog(d->sys, &d->an, err);
 	if (s)
 		return s;
-	int na = d->an.n;
-	double *pc = dzalloc((size_t)na * (size_t)na), *gc = dzalloc((size_t)na * 2);
-	d->crow = dzalloc((size_t)na + 2);
-	s = pc && gc && d->crow ? fs_expm_hold(na, 2, d->an.A, d->an.B, d->h, 0, pc, gc)
-		: FS_ERR_NOMEM;
-	if (!s) {
-		memcpy(d->crow, pc + (size_t)d->an.ix0 * (size_t)na, sizeof(double) * (size_t)na);
-		d->crow[na] = gc[2 * d->an.ix0];
-		d->crow[na + 1] = gc[2 * d->an.ix0 + 1];
-	}
-	free(pc), free(gc);
-	if (s)
-		return fs_error_set(err, s, "discrete: the sampled analog failed (%s)",
-				    fs_strerror(s));
+	d->ix0 = d->an.state[d->an.ix0];
+	/* an ideal actuator stands at the held command; a servo has its own
+	   position state and the command is its input */
+	d->ideal = fs_system_state_index(d->sys, "x_a") < 0;
 	return FS_OK;
 }
 
@@ -849,19 +840,27 @@ static int locate(fs_dstep *d, double w, double *lambda)
 	return i;
 }
 
-/* The reset of the sampled computer at t_k: u_h from the plant now, y_h
- * the analog's x0 at t_{k+1}. */
+/* The stand's state as the instruments see it at t_k, before the new
+ * command: with an ideal actuator x0 is the command held over the sample
+ * that ends now (z[n + 2]), not the analog's x0. */
+static void plant_view(const fs_dstep *d, double *y)
+{
+	memcpy(y, d->z, sizeof(double) * (size_t)d->n);
+	if (d->opts.sampled_computer && d->ideal)
+		y[d->ix0] = d->z[d->n + 2];
+}
+
+/* The sample of the computer at t_k (fs_computer_step): u_h = [F_meas,
+ * Fi] measured now, y_h = the analog's x0 now, held until t_{k+1}. */
 static void sampled_reset(fs_dstep *d, double t)
 {
-	int n = d->n, na = d->an.n;
+	int n = d->n;
 	double F, Fi;
-	fs_system_measured(d->sys, t, d->z, &F, &Fi);
-	double y = d->crow[na] * F + d->crow[na + 1] * Fi;
-	for (int i = 0; i < na; i++)
-		y += d->crow[i] * d->z[d->an.state[i]];
+	plant_view(d, d->tmp);
+	fs_system_measured(d->sys, t, d->tmp, &F, &Fi);
 	d->z[n] = F;
 	d->z[n + 1] = Fi;
-	d->z[n + 2] = y;
+	d->z[n + 2] = d->z[d->ix0];
 }
 
 fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
@@ -930,7 +929,7 @@ fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
 	d->z1 = sw;
 	d->k++;
 	d->st.steps++;
-	memcpy(y, d->z, sizeof(double) * (size_t)d->n);
+	plant_view(d, y);
 	return FS_OK;
 }
 
@@ -946,7 +945,7 @@ void fs_dstep_free(fs_dstep **pd)
 		free(d->ev[i].gam);
 	free(d->ev);
 	free(d->knot);
-	free(d->an.A), free(d->an.B), free(d->crow);
+	free(d->an.A), free(d->an.B);
 	free(d->z);
 	free(d);
 	*pd = NULL;

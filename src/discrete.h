@@ -59,19 +59,25 @@
  *      propellant mass times I_k over the curve's total impulse;
  *   2. Fi = f M_est xdd_m,  T_ind = F + Fi (eq. B.26),
  *      xdd_r = e (F + Fi) / M_v (eqs. 6.9, B.2);
- *   3. the analog advances over [t_k, t_{k+1}] with F and Fi held (ZOH):
- *      x_c <- Phi x_c + Gam [F, Fi]  (exact for held inputs);
- *   4. x0_cmd = the analog's x0 at t_{k+1}: it depends on inputs up to t_k
- *      only, and holding it over [t_k, t_{k+1}] cancels the half-sample
- *      lag of the input hold to first order.
+ *   3. x0_cmd = the analog's x0 at t_k, to hold until t_{k+1}: the
+ *      standard zero-order-hold loop that the sampled-data analysis of
+ *      analysis/standloop.c (`margins --preset P --ts T --zoh`) describes;
+ *   4. the analog advances over [t_k, t_{k+1}] with F and Fi held (ZOH):
+ *      x_c <- Phi x_c + Gam [F, Fi]  (exact for held inputs).
+ * Holding the predicted x0(t_{k+1}) instead (it too depends on inputs up
+ * to t_k only) was tried and rejected: its phase lead destabilises the
+ * Figure 7-15 stand at 10 kHz (x0 grows past 16 in within 3 s), while this
+ * loop is stable, as the margins analysis says (delay margin 1.07 samples).
  */
 
 typedef struct fs_computer fs_computer;
 
 typedef struct {
-	double x0_cmd;    /* command to hold until the next sample: the
-			     analog's x0 at t_{k+1}, length                 */
-	double x0;        /* the analog's x0 at t_k (the sample's time)     */
+	double x0_cmd;    /* command to hold until the next sample, length:
+			     the analog's x0 at t_k (step 3)                */
+	double x0;        /* the analog's x0 at t_k (the same value today;
+			     a command filter or latency compensation would
+			     make them differ)                              */
 	double T_ind;     /* indicated thrust F + f M_est xdd_m, force      */
 	double xdd_r;     /* reference acceleration e (F + Fi) / M_v        */
 	double mass_est;  /* M_est used at this sample, mass                */
@@ -122,10 +128,10 @@ void fs_computer_free(fs_computer **c);
 typedef struct {
 	double mass_tol;        /* see the file comment; 0 = the default     */
 	/* stand only: the computer sampled at h as fs_computer runs it (ZOH
-	   of F and Fi, x0 of t_{k+1} held over each sample) instead of the
-	   continuous analog.  At the samples the analog's x0 equals the
-	   command held over the sample before, so the outputs keep their
-	   meaning */
+	   of F and Fi measured at t_k, the analog's x0 of t_k held as the
+	   command until t_{k+1}) instead of the continuous analog.  The
+	   outputs at t_k are the instruments' view before the new command:
+	   x0 is then the actuator's position (the command of t_{k-1}) */
 	bool sampled_computer;
 } fs_dstep_opts;
 

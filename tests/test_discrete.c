@@ -3,6 +3,7 @@
  * matrix exponential (expm.h): closed forms, CVODE at tight tolerances,
  * the burning-mass bound, and the computer side of live mode.
  */
+#define _DEFAULT_SOURCE /* mkstemps */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -206,12 +207,293 @@ static void test_computer_converges(void **state)
 	assert_true(e2 < 0.6 * e1 && e2 > 0.4 * e1);
 }
 
+/* ---- the whole system against CVODE ---------------------------------- */
+
+typedef struct {
+	const char *name;
+	double rel;      /* relative agreement                              */
+	double floor;    /* absolute floor, as a fraction of a scale below  */
+	char scale;      /* 'x': x0_pp, 'T': peak thrust, 0: none           */
+} metric_tol;
+
+/* The issue's four at 1e-4 relative; the rest of the metric table with
+ * floors where the reference value is a near-zero difference (T_ind error
+ * of a balanced f = 1 is rounding; the final x0 is ~1e-3 of x0_pp). */
+static const metric_tol metrics[] = {
+	{"x0_pp", 1e-4, 0, 0},
+	{"x0_max_abs", 1e-4, 0, 0},
+	{"F_max", 1e-4, 0, 0},
+	{"T_ind_err_max", 1e-4, 1e-9, 'T'},
+	{"T_ind_err_rel", 1e-4, 1e-9, 0},
+	{"xm_pp", 1e-4, 0, 0},
+	{"drift_amplitude", 1e-4, 1e-5, 'x'},
+	{"x0_final", 1e-4, 1e-5, 'x'},
+	{"x0_final_abs", 1e-4, 1e-5, 'x'},
+	{"duration", 1e-12, 0, 0},
+	{"samples", 0, 0, 0},
+};
+
+static void summarise(fs_config *c, fs_integrator integ, fs_summary *s, fs_run **keep)
+{
+	c->run.integrator = integ;
+	if (integ == FS_INTEGRATOR_CVODE) {
+		c->run.rtol = 1e-9;
+		c->run.atol = 1e-12;
+		c->run.max_steps = 1000000;
+	}
+	fs_run *r = simulate(c);
+	fs_run_summary(r, s);
+	if (keep)
+		*keep = r;
+	else
+		fs_run_free(&r);
+}
+
+/* Discrete at 10 kHz and CVODE at rtol 1e-9 agree on every metric. */
+static void compare_integrators(fs_config *c, const char *what)
+{
+	fs_summary sd, sc;
+	summarise(c, FS_INTEGRATOR_DISCRETE, &sd, NULL);
+	summarise(c, FS_INTEGRATOR_CVODE, &sc, NULL);
+	double peak = 2800;
+	for (size_t i = 0; i < sizeof metrics / sizeof metrics[0]; i++) {
+		const metric_tol *m = &metrics[i];
+		double a, b;
+		assert_true(fs_summary_metric(&sd, m->name, &a));
+		assert_true(fs_summary_metric(&sc, m->name, &b));
+		double scale = m->scale == 'T' ? peak : m->scale == 'x' ? sc.x0_pp : 1;
+		double tol = m->rel * fabs(b) + m->floor * scale;
+		if (!(fabs(a - b) <= tol))
+			fail_msg("%s (%s): %s discrete %.10g, CVODE %.10g (|diff| %.3g > %.3g)",
+				 what, fs_mode_name(c->run.mode), m->name, a, b,
+				 fabs(a - b), tol);
+	}
+	print_message("%-28s %-6s x0_pp %.6f in  rel diff %.1e  F_max rel %.1e  "
+		      "(%d mass nodes, %d off grid)\n", what, fs_mode_name(c->run.mode),
+		      sd.x0_pp, fabs(sd.x0_pp - sc.x0_pp) / sc.x0_pp,
+		      fabs(sd.F_max - sc.F_max) / sc.F_max, sd.mass_nodes, sd.off_grid);
+}
+
+static void compare_preset_modes(const char *preset)
+{
+	static const fs_mode modes[] = {FS_MODE_STAND, FS_MODE_FLIGHT, FS_MODE_ANALOG};
+	for (int i = 0; i < 3; i++) {
+		fs_config c;
+		load(preset, &c);
+		c.run.output_rate_hz = 10000;
+		c.run.mode = modes[i];
+		compare_integrators(&c, preset);
+	}
+}
+
+/* Chapter VII ramps tau = 0.001, 0.01, 0.1 s (Figures 7-15 to 7-17: e =
+ * 0.998, f = 1, stabilizer on M2), in stand, flight and analog mode. */
+static void test_ramps_match_cvode(void **state)
+{
+	(void)state;
+	compare_preset_modes("kroeger-ch7.yaml");
+	compare_preset_modes("kroeger-ch7-ramp010.yaml");
+	compare_preset_modes("kroeger-ch7-ramp100.yaml");
+}
+
+/* The step and pulse presets (Figures 7-12 to 7-14), and f = 0.95 (the
+ * 5 % T_ind error of Chapter VII), in every mode. */
+static void test_step_pulse_match_cvode(void **state)
+{
+	(void)state;
+	compare_preset_modes("kroeger-ch7-step.yaml");
+	compare_preset_modes("kroeger-ch7-pulse-m1.yaml");
+	compare_preset_modes("kroeger-ch7-pulse-m2.yaml");
+	compare_preset_modes("kroeger-ch7-f095.yaml");
+}
+
+/* Breakpoints off the sample grid: the Figure 7-15 ramp started at
+ * 1.23456 ms, so that all four corners fall inside samples, at 10 kHz and
+ * at 1 kHz (where the 1 ms rise is shorter than one sample). */
+static void test_off_grid_breakpoints(void **state)
+{
+	(void)state;
+	static const double rates[] = {10000, 1000};
+	for (int i = 0; i < 2; i++) {
+		fs_config c;
+		load("kroeger-ch7.yaml", &c);
+		set(&c, "thrust.start=0.00123456");
+		c.run.output_rate_hz = rates[i];
+		fs_summary sd;
+		summarise(&c, FS_INTEGRATOR_DISCRETE, &sd, NULL);
+		assert_int_equal(sd.off_grid, 4);
+		compare_integrators(&c, rates[i] > 5000 ? "ramp at 1.23456 ms, 10 kHz"
+						       : "ramp at 1.23456 ms, 1 kHz");
+	}
+}
+
+/* A thrust table whose knots fall between samples, linear and Steffen
+ * (cubic between knots: the stepper's third-degree hold is exact). */
+static void test_tables_match_cvode(void **state)
+{
+	(void)state;
+	char path[] = "/tmp/fs-test-discrete-XXXXXX.csv";
+	int fd = mkstemps(path, 4);
+	assert_true(fd >= 0);
+	FILE *fp = fdopen(fd, "w");
+	fprintf(fp, "time,thrust\n0,0\n0.00237,1900\n0.0151,2800\n0.31337,2650\n"
+		"0.6071,2900\n0.90123,2500\n0.95555,600\n0.99991,0\n");
+	fclose(fp);
+	static const char *interps[] = {"linear", "steffen"};
+	for (int i = 0; i < 2; i++) {
+		fs_config c;
+		load("kroeger-ch7.yaml", &c);
+		char a[600], b[64];
+		snprintf(a, sizeof a, "thrust.file=%s", path);
+		snprintf(b, sizeof b, "thrust.interp=%s", interps[i]);
+		fs_error err;
+		if (fs_preset_set(&c, "thrust.shape=table", &err) ||
+		    fs_preset_set(&c, a, &err) || fs_preset_set(&c, b, &err) ||
+		    fs_preset_finish(&c, &err))
+			fail_msg("%s", err.msg);
+		c.run.duration_s = 1.5;
+		compare_integrators(&c, interps[i]);
+	}
+	remove(path);
+}
+
+/* ---- the burning-mass bound (item 2) ---------------------------------- */
+
+/* A motor that loses half its mass over the burn (I_sp chosen for it):
+ * the per-sample transition error of the mass update, checked when the
+ * stepper is built, is within run.mass_tol, and the trajectory error it
+ * causes stays within the stated bound N_burn mass_tol max|x0| (K = 1),
+ * against CVODE at rtol 1e-11 (whose own error is far below). */
+static void test_half_mass_bound(void **state)
+{
+	(void)state;
+	fs_config c;
+	load("kroeger-ch7.yaml", &c);
+	c.run.duration_s = 1.5;
+	double m0 = c.model.motor.m0, g = c.model.motor.g;
+	c.model.motor.kind = FS_DEPLETE_ISP;
+	c.model.motor.isp_s = 2800.0 / (0.5 * m0 * g);
+	fs_summary sd, sc;
+	fs_run *rd, *rc;
+	summarise(&c, FS_INTEGRATOR_DISCRETE, &sd, &rd);
+	c.run.rtol = 1e-11;
+	c.run.atol = 1e-14;
+	c.run.max_steps = 1000000;
+	c.run.integrator = FS_INTEGRATOR_CVODE;
+	rc = simulate(&c);
+	fs_run_summary(rc, &sc);
+	double mend = fs_system_motor_mass(fs_run_system(rd), 1.2);
+	assert_rel(mend, 0.5 * m0, 1e-9);
+	assert_true(sd.mass_err <= c.run.mass_tol);
+	int cx = chan_index(rd, "x0");
+	const fs_trace *tr = fs_run_trace(rd);
+	double worst = 0, big = 0;
+	for (size_t i = 0; i < tr->n_samples; i++) {
+		worst = fmax(worst, fabs(chan(rd, i, cx) - chan(rc, i, cx)));
+		big = fmax(big, fabs(chan(rc, i, cx)));
+	}
+	double n_burn = 1.0 * c.run.output_rate_hz; /* 1 s of burning */
+	double bound = n_burn * c.run.mass_tol * big;
+	print_message("half-mass burn: %d mass nodes, checked transition error "
+		      "%.2g (tol %.0e); x0 error %.3g in, bound %.3g in\n",
+		      sd.mass_nodes, sd.mass_err, c.run.mass_tol, worst, bound);
+	assert_true(worst <= bound);
+	assert_rel(sd.x0_pp, sc.x0_pp, 1e-5);
+	fs_run_free(&rd);
+	fs_run_free(&rc);
+}
+
+/* ---- the computer side against the offline stand ---------------------- */
+
+/* The offline stand with its computer sampled at 10 kHz (run.computer
+ * sampled): fed that run's F and xdd_m, the computer-side stepper
+ * reproduces its x0 to 1e-6 in (the x0 channel at t_{k+1} is the actuator
+ * holding the command of sample k). */
+static void test_computer_reproduces_sampled_stand(void **state)
+{
+	(void)state;
+	fs_config c;
+	load("kroeger-ch7.yaml", &c);
+	set(&c, "run.computer=sampled");
+	/* the first 0.5 s: at 10 kHz this loop is unstable (see below) and
+	   x0 leaves the seed's range after about 1 s */
+	c.run.duration_s = 0.5;
+	fs_run *r = simulate(&c);
+	fs_computer *cp;
+	fs_error err;
+	if (fs_computer_create(&c, 1.0 / c.run.output_rate_hz, &cp, &err))
+		fail_msg("%s", err.msg);
+	int cF = chan_index(r, "F"), ca = chan_index(r, "xdd_m");
+	int cx = chan_index(r, "x0"), cT = chan_index(r, "T");
+	const fs_trace *tr = fs_run_trace(r);
+	double worst = 0, cmd = 0, mass = 0, x0pp_lo = 0, x0pp_hi = 0;
+	for (size_t i = 0; i < tr->n_samples; i++) {
+		fs_computer_out o;
+		assert_int_equal(fs_computer_step(cp, chan(r, i, cF), chan(r, i, ca), &o), FS_OK);
+		if (i + 1 < tr->n_samples)
+			worst = fmax(worst, fabs(o.x0_cmd - chan(r, i + 1, cx)));
+		cmd = fmax(cmd, fabs(o.x0_cmd - o.x0));
+		double m_true = fs_system_motor_mass(fs_run_system(r), (double)i / c.run.output_rate_hz);
+		mass = fmax(mass, fabs(o.mass_est - m_true) / m_true);
+		x0pp_lo = fmin(x0pp_lo, o.x0);
+		x0pp_hi = fmax(x0pp_hi, o.x0);
+		(void)cT;
+	}
+	print_message("computer vs sampled stand: x0 %.3g in, M_est rel %.2g, "
+		      "x0_pp %.6f in\n", worst, mass, x0pp_hi - x0pp_lo);
+	assert_true(worst < 1e-6);
+	assert_true(cmd == 0);
+	assert_true(mass < 1e-5);
+	fs_summary s;
+	fs_run_summary(r, &s);
+	assert_true(s.x0_pp > 0.01 && s.x0_pp < 0.1);
+	fs_computer_free(&cp);
+	fs_run_free(&r);
+}
+
+/* The sampled computer tends to the continuous analog as h -> 0, error
+ * falling as h (x0_pp of Figure 7-15 over 0.5 s).  At 10 kHz the same
+ * loop is unstable: the sample-and-hold of F adds half a sample of lag
+ * to the one of the command hold, and the lightly damped vehicle modes
+ * (zeta ~ 0.01) go negative; the margins analysis (analysis/
+ * standloop.c), which samples only the command, does not see it. */
+static void test_sampled_stand_converges(void **state)
+{
+	(void)state;
+	fs_config c;
+	load("kroeger-ch7.yaml", &c);
+	c.run.duration_s = 0.5;
+	fs_summary ref;
+	summarise(&c, FS_INTEGRATOR_DISCRETE, &ref, NULL);
+	static const double rates[] = {20000, 100000};
+	double err[2];
+	for (int i = 0; i < 2; i++) {
+		fs_config s = c;
+		s.run.computer = FS_COMPUTER_SAMPLED;
+		s.run.output_rate_hz = rates[i];
+		fs_summary sm;
+		summarise(&s, FS_INTEGRATOR_DISCRETE, &sm, NULL);
+		err[i] = fabs(sm.x0_pp - ref.x0_pp) / ref.x0_pp;
+	}
+	print_message("sampled computer: x0_pp off by %.1f %% at 20 kHz, %.1f %% at "
+		      "100 kHz\n", 100 * err[0], 100 * err[1]);
+	assert_true(err[1] < 0.1);
+	assert_true(err[1] < 0.35 * err[0]);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_expm_oscillator),
 		cmocka_unit_test(test_computer_no_alloc),
 		cmocka_unit_test(test_computer_converges),
+		cmocka_unit_test(test_ramps_match_cvode),
+		cmocka_unit_test(test_step_pulse_match_cvode),
+		cmocka_unit_test(test_off_grid_breakpoints),
+		cmocka_unit_test(test_tables_match_cvode),
+		cmocka_unit_test(test_half_mass_bound),
+		cmocka_unit_test(test_computer_reproduces_sampled_stand),
+		cmocka_unit_test(test_sampled_stand_converges),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
