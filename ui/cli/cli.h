@@ -37,7 +37,8 @@ enum {
 	CLI_O_JSON = 1 << 1,    /* --json FILE                               */
 	CLI_O_CSV = 1 << 2,     /* --csv FILE                                */
 	CLI_O_MODE = 1 << 3,    /* --mode stand|flight|analog                */
-	CLI_O_THREADS = 1 << 4  /* --threads N                               */
+	CLI_O_THREADS = 1 << 4, /* --threads N                               */
+	CLI_O_INTEGRATOR = 1 << 5 /* --integrator discrete|cvode             */
 };
 
 typedef struct {
@@ -46,6 +47,7 @@ typedef struct {
 	const char *json, *csv; /* output files, "-" = stdout               */
 	const char *mode;       /* checked by fs_mode_parse                 */
 	int threads;            /* 1 ... 256; 0 = one per core              */
+	const char *integrator; /* run.integrator, applied after the sets   */
 } cli_common;
 
 /* One option of a command: its name, the value it takes (NULL: a flag)

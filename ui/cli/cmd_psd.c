@@ -265,5 +265,5 @@ const cli_cmd cli_cmd_psd = {
 	"[--segment N] [--overlap F] [--from T] [--bands LO:HI,...] [--peaks K] "
 	"[--csv FILE] [--json FILE]",
 	"vibration spectrum (Welch PSD, band RMS, peaks) of a channel",
-	psd_options, CLI_O_SET | CLI_O_MODE | CLI_O_CSV | CLI_O_JSON
+	psd_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON
 };

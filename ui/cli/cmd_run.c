@@ -85,8 +85,13 @@ static void print_summary(const fs_config *c, const fs_summary *s)
 	printf("  F max             %10.1f %s\n", s->F_max, F);
 	printf("  T_ind error max   %10.2f %s (%.2f %% of peak thrust)\n",
 	       s->T_ind_err_max, F, 100 * s->T_ind_err_rel);
-	printf("  %.3f s simulated, %zu samples, %ld steps, %.1f ms\n",
-	       s->duration, s->samples, s->stats.steps, s->wall_ms);
+	if (s->integrator == FS_INTEGRATOR_CVODE)
+		printf("  %.3f s simulated, %zu samples, %ld steps, %.1f ms (cvode)\n",
+		       s->duration, s->samples, s->stats.steps, s->wall_ms);
+	else
+		printf("  %.3f s simulated, %zu samples, %ld steps, %.1f ms (discrete: "
+		       "%d mass nodes, %d breakpoints off the grid)\n", s->duration,
+		       s->samples, s->stats.steps, s->wall_ms, s->mass_nodes, s->off_grid);
 }
 
 /* A check's note, word-wrapped under its result (8 spaces in, 72 wide). */
@@ -158,6 +163,13 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_num(&w, "wall_ms", s->wall_ms);
 	json_int(&w, "steps", s->stats.steps);
 	json_int(&w, "rhs_evals", s->stats.rhs_evals);
+	json_str(&w, "integrator", fs_integrator_name(s->integrator));
+	if (s->integrator == FS_INTEGRATOR_DISCRETE) {
+		json_int(&w, "mass_nodes", s->mass_nodes);
+		json_int(&w, "off_grid_breakpoints", s->off_grid);
+		json_int(&w, "matrix_exponentials", s->expms);
+		json_num(&w, "mass_transition_err", s->mass_err);
+	}
 	json_obj_open(&w, "units");
 	json_str(&w, "length", unit_of(c, 'L'));
 	json_str(&w, "force", unit_of(c, 'F'));
@@ -246,12 +258,12 @@ const cli_cmd cli_cmd_run = {
 	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--csv FILE] "
 	"[--json FILE]",
 	"simulate a firing and print its summary",
-	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_CSV | CLI_O_JSON
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON
 };
 
 const cli_cmd cli_cmd_check = {
 	"check", cmd_run,
 	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--json FILE]",
 	"run and evaluate the preset's checks (exit 1 on failure)",
-	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_CSV | CLI_O_JSON
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON
 };

@@ -239,5 +239,5 @@ const cli_cmd cli_cmd_sweep = {
 	"PRESET [--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M,...] "
 	"[--set PATH=VALUE]... [--mode M] [--threads N] [--csv FILE] [--json FILE]",
 	"a grid of runs on all cores (Ctrl-C keeps what finished)",
-	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_THREADS | CLI_O_CSV | CLI_O_JSON
+	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV | CLI_O_JSON
 };

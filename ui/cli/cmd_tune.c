@@ -224,5 +224,5 @@ const cli_cmd cli_cmd_tune = {
 	"[--algorithm bobyqa|cobyla|direct-l|crs2] [--max-evals N] [--xtol X] "
 	"[--set PATH=VALUE]... [--mode M] [--write PRESET] [--json FILE]",
 	"NLopt search for the balance that minimises a run metric",
-	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_JSON
+	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_JSON
 };

@@ -48,6 +48,9 @@ static const struct {
 			"(default: the preset's run.mode)" } },
 	{ CLI_O_THREADS, { "--threads", "N", "worker threads, 1 ... 256 "
 			   "(default: one per core)" } },
+	{ CLI_O_INTEGRATOR, { "--integrator", "discrete|cvode", "exact fixed-rate "
+			      "stepper or adaptive CVODE (default: the preset's "
+			      "run.integrator, discrete)" } },
 	{ CLI_O_CSV, { "--csv", "FILE", "write the results as CSV ('-': stdout)" } },
 	{ CLI_O_JSON, { "--json", "FILE", "write the results as JSON ('-': stdout)" } },
 };
@@ -272,12 +275,15 @@ static const cli_opt tui_options[] = {
 	  "F2, Enter, Down, Tab, Ctrl-S, q, text:1.6, resize:70x20)" },
 	{ "--dump", "FILE", "with --keys: write the final screen there as text" },
 	{ "--size", "COLSxLINES", "size of the scripted terminal (default 100x30)" },
+	{ "--integrator", "discrete|cvode", "the firings' integrator (default: "
+	  "the preset's run.integrator)" },
 	{ NULL, NULL, NULL }
 };
 
 const cli_cmd cli_cmd_tui = {
 	"tui", cmd_tui,
-	"[PRESET] [--ascii] [--keys FILE [--dump FILE]] [--size COLSxLINES]",
+	"[PRESET] [--ascii] [--keys FILE [--dump FILE]] [--size COLSxLINES] "
+	"[--integrator discrete|cvode]",
 	"the interactive workbench (scripted with --keys)",
 	tui_options, 0
 };
@@ -311,6 +317,12 @@ static int set_common(const cli_cmd *c, cli_common *co, const char *o,
 		if (!fs_mode_parse(v, &m))
 			return bad_opt(c, o, "'%s': expected stand, flight or analog", v);
 		co->mode = v;
+		return CLI_OK;
+	}
+	if (!strcmp(o, "--integrator")) {
+		if (strcmp(v, "discrete") && strcmp(v, "cvode"))
+			return bad_opt(c, o, "'%s': expected discrete or cvode", v);
+		co->integrator = v;
 		return CLI_OK;
 	}
 	if (!strcmp(o, "--threads")) {

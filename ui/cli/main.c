@@ -52,6 +52,11 @@ fs_status cli_load_preset(const char *path, const cli_common *co,
 	if (!s && co && co->mode && !fs_mode_parse(co->mode, &cfg->run.mode))
 		s = fs_error_set(err, FS_ERR_INPUT, "--mode %s: expected stand, "
 				 "flight or analog", co->mode);
+	if (!s && co && co->integrator) {
+		char set[64];
+		snprintf(set, sizeof set, "run.integrator=%s", co->integrator);
+		s = fs_preset_set(cfg, set, err);
+	}
 	return s ? s : fs_preset_finish(cfg, err);
 }
 

@@ -28,16 +28,18 @@
 
 static const char usage[] =
 	"usage: flightstand tui [PRESET] [--ascii] [--keys FILE [--dump FILE]]\n"
-	"                       [--size COLSxLINES]\n"
+	"                       [--size COLSxLINES] [--integrator discrete|cvode]\n"
 	"  PRESET       preset to open (default presets/kroeger-ch7.yaml)\n"
 	"  --ascii      plain ASCII charts and frames (no braille)\n"
 	"  --keys FILE  replay the keys of FILE headlessly (one key a line:\n"
 	"               F2, Enter, Down, Tab, Ctrl-S, q, text:1.6, resize:70x20)\n"
 	"  --dump FILE  write the final screen there as text\n"
-	"  --size WxH   size of the scripted terminal (default 100x30)\n";
+	"  --size WxH   size of the scripted terminal (default 100x30)\n"
+	"  --integrator discrete|cvode  the firing's integrator (default: the\n"
+	"               preset's run.integrator)\n";
 
 typedef struct {
-	const char *preset, *keys, *dump, *profile;
+	const char *preset, *keys, *dump, *profile, *integrator;
 	bool ascii;
 	int cols, lines;
 } options;
@@ -360,7 +362,7 @@ static bool parse_size(const char *s, int *cols, int *lines)
 
 static int parse_args(int argc, char **argv, options *o)
 {
-	*o = (options){NULL, NULL, NULL, NULL, false, 100, 30};
+	*o = (options){NULL, NULL, NULL, NULL, NULL, false, 100, 30};
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i];
 		if (!strcmp(a, "--ascii"))
@@ -369,6 +371,8 @@ static int parse_args(int argc, char **argv, options *o)
 			o->keys = argv[++i];
 		else if (!strcmp(a, "--dump") && i + 1 < argc)
 			o->dump = argv[++i];
+		else if (!strcmp(a, "--integrator") && i + 1 < argc)
+			o->integrator = argv[++i];
 		else if (!strcmp(a, "--size") && i + 1 < argc) {
 			if (!parse_size(argv[++i], &o->cols, &o->lines))
 				return fprintf(stderr, "flightstand: --size %s: expected "
@@ -421,6 +425,12 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 	fs_error_clear(&err);
 	if (fs_preset_load(o->preset, &app->cfg, &err))
 		return fprintf(stderr, "flightstand: %s\n", err.msg), 2;
+	if (o->integrator) {
+		char set[64];
+		snprintf(set, sizeof set, "run.integrator=%s", o->integrator);
+		if (fs_preset_set(&app->cfg, set, &err) || fs_preset_finish(&app->cfg, &err))
+			return fprintf(stderr, "flightstand: --integrator: %s\n", err.msg), 2;
+	}
 	snprintf(app->path, sizeof app->path, "%s", o->preset);
 	char msg[600];
 	if (o->keys && !tui_script_load(o->keys, script, msg, sizeof msg))
