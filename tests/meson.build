@@ -54,6 +54,11 @@ test('cli-pulse', find_program('bash'),
   args : [files('cli/test_pulse.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
 
+# --integrator discrete|cvode on every command that runs firings.
+test('cli-integrator', find_program('bash'),
+  args : [files('cli/test_integrator.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 180)
+
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],
