@@ -20,7 +20,7 @@ void fs_config_init(fs_config *c)
 	c->run.mode = FS_MODE_STAND;
 	c->run.integrator = FS_INTEGRATOR_DISCRETE;
 	c->run.computer = FS_COMPUTER_CONTINUOUS;
-	c->run.mass_tol = 1e-9; /* FS_DSTEP_MASS_TOL */
+	c->run.mass_tol = 1e-5; /* FS_DSTEP_MASS_TOL */
 	c->run.duration_s = 1.0;
 	c->run.output_rate_hz = 1000.0;
 	c->run.rtol = 1e-5;
@@ -83,9 +83,9 @@ static fs_status check_run(const fs_run_spec *r, fs_error *err)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"run.max_step: must be >= 0 s, 0 = no limit (got %g)",
 			r->max_step_s);
-	if (!pos(r->mass_tol) || r->mass_tol > 1e-3)
+	if (!pos(r->mass_tol) || r->mass_tol > 1e-2 || r->mass_tol < 1e-12)
 		return fs_error_set(err, FS_ERR_INPUT,
-			"run.mass_tol: must be in (0, 1e-3] (got %g)", r->mass_tol);
+			"run.mass_tol: must be in [1e-12, 1e-2] (got %g)", r->mass_tol);
 	if (r->computer == FS_COMPUTER_SAMPLED &&
 	    (r->integrator != FS_INTEGRATOR_DISCRETE || r->mode != FS_MODE_STAND))
 		return fs_error_set(err, FS_ERR_INPUT,

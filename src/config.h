@@ -41,8 +41,8 @@ typedef struct {
 	fs_mode mode;
 	fs_integrator integrator;
 	fs_computer_kind computer;
-	double mass_tol;    /* discrete: per-sample transition error from the
-			       burning-mass interpolation (discrete.h)       */
+	double mass_tol;    /* discrete: bound on the trajectory error from the
+			       burning-mass update, relative (discrete.h)   */
 	double duration_s;
 	double output_rate_hz;
 	double rtol;        /* CVODE relative tolerance                         */

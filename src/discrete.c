@@ -185,6 +185,10 @@ void fs_computer_free(fs_computer **pc)
 
 /* Breakpoints closer to a sample than this fraction of h are on it. */
 #define FS_DSTEP_GRID_EPS 1e-9
+/* Mass nodes above which the stepper halves its internal step instead,
+ * and the most internal steps per output sample. */
+#define FS_DSTEP_NODE_BUDGET 1024
+#define FS_DSTEP_MAX_SUB 64
 /* First node spacing: relative change of w = 1/M_m per node interval. */
 #define FS_DSTEP_FIRST_DW 0.02
 
@@ -197,6 +201,9 @@ typedef struct {
 
 struct fs_dstep {
 	const fs_system *sys;
+	double h_out;    /* output period                                    */
+	int sub;         /* internal steps per output sample: h = h_out/sub  */
+	double step_tol; /* per-step transition tolerance: mass_tol / N_burn */
 	const fs_thrust *th;
 	int n;           /* the system's states                              */
 	int N;           /* stepped states: n, or n + 3 (sampled computer)   */
@@ -209,6 +216,12 @@ struct fs_dstep {
 	double *w;
 	double *phi, *gam;    /* nn x N^2, nn x (deg+1) N ni               */
 	int ncol;             /* N + (deg + 1) ni                          */
+	/* thrust columns: b0, b1 (x w = 1/M_m), b2 (x g = 1/(M_v + M_m)),
+	   those that are not zero, so that Gam depends on the mass only
+	   through A (an O(h) effect) and not through the weights */
+	int nthr, thr_kind[3];
+	double *thr_vec;      /* nthr x n                                  */
+	double mv;
 	double *m;            /* nn x [Phi | Gam] column-major N x ncol    */
 	/* off-grid breakpoints, by time */
 	event *ev;
@@ -235,13 +248,9 @@ static double *dzalloc(size_t n)
 /* A (N x N) and B (N x ni) of the stepped system at motor mass mm. */
 static void step_coeffs(const fs_dstep *d, double mm, double *A, double *B)
 {
-	int n = d->n, N = d->N, ni = d->ni;
-	if (!d->opts.sampled_computer) {
-		fs_system_coeffs(d->sys, mm, A, B);
-		return;
-	}
+	int n = d->n, N = d->N, ni = d->ni, nis = fs_system_n_inputs(d->sys);
 	double *As = malloc(sizeof(double) * (size_t)n * (size_t)n);
-	double *Bs = malloc(sizeof(double) * (size_t)n * (size_t)fs_system_n_inputs(d->sys));
+	double *Bs = malloc(sizeof(double) * (size_t)n * (size_t)nis);
 	memset(A, 0, sizeof(double) * (size_t)N * (size_t)N);
 	memset(B, 0, sizeof(double) * (size_t)N * (size_t)ni);
 	if (!As || !Bs) {
@@ -250,29 +259,38 @@ static void step_coeffs(const fs_dstep *d, double mm, double *A, double *B)
 		return;
 	}
 	fs_system_coeffs(d->sys, mm, As, Bs);
-	int nis = fs_system_n_inputs(d->sys);
-	bool analog[FS_ANALOG_MAX * 2 + 8] = {false};
-	for (int i = 0; i < d->an.n; i++)
+	bool analog[2 * FS_ANALOG_MAX + 8] = {false};
+	for (int i = 0; d->opts.sampled_computer && i < d->an.n; i++)
 		analog[d->an.state[i]] = true;
-	int ix0 = d->an.state[d->an.ix0];
-	/* plant rows: the actuator command is the held y_h (column n + 2) */
+	/* the thrust columns, each weighted per step by 1, w or g; then the
+	   sensor columns (continuous analog only: sampled, they are in u_h) */
 	for (int r = 0; r < n; r++) {
 		if (analog[r])
 			continue;
 		for (int c = 0; c < n; c++)
 			A[r * N + c] = As[r * n + c];
-		A[r * N + n + 2] = As[r * n + ix0];
-		A[r * N + ix0] = 0;
-		B[r * ni] = Bs[r * nis];
+		for (int q = 0; q < d->nthr; q++)
+			B[r * ni + q] = d->thr_vec[(size_t)q * (size_t)n + (size_t)r];
+		for (int k = d->nthr; k < ni; k++)
+			B[r * ni + k] = Bs[r * nis + 1 + (k - d->nthr)];
 	}
-	/* analog rows: the analog alone, fed by the held u_h (n, n + 1) */
-	int na = d->an.n;
-	for (int i = 0; i < na; i++) {
-		int r = d->an.state[i];
-		for (int j = 0; j < na; j++)
-			A[r * N + d->an.state[j]] = d->an.A[i * na + j];
-		A[r * N + n] = d->an.B[2 * i];
-		A[r * N + n + 1] = d->an.B[2 * i + 1];
+	if (d->opts.sampled_computer) {
+		/* plant rows: the actuator command is the held y_h (n + 2) */
+		int ix0 = d->an.state[d->an.ix0];
+		for (int r = 0; r < n; r++)
+			if (!analog[r]) {
+				A[r * N + n + 2] = As[r * n + ix0];
+				A[r * N + ix0] = 0;
+			}
+		/* analog rows: the analog alone, fed by the held u_h (n, n + 1) */
+		int na = d->an.n;
+		for (int i = 0; i < na; i++) {
+			int r = d->an.state[i];
+			for (int j = 0; j < na; j++)
+				A[r * N + d->an.state[j]] = d->an.A[i * na + j];
+			A[r * N + n] = d->an.B[2 * i];
+			A[r * N + n + 1] = d->an.B[2 * i + 1];
+		}
 	}
 	free(As), free(Bs);
 }
@@ -292,7 +310,7 @@ static fs_status discretise_at(fs_dstep *d, double w, double h, int ni,
 	fs_status s = A && B ? FS_OK : FS_ERR_NOMEM;
 	if (!s) {
 		step_coeffs(d, 1.0 / w, A, B);
-		if (ni < d->ni) /* only the first ni columns (the thrust) */
+		if (ni < d->ni) /* only the first ni columns (the thrust's) */
 			for (int i = 0; i < d->N; i++)
 				for (int j = 0; j < ni; j++)
 					B[i * ni + j] = B[i * d->ni + j];
@@ -463,7 +481,7 @@ static fs_status cheb_make(fs_dstep *d, cheb *c, double lo, double hi)
 			cheb_eval(d, c, at[k], p2, g2);
 			e = fmax(e, pair_err(d, p2, g2, p1, g1));
 		}
-		if (s || e <= 0.25 * d->opts.mass_tol || 2 * p > FS_DSTEP_CHEB_MAX) {
+		if (s || e <= 0.25 * d->step_tol || 2 * p > FS_DSTEP_CHEB_MAX) {
 			d->st.mass_err = fmax(d->st.mass_err, e);
 			break;
 		}
@@ -475,7 +493,8 @@ static fs_status cheb_make(fs_dstep *d, cheb *c, double lo, double hi)
 /* The nodes over [w_lo, w_hi]: a uniform start, then every interval whose
  * midpoint interpolation misses the exact discretisation by more than
  * mass_tol is split at that midpoint (which is then a node). */
-static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, fs_error *err)
+static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, int budget,
+			    fs_error *err)
 {
 	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
 	double *phi = dzalloc(NN), *gam = dzalloc(G);
@@ -509,12 +528,16 @@ static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, fs_error *err
 					    L.gam + (size_t)(i + 1) * G, gam);
 			worst = fmax(worst, fmax(e1, e2));
 		}
-		if (s || worst <= d->opts.mass_tol || K + 1 >= FS_DSTEP_MAX_NODES ||
+		if (s || worst <= d->step_tol || K + 1 >= FS_DSTEP_MAX_NODES ||
 		    tries > 8) {
 			d->st.mass_err = fmax(d->st.mass_err, worst);
 			break;
 		}
-		int next = (int)ceil(K * sqrt(worst / d->opts.mass_tol) * 1.15);
+		int next = (int)ceil(K * sqrt(worst / d->step_tol) * 1.15);
+		if (next > budget) {
+			s = FS_ERR_RANGE; /* the caller sub-steps instead */
+			break;
+		}
 		K = next > K ? (next < FS_DSTEP_MAX_NODES ? next : FS_DSTEP_MAX_NODES - 1)
 			     : 2 * K;
 	}
@@ -522,6 +545,8 @@ static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, fs_error *err
 	free(cb.val);
 	if (s) {
 		free(L.w), free(L.phi), free(L.gam);
+		if (s == FS_ERR_RANGE)
+			return s;
 		return fs_error_set(err, s, "discrete: discretisation at h = %g s "
 				    "failed (%s)", d->h, fs_strerror(s));
 	}
@@ -611,7 +636,7 @@ static fs_status make_events(fs_dstep *d, fs_error *err)
 	d->ev = calloc(cap ? cap : 1, sizeof *d->ev);
 	if (!d->ev)
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
-	size_t G1 = (size_t)(d->deg + 1) * (size_t)d->N;
+	size_t G1 = (size_t)(d->deg + 1) * (size_t)d->N * (size_t)d->nthr;
 	double *phi = dzalloc((size_t)d->N * (size_t)d->N);
 	if (!phi)
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
@@ -630,7 +655,7 @@ static fs_status make_events(fs_dstep *d, fs_error *err)
 		}
 		d->nev++;
 		double sigma = (double)(k + 1) * d->h - e->tau;
-		s = discretise_at(d, wmid(d, k), sigma, 1, phi, e->gam);
+		s = discretise_at(d, wmid(d, k), sigma, d->nthr, phi, e->gam);
 	}
 	free(phi);
 	d->st.off_grid = d->nev;
@@ -655,6 +680,40 @@ static fs_status sampled_setup(fs_dstep *d, fs_error *err)
 	   position state and the command is its input */
 	d->ideal = fs_system_state_index(d->sys, "x_a") < 0;
 	return FS_OK;
+}
+
+static fs_status thrust_columns(fs_dstep *d, fs_error *err)
+{
+	size_t n = (size_t)d->n;
+	double *v = dzalloc(3 * n);
+	d->thr_vec = dzalloc(3 * n);
+	if (!v || !d->thr_vec) {
+		free(v);
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	}
+	fs_system_thrust_vectors(d->sys, v, v + n, v + 2 * n);
+	d->mv = fs_system_vehicle_mass(d->sys);
+	d->nthr = 0;
+	for (int q = 0; q < 3; q++) {
+		bool any = false;
+		for (size_t i = 0; i < n; i++)
+			any |= v[q * n + i] != 0;
+		if (!any && !(q == 2 && d->nthr == 0))
+			continue;
+		memcpy(d->thr_vec + (size_t)d->nthr * n, v + q * n, sizeof(double) * n);
+		d->thr_kind[d->nthr++] = q;
+	}
+	free(v);
+	return FS_OK;
+}
+
+/* Internal steps while the mass changes (at least 1). */
+static double burn_steps(const fs_dstep *d)
+{
+	double a = fs_thrust_burn_start(d->th), b = fs_thrust_burn_end(d->th);
+	b = fmin(isfinite(b) ? b : d->duration, d->duration);
+	double n = (b - fmax(a, 0.0)) / d->h;
+	return n > 1 ? ceil(n) : 1;
 }
 
 static void dstep_range(const fs_dstep *d, double *w_lo, double *w_hi)
@@ -698,15 +757,30 @@ fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
 		else
 			s = sampled_setup(d, err);
 		d->N = d->n + 3;
-		d->ni = 1;
 	} else {
 		d->N = d->n;
-		d->ni = fs_system_n_inputs(sys);
 	}
-	double w_lo = 0, w_hi = 0;
-	if (!s) {
+	if (!s)
+		s = thrust_columns(d, err);
+	d->ni = d->nthr + (d->opts.sampled_computer ? 0 : fs_system_n_inputs(sys) - 1);
+	/* sub-steps of h / m when the mass nodes at h would pass the budget:
+	   Phi varies faster with the mass the longer the step */
+	d->h_out = h_s;
+	d->sub = 1;
+	for (;;) {
+		d->h = h_s / d->sub;
+		double w_lo = 0, w_hi = 0;
+		if (s)
+			break;
 		dstep_range(d, &w_lo, &w_hi);
-		s = make_nodes(d, w_lo, w_hi, err);
+		d->step_tol = d->opts.mass_tol / burn_steps(d);
+		bool last = d->opts.sampled_computer || d->sub >= FS_DSTEP_MAX_SUB;
+		s = make_nodes(d, w_lo, w_hi, last ? FS_DSTEP_MAX_NODES : FS_DSTEP_NODE_BUDGET,
+			       err);
+		if (s != FS_ERR_RANGE)
+			break;
+		s = FS_OK;
+		d->sub *= 2;
 	}
 	if (!s && make_knots(d))
 		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
@@ -863,9 +937,9 @@ static void sampled_reset(fs_dstep *d, double t)
 	d->z[n + 2] = d->z[d->ix0];
 }
 
-fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
+/* One internal step t_k -> t_{k+1}, k counting internal steps. */
+static void internal_step(fs_dstep *d)
 {
-	(void)err;
 	int N = d->N, ni = d->ni, deg = d->deg;
 	double h = d->h, t0 = (double)d->k * h, t1 = (double)(d->k + 1) * h;
 	if (d->opts.sampled_computer)
@@ -879,21 +953,28 @@ fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
 	double p[4] = {0}, cj[4];
 	piece_poly(d, t0, a_end, t0, p);
 	shift_poly(deg, p, 0.0, 1.0, cj);
+	/* the weights of the thrust columns at the sample's midpoint mass */
+	double wm = wmid(d, d->k), wq[3];
+	for (int q = 0; q < d->nthr; q++)
+		wq[q] = d->thr_kind[q] == 0 ? 1.0 : d->thr_kind[q] == 1 ? wm
+			: 1.0 / (d->mv + 1.0 / wm);
 	double *c = d->c; /* (deg + 1) x ni, block j at c + j ni */
 	memset(c, 0, sizeof(double) * (size_t)(deg + 1) * (size_t)ni);
 	for (int j = 0; j <= deg; j++)
-		c[j * ni] = cj[j];
-	if (ni > 1) { /* the other inputs with a first-order hold */
+		for (int q = 0; q < d->nthr; q++)
+			c[j * ni + q] = cj[j] * wq[q];
+	if (ni > d->nthr) { /* the sensor inputs with a first-order hold */
 		double u0[FS_SYSTEM_MAX_INPUTS], u1[FS_SYSTEM_MAX_INPUTS];
 		fs_system_inputs(d->sys, t0, u0);
 		fs_system_inputs(d->sys, t1, u1);
-		for (int m = 1; m < ni; m++) {
-			c[m] = u0[m];
-			c[ni + m] = u1[m] - u0[m];
+		for (int m = d->nthr; m < ni; m++) {
+			int u = 1 + m - d->nthr;
+			c[m] = u0[u];
+			c[ni + m] = u1[u] - u0[u];
 		}
 	}
 	double lambda;
-	int i = locate(d, wmid(d, d->k), &lambda);
+	int i = locate(d, wm, &lambda);
 	/* z1 = (M_i + lambda D_i) [z; c] */
 	double *z1 = d->z1, *xe = d->tmp;
 	memcpy(xe, d->z, sizeof(double) * (size_t)N);
@@ -919,9 +1000,12 @@ fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
 		shift_poly(deg, prev, xt, sigma / h, dp);
 		for (int j = 0; j <= deg; j++)
 			dq[j] -= dp[j];
+		int nt = d->nthr;
 		for (int j = 0; j <= deg; j++)
 			for (int r = 0; r < N; r++)
-				z1[r] += e->gam[(size_t)j * (size_t)N + (size_t)r] * dq[j];
+				for (int q = 0; q < nt; q++)
+					z1[r] += e->gam[((size_t)j * (size_t)N + (size_t)r) * (size_t)nt + (size_t)q] *
+						 dq[j] * wq[q];
 		memcpy(prev, q, sizeof prev);
 	}
 	double *sw = d->z;
@@ -929,11 +1013,23 @@ fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
 	d->z1 = sw;
 	d->k++;
 	d->st.steps++;
+}
+
+fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
+{
+	(void)err;
+	for (int i = 0; i < d->sub; i++)
+		internal_step(d);
 	plant_view(d, y);
 	return FS_OK;
 }
 
-void fs_dstep_get_stats(const fs_dstep *d, fs_dstep_stats *st) { *st = d->st; }
+void fs_dstep_get_stats(const fs_dstep *d, fs_dstep_stats *st)
+{
+	*st = d->st;
+	st->sub = d->sub;
+	st->step_tol = d->step_tol;
+}
 
 void fs_dstep_free(fs_dstep **pd)
 {
@@ -945,7 +1041,7 @@ void fs_dstep_free(fs_dstep **pd)
 		free(d->ev[i].gam);
 	free(d->ev);
 	free(d->knot);
-	free(d->an.A), free(d->an.B);
+	free(d->an.A), free(d->an.B), free(d->thr_vec);
 	free(d->z);
 	free(d);
 	*pd = NULL;

@@ -15,20 +15,30 @@
  *               exponential per such breakpoint, made when the stepper is
  *               built), so it is exact off the grid too.
  *
+ *               When that would take more than FS_DSTEP_NODE_BUDGET mass
+ *               nodes (long samples: Phi then varies fast with the mass)
+ *               each output sample is made of 2, 4, ... internal steps.
+ *
  *               The burning mass: Phi and Gam are built at a few motor
  *               masses and interpolated linearly in w = 1/M_m at each
- *               sample's midpoint mass.  The node spacing is halved until,
- *               at the middle of every node interval, the interpolated
- *               Phi and Gam agree with a fresh discretisation there within
- *               mass_tol relative (infinity norm).  So every sample's
- *               transition is within mass_tol of the exact frozen-mass one
- *               (bound checked, not assumed), and the trajectory error
- *               from the mass update is at most
- *                   K * N_burn * mass_tol * max |y|
- *               over N_burn samples of burning, K = sup_k ||Phi^k|| (about
- *               1 for these damped systems); freezing the mass over one
- *               sample at its midpoint adds O(h^3 dw/dt) per sample.  No
- *               exponential is computed per step.  Sensor noise (a sum of
+ *               step's midpoint mass (the thrust enters as separate b0,
+ *               b1 w, b2 g columns with exact weights, so Gam depends on
+ *               the mass only through A).  The node values come from a
+ *               Chebyshev interpolant in w of a few exact discretisations
+ *               (itself checked against exact ones), and the node spacing
+ *               is set so that at the middle of every node interval, where
+ *               linear interpolation errs most, the interpolated Phi and
+ *               Gam agree with the exact ones within
+ *                   tol_step = mass_tol / N_burn
+ *               relative (infinity norm), N_burn the steps during which
+ *               the mass changes.  The error of each step's transition is
+ *               then at most tol_step (checked, not assumed), and the
+ *               trajectory error from the mass update at most
+ *                   K * N_burn * tol_step * max |y| = K * mass_tol * max |y|,
+ *               K = sup_k ||Phi^k|| (about 1 for these damped systems);
+ *               freezing the mass over one step at its midpoint adds
+ *               O(h^3 dw/dt) per step.  No exponential is computed per
+ *               step.  Sensor noise (a sum of
  *               sinusoids, system.h) enters with a first-order hold: error
  *               at most h^2/8 max|n''| per unit of its input column.
  *
@@ -119,9 +129,9 @@ void fs_computer_free(fs_computer **c);
 
 /* ---- the whole system (offline runs) ------------------------------------ */
 
-/* Default bound on the relative error of one sample's transition from the
- * burning-mass interpolation (run.mass_tol). */
-#define FS_DSTEP_MASS_TOL 1e-9
+/* Default bound on the trajectory error from the burning-mass update,
+ * relative to max |y| (run.mass_tol); see the file comment. */
+#define FS_DSTEP_MASS_TOL 1e-5
 /* Largest number of mass nodes the refinement may make. */
 #define FS_DSTEP_MAX_NODES 4096
 
@@ -137,10 +147,12 @@ typedef struct {
 
 typedef struct {
 	int mass_nodes;          /* discretisations at distinct masses       */
-	double mass_err;         /* largest midpoint interpolation error seen */
+	double mass_err;         /* largest checked per-step transition error */
+	double step_tol;         /* its bound, mass_tol / N_burn              */
 	int off_grid;            /* breakpoints or knots inside a sample     */
 	long expms;              /* matrix exponentials computed in all      */
-	long steps;
+	long steps;              /* internal steps                           */
+	int sub;                 /* internal steps per output sample          */
 } fs_dstep_stats;
 
 typedef struct fs_dstep fs_dstep;

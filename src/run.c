@@ -289,6 +289,7 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 	out->off_grid = ds.off_grid;
 	out->expms = ds.expms;
 	out->mass_err = ds.mass_err;
+	out->mass_step_tol = ds.step_tol;
 }
 
 #define FS_METRICS(X) X(x0_pp) X(x0_pp_rec) X(x0_max_abs) X(x0_final) X(x0_final_abs) \

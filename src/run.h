@@ -50,8 +50,9 @@ typedef struct {
 	int mass_nodes;        /* discrete: masses discretised at           */
 	int off_grid;          /* discrete: breakpoints inside a sample     */
 	long expms;            /* discrete: matrix exponentials             */
-	double mass_err;       /* discrete: largest checked per-sample
+	double mass_err;       /* discrete: largest checked per-step
 				  transition error of the mass update       */
+	double mass_step_tol;  /* discrete: its bound, mass_tol / N_burn   */
 } fs_summary;
 
 /* Window of the moving average that separates the stabilizer-mode drift

@@ -719,6 +719,17 @@ void fs_system_coeffs(const fs_system *s, double mm, double *A, double *B)
 	}
 }
 
+void fs_system_thrust_vectors(const fs_system *s, double *b0, double *b1,
+			      double *b2)
+{
+	size_t n = (size_t)s->n * sizeof(double);
+	memcpy(b0, s->b0, n);
+	memcpy(b1, s->b1, n);
+	memcpy(b2, s->b2, n);
+}
+
+double fs_system_vehicle_mass(const fs_system *s) { return s->mv; }
+
 void fs_system_inputs(const fs_system *s, double t, double *u)
 {
 	u[0] = fs_thrust_eval(s->thrust, t);

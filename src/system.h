@@ -105,6 +105,12 @@ int fs_system_n_inputs(const fs_system *sys);
 void fs_system_coeffs(const fs_system *sys, double mm, double *A /* OUT */,
 		      double *B /* OUT */);
 
+/* The thrust's input vector split by mass weight: column 0 of B is
+ * b0 + b1 / M_m + b2 / (M_v + M_m) (n values each). */
+void fs_system_thrust_vectors(const fs_system *sys, double *b0 /* OUT */,
+			      double *b1 /* OUT */, double *b2 /* OUT */);
+double fs_system_vehicle_mass(const fs_system *sys); /* M_v */
+
 /* u(t) (n_inputs), the thrust right-continuous at a jump. */
 void fs_system_inputs(const fs_system *sys, double t, double *u /* OUT */);
 

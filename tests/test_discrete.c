@@ -360,10 +360,11 @@ static void test_tables_match_cvode(void **state)
 /* ---- the burning-mass bound (item 2) ---------------------------------- */
 
 /* A motor that loses half its mass over the burn (I_sp chosen for it):
- * the per-sample transition error of the mass update, checked when the
- * stepper is built, is within run.mass_tol, and the trajectory error it
- * causes stays within the stated bound N_burn mass_tol max|x0| (K = 1),
- * against CVODE at rtol 1e-11 (whose own error is far below). */
+ * the per-step transition error of the mass update, checked when the
+ * stepper is built, is within mass_tol / N_burn, and the trajectory error
+ * it causes stays within the stated bound mass_tol max|x0| (K = 1),
+ * against CVODE at rtol 1e-11 (whose own error is far below); also at a
+ * tolerance 10 times tighter. */
 static void test_half_mass_bound(void **state)
 {
 	(void)state;
@@ -384,7 +385,8 @@ static void test_half_mass_bound(void **state)
 	fs_run_summary(rc, &sc);
 	double mend = fs_system_motor_mass(fs_run_system(rd), 1.2);
 	assert_rel(mend, 0.5 * m0, 1e-9);
-	assert_true(sd.mass_err <= c.run.mass_tol);
+	assert_true(sd.mass_err <= sd.mass_step_tol);
+	assert_rel(sd.mass_step_tol, c.run.mass_tol / 10000, 1e-3);
 	int cx = chan_index(rd, "x0");
 	const fs_trace *tr = fs_run_trace(rd);
 	double worst = 0, big = 0;
@@ -392,13 +394,25 @@ static void test_half_mass_bound(void **state)
 		worst = fmax(worst, fabs(chan(rd, i, cx) - chan(rc, i, cx)));
 		big = fmax(big, fabs(chan(rc, i, cx)));
 	}
-	double n_burn = 1.0 * c.run.output_rate_hz; /* 1 s of burning */
-	double bound = n_burn * c.run.mass_tol * big;
-	print_message("half-mass burn: %d mass nodes, checked transition error "
-		      "%.2g (tol %.0e); x0 error %.3g in, bound %.3g in\n",
-		      sd.mass_nodes, sd.mass_err, c.run.mass_tol, worst, bound);
+	double bound = c.run.mass_tol * big;
+	print_message("half-mass burn: %d mass nodes, checked step error %.2g "
+		      "(tol %.1e); x0 error %.3g in, bound %.3g in\n", sd.mass_nodes,
+		      sd.mass_err, sd.mass_step_tol, worst, bound);
 	assert_true(worst <= bound);
 	assert_rel(sd.x0_pp, sc.x0_pp, 1e-5);
+	/* 10 times tighter: more nodes or sub-steps, still within its bound */
+	fs_run_free(&rd);
+	c.run.integrator = FS_INTEGRATOR_DISCRETE;
+	c.run.mass_tol *= 0.1;
+	rd = simulate(&c);
+	fs_run_summary(rd, &sd);
+	double worst2 = 0;
+	tr = fs_run_trace(rd);
+	for (size_t i = 0; i < tr->n_samples; i++)
+		worst2 = fmax(worst2, fabs(chan(rd, i, cx) - chan(rc, i, cx)));
+	print_message("half-mass burn at mass_tol %.0e: %d nodes, %ld steps, x0 "
+		      "error %.3g in\n", c.run.mass_tol, sd.mass_nodes, sd.stats.steps, worst2);
+	assert_true(worst2 <= c.run.mass_tol * big + 1e-10);
 	fs_run_free(&rd);
 	fs_run_free(&rc);
 }
