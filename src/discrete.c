@@ -234,6 +234,7 @@ struct fs_dstep {
 	int ix0;              /* the analog's x0 in the stand state        */
 	bool ideal;           /* ideal actuator: x0 actual = held command  */
 	/* state */
+	double *buf;          /* the one block z, z1, tmp and c live in    */
 	double *z, *z1, *tmp, *c;
 	long k;
 	int cursor;           /* node interval of the last step            */
@@ -788,7 +789,7 @@ fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
 		s = make_events(d, err);
 	size_t N = (size_t)d->N;
 	if (!s) {
-		d->z = dzalloc(4 * N + 2 * (size_t)(d->deg + 1) * (size_t)d->ni);
+		d->buf = d->z = dzalloc(4 * N + 2 * (size_t)(d->deg + 1) * (size_t)d->ni);
 		if (!d->z)
 			s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	}
@@ -1042,7 +1043,7 @@ void fs_dstep_free(fs_dstep **pd)
 	free(d->ev);
 	free(d->knot);
 	free(d->an.A), free(d->an.B), free(d->thr_vec);
-	free(d->z);
+	free(d->buf); /* z and z1 swap every step */
 	free(d);
 	*pd = NULL;
 }

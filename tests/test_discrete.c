@@ -357,6 +357,25 @@ static void test_tables_match_cvode(void **state)
 	remove(path);
 }
 
+/* A run stopped after an odd number of steps (a cancelled sweep point)
+ * frees cleanly: the stepper's state buffers swap every step. */
+static void test_partial_run_frees(void **state)
+{
+	(void)state;
+	fs_config c;
+	load("kroeger-ch7.yaml", &c);
+	fs_run *r;
+	fs_error err;
+	assert_int_equal(fs_run_create(&c, c.run.mode, &r, &err), FS_OK);
+	for (int i = 0; i < 4; i++)
+		assert_int_equal(fs_run_step(r, &err), FS_OK);
+	assert_int_equal(fs_run_trace(r)->n_samples, 4);
+	volatile int stop = 1;
+	assert_int_equal(fs_run_all(r, &stop, &err), FS_ERR_CANCELLED);
+	fs_run_free(&r);
+	assert_null(r);
+}
+
 /* ---- the burning-mass bound (item 2) ---------------------------------- */
 
 /* A motor that loses half its mass over the burn (I_sp chosen for it):
@@ -505,6 +524,7 @@ int main(void)
 		cmocka_unit_test(test_step_pulse_match_cvode),
 		cmocka_unit_test(test_off_grid_breakpoints),
 		cmocka_unit_test(test_tables_match_cvode),
+		cmocka_unit_test(test_partial_run_frees),
 		cmocka_unit_test(test_half_mass_bound),
 		cmocka_unit_test(test_computer_reproduces_sampled_stand),
 		cmocka_unit_test(test_sampled_stand_converges),
