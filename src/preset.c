@@ -953,6 +953,9 @@ fs_status fs_preset_parse(const char *path, fs_config *cfg, fs_error *err)
 	yctx y = {path, dir, err};
 	st = read_preset(&y, fy_document_root(d.doc), cfg);
 	ydoc_free(&d);
+	/* a table file is read here, once: runs and sweep points share it */
+	if (!st)
+		st = fs_thrust_spec_load(&cfg->thrust, err);
 	return st;
 }
 

@@ -23,6 +23,8 @@
 
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -884,6 +886,88 @@ static int is_eng_path(const char *path)
 	return n >= 4 && strcasecmp(path + n - 4, ".eng") == 0;
 }
 
+/* Tables read once (issue 12): the points of each (file, motor) as read,
+ * newest first, never changed and never freed (configurations share
+ * them; a reload makes a new one).  The lock covers the list only. */
+struct fs_thrust_table {
+	char path[FS_PATH_MAX], motor[FS_NAME_MAX];
+	double *t, *f;
+	size_t n;
+	long last;                  /* last line read, for messages          */
+	struct fs_thrust_table *next;
+};
+
+static pthread_mutex_t table_lock = PTHREAD_MUTEX_INITIALIZER;
+static struct fs_thrust_table *tables;
+
+static bool table_is(const fs_thrust_table *tb, const fs_thrust_spec *s)
+{
+	return tb && strcmp(tb->path, s->file) == 0 && strcmp(tb->motor, s->motor) == 0;
+}
+
+/* Reads s's file into a new table at the head of the list. */
+static fs_status table_read(const fs_thrust_spec *s, const fs_thrust_table **out,
+			    fs_error *err)
+{
+	pts p = {0};
+	long last = 0;
+	fs_status st = is_eng_path(s->file)
+		     ? read_eng(s->file, s->motor, &p, NULL, &last, err)
+		     : read_csv(s->file, &p, &last, err);
+	if (st) {
+		pts_free(&p);
+		return st;
+	}
+	fs_thrust_table *tb = calloc(1, sizeof *tb);
+	if (!tb) {
+		pts_free(&p);
+		return fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", s->file);
+	}
+	snprintf(tb->path, sizeof tb->path, "%s", s->file);
+	snprintf(tb->motor, sizeof tb->motor, "%s", s->motor);
+	tb->t = p.t;
+	tb->f = p.f;
+	tb->n = p.n;
+	tb->last = last;
+	pthread_mutex_lock(&table_lock);
+	tb->next = tables;
+	tables = tb;
+	pthread_mutex_unlock(&table_lock);
+	*out = tb;
+	return FS_OK;
+}
+
+/* The table of s: its own, else the newest of its file, else read now. */
+static fs_status table_of(const fs_thrust_spec *s, const fs_thrust_table **out,
+			  fs_error *err)
+{
+	if (table_is(s->table, s)) {
+		*out = s->table;
+		return FS_OK;
+	}
+	pthread_mutex_lock(&table_lock);
+	const fs_thrust_table *tb = tables;
+	while (tb && !table_is(tb, s))
+		tb = tb->next;
+	pthread_mutex_unlock(&table_lock);
+	if (tb) {
+		*out = tb;
+		return FS_OK;
+	}
+	return table_read(s, out, err);
+}
+
+fs_status fs_thrust_spec_load(fs_thrust_spec *spec, fs_error *err)
+{
+	if (spec->shape != FS_THRUST_TABLE || !spec->file[0])
+		return FS_OK;
+	const fs_thrust_table *tb;
+	fs_status st = table_read(spec, &tb, err);
+	if (!st)
+		spec->table = tb;
+	return st;
+}
+
 static fs_status spec_table(const fs_thrust_spec *s, fs_thrust **out,
 			    fs_error *err)
 {
@@ -895,22 +979,19 @@ static fs_status spec_table(const fs_thrust_spec *s, fs_thrust **out,
 	if (!st && !s->file[0])
 		st = fs_error_set(err, FS_ERR_INPUT,
 				  "thrust.file: a table needs a .csv or .eng file");
+	const fs_thrust_table *tb = NULL;
+	if (!st)
+		st = table_of(s, &tb, err);
 	if (st)
 		return st;
 	pts p = {0};
-	long last = 0;
-	st = is_eng_path(s->file)
-		     ? read_eng(s->file, s->motor, &p, NULL, &last, err)
-		     : read_csv(s->file, &p, &last, err);
+	for (size_t i = 0; !st && i < tb->n; i++)
+		st = pts_push(&p, tb->t[i] * ts + s->start_s, tb->f[i] * sc);
 	if (st) {
 		pts_free(&p);
-		return st;
+		return fs_error_set(err, st, "%s: out of memory", s->file);
 	}
-	for (size_t i = 0; i < p.n; i++) {
-		p.t[i] = p.t[i] * ts + s->start_s;
-		p.f[i] *= sc;
-	}
-	return finish_load(&p, s->interp, s->file, last, out, err);
+	return finish_load(&p, s->interp, s->file, tb->last, out, err);
 }
 
 fs_status fs_thrust_create(const fs_thrust_spec *spec, fs_thrust **out,

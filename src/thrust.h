@@ -30,6 +30,11 @@ typedef enum {
 
 typedef enum { FS_INTERP_LINEAR, FS_INTERP_STEFFEN } fs_interp;
 
+/* The points of a table file as read once (fs_thrust_spec_load): shared by
+ * every configuration that copies the spec, immutable, alive until the
+ * process ends. */
+typedef struct fs_thrust_table fs_thrust_table;
+
 /* What a preset says about the thrust (units of the preset). */
 typedef struct {
 	fs_thrust_shape shape;
@@ -45,6 +50,9 @@ typedef struct {
 	fs_interp interp;   /* table interpolation                             */
 	double scale;       /* table: multiply the file's thrust by this (1)   */
 	double time_scale;  /* table: multiply the file's times by this (1)    */
+	const fs_thrust_table *table; /* table: the file's points as read at
+				 load; NULL or another file: the newest read
+				 of file (and motor), read once if none      */
 } fs_thrust_spec;
 
 /* Header of a RASP .eng motor (units as in the file: mm, kg, N, s). */
@@ -61,8 +69,17 @@ typedef struct fs_thrust fs_thrust;
 /* Fills spec with defaults: step of peak 0 at t = 0, linear, scale 1. */
 void fs_thrust_spec_default(fs_thrust_spec *spec);
 
+/* Reads spec's table file now (shape table; anything else: nothing to do)
+ * into a new shared table and points spec->table at it: preset loading
+ * calls it, so that a run, a sweep point or the live loop never opens a
+ * file and an edit of the file after loading changes nothing until the
+ * next load.  Thread-safe. */
+fs_status fs_thrust_spec_load(fs_thrust_spec *spec, fs_error *err);
+
 /* Builds a curve from spec.  Trapezoid: exactly one of impulse and
  * burn_time_s must be set, and the plateau they imply must be >= 0.
+ * A table comes from spec->table (or the newest table read of its file;
+ * the file is read only when there is none).
  * On failure *out is NULL and err says which field is wrong. */
 fs_status fs_thrust_create(const fs_thrust_spec *spec, fs_thrust **out /* OUT */,
 			   fs_error *err);

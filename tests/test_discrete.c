@@ -3,7 +3,8 @@
  * matrix exponential (expm.h): closed forms, CVODE at tight tolerances,
  * the burning-mass bound, and the computer side of live mode.
  */
-#define _DEFAULT_SOURCE /* mkstemps */
+#define _GNU_SOURCE /* mkstemps, RTLD_NEXT */
+#include <dlfcn.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -12,12 +13,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 
 #include "discrete.h"
 #include "expm.h"
 #include "preset.h"
 #include "run.h"
+#include "sweep.h"
 #include "test-config.h"
 #include "test-util.h"
 
@@ -53,6 +56,18 @@ void free(void *p)
 	if (counting && p)
 		alloc_calls++;
 	__libc_free(p);
+}
+/* and every fopen: a run, a sweep point or the computer side must not
+   open a file (item 5) */
+static volatile long fopen_calls;
+FILE *fopen(const char *path, const char *mode)
+{
+	static FILE *(*real)(const char *, const char *);
+	if (!real)
+		real = (FILE * (*)(const char *, const char *))dlsym(RTLD_NEXT, "fopen");
+	if (counting)
+		fopen_calls++;
+	return real(path, mode);
 }
 #define FS_TEST_COUNTING 1
 #else
@@ -376,6 +391,88 @@ static void test_partial_run_frees(void **state)
 	assert_null(r);
 }
 
+/* ---- tables read once (item 5) ---------------------------------------- */
+
+static void write_table(const char *path, double peak)
+{
+	FILE *fp = fopen(path, "w");
+	assert_non_null(fp);
+	fprintf(fp, "time,thrust\n0,0\n0.002,%g\n0.5,%g\n0.9,%g\n0.95,0\n",
+		0.7 * peak, peak, 0.9 * peak);
+	fclose(fp);
+}
+
+static double x0_pp_of(const fs_config *c)
+{
+	fs_summary s;
+	fs_run *r = simulate(c);
+	fs_run_summary(r, &s);
+	fs_run_free(&r);
+	return s.x0_pp;
+}
+
+/* A preset's thrust table is read when the preset is loaded: runs, sweep
+ * points and the computer side open no file (a counting fopen sees none),
+ * and an edit of the file after loading changes no result until the
+ * preset is loaded again. */
+static void test_table_read_once(void **state)
+{
+	(void)state;
+	char csv[] = "/tmp/fs-test-table-XXXXXX.csv", yaml[] = "/tmp/fs-test-preset-XXXXXX.yaml";
+	int f1 = mkstemps(csv, 4), f2 = mkstemps(yaml, 5);
+	assert_true(f1 >= 0 && f2 >= 0);
+	close(f1);
+	write_table(csv, 2800);
+	FILE *fp = fdopen(f2, "w");
+	fprintf(fp, "model: %s/kroeger-ch7.yaml\nthrust: {shape: table, file: %s}\n"
+		"stabilizer: {kind: damper, attach: M2, omega: 20}\n"
+		"reference: {e: 0.998, f: 1.0}\nrun: {duration: 1.2, output_rate: 5000}\n",
+		FS_MODELS_DIR, csv);
+	fclose(fp);
+	fs_config c;
+	fs_error err;
+	if (fs_preset_load(yaml, &c, &err))
+		fail_msg("%s", err.msg);
+	fopen_calls = 0;
+	counting = 1;
+	double a = x0_pp_of(&c);
+	fs_sweep_axis ax;
+	fs_sweep *sw = NULL;
+	const char *metric[] = {"x0_pp"};
+	fs_status st = fs_sweep_axis_parse("reference.e=0.998,1.0,1.002", &ax, &err);
+	if (!st)
+		st = fs_sweep_create(&c, &ax, 1, metric, 1, &sw, &err);
+	if (!st)
+		st = fs_sweep_run(sw, 2, NULL, NULL, NULL, &err);
+	fs_computer *cp = NULL;
+	if (!st)
+		st = fs_computer_create(&c, 1e-4, &cp, &err);
+	counting = 0;
+	if (st)
+		fail_msg("%s", err.msg);
+	if (FS_TEST_COUNTING)
+		assert_int_equal(fopen_calls, 0);
+	assert_rel(fs_sweep_metric(sw, 0, 0), a, 1e-12);
+	/* the file changes under a loaded preset: nothing follows it */
+	write_table(csv, 1400);
+	assert_rel(x0_pp_of(&c), a, 1e-12);
+	fs_config copy = c; /* a sweep point's copy shares the same points */
+	assert_rel(x0_pp_of(&copy), a, 1e-12);
+	/* loading again reads the new file: half the thrust, about half x0 */
+	fs_config c2;
+	if (fs_preset_load(yaml, &c2, &err))
+		fail_msg("%s", err.msg);
+	double b = x0_pp_of(&c2);
+	print_message("table: x0_pp %.6f in as loaded, %.6f in after the edit and a "
+		      "reload\n", a, b);
+	assert_true(b < 0.6 * a && b > 0.4 * a);
+	fs_computer_free(&cp);
+	fs_sweep_free(&sw);
+	fs_sweep_axis_free(&ax);
+	remove(csv);
+	remove(yaml);
+}
+
 /* ---- the burning-mass bound (item 2) ---------------------------------- */
 
 /* A motor that loses half its mass over the burn (I_sp chosen for it):
@@ -525,6 +622,7 @@ int main(void)
 		cmocka_unit_test(test_off_grid_breakpoints),
 		cmocka_unit_test(test_tables_match_cvode),
 		cmocka_unit_test(test_partial_run_frees),
+		cmocka_unit_test(test_table_read_once),
 		cmocka_unit_test(test_half_mass_bound),
 		cmocka_unit_test(test_computer_reproduces_sampled_stand),
 		cmocka_unit_test(test_sampled_stand_converges),
