@@ -214,7 +214,6 @@ struct fs_dstep {
 	/* mass nodes, ascending in w = 1/M_m */
 	int nn;
 	double *w;
-	double *phi, *gam;    /* nn x N^2, nn x (deg+1) N ni               */
 	int ncol;             /* N + (deg + 1) ni                          */
 	/* thrust columns: b0, b1 (x w = 1/M_m), b2 (x g = 1/(M_v + M_m)),
 	   those that are not zero, so that Gam depends on the mass only
@@ -235,6 +234,8 @@ struct fs_dstep {
 	bool ideal;           /* ideal actuator: x0 actual = held command  */
 	/* state */
 	double *buf;          /* the one block z, z1, tmp and c live in    */
+	void (*kernel)(int, int, const double *restrict, const double *restrict,
+		       double, const double *restrict, double *restrict);
 	double *z, *z1, *tmp, *c;
 	long k;
 	int cursor;           /* node interval of the last step            */
@@ -322,69 +323,64 @@ static fs_status discretise_at(fs_dstep *d, double w, double h, int ni,
 	return s;
 }
 
-static double norm_inf(int rows, int cols, const double *m)
+/* A node is the step matrix [Phi | Gam_0 .. Gam_deg] column-major, N rows
+ * and ncol = N + (deg + 1) ni columns: the layout the step kernel reads. */
+static size_t node_size(const fs_dstep *d)
 {
+	return (size_t)d->N * (size_t)(d->N + (d->deg + 1) * d->ni);
+}
+
+/* Phi (row-major) and gam ((deg + 1) blocks of N x ni) into node m. */
+static void to_node(const fs_dstep *d, const double *ph, const double *ga, double *m)
+{
+	int N = d->N, ni = d->ni;
+	for (int r = 0; r < N; r++) {
+		for (int c = 0; c < N; c++)
+			m[(size_t)c * N + r] = ph[(size_t)r * N + c];
+		for (int j = 0; j <= d->deg; j++)
+			for (int c = 0; c < ni; c++)
+				m[(size_t)(N + j * ni + c) * N + r] =
+					ga[(size_t)j * N * ni + (size_t)r * ni + c];
+	}
+}
+
+/* The exact node at w (period h). */
+static fs_status node_at(fs_dstep *d, double w, double *m)
+{
+	size_t NN = (size_t)d->N * (size_t)d->N;
+	double *ph = dzalloc(NN), *ga = dzalloc(gam_size(d));
+	fs_status s = ph && ga ? discretise_at(d, w, d->h, d->ni, ph, ga) : FS_ERR_NOMEM;
+	if (!s)
+		to_node(d, ph, ga, m);
+	free(ph), free(ga);
+	return s;
+}
+
+/* Relative infinity-norm distance of x from m, for the Phi columns and
+ * for the Gam columns, whichever is larger; x = (a + b)/2 when b is not
+ * NULL, else a. */
+static double node_err(const fs_dstep *d, const double *a, const double *b,
+		       const double *m)
+{
+	int N = d->N, nc = d->N + (d->deg + 1) * d->ni;
 	double worst = 0;
-	for (int i = 0; i < rows; i++) {
-		double r = 0;
-		for (int j = 0; j < cols; j++)
-			r += fabs(m[i * cols + j]);
-		worst = fmax(worst, r);
+	for (int part = 0; part < 2; part++) {
+		int c0 = part ? N : 0, c1 = part ? nc : N;
+		double diff = 0, ref = 0;
+		for (int r = 0; r < N; r++) {
+			double dr = 0, rr = 0;
+			for (int c = c0; c < c1; c++) {
+				size_t k = (size_t)c * N + r;
+				double x = b ? 0.5 * (a[k] + b[k]) : a[k];
+				dr += fabs(x - m[k]);
+				rr += fabs(m[k]);
+			}
+			diff = fmax(diff, dr);
+			ref = fmax(ref, rr);
+		}
+		worst = fmax(worst, ref > 0 ? diff / ref : diff);
 	}
 	return worst;
-}
-
-/* Relative infinity-norm distance of (a + b)/2 from m, rows x cols. */
-static double mid_err(int rows, int cols, const double *a, const double *b,
-		      const double *m)
-{
-	double worst = 0, ref = norm_inf(rows, cols, m);
-	for (int i = 0; i < rows; i++) {
-		double r = 0;
-		for (int j = 0; j < cols; j++) {
-			size_t k = (size_t)i * (size_t)cols + (size_t)j;
-			r += fabs(0.5 * (a[k] + b[k]) - m[k]);
-		}
-		worst = fmax(worst, r);
-	}
-	return ref > 0 ? worst / ref : worst;
-}
-
-/* A growable list of nodes (w, phi, gam) kept sorted by w. */
-typedef struct {
-	int n, cap;
-	double *w, *phi, *gam;
-} nodes;
-
-static fs_status nodes_insert(nodes *L, const fs_dstep *d, int at, double w,
-			      const double *phi, const double *gam)
-{
-	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
-	if (L->n == L->cap) {
-		int cap = L->cap ? 2 * L->cap : 8;
-		double *nw = realloc(L->w, sizeof(double) * (size_t)cap);
-		if (nw)
-			L->w = nw;
-		double *np = nw ? realloc(L->phi, sizeof(double) * NN * (size_t)cap) : NULL;
-		if (np)
-			L->phi = np;
-		double *ng = np ? realloc(L->gam, sizeof(double) * G * (size_t)cap) : NULL;
-		if (!ng)
-			return FS_ERR_NOMEM;
-		L->gam = ng;
-		L->cap = cap;
-	}
-	size_t tail = (size_t)(L->n - at);
-	memmove(L->w + at + 1, L->w + at, sizeof(double) * tail);
-	memmove(L->phi + (size_t)(at + 1) * NN, L->phi + (size_t)at * NN,
-		sizeof(double) * NN * tail);
-	memmove(L->gam + (size_t)(at + 1) * G, L->gam + (size_t)at * G,
-		sizeof(double) * G * tail);
-	L->w[at] = w;
-	memcpy(L->phi + (size_t)at * NN, phi, sizeof(double) * NN);
-	memcpy(L->gam + (size_t)at * G, gam, sizeof(double) * G);
-	L->n++;
-	return FS_OK;
 }
 
 /* Phi and Gam as functions of w on [w_lo, w_hi]: the Chebyshev
@@ -392,7 +388,7 @@ static fs_status nodes_insert(nodes *L, const fs_dstep *d, int at, double w,
  * barycentric form).  They are analytic in w and the burn changes w by a
  * few per cent, so a low degree is exact to rounding; the interpolant is
  * checked against exact discretisations at the ends and the middle and
- * its degree doubled until it agrees within mass_tol / 4.  It feeds the
+ * its degree doubled until it agrees within tol_step / 4.  It feeds the
  * linear nodes of the stepper, so that a fine node spacing costs no extra
  * exponentials. */
 #define FS_DSTEP_CHEB_START 4
@@ -400,17 +396,14 @@ static fs_status nodes_insert(nodes *L, const fs_dstep *d, int at, double w,
 
 typedef struct {
 	int p;              /* degree                                    */
-	double lo, hi;
 	double x[FS_DSTEP_CHEB_MAX + 1], bw[FS_DSTEP_CHEB_MAX + 1];
-	double *val;        /* (p + 1) x (N^2 + G)                       */
+	double *val;        /* (p + 1) nodes                             */
 } cheb;
 
 static fs_status cheb_build(fs_dstep *d, cheb *c, int p, double lo, double hi)
 {
-	size_t NN = (size_t)d->N * (size_t)d->N, S = NN + gam_size(d);
+	size_t S = node_size(d);
 	c->p = p;
-	c->lo = lo;
-	c->hi = hi;
 	free(c->val);
 	c->val = dzalloc(S * (size_t)(p + 1));
 	if (!c->val)
@@ -420,114 +413,93 @@ static fs_status cheb_build(fs_dstep *d, cheb *c, int p, double lo, double hi)
 		double th = M_PI * (2 * i + 1) / (2.0 * (p + 1));
 		c->x[i] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * cos(th);
 		c->bw[i] = (i % 2 ? -1.0 : 1.0) * sin(th);
-		double *v = c->val + S * (size_t)i;
-		s = discretise_at(d, c->x[i], d->h, d->ni, v, v + NN);
+		s = node_at(d, c->x[i], c->val + S * (size_t)i);
 	}
 	return s;
 }
 
-static void cheb_eval(const fs_dstep *d, const cheb *c, double w, double *phi,
-		      double *gam)
+static void cheb_eval(const fs_dstep *d, const cheb *c, double w, double *m)
 {
-	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d), S = NN + G;
+	size_t S = node_size(d);
 	double q[FS_DSTEP_CHEB_MAX + 1], sum = 0;
-	int hit = -1;
+	for (int i = 0; i <= c->p; i++)
+		if (w == c->x[i]) {
+			memcpy(m, c->val + S * (size_t)i, sizeof(double) * S);
+			return;
+		}
 	for (int i = 0; i <= c->p; i++) {
-		if (w == c->x[i])
-			hit = i;
-		q[i] = hit < 0 ? c->bw[i] / (w - c->x[i]) : 0;
+		q[i] = c->bw[i] / (w - c->x[i]);
 		sum += q[i];
 	}
-	if (hit >= 0) {
-		memcpy(phi, c->val + S * (size_t)hit, sizeof(double) * NN);
-		memcpy(gam, c->val + S * (size_t)hit + NN, sizeof(double) * G);
-		return;
+	for (size_t k = 0; k < S; k++)
+		m[k] = 0;
+	for (int i = 0; i <= c->p; i++) {
+		const double *v = c->val + S * (size_t)i;
+		double qi = q[i] / sum;
+		for (size_t k = 0; k < S; k++)
+			m[k] += qi * v[k];
 	}
-	for (size_t k = 0; k < S; k++) {
-		double acc = 0;
-		for (int i = 0; i <= c->p; i++)
-			acc += q[i] * c->val[S * (size_t)i + k];
-		if (k < NN)
-			phi[k] = acc / sum;
-		else
-			gam[k - NN] = acc / sum;
-	}
-}
-
-/* Relative distance of (phi, gam) from (rphi, rgam). */
-static double pair_err(const fs_dstep *d, const double *phi, const double *gam,
-		       const double *rphi, const double *rgam)
-{
-	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
-	double e = 0, rp = norm_inf(d->N, d->N, rphi);
-	double rg = norm_inf(d->N, (int)(G / (size_t)d->N), rgam);
-	for (size_t k = 0; k < NN; k++)
-		e = fmax(e, fabs(phi[k] - rphi[k]) / (rp > 0 ? rp : 1));
-	for (size_t k = 0; k < G; k++)
-		e = fmax(e, fabs(gam[k] - rgam[k]) / (rg > 0 ? rg : 1));
-	return e;
 }
 
 static fs_status cheb_make(fs_dstep *d, cheb *c, double lo, double hi)
 {
-	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
-	double *p1 = dzalloc(NN), *g1 = dzalloc(G), *p2 = dzalloc(NN), *g2 = dzalloc(G);
-	fs_status s = p1 && g1 && p2 && g2 ? FS_OK : FS_ERR_NOMEM;
+	size_t S = node_size(d);
+	double *ex = dzalloc(S), *ap = dzalloc(S);
+	fs_status s = ex && ap ? FS_OK : FS_ERR_NOMEM;
 	const double at[3] = {lo, 0.5 * (lo + hi), hi};
 	for (int p = FS_DSTEP_CHEB_START; !s; p *= 2) {
 		s = cheb_build(d, c, p, lo, hi);
 		double e = 0;
 		for (int k = 0; !s && k < 3; k++) {
-			s = discretise_at(d, at[k], d->h, d->ni, p1, g1);
-			cheb_eval(d, c, at[k], p2, g2);
-			e = fmax(e, pair_err(d, p2, g2, p1, g1));
+			s = node_at(d, at[k], ex);
+			cheb_eval(d, c, at[k], ap);
+			e = fmax(e, node_err(d, ap, NULL, ex));
 		}
 		if (s || e <= 0.25 * d->step_tol || 2 * p > FS_DSTEP_CHEB_MAX) {
 			d->st.mass_err = fmax(d->st.mass_err, e);
 			break;
 		}
 	}
-	free(p1), free(g1), free(p2), free(g2);
+	free(ex), free(ap);
 	return s;
 }
 
-/* The nodes over [w_lo, w_hi]: a uniform start, then every interval whose
- * midpoint interpolation misses the exact discretisation by more than
- * mass_tol is split at that midpoint (which is then a node). */
+/* The nodes over [w_lo, w_hi], uniform in w, into d->w and d->m: linear
+ * interpolation errs as the spacing squared, so a failed check of the
+ * interval midpoints predicts the count that passes.  FS_ERR_RANGE (no
+ * message) when that count passes budget: the caller sub-steps. */
 static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, int budget,
 			    fs_error *err)
 {
-	size_t NN = (size_t)d->N * (size_t)d->N, G = gam_size(d);
-	double *phi = dzalloc(NN), *gam = dzalloc(G);
-	nodes L = {0};
+	size_t S = node_size(d);
+	double *mid = dzalloc(S);
 	cheb cb = {0};
-	fs_status s = phi && gam ? FS_OK : FS_ERR_NOMEM;
+	fs_status s = mid ? FS_OK : FS_ERR_NOMEM;
 	bool burn = w_hi > w_lo;
 	if (!s && burn)
 		s = cheb_make(d, &cb, w_lo, w_hi);
-	/* uniform nodes; linear interpolation errs as the spacing squared, so
-	   a failed check predicts the count that passes */
 	int K = burn ? (int)ceil((w_hi - w_lo) / w_lo / FS_DSTEP_FIRST_DW) : 0;
 	for (int tries = 0; !s; tries++) {
-		L.n = 0;
+		free(d->w), free(d->m);
+		d->w = dzalloc((size_t)K + 1);
+		d->m = malloc(sizeof(double) * S * ((size_t)K + 1));
+		if (!d->w || !d->m) {
+			s = FS_ERR_NOMEM;
+			break;
+		}
+		d->nn = K + 1;
 		for (int i = 0; !s && i <= K; i++) {
-			double w = K ? w_lo + (w_hi - w_lo) * i / K : w_lo;
+			d->w[i] = !K ? w_lo : i == K ? w_hi : w_lo + (w_hi - w_lo) * i / K;
 			if (burn)
-				cheb_eval(d, &cb, w, phi, gam);
+				cheb_eval(d, &cb, d->w[i], d->m + S * (size_t)i);
 			else
-				s = discretise_at(d, w, d->h, d->ni, phi, gam);
-			if (!s)
-				s = nodes_insert(&L, d, L.n, w, phi, gam);
+				s = node_at(d, d->w[i], d->m + S * (size_t)i);
 		}
 		double worst = 0;
-		for (int i = 0; !s && i + 1 < L.n; i++) {
-			double wm = 0.5 * (L.w[i] + L.w[i + 1]);
-			cheb_eval(d, &cb, wm, phi, gam);
-			double e1 = mid_err(d->N, d->N, L.phi + (size_t)i * NN,
-					    L.phi + (size_t)(i + 1) * NN, phi);
-			double e2 = mid_err(d->N, (int)(G / (size_t)d->N), L.gam + (size_t)i * G,
-					    L.gam + (size_t)(i + 1) * G, gam);
-			worst = fmax(worst, fmax(e1, e2));
+		for (int i = 0; !s && i < K; i++) {
+			cheb_eval(d, &cb, 0.5 * (d->w[i] + d->w[i + 1]), mid);
+			worst = fmax(worst, node_err(d, d->m + S * (size_t)i,
+						     d->m + S * (size_t)(i + 1), mid));
 		}
 		if (s || worst <= d->step_tol || K + 1 >= FS_DSTEP_MAX_NODES ||
 		    tries > 8) {
@@ -542,44 +514,15 @@ static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, int budget,
 		K = next > K ? (next < FS_DSTEP_MAX_NODES ? next : FS_DSTEP_MAX_NODES - 1)
 			     : 2 * K;
 	}
-	free(phi), free(gam);
+	free(mid);
 	free(cb.val);
-	if (s) {
-		free(L.w), free(L.phi), free(L.gam);
-		if (s == FS_ERR_RANGE)
-			return s;
+	d->ncol = d->N + (d->deg + 1) * d->ni;
+	d->st.mass_nodes = d->nn;
+	if (s == FS_ERR_RANGE)
+		return s;
+	if (s)
 		return fs_error_set(err, s, "discrete: discretisation at h = %g s "
 				    "failed (%s)", d->h, fs_strerror(s));
-	}
-	d->nn = L.n;
-	d->w = L.w;
-	d->phi = L.phi;
-	d->gam = L.gam;
-	d->st.mass_nodes = L.n;
-	/* the step matrices [Phi | Gam], column-major so that the step is
-	   axpy loops the compiler vectorises; differences to the next node */
-	int nc = d->N + (int)(G / (size_t)d->N);
-	size_t MS = (size_t)d->N * (size_t)nc;
-	d->ncol = nc;
-	d->m = malloc(sizeof(double) * MS * (size_t)L.n);
-	if (!d->m)
-		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
-	int N = d->N, ni = d->ni;
-	for (int i = 0; i < L.n; i++) {
-		double *m = d->m + MS * (size_t)i;
-		const double *ph = L.phi + NN * (size_t)i, *ga = L.gam + G * (size_t)i;
-		for (int r = 0; r < N; r++) {
-			for (int c = 0; c < N; c++)
-				m[(size_t)c * N + r] = ph[(size_t)r * N + c];
-			for (int j = 0; j <= d->deg; j++)
-				for (int c = 0; c < ni; c++)
-					m[(size_t)(N + j * ni + c) * N + r] =
-						ga[(size_t)j * N * ni + (size_t)r * ni + c];
-		}
-	}
-	/* the nodes live on in m only */
-	free(L.phi), free(L.gam);
-	d->phi = d->gam = NULL;
 	return FS_OK;
 }
 
@@ -682,6 +625,11 @@ static fs_status sampled_setup(fs_dstep *d, fs_error *err)
 	d->ideal = fs_system_state_index(d->sys, "x_a") < 0;
 	return FS_OK;
 }
+
+typedef void (*step_kernel_fn)(int N, int ncol, const double *restrict M,
+			       const double *restrict D, double lambda,
+			       const double *restrict x, double *restrict y);
+static step_kernel_fn pick_kernel(void);
 
 static fs_status thrust_columns(fs_dstep *d, fs_error *err)
 {
@@ -799,6 +747,7 @@ fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
 	}
 	d->z1 = d->z + N;
 	d->tmp = d->z1 + N;
+	d->kernel = pick_kernel();
 	d->c = d->tmp + 2 * N + (size_t)(d->deg + 1) * (size_t)d->ni;
 	*out = d;
 	return FS_OK;
@@ -867,34 +816,62 @@ static void shift_poly(int deg, const double *p, double x_tau, double ratio,
 }
 
 /* y = ((1 - lambda) M + lambda D) x, M and D column-major N x ncol (D may
- * be NULL: y = M x):
- * axpy loops over columns, which the compiler vectorises (GCC's -O2 cost
- * model does not for an unknown trip count, hence the attribute). */
+ * be NULL: y = M x): axpy loops over columns, which the compiler
+ * vectorises (GCC's -O2 cost model does not for an unknown trip count,
+ * hence the attribute).  Defined twice: plain, and for AVX2 + FMA, chosen
+ * once per stepper from what the CPU has. */
+#define FS_STEP_KERNEL_BODY                                                   \
+	for (int r = 0; r < N; r++)                                           \
+		y[r] = 0;                                                     \
+	if (D) {                                                              \
+		for (int j = 0; j < ncol; j++) {                              \
+			double a = (1 - lambda) * x[j], b = lambda * x[j];    \
+			const double *restrict cm = M + (size_t)j * (size_t)N; \
+			const double *restrict cd = D + (size_t)j * (size_t)N; \
+			for (int r = 0; r < N; r++)                           \
+				y[r] += cm[r] * a + cd[r] * b;                \
+		}                                                             \
+		return;                                                       \
+	}                                                                     \
+	for (int j = 0; j < ncol; j++) {                                      \
+		double a = x[j];                                              \
+		const double *restrict cm = M + (size_t)j * (size_t)N;        \
+		for (int r = 0; r < N; r++)                                   \
+			y[r] += cm[r] * a;                                    \
+	}
+
 #if defined(__GNUC__) && !defined(__clang__)
-__attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic")))
+#define FS_VECTORISE __attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic")))
+#else
+#define FS_VECTORISE
 #endif
+
+FS_VECTORISE
 static void step_kernel(int N, int ncol, const double *restrict M,
 			const double *restrict D, double lambda,
 			const double *restrict x, double *restrict y)
 {
-	for (int r = 0; r < N; r++)
-		y[r] = 0;
-	if (D) {
-		for (int j = 0; j < ncol; j++) {
-			double a = (1 - lambda) * x[j], b = lambda * x[j];
-			const double *restrict cm = M + (size_t)j * (size_t)N;
-			const double *restrict cd = D + (size_t)j * (size_t)N;
-			for (int r = 0; r < N; r++)
-				y[r] += cm[r] * a + cd[r] * b;
-		}
-		return;
-	}
-	for (int j = 0; j < ncol; j++) {
-		double a = x[j];
-		const double *restrict cm = M + (size_t)j * (size_t)N;
-		for (int r = 0; r < N; r++)
-			y[r] += cm[r] * a;
-	}
+	FS_STEP_KERNEL_BODY
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define FS_HAVE_AVX2_KERNEL 1
+FS_VECTORISE __attribute__((target("avx2,fma")))
+static void step_kernel_avx2(int N, int ncol, const double *restrict M,
+			     const double *restrict D, double lambda,
+			     const double *restrict x, double *restrict y)
+{
+	FS_STEP_KERNEL_BODY
+}
+#endif
+
+static step_kernel_fn pick_kernel(void)
+{
+#ifdef FS_HAVE_AVX2_KERNEL
+	if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+		return step_kernel_avx2;
+#endif
+	return step_kernel;
 }
 
 /* Locates the node interval of w, moving the cursor (w changes slowly). */
@@ -911,7 +888,9 @@ static int locate(fs_dstep *d, double w, double *lambda)
 		return 0;
 	}
 	double l = (w - d->w[i]) / (d->w[i + 1] - d->w[i]);
-	*lambda = fmin(1.0, fmax(0.0, l));
+	/* at a node to rounding: one matrix (the mass before ignition and
+	   after burnout is a node) */
+	*lambda = l < 1e-13 ? 0.0 : l > 1 - 1e-13 ? 1.0 : l;
 	return i;
 }
 
@@ -982,7 +961,11 @@ static void internal_step(fs_dstep *d)
 	memcpy(xe + N, c, sizeof(double) * (size_t)(deg + 1) * (size_t)ni);
 	size_t MS = (size_t)N * (size_t)d->ncol;
 	const double *m = d->m + MS * (size_t)i;
-	step_kernel(N, d->ncol, m, lambda > 0 ? m + MS : NULL, lambda, xe, z1);
+	/* one matrix at a node (before ignition, after burnout), two between */
+	if (lambda >= 1)
+		d->kernel(N, d->ncol, m + MS, NULL, 0, xe, z1);
+	else
+		d->kernel(N, d->ncol, m, lambda > 0 ? m + MS : NULL, lambda, xe, z1);
 	/* breakpoints inside: the jump of the polynomial, from there on */
 	while (d->next_ev < d->nev && d->ev[d->next_ev].k < d->k)
 		d->next_ev++;
@@ -1037,7 +1020,7 @@ void fs_dstep_free(fs_dstep **pd)
 	if (!pd || !*pd)
 		return;
 	fs_dstep *d = *pd;
-	free(d->w), free(d->phi), free(d->gam), free(d->m);
+	free(d->w), free(d->m);
 	for (int i = 0; i < d->nev; i++)
 		free(d->ev[i].gam);
 	free(d->ev);
