@@ -30,7 +30,7 @@ extern void *__libc_malloc(size_t);
 extern void *__libc_calloc(size_t, size_t);
 extern void *__libc_realloc(void *, size_t);
 extern void __libc_free(void *);
-static volatile long alloc_calls;
+static volatile long alloc_calls, fopen_calls;
 static volatile int counting;
 #ifndef __SANITIZE_ADDRESS__
 void *malloc(size_t n)
@@ -59,7 +59,6 @@ void free(void *p)
 }
 /* and every fopen: a run, a sweep point or the computer side must not
    open a file (item 5) */
-static volatile long fopen_calls;
 FILE *fopen(const char *path, const char *mode)
 {
 	static FILE *(*real)(const char *, const char *);
