@@ -173,9 +173,10 @@ static void computer_step(const char *path)
 		}
 		us[b] = (now_ms() - t0) * 1e3 / BLOCK;
 	}
+	double med = median(us, BLOCKS);
 	printf("computer-side step (%d states, 2 inputs): median %.3f us, min %.3f "
-	       "us (blocks of %d steps; x0_cmd %.3g)\n", fs_computer_dim(c),
-	       median(us, BLOCKS), us[0], BLOCK, o.x0_cmd);
+	       "us (blocks of %d steps; x0_cmd %.3g)\n", fs_computer_dim(c), med,
+	       us[0], BLOCK, o.x0_cmd);
 	fs_computer_free(&c);
 }
 
