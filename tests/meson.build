@@ -34,7 +34,8 @@ foreach t : unit_tests
   exe = executable('test-' + t, 'test_' + t + '.c',
     include_directories : test_inc,
     dependencies : [flightstand_dep, cmocka_dep])
-  test(t, exe, suite : 'unit')
+  # discrete compares ~25 firings with CVODE at rtol 1e-9 (slow under ASan)
+  test(t, exe, suite : 'unit', timeout : t == 'discrete' ? 300 : 30)
 endforeach
 
 # The CLI, driven as a user would: real commands, exit codes, files.
