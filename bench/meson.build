@@ -2,3 +2,4 @@
 executable('bench-run', 'bench_run.c', dependencies : [flightstand_dep])
 executable('bench-analysis', 'bench_analysis.c', dependencies : [flightstand_dep])
 executable('bench-fidelity', 'bench_fidelity.c', dependencies : [flightstand_dep])
+executable('bench-discrete', 'bench_discrete.c', dependencies : [flightstand_dep])

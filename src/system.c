@@ -49,6 +49,9 @@ struct fs_system {
 	double *bm;           /* x M_m(t) (acceleration bias in Fi)         */
 	double *vnf, *vna;    /* x n_F(t), x M_m(t) n_a(t)                  */
 	double *hbc, *hbm, *hvnf, *hvna; /* the same, each also x h(t)      */
+	/* stand analog rows: their F_meas and Fi coefficients, and the F
+	   coefficient folded into the x_m and actual-x0 columns of A0 */
+	double *cm, *ci, *cfx;
 	bool has_sensors;
 	fs_compensation comp; /* stand mode only; NONE elsewhere             */
 	double fm_est;        /* M^_m / M_m = f (1 + mass_error)            */
@@ -102,7 +105,7 @@ static fs_status alloc_arrays(fs_system *s)
 	s->b1 = calloc((size_t)s->n, sizeof(double));
 	s->b2 = calloc((size_t)s->n, sizeof(double));
 	s->b3 = calloc((size_t)s->n, sizeof(double));
-	s->bc = calloc((size_t)s->n * 8, sizeof(double));
+	s->bc = calloc((size_t)s->n * 11, sizeof(double));
 	if (s->bc) {
 		s->bm = s->bc + s->n;
 		s->vnf = s->bm + s->n;
@@ -111,6 +114,9 @@ static fs_status alloc_arrays(fs_system *s)
 		s->hbm = s->hbc + s->n;
 		s->hvnf = s->hbm + s->n;
 		s->hvna = s->hvnf + s->n;
+		s->cm = s->hvna + s->n;
+		s->ci = s->cm + s->n;
+		s->cfx = s->ci + s->n;
 	}
 	if (!s->A0 || !s->A1 || !s->A2 || !s->A3 || !s->b0 || !s->b1 || !s->b2 ||
 	    !s->b3 || !s->bc)
@@ -201,6 +207,11 @@ static void measured_forces_w(fs_system *s, bool h, int r, double coef_m,
 	(h ? s->hvnf : s->vnf)[r] += coef_m;
 	(h ? s->hbm : s->bm)[r] += coef_i * fm * s->sens.accel_bias;
 	(h ? s->hvna : s->vna)[r] += coef_i * fm;
+	if (!h) { /* the computer side's view (fs_system_analog) */
+		s->cm[r] += coef_m;
+		s->ci[r] += coef_i;
+		s->cfx[r] += cf;
+	}
 }
 
 static void measured_forces(fs_system *s, int r, double coef_m, double coef_i,
@@ -550,7 +561,7 @@ static void weights(const fs_system *s, double t, double *T, double *w, double *
 	*T = t >= s->seg_hi ? s->thrust_left_hi : fs_thrust_eval(s->thrust, t);
 	*w = 1.0 / mm;
 	*g = 1.0 / (s->mv + mm);
-	*h = 1.0 / (s->mv + s->fm_est * mm); /* the computer's 1 / (M_v + M^_m) */
+	*h = fs_system_comp_weight(s, mm); /* the computer's 1 / (M_v + M^_m) */
 }
 
 static void matvec_add(int n, const int *row, const int *col,
@@ -749,4 +760,123 @@ fs_status fs_system_open_loop(const fs_system *sys, double t, double *A,
 		A[r * n + sys->ix0] += fc;
 	}
 	return FS_OK;
+}
+
+/* ------------------------------------------------- discrete-time views */
+
+int fs_system_n_inputs(const fs_system *s)
+{
+	return s->has_sensors ? FS_SYSTEM_MAX_INPUTS : 1;
+}
+
+void fs_system_coeffs(const fs_system *s, double mm, double *A, double *B)
+{
+	int n = s->n, ni = fs_system_n_inputs(s);
+	double w = 1.0 / mm, g = 1.0 / (s->mv + mm), h = fs_system_comp_weight(s, mm);
+	size_t nn = (size_t)n * (size_t)n;
+	for (size_t i = 0; i < nn; i++)
+		A[i] = s->A0[i] + w * s->A1[i] + g * s->A2[i] + h * s->A3[i];
+	for (int i = 0; i < n; i++) {
+		double *row = B + i * ni;
+		row[0] = s->b0[i] + w * s->b1[i] + g * s->b2[i] + h * s->b3[i];
+		if (ni == 1)
+			continue;
+		row[1] = s->bc[i] + h * s->hbc[i];
+		row[2] = s->bm[i] + h * s->hbm[i];
+		row[3] = s->vnf[i] + h * s->hvnf[i];
+		row[4] = s->vna[i] + h * s->hvna[i];
+	}
+}
+
+double fs_system_comp_weight(const fs_system *s, double mm)
+{
+	return 1.0 / (s->mv + s->fm_est * mm);
+}
+
+void fs_system_thrust_vectors(const fs_system *s, double *b0, double *b1,
+			      double *b2, double *b3)
+{
+	size_t n = (size_t)s->n * sizeof(double);
+	memcpy(b0, s->b0, n);
+	memcpy(b1, s->b1, n);
+	memcpy(b2, s->b2, n);
+	memcpy(b3, s->b3, n);
+}
+
+double fs_system_vehicle_mass(const fs_system *s) { return s->mv; }
+
+void fs_system_inputs(const fs_system *s, double t, double *u)
+{
+	u[0] = fs_thrust_eval(s->thrust, t);
+	if (!s->has_sensors)
+		return;
+	double mm = fs_system_motor_mass(s, t);
+	u[1] = 1.0;
+	u[2] = mm;
+	u[3] = noise(s->nf_w, s->nf_p, s->nf_amp, t);
+	u[4] = mm * noise(s->na_w, s->na_p, s->na_amp, t);
+}
+
+/* The analog's states in the stand's order: q, p, x0, then x_s, v_s. */
+static int analog_states(const fs_system *s, int *state)
+{
+	int k = 0;
+	for (int i = 0; i < s->nv; i++)
+		state[k++] = s->iq + i;
+	for (int i = 0; i < s->nv; i++)
+		state[k++] = s->ip + i;
+	state[k++] = s->ix0;
+	if (s->ixs >= 0) {
+		state[k++] = s->ixs;
+		state[k++] = s->ivs;
+	}
+	return k;
+}
+
+fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
+{
+	if (s->mode != FS_MODE_STAND)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"analog: only the stand has a computer side (run.mode stand)");
+	if (s->comp != FS_COMP_NONE)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"analog: reference.compensation %s is not carried by the "
+			"computer-side stepper yet (live mode, run.computer sampled); "
+			"use reference.compensation none", fs_compensation_names[s->comp]);
+	int n = analog_states(s, an->state);
+	an->n = n;
+	int xa = actual_col(s);
+	for (int r = 0; r < n; r++) {
+		int sr = an->state[r];
+		for (int c = 0; c < n; c++) {
+			int sc = an->state[c];
+			double v = s->A0[sr * s->n + sc];
+			/* the F folded into the actual-x0 column comes in as an
+			   input instead */
+			if (sc == xa)
+				v += s->cfx[sr];
+			an->A[r * n + c] = v;
+		}
+		an->B[r * 2] = s->cm[sr];
+		an->B[r * 2 + 1] = s->ci[sr];
+		if (sr == s->ix0)
+			an->ix0 = r;
+	}
+	an->e = s->e;
+	an->f = s->f;
+	an->mv = s->mv;
+	return FS_OK;
+}
+
+void fs_system_measured(const fs_system *s, double t, const double *y,
+			double *F_meas, double *Fi)
+{
+	double T = fs_thrust_eval(s->thrust, t);
+	double F = strut_force(s, y);
+	double mm = fs_system_motor_mass(s, t);
+	double fm = s->f * (1 + s->sens.mass_error);
+	*F_meas = s->sf * F + s->sens.force_bias +
+		  noise(s->nf_w, s->nf_p, s->nf_amp, t);
+	*Fi = s->sfi * (T - F) +
+	      fm * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
 }

@@ -11,6 +11,7 @@ test_inc = include_directories('.')
 unit_tests = [
   'captions',
   'fidelity',
+  'discrete',
   'fourier',
   'lint',
   'loop',
@@ -34,7 +35,8 @@ foreach t : unit_tests
   exe = executable('test-' + t, 'test_' + t + '.c',
     include_directories : test_inc,
     dependencies : [flightstand_dep, cmocka_dep])
-  test(t, exe, suite : 'unit')
+  # discrete compares ~25 firings with CVODE at rtol 1e-9 (slow under ASan)
+  test(t, exe, suite : 'unit', timeout : t == 'discrete' ? 300 : 30)
 endforeach
 
 # The CLI, driven as a user would: real commands, exit codes, files.
@@ -56,6 +58,11 @@ test('cli-commands', find_program('bash'),
 test('cli-pulse', find_program('bash'),
   args : [files('cli/test_pulse.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
+
+# --integrator discrete|cvode on every command that runs firings.
+test('cli-integrator', find_program('bash'),
+  args : [files('cli/test_integrator.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 180)
 
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),

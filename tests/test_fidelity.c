@@ -189,7 +189,8 @@ static void test_mass_error(void **state)
 
 /* Every Chapter VII preset with the compensation off (its default):
  * x0_pp, F_max, drift_signed and the check verdict of the code before the
- * compensation existed (main at ecfb393, `check --json`, 10 digits). */
+ * compensation existed (main at ecfb393, `check --json`, 10 digits, with
+ * CVODE, the integrator of that time). */
 static void test_kroeger_unchanged(void **state)
 {
 	(void)state;
@@ -210,6 +211,8 @@ static void test_kroeger_unchanged(void **state)
 		fs_config cfg;
 		load(want[i].preset, &cfg);
 		assert_int_equal(cfg.reference.compensation, FS_COMP_NONE);
+		/* the recorded figures are CVODE's, as main ran them then */
+		cfg.run.integrator = FS_INTEGRATOR_CVODE;
 		fs_run *run;
 		fs_error err;
 		fs_summary s;
