@@ -32,7 +32,8 @@ double fs_config_mvm(const fs_config *c)
 	       : fs_model_vehicle_mass(&c->model) + c->model.motor.m0;
 }
 
-static const char *const mode_names[] = {"stand", "flight", "analog"};
+const char *const fs_mode_names[] = {"stand", "flight", "analog", NULL};
+#define mode_names fs_mode_names
 
 const char *const fs_compensation_names[] = {"none", "dalembert", NULL};
 

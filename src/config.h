@@ -134,6 +134,8 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err);
  * vehicle plus the motor's initial mass (Chapter VII: 5.698). */
 double fs_config_mvm(const fs_config *c);
 
+/* The mode names in enum order, NULL-terminated (the one table). */
+extern const char *const fs_mode_names[];
 const char *fs_mode_name(fs_mode m);
 /* "none", "dalembert" (the preset's names; NULL-terminated table). */
 extern const char *const fs_compensation_names[];

@@ -2,9 +2,9 @@
  * lint.h - thrust-curve lint: every problem a real RASP .eng or CSV file has
  * (header fields, duplicate or decreasing times, missing zero end,
  * propellant mass above total mass, negative thrust, unreadable numbers),
- * each with its line, where the loader (thrust.h) stops at the first; and
- * the curve's figures: total impulse, burn time (above 5 % of peak), peak
- * and average thrust.
+ * each with its line, where the loader (thrust.h) stops at the first.  Both
+ * read the file with the one parser of curvefile.h.  The curve's figures
+ * (total impulse, burn time, peak) are thrust.h's.
  */
 #ifndef FS_LINT_H
 #define FS_LINT_H
@@ -13,12 +13,12 @@
 #include <stddef.h>
 
 #include "status.h"
-#include "thrust.h"
 
 #define FS_LINT_MAX 256
 
 typedef struct {
 	int line;               /* 1-based; 0 for the whole file          */
+	int col;                /* 1-based; 0 for the whole line          */
 	bool error;             /* false: a warning                       */
 	char msg[200];
 } fs_lint_finding;
@@ -30,13 +30,10 @@ typedef struct {
 	int errors, warnings;
 } fs_lint_report;
 
-/* Lints path (.eng by extension, else CSV).  FS_ERR_IO if unreadable;
- * otherwise FS_OK with the findings in out (which may hold errors). */
+/* Lints path (CSV or .eng by extension, format.h; another extension is
+ * FS_ERR_INPUT).  FS_ERR_IO if unreadable; otherwise FS_OK with the
+ * findings in out (which may hold errors). */
 fs_status fs_lint_file(const char *path, fs_lint_report *out /* OUT */,
 		       fs_error *err);
-
-/* Burn time as the span where T exceeds frac of its peak (Kroeger and the
- * motor industry use 5 %), s. */
-double fs_lint_burn_time(const fs_thrust *th, double frac);
 
 #endif

@@ -21,11 +21,7 @@
 #define FS_MAX_LINKS 128
 #define FS_GROUND (-1)
 
-/* Standard gravity in the two unit systems the presets use. */
-#define FS_G_IN_PER_S2 386.08858 /* in / s^2 */
-#define FS_G_M_PER_S2 9.80665    /* m / s^2  */
-
-typedef enum { FS_UNITS_LBF_IN_S, FS_UNITS_N_M_S } fs_units;
+#include "units.h" /* fs_units, FS_G_IN_PER_S2, FS_G_M_PER_S2 */
 
 typedef struct {
 	char name[FS_NAME_MAX];

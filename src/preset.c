@@ -42,8 +42,8 @@ typedef struct {
 static const char *const shape_names[] = {"step", "pulse", "trapezoid", "table", NULL};
 static const char *const interp_names[] = {"linear", "steffen", NULL};
 static const char *const stab_names[] = {"damper", "simple", NULL};
-static const char *const mode_names[] = {"stand", "flight", "analog", NULL};
-static const char *const units_names[] = {"lbf-in-s", "N-m-s", NULL};
+#define mode_names fs_mode_names
+#define units_names fs_units_system_names
 static const char *const actuator_names[] = {"ideal", "second_order", NULL};
 
 #define OFF(member) offsetof(fs_config, member)
@@ -73,6 +73,7 @@ static const field fields[] = {
 	{"thrust.duration", F_POS, OFF(thrust.duration_s), NULL, "s"},
 	{"thrust.file", F_PATH, OFF(thrust.file), NULL, ""},
 	{"thrust.motor", F_STR, OFF(thrust.motor), NULL, ""},
+	{"thrust.units", F_STR, OFF(thrust.units), NULL, ""},
 	{"thrust.interp", F_ENUM, OFF(thrust.interp), interp_names, ""},
 	{"thrust.scale", F_POS, OFF(thrust.scale), NULL, ""},
 	{"thrust.time_scale", F_POS, OFF(thrust.time_scale), NULL, ""},
@@ -220,7 +221,8 @@ static fs_status set_string(const field *f, fs_config *c, const char *text,
 			    const origin *o, fs_error *err)
 {
 	char *dst = (char *)c + f->off;
-	size_t cap = f->off == OFF(thrust.file) ? FS_PATH_MAX : FS_NAME_MAX;
+	size_t cap = f->off == OFF(thrust.file) ? FS_PATH_MAX
+		     : f->off == OFF(thrust.units) ? FS_THRUST_UNIT_MAX : FS_NAME_MAX;
 	int n;
 	if (f->type == F_PATH && text[0] != '/' && o->dir && *o->dir)
 		n = snprintf(dst, cap, "%s/%s", o->dir, text);
@@ -802,9 +804,8 @@ static fs_status read_check(const yctx *y, struct fy_node *item, int i,
 	const char *name = scalar(y, mn, item, path, &st);
 	if (st)
 		return st;
-	fs_summary dummy = {0};
-	double v;
-	if (!fs_summary_metric(&dummy, name, &v))
+	const fs_metric_info *mi = fs_metric_find(name);
+	if (!mi || !mi->from_summary)
 		return yerr(y, mn, "%s.metric: unknown metric '%s' (expected one of %s)",
 			    path, name, fs_summary_metric_names());
 	snprintf(k->metric, sizeof k->metric, "%s", name);
@@ -898,13 +899,9 @@ static fs_status read_sweep(const yctx *y, struct fy_node *root, fs_config *c)
 			 sizeof c->sweep.metrics[0], c->sweep.metrics[0],
 			 &c->sweep.n_metrics);
 	for (int i = 0; !st && i < c->sweep.n_metrics; i++) {
-		fs_summary dummy = {0};
-		double v;
-		if (strcmp(c->sweep.metrics[i], "stable") &&
-		    !fs_summary_metric(&dummy, c->sweep.metrics[i], &v))
+		if (!fs_metric_find(c->sweep.metrics[i]))
 			st = yerr(y, sw, "sweep.metrics: unknown metric '%s' (expected "
-				  "one of %s stable)", c->sweep.metrics[i],
-				  fs_summary_metric_names());
+				  "one of %s)", c->sweep.metrics[i], fs_metric_names());
 	}
 	return st;
 }
@@ -1017,18 +1014,20 @@ static const char *section_paths(const char *path)
 	return buf;
 }
 
-/* One "PATH=VALUE" (the first '=' ends the path). */
-static fs_status set_one(fs_config *cfg, const char *assignment, fs_error *err)
+/* One "PATH=VALUE" (the first '=' ends the path); messages name option. */
+static fs_status set_one(fs_config *cfg, const char *assignment,
+			 const char *option, fs_error *err)
 {
 	const char *eq = strchr(assignment, '=');
 	char path[128];
 	if (!eq || eq == assignment || (size_t)(eq - assignment) >= sizeof path)
 		return fs_error_set(err, FS_ERR_INPUT,
-			"--set '%s': expected PATH=VALUE, e.g. reference.e=0.998",
-			assignment);
+			"%s '%s': expected PATH=VALUE, e.g. reference.e=0.998",
+			option, assignment);
 	memcpy(path, assignment, (size_t)(eq - assignment));
 	path[eq - assignment] = '\0';
-	origin o = {"--set ", NULL};
+	origin o = {"", NULL};
+	snprintf(o.where, sizeof o.where, "%s ", option);
 	const field *f = find_field(path);
 	if (f) {
 		/* a newly given depletion parameter replaces the other ones */
@@ -1044,14 +1043,14 @@ static fs_status set_one(fs_config *cfg, const char *assignment, fs_error *err)
 	fs_status st = set_vehicle(cfg, path, eq + 1, &o, err);
 	if (st != FS_ERR_RANGE)
 		return st;
-	return fs_error_set(err, FS_ERR_INPUT, "--set %s: unknown field (%s)", path,
-			    section_paths(path));
+	return fs_error_set(err, FS_ERR_INPUT, "%s %s: unknown field (%s)", option,
+			    path, section_paths(path));
 }
 
 /* "PATH=PATH2=...=VALUE": every path to the one value (a sweep axis that
  * moves two fields together, e.g. thrust.rise=thrust.fall), all or none. */
 static fs_status set_chained(fs_config *cfg, const char *assignment,
-			     const char *value, fs_error *err)
+			     const char *value, const char *option, fs_error *err)
 {
 	fs_config *tmp = malloc(sizeof *tmp);
 	if (!tmp)
@@ -1063,10 +1062,11 @@ static fs_status set_chained(fs_config *cfg, const char *assignment,
 		char one[192];
 		if (n == 0 || n + strlen(value) + 2 > sizeof one)
 			st = fs_error_set(err, FS_ERR_INPUT,
-				"--set '%s': expected PATH[=PATH...]=VALUE", assignment);
+				"%s '%s': expected PATH[=PATH...]=VALUE", option,
+				assignment);
 		else {
 			snprintf(one, sizeof one, "%.*s=%s", (int)n, p, value);
-			st = set_one(tmp, one, err);
+			st = set_one(tmp, one, option, err);
 		}
 		p += n + 1;
 	}
@@ -1076,12 +1076,18 @@ static fs_status set_chained(fs_config *cfg, const char *assignment,
 	return st;
 }
 
-fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
+fs_status fs_preset_set_opt(fs_config *cfg, const char *assignment,
+			    const char *option, fs_error *err)
 {
 	const char *first = strchr(assignment, '='), *last = strrchr(assignment, '=');
 	if (first && first != last)
-		return set_chained(cfg, assignment, last + 1, err);
-	return set_one(cfg, assignment, err);
+		return set_chained(cfg, assignment, last + 1, option, err);
+	return set_one(cfg, assignment, option, err);
+}
+
+fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
+{
+	return fs_preset_set_opt(cfg, assignment, "--set", err);
 }
 
 fs_status fs_preset_get(const fs_config *cfg, const char *path, double *value,
@@ -1102,6 +1108,51 @@ fs_status fs_preset_get(const fs_config *cfg, const char *path, double *value,
 	}
 	return fs_error_set(err, FS_ERR_INPUT, "%s: not a numeric field (%s)", path,
 			    section_paths(path));
+}
+
+static const char *const bool_names[] = {"true", "false", NULL};
+
+const char *const *fs_preset_choices(const char *path)
+{
+	const field *f = find_field(path);
+	if (f && f->type == F_ENUM)
+		return f->names;
+	return f && f->type == F_BOOL ? bool_names : NULL;
+}
+
+bool fs_preset_text(const fs_config *cfg, const char *path, char *buf,
+		    size_t n)
+{
+	const field *f = find_field(path);
+	const char *p = f ? (const char *)cfg + f->off : NULL, *s = NULL;
+	int i;
+	if (!f)
+		return false;
+	switch (f->type) {
+	case F_ENUM:
+		i = *(const int *)p;
+		s = i >= 0 ? f->names[i] : "?";
+		break;
+	case F_BOOL:
+		s = *(const bool *)p ? "true" : "false";
+		break;
+	case F_STR:
+	case F_PATH:
+		s = p;
+		break;
+	case F_MASS:
+		i = *(const int *)p;
+		s = i >= 0 && i < cfg->model.n_masses ? cfg->model.masses[i].name
+						       : "(none)";
+		break;
+	case F_LONG:
+		snprintf(buf, n, "%ld", *(const long *)p);
+		return true;
+	default:
+		return false;
+	}
+	snprintf(buf, n, "%s", s);
+	return true;
 }
 
 const char *fs_preset_paths(void)
@@ -1137,6 +1188,9 @@ fs_status fs_preset_finish(fs_config *cfg, fs_error *err)
 		snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
 		return fs_error_set(err, st, "%s: %s", cfg->path, msg);
 	}
+	/* a table is converted to the model's units on load */
+	cfg->thrust.system = cfg->model.units;
+	cfg->thrust.g = cfg->model.g;
 	fs_thrust *th = NULL;
 	if ((st = fs_thrust_create(&cfg->thrust, &th, err)) ||
 	    (st = fs_motor_mass_check(d, th, err))) {
@@ -1304,6 +1358,10 @@ static void save_thrust(FILE *fp, const fs_thrust_spec *t)
 		if (t->motor[0]) {
 			fprintf(fp, "\n  motor: ");
 			yaml_str(fp, t->motor);
+		}
+		if (t->units[0]) {
+			fprintf(fp, "\n  units: ");
+			yaml_str(fp, t->units);
 		}
 		fprintf(fp, "\n  interp: %s\n", interp_names[t->interp]);
 		if (t->scale > 0)

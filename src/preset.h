@@ -30,11 +30,24 @@ fs_status fs_preset_parse(const char *path, fs_config *cfg /* OUT */,
  * fs_preset_finish afterwards. */
 fs_status fs_preset_set(fs_config *cfg, const char *assignment,
 			fs_error *err);
+/* As fs_preset_set, with messages naming `option` (e.g. "--param") in
+ * place of "--set". */
+fs_status fs_preset_set_opt(fs_config *cfg, const char *assignment,
+			    const char *option, fs_error *err);
 
 /* The current value of a numeric field by dotted path (as fs_preset_set
  * takes it); FS_ERR_INPUT naming the path when it is not a numeric field. */
 fs_status fs_preset_get(const fs_config *cfg, const char *path,
 			double *value /* OUT */, fs_error *err);
+
+/* The names an enum or boolean field takes (NULL-terminated, the table
+ * fs_preset_set parses), or NULL for another field. */
+const char *const *fs_preset_choices(const char *path);
+
+/* The text of a non-numeric field (enum, boolean, string, path, mass
+ * name, whole number) into buf; false for a numeric or unknown path. */
+bool fs_preset_text(const fs_config *cfg, const char *path, char *buf,
+		    size_t n);
 
 /* Derives and validates: fs_model_finish, fs_config_validate, the motor's
  * depletion kind, and the thrust curve (built once to check it). */

@@ -40,6 +40,7 @@ typedef struct {
 				  there is no filter)                         */
 	double settle_time;    /* s after which |x0 − x0_final| stays within
 				  FS_SETTLE_FRACTION of x0_pp               */
+	double impulse;        /* ∫T dt over the run, force*s               */
 	double duration;       /* s simulated                               */
 	size_t samples;
 	double wall_ms;        /* wall time of the integration              */
@@ -79,13 +80,31 @@ const double *fs_run_state(const fs_run *run);
 /* Summary of the samples so far. */
 void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
 
-/* Value of a summary metric by name (x0_pp, x0_pp_rec, x0_max_abs, x0_final,
- * x0_final_abs, drift_amplitude, settle_time, F_max, T_ind_err_max,
- * T_ind_err_rel, xm_pp, duration, samples, wall_ms); false when unknown. */
+/* A metric: the one list of names that checks, sweeps, tuning, the CLI
+ * and the TUI read (run.c). */
+typedef struct {
+	const char *name;
+	const char *unit;      /* unit class for fs_units_name, "s", "ms", "" */
+	const char *what;      /* one line                                 */
+	bool from_summary;     /* false: computed by the sweep ("stable")  */
+} fs_metric_info;
+
+/* Every metric, *n of them. */
+const fs_metric_info *fs_metrics(size_t *n /* OUT */);
+/* The metric named name, or NULL. */
+const fs_metric_info *fs_metric_find(const char *name);
+
+/* Value of a summary metric by name (fs_metrics with from_summary);
+ * false when unknown or not a summary metric. */
 bool fs_summary_metric(const fs_summary *s, const char *name,
 		       double *value /* OUT */);
-/* Space-separated list of the metric names, for messages. */
+/* Space-separated names of the summary metrics (checks, tuning), and of
+ * every metric (sweeps), for messages and completion. */
 const char *fs_summary_metric_names(void);
+const char *fs_metric_names(void);
+
+/* The sweep's stability metric (modes of the stand, no run). */
+#define FS_METRIC_STABLE "stable"
 
 /* Check results: passed[i] for cfg->checks[i], values[i] the metric. */
 typedef struct {

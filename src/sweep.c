@@ -110,9 +110,7 @@ void fs_sweep_axis_free(fs_sweep_axis *a)
 
 bool fs_sweep_metric_known(const char *name)
 {
-	fs_summary dummy = {0};
-	double v;
-	return strcmp(name, "stable") == 0 || fs_summary_metric(&dummy, name, &v);
+	return fs_metric_find(name) != NULL;
 }
 
 /* Checks that the path is a field fs_preset_set accepts, on a scratch copy. */
@@ -125,7 +123,7 @@ static fs_status check_path(const fs_config *base, const fs_sweep_axis *a,
 	*c = *base;
 	char buf[FS_SWEEP_PATH_MAX + 40];
 	snprintf(buf, sizeof buf, "%s=%.17g", a->path, a->values[0]);
-	fs_status s = fs_preset_set(c, buf, err);
+	fs_status s = fs_preset_set_opt(c, buf, "--param", err);
 	free(c);
 	return s;
 }
@@ -164,8 +162,8 @@ static fs_status init_metrics(fs_sweep *sw, const char *const *m, int n,
 	for (int i = 0; i < n; i++) {
 		if (!fs_sweep_metric_known(m[i]))
 			return fs_error_set(err, FS_ERR_INPUT,
-				"--metric %s: unknown metric (one of: %s stable)", m[i],
-				fs_summary_metric_names());
+				"--metric %s: unknown metric (one of: %s)", m[i],
+				fs_metric_names());
 		snprintf(sw->metrics[i], FS_NAME_MAX, "%s", m[i]);
 	}
 	sw->n_metrics = n;
@@ -245,7 +243,7 @@ static fs_status stable_metric(const fs_config *c, double *v, fs_error *err)
 static bool wants_run(const fs_sweep *sw)
 {
 	for (int m = 0; m < sw->n_metrics; m++)
-		if (strcmp(sw->metrics[m], "stable"))
+		if (strcmp(sw->metrics[m], FS_METRIC_STABLE))
 			return true;
 	return false;
 }
@@ -275,7 +273,7 @@ static fs_status run_point(fs_sweep *sw, size_t i, fs_config *c, double *out,
 		fs_run_free(&r);
 	}
 	for (int m = 0; !s && m < sw->n_metrics; m++) {
-		if (!strcmp(sw->metrics[m], "stable"))
+		if (!strcmp(sw->metrics[m], FS_METRIC_STABLE))
 			s = stable_metric(c, &out[m], err);
 		else
 			fs_summary_metric(&sum, sw->metrics[m], &out[m]);

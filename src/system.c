@@ -300,9 +300,9 @@ static void add_channel(fs_system *s, const char *name, const char *unit)
 
 static void channels(fs_system *s, const fs_model *m)
 {
-	bool si = m->units == FS_UNITS_N_M_S;
-	const char *F = si ? "N" : "lbf", *L = si ? "m" : "in";
-	const char *A = si ? "m/s^2" : "in/s^2";
+	const char *F = fs_units_name(m->units, "force");
+	const char *L = fs_units_name(m->units, "length");
+	const char *A = fs_units_name(m->units, "length/s^2");
 	char buf[FS_CHAN_NAME_MAX];
 	add_channel(s, "t", "s");
 	add_channel(s, "T", F);

@@ -32,9 +32,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>
 
-#define ENG_HEADER_HINT                                                       \
-	"expected 7 fields: name diameter length delays propellant_mass "     \
-	"total_mass manufacturer"
+#include "curvefile.h"
 
 struct fs_thrust {
 	fs_thrust_shape shape;
@@ -51,6 +49,7 @@ struct fs_thrust {
 	double bp[4];
 	size_t nbp;
 	const double *bpp; /* bp, or t for a linear table                     */
+	fs_thrust_source src; /* table: the file and its units                */
 };
 
 /* ------------------------------------------------------------------------ */
@@ -352,516 +351,173 @@ fs_status fs_thrust_create_table(const double *t_s, const double *thrust,
 }
 
 /* ------------------------------------------------------------------------ */
-/* Points and lines                                                         */
+/* Files: one parser (curvefile.c), converted to the model's units          */
 
-typedef struct {
-	double *t, *f;
-	size_t n, cap;
-} pts;
-
-static void pts_free(pts *p)
+void fs_thrust_file_opts_default(fs_thrust_file_opts *o)
 {
-	free(p->t);
-	free(p->f);
-	*p = (pts){0};
-}
-
-static fs_status pts_push(pts *p, double t, double f)
-{
-	if (p->n == p->cap) {
-		size_t cap = p->cap ? 2 * p->cap : 64;
-		double *nt = realloc(p->t, cap * sizeof *nt);
-		if (!nt)
-			return FS_ERR_NOMEM;
-		p->t = nt;
-		double *nf = realloc(p->f, cap * sizeof *nf);
-		if (!nf)
-			return FS_ERR_NOMEM;
-		p->f = nf;
-		p->cap = cap;
-	}
-	p->t[p->n] = t;
-	p->f[p->n++] = f;
-	return FS_OK;
-}
-
-typedef struct {
-	FILE *fp;
-	const char *path;
-	char *buf;
-	size_t cap;
-	long line;
-} lreader;
-
-static fs_status lr_open(lreader *r, const char *path, fs_error *err)
-{
-	*r = (lreader){0};
-	r->path = path ? path : "";
-	r->fp = path ? fopen(path, "r") : NULL;
-	if (!r->fp)
-		return fs_error_set(err, FS_ERR_IO, "%s: cannot open (%s)", r->path,
-				    path ? strerror(errno) : "no path given");
-	return FS_OK;
-}
-
-/* Next line without its end-of-line, comment from `comment` on removed.
- * Returns NULL at end of file (*st = FS_ERR_IO on a read error). */
-static char *lr_next(lreader *r, char comment, fs_status *st, fs_error *err)
-{
-	errno = 0;
-	ssize_t len = getline(&r->buf, &r->cap, r->fp);
-	if (len < 0) {
-		if (ferror(r->fp))
-			*st = fs_error_set(err, FS_ERR_IO, "%s:%ld: read error (%s)",
-					   r->path, r->line + 1, strerror(errno));
-		return NULL;
-	}
-	r->line++;
-	char *c = strchr(r->buf, comment);
-	if (c)
-		*c = '\0';
-	r->buf[strcspn(r->buf, "\r\n")] = '\0';
-	return r->buf;
-}
-
-static void lr_close(lreader *r)
-{
-	if (r->fp)
-		fclose(r->fp);
-	free(r->buf);
-	*r = (lreader){0};
-}
-
-static char *skip_ws(char *s)
-{
-	while (*s == ' ' || *s == '\t' || *s == '\v' || *s == '\f')
-		s++;
-	return s;
-}
-
-/* Parses a whole token ending at a separator in seps (or the end). */
-static int parse_num(char **p, double *v, const char *seps)
-{
-	char *end;
-	if (**p == '\0' || strchr(seps, **p))
-		return -1;
-	*v = strtod(*p, &end);
-	if (end == *p || (*end && !strchr(seps, *end)))
-		return -1;
-	*p = end;
-	return 0;
-}
-
-/* Copies the token at s (up to a separator) into out for messages. */
-static const char *token(const char *s, const char *seps, char *out,
-			 size_t size)
-{
-	size_t n = strcspn(s, seps);
-	if (n >= size)
-		n = size - 1;
-	memcpy(out, s, n);
-	out[n] = '\0';
-	return out;
-}
-
-/* Checks a new point against the previous one (if have_prev). */
-static fs_status check_point(int have_prev, double prev_t, double t, double f,
-			     const char *path, long line, fs_error *err)
-{
-	if (!isfinite(t))
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: time %g is not finite (expected seconds)",
-				    path, line, t);
-	if (t < 0)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: time %g s is negative (times start at 0 s)",
-				    path, line, t);
-	if (have_prev && t == prev_t)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: duplicate time %g s (times must strictly "
-				    "increase)", path, line, t);
-	if (have_prev && t < prev_t)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: time %g s is before the previous time %g s "
-				    "(times must strictly increase)", path, line, t, prev_t);
-	if (!(isfinite(f) && f >= 0))
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: thrust %g must be finite and >= 0", path, line,
-				    f);
-	return FS_OK;
-}
-
-static fs_status finish_load(pts *p, fs_interp interp, const char *path,
-			     long line, fs_thrust **out, fs_error *err)
-{
-	char where[FS_PATH_MAX + 32];
-	snprintf(where, sizeof where, "%s:%ld", path, line > 0 ? line : 1);
-	fs_status st = build_table(p->t, p->f, p->n, interp, where, out, err);
-	pts_free(p);
-	return st;
-}
-
-/* ------------------------------------------------------------------------ */
-/* CSV                                                                      */
-
-#define CSV_SEPS ",; \t\v\f"
-
-typedef enum { CSV_OK, CSV_BAD_TIME, CSV_NO_THRUST, CSV_BAD_THRUST, CSV_EXTRA } csv_res;
-
-static char *skip_sep(char *p)
-{
-	p = skip_ws(p);
-	if (*p == ',' || *p == ';')
-		p = skip_ws(p + 1);
-	return p;
-}
-
-static csv_res csv_split(char *s, double *t, double *f, char **bad)
-{
-	char *p = skip_ws(s);
-	*bad = p;
-	if (parse_num(&p, t, CSV_SEPS))
-		return CSV_BAD_TIME;
-	p = skip_sep(p);
-	*bad = p;
-	if (*p == '\0' || *p == ',' || *p == ';')
-		return CSV_NO_THRUST;
-	if (parse_num(&p, f, CSV_SEPS))
-		return CSV_BAD_THRUST;
-	p = skip_sep(p);
-	*bad = p;
-	return *p ? CSV_EXTRA : CSV_OK;
-}
-
-static fs_status csv_error(csv_res r, const char *bad, const char *path,
-			   long line, fs_error *err)
-{
-	char tok[48];
-	token(bad, CSV_SEPS, tok, sizeof tok);
-	switch (r) {
-	case CSV_BAD_TIME:
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: time: cannot parse '%s' as a number (expected "
-				    "two columns \"time,thrust\")", path, line, tok);
-	case CSV_NO_THRUST:
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: missing thrust column (expected two columns "
-				    "\"time,thrust\")", path, line);
-	case CSV_BAD_THRUST:
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: thrust: cannot parse '%s' as a number", path,
-				    line, tok);
-	default:
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: unexpected third column '%s' (expected two "
-				    "columns \"time,thrust\")", path, line, tok);
-	}
-}
-
-static fs_status csv_line(char *s, pts *p, int *seen, const char *path,
-			  long line, fs_error *err)
-{
-	double t = 0, f = 0;
-	char *bad;
-	csv_res r = csv_split(s, &t, &f, &bad);
-	int was_seen = *seen;
-	*seen = 1;
-	if (r == CSV_BAD_TIME || r == CSV_BAD_THRUST) {
-		if (!was_seen)
-			return FS_OK; /* the header line */
-	}
-	if (r != CSV_OK)
-		return csv_error(r, bad, path, line, err);
-	fs_status st = check_point(p->n > 0, p->n ? p->t[p->n - 1] : 0, t, f,
-				   path, line, err);
-	if (!st && pts_push(p, t, f))
-		st = fs_error_set(err, FS_ERR_NOMEM, "%s:%ld: out of memory", path,
-				  line);
-	return st;
-}
-
-static fs_status read_csv(const char *path, pts *p, long *last, fs_error *err)
-{
-	lreader r;
-	fs_status st = lr_open(&r, path, err);
-	int seen = 0;
-	char *s;
-	while (!st && (s = lr_next(&r, '#', &st, err)) != NULL) {
-		if (*skip_ws(s) == '\0')
-			continue;
-		st = csv_line(s, p, &seen, path, r.line, err);
-	}
-	*last = r.line;
-	lr_close(&r);
-	return st;
-}
-
-fs_status fs_thrust_load_csv(const char *path, fs_interp interp,
-			     fs_thrust **out, fs_error *err)
-{
-	if (!out)
-		return fs_error_set(err, FS_ERR_INPUT, "thrust: no output pointer");
-	*out = NULL;
-	pts p = {0};
-	long last = 0;
-	fs_status st = read_csv(path, &p, &last, err);
-	if (st) {
-		pts_free(&p);
-		return st;
-	}
-	return finish_load(&p, interp, path, last, out, err);
-}
-
-/* ------------------------------------------------------------------------ */
-/* RASP .eng                                                                */
-
-#define ENG_MAX_TOK 8
-
-typedef struct {
-	const char *path, *want;
-	int in_motor, selected, found, nmotors, names_full;
-	size_t cur_n;        /* points of the current motor                */
-	double prev_t, prev_f;
-	long prev_line, header_line, sel_last;
-	char cur[FS_NAME_MAX];
-	char names[320];
-	pts p;               /* points of the selected motor               */
-	fs_eng_info info;
-} eng_state;
-
-static size_t split_ws(char *s, char **tok, size_t max)
-{
-	size_t n = 0;
-	for (;;) {
-		s += strspn(s, " \t\v\f");
-		if (!*s)
-			return n;
-		if (n < max)
-			tok[n] = s;
-		n++;
-		s += strcspn(s, " \t\v\f");
-		if (*s)
-			*s++ = '\0';
-	}
-}
-
-static fs_status eng_num(const eng_state *e, char *s, const char *field,
-			 long line, double *v, fs_error *err)
-{
-	char *p = s;
-	if (!parse_num(&p, v, "") && isfinite(*v))
-		return FS_OK;
-	return fs_error_set(err, FS_ERR_INPUT,
-			    "%s:%ld: %s: cannot parse '%.40s' as a finite number",
-			    e->path, line, field, s);
-}
-
-static fs_status eng_str(const eng_state *e, const char *s, const char *field,
-			 long line, char *dst, fs_error *err)
-{
-	if (strlen(s) >= FS_NAME_MAX)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: %s '%.24s...' is longer than %d characters",
-				    e->path, line, field, s, FS_NAME_MAX - 1);
-	strcpy(dst, s);
-	return FS_OK;
-}
-
-static fs_status eng_masses(const eng_state *e, const fs_eng_info *in,
-			    long line, fs_error *err)
-{
-	if (!(in->prop_mass_kg > 0))
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: propellant_mass must be > 0 kg (got %g)",
-				    e->path, line, in->prop_mass_kg);
-	if (!(in->total_mass_kg > 0))
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: total_mass must be > 0 kg (got %g)", e->path,
-				    line, in->total_mass_kg);
-	if (in->prop_mass_kg > in->total_mass_kg)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: propellant_mass %g kg exceeds total_mass %g kg "
-				    "(the propellant is part of the total)", e->path, line,
-				    in->prop_mass_kg, in->total_mass_kg);
-	return FS_OK;
-}
-
-static fs_status eng_parse_header(const eng_state *e, char **tok, long line,
-				  fs_eng_info *in, fs_error *err)
-{
-	fs_status st = eng_str(e, tok[0], "name", line, in->name, err);
-	if (!st)
-		st = eng_num(e, tok[1], "diameter", line, &in->diameter_mm, err);
-	if (!st)
-		st = eng_num(e, tok[2], "length", line, &in->length_mm, err);
-	if (!st)
-		st = eng_str(e, tok[3], "delays", line, in->delays, err);
-	if (!st)
-		st = eng_num(e, tok[4], "propellant_mass", line, &in->prop_mass_kg,
-			     err);
-	if (!st)
-		st = eng_num(e, tok[5], "total_mass", line, &in->total_mass_kg, err);
-	if (!st)
-		st = eng_str(e, tok[6], "manufacturer", line, in->manufacturer, err);
-	if (!st)
-		st = eng_masses(e, in, line, err);
-	return st;
-}
-
-static void eng_add_name(eng_state *e, const char *name)
-{
-	size_t len = strlen(e->names);
-	if (e->names_full)
+	if (!o)
 		return;
-	if (len + strlen(name) + 8 >= sizeof e->names) {
-		strcat(e->names, len ? ", ..." : "...");
-		e->names_full = 1;
-		return;
-	}
-	if (len)
-		strcat(e->names, ", ");
-	strcat(e->names, name);
+	memset(o, 0, sizeof *o);
+	o->interp = FS_INTERP_LINEAR;
+	o->system = FS_UNITS_LBF_IN_S;
+	o->g = FS_G_IN_PER_S2;
 }
 
-static fs_status eng_header(eng_state *e, char **tok, size_t nt, long line,
+static fs_status finding_error(const char *path, const fs_curve_finding *f,
+			       fs_error *err)
+{
+	if (f->col > 0)
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: %s", path,
+				    f->line, f->col, f->msg);
+	return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: %s", path, f->line,
+			    f->msg);
+}
+
+/* The motor named want ("" or NULL = the first) of a parsed .eng file. */
+static fs_status pick_motor(const fs_curvefile *cf, const char *path,
+			    const char *want, const fs_curve_motor **out,
 			    fs_error *err)
 {
-	if (nt != 7)
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: motor header: "
-				    ENG_HEADER_HINT " (got %zu)", e->path, line, nt);
-	fs_eng_info in = {0};
-	fs_status st = eng_parse_header(e, tok, line, &in, err);
-	if (st)
-		return st;
-	eng_add_name(e, in.name);
-	e->selected = !e->found && (!e->want || !e->want[0] ||
-				    strcmp(e->want, in.name) == 0);
-	if (e->selected) {
-		e->found = 1;
-		e->info = in;
+	char names[320] = "";
+	for (int i = 0; i < cf->n_motors; i++) {
+		const fs_curve_motor *m = &cf->motor[i];
+		if (!want || !want[0] || !strcmp(want, m->info.name)) {
+			*out = m;
+			return FS_OK;
+		}
+		size_t len = strlen(names);
+		if (len + strlen(m->info.name) + 8 < sizeof names)
+			snprintf(names + len, sizeof names - len, "%s%s",
+				 len ? ", " : "", m->info.name);
+		else if (!strstr(names, "..."))
+			snprintf(names + len, sizeof names - len, ", ...");
 	}
-	strcpy(e->cur, in.name);
-	e->nmotors++;
-	e->in_motor = 1;
-	e->cur_n = 0;
-	e->header_line = line;
-	return FS_OK;
+	return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: no motor named '%s' up to "
+			    "the end of the file (available: %s)", path, cf->lines,
+			    want, names);
 }
 
-static fs_status eng_point(eng_state *e, char **tok, long line, fs_error *err)
+/* The size of the file's force unit in newtons, from the header, the
+ * option, or the format; 0 when nothing says (then the model's unit is
+ * assumed, which only an lbf model allows). */
+static fs_status file_force(const fs_curvefile *cf, const char *path,
+			    const fs_thrust_file_opts *o, fs_thrust_source *src,
+			    fs_error *err)
 {
-	double t, f;
-	fs_status st = eng_num(e, tok[0], "time", line, &t, err);
-	if (!st)
-		st = eng_num(e, tok[1], "thrust", line, &f, err);
-	if (!st)
-		st = check_point(e->cur_n > 0, e->prev_t, t, f, e->path, line, err);
-	if (!st && e->selected && e->cur_n == 0 && t > 0)
-		st = pts_push(&e->p, 0, 0);
-	if (!st && e->selected)
-		st = pts_push(&e->p, t, f);
-	if (st == FS_ERR_NOMEM)
-		return fs_error_set(err, st, "%s:%ld: out of memory", e->path, line);
-	if (st)
-		return st;
-	e->cur_n++;
-	e->prev_t = t;
-	e->prev_f = f;
-	e->prev_line = line;
-	if (e->selected)
-		e->sel_last = line;
-	return FS_OK;
-}
-
-/* Ends the current motor; errors when it has no points or a non-zero end. */
-static fs_status eng_finish(eng_state *e, fs_error *err)
-{
-	if (e->cur_n == 0)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: motor '%s' has no data points (expected "
-				    "\"time thrust\" lines after its header)", e->path,
-				    e->header_line, e->cur);
-	if (e->prev_f != 0)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: last point of motor '%s' has thrust %g (a RASP "
-				    "curve must end with zero thrust)", e->path,
-				    e->prev_line, e->cur, e->prev_f);
-	e->in_motor = 0;
-	e->selected = 0;
-	return FS_OK;
-}
-
-static fs_status eng_line(eng_state *e, char *s, long line, fs_error *err)
-{
-	char *tok[ENG_MAX_TOK];
-	size_t nt = split_ws(s, tok, ENG_MAX_TOK);
-	if (nt == 0)
+	const char *opt = o->units && o->units[0] ? o->units : NULL;
+	const char *decl = cf->format == FS_FORMAT_ENG ? "N"
+			   : cf->thrust_unit[0] ? cf->thrust_unit : opt;
+	double n_opt = 0;
+	char list[64];
+	fs_units_force_list(list, sizeof list);
+	if (opt && !fs_units_force_parse(opt, &n_opt))
+		return fs_error_set(err, FS_ERR_INPUT, "thrust.units: unknown force "
+				    "unit '%s' (expected %s)", opt, list);
+	if (opt && decl != opt) {
+		double n_decl = 0;
+		fs_units_force_parse(decl, &n_decl);
+		if (n_decl != n_opt)
+			return fs_error_set(err, FS_ERR_INPUT, "thrust.units: '%s' "
+					    "contradicts %s, whose thrust is in %s",
+					    opt, path, decl);
+	}
+	if (!decl) {
+		if (o->system != FS_UNITS_LBF_IN_S)
+			return fs_error_set(err, FS_ERR_INPUT, "%s:1: the table does "
+					    "not say its units and the model's are "
+					    "%s: add a header such as time_s,thrust_N "
+					    "or set thrust.units (%s)", path,
+					    fs_units_system_name(o->system), list);
+		src->file_force[0] = '\0';
+		src->newtons = fs_units_newtons_per_force(o->system);
 		return FS_OK;
-	if (e->in_motor && nt == 2)
-		return eng_point(e, tok, line, err);
-	if (e->in_motor && e->cur_n > 0 && e->prev_f != 0 && nt != 7)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: expected 2 fields \"time thrust\" (got %zu)",
-				    e->path, line, nt);
-	if (e->in_motor) {
-		fs_status st = eng_finish(e, err);
-		if (st)
-			return st;
 	}
-	return eng_header(e, tok, nt, line, err);
-}
-
-static fs_status eng_end(eng_state *e, long last, fs_error *err)
-{
-	if (e->in_motor) {
-		fs_status st = eng_finish(e, err);
-		if (st)
-			return st;
-	}
-	if (e->nmotors == 0)
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: no motor found ("
-				    ENG_HEADER_HINT ")", e->path, last > 0 ? last : 1);
-	if (!e->found)
-		return fs_error_set(err, FS_ERR_INPUT,
-				    "%s:%ld: no motor named '%s' up to the end of the file "
-				    "(available: %s)", e->path, last, e->want, e->names);
+	snprintf(src->file_force, sizeof src->file_force, "%s", decl);
+	fs_units_force_parse(decl, &src->newtons);
 	return FS_OK;
 }
 
-static fs_status read_eng(const char *path, const char *motor, pts *p,
-			  fs_eng_info *info, long *last, fs_error *err)
+static fs_status load_parsed(const fs_curvefile *cf, const char *path,
+			     const fs_thrust_file_opts *o, double t_scale,
+			     double f_scale, double t0, fs_thrust **out,
+			     fs_thrust_source *src, fs_error *err)
 {
-	eng_state e = {.path = path ? path : "", .want = motor};
-	lreader r;
-	fs_status st = lr_open(&r, path, err);
-	char *s;
-	while (!st && (s = lr_next(&r, ';', &st, err)) != NULL)
-		st = eng_line(&e, s, r.line, err);
+	const fs_curve_finding *bad = fs_curvefile_first_error(cf);
+	if (bad)
+		return finding_error(path, bad, err);
+	const fs_curve_motor *m = cf->motor;
+	fs_status st = FS_OK;
+	if (cf->format == FS_FORMAT_ENG)
+		st = pick_motor(cf, path, o->motor, &m, err);
+	memset(src, 0, sizeof *src);
+	src->format = cf->format;
 	if (!st)
-		st = eng_end(&e, r.line, err);
-	lr_close(&r);
-	*p = e.p;
-	*last = e.sel_last;
-	if (!st && info)
-		*info = e.info;
+		st = file_force(cf, path, o, src, err);
+	if (st)
+		return st;
+	double ts = 1;
+	if (cf->time_unit[0])
+		fs_units_time_parse(cf->time_unit, &ts);
+	src->factor = src->newtons / fs_units_newtons_per_force(o->system);
+	if (cf->format == FS_FORMAT_ENG) {
+		src->eng = m->info;
+		src->prop_mass = fs_units_mass_from_kg(o->system, m->info.prop_mass_kg, o->g);
+		src->total_mass = fs_units_mass_from_kg(o->system, m->info.total_mass_kg, o->g);
+	}
+	double *t = malloc(2 * (m->n ? m->n : 1) * sizeof *t);
+	if (!t)
+		return fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", path);
+	double *f = t + m->n;
+	for (size_t i = 0; i < m->n; i++) {
+		t[i] = m->t[i] * ts * t_scale + t0;
+		f[i] = m->f[i] * src->factor * f_scale;
+	}
+	char where[FS_PATH_MAX + 32];
+	snprintf(where, sizeof where, "%s:%ld", path,
+		 m->last_line > 0 ? m->last_line : 1);
+	st = build_table(t, f, m->n, o->interp, where, out, err);
+	free(t);
+	if (!st)
+		(*out)->src = *src;
 	return st;
 }
 
-fs_status fs_thrust_load_eng(const char *path, const char *motor,
-			     fs_interp interp, fs_thrust **out,
-			     fs_eng_info *info, fs_error *err)
+static fs_status load_file(const char *path, const fs_thrust_file_opts *o,
+			   double t_scale, double f_scale, double t0,
+			   fs_thrust **out, fs_thrust_source *src, fs_error *err)
+{
+	fs_format fmt;
+	fs_thrust_source tmp;
+	fs_status st = fs_format_require(path, 0, "thrust file", &fmt, err);
+	if (st)
+		return st;
+	fs_curvefile *cf = malloc(sizeof *cf);
+	if (!cf)
+		return fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", path);
+	st = fs_curvefile_read(path, fmt, cf, err);
+	if (!st)
+		st = load_parsed(cf, path, o, t_scale, f_scale, t0, out,
+				 src ? src : &tmp, err);
+	fs_curvefile_free(cf);
+	free(cf);
+	return st;
+}
+
+fs_status fs_thrust_load_file(const char *path, const fs_thrust_file_opts *o,
+			      fs_thrust **out, fs_thrust_source *src,
+			      fs_error *err)
 {
 	if (!out)
 		return fs_error_set(err, FS_ERR_INPUT, "thrust: no output pointer");
 	*out = NULL;
-	pts p = {0};
-	long last = 0;
-	fs_status st = read_eng(path, motor, &p, info, &last, err);
-	if (st) {
-		pts_free(&p);
-		return st;
-	}
-	return finish_load(&p, interp, path, last, out, err);
+	fs_thrust_file_opts def;
+	fs_thrust_file_opts_default(&def);
+	return load_file(path, o ? o : &def, 1, 1, 0, out, src, err);
+}
+
+const fs_thrust_source *fs_thrust_source_of(const fs_thrust *th)
+{
+	return th && th->shape == FS_THRUST_TABLE ? &th->src : NULL;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -876,12 +532,8 @@ void fs_thrust_spec_default(fs_thrust_spec *spec)
 	spec->interp = FS_INTERP_LINEAR;
 	spec->scale = 1;
 	spec->time_scale = 1;
-}
-
-static int is_eng_path(const char *path)
-{
-	size_t n = strlen(path);
-	return n >= 4 && strcasecmp(path + n - 4, ".eng") == 0;
+	spec->system = FS_UNITS_LBF_IN_S;
+	spec->g = FS_G_IN_PER_S2;
 }
 
 static fs_status spec_table(const fs_thrust_spec *s, fs_thrust **out,
@@ -897,22 +549,11 @@ static fs_status spec_table(const fs_thrust_spec *s, fs_thrust **out,
 				  "thrust.file: a table needs a .csv or .eng file");
 	if (st)
 		return st;
-	pts p = {0};
-	long last = 0;
-	st = is_eng_path(s->file)
-		     ? read_eng(s->file, s->motor, &p, NULL, &last, err)
-		     : read_csv(s->file, &p, &last, err);
-	if (st) {
-		pts_free(&p);
-		return st;
-	}
-	for (size_t i = 0; i < p.n; i++) {
-		p.t[i] = p.t[i] * ts + s->start_s;
-		p.f[i] *= sc;
-	}
-	return finish_load(&p, s->interp, s->file, last, out, err);
+	fs_thrust_file_opts o = {.motor = s->motor, .interp = s->interp,
+				 .system = s->system, .g = s->g,
+				 .units = s->units};
+	return load_file(s->file, &o, ts, sc, s->start_s, out, NULL, err);
 }
-
 fs_status fs_thrust_create(const fs_thrust_spec *spec, fs_thrust **out,
 			   fs_error *err)
 {
@@ -1060,6 +701,57 @@ double fs_thrust_burn_start(const fs_thrust *th)
 double fs_thrust_burn_end(const fs_thrust *th)
 {
 	return th ? th->end : NAN;
+}
+
+/* The time in [a, b] where the monotone piece of th crosses lvl (the
+ * values at a and b on either side of it): linear in closed form, Steffen
+ * by bisection on the exact interpolant. */
+static double piece_crossing(const fs_thrust *th, size_t i, double lvl)
+{
+	double a = th->t[i], b = th->t[i + 1], fa = th->f[i], fb = th->f[i + 1];
+	if (!th->gi)
+		return a + (b - a) * (lvl - fa) / (fb - fa);
+	for (int k = 0; k < 200 && b - a > 1e-15 * fabs(b); k++) {
+		double m = 0.5 * (a + b);
+		double fm = gsl_interp_eval(th->gi, th->t, th->f, m, NULL);
+		if ((fm > lvl) == (fb > lvl))
+			b = m, fb = fm;
+		else
+			a = m, fa = fm;
+	}
+	return 0.5 * (a + b);
+}
+
+static double table_burn_time(const fs_thrust *th, double lvl)
+{
+	size_t n = th->n, i = 0, j = n - 1;
+	while (i < n && !(th->f[i] > lvl))
+		i++;
+	if (i == n)
+		return 0.0;
+	while (j > i && !(th->f[j] > lvl))
+		j--;
+	double on = i == 0 ? th->t[0] : piece_crossing(th, i - 1, lvl);
+	double off = j == n - 1 ? th->t[n - 1] : piece_crossing(th, j, lvl);
+	return off - on;
+}
+
+double fs_thrust_burn_time(const fs_thrust *th)
+{
+	if (!th)
+		return NAN;
+	double fr = FS_BURN_FRACTION;
+	switch (th->shape) {
+	case FS_THRUST_STEP:
+		return INFINITY;
+	case FS_THRUST_PULSE:
+		return th->end - th->start;
+	case FS_THRUST_TRAPEZOID:
+		return (1 - fr) * (th->rise + th->fall) + th->plateau;
+	case FS_THRUST_TABLE:
+		return table_burn_time(th, fr * th->peak);
+	}
+	return NAN;
 }
 
 size_t fs_thrust_breakpoints(const fs_thrust *th, const double **bp)

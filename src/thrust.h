@@ -16,7 +16,9 @@
 
 #include <stddef.h>
 
+#include "format.h"
 #include "status.h"
+#include "units.h"
 
 #define FS_PATH_MAX 1024
 #define FS_NAME_MAX 64
@@ -30,7 +32,14 @@ typedef enum {
 
 typedef enum { FS_INTERP_LINEAR, FS_INTERP_STEFFEN } fs_interp;
 
-/* What a preset says about the thrust (units of the preset). */
+#define FS_THRUST_UNIT_MAX 16
+
+/* The burn time is the span where T exceeds this fraction of its peak
+ * (Kroeger and the motor industry use 5 %); fs_thrust_burn_time. */
+#define FS_BURN_FRACTION 0.05
+
+/* What a preset says about the thrust (units of the preset's model; a
+ * table file is converted to them on load). */
 typedef struct {
 	fs_thrust_shape shape;
 	double start_s;     /* ignition time                                   */
@@ -45,6 +54,11 @@ typedef struct {
 	fs_interp interp;   /* table interpolation                             */
 	double scale;       /* table: multiply the file's thrust by this (1)   */
 	double time_scale;  /* table: multiply the file's times by this (1)    */
+	char units[FS_THRUST_UNIT_MAX]; /* table: the CSV's force unit (N, kN,
+				   lbf) when its header says none; "" unknown  */
+	fs_units system;    /* the model's unit system and gravity, which the  */
+	double g;           /* table is converted to (fs_preset_finish copies  */
+			    /* them from the model; default lbf-in-s, 386.09)  */
 } fs_thrust_spec;
 
 /* Header of a RASP .eng motor (units as in the file: mm, kg, N, s). */
@@ -73,19 +87,44 @@ fs_status fs_thrust_create_table(const double *t_s, const double *thrust,
 				 size_t n, fs_interp interp,
 				 fs_thrust **out /* OUT */, fs_error *err);
 
-/* Reads a CSV of "time,thrust" rows (optional header line, '#' comments).
- * Errors name path:line and the field. */
-fs_status fs_thrust_load_csv(const char *path, fs_interp interp,
-			     fs_thrust **out /* OUT */, fs_error *err);
+/* How to read a thrust file. */
+typedef struct {
+	const char *motor;  /* .eng: the motor's name ("" or NULL = the first) */
+	fs_interp interp;
+	fs_units system;    /* the model's units: the curve is converted to    */
+	double g;           /* them; g in its length/s^2 (for .eng masses)      */
+	const char *units;  /* a CSV's force unit when its header says none    */
+			    /* ("" or NULL: unknown, allowed for lbf only)      */
+} fs_thrust_file_opts;
 
-/* Reads the motor `motor` ("" or NULL = first) of a RASP .eng file: ';'
- * comments, a 7-field header, (time, thrust) points with an implicit (0, 0)
- * start and a last point of zero thrust, several motors per file.  Rejects
- * duplicate or decreasing times and propellant mass above total mass.
- * info (may be NULL) receives the header. */
-fs_status fs_thrust_load_eng(const char *path, const char *motor,
-			     fs_interp interp, fs_thrust **out /* OUT */,
-			     fs_eng_info *info /* OUT */, fs_error *err);
+/* Where a table curve came from. */
+typedef struct {
+	fs_format format;
+	char file_force[FS_THRUST_UNIT_MAX]; /* the file's force unit ("":
+					 unknown, taken as the model's)  */
+	double newtons;     /* N per file force unit                          */
+	double factor;      /* model force units per file unit (1/4.448 N->lbf) */
+	fs_eng_info eng;    /* .eng header, in the file's units              */
+	double prop_mass, total_mass; /* .eng masses in the model's units    */
+} fs_thrust_source;
+
+/* Linear, lbf-in-s with standard gravity, first motor, units unknown. */
+void fs_thrust_file_opts_default(fs_thrust_file_opts *o /* OUT */);
+
+/* Reads a thrust file, CSV or RASP .eng by its extension (format.h; any
+ * other is refused), with curvefile.h's parser, and converts it to o's
+ * unit system: .eng thrust is in N, a CSV's force unit is the one its
+ * header declares ("time_s,thrust_N", "thrust [lbf]"), else o->units,
+ * else unknown (refused unless the model is lbf-in-s); a header's time
+ * unit (s, ms) is converted to s.  o NULL = defaults.  Errors name
+ * path:line:col and the problem (the first one; lint.h lists them all).
+ * src (may be NULL) receives the file's units and .eng header. */
+fs_status fs_thrust_load_file(const char *path, const fs_thrust_file_opts *o,
+			      fs_thrust **out /* OUT */,
+			      fs_thrust_source *src /* OUT */, fs_error *err);
+
+/* The source of a table curve (valid while th lives), NULL for a shape. */
+const fs_thrust_source *fs_thrust_source_of(const fs_thrust *th);
 
 /* Thrust at time t (force units).  Right-continuous at jumps. */
 double fs_thrust_eval(const fs_thrust *th, double t);
@@ -93,11 +132,16 @@ double fs_thrust_eval(const fs_thrust *th, double t);
 /* Exact impulse ∫0^t T dt (force*s). */
 double fs_thrust_impulse(const fs_thrust *th, double t);
 
-double fs_thrust_total_impulse(const fs_thrust *th); /* force*s       */
+double fs_thrust_total_impulse(const fs_thrust *th); /* force*s (model) */
 double fs_thrust_peak(const fs_thrust *th);          /* max T          */
 double fs_thrust_burn_start(const fs_thrust *th);    /* s              */
 /* End of the burn (s); +INFINITY for a step. */
 double fs_thrust_burn_end(const fs_thrust *th);
+/* The burn time (s): from the first to the last time T exceeds
+ * FS_BURN_FRACTION of its peak, exact for every curve (the crossings are
+ * solved on each linear or monotone Steffen piece); +INFINITY for a
+ * step.  The one definition every front end shows. */
+double fs_thrust_burn_time(const fs_thrust *th);
 
 /* Times where T or dT/dt is discontinuous, ascending.  *bp points into th. */
 size_t fs_thrust_breakpoints(const fs_thrust *th, const double **bp /* OUT */);

@@ -135,12 +135,11 @@ static const char *reason_text(nlopt_result r)
 static fs_status check_args(const fs_tune_var *v, int n, const char *objective,
 			    fs_error *err)
 {
-	fs_summary dummy = {0};
-	double x;
+	const fs_metric_info *mi = fs_metric_find(objective);
 	if (n < 1 || n > FS_TUNE_MAX_VARS)
 		return fs_error_set(err, FS_ERR_INPUT, "tune: vary 1 to %d fields",
 				    FS_TUNE_MAX_VARS);
-	if (!fs_summary_metric(&dummy, objective, &x))
+	if (!mi || !mi->from_summary)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"--objective %s: unknown metric (one of: %s)", objective,
 			fs_summary_metric_names());
@@ -191,6 +190,12 @@ fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n,
 	double f;
 	nlopt_result rc = nlopt_optimize(c.opt, x, &f);
 	out->n_vars = n;
+	for (int i = 0; i < n; i++) {
+		double tol = FS_TUNE_BOUND_REL * (hi[i] - lo[i]);
+		out->at_bound[i] = out->x_opt[i] <= lo[i] + tol ? -1
+				   : out->x_opt[i] >= hi[i] - tol ? 1 : 0;
+		out->n_at_bound += out->at_bound[i] != 0;
+	}
 	out->reason = c.status ? (c.status == FS_ERR_CANCELLED ? "cancelled" : "failed")
 		      : reason_text(rc);
 	nlopt_destroy(c.opt);

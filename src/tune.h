@@ -36,9 +36,16 @@ typedef struct {
 	double objective;
 	int evaluations;
 	const char *reason;      /* NLopt's stopping reason, static text      */
+	int at_bound[FS_TUNE_MAX_VARS]; /* -1 at LO, +1 at HI, 0 inside: an
+				   optimum on its bound is where the search
+				   was stopped, not a minimum              */
+	int n_at_bound;
 	size_t n_history;
 	fs_tune_eval *history;   /* every evaluation in order; owned          */
 } fs_tune_result;
+
+/* x_opt within this fraction of (HI - LO) of a bound is on it. */
+#define FS_TUNE_BOUND_REL 1e-6
 
 typedef struct {
 	fs_tune_alg algorithm;

@@ -12,6 +12,7 @@ unit_tests = [
   'captions',
   'fidelity',
   'fourier',
+  'holds',
   'lint',
   'loop',
   'margins',
@@ -29,6 +30,7 @@ unit_tests = [
   'thrust',
   'tsti',
   'tune',
+  'units',
 ]
 foreach t : unit_tests
   exe = executable('test-' + t, 'test_' + t + '.c',
@@ -64,3 +66,8 @@ test('tui-golden', find_program('bash'),
 test('tui-tmux', find_program('bash'),
   args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120, is_parallel : false)
+
+# Issue 9: units of outside files, holds, small figures (CLI).
+test('cli-units', find_program('bash'),
+  args : [files('cli/test_units.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 120)

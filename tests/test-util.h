@@ -52,4 +52,24 @@ static inline int fs_test_load_preset(const char *path, fs_config *cfg)
 	return 0;
 }
 
+/* A thrust file in its own units (N for .eng and for a CSV that does not
+ * say; the loader's conversion is tested in test_units.c). */
+static inline fs_status fs_test_load_curve(const char *path, const char *motor,
+					   fs_interp interp, fs_thrust **th,
+					   fs_eng_info *info, fs_error *err)
+{
+	fs_thrust_file_opts o;
+	fs_thrust_source src;
+	fs_thrust_file_opts_default(&o);
+	o.motor = motor;
+	o.interp = interp;
+	o.system = FS_UNITS_N_M_S;
+	o.g = FS_G_M_PER_S2;
+	o.units = "N";
+	fs_status st = fs_thrust_load_file(path, &o, th, &src, err);
+	if (!st && info)
+		*info = src.eng;
+	return st;
+}
+
 #endif

@@ -29,12 +29,12 @@ static void rasp_file_lists_every_problem_with_its_line(void **state)
 	fs_error err;
 	assert_int_equal(fs_lint_file(fs_test_path(FS_TESTDATA_DIR, "lint/many-problems.eng"),
 				      &r, &err), FS_OK);
-	assert_true(has(&r, 3, "6 fields, expected 7"));
-	assert_true(has(&r, 7, "propellant mass 0.03 kg above total mass"));
+	assert_true(has(&r, 3, "header has 6 fields"));
+	assert_true(has(&r, 7, "propellant_mass 0.03 kg exceeds total_mass"));
 	assert_true(has(&r, 9, "duplicate time"));
 	assert_true(has(&r, 10, "before the previous time"));
 	assert_true(has(&r, 11, "negative thrust"));
-	assert_true(has(&r, 12, "zero-thrust point"));
+	assert_true(has(&r, 12, "must end with zero thrust"));
 	assert_int_equal(r.errors, 6);
 	assert_int_equal(r.motors, 3);
 }
@@ -49,7 +49,7 @@ static void csv_file_lists_every_problem_with_its_line(void **state)
 	assert_true(has(&r, 5, "duplicate time"));
 	assert_true(has(&r, 6, "before the previous time"));
 	assert_true(has(&r, 7, "negative thrust"));
-	assert_true(has(&r, 8, "do not parse"));
+	assert_true(has(&r, 8, "cannot parse 'abc'"));
 	assert_true(has(&r, 9, "not zero"));
 	assert_int_equal(r.errors, 4);
 	assert_int_equal(r.warnings, 1);
@@ -80,7 +80,7 @@ static void burn_time_above_5_percent_of_peak(void **state)
 	fs_thrust *th;
 	fs_error err;
 	assert_int_equal(fs_thrust_create(&sp, &th, &err), FS_OK);
-	assert_rel(fs_lint_burn_time(th, 0.05), 0.99, 1e-5);
+	assert_rel(fs_thrust_burn_time(th), 0.99, 1e-5);
 	fs_thrust_free(&th);
 }
 

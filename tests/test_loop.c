@@ -129,6 +129,7 @@ static void fractional_delay_matches_modified_z_transform(void **state)
 
 /* Impulse sampler: Z{e^{-t}} = z/(z - a); with tau = 0.4 T the modified
  * z-transform e^{-(T - tau)}/(z - a). */
+/* MATLAB's c2d 'impulse': T times the star transform of g(t) = e^{-t}. */
 static void impulse_sampler_is_star_transform(void **state)
 {
 	(void)state;
@@ -137,12 +138,12 @@ static void impulse_sampler_is_star_transform(void **state)
 	sample(l, T, false, 0);
 	for (double w = 1e-2; w <= M_PI / T; w *= 1.5) {
 		double complex z = cexp(I * w * T);
-		assert_cclose(resp(l, w), z / (z - a), RESP_TOL, w);
+		assert_cclose(resp(l, w), T * z / (z - a), RESP_TOL, w);
 	}
 	sample(l, T, false, tau);
 	for (double w = 1e-2; w <= M_PI / T; w *= 1.5) {
 		double complex z = cexp(I * w * T);
-		assert_cclose(resp(l, w), exp(-(T - tau)) / (z - a), 1e-11, w);
+		assert_cclose(resp(l, w), T * exp(-(T - tau)) / (z - a), 1e-11, w);
 	}
 	fs_loop_free(&l);
 }

@@ -88,9 +88,9 @@ static void expect_file_error(const char *file, int eng, const char *line,
 	fs_thrust *th = NULL;
 	fs_error err;
 	fs_error_clear(&err);
-	fs_status st = eng ? fs_thrust_load_eng(path, NULL, FS_INTERP_LINEAR, &th,
+	fs_status st = eng ? fs_test_load_curve(path, NULL, FS_INTERP_LINEAR, &th,
 						NULL, &err)
-			   : fs_thrust_load_csv(path, FS_INTERP_LINEAR, &th, &err);
+			   : fs_test_load_curve(path, NULL, FS_INTERP_LINEAR, &th, NULL, &err);
 	assert_int_equal(st, FS_ERR_INPUT);
 	assert_null(th);
 	assert_true(strncmp(err.msg, where, strlen(where)) == 0 ||
@@ -422,8 +422,7 @@ static void csv_header_comments_and_blank_lines_are_skipped(void **state)
 	fs_thrust *th = NULL;
 	fs_error err;
 	fs_error_clear(&err);
-	assert_int_equal(fs_thrust_load_csv(data_path("curve_header.csv"),
-					    FS_INTERP_LINEAR, &th, &err), FS_OK);
+	assert_int_equal(fs_test_load_curve(data_path("curve_header.csv"), NULL, FS_INTERP_LINEAR, &th, NULL, &err), FS_OK);
 	const double *bp;
 	assert_int_equal(fs_thrust_breakpoints(th, &bp), 4);
 	assert_rel(bp[2], 0.5, 0);
@@ -438,8 +437,7 @@ static void csv_accepts_whitespace_and_semicolon_separators(void **state)
 	(void)state;
 	fs_thrust *th = NULL;
 	fs_error err;
-	assert_int_equal(fs_thrust_load_csv(data_path("curve_separators.csv"),
-					    FS_INTERP_STEFFEN, &th, &err), FS_OK);
+	assert_int_equal(fs_test_load_curve(data_path("curve_separators.csv"), NULL, FS_INTERP_STEFFEN, &th, NULL, &err), FS_OK);
 	assert_rel(fs_thrust_eval(th, 0.1), 100, 1e-14);
 	assert_rel(fs_thrust_eval(th, 0.5), 80, 1e-14);
 	assert_rel(fs_thrust_burn_end(th), 1.0, 0);
@@ -463,8 +461,7 @@ static void csv_missing_file_is_io_error(void **state)
 	(void)state;
 	fs_thrust *th = NULL;
 	fs_error err;
-	assert_int_equal(fs_thrust_load_csv(data_path("no_such_file.csv"),
-					    FS_INTERP_LINEAR, &th, &err),
+	assert_int_equal(fs_test_load_curve(data_path("no_such_file.csv"), NULL, FS_INTERP_LINEAR, &th, NULL, &err),
 			 FS_ERR_IO);
 	assert_null(th);
 	assert_contains(err.msg, "no_such_file.csv");
@@ -480,7 +477,7 @@ static void eng_first_motor_by_default_with_header_info(void **state)
 	fs_eng_info info;
 	fs_error err;
 	fs_error_clear(&err);
-	assert_int_equal(fs_thrust_load_eng(data_path("motors.eng"), NULL,
+	assert_int_equal(fs_test_load_curve(data_path("motors.eng"), NULL,
 					    FS_INTERP_LINEAR, &th, &info, &err),
 			 FS_OK);
 	assert_string_equal(info.name, "C6");
@@ -502,7 +499,7 @@ static void eng_first_motor_by_default_with_header_info(void **state)
 	fs_thrust_free(&th);
 
 	fs_error_clear(&err);
-	assert_int_equal(fs_thrust_load_eng(data_path("motors.eng"), "",
+	assert_int_equal(fs_test_load_curve(data_path("motors.eng"), "",
 					    FS_INTERP_STEFFEN, &th, NULL, &err),
 			 FS_OK);
 	assert_rel(fs_thrust_peak(th), 14.09, 0);
@@ -515,7 +512,7 @@ static void eng_multi_motor_selection_by_name(void **state)
 	fs_thrust *th = NULL;
 	fs_eng_info info;
 	fs_error err;
-	assert_int_equal(fs_thrust_load_eng(data_path("motors.eng"), "TEST-A",
+	assert_int_equal(fs_test_load_curve(data_path("motors.eng"), "TEST-A",
 					    FS_INTERP_LINEAR, &th, &info, &err),
 			 FS_OK);
 	assert_string_equal(info.name, "TEST-A");
@@ -527,7 +524,7 @@ static void eng_multi_motor_selection_by_name(void **state)
 	assert_rel(fs_thrust_total_impulse(th), 0.6 + 2.0 + 0.5, 1e-14);
 	fs_thrust_free(&th);
 
-	assert_int_equal(fs_thrust_load_eng(data_path("motors.eng"), "D21T",
+	assert_int_equal(fs_test_load_curve(data_path("motors.eng"), "D21T",
 					    FS_INTERP_LINEAR, &th, &info, &err),
 			 FS_OK);
 	assert_string_equal(info.manufacturer, "AT");
@@ -541,7 +538,7 @@ static void eng_unknown_motor_lists_available_names(void **state)
 	(void)state;
 	fs_thrust *th = NULL;
 	fs_error err;
-	assert_int_equal(fs_thrust_load_eng(data_path("motors.eng"), "c6",
+	assert_int_equal(fs_test_load_curve(data_path("motors.eng"), "c6",
 					    FS_INTERP_LINEAR, &th, NULL, &err),
 			 FS_ERR_INPUT);
 	assert_null(th);
@@ -574,6 +571,7 @@ static void spec_table_applies_scale_and_time_scale(void **state)
 	fs_thrust_spec_default(&s);
 	s.shape = FS_THRUST_TABLE;
 	snprintf(s.file, sizeof s.file, "%s", data_path("curve_header.csv"));
+	s.system = FS_UNITS_N_M_S; /* the file's N, unconverted */
 	s.scale = 2;
 	s.time_scale = 0.5;
 	fs_thrust *th = make(&s);

@@ -358,9 +358,8 @@ static void test_damped_steffen_vs_rk8pd(void **state)
 	(void)state;
 	fs_thrust *th = NULL;
 	fs_error err;
-	if (fs_thrust_load_csv(fs_test_path(FS_TESTDATA_DIR "/tsti",
-					    "motor_steffen.csv"),
-			       FS_INTERP_STEFFEN, &th, &err))
+	if (fs_test_load_curve(fs_test_path(FS_TESTDATA_DIR "/tsti",
+					    "motor_steffen.csv"), NULL, FS_INTERP_STEFFEN, &th, NULL, &err))
 		fail_msg("%s", err.msg);
 	const double z[5] = { 0.0, 0.05, 0.3, 1.0, 2.5 };
 	const double f[5] = { 3.0, 20.0, 90.0, 300.0, 700.0 };
@@ -374,7 +373,7 @@ static void test_damped_eng_vs_rk8pd(void **state)
 	(void)state;
 	fs_thrust *th = NULL;
 	fs_error err;
-	if (fs_thrust_load_eng(fs_test_path(FS_TESTDATA_DIR "/thrust",
+	if (fs_test_load_curve(fs_test_path(FS_TESTDATA_DIR "/thrust",
 					    "motors.eng"),
 			       "C6", FS_INTERP_LINEAR, &th, NULL, &err))
 		fail_msg("%s", err.msg);

@@ -305,6 +305,11 @@ void fs_fourier_free(fs_fourier **f)
 }
 
 int fs_fourier_terms(const fs_fourier *f) { return f->terms; }
+
+int fs_fourier_term_limit(const fs_fourier *f)
+{
+	return (int)(fs_fourier_point_count(f) / 2);
+}
 double fs_fourier_period(const fs_fourier *f) { return f->period; }
 double fs_fourier_origin(const fs_fourier *f) { return f->x0; }
 double fs_fourier_a0(const fs_fourier *f) { return f->a0; }

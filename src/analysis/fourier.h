@@ -79,6 +79,11 @@ fs_status fs_fourier_create(const double *x, const double *y, size_t n,
 void fs_fourier_free(fs_fourier **f);
 
 int fs_fourier_terms(const fs_fourier *f);     /* N                          */
+/* The Nyquist-like limit of the fit: half the points in the period.  More
+ * terms than this are not determined by the points (a polyline's higher
+ * harmonics only echo its corners), as the 1965 program's own limit of 52
+ * terms for at most 100 points says. */
+int fs_fourier_term_limit(const fs_fourier *f);
 double fs_fourier_period(const fs_fourier *f); /* P, units of x              */
 double fs_fourier_origin(const fs_fourier *f); /* x0, first abscissa         */
 double fs_fourier_a0(const fs_fourier *f);     /* twice the mean over P      */

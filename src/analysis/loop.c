@@ -20,10 +20,16 @@
  *      G1 = e^{A(T-tau)} int_0^{tau} e^{As} ds B,
  *    y_k = C x_k + D u(kT - D), i.e. D u_{k-m} (tau = 0) or D u_{k-m-1}
  *    (tau > 0, the held value then is the previous one);
- *  - impulse sampler (star transform of G(s) e^{-sD}, g(0+) convention):
- *    tau = 0: x_{k+1} = Phi x_k + Phi B u_{k-m}, y_k = C x_k + C B u_{k-m};
- *    tau > 0: x_{k+1} = Phi x_k + e^{A(T-tau)} B u_{k-m}, y_k = C x_k
- *    (the modified z-transform).
+ *  - impulse sampler (star transform of G(s) e^{-sD}, g(0+) convention,
+ *    scaled by T as MATLAB's c2d 'impulse'):
+ *    tau = 0: x_{k+1} = Phi x_k + T Phi B u_{k-m}, y_k = C x_k + T C B u_{k-m};
+ *    tau > 0: x_{k+1} = Phi x_k + T e^{A(T-tau)} B u_{k-m}, y_k = C x_k
+ *    (the modified z-transform);
+ *  - FOH (triangle hold, MATLAB's c2d 'foh'; Franklin, Powell & Workman
+ *    §6.3.2), tau = 0 only: with G1 = int_0^T e^{As} ds B and
+ *    G2 = (1/T) int_0^T e^{As} (T - s) ds B,
+ *    xi_{k+1} = Phi xi_k + (Phi G2 + G1 - G2) u_{k-m},
+ *    y_k = C xi_k + (C G2 + D) u_{k-m}.
  * Both integrals come from one matrix exponential of [[A, B], [0, 0]] h
  * (Van Loan), by scaling and squaring with a (6, 6) Padé approximant
  * (Golub & Van Loan, Algorithm 9.3.1).  The response is
@@ -57,7 +63,7 @@ struct fs_loop {
 	double d;
 	double k;           /* gain of fs_loop_set_gain                     */
 	double delay_s, ts_s;
-	bool zoh;
+	fs_hold hold;
 	size_t nz;
 	double *zeros;      /* continuous zeros, (re, im) pairs             */
 	double *h, *hb, *hc; /* Hessenberg form of a, U^T b, c U            */
@@ -714,6 +720,43 @@ static void matmul(int n, const double *a, const double *b, double *y)
 		}
 }
 
+/* FOH (tau = 0, l->phi and l->g0 = G1 already set): g0 <- Phi G2 + G1 - G2
+ * and e0 <- C G2, G2 from the exponential of [[A, B, 0], [0, 0, 1],
+ * [0, 0, 0]] T, whose (1, 3) block is int_0^T e^{As} (T - s) ds B.
+ * ws holds n values. */
+static int foh_input(fs_loop *l, double *ws)
+{
+	int n = l->n, n2 = n + 2;
+	double T = l->ts_s;
+	double *aug = dalloc((size_t)n2 * (size_t)n2);
+	double *r = dalloc((size_t)n2 * (size_t)n2);
+	int rc = aug && r ? GSL_SUCCESS : GSL_ENOMEM;
+	for (int i = 0; !rc && i < n; i++) {
+		memcpy(aug + i * n2, l->a + i * n, (size_t)n * sizeof *aug);
+		aug[i * n2 + n] = l->b[i];
+	}
+	if (!rc) {
+		aug[n * n2 + n + 1] = 1.0;
+		rc = expm(n2, aug, T, r);
+	}
+	for (int i = 0; !rc && i < n; i++)
+		ws[i] = r[i * n2 + n + 1] / T; /* G2 */
+	if (!rc) {
+		double *pg2 = dalloc((size_t)n);
+		rc = pg2 ? GSL_SUCCESS : GSL_ENOMEM;
+		if (!rc) {
+			matvec(n, l->phi, ws, pg2);
+			for (int i = 0; i < n; i++) {
+				l->g0[i] += pg2[i] - ws[i];
+				l->e0 += l->c[i] * ws[i];
+			}
+		}
+		free(pg2);
+	}
+	free(aug), free(r);
+	return rc;
+}
+
 /* Phi, G0, G1, e0, e1 and m as in the file comment, then the Hessenberg
  * form of Phi. */
 static int discretise(fs_loop *l)
@@ -741,6 +784,8 @@ static int discretise(fs_loop *l)
 	if (!rc && n > 0) {
 		/* e1 = e^{A(T - tau)}, G0 = int_0^{T - tau}; e2 = e^{A tau} */
 		rc = exp_int(l, T - tau, e1, l->g0);
+		if (!rc && tau > 0 && l->hold == FS_HOLD_FOH)
+			rc = GSL_EDOM; /* refused in fs_loop_set_* */
 		if (!rc && tau > 0)
 			rc = exp_int(l, tau, e2, i2);
 		if (!rc && tau > 0) {
@@ -749,14 +794,18 @@ static int discretise(fs_loop *l)
 		} else if (!rc) {
 			memcpy(l->phi, e1, nn * nn * sizeof *e1);
 		}
-		if (!rc && !l->zoh) {
-			/* impulse: input e^{A(T - tau)} B at lag m */
+		if (!rc && l->hold == FS_HOLD_IMPULSE) {
+			/* impulse: input T e^{A(T - tau)} B at lag m */
 			matvec(n, e1, l->b, l->g0);
+			for (int i = 0; i < n; i++)
+				l->g0[i] *= T;
 			memset(l->g1, 0, nn * sizeof *l->g1);
 			if (tau == 0)
 				for (int i = 0; i < n; i++)
-					l->e0 += l->c[i] * l->b[i];
+					l->e0 += T * l->c[i] * l->b[i];
 		}
+		if (!rc && l->hold == FS_HOLD_FOH)
+			rc = foh_input(l, i2);
 		if (!rc)
 			rc = hessenberg(n, l->phi, l->ph, u);
 		if (!rc)
@@ -764,11 +813,13 @@ static int discretise(fs_loop *l)
 		if (!rc)
 			transform(n, u, l->g1, l->pb1, NULL, NULL);
 	}
-	if (l->zoh) {
+	if (l->hold == FS_HOLD_ZOH) {
 		if (tau > 0)
 			l->e1 = l->d;
 		else
 			l->e0 = l->d;
+	} else if (l->hold == FS_HOLD_FOH) {
+		l->e0 += l->d;
 	}
 	free(e1), free(e2), free(i2), free(u);
 	return rc;
@@ -795,7 +846,45 @@ static fs_status rebuild(fs_loop *l, fs_error *err)
 	return FS_OK;
 }
 
-fs_status fs_loop_set_sampling(fs_loop *l, double ts_s, bool zoh,
+static const char *const hold_names[FS_HOLD_COUNT] = {"impulse", "zoh", "foh"};
+
+const char *fs_hold_name(fs_hold h)
+{
+	return (unsigned)h < FS_HOLD_COUNT ? hold_names[h] : "?";
+}
+
+bool fs_hold_parse(const char *s, fs_hold *out)
+{
+	for (int i = 0; s && i < FS_HOLD_COUNT; i++)
+		if (!strcmp(s, hold_names[i])) {
+			*out = (fs_hold)i;
+			return true;
+		}
+	return false;
+}
+
+fs_hold fs_loop_hold(const fs_loop *l)
+{
+	return l && l->ts_s > 0 ? l->hold : FS_HOLD_ZOH;
+}
+
+/* The FOH realisation above needs a delay of whole samples. */
+static fs_status check_foh_delay(const fs_loop *l, double ts, fs_hold h,
+				 double delay, fs_error *err)
+{
+	if (h != FS_HOLD_FOH || ts <= 0 || delay == 0)
+		return FS_OK;
+	double m = delay / ts;
+	if (fabs(m - round(m)) <= 1e-9 * fmax(1, m))
+		return FS_OK;
+	(void)l;
+	return fs_error_set(err, FS_ERR_INPUT, "loop: a first-order hold takes "
+			    "a delay of whole sample periods (%g s is %g of "
+			    "T = %g s); use --hold zoh or a multiple of T",
+			    delay, m, ts);
+}
+
+fs_status fs_loop_set_sampling(fs_loop *l, double ts_s, fs_hold hold,
 			       fs_error *err)
 {
 	fs_error_clear(err);
@@ -804,17 +893,24 @@ fs_status fs_loop_set_sampling(fs_loop *l, double ts_s, bool zoh,
 	if (!(ts_s > 0) || !isfinite(ts_s))
 		return fs_error_set(err, FS_ERR_INPUT, "loop: sample period %g s: "
 				    "must be finite and > 0", ts_s);
-	if (!zoh && l->d != 0)
+	if ((unsigned)hold >= FS_HOLD_COUNT)
+		return fs_error_set(err, FS_ERR_INPUT, "loop: unknown hold %d "
+				    "(expected zoh, foh or impulse)", (int)hold);
+	if (hold == FS_HOLD_IMPULSE && l->d != 0)
 		return fs_error_set(err, FS_ERR_INPUT, "loop: an impulse sampler "
-				    "(no zero-order hold) needs a strictly proper "
-				    "G (feedthrough D = %g); add the hold", l->d);
+				    "(no hold) needs a strictly proper G "
+				    "(feedthrough D = %g); use --hold zoh or foh",
+				    l->d);
+	fs_status s = check_foh_delay(l, ts_s, hold, l->delay_s, err);
+	if (s)
+		return s;
 	double ts0 = l->ts_s;
-	bool zoh0 = l->zoh;
+	fs_hold h0 = l->hold;
 	l->ts_s = ts_s;
-	l->zoh = zoh;
-	fs_status s = rebuild(l, err);
+	l->hold = hold;
+	s = rebuild(l, err);
 	if (s) {
-		l->ts_s = ts0, l->zoh = zoh0;
+		l->ts_s = ts0, l->hold = h0;
 		rebuild(l, NULL);
 	}
 	return s;
@@ -828,6 +924,9 @@ fs_status fs_loop_set_delay(fs_loop *l, double delay_s, fs_error *err)
 	if (!(delay_s >= 0) || !isfinite(delay_s))
 		return fs_error_set(err, FS_ERR_INPUT, "loop: delay %g s: must be "
 				    "finite and >= 0", delay_s);
+	fs_status s0 = check_foh_delay(l, l->ts_s, l->hold, delay_s, err);
+	if (s0)
+		return s0;
 	double d0 = l->delay_s;
 	l->delay_s = delay_s;
 	fs_status s = rebuild(l, err);
@@ -1154,4 +1253,53 @@ fs_status fs_loop_zeros(const fs_loop *l, double **zeros, size_t *n_out,
 double fs_loop_gain(const fs_loop *l)
 {
 	return l->k;
+}
+
+/* ---- bilinear characteristic polynomial ------------------------------- */
+
+fs_status fs_loop_bilinear_charpoly(const fs_loop *l, double *coef, int max,
+				    int *deg, fs_error *err)
+{
+	if (!fs_loop_is_sampled(l))
+		return fs_error_set(err, FS_ERR_INPUT, "loop: the bilinear "
+				    "polynomial is for a sampled loop");
+	double *p = NULL;
+	size_t n = 0;
+	fs_status st = fs_loop_closed_loop_poles(l, &p, &n, err);
+	if (st)
+		return st;
+	double complex *c = calloc(n + 1, sizeof *c);
+	if (!c) {
+		free(p);
+		return fs_error_set(err, FS_ERR_NOMEM, "loop: out of memory");
+	}
+	/* prod over poles of ((1 + z_i) w + (1 - z_i)), lowest power first */
+	int d = 0;
+	c[0] = 1;
+	for (size_t i = 0; i < n; i++) {
+		double complex z = p[2 * i] + I * p[2 * i + 1];
+		double complex a = 1 + z, b = 1 - z;
+		if (cabs(a) <= 1e-12) { /* z = -1: a root at w = infinity */
+			for (int k = 0; k <= d; k++)
+				c[k] *= b;
+			continue;
+		}
+		c[d + 1] = 0;
+		for (int k = d + 1; k >= 1; k--)
+			c[k] = c[k] * b + c[k - 1] * a;
+		c[0] *= b;
+		d++;
+	}
+	free(p);
+	if (d > max) {
+		free(c);
+		return fs_error_set(err, FS_ERR_RANGE, "loop: characteristic "
+				    "polynomial of degree %d (at most %d)", d, max);
+	}
+	double top = cabs(c[d]) > 0 ? cabs(c[d]) : 1;
+	for (int k = 0; k <= d; k++)
+		coef[d - k] = creal(c[k]) / top; /* conjugate pairs: real */
+	*deg = d;
+	free(c);
+	return FS_OK;
 }

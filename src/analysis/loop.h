@@ -2,7 +2,7 @@
  * loop.h - a single-input single-output open loop L for the stability
  * analyses (SADSAP, seed 001 §3.2; Kroeger Chapter VIII, eqs. 8.1-8.2):
  * a continuous rational or state-space part, optionally sampled at period
- * T with an optional zero-order hold, and a transport lag D (any fraction
+ * T with a zero-order, first-order or no hold, and a transport lag D (any fraction
  * or multiple of T), all exact (no Padé).
  *
  * Frequency response:
@@ -42,10 +42,27 @@ fs_status fs_loop_create_ss(int n, const double *A, const double *B,
 			    const double *C, double D, fs_loop **out /* OUT */,
 			    fs_error *err);
 
-/* Samples the loop at period ts_s (> 0) with (zoh) or without a zero-order
- * hold (without: an impulse sampler, the loop must be strictly proper). */
-fs_status fs_loop_set_sampling(fs_loop *l, double ts_s, bool zoh,
+/* The hold between the sampler and G, with MATLAB's c2d conventions:
+ *  - FS_HOLD_ZOH: zero-order hold, c2d(G, T, 'zoh');
+ *  - FS_HOLD_FOH: triangle (first-order, non-causal) hold, c2d(G, T, 'foh'):
+ *      H(z) = (z - 1)^2 / (T z) Z{G(s) / s^2}; whole-sample delays only;
+ *  - FS_HOLD_IMPULSE: no hold, an impulse sampler scaled by T,
+ *      c2d(G, T, 'impulse'): H(z) = T sum_k g(kT) z^-k, so that H follows
+ *      G at low frequency (G strictly proper).
+ * The values of false and true keep their old meaning (impulse, ZOH). */
+typedef enum { FS_HOLD_IMPULSE = 0, FS_HOLD_ZOH = 1, FS_HOLD_FOH = 2,
+	       FS_HOLD_COUNT } fs_hold;
+
+/* "impulse", "zoh", "foh"; and the parse of them (false when unknown). */
+const char *fs_hold_name(fs_hold h);
+bool fs_hold_parse(const char *s, fs_hold *out /* OUT */);
+
+/* Samples the loop at period ts_s (> 0) with hold h. */
+fs_status fs_loop_set_sampling(fs_loop *l, double ts_s, fs_hold h,
 			       fs_error *err);
+
+/* The hold last set (ZOH for a continuous loop). */
+fs_hold fs_loop_hold(const fs_loop *l);
 
 /* Transport lag (s, >= 0). */
 fs_status fs_loop_set_delay(fs_loop *l, double delay_s, fs_error *err);
@@ -76,6 +93,17 @@ void fs_loop_response_noise(const fs_loop *l, double w, double *re /* OUT */,
  * into a newly allocated (re, im) array of *n_out pairs; free() it. */
 fs_status fs_loop_closed_loop_poles(const fs_loop *l, double **poles /* OUT */,
 				    size_t *n_out /* OUT */, fs_error *err);
+
+/* The closed-loop characteristic polynomial of a sampled loop mapped to
+ * the w plane by the bilinear z = (1 + w) / (1 - w), highest power first,
+ * into coef[0..*deg] (max + 1 room): its right-half-plane roots are the
+ * closed-loop poles outside the unit circle, so that a Routh array of it
+ * (routh.h) decides the sampled loop's stability as Routh does the
+ * continuous one's.  Built from the closed-loop poles (delay states
+ * included); a pole at z = -1 maps to w = infinity and lowers the degree.
+ * FS_ERR_INPUT for a continuous loop or a degree above max. */
+fs_status fs_loop_bilinear_charpoly(const fs_loop *l, double *coef /* OUT */,
+				    int max, int *deg /* OUT */, fs_error *err);
 
 /* Open-loop poles (unstable ones matter for the Nyquist count). */
 fs_status fs_loop_open_loop_poles(const fs_loop *l, double **poles /* OUT */,

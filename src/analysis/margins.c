@@ -22,6 +22,7 @@
 #include <complex.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,6 +44,13 @@
 #define FS_MARGINS_BRENT_ITER 200
 #define FS_MARGINS_SNR 1e3             /* |L| / rounding noise for a phase    */
 #define FS_MARGINS_FAR 1e6             /* x w_hi: "infinite" frequency         */
+/* |L| below this fraction of the median |L| scanned is rounding noise
+ * (1e3 x the double epsilon of the terms that make up L): its phase means
+ * nothing, and a "gain margin" of 300 dB there is an artefact. */
+#define FS_MARGINS_REL_FLOOR (1e3 * DBL_EPSILON)
+/* A phase "crossover" this close (relative) to an undamped open-loop pole
+ * is the 180 deg jump of the phase at the pole, not a crossing. */
+#define FS_MARGINS_AXIS_REL 1e-6
 
 void fs_margins_opts_default(fs_margins_opts *o)
 {
@@ -67,12 +75,15 @@ typedef struct {
 	double ts, w_nyq;    /* 0 for a continuous loop                        */
 	size_t evals;
 	int q;               /* poles at s = 0 (z = 1)                          */
+	int z0;              /* zeros of G at s = 0 (within rounding)           */
 	int p_rhp;           /* open-loop poles with Re s > 0 (|z| > 1)         */
 	int p_axis;          /* poles on the imaginary axis away from 0        */
 	double f_lo, f_hi;   /* smallest nonzero and largest |p|, |z|           */
 	double max_dw;       /* grid spacing the lag allows (0: no lag), rad/s  */
 	double *res;         /* natural frequencies of light damping            */
 	size_t n_res;
+	double *axis;        /* frequencies of undamped poles (on the axis or   */
+	size_t n_axis;       /* the unit circle, away from s = 0 / z = 1)       */
 } scan_loop;
 
 /* L(w); *ok (may be NULL) says whether |L| is well above its rounding
@@ -120,7 +131,8 @@ static fs_status scan_init(scan_loop *s, const fs_loop *l, fs_error *err)
 	if (!st)
 		st = fs_loop_zeros(l, &z, &nz, err);
 	s->res = st ? NULL : malloc((np + nz + 1) * sizeof *s->res);
-	if (!st && !s->res)
+	s->axis = st ? NULL : malloc((np + 1) * sizeof *s->axis);
+	if (!st && (!s->res || !s->axis))
 		st = fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
 	double pmax = 0;
 	for (size_t i = 0; !st && i < np; i++)
@@ -136,6 +148,8 @@ static fs_status scan_init(scan_loop *s, const fs_loop *l, fs_error *err)
 			if (mag > 0 && dz > FS_MARGINS_INTEGRATOR_TOL) {
 				double complex sp = clog(re + I * im) / s->ts;
 				note_freq(s, creal(sp), cimag(sp));
+				if (fabs(mag - 1) <= FS_MARGINS_RHP_TOL)
+					s->axis[s->n_axis++] = fabs(cimag(sp));
 			}
 			continue;
 		}
@@ -143,13 +157,24 @@ static fs_status scan_init(scan_loop *s, const fs_loop *l, fs_error *err)
 			s->q++;
 		else if (re > FS_MARGINS_RHP_TOL * mag)
 			s->p_rhp++;
-		else if (fabs(re) <= FS_MARGINS_RHP_TOL * mag)
+		else if (fabs(re) <= FS_MARGINS_RHP_TOL * mag) {
 			s->p_axis++;
+			s->axis[s->n_axis++] = fabs(im);
+		}
 		if (mag > FS_MARGINS_INTEGRATOR_TOL * fmax(1, pmax))
 			note_freq(s, re, im);
 	}
-	for (size_t i = 0; !st && i < nz; i++)
+	for (size_t i = 0; !st && i < nz; i++) {
+		/* a zero within rounding of s = 0 is at the origin: it must
+		   neither stretch the grid fifteen decades down nor leave a
+		   DC "crossing" of a rounding residue L(0) */
+		if (hypot(z[2 * i], z[2 * i + 1]) <=
+		    FS_MARGINS_INTEGRATOR_TOL * fmax(1, pmax)) {
+			s->z0++;
+			continue;
+		}
 		note_freq(s, z[2 * i], z[2 * i + 1]);
+	}
 	free(p);
 	free(z);
 	if (!st && !isfinite(s->f_lo))
@@ -519,11 +544,27 @@ static void scan_range(const scan_loop *s, const fs_margins_opts *o,
 	}
 }
 
-static void fill_gm(scan_loop *s, const wlist *wl, fs_margins *m)
+/* The undamped pole w is at, or NaN. */
+static double at_axis_pole(const scan_loop *s, double w)
+{
+	for (size_t k = 0; k < s->n_axis; k++)
+		if (fabs(w - s->axis[k]) <= FS_MARGINS_AXIS_REL * fmax(w, s->axis[k]))
+			return s->axis[k];
+	return NAN;
+}
+
+static void fill_gm(scan_loop *s, const wlist *wl, fs_margins *m,
+		    double *w_jump)
 {
 	m->gm_ratio = m->gm_db = INFINITY;
 	m->gm_w_rad_s = NAN;
+	*w_jump = NAN;
 	for (size_t i = 0; i < wl->n; i++) {
+		double wp = at_axis_pole(s, wl->w[i]);
+		if (!isnan(wp)) {
+			*w_jump = wp; /* the phase jumps here: no crossing */
+			continue;
+		}
 		double a = cabs(eval(s, wl->w[i]));
 		fs_margins_gm *g = &m->gm[m->n_gm++];
 		g->w_rad_s = wl->w[i];
@@ -628,12 +669,12 @@ static void unstable_note(const scan_loop *s, fs_margins *m)
 }
 
 /* Crossings at w = 0: |L(0)| = 1 (gain) and L(0) < 0 (phase). */
-static int dc_crossings(scan_loop *s, const fs_margins_opts *o, wlist *gw,
-			wlist *pw)
+static int dc_crossings(scan_loop *s, const fs_margins_opts *o,
+			double floor_l, wlist *gw, wlist *pw)
 {
 	double complex L0 = eval(s, 0);
 	double a = cabs(L0);
-	if (!isfinite(a) || a > 1e300 || s->q > 0)
+	if (!isfinite(a) || a > 1e300 || s->q > 0 || s->z0 > 0 || a < floor_l)
 		return 0;
 	if (fabs(a - 1) <= o->dc_tol && wl_add(gw, 0))
 		return -1;
@@ -662,9 +703,64 @@ static fs_status check_opts(const fs_margins_opts *o, fs_error *err)
 	return FS_OK;
 }
 
+/* Marks as noise every |L| below FS_MARGINS_REL_FLOOR of its median over
+ * the sweep (the median, not the largest: a pole on the axis makes the
+ * largest anything); returns that floor. */
+static double noise_floor(sweep *sw)
+{
+	double *a = malloc((sw->n ? sw->n : 1) * sizeof *a);
+	size_t n = 0;
+	if (!a)
+		return 0;
+	for (size_t i = 0; i < sw->n; i++)
+		if (isfinite(cabs(sw->L[i])))
+			a[n++] = cabs(sw->L[i]);
+	qsort(a, n, sizeof *a, cmp_double);
+	double floor_l = n ? FS_MARGINS_REL_FLOOR * a[n / 2] : 0;
+	free(a);
+	for (size_t i = 0; i < sw->n; i++)
+		if (sw->ok[i] && cabs(sw->L[i]) < floor_l) {
+			sw->ok[i] = false;
+			sw->n_noisy++;
+		}
+	return floor_l;
+}
+
+/* Appends to note the bands of the sweep where |L| is noise (at most
+ * three, then "..."). */
+static void noisy_bands(const sweep *sw, char *note, size_t cap)
+{
+	size_t len = strlen(note);
+	int bands = 0;
+	for (size_t i = 0; i < sw->n; i++) {
+		if (sw->ok[i])
+			continue;
+		size_t j = i;
+		while (j + 1 < sw->n && !sw->ok[j + 1])
+			j++;
+		if (bands == 0)
+			len += (size_t)snprintf(note + len, cap - len, "%s|L| is within "
+						"rounding noise at", len ? " " : "");
+		if (len >= cap)
+			return;
+		if (bands++ == 3) {
+			len += (size_t)snprintf(note + len, cap - len, ", ...");
+			break;
+		}
+		len += (size_t)snprintf(note + len, cap - len, "%s %.4g ... %.4g",
+					bands > 1 ? "," : "", sw->w[i], sw->w[j]);
+		if (len >= cap)
+			return;
+		i = j;
+	}
+	if (bands && len < cap)
+		snprintf(note + len, cap - len, " rad/s: no phase crossover is "
+			 "reported there.");
+}
+
 static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 			   double hi, wlist *gw, wlist *pw, bool *exhausted,
-			   double *w_noisy)
+			   char *note, size_t note_cap)
 {
 	size_t nb;
 	double *g = base_grid(lo, hi, o->n_points, s->res, s->n_res, s->max_dw,
@@ -675,17 +771,16 @@ static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 				 &sw);
 	if (!rc)
 		rc = !(ph = unwrap(s, &sw));
+	double floor_l = 0;
 	if (!rc)
-		rc = dc_crossings(s, o, gw, pw) ||
+		floor_l = noise_floor(&sw);
+	if (!rc)
+		noisy_bands(&sw, note, note_cap);
+	if (!rc)
+		rc = dc_crossings(s, o, floor_l, gw, pw) ||
 		     gain_crossings(s, &sw, o->xtol_rel, gw) ||
 		     phase_crossings(s, &sw, ph, o->xtol_rel, pw);
 	*exhausted = sw.exhausted;
-	*w_noisy = NAN;
-	for (size_t i = 0; i < sw.n && sw.n_noisy; i++)
-		if (!sw.ok[i]) {
-			*w_noisy = sw.w[i];
-			break;
-		}
 	free(g);
 	free(ph);
 	sw_free(&sw);
@@ -694,6 +789,18 @@ static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 	wl_unique(gw);
 	wl_unique(pw);
 	return FS_OK;
+}
+
+/* An unstable closed loop has no delay margin: a delay is not what it
+ * takes to destabilise it.  The per-crossing lags stay, as MATLAB lists
+ * them. */
+static void no_delay_margin(fs_margins *m)
+{
+	m->delay_margin_s = NAN;
+	m->delay_margin_samples = NAN;
+	size_t len = strlen(m->note);
+	snprintf(m->note + len, sizeof m->note - len, "%sthe closed loop is "
+		 "unstable: no delay margin.", len ? " " : "");
 }
 
 fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
@@ -718,6 +825,7 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 	scan_range(&s, o, &lo, &hi);
 	if (!(lo > 0 && hi > lo)) {
 		free(s.res);
+		free(s.axis);
 		return fs_error_set(err, FS_ERR_INPUT, "margins: empty frequency "
 				    "range %g ... %g rad/s", lo, hi);
 	}
@@ -725,8 +833,9 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 	m->w_hi_rad_s = hi;
 	wlist gw = { 0 }, pw = { 0 };
 	bool exh = false;
-	double w_noisy;
-	st = crossings(&s, o, lo, hi, &gw, &pw, &exh, &w_noisy);
+	double w_jump = NAN;
+	char noisy[200] = "";
+	st = crossings(&s, o, lo, hi, &gw, &pw, &exh, noisy, sizeof noisy);
 	if (!st) {
 		m->gm = malloc((pw.n + 1) * sizeof *m->gm);
 		m->pm = malloc((gw.n + 1) * sizeof *m->pm);
@@ -736,15 +845,20 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 	if (st)
 		st = fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
 	if (!st) {
-		fill_gm(&s, &pw, m);
+		fill_gm(&s, &pw, m, &w_jump);
 		fill_pm(&s, &gw, m);
 		unstable_note(&s, m);
-		if (!isnan(w_noisy)) {
+		if (noisy[0]) {
 			size_t len = strlen(m->note);
-			snprintf(m->note + len, sizeof m->note - len, "%s|L| is "
-				 "within rounding noise from %.4g rad/s: phase "
-				 "crossovers there are not reported.",
-				 len ? " " : "", w_noisy);
+			snprintf(m->note + len, sizeof m->note - len, "%s%s",
+				 len ? " " : "", noisy);
+		}
+		if (!isnan(w_jump)) {
+			size_t len = strlen(m->note);
+			snprintf(m->note + len, sizeof m->note - len, "%sthe phase "
+				 "jumps 180 deg at the undamped open-loop pole at "
+				 "%.4g rad/s: no gain margin there.",
+				 len ? " " : "", w_jump);
 		}
 		if (exh) {
 			size_t len = strlen(m->note);
@@ -754,10 +868,13 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 		}
 		st = stability(&s, o, lo, hi, m, err);
 	}
+	if (!st && !m->closed_loop_stable)
+		no_delay_margin(m);
 	m->n_evaluated = s.evals;
 	free(gw.w);
 	free(pw.w);
 	free(s.res);
+	free(s.axis);
 	if (st)
 		fs_margins_clear(m);
 	return st;
@@ -783,7 +900,9 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 	scan_loop s;
 	fs_status st = scan_init(&s, l, err);
 	free(s.res);
+	free(s.axis);
 	s.res = NULL;
+	s.axis = NULL;
 	if (st)
 		return st;
 	fs_margins_opts o;

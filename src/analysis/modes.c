@@ -45,7 +45,10 @@ static void classify(double re, double im, double rigid_tol, fs_mode_info *m)
 	m->zeta = mag > 0 ? -re / mag : 0;
 	m->multiplicity = 1;
 	if (mag <= rigid_tol) {
+		/* a root at the origin (within rounding) has no damping
+		   ratio: -re/|lambda| of a rounding residue is +-1 at random */
 		m->kind = FS_MODE_KIND_RIGID;
+		m->zeta = NAN;
 		if (fabs(im) > FS_MODES_REAL_TOL * mag)
 			m->multiplicity = 2; /* split into a tiny complex pair */
 	} else if (fabs(im) <= FS_MODES_REAL_TOL * mag) {

@@ -26,7 +26,8 @@ typedef enum {
 typedef struct {
 	double re, im;      /* eigenvalue, 1/s (im >= 0)                      */
 	double freq_hz;     /* natural frequency |lambda| / 2 pi              */
-	double zeta;        /* damping ratio -re / |lambda| (1 for real < 0)  */
+	double zeta;        /* damping ratio -re / |lambda| (1 for real < 0);
+			       NaN for a rigid mode, which has none          */
 	fs_mode_kind kind;
 	int multiplicity;   /* 2 for a listed complex pair                    */
 } fs_mode_info;

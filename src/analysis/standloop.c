@@ -76,12 +76,12 @@ fs_status fs_standloop_create(const fs_config *cfg, double t_s, fs_loop **out,
 }
 
 fs_status fs_standloop_create_sampled(const fs_config *cfg, double t_s,
-				      double ts_s, bool zoh, double delay_s,
+				      double ts_s, fs_hold hold, double delay_s,
 				      fs_loop **out, fs_error *err)
 {
 	fs_status s = fs_standloop_create(cfg, t_s, out, err);
 	if (!s)
-		s = fs_loop_set_sampling(*out, ts_s, zoh, err);
+		s = fs_loop_set_sampling(*out, ts_s, hold, err);
 	if (!s && delay_s > 0)
 		s = fs_loop_set_delay(*out, delay_s, err);
 	if (s)
@@ -90,11 +90,11 @@ fs_status fs_standloop_create_sampled(const fs_config *cfg, double t_s,
 }
 
 /* Stable: every closed-loop pole inside the unit circle. */
-static fs_status stable_at(const fs_config *cfg, bool zoh, double frac,
+static fs_status stable_at(const fs_config *cfg, fs_hold hold, double frac,
 			   double ts, bool *stable, fs_error *err)
 {
 	fs_loop *l;
-	fs_status s = fs_standloop_create_sampled(cfg, 0, ts, zoh, frac * ts, &l, err);
+	fs_status s = fs_standloop_create_sampled(cfg, 0, ts, hold, frac * ts, &l, err);
 	if (s)
 		return s;
 	double *p = NULL;
@@ -109,15 +109,15 @@ static fs_status stable_at(const fs_config *cfg, bool zoh, double frac,
 	return s;
 }
 
-fs_status fs_standloop_critical_period(const fs_config *cfg, bool zoh,
+fs_status fs_standloop_critical_period(const fs_config *cfg, fs_hold hold,
 				       double delay_frac, double ts_lo,
 				       double ts_hi, double rel_tol,
 				       double *ts_crit, fs_error *err)
 {
 	bool st_lo, st_hi;
-	fs_status s = stable_at(cfg, zoh, delay_frac, ts_lo, &st_lo, err);
+	fs_status s = stable_at(cfg, hold, delay_frac, ts_lo, &st_lo, err);
 	if (!s)
-		s = stable_at(cfg, zoh, delay_frac, ts_hi, &st_hi, err);
+		s = stable_at(cfg, hold, delay_frac, ts_hi, &st_hi, err);
 	if (s)
 		return s;
 	if (!st_lo) {
@@ -133,7 +133,7 @@ fs_status fs_standloop_critical_period(const fs_config *cfg, bool zoh,
 	while (ts_hi - ts_lo > rel_tol * ts_hi) {
 		double mid = sqrt(ts_lo * ts_hi);
 		bool st;
-		if ((s = stable_at(cfg, zoh, delay_frac, mid, &st, err)))
+		if ((s = stable_at(cfg, hold, delay_frac, mid, &st, err)))
 			return s;
 		if (st)
 			ts_lo = mid;

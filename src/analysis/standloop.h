@@ -22,14 +22,14 @@ fs_status fs_standloop_create(const fs_config *cfg, double t_s,
 
 /* The same loop sampled at ts_s with (zoh) a hold and a lag of delay_s. */
 fs_status fs_standloop_create_sampled(const fs_config *cfg, double t_s,
-				      double ts_s, bool zoh, double delay_s,
+				      double ts_s, fs_hold hold, double delay_s,
 				      fs_loop **out /* OUT */, fs_error *err);
 
 /* The longest sample period in [ts_lo, ts_hi] (s) at which the sampled
  * loop (delay = delay_frac * T) is still stable, by bisection on the
  * closed-loop poles to rel_tol.  FS_ERR_RANGE when the loop is unstable
  * already at ts_lo, or still stable at ts_hi (*ts_crit is then that end). */
-fs_status fs_standloop_critical_period(const fs_config *cfg, bool zoh,
+fs_status fs_standloop_critical_period(const fs_config *cfg, fs_hold hold,
 				       double delay_frac, double ts_lo,
 				       double ts_hi, double rel_tol,
 				       double *ts_crit /* OUT */, fs_error *err);

@@ -333,7 +333,7 @@ else
 	flunk "psd of the motor acceleration peaks at the 49 Hz vehicle mode, in g^2/Hz" "exit $rc ${why:-}" "$(head -c 400 "$TMP/err")"
 fi
 run_fs thrust "$ROOT/tests/data/lint/many-problems.eng" --check
-if [ "$rc" -eq 1 ] && grep -q "many-problems.eng:7: error: propellant mass" "$TMP/out"; then
+if [ "$rc" -eq 1 ] && grep -Eq "many-problems.eng:7:([0-9]+:)? error: propellant_mass" "$TMP/out"; then
 	pass "thrust --check lists the problems with file:line and exits 1"
 else
 	flunk "thrust --check lists the problems with file:line and exits 1" "exit $rc" "$(head -c 400 "$TMP/out")"

@@ -85,6 +85,14 @@ void cli_command_help(const cli_cmd *c, FILE *fp);
 fs_status cli_load_preset(const char *path, const cli_common *co,
 			  fs_config *cfg, fs_error *err);
 
+/* The thrust curve of path (format.h's one sniff): a .csv or .eng file
+ * converted to *units, or a .yaml preset's thrust with co's --set (then
+ * *units becomes its model's; --set on a curve file is refused).  interp
+ * applies to files; a preset keeps its own. */
+fs_status cli_load_curve(const char *path, const char *motor, fs_interp interp,
+			 const cli_common *co, fs_units *units /* IN/OUT */,
+			 fs_thrust **th /* OUT */, fs_error *err);
+
 /* Walks "PRESET --opt VALUE ..." arguments: the one positional argument
  * into *preset, each option and its value to opt(ud, option, value).
  * Problems go to usage(message); returns a CLI exit code. */

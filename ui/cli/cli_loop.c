@@ -162,7 +162,7 @@ int cli_loop_build(const cli_loop_args *a, fs_loop **l)
 		return rc;
 	fs_error err;
 	const char *opt = NULL;
-	if (a->have_ts && fs_loop_set_sampling(*l, a->ts, a->zoh, &err))
+	if (a->have_ts && fs_loop_set_sampling(*l, a->ts, a->hold, &err))
 		opt = "--ts";
 	else if (fs_loop_set_delay(*l, a->delay, &err))
 		opt = "--delay";
@@ -216,8 +216,14 @@ static int option(cli_loop_args *a, int argc, char **argv, int *i)
 			return cli_loop_bad(a, o, "expected LO:HI sample periods in s, 0 < LO < HI");
 	} else if (!strcmp(o, "--at"))
 		return parse_number(a, o, v, &a->at);
-	else if (!strcmp(o, "--zoh"))
-		a->zoh = true;
+	else if (!strcmp(o, "--zoh")) /* the old flag, kept as a synonym */
+		a->hold = FS_HOLD_ZOH, a->have_hold = true;
+	else if (!strcmp(o, "--hold")) {
+		if (!fs_hold_parse(v, &a->hold))
+			return cli_loop_bad(a, o, "expected zoh, foh or impulse (MATLAB "
+					    "c2d's methods)");
+		a->have_hold = true;
+	}
 	else if (!strcmp(o, "--ts"))
 		return a->have_ts = true, parse_number(a, o, v, &a->ts);
 	else if (!strcmp(o, "--delay"))
@@ -247,7 +253,8 @@ static int option(cli_loop_args *a, int argc, char **argv, int *i)
 int cli_loop_parse(int argc, char **argv, const cli_common *co,
 		   cli_loop_args *a)
 {
-	*a = (cli_loop_args){ .cmd = argv[0], .co = co, .gain = 1.0 };
+	*a = (cli_loop_args){ .cmd = argv[0], .co = co, .gain = 1.0,
+			      .hold = FS_HOLD_ZOH };
 	for (int i = 1; i < argc; i++) {
 		int rc = option(a, argc, argv, &i);
 		if (rc)
@@ -261,8 +268,8 @@ int cli_loop_parse(int argc, char **argv, const cli_common *co,
 			   "--den go together)");
 	if (co && co->n_sets && !a->preset)
 		return cli_loop_bad(a, "--set", "needs --preset P (it changes a preset field)");
-	if (a->zoh && !a->have_ts && !a->critical)
-		return cli_loop_bad(a, "--zoh", "needs --ts T (the sample period)");
+	if (a->have_hold && !a->have_ts && !a->critical)
+		return cli_loop_bad(a, "--hold", "needs --ts T (the sample period)");
 	if (a->have_ts && !(a->ts > 0))
 		return cli_loop_bad(a, "--ts", "the sample period must be > 0 s");
 	if (a->delay < 0)

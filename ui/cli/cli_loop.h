@@ -1,8 +1,9 @@
 /*
  * cli_loop.h - the open loop that `margins`, `nichols` and `rlocus` share:
  * a transfer function given as num/den, zeros-poles-gain or a preset's own
- * stand loop (standloop.h), optionally sampled with or without a zero-order
- * hold, with a transport lag and a gain (SADSAP, seed 001 §3.2).
+ * stand loop (standloop.h), optionally sampled with a hold (--hold zoh|foh|
+ * impulse, MATLAB's c2d conventions, loop.h; ZOH by default as in the TUI),
+ * with a transport lag and a gain (SADSAP, seed 001 §3.2).
  */
 #ifndef FS_CLI_LOOP_H
 #define FS_CLI_LOOP_H
@@ -21,7 +22,8 @@ typedef struct {
 	bool kroeger;                        /* --kroeger: eq. 8.2's |J H|     */
 	int k_n;
 	bool critical;
-	bool have_ts, zoh;
+	bool have_ts, have_hold;
+	fs_hold hold;                        /* --hold (default ZOH)           */
 	int points;
 } cli_loop_args;
 
@@ -33,7 +35,8 @@ typedef struct {
 	{ "--preset", "P", "the stand's own loop, broken at the actuator command" }, \
 	{ "--at", "T", "with --preset: the motor mass at time T s (default 0)" }, \
 	{ "--ts", "T", "sample the loop with period T s" }, \
-	{ "--zoh", NULL, "with --ts: a zero-order hold before the plant" }, \
+	{ "--hold", "zoh|foh|impulse", "with --ts: the hold, as MATLAB's c2d (default zoh)" }, \
+	{ "--zoh", NULL, "with --ts: the same as --hold zoh" }, \
 	{ "--delay", "D", "transport lag D s" }, \
 	{ "--gain", "K", "scale the loop by K (default 1)" }
 

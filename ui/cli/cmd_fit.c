@@ -16,12 +16,13 @@
 #include "json.h"
 
 static const char usage[] =
-	"usage: flightstand fit POINTS.csv --terms N [--period P] [--csv FILE] "
+	"usage: flightstand fit POINTS.csv --terms N [--period P] [--allow-aliasing] [--csv FILE] "
 	"[--json FILE]";
 
 typedef struct {
 	const char *path, *csv, *json;
 	int terms;
+	bool allow_aliasing;  /* --allow-aliasing: more terms than the limit */
 	double period; /* 0 = the span */
 } fit_args;
 
@@ -71,6 +72,8 @@ static int parse_args(int argc, char **argv, const cli_common *co,
 			rc = parse_terms(argv[++i], &a->terms);
 		else if (!strcmp(o, "--period"))
 			rc = parse_period(argv[++i], &a->period);
+		else if (!strcmp(o, "--allow-aliasing"))
+			a->allow_aliasing = true;
 		else if (o[0] == '-' && o[1])
 			return bad_arg("unknown option ", o);
 		else if (a->path)
@@ -212,6 +215,20 @@ static int cmd_fit(int argc, char **argv, const cli_common *co)
 	free(y);
 	if (s)
 		return cli_fail(s, err.msg);
+	int lim = fs_fourier_term_limit(f);
+	if (a.terms > lim) {
+		fprintf(stderr, "flightstand fit: %s --terms %d: above %d, half the "
+			"%zu points in the period, the terms are not determined by "
+			"the points (the 1965 program took at most 52 terms for 100 "
+			"points); give --terms %d or fewer%s\n", a.path, a.terms, lim,
+			fs_fourier_point_count(f), lim,
+			a.allow_aliasing ? " (going on: --allow-aliasing)"
+					 : ", or --allow-aliasing");
+		if (!a.allow_aliasing) {
+			fs_fourier_free(&f);
+			return CLI_BAD_INPUT;
+		}
+	}
 	bool to_stdout = (a.csv && !strcmp(a.csv, "-")) ||
 			 (a.json && !strcmp(a.json, "-"));
 	if (!to_stdout)
@@ -227,12 +244,13 @@ static int cmd_fit(int argc, char **argv, const cli_common *co)
 static const cli_opt fit_options[] = {
 	{ "--terms", "N", "harmonics in the series (required)" },
 	{ "--period", "P", "the period, in units of x (default: the span of x)" },
+	{ "--allow-aliasing", NULL, "allow more terms than half the points (with a warning)" },
 	{ NULL, NULL, NULL }
 };
 
 const cli_cmd cli_cmd_fit = {
 	"fit", cmd_fit,
-	"POINTS.csv --terms N [--period P] [--csv FILE] [--json FILE]",
+	"POINTS.csv --terms N [--period P] [--allow-aliasing] [--csv FILE] [--json FILE]",
 	"Fourier series of unequally spaced x,y points (seed 002 App. A)",
 	fit_options, CLI_O_CSV | CLI_O_JSON
 };

@@ -29,8 +29,9 @@
 static void print_loop(const fs_loop *l)
 {
 	if (fs_loop_is_sampled(l))
-		printf("open loop: sampled, T = %g s (Nyquist %.6g rad/s)",
-		       fs_loop_sample_period(l), M_PI / fs_loop_sample_period(l));
+		printf("open loop: sampled, T = %g s, hold %s (Nyquist %.6g rad/s)",
+		       fs_loop_sample_period(l), fs_hold_name(fs_loop_hold(l)),
+		       M_PI / fs_loop_sample_period(l));
 	else
 		printf("open loop: continuous");
 	if (fs_loop_delay(l) > 0)
@@ -77,6 +78,8 @@ static void print_margins(const fs_loop *l, const fs_margins *m)
 		       m->delay_margin_samples);
 	else if (isfinite(m->delay_margin_s))
 		printf("delay margin: %.6g s\n", m->delay_margin_s);
+	else if (isnan(m->delay_margin_s))
+		printf("delay margin: none (the closed loop is unstable)\n");
 	else
 		printf("delay margin: infinite\n");
 	printf("closed loop: %s (%s", m->closed_loop_stable ? "stable" : "UNSTABLE",
@@ -104,6 +107,7 @@ static void write_margins_json(FILE *fp, const fs_loop *l, const fs_margins *m)
 	json_obj_open(&w, NULL);
 	json_bool(&w, "sampled", fs_loop_is_sampled(l));
 	json_num(&w, "ts", fs_loop_is_sampled(l) ? fs_loop_sample_period(l) : NAN);
+	json_str(&w, "hold", fs_loop_is_sampled(l) ? fs_hold_name(fs_loop_hold(l)) : "");
 	json_num(&w, "delay", fs_loop_delay(l));
 	json_arr_open(&w, "gain_margins");
 	for (size_t i = 0; i < m->n_gm; i++) {
@@ -183,7 +187,7 @@ static int critical_report(const cli_loop_args *a)
 	fs_status s = cfg ? cli_load_preset(a->preset, a->co, cfg, &err)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
-		s = fs_standloop_critical_period(cfg, a->zoh, a->delay_frac, a->crit_lo,
+		s = fs_standloop_critical_period(cfg, a->hold, a->delay_frac, a->crit_lo,
 						 a->crit_hi, 1e-4, &tc, &err);
 	if (!s)
 		s = fs_standloop_simulate(cfg, 0.8 * tc, a->delay_frac * 0.8 * tc, 4000,
@@ -196,8 +200,8 @@ static int critical_report(const cli_loop_args *a)
 		return cli_fail(s, err.msg);
 	bool to_stdout = a->co->json && !strcmp(a->co->json, "-");
 	if (!to_stdout) {
-		printf("stand loop sampled %s a hold, lag %.3g T\n",
-		       a->zoh ? "with" : "without", a->delay_frac);
+		printf("stand loop sampled with hold %s, lag %.3g T\n",
+		       fs_hold_name(a->hold), a->delay_frac);
 		printf("  longest stable sample period  %.6g s (%.1f Hz): from the "
 		       "closed-loop poles\n", tc, 1 / tc);
 		printf("  time simulation, T = 0.8 T_c:  late/early |x0| = %.3g (%s)\n",
@@ -378,7 +382,7 @@ static const cli_opt margins_options[] = {
 const cli_cmd cli_cmd_margins = {
 	"margins", cmd_margins,
 	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P [--at T]) "
-	"[--ts T [--zoh]] [--delay D] [--gain K] [--points N] [--json FILE]",
+	"[--ts T [--hold zoh|foh|impulse]] [--delay D] [--gain K] [--points N] [--json FILE]",
 	"every gain/phase crossing, margins, closed-loop stability",
 	margins_options, CLI_O_SET | CLI_O_JSON
 };
@@ -393,7 +397,7 @@ static const cli_opt nichols_options[] = {
 
 const cli_cmd cli_cmd_nichols = {
 	"nichols", cmd_nichols,
-	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]] "
+	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--hold zoh|foh|impulse]] "
 	"[--delay D] [--gain K] [--points N] [--wmin W] [--wmax W] [--csv FILE] "
 	"[--json FILE]",
 	"Nichols locus (gain, phase) of an open loop",

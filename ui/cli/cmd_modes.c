@@ -30,8 +30,12 @@ static void print_list(const char *title, const fs_mode_list *l,
 	       "im (rad/s)", "kind", d1 ? "  stab. shift  vs flight" : "");
 	for (size_t i = 0; i < l->n; i++) {
 		const fs_mode_info *m = &l->mode[i];
-		printf("  %10.4f %9.5f %12.4f %12.4f  %-11s", m->freq_hz, m->zeta,
-		       m->re, m->im, fs_mode_kind_name(m->kind));
+		if (isnan(m->zeta)) /* rigid: no damping ratio */
+			printf("  %10.4f %9s %12.4f %12.4f  %-11s", m->freq_hz, "-",
+			       m->re, m->im, fs_mode_kind_name(m->kind));
+		else
+			printf("  %10.4f %9.5f %12.4f %12.4f  %-11s", m->freq_hz,
+			       m->zeta, m->re, m->im, fs_mode_kind_name(m->kind));
 		if (d1 && isfinite(d1[i]))
 			printf("  %+9.4f Hz", d1[i]);
 		if (d1 && isfinite(d2[i]))

@@ -148,7 +148,10 @@ static void report(const psd_args *a, const chan_info *ci, const fs_psd *p,
 		json_begin(&w, fp);
 		json_obj_open(&w, NULL);
 		json_str(&w, "channel", ci->name);
-		json_str(&w, "unit", ci->in_g ? "g^2/Hz" : "unit^2/Hz");
+		char unit[48];
+		snprintf(unit, sizeof unit, "%s^2/Hz", u); /* the channel's own */
+		json_str(&w, "unit", unit);
+		json_str(&w, "rms_unit", u);
 		json_num(&w, "df", p->df);
 		json_int(&w, "segments", (long)p->segments);
 		json_num(&w, "rms", rms);

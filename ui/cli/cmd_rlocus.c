@@ -115,7 +115,7 @@ static const cli_opt rlocus_options[] = {
 
 const cli_cmd cli_cmd_rlocus = {
 	"rlocus", cmd_rlocus,
-	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--zoh]] "
+	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--hold zoh|foh|impulse]] "
 	"[--delay D] --gains LO:HI:N [--csv FILE] [--json FILE]",
 	"closed-loop poles against gain, stability crossings",
 	rlocus_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV

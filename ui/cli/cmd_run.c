@@ -62,8 +62,7 @@ static void write_csv(FILE *fp, const fs_run *run)
 
 static const char *unit_of(const fs_config *c, char kind)
 {
-	bool si = c->model.units == FS_UNITS_N_M_S;
-	return kind == 'L' ? (si ? "m" : "in") : (si ? "N" : "lbf");
+	return fs_units_name(c->model.units, kind == 'L' ? "length" : "force");
 }
 
 static void print_summary(const fs_config *c, const fs_summary *s)
@@ -85,6 +84,8 @@ static void print_summary(const fs_config *c, const fs_summary *s)
 	printf("  F max             %10.1f %s\n", s->F_max, F);
 	printf("  T_ind error max   %10.2f %s (%.2f %% of peak thrust)\n",
 	       s->T_ind_err_max, F, 100 * s->T_ind_err_rel);
+	printf("  thrust impulse    %10.5g %s over the run\n", s->impulse,
+	       fs_units_name(c->model.units, "force*s"));
 	printf("  %.3f s simulated, %zu samples, %ld steps, %.1f ms\n",
 	       s->duration, s->samples, s->stats.steps, s->wall_ms);
 }
@@ -138,29 +139,25 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_obj_open(&w, NULL);
 	json_str(&w, "preset", c->path);
 	json_str(&w, "mode", fs_mode_name(c->run.mode));
-	json_num(&w, "x0_pp", s->x0_pp);
-	json_num(&w, "x0_max_abs", s->x0_max_abs);
-	json_num(&w, "x0_final", s->x0_final);
-	json_num(&w, "F_max", s->F_max);
-	json_num(&w, "T_ind_err_max", s->T_ind_err_max);
-	json_num(&w, "T_ind_err_rel", s->T_ind_err_rel);
-	json_num(&w, "xm_pp", s->xm_pp);
-	json_num(&w, "x0_final_abs", s->x0_final_abs);
-	json_num(&w, "drift_amplitude", s->drift_amplitude);
-	json_num(&w, "drift_signed", s->drift_signed);
-	if (c->run.record_filter_hz > 0) {
-		json_num(&w, "x0_pp_rec", s->x0_pp_rec);
-		json_num(&w, "record_filter", c->run.record_filter_hz);
+	size_t nm;
+	const fs_metric_info *mt = fs_metrics(&nm);
+	for (size_t i = 0; i < nm; i++) {
+		double v;
+		/* the recorder's x0 only when there is a recorder */
+		if (!strcmp(mt[i].name, "x0_pp_rec") && !(c->run.record_filter_hz > 0))
+			continue;
+		if (mt[i].from_summary && fs_summary_metric(s, mt[i].name, &v))
+			json_num(&w, mt[i].name, v);
 	}
-	json_num(&w, "settle_time", s->settle_time);
-	json_num(&w, "duration", s->duration);
-	json_int(&w, "samples", (long)s->samples);
-	json_num(&w, "wall_ms", s->wall_ms);
+	if (c->run.record_filter_hz > 0)
+		json_num(&w, "record_filter", c->run.record_filter_hz);
 	json_int(&w, "steps", s->stats.steps);
 	json_int(&w, "rhs_evals", s->stats.rhs_evals);
 	json_obj_open(&w, "units");
 	json_str(&w, "length", unit_of(c, 'L'));
 	json_str(&w, "force", unit_of(c, 'F'));
+	json_str(&w, "impulse", fs_units_name(c->model.units, "force*s"));
+	json_str(&w, "system", fs_units_system_name(c->model.units));
 	json_obj_close(&w);
 	if (r) {
 		json_arr_open(&w, "checks");

@@ -1,78 +1,100 @@
 /*
- * cmd_thrust.c - `flightstand thrust CURVE [--check] [--json FILE]`: the
- * figures of a thrust curve (total impulse, burn time above 5 % of peak,
- * peak and average thrust) and, with --check, every problem in the file
- * with its line (lint.h).  Exit 1 when --check finds an error.
+ * cmd_thrust.c - `flightstand thrust CURVE [--units SYSTEM] [--check]
+ * [--json FILE]`: the figures of a thrust curve (total impulse, burn time
+ * above 5 % of peak, peak and average thrust, thrust.h's) in a unit system
+ * (a file is converted to it: RASP .eng is in N and kg), and, with --check,
+ * every problem in the file with its line (lint.h).  Exit 1 when --check
+ * finds an error.
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "cli.h"
 #include "json.h"
 #include "lint.h"
 #include "preset.h"
 
-#define BURN_FRACTION 0.05
-
-static bool is_eng(const char *p)
+/* The curve's figures in its units; the file's own alongside. */
+static void print_figures(const fs_thrust *th, fs_units u)
 {
-	size_t l = strlen(p);
-	return l > 4 && !strcasecmp(p + l - 4, ".eng");
+	const fs_thrust_source *src = fs_thrust_source_of(th);
+	const char *F = fs_units_name(u, "force"), *I = fs_units_name(u, "force*s");
+	double imp = fs_thrust_total_impulse(th), burn = fs_thrust_burn_time(th);
+	double peak = fs_thrust_peak(th);
+	char fi[64] = "", fp[64] = "";
+	if (src && src->file_force[0] && src->factor != 1) {
+		snprintf(fi, sizeof fi, " (%.5g %s*s in the file)", imp / src->factor,
+			 src->file_force);
+		snprintf(fp, sizeof fp, " (%.5g %s)", peak / src->factor,
+			 src->file_force);
+	} else if (src && !src->file_force[0])
+		snprintf(fi, sizeof fi, " (the file does not say its units: "
+			 "taken as %s)", F);
+	printf("  total impulse   %12.5g %s%s\n", imp, I, fi);
+	printf("  burn time       %12.5g s (thrust above %g %% of peak)\n", burn,
+	       100 * FS_BURN_FRACTION);
+	printf("  peak thrust     %12.5g %s%s\n", peak, F, fp);
+	printf("  average thrust  %12.5g %s (impulse / burn time)\n",
+	       burn > 0 ? imp / burn : 0, F);
+	if (src && src->format == FS_FORMAT_ENG)
+		printf("  propellant      %12.5g %s (%g kg), motor %g kg\n",
+		       src->prop_mass, fs_units_name(u, "mass"),
+		       src->eng.prop_mass_kg, src->eng.total_mass_kg);
 }
 
-static bool is_yaml(const char *p)
+static void json_figures(json_writer *w, const fs_thrust *th, fs_units u)
 {
-	size_t l = strlen(p);
-	return (l > 5 && !strcasecmp(p + l - 5, ".yaml")) ||
-	       (l > 4 && !strcasecmp(p + l - 4, ".yml"));
-}
-
-static fs_status load_curve(const char *path, const char *motor,
-			    const cli_common *co, fs_thrust **th, fs_error *err)
-{
-	if (is_yaml(path)) {
-		fs_config *cfg = malloc(sizeof *cfg);
-		fs_status s = cfg ? cli_load_preset(path, co, cfg, err)
-				  : fs_error_set(err, FS_ERR_NOMEM, "out of memory");
-		if (!s)
-			s = fs_thrust_create(&cfg->thrust, th, err);
-		free(cfg);
-		return s;
+	const fs_thrust_source *src = fs_thrust_source_of(th);
+	double imp = fs_thrust_total_impulse(th), burn = fs_thrust_burn_time(th);
+	json_num(w, "total_impulse", imp);
+	json_num(w, "burn_time", burn);
+	json_num(w, "peak", fs_thrust_peak(th));
+	json_num(w, "average", burn > 0 ? imp / burn : 0);
+	json_str(w, "units", fs_units_system_name(u));
+	json_str(w, "force_unit", fs_units_name(u, "force"));
+	json_str(w, "impulse_unit", fs_units_name(u, "force*s"));
+	if (src) {
+		json_str(w, "file_force_unit", src->file_force);
+		json_num(w, "file_to_model_factor", src->factor);
 	}
-	if (co->n_sets)
-		return fs_error_set(err, FS_ERR_INPUT, "--set %s: needs a PRESET.yaml, "
-				    "not a curve file (%s)", co->sets[0], path);
-	if (is_eng(path))
-		return fs_thrust_load_eng(path, motor, FS_INTERP_LINEAR, th, NULL, err);
-	return fs_thrust_load_csv(path, FS_INTERP_LINEAR, th, err);
+	if (src && src->format == FS_FORMAT_ENG) {
+		json_num(w, "propellant_mass", src->prop_mass);
+		json_num(w, "total_mass", src->total_mass);
+	}
 }
 
-static void figures(const fs_thrust *th, double *impulse, double *burn,
-		    double *peak, double *avg)
+static const char *col_text(int col)
 {
-	*impulse = fs_thrust_total_impulse(th);
-	*burn = fs_lint_burn_time(th, BURN_FRACTION);
-	*peak = fs_thrust_peak(th);
-	*avg = *burn > 0 ? *impulse / *burn : 0;
+	static char b[16];
+	snprintf(b, sizeof b, "%d:", col);
+	return b;
 }
 
 static int cmd_thrust(int argc, char **argv, const cli_common *co)
 {
 	const char *path = NULL, *json = co->json, *motor = NULL;
 	bool check = false;
+	fs_units units = FS_UNITS_LBF_IN_S;
 	for (int i = 1; i < argc; i++) {
 		if (!strcmp(argv[i], "--check"))
 			check = true;
 		else if (!strcmp(argv[i], "--motor") && i + 1 < argc)
 			motor = argv[++i];
+		else if (!strcmp(argv[i], "--units") && i + 1 < argc) {
+			if (!fs_units_system_parse(argv[++i], &units)) {
+				fprintf(stderr, "flightstand thrust: --units: unknown "
+					"system '%s' (expected lbf-in-s or N-m-s)\n",
+					argv[i]);
+				return CLI_BAD_INPUT;
+			}
+		}
 		else if (argv[i][0] != '-' && !path)
 			path = argv[i];
 		else {
 			fprintf(stderr, "flightstand thrust: unexpected argument '%s' "
 				"(usage: flightstand thrust CURVE.csv|CURVE.eng|PRESET.yaml "
-				"[--motor NAME] [--check] [--json FILE])\n", argv[i]);
+				"[--motor NAME] [--units lbf-in-s|N-m-s] [--check] [--json FILE])\n", argv[i]);
 			return CLI_BAD_INPUT;
 		}
 	}
@@ -82,15 +104,17 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 	}
 	fs_error err;
 	fs_lint_report rep;
-	bool lint = check && !is_yaml(path);
+	bool lint = check && fs_format_sniff(path) != FS_FORMAT_YAML;
 	if (lint && fs_lint_file(path, &rep, &err))
 		return cli_fail(err.status, err.msg);
 	fs_thrust *th = NULL;
-	fs_status s = load_curve(path, motor, co, &th, &err);
+	fs_status s = cli_load_curve(path, motor, FS_INTERP_LINEAR, co, &units,
+				     &th, &err);
 	bool quiet = json && !strcmp(json, "-");
 	if (lint && !quiet) {
 		for (size_t i = 0; i < rep.n; i++)
-			printf("%s:%d: %s: %s\n", path, rep.f[i].line,
+			printf("%s:%d:%s %s: %s\n", path, rep.f[i].line,
+			       rep.f[i].col ? col_text(rep.f[i].col) : "",
 			       rep.f[i].error ? "error" : "warning", rep.f[i].msg);
 		printf("%s: %d error%s, %d warning%s\n", path, rep.errors,
 		       rep.errors == 1 ? "" : "s", rep.warnings, rep.warnings == 1 ? "" : "s");
@@ -98,16 +122,8 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 	if (s && !lint) {
 		return cli_fail(s, err.msg);
 	}
-	double imp = 0, burn = 0, peak = 0, avg = 0;
-	if (!s)
-		figures(th, &imp, &burn, &peak, &avg);
-	if (!s && !quiet) {
-		printf("  total impulse   %12.5g force*s\n", imp);
-		printf("  burn time       %12.5g s (thrust above %g %% of peak)\n", burn,
-		       100 * BURN_FRACTION);
-		printf("  peak thrust     %12.5g\n", peak);
-		printf("  average thrust  %12.5g (impulse / burn time)\n", avg);
-	}
+	if (!s && !quiet)
+		print_figures(th, units);
 	if (json) {
 		FILE *fp = cli_open_out(json);
 		if (fp) {
@@ -115,12 +131,8 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 			json_begin(&w, fp);
 			json_obj_open(&w, NULL);
 			json_str(&w, "file", path);
-			if (!s) {
-				json_num(&w, "total_impulse", imp);
-				json_num(&w, "burn_time", burn);
-				json_num(&w, "peak", peak);
-				json_num(&w, "average", avg);
-			}
+			if (!s)
+				json_figures(&w, th, units);
 			if (lint) {
 				json_arr_open(&w, "findings");
 				for (size_t i = 0; i < rep.n; i++) {
@@ -145,6 +157,7 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 
 static const cli_opt thrust_options[] = {
 	{ "--motor", "NAME", "the motor of a multi-motor .eng file" },
+	{ "--units", "lbf-in-s|N-m-s", "the unit system of the figures (default lbf-in-s; a preset: its model's)" },
 	{ "--check", NULL, "list every problem in the file with its line (exit 1 on an error)" },
 	{ NULL, NULL, NULL }
 };
@@ -152,7 +165,7 @@ static const cli_opt thrust_options[] = {
 const cli_cmd cli_cmd_thrust = {
 	"thrust", cmd_thrust,
 	"CURVE.csv|CURVE.eng|PRESET.yaml [--set PATH=VALUE]... [--motor NAME] "
-	"[--check] [--json FILE]",
+	"[--units lbf-in-s|N-m-s] [--check] [--json FILE]",
 	"impulse, burn time, peak, average; --check lists every problem",
 	thrust_options, CLI_O_SET | CLI_O_JSON
 };

@@ -29,6 +29,8 @@ static const char usage[] =
 
 typedef struct {
 	const char *curve, *csv, *json, *motor;
+	fs_units units;          /* of the curve (lbf-in-s, or the preset's) */
+	double impulse, burn_s;  /* the curve's total impulse, burn time     */
 	const cli_common *co;
 	double zeta, rated;
 	double lo, hi; /* grid, Hz */
@@ -167,10 +169,11 @@ static int parse_option(int argc, char **argv, int *i, tsti_args *a)
 	if (!strcmp(o, "--budget"))
 		return parse_budget(v, a);
 	if (!strcmp(o, "--interp")) {
-		if (!strcmp(v, "linear") || !strcmp(v, "steffen")) {
-			a->interp = *v == 's' ? FS_INTERP_STEFFEN : FS_INTERP_LINEAR;
-			return CLI_OK;
-		}
+		/* the names of thrust.interp, from the core's one table */
+		const char *const *names = fs_preset_choices("thrust.interp");
+		for (int i = 0; names && names[i]; i++)
+			if (!strcmp(v, names[i]))
+				return a->interp = (fs_interp)i, CLI_OK;
 		return bad(o, "expected linear or steffen, got", v);
 	}
 	if (!strcmp(o, "--motor"))
@@ -208,31 +211,16 @@ static int parse_args(int argc, char **argv, const cli_common *co,
 
 /* ---- loading ------------------------------------------------------------ */
 
-static bool ends_with(const char *s, const char *suffix)
+/* The curve in lbf-in-s (a file is converted: .eng is in N), or a
+ * preset's in its model's units. */
+static fs_status load_curve(tsti_args *a, fs_thrust **th, fs_error *err)
 {
-	size_t n = strlen(s), m = strlen(suffix);
-	return n >= m && !strcasecmp(s + n - m, suffix);
-}
-
-static fs_status load_curve(const tsti_args *a, fs_thrust **th, fs_error *err)
-{
-	bool yaml = ends_with(a->curve, ".yaml") || ends_with(a->curve, ".yml");
-	if (a->co->n_sets && !yaml)
-		return fs_error_set(err, FS_ERR_INPUT, "--set %s: needs a PRESET.yaml, "
-				    "not a curve file (%s)", a->co->sets[0], a->curve);
-	if (ends_with(a->curve, ".csv"))
-		return fs_thrust_load_csv(a->curve, a->interp, th, err);
-	if (ends_with(a->curve, ".eng"))
-		return fs_thrust_load_eng(a->curve, a->motor, a->interp, th, NULL,
-					  err);
-	if (yaml) {
-		static fs_config cfg;
-		fs_status s = cli_load_preset(a->curve, a->co, &cfg, err);
-		return s ? s : fs_thrust_create(&cfg.thrust, th, err);
-	}
-	return fs_error_set(err, FS_ERR_INPUT,
-			    "tsti: CURVE %s: expected a .csv or .eng thrust file "
-			    "or a .yaml preset", a->curve);
+	a->units = FS_UNITS_LBF_IN_S;
+	fs_status s = cli_load_curve(a->curve, a->motor, a->interp, a->co,
+				     &a->units, th, err);
+	a->impulse = s ? NAN : fs_thrust_total_impulse(*th);
+	a->burn_s = s ? NAN : fs_thrust_burn_time(*th);
+	return s;
 }
 
 /* ---- computing -------------------------------------------------------------- */
@@ -274,18 +262,29 @@ static fs_status compute(fs_tsti *ts, const tsti_args *a, tsti_result *r,
 
 /* ---- output ------------------------------------------------------------------- */
 
-static const char *cross_note(fs_tsti_cross c)
+/* A band edge as text: the frequency, or why there is none (never a
+ * bare "nan"). */
+static const char *edge_text(fs_tsti_cross c, double wn, double level,
+			     char *buf, size_t n)
 {
-	return c == FS_TSTI_CROSS_FOUND ? ""
-	       : c == FS_TSTI_CROSS_ABOVE ? " (already above at the grid's top)"
-					  : " (not reached on the grid)";
+	if (c == FS_TSTI_CROSS_FOUND)
+		snprintf(buf, n, "%.6g", wn / TWO_PI);
+	else if (c == FS_TSTI_CROSS_ABOVE)
+		snprintf(buf, n, "(TSTI above %g already at the grid's top)", level);
+	else
+		snprintf(buf, n, "(TSTI never reaches %g on the grid)", level);
+	return buf;
 }
 
 static void print_table(const tsti_args *a, const fs_tsti *ts,
 			const tsti_result *r)
 {
-	printf("TSTI of %s: zeta = %g, T_rated = %g (peak %g)\n", a->curve,
-	       a->zeta, fs_tsti_rated(ts), fs_tsti_peak(ts));
+	const char *F = fs_units_name(a->units, "force");
+	printf("TSTI of %s: zeta = %g, T_rated = %g %s (peak %g %s)\n", a->curve,
+	       a->zeta, fs_tsti_rated(ts), F, fs_tsti_peak(ts), F);
+	printf("total impulse %.5g %s, burn time %.5g s (above %g %% of peak)\n",
+	       a->impulse, fs_units_name(a->units, "force*s"), a->burn_s,
+	       100 * FS_BURN_FRACTION);
 	printf("%14s %12s %14s%s\n", "fn_hz", "tsti", "t_peak_s",
 	       a->budget ? "        eps_max" : "");
 	for (size_t i = 0; i < r->n; i++) {
@@ -294,9 +293,13 @@ static void print_table(const tsti_args *a, const fs_tsti *ts,
 			printf(" %14.6g", fs_tsti_eps_max(&a->b, r->y[i]));
 		putchar('\n');
 	}
-	printf("band (TSTI 1.9 -> 1.1, from the top down): %.6g .. %.6g Hz%s%s\n",
-	       r->band_wn[0] / TWO_PI, r->band_wn[1] / TWO_PI,
-	       cross_note(r->band_r[0]), cross_note(r->band_r[1]));
+	char e0[64], e1[64];
+	printf("band (TSTI %g -> %g, from the top down): %s .. %s Hz\n",
+	       FS_TSTI_BAND_LO_LEVEL, FS_TSTI_BAND_HI_LEVEL,
+	       edge_text(r->band_r[0], r->band_wn[0], FS_TSTI_BAND_LO_LEVEL, e0,
+			 sizeof e0),
+	       edge_text(r->band_r[1], r->band_wn[1], FS_TSTI_BAND_HI_LEVEL, e1,
+			 sizeof e1));
 	printf("eq. 10.13: tau = T_max / (dT/dt)_max = %.6g s: %.6g .. %.6g Hz\n",
 	       r->k.tau_s, r->k.lo_hz, r->k.hi_hz);
 	if (a->have_target) {
@@ -320,6 +323,10 @@ static void write_json(FILE *fp, const tsti_args *a, const fs_tsti *ts,
 	json_str(&w, "curve", a->curve);
 	json_num(&w, "zeta", a->zeta);
 	json_num(&w, "t_rated", fs_tsti_rated(ts));
+	json_num(&w, "total_impulse", a->impulse);
+	json_num(&w, "burn_time", a->burn_s);
+	json_str(&w, "force_unit", fs_units_name(a->units, "force"));
+	json_str(&w, "impulse_unit", fs_units_name(a->units, "force*s"));
 	json_arr_open(&w, "points");
 	for (size_t i = 0; i < r->n; i++) {
 		json_obj_open(&w, NULL);

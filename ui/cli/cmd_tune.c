@@ -124,10 +124,15 @@ static void report(const tune_args *a, const fs_tune_var *v, int n,
 	printf("tune %s: minimise %s with %s\n", a->preset, a->objective,
 	       fs_tune_alg_name(a->opts.algorithm));
 	for (int i = 0; i < n; i++)
-		printf("  %-20s = %.10g  (bounds %g .. %g, started at %g)\n", v[i].path,
-		       r->x_opt[i], v[i].lo, v[i].hi, v[i].start);
+		printf("  %-20s = %.10g  (bounds %g .. %g, started at %g)%s\n", v[i].path,
+		       r->x_opt[i], v[i].lo, v[i].hi, v[i].start,
+		       r->at_bound[i] < 0 ? "  AT LOWER BOUND"
+		       : r->at_bound[i] > 0 ? "  AT UPPER BOUND" : "");
 	printf("  %-20s = %.6g\n", a->objective, r->objective);
 	printf("  %d evaluations; %s\n", r->evaluations, r->reason);
+	if (r->n_at_bound)
+		printf("  at bound: the best point is on a bound, not a minimum "
+		       "inside them; widen the bounds to find it\n");
 }
 
 static int write_json(const tune_args *a, const fs_tune_var *v, int n,
@@ -149,6 +154,12 @@ static int write_json(const tune_args *a, const fs_tune_var *v, int n,
 	json_num(&w, "objective", r->objective);
 	json_int(&w, "evaluations", r->evaluations);
 	json_str(&w, "reason", r->reason);
+	json_bool(&w, "at_bound", r->n_at_bound > 0);
+	json_arr_open(&w, "at_bound_vars");
+	for (int i = 0; i < n; i++)
+		if (r->at_bound[i])
+			json_str(&w, NULL, v[i].path);
+	json_arr_close(&w);
 	json_arr_open(&w, "history");
 	for (size_t k = 0; k < r->n_history; k++) {
 		json_obj_open(&w, NULL);

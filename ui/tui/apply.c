@@ -67,55 +67,16 @@ bool tui_apply_setf(tui_app *app, const char *fmt, ...)
 
 /* ------------------------------------------------------------- text */
 
-static const char *const shape_names[] = {"step", "pulse", "trapezoid", "table", NULL};
-static const char *const interp_names[] = {"linear", "steffen", NULL};
-static const char *const kind_names[] = {"damper", "simple", NULL};
-static const char *const mode_names[] = {"stand", "flight", "analog", NULL};
-static const char *const bool_names[] = {"true", "false", NULL};
-static const char *const units_names[] = {"lbf-in-s", "N-m-s", NULL};
-static const char *const act_names[] = {"ideal", "second_order", NULL};
-
+/* Enum and boolean names come from the core's field table. */
 const char *const *tui_field_choices(const char *path)
 {
-	if (!strcmp(path, "thrust.shape")) return shape_names;
-	if (!strcmp(path, "thrust.interp")) return interp_names;
-	if (!strcmp(path, "stabilizer.kind")) return kind_names;
-	if (!strcmp(path, "stabilizer.enabled")) return bool_names;
-	if (!strcmp(path, "run.mode")) return mode_names;
-	if (!strcmp(path, "units.system")) return units_names;
-	if (!strcmp(path, "actuator.kind")) return act_names;
-	return NULL;
-}
-
-static const char *mass_name(const fs_config *c, int i)
-{
-	return i >= 0 && i < c->model.n_masses ? c->model.masses[i].name : "(none)";
+	return fs_preset_choices(path);
 }
 
 /* The non-numeric fields; false when path is not one of them. */
 static bool special_text(const fs_config *c, const char *path, char *buf, size_t n)
 {
-	const char *s = NULL;
-	if (!strcmp(path, "thrust.shape")) s = shape_names[c->thrust.shape];
-	else if (!strcmp(path, "thrust.interp")) s = interp_names[c->thrust.interp];
-	else if (!strcmp(path, "thrust.file")) s = c->thrust.file;
-	else if (!strcmp(path, "thrust.motor")) s = c->thrust.motor;
-	else if (!strcmp(path, "stabilizer.kind")) s = kind_names[c->stabilizer.kind];
-	else if (!strcmp(path, "stabilizer.enabled"))
-		s = c->stabilizer.enabled ? "true" : "false";
-	else if (!strcmp(path, "stabilizer.attach")) s = mass_name(c, c->stabilizer.attach);
-	else if (!strcmp(path, "vehicle.attach")) s = mass_name(c, c->model.attach);
-	else if (!strcmp(path, "run.mode")) s = fs_mode_name(c->run.mode);
-	else if (!strcmp(path, "units.system")) s = units_names[c->model.units];
-	else if (!strcmp(path, "actuator.kind")) s = act_names[c->actuator.kind];
-	else if (!strcmp(path, "run.max_steps")) {
-		snprintf(buf, n, "%ld", c->run.max_steps);
-		return true;
-	}
-	if (!s)
-		return false;
-	snprintf(buf, n, "%s", s);
-	return true;
+	return fs_preset_text(c, path, buf, n);
 }
 
 /* Field text with sig significant digits for numbers. */
@@ -144,28 +105,7 @@ void tui_field_edit_text(const fs_config *cfg, const char *path, char *buf,
 	field_text(cfg, path, buf, n, 15);
 }
 
-typedef struct {
-	const char *cls, *lbf, *si;
-} unit_row;
-
-static const unit_row units[] = {
-	{"mass", "lbf*s^2/in", "kg"},
-	{"force", "lbf", "N"},
-	{"force*s", "lbf*s", "N*s"},
-	{"force/length", "lbf/in", "N/m"},
-	{"force*s/length", "lbf*s/in", "N*s/m"},
-	{"length", "in", "m"},
-	{"length/s^2", "in/s^2", "m/s^2"},
-	{"mass/s", "lbf*s/in", "kg/s"},
-};
-
 const char *tui_unit(const fs_config *cfg, const char *cls)
 {
-	if (!cls)
-		return "";
-	for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
-		if (!strcmp(cls, units[i].cls))
-			return cfg->model.units == FS_UNITS_N_M_S ? units[i].si
-								  : units[i].lbf;
-	return cls;
+	return fs_units_name(cfg->model.units, cls);
 }

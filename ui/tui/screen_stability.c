@@ -5,8 +5,13 @@
  * the stand's modes with and without the stabilizer and the shift it causes
  * (fs_modes_compute, fs_modes_shift; Chapter VI); and the Nichols chart of
  * the stand's own loop broken at the actuator command (fs_standloop_*,
- * fs_margins_*; Chapter VIII), continuous or sampled with a hold and a
- * delay, with the critical point, the crossings and the margins.
+ * fs_margins_*; Chapter VIII), continuous or sampled with a hold (zoh,
+ * foh or impulse, loop.h's MATLAB conventions; ZOH by default, as the
+ * CLI) and a delay, with the critical point, the crossings, the margins
+ * and the core's notes on how far they can be trusted.  When the loop is
+ * sampled, the Routh panel follows it (the bilinear map of its
+ * characteristic polynomial in z); with a lag on a continuous loop it says
+ * it is the stand's without the lag.
  */
 #include <math.h>
 #include <stdio.h>
@@ -24,13 +29,15 @@
 #define N_NICHOLS 600
 #define LEFT_W 36
 
-enum { F_TIME, F_TS, F_ZOH, F_DELAY, N_FIELDS };
+enum { F_TIME, F_TS, F_HOLD, F_DELAY, N_FIELDS };
+#define NOTE_ROWS 3      /* the margins' reliability notes under the chart */
 
 typedef struct {
 	unsigned long gen;
 	bool dirty;
 	double t_s, ts_s, delay_s;
-	bool zoh;
+	fs_hold hold;        /* ZOH by default, as `margins --ts` */
+	int routh_kind;      /* ROUTH_STAND, ROUTH_SAMPLED, ROUTH_NO_DELAY */
 	int field;
 	fs_routh *routh;
 	char routh_err[FS_ERROR_MSG_MAX];
@@ -55,7 +62,7 @@ static void *stab_create(tui_app *app)
 	}
 	if (s) {
 		s->dirty = true;
-		s->zoh = true;
+		s->hold = FS_HOLD_ZOH;
 	}
 	return s;
 }
@@ -84,15 +91,30 @@ static void stab_destroy(void *p)
 
 /* ---------------------------------------------------------- compute */
 
-static void compute_routh(tui_app *app, stab_state *s)
+enum { ROUTH_STAND, ROUTH_SAMPLED, ROUTH_NO_DELAY };
+
+/* The Routh array of the loop shown: the stand's characteristic
+ * polynomial (Appendix B), or, sampled, the closed loop's in z mapped by
+ * the bilinear w = (z - 1)/(z + 1), whose RHP roots are the poles outside
+ * the unit circle.  A continuous loop with a lag has no finite
+ * polynomial: the panel then says it is the stand's without the lag. */
+static void compute_routh(tui_app *app, stab_state *s, const fs_loop *l)
 {
 	double coef[MAX_DEGREE + 1];
 	int deg = 0;
 	fs_error err;
-	if (fs_modes_charpoly(&app->cfg, FS_MODE_STAND, s->t_s, RIGID_REL, MAX_DEGREE,
-			      coef, &deg, &err) ||
-	    fs_routh_create(coef, deg, &s->routh, &err))
-		snprintf(s->routh_err, sizeof s->routh_err, "%s", err.msg);
+	fs_status st;
+	if (s->ts_s > 0 && l) {
+		s->routh_kind = ROUTH_SAMPLED;
+		st = fs_loop_bilinear_charpoly(l, coef, MAX_DEGREE, &deg, &err);
+	} else {
+		s->routh_kind = s->delay_s > 0 ? ROUTH_NO_DELAY : ROUTH_STAND;
+		st = fs_modes_charpoly(&app->cfg, FS_MODE_STAND, s->t_s, RIGID_REL,
+				       MAX_DEGREE, coef, &deg, &err);
+	}
+	if (st || fs_routh_create(coef, deg, &s->routh, &err))
+		snprintf(s->routh_err, sizeof s->routh_err, "%s",
+			 s->ts_s > 0 && !l ? s->mg_err : err.msg);
 }
 
 static void compute_modes(tui_app *app, stab_state *s)
@@ -125,12 +147,13 @@ static void nichols_range(const fs_margins *m, double *lo, double *hi)
 	}
 }
 
-static void compute_loop(tui_app *app, stab_state *s)
+/* The loop and its margins; the caller frees the loop. */
+static fs_loop *compute_loop(tui_app *app, stab_state *s)
 {
 	fs_loop *l = NULL;
 	fs_error err;
 	fs_status st = s->ts_s > 0
-		? fs_standloop_create_sampled(&app->cfg, s->t_s, s->ts_s, s->zoh, s->delay_s, &l, &err)
+		? fs_standloop_create_sampled(&app->cfg, s->t_s, s->ts_s, s->hold, s->delay_s, &l, &err)
 		: fs_standloop_create(&app->cfg, s->t_s, &l, &err);
 	if (!st && s->ts_s <= 0 && s->delay_s > 0)
 		st = fs_loop_set_delay(l, s->delay_s, &err);
@@ -146,7 +169,7 @@ static void compute_loop(tui_app *app, stab_state *s)
 	}
 	if (st)
 		snprintf(s->mg_err, sizeof s->mg_err, "%s", err.msg);
-	fs_loop_free(&l);
+	return l;
 }
 
 static void stab_update(tui_app *app, void *p)
@@ -155,9 +178,10 @@ static void stab_update(tui_app *app, void *p)
 	if (!s->dirty && s->gen == app->gen)
 		return;
 	clear_results(s);
-	compute_routh(app, s);
+	fs_loop *l = compute_loop(app, s);
+	compute_routh(app, s, l);
+	fs_loop_free(&l);
 	compute_modes(app, s);
-	compute_loop(app, s);
 	s->gen = app->gen;
 	s->dirty = false;
 }
@@ -172,7 +196,7 @@ static void draw_fields(stab_state *s, tui_rect r)
 		snprintf(v[1], sizeof v[1], "T %s s", tui_num(b, sizeof b, s->ts_s, 6));
 	else
 		snprintf(v[1], sizeof v[1], "T 0 (continuous)");
-	snprintf(v[2], sizeof v[2], "ZOH %s", s->zoh ? "on" : "off");
+	snprintf(v[2], sizeof v[2], "hold %s", fs_hold_name(s->hold));
 	snprintf(v[3], sizeof v[3], "delay %s s", tui_num(b, sizeof b, s->delay_s, 6));
 	int x = r.x;
 	tui_print(r.y, x, 10, A_BOLD, "loop at");
@@ -185,7 +209,9 @@ static void draw_fields(stab_state *s, tui_rect r)
 
 static void draw_routh(tui_app *app, stab_state *s, tui_rect r)
 {
-	tui_box(app, r, "Routh array (stand)");
+	static const char *const titles[] = {"Routh array (stand)",
+		"Routh: sampled, w=(z-1)/(z+1)", "Routh: stand without lag"};
+	tui_box(app, r, titles[s->routh_kind]);
 	tui_rect in = tui_inner(r);
 	if (!s->routh) {
 		tui_print(in.y, in.x, in.w, tui_color(app, TUI_C_ERROR), "%s", s->routh_err);
@@ -199,7 +225,8 @@ static void draw_routh(tui_app *app, stab_state *s, tui_rect r)
 	for (int i = 0; i < rows && i < vis; i++, y++) {
 		bool neg = fc[i] < 0;
 		bool change = i > 0 && (fc[i] < 0) != (fc[i - 1] < 0);
-		tui_print(y, in.x, in.w, 0, "s^%-4d %12s", deg - i, tui_num(b, sizeof b, fc[i], 6));
+		tui_print(y, in.x, in.w, 0, "%s^%-4d %12s", s->routh_kind == ROUTH_SAMPLED ? "w" : "s",
+			  deg - i, tui_num(b, sizeof b, fc[i], 6));
 		tui_print(y, in.x + 21, 3, A_BOLD | tui_color(app, neg ? TUI_C_ERROR : TUI_C_OK),
 			  "%s", neg ? "-" : "+");
 		if (change)
@@ -209,7 +236,9 @@ static void draw_routh(tui_app *app, stab_state *s, tui_rect r)
 		tui_print(y++, in.x, in.w, 0, "... %d more rows", rows - vis);
 	int rhp = fs_routh_rhp(s->routh);
 	tui_print(in.y + in.h - 2, in.x, in.w, A_BOLD | tui_color(app, rhp ? TUI_C_ERROR : TUI_C_OK),
-		  "RHP roots: %d  (sign changes %d)", rhp, fs_routh_sign_changes(s->routh));
+		  "%s: %d  (sign changes %d)",
+		  s->routh_kind == ROUTH_SAMPLED ? "poles |z|>1" : "RHP roots", rhp,
+		  fs_routh_sign_changes(s->routh));
 	tui_print(in.y + in.h - 1, in.x, in.w, 0, "imag axis %d  %s", fs_routh_imag_axis(s->routh),
 		  fs_routh_consistent(s->routh) ? "roots agree" : fs_routh_warning(s->routh));
 }
@@ -275,33 +304,60 @@ static void draw_marks(tui_app *app, stab_state *s, const tui_chart_map *m)
 		mark(m, -180.0 + 360.0 * k, 0.0, 'X', a);
 }
 
-/* The margins under the chart: two rows, or three when narrow; returns
- * the rows used. */
+/* Wraps text into at most rows lines of width w from (y, x). */
+static void draw_wrapped(int y, int x, int w, int rows, attr_t a, const char *text)
+{
+	const char *p = text;
+	for (int r = 0; r < rows && *p; r++) {
+		int n = (int)strlen(p);
+		if (n > w) {
+			n = w;
+			while (n > 0 && p[n] != ' ')
+				n--;
+			if (n == 0)
+				n = w;
+		}
+		tui_print(y + r, x, w, a, "%.*s", n, p);
+		p += n;
+		while (*p == ' ')
+			p++;
+	}
+}
+
+/* The margins under the chart (the smallest by magnitude with its sign,
+ * as MATLAB's allmargin), the verdict, the delay margin only for a stable
+ * loop, and the core's reliability notes; returns the rows used. */
 static int draw_margins(tui_app *app, stab_state *s, int y, int x, int w, bool narrow)
 {
 	const fs_margins *m = &s->mg;
-	char a[24], b[24], c[24], d[24];
+	char a[24], b[24], c[24], d[24], gm[64], pm[64], dm[48];
 	attr_t st = A_BOLD | tui_color(app, m->closed_loop_stable ? TUI_C_OK : TUI_C_ERROR);
-	tui_num(a, sizeof a, m->gm_db, 4);
-	tui_num(b, sizeof b, m->gm_w_rad_s, 4);
-	tui_num(c, sizeof c, m->pm_deg, 4);
-	tui_num(d, sizeof d, m->pm_w_rad_s, 4);
-	if (narrow) {
-		tui_print(y, x, w, 0, "GM %s dB at %s rad/s", a, b);
-		tui_print(y + 1, x, w, 0, "PM %s deg at %s rad/s", c, d);
-	} else {
-		tui_print(y, x, w, 0, "GM %s dB at %s rad/s   PM %s deg at %s rad/s", a, b, c, d);
-	}
-	int r = narrow ? 2 : 1;
-	tui_num(b, sizeof b, m->delay_margin_s, 4);
-	if (narrow)
-		tui_print(y + r, x, w, st, "closed loop %s  DM %s s",
-			  m->closed_loop_stable ? "stable" : "UNSTABLE", b);
+	if (m->n_gm)
+		snprintf(gm, sizeof gm, "GM %s dB at %s rad/s", tui_num(a, sizeof a, m->gm_db, 4),
+			 tui_num(b, sizeof b, m->gm_w_rad_s, 4));
 	else
-		tui_print(y + r, x, w, st, "closed loop %s (%d unstable)  delay margin %s s",
-			  m->closed_loop_stable ? "stable" : "UNSTABLE",
-			  m->closed_loop_unstable_poles, b);
-	return r + 1;
+		snprintf(gm, sizeof gm, "GM none (no phase crossover)");
+	if (m->n_pm)
+		snprintf(pm, sizeof pm, "PM %s deg at %s rad/s", tui_num(c, sizeof c, m->pm_deg, 4),
+			 tui_num(d, sizeof d, m->pm_w_rad_s, 4));
+	else
+		snprintf(pm, sizeof pm, "PM none (no gain crossover)");
+	if (isnan(m->delay_margin_s))
+		snprintf(dm, sizeof dm, "no delay margin");
+	else
+		snprintf(dm, sizeof dm, "DM %s s", tui_num(b, sizeof b, m->delay_margin_s, 4));
+	int r = 0;
+	if (narrow) {
+		tui_print(y + r++, x, w, 0, "%s", gm);
+		tui_print(y + r++, x, w, 0, "%s", pm);
+	} else {
+		tui_print(y + r++, x, w, 0, "%s   %s", gm, pm);
+	}
+	tui_print(y + r++, x, w, st, "closed loop %s (%d unstable)  %s",
+		  m->closed_loop_stable ? "stable" : "UNSTABLE",
+		  m->closed_loop_unstable_poles, dm);
+	draw_wrapped(y + r, x, w, NOTE_ROWS, tui_color(app, TUI_C_MARK), m->note);
+	return r + NOTE_ROWS;
 }
 
 /* The phase axis: the locus's range widened to the critical point
@@ -332,7 +388,7 @@ static void draw_nichols(tui_app *app, stab_state *s, tui_rect r)
 	tui_series se = {s->ph, s->gdb, (size_t)s->n_nichols, 1, TUI_C_S1, '*'};
 	tui_axes ax = {pmin, pmax, 0, 0, false, true, NULL, "phase [deg]"};
 	bool narrow = in.w < 60;
-	int mr = narrow ? 3 : 2;
+	int mr = (narrow ? 3 : 2) + NOTE_ROWS;
 	tui_chart_map m = tui_chart_lines(app, (tui_rect){in.y + 1, in.x, in.h - 1 - mr, in.w}, &se, 1, &ax);
 	char w0[24], w1[24];
 	tui_print(in.y, in.x, in.w, 0, "dB; X -1  o |L|=1  # GM;  %s..%s rad/s",
@@ -363,16 +419,16 @@ static int stab_action(tui_app *app, void *p, tui_action a)
 	stab_state *s = p;
 	char b[32];
 	static const char *const prompts[] = {"frozen at t [s]", "sample period T [s] (0 = continuous)",
-					      "ZOH", "delay [s]"};
+					      "hold", "delay [s]"};
 	switch (a) {
 	case ACT_UP: case ACT_LEFT: s->field = (s->field + N_FIELDS - 1) % N_FIELDS; break;
 	case ACT_DOWN: case ACT_RIGHT: s->field = (s->field + 1) % N_FIELDS; break;
 	case ACT_TOGGLE:
-		s->zoh = !s->zoh, s->dirty = true;
+		s->hold = (fs_hold)((s->hold + 1) % FS_HOLD_COUNT), s->dirty = true;
 		break;
 	case ACT_EDIT:
-		if (s->field == F_ZOH) {
-			s->zoh = !s->zoh, s->dirty = true;
+		if (s->field == F_HOLD) {
+			s->hold = (fs_hold)((s->hold + 1) % FS_HOLD_COUNT), s->dirty = true;
 			break;
 		}
 		snprintf(b, sizeof b, "%.15g", s->field == F_TIME ? s->t_s

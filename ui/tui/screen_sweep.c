@@ -387,7 +387,7 @@ static void begin_edit(tui_app *app, sweep_state *s)
 		split_words(s, fs_preset_paths(), NULL);
 		c = complete_field;
 	} else if (s->field == F_METRIC) {
-		split_words(s, fs_summary_metric_names(), "stable");
+		split_words(s, fs_metric_names(), NULL);
 		c = complete_field;
 	}
 	tui_edit_begin(app, s->field, init[s->field], c, "%s", prompts[s->field]);
@@ -403,8 +403,8 @@ static int sweep_edit_done(tui_app *app, void *p, int tag, const char *text)
 	case F_RANGE2: snprintf(s->range[1], sizeof s->range[1], "%s", text); break;
 	case F_METRIC:
 		if (!fs_sweep_metric_known(text)) {
-			tui_msg(app, true, "unknown metric '%s' (%s stable)", text,
-				fs_summary_metric_names());
+			tui_msg(app, true, "unknown metric '%s' (%s)", text,
+				fs_metric_names());
 			return TUI_REDRAW;
 		}
 		snprintf(s->metric, sizeof s->metric, "%s", text);

@@ -166,16 +166,28 @@ static void draw_stats(tui_app *app, thrust_state *s, tui_rect r)
 	}
 	char a[24], b[24];
 	double st = fs_thrust_burn_start(s->th), en = fs_thrust_burn_end(s->th);
+	double burn = fs_thrust_burn_time(s->th);
+	const fs_thrust_source *src = fs_thrust_source_of(s->th);
 	tui_print(in.y, in.x, in.w, 0, "%-14s%-12s %s", "impulse",
 		  tui_num(a, sizeof a, fs_thrust_total_impulse(s->th), 6), tui_unit(&app->cfg, "force*s"));
 	tui_print(in.y + 1, in.x, in.w, 0, "%-14s%-12s %s", "peak",
 		  tui_num(a, sizeof a, fs_thrust_peak(s->th), 6), tui_unit(&app->cfg, "force"));
-	tui_print(in.y + 2, in.x, in.w, 0, "%-14s%s .. %s s", "burn",
+	tui_print(in.y + 2, in.x, in.w, 0, "%-14s%s .. %s s", "thrust from",
 		  tui_num(a, sizeof a, st, 6), tui_num(b, sizeof b, en, 6));
-	tui_print(in.y + 3, in.x, in.w, 0, "%-14s%-12s s", "burn time",
-		  isfinite(en) ? tui_num(a, sizeof a, en - st, 6) : "inf (step)");
-	const double *bp;
-	tui_print(in.y + 4, in.x, in.w, 0, "%-14s%zu", "breakpoints", fs_thrust_breakpoints(s->th, &bp));
+	tui_print(in.y + 3, in.x, in.w, 0, "%-14s%-12s s >%g%% peak", "burn time",
+		  isfinite(burn) ? tui_num(a, sizeof a, burn, 6) : "inf (step)",
+		  100 * FS_BURN_FRACTION);
+	if (src && src->file_force[0] && src->factor != 1)
+		tui_print(in.y + 4, in.x, in.w, 0, "%-14s%s, x %s on load", "file units",
+			  src->file_force, tui_num(a, sizeof a, src->factor, 6));
+	else if (src && !src->file_force[0])
+		tui_print(in.y + 4, in.x, in.w, 0, "%-14snot stated: %s", "file units",
+			  tui_unit(&app->cfg, "force"));
+	else {
+		const double *bp;
+		tui_print(in.y + 4, in.x, in.w, 0, "%-14s%zu", "breakpoints",
+			  fs_thrust_breakpoints(s->th, &bp));
+	}
 }
 
 static void draw_curve(tui_app *app, thrust_state *s, tui_rect r)
