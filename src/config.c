@@ -24,6 +24,29 @@ void fs_config_init(fs_config *c)
 	c->run.atol = 1e-9;
 	c->run.max_step_s = 0.0;
 	c->run.max_steps = 100000;
+	fs_live_spec *l = &c->live;
+	l->rate_hz = 20000;
+	l->duration_s = 0;
+	l->warmup_s = 0.05;
+	l->stroke = 0.25;
+	l->rate_limit = 10;
+	l->hold = 0;
+	l->force_limit = 6000;
+	l->load_cell_rating = 10000;
+	l->accel_limit = 50000;
+	l->stale_periods = 4;
+	l->overrun_policy = FS_OVERRUN_TRIP;
+	l->overrun_limit = 3;
+	l->tare_max_force = 100;
+	l->tare_max_accel = 500;
+	l->adc_bits = 16;
+	l->force_range = 10000;
+	l->accel_range = 50000;
+	l->delay_samples = 0;
+	l->spin_us = 0;
+	l->cpu = -1;
+	l->priority = 80;
+	l->ring_samples = 131072;
 }
 
 double fs_config_mvm(const fs_config *c)
@@ -97,6 +120,39 @@ static fs_status check_stab(const fs_config *c, fs_error *err)
 	return FS_OK;
 }
 
+static fs_status check_live(const fs_live_spec *l, fs_error *err)
+{
+	if (!pos(l->rate_hz) || l->rate_hz > 1e6)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"live.rate: must be a rate in (0, 1e6] Hz (got %g)", l->rate_hz);
+	if (!(l->duration_s >= 0) || !isfinite(l->duration_s))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"live.duration: must be >= 0 s, 0 = run.duration (got %g)",
+			l->duration_s);
+	if (!pos(l->stroke) || !pos(l->rate_limit) || !pos(l->force_limit) ||
+	    !pos(l->load_cell_rating) || !pos(l->accel_limit) ||
+	    !pos(l->force_range) || !pos(l->accel_range))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"live: stroke, rate_limit, force_limit, load_cell_rating, "
+			"accel_limit, force_range and accel_range must be > 0");
+	if (!isfinite(l->hold) || fabs(l->hold) >= l->stroke)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"live.hold: must lie inside the stroke (|hold| < %g, got %g)",
+			l->stroke, l->hold);
+	if (l->adc_bits < 0 || l->adc_bits > 32 || l->delay_samples < 0 ||
+	    l->delay_samples > 64 || l->cpu < -1 || l->priority < 1 ||
+	    l->priority > 99 || l->ring_samples < 1024)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"live: adc_bits in 0..32, delay_samples in 0..64, cpu >= -1, "
+			"priority in 1..99, ring_samples >= 1024");
+	if (!(l->spin_us >= 0) || !(l->warmup_s >= 0) || !isfinite(l->warmup_s) ||
+	    !(l->tare_max_force >= 0) || !(l->tare_max_accel >= 0))
+		return fs_error_set(err, FS_ERR_INPUT,
+			"live: spin_us, warmup, tare_max_force and tare_max_accel "
+			"must be >= 0");
+	return FS_OK;
+}
+
 fs_status fs_config_validate(const fs_config *c, fs_error *err)
 {
 	fs_status s;
@@ -119,5 +175,5 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err)
 	if (!isfinite(c->reference.e) || !isfinite(c->reference.f))
 		return fs_error_set(err, FS_ERR_INPUT,
 			"reference: e and f must be finite numbers");
-	return FS_OK;
+	return check_live(&c->live, err);
 }

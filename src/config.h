@@ -80,6 +80,43 @@ typedef struct {
 
 #define FS_NOISE_TERMS 32
 
+/* Live mode (`live:`, issue 13): the real-time loop's rate and timing
+ * settings, the interlock limits and the simulated rig's ADC and delay.
+ * Lengths, forces and accelerations are in the preset's units; the
+ * defaults (fs_config_init, tested in tests/test_live.c) suit the
+ * lbf-in-s Chapter VII stand. */
+typedef enum {
+	FS_OVERRUN_TRIP,     /* trip after overrun_limit consecutive overruns */
+	FS_OVERRUN_TOLERATE  /* count them, never trip                        */
+} fs_overrun_policy;
+
+typedef struct {
+	double rate_hz;          /* loop rate (20000)                         */
+	double duration_s;       /* firing length; 0 = run.duration (0)       */
+	double warmup_s;         /* arming warm-up: tare and timing (0.05)    */
+	double stroke;           /* |x0 command| limit, length (0.25)         */
+	double rate_limit;       /* |dx0/dt| limit and trip ramp rate,
+				    length/s (10)                             */
+	double hold;             /* safe hold position, length (0)            */
+	double force_limit;      /* |F| limit of this test, force (6000)      */
+	double load_cell_rating; /* |F| rating of the transducer (10000)      */
+	double accel_limit;      /* |x_m''| plausibility, length/s^2 (50000)  */
+	long stale_periods;      /* trip when no new sequence number for this
+				    many periods (4)                          */
+	fs_overrun_policy overrun_policy; /* trip                              */
+	long overrun_limit;      /* consecutive overruns that trip (3)        */
+	double tare_max_force;   /* largest force offset the tare takes (100) */
+	double tare_max_accel;   /* largest accel offset, length/s^2 (500)    */
+	long adc_bits;           /* sim ADC resolution (16); 0 = none          */
+	double force_range;      /* sim ADC full scale +-, force (10000)      */
+	double accel_range;      /* sim ADC full scale +-, length/s^2 (50000) */
+	long delay_samples;      /* sim transport delay of the command (0)    */
+	double spin_us;          /* busy-wait before each deadline, us (0)    */
+	long cpu;                /* CPU for the loop thread, -1 = any (-1)    */
+	long priority;           /* SCHED_FIFO priority, 1..99 (80)           */
+	long ring_samples;       /* log ring capacity, samples (131072)       */
+} fs_live_spec;
+
 #define FS_MAX_SWEEP_AXES 4
 #define FS_MAX_SWEEP_METRICS 16
 
@@ -106,11 +143,13 @@ typedef struct {
 	int n_checks;
 	fs_check checks[FS_MAX_CHECKS];
 	fs_sweep_spec sweep;
+	fs_live_spec live;
 } fs_config;
 
 /* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no
  * mass (must be set), e = f = 1, stand mode, 1 s at 1 kHz, rtol 1e-5,
- * atol 1e-9 (length units): x0 to about 1e-5 of its excursion. */
+ * atol 1e-9 (length units): x0 to about 1e-5 of its excursion; live
+ * settings as fs_live_spec documents. */
 void fs_config_init(fs_config *c);
 
 /* Validates the parts the model does not cover (run, reference,

@@ -25,6 +25,7 @@ typedef enum {
 	F_NONNEG,  /* finite, >= 0                   */
 	F_BOOL,
 	F_LONG,    /* integer >= 1                   */
+	F_INT,     /* any whole number (long)        */
 	F_STR,
 	F_PATH,    /* string, relative to the file   */
 	F_ENUM,
@@ -45,6 +46,7 @@ static const char *const stab_names[] = {"damper", "simple", NULL};
 static const char *const mode_names[] = {"stand", "flight", "analog", NULL};
 static const char *const units_names[] = {"lbf-in-s", "N-m-s", NULL};
 static const char *const actuator_names[] = {"ideal", "second_order", NULL};
+static const char *const overrun_names[] = {"trip", "tolerate", NULL};
 
 #define OFF(member) offsetof(fs_config, member)
 
@@ -108,6 +110,28 @@ static const field fields[] = {
 	{"run.max_step", F_NONNEG, OFF(run.max_step_s), NULL, "s"},
 	{"run.max_steps", F_LONG, OFF(run.max_steps), NULL, ""},
 	{"run.record_filter", F_NONNEG, OFF(run.record_filter_hz), NULL, "Hz"},
+	{"live.rate", F_POS, OFF(live.rate_hz), NULL, "Hz"},
+	{"live.duration", F_NONNEG, OFF(live.duration_s), NULL, "s"},
+	{"live.warmup", F_NONNEG, OFF(live.warmup_s), NULL, "s"},
+	{"live.stroke", F_POS, OFF(live.stroke), NULL, "length"},
+	{"live.rate_limit", F_POS, OFF(live.rate_limit), NULL, "length/s"},
+	{"live.hold", F_NUM, OFF(live.hold), NULL, "length"},
+	{"live.force_limit", F_POS, OFF(live.force_limit), NULL, "force"},
+	{"live.load_cell_rating", F_POS, OFF(live.load_cell_rating), NULL, "force"},
+	{"live.accel_limit", F_POS, OFF(live.accel_limit), NULL, "length/s^2"},
+	{"live.stale_periods", F_LONG, OFF(live.stale_periods), NULL, "periods"},
+	{"live.overrun_policy", F_ENUM, OFF(live.overrun_policy), overrun_names, ""},
+	{"live.overrun_limit", F_LONG, OFF(live.overrun_limit), NULL, "periods"},
+	{"live.tare_max_force", F_NONNEG, OFF(live.tare_max_force), NULL, "force"},
+	{"live.tare_max_accel", F_NONNEG, OFF(live.tare_max_accel), NULL, "length/s^2"},
+	{"live.adc_bits", F_INT, OFF(live.adc_bits), NULL, "bits"},
+	{"live.force_range", F_POS, OFF(live.force_range), NULL, "force"},
+	{"live.accel_range", F_POS, OFF(live.accel_range), NULL, "length/s^2"},
+	{"live.delay_samples", F_INT, OFF(live.delay_samples), NULL, "samples"},
+	{"live.spin_us", F_NONNEG, OFF(live.spin_us), NULL, "us"},
+	{"live.cpu", F_INT, OFF(live.cpu), NULL, ""},
+	{"live.priority", F_LONG, OFF(live.priority), NULL, ""},
+	{"live.ring_samples", F_LONG, OFF(live.ring_samples), NULL, "samples"},
 };
 #define N_FIELDS (sizeof fields / sizeof fields[0])
 
@@ -257,6 +281,11 @@ static fs_status set_field(const field *f, fs_config *c, const char *text,
 	case F_LONG:
 		if (!parse_number(text, &v) || v < 1 || v > 1e12 || v != floor(v))
 			return bad(o, f, err, "expected a whole number >= 1", text);
+		*(long *)((char *)c + f->off) = (long)v;
+		return FS_OK;
+	case F_INT:
+		if (!parse_number(text, &v) || fabs(v) > 1e12 || v != floor(v))
+			return bad(o, f, err, "expected a whole number", text);
 		*(long *)((char *)c + f->off) = (long)v;
 		return FS_OK;
 	case F_ENUM:
@@ -911,16 +940,16 @@ static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 {
 	static const char *const keys[] = {"name", "description", "model", "thrust",
 					   "stabilizer", "reference", "actuator",
-					   "sensors", "run", "checks", "sweep", NULL};
+					   "sensors", "run", "checks", "sweep", "live", NULL};
 	static const char *const sections[] = {"thrust", "stabilizer", "reference",
-					       "actuator", "sensors", "run"};
+					       "actuator", "sensors", "run", "live"};
 	fs_status st = need_map(y, root, root, "preset");
 	if (st || (st = check_keys(y, root, "", keys)) || (st = read_model(y, root, c)))
 		return st;
 	struct fy_node *nm = fy_node_mapping_lookup_by_string(root, "name", FY_NT);
 	if (nm && fy_node_get_type(nm) == FYNT_SCALAR)
 		snprintf(c->name, sizeof c->name, "%s", fy_node_get_scalar0(nm));
-	for (int i = 0; i < 6; i++) {
+	for (int i = 0; i < 7; i++) {
 		struct fy_node *s = fy_node_mapping_lookup_by_string(root, sections[i], FY_NT);
 		if (!s) {
 			if (i == 0)
@@ -1011,7 +1040,7 @@ static const char *section_paths(const char *path)
 	}
 	if (!buf[0])
 		snprintf(buf, sizeof buf, "sections: units vehicle motor strut thrust "
-			 "stabilizer reference actuator sensors run");
+			 "stabilizer reference actuator sensors run live");
 	return buf;
 }
 
@@ -1341,6 +1370,20 @@ static void save_rest(FILE *fp, const fs_config *c)
 	if (r->record_filter_hz > 0)
 		fprintf(fp, ", record_filter: %s", D(r->record_filter_hz));
 	fprintf(fp, "}\n");
+	const fs_live_spec *l = &c->live;
+	fprintf(fp, "live: {rate: %s, duration: %s, warmup: %s, stroke: %s, "
+		"rate_limit: %s, hold: %s, force_limit: %s, load_cell_rating: %s, "
+		"accel_limit: %s, stale_periods: %ld, overrun_policy: %s, "
+		"overrun_limit: %ld, tare_max_force: %s, tare_max_accel: %s, "
+		"adc_bits: %ld, force_range: %s, accel_range: %s, delay_samples: "
+		"%ld, spin_us: %s, cpu: %ld, priority: %ld, ring_samples: %ld}\n",
+		D(l->rate_hz), D(l->duration_s), D(l->warmup_s), D(l->stroke),
+		D(l->rate_limit), D(l->hold), D(l->force_limit),
+		D(l->load_cell_rating), D(l->accel_limit), l->stale_periods,
+		overrun_names[l->overrun_policy], l->overrun_limit,
+		D(l->tare_max_force), D(l->tare_max_accel), l->adc_bits,
+		D(l->force_range), D(l->accel_range), l->delay_samples,
+		D(l->spin_us), l->cpu, l->priority, l->ring_samples);
 	if (c->n_checks)
 		fprintf(fp, "checks:\n");
 	for (int i = 0; i < c->n_checks; i++) {
