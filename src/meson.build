@@ -10,6 +10,8 @@ fs_sources = files(
   'analysis/standloop.c',
   'analysis/tsti.c',
   'config.c',
+  'discrete.c',
+  'expm.c',
   'fastops.c',
   'integrate.c',
   'lint.c',

@@ -47,6 +47,9 @@ struct fs_system {
 	double *bc;           /* constant (biases)                          */
 	double *bm;           /* x M_m(t) (acceleration bias in Fi)         */
 	double *vnf, *vna;    /* x n_F(t), x M_m(t) n_a(t)                  */
+	/* stand analog rows: their F_meas and Fi coefficients, and the F
+	   coefficient folded into the x_m and actual-x0 columns of A0 */
+	double *cm, *ci, *cfx;
 	bool has_sensors;
 	fs_sensor_spec sens;
 	double sf, sfi;       /* F_meas per F; Fi per (T - F)               */
@@ -96,11 +99,14 @@ static fs_status alloc_arrays(fs_system *s)
 	s->b0 = calloc((size_t)s->n, sizeof(double));
 	s->b1 = calloc((size_t)s->n, sizeof(double));
 	s->b2 = calloc((size_t)s->n, sizeof(double));
-	s->bc = calloc((size_t)s->n * 4, sizeof(double));
+	s->bc = calloc((size_t)s->n * 7, sizeof(double));
 	if (s->bc) {
 		s->bm = s->bc + s->n;
 		s->vnf = s->bm + s->n;
 		s->vna = s->vnf + s->n;
+		s->cm = s->vna + s->n;
+		s->ci = s->cm + s->n;
+		s->cfx = s->ci + s->n;
 	}
 	if (!s->A0 || !s->A1 || !s->A2 || !s->b0 || !s->b1 || !s->b2 || !s->bc)
 		return FS_ERR_NOMEM;
@@ -184,6 +190,9 @@ static void measured_forces(fs_system *s, int r, double coef_m, double coef_i,
 	double fm = s->f * (1 + s->sens.mass_error);
 	*mat(s, s->A0, r, s->ixm) += cf;
 	*mat(s, s->A0, r, xa) -= cf;
+	s->cm[r] += coef_m;
+	s->ci[r] += coef_i;
+	s->cfx[r] += cf;
 	s->b0[r] += coef_i * s->sfi;
 	s->bc[r] += coef_m * s->sens.force_bias;
 	s->vnf[r] += coef_m;
@@ -681,5 +690,89 @@ fs_status fs_system_open_loop(const fs_system *sys, double t, double *A,
 		B[r] = -fc;
 		A[r * n + sys->ix0] += fc;
 	}
+	return FS_OK;
+}
+
+/* ------------------------------------------------- discrete-time views */
+
+int fs_system_n_inputs(const fs_system *s)
+{
+	return s->has_sensors ? FS_SYSTEM_MAX_INPUTS : 1;
+}
+
+void fs_system_coeffs(const fs_system *s, double mm, double *A, double *B)
+{
+	int n = s->n, ni = fs_system_n_inputs(s);
+	double w = 1.0 / mm, g = 1.0 / (s->mv + mm);
+	size_t nn = (size_t)n * (size_t)n;
+	for (size_t i = 0; i < nn; i++)
+		A[i] = s->A0[i] + w * s->A1[i] + g * s->A2[i];
+	for (int i = 0; i < n; i++) {
+		double *row = B + i * ni;
+		row[0] = s->b0[i] + w * s->b1[i] + g * s->b2[i];
+		if (ni == 1)
+			continue;
+		row[1] = s->bc[i];
+		row[2] = s->bm[i];
+		row[3] = s->vnf[i];
+		row[4] = s->vna[i];
+	}
+}
+
+void fs_system_inputs(const fs_system *s, double t, double *u)
+{
+	u[0] = fs_thrust_eval(s->thrust, t);
+	if (!s->has_sensors)
+		return;
+	double mm = fs_system_motor_mass(s, t);
+	u[1] = 1.0;
+	u[2] = mm;
+	u[3] = noise(s->nf_w, s->nf_p, s->nf_amp, t);
+	u[4] = mm * noise(s->na_w, s->na_p, s->na_amp, t);
+}
+
+/* The analog's states in the stand's order: q, p, x0, then x_s, v_s. */
+static int analog_states(const fs_system *s, int *state)
+{
+	int k = 0;
+	for (int i = 0; i < s->nv; i++)
+		state[k++] = s->iq + i;
+	for (int i = 0; i < s->nv; i++)
+		state[k++] = s->ip + i;
+	state[k++] = s->ix0;
+	if (s->ixs >= 0) {
+		state[k++] = s->ixs;
+		state[k++] = s->ivs;
+	}
+	return k;
+}
+
+fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
+{
+	if (s->mode != FS_MODE_STAND)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"analog: only the stand has a computer side (run.mode stand)");
+	int n = analog_states(s, an->state);
+	an->n = n;
+	int xa = actual_col(s);
+	for (int r = 0; r < n; r++) {
+		int sr = an->state[r];
+		for (int c = 0; c < n; c++) {
+			int sc = an->state[c];
+			double v = s->A0[sr * s->n + sc];
+			/* the F folded into the actual-x0 column comes in as an
+			   input instead */
+			if (sc == xa)
+				v += s->cfx[sr];
+			an->A[r * n + c] = v;
+		}
+		an->B[r * 2] = s->cm[sr];
+		an->B[r * 2 + 1] = s->ci[sr];
+		if (sr == s->ix0)
+			an->ix0 = r;
+	}
+	an->e = s->e;
+	an->f = s->f;
+	an->mv = s->mv;
 	return FS_OK;
 }

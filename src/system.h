@@ -93,4 +93,41 @@ fs_status fs_system_open_loop(const fs_system *sys, double t, double *A /* OUT *
 			      double *B /* OUT */, double *C /* OUT */,
 			      fs_error *err);
 
+/* ---- discrete-time views (discrete.h) ------------------------------ */
+
+/* The forcing as inputs: y' = A(M_m) y + B(M_m) u(t), u = [T] or, with
+ * sensor imperfections, [T, 1, M_m, n_F, M_m n_a] (FS_SYSTEM_MAX_INPUTS). */
+#define FS_SYSTEM_MAX_INPUTS 5
+int fs_system_n_inputs(const fs_system *sys);
+
+/* A (n x n) and B (n x n_inputs), row-major, at motor mass mm: the
+ * Jacobian and the input matrix with the mass frozen. */
+void fs_system_coeffs(const fs_system *sys, double mm, double *A /* OUT */,
+		      double *B /* OUT */);
+
+/* u(t) (n_inputs), the thrust right-continuous at a jump. */
+void fs_system_inputs(const fs_system *sys, double t, double *u /* OUT */);
+
+/* The vehicle analog of the stand alone, as the computer runs it (DESIGN
+ * §6.3): x_c' = A x_c + B [F_meas, Fi], with Fi = f M_est xdd_m_meas the
+ * inertial-force estimate; states are the stand's q, p, x0 and (x_s, v_s),
+ * state[i] their index in the stand state.  Every analog row sees the
+ * forces only through B (eqs. 6.9, B.2 in the p rows, the point-O
+ * equation in the x0 row). */
+#define FS_ANALOG_MAX (2 * FS_MAX_MASSES + 3)
+typedef struct {
+	int n;
+	int state[FS_ANALOG_MAX];
+	int ix0;          /* x0 among the analog states                      */
+	double *A;        /* caller's array of fs_system_dim^2: n x n        */
+	double *B;        /* caller's array of 2 fs_system_dim: n x 2,
+			     columns F_meas, Fi                              */
+	double e, f, mv;  /* reference parameters, vehicle mass M_v          */
+} fs_analog;
+
+/* Fills an (A and B set by the caller) from a stand-mode system;
+ * FS_ERR_INPUT in other modes. */
+fs_status fs_system_analog(const fs_system *sys, fs_analog *an /* OUT */,
+			   fs_error *err);
+
 #endif

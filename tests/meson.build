@@ -10,6 +10,7 @@ test_inc = include_directories('.')
 
 unit_tests = [
   'captions',
+  'discrete',
   'fourier',
   'lint',
   'loop',

@@ -25,13 +25,14 @@
  *    tau > 0: x_{k+1} = Phi x_k + e^{A(T-tau)} B u_{k-m}, y_k = C x_k
  *    (the modified z-transform).
  * Both integrals come from one matrix exponential of [[A, B], [0, 0]] h
- * (Van Loan), by scaling and squaring with a (6, 6) Padé approximant
- * (Golub & Van Loan, Algorithm 9.3.1).  The response is
+ * (Van Loan), by the shared scaling-and-squaring Padé routine of expm.h.
+ * The response is
  *   L(z) = K z^{-m} [C (zI - Phi)^{-1} (G0 + G1 z^{-1}) + d0 + d1 z^{-1}]
  * at z = e^{jwT}; the delayed inputs become extra states only for the
  * closed-loop and open-loop poles.
  */
 #include "loop.h"
+#include "expm.h"
 
 #include <complex.h>
 #include <gsl/gsl_blas.h>
@@ -606,71 +607,6 @@ fs_status fs_loop_create_ss(int n, const double *A, const double *B,
 
 /* ---- discretisation ------------------------------------------------- */
 
-/* out = e^{m t} (n x n, row-major): scaling and squaring with the (6, 6)
- * Padé approximant, ||m t / 2^j||_inf <= 1/2 (Golub & Van Loan 9.3.1). */
-static int expm(int n, const double *m, double t, double *out)
-{
-	size_t nn = (size_t)n;
-	double norm = 0;
-	for (int i = 0; i < n; i++) {
-		double r = 0;
-		for (int j = 0; j < n; j++)
-			r += fabs(m[i * n + j] * t);
-		norm = fmax(norm, r);
-	}
-	int j = norm > 0.5 ? (int)ceil(log2(norm)) + 1 : 0;
-	double sc = ldexp(t, -j);
-	gsl_matrix *A = gsl_matrix_alloc(nn, nn), *X = gsl_matrix_alloc(nn, nn),
-		   *T = gsl_matrix_alloc(nn, nn), *N = gsl_matrix_alloc(nn, nn),
-		   *D = gsl_matrix_alloc(nn, nn);
-	gsl_permutation *p = gsl_permutation_alloc(nn);
-	int rc = A && X && T && N && D && p ? GSL_SUCCESS : GSL_ENOMEM;
-	if (!rc) {
-		for (int r = 0; r < n; r++)
-			for (int c = 0; c < n; c++)
-				gsl_matrix_set(A, (size_t)r, (size_t)c,
-					       m[r * n + c] * sc);
-		gsl_matrix_memcpy(X, A);
-		gsl_matrix_set_identity(N);
-		gsl_matrix_set_identity(D);
-		double c = 0.5;
-		gsl_matrix_memcpy(T, A);
-		gsl_matrix_scale(T, c);
-		gsl_matrix_add(N, T);
-		gsl_matrix_sub(D, T);
-		const int q = 6;
-		for (int k = 2; k <= q; k++) {
-			c *= (double)(q - k + 1) / (double)(k * (2 * q - k + 1));
-			gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1.0, A, X, 0.0, T);
-			gsl_matrix_memcpy(X, T);
-			gsl_matrix_scale(T, c);
-			gsl_matrix_add(N, T);
-			if (k % 2)
-				gsl_matrix_sub(D, T);
-			else
-				gsl_matrix_add(D, T);
-		}
-		int sg;
-		rc = gsl_linalg_LU_decomp(D, p, &sg);
-		for (size_t col = 0; !rc && col < nn; col++) {
-			gsl_vector_view v = gsl_matrix_column(N, col);
-			rc = gsl_linalg_LU_svx(D, p, &v.vector);
-		}
-		for (int k = 0; !rc && k < j; k++) {
-			gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1.0, N, N, 0.0, T);
-			gsl_matrix_memcpy(N, T);
-		}
-		for (int r = 0; !rc && r < n; r++)
-			for (int c2 = 0; c2 < n; c2++)
-				out[r * n + c2] = gsl_matrix_get(N, (size_t)r,
-								 (size_t)c2);
-	}
-	gsl_matrix_free(A), gsl_matrix_free(X), gsl_matrix_free(T);
-	gsl_matrix_free(N), gsl_matrix_free(D);
-	gsl_permutation_free(p);
-	return rc;
-}
-
 /* e = e^{A h} (n x n) and g = int_0^h e^{As} ds B, from the exponential of
  * the augmented [[A, B], [0, 0]] h (Van Loan). */
 static int exp_int(const fs_loop *l, double h, double *e, double *g)
@@ -684,7 +620,7 @@ static int exp_int(const fs_loop *l, double h, double *e, double *g)
 		aug[i * n1 + n] = l->b[i];
 	}
 	if (!rc)
-		rc = expm(n1, aug, h, r);
+		rc = fs_expm(n1, aug, h, r) == FS_OK ? GSL_SUCCESS : GSL_EFAILED;
 	for (int i = 0; !rc && i < n; i++) {
 		memcpy(e + i * n, r + i * n1, (size_t)n * sizeof *e);
 		g[i] = r[i * n1 + n];
