@@ -14,6 +14,13 @@ fs_sources = files(
   'expm.c',
   'fastops.c',
   'integrate.c',
+  'live/interlock.c',
+  'live/live.c',
+  'live/livelog.c',
+  'live/rig_replay.c',
+  'live/rig_sim.c',
+  'live/ring.c',
+  'live/rt.c',
   'lint.c',
   'model.c',
   'preset.c',
@@ -26,8 +33,8 @@ fs_sources = files(
   'tune.c',
 )
 libflightstand = static_library('flightstand', fs_sources,
-  include_directories : include_directories('.', 'analysis'),
+  include_directories : include_directories('.', 'analysis', 'live'),
   dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])
 flightstand_dep = declare_dependency(link_with : libflightstand,
-  include_directories : include_directories('.', 'analysis'),
+  include_directories : include_directories('.', 'analysis', 'live'),
   dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])

@@ -208,17 +208,13 @@ static double settle(const fs_trace *tr, int cx0, double final, double band)
 	return 0;
 }
 
-void fs_run_summary(const fs_run *r, fs_summary *out)
+void fs_trace_summary(const fs_trace *tr, const int ch[5], double dt_s,
+		      double thrust_peak, fs_summary *out)
 {
 	memset(out, 0, sizeof *out);
-	const fs_trace *tr = &r->trace;
 	if (tr->n_samples == 0)
 		return;
-	int cx0 = fs_system_channel_index(r->sys, "x0");
-	int cxm = fs_system_channel_index(r->sys, "x_m");
-	int cF = fs_system_channel_index(r->sys, "F");
-	int cT = fs_system_channel_index(r->sys, "T");
-	int cTi = fs_system_channel_index(r->sys, "T_ind");
+	int cx0 = ch[0], cxm = ch[1], cF = ch[2], cT = ch[3], cTi = ch[4];
 	double lo, hi;
 	range(tr, cx0, &lo, &hi);
 	out->x0_pp = hi - lo;
@@ -231,17 +227,32 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 	for (size_t i = 0; i < tr->n_samples; i++) {
 		const double *row = tr->data + i * (size_t)tr->n_ch;
 		double e = fabs(row[cTi] - row[cT]);
-		if (e > out->T_ind_err_max)
+		if (e > out->T_ind_err_max || e != e)
 			out->T_ind_err_max = e;
 	}
-	out->T_ind_err_rel = r->thrust_peak > 0 ? out->T_ind_err_max / r->thrust_peak : 0;
+	out->T_ind_err_rel = thrust_peak > 0 ? out->T_ind_err_max / thrust_peak : 0;
 	out->x0_final_abs = fabs(out->x0_final);
-	out->drift_signed = drift(tr, cx0, r->dt);
+	out->drift_signed = drift(tr, cx0, dt_s);
 	out->drift_amplitude = fabs(out->drift_signed);
-	out->x0_pp_rec = recorded_pp(tr, cx0, r->dt, r->record_filter_hz);
+	out->x0_pp_rec = recorded_pp(tr, cx0, dt_s, 0);
 	out->settle_time = settle(tr, cx0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
 	out->duration = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch];
 	out->samples = tr->n_samples;
+}
+
+void fs_run_summary(const fs_run *r, fs_summary *out)
+{
+	const int ch[5] = {
+		fs_system_channel_index(r->sys, "x0"),
+		fs_system_channel_index(r->sys, "x_m"),
+		fs_system_channel_index(r->sys, "F"),
+		fs_system_channel_index(r->sys, "T"),
+		fs_system_channel_index(r->sys, "T_ind"),
+	};
+	fs_trace_summary(&r->trace, ch, r->dt, r->thrust_peak, out);
+	if (r->trace.n_samples == 0)
+		return;
+	out->x0_pp_rec = recorded_pp(&r->trace, ch[0], r->dt, r->record_filter_hz);
 	out->wall_ms = r->wall_ns / 1e6;
 	fs_integ_get_stats(r->integ, &out->stats);
 }

@@ -69,6 +69,13 @@ const fs_system *fs_run_system(const fs_run *run);
 /* Summary of the samples so far. */
 void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
 
+/* The same summary of any trace (the live loop's): ch[] gives the
+ * channels x0, x_m, F, T, T_ind (in that order), t is channel 0, dt_s the
+ * sample period and thrust_peak the peak for T_ind_err_rel.  wall_ms and
+ * stats are left 0, x0_pp_rec is x0_pp (no recorder filter). */
+void fs_trace_summary(const fs_trace *tr, const int ch[5], double dt_s,
+		      double thrust_peak, fs_summary *out /* OUT */);
+
 /* Value of a summary metric by name (x0_pp, x0_pp_rec, x0_max_abs, x0_final,
  * x0_final_abs, drift_amplitude, settle_time, F_max, T_ind_err_max,
  * T_ind_err_rel, xm_pp, duration, samples, wall_ms); false when unknown. */

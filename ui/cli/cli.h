@@ -15,7 +15,8 @@ enum {
 	CLI_OK = 0,         /* success                                 */
 	CLI_CHECK_FAIL = 1, /* a check failed                          */
 	CLI_BAD_INPUT = 2,  /* bad input: one-line message on stderr   */
-	CLI_FAILURE = 3     /* solver or I/O failure                   */
+	CLI_FAILURE = 3,    /* solver or I/O failure                   */
+	CLI_TRIPPED = 4     /* a live interlock tripped                */
 };
 
 /* Prints "flightstand: msg" on stderr and returns the exit code of s. */

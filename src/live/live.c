@@ -1,0 +1,587 @@
+/*
+ * live.c - the live session and its real-time loop (live.h).
+ *
+ * Threads: the caller (sets up, decides arming, waits), the loop thread
+ * (rt_main: the only one that touches the rig and the computer side once
+ * started; it never allocates, locks, prints or does file I/O), and the
+ * log writer (livelog.c), fed by one SPSC ring.  The caller and the loop
+ * talk through one atomic phase word: the loop publishes its warm-up
+ * figures and waits in WAIT (still cycling, command at hold); the caller
+ * stores GO (after setting the tare) or STOP (after writing the refusal).
+ */
+#include "live.h"
+
+#include <math.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "discrete.h"
+#include "livelog.h"
+#include "margins.h"
+#include "standloop.h"
+#include "thrust.h"
+
+enum { PH_WARM, PH_WAIT, PH_GO, PH_STOP };
+
+/* The lag, in periods, with which the arming check's margins analysis
+ * (standloop.h: the continuous analog, its x0 sampled and held) stands in
+ * for the digital loop, on top of the rig's transport delay.  Measured,
+ * not derived: on the sim rig the Figure 7-15 stand loses stability at
+ * T = 58.6 us (bisection on the growth of x0, tests/test_live.c), where
+ * `margins --critical --zoh` gives 385 us with no lag, 105 us with a lag
+ * of one period and 62.1 us with two.  The digital computer sees the stiff
+ * strut's response to each held command one sample late and holds its
+ * inputs, which the continuous-analog model does not have. */
+#define FS_LIVE_LOOP_LAG_PERIODS 2.0
+
+/* The firing's channels kept for the run summary (writer thread). */
+enum { CH_T, CH_TH, CH_F, CH_TI, CH_X0, CH_XM, N_CH };
+
+typedef struct {
+	const fs_config *cfg;
+	const fs_live_opts *o;
+	const fs_rig_ops *ops;
+	void *rig;
+	fs_computer *comp;
+	fs_ring *ring;
+	fs_ilock il;
+	double h;
+	int64_t h_ns, spin_ns;
+	long n_warm, n_fire;
+	atomic_int phase;
+	/* loop-thread state */
+	fs_hist lat, cmp, wlat, wcmp;
+	uint64_t lost, overruns, w_overruns, cycles;
+	long w_new, w_stale_max, w_nonfinite, w_range, w_fault;
+	double w_sumF, w_suma, w_maxF, w_maxa;
+	double tare_F, tare_a;
+	long fired;
+	double max_step, last_cmd;
+	double lastF, lasta;
+	bool ended;
+	uint64_t ign_cycle;
+	bool have_trip_smp;
+	double trip_F, trip_a, trip_cmd;
+	/* writer-thread state: the firing trace */
+	fs_trace tr;
+	bool tr_nomem;
+} live;
+
+void fs_live_opts_default(fs_live_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->rig = &fs_rig_sim_ops;
+	fs_rig_faults_none(&o->faults);
+	o->fifo = true;
+	o->check_margins = true;
+}
+
+/* ------------------------------------------------------ the loop thread */
+
+static void warm_account(live *L, fs_rig_read rr, const fs_rig_sample *smp,
+			 bool fresh, fs_trip why)
+{
+	if (rr == FS_RIG_FAULT)
+		L->w_fault++;
+	if (L->il.stale_run > L->w_stale_max)
+		L->w_stale_max = L->il.stale_run;
+	if (!fresh)
+		return;
+	L->w_new++;
+	if (why == FS_TRIP_NONFINITE) {
+		L->w_nonfinite++;
+		return;
+	}
+	if (why == FS_TRIP_RANGE || why == FS_TRIP_FORCE)
+		L->w_range++;
+	L->w_sumF += smp->F;
+	L->w_suma += smp->xdd_m;
+	L->w_maxF = fmax(L->w_maxF, fabs(smp->F));
+	L->w_maxa = fmax(L->w_maxa, fabs(smp->xdd_m));
+}
+
+static void push(live *L, const fs_live_rec *rec)
+{
+	if (fs_ring_push(L->ring, rec))
+		return;
+	if (!L->o->free_run) {
+		L->lost++;
+		return;
+	}
+	/* free-running is not real time: wait for the writer instead */
+	struct timespec ts = {0, 20000};
+	while (!fs_ring_push(L->ring, rec))
+		nanosleep(&ts, NULL);
+}
+
+static void arm(live *L, uint64_t n)
+{
+	fs_live_rec a = {0};
+	a.kind = FS_REC_ARM;
+	a.cycle = n;
+	a.F = L->tare_F;
+	a.xdd_m = L->tare_a;
+	a.state = FS_LIVE_ARMED;
+	push(L, &a);
+	fs_computer_reset(L->comp);
+	L->il.state = FS_LIVE_ARMED;
+	L->ops->ignite(L->rig);
+	L->ign_cycle = n + 1;
+}
+
+/* The firing's step: the computer side on this sample (or, while a
+ * sample is missing but not yet stale, on the last one held). */
+static bool fire_step(live *L, fs_live_rec *rec, bool fresh, double F, double a,
+		      long n)
+{
+	fs_ilock *il = &L->il;
+	if (fresh) {
+		L->lastF = F;
+		L->lasta = a;
+	}
+	fs_computer_out out;
+	if (fs_computer_step(L->comp, L->lastF, L->lasta, &out) != FS_OK) {
+		fs_ilock_trip(il, FS_TRIP_NONFINITE, n);
+		return false;
+	}
+	rec->flags |= FS_REC_F_STEPPED;
+	rec->x0 = out.x0;
+	rec->T_ind = out.T_ind;
+	rec->xdd_r = out.xdd_r;
+	L->fired++;
+	fs_trip why = fs_ilock_check_command(il, out.x0_cmd);
+	if (why) {
+		fs_ilock_trip(il, why, n);
+		return false;
+	}
+	fs_ilock_command(il, out.x0_cmd);
+	if (L->fired >= L->n_fire)
+		il->state = FS_LIVE_DONE;
+	return true;
+}
+
+static void cycle(live *L, uint64_t n, fs_live_rec *rec)
+{
+	fs_ilock *il = &L->il;
+	fs_rig_sample smp = {0};
+	fs_rig_read rr = L->ops->read(L->rig, &smp);
+	memset(rec, 0, sizeof *rec);
+	rec->cycle = n;
+	rec->kind = FS_REC_CYCLE;
+	rec->t_s = L->ign_cycle ? ((double)n - (double)L->ign_cycle) * L->h : NAN;
+	rec->rig_seq = smp.seq;
+	rec->t_rig_s = smp.t_rig_s;
+	rec->F = smp.F;
+	rec->xdd_m = smp.xdd_m;
+	rec->T_true = smp.T_true;
+	rec->x_m_true = smp.x_m_true;
+	rec->x0 = rec->T_ind = rec->xdd_r = NAN;
+	rec->flags = rr == FS_RIG_NEW ? FS_REC_F_NEW : rr == FS_RIG_FAULT ? FS_REC_F_FAULT
+		     : FS_REC_F_NONE;
+	if (smp.flags & (FS_RIG_F_F_CLIPPED | FS_RIG_F_A_CLIPPED))
+		rec->flags |= FS_REC_F_CLIPPED;
+	double F = smp.F - L->tare_F, a = smp.xdd_m - L->tare_a;
+	bool fresh = false;
+	fs_trip why = rr == FS_RIG_END ? FS_TRIP_NONE
+		      : fs_ilock_check_input(il, rr, &smp, F, a, &fresh);
+	bool aborted = L->o->abort && *L->o->abort;
+	int ph = atomic_load_explicit(&L->phase, memory_order_acquire);
+	bool commanded = false;
+	switch (il->state) {
+	case FS_LIVE_IDLE:
+		if (ph == PH_WARM)
+			warm_account(L, rr, &smp, fresh, why);
+		if (ph == PH_WARM && ++L->cycles >= (uint64_t)L->n_warm)
+			atomic_store_explicit(&L->phase, PH_WAIT, memory_order_release);
+		else if (ph == PH_WARM)
+			;
+		else if (aborted || ph == PH_STOP)
+			L->ended = true;
+		else if (ph == PH_GO)
+			arm(L, n);
+		if (ph != PH_WARM)
+			L->cycles++;
+		break;
+	case FS_LIVE_ARMED: /* this cycle is the firing's first sample */
+	case FS_LIVE_FIRING:
+		il->state = FS_LIVE_FIRING;
+		L->cycles++;
+		if (rr == FS_RIG_END) {
+			il->state = FS_LIVE_DONE;
+			break;
+		}
+		if (fs_ilock_trip(il, why, (long)n))
+			break;
+		if (aborted && fs_ilock_trip(il, FS_TRIP_ABORT, (long)n))
+			break;
+		commanded = fire_step(L, rec, fresh, F, a, (long)n);
+		break;
+	default:
+		L->cycles++;
+		break;
+	}
+	if (il->state == FS_LIVE_TRIPPED && !L->have_trip_smp) {
+		L->have_trip_smp = true;
+		L->trip_F = smp.F;
+		L->trip_a = smp.xdd_m;
+		rec->flags |= FS_REC_F_TRIP;
+	}
+	/* one move per cycle: the computer's command, or a ramp step */
+	double cmd = commanded || il->state == FS_LIVE_IDLE || il->state == FS_LIVE_ARMED
+		     ? il->cmd : fs_ilock_command(il, 0);
+	if (il->state == FS_LIVE_TRIPPED || il->state == FS_LIVE_SAFE ||
+	    il->state == FS_LIVE_DONE)
+		rec->flags |= FS_REC_F_RAMP;
+	if ((il->state == FS_LIVE_SAFE || il->state == FS_LIVE_DONE) && cmd == il->hold)
+		L->ended = true;
+	L->ops->write(L->rig, cmd);
+	double step = fabs(cmd - L->last_cmd);
+	if (step > L->max_step)
+		L->max_step = step;
+	L->last_cmd = cmd;
+	rec->x0_cmd = cmd;
+}
+
+static void *rt_main(void *arg)
+{
+	live *L = arg;
+	fs_rt_prefault_stack();
+	fs_live_rec rec;
+	const bool timed = !L->o->free_run;
+	int64_t deadline = fs_rt_now_ns() + 2 * L->h_ns;
+	for (uint64_t n = 0; !L->ended; n++) {
+		if (!timed && atomic_load_explicit(&L->phase, memory_order_relaxed) == PH_WAIT) {
+			struct timespec ts = {0, 100000}; /* free-running: idle while arming */
+			nanosleep(&ts, NULL);
+		}
+		int64_t wake = timed ? fs_rt_sleep_until(deadline, L->spin_ns) : fs_rt_now_ns();
+		int64_t lat = timed ? wake - deadline : 0;
+		cycle(L, n, &rec);
+		int64_t done = fs_rt_now_ns();
+		int64_t cmp = done - wake;
+		deadline += L->h_ns;
+		bool overrun = timed && done > deadline;
+		bool warm = L->il.state == FS_LIVE_IDLE;
+		fs_hist_add(warm ? &L->wlat : &L->lat, lat);
+		fs_hist_add(warm ? &L->wcmp : &L->cmp, cmp);
+		if (overrun) {
+			rec.flags |= FS_REC_F_OVERRUN;
+			if (warm)
+				L->w_overruns++;
+			else
+				L->overruns++;
+		}
+		fs_trip why = fs_ilock_check_timing(&L->il, overrun);
+		if (why && fs_ilock_trip(&L->il, why, (long)n)) {
+			rec.flags |= FS_REC_F_TRIP;
+			L->have_trip_smp = true;
+			L->trip_F = rec.F;
+			L->trip_a = rec.xdd_m;
+		}
+		rec.latency_ns = (uint32_t)(lat > UINT32_MAX ? UINT32_MAX : lat);
+		rec.compute_ns = (uint32_t)(cmp > UINT32_MAX ? UINT32_MAX : cmp);
+		rec.state = (uint8_t)L->il.state;
+		rec.trip = (uint8_t)L->il.trip;
+		push(L, &rec);
+		if (timed && done > deadline + 1000 * L->h_ns)
+			deadline = done; /* a stall of 1000 periods: do not race to catch up */
+	}
+	return NULL;
+}
+
+/* ---------------------------------------------------- the writer's side */
+
+static void keep(const fs_live_rec *rec, void *ud)
+{
+	live *L = ud;
+	if (rec->kind != FS_REC_CYCLE || !(rec->flags & FS_REC_F_STEPPED) || L->tr_nomem)
+		return;
+	fs_trace *tr = &L->tr;
+	if (tr->n_samples == tr->capacity) {
+		size_t cap = tr->capacity ? 2 * tr->capacity : 65536;
+		double *d = realloc(tr->data, cap * N_CH * sizeof *d);
+		if (!d) {
+			L->tr_nomem = true;
+			return;
+		}
+		tr->data = d;
+		tr->capacity = cap;
+	}
+	double *row = tr->data + tr->n_samples++ * N_CH;
+	row[CH_T] = rec->t_s;
+	row[CH_TH] = rec->T_true;
+	row[CH_F] = rec->F - L->tare_F;
+	row[CH_TI] = rec->T_ind;
+	row[CH_X0] = rec->x0;
+	row[CH_XM] = rec->x_m_true;
+}
+
+/* ----------------------------------------------------------- arming */
+
+static void timing(const fs_hist *h, fs_live_timing *t)
+{
+	t->p50 = fs_hist_quantile_us(h, 0.5);
+	t->p99 = fs_hist_quantile_us(h, 0.99);
+	t->p999 = fs_hist_quantile_us(h, 0.999);
+	t->max = fs_hist_max_us(h);
+}
+
+static fs_status margins_ok(live *L, fs_live_result *r, fs_error *err)
+{
+	double delay = (FS_LIVE_LOOP_LAG_PERIODS + (double)L->ops->delay_samples(L->rig)) * L->h;
+	if (!L->ops->lockstep)
+		delay += (r->warm_latency_us.p99 + r->warm_compute_us.p99) * 1e-6;
+	r->margins_delay_s = delay;
+	fs_loop *loop = NULL;
+	fs_status s = fs_standloop_create_sampled(L->cfg, 0, L->h, true, delay, &loop, err);
+	fs_margins m;
+	if (!s)
+		s = fs_margins_compute(loop, NULL, &m, err);
+	fs_loop_free(&loop);
+	if (s)
+		return s;
+	r->margins_checked = true;
+	r->margins_stable = m.closed_loop_stable;
+	r->margins_gm_db = m.gm_db;
+	r->margins_pm_deg = m.pm_deg;
+	fs_margins_clear(&m);
+	return FS_OK;
+}
+
+/* The arming checks; false with r->refusal when one fails. */
+static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
+{
+	const fs_live_spec *l = &L->cfg->live;
+	char *why = r->refusal;
+	size_t sz = sizeof r->refusal;
+	timing(&L->wlat, &r->warm_latency_us);
+	timing(&L->wcmp, &r->warm_compute_us);
+	if (L->w_fault)
+		return snprintf(why, sz, "sensors: the rig reported a fault in the "
+				"warm-up (%s)", L->ops->fault_text(L->rig)), false;
+	if (L->w_new == 0 || L->w_stale_max >= l->stale_periods)
+		return snprintf(why, sz, "sensors not alive: %ld new samples in %ld "
+				"warm-up periods, %ld periods without a new sequence "
+				"number (live.stale_periods %ld)", L->w_new, L->n_warm,
+				L->w_stale_max, l->stale_periods), false;
+	if (L->w_nonfinite || L->w_range)
+		return snprintf(why, sz, "sensors out of range in the warm-up: %ld "
+				"non-finite, %ld beyond full scale or the limits (max "
+				"|F| %g, |xdd_m| %g)", L->w_nonfinite, L->w_range,
+				L->w_maxF, L->w_maxa), false;
+	double F0 = 0, a0 = 0;
+	if (!L->ops->recorded_tare(L->rig, &F0, &a0)) {
+		long k = L->w_new;
+		F0 = L->w_sumF / (double)k;
+		a0 = L->w_suma / (double)k;
+		if (fabs(F0) > l->tare_max_force || fabs(a0) > l->tare_max_accel)
+			return snprintf(why, sz, "tare: offsets F %g, xdd_m %g beyond "
+					"live.tare_max_force %g / live.tare_max_accel %g",
+					F0, a0, l->tare_max_force, l->tare_max_accel), false;
+	}
+	L->tare_F = r->tare_F = F0;
+	L->tare_a = r->tare_xdd_m = a0;
+	if (!L->o->free_run) {
+		double used = r->warm_latency_us.p99 + r->warm_compute_us.p99;
+		if (L->w_overruns || used >= L->h * 1e6)
+			return snprintf(why, sz, "timing: the warm-up had %llu overruns "
+					"and p99 latency + compute %.1f us against a period "
+					"of %.1f us", (unsigned long long)L->w_overruns, used,
+					L->h * 1e6), false;
+	}
+	if (L->o->check_margins) {
+		*st = margins_ok(L, r, err);
+		if (*st)
+			return snprintf(why, sz, "margins: %.480s", err->msg), false;
+		if (!r->margins_stable)
+			return snprintf(why, sz, "margins: the stand loop sampled at "
+					"T = %g s with a hold and a delay of %g s is unstable "
+					"(`flightstand margins --preset P --ts %g --zoh --delay "
+					"%g`); raise live.rate", L->h, r->margins_delay_s, L->h,
+					r->margins_delay_s), false;
+	}
+	return true;
+}
+
+/* ------------------------------------------------------------ session */
+
+static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
+		       fs_live_result *r, fs_error *err)
+{
+	L->cfg = cfg;
+	L->o = o;
+	L->ops = o->rig ? o->rig : &fs_rig_sim_ops;
+	if (o->free_run && !L->ops->lockstep)
+		return fs_error_set(err, FS_ERR_INPUT, "--free-run: only for a rig "
+				    "that runs in lockstep (sim, replay)");
+	fs_rig_params p = {cfg, 0, o->rig_path, o->faults};
+	double rate = o->rate_hz > 0 ? o->rate_hz : cfg->live.rate_hz;
+	p.period_s = 1.0 / rate;
+	fs_status s = L->ops->open(&L->rig, &p, err);
+	if (s)
+		return s;
+	double native = L->ops->native_period(L->rig);
+	if (native > 0 && !(o->rate_hz > 0))
+		rate = 1.0 / native;
+	else if (native > 0 && fabs(native * o->rate_hz - 1) > 1e-6)
+		return fs_error_set(err, FS_ERR_INPUT, "--rate %g: the recording "
+				    "runs at %g Hz; replay it at its own rate (drop "
+				    "--rate)", o->rate_hz, 1.0 / native);
+	L->h = 1.0 / rate;
+	L->h_ns = (int64_t)llround(L->h * 1e9);
+	L->spin_ns = (int64_t)llround(cfg->live.spin_us * 1e3);
+	double dur = o->duration_s > 0 ? o->duration_s
+		     : cfg->live.duration_s > 0 ? cfg->live.duration_s : cfg->run.duration_s;
+	L->n_fire = (long)llround(dur * rate) + 1; /* samples t = 0 ... dur */
+	L->n_warm = (long)ceil(cfg->live.warmup_s * rate);
+	if (L->n_warm < 8)
+		L->n_warm = 8;
+	r->rate_hz = rate;
+	r->period_s = L->h;
+	r->duration_s = dur;
+	if ((s = fs_computer_create(cfg, L->h, &L->comp, err)))
+		return s;
+	if ((s = fs_ring_create(sizeof(fs_live_rec), (size_t)cfg->live.ring_samples,
+				&L->ring, err)))
+		return s;
+	fs_ilock_init(&L->il, &cfg->live, L->h);
+	L->last_cmd = cfg->live.hold;
+	atomic_init(&L->phase, PH_WARM);
+	return L->ops->start(L->rig, err);
+}
+
+static void teardown(live *L)
+{
+	if (L->rig)
+		L->ops->close(L->rig);
+	fs_computer_free(&L->comp);
+	fs_ring_free(&L->ring);
+	free(L->tr.data);
+	free(L);
+}
+
+static void info_fill(const live *L, const fs_config *cfg, fs_log_info *in)
+{
+	memset(in, 0, sizeof *in);
+	memcpy(in->magic, "FSLIVE1", 8);
+	in->version = FS_LOG_VERSION;
+	in->rec_size = sizeof(fs_live_rec);
+	in->rate_hz = 1.0 / L->h;
+	in->period_s = L->h;
+	snprintf(in->preset, sizeof in->preset, "%.255s", cfg->path);
+	snprintf(in->backend, sizeof in->backend, "%s", L->ops->name);
+	in->stroke = L->il.stroke;
+	in->rate_limit = L->il.rate_limit;
+	in->hold = L->il.hold;
+	in->force_max = L->il.force_max;
+}
+
+static void results(live *L, fs_live_result *r)
+{
+	r->state = L->il.state;
+	r->trip = L->il.trip;
+	r->trip_cycle = L->il.trip_cycle;
+	r->trips = L->il.trip != FS_TRIP_NONE;
+	r->trip_t_s = r->trips ? ((double)r->trip_cycle - (double)L->ign_cycle) * L->h : NAN;
+	r->trip_F = L->trip_F;
+	r->trip_xdd_m = L->trip_a;
+	r->cycles = L->cycles;
+	r->firing_samples = (uint64_t)L->fired;
+	r->lost_samples = L->lost;
+	r->overruns = L->overruns;
+	fs_hist all = L->lat;
+	timing(&all, &r->latency_us);
+	timing(&L->cmp, &r->compute_us);
+	r->max_cmd_step = L->max_step;
+}
+
+static void summarise(live *L, fs_live_result *r)
+{
+	if (L->tr.n_samples == 0 || L->tr_nomem)
+		return;
+	L->tr.n_ch = N_CH;
+	double peak = 0;
+	fs_thrust *th = NULL;
+	if (strcmp(L->ops->name, "sim") == 0 && !fs_thrust_create(&L->cfg->thrust, &th, NULL))
+		peak = fs_thrust_peak(th);
+	fs_thrust_free(&th);
+	for (size_t i = 0; peak == 0 && i < L->tr.n_samples; i++)
+		peak = fmax(peak, L->tr.data[i * N_CH + CH_TH]);
+	const int ch[5] = {CH_X0, CH_XM, CH_F, CH_TH, CH_TI};
+	fs_trace_summary(&L->tr, ch, L->h, peak, &r->summary);
+	r->have_summary = true;
+}
+
+fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
+		      fs_live_result *r, fs_error *err)
+{
+	memset(r, 0, sizeof *r);
+	r->trip_cycle = -1;
+	live *L = calloc(1, sizeof *L);
+	if (!L)
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	fs_status s = setup(L, cfg, o, r, err);
+	fs_log_writer *w = NULL;
+	fs_log_info info;
+	if (!s) {
+		info_fill(L, cfg, &info);
+		s = fs_log_writer_start(o->log_path, L->ring, &info, keep, L, &w, err);
+	}
+	pthread_t th;
+	const fs_live_spec *l = &cfg->live;
+	fs_rt_request req = {o->fifo, (int)l->priority, (int)l->cpu, true};
+	if (!s)
+		s = fs_rt_thread_start(&th, rt_main, L, &req, &r->rt, err);
+	if (s) {
+		fs_log_writer_finish(&w, NULL, NULL);
+		teardown(L);
+		return s;
+	}
+	struct timespec ms = {0, 1000000};
+	while (atomic_load(&L->phase) == PH_WARM)
+		nanosleep(&ms, NULL);
+	fs_status arm_st = FS_OK;
+	fs_error arm_err;
+	fs_error_clear(&arm_err);
+	if (o->abort && *o->abort) {
+		snprintf(r->refusal, sizeof r->refusal, "aborted by the operator before arming");
+		atomic_store(&L->phase, PH_STOP);
+	} else if (arm_checks(L, r, &arm_err, &arm_st)) {
+		r->armed = true;
+		atomic_store_explicit(&L->phase, PH_GO, memory_order_release);
+	} else {
+		atomic_store(&L->phase, PH_STOP);
+	}
+	pthread_join(th, NULL);
+	results(L, r);
+	fs_log_end end = {0};
+	end.cycles = L->cycles;
+	end.firing_samples = r->firing_samples;
+	end.lost_samples = r->lost_samples;
+	end.overruns = r->overruns;
+	end.trips = (uint32_t)r->trips;
+	end.final_state = r->state;
+	end.trip = r->trip;
+	end.sched_fifo = r->rt.fifo;
+	end.trip_t_s = r->trip_t_s;
+	end.lat_p50_us = r->latency_us.p50;
+	end.lat_p99_us = r->latency_us.p99;
+	end.lat_p999_us = r->latency_us.p999;
+	end.lat_max_us = r->latency_us.max;
+	end.cmp_p50_us = r->compute_us.p50;
+	end.cmp_p99_us = r->compute_us.p99;
+	end.cmp_p999_us = r->compute_us.p999;
+	end.cmp_max_us = r->compute_us.max;
+	if (w)
+		r->log_bytes = fs_log_writer_bytes(w);
+	s = fs_log_writer_finish(&w, &end, err);
+	summarise(L, r);
+	L->ops->stop(L->rig, NULL);
+	teardown(L);
+	if (!s && arm_st)
+		s = fs_error_set(err, arm_st, "%s", arm_err.msg);
+	return s;
+}

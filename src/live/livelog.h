@@ -1,0 +1,169 @@
+/*
+ * livelog.h - the live loop's data log: every cycle's record, written by a
+ * writer thread from the loop's ring to an append-only file of checksummed
+ * blocks, flushed to the kernel (write(2)) at least every
+ * FS_LOG_FLUSH_MS, so that a SIGKILL loses nothing that was flushed and
+ * leaves a file whose damaged tail is detected, not misread.
+ *
+ * The log is append-only by design: it is written in place, never through
+ * a temp file and a rename, because a firing that is killed must leave
+ * every flushed block on disk; it is fsync'ed when closed.
+ *
+ * File format (little-endian, native IEEE doubles), a sequence of blocks:
+ *   block header, 32 bytes:
+ *     u32 magic "FSLB" (0x424C5346), u32 type, u32 payload bytes,
+ *     u32 block sequence number (0, 1, ...), u64 first cycle of the block
+ *     (records) or 0, u32 CRC-32 (IEEE 802.3, the zlib/PNG one) of the
+ *     payload, u32 CRC-32 of the header's first 28 bytes
+ *   payload: type 1 (first block) fs_log_info; type 2 an array of
+ *     fs_live_rec; type 3 (last block of a clean close) fs_log_end.
+ * A reader stops at the first block whose magic, sequence, size or either
+ * CRC is wrong, or that is cut short: everything before it is good, the
+ * rest is the damaged tail.
+ */
+#ifndef FS_LIVELOG_H
+#define FS_LIVELOG_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ring.h"
+#include "status.h"
+
+#define FS_LOG_FLUSH_MS 5      /* the writer flushes at least this often */
+#define FS_LOG_BLOCK_RECORDS 128
+#define FS_LOG_MAGIC 0x424C5346u
+#define FS_LOG_VERSION 1
+
+enum { FS_LOG_INFO = 1, FS_LOG_RECORDS = 2, FS_LOG_END = 3 };
+
+/* Record kinds. */
+enum {
+	FS_REC_CYCLE = 0, /* one cycle of the loop                          */
+	FS_REC_ARM = 1    /* arming: F, xdd_m hold the tare offsets          */
+};
+
+/* Cycle flags. */
+enum {
+	FS_REC_F_NEW = 1u << 0,      /* a new sample was read               */
+	FS_REC_F_NONE = 1u << 1,     /* the rig had no new sample           */
+	FS_REC_F_FAULT = 1u << 2,    /* the rig reported a fault            */
+	FS_REC_F_OVERRUN = 1u << 3,  /* this cycle overran its period       */
+	FS_REC_F_CLIPPED = 1u << 4,  /* an ADC was at full scale            */
+	FS_REC_F_RAMP = 1u << 5,     /* the command is ramping to hold      */
+	FS_REC_F_STEPPED = 1u << 6,  /* the computer side stepped           */
+	FS_REC_F_TRIP = 1u << 7      /* this cycle tripped                  */
+};
+
+/* One cycle (112 bytes). */
+typedef struct {
+	uint64_t cycle;     /* loop cycle from start (warm-up included)      */
+	uint64_t rig_seq;   /* the rig's sequence number                     */
+	double t_s;         /* firing time (cycle - ignition cycle) * period  */
+	double t_rig_s;     /* the rig's own timestamp                       */
+	double F, xdd_m;    /* as read from the rig (before the tare)        */
+	double x0_cmd;      /* the command written                           */
+	double x0;          /* the analog's x0 at this sample                */
+	double T_ind, xdd_r;/* indicated thrust, reference acceleration      */
+	double T_true;      /* the rig's thrust when it knows it, else NaN   */
+	double x_m_true;    /* likewise the motor position                   */
+	uint32_t latency_ns;/* wake latency past the deadline                */
+	uint32_t compute_ns;/* read + step + write                           */
+	uint16_t flags;     /* FS_REC_F_*                                    */
+	uint8_t state;      /* fs_live_state after the cycle                 */
+	uint8_t trip;       /* fs_trip of the run so far                      */
+	uint8_t kind;       /* FS_REC_*                                      */
+	uint8_t pad[3];
+} fs_live_rec;
+
+/* The first block: what the run was. */
+typedef struct {
+	char magic[8];        /* "FSLIVE1\0"                                  */
+	uint32_t version, rec_size;
+	double rate_hz, period_s;
+	char preset[256], backend[64];
+	double stroke, rate_limit, hold, force_max; /* limits it ran with   */
+} fs_log_info;
+
+/* The last block of a clean close: the loop's own counts. */
+typedef struct {
+	uint64_t cycles, firing_samples, lost_samples, overruns;
+	uint32_t trips, final_state, trip, sched_fifo;
+	double trip_t_s;
+	double lat_p50_us, lat_p99_us, lat_p999_us, lat_max_us;
+	double cmp_p50_us, cmp_p99_us, cmp_p999_us, cmp_max_us;
+} fs_log_end;
+
+/* CRC-32 (IEEE, reflected 0xEDB88320, init and final xor 0xFFFFFFFF):
+ * crc32("123456789") = 0xCBF43926. */
+uint32_t fs_crc32(const void *data, size_t n);
+
+/* ---- the writer ---- */
+
+typedef struct fs_log_writer fs_log_writer;
+
+/* Called by the writer thread for every record it takes from the ring
+ * (the session keeps its summary with it). */
+typedef void (*fs_log_rec_fn)(const fs_live_rec *rec, void *ud);
+
+/* Starts the writer thread on ring.  path NULL: no file, the records only
+ * go to fn.  The file is created (truncated), the info block written and
+ * flushed before this returns.  On failure nothing runs and err says why. */
+fs_status fs_log_writer_start(const char *path, fs_ring *ring,
+			      const fs_log_info *info, fs_log_rec_fn fn,
+			      void *ud, fs_log_writer **out /* OUT */,
+			      fs_error *err);
+
+/* Drains the ring, writes the last records and (end not NULL) the end
+ * block, fsyncs, closes and joins; FS_ERR_IO if any write failed. */
+fs_status fs_log_writer_finish(fs_log_writer **w, const fs_log_end *end,
+			       fs_error *err);
+
+/* Bytes and blocks written so far. */
+uint64_t fs_log_writer_bytes(const fs_log_writer *w);
+
+/* ---- the reader ---- */
+
+typedef struct {
+	fs_log_info info;
+	fs_live_rec *rec;     /* the cycle and arm records, in order          */
+	size_t n_rec;
+	size_t n_blocks;
+	bool has_end;
+	fs_log_end end;
+	bool damaged;         /* a damaged tail follows the good blocks       */
+	uint64_t good_bytes, file_bytes;
+	char damage[256];     /* what was wrong with the first bad block      */
+} fs_log;
+
+/* What a log says, from its records (whatever its end block says). */
+typedef struct {
+	uint64_t cycles;          /* cycle records                            */
+	uint64_t firing_samples;  /* records the computer side stepped on     */
+	uint64_t lost;            /* cycles missing between the first and last */
+	uint64_t overruns;
+	uint64_t first_cycle, last_cycle;
+	int trips;                /* records flagged FS_REC_F_TRIP            */
+	int trip;                 /* the first trip's fs_trip                 */
+	double trip_t_s;
+	uint64_t trip_cycle;
+	double trip_F, trip_xdd_m, trip_x0_cmd;
+	int final_state;          /* fs_live_state of the last record          */
+	bool armed;
+	double tare_F, tare_xdd_m;
+	double max_cmd_step;      /* largest |x0_cmd change| between cycles   */
+	double lat_us[4], cmp_us[4]; /* p50, p99, p99.9, max                  */
+} fs_log_summary;
+
+/* Summarises l's records; FS_ERR_NOMEM only. */
+fs_status fs_log_summarize(const fs_log *l, fs_log_summary *out /* OUT */,
+			   fs_error *err);
+
+/* Reads and verifies path: every good block into l.  A damaged tail is not
+ * an error (l->damaged says so); FS_ERR_IO when the file cannot be read,
+ * FS_ERR_INPUT when it is not a flightstand log at all. */
+fs_status fs_log_read(const char *path, fs_log *l /* OUT */, fs_error *err);
+void fs_log_clear(fs_log *l);
+
+#endif

@@ -1,0 +1,290 @@
+/*
+ * rig_replay.c - the replay rig (rig.h, "replay"): a recorded firing fed
+ * through the computer side at its own rate, the post-test analysis an
+ * engineer runs after a real firing.
+ *
+ * From a flightstand log (livelog.h): the samples the computer side
+ * stepped on (records flagged FS_REC_F_STEPPED), with their rig time and
+ * sequence number, the log's own tare (its arm record) and its rate; the
+ * warm-up plays the log's warm-up samples over and over.  Fed the same
+ * preset, the replay's x0 command equals the log's bit for bit.
+ *
+ * From a CSV with a header naming t, F and xdd_m (others, e.g. those of
+ * `flightstand run --csv`, are read when they are T and x_m and ignored
+ * otherwise): one sample per row at the rows' uniform spacing, no tare
+ * (the values are the computer's inputs as they are); the warm-up repeats
+ * the first row.  Commands are accepted and dropped: there is no actuator.
+ */
+#include "rig.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "livelog.h"
+
+typedef struct {
+	double t, F, a, T, xm;
+	uint64_t seq;
+} rsample;
+
+typedef struct {
+	rsample *fire, *warm;
+	size_t n_fire, n_warm;
+	double period;
+	bool has_tare;
+	double tare_F, tare_a;
+	bool fired;
+	size_t i;       /* next firing sample                               */
+	size_t w;       /* next warm-up sample                              */
+	uint64_t seq;
+} replay;
+
+static fs_status from_log(replay *r, const char *path, fs_error *err)
+{
+	fs_log l;
+	fs_status s = fs_log_read(path, &l, err);
+	if (s)
+		return s;
+	r->fire = calloc(l.n_rec + 1, sizeof *r->fire);
+	r->warm = calloc(l.n_rec + 1, sizeof *r->warm);
+	if (!r->fire || !r->warm) {
+		fs_log_clear(&l);
+		return fs_error_set(err, FS_ERR_NOMEM, "replay: out of memory");
+	}
+	for (size_t i = 0; i < l.n_rec; i++) {
+		const fs_live_rec *c = &l.rec[i];
+		if (c->kind == FS_REC_ARM) {
+			r->has_tare = true;
+			r->tare_F = c->F;
+			r->tare_a = c->xdd_m;
+			continue;
+		}
+		rsample x = {c->t_rig_s, c->F, c->xdd_m, c->T_true, c->x_m_true, c->rig_seq};
+		if (c->flags & FS_REC_F_STEPPED)
+			r->fire[r->n_fire++] = x;
+		else if (c->state == 0 /* idle */ && (c->flags & FS_REC_F_NEW))
+			r->warm[r->n_warm++] = x;
+	}
+	r->period = l.info.period_s;
+	fs_log_clear(&l);
+	if (r->n_fire == 0)
+		return fs_error_set(err, FS_ERR_INPUT, "%s: the log holds no firing "
+				    "samples to replay", path);
+	return FS_OK;
+}
+
+/* Column index of name in the header, or -1. */
+static int column(char *const *names, int n, const char *name)
+{
+	for (int i = 0; i < n; i++)
+		if (strcmp(names[i], name) == 0)
+			return i;
+	return -1;
+}
+
+static int split(char *line, char **f, int max)
+{
+	int n = 0;
+	for (char *p = line; n < max;) {
+		while (*p == ' ' || *p == '\t')
+			p++;
+		f[n++] = p;
+		char *c = strchr(p, ',');
+		if (!c)
+			break;
+		*c = '\0';
+		p = c + 1;
+	}
+	for (int i = 0; i < n; i++) {
+		char *e = f[i] + strlen(f[i]);
+		while (e > f[i] && isspace((unsigned char)e[-1]))
+			*--e = '\0';
+	}
+	return n;
+}
+
+static fs_status from_csv(replay *r, const char *path, fs_error *err)
+{
+	FILE *fp = fopen(path, "r");
+	if (!fp)
+		return fs_error_set(err, FS_ERR_IO, "%s: cannot read", path);
+	char line[4096], hdr[4096];
+	char *names[64], *f[64];
+	fs_status s = FS_OK;
+	if (!fgets(hdr, sizeof hdr, fp)) {
+		fclose(fp);
+		return fs_error_set(err, FS_ERR_INPUT, "%s:1:1: empty file (want a "
+				    "header naming t, F and xdd_m)", path);
+	}
+	int nh = split(hdr, names, 64);
+	int ct = column(names, nh, "t"), cF = column(names, nh, "F");
+	int ca = column(names, nh, "xdd_m"), cT = column(names, nh, "T");
+	int cx = column(names, nh, "x_m");
+	if (ct < 0 || cF < 0 || ca < 0) {
+		fclose(fp);
+		return fs_error_set(err, FS_ERR_INPUT, "%s:1:1: header: columns t, F "
+				    "and xdd_m are needed (got '%s'...)", path, names[0]);
+	}
+	size_t cap = 0;
+	for (int ln = 2; !s && fgets(line, sizeof line, fp); ln++) {
+		if (line[0] == '\n' || line[0] == '#')
+			continue;
+		int nf = split(line, f, 64);
+		double v[5] = {0, 0, 0, NAN, NAN};
+		int cols[5] = {ct, cF, ca, cT, cx};
+		for (int k = 0; k < 5 && !s; k++) {
+			if (cols[k] < 0)
+				continue;
+			char *end;
+			if (cols[k] >= nf) {
+				s = fs_error_set(err, FS_ERR_INPUT, "%s:%d:1: %d fields, the "
+						 "header has %d", path, ln, nf, nh);
+				break;
+			}
+			v[k] = strtod(f[cols[k]], &end);
+			if (end == f[cols[k]] || *end || !isfinite(v[k]))
+				s = fs_error_set(err, FS_ERR_INPUT, "%s:%d:%d: %s: '%s' is not "
+						 "a finite number", path, ln,
+						 (int)(f[cols[k]] - line) + 1, names[cols[k]], f[cols[k]]);
+		}
+		if (s)
+			break;
+		if (r->n_fire == cap) {
+			cap = cap ? 2 * cap : 4096;
+			rsample *n = realloc(r->fire, cap * sizeof *n);
+			if (!n) {
+				s = fs_error_set(err, FS_ERR_NOMEM, "replay: out of memory");
+				break;
+			}
+			r->fire = n;
+		}
+		size_t i = r->n_fire;
+		if (i > 0 && !(v[0] > r->fire[i - 1].t))
+			s = fs_error_set(err, FS_ERR_INPUT, "%s:%d:1: t = %g does not "
+					 "increase", path, ln, v[0]);
+		r->fire[r->n_fire++] = (rsample){v[0], v[1], v[2], v[3], v[4], i + 1};
+	}
+	fclose(fp);
+	if (s)
+		return s;
+	if (r->n_fire < 2)
+		return fs_error_set(err, FS_ERR_INPUT, "%s: need at least two samples", path);
+	double h = (r->fire[r->n_fire - 1].t - r->fire[0].t) / (double)(r->n_fire - 1);
+	for (size_t i = 1; i < r->n_fire; i++)
+		if (fabs(r->fire[i].t - r->fire[i - 1].t - h) > 1e-6 * h)
+			return fs_error_set(err, FS_ERR_INPUT, "%s:%zu:1: samples are not "
+					    "equally spaced (step %g s, mean %g s)", path, i + 2,
+					    r->fire[i].t - r->fire[i - 1].t, h);
+	r->period = h;
+	r->warm = malloc(sizeof *r->warm);
+	if (!r->warm)
+		return fs_error_set(err, FS_ERR_NOMEM, "replay: out of memory");
+	r->warm[0] = r->fire[0];
+	r->n_warm = 1;
+	r->has_tare = true; /* the CSV's values are used as they are */
+	return FS_OK;
+}
+
+static void replay_close(void *self)
+{
+	replay *r = self;
+	if (!r)
+		return;
+	free(r->fire);
+	free(r->warm);
+	free(r);
+}
+
+static bool is_log(const char *path)
+{
+	FILE *fp = fopen(path, "rb");
+	uint32_t magic = 0;
+	bool ok = fp && fread(&magic, sizeof magic, 1, fp) == 1 && magic == FS_LOG_MAGIC;
+	if (fp)
+		fclose(fp);
+	return ok;
+}
+
+static fs_status replay_open(void **self, const fs_rig_params *p, fs_error *err)
+{
+	*self = NULL;
+	if (!p->path || !p->path[0])
+		return fs_error_set(err, FS_ERR_INPUT, "--backend replay:FILE: no FILE");
+	replay *r = calloc(1, sizeof *r);
+	if (!r)
+		return fs_error_set(err, FS_ERR_NOMEM, "replay: out of memory");
+	fs_status s = is_log(p->path) ? from_log(r, p->path, err)
+				      : from_csv(r, p->path, err);
+	if (!s && r->n_warm == 0) {
+		/* a log with no warm-up samples: repeat the first firing one */
+		r->warm = realloc(r->warm, sizeof *r->warm);
+		if (r->warm) {
+			r->warm[0] = r->fire[0];
+			r->n_warm = 1;
+		} else {
+			s = fs_error_set(err, FS_ERR_NOMEM, "replay: out of memory");
+		}
+	}
+	if (s) {
+		replay_close(r);
+		return s;
+	}
+	*self = r;
+	return FS_OK;
+}
+
+static fs_status replay_start(void *self, fs_error *err)
+{
+	(void)err;
+	replay *r = self;
+	r->fired = false;
+	r->i = r->w = 0;
+	r->seq = 0;
+	return FS_OK;
+}
+
+static fs_rig_read replay_read(void *self, fs_rig_sample *out)
+{
+	replay *r = self;
+	const rsample *x;
+	if (r->fired) {
+		if (r->i >= r->n_fire)
+			return FS_RIG_END;
+		x = &r->fire[r->i++];
+		out->seq = x->seq;
+	} else {
+		x = &r->warm[r->w++ % r->n_warm];
+		out->seq = ++r->seq; /* the warm-up cycles its samples afresh */
+	}
+	out->t_rig_s = x->t;
+	out->F = x->F;
+	out->xdd_m = x->a;
+	out->T_true = x->T;
+	out->x_m_true = x->xm;
+	out->flags = 0;
+	return FS_RIG_NEW;
+}
+
+static bool replay_write(void *self, double x0) { (void)self; (void)x0; return true; }
+static fs_status replay_stop(void *self, fs_error *err) { (void)self; (void)err; return FS_OK; }
+static const char *replay_fault(void *self) { (void)self; return "no fault"; }
+static double replay_period(void *self) { return ((replay *)self)->period; }
+static long replay_delay(void *self) { (void)self; return 0; }
+static void replay_ignite(void *self) { ((replay *)self)->fired = true; }
+
+static bool replay_tare(void *self, double *F0, double *a0)
+{
+	replay *r = self;
+	*F0 = r->has_tare ? r->tare_F : 0;
+	*a0 = r->has_tare ? r->tare_a : 0;
+	return true;
+}
+
+const fs_rig_ops fs_rig_replay_ops = {
+	"replay", replay_open, replay_start, replay_read, replay_write,
+	replay_stop, replay_close, replay_fault, replay_period, replay_delay,
+	replay_ignite, replay_tare, true,
+};

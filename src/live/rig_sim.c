@@ -1,0 +1,343 @@
+/*
+ * rig_sim.c - the simulated rig (rig.h, "sim"): the physical side of
+ * Kroeger's stand (Figure 8-1, DESIGN §4.2) in process.
+ *
+ *   motor       M_m(t) x_m'' = T(t) − F,   F = K_om (x_m − x_a)
+ *   servo       x_a = u (ideal), or x_a'' = w² (u − x_a) − 2ζw x_a'
+ *               (the preset's actuator:, as the offline stand has it)
+ *   command     u = the command written k samples earlier (transport
+ *               delay), held between samples (zero-order hold)
+ *   sensors     F_meas = (1 + force_scale) F + force_bias + n_F(t), and the
+ *               same for x_m'' (the preset's sensors:, the same smooth
+ *               reproducible noise as system.c), then an ADC of adc_bits
+ *               over ±force_range / ±accel_range (rounding, clipping)
+ *
+ * M_m(t) follows the impulse of the thrust curve (eq. 7.14).  Each read
+ * advances the rig exactly one period (classical RK4 in FS_SIM_SUBSTEPS
+ * sub-steps; the motor-on-strut mode at 186 Hz is resolved to ~1e-9 per
+ * step at 20 kHz), so a run is deterministic and repeats bit for bit.
+ * Time 0 of the thrust curve is the first sample after ignite.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "rig.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "thrust.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define FS_SIM_SUBSTEPS 2
+#define FS_SIM_MAX_DELAY 64
+
+typedef struct {
+	fs_thrust *thrust;
+	fs_deplete dep;
+	double kom, h, ignition;
+	bool servo;
+	double w, zeta;
+	/* state: motor x, v; servo x, v */
+	double xm, vm, xa, va;
+	double hold;
+	long n;         /* samples read so far                               */
+	uint64_t seq;
+	double cmd;     /* the last command written                          */
+	double line[FS_SIM_MAX_DELAY + 1];
+	long k;
+	/* sensors */
+	double sf, sa, bf, ba, amp_f, amp_a;
+	double wf[FS_NOISE_TERMS], pf[FS_NOISE_TERMS];
+	double wa[FS_NOISE_TERMS], pa[FS_NOISE_TERMS];
+	double qf, qa, rf, ra; /* ADC steps and ranges (q = 0: none)        */
+	fs_rig_faults fx;
+	bool faulted;
+	const char *fault;
+} sim;
+
+/* The noise of system.c (noise_terms): FS_NOISE_TERMS sinusoids up to the
+ * bandwidth, phases from a linear congruential sequence of the seed. */
+static void noise_terms(double seed, double salt, double bw, double *w, double *p)
+{
+	uint64_t x = (uint64_t)(fabs(seed) * 1e6) * 6364136223846793005ULL +
+		     (uint64_t)salt * 1442695040888963407ULL + 1;
+	for (int i = 0; i < FS_NOISE_TERMS; i++) {
+		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+		double u = (double)(x >> 11) / 9007199254740992.0;
+		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+		double v = (double)(x >> 11) / 9007199254740992.0;
+		w[i] = 2 * M_PI * bw * (i + u) / FS_NOISE_TERMS;
+		p[i] = 2 * M_PI * v;
+	}
+}
+
+static double noise(const double *w, const double *p, double amp, double t)
+{
+	if (amp == 0)
+		return 0;
+	double v = 0;
+	for (int i = 0; i < FS_NOISE_TERMS; i++)
+		v += sin(w[i] * t + p[i]);
+	return amp * v;
+}
+
+static void sensors_init(sim *s, const fs_config *c)
+{
+	const fs_sensor_spec *n = &c->sensors;
+	s->sf = 1 + n->force_scale;
+	s->sa = 1 + n->accel_scale;
+	s->bf = n->force_bias;
+	s->ba = n->accel_bias;
+	noise_terms(n->seed, 1, n->noise_bandwidth_hz, s->wf, s->pf);
+	noise_terms(n->seed, 2, n->noise_bandwidth_hz, s->wa, s->pa);
+	s->amp_f = n->force_noise / sqrt(FS_NOISE_TERMS / 2.0);
+	s->amp_a = n->accel_noise / sqrt(FS_NOISE_TERMS / 2.0);
+	const fs_live_spec *l = &c->live;
+	double levels = l->adc_bits > 0 ? ldexp(1.0, (int)l->adc_bits) : 0;
+	s->rf = l->force_range;
+	s->ra = l->accel_range;
+	s->qf = levels > 0 ? 2 * s->rf / levels : 0;
+	s->qa = levels > 0 ? 2 * s->ra / levels : 0;
+}
+
+static fs_status sim_open(void **self, const fs_rig_params *p, fs_error *err)
+{
+	*self = NULL;
+	const fs_config *c = p->cfg;
+	if (c->live.delay_samples > FS_SIM_MAX_DELAY)
+		return fs_error_set(err, FS_ERR_INPUT, "live.delay_samples: at most %d",
+				    FS_SIM_MAX_DELAY);
+	sim *s = calloc(1, sizeof *s);
+	if (!s)
+		return fs_error_set(err, FS_ERR_NOMEM, "sim rig: out of memory");
+	fs_status st = fs_thrust_create(&c->thrust, &s->thrust, err);
+	if (!st)
+		st = fs_motor_mass_check(&c->model.motor, s->thrust, err);
+	if (st) {
+		fs_thrust_free(&s->thrust);
+		free(s);
+		return st;
+	}
+	s->dep = c->model.motor;
+	s->kom = c->model.kom;
+	s->h = p->period_s;
+	s->ignition = INFINITY;
+	s->servo = c->actuator.kind == FS_ACT_SECOND_ORDER;
+	s->w = 2 * M_PI * c->actuator.bandwidth_hz;
+	s->zeta = c->actuator.zeta;
+	s->hold = c->live.hold;
+	s->k = c->live.delay_samples;
+	s->fx = p->faults;
+	sensors_init(s, c);
+	*self = s;
+	return FS_OK;
+}
+
+static fs_status sim_start(void *self, fs_error *err)
+{
+	(void)err;
+	sim *s = self;
+	s->xm = s->xa = s->cmd = s->hold;
+	s->vm = s->va = 0;
+	s->n = 0;
+	s->seq = 0;
+	s->faulted = false;
+	s->ignition = INFINITY;
+	for (int i = 0; i <= FS_SIM_MAX_DELAY; i++)
+		s->line[i] = s->hold;
+	return FS_OK;
+}
+
+typedef struct { double xm, vm, xa, va; } sstate;
+
+static void deriv(const sim *s, double T, double mm, double u, const sstate *y,
+		  sstate *d)
+{
+	double xa = s->servo ? y->xa : u;
+	double F = s->kom * (y->xm - xa);
+	d->xm = y->vm;
+	d->vm = (T - F) / mm;
+	d->xa = s->servo ? y->va : 0;
+	d->va = s->servo ? s->w * s->w * (u - y->xa) - 2 * s->zeta * s->w * y->va : 0;
+}
+
+static void axpy(sstate *o, const sstate *y, double a, const sstate *d)
+{
+	o->xm = y->xm + a * d->xm;
+	o->vm = y->vm + a * d->vm;
+	o->xa = y->xa + a * d->xa;
+	o->va = y->va + a * d->va;
+}
+
+static double thrust_at(const sim *s, double t_rig)
+{
+	double t = t_rig - s->ignition;
+	return !(t >= 0) ? 0 : fs_thrust_eval(s->thrust, t);
+}
+
+static double mass_at(const sim *s, double t_rig)
+{
+	double t = t_rig - s->ignition;
+	return fs_motor_mass(&s->dep, s->thrust, !(t >= 0) ? 0 : t);
+}
+
+/* One period from t0 with the command u held (RK4). */
+static void advance(sim *s, double t0, double u)
+{
+	sstate y = {s->xm, s->vm, s->xa, s->va}, k1, k2, k3, k4, tmp;
+	double dt = s->h / FS_SIM_SUBSTEPS;
+	for (int i = 0; i < FS_SIM_SUBSTEPS; i++) {
+		double t = t0 + i * dt;
+		double mm = mass_at(s, t + 0.5 * dt);
+		double Ta = thrust_at(s, t), Tb = thrust_at(s, t + 0.5 * dt);
+		double Tc = thrust_at(s, nextafter(t + dt, -INFINITY));
+		deriv(s, Ta, mm, u, &y, &k1);
+		axpy(&tmp, &y, 0.5 * dt, &k1);
+		deriv(s, Tb, mm, u, &tmp, &k2);
+		axpy(&tmp, &y, 0.5 * dt, &k2);
+		deriv(s, Tb, mm, u, &tmp, &k3);
+		axpy(&tmp, &y, dt, &k3);
+		deriv(s, Tc, mm, u, &tmp, &k4);
+		y.xm += dt / 6 * (k1.xm + 2 * k2.xm + 2 * k3.xm + k4.xm);
+		y.vm += dt / 6 * (k1.vm + 2 * k2.vm + 2 * k3.vm + k4.vm);
+		y.xa += dt / 6 * (k1.xa + 2 * k2.xa + 2 * k3.xa + k4.xa);
+		y.va += dt / 6 * (k1.va + 2 * k2.va + 2 * k3.va + k4.va);
+	}
+	s->xm = y.xm;
+	s->vm = y.vm;
+	s->xa = s->servo ? y.xa : u;
+	s->va = y.va;
+}
+
+static double adc(double v, double q, double range, uint32_t *flags, uint32_t bit)
+{
+	if (!(fabs(v) < range)) {
+		if (v != v)
+			return v; /* NaN passes: the interlock sees it */
+		*flags |= bit;
+		return v > 0 ? range : -range;
+	}
+	return q > 0 ? q * nearbyint(v / q) : v;
+}
+
+static void spin_us(double us)
+{
+	struct timespec a, b;
+	clock_gettime(CLOCK_MONOTONIC, &a);
+	do
+		clock_gettime(CLOCK_MONOTONIC, &b);
+	while ((b.tv_sec - a.tv_sec) * 1e6 + (b.tv_nsec - a.tv_nsec) / 1e3 < us);
+}
+
+static bool at(long from, long n) { return from >= 0 && n >= from; }
+
+static fs_rig_read sim_read(void *self, fs_rig_sample *out)
+{
+	sim *s = self;
+	long n = s->n;
+	double t_rig = (double)n * s->h;
+	if (n > 0) {
+		/* the delay line: the command of k samples ago drives the servo */
+		memmove(s->line + 1, s->line, sizeof(double) * (size_t)s->k);
+		s->line[0] = s->cmd;
+		advance(s, (double)(n - 1) * s->h, s->line[s->k]);
+	}
+	s->n++;
+	const fs_rig_faults *fx = &s->fx;
+	if (at(fx->stall_at, n) && n < fx->stall_at + fx->stall_count)
+		spin_us(fx->stall_us);
+	if (at(fx->fault_at, n) || s->faulted) {
+		s->faulted = true;
+		s->fault = "sim rig: injected fault (servo valve feedback lost)";
+		return FS_RIG_FAULT;
+	}
+	double F = s->kom * (s->xm - s->xa);
+	double T = thrust_at(s, t_rig), mm = mass_at(s, t_rig);
+	double a = (T - F) / mm, tf = isfinite(s->ignition) ? t_rig - s->ignition : t_rig;
+	out->flags = 0;
+	out->T_true = T;
+	out->x_m_true = s->xm;
+	out->t_rig_s = t_rig;
+	double Fm = s->sf * F + s->bf + noise(s->wf, s->pf, s->amp_f, tf);
+	double am = s->sa * a + s->ba + noise(s->wa, s->pa, s->amp_a, tf);
+	if (at(fx->force_at, n))
+		Fm += fx->force_add;
+	if (at(fx->nan_at, n))
+		Fm = NAN;
+	out->F = adc(Fm, s->qf, s->rf, &out->flags, FS_RIG_F_F_CLIPPED);
+	out->xdd_m = adc(am, s->qa, s->ra, &out->flags, FS_RIG_F_A_CLIPPED);
+	if (!at(fx->stuck_at, n))
+		s->seq++;
+	out->seq = s->seq;
+	return FS_RIG_NEW;
+}
+
+static bool sim_write(void *self, double x0_cmd)
+{
+	sim *s = self;
+	s->cmd = x0_cmd;
+	return true;
+}
+
+static fs_status sim_stop(void *self, fs_error *err)
+{
+	(void)self;
+	(void)err;
+	return FS_OK;
+}
+
+static void sim_close(void *self)
+{
+	sim *s = self;
+	if (!s)
+		return;
+	fs_thrust_free(&s->thrust);
+	free(s);
+}
+
+static const char *sim_fault_text(void *self)
+{
+	sim *s = self;
+	return s->fault ? s->fault : "no fault";
+}
+
+static double sim_native_period(void *self) { (void)self; return 0; }
+
+static void sim_ignite(void *self)
+{
+	sim *s = self;
+	s->ignition = (double)s->n * s->h;
+}
+
+static bool sim_tare(void *self, double *F0, double *a0)
+{
+	(void)self;
+	(void)F0;
+	(void)a0;
+	return false;
+}
+static long sim_delay(void *self) { return ((sim *)self)->k; }
+
+const fs_rig_ops fs_rig_sim_ops = {
+	"sim", sim_open, sim_start, sim_read, sim_write, sim_stop, sim_close,
+	sim_fault_text, sim_native_period, sim_delay, sim_ignite, sim_tare, true,
+};
+
+const fs_rig_ops *fs_rig_find(const char *name)
+{
+	static const fs_rig_ops *const all[] = {&fs_rig_sim_ops, &fs_rig_replay_ops};
+	for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+		if (strcmp(all[i]->name, name) == 0)
+			return all[i];
+	return NULL;
+}
+
+void fs_rig_faults_none(fs_rig_faults *f)
+{
+	memset(f, 0, sizeof *f);
+	f->nan_at = f->stuck_at = f->fault_at = f->stall_at = f->force_at = -1;
+}

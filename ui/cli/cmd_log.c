@@ -1,0 +1,174 @@
+/*
+ * cmd_log.c - `flightstand log FILE [--csv FILE] [--json FILE]`: verifies a
+ * live log block by block (livelog.h), prints its summary (samples, trips,
+ * timing) and where a damaged tail begins, and exports the records as CSV.
+ * Exit 0 for an intact log closed cleanly, 1 when it has a damaged tail or
+ * no end block (a killed run: the good blocks are still summarised and
+ * exported), 2 when FILE is not a flightstand log, 3 on I/O failure.
+ */
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "interlock.h"
+#include "json.h"
+#include "livelog.h"
+
+static void write_csv(FILE *fp, const fs_log *l)
+{
+	fputs("cycle,rig_seq,t,t_rig,F,xdd_m,x0_cmd,x0,T_ind,xdd_r,T,x_m,state,"
+	      "trip,flags,latency_us,compute_us\n", fp);
+	for (size_t i = 0; i < l->n_rec; i++) {
+		const fs_live_rec *r = &l->rec[i];
+		if (r->kind != FS_REC_CYCLE)
+			continue;
+		fprintf(fp, "%llu,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+			"%.17g,%.17g,%.17g,%s,%s,%u,%.3f,%.3f\n",
+			(unsigned long long)r->cycle, (unsigned long long)r->rig_seq,
+			r->t_s, r->t_rig_s, r->F, r->xdd_m, r->x0_cmd, r->x0, r->T_ind,
+			r->xdd_r, r->T_true, r->x_m_true,
+			fs_live_state_name((fs_live_state)r->state),
+			fs_trip_name((fs_trip)r->trip), (unsigned)r->flags,
+			r->latency_ns / 1e3, r->compute_ns / 1e3);
+	}
+}
+
+static void write_json(FILE *fp, const char *path, const fs_log *l,
+		       const fs_log_summary *s)
+{
+	json_writer w;
+	json_begin(&w, fp);
+	json_obj_open(&w, NULL);
+	json_str(&w, "log", path);
+	json_str(&w, "preset", l->info.preset);
+	json_str(&w, "backend", l->info.backend);
+	json_num(&w, "rate_hz", l->info.rate_hz);
+	json_bool(&w, "intact", !l->damaged);
+	json_bool(&w, "closed", l->has_end);
+	if (l->damaged)
+		json_str(&w, "damage", l->damage);
+	json_int(&w, "good_bytes", (long)l->good_bytes);
+	json_int(&w, "file_bytes", (long)l->file_bytes);
+	json_int(&w, "blocks", (long)l->n_blocks);
+	json_int(&w, "cycles", (long)s->cycles);
+	json_int(&w, "firing_samples", (long)s->firing_samples);
+	json_int(&w, "lost_samples", (long)(s->lost + (l->has_end ? l->end.lost_samples : 0)));
+	json_int(&w, "overruns", (long)s->overruns);
+	json_str(&w, "state", fs_live_state_name((fs_live_state)s->final_state));
+	json_arr_open(&w, "trips");
+	if (s->trips) {
+		json_obj_open(&w, NULL);
+		json_str(&w, "reason", fs_trip_name((fs_trip)s->trip));
+		json_num(&w, "t", s->trip_t_s);
+		json_int(&w, "cycle", (long)s->trip_cycle);
+		json_num(&w, "F", s->trip_F);
+		json_num(&w, "xdd_m", s->trip_xdd_m);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_num(&w, "max_cmd_step", s->max_cmd_step);
+	const char *q[4] = {"p50", "p99", "p99_9", "max"};
+	json_obj_open(&w, "latency_us");
+	for (int i = 0; i < 4; i++)
+		json_num(&w, q[i], s->lat_us[i]);
+	json_obj_close(&w);
+	json_obj_open(&w, "compute_us");
+	for (int i = 0; i < 4; i++)
+		json_num(&w, q[i], s->cmp_us[i]);
+	json_obj_close(&w);
+	json_obj_close(&w);
+	json_end(&w);
+}
+
+static void print(const char *path, const fs_log *l, const fs_log_summary *s)
+{
+	printf("%s: %s log of %s at %g Hz, %zu blocks, %llu of %llu bytes good\n",
+	       path, l->info.backend, l->info.preset, l->info.rate_hz, l->n_blocks,
+	       (unsigned long long)l->good_bytes, (unsigned long long)l->file_bytes);
+	if (l->damaged)
+		printf("  DAMAGED TAIL %s; %llu bytes after the last good block ignored\n",
+		       l->damage, (unsigned long long)(l->file_bytes - l->good_bytes));
+	else if (!l->has_end)
+		printf("  no end block: the run did not close the log (killed?)\n");
+	printf("  %llu cycles (%llu..%llu), %llu firing samples, %llu lost, %llu "
+	       "overruns, final state %s\n", (unsigned long long)s->cycles,
+	       (unsigned long long)s->first_cycle, (unsigned long long)s->last_cycle,
+	       (unsigned long long)s->firing_samples, (unsigned long long)s->lost,
+	       (unsigned long long)s->overruns,
+	       fs_live_state_name((fs_live_state)s->final_state));
+	if (s->armed)
+		printf("  tare F %g, xdd_m %g\n", s->tare_F, s->tare_xdd_m);
+	if (s->trips)
+		printf("  trip: %s (%s) at t = %.6f s, cycle %llu, F %g, xdd_m %g\n",
+		       fs_trip_name((fs_trip)s->trip), fs_trip_text((fs_trip)s->trip),
+		       s->trip_t_s, (unsigned long long)s->trip_cycle, s->trip_F,
+		       s->trip_xdd_m);
+	else
+		printf("  no trip\n");
+	printf("  largest command step %.3g (limit %.3g per period)\n",
+	       s->max_cmd_step, l->info.rate_limit * l->info.period_s);
+	printf("  latency us p50 %.2f p99 %.2f p99.9 %.2f max %.2f\n", s->lat_us[0],
+	       s->lat_us[1], s->lat_us[2], s->lat_us[3]);
+	printf("  compute us p50 %.2f p99 %.2f p99.9 %.2f max %.2f\n", s->cmp_us[0],
+	       s->cmp_us[1], s->cmp_us[2], s->cmp_us[3]);
+}
+
+int cmd_log(int argc, char **argv)
+{
+	const char *file = NULL, *csv = NULL, *json = NULL;
+	for (int i = 1; i < argc; i++) {
+		if (!strcmp(argv[i], "--csv") && i + 1 < argc)
+			csv = argv[++i];
+		else if (!strcmp(argv[i], "--json") && i + 1 < argc)
+			json = argv[++i];
+		else if (argv[i][0] != '-' && !file)
+			file = argv[i];
+		else {
+			fprintf(stderr, "flightstand log: unexpected argument '%s' (usage: "
+				"flightstand log FILE [--csv FILE] [--json FILE])\n", argv[i]);
+			return CLI_BAD_INPUT;
+		}
+	}
+	if (!file) {
+		fprintf(stderr, "flightstand log: missing FILE (usage: flightstand log "
+			"FILE [--csv FILE] [--json FILE])\n");
+		return CLI_BAD_INPUT;
+	}
+	fs_log l;
+	fs_error err;
+	fs_error_clear(&err);
+	fs_status s = fs_log_read(file, &l, &err);
+	if (s)
+		return cli_fail(s, err.msg);
+	fs_log_summary sum;
+	if ((s = fs_log_summarize(&l, &sum, &err))) {
+		fs_log_clear(&l);
+		return cli_fail(s, err.msg);
+	}
+	bool quiet = (csv && !strcmp(csv, "-")) || (json && !strcmp(json, "-"));
+	if (!quiet)
+		print(file, &l, &sum);
+	int rc = l.damaged || !l.has_end ? CLI_CHECK_FAIL : CLI_OK;
+	if (csv) {
+		FILE *fp = cli_open_out(csv);
+		if (!fp)
+			rc = CLI_FAILURE;
+		else {
+			write_csv(fp, &l);
+			cli_close_out(fp);
+		}
+	}
+	if (json) {
+		FILE *fp = cli_open_out(json);
+		if (!fp)
+			rc = CLI_FAILURE;
+		else {
+			write_json(fp, file, &l, &sum);
+			cli_close_out(fp);
+		}
+	}
+	fs_log_clear(&l);
+	return rc;
+}
