@@ -13,6 +13,7 @@ unit_tests = [
   'discrete',
   'fourier',
   'lint',
+  'live',
   'loop',
   'margins',
   'model',
@@ -34,7 +35,7 @@ foreach t : unit_tests
   exe = executable('test-' + t, 'test_' + t + '.c',
     include_directories : test_inc,
     dependencies : [flightstand_dep, cmocka_dep])
-  test(t, exe, suite : 'unit')
+  test(t, exe, suite : 'unit', timeout : t == 'live' ? 300 : 30)
 endforeach
 
 # The CLI, driven as a user would: real commands, exit codes, files.

@@ -47,7 +47,8 @@ typedef enum {
 	FS_RIG_END    /* no more data (a replay at its end)                 */
 } fs_rig_read;
 
-/* Faults a simulated rig injects, by sample index from start (-1 = never):
+/* Faults a simulated rig injects, by firing sample (0 = the sample at
+ * ignition; -1 = never):
  * the hooks the interlock tests use (SQLite's SQLITE_TEST I/O error
  * counters in the same spirit). */
 typedef struct {

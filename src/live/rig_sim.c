@@ -45,6 +45,7 @@ typedef struct {
 	double xm, vm, xa, va;
 	double hold;
 	long n;         /* samples read so far                               */
+	long n_ign;     /* the sample index of ignition, -1 before           */
 	uint64_t seq;
 	double cmd;     /* the last command written                          */
 	double line[FS_SIM_MAX_DELAY + 1];
@@ -147,6 +148,7 @@ static fs_status sim_start(void *self, fs_error *err)
 	s->seq = 0;
 	s->faulted = false;
 	s->ignition = INFINITY;
+	s->n_ign = -1;
 	for (int i = 0; i <= FS_SIM_MAX_DELAY; i++)
 		s->line[i] = s->hold;
 	return FS_OK;
@@ -233,7 +235,8 @@ static void spin_us(double us)
 	while ((b.tv_sec - a.tv_sec) * 1e6 + (b.tv_nsec - a.tv_nsec) / 1e3 < us);
 }
 
-static bool at(long from, long n) { return from >= 0 && n >= from; }
+/* Fault hooks count firing samples: 0 is the sample at ignition. */
+static bool at(long from, long n) { return from >= 0 && n >= 0 && n >= from; }
 
 static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 {
@@ -248,6 +251,7 @@ static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 	}
 	s->n++;
 	const fs_rig_faults *fx = &s->fx;
+	n = s->n_ign >= 0 ? n - s->n_ign : -1; /* firing sample, -1 before */
 	if (at(fx->stall_at, n) && n < fx->stall_at + fx->stall_count)
 		spin_us(fx->stall_us);
 	if (at(fx->fault_at, n) || s->faulted) {
@@ -311,6 +315,7 @@ static void sim_ignite(void *self)
 {
 	sim *s = self;
 	s->ignition = (double)s->n * s->h;
+	s->n_ign = s->n;
 }
 
 static bool sim_tare(void *self, double *F0, double *a0)
