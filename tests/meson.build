@@ -49,6 +49,9 @@ test('cli-commands', find_program('bash'),
   args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
           meson.project_version()],
   suite : 'cli', timeout : 120)
+test('cli-live', find_program('bash'),
+  args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 300)
 
 # The pulse case of Figures 7-11/7-12 (docs/physics.md) from the command line.
 test('cli-pulse', find_program('bash'),

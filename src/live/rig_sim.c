@@ -38,7 +38,7 @@
 typedef struct {
 	fs_thrust *thrust;
 	fs_deplete dep;
-	double kom, h, ignition;
+	double kom, h;
 	bool servo;
 	double w, zeta;
 	/* state: motor x, v; servo x, v */
@@ -126,7 +126,6 @@ static fs_status sim_open(void **self, const fs_rig_params *p, fs_error *err)
 	s->dep = c->model.motor;
 	s->kom = c->model.kom;
 	s->h = p->period_s;
-	s->ignition = INFINITY;
 	s->servo = c->actuator.kind == FS_ACT_SECOND_ORDER;
 	s->w = 2 * M_PI * c->actuator.bandwidth_hz;
 	s->zeta = c->actuator.zeta;
@@ -147,7 +146,6 @@ static fs_status sim_start(void *self, fs_error *err)
 	s->n = 0;
 	s->seq = 0;
 	s->faulted = false;
-	s->ignition = INFINITY;
 	s->n_ign = -1;
 	for (int i = 0; i <= FS_SIM_MAX_DELAY; i++)
 		s->line[i] = s->hold;
@@ -175,16 +173,22 @@ static void axpy(sstate *o, const sstate *y, double a, const sstate *d)
 	o->va = y->va + a * d->va;
 }
 
-static double thrust_at(const sim *s, double t_rig)
+/* t is the firing time (from ignition; NaN or negative before). */
+static double thrust_at(const sim *s, double t)
 {
-	double t = t_rig - s->ignition;
 	return !(t >= 0) ? 0 : fs_thrust_eval(s->thrust, t);
 }
 
-static double mass_at(const sim *s, double t_rig)
+static double mass_at(const sim *s, double t)
 {
-	double t = t_rig - s->ignition;
 	return fs_motor_mass(&s->dep, s->thrust, !(t >= 0) ? 0 : t);
+}
+
+/* Firing time of sample n, exact in the sample count (so that a run does
+ * not depend on how long arming took). */
+static double fire_time(const sim *s, long n)
+{
+	return s->n_ign >= 0 ? (double)(n - s->n_ign) * s->h : NAN;
 }
 
 /* One period from t0 with the command u held (RK4). */
@@ -247,7 +251,7 @@ static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 		/* the delay line: the command of k samples ago drives the servo */
 		memmove(s->line + 1, s->line, sizeof(double) * (size_t)s->k);
 		s->line[0] = s->cmd;
-		advance(s, (double)(n - 1) * s->h, s->line[s->k]);
+		advance(s, fire_time(s, n - 1), s->line[s->k]);
 	}
 	s->n++;
 	const fs_rig_faults *fx = &s->fx;
@@ -260,8 +264,11 @@ static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 		return FS_RIG_FAULT;
 	}
 	double F = s->kom * (s->xm - s->xa);
-	double T = thrust_at(s, t_rig), mm = mass_at(s, t_rig);
-	double a = (T - F) / mm, tf = isfinite(s->ignition) ? t_rig - s->ignition : t_rig;
+	double tf = n >= 0 ? (double)n * s->h : NAN; /* n: the firing sample */
+	double T = thrust_at(s, tf), mm = mass_at(s, tf);
+	double a = (T - F) / mm;
+	if (tf != tf)
+		tf = t_rig; /* the sensor noise runs before ignition too */
 	out->flags = 0;
 	out->T_true = T;
 	out->x_m_true = s->xm;
@@ -314,7 +321,6 @@ static double sim_native_period(void *self) { (void)self; return 0; }
 static void sim_ignite(void *self)
 {
 	sim *s = self;
-	s->ignition = (double)s->n * s->h;
 	s->n_ign = s->n;
 }
 
