@@ -1,3 +1,4 @@
 # Benchmarks: built, not run by the test suite.
 executable('bench-run', 'bench_run.c', dependencies : [flightstand_dep])
 executable('bench-analysis', 'bench_analysis.c', dependencies : [flightstand_dep])
+executable('bench-live', 'bench_live.c', dependencies : [flightstand_dep])

@@ -77,6 +77,7 @@ void fs_live_opts_default(fs_live_opts *o)
 	fs_rig_faults_none(&o->faults);
 	o->fifo = true;
 	o->check_margins = true;
+	o->check_timing = true;
 }
 
 /* ------------------------------------------------------ the loop thread */
@@ -384,7 +385,7 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 	}
 	L->tare_F = r->tare_F = F0;
 	L->tare_a = r->tare_xdd_m = a0;
-	if (!L->o->free_run) {
+	if (!L->o->free_run && L->o->check_timing) {
 		double used = r->warm_latency_us.p99 + r->warm_compute_us.p99;
 		if (L->w_overruns || used >= L->h * 1e6)
 			return snprintf(why, sz, "timing: the warm-up had %llu overruns "

@@ -45,6 +45,9 @@ typedef struct {
 	bool check_margins;        /* refuse to arm on unstable margins (true);
 				      false only to show an instability on a
 				      lockstep rig                            */
+	bool check_timing;         /* refuse to arm on warm-up overruns or
+				      latency (true); false for benchmarks
+				      that measure a loaded machine           */
 	bool free_run;             /* lockstep rigs only: run cycles back to
 				      back, not on the clock (timing figures
 				      and the timing check then mean nothing:
