@@ -400,9 +400,9 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 		if (!r->margins_stable)
 			return snprintf(why, sz, "margins: the stand loop sampled at "
 					"T = %g s with a hold and a delay of %g s is unstable "
-					"(`flightstand margins --preset P --ts %g --zoh --delay "
-					"%g`); raise live.rate", L->h, r->margins_delay_s, L->h,
-					r->margins_delay_s), false;
+					"(`flightstand margins --preset %.200s --ts %g --zoh --delay "
+					"%g`); raise live.rate", L->h, r->margins_delay_s,
+					L->cfg->path, L->h, r->margins_delay_s), false;
 	}
 	return true;
 }

@@ -234,8 +234,9 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 	       (unsigned long long)r->cycles);
 	if (r->trips)
 		printf("  TRIPPED: %s (%s) at t = %.6f s, cycle %ld; command ramped "
-		       "to hold at %g/s\n", fs_trip_name(r->trip), fs_trip_text(r->trip),
-		       r->trip_t_s, r->trip_cycle, c->live.rate_limit);
+		       "to hold at %g %s/s\n", fs_trip_name(r->trip), fs_trip_text(r->trip),
+		       r->trip_t_s, r->trip_cycle, c->live.rate_limit,
+		       c->model.units == FS_UNITS_N_M_S ? "m" : "in");
 	if (r->have_summary)
 		printf("  x0 peak to peak %.5f, F max %.1f, T_ind error %.2f %% of peak\n",
 		       r->summary.x0_pp, r->summary.F_max, 100 * r->summary.T_ind_err_rel);
