@@ -60,7 +60,7 @@ cp "$TMP/out" "$TMP/list"
 rows=$(wc -l <"$TMP/list")
 missing=""
 for c in tui run check modes routh sweep tune psd margins nichols rlocus thrust \
-	tsti fit stabilizer help; do
+	tsti fit stabilizer live log help; do
 	cut -f1 "$TMP/list" | grep -qx "$c" || missing="$missing $c"
 done
 if [ "$rc" -eq 0 ] && [ -z "$missing" ]; then

@@ -16,12 +16,9 @@
 #include "live.h"
 #include "preset.h"
 
-#define MAX_SETS 64
-
 typedef struct {
+	const cli_common *co;
 	const char *preset, *backend, *log, *json;
-	const char *sets[MAX_SETS];
-	int n_sets;
 	double rate, duration;
 	bool free_run, no_fifo, no_margins;
 	fs_rig_faults faults;
@@ -90,22 +87,20 @@ static int inject(fs_rig_faults *f, const char *spec)
 	return CLI_OK;
 }
 
-static int parse(int argc, char **argv, live_args *a)
+static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 {
 	memset(a, 0, sizeof *a);
+	a->co = co;
+	a->json = co->json;
 	fs_rig_faults_none(&a->faults);
 	for (int i = 1; i < argc; i++) {
 		const char *o = argv[i];
 		bool val = i + 1 < argc;
 		double v;
-		if (!strcmp(o, "--set") && val && a->n_sets < MAX_SETS)
-			a->sets[a->n_sets++] = argv[++i];
-		else if (!strcmp(o, "--backend") && val)
+		if (!strcmp(o, "--backend") && val)
 			a->backend = argv[++i];
 		else if (!strcmp(o, "--log") && val)
 			a->log = argv[++i];
-		else if (!strcmp(o, "--json") && val)
-			a->json = argv[++i];
 		else if (!strcmp(o, "--rate") && val) {
 			if (!number(argv[++i], &v) || !(v > 0) || v > 1e6)
 				return bad(o, "expected a rate in (0, 1e6] Hz");
@@ -321,10 +316,10 @@ static int run(const live_args *a, fs_config *cfg)
 	return rc;
 }
 
-int cmd_live(int argc, char **argv)
+static int cmd_live(int argc, char **argv, const cli_common *co)
 {
 	live_args a;
-	int rc = parse(argc, argv, &a);
+	int rc = parse(argc, argv, co, &a);
 	if (rc)
 		return rc;
 	fs_config *cfg = malloc(sizeof *cfg);
@@ -332,8 +327,33 @@ int cmd_live(int argc, char **argv)
 		return cli_fail(FS_ERR_NOMEM, "out of memory");
 	fs_error err;
 	fs_error_clear(&err);
-	fs_status s = cli_load_preset(a.preset, a.sets, a.n_sets, NULL, cfg, &err);
+	fs_status s = cli_load_preset(a.preset, co, cfg, &err);
 	rc = s ? cli_fail(s, err.msg) : run(&a, cfg);
 	free(cfg);
 	return rc;
 }
+
+static const cli_opt live_options[] = {
+	{ "--backend", "sim|replay:FILE", "the rig: the simulated stand, or a "
+	  "recorded firing (a live log or a CSV of t,F,xdd_m) (required)" },
+	{ "--rate", "HZ", "loop rate (default: live.rate; a replay runs at its own)" },
+	{ "--duration", "S", "firing length (default: live.duration, else run.duration)" },
+	{ "--log", "FILE", "write every cycle to a checksummed block log" },
+	{ "--inject", "KIND@SAMPLE", "sim fault at a firing sample: nan, stuck, "
+	  "fault, force:ADD, stall:US[xN] (repeatable)" },
+	{ "--free-run", NULL, "sim and replay: cycles back to back, not on the "
+	  "clock (the same firing, no timing figures)" },
+	{ "--no-fifo", NULL, "do not ask for SCHED_FIFO" },
+	{ "--no-margins-check", NULL, "arm even when the margins say the sampled "
+	  "loop is unstable (to show the instability on the sim)" },
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_live = {
+	"live", cmd_live,
+	"PRESET --backend sim|replay:FILE [--rate HZ] [--duration S] [--log FILE] "
+	"[--json FILE] [--set PATH=VALUE]... [--inject KIND@SAMPLE]... "
+	"[--free-run] [--no-fifo] [--no-margins-check]",
+	"drive the stand in real time behind the interlocks (exit 4: tripped)",
+	live_options, CLI_O_SET | CLI_O_JSON
+};

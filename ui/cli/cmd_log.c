@@ -115,15 +115,11 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 	       s->cmp_us[1], s->cmp_us[2], s->cmp_us[3]);
 }
 
-int cmd_log(int argc, char **argv)
+static int cmd_log(int argc, char **argv, const cli_common *co)
 {
-	const char *file = NULL, *csv = NULL, *json = NULL;
+	const char *file = NULL, *csv = co->csv, *json = co->json;
 	for (int i = 1; i < argc; i++) {
-		if (!strcmp(argv[i], "--csv") && i + 1 < argc)
-			csv = argv[++i];
-		else if (!strcmp(argv[i], "--json") && i + 1 < argc)
-			json = argv[++i];
-		else if (argv[i][0] != '-' && !file)
+		if (argv[i][0] != '-' && !file)
 			file = argv[i];
 		else {
 			fprintf(stderr, "flightstand log: unexpected argument '%s' (usage: "
@@ -172,3 +168,13 @@ int cmd_log(int argc, char **argv)
 	fs_log_clear(&l);
 	return rc;
 }
+
+static const cli_opt log_options[] = {
+	{ NULL, NULL, NULL }
+};
+
+const cli_cmd cli_cmd_log = {
+	"log", cmd_log, "FILE [--csv FILE] [--json FILE]",
+	"verify a live log, summarise it and export its samples",
+	log_options, CLI_O_CSV | CLI_O_JSON
+};

@@ -27,7 +27,7 @@
 #define CLI_COMMAND_LIST(X) \
 	X(tui) X(run) X(check) X(modes) X(routh) X(sweep) X(tune) X(psd) \
 	X(margins) X(nichols) X(rlocus) X(thrust) X(tsti) X(fit) \
-	X(stabilizer) X(help)
+	X(stabilizer) X(live) X(log) X(help)
 
 #define CLI_DECLARE(name) extern const cli_cmd cli_cmd_##name;
 CLI_COMMAND_LIST(CLI_DECLARE)
@@ -212,7 +212,8 @@ static void print_usage(FILE *fp)
 	}
 	fputs("\n`flightstand help COMMAND` or `flightstand COMMAND --help` shows a\n"
 	      "command's options.  FILE '-' is standard output.  Exit: 0 ok, 1 check\n"
-	      "failed, 2 bad input, 3 solver or I/O failure.\n", fp);
+	      "failed, 2 bad input, 3 solver or I/O failure, 4 a live interlock\n"
+	      "tripped.\n", fp);
 }
 
 static int unknown_command(const char *name)
