@@ -254,6 +254,7 @@ static void log_roundtrip_and_damage(void **state)
 	}
 	fs_log_end end = {.cycles = (uint64_t)n};
 	assert_int_equal(fs_log_writer_finish(&w, &end, &err), FS_OK);
+	fs_ring_free(&ring);
 	fs_log l;
 	assert_int_equal(fs_log_read(path, &l, &err), FS_OK);
 	assert_false(l.damaged);

@@ -28,9 +28,12 @@ fs_status fs_ring_create(size_t rec_size, size_t min_records, fs_ring **out,
 	size_t cap = 1;
 	while (cap < min_records)
 		cap <<= 1;
-	fs_ring *r = calloc(1, sizeof *r);
-	if (r)
+	/* the indices sit on cache lines of their own: the struct is 64-aligned */
+	fs_ring *r = aligned_alloc(64, sizeof *r);
+	if (r) {
+		memset(r, 0, sizeof *r);
 		r->data = calloc(cap, rec_size);
+	}
 	if (!r || !r->data) {
 		free(r);
 		return fs_error_set(err, FS_ERR_NOMEM, "ring: out of memory");

@@ -96,7 +96,16 @@ fs_status fs_rt_thread_start(pthread_t *th, void *(*fn)(void *), void *arg,
 			     fs_error *err)
 {
 	memset(info, 0, sizeof *info);
+#if defined(__SANITIZE_ADDRESS__)
+	/* AddressSanitizer maps terabytes of shadow memory: locking it all
+	   would fail or exhaust the machine */
+	if (req->lock_mem)
+		snprintf(info->note, sizeof info->note, "memory not locked (an "
+			 "AddressSanitizer build: its shadow memory cannot be locked)");
+	if (0) {
+#else
 	if (req->lock_mem) {
+#endif
 		if (mlockall(MCL_CURRENT) == 0)
 			info->mem_locked = true;
 		else
