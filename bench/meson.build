@@ -2,3 +2,4 @@
 executable('bench-run', 'bench_run.c', dependencies : [flightstand_dep])
 executable('bench-analysis', 'bench_analysis.c', dependencies : [flightstand_dep])
 executable('bench-live', 'bench_live.c', dependencies : [flightstand_dep])
+executable('bench-discrete', 'bench_discrete.c', dependencies : [flightstand_dep])

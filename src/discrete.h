@@ -15,20 +15,30 @@
  *               exponential per such breakpoint, made when the stepper is
  *               built), so it is exact off the grid too.
  *
+ *               When that would take more than FS_DSTEP_NODE_BUDGET mass
+ *               nodes (long samples: Phi then varies fast with the mass)
+ *               each output sample is made of 2, 4, ... internal steps.
+ *
  *               The burning mass: Phi and Gam are built at a few motor
  *               masses and interpolated linearly in w = 1/M_m at each
- *               sample's midpoint mass.  The node spacing is halved until,
- *               at the middle of every node interval, the interpolated
- *               Phi and Gam agree with a fresh discretisation there within
- *               mass_tol relative (infinity norm).  So every sample's
- *               transition is within mass_tol of the exact frozen-mass one
- *               (bound checked, not assumed), and the trajectory error
- *               from the mass update is at most
- *                   K * N_burn * mass_tol * max |y|
- *               over N_burn samples of burning, K = sup_k ||Phi^k|| (about
- *               1 for these damped systems); freezing the mass over one
- *               sample at its midpoint adds O(h^3 dw/dt) per sample.  No
- *               exponential is computed per step.  Sensor noise (a sum of
+ *               step's midpoint mass (the thrust enters as separate b0,
+ *               b1 w, b2 g columns with exact weights, so Gam depends on
+ *               the mass only through A).  The node values come from a
+ *               Chebyshev interpolant in w of a few exact discretisations
+ *               (itself checked against exact ones), and the node spacing
+ *               is set so that at the middle of every node interval, where
+ *               linear interpolation errs most, the interpolated Phi and
+ *               Gam agree with the exact ones within
+ *                   tol_step = mass_tol / N_burn
+ *               relative (infinity norm), N_burn the steps during which
+ *               the mass changes.  The error of each step's transition is
+ *               then at most tol_step (checked, not assumed), and the
+ *               trajectory error from the mass update at most
+ *                   K * N_burn * tol_step * max |y| = K * mass_tol * max |y|,
+ *               K = sup_k ||Phi^k|| (about 1 for these damped systems);
+ *               freezing the mass over one step at its midpoint adds
+ *               O(h^3 dw/dt) per step.  No exponential is computed per
+ *               step.  Sensor noise (a sum of
  *               sinusoids, system.h) enters with a first-order hold: error
  *               at most h^2/8 max|n''| per unit of its input column.
  *
@@ -59,19 +69,25 @@
  *      propellant mass times I_k over the curve's total impulse;
  *   2. Fi = f M_est xdd_m,  T_ind = F + Fi (eq. B.26),
  *      xdd_r = e (F + Fi) / M_v (eqs. 6.9, B.2);
- *   3. the analog advances over [t_k, t_{k+1}] with F and Fi held (ZOH):
- *      x_c <- Phi x_c + Gam [F, Fi]  (exact for held inputs);
- *   4. x0_cmd = the analog's x0 at t_{k+1}: it depends on inputs up to t_k
- *      only, and holding it over [t_k, t_{k+1}] cancels the half-sample
- *      lag of the input hold to first order.
+ *   3. x0_cmd = the analog's x0 at t_k, to hold until t_{k+1}: the
+ *      standard zero-order-hold loop that the sampled-data analysis of
+ *      analysis/standloop.c (`margins --preset P --ts T --zoh`) describes;
+ *   4. the analog advances over [t_k, t_{k+1}] with F and Fi held (ZOH):
+ *      x_c <- Phi x_c + Gam [F, Fi]  (exact for held inputs).
+ * Holding the predicted x0(t_{k+1}) instead (it too depends on inputs up
+ * to t_k only) was tried and rejected: its phase lead destabilises the
+ * Figure 7-15 stand at 10 kHz (x0 grows past 16 in within 3 s), while this
+ * loop is stable, as the margins analysis says (delay margin 1.07 samples).
  */
 
 typedef struct fs_computer fs_computer;
 
 typedef struct {
-	double x0_cmd;    /* command to hold until the next sample: the
-			     analog's x0 at t_{k+1}, length                 */
-	double x0;        /* the analog's x0 at t_k (the sample's time)     */
+	double x0_cmd;    /* command to hold until the next sample, length:
+			     the analog's x0 at t_k (step 3)                */
+	double x0;        /* the analog's x0 at t_k (the same value today;
+			     a command filter or latency compensation would
+			     make them differ)                              */
 	double T_ind;     /* indicated thrust F + f M_est xdd_m, force      */
 	double xdd_r;     /* reference acceleration e (F + Fi) / M_v        */
 	double mass_est;  /* M_est used at this sample, mass                */
@@ -110,5 +126,52 @@ const double *fs_computer_state(const fs_computer *c);
 size_t fs_computer_footprint(const fs_computer *c);
 
 void fs_computer_free(fs_computer **c);
+
+/* ---- the whole system (offline runs) ------------------------------------ */
+
+/* Default bound on the trajectory error from the burning-mass update,
+ * relative to max |y| (run.mass_tol); see the file comment. */
+#define FS_DSTEP_MASS_TOL 1e-5
+/* Largest number of mass nodes the refinement may make. */
+#define FS_DSTEP_MAX_NODES 4096
+
+typedef struct {
+	double mass_tol;        /* see the file comment; 0 = the default     */
+	/* stand only: the computer sampled at h as fs_computer runs it (ZOH
+	   of F and Fi measured at t_k, the analog's x0 of t_k held as the
+	   command until t_{k+1}) instead of the continuous analog.  The
+	   outputs at t_k are the instruments' view before the new command:
+	   x0 is then the actuator's position (the command of t_{k-1}) */
+	bool sampled_computer;
+} fs_dstep_opts;
+
+typedef struct {
+	int mass_nodes;          /* discretisations at distinct masses       */
+	double mass_err;         /* largest checked per-step transition error */
+	double step_tol;         /* its bound, mass_tol / N_burn              */
+	int off_grid;            /* breakpoints or knots inside a sample     */
+	long expms;              /* matrix exponentials computed in all      */
+	long steps;              /* internal steps                           */
+	int sub;                 /* internal steps per output sample          */
+} fs_dstep_stats;
+
+typedef struct fs_dstep fs_dstep;
+
+/* Discretises sys (which must outlive the stepper) at period h_s over
+ * [0, duration_s]: the mass nodes and the off-grid breakpoint corrections
+ * are all made here.  On failure *out is NULL. */
+fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
+			  const fs_dstep_opts *opts, fs_dstep **out /* OUT */,
+			  fs_error *err);
+
+/* Restarts at t = 0 from y0 (fs_system_dim values). */
+void fs_dstep_reset(fs_dstep *d, const double *y0);
+
+/* Advances one sample, t_k -> t_{k+1} = (k + 1) h, and writes y(t_{k+1}). */
+fs_status fs_dstep_advance(fs_dstep *d, double *y /* OUT */, fs_error *err);
+
+void fs_dstep_get_stats(const fs_dstep *d, fs_dstep_stats *st /* OUT */);
+
+void fs_dstep_free(fs_dstep **d);
 
 #endif

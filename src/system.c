@@ -719,6 +719,17 @@ void fs_system_coeffs(const fs_system *s, double mm, double *A, double *B)
 	}
 }
 
+void fs_system_thrust_vectors(const fs_system *s, double *b0, double *b1,
+			      double *b2)
+{
+	size_t n = (size_t)s->n * sizeof(double);
+	memcpy(b0, s->b0, n);
+	memcpy(b1, s->b1, n);
+	memcpy(b2, s->b2, n);
+}
+
+double fs_system_vehicle_mass(const fs_system *s) { return s->mv; }
+
 void fs_system_inputs(const fs_system *s, double t, double *u)
 {
 	u[0] = fs_thrust_eval(s->thrust, t);
@@ -775,4 +786,17 @@ fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
 	an->f = s->f;
 	an->mv = s->mv;
 	return FS_OK;
+}
+
+void fs_system_measured(const fs_system *s, double t, const double *y,
+			double *F_meas, double *Fi)
+{
+	double T = fs_thrust_eval(s->thrust, t);
+	double F = strut_force(s, y);
+	double mm = fs_system_motor_mass(s, t);
+	double fm = s->f * (1 + s->sens.mass_error);
+	*F_meas = s->sf * F + s->sens.force_bias +
+		  noise(s->nf_w, s->nf_p, s->nf_amp, t);
+	*Fi = s->sfi * (T - F) +
+	      fm * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
 }
