@@ -29,7 +29,7 @@ live:
   stroke: 0.25            # in, |x0 command|
   rate_limit: 10          # in/s, also the trip ramp to hold
   hold: 0                 # in
-  force_limit: 6000       # lbf (peak strut force of the run: about 3850)
+  force_limit: 6000       # lbf (peak strut force of the run: about 3880)
   load_cell_rating: 10000 # lbf
   accel_limit: 50000      # in/s^2
   stale_periods: 4

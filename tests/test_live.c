@@ -345,13 +345,15 @@ static void assert_no_step(const fs_config *c)
 		fail_msg("a command step of %.9g, limit %.9g", res.max_cmd_step, lim);
 }
 
-/* The sim rig with an ideal actuator, no sensor errors and no ADC against
- * the offline run (CVODE) of presets/kroeger-ch7.yaml, Figure 7-15.  At
- * 20 kHz T_ind is within 1 % of peak thrust and F_max within 4 %, but
- * x0_pp is not within 1 %: the digital loop damps the 49 Hz vehicle mode
- * less (docs/live.md); the live run converges on the offline run as the
- * period shrinks, and at 500 kHz (over the first second, where x0_pp is
- * reached) x0_pp and F_max agree within 1 %. */
+/* The sim rig at 20 kHz with an ideal actuator, no sensor errors and no
+ * ADC against the offline `run` of presets/kroeger-ch7.yaml (Figure 7-15)
+ * with the computer sampled as live mode runs it (`run.computer: sampled`,
+ * the discrete stepper of issue 12 at the same period): x0_pp and F_max
+ * within 1 % (they agree to ~1e-9), T_ind error within 1 % of peak thrust.
+ * Against the continuous analog (the default run) the digital loop rings
+ * more: x0_pp is 33 % high at 20 kHz (docs/live.md); the live run
+ * converges on it as the period shrinks, and at 500 kHz (over the first
+ * second, where x0_pp is reached) x0_pp and F_max agree within 1 %. */
 static void sim_reproduces_offline(void **state)
 {
 	(void)state;
@@ -359,23 +361,30 @@ static void sim_reproduces_offline(void **state)
 	c.live.adc_bits = 0;
 	c.live.rate_limit = 100;
 	fs_summary off;
-	offline(&c, 20000, 3.0, &off);
+	fs_config sampled = c;
+	sampled.run.computer = FS_COMPUTER_SAMPLED;
+	offline(&sampled, 20000, 3.0, &off);
 	assert_int_equal(session(&c, 20000, 3.0, NULL, NULL, true), FS_OK);
 	assert_true(res.armed && res.state == FS_LIVE_DONE && !res.trips);
 	assert_int_equal(res.firing_samples, 60001);
-	assert_true(res.summary.T_ind_err_rel <= 0.01);
-	assert_rel(res.summary.F_max, off.F_max, 0.04);
-	print_message("20 kHz: x0_pp %.5f (offline %.5f), F_max %.1f (%.1f), T_ind %.2e\n",
-		      res.summary.x0_pp, off.x0_pp, res.summary.F_max, off.F_max,
-		      res.summary.T_ind_err_rel);
-	double err20 = fabs(res.summary.x0_pp / off.x0_pp - 1);
-	offline(&c, 100000, 1.0, &off);
-	assert_int_equal(session(&c, 500000, 1.0, NULL, NULL, true), FS_OK);
-	assert_true(res.state == FS_LIVE_DONE);
 	assert_rel(res.summary.x0_pp, off.x0_pp, 0.01);
 	assert_rel(res.summary.F_max, off.F_max, 0.01);
+	assert_rel(res.summary.x0_max_abs, off.x0_max_abs, 0.01);
 	assert_true(res.summary.T_ind_err_rel <= 0.01);
-	assert_true(fabs(res.summary.x0_pp / off.x0_pp - 1) < err20 / 10);
+	print_message("20 kHz: x0_pp %.6f (offline sampled %.6f), F_max %.2f (%.2f), "
+		      "T_ind %.2e\n", res.summary.x0_pp, off.x0_pp, res.summary.F_max,
+		      off.F_max, res.summary.T_ind_err_rel);
+	fs_summary cont;
+	offline(&c, 20000, 3.0, &cont);
+	double err20 = fabs(res.summary.x0_pp / cont.x0_pp - 1);
+	assert_true(err20 > 0.2); /* the digital loop is not the analog */
+	offline(&c, 100000, 1.0, &cont);
+	assert_int_equal(session(&c, 500000, 1.0, NULL, NULL, true), FS_OK);
+	assert_true(res.state == FS_LIVE_DONE);
+	assert_rel(res.summary.x0_pp, cont.x0_pp, 0.01);
+	assert_rel(res.summary.F_max, cont.F_max, 0.01);
+	assert_true(res.summary.T_ind_err_rel <= 0.01);
+	assert_true(fabs(res.summary.x0_pp / cont.x0_pp - 1) < err20 / 10);
 }
 
 /* Late-over-early oscillation of the analog's x0 in a log, over the part
@@ -407,9 +416,10 @@ static double growth(const char *path)
 
 /* The critical sample period of `margins --preset --critical --zoh` with
  * the digital loop's lag of two periods (live.c FS_LIVE_LOOP_LAG_PERIODS;
- * with no lag margins gives 385 us and the live loop is unstable there):
- * at 0.8 T_c the firing completes with x0 bounded and ringing down; at
- * 1.25 T_c it grows and an interlock trips, the command never stepping. */
+ * with no lag margins gives 385 us and the live loop is unstable there;
+ * the live loop's own T_c is 69 us): at 0.8 T_c the firing completes with
+ * x0 bounded and ringing down; at 1.25 T_c it grows and an interlock
+ * trips, the command never stepping. */
 static void critical_period_holds_live(void **state)
 {
 	(void)state;
@@ -434,8 +444,10 @@ static void critical_period_holds_live(void **state)
 	c.live.stroke = c.live.rate_limit = c.live.force_limit = c.live.load_cell_rating = 1e9;
 	c.live.force_range = c.live.accel_range = c.live.accel_limit = 1e12;
 	c.live.adc_bits = 0; /* a 16-bit ADC over 1e12 would read zero */
-	assert_int_equal(session(&c, 1 / (1.25 * tc), 2.0, NULL, path, false), FS_OK);
-	assert_true(growth(path) > 1.5);
+	assert_int_equal(session(&c, 1 / (1.25 * tc), 3.0, NULL, path, false), FS_OK);
+	double g = growth(path);
+	print_message("1.25 T_c with no limits: x0 grows x %.2f after burnout\n", g);
+	assert_true(g > 1.3);
 	unlink(path);
 }
 

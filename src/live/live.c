@@ -30,11 +30,12 @@ enum { PH_WARM, PH_WAIT, PH_GO, PH_STOP };
  * (standloop.h: the continuous analog, its x0 sampled and held) stands in
  * for the digital loop, on top of the rig's transport delay.  Measured,
  * not derived: on the sim rig the Figure 7-15 stand loses stability at
- * T = 58.6 us (bisection on the growth of x0, tests/test_live.c), where
- * `margins --critical --zoh` gives 385 us with no lag, 105 us with a lag
- * of one period and 62.1 us with two.  The digital computer sees the stiff
- * strut's response to each held command one sample late and holds its
- * inputs, which the continuous-analog model does not have. */
+ * T = 69 us (14.4 kHz, growth of x0 after burnout), where `margins
+ * --critical --zoh` gives 385 us with no lag, 76.5 us with 1.5 periods
+ * and 62.1 us with 2.  The digital computer holds F and x_m'' over each
+ * period, which the continuous-analog model does not; 2 is the smallest
+ * half-integer lag on the safe side (it refuses 14.4 ... 16.1 kHz, which
+ * would run, and arms nothing that diverges). */
 #define FS_LIVE_LOOP_LAG_PERIODS 2.0
 
 /* The firing's channels kept for the run summary (writer thread). */
