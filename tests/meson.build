@@ -35,7 +35,9 @@ foreach t : unit_tests
   exe = executable('test-' + t, 'test_' + t + '.c',
     include_directories : test_inc,
     dependencies : [flightstand_dep, cmocka_dep])
-  test(t, exe, suite : 'unit', timeout : t == 'live' ? 300 : 30)
+  # discrete compares ~25 firings with CVODE at rtol 1e-9 (slow under ASan);
+  # live runs some 30 sessions on the sim rig, a few on the real clock
+  test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 30)
 endforeach
 
 # The CLI, driven as a user would: real commands, exit codes, files.
