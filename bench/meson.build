@@ -2,4 +2,5 @@
 executable('bench-run', 'bench_run.c', dependencies : [flightstand_dep])
 executable('bench-analysis', 'bench_analysis.c', dependencies : [flightstand_dep])
 executable('bench-fidelity', 'bench_fidelity.c', dependencies : [flightstand_dep])
+executable('bench-live', 'bench_live.c', dependencies : [flightstand_dep])
 executable('bench-discrete', 'bench_discrete.c', dependencies : [flightstand_dep])

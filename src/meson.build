@@ -18,6 +18,13 @@ fs_sources = files(
   'format.c',
   'integrate.c',
   'lines.c',
+  'live/interlock.c',
+  'live/live.c',
+  'live/livelog.c',
+  'live/rig_replay.c',
+  'live/rig_sim.c',
+  'live/ring.c',
+  'live/rt.c',
   'lint.c',
   'model.c',
   'preset.c',
@@ -31,8 +38,8 @@ fs_sources = files(
   'units.c',
 )
 libflightstand = static_library('flightstand', fs_sources,
-  include_directories : include_directories('.', 'analysis'),
+  include_directories : include_directories('.', 'analysis', 'live'),
   dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])
 flightstand_dep = declare_dependency(link_with : libflightstand,
-  include_directories : include_directories('.', 'analysis'),
+  include_directories : include_directories('.', 'analysis', 'live'),
   dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])

@@ -89,6 +89,13 @@ const double *fs_run_state(const fs_run *run);
 /* Summary of the samples so far. */
 void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
 
+/* The same summary of any trace (the live loop's): ch[] gives the
+ * channels x0, x_m, F, T, T_ind (in that order), t is channel 0, dt_s the
+ * sample period and thrust_peak the peak for T_ind_err_rel.  wall_ms and
+ * stats are left 0, x0_pp_rec is x0_pp (no recorder filter). */
+void fs_trace_summary(const fs_trace *tr, const int ch[5], double dt_s,
+		      double thrust_peak, fs_summary *out /* OUT */);
+
 /* A metric: the one list of names that checks, sweeps, tuning, the CLI
  * and the TUI read (run.c). */
 typedef struct {

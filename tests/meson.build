@@ -15,6 +15,7 @@ unit_tests = [
   'fourier',
   'holds',
   'lint',
+  'live',
   'loop',
   'margins',
   'model',
@@ -37,8 +38,9 @@ foreach t : unit_tests
   exe = executable('test-' + t, 'test_' + t + '.c',
     include_directories : test_inc,
     dependencies : [flightstand_dep, cmocka_dep])
-  # discrete compares ~25 firings with CVODE at rtol 1e-9 (slow under ASan)
-  test(t, exe, suite : 'unit', timeout : t == 'discrete' ? 300 : 30)
+  # discrete compares ~25 firings with CVODE at rtol 1e-9 (slow under ASan);
+  # live runs some 30 sessions on the sim rig, a few on the real clock
+  test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 30)
 endforeach
 
 # The CLI, driven as a user would: real commands, exit codes, files.
@@ -55,6 +57,9 @@ test('cli-commands', find_program('bash'),
   args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
           meson.project_version()],
   suite : 'cli', timeout : 120)
+test('cli-live', find_program('bash'),
+  args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 300)
 
 # The pulse case of Figures 7-11/7-12 (docs/physics.md) from the command line.
 test('cli-pulse', find_program('bash'),
