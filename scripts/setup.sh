@@ -4,7 +4,7 @@
 set -euo pipefail
 
 FS_PACKAGES=(meson ninja-build pkg-config gcc libc6-dev libncurses-dev
-	libsundials-dev libnlopt-dev libgsl-dev libfyaml-dev libcmocka-dev
+	libsundials-dev libnlopt-dev libgsl-dev libfyaml-dev libcmocka-dev zlib1g-dev
 	tmux python3)
 
 fs_install_missing() {

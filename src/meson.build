@@ -21,8 +21,11 @@ fs_sources = files(
   'live/interlock.c',
   'live/live.c',
   'live/livelog.c',
+  'live/proto.c',
   'live/rig_replay.c',
   'live/rig_sim.c',
+  'live/rig_udp.c',
+  'live/rigsrv.c',
   'live/ring.c',
   'live/rt.c',
   'lint.c',
@@ -39,7 +42,7 @@ fs_sources = files(
 )
 libflightstand = static_library('flightstand', fs_sources,
   include_directories : include_directories('.', 'analysis', 'live'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, zlib_dep, m_dep])
 flightstand_dep = declare_dependency(link_with : libflightstand,
   include_directories : include_directories('.', 'analysis', 'live'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, zlib_dep, m_dep])

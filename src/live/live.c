@@ -331,10 +331,16 @@ static void timing(const fs_hist *h, fs_live_timing *t)
 	t->max = fs_hist_max_us(h);
 }
 
+/* The rig's lock-step flag, as the backend says once open. */
+static bool rig_lockstep(const live *L)
+{
+	return L->ops->is_lockstep ? L->ops->is_lockstep(L->rig) : L->ops->lockstep;
+}
+
 static fs_status margins_ok(live *L, fs_live_result *r, fs_error *err)
 {
 	double delay = (FS_LIVE_LOOP_LAG_PERIODS + (double)L->ops->delay_samples(L->rig)) * L->h;
-	if (!L->ops->lockstep)
+	if (!rig_lockstep(L))
 		delay += (r->warm_latency_us.p99 + r->warm_compute_us.p99) * 1e-6;
 	r->margins_delay_s = delay;
 	fs_loop *loop = NULL;
@@ -416,15 +422,16 @@ static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 	L->cfg = cfg;
 	L->o = o;
 	L->ops = o->rig ? o->rig : &fs_rig_sim_ops;
-	if (o->free_run && !L->ops->lockstep)
-		return fs_error_set(err, FS_ERR_INPUT, "--free-run: only for a rig "
-				    "that runs in lockstep (sim, replay)");
 	fs_rig_params p = {cfg, 0, o->rig_path, o->faults};
 	double rate = o->rate_hz > 0 ? o->rate_hz : cfg->live.rate_hz;
 	p.period_s = 1.0 / rate;
 	fs_status s = L->ops->open(&L->rig, &p, err);
 	if (s)
 		return s;
+	if (o->free_run && !rig_lockstep(L))
+		return fs_error_set(err, FS_ERR_INPUT, "--free-run: only for a rig "
+				    "that runs in lockstep (sim, replay, udp to "
+				    "`flightstand rig --lockstep`)");
 	double native = L->ops->native_period(L->rig);
 	if (native > 0 && !(o->rate_hz > 0))
 		rate = 1.0 / native;
@@ -507,7 +514,9 @@ static void summarise(live *L, fs_live_result *r)
 	L->tr.n_ch = N_CH;
 	double peak = 0;
 	fs_thrust *th = NULL;
-	if (strcmp(L->ops->name, "sim") == 0 && !fs_thrust_create(&L->cfg->thrust, &th, NULL))
+	/* the sim rig and the udp emulator run the preset's own thrust curve */
+	bool known = strcmp(L->ops->name, "sim") == 0 || strcmp(L->ops->name, "udp") == 0;
+	if (known && !fs_thrust_create(&L->cfg->thrust, &th, NULL))
 		peak = fs_thrust_peak(th);
 	fs_thrust_free(&th);
 	for (size_t i = 0; peak == 0 && i < L->tr.n_samples; i++)
@@ -582,6 +591,8 @@ fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
 	s = fs_log_writer_finish(&w, &end, err);
 	summarise(L, r);
 	L->ops->stop(L->rig, NULL);
+	if (L->ops->report)
+		L->ops->report(L->rig, r->rig_report, sizeof r->rig_report);
 	teardown(L);
 	if (!s && arm_st)
 		s = fs_error_set(err, arm_st, "%s", arm_err.msg);

@@ -82,6 +82,7 @@ typedef struct {
 	bool have_summary;
 	fs_summary summary;         /* the run metrics of the firing           */
 	uint64_t log_bytes;
+	char rig_report[512];        /* the backend's counters (udp), or ""  */
 } fs_live_result;
 
 /* Runs one session of cfg (validated by fs_preset_finish) as o says.

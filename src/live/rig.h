@@ -19,6 +19,7 @@
 #define FS_RIG_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "config.h"
@@ -99,12 +100,19 @@ typedef struct {
 	   wall clock does (sim, replay): the loop's latency then does not
 	   enter the rig's dynamics. */
 	bool lockstep;
+	/* Optional (NULL in sim and replay; issue 14's udp backend): */
+	/* after open, whether this rig runs in lock-step (overrides
+	   lockstep, for a rig that says so only when asked) */
+	bool (*is_lockstep)(void *self);
+	/* the backend's own counters as one line of text, for the report */
+	void (*report)(void *self, char *buf, size_t n);
 } fs_rig_ops;
 
 extern const fs_rig_ops fs_rig_sim_ops;
 extern const fs_rig_ops fs_rig_replay_ops;
+extern const fs_rig_ops fs_rig_udp_ops; /* rig_udp.c */
 
-/* The backend of a name ("sim", "replay"), or NULL. */
+/* The backend of a name ("sim", "replay", "udp"), or NULL. */
 const fs_rig_ops *fs_rig_find(const char *name);
 
 /* All faults off. */

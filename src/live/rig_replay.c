@@ -286,5 +286,5 @@ static bool replay_tare(void *self, double *F0, double *a0)
 const fs_rig_ops fs_rig_replay_ops = {
 	"replay", replay_open, replay_start, replay_read, replay_write,
 	replay_stop, replay_close, replay_fault, replay_period, replay_delay,
-	replay_ignite, replay_tare, true,
+	replay_ignite, replay_tare, true, NULL, NULL,
 };

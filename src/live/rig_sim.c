@@ -336,11 +336,13 @@ static long sim_delay(void *self) { return ((sim *)self)->k; }
 const fs_rig_ops fs_rig_sim_ops = {
 	"sim", sim_open, sim_start, sim_read, sim_write, sim_stop, sim_close,
 	sim_fault_text, sim_native_period, sim_delay, sim_ignite, sim_tare, true,
+	NULL, NULL,
 };
 
 const fs_rig_ops *fs_rig_find(const char *name)
 {
-	static const fs_rig_ops *const all[] = {&fs_rig_sim_ops, &fs_rig_replay_ops};
+	static const fs_rig_ops *const all[] = {&fs_rig_sim_ops, &fs_rig_replay_ops,
+						   &fs_rig_udp_ops};
 	for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
 		if (strcmp(all[i]->name, name) == 0)
 			return all[i];
