@@ -7,12 +7,14 @@
  * start  START; the rig samples from its time 0
  * read   drains the socket without blocking (at most FS_UDP_DRAIN
  *        datagrams), discards what the protocol says to discard, and
- *        returns the newest new sample; in lock-step it spins, without a
- *        system call that blocks, for at most wait_us for the rig's answer
+ *        returns the newest new sample; in lock-step only, when nothing
+ *        new has come, it waits in ppoll for at most wait_us for the rig's
+ *        answer (the one bounded wait; free-running it never waits)
  * write  one COMMAND per cycle (MSG_DONTWAIT; a full socket is counted)
  *
  * read and write run on the real-time thread: no allocation, lock or
- * print there; recv/send on a non-blocking socket are the only calls.
+ * print there; recv/send on a non-blocking socket (and lock-step's
+ * bounded ppoll) are the only calls.
  */
 #define _GNU_SOURCE
 #include "rig_udp.h"
@@ -325,9 +327,18 @@ static fs_rig_read udp_read(void *self, fs_rig_sample *out)
 				u->st.refused++;
 			else if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
 				break;
-			if (got || u->faulted || !u->lockstep || fs_rt_now_ns() >= until)
+			if (got || u->faulted || !u->lockstep)
 				break;
-			continue; /* lock-step: spin for the answer */
+			/* lock-step: the rig's answer is this cycle's sample; wait
+			   for it, bounded by wait_us, in ppoll (a spin would starve
+			   the rig when both share a core under SCHED_FIFO) */
+			int64_t left = until - fs_rt_now_ns();
+			if (left <= 0)
+				break;
+			struct timespec ts = {left / 1000000000, left % 1000000000};
+			struct pollfd pfd = {u->fd, POLLIN, 0};
+			ppoll(&pfd, 1, &ts, NULL);
+			continue;
 		}
 		i++;
 		take(u, buf, (size_t)n, &best, &got);

@@ -14,19 +14,20 @@
 #include "cli.h"
 #include "json.h"
 #include "live.h"
+#include "rig_udp.h"
 #include "preset.h"
 
 typedef struct {
 	const cli_common *co;
-	const char *preset, *backend, *log, *json;
+	const char *preset, *backend, *log, *json, *bind;
 	double rate, duration;
 	bool free_run, no_fifo, no_margins;
 	fs_rig_faults faults;
 } live_args;
 
 static const char synopsis[] =
-	"usage: flightstand live PRESET --backend sim|replay:FILE [--rate HZ] "
-	"[--duration S] [--log FILE] [--json FILE] [--set PATH=VALUE]... "
+	"usage: flightstand live PRESET --backend sim|replay:FILE|udp:HOST:PORT [--bind ADDR] "
+	"[--rate HZ] [--duration S] [--log FILE] [--json FILE] [--set PATH=VALUE]... "
 	"[--inject nan|stuck|fault|force:ADD|stall:US[xN]@SAMPLE]... [--free-run] "
 	"[--no-fifo] [--no-margins-check]";
 
@@ -99,6 +100,8 @@ static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 		double v;
 		if (!strcmp(o, "--backend") && val)
 			a->backend = argv[++i];
+		else if (!strcmp(o, "--bind") && val)
+			a->bind = argv[++i];
 		else if (!strcmp(o, "--log") && val)
 			a->log = argv[++i];
 		else if (!strcmp(o, "--rate") && val) {
@@ -127,7 +130,7 @@ static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 	if (!a->preset)
 		return bad("PRESET", "missing");
 	if (!a->backend)
-		return bad("--backend", "missing (sim or replay:FILE)");
+		return bad("--backend", "missing (sim, replay:FILE or udp:HOST:PORT)");
 	return CLI_OK;
 }
 
@@ -152,6 +155,8 @@ static void write_json(FILE *fp, const fs_config *c, const live_args *a,
 	json_obj_open(&w, NULL);
 	json_str(&w, "preset", c->path);
 	json_str(&w, "backend", a->backend);
+	if (r->rig_report[0])
+		json_str(&w, "rig_report", r->rig_report);
 	json_str(&w, "state", fs_live_state_name(r->state));
 	json_bool(&w, "armed", r->armed);
 	if (!r->armed)
@@ -239,6 +244,8 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 	       "(limit %.3g per period)\n", (unsigned long long)r->lost_samples,
 	       (unsigned long long)r->overruns, r->max_cmd_step,
 	       c->live.rate_limit * r->period_s);
+	if (r->rig_report[0])
+		printf("  %s\n", r->rig_report);
 	if (!a->free_run)
 		printf("  latency us p50 %.2f p99 %.2f p99.9 %.2f max %.2f; compute "
 		       "us p50 %.2f p99 %.2f max %.2f\n", r->latency_us.p50,
@@ -248,6 +255,7 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 
 static int run(const live_args *a, fs_config *cfg)
 {
+	char udp_spec[512];
 	fs_live_opts o;
 	fs_live_opts_default(&o);
 	if (!strcmp(a->backend, "sim"))
@@ -255,8 +263,22 @@ static int run(const live_args *a, fs_config *cfg)
 	else if (!strncmp(a->backend, "replay:", 7) && a->backend[7]) {
 		o.rig = &fs_rig_replay_ops;
 		o.rig_path = a->backend + 7;
+	} else if (!strncmp(a->backend, "udp:", 4) && a->backend[4]) {
+		/* the udp backend's address with its options (rig_udp.h); a
+		   free-running computer is not real time and may wait for a
+		   lock-step rig's answer */
+		int n = snprintf(udp_spec, sizeof udp_spec, "%s%s%s%s", a->backend + 4,
+				 a->bind ? ",bind=" : "", a->bind ? a->bind : "",
+				 a->free_run && !strstr(a->backend, "wait_us=")
+				 ? ",wait_us=200000" : "");
+		if (n < 0 || (size_t)n >= sizeof udp_spec)
+			return bad("--backend", "udp:HOST:PORT: too long");
+		o.rig = &fs_rig_udp_ops;
+		o.rig_path = udp_spec;
 	} else
-		return bad("--backend", "expected sim or replay:FILE");
+		return bad("--backend", "expected sim, replay:FILE or udp:HOST:PORT");
+	if (a->bind && o.rig != &fs_rig_udp_ops)
+		return bad("--bind", "only with --backend udp:HOST:PORT");
 	o.faults = a->faults;
 	o.rate_hz = a->rate;
 	o.duration_s = a->duration;
@@ -334,14 +356,16 @@ static int cmd_live(int argc, char **argv, const cli_common *co)
 }
 
 static const cli_opt live_options[] = {
-	{ "--backend", "sim|replay:FILE", "the rig: the simulated stand, or a "
-	  "recorded firing (a live log or a CSV of t,F,xdd_m) (required)" },
+	{ "--backend", "sim|replay:FILE|udp:HOST:PORT", "the rig: the simulated "
+	  "stand, a recorded firing (a live log or a CSV of t,F,xdd_m), or a rig "
+	  "on the wire protocol (docs/live-protocol.md) (required)" },
+	{ "--bind", "ADDR", "udp: the local address to bind (default 127.0.0.1)" },
 	{ "--rate", "HZ", "loop rate (default: live.rate; a replay runs at its own)" },
 	{ "--duration", "S", "firing length (default: live.duration, else run.duration)" },
 	{ "--log", "FILE", "write every cycle to a checksummed block log" },
 	{ "--inject", "KIND@SAMPLE", "sim fault at a firing sample: nan, stuck, "
 	  "fault, force:ADD, stall:US[xN] (repeatable)" },
-	{ "--free-run", NULL, "sim and replay: cycles back to back, not on the "
+	{ "--free-run", NULL, "sim, replay and udp to a --lockstep rig: cycles back to back, not on the "
 	  "clock (the same firing, no timing figures)" },
 	{ "--no-fifo", NULL, "do not ask for SCHED_FIFO" },
 	{ "--no-margins-check", NULL, "arm even when the margins say the sampled "
@@ -351,7 +375,7 @@ static const cli_opt live_options[] = {
 
 const cli_cmd cli_cmd_live = {
 	"live", cmd_live,
-	"PRESET --backend sim|replay:FILE [--rate HZ] [--duration S] [--log FILE] "
+	"PRESET --backend sim|replay:FILE|udp:HOST:PORT [--bind ADDR] [--rate HZ] [--duration S] [--log FILE] "
 	"[--json FILE] [--set PATH=VALUE]... [--inject KIND@SAMPLE]... "
 	"[--free-run] [--no-fifo] [--no-margins-check]",
 	"drive the stand in real time behind the interlocks (exit 4: tripped)",
