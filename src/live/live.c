@@ -69,6 +69,7 @@ typedef struct {
 	/* writer-thread state: the firing trace */
 	fs_trace tr;
 	bool tr_nomem;
+	double k_T, k_xm, k_F; /* the last new sample's truth and force    */
 } live;
 
 void fs_live_opts_default(fs_live_opts *o)
@@ -299,6 +300,13 @@ static void *rt_main(void *arg)
 static void keep(const fs_live_rec *rec, void *ud)
 {
 	live *L = ud;
+	if (rec->kind == FS_REC_CYCLE && (rec->flags & FS_REC_F_NEW)) {
+		/* a cycle without a new sample (a lost datagram) holds the
+		   last one, as the computer side does */
+		L->k_T = rec->T_true;
+		L->k_xm = rec->x_m_true;
+		L->k_F = rec->F;
+	}
 	if (rec->kind != FS_REC_CYCLE || !(rec->flags & FS_REC_F_STEPPED) || L->tr_nomem)
 		return;
 	fs_trace *tr = &L->tr;
@@ -314,11 +322,11 @@ static void keep(const fs_live_rec *rec, void *ud)
 	}
 	double *row = tr->data + tr->n_samples++ * N_CH;
 	row[CH_T] = rec->t_s;
-	row[CH_TH] = rec->T_true;
-	row[CH_F] = rec->F - L->tare_F;
+	row[CH_TH] = L->k_T;
+	row[CH_F] = L->k_F - L->tare_F;
 	row[CH_TI] = rec->T_ind;
 	row[CH_X0] = rec->x0;
-	row[CH_XM] = rec->x_m_true;
+	row[CH_XM] = L->k_xm;
 }
 
 /* ----------------------------------------------------------- arming */

@@ -21,6 +21,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,6 +68,7 @@ struct fs_rigsrv {
 	char *log;
 	size_t log_len, log_cap;
 	bool log_nomem;
+	long run_dropped;
 	fs_rigsrv_result r;
 };
 
@@ -75,6 +77,7 @@ void fs_rigsrv_opts_default(fs_rigsrv_opts *o)
 	memset(o, 0, sizeof *o);
 	o->listen = "127.0.0.1:9750";
 	o->nan_at_s = o->freeze_at_s = o->die_at_s = o->spike_at_s = -1;
+	o->drop_run_at_s = -1;
 	o->seed = 1;
 	o->idle_timeout_s = 30;
 	o->sessions = 1;
@@ -184,10 +187,17 @@ static void send_fault(fs_rigsrv *s, uint32_t code, const char *text)
 	send_msg(s, &m);
 }
 
-/* A SAMPLE datagram through the random faults. */
-static void inject_send(fs_rigsrv *s, uint8_t *buf, size_t n, double t_rig)
+/* A SAMPLE datagram through the random faults (tf: its firing time). */
+static void inject_send(fs_rigsrv *s, uint8_t *buf, size_t n, double t_rig, double tf)
 {
 	uint64_t seq = s->seq;
+	if (at(s->o.drop_run_at_s, tf) && s->run_dropped < s->o.drop_run) {
+		s->run_dropped++;
+		s->r.dropped++;
+		logf_(s, "%.6f %llu drop (run %ld of %ld)\n", t_rig, (unsigned long long)seq,
+		      s->run_dropped, s->o.drop_run);
+		return;
+	}
 	if (s->o.drop_p > 0 && uniform(s) < s->o.drop_p) {
 		s->r.dropped++;
 		logf_(s, "%.6f %llu drop\n", t_rig, (unsigned long long)seq);
@@ -303,7 +313,7 @@ static void produce(fs_rigsrv *s)
 	s->last_len = n;
 	s->have_last = true;
 	s->r.samples_sent++;
-	inject_send(s, buf, n, t_rig);
+	inject_send(s, buf, n, t_rig, tf);
 }
 
 static void end_session(fs_rigsrv *s, const char *why)
@@ -368,8 +378,12 @@ static void on_start(fs_rigsrv *s, int64_t now)
 	s->n_ign = -1;
 	s->seq = s->cmd_seq = s->cmd_t_ns = 0;
 	s->have_last = s->held = false;
+	s->run_dropped = 0;
 	s->nq = 0;
-	s->cmd_arrive = s->next_due = now;
+	s->cmd_arrive = now;
+	s->next_due = INT64_MAX; /* free-running: the clock starts at the
+				    first COMMAND, so no backlog waits for a
+				    computer still starting its loop */
 	logf_(s, "# START\n");
 	if (s->o.lockstep)
 		produce(s);
@@ -384,6 +398,8 @@ static void on_command(fs_rigsrv *s, const fs_msg *m, int64_t now)
 		return;
 	}
 	s->r.commands++;
+	if (s->next_due == INT64_MAX)
+		s->next_due = now;
 	s->cmd_seq = m->seq;
 	s->cmd_t_ns = m->t_ns;
 	s->cmd_arrive = now;

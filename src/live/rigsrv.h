@@ -31,6 +31,8 @@ typedef struct {
 	double freeze_at_s;     /* the sequence number stops advancing        */
 	double die_at_s;        /* the rig stops answering and the run ends   */
 	double spike_at_s, spike_lbf; /* one sample of F + spike_lbf          */
+	double drop_run_at_s;   /* drop drop_run samples in a row from here   */
+	long drop_run;
 	uint64_t seed;
 	double idle_timeout_s;  /* give up waiting for a computer (or for its
 				   next COMMAND in a session) after this     */

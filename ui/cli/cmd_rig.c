@@ -20,7 +20,7 @@ static const char usage_text[] =
 	"usage: flightstand rig --listen HOST:PORT PRESET [--lockstep] [--drop P] "
 	"[--duplicate P] [--reorder P] [--corrupt P] [--delay US[:JITTER]] "
 	"[--nan-at T] [--freeze-at T] [--die-at T] [--force-spike T:LBF] "
-	"[--seed N] [--log FILE] [--idle-timeout S] [--sessions N]";
+	"[--drop-run T:N] [--seed N] [--log FILE] [--idle-timeout S] [--sessions N]";
 
 static int bad(const char *opt, const char *what)
 {
@@ -90,6 +90,12 @@ static int option(fs_rigsrv_opts *o, const char *opt, const char *val)
 		if (!strchr(val, ':') || !pair(val, &o->spike_at_s, &o->spike_lbf) ||
 		    o->spike_at_s < 0)
 			return bad(opt, "expected T:LBF (firing time s, force added)");
+	} else if (!strcmp(opt, "--drop-run")) {
+		double nd = 0;
+		if (!strchr(val, ':') || !pair(val, &o->drop_run_at_s, &nd) ||
+		    o->drop_run_at_s < 0 || nd < 1 || nd > 1e9 || nd != (long)nd)
+			return bad(opt, "expected T:N (firing time s, samples in a row)");
+		o->drop_run = (long)nd;
 	} else if (!strcmp(opt, "--seed")) {
 		if (!number(val, &v) || v < 1 || v > 9e15)
 			return bad(opt, "expected an integer >= 1");
@@ -203,6 +209,7 @@ static const cli_opt rig_options[] = {
 	{ "--freeze-at", "T", "the sequence number stops advancing at T s" },
 	{ "--die-at", "T", "the rig stops answering at T s and exits" },
 	{ "--force-spike", "T:LBF", "one sample of F + LBF at T s" },
+	{ "--drop-run", "T:N", "drop N samples in a row from T s" },
 	{ "--seed", "N", "seed of the random faults (default 1)" },
 	{ "--log", "FILE", "the injection log: one line per fault injected" },
 	{ "--idle-timeout", "S", "exit when no datagram came for S s (default 30)" },
@@ -214,7 +221,7 @@ const cli_cmd cli_cmd_rig = {
 	"rig", cmd_rig,
 	"--listen HOST:PORT PRESET [--lockstep] [--drop P] [--duplicate P] "
 	"[--reorder P] [--corrupt P] [--delay US[:JITTER]] [--nan-at T] "
-	"[--freeze-at T] [--die-at T] [--force-spike T:LBF] [--seed N] [--log FILE] "
+	"[--freeze-at T] [--die-at T] [--force-spike T:LBF] [--drop-run T:N] [--seed N] [--log FILE] "
 	"[--idle-timeout S] [--sessions N] [--set PATH=VALUE]...",
 	"a rig emulator on the wire protocol, with fault injection, for live --backend udp",
 	rig_options, CLI_O_SET
