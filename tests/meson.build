@@ -32,6 +32,7 @@ unit_tests = [
   'thrust',
   'tsti',
   'tune',
+  'udp',
   'units',
 ]
 foreach t : unit_tests
@@ -60,6 +61,11 @@ test('cli-commands', find_program('bash'),
 test('cli-live', find_program('bash'),
   args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 300)
+# Live mode over the wire (docs/live-protocol.md): udp backend against
+# `flightstand rig` on loopback, every injected fault.
+test('cli-udp', find_program('bash'),
+  args : [files('cli/test_udp.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 600)
 
 # The pulse case of Figures 7-11/7-12 (docs/physics.md) from the command line.
 test('cli-pulse', find_program('bash'),

@@ -1,0 +1,278 @@
+#!/usr/bin/env bash
+# test_udp.sh - live mode over the wire (issue 14): `flightstand live
+# --backend udp:HOST:PORT` against `flightstand rig` in a separate process
+# on loopback.
+#   - lock-step over UDP gives the same firing as the in-process sim rig
+#     (docs/live-protocol.md: same physics, same order of operations): the
+#     x0 command of every firing sample bit for bit, and x0_pp, F_max and
+#     the T_ind error within 1e-9 relative, at 20 kHz (the issue asks for
+#     5 kHz or more; Figure 7-15's sampled loop needs more than 17 kHz,
+#     docs/live.md);
+#   - every fault the rig injects is counted as the protocol says (the
+#     rig's injection log is the reference) and handled: ridden through
+#     (drops, duplicates, reordering, corruption, delay) or tripped (a run
+#     of drops, NaN, a frozen or dead rig within live.stale_periods, a
+#     force spike beyond live.force_limit), the log names the trip, and the
+#     command never steps (every |dx0_cmd| within rate_limit x period);
+#   - only loopback is bound by default.
+# Every loop is bounded: the rig exits after one session or --idle-timeout,
+# and the computer's lock-step wait is bounded by wait_us.
+#
+# usage: tests/cli/test_udp.sh path/to/flightstand SOURCE_ROOT
+set -u
+
+if [ $# -ne 2 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
+	exit 2
+fi
+FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+ROOT=$2
+[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
+cd "$ROOT" || exit 2
+ROOT=$(pwd)
+command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-udp-test.XXXXXX")
+RIG_PID=""
+cleanup() {
+	[ -n "$RIG_PID" ] && kill "$RIG_PID" 2>/dev/null
+	rm -rf "$TMP"
+}
+trap cleanup EXIT
+
+failed=0
+n=0
+pass() { n=$((n + 1)); echo "ok - $1"; }
+flunk() {
+	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
+	shift
+	for l in "$@"; do echo "#   $l"; done
+}
+# json_py FILE EXPR: EXPR on the JSON in FILE (bound to d).
+json_py() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
+
+P=presets/kroeger-ch7-live.yaml
+# The lock-step wait of the fault tests: long enough that a loaded
+# machine seldom misses an answer (a missed one arrives in the next cycle
+# and counts as late, not lost); the tests that compare with the sim bit
+# for bit use --free-run's default of 200 ms.
+WAIT=,wait_us=20000
+
+# start_rig NAME ARGS...: the rig on 127.0.0.1, any free port, in the
+# background; sets PORT (empty if it did not come up in 5 s).
+start_rig() {
+	local name=$1
+	shift
+	"$FS" rig --listen 127.0.0.1:0 $P --idle-timeout 20 --log "$TMP/$name.inj" "$@" \
+		>"$TMP/$name.rig" 2>&1 &
+	RIG_PID=$!
+	PORT=""
+	for _ in $(seq 100); do
+		PORT=$(sed -n 's/^rig: listening on 127\.0\.0\.1:\([0-9]*\) .*/\1/p' "$TMP/$name.rig")
+		[ -n "$PORT" ] && break
+		sleep 0.05
+	done
+}
+# wait_rig: the rig's exit code into rig_rc.
+wait_rig() {
+	wait "$RIG_PID"
+	rig_rc=$?
+	RIG_PID=""
+}
+# firing NAME RIG-ARGS...: a 0.08 s lock-step firing at 20 kHz (after a
+# 0.01 s warm-up) against a rig with RIG-ARGS; rc, $TMP/NAME.json, NAME.log, NAME.inj, NAME.csv.
+firing() {
+	local name=$1
+	shift
+	start_rig "$name" --lockstep "$@"
+	if [ -z "$PORT" ]; then
+		rc=99
+		return
+	fi
+	"$FS" live $P --backend "udp:127.0.0.1:$PORT$WAIT" --free-run --duration 0.08 \
+		--set live.warmup=0.01 --json "$TMP/$name.json" --log "$TMP/$name.log" >"$TMP/$name.out" 2>"$TMP/$name.err"
+	rc=$?
+	wait_rig
+	"$FS" log "$TMP/$name.log" --csv "$TMP/$name.csv" --json "$TMP/$name.logj" >/dev/null 2>&1
+}
+# counter NAME KEY: a udp counter of the computer's report.
+counter() {
+	json_py "$TMP/$1.json" "__import__('re').search(r'(\d+) $2', d['rig_report']).group(1)"
+}
+# injected NAME KIND: lines of that kind in the rig's injection log.
+injected() { grep -c " $2" "$TMP/$1.inj"; }
+# ramp_ok NAME: every firing and ramp |dx0_cmd| within rate_limit * period
+# (10 in/s at 20 kHz), from the log's CSV.
+ramp_ok() {
+	python3 - "$TMP/$1.csv" <<'PY'
+import csv, sys
+x = [float(r['x0_cmd']) for r in csv.DictReader(open(sys.argv[1]))]
+big = max((abs(b - a) for a, b in zip(x, x[1:])), default=0)
+if not x or big > 10 / 20000 * (1 + 1e-9):
+    print("largest |dx0_cmd| %g over %d cycles" % (big, len(x)))
+PY
+}
+# trip_is NAME REASON: the live log's first trip.
+trip_is() {
+	local got
+	got=$(json_py "$TMP/$1.logj" "d['trips'][0]['reason'] if d['trips'] else 'none'" 2>&1)
+	[ "$got" = "$2" ] || echo "the log's trip is $got, want $2"
+}
+
+# --- lock-step over UDP = the in-process sim rig --------------------------
+"$FS" live $P --backend sim --free-run --duration 0.3 --json "$TMP/sim.json" \
+	--log "$TMP/sim.log" >/dev/null 2>&1
+src=$?
+start_rig same --lockstep
+"$FS" live $P --backend "udp:127.0.0.1:$PORT" --free-run --duration 0.3 \
+	--json "$TMP/same.json" --log "$TMP/same.log" >"$TMP/same.out" 2>&1
+rc=$?
+wait_rig
+why=""
+[ "$src" -eq 0 ] && [ "$rc" -eq 0 ] && [ "$rig_rc" -eq 0 ] || why="exit sim $src, udp $rc, rig $rig_rc: $(head -c 300 "$TMP/same.out")"
+if [ -z "$why" ]; then
+	"$FS" log "$TMP/sim.log" --csv "$TMP/sim.csv" >/dev/null 2>&1
+	"$FS" log "$TMP/same.log" --csv "$TMP/same.csv" >/dev/null 2>&1
+	why=$(python3 - "$TMP/sim.json" "$TMP/same.json" "$TMP/sim.csv" "$TMP/same.csv" <<'PY'
+import csv, json, sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+bad = ["%s %r vs %r" % (k, a[k], b[k]) for k in ("x0_pp", "F_max", "T_ind_err_max",
+       "T_ind_err_rel") if not abs(a[k] - b[k]) <= 1e-9 * abs(a[k])]
+def cmd(p):
+    return [r['x0_cmd'] for r in csv.DictReader(open(p)) if int(r['flags']) & 64]
+x, y = cmd(sys.argv[3]), cmd(sys.argv[4])
+if len(x) != 6001 or x != y:
+    bad.append("x0_cmd: %d vs %d firing samples, first difference at %s" % (len(x),
+               len(y), next((i for i, (p, q) in enumerate(zip(x, y)) if p != q), None)))
+print("; ".join(bad))
+PY
+)
+fi
+if [ -z "$why" ]; then pass "udp: lock-step firing over loopback at 20 kHz equals the sim backend (x0_cmd bit for bit over 6001 samples; x0_pp, F_max, T_ind error within 1e-9)"; else flunk "udp: lock-step = sim" "$why"; fi
+
+why=$(json_py "$TMP/same.json" "'' if all(' 0 ' + k in ' ' + d['rig_report'] for k in ('lost','duplicate','reordered','late','corrupt','malformed')) else d['rig_report']")
+if [ -z "$why" ]; then pass "udp: a clean lock-step run counts no anomaly"; else flunk "udp: clean counters" "$why"; fi
+
+# --- each injected fault --------------------------------------------------
+firing drop --drop 0.02
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/drop.err")"
+[ -z "$why" ] && { inj=$(injected drop drop); got=$(counter drop lost); [ "$inj" -ge 10 ] && [ "$got" -le "$inj" ] && [ "$got" -ge $((inj - 1)) ] || why="lost $got, injected $inj"; }
+[ -z "$why" ] && why=$(ramp_ok drop)
+if [ -z "$why" ]; then pass "udp: 2 % drops ($inj in the rig's log) counted as lost ($got) and ridden through (held last value, the firing completes)"; else flunk "udp: 2 % drops" "$why"; fi
+
+firing run --drop-run 0.05:6
+why=""
+[ "$rc" -eq 4 ] || why="exit $rc, want 4"
+[ -z "$why" ] && why=$(trip_is run stale)
+[ -z "$why" ] && why=$(json_py "$TMP/run.json" "'' if 0.05 <= d['trips'][0]['t'] <= 0.05 + 4 / 20000 + 1e-9 else 'trip at %r' % d['trips'][0]['t']")
+[ -z "$why" ] && why=$(ramp_ok run)
+if [ -z "$why" ]; then pass "udp: 6 drops in a row (more than live.stale_periods 4) trip stale within 4 periods, the log says stale, the command ramps"; else flunk "udp: a run of drops" "$why"; fi
+
+firing dup --duplicate 0.03
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc"
+[ -z "$why" ] && { inj=$(injected dup duplicate); got=$(counter dup duplicate); [ "$inj" -ge 10 ] && [ "$got" = "$inj" ] || why="duplicate $got, injected $inj"; }
+[ -z "$why" ] && [ "$(counter dup lost)" != 0 ] && why="lost $(counter dup lost)"
+if [ -z "$why" ]; then pass "udp: duplicated samples ($inj) discarded by sequence number, each counted"; else flunk "udp: duplicates" "$why"; fi
+
+firing reo --reorder 0.03
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc"
+[ -z "$why" ] && { inj=$(injected reo reorder); got=$(counter reo reordered); [ "$inj" -ge 10 ] && [ "$got" = "$inj" ] || why="reordered $got, injected $inj"; }
+[ -z "$why" ] && [ "$(counter reo lost)" != 0 ] && why="lost $(counter reo lost) (a reordered sample arrives: not lost)"
+if [ -z "$why" ]; then pass "udp: reordered samples ($inj) discarded by sequence number, counted, none counted lost"; else flunk "udp: reordering" "$why"; fi
+
+firing bad --corrupt 0.03
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc"
+[ -z "$why" ] && { inj=$(injected bad corrupt); got=$(( $(counter bad corrupt) + $(counter bad malformed) )); [ "$inj" -ge 10 ] && [ "$got" = "$inj" ] && [ "$(counter bad corrupt)" -gt 0 ] || why="corrupt+malformed $got, injected $inj"; }
+if [ -z "$why" ]; then pass "udp: corrupted samples ($inj, one bit flipped) fail the CRC-32 (or the header check) and are discarded, each counted"; else flunk "udp: corruption" "$why"; fi
+
+WAIT="" firing late --delay 300:200
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc"
+[ -z "$why" ] && why=$(python3 - "$TMP/sim.csv" "$TMP/late.csv" <<'PY'
+import csv, sys
+def cmd(p, n):
+    return [r['x0_cmd'] for r in csv.DictReader(open(p)) if int(r['flags']) & 64][:n]
+a, b = cmd(sys.argv[1], 1601), cmd(sys.argv[2], 1601)
+if len(b) != 1601 or a != b:
+    print("%d samples; differs from the sim at %s" % (len(b), next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None)))
+PY
+)
+if [ -z "$why" ]; then pass "udp: samples delayed 300-500 us: lock-step waits for them and the firing equals the sim's bit for bit"; else flunk "udp: delay" "$why"; fi
+
+firing nan --nan-at 0.05
+why=""
+[ "$rc" -eq 4 ] || why="exit $rc, want 4"
+[ -z "$why" ] && why=$(trip_is nan nonfinite)
+[ -z "$why" ] && why=$(json_py "$TMP/nan.json" "'' if abs(d['trips'][0]['t'] - 0.05) < 1e-9 else 'trip at %r' % d['trips'][0]['t']")
+[ -z "$why" ] && why=$(ramp_ok nan)
+if [ -z "$why" ]; then pass "udp: F = NaN from t = 0.05 s trips nonfinite on that sample, the log says so, the command ramps"; else flunk "udp: NaN" "$why"; fi
+
+firing frz --freeze-at 0.05
+why=""
+[ "$rc" -eq 4 ] || why="exit $rc, want 4"
+[ -z "$why" ] && why=$(trip_is frz stale)
+[ -z "$why" ] && why=$(json_py "$TMP/frz.json" "'' if 0.05 <= d['trips'][0]['t'] <= 0.05 + 4 / 20000 + 1e-9 else 'trip at %r' % d['trips'][0]['t']")
+[ -z "$why" ] && [ "$(counter frz duplicate)" -lt 1 ] && why="the frozen frames were not counted as duplicates"
+[ -z "$why" ] && why=$(ramp_ok frz)
+if [ -z "$why" ]; then pass "udp: a rig frozen at 0.05 s (sequence number stuck) trips stale within 4 periods, the log says stale, the command ramps"; else flunk "udp: freeze" "$why"; fi
+
+firing die --die-at 0.05
+why=""
+[ "$rc" -eq 4 ] || why="exit $rc, want 4"
+[ -z "$why" ] && grep -q "died at firing time 0.050000 s" "$TMP/die.rig" || why="${why:-the rig did not say it died: $(cat "$TMP/die.rig")}"
+[ -z "$why" ] && why=$(trip_is die stale)
+[ -z "$why" ] && why=$(json_py "$TMP/die.json" "'' if 0.05 <= d['trips'][0]['t'] <= 0.05 + 4 / 20000 + 1e-9 else 'trip at %r' % d['trips'][0]['t']")
+[ -z "$why" ] && why=$(ramp_ok die)
+if [ -z "$why" ]; then pass "udp: a rig that dies at 0.05 s (the process exits) trips stale within 4 periods, the log says stale, the command ramps"; else flunk "udp: die" "$why"; fi
+
+firing spk --force-spike 0.05:8000
+why=""
+[ "$rc" -eq 4 ] || why="exit $rc, want 4"
+[ -z "$why" ] && why=$(trip_is spk force)
+[ -z "$why" ] && why=$(json_py "$TMP/spk.json" "'' if abs(d['trips'][0]['t'] - 0.05) < 1e-9 and d['trips'][0]['F'] > 6000 else 'trip %r' % d['trips'][0]")
+[ -z "$why" ] && why=$(ramp_ok spk)
+if [ -z "$why" ]; then pass "udp: a force spike of +8000 lbf at 0.05 s (beyond live.force_limit 6000) trips force on that sample, the command ramps"; else flunk "udp: force spike" "$why"; fi
+
+# --- loopback only by default --------------------------------------------
+start_rig bind --lockstep
+"$FS" live $P --backend "udp:127.0.0.1:$PORT" --free-run --duration 1 >"$TMP/bind.out" 2>&1 &
+LIVE_PID=$!
+sock=""
+for _ in $(seq 100); do
+	sock=$(ss -H -u -a -n -p 2>/dev/null | grep "pid=$LIVE_PID," | awk '{print $4}')
+	[ -n "$sock" ] && break
+	sleep 0.05
+done
+rsock=$(ss -H -u -a -n -p 2>/dev/null | grep "pid=$RIG_PID," | awk '{print $4}')
+kill -TERM "$LIVE_PID" 2>/dev/null
+wait "$LIVE_PID"
+wait_rig
+why=""
+case "$sock" in 127.0.0.1:*) ;; *) why="the computer's socket is bound to '$sock'" ;; esac
+case "$rsock" in 127.0.0.1:*) ;; *) why="$why; the rig's socket is '$rsock'" ;; esac
+if [ -z "$why" ]; then pass "udp: by default the computer binds $sock and the rig $rsock, loopback only (ss)"; else flunk "udp: loopback only" "$why"; fi
+
+# --- bad input -----------------------------------------------------------
+"$FS" live $P --backend udp:nowhere >"$TMP/o" 2>&1
+rc=$?
+"$FS" rig --listen 127.0.0.1:99999 $P >"$TMP/o2" 2>&1
+rc2=$?
+if [ "$rc" -eq 2 ] && grep -q "HOST:PORT" "$TMP/o" && [ "$rc2" -eq 2 ] && grep -q -- "--listen" "$TMP/o2"; then
+	pass "udp: a bad address is bad input (exit 2) naming the option"
+else
+	flunk "udp: bad address" "live exit $rc: $(cat "$TMP/o")" "rig exit $rc2: $(cat "$TMP/o2")"
+fi
+"$FS" live $P --backend udp:127.0.0.1:9 >"$TMP/o" 2>&1
+rc=$?
+if [ "$rc" -eq 3 ] && grep -q "no WELCOME" "$TMP/o"; then
+	pass "udp: no rig at the address: exit 3 after the bounded HELLO retries"
+else
+	flunk "udp: no rig" "exit $rc: $(cat "$TMP/o")"
+fi
+
+echo "# $n tests, $failed failed"
+[ "$failed" -eq 0 ]
