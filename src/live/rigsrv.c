@@ -398,8 +398,9 @@ static void on_command(fs_rigsrv *s, const fs_msg *m, int64_t now)
 		return;
 	}
 	s->r.commands++;
-	if (s->next_due == INT64_MAX)
-		s->next_due = now;
+	if (s->next_due == INT64_MAX) /* half a period out of phase with the
+					 computer, whose cycle just wrote this */
+		s->next_due = now + (int64_t)s->period_ns / 2;
 	s->cmd_seq = m->seq;
 	s->cmd_t_ns = m->t_ns;
 	s->cmd_arrive = now;

@@ -7,6 +7,7 @@
  * 2 bad input, 3 when the socket or the log failed or no computer came
  * within --idle-timeout.
  */
+#include <pthread.h>
 #include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -15,9 +16,10 @@
 
 #include "cli.h"
 #include "rigsrv.h"
+#include "rt.h"
 
 static const char usage_text[] =
-	"usage: flightstand rig --listen HOST:PORT PRESET [--lockstep] [--drop P] "
+	"usage: flightstand rig --listen HOST:PORT PRESET [--lockstep] [--no-fifo] [--drop P] "
 	"[--duplicate P] [--reorder P] [--corrupt P] [--delay US[:JITTER]] "
 	"[--nan-at T] [--freeze-at T] [--die-at T] [--force-spike T:LBF] "
 	"[--drop-run T:N] [--seed N] [--log FILE] [--idle-timeout S] [--sessions N]";
@@ -131,7 +133,21 @@ static void report(const char *addr, const fs_rigsrv_result *r)
 	       r->spiked ? ", force spike" : "", r->died ? ", died" : "");
 }
 
-static int serve(const fs_rigsrv_opts *o)
+typedef struct {
+	fs_rigsrv *srv;
+	fs_rigsrv_result r;
+	fs_status st;
+	fs_error err;
+} serve_job;
+
+static void *serve_main(void *arg)
+{
+	serve_job *j = arg;
+	j->st = fs_rigsrv_run(j->srv, &j->r, &j->err);
+	return NULL;
+}
+
+static int serve(const fs_rigsrv_opts *o, bool fifo)
 {
 	fs_rigsrv *srv = NULL;
 	fs_error err;
@@ -148,10 +164,29 @@ static int serve(const fs_rigsrv_opts *o)
 	sa.sa_handler = on_signal;
 	sigaction(SIGINT, &sa, NULL);
 	sigaction(SIGTERM, &sa, NULL);
-	fs_rigsrv_result r;
-	memset(&r, 0, sizeof r);
-	s = fs_rigsrv_run(srv, &r, &err);
+	/* A free-running rig keeps its own clock: it runs on a real-time
+	   thread, one priority below the computer's loop, when it may */
+	serve_job job;
+	memset(&job, 0, sizeof job);
+	job.srv = srv;
+	fs_error_clear(&job.err);
+	fs_rt_request req = {fifo, (int)o->cfg->live.priority - 1, -1, false};
+	if (req.priority < 1)
+		req.priority = 1;
+	fs_rt_info info;
+	pthread_t th;
+	s = fs_rt_thread_start(&th, serve_main, &job, &req, &info, &err);
+	if (s) {
+		fs_rigsrv_free(&srv);
+		return cli_fail(s, err.msg);
+	}
+	if (fifo && info.note[0])
+		fprintf(stderr, "rig: note: %s\n", info.note);
+	pthread_join(th, NULL);
 	fs_rigsrv_free(&srv);
+	fs_rigsrv_result r = job.r;
+	s = job.st;
+	err = job.err;
 	report(addr, &r);
 	if (s)
 		return cli_fail(s, err.msg);
@@ -166,10 +201,13 @@ static int cmd_rig(int argc, char **argv, const cli_common *co)
 	fs_rigsrv_opts_default(&o);
 	o.listen = NULL;
 	const char *preset = NULL;
+	bool fifo = true;
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i];
 		if (!strcmp(a, "--lockstep"))
 			o.lockstep = true;
+		else if (!strcmp(a, "--no-fifo"))
+			fifo = false;
 		else if (a[0] == '-' && a[1] == '-' && i + 1 < argc) {
 			int rc = option(&o, a, argv[++i]);
 			if (rc)
@@ -190,7 +228,7 @@ static int cmd_rig(int argc, char **argv, const cli_common *co)
 	fs_error_clear(&err);
 	fs_status s = cli_load_preset(preset, co, cfg, &err);
 	o.cfg = cfg;
-	int rc = s ? cli_fail(s, err.msg) : serve(&o);
+	int rc = s ? cli_fail(s, err.msg) : serve(&o, fifo);
 	free(cfg);
 	return rc;
 }
@@ -200,6 +238,8 @@ static const cli_opt rig_options[] = {
 	  "one, printed) (required)" },
 	{ "--lockstep", NULL, "one sample per command, for deterministic runs "
 	  "(default: free-running on the rig's own clock)" },
+	{ "--no-fifo", NULL, "do not ask for SCHED_FIFO (by default the rig runs "
+	  "one priority below live.priority when it may)" },
 	{ "--drop", "P", "drop each sample datagram with probability P" },
 	{ "--duplicate", "P", "send each sample twice with probability P" },
 	{ "--reorder", "P", "send a sample after the next one with probability P" },
@@ -219,7 +259,7 @@ static const cli_opt rig_options[] = {
 
 const cli_cmd cli_cmd_rig = {
 	"rig", cmd_rig,
-	"--listen HOST:PORT PRESET [--lockstep] [--drop P] [--duplicate P] "
+	"--listen HOST:PORT PRESET [--lockstep] [--no-fifo] [--drop P] [--duplicate P] "
 	"[--reorder P] [--corrupt P] [--delay US[:JITTER]] [--nan-at T] "
 	"[--freeze-at T] [--die-at T] [--force-spike T:LBF] [--drop-run T:N] [--seed N] [--log FILE] "
 	"[--idle-timeout S] [--sessions N] [--set PATH=VALUE]...",
