@@ -4,7 +4,8 @@
  * In one run of this program, with the rig emulator (rigsrv.h, the code of
  * `flightstand rig`) in a child process on 127.0.0.1:
  *   1. free-running: the live loop at 20 kHz on the clock (SCHED_FIFO when
- *      granted) against a free-running rig for SECONDS (default 60): the
+ *      granted) against a free-running rig for SECONDS (default 60) of
+ *      warm-up at the hold position, then a 0.01 s firing: the
  *      round trip time p50/p99/max (the computer's send of a COMMAND to
  *      its echo in a SAMPLE, less the rig's dwell), datagrams lost, late
  *      and stale cycles (the udp counters), and the loop's overruns;
@@ -124,7 +125,11 @@ int main(int argc, char **argv)
 	o.rig = &fs_rig_udp_ops;
 	o.rig_path = addr;
 	o.rate_hz = 20000;
-	o.duration_s = seconds;
+	/* SECONDS of warm-up at hold (the exchange without the firing's
+	   dynamics, which a late sample would make diverge), then a short
+	   firing */
+	cfg->live.warmup_s = seconds;
+	o.duration_s = 0.01;
 	o.check_timing = false;
 	o.check_margins = false;
 	cfg->live.stale_periods = 1000000; /* measure, do not trip */
