@@ -1,5 +1,5 @@
 /*
- * cmd_live.c - `flightstand live PRESET --backend sim|replay:FILE`: one live
+ * cmd_live.c - `flightstand live PRESET --backend sim|replay:FILE|udp:HOST:PORT`: one live
  * session (src/live/live.h) on the simulated rig or a replayed recording,
  * with the log, the summary, the JSON report and the exit codes of
  * DESIGN §6.2 (0 done, 1 refused to arm or a check failed, 2 bad input,
