@@ -243,11 +243,12 @@ start_rig bind --lockstep
 LIVE_PID=$!
 sock=""
 for _ in $(seq 100); do
-	sock=$(ss -H -u -a -n -p 2>/dev/null | grep "pid=$LIVE_PID," | awk '{print $4}')
+	# the computer's socket is the one connected to the rig's port
+	sock=$(ss -H -u -a -n 2>/dev/null | awk -v p="127.0.0.1:$PORT" '$5 == p {print $4}')
 	[ -n "$sock" ] && break
 	sleep 0.05
 done
-rsock=$(ss -H -u -a -n -p 2>/dev/null | grep "pid=$RIG_PID," | awk '{print $4}')
+rsock=$(ss -H -u -a -n 2>/dev/null | awk -v p=":$PORT" 'substr($4, length($4) - length(p) + 1) == p {print $4}')
 kill -TERM "$LIVE_PID" 2>/dev/null
 wait "$LIVE_PID"
 wait_rig
