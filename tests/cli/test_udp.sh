@@ -99,8 +99,14 @@ firing() {
 counter() {
 	json_py "$TMP/$1.json" "__import__('re').search(r'(\d+) $2', d['rig_report']).group(1)"
 }
-# injected NAME KIND: lines of that kind in the rig's injection log.
-injected() { grep -c " $2" "$TMP/$1.inj"; }
+# injected NAME KIND: lines of that kind in the rig's injection log, less
+# those on the rig's last sample (its answer to the computer's last
+# command, which the computer never reads).
+injected() {
+	local last
+	last=$(sed -n 's/.*; \([0-9]*\) samples sent.*/\1/p' "$TMP/$1.rig")
+	awk -v k="$2" -v last="$last" '$3 == k && $2 + 0 < last + 0 {n++} END {print n + 0}' "$TMP/$1.inj"
+}
 # ramp_ok NAME: every firing and ramp |dx0_cmd| within rate_limit * period
 # (10 in/s at 20 kHz), from the log's CSV.
 ramp_ok() {
@@ -157,7 +163,7 @@ if [ -z "$why" ]; then pass "udp: a clean lock-step run counts no anomaly"; else
 firing drop --drop 0.02
 why=""
 [ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/drop.err")"
-[ -z "$why" ] && { inj=$(injected drop drop); got=$(counter drop lost); [ "$inj" -ge 10 ] && [ "$got" -le "$inj" ] && [ "$got" -ge $((inj - 1)) ] || why="lost $got, injected $inj"; }
+[ -z "$why" ] && { inj=$(injected drop drop); got=$(counter drop lost); [ "$inj" -ge 10 ] && [ "$got" = "$inj" ] || why="lost $got, injected $inj"; }
 [ -z "$why" ] && why=$(ramp_ok drop)
 if [ -z "$why" ]; then pass "udp: 2 % drops ($inj in the rig's log) counted as lost ($got) and ridden through (held last value, the firing completes)"; else flunk "udp: 2 % drops" "$why"; fi
 
