@@ -22,6 +22,8 @@ cvode_dep = declare_dependency(dependencies : [
   cc.find_library('sundials_sunlinsoldense'),
 ])
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
+# MPI only reaches the CLI binary (ui/cli/mpi.c); the core never sees it.
+mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
 
 subdir('src')
 subdir('ui')

@@ -50,6 +50,9 @@ void fs_config_init(fs_config *c)
 	l->cpu = -1;
 	l->priority = 80;
 	l->ring_samples = 131072;
+	c->uncertainty.samples = 1000;
+	c->uncertainty.seed = 1;
+	c->uncertainty.scheme = FS_SCHEME_RANDOM;
 }
 
 double fs_config_mvm(const fs_config *c)

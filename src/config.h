@@ -157,6 +157,57 @@ typedef struct {
 	char metrics[FS_MAX_SWEEP_METRICS][FS_NAME_MAX];
 } fs_sweep_spec;
 
+/* A preset's `uncertainty:` section (issue 16): a distribution per preset
+ * field by its dotted path, optional correlations, the sample count, seed
+ * and sampling scheme.  The numbers are kept as written; uncertainty.c
+ * resolves them against the configuration's nominal values when a sampler
+ * is made (so --set moves the centre of a distribution with the field). */
+#define FS_UNC_MAX_PARAMS 32
+#define FS_UNC_MAX_CORR 64
+#define FS_UNC_MAX_METRICS 16
+#define FS_UNC_PATH_MAX 128
+#define FS_UNC_MAX_SAMPLES 100000000
+
+typedef enum {
+	FS_DIST_NORMAL,      /* centre + sigma z                          */
+	FS_DIST_UNIFORM,     /* min .. max, or centre +- tol              */
+	FS_DIST_LOGNORMAL,   /* centre (the median) * exp(sigma_ln z)     */
+	FS_DIST_TRUNCNORMAL  /* normal, cut to min .. max                 */
+} fs_dist_kind;
+
+typedef enum {
+	FS_SCHEME_RANDOM,    /* independent draws, gsl_rng per sample     */
+	FS_SCHEME_LHS,       /* Latin hypercube                           */
+	FS_SCHEME_SOBOL      /* gsl_qrng_sobol, randomly shifted          */
+} fs_unc_scheme;
+
+typedef struct {
+	char path[FS_UNC_PATH_MAX];
+	fs_dist_kind dist;
+	bool has_mean, has_sigma, has_tol, has_min, has_max;
+	double mean;      /* centre; else the field's nominal value         */
+	double sigma;     /* normal, truncnormal: sigma; lognormal: of ln x */
+	double tol, k;    /* +- tol at k sigma (k default 3); uniform: +- tol */
+	double min, max;  /* uniform or truncation bounds (absolute)        */
+	bool relative;    /* sigma, tol as fractions of the centre          */
+	int line, col;    /* in the preset, for messages; 0 if unknown      */
+} fs_unc_param;
+
+typedef struct {
+	int a, b;         /* indices into params                            */
+	double rho;       /* correlation of the normal scores               */
+} fs_unc_corr;
+
+typedef struct {
+	int n_params, n_corr, n_metrics;
+	fs_unc_param params[FS_UNC_MAX_PARAMS];
+	fs_unc_corr corr[FS_UNC_MAX_CORR];
+	char metrics[FS_UNC_MAX_METRICS][FS_NAME_MAX];
+	long samples;             /* default 1000                           */
+	unsigned long seed;       /* default 1                              */
+	fs_unc_scheme scheme;     /* default random                         */
+} fs_unc_spec;
+
 typedef struct {
 	char name[FS_NAME_MAX * 2];
 	char path[FS_PATH_MAX];       /* the preset file, "" if built in code  */
@@ -172,6 +223,7 @@ typedef struct {
 	fs_check checks[FS_MAX_CHECKS];
 	fs_sweep_spec sweep;
 	fs_live_spec live;
+	fs_unc_spec uncertainty;
 } fs_config;
 
 /* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no

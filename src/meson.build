@@ -26,6 +26,7 @@ fs_sources = files(
   'live/ring.c',
   'live/rt.c',
   'lint.c',
+  'mc.c',
   'model.c',
   'preset.c',
   'run.c',
@@ -35,6 +36,7 @@ fs_sources = files(
   'system.c',
   'thrust.c',
   'tune.c',
+  'uncertainty.c',
   'units.c',
 )
 libflightstand = static_library('flightstand', fs_sources,

@@ -940,11 +940,262 @@ static fs_status read_sweep(const yctx *y, struct fy_node *root, fs_config *c)
 	return st;
 }
 
+/* ------------------------------------------------ uncertainty section */
+
+static const char *section_paths(const char *path);
+
+static const char *const dist_names[] = {"normal", "uniform", "lognormal",
+					 "truncnormal", NULL};
+static const char *const scheme_names[] = {"random", "lhs", "sobol", NULL};
+
+/* An optional number under key into *v (type t), setting *has. */
+static fs_status opt_num(const yctx *y, struct fy_node *item, const char *key,
+			 const char *path, field_type t, double *v, bool *has)
+{
+	char sub[96];
+	snprintf(sub, sizeof sub, "%s.%s", path, key);
+	*has = fy_node_mapping_lookup_by_string(item, key, FY_NT) != NULL;
+	return num_key(y, item, key, sub, t, v, false);
+}
+
+/* What each distribution needs, checked once all keys are read. */
+static fs_status unc_param_check(const yctx *y, struct fy_node *item,
+				 const char *path, const fs_unc_param *u)
+{
+	bool spread = u->has_sigma || u->has_tol;
+	if (u->has_sigma && u->has_tol)
+		return yerr(y, item, "%s: give sigma or tol, not both", path);
+	if (u->has_min && u->has_max && !(u->min < u->max))
+		return yerr(y, item, "%s: min must be below max", path);
+	switch (u->dist) {
+	case FS_DIST_NORMAL:
+	case FS_DIST_LOGNORMAL:
+		if (!spread)
+			return yerr(y, item, "%s: %s needs sigma or tol (with k, "
+				    "default 3)", path, dist_names[u->dist]);
+		if (u->has_min || u->has_max)
+			return yerr(y, item, "%s: min/max belong to uniform or "
+				    "truncnormal, not %s", path, dist_names[u->dist]);
+		return FS_OK;
+	case FS_DIST_TRUNCNORMAL:
+		if (!spread || !(u->has_min || u->has_max))
+			return yerr(y, item, "%s: truncnormal needs sigma or tol and "
+				    "min, max or both", path);
+		return FS_OK;
+	case FS_DIST_UNIFORM:
+		if (u->has_sigma || (u->has_tol == (u->has_min && u->has_max)) ||
+		    (u->has_min != u->has_max))
+			return yerr(y, item, "%s: uniform needs min and max, or tol "
+				    "(centre +- tol)", path);
+		return FS_OK;
+	}
+	return FS_OK;
+}
+
+static fs_status read_unc_param(const yctx *y, struct fy_node *item, int i,
+				fs_config *c)
+{
+	static const char *const keys[] = {"path", "dist", "mean", "sigma", "tol",
+					   "k", "min", "max", "relative", NULL};
+	char path[64];
+	snprintf(path, sizeof path, "uncertainty.params[%d]", i);
+	fs_unc_param *u = &c->uncertainty.params[i];
+	memset(u, 0, sizeof *u);
+	u->k = 3;
+	fs_status st = need_map(y, item, item, path);
+	if (st || (st = check_keys(y, item, path, keys)))
+		return st;
+	struct fy_node *pn = fy_node_mapping_lookup_by_string(item, "path", FY_NT);
+	struct fy_node *dn = fy_node_mapping_lookup_by_string(item, "dist", FY_NT);
+	if (!pn || !dn)
+		return yerr(y, item, "%s: missing field '%s'", path, pn ? "dist" : "path");
+	const char *text = scalar(y, pn, item, path, &st);
+	double nominal;
+	fs_error e2;
+	if (st)
+		return st;
+	if (strlen(text) >= sizeof u->path || fs_preset_get(c, text, &nominal, &e2))
+		return yerr(y, pn, "%s.path: '%s' is not a numeric preset field (%s)",
+			    path, text, section_paths(text));
+	for (int j = 0; j < i; j++)
+		if (!strcmp(c->uncertainty.params[j].path, text))
+			return yerr(y, pn, "%s.path: %s has a distribution already",
+				    path, text);
+	snprintf(u->path, sizeof u->path, "%s", text);
+	node_pos(pn, &u->line, &u->col);
+	if ((text = scalar(y, dn, item, path, &st)) == NULL)
+		return st;
+	int d = -1;
+	for (int j = 0; dist_names[j]; j++)
+		if (!strcmp(text, dist_names[j]))
+			d = j;
+	if (d < 0)
+		return yerr(y, dn, "%s.dist: unknown distribution '%s' (expected one "
+			    "of normal, uniform, lognormal, truncnormal)", path, text);
+	u->dist = (fs_dist_kind)d;
+	bool has_k;
+	if ((st = opt_num(y, item, "mean", path, F_NUM, &u->mean, &u->has_mean)) ||
+	    (st = opt_num(y, item, "sigma", path, F_POS, &u->sigma, &u->has_sigma)) ||
+	    (st = opt_num(y, item, "tol", path, F_POS, &u->tol, &u->has_tol)) ||
+	    (st = opt_num(y, item, "k", path, F_POS, &u->k, &has_k)) ||
+	    (st = opt_num(y, item, "min", path, F_NUM, &u->min, &u->has_min)) ||
+	    (st = opt_num(y, item, "max", path, F_NUM, &u->max, &u->has_max)))
+		return st;
+	struct fy_node *rn = fy_node_mapping_lookup_by_string(item, "relative", FY_NT);
+	if (rn && ((text = scalar(y, rn, item, path, &st)) == NULL ||
+		   !parse_bool(text, &u->relative)))
+		return st ? st : yerr(y, rn, "%s.relative: expected true or false "
+				      "(got '%s')", path, text);
+	return unc_param_check(y, item, path, u);
+}
+
+static int unc_index(const fs_unc_spec *u, const char *path)
+{
+	for (int i = 0; i < u->n_params; i++)
+		if (!strcmp(u->params[i].path, path))
+			return i;
+	return -1;
+}
+
+static fs_status read_unc_corr(const yctx *y, struct fy_node *item, int i,
+			       fs_config *c)
+{
+	static const char *const keys[] = {"a", "b", "rho", NULL};
+	char path[64];
+	snprintf(path, sizeof path, "uncertainty.correlations[%d]", i);
+	fs_unc_corr *k = &c->uncertainty.corr[i];
+	fs_status st = need_map(y, item, item, path);
+	if (st || (st = check_keys(y, item, path, keys)))
+		return st;
+	int ab[2];
+	for (int j = 0; j < 2; j++) {
+		const char *key = j ? "b" : "a";
+		struct fy_node *v = fy_node_mapping_lookup_by_string(item, key, FY_NT);
+		if (!v)
+			return yerr(y, item, "%s: missing field '%s'", path, key);
+		const char *text = scalar(y, v, item, path, &st);
+		if (st)
+			return st;
+		if ((ab[j] = unc_index(&c->uncertainty, text)) < 0)
+			return yerr(y, v, "%s.%s: '%s' has no distribution in "
+				    "uncertainty.params", path, key, text);
+	}
+	if (ab[0] == ab[1])
+		return yerr(y, item, "%s: a and b must differ", path);
+	k->a = ab[0];
+	k->b = ab[1];
+	char sub[96];
+	snprintf(sub, sizeof sub, "%s.rho", path);
+	if ((st = num_key(y, item, "rho", sub, F_NUM, &k->rho, true)))
+		return st;
+	if (!(k->rho > -1 && k->rho < 1))
+		return yerr(y, fy_node_mapping_lookup_by_string(item, "rho", FY_NT),
+			    "%s: expected a correlation strictly between -1 and 1 "
+			    "(got %g)", sub, k->rho);
+	return FS_OK;
+}
+
+/* A list under map[key], each item read by fn into slot i (at most max). */
+static fs_status read_items(const yctx *y, struct fy_node *map, const char *key,
+			    const char *path, int max, int *count, fs_config *c,
+			    fs_status (*fn)(const yctx *, struct fy_node *, int,
+					    fs_config *))
+{
+	struct fy_node *seq = fy_node_mapping_lookup_by_string(map, key, FY_NT);
+	*count = 0;
+	if (!seq)
+		return FS_OK;
+	if (fy_node_get_type(seq) != FYNT_SEQUENCE)
+		return yerr(y, seq, "%s: wrong type: expected a list, got %s", path,
+			    type_name(seq));
+	if (fy_node_sequence_item_count(seq) > max)
+		return yerr(y, seq, "%s: at most %d entries", path, max);
+	void *it = NULL;
+	struct fy_node *item;
+	while ((item = fy_node_sequence_iterate(seq, &it))) {
+		fs_status st = fn(y, item, *count, c);
+		if (st)
+			return st;
+		(*count)++;
+	}
+	return FS_OK;
+}
+
+static fs_status read_unc_settings(const yctx *y, struct fy_node *u, fs_config *c)
+{
+	fs_unc_spec *s = &c->uncertainty;
+	double v;
+	bool has;
+	fs_status st = opt_num(y, u, "samples", "uncertainty", F_POS, &v, &has);
+	if (!st && has && (v != floor(v) || v > FS_UNC_MAX_SAMPLES))
+		st = yerr(y, fy_node_mapping_lookup_by_string(u, "samples", FY_NT),
+			  "uncertainty.samples: expected a whole number 1 to %d "
+			  "(got %g)", FS_UNC_MAX_SAMPLES, v);
+	if (!st && has)
+		s->samples = (long)v;
+	if (!st && (st = opt_num(y, u, "seed", "uncertainty", F_NONNEG, &v, &has)) == 0 &&
+	    has && (v != floor(v) || v > 4294967295.0))
+		st = yerr(y, fy_node_mapping_lookup_by_string(u, "seed", FY_NT),
+			  "uncertainty.seed: expected a whole number 0 to 4294967295 "
+			  "(got %g)", v);
+	if (!st && has)
+		s->seed = (unsigned long)v;
+	struct fy_node *sn = fy_node_mapping_lookup_by_string(u, "scheme", FY_NT);
+	if (st || !sn)
+		return st;
+	field f = {"uncertainty.scheme", F_ENUM, 0, scheme_names, ""};
+	const char *text = scalar(y, sn, u, f.path, &st);
+	if (st)
+		return st;
+	for (int i = 0; scheme_names[i]; i++)
+		if (!strcmp(text, scheme_names[i])) {
+			s->scheme = (fs_unc_scheme)i;
+			return FS_OK;
+		}
+	origin o;
+	yorigin(y, sn, &o);
+	return bad(&o, &f, y->err, "expected one of random, lhs, sobol", text);
+}
+
+static fs_status read_uncertainty(const yctx *y, struct fy_node *root,
+				  fs_config *c)
+{
+	static const char *const keys[] = {"params", "correlations", "samples",
+					   "seed", "scheme", "metrics", NULL};
+	struct fy_node *u = fy_node_mapping_lookup_by_string(root, "uncertainty", FY_NT);
+	if (!u)
+		return FS_OK;
+	fs_unc_spec *s = &c->uncertainty;
+	fs_status st = need_map(y, u, key_node(root, "uncertainty"), "uncertainty");
+	if (st || (st = check_keys(y, u, "uncertainty", keys)) ||
+	    (st = read_items(y, u, "params", "uncertainty.params", FS_UNC_MAX_PARAMS,
+			     &s->n_params, c, read_unc_param)) ||
+	    (st = read_items(y, u, "correlations", "uncertainty.correlations",
+			     FS_UNC_MAX_CORR, &s->n_corr, c, read_unc_corr)) ||
+	    (st = read_unc_settings(y, u, c)) ||
+	    (st = string_list(y, u, "metrics", "uncertainty.metrics",
+			      FS_UNC_MAX_METRICS, sizeof s->metrics[0], s->metrics[0],
+			      &s->n_metrics)))
+		return st;
+	if (!s->n_params)
+		return yerr(y, u, "uncertainty: give params, a list of {path, dist, ...}");
+	for (int i = 0; i < s->n_metrics; i++) {
+		fs_summary dummy = {0};
+		double v;
+		if (!fs_summary_metric(&dummy, s->metrics[i], &v))
+			return yerr(y, u, "uncertainty.metrics: unknown metric '%s' "
+				    "(expected one of %s)", s->metrics[i],
+				    fs_summary_metric_names());
+	}
+	return FS_OK;
+}
+
 static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 {
 	static const char *const keys[] = {"name", "description", "model", "thrust",
 					   "stabilizer", "reference", "actuator",
-					   "sensors", "run", "checks", "sweep", "live", NULL};
+					   "sensors", "run", "checks", "sweep", "live",
+					   "uncertainty", NULL};
 	static const char *const sections[] = {"thrust", "stabilizer", "reference",
 					       "actuator", "sensors", "run", "live"};
 	fs_status st = need_map(y, root, root, "preset");
@@ -965,7 +1216,9 @@ static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 			return st;
 	}
 	fs_status st2 = read_checks(y, root, c);
-	return st2 ? st2 : read_sweep(y, root, c);
+	if (!st2)
+		st2 = read_sweep(y, root, c);
+	return st2 ? st2 : read_uncertainty(y, root, c);
 }
 
 fs_status fs_preset_parse(const char *path, fs_config *cfg, fs_error *err)
@@ -1135,12 +1388,29 @@ fs_status fs_preset_get(const fs_config *cfg, const char *path, double *value,
 		*value = *(const double *)((const char *)cfg + f->off);
 		return FS_OK;
 	}
-	char name[2 * FS_NAME_MAX + 2];
-	if (sscanf(path, "vehicle.masses.%129[^.].m", name) == 1) {
+	char name[2 * FS_NAME_MAX + 2], key[8];
+	if (sscanf(path, "vehicle.masses.%129[^.].%7s", name, key) == 2 &&
+	    !strcmp(key, "m")) {
 		int i = fs_model_find_mass(&cfg->model, name);
 		if (i >= 0) {
 			*value = cfg->model.masses[i].m;
 			return FS_OK;
+		}
+	}
+	if (sscanf(path, "vehicle.links.%129[^.].%7s", name, key) == 2 &&
+	    (!strcmp(key, "k") || !strcmp(key, "c"))) {
+		char *dash = strchr(name, '-');
+		if (dash)
+			*dash++ = '\0';
+		int a = fs_model_find_mass(&cfg->model, name);
+		int b = dash && !strcmp(dash, "ground") ? FS_GROUND
+			: dash ? fs_model_find_mass(&cfg->model, dash) : -2;
+		for (int i = 0; a >= 0 && b >= -1 && i < cfg->model.n_links; i++) {
+			const fs_link *l = &cfg->model.links[i];
+			if ((l->a == a && l->b == b) || (l->a == b && l->b == a)) {
+				*value = key[0] == 'k' ? l->k : l->c;
+				return FS_OK;
+			}
 		}
 	}
 	return fs_error_set(err, FS_ERR_INPUT, "%s: not a numeric field (%s)", path,
@@ -1485,6 +1755,36 @@ static void save_rest(FILE *fp, const fs_config *c)
 	}
 }
 
+static void save_uncertainty(FILE *fp, const fs_unc_spec *u)
+{
+	if (!u->n_params)
+		return;
+	fprintf(fp, "uncertainty:\n  samples: %ld\n  seed: %lu\n  scheme: %s\n  params:\n",
+		u->samples, u->seed, scheme_names[u->scheme]);
+	for (int i = 0; i < u->n_params; i++) {
+		const fs_unc_param *p = &u->params[i];
+		fprintf(fp, "    - {path: %s, dist: %s", p->path, dist_names[p->dist]);
+		if (p->has_mean) fprintf(fp, ", mean: %s", D(p->mean));
+		if (p->has_sigma) fprintf(fp, ", sigma: %s", D(p->sigma));
+		if (p->has_tol) fprintf(fp, ", tol: %s, k: %s", D(p->tol), D(p->k));
+		if (p->has_min) fprintf(fp, ", min: %s", D(p->min));
+		if (p->has_max) fprintf(fp, ", max: %s", D(p->max));
+		if (p->relative) fprintf(fp, ", relative: true");
+		fprintf(fp, "}\n");
+	}
+	if (u->n_corr)
+		fprintf(fp, "  correlations:\n");
+	for (int i = 0; i < u->n_corr; i++)
+		fprintf(fp, "    - {a: %s, b: %s, rho: %s}\n", u->params[u->corr[i].a].path,
+			u->params[u->corr[i].b].path, D(u->corr[i].rho));
+	if (u->n_metrics) {
+		fprintf(fp, "  metrics: [");
+		for (int i = 0; i < u->n_metrics; i++)
+			fprintf(fp, "%s%s", i ? ", " : "", u->metrics[i]);
+		fprintf(fp, "]\n");
+	}
+}
+
 fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 {
 	if (cfg->model.attach < 0 || cfg->model.attach >= cfg->model.n_masses)
@@ -1500,6 +1800,7 @@ fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 	save_model(fp, &cfg->model);
 	save_thrust(fp, &cfg->thrust);
 	save_rest(fp, cfg);
+	save_uncertainty(fp, &cfg->uncertainty);
 	bool ok = !ferror(fp);
 	ok &= fclose(fp) == 0;
 	/* write then rename, so that a failed save loses nothing */

@@ -30,6 +30,7 @@ struct fs_sweep {
 	/* work distribution */
 	pthread_mutex_t lock;
 	size_t next, n_done;
+	size_t lo, hi;   /* the points fs_sweep_run runs (fs_sweep_set_range) */
 	volatile const int *cancel;
 	fs_sweep_progress_fn progress;
 	void *ud;
@@ -191,6 +192,7 @@ fs_status fs_sweep_create(const fs_config *base, const fs_sweep_axis *axes,
 			s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 		for (size_t i = 0; !s && i < sw->n_points * (size_t)sw->n_metrics; i++)
 			sw->values[i] = NAN;
+		sw->hi = sw->n_points;
 	}
 	if (s) {
 		fs_sweep_free(&sw);
@@ -288,10 +290,10 @@ static void *worker(void *arg)
 	double out[FS_SWEEP_MAX_METRICS];
 	for (;;) {
 		pthread_mutex_lock(&sw->lock);
-		size_t i = sw->next < sw->n_points && !(sw->cancel && *sw->cancel)
-			   ? sw->next++ : sw->n_points;
+		size_t i = sw->next < sw->hi && !(sw->cancel && *sw->cancel)
+			   ? sw->next++ : sw->hi;
 		pthread_mutex_unlock(&sw->lock);
-		if (i >= sw->n_points)
+		if (i >= sw->hi)
 			break;
 		if (!c) { /* no scratch configuration: fail the point, say why */
 			pthread_mutex_lock(&sw->lock);
@@ -313,7 +315,7 @@ static void *worker(void *arg)
 		}
 		sw->n_done++;
 		if (sw->progress)
-			sw->progress(sw->n_done, sw->n_points, sw->ud);
+			sw->progress(sw->n_done, sw->hi - sw->lo, sw->ud);
 		pthread_mutex_unlock(&sw->lock);
 	}
 	free(c);
@@ -327,8 +329,8 @@ fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
 		long cores = sysconf(_SC_NPROCESSORS_ONLN);
 		n_threads = cores > 0 ? (int)cores : 1;
 	}
-	if ((size_t)n_threads > sw->n_points)
-		n_threads = (int)sw->n_points;
+	if ((size_t)n_threads > sw->hi - sw->lo)
+		n_threads = sw->hi > sw->lo ? (int)(sw->hi - sw->lo) : 1;
 	if (n_threads > 256)
 		n_threads = 256;
 	/* GSL's default handler aborts; the core checks every GSL status, and
@@ -338,13 +340,14 @@ fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
 	sw->cancel = cancel;
 	sw->progress = progress;
 	sw->ud = ud;
-	sw->next = sw->n_done = 0;
+	sw->next = sw->lo;
+	sw->n_done = 0;
 	pthread_t th[256];
 	int started = 0;
-	for (int t = 0; t < n_threads; t++, started++)
+	for (int t = 0; t < n_threads && sw->hi > sw->lo; t++, started++)
 		if (pthread_create(&th[t], NULL, worker, sw))
 			break;
-	if (!started)
+	if (!started && sw->hi > sw->lo)
 		worker(sw); /* no threads to be had: run here */
 	for (int t = 0; t < started; t++)
 		pthread_join(th[t], NULL);
@@ -375,4 +378,32 @@ bool fs_sweep_point_done(const fs_sweep *sw, size_t i) { return sw->done[i]; }
 const char *fs_sweep_point_error(const fs_sweep *sw, size_t i)
 {
 	return sw->errors[i];
+}
+
+fs_status fs_sweep_set_range(fs_sweep *sw, size_t lo, size_t hi, fs_error *err)
+{
+	if (lo > hi || hi > sw->n_points)
+		return fs_error_set(err, FS_ERR_RANGE, "sweep: range %zu..%zu outside "
+				    "0..%zu", lo, hi, sw->n_points);
+	sw->lo = lo;
+	sw->hi = hi;
+	return FS_OK;
+}
+
+fs_status fs_sweep_put(fs_sweep *sw, size_t i, const double *values,
+		       const char *error, fs_error *err)
+{
+	if (i >= sw->n_points)
+		return fs_error_set(err, FS_ERR_RANGE, "sweep: point %zu of %zu", i,
+				    sw->n_points);
+	free(sw->errors[i]);
+	sw->errors[i] = NULL;
+	sw->done[i] = false;
+	if (error)
+		return (sw->errors[i] = strdup(error)) ? FS_OK
+		       : fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	memcpy(sw->values + i * (size_t)sw->n_metrics, values,
+	       sizeof(double) * (size_t)sw->n_metrics);
+	sw->done[i] = true;
+	return FS_OK;
 }

@@ -55,6 +55,14 @@ typedef void (*fs_sweep_progress_fn)(size_t done, size_t total, void *ud);
 fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
 		       fs_sweep_progress_fn progress, void *ud, fs_error *err);
 
+/* Restricts fs_sweep_run to points lo .. hi-1 (default: all), for a run
+ * split across processes (the MPI front end). */
+fs_status fs_sweep_set_range(fs_sweep *sw, size_t lo, size_t hi, fs_error *err);
+/* Stores point i's metrics computed elsewhere, or error (not NULL) for a
+ * point that failed. */
+fs_status fs_sweep_put(fs_sweep *sw, size_t i, const double *values,
+		       const char *error, fs_error *err);
+
 size_t fs_sweep_n_points(const fs_sweep *sw);
 int fs_sweep_n_axes(const fs_sweep *sw);
 int fs_sweep_n_metrics(const fs_sweep *sw);

@@ -25,7 +25,7 @@
 /* The commands in the order `flightstand --help` lists them.  Each X(name)
  * is a `const cli_cmd cli_cmd_name` defined beside its handler. */
 #define CLI_COMMAND_LIST(X) \
-	X(tui) X(run) X(check) X(modes) X(fidelity) X(routh) X(sweep) X(tune) X(psd) \
+	X(tui) X(run) X(check) X(modes) X(fidelity) X(routh) X(sweep) X(mc) X(tune) X(psd) \
 	X(margins) X(nichols) X(rlocus) X(thrust) X(tsti) X(fit) \
 	X(stabilizer) X(live) X(log) X(help)
 
