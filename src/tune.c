@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mc.h"
 #include "preset.h"
 #include "run.h"
 
@@ -20,6 +21,95 @@ void fs_tune_opts_default(fs_tune_opts *o)
 	o->xtol_rel = 1e-6;
 	o->ftol_abs = 0;
 	o->max_evals = 200;
+	o->robust = FS_TUNE_NOMINAL;
+	o->quantile_level = 0.95;
+	o->threads = 0;
+}
+
+bool fs_tune_robust_parse(const char *s, fs_tune_opts *o)
+{
+	char *end;
+	if (!strcmp(s, "nominal") || !strcmp(s, "mean") || !strcmp(s, "pfail")) {
+		o->robust = s[0] == 'n' ? FS_TUNE_NOMINAL : s[0] == 'm' ? FS_TUNE_MEAN
+			    : FS_TUNE_PFAIL;
+		return true;
+	}
+	if (s[0] != 'q')
+		return false;
+	double pct = strtod(s + 1, &end);
+	if (end == s + 1 || *end || !(pct > 0 && pct < 100))
+		return false;
+	o->robust = FS_TUNE_QUANTILE;
+	o->quantile_level = pct / 100;
+	return true;
+}
+
+static const char *first_error(const fs_mc *mc)
+{
+	for (size_t i = 0; i < fs_mc_n_samples(mc); i++)
+		if (fs_mc_error(mc, i))
+			return fs_mc_error(mc, i);
+	return "";
+}
+
+/* The statistic o->robust of metric over cfg's uncertainty samples. */
+static fs_status robust_value(const fs_config *cfg, const char *metric,
+			      const fs_tune_opts *o, volatile const int *cancel,
+			      double *f, fs_error *err)
+{
+	fs_mc *mc = NULL;
+	fs_status s = fs_mc_create(cfg, &metric, 1, &mc, err);
+	if (!s)
+		s = fs_mc_run(mc, o->threads, cancel, NULL, NULL, err);
+	if (!s && o->robust == FS_TUNE_QUANTILE) {
+		*f = fs_mc_quantile(mc, 0, o->quantile_level);
+	} else if (!s && o->robust == FS_TUNE_MEAN) {
+		fs_mc_stats st;
+		s = fs_mc_metric_stats(mc, 0, &st, err);
+		*f = st.mean;
+	} else if (!s) {
+		fs_mc_prob p = {0};
+		s = cfg->n_checks ? fs_mc_check_prob(mc, -1, &p, err)
+		    : fs_error_set(err, FS_ERR_INPUT, "--robust pfail: the preset "
+				   "has no checks");
+		*f = p.p;
+	}
+	if (!s && fs_mc_n_failed(mc))
+		s = fs_error_set(err, FS_ERR_SOLVER, "robust objective: %zu of %zu "
+				 "samples failed to run (first: %s)", fs_mc_n_failed(mc),
+				 fs_mc_n_samples(mc), first_error(mc));
+	fs_mc_free(&mc);
+	return s;
+}
+
+static fs_status nominal_value(const fs_config *cfg, const char *metric,
+			       volatile const int *cancel, double *f, fs_error *err)
+{
+	fs_run *r = NULL;
+	fs_summary sum;
+	fs_status s = fs_run_create(cfg, cfg->run.mode, &r, err);
+	if (!s)
+		s = fs_run_all(r, cancel, err);
+	if (!s) {
+		fs_run_summary(r, &sum);
+		fs_summary_metric(&sum, metric, f);
+	}
+	fs_run_free(&r);
+	return s;
+}
+
+fs_status fs_tune_objective(const fs_config *cfg, const char *metric,
+			    const fs_tune_opts *o, volatile const int *cancel,
+			    double *value, fs_error *err)
+{
+	fs_summary dummy = {0};
+	double x;
+	if (!fs_summary_metric(&dummy, metric, &x))
+		return fs_error_set(err, FS_ERR_INPUT, "--objective %s: unknown metric "
+				    "(one of: %s)", metric, fs_summary_metric_names());
+	*value = HUGE_VAL;
+	return o->robust == FS_TUNE_NOMINAL ? nominal_value(cfg, metric, cancel, value, err)
+	       : robust_value(cfg, metric, o, cancel, value, err);
 }
 
 bool fs_tune_alg_parse(const char *s, fs_tune_alg *out)
@@ -42,6 +132,7 @@ typedef struct {
 	const fs_tune_var *vars;
 	int n;
 	const char *objective;
+	const fs_tune_opts *opts;
 	volatile const int *cancel;
 	nlopt_opt opt;
 	fs_config *work;
@@ -62,17 +153,9 @@ static fs_status evaluate(tune_ctx *c, const double *x, double *f)
 	}
 	if (!s)
 		s = fs_preset_finish(c->work, c->err);
-	fs_run *r = NULL;
-	fs_summary sum;
 	if (!s)
-		s = fs_run_create(c->work, c->work->run.mode, &r, c->err);
-	if (!s)
-		s = fs_run_all(r, c->cancel, c->err);
-	if (!s) {
-		fs_run_summary(r, &sum);
-		fs_summary_metric(&sum, c->objective, f);
-	}
-	fs_run_free(&r);
+		s = fs_tune_objective(c->work, c->objective, c->opts, c->cancel, f,
+				      c->err);
 	return s;
 }
 
@@ -163,8 +246,18 @@ fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n,
 	fs_status s = check_args(vars, n, objective, err);
 	if (s)
 		return s;
-	tune_ctx c = {base, vars, n, objective, cancel, NULL, malloc(sizeof(fs_config)),
-		      out, 0, FS_OK, err};
+	for (int i = 0; !s && opts->robust != FS_TUNE_NOMINAL && i < n; i++)
+		for (int k = 0; k < base->uncertainty.n_params; k++)
+			if (!strcmp(vars[i].path, base->uncertainty.params[k].path))
+				return fs_error_set(err, FS_ERR_INPUT, "--vary %s: the "
+					"field is also uncertain (uncertainty.params); "
+					"tune a field you set, not one you draw",
+					vars[i].path);
+	if (opts->robust != FS_TUNE_NOMINAL && base->uncertainty.n_params < 1)
+		return fs_error_set(err, FS_ERR_INPUT, "--robust: %s has no "
+				    "uncertainty: section", base->path);
+	tune_ctx c = {base, vars, n, objective, opts, cancel, NULL,
+		      malloc(sizeof(fs_config)), out, 0, FS_OK, err};
 	c.opt = nlopt_create(nlopt_algs[opts->algorithm], (unsigned)n);
 	if (!c.work || !c.opt) {
 		free(c.work);

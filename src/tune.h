@@ -47,14 +47,41 @@ typedef struct {
 /* x_opt within this fraction of (HI - LO) of a bound is on it. */
 #define FS_TUNE_BOUND_REL 1e-6
 
+/* Robust tuning (issue 16): the objective becomes a statistic of the
+ * metric over the configuration's `uncertainty:` samples (its samples,
+ * seed and scheme), the same samples at every evaluation (common random
+ * numbers), so that NLopt sees a deterministic, piecewise smooth function
+ * of the variables instead of sampling noise. */
+typedef enum {
+	FS_TUNE_NOMINAL,   /* the metric of the one nominal run            */
+	FS_TUNE_QUANTILE,  /* its quantile_level quantile over the samples */
+	FS_TUNE_PFAIL,     /* P(any of the preset's checks fails)          */
+	FS_TUNE_MEAN       /* its mean over the samples                    */
+} fs_tune_robust;
+
 typedef struct {
 	fs_tune_alg algorithm;
 	double xtol_rel;     /* relative tolerance on the variables        */
 	double ftol_abs;     /* absolute tolerance on the objective        */
 	int max_evals;
+	fs_tune_robust robust;
+	double quantile_level; /* for FS_TUNE_QUANTILE, in (0, 1)          */
+	int threads;           /* for the samples; 0 = as many as cores    */
 } fs_tune_opts;
 
-void fs_tune_opts_default(fs_tune_opts *o); /* BOBYQA, 1e-6, 0, 200 */
+/* BOBYQA, 1e-6, 0, 200, nominal, 0.95, 0 threads */
+void fs_tune_opts_default(fs_tune_opts *o);
+
+/* Parses "nominal", "mean", "pfail", "qNN" (NN percent, e.g. q95) into
+ * o->robust and o->quantile_level; false if not one of them. */
+bool fs_tune_robust_parse(const char *s, fs_tune_opts *o /* OUT */);
+
+/* The objective of cfg as o defines it (one run, or the statistic over
+ * cfg's uncertainty samples); FS_ERR_INPUT for an unknown metric or no
+ * uncertainty section when o is robust. */
+fs_status fs_tune_objective(const fs_config *cfg, const char *metric,
+			    const fs_tune_opts *o, volatile const int *cancel,
+			    double *value /* OUT */, fs_error *err);
 
 /* Parses "bobyqa", "cobyla", "direct-l", "crs2"; false if unknown. */
 bool fs_tune_alg_parse(const char *s, fs_tune_alg *out /* OUT */);

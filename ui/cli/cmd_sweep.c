@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "json.h"
 #include "sweep.h"
 
@@ -193,12 +194,51 @@ static fs_status make_sweep(const sweep_args *a, const fs_config *cfg,
 	return s;
 }
 
+static cli_mpi_row get_row(void *ud, size_t i, double *v)
+{
+	const fs_sweep *sw = ud;
+	for (int m = 0; m < fs_sweep_n_metrics(sw); m++)
+		v[m] = fs_sweep_metric(sw, i, m);
+	return (cli_mpi_row){fs_sweep_point_done(sw, i), fs_sweep_point_error(sw, i)};
+}
+
+static int put_row(void *ud, size_t i, const double *v, const char *error)
+{
+	fs_error err;
+	return fs_sweep_put(ud, i, v, error, &err) ? -1 : 0;
+}
+
+/* This rank's block of the grid (all of it without MPI); rank 0 gathers
+ * the others' (cli_mpi.h).  Under MPI the default is one thread a rank. */
+static fs_status run_sweep(const sweep_args *a, const cli_mpi *mp, fs_sweep *sw,
+			   fs_error *err)
+{
+	size_t lo, hi;
+	cli_mpi_block(mp, fs_sweep_n_points(sw), &lo, &hi);
+	fs_status s = fs_sweep_set_range(sw, lo, hi, err);
+	int threads = a->threads ? a->threads : mp->active ? 1 : 0;
+	volatile int *interrupted = cli_sigint_arm();
+	if (!s)
+		s = fs_sweep_run(sw, threads, interrupted,
+				 mp->rank == 0 && isatty(STDERR_FILENO) ? progress : NULL,
+				 NULL, err);
+	cli_sigint_disarm();
+	if (cli_mpi_gather(mp, fs_sweep_n_points(sw), fs_sweep_n_metrics(sw),
+			   get_row, put_row, sw) && !s)
+		s = fs_error_set(err, FS_ERR_IO, "MPI: the results could not be gathered");
+	return s;
+}
+
 static int cmd_sweep(int argc, char **argv, const cli_common *co)
 {
 	sweep_args a;
+	cli_mpi mp;
+	cli_mpi_init(&mp, &argc, &argv);
 	int rc = parse(argc, argv, co, &a);
-	if (rc)
+	if (rc) {
+		cli_mpi_finalize(&mp);
 		return rc;
+	}
 	fs_config *cfg = malloc(sizeof *cfg);
 	fs_error err;
 	fs_sweep *sw = NULL;
@@ -207,22 +247,21 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 	if (!s)
 		s = make_sweep(&a, cfg, &sw, &err);
 	if (!s) {
-		volatile int *interrupted = cli_sigint_arm();
-		s = fs_sweep_run(sw, a.threads, interrupted,
-				 isatty(STDERR_FILENO) ? progress : NULL, NULL, &err);
-		cli_sigint_disarm();
-		if (s == FS_ERR_CANCELLED)
+		s = run_sweep(&a, &mp, sw, &err);
+		if (s == FS_ERR_CANCELLED && mp.rank == 0)
 			fprintf(stderr, "\nflightstand sweep: %s; writing what finished\n",
 				err.msg);
-		if (!s || s == FS_ERR_CANCELLED)
+		if ((!s || s == FS_ERR_CANCELLED) && mp.rank == 0)
 			rc = outputs(&a, sw);
 		if (s == FS_ERR_CANCELLED && !rc)
 			rc = 130;
 	}
 	if (s && s != FS_ERR_CANCELLED)
-		rc = cli_fail(s, err.msg);
+		rc = mp.rank == 0 ? cli_fail(s, err.msg) : CLI_FAILURE;
+	cli_mpi_bcast_int(&mp, &rc);
 	fs_sweep_free(&sw);
 	free(cfg);
+	cli_mpi_finalize(&mp);
 	return rc;
 }
 

@@ -13,9 +13,12 @@
 #include "json.h"
 #include "preset.h"
 #include "tune.h"
+#include "uncertainty.h"
 
 typedef struct {
-	const char *preset, *vary, *objective, *json, *write;
+	const char *preset, *vary, *objective, *json, *write, *robust, *scheme;
+	long samples;
+	double seed; /* < 0: the preset's */
 	const char *bounds[FS_TUNE_MAX_VARS];
 	int n_bounds;
 	fs_tune_opts opts;
@@ -26,7 +29,9 @@ static int usage_error(const char *what)
 	fprintf(stderr, "flightstand tune: %s (usage: flightstand tune PRESET "
 		"--vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI... "
 		"[--algorithm bobyqa|cobyla|direct-l|crs2] [--max-evals N] "
-		"[--xtol X] [--set PATH=VALUE]... [--write PRESET] [--json FILE])\n",
+		"[--xtol X] [--robust qNN|mean|pfail [--samples N] [--seed S] "
+		"[--scheme random|lhs|sobol] [--threads N]] [--set PATH=VALUE]... "
+		"[--write PRESET] [--json FILE])\n",
 		what);
 	return CLI_BAD_INPUT;
 }
@@ -42,6 +47,23 @@ static int parse_opt(tune_args *a, const char *o, const char *v)
 		a->bounds[a->n_bounds++] = v;
 	else if (!strcmp(o, "--write"))
 		a->write = v;
+	else if (!strcmp(o, "--robust")) {
+		a->robust = v;
+		if (!fs_tune_robust_parse(v, &a->opts))
+			return usage_error("--robust: q5..q99 (a quantile in percent), "
+					   "mean or pfail");
+	} else if (!strcmp(o, "--scheme"))
+		a->scheme = v;
+	else if (!strcmp(o, "--samples")) {
+		a->samples = strtol(v, &end, 10);
+		if (*end || a->samples < 2 || a->samples > 10000000)
+			return usage_error("--samples: a whole number from 2 to 10000000");
+	} else if (!strcmp(o, "--seed")) {
+		a->seed = strtod(v, &end);
+		if (*end || !(a->seed >= 0) || a->seed > 4294967295.0 ||
+		    a->seed != floor(a->seed))
+			return usage_error("--seed: a whole number from 0 to 4294967295");
+	}
 	else if (!strcmp(o, "--algorithm")) {
 		if (!fs_tune_alg_parse(v, &a->opts.algorithm))
 			return usage_error("--algorithm: one of bobyqa, cobyla, direct-l, crs2");
@@ -71,7 +93,9 @@ static int parse(int argc, char **argv, const cli_common *co, tune_args *a)
 {
 	memset(a, 0, sizeof *a);
 	a->json = co->json;
+	a->seed = -1;
 	fs_tune_opts_default(&a->opts);
+	a->opts.threads = co->threads;
 	int rc = cli_parse_pairs(argc, argv, &a->preset, opt_cb, a, usage_error);
 	if (rc)
 		return rc;
@@ -116,27 +140,86 @@ static fs_status make_vars(const tune_args *a, const fs_config *cfg,
 	return FS_OK;
 }
 
-static void report(const tune_args *a, const fs_tune_var *v, int n,
-		   const fs_tune_result *r)
+/* The robust study beside the nominal one (--robust). */
+typedef struct {
+	bool on;
+	fs_tune_result nominal;        /* the plain tune                    */
+	double nominal_robust;         /* robust statistic at its optimum   */
+	double robust_nominal;         /* nominal metric at the robust one  */
+	char statistic[32];
+} robust_study;
+
+static void report(const tune_args *a, const fs_config *cfg, const fs_tune_var *v,
+		   int n, const fs_tune_result *r, const robust_study *rs)
 {
 	if (a->json && !strcmp(a->json, "-"))
 		return;
-	printf("tune %s: minimise %s with %s\n", a->preset, a->objective,
+	if (!rs->on) {
+		printf("tune %s: minimise %s with %s\n", a->preset, a->objective,
+		       fs_tune_alg_name(a->opts.algorithm));
+		for (int i = 0; i < n; i++)
+			printf("  %-20s = %.10g  (bounds %g .. %g, started at %g)%s\n",
+			       v[i].path, r->x_opt[i], v[i].lo, v[i].hi, v[i].start,
+			       r->at_bound[i] < 0 ? "  AT LOWER BOUND"
+			       : r->at_bound[i] > 0 ? "  AT UPPER BOUND" : "");
+		printf("  %-20s = %.6g\n", a->objective, r->objective);
+		printf("  %d evaluations; %s\n", r->evaluations, r->reason);
+		if (r->n_at_bound)
+			printf("  at bound: the best point is on a bound, not a minimum "
+			       "inside them; widen the bounds to find it\n");
+		return;
+	}
+	const fs_unc_spec *u = &cfg->uncertainty;
+	printf("tune %s: minimise %s of %s over %ld samples (%s, seed %lu; the same "
+	       "samples at every evaluation) with %s\n", a->preset, rs->statistic,
+	       a->objective, u->samples, fs_unc_scheme_name(u->scheme), u->seed,
 	       fs_tune_alg_name(a->opts.algorithm));
+	printf("  %-24s %16s %16s\n", "", "nominal optimum", "robust optimum");
 	for (int i = 0; i < n; i++)
-		printf("  %-20s = %.10g  (bounds %g .. %g, started at %g)%s\n", v[i].path,
-		       r->x_opt[i], v[i].lo, v[i].hi, v[i].start,
-		       r->at_bound[i] < 0 ? "  AT LOWER BOUND"
-		       : r->at_bound[i] > 0 ? "  AT UPPER BOUND" : "");
-	printf("  %-20s = %.6g\n", a->objective, r->objective);
-	printf("  %d evaluations; %s\n", r->evaluations, r->reason);
-	if (r->n_at_bound)
-		printf("  at bound: the best point is on a bound, not a minimum "
-		       "inside them; widen the bounds to find it\n");
+		printf("  %-24s %16.10g %16.10g\n", v[i].path, rs->nominal.x_opt[i],
+		       r->x_opt[i]);
+	char label[64];
+	snprintf(label, sizeof label, "%s (nominal run)", a->objective);
+	printf("  %-24s %16.6g %16.6g\n", label, rs->nominal.objective,
+	       rs->robust_nominal);
+	snprintf(label, sizeof label, "%s of %s", rs->statistic, a->objective);
+	printf("  %-24s %16.6g %16.6g\n", label, rs->nominal_robust, r->objective);
+	printf("  %d + %d evaluations; %s\n", rs->nominal.evaluations, r->evaluations,
+	       r->reason);
 }
 
-static int write_json(const tune_args *a, const fs_tune_var *v, int n,
-		      const fs_tune_result *r)
+static void json_optimum(json_writer *w, const char *key, const fs_tune_var *v,
+			 int n, const double *x)
+{
+	json_obj_open(w, key);
+	for (int i = 0; i < n; i++)
+		json_num(w, v[i].path, x[i]);
+	json_obj_close(w);
+}
+
+static void json_robust(json_writer *w, const fs_config *cfg, const fs_tune_var *v,
+			int n, const fs_tune_result *r, const robust_study *rs)
+{
+	const fs_unc_spec *u = &cfg->uncertainty;
+	json_obj_open(w, "robust");
+	json_str(w, "statistic", rs->statistic);
+	json_int(w, "samples", u->samples);
+	json_int(w, "seed", (long)u->seed);
+	json_str(w, "scheme", fs_unc_scheme_name(u->scheme));
+	json_optimum(w, "optimum", v, n, r->x_opt);
+	json_num(w, "statistic_value", r->objective);
+	json_num(w, "nominal_value", rs->robust_nominal);
+	json_obj_close(w);
+	json_obj_open(w, "nominal");
+	json_optimum(w, "optimum", v, n, rs->nominal.x_opt);
+	json_num(w, "statistic_value", rs->nominal_robust);
+	json_num(w, "nominal_value", rs->nominal.objective);
+	json_int(w, "evaluations", rs->nominal.evaluations);
+	json_obj_close(w);
+}
+
+static int write_json(const tune_args *a, const fs_config *cfg, const fs_tune_var *v,
+		      int n, const fs_tune_result *r, const robust_study *rs)
 {
 	FILE *fp = cli_open_out(a->json);
 	if (!fp)
@@ -147,10 +230,7 @@ static int write_json(const tune_args *a, const fs_tune_var *v, int n,
 	json_str(&w, "preset", a->preset);
 	json_str(&w, "algorithm", fs_tune_alg_name(a->opts.algorithm));
 	json_str(&w, "objective_metric", a->objective);
-	json_obj_open(&w, "optimum");
-	for (int i = 0; i < n; i++)
-		json_num(&w, v[i].path, r->x_opt[i]);
-	json_obj_close(&w);
+	json_optimum(&w, "optimum", v, n, r->x_opt);
 	json_num(&w, "objective", r->objective);
 	json_int(&w, "evaluations", r->evaluations);
 	json_str(&w, "reason", r->reason);
@@ -160,13 +240,12 @@ static int write_json(const tune_args *a, const fs_tune_var *v, int n,
 		if (r->at_bound[i])
 			json_str(&w, NULL, v[i].path);
 	json_arr_close(&w);
+	if (rs->on)
+		json_robust(&w, cfg, v, n, r, rs);
 	json_arr_open(&w, "history");
 	for (size_t k = 0; k < r->n_history; k++) {
 		json_obj_open(&w, NULL);
-		json_obj_open(&w, "x");
-		for (int i = 0; i < n; i++)
-			json_num(&w, v[i].path, r->history[k].x[i]);
-		json_obj_close(&w);
+		json_optimum(&w, "x", v, n, r->history[k].x);
 		json_num(&w, "objective", r->history[k].objective);
 		json_obj_close(&w);
 	}
@@ -175,6 +254,70 @@ static int write_json(const tune_args *a, const fs_tune_var *v, int n,
 	json_end(&w);
 	cli_close_out(fp);
 	return CLI_OK;
+}
+
+/* The objective o of cfg with the variables at x. */
+static fs_status objective_at(const fs_config *cfg, const fs_tune_var *v, int n,
+			      const double *x, const char *metric,
+			      const fs_tune_opts *o, volatile const int *cancel,
+			      double *f, fs_error *err)
+{
+	fs_config *c = malloc(sizeof *c);
+	if (!c)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	*c = *cfg;
+	fs_status s = FS_OK;
+	for (int i = 0; !s && i < n; i++) {
+		char buf[FS_TUNE_PATH_MAX + 40];
+		snprintf(buf, sizeof buf, "%s=%.17g", v[i].path, x[i]);
+		s = fs_preset_set(c, buf, err);
+	}
+	if (!s)
+		s = fs_preset_finish(c, err);
+	if (!s)
+		s = fs_tune_objective(c, metric, o, cancel, f, err);
+	free(c);
+	return s;
+}
+
+/* --robust: the nominal tune first, then the robust one, each optimum
+ * evaluated by the other's objective. */
+static fs_status tune_robust(const tune_args *a, const fs_config *cfg,
+			     const fs_tune_var *v, int n, volatile const int *stop,
+			     fs_tune_result *r, robust_study *rs, fs_error *err)
+{
+	fs_tune_opts nom = a->opts;
+	nom.robust = FS_TUNE_NOMINAL;
+	rs->on = true;
+	if (a->opts.robust == FS_TUNE_QUANTILE)
+		snprintf(rs->statistic, sizeof rs->statistic, "q%g",
+			 a->opts.quantile_level * 100);
+	else
+		snprintf(rs->statistic, sizeof rs->statistic, "%s",
+			 a->opts.robust == FS_TUNE_MEAN ? "mean" : "pfail");
+	fs_status s = fs_tune_run(cfg, v, n, a->objective, &nom, stop, &rs->nominal, err);
+	if (!s)
+		s = fs_tune_run(cfg, v, n, a->objective, &a->opts, stop, r, err);
+	if (!s)
+		s = objective_at(cfg, v, n, rs->nominal.x_opt, a->objective, &a->opts,
+				 stop, &rs->nominal_robust, err);
+	if (!s)
+		s = objective_at(cfg, v, n, r->x_opt, a->objective, &nom, stop,
+				 &rs->robust_nominal, err);
+	return s;
+}
+
+static fs_status apply_sampling(const tune_args *a, fs_config *cfg, fs_error *err)
+{
+	fs_unc_spec *u = &cfg->uncertainty;
+	if (a->samples)
+		u->samples = a->samples;
+	if (a->seed >= 0)
+		u->seed = (unsigned long)a->seed;
+	if (a->scheme && !fs_unc_scheme_parse(a->scheme, &u->scheme))
+		return fs_error_set(err, FS_ERR_INPUT, "--scheme %s: expected random, "
+				    "lhs or sobol", a->scheme);
+	return FS_OK;
 }
 
 static int cmd_tune(int argc, char **argv, const cli_common *co)
@@ -188,18 +331,23 @@ static int cmd_tune(int argc, char **argv, const cli_common *co)
 	fs_tune_var v[FS_TUNE_MAX_VARS];
 	int n = 0;
 	fs_tune_result r = {0};
+	robust_study rs = {0};
 	fs_status s = cfg ? cli_load_preset(a.preset, co, cfg, &err)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = make_vars(&a, cfg, v, &n, &err);
+	if (!s)
+		s = apply_sampling(&a, cfg, &err);
 	if (!s) {
 		volatile int *interrupted = cli_sigint_arm();
-		s = fs_tune_run(cfg, v, n, a.objective, &a.opts, interrupted, &r, &err);
+		s = a.robust && a.opts.robust != FS_TUNE_NOMINAL
+		    ? tune_robust(&a, cfg, v, n, interrupted, &r, &rs, &err)
+		    : fs_tune_run(cfg, v, n, a.objective, &a.opts, interrupted, &r, &err);
 		cli_sigint_disarm();
 	}
-	if (!s || (s == FS_ERR_CANCELLED && r.evaluations)) {
-		report(&a, v, n, &r);
-		rc = a.json ? write_json(&a, v, n, &r) : CLI_OK;
+	if (!s || (s == FS_ERR_CANCELLED && r.evaluations && !rs.on)) {
+		report(&a, cfg, v, n, &r, &rs);
+		rc = a.json ? write_json(&a, cfg, v, n, &r, &rs) : CLI_OK;
 		if (!rc && a.write) {
 			const char *paths[FS_TUNE_MAX_VARS];
 			for (int i = 0; i < n; i++)
@@ -214,6 +362,7 @@ static int cmd_tune(int argc, char **argv, const cli_common *co)
 		rc = cli_fail(s, err.msg);
 	}
 	fs_tune_result_free(&r);
+	fs_tune_result_free(&rs.nominal);
 	free(cfg);
 	return rc;
 }
@@ -226,6 +375,12 @@ static const cli_opt tune_options[] = {
 	{ "--max-evals", "N", "stop after N runs" },
 	{ "--xtol", "X", "relative tolerance on the fields" },
 	{ "--write", "PRESET", "save the preset with the tuned values" },
+	{ "--robust", "qNN|mean|pfail", "minimise the NN % quantile, the mean or "
+	  "P(any check fails) over the preset's uncertainty: samples (the same "
+	  "samples at every evaluation), reported beside the nominal optimum" },
+	{ "--samples", "N", "with --robust: the samples (default: uncertainty.samples)" },
+	{ "--seed", "S", "with --robust: the seed (default: uncertainty.seed)" },
+	{ "--scheme", "random|lhs|sobol", "with --robust: the sampling scheme" },
 	{ NULL, NULL, NULL }
 };
 
@@ -233,7 +388,8 @@ const cli_cmd cli_cmd_tune = {
 	"tune", cmd_tune,
 	"PRESET --vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI... "
 	"[--algorithm bobyqa|cobyla|direct-l|crs2] [--max-evals N] [--xtol X] "
-	"[--set PATH=VALUE]... [--mode M] [--write PRESET] [--json FILE]",
+	"[--robust qNN|mean|pfail [--samples N] [--seed S] [--scheme S]] "
+	"[--set PATH=VALUE]... [--mode M] [--threads N] [--write PRESET] [--json FILE]",
 	"NLopt search for the balance that minimises a run metric",
-	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_JSON
+	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_JSON
 };
