@@ -18,6 +18,7 @@ unit_tests = [
   'live',
   'loop',
   'margins',
+  'mc',
   'model',
   'modes',
   'preset',
