@@ -72,6 +72,11 @@ test('cli-integrator', find_program('bash'),
   args : [files('cli/test_integrator.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 180)
 
+# mc, tune --robust and MPI runs of mc and sweep (issue 16).
+test('cli-mc', find_program('bash'),
+  args : [files('cli/test_mc.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 300)
+
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],
