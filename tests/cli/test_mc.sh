@@ -119,10 +119,17 @@ else flunk "mc: JSON has quantiles, Wilson and Clopper-Pearson intervals, rankin
 # CI runs as root; Open MPI refuses that unless told.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
+# Under the sanitizer build: Open MPI's own allocations (from its dlclosed
+# components) are suppressed; full unwinding lets LSan see they are its.
+SUPP=$(pwd)/tests/cli/lsan-mpi.supp
+mpirun_fs() {
+	ASAN_OPTIONS="${ASAN_OPTIONS:-}:fast_unwind_on_malloc=0" \
+		LSAN_OPTIONS="${LSAN_OPTIONS:-}:suppressions=$SUPP" mpirun "$@"
+}
 if command -v mpirun >/dev/null; then
 	ok=1
 	for np in 1 2 3; do
-		mpirun -n $np --oversubscribe "$FS" mc $P --samples 9 --json "$TMP/m$np.json" \
+		mpirun_fs -n $np --oversubscribe "$FS" mc $P --samples 9 --json "$TMP/m$np.json" \
 			--csv "$TMP/m$np.csv" >"$TMP/m$np.out" 2>"$TMP/m$np.err"
 		rc=$?
 		if [ "$rc" -ne 0 ]; then ok=0; flunk "mpirun -n $np mc runs" "exit $rc: $(head -c 300 "$TMP/m$np.err")"; fi
@@ -141,7 +148,7 @@ if command -v mpirun >/dev/null; then
 	ok=1
 	grep -q '"error"' "$TMP/s0.json" || { ok=0; flunk "sweep: the failing point carries its error" "$(head -c 300 "$TMP/s0.json")"; }
 	for np in 2 3; do
-		mpirun -n $np --oversubscribe "$FS" sweep $S --json "$TMP/s$np.json" \
+		mpirun_fs -n $np --oversubscribe "$FS" sweep $S --json "$TMP/s$np.json" \
 			--csv "$TMP/s$np.csv" >"$TMP/s$np.out" 2>&1
 		cmp -s "$TMP/s$np.json" "$TMP/s0.json" && cmp -s "$TMP/s$np.csv" "$TMP/s0.csv" || {
 			ok=0; flunk "mpirun -n $np sweep: the same bytes as threads" "$(diff "$TMP/s$np.json" "$TMP/s0.json" | head -5)"; }
