@@ -214,5 +214,26 @@ run_fs tune $B --vary sensors.force_bias --bounds sensors.force_bias=0:10 --obje
 if [ "$rc" -eq 2 ] && grep -q "also uncertain" "$TMP/err"; then pass "tune --robust: an uncertain field cannot be tuned"
 else flunk "tune --robust: an uncertain field cannot be tuned" "exit $rc: $(cat "$TMP/err")"; fi
 
+# ---------------------------------------------------------------- the TUI
+# The Sweep screen's Monte Carlo mode: the golden screen (FS_TUI_UPDATE_GOLDEN=1
+# rewrites it), and its failure count equal to the CLI's for the same study.
+G=tests/tui/mc
+LC_ALL=C.UTF-8 "$FS" tui $P --size 100x30 --keys $G/mc.keys --dump "$TMP/mc.txt" 2>"$TMP/tui.err"
+rc=$?
+if [ "${FS_TUI_UPDATE_GOLDEN:-0}" = 1 ] && [ "$rc" -eq 0 ]; then cp "$TMP/mc.txt" $G/mc.txt; fi
+if [ "$rc" -eq 0 ] && diff -u $G/mc.txt "$TMP/mc.txt" >"$TMP/mc.diff"; then
+	pass "tui: the Sweep screen's Monte Carlo mode matches its golden screen"
+else
+	flunk "tui: the Sweep screen's Monte Carlo mode matches its golden screen" "exit $rc" "$(head -20 "$TMP/mc.diff")"
+fi
+run_fs mc $P --samples 40 --json "$TMP/tui-cli.json"
+tui_fails=$(sed -n 's/.*any check .* \([0-9]*\)\/40.*/\1/p' "$TMP/mc.txt")
+cli_fails=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["any_check"]["fails"])' "$TMP/tui-cli.json")
+if [ -n "$tui_fails" ] && [ "$tui_fails" = "$cli_fails" ]; then
+	pass "tui: the Monte Carlo mode's P(fail) is the CLI's ($cli_fails/40)"
+else
+	flunk "tui: the Monte Carlo mode's P(fail) is the CLI's" "tui '$tui_fails', cli '$cli_fails'"
+fi
+
 echo "$n tests, $failed failed"
 [ $failed -eq 0 ]

@@ -25,6 +25,7 @@ fs_tui_lib = static_library('fs_tui',
   'screen_stabilizer.c',
   'screen_sweep.c',
   'screen_thrust.c',
+  'sweep_mc.c',
   c_args : tui_args,
   dependencies : [flightstand_dep, ncursesw_dep, threads_dep])
 fs_tui_dep = declare_dependency(link_with : fs_tui_lib,

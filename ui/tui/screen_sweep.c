@@ -17,6 +17,7 @@
 #include "preset.h"
 #include "run.h"
 #include "sweep.h"
+#include "sweep_mc.h"
 #include "tui.h"
 
 #define FORM_W 46
@@ -41,6 +42,9 @@ typedef struct {
 	volatile int cancel;
 	fs_status rc;
 	fs_error err;
+	/* the Monte Carlo mode ('m'), drawn and driven by sweep_mc.c */
+	bool mc_on;
+	tui_mc *mc;
 	/* completion words */
 	char *word_buf;
 	const char *words[160];
@@ -90,6 +94,11 @@ static void *sweep_create(tui_app *app)
 	atomic_init(&s->done, 0);
 	atomic_init(&s->total, 0);
 	defaults(app, s);
+	if (!(s->mc = tui_mc_create(app))) {
+		free(s->base);
+		free(s);
+		return NULL;
+	}
 	return s;
 }
 
@@ -101,6 +110,7 @@ static void sweep_destroy(void *p)
 		pthread_join(s->th, NULL);
 	}
 	fs_sweep_free(&s->sw);
+	tui_mc_destroy(s->mc);
 	free(s->base);
 	free(s->word_buf);
 	free(s);
@@ -176,14 +186,15 @@ static void start(tui_app *app, sweep_state *s)
 static bool sweep_busy(void *p)
 {
 	sweep_state *s = p;
-	return !atomic_load(&s->joined);
+	return !atomic_load(&s->joined) || tui_mc_busy(s->mc);
 }
 
 static int sweep_poll(tui_app *app, void *p)
 {
 	sweep_state *s = p;
+	int mask = tui_mc_poll(app, s->mc);
 	if (atomic_load(&s->joined))
-		return 0;
+		return mask;
 	if (atomic_load(&s->running))
 		return TUI_REDRAW; /* the progress bar moves */
 	pthread_join(s->th, NULL);
@@ -346,6 +357,10 @@ static void draw_chart2(tui_app *app, sweep_state *s, tui_rect r)
 static void sweep_draw(tui_app *app, void *p, tui_rect r)
 {
 	sweep_state *s = p;
+	if (s->mc_on) {
+		tui_mc_draw(app, s->mc, r, FORM_W);
+		return;
+	}
 	tui_rect form = {r.y, r.x, N_FIELDS + 5, FORM_W};
 	draw_form(app, s, form);
 	tui_rect res = {r.y, r.x + FORM_W + 1, r.h, r.w - FORM_W - 1};
@@ -396,6 +411,8 @@ static void begin_edit(tui_app *app, sweep_state *s)
 static int sweep_edit_done(tui_app *app, void *p, int tag, const char *text)
 {
 	sweep_state *s = p;
+	if (tag >= TUI_MC_TAG0)
+		return tui_mc_edit_done(app, s->mc, tag, text);
 	switch (tag) {
 	case F_PATH1: snprintf(s->path[0], sizeof s->path[0], "%s", text); break;
 	case F_RANGE1: snprintf(s->range[0], sizeof s->range[0], "%s", text); break;
@@ -441,6 +458,14 @@ static int sweep_action(tui_app *app, void *p, tui_action a)
 {
 	sweep_state *s = p;
 	bool one = !s->sw || fs_sweep_n_axes(s->sw) == 1;
+	if (a == ACT_MODE) {
+		s->mc_on = !s->mc_on;
+		tui_msg(app, false, s->mc_on ? "Monte Carlo mode: the preset's "
+			"uncertainty: section (m: grid sweep)" : "grid sweep mode");
+		return TUI_REDRAW;
+	}
+	if (s->mc_on)
+		return tui_mc_action(app, s->mc, a);
 	switch (a) {
 	case ACT_UP:
 		if (s->results_focus) move_pick(s, -1, 0);
@@ -483,6 +508,7 @@ static const tui_binding sweep_keys[] = {
 	{'c', ACT_CANCEL, "cancel the sweep"},
 	{27, ACT_CANCEL, NULL},
 	{'l', ACT_LOAD, "load the selected grid point"},
+	{'m', ACT_MODE, "Monte Carlo of the uncertainty: / grid sweep"},
 	{0, ACT_NONE, NULL}
 };
 
