@@ -40,14 +40,16 @@ foreach t : unit_tests
     include_directories : test_inc,
     dependencies : [flightstand_dep, cmocka_dep])
   # discrete compares ~25 firings with CVODE at rtol 1e-9 (slow under ASan);
-  # live runs some 30 sessions on the sim rig, a few on the real clock
-  test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 30)
+  # live runs some 30 sessions on the sim rig, a few on the real clock;
+  # 120 s for the rest: the machine is shared, test_preset loads every byte
+  # prefix of every preset and test_mc runs some 4,000 firings
+  test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
 # The CLI, driven as a user would: real commands, exit codes, files.
 test('cli', find_program('bash'),
   args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 120)
+  suite : 'cli', timeout : 300)
 test('cli-fidelity', find_program('bash'),
   args : [files('cli/test_fidelity.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
@@ -57,7 +59,7 @@ test('cli-fidelity', find_program('bash'),
 test('cli-commands', find_program('bash'),
   args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
           meson.project_version()],
-  suite : 'cli', timeout : 120)
+  suite : 'cli', timeout : 300)
 test('cli-live', find_program('bash'),
   args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 300)

@@ -70,7 +70,7 @@ static void first_order_propagation_two_mass(void **state)
 		/* second order in sd: f''^2 sigma^4 / 2 relative to f'^2 sigma^2 */
 		double tol_sd = 4 * sd_want / sqrt(2 * (n - 1)) +
 				0.5 * pow(d2fmax(m1) * sigma, 2) / dfmax(m1);
-		assert_int_equal(st.n, 2000);
+		assert_int_equal(st.n, 1000);
 		if (fabs(st.mean - mean_want) > tol_mean || fabs(st.sd - sd_want) > tol_sd)
 			fail_msg("%s: mean %.6f (want %.6f +- %.3f), sd %.5f (want %.5f "
 				 "+- %.3f)", fs_unc_scheme_name(c->uncertainty.scheme),

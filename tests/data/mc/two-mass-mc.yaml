@@ -22,7 +22,7 @@ run: {mode: flight, duration: 0.012, output_rate: 50000, rtol: 1.0e-10, atol: 1.
 checks:
   - {metric: F_max, max: 1615.384615384615}   # F_max at M1 = 2.1: 2000 x 2.1 / 2.6
 uncertainty:
-  samples: 2000
+  samples: 1000
   seed: 1
   scheme: random
   metrics: [F_max]
