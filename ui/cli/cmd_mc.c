@@ -406,9 +406,10 @@ static const cli_opt mc_options[] = {
 const cli_cmd cli_cmd_mc = {
 	"mc", cmd_mc,
 	"PRESET [--samples N] [--seed S] [--scheme random|lhs|sobol] "
-	"[--metric M,...] [--set PATH=VALUE]... [--mode M] [--threads N] "
+	"[--metric M,...] [--set PATH=VALUE]... [--mode M] [--integrator discrete|cvode] [--threads N] "
 	"[--csv FILE] [--json FILE]",
 	"Monte Carlo over the preset's uncertainty: statistics, P(fail) per "
 	"check, influence ranking (mpirun -n N splits it)",
-	mc_options, CLI_O_SET | CLI_O_MODE | CLI_O_THREADS | CLI_O_CSV | CLI_O_JSON
+	mc_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
+	CLI_O_JSON
 };
