@@ -29,6 +29,7 @@ fs_sources = files(
   'live/ring.c',
   'live/rt.c',
   'lint.c',
+  'mc.c',
   'model.c',
   'preset.c',
   'run.c',
@@ -38,6 +39,7 @@ fs_sources = files(
   'system.c',
   'thrust.c',
   'tune.c',
+  'uncertainty.c',
   'units.c',
 )
 libflightstand = static_library('flightstand', fs_sources,
