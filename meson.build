@@ -15,6 +15,8 @@ fyaml_dep = dependency('libfyaml')
 nlopt_dep = dependency('nlopt')
 ncursesw_dep = dependency('ncursesw')
 threads_dep = dependency('threads')
+jansson_dep = dependency('jansson')
+plplot_dep = dependency('plplot')
 cvode_dep = declare_dependency(dependencies : [
   cc.find_library('sundials_cvode'),
   cc.find_library('sundials_nvecserial'),

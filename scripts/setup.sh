@@ -5,7 +5,7 @@ set -euo pipefail
 
 FS_PACKAGES=(meson ninja-build pkg-config gcc libc6-dev libncurses-dev
 	libsundials-dev libnlopt-dev libgsl-dev libfyaml-dev libcmocka-dev
-	tmux python3)
+	libjansson-dev libplplot-dev plplot-driver-cairo tmux python3)
 
 fs_install_missing() {
 	local missing=()

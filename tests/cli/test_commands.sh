@@ -166,7 +166,7 @@ else
 fi
 run_fs thrust $P --set thrust.peak=5600 --json -
 got=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["peak"])' "$TMP/out" 2>/dev/null)
-if [ "$rc" -eq 0 ] && [ "$got" = "5600" ]; then
+if [ "$rc" -eq 0 ] && python3 -c 'import sys; sys.exit(float(sys.argv[1]) != 5600)' "${got:-nan}"; then
 	pass "thrust PRESET --set thrust.peak=5600 reports a 5600 peak"
 else
 	flunk "thrust PRESET --set thrust.peak=5600 reports a 5600 peak" "exit $rc, peak $got"
@@ -179,6 +179,29 @@ if [ "$rc" -eq 0 ] && [ -n "$a" ] && [ "$a" != "$(cat "$TMP/out")" ]; then
 	pass "rlocus --preset P --set changes the loop"
 else
 	flunk "rlocus --preset P --set changes the loop" "exit $rc"
+fi
+
+# --json goes through jansson with 17 significant digits: a double given on
+# the command line comes back bit for bit (the old writer kept 10 digits,
+# which turns 20.123456789012345 into 20.12345679).
+run_fs stabilizer --omega 20.123456789012345 --mvm 5.698 --json -
+if [ "$rc" -eq 0 ] && python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+sys.exit(not (d["omega"] == float("20.123456789012345") and d["mvm"] == 5.698))' "$TMP/out"; then
+	pass "--json numbers round-trip exactly (omega 20.123456789012345)"
+else
+	flunk "--json numbers round-trip exactly" "exit $rc" "$(head -3 "$TMP/out")"
+fi
+# Non-finite numbers are JSON null, and the document is valid JSON: 1/(s+1)
+# never reaches -180 deg, so its gain margin is infinite (MATLAB allmargin:
+# GainMargin = Inf).
+run_fs margins --num 1 --den "1 1" --json -
+if [ "$rc" -eq 0 ] && python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+sys.exit(not (d["gm_db"] is None and d["ts"] is None and d["gain_margins"] == []))' "$TMP/out"; then
+	pass "--json writes null for an infinite margin and parses"
+else
+	flunk "--json writes null for an infinite margin and parses" "exit $rc" "$(head -c 300 "$TMP/out")"
 fi
 
 echo "# $n tests, $failed failed"

@@ -1,98 +1,110 @@
-/* json.c - the CLI's JSON writer (json.h). */
+/*
+ * json.c - the CLI's JSON output over jansson (json.h): the calls build a
+ * json_t tree, json_end dumps it indented with JSON_REAL_PRECISION(17) so
+ * that numbers round-trip exactly.
+ */
 #include "json.h"
 
+#include <jansson.h>
 #include <math.h>
+#include <string.h>
 
 void json_begin(json_writer *w, FILE *fp)
 {
+	memset(w, 0, sizeof *w);
 	w->fp = fp;
-	w->depth = 0;
-	w->first[0] = true;
 }
 
-static void str(FILE *fp, const char *s)
+/* Puts v (a new reference, stolen) under key in the innermost container,
+ * or makes it the document. */
+static void add(json_writer *w, const char *key, json_t *v)
 {
-	fputc('"', fp);
-	for (; *s; s++) {
-		unsigned char c = (unsigned char)*s;
-		if (c == '"' || c == '\\')
-			fprintf(fp, "\\%c", c);
-		else if (c < 0x20)
-			fprintf(fp, "\\u%04x", c);
-		else
-			fputc(c, fp);
+	if (!v) {
+		w->failed = true;
+		return;
 	}
-	fputc('"', fp);
-}
-
-static void item(json_writer *w, const char *key)
-{
-	if (!w->first[w->depth])
-		fputc(',', w->fp);
-	w->first[w->depth] = false;
-	if (w->depth > 0) {
-		fputc('\n', w->fp);
-		for (int i = 0; i < w->depth; i++)
-			fputs("  ", w->fp);
+	if (w->depth == 0) {
+		if (w->root)
+			json_decref(w->root);
+		w->root = v;
+		return;
 	}
-	if (key) {
-		str(w->fp, key);
-		fputs(": ", w->fp);
+	json_t *c = w->stack[w->depth - 1];
+	int rc = json_is_object(c) ? json_object_set_new(c, key ? key : "", v)
+				   : json_array_append_new(c, v);
+	if (rc)
+		w->failed = true;
+}
+
+static void open_container(json_writer *w, const char *key, json_t *c)
+{
+	if (!c || w->depth == JSON_MAX_DEPTH) {
+		w->failed = true;
+		json_decref(c);
+		return;
 	}
+	json_incref(c); /* the stack's reference, dropped on close */
+	add(w, key, c);
+	w->stack[w->depth++] = c;
 }
 
-static void open(json_writer *w, const char *key, char c)
+static void close_container(json_writer *w)
 {
-	item(w, key);
-	fputc(c, w->fp);
-	if (w->depth < 31)
-		w->depth++;
-	w->first[w->depth] = true;
-}
-
-static void close(json_writer *w, char c)
-{
-	bool empty = w->first[w->depth];
 	if (w->depth > 0)
-		w->depth--;
-	if (!empty) {
-		fputc('\n', w->fp);
-		for (int i = 0; i < w->depth; i++)
-			fputs("  ", w->fp);
-	}
-	fputc(c, w->fp);
+		json_decref(w->stack[--w->depth]);
 }
 
-void json_obj_open(json_writer *w, const char *key) { open(w, key, '{'); }
-void json_obj_close(json_writer *w) { close(w, '}'); }
-void json_arr_open(json_writer *w, const char *key) { open(w, key, '['); }
-void json_arr_close(json_writer *w) { close(w, ']'); }
+void json_obj_open(json_writer *w, const char *key)
+{
+	open_container(w, key, json_object());
+}
+
+void json_arr_open(json_writer *w, const char *key)
+{
+	open_container(w, key, json_array());
+}
+
+void json_obj_close(json_writer *w)
+{
+	close_container(w);
+}
+
+void json_arr_close(json_writer *w)
+{
+	close_container(w);
+}
 
 void json_num(json_writer *w, const char *key, double v)
 {
-	item(w, key);
-	if (isfinite(v))
-		fprintf(w->fp, "%.10g", v);
-	else
-		fputs("null", w->fp);
+	add(w, key, isfinite(v) ? json_real(v) : json_null());
 }
 
 void json_int(json_writer *w, const char *key, long v)
 {
-	item(w, key);
-	fprintf(w->fp, "%ld", v);
+	add(w, key, json_integer((json_int_t)v));
 }
 
 void json_str(json_writer *w, const char *key, const char *s)
 {
-	item(w, key);
-	str(w->fp, s);
+	add(w, key, json_string(s ? s : ""));
 }
 
 void json_bool(json_writer *w, const char *key, bool v)
 {
-	item(w, key);
-	fputs(v ? "true" : "false", w->fp);
+	add(w, key, json_boolean(v));
 }
 
-void json_end(json_writer *w) { fputc('\n', w->fp); }
+bool json_end(json_writer *w)
+{
+	while (w->depth > 0)
+		close_container(w);
+	bool ok = !w->failed && w->root &&
+		  json_dumpf(w->root, w->fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) == 0 &&
+		  fputc('\n', w->fp) != EOF;
+	if (!ok)
+		fprintf(stderr, "flightstand: cannot write the JSON output%s\n",
+			w->failed ? " (out of memory, or nested too deep)" : "");
+	json_decref(w->root);
+	w->root = NULL;
+	return ok;
+}
