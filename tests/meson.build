@@ -71,6 +71,11 @@ test('cli-integrator', find_program('bash'),
   args : [files('cli/test_integrator.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 180)
 
+# --plot: SVG, PNG and PDF figures checked against their formats' specs.
+test('cli-plot', find_program('bash'),
+  args : [files('cli/test_plot.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 120)
+
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],

@@ -1,2 +1,3 @@
+subdir('plot')
 subdir('tui')
 subdir('cli')

@@ -9,6 +9,7 @@
 
 #include "config.h"
 #include "loop.h"
+#include "plot.h"
 #include "status.h"
 
 enum {
@@ -39,7 +40,8 @@ enum {
 	CLI_O_CSV = 1 << 2,     /* --csv FILE                                */
 	CLI_O_MODE = 1 << 3,    /* --mode stand|flight|analog                */
 	CLI_O_THREADS = 1 << 4, /* --threads N                               */
-	CLI_O_INTEGRATOR = 1 << 5 /* --integrator discrete|cvode             */
+	CLI_O_INTEGRATOR = 1 << 5, /* --integrator discrete|cvode            */
+	CLI_O_PLOT = 1 << 6        /* --plot FILE.svg|png|pdf                 */
 };
 
 typedef struct {
@@ -49,6 +51,7 @@ typedef struct {
 	const char *mode;       /* checked by fs_mode_parse                 */
 	int threads;            /* 1 ... 256; 0 = one per core              */
 	const char *integrator; /* run.integrator, applied after the sets   */
+	const char *plot;       /* a figure file, its format by extension   */
 } cli_common;
 
 /* One option of a command: its name, the value it takes (NULL: a flag)
@@ -82,6 +85,10 @@ int cli_dispatch(int argc, char **argv);
 
 /* Prints `flightstand NAME --help` of c on fp. */
 void cli_command_help(const cli_cmd *c, FILE *fp);
+
+/* Writes fig to co->plot when --plot was given (plot.h); returns a CLI
+ * exit code (CLI_FAILURE with a message when it cannot be written). */
+int cli_plot(const cli_common *co, const plot_figure *fig);
 
 /* Loads a preset, applies the --set overrides and --mode of co (co may be
  * NULL), then finishes it (preset.h). */

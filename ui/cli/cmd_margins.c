@@ -320,9 +320,24 @@ static int write_nichols(const char *csv, const char *json, const double *w,
 	return CLI_OK;
 }
 
+/* The locus as a Nichols chart: open-loop gain against phase. */
+static int nichols_plot(const cli_common *co, const double *g, const double *ph,
+			int n)
+{
+	if (!co->plot)
+		return CLI_OK;
+	plot_figure fig = { .title = "Nichols chart of the open loop", .n = 1 };
+	fig.p[0] = (plot_panel){ .xlabel = "open-loop phase [deg]",
+				 .ylabel = "open-loop gain [dB]" };
+	plot_add(&fig.p[0], "L(jw)", ph, g, (size_t)n, 1, PLOT_LINE);
+	static const double cx[1] = { -180 }, cy[1] = { 0 };
+	plot_add(&fig.p[0], "critical point (-180 deg, 0 dB)", cx, cy, 1, 1, PLOT_POINTS);
+	return cli_plot(co, &fig);
+}
+
 /* Nichols locus of l over w_lo ... w_hi (0: the range margins scans). */
 static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
-			  const char *csv, const char *json)
+			  const char *csv, const char *json, const cli_common *co)
 {
 	fs_error err;
 	if (!(w_lo > 0) || !(w_hi > 0)) {
@@ -343,6 +358,8 @@ static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 					 &err);
 	int rc = s ? cli_fail(s, err.msg)
 		   : write_nichols(csv, json, w, w + n, w + 2 * n, n);
+	if (!rc)
+		rc = nichols_plot(co, w + n, w + 2 * n, n);
 	free(w);
 	return rc;
 }
@@ -361,7 +378,7 @@ static int cmd_nichols(int argc, char **argv, const cli_common *co)
 		return cli_loop_bad(&a, "--csv/--json", "only one of them can be '-'");
 	}
 	rc = nichols_report(l, a.wmin, a.wmax,
-			    a.points ? a.points : NICHOLS_POINTS, co->csv, co->json);
+			    a.points ? a.points : NICHOLS_POINTS, co->csv, co->json, co);
 	fs_loop_free(&l);
 	return rc;
 }
@@ -399,7 +416,7 @@ const cli_cmd cli_cmd_nichols = {
 	"nichols", cmd_nichols,
 	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--hold zoh|foh|impulse]] "
 	"[--delay D] [--gain K] [--points N] [--wmin W] [--wmax W] [--csv FILE] "
-	"[--json FILE]",
+	"[--json FILE] [--plot FILE]",
 	"Nichols locus (gain, phase) of an open loop",
-	nichols_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV
+	nichols_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV | CLI_O_PLOT
 };

@@ -178,6 +178,21 @@ static void report(const psd_args *a, const chan_info *ci, const fs_psd *p,
 	}
 }
 
+/* The spectrum against frequency, the PSD on a log axis. */
+static int plot(const cli_common *co, const fs_config *cfg, const chan_info *ci,
+		const fs_psd *p)
+{
+	char title[FS_PATH_MAX + 64], ylab[64];
+	snprintf(title, sizeof title, "%s: Welch PSD of %s",
+		 cfg->name[0] ? cfg->name : cfg->path, ci->name);
+	snprintf(ylab, sizeof ylab, "PSD of %s [%s^2/Hz]", ci->name,
+		 ci->in_g ? "g" : ci->unit);
+	plot_figure fig = { .title = title, .n = 1 };
+	fig.p[0] = (plot_panel){ .xlabel = "f [Hz]", .ylabel = ylab, .ylog = true };
+	plot_add(&fig.p[0], ci->name, p->freq, p->psd, p->n, 1, PLOT_LINE);
+	return cli_plot(co, &fig);
+}
+
 /* Copies channel ci->name from t >= from out of the trace, scaled. */
 static fs_status extract(const fs_run *r, const psd_args *a, chan_info *ci,
 			 const fs_config *cfg, double **x, size_t *n, fs_error *err)
@@ -241,6 +256,8 @@ static int cmd_psd(int argc, char **argv, const cli_common *co)
 		if (!rc)
 			report(&a, &ci, &p, bands, nb, pf, pv, np,
 			       fs_psd_band_rms(&p, 0, cfg->run.output_rate_hz));
+		if (!rc)
+			rc = plot(co, cfg, &ci, &p);
 	} else {
 		rc = cli_fail(s, err.msg);
 	}
@@ -266,7 +283,8 @@ const cli_cmd cli_cmd_psd = {
 	"psd", cmd_psd,
 	"PRESET --channel NAME [--set PATH=VALUE]... [--mode M] [--window W] "
 	"[--segment N] [--overlap F] [--from T] [--bands LO:HI,...] [--peaks K] "
-	"[--csv FILE] [--json FILE]",
+	"[--csv FILE] [--json FILE] [--plot FILE]",
 	"vibration spectrum (Welch PSD, band RMS, peaks) of a channel",
-	psd_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON
+	psd_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
+	CLI_O_PLOT
 };

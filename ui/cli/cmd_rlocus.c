@@ -5,6 +5,7 @@
  * (the imaginary axis, or the unit circle when sampled).  Every number
  * comes from rlocus.h.
  */
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
@@ -13,6 +14,10 @@
 #include "cli_loop.h"
 #include "json.h"
 #include "rlocus.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 static void rlocus_text(const fs_rlocus *r)
 {
@@ -74,6 +79,44 @@ static void rlocus_json(FILE *fp, const fs_rlocus *r)
 	json_end(&w);
 }
 
+/* Every closed-loop pole over the gains, in the s or z plane, with the
+ * stability boundary (the imaginary axis or the unit circle) dashed. */
+static int rlocus_plot(const cli_common *co, const fs_rlocus *r)
+{
+	if (!co->plot)
+		return CLI_OK;
+	char title[96];
+	snprintf(title, sizeof title, "root locus, K = %g ... %g (%zu gains)",
+		 r->gains[0], r->gains[r->n_gains - 1], r->n_gains);
+	plot_figure fig = { .title = title, .n = 1 };
+	fig.p[0] = (plot_panel){ .xlabel = r->sampled ? "Re z" : "Re s [1/s]",
+				 .ylabel = r->sampled ? "Im z" : "Im s [rad/s]" };
+	size_t n = r->n_gains * r->n_poles;
+	plot_add(&fig.p[0], "closed-loop poles", r->re, r->im, n, 1, PLOT_POINTS);
+	enum { CIRCLE = 181 };
+	double bx[CIRCLE], by[CIRCLE];
+	double ylo = 0, yhi = 0;
+	for (size_t i = 0; i < n; i++) {
+		ylo = r->im[i] < ylo ? r->im[i] : ylo;
+		yhi = r->im[i] > yhi ? r->im[i] : yhi;
+	}
+	int nb = 2;
+	if (r->sampled) {
+		nb = CIRCLE;
+		for (int k = 0; k < CIRCLE; k++) {
+			bx[k] = cos(2 * M_PI * k / (CIRCLE - 1));
+			by[k] = sin(2 * M_PI * k / (CIRCLE - 1));
+		}
+	} else {
+		bx[0] = bx[1] = 0;
+		by[0] = ylo;
+		by[1] = yhi;
+	}
+	plot_add(&fig.p[0], r->sampled ? "unit circle" : "imaginary axis", bx, by,
+		 (size_t)nb, 1, PLOT_DASHED);
+	return cli_plot(co, &fig);
+}
+
 static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 {
 	cli_loop_args a;
@@ -103,8 +146,9 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 		rlocus_json(fp, &r);
 		cli_close_out(fp);
 	}
+	int rc2 = rlocus_plot(co, &r);
 	fs_rlocus_free(&r);
-	return CLI_OK;
+	return rc2;
 }
 
 static const cli_opt rlocus_options[] = {
@@ -116,7 +160,7 @@ static const cli_opt rlocus_options[] = {
 const cli_cmd cli_cmd_rlocus = {
 	"rlocus", cmd_rlocus,
 	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--hold zoh|foh|impulse]] "
-	"[--delay D] --gains LO:HI:N [--csv FILE] [--json FILE]",
+	"[--delay D] --gains LO:HI:N [--csv FILE] [--json FILE] [--plot FILE]",
 	"closed-loop poles against gain, stability crossings",
-	rlocus_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV
+	rlocus_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV | CLI_O_PLOT
 };

@@ -190,6 +190,35 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_end(&w);
 }
 
+/* Figure 7-15's strips: x0, then F and T_ind, each over the thrust T. */
+static int plot(const cli_common *co, const fs_config *c, const fs_run *run)
+{
+	const fs_system *sys = fs_run_system(run);
+	const fs_trace *tr = fs_run_trace(run);
+	static const char *const strips[] = { "x0", "F", "T_ind" };
+	char title[FS_PATH_MAX + 32], ylab[3][48], xlab[16] = "t [s]";
+	snprintf(title, sizeof title, "%s (%s mode)", c->name[0] ? c->name : c->path,
+		 fs_mode_name(c->run.mode));
+	plot_figure fig = { .title = title };
+	int jt = fs_system_channel_index(sys, "t"), jT = fs_system_channel_index(sys, "T");
+	for (int k = 0; k < 3; k++) {
+		int j = fs_system_channel_index(sys, strips[k]);
+		if (j < 0 || jt < 0)
+			continue;
+		plot_panel *p = &fig.p[fig.n++];
+		snprintf(ylab[k], sizeof ylab[k], "%s [%s]", strips[k],
+			 fs_system_channel_unit(sys, j));
+		p->xlabel = xlab;
+		p->ylabel = ylab[k];
+		plot_add(p, strips[k], tr->data + jt, tr->data + j, tr->n_samples,
+			 (size_t)tr->n_ch, PLOT_LINE);
+		if (k > 0 && jT >= 0)
+			plot_add(p, "T (applied)", tr->data + jt, tr->data + jT,
+				 tr->n_samples, (size_t)tr->n_ch, PLOT_DASHED);
+	}
+	return cli_plot(co, &fig);
+}
+
 static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 		   const fs_summary *s, const fs_check_result *r)
 {
@@ -213,6 +242,9 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 		write_json(fp, cfg, s, r);
 		cli_close_out(fp);
 	}
+	int rc = plot(a->co, cfg, run);
+	if (rc)
+		return rc;
 	return r && !r->all_passed ? CLI_CHECK_FAIL : CLI_OK;
 }
 
@@ -253,9 +285,10 @@ static const cli_opt run_options[] = { { NULL, NULL, NULL } };
 const cli_cmd cli_cmd_run = {
 	"run", cmd_run,
 	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--csv FILE] "
-	"[--json FILE]",
+	"[--json FILE] [--plot FILE.svg|png|pdf]",
 	"simulate a firing and print its summary",
-	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
+	CLI_O_PLOT
 };
 
 const cli_cmd cli_cmd_check = {

@@ -139,7 +139,89 @@ static void print_table(const fs_sweep *sw)
 	}
 }
 
-static int outputs(const sweep_args *a, const fs_sweep *sw)
+/* One panel a metric (up to PLOT_MAX_PANELS) against the first axis; with
+ * a second axis, one line per value of it (the first PLOT_MAX_SERIES) at
+ * the first value of any further axis.  Points not run are left out. */
+typedef struct {
+	double *x, *y;
+	size_t n;
+} plot_buf;
+
+static void sort_by_x(plot_buf *b)
+{
+	for (size_t i = 1; i < b->n; i++)
+		for (size_t j = i; j > 0 && b->x[j - 1] > b->x[j]; j--) {
+			double t = b->x[j]; b->x[j] = b->x[j - 1]; b->x[j - 1] = t;
+			t = b->y[j]; b->y[j] = b->y[j - 1]; b->y[j - 1] = t;
+		}
+}
+
+/* The distinct values of axis a (at most max) into v; their count. */
+static int axis_values(const fs_sweep *sw, int a, double *v, int max)
+{
+	int n = 0;
+	for (size_t i = 0; i < fs_sweep_n_points(sw) && a < fs_sweep_n_axes(sw); i++) {
+		double p = fs_sweep_param(sw, i, a);
+		int k = 0;
+		while (k < n && v[k] != p)
+			k++;
+		if (k == n && n < max)
+			v[n++] = p;
+	}
+	return n;
+}
+
+static bool on_line(const fs_sweep *sw, size_t i, double a1)
+{
+	int na = fs_sweep_n_axes(sw);
+	if (na > 1 && fs_sweep_param(sw, i, 1) != a1)
+		return false;
+	for (int a = 2; a < na; a++)
+		if (fs_sweep_param(sw, i, a) != fs_sweep_param(sw, 0, a))
+			return false;
+	return fs_sweep_point_done(sw, i) && !fs_sweep_point_error(sw, i);
+}
+
+static int plot(const cli_common *co, const fs_sweep *sw, const char *preset)
+{
+	if (!co->plot)
+		return CLI_OK;
+	size_t np = fs_sweep_n_points(sw);
+	int nm = fs_sweep_n_metrics(sw) < PLOT_MAX_PANELS ? fs_sweep_n_metrics(sw)
+							   : PLOT_MAX_PANELS;
+	double a1[PLOT_MAX_SERIES] = { 0 };
+	int nl = fs_sweep_n_axes(sw) > 1 ? axis_values(sw, 1, a1, PLOT_MAX_SERIES) : 1;
+	double *mem = malloc(sizeof(double) * 2 * np * (size_t)(nm * nl) + 1);
+	if (!mem)
+		return cli_fail(FS_ERR_NOMEM, "sweep: out of memory");
+	char title[FS_PATH_MAX + 16], labels[PLOT_MAX_SERIES][96];
+	snprintf(title, sizeof title, "sweep of %s", preset);
+	plot_figure fig = { .title = title, .n = nm };
+	for (int l = 0; l < nl && fs_sweep_n_axes(sw) > 1; l++)
+		snprintf(labels[l], sizeof labels[l], "%s = %g", fs_sweep_axis_path(sw, 1), a1[l]);
+	for (int m = 0; m < nm; m++) {
+		plot_panel *p = &fig.p[m];
+		p->xlabel = fs_sweep_axis_path(sw, 0);
+		p->ylabel = fs_sweep_metric_name(sw, m);
+		for (int l = 0; l < nl; l++) {
+			plot_buf b = { mem + 2 * np * (size_t)(m * nl + l), NULL, 0 };
+			b.y = b.x + np;
+			for (size_t i = 0; i < np; i++)
+				if (on_line(sw, i, a1[l])) {
+					b.x[b.n] = fs_sweep_param(sw, i, 0);
+					b.y[b.n++] = fs_sweep_metric(sw, i, m);
+				}
+			sort_by_x(&b);
+			plot_add(p, fs_sweep_n_axes(sw) > 1 ? labels[l] : p->ylabel, b.x, b.y,
+				 b.n, 1, b.n < 12 ? PLOT_POINTS : PLOT_LINE);
+		}
+	}
+	int rc = cli_plot(co, &fig);
+	free(mem);
+	return rc;
+}
+
+static int outputs(const sweep_args *a, const fs_sweep *sw, const cli_common *co)
 {
 	bool to_stdout = (a->csv && !strcmp(a->csv, "-")) || (a->json && !strcmp(a->json, "-"));
 	if (!to_stdout)
@@ -157,7 +239,7 @@ static int outputs(const sweep_args *a, const fs_sweep *sw)
 		write_json(fp, sw, a->preset);
 		cli_close_out(fp);
 	}
-	return CLI_OK;
+	return plot(co, sw, a->preset);
 }
 
 /* Axes and metrics from the command line, else from the preset's sweep:. */
@@ -215,7 +297,7 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 			fprintf(stderr, "\nflightstand sweep: %s; writing what finished\n",
 				err.msg);
 		if (!s || s == FS_ERR_CANCELLED)
-			rc = outputs(&a, sw);
+			rc = outputs(&a, sw, co);
 		if (s == FS_ERR_CANCELLED && !rc)
 			rc = 130;
 	}
@@ -237,7 +319,9 @@ static const cli_opt sweep_options[] = {
 const cli_cmd cli_cmd_sweep = {
 	"sweep", cmd_sweep,
 	"PRESET [--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M,...] "
-	"[--set PATH=VALUE]... [--mode M] [--threads N] [--csv FILE] [--json FILE]",
+	"[--set PATH=VALUE]... [--mode M] [--threads N] [--csv FILE] [--json FILE] "
+	"[--plot FILE]",
 	"a grid of runs on all cores (Ctrl-C keeps what finished)",
-	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV | CLI_O_JSON
+	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
+	CLI_O_JSON | CLI_O_PLOT
 };

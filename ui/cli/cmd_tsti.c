@@ -384,6 +384,34 @@ static void write_csv(FILE *fp, const tsti_args *a, const tsti_result *r)
 	}
 }
 
+/* TSTI against the stand's natural frequency, with the band levels. */
+static int plot(const tsti_args *a, const tsti_result *r)
+{
+	if (!a->co->plot)
+		return CLI_OK;
+	double *fn = malloc(sizeof *fn * (r->n ? r->n : 1));
+	if (!fn)
+		return cli_fail(FS_ERR_NOMEM, "tsti: out of memory");
+	for (size_t i = 0; i < r->n; i++)
+		fn[i] = r->wn[i] / TWO_PI;
+	char title[FS_PATH_MAX + 64];
+	snprintf(title, sizeof title, "TSTI of %s, zeta = %g", a->curve, a->zeta);
+	plot_figure fig = { .title = title, .n = 1 };
+	fig.p[0] = (plot_panel){ .xlabel = "stand natural frequency f_n [Hz]",
+				 .ylabel = "TSTI (peak response / rated thrust)",
+				 .xlog = a->log };
+	plot_add(&fig.p[0], "TSTI", fn, r->y, r->n, 1, PLOT_LINE);
+	double lx[2] = { fn[0], fn[r->n ? r->n - 1 : 0] };
+	double l1[2] = { FS_TSTI_BAND_HI_LEVEL, FS_TSTI_BAND_HI_LEVEL };
+	double l2[2] = { FS_TSTI_BAND_LO_LEVEL, FS_TSTI_BAND_LO_LEVEL };
+	plot_add(&fig.p[0], "band levels 1.1, 1.9", lx, l1, 2, 1, PLOT_DASHED);
+	plot_add(&fig.p[0], NULL, lx, l2, 2, 1, PLOT_DASHED);
+	fig.p[0].s[2].style = PLOT_DASHED;
+	int rc = cli_plot(a->co, &fig);
+	free(fn);
+	return rc;
+}
+
 static int emit(const tsti_args *a, const fs_tsti *ts, const tsti_result *r)
 {
 	bool to_stdout = (a->json && !strcmp(a->json, "-")) ||
@@ -439,6 +467,8 @@ static int cmd_tsti(int argc, char **argv, const cli_common *co)
 		s = compute(ts, &a, &r, &err);
 	}
 	rc = s ? cli_fail(s, err.msg) : emit(&a, ts, &r);
+	if (!rc)
+		rc = plot(&a, &r);
 	free(r.wn);
 	fs_tsti_free(&ts);
 	fs_thrust_free(&th);
@@ -463,7 +493,7 @@ const cli_cmd cli_cmd_tsti = {
 	"CURVE.csv|CURVE.eng|PRESET.yaml [--set PATH=VALUE]... [--zeta Z] "
 	"[--fn A:B:N | --wn A:B:N] [--log] [--rated T] [--interp linear|steffen] "
 	"[--motor NAME] [--budget ef=E,ea=E,em=E,mu=M[,target=E]] [--csv FILE] "
-	"[--json FILE]",
+	"[--json FILE] [--plot FILE]",
 	"thrust spectral transient intensity, band vs eq. 10.13, eq. 8.5 budget",
-	tsti_options, CLI_O_SET | CLI_O_CSV | CLI_O_JSON
+	tsti_options, CLI_O_SET | CLI_O_CSV | CLI_O_JSON | CLI_O_PLOT
 };

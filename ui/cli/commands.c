@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 #include "tui.h"
 
 #ifndef FS_VERSION
@@ -52,6 +53,8 @@ static const struct {
 			      "stepper or adaptive CVODE (default: the preset's "
 			      "run.integrator, discrete)" } },
 	{ CLI_O_CSV, { "--csv", "FILE", "write the results as CSV ('-': stdout)" } },
+	{ CLI_O_PLOT, { "--plot", "FILE.svg|png|pdf", "draw the results as a figure "
+			"(PLplot; the format from the extension)" } },
 	{ CLI_O_JSON, { "--json", "FILE", "write the results as JSON ('-': stdout)" } },
 };
 #define N_COMMON (sizeof common_opts / sizeof common_opts[0])
@@ -334,7 +337,10 @@ static int set_common(const cli_cmd *c, cli_common *co, const char *o,
 		co->threads = (int)t;
 		return CLI_OK;
 	}
-	const char **dst = !strcmp(o, "--json") ? &co->json : &co->csv;
+	if (!strcmp(o, "--plot") && !plot_device(v))
+		return bad_opt(c, o, "'%s': give a file name ending in .svg, .png or .pdf", v);
+	const char **dst = !strcmp(o, "--json") ? &co->json
+			 : !strcmp(o, "--plot") ? &co->plot : &co->csv;
 	if (*dst)
 		return bad_opt(c, o, "given twice (the second is '%s')", v);
 	*dst = v;
@@ -439,4 +445,18 @@ int cli_dispatch(int argc, char **argv)
 		return CLI_OK;
 	}
 	return rc ? rc : c->run(n, argv + 1, &co);
+}
+
+/* ---- --plot ----------------------------------------------------------- */
+
+int cli_plot(const cli_common *co, const plot_figure *fig)
+{
+	if (!co->plot)
+		return CLI_OK;
+	char msg[512];
+	if (plot_write(fig, co->plot, msg, sizeof msg)) {
+		fprintf(stderr, "flightstand: %s\n", msg);
+		return CLI_FAILURE;
+	}
+	return CLI_OK;
 }

@@ -22,5 +22,5 @@ flightstand_exe = executable('flightstand',
   'curve.c',
   'json.c',
   c_args : ['-DFS_VERSION="' + meson.project_version() + '"'],
-  dependencies : [flightstand_dep, fs_tui_dep, jansson_dep],
+  dependencies : [flightstand_dep, fs_tui_dep, fs_plot_dep, jansson_dep],
   install : true)

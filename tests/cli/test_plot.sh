@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# test_plot.sh - --plot FILE.svg|png|pdf (ui/plot, PLplot): the figure's
+# format from its extension, checked against the formats' own specs (the
+# SVG root's width/height and its <text> elements, the PNG signature and
+# IHDR chunk, the PDF header), the axis labels and title each command
+# draws, and the errors: a bad extension is bad input naming --plot, an
+# unwritable target is an I/O failure that leaves nothing behind.
+#
+# usage: tests/cli/test_plot.sh path/to/flightstand SOURCE_ROOT
+set -u
+
+if [ $# -ne 2 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
+	exit 2
+fi
+FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+ROOT=$2
+cd "$ROOT" || exit 2
+command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-plot-test.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+
+failed=0
+n=0
+pass() { n=$((n + 1)); echo "ok - $1"; }
+flunk() {
+	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
+	shift
+	for l in "$@"; do echo "#   $l"; done
+}
+run_fs() {
+	"$FS" "$@" >"$TMP/out" 2>"$TMP/err" </dev/null
+	rc=$?
+}
+
+# svg_has NAME FILE W H TEXT...: the SVG's root is W x H pt and its <text>
+# elements include every TEXT (exact element text).
+svg_has() {
+	local name=$1 file=$2 w=$3 h=$4
+	shift 4
+	local why
+	why=$(python3 - "$file" "$w" "$h" "$@" <<'PY'
+import sys, xml.etree.ElementTree as ET
+f, w, h, want = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+try:
+    root = ET.parse(f).getroot()
+except Exception as e:
+    print("not an XML file: %s" % e); sys.exit()
+if root.tag != "{http://www.w3.org/2000/svg}svg":
+    print("root element is %s, not svg" % root.tag); sys.exit()
+if (root.get("width"), root.get("height")) != (w + "pt", h + "pt"):
+    print("size %s x %s, want %spt x %spt" % (root.get("width"), root.get("height"), w, h)); sys.exit()
+texts = ["".join(e.itertext()).strip() for e in root.iter("{http://www.w3.org/2000/svg}text")]
+missing = [t for t in want if t not in texts]
+if missing:
+    print("no <text> %s among %s" % (missing, texts[:30]))
+PY
+)
+	if [ -z "$why" ]; then pass "$name"; else flunk "$name" "$why"; fi
+}
+
+P=presets/kroeger-ch7.yaml
+
+# Figure 7-15 as run --plot: x0, F and T_ind against t, as the seed's strip
+# chart (Kroeger 1964, Figure 7-15), titled with the preset's name.
+run_fs run $P --plot "$TMP/fig715.svg"
+if [ "$rc" -eq 0 ] && [ -s "$TMP/fig715.svg" ]; then
+	svg_has "run --plot .svg: 900x700 pt, Figure 7-15's strips x0, F, T_ind against t" \
+		"$TMP/fig715.svg" 900 700 "t [s]" "x0 [in]" "F [lbf]" "T_ind [lbf]" \
+		"Kroeger Figure 7-15 (0.001 s ramp) (stand mode)" "T (applied)"
+else
+	flunk "run --plot .svg writes the figure" "exit $rc" "$(head -c 300 "$TMP/err")"
+fi
+
+# PNG: the 8-byte signature, then IHDR's big-endian width and height
+# (PNG spec, ISO/IEC 15948 §5.2, §11.2.2).
+run_fs run $P --plot "$TMP/fig715.png"
+why=$(python3 - "$TMP/fig715.png" <<'PY'
+import struct, sys
+b = open(sys.argv[1], "rb").read(33)
+if b[:8] != b"\x89PNG\r\n\x1a\n": print("no PNG signature")
+elif b[12:16] != b"IHDR": print("first chunk is not IHDR")
+else:
+    w, h = struct.unpack(">II", b[16:24])
+    if (w, h) != (900, 700): print("%dx%d, want 900x700" % (w, h))
+PY
+)
+if [ "$rc" -eq 0 ] && [ -z "$why" ]; then pass "run --plot .png: a 900x700 PNG (signature, IHDR)"; else flunk "run --plot .png" "exit $rc $why"; fi
+
+run_fs run $P --plot "$TMP/fig715.pdf"
+if [ "$rc" -eq 0 ] && head -c 5 "$TMP/fig715.pdf" | grep -q '^%PDF-'; then
+	pass "run --plot .pdf: a PDF (%PDF- header, ISO 32000 §7.5.2)"
+else
+	flunk "run --plot .pdf" "exit $rc"
+fi
+
+# The other commands that draw.
+run_fs sweep $P --param stabilizer.omega=15:30:4 --metric x0_pp --plot "$TMP/sweep.svg"
+[ "$rc" -eq 0 ] && svg_has "sweep --plot: the metric against the axis" "$TMP/sweep.svg" 900 700 \
+	"stabilizer.omega" "x0_pp" || { [ "$rc" -eq 0 ] || flunk "sweep --plot" "exit $rc"; }
+run_fs nichols --num 1 --den "1 2 1 0" --plot "$TMP/nichols.svg"
+[ "$rc" -eq 0 ] && svg_has "nichols --plot: gain [dB] against phase [deg]" "$TMP/nichols.svg" 900 700 \
+	"open-loop phase [deg]" "open-loop gain [dB]" || { [ "$rc" -eq 0 ] || flunk "nichols --plot" "exit $rc"; }
+run_fs rlocus --num 1 --den "1 3 2 0" --gains 0.1:10:50 --plot "$TMP/rlocus.svg"
+[ "$rc" -eq 0 ] && svg_has "rlocus --plot: the s plane with its imaginary axis" "$TMP/rlocus.svg" 900 700 \
+	"Re s [1/s]" "Im s [rad/s]" "imaginary axis" || { [ "$rc" -eq 0 ] || flunk "rlocus --plot" "exit $rc"; }
+run_fs tsti $P --plot "$TMP/tsti.svg"
+[ "$rc" -eq 0 ] && svg_has "tsti --plot: TSTI against f_n" "$TMP/tsti.svg" 900 700 \
+	"stand natural frequency f_n [Hz]" "TSTI (peak response / rated thrust)" || { [ "$rc" -eq 0 ] || flunk "tsti --plot" "exit $rc"; }
+run_fs psd $P --channel xdd_m --plot "$TMP/psd.svg"
+[ "$rc" -eq 0 ] && svg_has "psd --plot: the PSD in g^2/Hz against f" "$TMP/psd.svg" 900 700 \
+	"f [Hz]" "PSD of xdd_m [g^2/Hz]" || { [ "$rc" -eq 0 ] || flunk "psd --plot" "exit $rc"; }
+
+# Errors.
+run_fs run $P --plot "$TMP/fig.gif"
+if [ "$rc" -eq 2 ] && grep -q "^flightstand run: --plot: '.*fig.gif': give a file name ending in .svg, .png or .pdf$" "$TMP/err" && [ ! -e "$TMP/fig.gif" ]; then
+	pass "--plot FILE.gif is bad input naming --plot (exit 2)"
+else
+	flunk "--plot FILE.gif is bad input naming --plot" "exit $rc" "$(cat "$TMP/err")"
+fi
+run_fs run $P --plot "$TMP/nodir/fig.svg"
+if [ "$rc" -eq 3 ] && grep -qF "$TMP/nodir/fig.svg: cannot write the plot" "$TMP/err"; then
+	pass "--plot into a missing directory fails with exit 3 naming the file"
+else
+	flunk "--plot into a missing directory fails with exit 3" "exit $rc" "$(cat "$TMP/err")"
+fi
+echo old >"$TMP/keep.svg"
+run_fs run $P --plot "$TMP/keep.svg" --set thrust.peak=-1
+if [ "$rc" -eq 2 ] && [ "$(cat "$TMP/keep.svg")" = old ] && [ -z "$(ls -A "$TMP" | grep '^\.keep')" ]; then
+	pass "a run that fails leaves the old figure and no temporary file"
+else
+	flunk "a run that fails leaves the old figure" "exit $rc"
+fi
+run_fs run $P --plot "$TMP/keep.svg"
+if [ "$rc" -eq 0 ] && [ -z "$(ls -A "$TMP" | grep '^\.keep')" ] && head -c 5 "$TMP/keep.svg" | grep -q '<?xml'; then
+	pass "--plot replaces an existing file by rename (no temporary file left)"
+else
+	flunk "--plot replaces an existing file" "exit $rc"
+fi
+
+echo "# $n tests, $failed failed"
+[ "$failed" -eq 0 ]

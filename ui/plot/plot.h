@@ -1,0 +1,57 @@
+/*
+ * plot.h - figures for reports, drawn with PLplot (Debian libplplot-dev):
+ * one or more panels stacked over a shared page, each with axes, axis
+ * labels with units, linear or log scales and a legend, the figure titled
+ * with the preset's name.  The file's extension picks the format: .svg
+ * (PLplot's svg driver: text stays <text> elements), .png and .pdf (the
+ * cairo drivers).  The CLI's --plot and the TUI's plot key share it.
+ *
+ * The file is written as a temporary file beside the target, fsynced and
+ * renamed over it, so a failed plot never leaves half a file.
+ */
+#ifndef FS_PLOT_H
+#define FS_PLOT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#define PLOT_MAX_SERIES 8
+#define PLOT_MAX_PANELS 6
+
+typedef enum { PLOT_LINE = 0, PLOT_DASHED, PLOT_POINTS } plot_style;
+
+/* n points (x[i * stride], y[i * stride]); non-finite points are skipped. */
+typedef struct {
+	const char *label; /* legend entry (NULL: none)                       */
+	const double *x, *y;
+	size_t n, stride;  /* stride 0 means 1                                */
+	plot_style style;
+} plot_series;
+
+typedef struct {
+	const char *xlabel, *ylabel; /* with units, e.g. "t [s]", "x0 [in]" */
+	bool xlog, ylog;             /* log10 axes (points <= 0 skipped)     */
+	plot_series s[PLOT_MAX_SERIES];
+	int n;
+} plot_panel;
+
+typedef struct {
+	const char *title;   /* over the first panel                         */
+	int width, height;   /* page size, pixels (points for SVG/PDF); 0: 900x700 */
+	plot_panel p[PLOT_MAX_PANELS];
+	int n;
+} plot_figure;
+
+/* The format of path's extension: "svg", "pngcairo" or "pdfcairo" (the
+ * PLplot device), or NULL when it is none of .svg, .png, .pdf. */
+const char *plot_device(const char *path);
+
+/* Draws fig into path.  Returns 0, or -1 with a one-line reason in msg
+ * (naming path); the target is then unchanged. */
+int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n);
+
+/* Adds a series to panel p (ignored past PLOT_MAX_SERIES). */
+void plot_add(plot_panel *p, const char *label, const double *x,
+	      const double *y, size_t n, size_t stride, plot_style style);
+
+#endif
