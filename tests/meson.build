@@ -80,6 +80,9 @@ test('cli-plot', find_program('bash'),
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120)
+test('tui-workbench', find_program('bash'),
+  args : [files('tui/test_workbench.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'tui', timeout : 120)
 test('tui-tmux', find_program('bash'),
   args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120, is_parallel : false)

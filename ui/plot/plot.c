@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #define DEFAULT_W 900
@@ -200,7 +201,21 @@ static int temp_beside(const char *path, char *tmp, size_t n)
 	int dl = slash ? (int)(slash - path + 1) : 0;
 	if ((size_t)snprintf(tmp, n, "%.*s.%s.XXXXXX", dl, path, slash ? slash + 1 : path) >= n)
 		return -1;
-	return mkstemp(tmp);
+	int fd = mkstemp(tmp);
+	if (fd < 0)
+		return -1;
+	/* the permissions of the file it replaces, or of a new file */
+	struct stat st;
+	mode_t mode;
+	if (stat(path, &st) == 0) {
+		mode = st.st_mode & 07777;
+	} else {
+		mode_t mask = umask(0);
+		umask(mask);
+		mode = 0666 & ~mask;
+	}
+	fchmod(fd, mode);
+	return fd;
 }
 
 static int fail(char *msg, size_t n, const char *path, const char *why)

@@ -20,6 +20,7 @@ static const tui_binding global_keys[] = {
 	{'?', ACT_HELP, "this help (any key closes it)"},
 	{KEY_F(1), ACT_HELP, NULL},
 	{CTRL('s'), ACT_SAVE, "save the preset (asks the file name)"},
+	{'p', ACT_PLOT, "write the chart to .svg/.png/.pdf"},
 	{'q', ACT_QUIT, "quit (asks if there are unsaved edits)"},
 	{CTRL('c'), ACT_QUIT, NULL},
 	{CTRL('l'), ACT_REDRAW, "redraw the terminal"},

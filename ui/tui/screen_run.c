@@ -53,6 +53,7 @@ typedef struct {
 	double t0, t1; /* time window; t1 <= t0: the whole run */
 	bool coarse;
 	const char *names[256]; /* channel names for completion */
+	char plot_lab[MAX_STRIPS][48], plot_title[FS_PATH_MAX + 32];
 } run_state;
 
 static void *run_create(tui_app *app)
@@ -176,6 +177,43 @@ static void draw_strip(tui_app *app, run_state *s, int i, tui_rect r, bool last)
 	tui_axes ax = {0, 0, 0, 0, false, last, NULL, last ? "t [s]" : NULL};
 	window(app, s, &ax.xmin, &ax.xmax);
 	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, se, n, &ax);
+}
+
+/* The strips on show as a figure: the same channels, modes and window. */
+static bool run_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	run_state *s = p;
+	const fs_system *sys = any_system(s);
+	if (!sys || !s->n_ch)
+		return false;
+	static const char *const views[] = {"stand", "flight", "stand and flight"};
+	snprintf(s->plot_title, sizeof s->plot_title, "%s (%s mode)",
+		 app->cfg.name[0] ? app->cfg.name : app->path, views[s->view]);
+	*fig = (plot_figure){ .title = s->plot_title };
+	double t0, t1;
+	window(app, s, &t0, &t1);
+	for (int i = 0; i < s->n_ch && fig->n < PLOT_MAX_PANELS; i++) {
+		int c = fs_system_channel_index(sys, s->ch[i]);
+		plot_panel *pn = &fig->p[fig->n++];
+		snprintf(s->plot_lab[i], sizeof s->plot_lab[i], "%s [%s]", s->ch[i],
+			 c >= 0 ? fs_system_channel_unit(sys, c) : "?");
+		pn->xlabel = "t [s]";
+		pn->ylabel = s->plot_lab[i];
+		for (int k = 0; k < 2; k++) {
+			if (s->view == (k ? VIEW_STAND : VIEW_FLIGHT))
+				continue;
+			tui_series se = series_of(k ? &s->flight : &s->stand, s->ch[i], 0, 0);
+			size_t i0 = 0, i1 = se.n;
+			while (i0 < se.n && se.x[i0 * se.stride] < t0)
+				i0++;
+			while (i1 > i0 && se.x[(i1 - 1) * se.stride] > t1)
+				i1--;
+			if (i1 > i0)
+				plot_add(pn, k ? "flight" : "stand", se.x + i0 * se.stride,
+					 se.y + i0 * se.stride, i1 - i0, se.stride, PLOT_LINE);
+		}
+	}
+	return true;
 }
 
 static void draw_header(tui_app *app, run_state *s, tui_rect r)
@@ -485,6 +523,7 @@ static const tui_binding run_keys[] = {
 
 const tui_screen_ops tui_screen_run = {
 	.keys = run_keys,
+	.plot = run_plot,
 	.name = "Run",
 	.create = run_create,
 	.destroy = run_destroy,

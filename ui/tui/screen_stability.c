@@ -50,6 +50,7 @@ typedef struct {
 	double w[N_NICHOLS], gdb[N_NICHOLS], ph[N_NICHOLS];
 	int n_nichols;
 	fs_config *tmp;
+	char plot_title[FS_PATH_MAX + 48];
 } stab_state;
 
 static void *stab_create(tui_app *app)
@@ -375,6 +376,21 @@ static void phase_range(const stab_state *s, double *lo, double *hi)
 	*hi = fmax(*hi, crit + 10.0);
 }
 
+/* The Nichols chart of the stand loop on show. */
+static bool stab_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	stab_state *s = p;
+	if (!s->have_mg || !s->n_nichols)
+		return false;
+	snprintf(s->plot_title, sizeof s->plot_title, "%s: stand loop at the actuator command",
+		 app->cfg.name[0] ? app->cfg.name : app->path);
+	*fig = (plot_figure){ .title = s->plot_title, .n = 1 };
+	fig->p[0] = (plot_panel){ .xlabel = "open-loop phase [deg]",
+				  .ylabel = "open-loop gain [dB]" };
+	plot_add(&fig->p[0], "L(jw)", s->ph, s->gdb, (size_t)s->n_nichols, 1, PLOT_LINE);
+	return true;
+}
+
 static void draw_nichols(tui_app *app, stab_state *s, tui_rect r)
 {
 	tui_box(app, r, "Nichols: stand loop at the actuator command");
@@ -471,6 +487,7 @@ static const tui_binding stability_keys[] = {
 
 const tui_screen_ops tui_screen_stability = {
 	.keys = stability_keys,
+	.plot = stab_plot,
 	.name = "Stability",
 	.create = stab_create,
 	.destroy = stab_destroy,

@@ -8,6 +8,7 @@
  * heat map with a legend (two), with the table; a grid point can be loaded
  * into the configuration.
  */
+#include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -44,6 +45,9 @@ typedef struct {
 	/* completion words */
 	char *word_buf;
 	const char *words[160];
+	/* the plot key's figure data (plot_buf) and labels */
+	double *plot_buf;
+	char plot_title[FS_PATH_MAX + 32], plot_lab[PLOT_MAX_SERIES][96];
 } sweep_state;
 
 /* Splits the space-separated list into s->words (NULL-terminated). */
@@ -103,6 +107,7 @@ static void sweep_destroy(void *p)
 	fs_sweep_free(&s->sw);
 	free(s->base);
 	free(s->word_buf);
+	free(s->plot_buf);
 	free(s);
 }
 
@@ -322,6 +327,41 @@ static void draw_chart1(tui_app *app, sweep_state *s, tui_rect r)
 	free(x);
 }
 
+/* The metric against the last axis, one line per value of the first (the
+ * first PLOT_MAX_SERIES rows of the heat map); points not run are gaps. */
+static bool sweep_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	sweep_state *s = p;
+	if (!s->sw || atomic_load(&s->running))
+		return false;
+	int two = fs_sweep_n_axes(s->sw) > 1;
+	size_t n1 = two ? axis_n(s, 0) : 1, n2 = two ? axis_n(s, 1) : fs_sweep_n_points(s->sw);
+	size_t rows = n1 < PLOT_MAX_SERIES ? n1 : PLOT_MAX_SERIES;
+	free(s->plot_buf);
+	s->plot_buf = malloc(sizeof(double) * 2 * n2 * rows + 1);
+	if (!s->plot_buf)
+		return false;
+	snprintf(s->plot_title, sizeof s->plot_title, "%s: sweep",
+		 app->cfg.name[0] ? app->cfg.name : app->path);
+	*fig = (plot_figure){ .title = s->plot_title, .n = 1 };
+	fig->p[0] = (plot_panel){ .xlabel = fs_sweep_axis_path(s->sw, two),
+				  .ylabel = s->metric };
+	for (size_t r = 0; r < rows; r++) {
+		double *x = s->plot_buf + 2 * n2 * r, *y = x + n2;
+		for (size_t j = 0; j < n2; j++) {
+			size_t i = r * n2 + j;
+			x[j] = fs_sweep_param(s->sw, i, two);
+			y[j] = fs_sweep_point_done(s->sw, i) ? fs_sweep_metric(s->sw, i, 0) : NAN;
+		}
+		if (two)
+			snprintf(s->plot_lab[r], sizeof s->plot_lab[r], "%s = %g",
+				 fs_sweep_axis_path(s->sw, 0), fs_sweep_param(s->sw, r * n2, 0));
+		plot_add(&fig->p[0], two ? s->plot_lab[r] : s->metric, x, y, n2, 1,
+			 n2 < 12 ? PLOT_POINTS : PLOT_LINE);
+	}
+	return true;
+}
+
 static void draw_chart2(tui_app *app, sweep_state *s, tui_rect r)
 {
 	int n1 = (int)axis_n(s, 0), n2 = (int)axis_n(s, 1);
@@ -488,6 +528,7 @@ static const tui_binding sweep_keys[] = {
 
 const tui_screen_ops tui_screen_sweep = {
 	.keys = sweep_keys,
+	.plot = sweep_plot,
 	.name = "Sweep",
 	.create = sweep_create,
 	.destroy = sweep_destroy,

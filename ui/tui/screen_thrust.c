@@ -61,6 +61,7 @@ typedef struct {
 	double fn[N_TSTI], tsti[N_TSTI];
 	int n_tsti;
 	char tsti_err[FS_ERROR_MSG_MAX];
+	char plot_y[48], plot_title[FS_PATH_MAX + 32];
 } thrust_state;
 
 static int n_visible(const tui_app *app, tui_field *out)
@@ -202,6 +203,26 @@ static void draw_curve(tui_app *app, thrust_state *s, tui_rect r)
 	double pk = fs_thrust_peak(s->th);
 	ax.ymin = 0, ax.ymax = pk > 0 ? 1.05 * pk : 1;
 	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, &se, 1, &ax);
+}
+
+/* The curve, and the TSTI chart when there is one. */
+static bool thrust_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	thrust_state *s = p;
+	if (!s->n)
+		return false;
+	snprintf(s->plot_title, sizeof s->plot_title, "%s: thrust curve",
+		 app->cfg.name[0] ? app->cfg.name : app->path);
+	snprintf(s->plot_y, sizeof s->plot_y, "T(t) [%s]", tui_unit(&app->cfg, "force"));
+	*fig = (plot_figure){ .title = s->plot_title, .n = 1 };
+	fig->p[0] = (plot_panel){ .xlabel = "t [s]", .ylabel = s->plot_y };
+	plot_add(&fig->p[0], "T(t)", s->t, s->T, (size_t)s->n, 1, PLOT_LINE);
+	if (s->n_tsti) {
+		fig->p[fig->n++] = (plot_panel){ .xlabel = "f_n [Hz]", .ylabel = "TSTI (zeta 0)",
+						 .xlog = true };
+		plot_add(&fig->p[1], "TSTI", s->fn, s->tsti, (size_t)s->n_tsti, 1, PLOT_LINE);
+	}
+	return true;
 }
 
 static void draw_tsti(tui_app *app, thrust_state *s, tui_rect r)
@@ -349,6 +370,7 @@ static const tui_binding thrust_keys[] = {
 
 const tui_screen_ops tui_screen_thrust = {
 	.keys = thrust_keys,
+	.plot = thrust_plot,
 	.name = "Thrust",
 	.create = thrust_create,
 	.destroy = thrust_destroy,

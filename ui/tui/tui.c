@@ -25,6 +25,7 @@
 #include "tui.h"
 
 #define TAG_SAVE (-1)
+#define TAG_PLOT (-2)
 
 static const char usage[] =
 	"usage: flightstand tui [PRESET] [--ascii] [--keys FILE [--dump FILE]]\n"
@@ -203,11 +204,42 @@ static void save_to(tui_app *app, const char *path)
 	tui_msg(app, false, "saved %s", path);
 }
 
+/* The current screen's chart into path (plot.h); a message either way. */
+static void plot_to(tui_app *app, const char *path)
+{
+	const tui_screen_ops *ops = app->screens[app->cur];
+	plot_figure fig = {0};
+	if (!ops->plot || !ops->plot(app, app->st[app->cur], &fig)) {
+		tui_msg(app, true, "plot: the %s screen has no chart to write", ops->name);
+		return;
+	}
+	char msg[512];
+	if (plot_write(&fig, path, msg, sizeof msg))
+		tui_msg(app, true, "%s", msg);
+	else
+		tui_msg(app, false, "wrote %s", path);
+}
+
+/* "NAME-screen.svg" beside nothing: the preset's base name, no .yaml. */
+static void plot_default(const tui_app *app, char *buf, size_t n)
+{
+	const char *base = strrchr(app->path, '/');
+	base = base ? base + 1 : app->path;
+	size_t len = strcspn(base, ".");
+	char screen[32];
+	snprintf(screen, sizeof screen, "%s", app->screens[app->cur]->name);
+	for (char *c = screen; *c; c++)
+		*c = (char)(*c >= 'A' && *c <= 'Z' ? *c - 'A' + 'a' : *c);
+	snprintf(buf, n, "%.*s-%s.svg", (int)len, base, screen);
+}
+
 /* The editor's accepted text when it was the TUI's own (tag < 0). */
 int tui_global_edit_done(tui_app *app, int tag, const char *text)
 {
 	if (tag == TAG_SAVE)
 		save_to(app, text);
+	else if (tag == TAG_PLOT)
+		plot_to(app, text);
 	return TUI_REDRAW;
 }
 
@@ -224,6 +256,18 @@ static int global_action(tui_app *app, tui_action a, int key)
 		tui_edit_begin(app, TAG_SAVE, app->path, tui_complete_path,
 			       "save preset to");
 		return TUI_REDRAW;
+	case ACT_PLOT: {
+		const tui_screen_ops *ops = app->screens[app->cur];
+		if (!ops->plot) {
+			tui_msg(app, true, "plot: the %s screen has no chart", ops->name);
+			return TUI_REDRAW;
+		}
+		char def[FS_PATH_MAX];
+		plot_default(app, def, sizeof def);
+		tui_edit_begin(app, TAG_PLOT, def, tui_complete_path,
+			       "write the chart to (.svg .png .pdf)");
+		return TUI_REDRAW;
+	}
 	case ACT_QUIT:
 		if (!app->modified)
 			return TUI_QUIT;

@@ -22,6 +22,7 @@
 #include <stddef.h>
 
 #include "config.h"
+#include "plot.h"
 #include "status.h"
 
 /* Entry point of `flightstand tui [PRESET] [--ascii] [--keys FILE --dump
@@ -52,7 +53,7 @@ enum {
 typedef enum {
 	ACT_NONE = 0,
 	/* global (the screen keys F2... and 1... come from the screens table) */
-	ACT_SCREEN, ACT_HELP, ACT_SAVE, ACT_QUIT, ACT_REDRAW,
+	ACT_SCREEN, ACT_HELP, ACT_SAVE, ACT_PLOT, ACT_QUIT, ACT_REDRAW,
 	/* shared by screens */
 	ACT_UP, ACT_DOWN, ACT_LEFT, ACT_RIGHT, ACT_PGUP, ACT_PGDN, ACT_HOME, ACT_END,
 	ACT_NEXT, ACT_PREV, ACT_EDIT, ACT_INSERT, ACT_DELETE,
@@ -118,6 +119,10 @@ typedef struct tui_screen_ops {
 	/* The editor's text as typed (NULL: no live preview) and accepted. */
 	void (*edit_change)(struct tui_app *app, void *st, int tag, const char *text);
 	int (*edit_done)(struct tui_app *app, void *st, int tag, const char *text);
+	/* The chart on show as a figure for the plot key (NULL: no chart);
+	 * fills *fig, whose data stay the screen's until its next update;
+	 * false when there is nothing to draw yet.  title is the preset's. */
+	bool (*plot)(struct tui_app *app, void *st, plot_figure *fig);
 	/* Background work: busy (NULL = never) and a poll returning a mask. */
 	bool (*busy)(void *st);
 	int (*poll)(struct tui_app *app, void *st);
