@@ -50,6 +50,7 @@ void fs_config_init(fs_config *c)
 	l->cpu = -1;
 	l->priority = 80;
 	l->ring_samples = 131072;
+	c->stability.hold = 1; /* FS_HOLD_ZOH, as margins --ts */
 }
 
 double fs_config_mvm(const fs_config *c)

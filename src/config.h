@@ -157,6 +157,21 @@ typedef struct {
 	char metrics[FS_MAX_SWEEP_METRICS][FS_NAME_MAX];
 } fs_sweep_spec;
 
+/* The Stability screen's set-up (`stability:`), kept by a save: the time
+ * of the burn the stand is linearised at, the sample period (0 =
+ * continuous), the hold (an fs_hold of loop.h: 0 impulse, 1 zoh, 2 foh)
+ * and the loop delay. */
+typedef struct {
+	double at_s, ts_s, delay_s;
+	int hold;
+} fs_stability_spec;
+
+/* What the preset says is meant (`intended:`): a vehicle in more than one
+ * piece, or a free vehicle tied to ground; `check` refuses them otherwise. */
+typedef struct {
+	bool split, grounded;
+} fs_intended_spec;
+
 typedef struct {
 	char name[FS_NAME_MAX * 2];
 	char path[FS_PATH_MAX];       /* the preset file, "" if built in code  */
@@ -172,6 +187,8 @@ typedef struct {
 	fs_check checks[FS_MAX_CHECKS];
 	fs_sweep_spec sweep;
 	fs_live_spec live;
+	fs_stability_spec stability;
+	fs_intended_spec intended;
 } fs_config;
 
 /* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no

@@ -5,6 +5,7 @@
 #include "model.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 void fs_model_init(fs_model *m)
@@ -180,4 +181,68 @@ void fs_model_assemble(const fs_model *m, fs_assembly kind, double *M,
 		if (K) add_link(K, n, m->attach, mm, m->kam);
 		if (C) add_link(C, n, m->attach, mm, m->cam);
 	}
+}
+
+/* ---- connectivity ------------------------------------------------------ */
+
+static int find_root(int *parent, int i)
+{
+	while (parent[i] != i)
+		i = parent[i] = parent[parent[i]];
+	return i;
+}
+
+void fs_model_connectivity(const fs_model *m, fs_connectivity *out)
+{
+	int parent[FS_MAX_MASSES];
+	int n = m->n_masses < FS_MAX_MASSES ? m->n_masses : FS_MAX_MASSES;
+	for (int i = 0; i < n; i++)
+		parent[i] = i;
+	out->n_ground = 0;
+	for (int j = 0; j < m->n_links; j++) {
+		const fs_link *l = &m->links[j];
+		if (l->a == FS_GROUND || l->b == FS_GROUND) {
+			out->n_ground++;
+			continue;
+		}
+		if (l->a < 0 || l->a >= n || l->b < 0 || l->b >= n)
+			continue;
+		parent[find_root(parent, l->a)] = find_root(parent, l->b);
+	}
+	/* number the groups in the order of their first mass */
+	int label[FS_MAX_MASSES];
+	for (int i = 0; i < n; i++)
+		label[i] = -1;
+	out->n_pieces = 0;
+	for (int i = 0; i < n; i++) {
+		int r = find_root(parent, i);
+		if (label[r] < 0)
+			label[r] = out->n_pieces++;
+		out->piece[i] = label[r];
+	}
+}
+
+void fs_model_connectivity_text(const fs_model *m, const fs_connectivity *c,
+				char *buf, size_t n)
+{
+	size_t len = 0;
+	buf[0] = '\0';
+	if (c->n_pieces <= 1) {
+		len += (size_t)snprintf(buf, n, "one piece");
+	} else {
+		len += (size_t)snprintf(buf, n, "%d pieces:", c->n_pieces);
+		for (int p = 0; p < c->n_pieces && len < n; p++) {
+			if (p)
+				len += (size_t)snprintf(buf + len, n - len, " |");
+			for (int i = 0; i < m->n_masses && len < n; i++)
+				if (c->piece[i] == p)
+					len += (size_t)snprintf(buf + len, n - len, " %s",
+								m->masses[i].name);
+		}
+	}
+	if (len < n && c->n_ground)
+		snprintf(buf + len, n - len, ", tied to ground by %d link%s", c->n_ground,
+			 c->n_ground == 1 ? "" : "s");
+	else if (len < n)
+		snprintf(buf + len, n - len, ", free");
 }

@@ -13,6 +13,7 @@
 #define FS_MODEL_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "status.h"
 #include "thrust.h"
@@ -73,6 +74,23 @@ int fs_model_find_mass(const fs_model *m, const char *name);
  * distinct masses, no analog link stiffer than possible (K_am < K_om).
  * On failure err names the field and what would be right. */
 fs_status fs_model_finish(fs_model *m, fs_error *err);
+
+/* How the vehicle's masses hang together through its links: pieces are
+ * the connected groups (links to ground do not join), piece[i] the group
+ * of mass i (0 = the group of mass 0), n_ground the links to ground.  A
+ * vehicle in flight should be one piece with no ground link. */
+typedef struct {
+	int n_pieces;
+	int piece[FS_MAX_MASSES];
+	int n_ground;
+} fs_connectivity;
+
+void fs_model_connectivity(const fs_model *m, fs_connectivity *out /* OUT */);
+
+/* One line for a person: "one piece, free", "2 pieces: M1 M2 | M3 M4",
+ * "one piece, tied to ground by 1 link"; into buf (capacity n). */
+void fs_model_connectivity_text(const fs_model *m, const fs_connectivity *c,
+				char *buf, size_t n);
 
 /* Sum of the vehicle masses M_v (motor excluded). */
 double fs_model_vehicle_mass(const fs_model *m);

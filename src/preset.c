@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "run.h"
 
@@ -45,6 +46,8 @@ static const char *const interp_names[] = {"linear", "steffen", NULL};
 static const char *const stab_names[] = {"damper", "simple", NULL};
 #define mode_names fs_mode_names
 #define units_names fs_units_system_names
+/* the holds of loop.h's fs_hold, in its order */
+static const char *const stab_hold_names[] = {"impulse", "zoh", "foh", NULL};
 static const char *const actuator_names[] = {"ideal", "second_order", NULL};
 static const char *const overrun_names[] = {"trip", "tolerate", NULL};
 static const char *const integrator_names[] = {"discrete", "cvode", NULL};
@@ -140,6 +143,12 @@ static const field fields[] = {
 	{"live.cpu", F_INT, OFF(live.cpu), NULL, ""},
 	{"live.priority", F_LONG, OFF(live.priority), NULL, ""},
 	{"live.ring_samples", F_LONG, OFF(live.ring_samples), NULL, "samples"},
+	{"stability.at", F_NONNEG, OFF(stability.at_s), NULL, "s"},
+	{"stability.ts", F_NONNEG, OFF(stability.ts_s), NULL, "s"},
+	{"stability.hold", F_ENUM, OFF(stability.hold), stab_hold_names, ""},
+	{"stability.delay", F_NONNEG, OFF(stability.delay_s), NULL, "s"},
+	{"intended.split", F_BOOL, OFF(intended.split), NULL, ""},
+	{"intended.grounded", F_BOOL, OFF(intended.grounded), NULL, ""},
 };
 #define N_FIELDS (sizeof fields / sizeof fields[0])
 
@@ -944,16 +953,18 @@ static fs_status read_preset(const yctx *y, struct fy_node *root, fs_config *c)
 {
 	static const char *const keys[] = {"name", "description", "model", "thrust",
 					   "stabilizer", "reference", "actuator",
-					   "sensors", "run", "checks", "sweep", "live", NULL};
+					   "sensors", "run", "checks", "sweep", "live",
+					   "stability", "intended", NULL};
 	static const char *const sections[] = {"thrust", "stabilizer", "reference",
-					       "actuator", "sensors", "run", "live"};
+					       "actuator", "sensors", "run", "live",
+					       "stability", "intended"};
 	fs_status st = need_map(y, root, root, "preset");
 	if (st || (st = check_keys(y, root, "", keys)) || (st = read_model(y, root, c)))
 		return st;
 	struct fy_node *nm = fy_node_mapping_lookup_by_string(root, "name", FY_NT);
 	if (nm && fy_node_get_type(nm) == FYNT_SCALAR)
 		snprintf(c->name, sizeof c->name, "%s", fy_node_get_scalar0(nm));
-	for (int i = 0; i < 7; i++) {
+	for (int i = 0; i < (int)(sizeof sections / sizeof sections[0]); i++) {
 		struct fy_node *s = fy_node_mapping_lookup_by_string(root, sections[i], FY_NT);
 		if (!s) {
 			if (i == 0)
@@ -1244,6 +1255,105 @@ fs_status fs_preset_finish(fs_config *cfg, fs_error *err)
 	return FS_OK;
 }
 
+/* ---------------------------------------------------- keeping old files */
+
+/* Keeps the file at path (if there is one) as "path~" before a new one is
+ * renamed over it: a hard link, so that path itself never goes missing,
+ * or a copy where the file system refuses links. */
+static fs_status keep_previous(const char *path, fs_error *err)
+{
+	char bak[FS_PATH_MAX + 2];
+	if ((size_t)snprintf(bak, sizeof bak, "%s~", path) >= sizeof bak)
+		return fs_error_set(err, FS_ERR_IO, "%s: path too long for a backup", path);
+	FILE *in = fopen(path, "rb");
+	if (!in)
+		return errno == ENOENT ? FS_OK
+		       : fs_error_set(err, FS_ERR_IO, "%s: cannot read it to keep a "
+				      "backup: %s", path, strerror(errno));
+	if (unlink(bak) && errno != ENOENT) {
+		fclose(in);
+		return fs_error_set(err, FS_ERR_IO, "%s: cannot replace: %s", bak,
+				    strerror(errno));
+	}
+	if (link(path, bak) == 0) {
+		fclose(in);
+		return FS_OK;
+	}
+	FILE *out = fopen(bak, "wb");
+	bool ok = out != NULL;
+	char buf[8192];
+	size_t n;
+	while (ok && (n = fread(buf, 1, sizeof buf, in)) > 0)
+		ok = fwrite(buf, 1, n, out) == n;
+	ok = ok && !ferror(in);
+	fclose(in);
+	if (out)
+		ok = (fflush(out) == 0 && fsync(fileno(out)) == 0) & (fclose(out) == 0) && ok;
+	if (!ok) {
+		int e = errno;
+		unlink(bak);
+		return fs_error_set(err, FS_ERR_IO, "%s: cannot write the backup: %s", bak,
+				    strerror(e));
+	}
+	return FS_OK;
+}
+
+/* The directory of path, resolved (realpath), into dir. */
+static bool real_dir(const char *path, char *dir, size_t n)
+{
+	char d[FS_PATH_MAX], r[PATH_MAX];
+	dir_of(path, d, sizeof d);
+	if (!realpath(d, r))
+		return false;
+	return (size_t)snprintf(dir, n, "%s", r) < n;
+}
+
+/* The path of the file target (absolute) relative to directory from
+ * (absolute, resolved): from "/a/b/c" to "/a/b/d/x.yaml" is "../d/x.yaml". */
+static void relative_to(const char *from, const char *target, char *out, size_t n)
+{
+	size_t i = 0, cut = 0; /* cut: just after the last common '/' */
+	while (from[i] && from[i] == target[i]) {
+		if (from[i] == '/')
+			cut = i + 1;
+		i++;
+	}
+	if (!from[i] && target[i] == '/')
+		cut = i + 1; /* from is a directory above target */
+	size_t len = 0;
+	out[0] = '\0';
+	if (from[cut]) /* one ".." for each component of from left after cut */
+		for (const char *p = from + cut - (cut > 0); *p && len + 4 < n; p++)
+			if (*p == '/')
+				len += (size_t)snprintf(out + len, n - len, "../");
+	snprintf(out + len, n - len, "%s", target + cut);
+}
+
+/* A relative path in the mapping at key (the preset's model: file, or the
+ * thrust table's file:) rewritten for a preset written to dst_dir instead
+ * of src_dir, so that the written preset still finds it. */
+static fs_status rebase_path(struct fy_document *doc, struct fy_node *map,
+			     const char *key, const char *src_dir, const char *dst_dir,
+			     fs_error *err)
+{
+	struct fy_node_pair *p = map ? fy_node_mapping_lookup_pair_by_string(map, key, FY_NT) : NULL;
+	struct fy_node *v = p ? fy_node_pair_value(p) : NULL;
+	if (!v || fy_node_get_type(v) != FYNT_SCALAR)
+		return FS_OK;
+	const char *rel = fy_node_get_scalar0(v);
+	if (!rel || rel[0] == '/')
+		return FS_OK;
+	char joined[2 * FS_PATH_MAX], abs_path[PATH_MAX], out[2 * FS_PATH_MAX];
+	snprintf(joined, sizeof joined, "%s/%s", src_dir, rel);
+	if (!realpath(joined, abs_path))
+		return FS_OK; /* a missing file stays as written; loading says so */
+	relative_to(dst_dir, abs_path, out, sizeof out);
+	struct fy_node *nv = fy_node_create_scalar_copy(doc, out, FY_NT);
+	if (!nv || fy_node_pair_set_value(p, nv))
+		return fs_error_set(err, FS_ERR_NOMEM, "--write: out of memory");
+	return FS_OK;
+}
+
 /* ------------------------------------------------------------- writing */
 
 static fs_status set_in_doc(struct fy_document *doc, const char *path,
@@ -1270,12 +1380,39 @@ static fs_status set_in_doc(struct fy_document *doc, const char *path,
 			return fs_error_set(err, FS_ERR_NOMEM, "--write: out of memory");
 	}
 	char buf[64];
-	snprintf(buf, sizeof buf, "%.10g", value);
+	for (int prec = 6; prec <= 17; prec++) { /* the shortest that reads back */
+		snprintf(buf, sizeof buf, "%.*g", prec, value);
+		if (strtod(buf, NULL) == value)
+			break;
+	}
 	struct fy_node *v = fy_node_create_scalar_copy(doc, buf, FY_NT);
 	struct fy_node_pair *p = fy_node_mapping_lookup_pair_by_string(m, key, FY_NT);
 	int rc = !v ? -1 : p ? fy_node_pair_set_value(p, v)
 		 : fy_node_mapping_append(m, fy_node_create_scalar_copy(doc, key, FY_NT), v);
 	return rc ? fs_error_set(err, FS_ERR_IO, "--write: cannot set %s", path) : FS_OK;
+}
+
+/* Writes doc to tmp after the comment lines that open src (libfyaml keeps
+ * the comments inside the document but not those before its first key). */
+static fs_status emit_with_head(struct fy_document *doc, const char *src,
+				const char *tmp, fs_error *err)
+{
+	char *text = fy_emit_document_to_string(doc, FYECF_MODE_PRETTY | FYECF_OUTPUT_COMMENTS);
+	if (!text)
+		return fs_error_set(err, FS_ERR_NOMEM, "--write: out of memory");
+	FILE *in = fopen(src, "r"), *out = fopen(tmp, "w");
+	bool ok = out != NULL;
+	char line[1024];
+	while (ok && in && fgets(line, sizeof line, in) && line[0] == '#')
+		ok = fputs(line, out) != EOF;
+	if (in)
+		fclose(in);
+	ok = ok && fputs(text, out) != EOF;
+	free(text);
+	if (out)
+		ok = (fflush(out) == 0 && fsync(fileno(out)) == 0) & (fclose(out) == 0) && ok;
+	return ok ? FS_OK : fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", tmp,
+					 strerror(errno));
 }
 
 fs_status fs_preset_write_values(const char *src, const char *dst,
@@ -1292,9 +1429,28 @@ fs_status fs_preset_write_values(const char *src, const char *dst,
 	fs_status st = FS_OK;
 	for (int i = 0; !st && i < n; i++)
 		st = set_in_doc(doc, paths[i], values[i], err);
-	if (!st && fy_emit_document_to_file(doc, FYECF_MODE_PRETTY | FYECF_OUTPUT_COMMENTS, dst))
+	char sdir[PATH_MAX], ddir[PATH_MAX];
+	if (!st && !real_dir(dst, ddir, sizeof ddir))
+		st = fs_error_set(err, FS_ERR_IO, "%s: cannot write: its directory "
+				  "does not exist", dst);
+	if (!st && real_dir(src, sdir, sizeof sdir) && strcmp(sdir, ddir)) {
+		struct fy_node *root = fy_document_root(doc);
+		st = rebase_path(doc, root, "model", sdir, ddir, err);
+		if (!st)
+			st = rebase_path(doc, fy_node_mapping_lookup_by_string(root, "thrust",
+						FY_NT), "file", sdir, ddir, err);
+	}
+	char tmp[FS_PATH_MAX + 8];
+	snprintf(tmp, sizeof tmp, "%s.tmp", dst);
+	if (!st)
+		st = emit_with_head(doc, src, tmp, err);
+	if (!st)
+		st = keep_previous(dst, err);
+	if (!st && rename(tmp, dst))
 		st = fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", dst,
 				  strerror(errno));
+	if (st)
+		remove(tmp);
 	fy_document_destroy(doc);
 	return st;
 }
@@ -1459,6 +1615,13 @@ static void save_rest(FILE *fp, const fs_config *c)
 		D(l->tare_max_force), D(l->tare_max_accel), l->adc_bits,
 		D(l->force_range), D(l->accel_range), l->delay_samples,
 		D(l->spin_us), l->cpu, l->priority, l->ring_samples);
+	const fs_stability_spec *st = &c->stability;
+	fprintf(fp, "stability: {at: %s, ts: %s, hold: %s, delay: %s}\n", D(st->at_s),
+		D(st->ts_s), stab_hold_names[st->hold], D(st->delay_s));
+	if (c->intended.split || c->intended.grounded)
+		fprintf(fp, "intended: {split: %s, grounded: %s}\n",
+			c->intended.split ? "true" : "false",
+			c->intended.grounded ? "true" : "false");
 	if (c->n_checks)
 		fprintf(fp, "checks:\n");
 	for (int i = 0; i < c->n_checks; i++) {
@@ -1500,9 +1663,15 @@ fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 	save_model(fp, &cfg->model);
 	save_thrust(fp, &cfg->thrust);
 	save_rest(fp, cfg);
-	bool ok = !ferror(fp);
+	bool ok = !ferror(fp) && fflush(fp) == 0 && fsync(fileno(fp)) == 0;
 	ok &= fclose(fp) == 0;
-	/* write then rename, so that a failed save loses nothing */
+	/* write, keep the old file as path~, then rename: a failed save loses
+	 * nothing and a mistaken one can be undone */
+	fs_status kept = ok ? keep_previous(path, err) : FS_OK;
+	if (kept) {
+		remove(tmp);
+		return kept;
+	}
 	if (!ok || rename(tmp, path)) {
 		remove(tmp);
 		return fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", path, strerror(errno));

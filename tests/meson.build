@@ -76,6 +76,11 @@ test('cli-plot', find_program('bash'),
   args : [files('cli/test_plot.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
 
+# Written presets: relative model: paths, NAME.yaml~, split vehicles.
+test('cli-files', find_program('bash'),
+  args : [files('cli/test_files.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 120)
+
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],

@@ -11,12 +11,14 @@
 #include "cli.h"
 #include "json.h"
 #include "preset.h"
+#include "model.h"
 #include "run.h"
 
 typedef struct {
 	bool check;
 	const char *preset, *csv, *json;
 	const cli_common *co;
+	const char *split; /* check: why the vehicle is not whole, or NULL */
 } run_args;
 
 static int parse(int argc, char **argv, const cli_common *co, run_args *a)
@@ -116,8 +118,30 @@ static void print_note(const char *note)
 		putchar('\n');
 }
 
-static void print_checks(const fs_config *c, const fs_check_result *r)
+/* A check every model gets: the vehicle in one piece and free, unless the
+ * preset says otherwise (intended: {split: true, grounded: true}).  The
+ * reason into why when it fails. */
+static bool connectivity_ok(const fs_config *c, char *why, size_t n)
 {
+	fs_connectivity k;
+	fs_model_connectivity(&c->model, &k);
+	char text[512];
+	fs_model_connectivity_text(&c->model, &k, text, sizeof text);
+	bool split = k.n_pieces > 1 && !c->intended.split;
+	bool grounded = k.n_ground > 0 && !c->intended.grounded;
+	snprintf(why, n, "the vehicle is in %s%s%s", text,
+		 split ? " (a deleted mass or link split it; write intended: {split: "
+			 "true} in the preset if it is meant)" : "",
+		 grounded ? " (a link to ground on a free vehicle; write intended: "
+			    "{grounded: true} if it is meant)" : "");
+	return !split && !grounded;
+}
+
+static void print_checks(const fs_config *c, const fs_check_result *r,
+			 const char *split)
+{
+	if (split)
+		printf("  FAIL  connectivity: %s\n", split);
 	for (int i = 0; i < r->n; i++) {
 		const fs_check *k = &c->checks[i];
 		char bounds[96] = "";
@@ -132,12 +156,13 @@ static void print_checks(const fs_config *c, const fs_check_result *r)
 		if (k->note[0])
 			print_note(k->note);
 	}
-	printf("%s: %d check%s, %s\n", c->path, r->n, r->n == 1 ? "" : "s",
-	       r->all_passed ? "all passed" : "FAILED");
+	int n = r->n + (split != NULL);
+	printf("%s: %d check%s, %s\n", c->path, n, n == 1 ? "" : "s",
+	       r->all_passed && !split ? "all passed" : "FAILED");
 }
 
 static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
-		       const fs_check_result *r)
+		       const fs_check_result *r, const char *split)
 {
 	json_writer w;
 	json_begin(&w, fp);
@@ -184,7 +209,11 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 			json_obj_close(&w);
 		}
 		json_arr_close(&w);
-		json_bool(&w, "passed", r->all_passed);
+		json_obj_open(&w, "connectivity");
+		json_bool(&w, "passed", !split);
+		json_str(&w, "problem", split ? split : "");
+		json_obj_close(&w);
+		json_bool(&w, "passed", r->all_passed && !split);
 	}
 	json_obj_close(&w);
 	json_end(&w);
@@ -226,7 +255,7 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 	if (!quiet) {
 		print_summary(cfg, s);
 		if (r)
-			print_checks(cfg, r);
+			print_checks(cfg, r, a->split);
 	}
 	if (a->csv) {
 		FILE *fp = cli_open_out(a->csv);
@@ -239,13 +268,13 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 		FILE *fp = cli_open_out(a->json);
 		if (!fp)
 			return CLI_FAILURE;
-		write_json(fp, cfg, s, r);
+		write_json(fp, cfg, s, r, a->split);
 		cli_close_out(fp);
 	}
 	int rc = plot(a->co, cfg, run);
 	if (rc)
 		return rc;
-	return r && !r->all_passed ? CLI_CHECK_FAIL : CLI_OK;
+	return r && (!r->all_passed || a->split) ? CLI_CHECK_FAIL : CLI_OK;
 }
 
 static int cmd_run(int argc, char **argv, const cli_common *co)
@@ -270,6 +299,9 @@ static int cmd_run(int argc, char **argv, const cli_common *co)
 		fs_summary sum;
 		fs_check_result res;
 		fs_run_summary(run, &sum);
+		char why[1024];
+		if (a.check && !connectivity_ok(cfg, why, sizeof why))
+			a.split = why;
 		if (a.check && (s = fs_checks_eval(cfg, &sum, &res, &err)))
 			rc = cli_fail(s, err.msg);
 		else

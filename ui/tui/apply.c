@@ -14,6 +14,74 @@
 #include "preset.h"
 #include "tui.h"
 
+/* ---- the undo history ----------------------------------------------- */
+
+static void drop(tui_undo_step *h, int *n)
+{
+	for (int i = 0; i < *n; i++)
+		free(h[i].cfg);
+	*n = 0;
+}
+
+/* Pushes a copy of cfg onto h (the oldest step falls off a full one). */
+static bool push(tui_undo_step *h, int *n, const fs_config *cfg, const char *what)
+{
+	fs_config *c = malloc(sizeof *c);
+	if (!c)
+		return false;
+	*c = *cfg;
+	if (*n == TUI_UNDO_MAX) {
+		free(h[0].cfg);
+		memmove(h, h + 1, (TUI_UNDO_MAX - 1) * sizeof *h);
+		(*n)--;
+	}
+	h[*n].cfg = c;
+	snprintf(h[*n].what, sizeof h[*n].what, "%s", what);
+	(*n)++;
+	return true;
+}
+
+void tui_undo_clear(tui_app *app)
+{
+	drop(app->undo, &app->n_undo);
+	drop(app->redo, &app->n_redo);
+}
+
+/* Moves the top of from onto to (with the current configuration) and
+ * makes it current. */
+static bool step(tui_app *app, tui_undo_step *from, int *nf, tui_undo_step *to,
+		 int *nt, const char *verb)
+{
+	if (*nf == 0) {
+		tui_msg(app, true, "nothing to %s", verb);
+		return false;
+	}
+	tui_undo_step *top = &from[*nf - 1];
+	if (!push(to, nt, &app->cfg, top->what)) {
+		tui_msg(app, true, "out of memory");
+		return false;
+	}
+	app->cfg = *top->cfg;
+	app->modified = true;
+	app->gen++;
+	tui_msg(app, false, "%s: %s (%d more)", verb, top->what, *nf - 1);
+	free(top->cfg);
+	(*nf)--;
+	return true;
+}
+
+bool tui_undo(tui_app *app)
+{
+	return step(app, app->undo, &app->n_undo, app->redo, &app->n_redo, "undid");
+}
+
+bool tui_redo(tui_app *app)
+{
+	return step(app, app->redo, &app->n_redo, app->undo, &app->n_undo, "redid");
+}
+
+/* ---- changes --------------------------------------------------------- */
+
 bool tui_apply_config(tui_app *app, fs_config *cand, const char *what)
 {
 	fs_error err;
@@ -26,6 +94,8 @@ bool tui_apply_config(tui_app *app, fs_config *cand, const char *what)
 		tui_msg(app, false, "unchanged");
 		return true;
 	}
+	if (push(app->undo, &app->n_undo, &app->cfg, what))
+		drop(app->redo, &app->n_redo);
 	app->cfg = *cand;
 	app->modified = true;
 	app->gen++;

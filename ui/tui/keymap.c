@@ -21,6 +21,8 @@ static const tui_binding global_keys[] = {
 	{KEY_F(1), ACT_HELP, NULL},
 	{CTRL('s'), ACT_SAVE, "save the preset (asks the file name)"},
 	{'p', ACT_PLOT, "write the chart to .svg/.png/.pdf"},
+	{'u', ACT_UNDO, "undo the last change"},
+	{CTRL('r'), ACT_REDO, "redo what was undone"},
 	{'q', ACT_QUIT, "quit (asks if there are unsaved edits)"},
 	{CTRL('c'), ACT_QUIT, NULL},
 	{CTRL('l'), ACT_REDRAW, "redraw the terminal"},

@@ -36,6 +36,7 @@ typedef struct {
 	fs_config *cand;     /* scratch for edits and the live preview */
 	bool previewing, preview_ok;
 	char preview_err[FS_ERROR_MSG_MAX];
+	char pending[FS_NAME_MAX + 48]; /* the delete waiting for y: its message */
 } model_state;
 
 static void *model_create(tui_app *app)
@@ -226,6 +227,38 @@ static void insert_mass(tui_app *app, model_state *s)
 		s->row[SEC_MASSES] = n;
 }
 
+/* Adopts the delete prepared in s->cand and keeps the rows in range. */
+static void do_delete(tui_app *app, void *p)
+{
+	model_state *s = p;
+	if (!tui_apply_config(app, s->cand, s->pending))
+		return;
+	const fs_model *m = &app->cfg.model;
+	if (s->row[SEC_MASSES] >= m->n_masses)
+		s->row[SEC_MASSES] = m->n_masses - 1;
+	if (s->row[SEC_LINKS] >= m->n_links)
+		s->row[SEC_LINKS] = m->n_links > 0 ? m->n_links - 1 : 0;
+}
+
+/* A delete that would split the vehicle or tie it to ground (or free a
+ * grounded one) asks first and says what it does; any other goes ahead.
+ * Either way u undoes it. */
+static void confirm_delete(tui_app *app, model_state *s, const char *what)
+{
+	snprintf(s->pending, sizeof s->pending, "%s", what);
+	fs_connectivity was, now;
+	fs_model_connectivity(&app->cfg.model, &was);
+	fs_model_connectivity(&s->cand->model, &now);
+	if (now.n_pieces <= was.n_pieces && (now.n_ground > 0) == (was.n_ground > 0)) {
+		do_delete(app, s);
+		return;
+	}
+	char text[256];
+	fs_model_connectivity_text(&s->cand->model, &now, text, sizeof text);
+	tui_confirm(app, do_delete, s, "delete %s? The vehicle would be in %s",
+		    strncmp(what, "deleted ", 8) ? what : what + 8, text);
+}
+
 static void delete_mass(tui_app *app, model_state *s)
 {
 	fs_config *c = s->cand;
@@ -255,8 +288,7 @@ static void delete_mass(tui_app *app, model_state *s)
 	m->n_masses--;
 	if (m->attach > i) m->attach--;
 	if (c->stabilizer.attach > i) c->stabilizer.attach--;
-	if (tui_apply_config(app, c, what) && s->row[SEC_MASSES] >= m->n_masses)
-		s->row[SEC_MASSES] = m->n_masses - 1;
+	confirm_delete(app, s, what);
 }
 
 static void insert_link(tui_app *app, model_state *s)
@@ -286,8 +318,7 @@ static void delete_link(tui_app *app, model_state *s)
 		return;
 	memmove(&m->links[i], &m->links[i + 1], (size_t)(m->n_links - i - 1) * sizeof m->links[0]);
 	m->n_links--;
-	if (tui_apply_config(app, c, "deleted the link") && s->row[SEC_LINKS] >= m->n_links)
-		s->row[SEC_LINKS] = m->n_links > 0 ? m->n_links - 1 : 0;
+	confirm_delete(app, s, "deleted the link");
 }
 
 /* ---------------------------------------------------------- actions */
@@ -445,6 +476,14 @@ static void draw_derived(tui_app *app, model_state *s, tui_rect r)
 	derived_row(app, y++, in.x, in.w, "C_5m flight", m->cam, "force*s/length");
 	derived_row(app, y++, in.x, in.w, "K_5O analog", m->kao, "force/length");
 	derived_row(app, y++, in.x, in.w, "C_5O analog", m->cao, "force*s/length");
+	fs_connectivity k;
+	fs_model_connectivity(m, &k);
+	char text[256];
+	fs_model_connectivity_text(m, &k, text, sizeof text);
+	bool whole = (k.n_pieces <= 1 || c->intended.split) &&
+		     (!k.n_ground || c->intended.grounded);
+	tui_print(y++, in.x, in.w, whole ? 0 : A_BOLD | tui_color(app, TUI_C_ERROR),
+		  "%s %s", whole ? "vehicle:" : "WARNING", text);
 	if (s->previewing && app->edit.active && !s->preview_ok)
 		tui_print(y, in.x, in.w, A_BOLD | tui_color(app, TUI_C_ERROR),
 			  "as typed: %s", s->preview_err);

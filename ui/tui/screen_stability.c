@@ -176,6 +176,9 @@ static fs_loop *compute_loop(tui_app *app, stab_state *s)
 static void stab_update(tui_app *app, void *p)
 {
 	stab_state *s = p;
+	/* the settings live in the preset (stability:), so a save keeps them */
+	const fs_stability_spec *sp = &app->cfg.stability;
+	s->t_s = sp->at_s, s->ts_s = sp->ts_s, s->hold = (fs_hold)sp->hold, s->delay_s = sp->delay_s;
 	if (!s->dirty && s->gen == app->gen)
 		return;
 	clear_results(s);
@@ -440,11 +443,11 @@ static int stab_action(tui_app *app, void *p, tui_action a)
 	case ACT_UP: case ACT_LEFT: s->field = (s->field + N_FIELDS - 1) % N_FIELDS; break;
 	case ACT_DOWN: case ACT_RIGHT: s->field = (s->field + 1) % N_FIELDS; break;
 	case ACT_TOGGLE:
-		s->hold = (fs_hold)((s->hold + 1) % FS_HOLD_COUNT), s->dirty = true;
+		tui_apply_setf(app, "stability.hold=%s", fs_hold_name((fs_hold)((s->hold + 1) % FS_HOLD_COUNT)));
 		break;
 	case ACT_EDIT:
 		if (s->field == F_HOLD) {
-			s->hold = (fs_hold)((s->hold + 1) % FS_HOLD_COUNT), s->dirty = true;
+			tui_apply_setf(app, "stability.hold=%s", fs_hold_name((fs_hold)((s->hold + 1) % FS_HOLD_COUNT)));
 			break;
 		}
 		snprintf(b, sizeof b, "%.15g", s->field == F_TIME ? s->t_s
@@ -458,7 +461,7 @@ static int stab_action(tui_app *app, void *p, tui_action a)
 
 static int stab_edit_done(tui_app *app, void *p, int tag, const char *text)
 {
-	stab_state *s = p;
+	(void)p;
 	char *end;
 	double v = strtod(text, &end);
 	while (*end == ' ')
@@ -467,11 +470,8 @@ static int stab_edit_done(tui_app *app, void *p, int tag, const char *text)
 		tui_msg(app, true, "'%s': expected a number >= 0 (s)", text);
 		return TUI_REDRAW;
 	}
-	if (tag == F_TIME) s->t_s = v;
-	else if (tag == F_TS) s->ts_s = v;
-	else s->delay_s = v;
-	s->dirty = true;
-	tui_msg(app, false, "loop settings changed");
+	static const char *const keys[] = {"at", "ts", "hold", "delay"};
+	tui_apply_setf(app, "stability.%s=%s", keys[tag], text);
 	return TUI_REDRAW;
 }
 

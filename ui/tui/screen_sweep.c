@@ -433,6 +433,28 @@ static void begin_edit(tui_app *app, sweep_state *s)
 	tui_edit_begin(app, s->field, init[s->field], c, "%s", prompts[s->field]);
 }
 
+/* The set-up on show into the preset's sweep: (its first two axes and its
+ * first metric; any further ones the preset had are kept), so that a save
+ * keeps it and `flightstand sweep PRESET` runs the same grid. */
+static void store_setup(tui_app *app, const sweep_state *s)
+{
+	fs_config *c = malloc(sizeof *c);
+	if (!c)
+		return;
+	*c = app->cfg;
+	fs_sweep_spec *sp = &c->sweep;
+	int na = s->path[1][0] ? 2 : 1;
+	for (int a = 0; a < na; a++)
+		snprintf(sp->params[a], sizeof sp->params[a], "%s=%s", s->path[a], s->range[a]);
+	if (sp->n_params < na || (na == 1 && sp->n_params == 2))
+		sp->n_params = na;
+	snprintf(sp->metrics[0], sizeof sp->metrics[0], "%s", s->metric);
+	if (!sp->n_metrics)
+		sp->n_metrics = 1;
+	tui_apply_config(app, c, "sweep set-up (saved with the preset)");
+	free(c);
+}
+
 static int sweep_edit_done(tui_app *app, void *p, int tag, const char *text)
 {
 	sweep_state *s = p;
@@ -460,7 +482,10 @@ static int sweep_edit_done(tui_app *app, void *p, int tag, const char *text)
 		break;
 	}
 	}
-	tui_msg(app, false, "sweep field set (r runs)");
+	if (tag != F_THREADS)
+		store_setup(app, s);
+	else
+		tui_msg(app, false, "sweep field set (r runs)");
 	return TUI_REDRAW;
 }
 

@@ -54,6 +54,19 @@ void tui_msg(tui_app *app, bool error, const char *fmt, ...)
 	app->msg_error = error;
 }
 
+void tui_confirm(tui_app *app, void (*fn)(tui_app *app, void *st), void *st,
+		 const char *fmt, ...)
+{
+	char q[sizeof app->msg - 8];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(q, sizeof q, fmt, ap);
+	va_end(ap);
+	tui_msg(app, false, "%s (y/n)", q);
+	app->confirm_fn = fn;
+	app->confirm_st = st;
+}
+
 static double now_ms(void)
 {
 	struct timespec ts;
@@ -112,7 +125,7 @@ static void draw_status(tui_app *app)
 	tui_print(y, 0, COLS, bar | A_BOLD, "%s", left);
 	int x = (int)strlen(left) + 1;
 	attr_t ma = app->msg_error ? (A_BOLD | tui_color(app, TUI_C_ERROR)) : bar;
-	if (app->quit_ask)
+	if (app->quit_ask || app->confirm_fn)
 		ma = A_BOLD | A_REVERSE;
 	if (app->msg_error && !app->color)
 		ma = A_BOLD;
@@ -268,6 +281,12 @@ static int global_action(tui_app *app, tui_action a, int key)
 			       "write the chart to (.svg .png .pdf)");
 		return TUI_REDRAW;
 	}
+	case ACT_UNDO:
+		tui_undo(app);
+		return TUI_REDRAW;
+	case ACT_REDO:
+		tui_redo(app);
+		return TUI_REDRAW;
 	case ACT_QUIT:
 		if (!app->modified)
 			return TUI_QUIT;
@@ -295,6 +314,15 @@ static int dispatch(tui_app *app, int key)
 	}
 	if (app->help) {
 		app->help = false;
+		return TUI_REDRAW;
+	}
+	if (app->confirm_fn) {
+		void (*fn)(tui_app *, void *) = app->confirm_fn;
+		app->confirm_fn = NULL;
+		if (key == 'y' || key == 'Y')
+			fn(app, app->confirm_st);
+		else
+			tui_msg(app, false, "cancelled");
 		return TUI_REDRAW;
 	}
 	if (app->edit.active)
@@ -523,6 +551,7 @@ int fs_tui_main(int argc, char **argv)
 	if (!rc)
 		rc = run_tui(app, &o, &script);
 	destroy_screens(app);
+	tui_undo_clear(app);
 	tui_script_free(&script);
 	free(app);
 	return rc;

@@ -53,7 +53,8 @@ enum {
 typedef enum {
 	ACT_NONE = 0,
 	/* global (the screen keys F2... and 1... come from the screens table) */
-	ACT_SCREEN, ACT_HELP, ACT_SAVE, ACT_PLOT, ACT_QUIT, ACT_REDRAW,
+	ACT_SCREEN, ACT_HELP, ACT_SAVE, ACT_PLOT, ACT_UNDO, ACT_REDO, ACT_QUIT,
+	ACT_REDRAW,
 	/* shared by screens */
 	ACT_UP, ACT_DOWN, ACT_LEFT, ACT_RIGHT, ACT_PGUP, ACT_PGDN, ACT_HOME, ACT_END,
 	ACT_NEXT, ACT_PREV, ACT_EDIT, ACT_INSERT, ACT_DELETE,
@@ -142,6 +143,15 @@ int tui_screen_for_key(int key);
 
 /* ------------------------------------------------------------- app */
 
+#define TUI_UNDO_MAX 32
+
+/* One step of the undo or redo history: the configuration before (undo)
+ * or after (redo) a change, and what the change was. */
+typedef struct {
+	fs_config *cfg;
+	char what[160];
+} tui_undo_step;
+
 typedef struct tui_app {
 	fs_config cfg;              /* the configuration being edited       */
 	char path[FS_PATH_MAX];     /* the preset it came from              */
@@ -156,6 +166,11 @@ typedef struct tui_app {
 	void *st[TUI_MAX_SCREENS];
 	tui_edit edit;
 	bool help, quit_ask;
+	/* a yes/no question (tui_confirm): y calls confirm_fn(app, confirm_st) */
+	void (*confirm_fn)(struct tui_app *app, void *st);
+	void *confirm_st;
+	tui_undo_step undo[TUI_UNDO_MAX], redo[TUI_UNDO_MAX];
+	int n_undo, n_redo;
 	int cursor_y, cursor_x;     /* where the editor wants the cursor    */
 } tui_app;
 
@@ -173,6 +188,15 @@ enum {
 void tui_msg(tui_app *app, bool error, const char *fmt, ...)
 #if defined(__GNUC__)
 	__attribute__((format(printf, 3, 4)))
+#endif
+	;
+
+/* Asks a yes/no question on the status line (printf-style, "(y/n)" is
+ * added); y calls fn(app, st), any other key cancels. */
+void tui_confirm(tui_app *app, void (*fn)(tui_app *app, void *st), void *st,
+		 const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 4, 5)))
 #endif
 	;
 
@@ -206,8 +230,17 @@ bool tui_apply_setf(tui_app *app, const char *fmt, ...)
 #endif
 	;
 /* Finishes cand (an edited copy) and adopts it as tui_apply_set does;
- * what names the change for the message. */
+ * what names the change for the message.  Every adopted change is one
+ * step of the undo history (tui_undo). */
 bool tui_apply_config(tui_app *app, fs_config *cand, const char *what);
+/* Undoes (redoes) the last change: the configuration before (after) it
+ * comes back exactly; a message says which change.  False when there is
+ * nothing to undo (redo). */
+bool tui_undo(tui_app *app);
+bool tui_redo(tui_app *app);
+/* Frees the undo and redo history. */
+void tui_undo_clear(tui_app *app);
+
 /* The value of a field by its fs_preset_set path, as text (numbers with
  * %.6g, enums by name, masses by name); "?" when unknown. */
 void tui_field_text(const fs_config *cfg, const char *path, char *buf, size_t n);
