@@ -2,7 +2,8 @@
 # test_golden.sh - golden-screen tests of the TUI's scripted mode: each
 # keys/NAME.keys is replayed headlessly on a 100x30 virtual terminal
 # (`flightstand tui PRESET --keys FILE --dump OUT`) and the dump is compared
-# with golden/NAME.txt.  A keys file's "# args: ..." line adds arguments.
+# with golden/NAME.txt.  A keys file's "# args: ..." line adds arguments,
+# "# preset: FILE" and "# size: COLSxLINES" replace the defaults.
 #
 # usage: tests/tui/test_golden.sh path/to/flightstand SOURCE_ROOT
 # FS_TUI_UPDATE_GOLDEN=1 rewrites the golden files instead of comparing.
@@ -28,8 +29,10 @@ for keys in "$DIR"/keys/*.keys; do
 	name=$(basename "$keys" .keys)
 	golden=$DIR/golden/$name.txt
 	args=$(sed -n 's/^# args: //p' "$keys")
+	preset=$(sed -n 's/^# preset: //p' "$keys")
+	size=$(sed -n 's/^# size: //p' "$keys")
 	# shellcheck disable=SC2086
-	"$FS" tui presets/kroeger-ch7.yaml $args --size 100x30 --keys "$keys" \
+	"$FS" tui "${preset:-presets/kroeger-ch7.yaml}" $args --size "${size:-100x30}" --keys "$keys" \
 		--dump "$TMP/$name.txt" 2>"$TMP/$name.err"
 	rc=$?
 	if [ "$rc" -ne 0 ]; then

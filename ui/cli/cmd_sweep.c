@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -66,10 +67,23 @@ static int split_metrics(const char *list, char *buf, size_t cap,
 	return n;
 }
 
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec / 1e9;
+}
+
+/* "sweep: 120/861 points, 45.2 points/s, 16 s left" on a terminal; ud is
+ * the start time (double *). */
 static void progress(size_t done, size_t total, void *ud)
 {
-	(void)ud;
+	double dt = now_s() - *(const double *)ud;
+	double rate = dt > 0 ? (double)done / dt : 0;
 	fprintf(stderr, "\rsweep: %zu/%zu points", done, total);
+	if (rate > 0)
+		fprintf(stderr, ", %.1f points/s, %.0f s left  ", rate,
+			(double)(total - done) / rate);
 	if (done == total)
 		fputc('\n', stderr);
 }
@@ -290,8 +304,9 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 		s = make_sweep(&a, cfg, &sw, &err);
 	if (!s) {
 		volatile int *interrupted = cli_sigint_arm();
+		double t0 = now_s();
 		s = fs_sweep_run(sw, a.threads, interrupted,
-				 isatty(STDERR_FILENO) ? progress : NULL, NULL, &err);
+				 isatty(STDERR_FILENO) ? progress : NULL, &t0, &err);
 		cli_sigint_disarm();
 		if (s == FS_ERR_CANCELLED)
 			fprintf(stderr, "\nflightstand sweep: %s; writing what finished\n",

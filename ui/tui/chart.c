@@ -246,7 +246,9 @@ static void heat_glyph(const tui_app *app, int y, int x, int level, attr_t a)
 						 L'⡟', L'⡿', L'⣿'};
 	int pair = TUI_C_HEAT0 + level * TUI_HEAT_LEVELS / HEAT_GLYPHS;
 	a |= tui_color(app, pair);
-	if (level < 0)
+	if (level == -2) /* not run (a cancelled sweep) */
+		mvaddch(y, x, ' ' | (a & A_REVERSE));
+	else if (level < 0)
 		mvaddch(y, x, '?' | a);
 	else if (app->ascii)
 		mvaddch(y, x, (chtype)ascii[level] | a);
@@ -266,6 +268,8 @@ static void z_range(const double *z, int n, double *lo, double *hi)
 
 static int z_level(double v, double lo, double hi)
 {
+	if (isinf(v) && v < 0)
+		return -2;
 	if (!isfinite(v))
 		return -1;
 	if (!(hi > lo))
@@ -281,8 +285,24 @@ static void heat_legend(tui_app *app, int y, int x, int w, double lo, double hi)
 	int gx = x + (int)strlen(a) + 1;
 	for (int l = 0; l < HEAT_GLYPHS; l++)
 		heat_glyph(app, y, gx + l, l, 0);
-	tui_print(y, gx + HEAT_GLYPHS + 1, w, 0, "%s   ? failed",
+	tui_print(y, gx + HEAT_GLYPHS + 1, w, 0, "%s   ? failed  blank: not run",
 		  tui_num(b, sizeof b, hi, 4));
+}
+
+/* The fewest significant digits (4 ... 9) that tell every label of v[0..n)
+ * apart from its neighbours. */
+static int label_digits(const double *v, int n)
+{
+	for (int sig = 4; sig < 9; sig++) {
+		bool distinct = true;
+		char a[24], b[24];
+		for (int i = 1; i < n && distinct; i++)
+			distinct = strcmp(tui_num(a, sizeof a, v[i - 1], sig),
+					  tui_num(b, sizeof b, v[i], sig)) != 0 || v[i - 1] == v[i];
+		if (distinct)
+			return sig;
+	}
+	return 9;
 }
 
 void tui_heatmap(tui_app *app, tui_rect r, const double *z, int nx, int ny,
@@ -290,29 +310,57 @@ void tui_heatmap(tui_app *app, tui_rect r, const double *z, int nx, int ny,
 {
 	if (nx < 1 || ny < 1 || r.h < 4 || r.w < LABEL_W + 4)
 		return;
-	int cw = (r.w - LABEL_W) / nx, ch = (r.h - 2) / ny;
+	int cw = (r.w - LABEL_W - 1) / nx, ch = (r.h - 2) / ny;
 	if (cw < 1) cw = 1;
 	if (ch < 1) ch = 1;
+	/* rows that fit; more scroll a page at a time to keep cur_y on show */
+	int vis = (r.h - 2) / ch;
+	if (vis > ny)
+		vis = ny;
+	int top = cur_y >= 0 && vis > 0 ? (cur_y / vis) * vis : 0;
+	if (top + vis > ny)
+		top = ny - vis;
 	double lo, hi;
 	z_range(z, nx * ny, &lo, &hi);
+	int sig = label_digits(yv, ny);
 	char b[24];
-	for (int iy = 0; iy < ny && iy * ch < r.h - 2; iy++) {
-		tui_print(r.y + iy * ch, r.x, LABEL_W - 1, 0, "%*s", LABEL_W - 1,
-			  tui_num(b, sizeof b, yv[iy], 4));
-		for (int ix = 0; ix < nx && ix * cw < r.w - LABEL_W; ix++) {
+	for (int k = 0; k < vis; k++) {
+		int iy = top + k;
+		tui_print(r.y + k * ch, r.x, LABEL_W - 1, 0, "%*s", LABEL_W - 1,
+			  tui_num(b, sizeof b, yv[iy], sig));
+		for (int ix = 0; ix < nx && ix * cw < r.w - LABEL_W - 1; ix++) {
 			int lv = z_level(z[iy * nx + ix], lo, hi);
 			attr_t a = (iy == cur_y && ix == cur_x) ? A_REVERSE : 0;
 			for (int dy = 0; dy < ch; dy++)
 				for (int dx = 0; dx < cw; dx++)
-					heat_glyph(app, r.y + iy * ch + dy,
+					heat_glyph(app, r.y + k * ch + dy,
 						   r.x + LABEL_W + ix * cw + dx, lv, a);
 		}
 	}
-	int yl = r.y + (ny * ch < r.h - 2 ? ny * ch : r.h - 2);
+	/* the "more" marks: an arrow beside the first/last row shown when
+	 * rows are above/below, and which rows are on show */
+	int xm = r.x + LABEL_W + (nx * cw < r.w - LABEL_W - 1 ? nx * cw : r.w - LABEL_W - 1);
+	attr_t ma = A_BOLD | tui_color(app, TUI_C_MARK);
+	if (top > 0 && app->ascii)
+		mvaddch(r.y, xm, '^' | ma);
+	else if (top > 0)
+		tui_put_wc(r.y, xm, L'↑', ma);
+	if (top + vis < ny && app->ascii)
+		mvaddch(r.y + (vis - 1) * ch, xm, 'v' | ma);
+	else if (top + vis < ny)
+		tui_put_wc(r.y + (vis - 1) * ch, xm, L'↓', ma);
+	int yl = r.y + vis * ch;
 	tui_print(yl, r.x + LABEL_W, 12, 0, "%s", tui_num(b, sizeof b, xv[0], 4));
+	int xe = r.x + LABEL_W + (int)strlen(b) + 1;
+	if (vis < ny) {
+		char more[48];
+		snprintf(more, sizeof more, "rows %d-%d/%d", top + 1, top + vis, ny);
+		tui_print(yl, xe, r.x + r.w - xe, ma, "%s", more);
+		xe += (int)strlen(more) + 1;
+	}
 	tui_num(b, sizeof b, xv[nx - 1], 4);
 	int xr = r.x + LABEL_W + nx * cw - (int)strlen(b);
-	if (xr > r.x + LABEL_W + 6)
+	if (xr > xe)
 		tui_print(yl, xr, 12, 0, "%s", b);
 	heat_legend(app, r.y + r.h - 1, r.x, r.w, lo, hi);
 }

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "preset.h"
 #include "run.h"
@@ -47,6 +48,7 @@ typedef struct {
 	const char *words[160];
 	/* the plot key's figure data (plot_buf) and labels */
 	double *plot_buf;
+	double t_start_ms; /* when the job started (CLOCK_MONOTONIC)       */
 	char plot_title[FS_PATH_MAX + 32], plot_lab[PLOT_MAX_SERIES][96];
 } sweep_state;
 
@@ -111,6 +113,13 @@ static void sweep_destroy(void *p)
 	free(s);
 }
 
+static double now_ms(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
 /* -------------------------------------------------------------- job */
 
 static void on_progress(size_t done, size_t total, void *ud)
@@ -166,6 +175,7 @@ static void start(tui_app *app, sweep_state *s)
 	s->pick[0] = s->pick[1] = 0;
 	atomic_store(&s->done, 0);
 	atomic_store(&s->total, fs_sweep_n_points(s->sw));
+	s->t_start_ms = now_ms();
 	atomic_store(&s->running, true);
 	atomic_store(&s->joined, false);
 	if (pthread_create(&s->th, NULL, job_main, s)) {
@@ -272,9 +282,20 @@ static void draw_form(tui_app *app, sweep_state *s, tui_rect r)
 	tui_print(in.y + N_FIELDS + 2, in.x, in.w, 0, "r runs  c cancels  l loads the point");
 }
 
+/* [####....] done/total, and (not in a script, whose dumps must not
+ * depend on the clock) the points per second and the time left. */
 static void draw_progress(tui_app *app, sweep_state *s, tui_rect r)
 {
 	size_t done = atomic_load(&s->done), total = atomic_load(&s->total);
+	if (!app->scripted && r.h >= 1) {
+		double dt = (now_ms() - s->t_start_ms) / 1e3;
+		double rate = dt > 0 ? (double)done / dt : 0;
+		if (done > 0 && rate > 0)
+			tui_print(r.y + 1, r.x, r.w, 0, "%.1f points/s, about %.0f s left",
+				  rate, (double)(total - done) / rate);
+		else
+			tui_print(r.y + 1, r.x, r.w, 0, "starting...");
+	}
 	int bw = r.w - 16;
 	int fill = total ? (int)((double)bw * (double)done / (double)total) : 0;
 	move(r.y, r.x);
@@ -370,8 +391,11 @@ static void draw_chart2(tui_app *app, sweep_state *s, tui_rect r)
 		return;
 	double *y1 = z + n1 * n2, *x2 = y1 + n1;
 	for (int i = 0; i < n1; i++)
-		for (int j = 0; j < n2; j++)
-			z[i * n2 + j] = fs_sweep_metric(s->sw, (size_t)(i * n2 + j), 0);
+		for (int j = 0; j < n2; j++) { /* -inf: not run; NaN: failed */
+			size_t k = (size_t)(i * n2 + j);
+			z[i * n2 + j] = fs_sweep_point_done(s->sw, k) ? fs_sweep_metric(s->sw, k, 0)
+								     : -INFINITY;
+		}
 	for (int i = 0; i < n1; i++)
 		y1[i] = fs_sweep_param(s->sw, (size_t)(i * n2), 0);
 	for (int j = 0; j < n2; j++)
@@ -391,7 +415,7 @@ static void sweep_draw(tui_app *app, void *p, tui_rect r)
 	tui_rect res = {r.y, r.x + FORM_W + 1, r.h, r.w - FORM_W - 1};
 	if (!atomic_load(&s->joined)) {
 		tui_print(res.y, res.x, res.w, A_BOLD, "running on the core's threads...");
-		draw_progress(app, s, (tui_rect){res.y + 2, res.x, 1, res.w});
+		draw_progress(app, s, (tui_rect){res.y + 2, res.x, 2, res.w});
 		return;
 	}
 	if (!s->sw) {
@@ -517,6 +541,10 @@ static int sweep_action(tui_app *app, void *p, tui_action a)
 		break;
 	case ACT_LEFT: if (s->results_focus) move_pick(s, one ? -1 : 0, one ? 0 : -1); break;
 	case ACT_RIGHT: if (s->results_focus) move_pick(s, one ? 1 : 0, one ? 0 : 1); break;
+	case ACT_PGUP: if (s->results_focus) move_pick(s, -10, 0); break;
+	case ACT_PGDN: if (s->results_focus) move_pick(s, 10, 0); break;
+	case ACT_HOME: if (s->results_focus) move_pick(s, -1000000, 0); break;
+	case ACT_END: if (s->results_focus) move_pick(s, 1000000, 0); break;
 	case ACT_NEXT: s->results_focus = !s->results_focus; break;
 	case ACT_EDIT:
 		if (s->results_focus) load_point(app, s);
@@ -540,6 +568,10 @@ static const tui_binding sweep_keys[] = {
 	{KEY_DOWN, ACT_DOWN, NULL},
 	{KEY_LEFT, ACT_LEFT, NULL},
 	{KEY_RIGHT, ACT_RIGHT, NULL},
+	{KEY_PPAGE, ACT_PGUP, "results: ten rows up / down"},
+	{KEY_NPAGE, ACT_PGDN, NULL},
+	{KEY_HOME, ACT_HOME, "results: the first / last row"},
+	{KEY_END, ACT_END, NULL},
 	{'\t', ACT_NEXT, "fields / results"},
 	{'\n', ACT_EDIT, "edit the field"},
 	{'\r', ACT_EDIT, NULL},
