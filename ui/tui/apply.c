@@ -179,3 +179,24 @@ const char *tui_unit(const fs_config *cfg, const char *cls)
 {
 	return fs_units_name(cfg->model.units, cls);
 }
+
+void tui_choices_hint(const fs_config *cfg, const char *path, bool ground,
+		      char *buf, size_t n)
+{
+	buf[0] = '\0';
+	const char *const *w = path ? tui_field_choices(path) : NULL;
+	bool mass = !w && (!path || strstr(path, "attach"));
+	if (!w && !mass)
+		return;
+	size_t len = (size_t)snprintf(buf, n, " (");
+	int k = 0;
+	for (; w && w[k] && len < n; k++)
+		len += (size_t)snprintf(buf + len, n - len, "%s%s", k ? "|" : "", w[k]);
+	for (int i = 0; mass && i < cfg->model.n_masses && len < n; i++, k++)
+		len += (size_t)snprintf(buf + len, n - len, "%s%s", k ? "|" : "",
+					cfg->model.masses[i].name);
+	if (mass && ground && len < n)
+		len += (size_t)snprintf(buf + len, n - len, "|ground");
+	if (len < n)
+		snprintf(buf + len, n - len, ")");
+}

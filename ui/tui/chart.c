@@ -202,11 +202,15 @@ static void draw_labels(const tui_app *app, const tui_chart_map *m,
 	tui_print(y, m->plot.x + pw / 2 - (int)strlen(b) / 2, 12, 0, "%s", b);
 	tui_num(b, sizeof b, m->xmax, 4);
 	tui_print(y, m->plot.x + pw - (int)strlen(b), 12, 0, "%s", b);
-	/* the axis name between the middle and the right-hand label */
-	int xl = ax->xlabel ? (int)strlen(ax->xlabel) : 0;
+	/* the axis name between the middle and the right-hand label; a log
+	 * axis says so (its middle label is the geometric mean) */
+	char name[96];
+	snprintf(name, sizeof name, "%s%s", ax->xlabel ? ax->xlabel : "",
+		 ax->xlabel && m->xlog ? ", log" : "");
+	int xl = ax->xlabel ? (int)strlen(name) : 0;
 	int at = m->plot.x + pw - (int)strlen(b) - xl - 2;
 	if (xl && at > m->plot.x + pw / 2 + 7)
-		tui_print(y, at, xl, 0, "%s", ax->xlabel);
+		tui_print(y, at, xl, 0, "%s", name);
 }
 
 tui_chart_map tui_chart_lines(tui_app *app, tui_rect r, const tui_series *s,

@@ -107,6 +107,12 @@ void tui_form_draw(tui_app *app, tui_rect r, const tui_field *fields, int n,
 			snprintf(val, sizeof val, "%s", local ? local[i] : "");
 		attr_t a = (i == selected && focus) ? A_REVERSE : 0;
 		int y = r.y + i - first;
+		/* a long value (a path) keeps its end, where the file name is */
+		int room = r.w - lw - 1;
+		size_t len = strlen(val);
+		if (room > 8 && (int)len > room)
+			memmove(val + 3, val + len - (size_t)(room - 3), (size_t)(room - 3) + 1),
+				memcpy(val, "...", 3);
 		tui_print(y, r.x, lw + 1, 0, "%-*s", lw, fields[i].label);
 		tui_print(y, r.x + lw + 1, r.w - lw - 1, a, "%-11s", val);
 		int vx = r.x + lw + 1 + ((int)strlen(val) > 11 ? (int)strlen(val) : 11);

@@ -352,14 +352,34 @@ static void cell_text(tui_app *app, model_state *s, char *buf, size_t n,
 	}
 }
 
+/* Tab on a link end or the attach field: the vehicle's masses (and
+ * ground for a link's second end). */
+static void complete_mass(tui_app *app, void *p, char *buf, size_t n)
+{
+	model_state *s = p;
+	const char *words[FS_MAX_MASSES + 2];
+	int k = 0;
+	for (int i = 0; i < app->cfg.model.n_masses; i++)
+		words[k++] = app->cfg.model.masses[i].name;
+	if (s->sec == SEC_LINKS)
+		words[k++] = "ground";
+	words[k] = NULL;
+	tui_complete_words(app, buf, n, words);
+}
+
 static void begin_edit(tui_app *app, model_state *s)
 {
 	if (n_rows(app, s->sec) == 0)
 		return;
-	char buf[TUI_EDIT_MAX], prompt[96];
+	char buf[TUI_EDIT_MAX], prompt[96], hint[200] = "";
 	cell_text(app, s, buf, sizeof buf, prompt, sizeof prompt);
 	int tag = s->sec * 10000 + s->row[s->sec] * 10 + s->col[s->sec];
-	tui_edit_begin(app, tag, buf, NULL, "%s", prompt);
+	bool mass = (s->sec == SEC_LINKS && s->col[s->sec] < 2) ||
+		    (s->sec == SEC_FIELDS && !strcmp(fields[s->row[s->sec]].path, "vehicle.attach"));
+	if (mass)
+		tui_choices_hint(&app->cfg, NULL, s->sec == SEC_LINKS && s->col[s->sec] == 1,
+				 hint, sizeof hint);
+	tui_edit_begin(app, tag, buf, mass ? complete_mass : NULL, "%s%s", prompt, hint);
 	model_edit_change(app, s, tag, buf);
 }
 

@@ -258,9 +258,10 @@ static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
 	if (s->stand.run) fs_summary_metric(&s->stand.sum, metric, &vs);
 	if (s->flight.run) fs_summary_metric(&s->flight.sum, metric, &vf);
 	const char *u = tui_unit(&app->cfg, unit);
-	if (s->view == VIEW_BOTH)
+	if (s->view == VIEW_BOTH) /* 4 digits: at most 10 characters, so the
+				   * columns always keep a space between them */
 		tui_print(y, x, SUMMARY_W_BOTH - 2, 0, "%-10s%-11s%-11s%s", label,
-			  tui_num(a, sizeof a, vs, 5), tui_num(b, sizeof b, vf, 5), u);
+			  tui_num(a, sizeof a, vs, 4), tui_num(b, sizeof b, vf, 4), u);
 	else
 		tui_print(y, x, SUMMARY_W - 2, 0, "%-11s%-11s %s", label,
 			  tui_num(a, sizeof a, s->view == VIEW_STAND ? vs : vf, 6), u);

@@ -192,9 +192,11 @@ static int stabi_action(tui_app *app, void *p, tui_action a)
 		const tui_field *f = &fields[s->field];
 		tui_field_edit_text(&app->cfg, f->path, buf, sizeof buf);
 		bool words = tui_field_choices(f->path) || !strcmp(f->path, "stabilizer.attach");
-		tui_edit_begin(app, s->field, buf, words ? complete_choice : NULL, "%s%s%s%s",
+		char hint[160];
+		tui_choices_hint(&app->cfg, words ? f->path : "", false, hint, sizeof hint);
+		tui_edit_begin(app, s->field, buf, words ? complete_choice : NULL, "%s%s%s%s%s",
 			       f->label, *f->unit ? " [" : "", tui_unit(&app->cfg, f->unit),
-			       *f->unit ? "]" : "");
+			       *f->unit ? "]" : "", hint);
 		break;
 	}
 	default: return 0;

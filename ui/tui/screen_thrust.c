@@ -285,8 +285,10 @@ static void begin_field_edit(tui_app *app, thrust_state *s)
 	tui_field_edit_text(&app->cfg, f->path, buf, sizeof buf);
 	tui_complete_fn c = !strcmp(f->path, "thrust.file") ? tui_complete_path
 			    : tui_field_choices(f->path) ? complete_choice : NULL;
-	tui_edit_begin(app, s->field, buf, c, "%s%s%s%s", f->label, *f->unit ? " [" : "",
-		       tui_unit(&app->cfg, f->unit), *f->unit ? "]" : "");
+	char hint[96];
+	tui_choices_hint(&app->cfg, f->path, false, hint, sizeof hint);
+	tui_edit_begin(app, s->field, buf, c, "%s%s%s%s%s", f->label, *f->unit ? " [" : "",
+		       tui_unit(&app->cfg, f->unit), *f->unit ? "]" : "", hint);
 }
 
 static int thrust_action(tui_app *app, void *p, tui_action a)
@@ -335,6 +337,13 @@ static int thrust_edit_done(tui_app *app, void *p, int tag, const char *text)
 	tui_field vis[8];
 	n_visible(app, vis);
 	const char *path = vis[tag].path;
+	if (!strcmp(path, "thrust.shape") && !strcmp(text, "table") &&
+	    app->cfg.thrust.shape != FS_THRUST_TABLE) {
+		/* a table needs its file: the shape field leads to the picker */
+		tui_edit_begin(app, TAG_FILE, app->cfg.thrust.file, tui_complete_path,
+			       "table shape: thrust file, .csv or .eng (Tab completes)");
+		return TUI_REDRAW;
+	}
 	bool imp = !strcmp(path, "thrust.impulse"), burn = !strcmp(path, "thrust.burn_time");
 	if (!imp && !burn) {
 		tui_apply_setf(app, "%s=%s", path, text);

@@ -93,7 +93,7 @@ typedef void (*tui_complete_fn)(struct tui_app *app, void *st, char *buf,
 
 typedef struct {
 	bool active;
-	char prompt[96];
+	char prompt[200];
 	char buf[TUI_EDIT_MAX];
 	int len, cur;
 	int tag;                 /* screen's meaning of the edit           */
@@ -253,6 +253,10 @@ void tui_field_edit_text(const fs_config *cfg, const char *path, char *buf,
 const char *tui_unit(const fs_config *cfg, const char *cls);
 /* The enum names a path accepts (NULL-terminated) or NULL. */
 const char *const *tui_field_choices(const char *path);
+/* " (a|b|c)": the choices of path for a prompt, or of the vehicle's masses
+ * (and "ground" with ground) for a mass path; "" when it has none. */
+void tui_choices_hint(const fs_config *cfg, const char *path, bool ground,
+		      char *buf, size_t n);
 
 /* ---------------------------------------------------- draw.c */
 
