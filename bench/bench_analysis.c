@@ -54,7 +54,7 @@ static void run_modes(void *arg)
 	fs_mode_list l;
 	fs_error err;
 	if (!fs_modes_compute(arg, FS_MODE_STAND, 0, 1e-6, &l, &err))
-		fs_modes_free(&l);
+		fs_modes_clear(&l);
 }
 
 static double routh_coef[31];

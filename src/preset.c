@@ -742,7 +742,7 @@ typedef struct {
 	struct fy_diag *diag;
 } ydoc;
 
-static void ydoc_free(ydoc *d)
+static void ydoc_clear(ydoc *d)
 {
 	fy_document_destroy(d->doc);
 	fy_diag_destroy(d->diag);
@@ -776,7 +776,7 @@ static fs_status ydoc_load(const char *path, ydoc *d, fs_error *err)
 					e->line, e->column, e->msg)
 			 : fs_error_set(err, FS_ERR_INPUT,
 					"%s: empty or unreadable YAML document", path);
-	ydoc_free(d);
+	ydoc_clear(d);
 	return st;
 }
 
@@ -816,7 +816,7 @@ static fs_status load_model_file(const yctx *y, struct fy_node *v, fs_config *c)
 	st = need_map(&my, root, root, "model file");
 	if (!st)
 		st = read_model_map(&my, root, c);
-	ydoc_free(&d);
+	ydoc_clear(&d);
 	return st;
 }
 
@@ -991,7 +991,7 @@ fs_status fs_preset_parse(const char *path, fs_config *cfg, fs_error *err)
 	dir_of(path, dir, sizeof dir);
 	yctx y = {path, dir, err};
 	st = read_preset(&y, fy_document_root(d.doc), cfg);
-	ydoc_free(&d);
+	ydoc_clear(&d);
 	/* a table file is read here, once: runs and sweep points share it */
 	if (!st)
 		st = fs_thrust_spec_load(&cfg->thrust, err);

@@ -61,11 +61,10 @@ static double b2_of_u(double u)
 static fs_status poly_roots(const double *c, int n_coef, double *z /* 2(n-1) */,
 			    fs_error *err)
 {
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	gsl_poly_complex_workspace *w = gsl_poly_complex_workspace_alloc(n_coef);
 	int rc = w ? gsl_poly_complex_solve(c, n_coef, w, z) : GSL_ENOMEM;
 	gsl_poly_complex_workspace_free(w);
-	gsl_set_error_handler(old);
 	if (rc != GSL_SUCCESS)
 		return fs_error_set(err, FS_ERR_SOLVER,
 			"stabilizer: polynomial root finding failed (%s)",
@@ -374,9 +373,8 @@ fs_status fs_stabilizer_beta_star(double sk, double zeta, double *beta_star,
 	if (s)
 		return s;
 	sk_zeta q = {sk, zeta};
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	int rc = beta_star_gsl(&q, beta_star);
-	gsl_set_error_handler(old);
 	if (rc != GSL_SUCCESS)
 		return fs_error_set(err, FS_ERR_SOLVER,
 			"stabilizer: maximum of the dissipation of 6.42 not found "
@@ -650,9 +648,8 @@ fs_status fs_stabilizer_fastest_decay(double sk, double zeta, double b2_lo,
 	if (best > 0 && best < n_grid - 1) {
 		gsl_function f = {neg_decay, &ctx};
 		double lo = x - h, hi = x + h, xm = x;
-		gsl_error_handler_t *old = gsl_set_error_handler_off();
+		fs_gsl_errors_off();
 		int rc = brent_min(&f, &lo, x, &hi, FS_STAB_MIN_RELTOL, &xm);
-		gsl_set_error_handler(old);
 		if (rc != GSL_SUCCESS || ctx.failed)
 			return fs_error_set(err, FS_ERR_SOLVER,
 				"stabilizer decay sweep: Brent refinement failed "

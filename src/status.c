@@ -1,6 +1,9 @@
 /* status.c - status descriptions and the error record (see status.h). */
 #include "status.h"
 
+#include <gsl/gsl_errno.h>
+#include <pthread.h>
+
 #include <stdio.h>
 #include <string.h>
 
@@ -37,4 +40,23 @@ fs_status fs_error_set(fs_error *err, fs_status s, const char *fmt, ...)
 			*p = ' ';
 	err->status = s;
 	return s;
+}
+
+static pthread_once_t gsl_once = PTHREAD_ONCE_INIT;
+
+static void gsl_off(void)
+{
+	gsl_set_error_handler_off();
+}
+
+void fs_gsl_errors_off(void)
+{
+	pthread_once(&gsl_once, gsl_off);
+}
+
+int fs_status_exit_code(fs_status s)
+{
+	if (s == FS_OK)
+		return FS_EXIT_OK;
+	return s == FS_ERR_INPUT || s == FS_ERR_RANGE ? FS_EXIT_BAD_INPUT : FS_EXIT_FAILURE;
 }

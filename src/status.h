@@ -50,4 +50,24 @@ fs_status fs_error_set(fs_error *err, fs_status s, const char *fmt, ...)
 #endif
 	;
 
+/* The process's one GSL error policy: GSL's abort-on-error handler off,
+ * set once (pthread_once) before the first GSL call of any module, never
+ * saved and restored around calls (which raced while a sweep's threads
+ * ran).  Every core function that calls GSL calls this first and checks
+ * GSL's status codes instead. */
+void fs_gsl_errors_off(void);
+
+/* The exit codes of both front ends (the CLI and the TUI): 0 ok, 1 a check
+ * failed, 2 bad input (one line on stderr), 3 a solver or I/O failure. */
+enum {
+	FS_EXIT_OK = 0,
+	FS_EXIT_CHECK_FAIL = 1,
+	FS_EXIT_BAD_INPUT = 2,
+	FS_EXIT_FAILURE = 3
+};
+
+/* The exit code of a failed status: FS_EXIT_BAD_INPUT for FS_ERR_INPUT and
+ * FS_ERR_RANGE, FS_EXIT_FAILURE otherwise (FS_EXIT_OK for FS_OK). */
+int fs_status_exit_code(fs_status s);
+
 #endif

@@ -97,11 +97,11 @@ fs_status fs_sweep_axis_parse(const char *text, fs_sweep_axis *a, fs_error *err)
 	if (s == FS_ERR_RANGE)
 		s = parse_list(eq + 1, a, err);
 	if (s)
-		fs_sweep_axis_free(a);
+		fs_sweep_axis_clear(a);
 	return s;
 }
 
-void fs_sweep_axis_free(fs_sweep_axis *a)
+void fs_sweep_axis_clear(fs_sweep_axis *a)
 {
 	free(a->values);
 	a->values = NULL;
@@ -206,7 +206,7 @@ void fs_sweep_free(fs_sweep **p)
 		return;
 	fs_sweep *sw = *p;
 	for (int i = 0; i < sw->n_axes; i++)
-		fs_sweep_axis_free(&sw->axes[i]);
+		fs_sweep_axis_clear(&sw->axes[i]);
 	for (size_t i = 0; sw->errors && i < sw->n_points; i++)
 		free(sw->errors[i]);
 	free(sw->errors);
@@ -236,7 +236,7 @@ static fs_status stable_metric(const fs_config *c, double *v, fs_error *err)
 	for (size_t i = 0; i < l.n; i++)
 		if (l.mode[i].kind == FS_MODE_KIND_RIGID || l.mode[i].re >= 0)
 			*v = 0;
-	fs_modes_free(&l);
+	fs_modes_clear(&l);
 	return FS_OK;
 }
 
@@ -334,7 +334,7 @@ fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
 	/* GSL's default handler aborts; the core checks every GSL status, and
 	   the handler is one global that threads must not toggle under each
 	   other, so it is switched off for good here */
-	gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	sw->cancel = cancel;
 	sw->progress = progress;
 	sw->ud = ud;

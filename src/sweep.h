@@ -27,11 +27,13 @@ typedef struct {
 } fs_sweep_axis;
 
 /* Parses "PATH=START:STOP:N" or "PATH=v1,v2,..." into axis (values
- * allocated; release with fs_sweep_axis_free).  PATH may chain fields,
+ * allocated; release with fs_sweep_axis_clear).  PATH may chain fields,
  * "P1=P2=START:STOP:N", to move them together (fs_preset_set). */
 fs_status fs_sweep_axis_parse(const char *text, fs_sweep_axis *axis /* OUT */,
 			      fs_error *err);
-void fs_sweep_axis_free(fs_sweep_axis *axis);
+/* Releases what the value owns and zeroes it (NULL-safe contents; a value
+ * the caller holds takes T *, handles are freed with T ** and set NULL). */
+void fs_sweep_axis_clear(fs_sweep_axis *axis);
 
 /* Metric names a sweep can report: every run summary metric, plus
  * "stable" (1 when every mode of the stand decays, from modes.h). */

@@ -288,6 +288,7 @@ static fs_status table_alloc(fs_thrust *th, size_t n)
  * th->t, th->f (validated). */
 static fs_status table_init(fs_thrust *th)
 {
+	fs_gsl_errors_off();
 	size_t n = th->n;
 	if (th->interp == FS_INTERP_STEFFEN) {
 		th->gi = gsl_interp_alloc(gsl_interp_steffen, n);

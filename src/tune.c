@@ -210,7 +210,7 @@ fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n,
 	return FS_OK;
 }
 
-void fs_tune_result_free(fs_tune_result *r)
+void fs_tune_result_clear(fs_tune_result *r)
 {
 	free(r->history);
 	memset(r, 0, sizeof *r);

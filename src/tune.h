@@ -62,7 +62,7 @@ const char *fs_tune_alg_name(fs_tune_alg a);
 
 /* Minimises metric `objective` (a run summary metric name) of base with the
  * variables set.  On success out holds the optimum and the history (free
- * with fs_tune_result_free).  *cancel, when it becomes non-zero, stops the
+ * with fs_tune_result_clear).  *cancel, when it becomes non-zero, stops the
  * search after the current run (nlopt_force_stop); the best point so far is
  * kept and the status is FS_ERR_CANCELLED. */
 fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n_vars,
@@ -70,6 +70,8 @@ fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n_vars
 		      volatile const int *cancel, fs_tune_result *out /* OUT */,
 		      fs_error *err);
 
-void fs_tune_result_free(fs_tune_result *r);
+/* Releases what the value owns and zeroes it (NULL-safe contents; a value
+ * the caller holds takes T *, handles are freed with T ** and set NULL). */
+void fs_tune_result_clear(fs_tune_result *r);
 
 #endif

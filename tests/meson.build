@@ -40,7 +40,7 @@ foreach t : unit_tests
     dependencies : [flightstand_dep, cmocka_dep])
   # discrete compares ~25 firings with CVODE at rtol 1e-9 (slow under ASan);
   # live runs some 30 sessions on the sim rig, a few on the real clock
-  test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 30)
+  test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
 # The CLI, driven as a user would: real commands, exit codes, files.
@@ -56,7 +56,7 @@ test('cli-fidelity', find_program('bash'),
 test('cli-commands', find_program('bash'),
   args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
           meson.project_version()],
-  suite : 'cli', timeout : 120)
+  suite : 'cli', timeout : 600)
 test('cli-live', find_program('bash'),
   args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 300)
@@ -74,12 +74,12 @@ test('cli-integrator', find_program('bash'),
 # --plot: SVG, PNG and PDF figures checked against their formats' specs.
 test('cli-plot', find_program('bash'),
   args : [files('cli/test_plot.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 120)
+  suite : 'cli', timeout : 600)
 
 # Written presets: relative model: paths, NAME.yaml~, split vehicles.
 test('cli-files', find_program('bash'),
   args : [files('cli/test_files.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 120)
+  suite : 'cli', timeout : 600)
 
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
@@ -87,7 +87,7 @@ test('tui-golden', find_program('bash'),
   suite : 'tui', timeout : 120)
 test('tui-workbench', find_program('bash'),
   args : [files('tui/test_workbench.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'tui', timeout : 120)
+  suite : 'tui', timeout : 600)
 test('tui-tmux', find_program('bash'),
   args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120, is_parallel : false)

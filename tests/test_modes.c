@@ -64,7 +64,7 @@ static void stabilizer_roots_at_design_values_eq_6_66(void **state)
 	find(&l, -0.21074 * a, a / sqrt(3.0), 0.01);
 	for (size_t i = 0; i < l.n; i++)
 		assert_true(l.mode[i].re < 0); /* stabilized: every mode decays */
-	fs_modes_free(&l);
+	fs_modes_clear(&l);
 }
 
 static void stand_without_stabilizer_has_double_root_at_zero_ch_v(void **state)
@@ -76,7 +76,7 @@ static void stand_without_stabilizer_has_double_root_at_zero_ch_v(void **state)
 		if (l.mode[i].kind == FS_MODE_KIND_RIGID)
 			rigid += l.mode[i].multiplicity;
 	assert_int_equal(rigid, 2);
-	fs_modes_free(&l);
+	fs_modes_clear(&l);
 }
 
 static void stand_elastic_modes_match_free_free_flight_modes(void **state)
@@ -97,8 +97,8 @@ static void stand_elastic_modes_match_free_free_flight_modes(void **state)
 		assert_true(fabs(sz[i]) < 0.002);
 	}
 	assert_int_equal(elastic, 5); /* five masses + motor, one rigid mode */
-	fs_modes_free(&st);
-	fs_modes_free(&fl);
+	fs_modes_clear(&st);
+	fs_modes_clear(&fl);
 }
 
 /* Issue 3 / Chapter V: Routh on det(sI - A) of the Chapter VII stand finds

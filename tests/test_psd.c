@@ -36,7 +36,7 @@ static void sine_band_rms_and_peak(void **state)
 		double f, v;
 		assert_int_equal(fs_psd_peaks(&p, 1, &f, &v), 1);
 		assert_true(fabs(f - 50.0) <= p.df);
-		fs_psd_free(&p);
+		fs_psd_clear(&p);
 	}
 }
 
@@ -62,11 +62,11 @@ static void parseval_integral_is_variance(void **state)
 	for (size_t k = 0; k < p.n; k++)
 		integral += p.psd[k] * p.df;
 	assert_rel(integral, var, 0.01);
-	fs_psd_free(&p);
+	fs_psd_clear(&p);
 	/* Hann with overlap: the same on average */
 	assert_int_equal(fs_psd_welch(x, N, FS, 1024, 0.5, FS_WIN_HANN, &p, &err), FS_OK);
 	assert_rel(fs_psd_band_rms(&p, 0, FS / 2), sqrt(var), 0.02);
-	fs_psd_free(&p);
+	fs_psd_clear(&p);
 }
 
 static void bad_arguments(void **state)

@@ -80,7 +80,7 @@ static size_t sweep1(const fs_config *base, const char *axis, const char *metric
 		values[i] = fs_sweep_metric(sw, i, 0);
 	}
 	fs_sweep_free(&sw);
-	fs_sweep_axis_free(&ax);
+	fs_sweep_axis_clear(&ax);
 	return n;
 }
 

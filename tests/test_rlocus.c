@@ -49,7 +49,7 @@ static void crossing_gains_equal_gain_margins_octave(void **state)
 		assert_int_equal(r.unstable[0], 0);
 		assert_int_equal(r.unstable[99], 2);
 		assert_rel(fs_loop_gain(l), 1.0, 0); /* the caller's gain is back */
-		fs_rlocus_free(&r);
+		fs_rlocus_clear(&r);
 		fs_loop_free(&l);
 	}
 }
@@ -94,7 +94,7 @@ static void closed_stand_loop_poles_are_the_stand_modes_eq_8_1(void **state)
 				 m.mode[i].re, m.mode[i].im, best);
 	}
 	free(p);
-	fs_modes_free(&m);
+	fs_modes_clear(&m);
 	fs_loop_free(&l);
 }
 

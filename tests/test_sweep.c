@@ -42,7 +42,7 @@ static fs_sweep *make(const char *axis, const char *metric)
 	fs_sweep *sw;
 	if (fs_sweep_create(&cfg, &ax, 1, m, 1, &sw, &err))
 		fail_msg("%s", err.msg);
-	fs_sweep_axis_free(&ax);
+	fs_sweep_axis_clear(&ax);
 	return sw;
 }
 
@@ -116,7 +116,7 @@ static void axis_syntax_and_errors(void **state)
 	assert_int_equal(fs_sweep_axis_parse("stabilizer.omega=10,20,40", &ax, &err), FS_OK);
 	assert_int_equal(ax.n, 3);
 	assert_rel(ax.values[2], 40, 1e-15);
-	fs_sweep_axis_free(&ax);
+	fs_sweep_axis_clear(&ax);
 	assert_int_equal(fs_sweep_axis_parse("reference.e=1:2:0", &ax, &err), FS_ERR_INPUT);
 	assert_int_equal(fs_sweep_axis_parse("reference.e", &ax, &err), FS_ERR_INPUT);
 	assert_int_equal(fs_sweep_axis_parse("reference.e=1,x", &ax, &err), FS_ERR_INPUT);
@@ -126,10 +126,10 @@ static void axis_syntax_and_errors(void **state)
 	assert_int_equal(fs_sweep_create(&cfg, &ax, 1, m, 1, &sw, &err), FS_ERR_INPUT);
 	assert_non_null(strstr(err.msg, "no.such"));
 	const char *bad[] = {"x0_peak"};
-	fs_sweep_axis_free(&ax);
+	fs_sweep_axis_clear(&ax);
 	assert_int_equal(fs_sweep_axis_parse("reference.e=1:2:3", &ax, &err), FS_OK);
 	assert_int_equal(fs_sweep_create(&cfg, &ax, 1, bad, 1, &sw, &err), FS_ERR_INPUT);
-	fs_sweep_axis_free(&ax);
+	fs_sweep_axis_clear(&ax);
 }
 
 /* Figures B-5 to B-7: on the Appendix B two-mass model with the simple
@@ -163,8 +163,8 @@ static void appb_amplitude_reverses_sense_through_tuned_e_figs_b5_b7(void **stat
 		assert_int_equal(changes, 1);
 	}
 	fs_sweep_free(&sw);
-	fs_sweep_axis_free(&ax[0]);
-	fs_sweep_axis_free(&ax[1]);
+	fs_sweep_axis_clear(&ax[0]);
+	fs_sweep_axis_clear(&ax[1]);
 }
 
 int main(void)

@@ -78,7 +78,7 @@ static void tune_recovers_bisected_balance_with_force_bias(void **state)
 	/* the recorded optimum is the best of the history */
 	for (size_t i = 0; i < r.n_history; i++)
 		assert_true(r.history[i].objective >= r.objective);
-	fs_tune_result_free(&r);
+	fs_tune_result_clear(&r);
 }
 
 static void global_algorithm_and_bad_arguments(void **state)
@@ -93,7 +93,7 @@ static void global_algorithm_and_bad_arguments(void **state)
 	fs_error err;
 	assert_int_equal(fs_tune_run(&cfg, &v, 1, "x0_final_abs", &o, NULL, &r, &err), FS_OK);
 	assert_true(r.evaluations <= 40 && r.objective < 2e-3);
-	fs_tune_result_free(&r);
+	fs_tune_result_clear(&r);
 	assert_int_equal(fs_tune_run(&cfg, &v, 1, "x0_nonsense", &o, NULL, &r, &err),
 			 FS_ERR_INPUT);
 	fs_tune_var bad = {"reference.e", 1.0, 0.9, 1.0};

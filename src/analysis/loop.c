@@ -173,7 +173,7 @@ static fs_status finish_continuous(fs_loop *l, fs_error *err)
 	size_t nn = (size_t)n;
 	if (n == 0)
 		return FS_OK;
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	gsl_matrix_view A = gsl_matrix_view_array(l->a, nn, nn);
 	gsl_vector *s = gsl_vector_alloc(nn);
 	double *u = dalloc(nn * nn);
@@ -190,7 +190,6 @@ static fs_status finish_continuous(fs_loop *l, fs_error *err)
 		transform(n, u, l->b, l->hb, l->c, l->hc);
 	gsl_vector_free(s);
 	free(u);
-	gsl_set_error_handler(old);
 	if (rc == GSL_ENOMEM)
 		return fs_error_set(err, FS_ERR_NOMEM, "loop: out of memory");
 	if (rc)
@@ -252,9 +251,8 @@ static fs_status tf_zeros(fs_loop *l, const double *num, int deg,
 	l->zeros = dalloc(2 * (size_t)deg);
 	if (!l->zeros)
 		return fs_error_set(err, FS_ERR_NOMEM, "loop: out of memory");
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	int rc = poly_roots(num, deg, l->zeros);
-	gsl_set_error_handler(old);
 	if (rc)
 		return fs_error_set(err, FS_ERR_SOLVER, "loop: roots of the "
 				    "numerator failed (%s)", gsl_strerror(rc));
@@ -546,9 +544,8 @@ static fs_status ss_zeros(fs_loop *l, fs_error *err)
 	}
 	if (!rc) {
 		gsl_matrix_set(M, n1 - 1, n1 - 1, -l->d);
-		gsl_error_handler_t *old = gsl_set_error_handler_off();
+		fs_gsl_errors_off();
 		rc = gsl_eigen_gen(M, N, alpha, beta, w);
-		gsl_set_error_handler(old);
 	}
 	for (size_t i = 0; !rc && i < n1; i++) {
 		gsl_complex al = gsl_vector_complex_get(alpha, i);
@@ -771,9 +768,8 @@ static fs_status rebuild(fs_loop *l, fs_error *err)
 				    "sample periods; at most %d are supported",
 				    l->delay_s, l->delay_s / l->ts_s,
 				    FS_LOOP_MAX_DELAY_STATES);
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	int rc = discretise(l);
-	gsl_set_error_handler(old);
 	if (rc == GSL_ENOMEM)
 		return fs_error_set(err, FS_ERR_NOMEM, "loop: out of memory");
 	if (rc)
@@ -1025,13 +1021,12 @@ static fs_status eigen(int n, double *m, double **poles, size_t *n_out,
 	gsl_vector_complex *ev = gsl_vector_complex_alloc(nn);
 	gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc(nn);
 	double *p = dalloc(2 * nn);
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	int rc = ev && w && p ? 0 : GSL_ENOMEM;
 	if (!rc) {
 		gsl_eigen_nonsymm_params(0, 1, w); /* balance */
 		rc = gsl_eigen_nonsymm(&M.matrix, ev, w);
 	}
-	gsl_set_error_handler(old);
 	for (size_t i = 0; !rc && i < nn; i++) {
 		gsl_complex z = gsl_vector_complex_get(ev, i);
 		p[2 * i] = GSL_REAL(z), p[2 * i + 1] = GSL_IMAG(z);

@@ -225,7 +225,7 @@ static int sw_push(sweep *sw, double w, double complex L, bool ok)
 	return 0;
 }
 
-static void sw_free(sweep *sw)
+static void sw_clear(sweep *sw)
 {
 	free(sw->w);
 	free(sw->L);
@@ -365,6 +365,7 @@ static double brent(scan_loop *s, int kind, double level_rad, double a,
 {
 	root_fn r = { s, kind, level_rad };
 	gsl_function F = { root_f, &r };
+	fs_gsl_errors_off();
 	gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
 	double x = 0.5 * (a + b);
 	if (!solver || gsl_root_fsolver_set(solver, &F, a, b)) {
@@ -506,7 +507,7 @@ static int nyquist(scan_loop *s, const fs_margins_opts *o, double w_lo,
 	sweep sw;
 	if (!g || sweep_run(s, g, nb, 1.0, o->max_step_deg, o->max_refine, &sw)) {
 		free(g);
-		sw_free(&sw);
+		sw_clear(&sw);
 		return -1;
 	}
 	double total = 0;
@@ -522,7 +523,7 @@ static int nyquist(scan_loop *s, const fs_margins_opts *o, double w_lo,
 	*z_real = s->p_rhp - total / (2 * M_PI);
 	*exhausted = sw.exhausted;
 	free(g);
-	sw_free(&sw);
+	sw_clear(&sw);
 	return 0;
 }
 
@@ -783,7 +784,7 @@ static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 	*exhausted = sw.exhausted;
 	free(g);
 	free(ph);
-	sw_free(&sw);
+	sw_clear(&sw);
 	if (rc)
 		return FS_ERR_NOMEM;
 	wl_unique(gw);
@@ -917,7 +918,7 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 			    o.max_refine, &sw)) {
 		free(g);
 		free(wo);
-		sw_free(&sw);
+		sw_clear(&sw);
 		return fs_error_set(err, FS_ERR_NOMEM, "nichols: out of memory");
 	}
 	double ph = start_phase(sw.L[0], s.q);
@@ -933,7 +934,7 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 	}
 	free(g);
 	free(wo);
-	sw_free(&sw);
+	sw_clear(&sw);
 	return k == n ? FS_OK : fs_error_set(err, FS_ERR_SOLVER, "nichols: "
 					     "lost %d of the %d points", n - k, n);
 }

@@ -64,7 +64,7 @@ static void classify(double re, double im, double rigid_tol, fs_mode_info *m)
 static fs_status eigenvalues(int n, double *A, double *re, double *im,
 			     fs_error *err)
 {
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	gsl_matrix_view m = gsl_matrix_view_array(A, (size_t)n, (size_t)n);
 	gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
 	gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)n);
@@ -76,7 +76,6 @@ static fs_status eigenvalues(int n, double *A, double *re, double *im,
 	}
 	gsl_eigen_nonsymm_free(w);
 	gsl_vector_complex_free(ev);
-	gsl_set_error_handler(old);
 	if (rc != GSL_SUCCESS)
 		return fs_error_set(err, FS_ERR_SOLVER, "modes: eigenvalues failed (%s)",
 				    gsl_strerror(rc));
@@ -122,11 +121,11 @@ done:
 	free(A);
 	fs_system_free(&sys);
 	if (st)
-		fs_modes_free(out);
+		fs_modes_clear(out);
 	return st;
 }
 
-void fs_modes_free(fs_mode_list *list)
+void fs_modes_clear(fs_mode_list *list)
 {
 	free(list->mode);
 	list->mode = NULL;
@@ -179,7 +178,7 @@ fs_status fs_modes_charpoly(const fs_config *cfg, fs_mode mode, double t_s,
 	for (size_t i = 0; i < l.n; i++)
 		n += l.mode[i].multiplicity;
 	if (n > max_degree || n > 256) {
-		fs_modes_free(&l);
+		fs_modes_clear(&l);
 		return fs_error_set(err, FS_ERR_RANGE,
 			"characteristic polynomial of degree %d exceeds %d", n,
 			max_degree);
@@ -209,7 +208,7 @@ fs_status fs_modes_charpoly(const fs_config *cfg, fs_mode mode, double t_s,
 		}
 		d += dq;
 	}
-	fs_modes_free(&l);
+	fs_modes_clear(&l);
 	for (int k = 0; k <= d; k++)
 		coef[k] = p[d - k];
 	*degree = d;

@@ -40,12 +40,14 @@ typedef struct {
 /* Modes of cfg's system in `mode` at time t_s (the motor mass of then).
  * Eigenvalues with |lambda| below rigid_rel times the largest |lambda| are
  * rigid (1e-6 suits double precision).  The list is
- * allocated; release it with fs_modes_free. */
+ * allocated; release it with fs_modes_clear. */
 fs_status fs_modes_compute(const fs_config *cfg, fs_mode mode, double t_s,
 			   double rigid_rel, fs_mode_list *out /* OUT */,
 			   fs_error *err);
 
-void fs_modes_free(fs_mode_list *list);
+/* Releases what the value owns and zeroes it (NULL-safe contents; a value
+ * the caller holds takes T *, handles are freed with T ** and set NULL). */
+void fs_modes_clear(fs_mode_list *list);
 
 const char *fs_mode_kind_name(fs_mode_kind k);
 

@@ -84,13 +84,12 @@ fs_status fs_psd_welch(const double *x, size_t n, double fs_hz, size_t m,
 		w[i] = window(win, i, m);
 		u += w[i] * w[i];
 	}
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	for (size_t start = 0; !s && start + m <= n; start += hop) {
 		if (add_segment(x + start, m, w, buf, wt, ws, out->psd))
 			s = fs_error_set(err, FS_ERR_SOLVER, "psd: FFT failed");
 		out->segments++;
 	}
-	gsl_set_error_handler(old);
 	if (!s) {
 		/* one-sided density: 2 |X|^2 / (fs sum w^2), DC and Nyquist once */
 		out->n = nf;
@@ -106,11 +105,11 @@ fs_status fs_psd_welch(const double *x, size_t n, double fs_hz, size_t m,
 	gsl_fft_real_wavetable_free(wt);
 	gsl_fft_real_workspace_free(ws);
 	if (s)
-		fs_psd_free(out);
+		fs_psd_clear(out);
 	return s;
 }
 
-void fs_psd_free(fs_psd *p)
+void fs_psd_clear(fs_psd *p)
 {
 	free(p->freq);
 	free(p->psd);

@@ -28,12 +28,14 @@ bool fs_window_parse(const char *s, fs_window *out /* OUT */);
 
 /* Welch estimate of x[0..n) sampled at fs_hz with segments of seg samples
  * (seg <= n, >= 8), overlapping by overlap in [0, 1).  Release with
- * fs_psd_free. */
+ * fs_psd_clear. */
 fs_status fs_psd_welch(const double *x, size_t n, double fs_hz, size_t seg,
 		       double overlap, fs_window win, fs_psd *out /* OUT */,
 		       fs_error *err);
 
-void fs_psd_free(fs_psd *p);
+/* Releases what the value owns and zeroes it (NULL-safe contents; a value
+ * the caller holds takes T *, handles are freed with T ** and set NULL). */
+void fs_psd_clear(fs_psd *p);
 
 /* RMS over [f_lo, f_hi] Hz: sqrt of the PSD integrated over the bins in
  * the band (trapezoid rule on the one-sided estimate). */

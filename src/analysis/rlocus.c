@@ -154,11 +154,11 @@ fs_status fs_rlocus_compute(fs_loop *l, double k_lo, double k_hi,
 	fs_error ignore;
 	fs_loop_set_gain(l, c.k0, &ignore);
 	if (s)
-		fs_rlocus_free(r);
+		fs_rlocus_clear(r);
 	return s;
 }
 
-void fs_rlocus_free(fs_rlocus *r)
+void fs_rlocus_clear(fs_rlocus *r)
 {
 	free(r->gains);
 	free(r->re);

@@ -32,11 +32,13 @@ typedef struct {
 
 /* Root locus of l for n gains K log-spaced over [k_lo, k_hi] (0 < k_lo <
  * k_hi), each multiplying l's own gain, which is restored afterwards.
- * Crossings are refined to rel_tol in gain.  Release with fs_rlocus_free. */
+ * Crossings are refined to rel_tol in gain.  Release with fs_rlocus_clear. */
 fs_status fs_rlocus_compute(fs_loop *l, double k_lo, double k_hi,
 			    size_t n, double rel_tol, fs_rlocus *out /* OUT */,
 			    fs_error *err);
 
-void fs_rlocus_free(fs_rlocus *r);
+/* Releases what the value owns and zeroes it (NULL-safe contents; a value
+ * the caller holds takes T *, handles are freed with T ** and set NULL). */
+void fs_rlocus_clear(fs_rlocus *r);
 
 #endif

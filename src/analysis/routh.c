@@ -206,11 +206,10 @@ static int find_roots(fs_routh *r, const double *d)
 	if (a && z) {
 		for (int j = 0; j <= m; j++)
 			a[j] = d[m - j]; /* GSL: lowest power first */
-		gsl_error_handler_t *old = gsl_set_error_handler_off();
+		fs_gsl_errors_off();
 		gsl_poly_complex_workspace *ws = gsl_poly_complex_workspace_alloc(m + 1);
 		rc = ws ? gsl_poly_complex_solve(a, m + 1, ws, z) : GSL_ENOMEM;
 		gsl_poly_complex_workspace_free(ws);
-		gsl_set_error_handler(old);
 	}
 	if (rc == GSL_SUCCESS) {
 		for (int i = 0; i < m; i++) {

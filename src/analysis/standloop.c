@@ -24,7 +24,7 @@ typedef struct {
 	double *A, *B, *C; /* open loop, row-major */
 } open_loop;
 
-static void open_loop_free(open_loop *o)
+static void open_loop_clear(open_loop *o)
 {
 	free(o->A);
 	memset(o, 0, sizeof *o);
@@ -52,7 +52,7 @@ static fs_status open_loop_get(const fs_config *cfg, double t, open_loop *o,
 	}
 	fs_system_free(&sys);
 	if (s)
-		open_loop_free(o);
+		open_loop_clear(o);
 	return s;
 }
 
@@ -69,7 +69,7 @@ fs_status fs_standloop_create(const fs_config *cfg, double t_s, fs_loop **out,
 	for (int i = 0; i < o.n; i++)
 		o.C[i] = -o.C[i];
 	s = fs_loop_create_ss(o.n, o.A, o.B, o.C, 0.0, out, err);
-	open_loop_free(&o);
+	open_loop_clear(&o);
 	if (s)
 		fs_loop_free(out);
 	return s;
@@ -239,7 +239,7 @@ fs_status fs_standloop_simulate(const fs_config *cfg, double ts, double delay,
 	fs_integ_free(&in);
 	free(y);
 	free(queue);
-	open_loop_free(&o);
+	open_loop_clear(&o);
 	return s;
 }
 
@@ -303,6 +303,7 @@ fs_status fs_standloop_kroeger(const fs_config *cfg, double t, const double *w,
 		if (i != ixm && i != ivm)
 			idx[na++] = i;
 	size_t nalloc = na ? (size_t)na : 1;
+	fs_gsl_errors_off();
 	gsl_matrix_complex *M = gsl_matrix_complex_alloc(nalloc, nalloc);
 	gsl_vector_complex *b = gsl_vector_complex_alloc(nalloc);
 	gsl_vector_complex *x = gsl_vector_complex_alloc(nalloc);

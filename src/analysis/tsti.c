@@ -714,11 +714,10 @@ fs_status fs_tsti_eval(fs_tsti *ts, double wn, double *tsti, double *t_peak,
 		best_take(&b, y, c->t0 + c->h);
 	}
 	free_response(&o, ts->level_end * norm, ts->t_end, y, v, &b);
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	for (size_t i = 0; i < ts->n; i++) /* pass 2: interiors */
 		visit_piece(ts, &o, norm, i, i + 1 < ts->n ? ts->y0[i + 1] : y,
 			    i + 1 < ts->n ? ts->v0[i + 1] : v, &b);
-	gsl_set_error_handler(old);
 	*tsti = b.y;
 	if (t_peak)
 		*t_peak = b.t;

@@ -72,10 +72,8 @@ fi
 while IFS=$'\t' read -r name synopsis; do
 	run_fs "$name" --help
 	# The usage paragraph, wrapped for 80 columns, joined back into one line.
-	usage=$(python3 -c 'import sys
-text = open(sys.argv[1]).read().split("\n\n")[0]
-print(" ".join(text.split()))' "$TMP/out")
-	want=$(echo "usage: flightstand $name $synopsis" | python3 -c 'import sys; print(" ".join(sys.stdin.read().split()))')
+	usage=$(sed '/^$/q' "$TMP/out" | tr -s ' \n' '  ' | sed 's/ *$//')
+	want=$(echo "usage: flightstand $name $synopsis" | tr -s ' ' ' ' | sed 's/ *$//')
 	why=""
 	[ "$rc" -eq 0 ] || why="exit $rc"
 	[ -z "$why" ] && [ -s "$TMP/err" ] && why="stderr not empty: $(head -c 200 "$TMP/err")"

@@ -12,12 +12,13 @@
 #include "plot.h"
 #include "status.h"
 
+/* The exit codes, shared with the TUI (status.h). */
 enum {
-	CLI_OK = 0,         /* success                                 */
-	CLI_CHECK_FAIL = 1, /* a check failed                          */
-	CLI_BAD_INPUT = 2,  /* bad input: one-line message on stderr   */
-	CLI_FAILURE = 3,    /* solver or I/O failure                   */
-	CLI_TRIPPED = 4     /* a live interlock tripped                */
+	CLI_OK = FS_EXIT_OK,                 /* success                     */
+	CLI_CHECK_FAIL = FS_EXIT_CHECK_FAIL, /* a check failed              */
+	CLI_BAD_INPUT = FS_EXIT_BAD_INPUT,   /* bad input: one stderr line  */
+	CLI_FAILURE = FS_EXIT_FAILURE,       /* solver or I/O failure       */
+	CLI_TRIPPED = 4                      /* a live interlock tripped    */
 };
 
 /* Prints "flightstand: msg" on stderr and returns the exit code of s. */

@@ -156,9 +156,9 @@ static int cmd_modes(int argc, char **argv, const cli_common *co)
 	if (!s)
 		s = compute(cfg, t, &r, &err);
 	int rc = s ? cli_fail(s, err.msg) : report(json, cfg, t, &r);
-	fs_modes_free(&r.stand);
-	fs_modes_free(&r.bare);
-	fs_modes_free(&r.flight);
+	fs_modes_clear(&r.stand);
+	fs_modes_clear(&r.bare);
+	fs_modes_clear(&r.flight);
 	free(r.stab_hz);
 	free(cfg);
 	return rc;

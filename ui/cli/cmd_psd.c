@@ -261,7 +261,7 @@ static int cmd_psd(int argc, char **argv, const cli_common *co)
 	} else {
 		rc = cli_fail(s, err.msg);
 	}
-	fs_psd_free(&p);
+	fs_psd_clear(&p);
 	free(x);
 	fs_run_free(&r);
 	free(cfg);

@@ -147,7 +147,7 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 		cli_close_out(fp);
 	}
 	int rc2 = rlocus_plot(co, &r);
-	fs_rlocus_free(&r);
+	fs_rlocus_clear(&r);
 	return rc2;
 }
 

@@ -285,7 +285,7 @@ static fs_status make_sweep(const sweep_args *a, const fs_config *cfg,
 	if (!s)
 		s = fs_sweep_create(cfg, axes, na, metrics, nm, sw, err);
 	for (int i = 0; i < na; i++)
-		fs_sweep_axis_free(&axes[i]);
+		fs_sweep_axis_clear(&axes[i]);
 	return s;
 }
 

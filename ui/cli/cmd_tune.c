@@ -213,7 +213,7 @@ static int cmd_tune(int argc, char **argv, const cli_common *co)
 	} else {
 		rc = cli_fail(s, err.msg);
 	}
-	fs_tune_result_free(&r);
+	fs_tune_result_clear(&r);
 	free(cfg);
 	return rc;
 }

@@ -19,9 +19,7 @@
 int cli_fail(fs_status s, const char *msg)
 {
 	fprintf(stderr, "flightstand: %s\n", msg);
-	if (s == FS_ERR_INPUT || s == FS_ERR_RANGE)
-		return CLI_BAD_INPUT;
-	return CLI_FAILURE;
+	return s == FS_OK ? CLI_FAILURE : fs_status_exit_code(s);
 }
 
 FILE *cli_open_out(const char *path)

@@ -33,7 +33,7 @@ static bool canvas_init(canvas *c, int w, int h, bool ascii)
 	return c->bits && c->pair && c->glyph;
 }
 
-static void canvas_free(canvas *c)
+static void canvas_clear(canvas *c)
 {
 	free(c->bits), free(c->pair), free(c->glyph);
 }
@@ -234,7 +234,7 @@ tui_chart_map tui_chart_lines(tui_app *app, tui_rect r, const tui_series *s,
 			draw_series(&c, &m, &s[k]);
 		canvas_blit(app, &c, m.plot.y, m.plot.x);
 	}
-	canvas_free(&c);
+	canvas_clear(&c);
 	draw_labels(app, &m, ax, r);
 	return m;
 }

@@ -71,8 +71,8 @@ static void *stab_create(tui_app *app)
 static void clear_results(stab_state *s)
 {
 	fs_routh_free(&s->routh);
-	fs_modes_free(&s->with);
-	fs_modes_free(&s->without);
+	fs_modes_clear(&s->with);
+	fs_modes_clear(&s->without);
 	free(s->shift_hz);
 	s->shift_hz = NULL;
 	if (s->have_mg)

@@ -166,7 +166,7 @@ static void start(tui_app *app, sweep_state *s)
 	fs_status st = ok < na ? FS_ERR_INPUT
 		: fs_sweep_create(s->base, axes, na, metrics, 1, &s->sw, &err);
 	for (int a = 0; a < ok; a++)
-		fs_sweep_axis_free(&axes[a]);
+		fs_sweep_axis_clear(&axes[a]);
 	if (st) {
 		tui_msg(app, true, "%s", err.msg);
 		return;

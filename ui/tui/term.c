@@ -273,11 +273,11 @@ bool tui_script_load(const char *path, tui_script *s, char *err, size_t n)
 	}
 	fclose(fp);
 	if (!ok)
-		tui_script_free(s);
+		tui_script_clear(s);
 	return ok;
 }
 
-void tui_script_free(tui_script *s)
+void tui_script_clear(tui_script *s)
 {
 	free(s->steps);
 	memset(s, 0, sizeof *s);

@@ -56,6 +56,8 @@ typedef struct {
  * false with "FILE:LINE: ..." in err on a bad line or unreadable file. */
 bool tui_script_load(const char *path, tui_script *s /* OUT */, char *err,
 		     size_t n);
-void tui_script_free(tui_script *s);
+/* Releases what the value owns and zeroes it (NULL-safe contents; a value
+ * the caller holds takes T *, handles are freed with T ** and set NULL). */
+void tui_script_clear(tui_script *s);
 
 #endif

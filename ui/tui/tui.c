@@ -448,21 +448,21 @@ static int parse_args(int argc, char **argv, options *o)
 		else if (!strcmp(a, "--size") && i + 1 < argc) {
 			if (!parse_size(argv[++i], &o->cols, &o->lines))
 				return fprintf(stderr, "flightstand: --size %s: expected "
-					       "COLSxLINES, e.g. 100x30\n", argv[i]), 2;
+					       "COLSxLINES, e.g. 100x30\n", argv[i]), FS_EXIT_BAD_INPUT;
 		} else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
 			return fputs(usage, stdout), -1;
 		else if (a[0] == '-' || o->preset)
 			return fprintf(stderr, "flightstand: tui: unexpected '%s'\n%s",
-				       a, usage), 2;
+				       a, usage), FS_EXIT_BAD_INPUT;
 		else
 			o->preset = a;
 	}
 	if (o->dump && !o->keys)
-		return fprintf(stderr, "flightstand: tui: --dump needs --keys\n"), 2;
+		return fprintf(stderr, "flightstand: tui: --dump needs --keys\n"), FS_EXIT_BAD_INPUT;
 	if (!o->preset)
 		o->preset = "presets/kroeger-ch7.yaml";
 	o->profile = getenv("FS_TUI_PROFILE");
-	return 0;
+	return FS_EXIT_OK;
 }
 
 static bool utf8_locale(void)
@@ -496,24 +496,24 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 	fs_error err;
 	fs_error_clear(&err);
 	if (fs_preset_load(o->preset, &app->cfg, &err))
-		return fprintf(stderr, "flightstand: %s\n", err.msg), 2;
+		return fprintf(stderr, "flightstand: %s\n", err.msg), FS_EXIT_BAD_INPUT;
 	if (o->integrator) {
 		char set[64];
 		snprintf(set, sizeof set, "run.integrator=%s", o->integrator);
 		if (fs_preset_set(&app->cfg, set, &err) || fs_preset_finish(&app->cfg, &err))
-			return fprintf(stderr, "flightstand: --integrator: %s\n", err.msg), 2;
+			return fprintf(stderr, "flightstand: --integrator: %s\n", err.msg), FS_EXIT_BAD_INPUT;
 	}
 	snprintf(app->path, sizeof app->path, "%s", o->preset);
 	char msg[600];
 	if (o->keys && !tui_script_load(o->keys, script, msg, sizeof msg))
-		return fprintf(stderr, "flightstand: %s\n", msg), 2;
+		return fprintf(stderr, "flightstand: %s\n", msg), FS_EXIT_BAD_INPUT;
 	app->ascii = o->ascii || !utf8_locale();
 	app->scripted = o->keys != NULL;
 	tui_msg(app, false, "%s%s", app->cfg.name[0] ? app->cfg.name : "preset loaded",
 		app->ascii && !o->ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
 	if (!create_screens(app))
-		return fprintf(stderr, "flightstand: out of memory\n"), 3;
-	return 0;
+		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
+	return FS_EXIT_OK;
 }
 
 static int run_tui(tui_app *app, const options *o, tui_script *script)
@@ -523,7 +523,7 @@ static int run_tui(tui_app *app, const options *o, tui_script *script)
 	io.term = o->keys ? tui_term_open_virtual(o->cols, o->lines, &app->color, msg, sizeof msg)
 			  : tui_term_open(&app->color, msg, sizeof msg);
 	if (!io.term)
-		return fprintf(stderr, "flightstand: tui: %s\n", msg), 3;
+		return fprintf(stderr, "flightstand: tui: %s\n", msg), FS_EXIT_FAILURE;
 	if (o->profile)
 		io.profile = fopen(o->profile, "a");
 	run_loop(app, &io);
@@ -532,8 +532,8 @@ static int run_tui(tui_app *app, const options *o, tui_script *script)
 	if (io.profile)
 		fclose(io.profile);
 	if (!dumped)
-		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->dump), 3;
-	return 0;
+		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->dump), FS_EXIT_FAILURE;
+	return FS_EXIT_OK;
 }
 
 int fs_tui_main(int argc, char **argv)
@@ -541,18 +541,18 @@ int fs_tui_main(int argc, char **argv)
 	options o;
 	int rc = parse_args(argc, argv, &o);
 	if (rc)
-		return rc < 0 ? 0 : rc;
+		return rc < 0 ? FS_EXIT_OK : rc;
 	setlocale(LC_ALL, "");
 	tui_app *app = calloc(1, sizeof *app);
 	tui_script script = {NULL, 0, 0};
 	if (!app)
-		return fprintf(stderr, "flightstand: out of memory\n"), 3;
+		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
 	rc = prepare(app, &o, &script);
 	if (!rc)
 		rc = run_tui(app, &o, &script);
 	destroy_screens(app);
 	tui_undo_clear(app);
-	tui_script_free(&script);
+	tui_script_clear(&script);
 	free(app);
 	return rc;
 }
