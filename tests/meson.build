@@ -55,7 +55,7 @@ test('cli-fidelity', find_program('bash'),
 # shared options.
 test('cli-commands', find_program('bash'),
   args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
-          meson.project_version()],
+          meson.project_version(), flightstand_man, flightstand_completion],
   suite : 'cli', timeout : 600)
 test('cli-live', find_program('bash'),
   args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],

@@ -6,14 +6,17 @@
 # commands and options, and the one parser of the shared options (--set,
 # --json, --csv, --mode, --threads) on every command that takes them.
 #
-# usage: tests/cli/test_commands.sh path/to/flightstand SOURCE_ROOT VERSION
+# usage: tests/cli/test_commands.sh path/to/flightstand SOURCE_ROOT VERSION \
+#            [MAN_PAGE BASH_COMPLETION]   (the files the build generated)
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
 set -u
 
-if [ $# -ne 3 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT VERSION" >&2
+if [ $# -ne 3 ] && [ $# -ne 5 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT VERSION [MAN COMPLETION]" >&2
 	exit 2
 fi
+MAN=${4:+$(cd "$(dirname "$4")" && pwd)/$(basename "$4")}
+COMPLETION=${5:+$(cd "$(dirname "$5")" && pwd)/$(basename "$5")}
 FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 ROOT=$2
 VERSION=$3
@@ -200,6 +203,36 @@ sys.exit(not (d["gm_db"] is None and d["ts"] is None and d["gain_margins"] == []
 	pass "--json writes null for an infinite margin and parses"
 else
 	flunk "--json writes null for an infinite margin and parses" "exit $rc" "$(head -c 300 "$TMP/out")"
+fi
+
+# --- the man page and the bash completion the build wrote from the table ---
+if [ -n "$MAN" ]; then
+	why=""
+	head -3 "$MAN" | grep -q "^\.TH FLIGHTSTAND 1 \"\" \"flightstand $VERSION\"" || why="no .TH with the version"
+	for c in $(cut -f1 "$TMP/list"); do
+		[ -z "$why" ] && ! grep -qx ".SS \"$c\"" "$MAN" && why="no .SS for $c"
+	done
+	if [ -z "$why" ] && command -v groff >/dev/null; then
+		groff -man -ww -z "$MAN" 2>"$TMP/groff" || why="groff failed"
+		[ -s "$TMP/groff" ] && why="groff warns: $(head -2 "$TMP/groff")"
+	fi
+	if [ -z "$why" ]; then pass "the man page has every command of the table and groff reads it without a warning"; else flunk "the generated man page" "$why"; fi
+
+	# complete WORDS...: what the completion offers for the last word
+	complete_words() {
+		bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); _flightstand; printf "%s\n" "${COMPREPLY[@]}"' \
+			_ "$COMPLETION" "$@"
+	}
+	got=$(complete_words flightstand sw)
+	if [ "$got" = sweep ]; then pass "completion: 'sw' completes to the sweep command"; else flunk "completion of 'sw'" "got: $got"; fi
+	got=$(complete_words flightstand sweep P --thr)
+	if [ "$got" = --threads ]; then pass "completion: sweep's --thr completes to --threads"; else flunk "completion of --thr" "got: $got"; fi
+	got=$(complete_words flightstand run P --mode "" | tr '\n' ' ')
+	if [ "$got" = "stand flight analog " ]; then pass "completion: --mode offers stand flight analog"; else flunk "completion of --mode" "got: $got"; fi
+	got=$(complete_words flightstand run P --set strut.)
+	if echo "$got" | grep -qx 'strut.k='; then pass "completion: --set offers the preset's fields (strut.k=)"; else flunk "completion of --set" "got: $got"; fi
+	got=$(complete_words flightstand modes P --c)
+	if [ -z "$got" ]; then pass "completion: modes offers no option it does not take (--csv)"; else flunk "completion: modes --c" "got: $got"; fi
 fi
 
 echo "# $n tests, $failed failed"

@@ -17,6 +17,8 @@
 
 #include "cli.h"
 #include "plot.h"
+#include "preset.h"
+#include "run.h"
 #include "tui.h"
 
 #ifndef FS_VERSION
@@ -235,8 +237,144 @@ static int unknown_command(const char *name)
 	return CLI_BAD_INPUT;
 }
 
+/* ---- the man page and the bash completion, from the table ------------ */
+
+/* text for roff: backslashes doubled, '-' as \-, a leading '.' or '\'' guarded. */
+static void roff(FILE *fp, const char *text)
+{
+	if (*text == '.' || *text == '\'')
+		fputs("\\&", fp);
+	for (const char *p = text; *p; p++) {
+		if (*p == '\\')
+			fputs("\\e", fp);
+		else if (*p == '-')
+			fputs("\\-", fp);
+		else
+			fputc(*p, fp);
+	}
+}
+
+static void man_opt(FILE *fp, const cli_opt *o)
+{
+	fputs(".TP\n.B ", fp);
+	roff(fp, o->name);
+	if (o->arg) {
+		fputs(" \"\\fI", fp);
+		roff(fp, o->arg);
+		fputs("\\fR\"", fp);
+	}
+	fputc('\n', fp);
+	roff(fp, o->help);
+	fputs("\n", fp);
+}
+
+static void print_man(FILE *fp)
+{
+	fprintf(fp, ".\\\" flightstand.1, generated from the command table by "
+		"`flightstand help --man`\n.TH FLIGHTSTAND 1 \"\" \"flightstand %s\" "
+		"\"User Commands\"\n.SH NAME\nflightstand \\- a workbench for active "
+		"thrust stands (Kroeger 1964)\n.SH SYNOPSIS\n.B flightstand\n"
+		".I COMMAND\n[\\fIARGS\\fR]\n.br\n.B flightstand\n\\-\\-help | "
+		"\\-\\-version\n.SH DESCRIPTION\nWith no arguments on a terminal, the "
+		"interactive workbench on presets/kroeger\\-ch7.yaml; otherwise one of the "
+		"commands below.  FILE \\(aq\\-\\(aq is standard output.\n"
+		".SH COMMANDS\n", FS_VERSION);
+	for (int i = 0; cli_commands[i]; i++) {
+		const cli_cmd *c = cli_commands[i];
+		fprintf(fp, ".SS \"%s\"\n.B flightstand %s\n", c->name, c->name);
+		roff(fp, c->synopsis);
+		fputs("\n.PP\n", fp);
+		roff(fp, c->summary);
+		fputs(".\n", fp);
+		for (const cli_opt *o = c->options; o && o->name; o++)
+			man_opt(fp, o);
+		for (size_t k = 0; k < N_COMMON; k++)
+			if (c->common & common_opts[k].bit)
+				man_opt(fp, &common_opts[k].opt);
+	}
+	fputs(".SH EXIT STATUS\n0 ok, 1 a check failed, 2 bad input (one line on "
+	      "standard error naming the file, line, column and field), 3 a solver "
+	      "or I/O failure; 130 after Ctrl\\-C stopped a sweep or a tuning (what "
+	      "finished is written).\n.SH SEE ALSO\nREADME.md, docs/cli.md, docs/tui.md, "
+	      "docs/presets.md, docs/physics.md, docs/hacking.md in the source tree.\n", fp);
+}
+
+/* The words an option's value can take when its arg lists them
+ * ("stand|flight|analog"), into buf; false when it is free text or a file. */
+static bool value_words(const char *arg, char *buf, size_t n)
+{
+	if (!arg || !strchr(arg, '|') || strchr(arg, ' ') || strchr(arg, '='))
+		return false;
+	snprintf(buf, n, "%s", arg);
+	for (char *p = buf; *p; p++)
+		if (*p == '|')
+			*p = ' ';
+	return !strstr(buf, "FILE");
+}
+
+static bool value_is_file(const char *arg)
+{
+	return arg && (strstr(arg, "FILE") || strstr(arg, "PRESET") || !strcmp(arg, "P"));
+}
+
+static void complete_values(FILE *fp, const cli_opt *o)
+{
+	char w[256];
+	if (!strcmp(o->name, "--set")) /* the preset's fields, then the value */
+		fprintf(fp, "\t\t--set) COMPREPLY=($(compgen -S = -W \"%s\" -- \"$cur\"));"
+			" compopt -o nospace 2>/dev/null; return;;\n", fs_preset_paths());
+	else if (!strcmp(o->name, "--metric") || !strcmp(o->name, "--objective"))
+		fprintf(fp, "\t\t%s) COMPREPLY=($(compgen -W \"%s stable\" -- \"$cur\")); return;;\n",
+			o->name, fs_summary_metric_names());
+	else if (value_words(o->arg, w, sizeof w))
+		fprintf(fp, "\t\t%s) COMPREPLY=($(compgen -W \"%s\" -- \"$cur\")); return;;\n",
+			o->name, w);
+	else if (value_is_file(o->arg))
+		fprintf(fp, "\t\t%s) COMPREPLY=($(compgen -f -- \"$cur\")); return;;\n", o->name);
+	else if (o->arg)
+		fprintf(fp, "\t\t%s) return;;\n", o->name);
+}
+
+static void print_completion(FILE *fp)
+{
+	fputs("# bash completion for flightstand, generated from its command table by\n"
+	      "# `flightstand help --completion`.\n_flightstand() {\n"
+	      "\tlocal cur=${COMP_WORDS[COMP_CWORD]} prev=${COMP_WORDS[COMP_CWORD-1]}\n"
+	      "\tCOMPREPLY=()\n\tif [ \"$COMP_CWORD\" -eq 1 ]; then\n"
+	      "\t\tCOMPREPLY=($(compgen -W \"", fp);
+	for (int i = 0; cli_commands[i]; i++)
+		fprintf(fp, "%s ", cli_commands[i]->name);
+	fputs("--help --version\" -- \"$cur\"))\n\t\treturn\n\tfi\n"
+	      "\tlocal opts=\"\"\n\tcase ${COMP_WORDS[1]} in\n", fp);
+	for (int i = 0; cli_commands[i]; i++) {
+		const cli_cmd *c = cli_commands[i];
+		fprintf(fp, "\t%s)\n\t\tcase $prev in\n", c->name);
+		for (const cli_opt *o = c->options; o && o->name; o++)
+			complete_values(fp, o);
+		for (size_t k = 0; k < N_COMMON; k++)
+			if (c->common & common_opts[k].bit)
+				complete_values(fp, &common_opts[k].opt);
+		fputs("\t\tesac\n\t\topts=\"", fp);
+		for (const cli_opt *o = c->options; o && o->name; o++)
+			fprintf(fp, "%s ", o->name);
+		for (size_t k = 0; k < N_COMMON; k++)
+			if (c->common & common_opts[k].bit)
+				fprintf(fp, "%s ", common_opts[k].opt.name);
+		fputs("--help\";;\n", fp);
+	}
+	fputs("\tesac\n\tif [ \"${COMP_WORDS[1]}\" = help ]; then\n\t\tCOMPREPLY=($(compgen -W \"", fp);
+	for (int i = 0; cli_commands[i]; i++)
+		fprintf(fp, "%s ", cli_commands[i]->name);
+	fputs("$opts\" -- \"$cur\"))\n\telif [[ $cur == -* ]]; then\n"
+	      "\t\tCOMPREPLY=($(compgen -W \"$opts\" -- \"$cur\"))\n\telse\n"
+	      "\t\tCOMPREPLY=($(compgen -f -- \"$cur\"))\n\tfi\n}\n"
+	      "complete -o filenames -F _flightstand flightstand\n", fp);
+}
+
 /* `flightstand help [COMMAND]`; `help --list` prints NAME<TAB>SYNOPSIS a
- * line, for scripts and tests that loop over the table. */
+ * line, for scripts and tests that loop over the table; --man and
+ * --completion print the man page and the bash completion (the build
+ * writes them from these). */
 static int cmd_help(int argc, char **argv, const cli_common *co)
 {
 	(void)co;
@@ -249,6 +387,14 @@ static int cmd_help(int argc, char **argv, const cli_common *co)
 			printf("%s\t%s\n", cli_commands[i]->name, cli_commands[i]->synopsis);
 		return CLI_OK;
 	}
+	if (!strcmp(argv[1], "--man")) {
+		print_man(stdout);
+		return CLI_OK;
+	}
+	if (!strcmp(argv[1], "--completion")) {
+		print_completion(stdout);
+		return CLI_OK;
+	}
 	const cli_cmd *c = cli_command_find(argv[1]);
 	if (!c)
 		return unknown_command(argv[1]);
@@ -258,11 +404,13 @@ static int cmd_help(int argc, char **argv, const cli_common *co)
 
 static const cli_opt help_options[] = {
 	{ "--list", NULL, "one line per command: its name, a tab, its synopsis" },
+	{ "--man", NULL, "the man page, flightstand(1), in roff" },
+	{ "--completion", NULL, "the bash completion script" },
 	{ NULL, NULL, NULL }
 };
 
 const cli_cmd cli_cmd_help = {
-	"help", cmd_help, "[COMMAND | --list]",
+	"help", cmd_help, "[COMMAND | --list | --man | --completion]",
 	"the command list, or one command's options",
 	help_options, 0
 };

@@ -24,3 +24,15 @@ flightstand_exe = executable('flightstand',
   c_args : ['-DFS_VERSION="' + meson.project_version() + '"'],
   dependencies : [flightstand_dep, fs_tui_dep, fs_plot_dep, jansson_dep],
   install : true)
+
+# The man page and the bash completion, written at build time from the
+# command table by the binary itself (`flightstand help --man`, `help
+# --completion`), so they can never disagree with it.
+flightstand_man = custom_target('flightstand.1',
+  output : 'flightstand.1',
+  command : [flightstand_exe, 'help', '--man'],
+  capture : true,
+  build_by_default : true,
+  install : true,
+  install_dir : get_option('mandir') / 'man1')
+subdir('completion')
