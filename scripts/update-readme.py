@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Re-runs the example commands in README.md and writes their real output
-back.  A fenced block whose lines start with "$ " is a transcript: each
+"""Re-runs the example commands in README.md and docs/*.md and writes their
+real output back.  A fenced block whose lines start with "$ " is a transcript: each
 command is run from the repository root (flightstand = build/ui/cli/flightstand)
 and its output replaces the lines up to the next command.  Blocks with an
 elided line ("    ..." or "  ...") are left alone, as are benchmarks
@@ -31,12 +31,17 @@ def update(block):
             out.extend(run(l[2:]))
     return "\n".join(out)
 
-text = open(f"{ROOT}/README.md").read()
-parts = text.split("```")
-for i in range(1, len(parts), 2):
-    body = parts[i]
-    nl = body.find("\n")
-    head, rest = body[:nl + 1], body[nl + 1:]
-    if rest.startswith("$ "):
-        parts[i] = head + update(rest.rstrip("\n")) + "\n"
-open(f"{ROOT}/README.md", "w").write("```".join(parts))
+def update_file(path):
+    text = open(path).read()
+    parts = text.split("```")
+    for i in range(1, len(parts), 2):
+        body = parts[i]
+        nl = body.find("\n")
+        head, rest = body[:nl + 1], body[nl + 1:]
+        if rest.startswith("$ "):
+            parts[i] = head + update(rest.rstrip("\n")) + "\n"
+    open(path, "w").write("```".join(parts))
+
+import glob
+for path in [f"{ROOT}/README.md"] + sorted(glob.glob(f"{ROOT}/docs/*.md")):
+    update_file(path)

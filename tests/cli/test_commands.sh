@@ -205,6 +205,30 @@ else
 	flunk "--json writes null for an infinite margin and parses" "exit $rc" "$(head -c 300 "$TMP/out")"
 fi
 
+# --- a new command costs three files plus its test (docs/hacking.md) ------------
+# Each row's name appears as X(NAME) in commands.c and its cli_cmd_NAME is
+# defined in exactly one file, which ui/cli/meson.build builds; no other
+# file under ui/ or src/ names the command's row.
+if grep -q "A new subcommand needs \*\*three files plus its test\*\*" docs/hacking.md; then
+	why=""
+	for c in $(cut -f1 "$TMP/list"); do
+		grep -q "X($c)" ui/cli/commands.c || why="$why no X($c) in commands.c;"
+		defs=$(grep -rl "^const cli_cmd cli_cmd_$c = {" ui src)
+		[ "$(echo "$defs" | grep -c .)" -eq 1 ] || why="$why cli_cmd_$c defined in: $defs;"
+		base=$(basename "$defs")
+		[ "$base" = commands.c ] || grep -q "'$base'" ui/cli/meson.build || why="$why $base not in meson.build;"
+		others=$(grep -rlw "cli_cmd_$c" ui src | grep -v -e "$defs" -e ui/cli/commands.c)
+		[ -z "$others" ] || why="$why cli_cmd_$c also in $others;"
+	done
+	if [ -z "$why" ]; then
+		pass "every command is its file, one X() row and its meson line, as docs/hacking.md says"
+	else
+		flunk "every command is three files" "$why"
+	fi
+else
+	flunk "docs/hacking.md states the files a new subcommand needs"
+fi
+
 # --- the man page and the bash completion the build wrote from the table ---
 if [ -n "$MAN" ]; then
 	why=""
