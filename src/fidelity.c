@@ -250,8 +250,8 @@ static fs_status mode_table(const fs_config *cfg, const double *omega,
 		md->zeta_stand = md->zeta_flight + sh[fl.n + best];
 	}
 	free(sh);
-	fs_modes_free(&fl);
-	fs_modes_free(&st);
+	fs_modes_clear(&fl);
+	fs_modes_clear(&st);
 	return s;
 }
 

@@ -101,7 +101,7 @@ static void test_shapes(void **state)
 		if (fl.mode[i].kind == FS_MODE_KIND_OSCILLATORY)
 			assert_rel(fl.mode[i].freq_hz, om[k++] / (2 * M_PI), 1e-3);
 	assert_int_equal(k, n);
-	fs_modes_free(&fl);
+	fs_modes_clear(&fl);
 }
 
 static void test_uncompensated(void **state)

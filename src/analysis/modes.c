@@ -228,7 +228,7 @@ fs_status fs_modes_shapes(const fs_model *m, double *omega, double *phi,
 	double mdiag[FS_MAX_MASSES + 1];
 	for (int i = 0; i < n; i++)
 		mdiag[i] = M[i * n + i];
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fs_gsl_errors_off();
 	gsl_matrix_view a = gsl_matrix_view_array(K, (size_t)n, (size_t)n);
 	gsl_matrix_view b = gsl_matrix_view_array(M, (size_t)n, (size_t)n);
 	gsl_vector *ev = gsl_vector_alloc((size_t)n);
@@ -254,7 +254,6 @@ fs_status fs_modes_shapes(const fs_model *m, double *omega, double *phi,
 	gsl_eigen_gensymmv_free(w);
 	gsl_matrix_free(vec);
 	gsl_vector_free(ev);
-	gsl_set_error_handler(old);
 	free(M);
 	if (rc != GSL_SUCCESS)
 		return fs_error_set(err, FS_ERR_SOLVER, "mode shapes: eigenvectors "
