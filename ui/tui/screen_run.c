@@ -249,6 +249,14 @@ static void draw_strips(tui_app *app, run_state *s, tui_rect r)
 	}
 }
 
+/* v with 5 significant digits, or 4 when that is more than 10 characters
+ * ("-1.1369e-13"): a column of the "both" summary. */
+static const char *col_num(char *buf, size_t n, double v)
+{
+	tui_num(buf, n, v, 5);
+	return strlen(buf) > 10 ? tui_num(buf, n, v, 4) : buf;
+}
+
 /* One summary row: label, stand value, flight value, unit. */
 static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
 		    const char *metric, const char *unit)
@@ -258,10 +266,10 @@ static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
 	if (s->stand.run) fs_summary_metric(&s->stand.sum, metric, &vs);
 	if (s->flight.run) fs_summary_metric(&s->flight.sum, metric, &vf);
 	const char *u = tui_unit(&app->cfg, unit);
-	if (s->view == VIEW_BOTH) /* 4 digits: at most 10 characters, so the
+	if (s->view == VIEW_BOTH) /* at most 10 characters a value, so the
 				   * columns always keep a space between them */
 		tui_print(y, x, SUMMARY_W_BOTH - 2, 0, "%-10s%-11s%-11s%s", label,
-			  tui_num(a, sizeof a, vs, 4), tui_num(b, sizeof b, vf, 4), u);
+			  col_num(a, sizeof a, vs), col_num(b, sizeof b, vf), u);
 	else
 		tui_print(y, x, SUMMARY_W - 2, 0, "%-11s%-11s %s", label,
 			  tui_num(a, sizeof a, s->view == VIEW_STAND ? vs : vf, 6), u);
