@@ -43,6 +43,10 @@ foreach t : unit_tests
   test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
+# PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit.
+lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +
+            ':print_suppressions=0']
+
 # The CLI, driven as a user would: real commands, exit codes, files.
 test('cli', find_program('bash'),
   args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
@@ -74,7 +78,7 @@ test('cli-integrator', find_program('bash'),
 # --plot: SVG, PNG and PDF figures checked against their formats' specs.
 test('cli-plot', find_program('bash'),
   args : [files('cli/test_plot.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 600)
+  env : lsan_env, suite : 'cli', timeout : 600)
 
 # Written presets: relative model: paths, NAME.yaml~, split vehicles.
 test('cli-files', find_program('bash'),
@@ -87,7 +91,7 @@ test('tui-golden', find_program('bash'),
   suite : 'tui', timeout : 120)
 test('tui-workbench', find_program('bash'),
   args : [files('tui/test_workbench.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'tui', timeout : 600)
+  env : lsan_env, suite : 'tui', timeout : 600)
 test('tui-tmux', find_program('bash'),
   args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120, is_parallel : false)
