@@ -43,7 +43,8 @@ foreach t : unit_tests
   test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
-# PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit.
+# PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit,
+# libfyaml 0.7.12 a commented document's input (tests/lsan.supp says why).
 lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +
             ':print_suppressions=0']
 
@@ -83,7 +84,7 @@ test('cli-plot', find_program('bash'),
 # Written presets: relative model: paths, NAME.yaml~, split vehicles.
 test('cli-files', find_program('bash'),
   args : [files('cli/test_files.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 600)
+  env : lsan_env, suite : 'cli', timeout : 600)
 
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),

@@ -43,6 +43,23 @@ tui() {
 
 P=presets/kroeger-ch7.yaml
 
+# --- tui takes --set like every command that reads a preset -------------------
+printf 'F5\n' >"$TMP/keys"
+"$FS" tui $P --set reference.e=1.002 --size 100x30 --keys "$TMP/keys" --dump "$TMP/screen.txt" 2>"$TMP/err"
+rc=$?
+if [ "$rc" -eq 0 ] && sed -n 2p "$TMP/screen.txt" | grep -q "e = 1.002"; then
+	pass "tui PRESET --set reference.e=1.002 opens with e = 1.002"
+else
+	flunk "tui --set" "exit $rc" "$(sed -n 2p "$TMP/screen.txt")" "$(cat "$TMP/err")"
+fi
+"$FS" tui $P --set reference.q=1 --keys "$TMP/keys" --dump "$TMP/screen.txt" 2>"$TMP/err"
+rc=$?
+if [ "$rc" -eq 2 ] && grep -q -- "--set reference.q" "$TMP/err"; then
+	pass "tui --set of an unknown field exits 2 naming it"
+else
+	flunk "tui --set of an unknown field exits 2" "exit $rc" "$(cat "$TMP/err")"
+fi
+
 # --- the plot key ---------------------------------------------------------------
 tui $P 100x30 F5 p Ctrl-U "text:$TMP/run.svg" Enter
 why=$(python3 - "$TMP/run.svg" <<'PY'

@@ -429,13 +429,15 @@ static const cli_opt tui_options[] = {
 	{ "--size", "COLSxLINES", "size of the scripted terminal (default 100x30)" },
 	{ "--integrator", "discrete|cvode", "the firings' integrator (default: "
 	  "the preset's run.integrator)" },
+	{ "--set", "PATH=VALUE", "override a preset field before the first screen "
+	  "(repeatable; the TUI reads it itself)" },
 	{ NULL, NULL, NULL }
 };
 
 const cli_cmd cli_cmd_tui = {
 	"tui", cmd_tui,
-	"[PRESET] [--ascii] [--keys FILE [--dump FILE]] [--size COLSxLINES] "
-	"[--integrator discrete|cvode]",
+	"[PRESET] [--set PATH=VALUE]... [--ascii] [--keys FILE [--dump FILE]] "
+	"[--size COLSxLINES] [--integrator discrete|cvode]",
 	"the interactive workbench (scripted with --keys)",
 	tui_options, 0
 };

@@ -37,12 +37,17 @@ static const char usage[] =
 	"  --dump FILE  write the final screen there as text\n"
 	"  --size WxH   size of the scripted terminal (default 100x30)\n"
 	"  --integrator discrete|cvode  the firing's integrator (default: the\n"
-	"               preset's run.integrator)\n";
+	"               preset's run.integrator)\n"
+	"  --set PATH=VALUE  override a preset field (repeatable)\n";
+
+#define MAX_SETS 64
 
 typedef struct {
 	const char *preset, *keys, *dump, *profile, *integrator;
 	bool ascii;
 	int cols, lines;
+	const char *sets[MAX_SETS]; /* --set PATH=VALUE, applied after loading */
+	int n_sets;
 } options;
 
 void tui_msg(tui_app *app, bool error, const char *fmt, ...)
@@ -434,7 +439,7 @@ static bool parse_size(const char *s, int *cols, int *lines)
 
 static int parse_args(int argc, char **argv, options *o)
 {
-	*o = (options){NULL, NULL, NULL, NULL, NULL, false, 100, 30};
+	*o = (options){NULL, NULL, NULL, NULL, NULL, false, 100, 30, {NULL}, 0};
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i];
 		if (!strcmp(a, "--ascii"))
@@ -445,6 +450,8 @@ static int parse_args(int argc, char **argv, options *o)
 			o->dump = argv[++i];
 		else if (!strcmp(a, "--integrator") && i + 1 < argc)
 			o->integrator = argv[++i];
+		else if (!strcmp(a, "--set") && i + 1 < argc && o->n_sets < MAX_SETS)
+			o->sets[o->n_sets++] = argv[++i];
 		else if (!strcmp(a, "--size") && i + 1 < argc) {
 			if (!parse_size(argv[++i], &o->cols, &o->lines))
 				return fprintf(stderr, "flightstand: --size %s: expected "
@@ -495,8 +502,13 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 {
 	fs_error err;
 	fs_error_clear(&err);
-	if (fs_preset_load(o->preset, &app->cfg, &err))
-		return fprintf(stderr, "flightstand: %s\n", err.msg), FS_EXIT_BAD_INPUT;
+	fs_status st = fs_preset_parse(o->preset, &app->cfg, &err);
+	for (int i = 0; !st && i < o->n_sets; i++)
+		st = fs_preset_set(&app->cfg, o->sets[i], &err);
+	if (!st)
+		st = fs_preset_finish(&app->cfg, &err);
+	if (st)
+		return fprintf(stderr, "flightstand: %s\n", err.msg), fs_status_exit_code(st);
 	if (o->integrator) {
 		char set[64];
 		snprintf(set, sizeof set, "run.integrator=%s", o->integrator);
