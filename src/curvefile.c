@@ -477,7 +477,7 @@ const fs_curve_finding *fs_curvefile_first_error(const fs_curvefile *cf)
 	return NULL;
 }
 
-void fs_curvefile_free(fs_curvefile *cf)
+void fs_curvefile_clear(fs_curvefile *cf)
 {
 	if (!cf)
 		return;

@@ -56,13 +56,15 @@ typedef struct {
 /* Parses path as format (FS_FORMAT_CSV or FS_FORMAT_ENG) into *out.
  * FS_OK with the file's problems among out's findings; FS_ERR_IO when
  * the file cannot be read, FS_ERR_NOMEM, FS_ERR_INPUT for another format.
- * Release with fs_curvefile_free in every case. */
+ * Release with fs_curvefile_clear in every case. */
 fs_status fs_curvefile_read(const char *path, fs_format format,
 			    fs_curvefile *out /* OUT */, fs_error *err);
 
 /* The first error among the findings, or NULL. */
 const fs_curve_finding *fs_curvefile_first_error(const fs_curvefile *cf);
 
-void fs_curvefile_free(fs_curvefile *cf);
+/* Releases what the value owns and zeroes it (a value the caller holds takes
+ * T *; handles are freed with T ** and set NULL). */
+void fs_curvefile_clear(fs_curvefile *cf);
 
 #endif

@@ -24,6 +24,7 @@ static int pade(int n, const double *m, double t, double *out)
 	}
 	int j = norm > 0.5 ? (int)ceil(log2(norm)) + 1 : 0;
 	double sc = ldexp(t, -j);
+	fs_gsl_errors_off();
 	gsl_matrix *A = gsl_matrix_alloc(nn, nn), *X = gsl_matrix_alloc(nn, nn),
 		   *T = gsl_matrix_alloc(nn, nn), *N = gsl_matrix_alloc(nn, nn),
 		   *D = gsl_matrix_alloc(nn, nn);

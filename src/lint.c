@@ -37,7 +37,7 @@ fs_status fs_lint_file(const char *path, fs_lint_report *r, fs_error *err)
 		r->warnings = cf->warnings;
 		r->motors = fmt == FS_FORMAT_ENG ? cf->n_motors : 0;
 	}
-	fs_curvefile_free(cf);
+	fs_curvefile_clear(cf);
 	free(cf);
 	return st;
 }

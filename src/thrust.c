@@ -501,7 +501,7 @@ static fs_status load_file(const char *path, const fs_thrust_file_opts *o,
 	if (!st)
 		st = load_parsed(cf, path, o, t_scale, f_scale, t0, out,
 				 src ? src : &tmp, err);
-	fs_curvefile_free(cf);
+	fs_curvefile_clear(cf);
 	free(cf);
 	return st;
 }
@@ -574,7 +574,7 @@ static fs_status table_read(const fs_thrust_spec *s, const fs_thrust_table **out
 	}
 	st = fs_curvefile_read(s->file, fmt, cf, err);
 	if (st) {
-		fs_curvefile_free(cf);
+		fs_curvefile_clear(cf);
 		free(cf), free(tb);
 		return st;
 	}

@@ -467,7 +467,7 @@ static void test_table_read_once(void **state)
 	assert_true(b < 0.6 * a && b > 0.4 * a);
 	fs_computer_free(&cp);
 	fs_sweep_free(&sw);
-	fs_sweep_axis_free(&ax);
+	fs_sweep_axis_clear(&ax);
 	remove(csv);
 	remove(yaml);
 }

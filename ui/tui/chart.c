@@ -209,6 +209,11 @@ static void draw_labels(const tui_app *app, const tui_chart_map *m,
 		 ax->xlabel && m->xlog ? ", log" : "");
 	int xl = ax->xlabel ? (int)strlen(name) : 0;
 	int at = m->plot.x + pw - (int)strlen(b) - xl - 2;
+	if (xl && at <= m->plot.x + pw / 2 + 7 && m->xlog) { /* no room: the bare name */
+		snprintf(name, sizeof name, "%s", ax->xlabel);
+		xl = (int)strlen(name);
+		at = m->plot.x + pw - (int)strlen(b) - xl - 2;
+	}
 	if (xl && at > m->plot.x + pw / 2 + 7)
 		tui_print(y, at, xl, 0, "%s", name);
 }
