@@ -146,7 +146,7 @@ cat >>"$TMP/p.yaml" <<YAML
 sweep:
   params: ["reference.e=0.99:1.01:5"]
   metrics: [x0_pp]
-stability: {at: 0.5, ts: 0.001, zoh: false, delay: 0}
+stability: {at: 0.5, ts: 0.001, hold: impulse, delay: 0}
 YAML
 cp "$TMP/p.yaml" "$TMP/p.orig"
 # Stability: T 0.001 -> 0.002; Sweep: the range -> 0.995:1.005:3; save over.
@@ -160,7 +160,7 @@ fi
 tui "$TMP/p.yaml" 100x30 F7
 s7=$(sed -n 2p "$TMP/screen.txt")
 tui "$TMP/p.yaml" 100x30 F6
-if echo "$s7" | grep -q "loop at t 0.5 s   T 0.002 s   ZOH off" &&
+if echo "$s7" | grep -q "loop at t 0.5 s   T 0.002 s   hold impulse" &&
 	grep -q "0.995:1.005:3" "$TMP/screen.txt"; then
 	pass "reloaded, the saved preset restores the Stability settings and the sweep set-up"
 else

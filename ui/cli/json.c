@@ -74,9 +74,17 @@ void json_arr_close(json_writer *w)
 	close_container(w);
 }
 
+/* Whole numbers are written without a fraction ("20000", as the old
+ * writer did and as readers that tell int from float expect); every other
+ * finite number with 17 digits. */
 void json_num(json_writer *w, const char *key, double v)
 {
-	add(w, key, isfinite(v) ? json_real(v) : json_null());
+	if (!isfinite(v))
+		add(w, key, json_null());
+	else if (v == trunc(v) && fabs(v) < 9007199254740992.0) /* 2^53 */
+		add(w, key, json_integer((json_int_t)v));
+	else
+		add(w, key, json_real(v));
 }
 
 void json_int(json_writer *w, const char *key, long v)

@@ -1,8 +1,9 @@
 /*
  * json.h - the CLI's --json output, built with jansson (Debian
  * libjansson-dev) and written in one piece by json_end: objects, arrays,
- * escaped UTF-8 strings and numbers with 17 significant digits, so that
- * every double reads back bit for bit (as fs_preset_save writes them).
+ * escaped UTF-8 strings and numbers with 17 significant digits (whole
+ * numbers below 2^53 without a fraction), so that every double reads back
+ * bit for bit (as fs_preset_save writes them).
  * The calls nest like the document: open, add, close.
  */
 #ifndef FS_CLI_JSON_H
