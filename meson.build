@@ -16,6 +16,8 @@ nlopt_dep = dependency('nlopt')
 ncursesw_dep = dependency('ncursesw')
 threads_dep = dependency('threads')
 zlib_dep = dependency('zlib')
+jansson_dep = dependency('jansson')
+plplot_dep = dependency('plplot')
 cvode_dep = declare_dependency(dependencies : [
   cc.find_library('sundials_cvode'),
   cc.find_library('sundials_nvecserial'),

@@ -53,6 +53,7 @@ void fs_config_init(fs_config *c)
 	c->uncertainty.samples = 1000;
 	c->uncertainty.seed = 1;
 	c->uncertainty.scheme = FS_SCHEME_RANDOM;
+	c->stability.hold = 1; /* FS_HOLD_ZOH, as margins --ts */
 }
 
 double fs_config_mvm(const fs_config *c)

@@ -288,6 +288,7 @@ static fs_status table_alloc(fs_thrust *th, size_t n)
  * th->t, th->f (validated). */
 static fs_status table_init(fs_thrust *th)
 {
+	fs_gsl_errors_off();
 	size_t n = th->n;
 	if (th->interp == FS_INTERP_STEFFEN) {
 		th->gi = gsl_interp_alloc(gsl_interp_steffen, n);
@@ -500,7 +501,7 @@ static fs_status load_file(const char *path, const fs_thrust_file_opts *o,
 	if (!st)
 		st = load_parsed(cf, path, o, t_scale, f_scale, t0, out,
 				 src ? src : &tmp, err);
-	fs_curvefile_free(cf);
+	fs_curvefile_clear(cf);
 	free(cf);
 	return st;
 }
@@ -573,7 +574,7 @@ static fs_status table_read(const fs_thrust_spec *s, const fs_thrust_table **out
 	}
 	st = fs_curvefile_read(s->file, fmt, cf, err);
 	if (st) {
-		fs_curvefile_free(cf);
+		fs_curvefile_clear(cf);
 		free(cf), free(tb);
 		return st;
 	}

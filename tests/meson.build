@@ -47,6 +47,11 @@ foreach t : unit_tests
   test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
+# PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit,
+# libfyaml 0.7.12 a commented document's input (tests/lsan.supp says why).
+lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +
+            ':print_suppressions=0']
+
 # The CLI, driven as a user would: real commands, exit codes, files.
 test('cli', find_program('bash'),
   args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
@@ -59,8 +64,8 @@ test('cli-fidelity', find_program('bash'),
 # shared options.
 test('cli-commands', find_program('bash'),
   args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
-          meson.project_version()],
-  suite : 'cli', timeout : 300)
+          meson.project_version(), flightstand_man, flightstand_completion],
+  suite : 'cli', timeout : 600)
 test('cli-live', find_program('bash'),
   args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 300)
@@ -85,10 +90,23 @@ test('cli-mc', find_program('bash'),
   args : [files('cli/test_mc.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 300)
 
+# --plot: SVG, PNG and PDF figures checked against their formats' specs.
+test('cli-plot', find_program('bash'),
+  args : [files('cli/test_plot.sh'), flightstand_exe, meson.project_source_root()],
+  env : lsan_env, suite : 'cli', timeout : 600)
+
+# Written presets: relative model: paths, NAME.yaml~, split vehicles.
+test('cli-files', find_program('bash'),
+  args : [files('cli/test_files.sh'), flightstand_exe, meson.project_source_root()],
+  env : lsan_env, suite : 'cli', timeout : 600)
+
 # The TUI: golden screens of the scripted mode, and the real TUI in tmux.
 test('tui-golden', find_program('bash'),
   args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120)
+test('tui-workbench', find_program('bash'),
+  args : [files('tui/test_workbench.sh'), flightstand_exe, meson.project_source_root()],
+  env : lsan_env, suite : 'tui', timeout : 600)
 test('tui-tmux', find_program('bash'),
   args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120, is_parallel : false)

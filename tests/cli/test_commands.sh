@@ -6,14 +6,17 @@
 # commands and options, and the one parser of the shared options (--set,
 # --json, --csv, --mode, --threads) on every command that takes them.
 #
-# usage: tests/cli/test_commands.sh path/to/flightstand SOURCE_ROOT VERSION
+# usage: tests/cli/test_commands.sh path/to/flightstand SOURCE_ROOT VERSION \
+#            [MAN_PAGE BASH_COMPLETION]   (the files the build generated)
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
 set -u
 
-if [ $# -ne 3 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT VERSION" >&2
+if [ $# -ne 3 ] && [ $# -ne 5 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT VERSION [MAN COMPLETION]" >&2
 	exit 2
 fi
+MAN=${4:+$(cd "$(dirname "$4")" && pwd)/$(basename "$4")}
+COMPLETION=${5:+$(cd "$(dirname "$5")" && pwd)/$(basename "$5")}
 FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 ROOT=$2
 VERSION=$3
@@ -72,10 +75,8 @@ fi
 while IFS=$'\t' read -r name synopsis; do
 	run_fs "$name" --help
 	# The usage paragraph, wrapped for 80 columns, joined back into one line.
-	usage=$(python3 -c 'import sys
-text = open(sys.argv[1]).read().split("\n\n")[0]
-print(" ".join(text.split()))' "$TMP/out")
-	want=$(echo "usage: flightstand $name $synopsis" | python3 -c 'import sys; print(" ".join(sys.stdin.read().split()))')
+	usage=$(sed '/^$/q' "$TMP/out" | tr -s ' \n' '  ' | sed 's/ *$//')
+	want=$(echo "usage: flightstand $name $synopsis" | tr -s ' ' ' ' | sed 's/ *$//')
 	why=""
 	[ "$rc" -eq 0 ] || why="exit $rc"
 	[ -z "$why" ] && [ -s "$TMP/err" ] && why="stderr not empty: $(head -c 200 "$TMP/err")"
@@ -166,7 +167,7 @@ else
 fi
 run_fs thrust $P --set thrust.peak=5600 --json -
 got=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["peak"])' "$TMP/out" 2>/dev/null)
-if [ "$rc" -eq 0 ] && [ "$got" = "5600" ]; then
+if [ "$rc" -eq 0 ] && python3 -c 'import sys; sys.exit(float(sys.argv[1]) != 5600)' "${got:-nan}"; then
 	pass "thrust PRESET --set thrust.peak=5600 reports a 5600 peak"
 else
 	flunk "thrust PRESET --set thrust.peak=5600 reports a 5600 peak" "exit $rc, peak $got"
@@ -179,6 +180,83 @@ if [ "$rc" -eq 0 ] && [ -n "$a" ] && [ "$a" != "$(cat "$TMP/out")" ]; then
 	pass "rlocus --preset P --set changes the loop"
 else
 	flunk "rlocus --preset P --set changes the loop" "exit $rc"
+fi
+
+# --json goes through jansson with 17 significant digits: a double given on
+# the command line comes back bit for bit (the old writer kept 10 digits,
+# which turns 20.123456789012345 into 20.12345679).
+run_fs stabilizer --omega 20.123456789012345 --mvm 5.698 --json -
+if [ "$rc" -eq 0 ] && python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+sys.exit(not (d["omega"] == float("20.123456789012345") and d["mvm"] == 5.698))' "$TMP/out"; then
+	pass "--json numbers round-trip exactly (omega 20.123456789012345)"
+else
+	flunk "--json numbers round-trip exactly" "exit $rc" "$(head -3 "$TMP/out")"
+fi
+# Non-finite numbers are JSON null, and the document is valid JSON: 1/(s+1)
+# never reaches -180 deg, so its gain margin is infinite (MATLAB allmargin:
+# GainMargin = Inf).
+run_fs margins --num 1 --den "1 1" --json -
+if [ "$rc" -eq 0 ] && python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+sys.exit(not (d["gm_db"] is None and d["ts"] is None and d["gain_margins"] == []))' "$TMP/out"; then
+	pass "--json writes null for an infinite margin and parses"
+else
+	flunk "--json writes null for an infinite margin and parses" "exit $rc" "$(head -c 300 "$TMP/out")"
+fi
+
+# --- a new command costs three files plus its test (docs/hacking.md) ------------
+# Each row's name appears as X(NAME) in commands.c and its cli_cmd_NAME is
+# defined in exactly one file, which ui/cli/meson.build builds; no other
+# file under ui/ or src/ names the command's row.
+if grep -q "A new subcommand needs \*\*three files plus its test\*\*" docs/hacking.md; then
+	why=""
+	for c in $(cut -f1 "$TMP/list"); do
+		grep -q "X($c)" ui/cli/commands.c || why="$why no X($c) in commands.c;"
+		defs=$(grep -rl "^const cli_cmd cli_cmd_$c = {" ui src)
+		[ "$(echo "$defs" | grep -c .)" -eq 1 ] || why="$why cli_cmd_$c defined in: $defs;"
+		base=$(basename "$defs")
+		[ "$base" = commands.c ] || grep -q "'$base'" ui/cli/meson.build || why="$why $base not in meson.build;"
+		others=$(grep -rlw "cli_cmd_$c" ui src | grep -v -e "$defs" -e ui/cli/commands.c)
+		[ -z "$others" ] || why="$why cli_cmd_$c also in $others;"
+	done
+	if [ -z "$why" ]; then
+		pass "every command is its file, one X() row and its meson line, as docs/hacking.md says"
+	else
+		flunk "every command is three files" "$why"
+	fi
+else
+	flunk "docs/hacking.md states the files a new subcommand needs"
+fi
+
+# --- the man page and the bash completion the build wrote from the table ---
+if [ -n "$MAN" ]; then
+	why=""
+	head -3 "$MAN" | grep -q "^\.TH FLIGHTSTAND 1 \"\" \"flightstand $VERSION\"" || why="no .TH with the version"
+	for c in $(cut -f1 "$TMP/list"); do
+		[ -z "$why" ] && ! grep -qx ".SS \"$c\"" "$MAN" && why="no .SS for $c"
+	done
+	if [ -z "$why" ] && command -v groff >/dev/null; then
+		groff -man -ww -z "$MAN" 2>"$TMP/groff" || why="groff failed"
+		[ -s "$TMP/groff" ] && why="groff warns: $(head -2 "$TMP/groff")"
+	fi
+	if [ -z "$why" ]; then pass "the man page has every command of the table and groff reads it without a warning"; else flunk "the generated man page" "$why"; fi
+
+	# complete WORDS...: what the completion offers for the last word
+	complete_words() {
+		bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); _flightstand; printf "%s\n" "${COMPREPLY[@]}"' \
+			_ "$COMPLETION" "$@"
+	}
+	got=$(complete_words flightstand sw)
+	if [ "$got" = sweep ]; then pass "completion: 'sw' completes to the sweep command"; else flunk "completion of 'sw'" "got: $got"; fi
+	got=$(complete_words flightstand sweep P --thr)
+	if [ "$got" = --threads ]; then pass "completion: sweep's --thr completes to --threads"; else flunk "completion of --thr" "got: $got"; fi
+	got=$(complete_words flightstand run P --mode "" | tr '\n' ' ')
+	if [ "$got" = "stand flight analog " ]; then pass "completion: --mode offers stand flight analog"; else flunk "completion of --mode" "got: $got"; fi
+	got=$(complete_words flightstand run P --set strut.)
+	if echo "$got" | grep -qx 'strut.k='; then pass "completion: --set offers the preset's fields (strut.k=)"; else flunk "completion of --set" "got: $got"; fi
+	got=$(complete_words flightstand modes P --c)
+	if [ -z "$got" ]; then pass "completion: modes offers no option it does not take (--csv)"; else flunk "completion: modes --c" "got: $got"; fi
 fi
 
 echo "# $n tests, $failed failed"

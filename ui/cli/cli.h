@@ -9,14 +9,16 @@
 
 #include "config.h"
 #include "loop.h"
+#include "plot.h"
 #include "status.h"
 
+/* The exit codes, shared with the TUI (status.h). */
 enum {
-	CLI_OK = 0,         /* success                                 */
-	CLI_CHECK_FAIL = 1, /* a check failed                          */
-	CLI_BAD_INPUT = 2,  /* bad input: one-line message on stderr   */
-	CLI_FAILURE = 3,    /* solver or I/O failure                   */
-	CLI_TRIPPED = 4     /* a live interlock tripped                */
+	CLI_OK = FS_EXIT_OK,                 /* success                     */
+	CLI_CHECK_FAIL = FS_EXIT_CHECK_FAIL, /* a check failed              */
+	CLI_BAD_INPUT = FS_EXIT_BAD_INPUT,   /* bad input: one stderr line  */
+	CLI_FAILURE = FS_EXIT_FAILURE,       /* solver or I/O failure       */
+	CLI_TRIPPED = 4                      /* a live interlock tripped    */
 };
 
 /* Prints "flightstand: msg" on stderr and returns the exit code of s. */
@@ -39,7 +41,8 @@ enum {
 	CLI_O_CSV = 1 << 2,     /* --csv FILE                                */
 	CLI_O_MODE = 1 << 3,    /* --mode stand|flight|analog                */
 	CLI_O_THREADS = 1 << 4, /* --threads N                               */
-	CLI_O_INTEGRATOR = 1 << 5 /* --integrator discrete|cvode             */
+	CLI_O_INTEGRATOR = 1 << 5, /* --integrator discrete|cvode            */
+	CLI_O_PLOT = 1 << 6        /* --plot FILE.svg|png|pdf                 */
 };
 
 typedef struct {
@@ -49,6 +52,7 @@ typedef struct {
 	const char *mode;       /* checked by fs_mode_parse                 */
 	int threads;            /* 1 ... 256; 0 = one per core              */
 	const char *integrator; /* run.integrator, applied after the sets   */
+	const char *plot;       /* a figure file, its format by extension   */
 } cli_common;
 
 /* One option of a command: its name, the value it takes (NULL: a flag)
@@ -82,6 +86,10 @@ int cli_dispatch(int argc, char **argv);
 
 /* Prints `flightstand NAME --help` of c on fp. */
 void cli_command_help(const cli_cmd *c, FILE *fp);
+
+/* Writes fig to co->plot when --plot was given (plot.h); returns a CLI
+ * exit code (CLI_FAILURE with a message when it cannot be written). */
+int cli_plot(const cli_common *co, const plot_figure *fig);
 
 /* Loads a preset, applies the --set overrides and --mode of co (co may be
  * NULL), then finishes it (preset.h). */

@@ -11,12 +11,14 @@
 #include "cli.h"
 #include "json.h"
 #include "preset.h"
+#include "model.h"
 #include "run.h"
 
 typedef struct {
 	bool check;
 	const char *preset, *csv, *json;
 	const cli_common *co;
+	const char *split; /* check: why the vehicle is not whole, or NULL */
 } run_args;
 
 static int parse(int argc, char **argv, const cli_common *co, run_args *a)
@@ -116,8 +118,30 @@ static void print_note(const char *note)
 		putchar('\n');
 }
 
-static void print_checks(const fs_config *c, const fs_check_result *r)
+/* A check every model gets: the vehicle in one piece and free, unless the
+ * preset says otherwise (intended: {split: true, grounded: true}).  The
+ * reason into why when it fails. */
+static bool connectivity_ok(const fs_config *c, char *why, size_t n)
 {
+	fs_connectivity k;
+	fs_model_connectivity(&c->model, &k);
+	char text[512];
+	fs_model_connectivity_text(&c->model, &k, text, sizeof text);
+	bool split = k.n_pieces > 1 && !c->intended.split;
+	bool grounded = k.n_ground > 0 && !c->intended.grounded;
+	snprintf(why, n, "the vehicle is in %s%s%s", text,
+		 split ? " (a deleted mass or link split it; write intended: {split: "
+			 "true} in the preset if it is meant)" : "",
+		 grounded ? " (a link to ground on a free vehicle; write intended: "
+			    "{grounded: true} if it is meant)" : "");
+	return !split && !grounded;
+}
+
+static void print_checks(const fs_config *c, const fs_check_result *r,
+			 const char *split)
+{
+	if (split)
+		printf("  FAIL  connectivity: %s\n", split);
 	for (int i = 0; i < r->n; i++) {
 		const fs_check *k = &c->checks[i];
 		char bounds[96] = "";
@@ -132,12 +156,13 @@ static void print_checks(const fs_config *c, const fs_check_result *r)
 		if (k->note[0])
 			print_note(k->note);
 	}
-	printf("%s: %d check%s, %s\n", c->path, r->n, r->n == 1 ? "" : "s",
-	       r->all_passed ? "all passed" : "FAILED");
+	int n = r->n + (split != NULL);
+	printf("%s: %d check%s, %s\n", c->path, n, n == 1 ? "" : "s",
+	       r->all_passed && !split ? "all passed" : "FAILED");
 }
 
 static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
-		       const fs_check_result *r)
+		       const fs_check_result *r, const char *split)
 {
 	json_writer w;
 	json_begin(&w, fp);
@@ -184,10 +209,43 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 			json_obj_close(&w);
 		}
 		json_arr_close(&w);
-		json_bool(&w, "passed", r->all_passed);
+		json_obj_open(&w, "connectivity");
+		json_bool(&w, "passed", !split);
+		json_str(&w, "problem", split ? split : "");
+		json_obj_close(&w);
+		json_bool(&w, "passed", r->all_passed && !split);
 	}
 	json_obj_close(&w);
 	json_end(&w);
+}
+
+/* Figure 7-15's strips: x0, then F and T_ind, each over the thrust T. */
+static int plot(const cli_common *co, const fs_config *c, const fs_run *run)
+{
+	const fs_system *sys = fs_run_system(run);
+	const fs_trace *tr = fs_run_trace(run);
+	static const char *const strips[] = { "x0", "F", "T_ind" };
+	char title[FS_PATH_MAX + 32], ylab[3][48], xlab[16] = "t [s]";
+	snprintf(title, sizeof title, "%s (%s mode)", c->name[0] ? c->name : c->path,
+		 fs_mode_name(c->run.mode));
+	plot_figure fig = { .title = title };
+	int jt = fs_system_channel_index(sys, "t"), jT = fs_system_channel_index(sys, "T");
+	for (int k = 0; k < 3; k++) {
+		int j = fs_system_channel_index(sys, strips[k]);
+		if (j < 0 || jt < 0)
+			continue;
+		plot_panel *p = &fig.p[fig.n++];
+		snprintf(ylab[k], sizeof ylab[k], "%s [%s]", strips[k],
+			 fs_system_channel_unit(sys, j));
+		p->xlabel = xlab;
+		p->ylabel = ylab[k];
+		plot_add(p, strips[k], tr->data + jt, tr->data + j, tr->n_samples,
+			 (size_t)tr->n_ch, PLOT_LINE);
+		if (k > 0 && jT >= 0)
+			plot_add(p, "T (applied)", tr->data + jt, tr->data + jT,
+				 tr->n_samples, (size_t)tr->n_ch, PLOT_DASHED);
+	}
+	return cli_plot(co, &fig);
 }
 
 static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
@@ -197,7 +255,7 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 	if (!quiet) {
 		print_summary(cfg, s);
 		if (r)
-			print_checks(cfg, r);
+			print_checks(cfg, r, a->split);
 	}
 	if (a->csv) {
 		FILE *fp = cli_open_out(a->csv);
@@ -210,10 +268,13 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 		FILE *fp = cli_open_out(a->json);
 		if (!fp)
 			return CLI_FAILURE;
-		write_json(fp, cfg, s, r);
+		write_json(fp, cfg, s, r, a->split);
 		cli_close_out(fp);
 	}
-	return r && !r->all_passed ? CLI_CHECK_FAIL : CLI_OK;
+	int rc = plot(a->co, cfg, run);
+	if (rc)
+		return rc;
+	return r && (!r->all_passed || a->split) ? CLI_CHECK_FAIL : CLI_OK;
 }
 
 static int cmd_run(int argc, char **argv, const cli_common *co)
@@ -238,6 +299,9 @@ static int cmd_run(int argc, char **argv, const cli_common *co)
 		fs_summary sum;
 		fs_check_result res;
 		fs_run_summary(run, &sum);
+		char why[1024];
+		if (a.check && !connectivity_ok(cfg, why, sizeof why))
+			a.split = why;
 		if (a.check && (s = fs_checks_eval(cfg, &sum, &res, &err)))
 			rc = cli_fail(s, err.msg);
 		else
@@ -253,9 +317,10 @@ static const cli_opt run_options[] = { { NULL, NULL, NULL } };
 const cli_cmd cli_cmd_run = {
 	"run", cmd_run,
 	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--csv FILE] "
-	"[--json FILE]",
+	"[--json FILE] [--plot FILE.svg|png|pdf]",
 	"simulate a firing and print its summary",
-	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
+	CLI_O_PLOT
 };
 
 const cli_cmd cli_cmd_check = {

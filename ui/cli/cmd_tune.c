@@ -361,8 +361,8 @@ static int cmd_tune(int argc, char **argv, const cli_common *co)
 	} else {
 		rc = cli_fail(s, err.msg);
 	}
-	fs_tune_result_free(&r);
-	fs_tune_result_free(&rs.nominal);
+	fs_tune_result_clear(&r);
+	fs_tune_result_clear(&rs.nominal);
 	free(cfg);
 	return rc;
 }

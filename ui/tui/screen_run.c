@@ -53,6 +53,7 @@ typedef struct {
 	double t0, t1; /* time window; t1 <= t0: the whole run */
 	bool coarse;
 	const char *names[256]; /* channel names for completion */
+	char plot_lab[MAX_STRIPS][48], plot_title[FS_PATH_MAX + 32];
 } run_state;
 
 static void *run_create(tui_app *app)
@@ -178,6 +179,43 @@ static void draw_strip(tui_app *app, run_state *s, int i, tui_rect r, bool last)
 	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, se, n, &ax);
 }
 
+/* The strips on show as a figure: the same channels, modes and window. */
+static bool run_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	run_state *s = p;
+	const fs_system *sys = any_system(s);
+	if (!sys || !s->n_ch)
+		return false;
+	static const char *const views[] = {"stand", "flight", "stand and flight"};
+	snprintf(s->plot_title, sizeof s->plot_title, "%s (%s mode)",
+		 app->cfg.name[0] ? app->cfg.name : app->path, views[s->view]);
+	*fig = (plot_figure){ .title = s->plot_title };
+	double t0, t1;
+	window(app, s, &t0, &t1);
+	for (int i = 0; i < s->n_ch && fig->n < PLOT_MAX_PANELS; i++) {
+		int c = fs_system_channel_index(sys, s->ch[i]);
+		plot_panel *pn = &fig->p[fig->n++];
+		snprintf(s->plot_lab[i], sizeof s->plot_lab[i], "%s [%s]", s->ch[i],
+			 c >= 0 ? fs_system_channel_unit(sys, c) : "?");
+		pn->xlabel = "t [s]";
+		pn->ylabel = s->plot_lab[i];
+		for (int k = 0; k < 2; k++) {
+			if (s->view == (k ? VIEW_STAND : VIEW_FLIGHT))
+				continue;
+			tui_series se = series_of(k ? &s->flight : &s->stand, s->ch[i], 0, 0);
+			size_t i0 = 0, i1 = se.n;
+			while (i0 < se.n && se.x[i0 * se.stride] < t0)
+				i0++;
+			while (i1 > i0 && se.x[(i1 - 1) * se.stride] > t1)
+				i1--;
+			if (i1 > i0)
+				plot_add(pn, k ? "flight" : "stand", se.x + i0 * se.stride,
+					 se.y + i0 * se.stride, i1 - i0, se.stride, PLOT_LINE);
+		}
+	}
+	return true;
+}
+
 static void draw_header(tui_app *app, run_state *s, tui_rect r)
 {
 	static const char *const views[] = {"stand", "flight", "stand*+flight+"};
@@ -211,6 +249,14 @@ static void draw_strips(tui_app *app, run_state *s, tui_rect r)
 	}
 }
 
+/* v with 5 significant digits, or 4 when that is more than 10 characters
+ * ("-1.1369e-13"): a column of the "both" summary. */
+static const char *col_num(char *buf, size_t n, double v)
+{
+	tui_num(buf, n, v, 5);
+	return strlen(buf) > 10 ? tui_num(buf, n, v, 4) : buf;
+}
+
 /* One summary row: label, stand value, flight value, unit. */
 static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
 		    const char *metric, const char *unit)
@@ -220,9 +266,10 @@ static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
 	if (s->stand.run) fs_summary_metric(&s->stand.sum, metric, &vs);
 	if (s->flight.run) fs_summary_metric(&s->flight.sum, metric, &vf);
 	const char *u = tui_unit(&app->cfg, unit);
-	if (s->view == VIEW_BOTH)
+	if (s->view == VIEW_BOTH) /* at most 10 characters a value, so the
+				   * columns always keep a space between them */
 		tui_print(y, x, SUMMARY_W_BOTH - 2, 0, "%-10s%-11s%-11s%s", label,
-			  tui_num(a, sizeof a, vs, 5), tui_num(b, sizeof b, vf, 5), u);
+			  col_num(a, sizeof a, vs), col_num(b, sizeof b, vf), u);
 	else
 		tui_print(y, x, SUMMARY_W - 2, 0, "%-11s%-11s %s", label,
 			  tui_num(a, sizeof a, s->view == VIEW_STAND ? vs : vf, 6), u);
@@ -485,6 +532,7 @@ static const tui_binding run_keys[] = {
 
 const tui_screen_ops tui_screen_run = {
 	.keys = run_keys,
+	.plot = run_plot,
 	.name = "Run",
 	.create = run_create,
 	.destroy = run_destroy,

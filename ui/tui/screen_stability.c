@@ -50,6 +50,7 @@ typedef struct {
 	double w[N_NICHOLS], gdb[N_NICHOLS], ph[N_NICHOLS];
 	int n_nichols;
 	fs_config *tmp;
+	char plot_title[FS_PATH_MAX + 48];
 } stab_state;
 
 static void *stab_create(tui_app *app)
@@ -70,8 +71,8 @@ static void *stab_create(tui_app *app)
 static void clear_results(stab_state *s)
 {
 	fs_routh_free(&s->routh);
-	fs_modes_free(&s->with);
-	fs_modes_free(&s->without);
+	fs_modes_clear(&s->with);
+	fs_modes_clear(&s->without);
 	free(s->shift_hz);
 	s->shift_hz = NULL;
 	if (s->have_mg)
@@ -175,6 +176,9 @@ static fs_loop *compute_loop(tui_app *app, stab_state *s)
 static void stab_update(tui_app *app, void *p)
 {
 	stab_state *s = p;
+	/* the settings live in the preset (stability:), so a save keeps them */
+	const fs_stability_spec *sp = &app->cfg.stability;
+	s->t_s = sp->at_s, s->ts_s = sp->ts_s, s->hold = (fs_hold)sp->hold, s->delay_s = sp->delay_s;
 	if (!s->dirty && s->gen == app->gen)
 		return;
 	clear_results(s);
@@ -375,6 +379,21 @@ static void phase_range(const stab_state *s, double *lo, double *hi)
 	*hi = fmax(*hi, crit + 10.0);
 }
 
+/* The Nichols chart of the stand loop on show. */
+static bool stab_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	stab_state *s = p;
+	if (!s->have_mg || !s->n_nichols)
+		return false;
+	snprintf(s->plot_title, sizeof s->plot_title, "%s: stand loop at the actuator command",
+		 app->cfg.name[0] ? app->cfg.name : app->path);
+	*fig = (plot_figure){ .title = s->plot_title, .n = 1 };
+	fig->p[0] = (plot_panel){ .xlabel = "open-loop phase [deg]",
+				  .ylabel = "open-loop gain [dB]" };
+	plot_add(&fig->p[0], "L(jw)", s->ph, s->gdb, (size_t)s->n_nichols, 1, PLOT_LINE);
+	return true;
+}
+
 static void draw_nichols(tui_app *app, stab_state *s, tui_rect r)
 {
 	tui_box(app, r, "Nichols: stand loop at the actuator command");
@@ -424,11 +443,11 @@ static int stab_action(tui_app *app, void *p, tui_action a)
 	case ACT_UP: case ACT_LEFT: s->field = (s->field + N_FIELDS - 1) % N_FIELDS; break;
 	case ACT_DOWN: case ACT_RIGHT: s->field = (s->field + 1) % N_FIELDS; break;
 	case ACT_TOGGLE:
-		s->hold = (fs_hold)((s->hold + 1) % FS_HOLD_COUNT), s->dirty = true;
+		tui_apply_setf(app, "stability.hold=%s", fs_hold_name((fs_hold)((s->hold + 1) % FS_HOLD_COUNT)));
 		break;
 	case ACT_EDIT:
 		if (s->field == F_HOLD) {
-			s->hold = (fs_hold)((s->hold + 1) % FS_HOLD_COUNT), s->dirty = true;
+			tui_apply_setf(app, "stability.hold=%s", fs_hold_name((fs_hold)((s->hold + 1) % FS_HOLD_COUNT)));
 			break;
 		}
 		snprintf(b, sizeof b, "%.15g", s->field == F_TIME ? s->t_s
@@ -442,7 +461,7 @@ static int stab_action(tui_app *app, void *p, tui_action a)
 
 static int stab_edit_done(tui_app *app, void *p, int tag, const char *text)
 {
-	stab_state *s = p;
+	(void)p;
 	char *end;
 	double v = strtod(text, &end);
 	while (*end == ' ')
@@ -451,11 +470,8 @@ static int stab_edit_done(tui_app *app, void *p, int tag, const char *text)
 		tui_msg(app, true, "'%s': expected a number >= 0 (s)", text);
 		return TUI_REDRAW;
 	}
-	if (tag == F_TIME) s->t_s = v;
-	else if (tag == F_TS) s->ts_s = v;
-	else s->delay_s = v;
-	s->dirty = true;
-	tui_msg(app, false, "loop settings changed");
+	static const char *const keys[] = {"at", "ts", "hold", "delay"};
+	tui_apply_setf(app, "stability.%s=%s", keys[tag], text);
 	return TUI_REDRAW;
 }
 
@@ -471,6 +487,7 @@ static const tui_binding stability_keys[] = {
 
 const tui_screen_ops tui_screen_stability = {
 	.keys = stability_keys,
+	.plot = stab_plot,
 	.name = "Stability",
 	.create = stab_create,
 	.destroy = stab_destroy,

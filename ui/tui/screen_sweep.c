@@ -8,11 +8,13 @@
  * heat map with a legend (two), with the table; a grid point can be loaded
  * into the configuration.
  */
+#include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "preset.h"
 #include "run.h"
@@ -48,6 +50,10 @@ typedef struct {
 	/* completion words */
 	char *word_buf;
 	const char *words[160];
+	/* the plot key's figure data (plot_buf) and labels */
+	double *plot_buf;
+	double t_start_ms; /* when the job started (CLOCK_MONOTONIC)       */
+	char plot_title[FS_PATH_MAX + 32], plot_lab[PLOT_MAX_SERIES][96];
 } sweep_state;
 
 /* Splits the space-separated list into s->words (NULL-terminated). */
@@ -113,7 +119,15 @@ static void sweep_destroy(void *p)
 	tui_mc_destroy(s->mc);
 	free(s->base);
 	free(s->word_buf);
+	free(s->plot_buf);
 	free(s);
+}
+
+static double now_ms(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
 /* -------------------------------------------------------------- job */
@@ -162,7 +176,7 @@ static void start(tui_app *app, sweep_state *s)
 	fs_status st = ok < na ? FS_ERR_INPUT
 		: fs_sweep_create(s->base, axes, na, metrics, 1, &s->sw, &err);
 	for (int a = 0; a < ok; a++)
-		fs_sweep_axis_free(&axes[a]);
+		fs_sweep_axis_clear(&axes[a]);
 	if (st) {
 		tui_msg(app, true, "%s", err.msg);
 		return;
@@ -171,6 +185,7 @@ static void start(tui_app *app, sweep_state *s)
 	s->pick[0] = s->pick[1] = 0;
 	atomic_store(&s->done, 0);
 	atomic_store(&s->total, fs_sweep_n_points(s->sw));
+	s->t_start_ms = now_ms();
 	atomic_store(&s->running, true);
 	atomic_store(&s->joined, false);
 	if (pthread_create(&s->th, NULL, job_main, s)) {
@@ -278,9 +293,20 @@ static void draw_form(tui_app *app, sweep_state *s, tui_rect r)
 	tui_print(in.y + N_FIELDS + 2, in.x, in.w, 0, "r runs  c cancels  l loads the point");
 }
 
+/* [####....] done/total, and (not in a script, whose dumps must not
+ * depend on the clock) the points per second and the time left. */
 static void draw_progress(tui_app *app, sweep_state *s, tui_rect r)
 {
 	size_t done = atomic_load(&s->done), total = atomic_load(&s->total);
+	if (!app->scripted && r.h >= 1) {
+		double dt = (now_ms() - s->t_start_ms) / 1e3;
+		double rate = dt > 0 ? (double)done / dt : 0;
+		if (done > 0 && rate > 0)
+			tui_print(r.y + 1, r.x, r.w, 0, "%.1f points/s, about %.0f s left",
+				  rate, (double)(total - done) / rate);
+		else
+			tui_print(r.y + 1, r.x, r.w, 0, "starting...");
+	}
 	int bw = r.w - 16;
 	int fill = total ? (int)((double)bw * (double)done / (double)total) : 0;
 	move(r.y, r.x);
@@ -333,6 +359,41 @@ static void draw_chart1(tui_app *app, sweep_state *s, tui_rect r)
 	free(x);
 }
 
+/* The metric against the last axis, one line per value of the first (the
+ * first PLOT_MAX_SERIES rows of the heat map); points not run are gaps. */
+static bool sweep_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	sweep_state *s = p;
+	if (!s->sw || atomic_load(&s->running))
+		return false;
+	int two = fs_sweep_n_axes(s->sw) > 1;
+	size_t n1 = two ? axis_n(s, 0) : 1, n2 = two ? axis_n(s, 1) : fs_sweep_n_points(s->sw);
+	size_t rows = n1 < PLOT_MAX_SERIES ? n1 : PLOT_MAX_SERIES;
+	free(s->plot_buf);
+	s->plot_buf = malloc(sizeof(double) * 2 * n2 * rows + 1);
+	if (!s->plot_buf)
+		return false;
+	snprintf(s->plot_title, sizeof s->plot_title, "%s: sweep",
+		 app->cfg.name[0] ? app->cfg.name : app->path);
+	*fig = (plot_figure){ .title = s->plot_title, .n = 1 };
+	fig->p[0] = (plot_panel){ .xlabel = fs_sweep_axis_path(s->sw, two),
+				  .ylabel = s->metric };
+	for (size_t r = 0; r < rows; r++) {
+		double *x = s->plot_buf + 2 * n2 * r, *y = x + n2;
+		for (size_t j = 0; j < n2; j++) {
+			size_t i = r * n2 + j;
+			x[j] = fs_sweep_param(s->sw, i, two);
+			y[j] = fs_sweep_point_done(s->sw, i) ? fs_sweep_metric(s->sw, i, 0) : NAN;
+		}
+		if (two)
+			snprintf(s->plot_lab[r], sizeof s->plot_lab[r], "%s = %g",
+				 fs_sweep_axis_path(s->sw, 0), fs_sweep_param(s->sw, r * n2, 0));
+		plot_add(&fig->p[0], two ? s->plot_lab[r] : s->metric, x, y, n2, 1,
+			 n2 < 12 ? PLOT_POINTS : PLOT_LINE);
+	}
+	return true;
+}
+
 static void draw_chart2(tui_app *app, sweep_state *s, tui_rect r)
 {
 	int n1 = (int)axis_n(s, 0), n2 = (int)axis_n(s, 1);
@@ -341,8 +402,11 @@ static void draw_chart2(tui_app *app, sweep_state *s, tui_rect r)
 		return;
 	double *y1 = z + n1 * n2, *x2 = y1 + n1;
 	for (int i = 0; i < n1; i++)
-		for (int j = 0; j < n2; j++)
-			z[i * n2 + j] = fs_sweep_metric(s->sw, (size_t)(i * n2 + j), 0);
+		for (int j = 0; j < n2; j++) { /* -inf: not run; NaN: failed */
+			size_t k = (size_t)(i * n2 + j);
+			z[i * n2 + j] = fs_sweep_point_done(s->sw, k) ? fs_sweep_metric(s->sw, k, 0)
+								     : -INFINITY;
+		}
 	for (int i = 0; i < n1; i++)
 		y1[i] = fs_sweep_param(s->sw, (size_t)(i * n2), 0);
 	for (int j = 0; j < n2; j++)
@@ -366,7 +430,7 @@ static void sweep_draw(tui_app *app, void *p, tui_rect r)
 	tui_rect res = {r.y, r.x + FORM_W + 1, r.h, r.w - FORM_W - 1};
 	if (!atomic_load(&s->joined)) {
 		tui_print(res.y, res.x, res.w, A_BOLD, "running on the core's threads...");
-		draw_progress(app, s, (tui_rect){res.y + 2, res.x, 1, res.w});
+		draw_progress(app, s, (tui_rect){res.y + 2, res.x, 2, res.w});
 		return;
 	}
 	if (!s->sw) {
@@ -408,6 +472,28 @@ static void begin_edit(tui_app *app, sweep_state *s)
 	tui_edit_begin(app, s->field, init[s->field], c, "%s", prompts[s->field]);
 }
 
+/* The set-up on show into the preset's sweep: (its first two axes and its
+ * first metric; any further ones the preset had are kept), so that a save
+ * keeps it and `flightstand sweep PRESET` runs the same grid. */
+static void store_setup(tui_app *app, const sweep_state *s)
+{
+	fs_config *c = malloc(sizeof *c);
+	if (!c)
+		return;
+	*c = app->cfg;
+	fs_sweep_spec *sp = &c->sweep;
+	int na = s->path[1][0] ? 2 : 1;
+	for (int a = 0; a < na; a++)
+		snprintf(sp->params[a], sizeof sp->params[a], "%s=%s", s->path[a], s->range[a]);
+	if (sp->n_params < na || (na == 1 && sp->n_params == 2))
+		sp->n_params = na;
+	snprintf(sp->metrics[0], sizeof sp->metrics[0], "%s", s->metric);
+	if (!sp->n_metrics)
+		sp->n_metrics = 1;
+	tui_apply_config(app, c, "sweep set-up (saved with the preset)");
+	free(c);
+}
+
 static int sweep_edit_done(tui_app *app, void *p, int tag, const char *text)
 {
 	sweep_state *s = p;
@@ -437,7 +523,10 @@ static int sweep_edit_done(tui_app *app, void *p, int tag, const char *text)
 		break;
 	}
 	}
-	tui_msg(app, false, "sweep field set (r runs)");
+	if (tag != F_THREADS)
+		store_setup(app, s);
+	else
+		tui_msg(app, false, "sweep field set (r runs)");
 	return TUI_REDRAW;
 }
 
@@ -477,6 +566,10 @@ static int sweep_action(tui_app *app, void *p, tui_action a)
 		break;
 	case ACT_LEFT: if (s->results_focus) move_pick(s, one ? -1 : 0, one ? 0 : -1); break;
 	case ACT_RIGHT: if (s->results_focus) move_pick(s, one ? 1 : 0, one ? 0 : 1); break;
+	case ACT_PGUP: if (s->results_focus) move_pick(s, -10, 0); break;
+	case ACT_PGDN: if (s->results_focus) move_pick(s, 10, 0); break;
+	case ACT_HOME: if (s->results_focus) move_pick(s, -1000000, 0); break;
+	case ACT_END: if (s->results_focus) move_pick(s, 1000000, 0); break;
 	case ACT_NEXT: s->results_focus = !s->results_focus; break;
 	case ACT_EDIT:
 		if (s->results_focus) load_point(app, s);
@@ -500,6 +593,10 @@ static const tui_binding sweep_keys[] = {
 	{KEY_DOWN, ACT_DOWN, NULL},
 	{KEY_LEFT, ACT_LEFT, NULL},
 	{KEY_RIGHT, ACT_RIGHT, NULL},
+	{KEY_PPAGE, ACT_PGUP, "results: ten rows up / down"},
+	{KEY_NPAGE, ACT_PGDN, NULL},
+	{KEY_HOME, ACT_HOME, "results: the first / last row"},
+	{KEY_END, ACT_END, NULL},
 	{'\t', ACT_NEXT, "fields / results"},
 	{'\n', ACT_EDIT, "edit the field"},
 	{'\r', ACT_EDIT, NULL},
@@ -514,6 +611,7 @@ static const tui_binding sweep_keys[] = {
 
 const tui_screen_ops tui_screen_sweep = {
 	.keys = sweep_keys,
+	.plot = sweep_plot,
 	.name = "Sweep",
 	.create = sweep_create,
 	.destroy = sweep_destroy,

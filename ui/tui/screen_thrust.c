@@ -61,6 +61,7 @@ typedef struct {
 	double fn[N_TSTI], tsti[N_TSTI];
 	int n_tsti;
 	char tsti_err[FS_ERROR_MSG_MAX];
+	char plot_y[48], plot_title[FS_PATH_MAX + 32];
 } thrust_state;
 
 static int n_visible(const tui_app *app, tui_field *out)
@@ -204,6 +205,26 @@ static void draw_curve(tui_app *app, thrust_state *s, tui_rect r)
 	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, &se, 1, &ax);
 }
 
+/* The curve, and the TSTI chart when there is one. */
+static bool thrust_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	thrust_state *s = p;
+	if (!s->n)
+		return false;
+	snprintf(s->plot_title, sizeof s->plot_title, "%s: thrust curve",
+		 app->cfg.name[0] ? app->cfg.name : app->path);
+	snprintf(s->plot_y, sizeof s->plot_y, "T(t) [%s]", tui_unit(&app->cfg, "force"));
+	*fig = (plot_figure){ .title = s->plot_title, .n = 1 };
+	fig->p[0] = (plot_panel){ .xlabel = "t [s]", .ylabel = s->plot_y };
+	plot_add(&fig->p[0], "T(t)", s->t, s->T, (size_t)s->n, 1, PLOT_LINE);
+	if (s->n_tsti) {
+		fig->p[fig->n++] = (plot_panel){ .xlabel = "f_n [Hz]", .ylabel = "TSTI (zeta 0)",
+						 .xlog = true };
+		plot_add(&fig->p[1], "TSTI", s->fn, s->tsti, (size_t)s->n_tsti, 1, PLOT_LINE);
+	}
+	return true;
+}
+
 static void draw_tsti(tui_app *app, thrust_state *s, tui_rect r)
 {
 #ifdef FS_TUI_HAVE_TSTI
@@ -264,8 +285,10 @@ static void begin_field_edit(tui_app *app, thrust_state *s)
 	tui_field_edit_text(&app->cfg, f->path, buf, sizeof buf);
 	tui_complete_fn c = !strcmp(f->path, "thrust.file") ? tui_complete_path
 			    : tui_field_choices(f->path) ? complete_choice : NULL;
-	tui_edit_begin(app, s->field, buf, c, "%s%s%s%s", f->label, *f->unit ? " [" : "",
-		       tui_unit(&app->cfg, f->unit), *f->unit ? "]" : "");
+	char hint[96];
+	tui_choices_hint(&app->cfg, f->path, false, hint, sizeof hint);
+	tui_edit_begin(app, s->field, buf, c, "%s%s%s%s%s", f->label, *f->unit ? " [" : "",
+		       tui_unit(&app->cfg, f->unit), *f->unit ? "]" : "", hint);
 }
 
 static int thrust_action(tui_app *app, void *p, tui_action a)
@@ -314,6 +337,13 @@ static int thrust_edit_done(tui_app *app, void *p, int tag, const char *text)
 	tui_field vis[8];
 	n_visible(app, vis);
 	const char *path = vis[tag].path;
+	if (!strcmp(path, "thrust.shape") && !strcmp(text, "table") &&
+	    app->cfg.thrust.shape != FS_THRUST_TABLE) {
+		/* a table needs its file: the shape field leads to the picker */
+		tui_edit_begin(app, TAG_FILE, app->cfg.thrust.file, tui_complete_path,
+			       "table shape: thrust file, .csv or .eng (Tab completes)");
+		return TUI_REDRAW;
+	}
 	bool imp = !strcmp(path, "thrust.impulse"), burn = !strcmp(path, "thrust.burn_time");
 	if (!imp && !burn) {
 		tui_apply_setf(app, "%s=%s", path, text);
@@ -349,6 +379,7 @@ static const tui_binding thrust_keys[] = {
 
 const tui_screen_ops tui_screen_thrust = {
 	.keys = thrust_keys,
+	.plot = thrust_plot,
 	.name = "Thrust",
 	.create = thrust_create,
 	.destroy = thrust_destroy,

@@ -25,6 +25,7 @@
 #include "tui.h"
 
 #define TAG_SAVE (-1)
+#define TAG_PLOT (-2)
 
 static const char usage[] =
 	"usage: flightstand tui [PRESET] [--ascii] [--keys FILE [--dump FILE]]\n"
@@ -36,12 +37,17 @@ static const char usage[] =
 	"  --dump FILE  write the final screen there as text\n"
 	"  --size WxH   size of the scripted terminal (default 100x30)\n"
 	"  --integrator discrete|cvode  the firing's integrator (default: the\n"
-	"               preset's run.integrator)\n";
+	"               preset's run.integrator)\n"
+	"  --set PATH=VALUE  override a preset field (repeatable)\n";
+
+#define MAX_SETS 64
 
 typedef struct {
 	const char *preset, *keys, *dump, *profile, *integrator;
 	bool ascii;
 	int cols, lines;
+	const char *sets[MAX_SETS]; /* --set PATH=VALUE, applied after loading */
+	int n_sets;
 } options;
 
 void tui_msg(tui_app *app, bool error, const char *fmt, ...)
@@ -51,6 +57,19 @@ void tui_msg(tui_app *app, bool error, const char *fmt, ...)
 	vsnprintf(app->msg, sizeof app->msg, fmt, ap);
 	va_end(ap);
 	app->msg_error = error;
+}
+
+void tui_confirm(tui_app *app, void (*fn)(tui_app *app, void *st), void *st,
+		 const char *fmt, ...)
+{
+	char q[sizeof app->msg - 8];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(q, sizeof q, fmt, ap);
+	va_end(ap);
+	tui_msg(app, false, "%s (y/n)", q);
+	app->confirm_fn = fn;
+	app->confirm_st = st;
 }
 
 static double now_ms(void)
@@ -111,7 +130,7 @@ static void draw_status(tui_app *app)
 	tui_print(y, 0, COLS, bar | A_BOLD, "%s", left);
 	int x = (int)strlen(left) + 1;
 	attr_t ma = app->msg_error ? (A_BOLD | tui_color(app, TUI_C_ERROR)) : bar;
-	if (app->quit_ask)
+	if (app->quit_ask || app->confirm_fn)
 		ma = A_BOLD | A_REVERSE;
 	if (app->msg_error && !app->color)
 		ma = A_BOLD;
@@ -203,11 +222,42 @@ static void save_to(tui_app *app, const char *path)
 	tui_msg(app, false, "saved %s", path);
 }
 
+/* The current screen's chart into path (plot.h); a message either way. */
+static void plot_to(tui_app *app, const char *path)
+{
+	const tui_screen_ops *ops = app->screens[app->cur];
+	plot_figure fig = {0};
+	if (!ops->plot || !ops->plot(app, app->st[app->cur], &fig)) {
+		tui_msg(app, true, "plot: the %s screen has no chart to write", ops->name);
+		return;
+	}
+	char msg[512];
+	if (plot_write(&fig, path, msg, sizeof msg))
+		tui_msg(app, true, "%s", msg);
+	else
+		tui_msg(app, false, "wrote %s", path);
+}
+
+/* "NAME-screen.svg" beside nothing: the preset's base name, no .yaml. */
+static void plot_default(const tui_app *app, char *buf, size_t n)
+{
+	const char *base = strrchr(app->path, '/');
+	base = base ? base + 1 : app->path;
+	size_t len = strcspn(base, ".");
+	char screen[32];
+	snprintf(screen, sizeof screen, "%s", app->screens[app->cur]->name);
+	for (char *c = screen; *c; c++)
+		*c = (char)(*c >= 'A' && *c <= 'Z' ? *c - 'A' + 'a' : *c);
+	snprintf(buf, n, "%.*s-%s.svg", (int)len, base, screen);
+}
+
 /* The editor's accepted text when it was the TUI's own (tag < 0). */
 int tui_global_edit_done(tui_app *app, int tag, const char *text)
 {
 	if (tag == TAG_SAVE)
 		save_to(app, text);
+	else if (tag == TAG_PLOT)
+		plot_to(app, text);
 	return TUI_REDRAW;
 }
 
@@ -223,6 +273,24 @@ static int global_action(tui_app *app, tui_action a, int key)
 	case ACT_SAVE:
 		tui_edit_begin(app, TAG_SAVE, app->path, tui_complete_path,
 			       "save preset to");
+		return TUI_REDRAW;
+	case ACT_PLOT: {
+		const tui_screen_ops *ops = app->screens[app->cur];
+		if (!ops->plot) {
+			tui_msg(app, true, "plot: the %s screen has no chart", ops->name);
+			return TUI_REDRAW;
+		}
+		char def[FS_PATH_MAX];
+		plot_default(app, def, sizeof def);
+		tui_edit_begin(app, TAG_PLOT, def, tui_complete_path,
+			       "write the chart to (.svg .png .pdf)");
+		return TUI_REDRAW;
+	}
+	case ACT_UNDO:
+		tui_undo(app);
+		return TUI_REDRAW;
+	case ACT_REDO:
+		tui_redo(app);
 		return TUI_REDRAW;
 	case ACT_QUIT:
 		if (!app->modified)
@@ -251,6 +319,15 @@ static int dispatch(tui_app *app, int key)
 	}
 	if (app->help) {
 		app->help = false;
+		return TUI_REDRAW;
+	}
+	if (app->confirm_fn) {
+		void (*fn)(tui_app *, void *) = app->confirm_fn;
+		app->confirm_fn = NULL;
+		if (key == 'y' || key == 'Y')
+			fn(app, app->confirm_st);
+		else
+			tui_msg(app, false, "cancelled");
 		return TUI_REDRAW;
 	}
 	if (app->edit.active)
@@ -362,7 +439,7 @@ static bool parse_size(const char *s, int *cols, int *lines)
 
 static int parse_args(int argc, char **argv, options *o)
 {
-	*o = (options){NULL, NULL, NULL, NULL, NULL, false, 100, 30};
+	*o = (options){NULL, NULL, NULL, NULL, NULL, false, 100, 30, {NULL}, 0};
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i];
 		if (!strcmp(a, "--ascii"))
@@ -373,24 +450,26 @@ static int parse_args(int argc, char **argv, options *o)
 			o->dump = argv[++i];
 		else if (!strcmp(a, "--integrator") && i + 1 < argc)
 			o->integrator = argv[++i];
+		else if (!strcmp(a, "--set") && i + 1 < argc && o->n_sets < MAX_SETS)
+			o->sets[o->n_sets++] = argv[++i];
 		else if (!strcmp(a, "--size") && i + 1 < argc) {
 			if (!parse_size(argv[++i], &o->cols, &o->lines))
 				return fprintf(stderr, "flightstand: --size %s: expected "
-					       "COLSxLINES, e.g. 100x30\n", argv[i]), 2;
+					       "COLSxLINES, e.g. 100x30\n", argv[i]), FS_EXIT_BAD_INPUT;
 		} else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
 			return fputs(usage, stdout), -1;
 		else if (a[0] == '-' || o->preset)
 			return fprintf(stderr, "flightstand: tui: unexpected '%s'\n%s",
-				       a, usage), 2;
+				       a, usage), FS_EXIT_BAD_INPUT;
 		else
 			o->preset = a;
 	}
 	if (o->dump && !o->keys)
-		return fprintf(stderr, "flightstand: tui: --dump needs --keys\n"), 2;
+		return fprintf(stderr, "flightstand: tui: --dump needs --keys\n"), FS_EXIT_BAD_INPUT;
 	if (!o->preset)
 		o->preset = "presets/kroeger-ch7.yaml";
 	o->profile = getenv("FS_TUI_PROFILE");
-	return 0;
+	return FS_EXIT_OK;
 }
 
 static bool utf8_locale(void)
@@ -423,25 +502,30 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 {
 	fs_error err;
 	fs_error_clear(&err);
-	if (fs_preset_load(o->preset, &app->cfg, &err))
-		return fprintf(stderr, "flightstand: %s\n", err.msg), 2;
+	fs_status st = fs_preset_parse(o->preset, &app->cfg, &err);
+	for (int i = 0; !st && i < o->n_sets; i++)
+		st = fs_preset_set(&app->cfg, o->sets[i], &err);
+	if (!st)
+		st = fs_preset_finish(&app->cfg, &err);
+	if (st)
+		return fprintf(stderr, "flightstand: %s\n", err.msg), fs_status_exit_code(st);
 	if (o->integrator) {
 		char set[64];
 		snprintf(set, sizeof set, "run.integrator=%s", o->integrator);
 		if (fs_preset_set(&app->cfg, set, &err) || fs_preset_finish(&app->cfg, &err))
-			return fprintf(stderr, "flightstand: --integrator: %s\n", err.msg), 2;
+			return fprintf(stderr, "flightstand: --integrator: %s\n", err.msg), FS_EXIT_BAD_INPUT;
 	}
 	snprintf(app->path, sizeof app->path, "%s", o->preset);
 	char msg[600];
 	if (o->keys && !tui_script_load(o->keys, script, msg, sizeof msg))
-		return fprintf(stderr, "flightstand: %s\n", msg), 2;
+		return fprintf(stderr, "flightstand: %s\n", msg), FS_EXIT_BAD_INPUT;
 	app->ascii = o->ascii || !utf8_locale();
 	app->scripted = o->keys != NULL;
 	tui_msg(app, false, "%s%s", app->cfg.name[0] ? app->cfg.name : "preset loaded",
 		app->ascii && !o->ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
 	if (!create_screens(app))
-		return fprintf(stderr, "flightstand: out of memory\n"), 3;
-	return 0;
+		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
+	return FS_EXIT_OK;
 }
 
 static int run_tui(tui_app *app, const options *o, tui_script *script)
@@ -451,7 +535,7 @@ static int run_tui(tui_app *app, const options *o, tui_script *script)
 	io.term = o->keys ? tui_term_open_virtual(o->cols, o->lines, &app->color, msg, sizeof msg)
 			  : tui_term_open(&app->color, msg, sizeof msg);
 	if (!io.term)
-		return fprintf(stderr, "flightstand: tui: %s\n", msg), 3;
+		return fprintf(stderr, "flightstand: tui: %s\n", msg), FS_EXIT_FAILURE;
 	if (o->profile)
 		io.profile = fopen(o->profile, "a");
 	run_loop(app, &io);
@@ -460,8 +544,8 @@ static int run_tui(tui_app *app, const options *o, tui_script *script)
 	if (io.profile)
 		fclose(io.profile);
 	if (!dumped)
-		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->dump), 3;
-	return 0;
+		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->dump), FS_EXIT_FAILURE;
+	return FS_EXIT_OK;
 }
 
 int fs_tui_main(int argc, char **argv)
@@ -469,17 +553,18 @@ int fs_tui_main(int argc, char **argv)
 	options o;
 	int rc = parse_args(argc, argv, &o);
 	if (rc)
-		return rc < 0 ? 0 : rc;
+		return rc < 0 ? FS_EXIT_OK : rc;
 	setlocale(LC_ALL, "");
 	tui_app *app = calloc(1, sizeof *app);
 	tui_script script = {NULL, 0, 0};
 	if (!app)
-		return fprintf(stderr, "flightstand: out of memory\n"), 3;
+		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
 	rc = prepare(app, &o, &script);
 	if (!rc)
 		rc = run_tui(app, &o, &script);
 	destroy_screens(app);
-	tui_script_free(&script);
+	tui_undo_clear(app);
+	tui_script_clear(&script);
 	free(app);
 	return rc;
 }
