@@ -23,9 +23,17 @@ cvode_dep = declare_dependency(dependencies : [
 ])
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 
+if get_option('fuzz')
+  # coverage for libFuzzer in every object; the harnesses link the fuzzer
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
+
 subdir('src')
 subdir('ui')
 if get_option('tests')
   subdir('tests')
+endif
+if get_option('tests') or get_option('fuzz')
+  subdir('tests/fuzz')
 endif
 subdir('bench')

@@ -14,7 +14,12 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 status=0
 meson test -C build --print-errorlogs --num-processes 2 || status=1
-meson test -C build-asan --print-errorlogs --num-processes 2 || status=1
+# The sanitizer build runs several times slower, and more so on a busy
+# machine: its timeouts (which only catch hangs; no test asserts a time)
+# are multiplied, for meson's per-test limits and the CLI scripts' own.
+mult=${FS_ASAN_TIMEOUT_MULT:-4}
+FS_TIMEOUT_MULT=$mult meson test -C build-asan --print-errorlogs --num-processes 2 \
+	--timeout-multiplier "$mult" || status=1
 python3 scripts/count-tests.py build/meson-logs/testlog.json \
 	build-asan/meson-logs/testlog.json || status=1
 exit $status

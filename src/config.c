@@ -1,6 +1,7 @@
 /* config.c - scenario defaults and the checks that span modules. */
 #include "config.h"
 
+#include <unistd.h>
 #include <math.h>
 #include <string.h>
 
@@ -26,7 +27,9 @@ void fs_config_init(fs_config *c)
 	c->run.rtol = 1e-5;
 	c->run.atol = 1e-9;
 	c->run.max_step_s = 0.0;
-	c->run.max_steps = 100000;
+	c->run.max_steps = 1000000; /* whole run: ~2 s of CPU on the seed cases */
+	c->run.max_wall_s = 0;
+	c->run.max_memory_mb = 0;
 	fs_live_spec *l = &c->live;
 	l->rate_hz = 20000;
 	l->duration_s = 0;
@@ -50,6 +53,15 @@ void fs_config_init(fs_config *c)
 	l->cpu = -1;
 	l->priority = 80;
 	l->ring_samples = 131072;
+}
+
+double fs_config_memory_limit(const fs_config *c)
+{
+	if (c->run.max_memory_mb > 0)
+		return c->run.max_memory_mb * 1e6;
+	long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+	return pages > 0 && size > 0 ? 0.5 * (double)pages * (double)size
+				     : 1e9; /* unknown: 1 GB */
 }
 
 double fs_config_mvm(const fs_config *c)
@@ -95,10 +107,16 @@ static fs_status check_run(const fs_run_spec *r, fs_error *err)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"run.output_rate: must be a positive rate in Hz (got %g)",
 			r->output_rate_hz);
-	if (r->duration_s * r->output_rate_hz > 5e7)
+	/* the output memory (samples x channels) is checked by fs_run_create;
+	   this only keeps the sample count a size_t */
+	if (r->duration_s * r->output_rate_hz > 1e12)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"run: %g samples is too many (duration x output_rate must "
-			"stay below 5e7)", r->duration_s * r->output_rate_hz);
+			"stay below 1e12)", r->duration_s * r->output_rate_hz);
+	if (!isfinite(r->max_wall_s) || r->max_wall_s < 0 ||
+	    !isfinite(r->max_memory_mb) || r->max_memory_mb < 0)
+		return fs_error_set(err, FS_ERR_INPUT,
+			"run.max_wall, run.max_memory: must be >= 0 (0 = the default)");
 	if (!pos(r->rtol) || r->rtol >= 1)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"run.rtol: must be in (0, 1) (got %g)", r->rtol);

@@ -61,7 +61,9 @@ typedef struct {
 	double rtol;        /* CVODE relative tolerance                         */
 	double atol;        /* CVODE absolute tolerance (length units)          */
 	double max_step_s;  /* 0 = no limit                                     */
-	long max_steps;     /* CVODE mxstep between outputs                     */
+	long max_steps;     /* CVODE internal steps over the whole run          */
+	double max_wall_s;  /* wall-clock budget of one run, s; 0 = none        */
+	double max_memory_mb; /* output memory allowed, MB; 0 = half the RAM   */
 	/* A chart recorder's pen: the first-order low-pass (corner frequency,
 	   Hz) through which the x0_pp_rec metric sees x0, outside the loop
 	   (Kroeger's recorder: 4 ms to 90 %, about 92 Hz in machine time,
@@ -157,6 +159,16 @@ typedef struct {
 	char metrics[FS_MAX_SWEEP_METRICS][FS_NAME_MAX];
 } fs_sweep_spec;
 
+#define FS_MAX_MARKS 192
+
+/* The source of one field: in the preset (file 0), the model file (1), or
+ * a --set override (file -1, line = col = 0). */
+typedef struct {
+	char path[48];     /* dotted path: "run.duration", "vehicle.links[2]" */
+	int file;
+	int line, col;     /* 1-based                                         */
+} fs_mark;
+
 typedef struct {
 	char name[FS_NAME_MAX * 2];
 	char path[FS_PATH_MAX];       /* the preset file, "" if built in code  */
@@ -172,6 +184,10 @@ typedef struct {
 	fs_check checks[FS_MAX_CHECKS];
 	fs_sweep_spec sweep;
 	fs_live_spec live;
+	/* Where each field came from ("path" -> file:line:col, or --set), so
+	 * that checks after parsing still name the place (preset.c). */
+	int n_marks;
+	fs_mark marks[FS_MAX_MARKS];
 } fs_config;
 
 /* Defaults: empty model, step thrust, damper stabilizer at Omega = 20 on no
@@ -187,6 +203,10 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err);
 
 /* M_vm for the stabilizer design: stabilizer.mvm when given, else the
  * vehicle plus the motor's initial mass (Chapter VII: 5.698). */
+/* Bytes a run's output may take: run.max_memory (MB) when set, else half
+ * of the machine's physical memory. */
+double fs_config_memory_limit(const fs_config *c);
+
 double fs_config_mvm(const fs_config *c);
 
 /* The mode names in enum order, NULL-terminated (the one table). */

@@ -461,9 +461,12 @@ fs_status fs_curvefile_read(const char *path, fs_format format,
 		return st;
 	st = format == FS_FORMAT_CSV ? read_csv(&r, cf) : read_eng(&r, cf);
 	long at = r.line + 1;
+	fs_error last = r.last;
 	fs_lines_close(&r);
 	if (st == FS_ERR_NOMEM)
 		return fs_error_set(err, st, "%s: out of memory", path);
+	if (st && last.status)
+		return fs_error_set(err, last.status, "%s", last.msg);
 	if (st)
 		return fs_error_set(err, FS_ERR_IO, "%s:%ld: read error", path, at);
 	return FS_OK;

@@ -4,6 +4,7 @@
 #include "integrate.h"
 #include "fastops.h"
 
+#include <time.h>
 #include <cvode/cvode.h>
 #include <math.h>
 #include <stdbool.h>
@@ -33,14 +34,66 @@ struct fs_integ {
 	bool started;
 	bool at_breakpoint; /* the last step ended on a breakpoint        */
 	long restarts;
+	long steps_run;    /* internal steps since fs_integ_init          */
+	long evals;        /* right-hand sides since fs_integ_init        */
+	long advances;     /* fs_integ_advance calls since fs_integ_init  */
+	enum { STOP_NONE, STOP_OVERFLOW, STOP_WALL } stop; /* why rhs failed */
+	double stop_t;
+	double wall_start; /* CLOCK_MONOTONIC s at fs_integ_init          */
 	long steps_before; /* CVODE counters reset on ReInit; keep totals */
 	long rhs_before, jac_before, lsetup_before, etf_before;
 };
 
+static double wall_now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* The whole-run caps: steps and wall clock (checked every 64 steps). */
+static fs_status over_budget(fs_integ *in, double tout, fs_error *err)
+{
+	if (++in->steps_run > in->opts.max_steps)
+		return fs_error_set(err, FS_ERR_SOLVER,
+			"CVODE took more than run.max_steps = %ld steps in all "
+			"before t = %.6g s (at t = %.6g s); loosen run.rtol, or "
+			"raise run.max_steps", in->opts.max_steps, tout, in->t);
+	if (in->opts.max_wall_s > 0 && (in->steps_run & 63) == 0) {
+		double used = wall_now() - in->wall_start;
+		if (used > in->opts.max_wall_s)
+			return fs_error_set(err, FS_ERR_SOLVER,
+				"the run used %.3g s of wall clock, over its budget "
+				"run.max_wall = %g s, at t = %.6g s; raise run.max_wall "
+				"or shorten the run", used, in->opts.max_wall_s, in->t);
+	}
+	return FS_OK;
+}
+
+/* CVODE's right-hand side.  An inf or NaN derivative stops the run (CVODE
+ * 6.4 never leaves a step whose error estimate is NaN), and so does the
+ * wall-clock budget, checked here too because one CVode step can take
+ * any number of evaluations. */
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
 	fs_integ *in = ud;
-	return in->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), in->ud);
+	int rc = in->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), in->ud);
+	if (rc)
+		return rc;
+	const double *d = N_VGetArrayPointer(ydot);
+	for (int i = 0; i < in->n; i++)
+		if (!isfinite(d[i])) {
+			in->stop = STOP_OVERFLOW;
+			in->stop_t = t;
+			return -1;
+		}
+	if (in->opts.max_wall_s > 0 && (++in->evals & 255) == 0 &&
+	    wall_now() - in->wall_start > in->opts.max_wall_s) {
+		in->stop = STOP_WALL;
+		in->stop_t = t;
+		return -1;
+	}
+	return 0;
 }
 
 static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
@@ -192,6 +245,9 @@ fs_status fs_integ_init(fs_integ *in, double t0, const double *y0,
 	}
 	memcpy(N_VGetArrayPointer(in->y), y0, sizeof(double) * (size_t)in->n);
 	in->at_breakpoint = false;
+	in->steps_run = in->evals = in->advances = 0;
+	in->stop = STOP_NONE;
+	in->wall_start = wall_now();
 	return restart(in, t0, err);
 }
 
@@ -203,6 +259,17 @@ static fs_status one_step(fs_integ *in, double tout, fs_error *err)
 	/* in ONE_STEP mode tout only sets the direction and, after a restart,
 	   the scale of CVODE's first-step estimate */
 	int rc = CVode(in->cv, fmin(stop, tout), in->y, &tret, CV_ONE_STEP);
+	if (rc < 0 && in->stop == STOP_OVERFLOW)
+		return fs_error_set(err, FS_ERR_SOLVER, "the solution overflows "
+				    "double precision near t = %.6g s (a derivative "
+				    "is inf or NaN); the inputs are out of range for "
+				    "this model (check thrust.peak, masses, stiffnesses)",
+				    in->stop_t);
+	if (rc < 0 && in->stop == STOP_WALL)
+		return fs_error_set(err, FS_ERR_SOLVER, "the run went over its "
+				    "wall-clock budget run.max_wall = %g s at t = %.6g s; "
+				    "raise run.max_wall or shorten the run",
+				    in->opts.max_wall_s, in->stop_t);
 	if (rc < 0) {
 		/* SUNDIALS 6 allocates the flag's name */
 		char *name = CVodeGetReturnFlagName(rc);
@@ -225,13 +292,16 @@ fs_status fs_integ_advance(fs_integ *in, double tout, double *y, fs_error *err)
 {
 	/* Step until the last step covers tout, then read the solution off
 	   CVODE's interpolating polynomial (no restriction on the steps). */
-	long guard = 0;
+	if (in->opts.max_wall_s > 0 && (++in->advances & 1023) == 0 &&
+	    wall_now() - in->wall_start > in->opts.max_wall_s)
+		return fs_error_set(err, FS_ERR_SOLVER, "the run went over its "
+				    "wall-clock budget run.max_wall = %g s before t = "
+				    "%.6g s; raise run.max_wall or shorten the run",
+				    in->opts.max_wall_s, tout);
 	while (in->t < tout - time_eps(tout)) {
-		if (++guard > in->opts.max_steps)
-			return fs_error_set(err, FS_ERR_SOLVER,
-				"CVODE took more than run.max_steps = %ld steps "
-				"before t = %.6g s", in->opts.max_steps, tout);
-		fs_status s = FS_OK;
+		fs_status s = over_budget(in, tout, err);
+		if (s)
+			return s;
 		if (in->at_breakpoint) {
 			in->at_breakpoint = false;
 			in->restarts++;

@@ -26,7 +26,8 @@ typedef struct {
 	double rtol;       /* relative tolerance                          */
 	double atol;       /* absolute tolerance, every component         */
 	double max_step;   /* 0 = no limit                                */
-	long max_steps;    /* steps allowed between two outputs           */
+	long max_steps;    /* internal steps allowed over the whole run   */
+	double max_wall_s; /* wall-clock budget of the whole run, 0 = none */
 } fs_integ_opts;
 
 typedef struct {
@@ -49,7 +50,10 @@ fs_status fs_integ_init(fs_integ *in, double t0, const double *y0,
 			const double *bp, size_t n_bp, fs_error *err);
 
 /* Advances to tout (> current time) and writes y(tout).  On a solver failure
- * returns FS_ERR_SOLVER with CVODE's flag and the time in err. */
+ * returns FS_ERR_SOLVER with CVODE's flag and the time in err.  The step
+ * cap (opts.max_steps) and the wall-clock budget (opts.max_wall_s) count
+ * from fs_integ_init over every call: past either, FS_ERR_SOLVER naming
+ * the cap, the figure reached and the time. */
 fs_status fs_integ_advance(fs_integ *in, double tout, double *y /* OUT */,
 			   fs_error *err);
 

@@ -18,6 +18,11 @@
 #include <string.h>
 
 #include "run.h"
+#include "safefile.h"
+#include "textfile.h"
+
+/* A preset or model file larger than this is refused before parsing. */
+#define FS_PRESET_FILE_MAX (4u << 20) /* bytes */
 
 typedef enum {
 	F_NUM,     /* any finite number              */
@@ -140,6 +145,8 @@ static const field fields[] = {
 	{"live.cpu", F_INT, OFF(live.cpu), NULL, ""},
 	{"live.priority", F_LONG, OFF(live.priority), NULL, ""},
 	{"live.ring_samples", F_LONG, OFF(live.ring_samples), NULL, "samples"},
+	{"run.max_wall", F_NONNEG, OFF(run.max_wall_s), NULL, "s"},
+	{"run.max_memory", F_NONNEG, OFF(run.max_memory_mb), NULL, "MB"},
 };
 #define N_FIELDS (sizeof fields / sizeof fields[0])
 
@@ -322,7 +329,46 @@ typedef struct {
 	const char *file;
 	const char *dir;
 	fs_error *err;
+	fs_config *cfg;   /* where the source marks go                 */
+	int file_id;      /* fs_mark.file: 0 the preset, 1 the model   */
 } yctx;
+
+/* ------------------------------------------------------------ marks */
+
+static int find_mark(const fs_config *c, const char *path)
+{
+	for (int i = 0; i < c->n_marks; i++)
+		if (strcmp(c->marks[i].path, path) == 0)
+			return i;
+	return -1;
+}
+
+static void mark_set(fs_config *c, const char *path, int file, int line, int col)
+{
+	if (!c || strlen(path) >= sizeof c->marks[0].path)
+		return;
+	int i = find_mark(c, path);
+	if (i < 0 && c->n_marks == FS_MAX_MARKS)
+		return;
+	if (i < 0)
+		i = c->n_marks++;
+	fs_mark *m = &c->marks[i];
+	snprintf(m->path, sizeof m->path, "%s", path);
+	m->file = file;
+	m->line = line;
+	m->col = col;
+}
+
+static void node_pos(struct fy_node *n, int *line, int *col);
+
+/* Records where the node of path is, for checks after parsing. */
+static void ymark(const yctx *y, const char *path, struct fy_node *at)
+{
+	int line, col;
+	node_pos(at, &line, &col);
+	if (line > 0)
+		mark_set(y->cfg, path, y->file_id, line, col);
+}
 
 /* 1-based line and column of a node (the first scalar in it). */
 static void node_pos_own(struct fy_node *n, int *line, int *col)
@@ -482,6 +528,7 @@ static fs_status read_fields(const yctx *y, struct fy_node *map,
 			return st;
 		origin o;
 		yorigin(y, v, &o);
+		ymark(y, f->path, v);
 		if ((st = set_field(f, c, text, &o, y->err)))
 			return st;
 	}
@@ -503,6 +550,7 @@ static fs_status section(const yctx *y, struct fy_node *map, const char *name,
 	for (int i = 0; extra && extra[i] && n < 63; i++)
 		allowed[n++] = extra[i];
 	allowed[n] = NULL;
+	ymark(y, name, map);
 	fs_status st = check_keys(y, map, name, allowed);
 	return st ? st : read_fields(y, map, name, c);
 }
@@ -535,6 +583,7 @@ static fs_status num_key(const yctx *y, struct fy_node *map, const char *key,
 	field f = {path, t, 0, NULL, ""};
 	origin o;
 	yorigin(y, v, &o);
+	ymark(y, path, v);
 	return set_number(&f, out, text, &o, y->err);
 }
 
@@ -544,6 +593,7 @@ static fs_status read_mass(const yctx *y, struct fy_node *item, int i,
 	static const char *const keys[] = {"name", "m", "weight", NULL};
 	char path[64];
 	snprintf(path, sizeof path, "vehicle.masses[%d]", i);
+	ymark(y, path, item);
 	fs_status st = need_map(y, item, item, path);
 	if (st || (st = check_keys(y, item, path, keys)))
 		return st;
@@ -602,6 +652,7 @@ static fs_status read_link(const yctx *y, struct fy_node *item, int i,
 	static const char *const keys[] = {"a", "b", "k", "c", NULL};
 	char path[64], sub[80];
 	snprintf(path, sizeof path, "vehicle.links[%d]", i);
+	ymark(y, path, item);
 	fs_link *l = &m->links[i];
 	fs_status st = need_map(y, item, item, path);
 	if (st || (st = check_keys(y, item, path, keys)) ||
@@ -649,6 +700,11 @@ static fs_status read_vehicle(const yctx *y, struct fy_node *root, fs_config *c)
 	static const char *const keys[] = {"masses", "links", "attach", NULL};
 	struct fy_node *v = fy_node_mapping_lookup_by_string(root, "vehicle", FY_NT);
 	fs_status st = need_map(y, v, root, "vehicle");
+	if (!st) {
+		ymark(y, "vehicle", v);
+		ymark(y, "vehicle.masses", fy_node_mapping_lookup_by_string(v, "masses", FY_NT));
+		ymark(y, "vehicle.links", fy_node_mapping_lookup_by_string(v, "links", FY_NT));
+	}
 	if (st || (st = check_keys(y, v, "vehicle", keys)))
 		return st;
 	fs_model *m = &c->model;
@@ -677,6 +733,8 @@ static fs_status read_motor(const yctx *y, struct fy_node *root, fs_config *c)
 	static const char *const extra[] = {"link", "weight", NULL};
 	struct fy_node *mo = fy_node_mapping_lookup_by_string(root, "motor", FY_NT);
 	fs_status st = need_map(y, mo, root, "motor");
+	if (!st)
+		ymark(y, "motor", mo);
 	if (st || (st = section(y, mo, "motor", extra, c)) ||
 	    (st = sub_section(y, mo, "link", "motor.link", c)))
 		return st;
@@ -744,11 +802,12 @@ static void ydoc_free(ydoc *d)
 /* Parses a YAML file; syntax errors become one-line fs_errors. */
 static fs_status ydoc_load(const char *path, ydoc *d, fs_error *err)
 {
-	FILE *fp = fopen(path, "r");
-	if (!fp)
-		return fs_error_set(err, FS_ERR_INPUT, "%s: cannot open: %s", path,
-				    strerror(errno));
-	fclose(fp);
+	/* every byte checked (and the size capped) before libfyaml sees it */
+	char *text;
+	size_t len;
+	fs_status ts = fs_text_load(path, FS_PRESET_FILE_MAX, &text, &len, err);
+	if (ts)
+		return ts;
 	struct fy_diag_cfg dc;
 	fy_diag_cfg_default(&dc);
 	dc.fp = NULL;
@@ -757,7 +816,9 @@ static fs_status ydoc_load(const char *path, ydoc *d, fs_error *err)
 	if (d->diag)
 		fy_diag_set_collect_errors(d->diag, true);
 	struct fy_parse_cfg pc = {.flags = FYPCF_QUIET, .diag = d->diag};
-	d->doc = fy_document_build_from_file(&pc, path);
+	/* libfyaml owns text from here on, freed with the document or on
+	 * failure with its parser */
+	d->doc = fy_document_build_from_malloc_string(&pc, text, len);
 	if (d->doc && fy_document_root(d->doc))
 		return FS_OK;
 	void *it = NULL;
@@ -802,7 +863,7 @@ static fs_status load_model_file(const yctx *y, struct fy_node *v, fs_config *c)
 		return st;
 	char dir[FS_PATH_MAX];
 	dir_of(c->model_path, dir, sizeof dir);
-	yctx my = {c->model_path, dir, y->err};
+	yctx my = {c->model_path, dir, y->err, c, 1};
 	struct fy_node *root = fy_document_root(d.doc);
 	st = need_map(&my, root, root, "model file");
 	if (!st)
@@ -817,6 +878,7 @@ static fs_status read_model(const yctx *y, struct fy_node *root, fs_config *c)
 	if (!v)
 		return yerr(y, root, "missing field 'model' (a model file path "
 			    "relative to the preset, or an inline model)");
+	ymark(y, "model", v);
 	if (fy_node_get_type(v) == FYNT_MAPPING)
 		return read_model_map(y, v, c);
 	return load_model_file(y, v, c);
@@ -978,7 +1040,8 @@ fs_status fs_preset_parse(const char *path, fs_config *cfg, fs_error *err)
 		return st;
 	char dir[FS_PATH_MAX];
 	dir_of(path, dir, sizeof dir);
-	yctx y = {path, dir, err};
+	yctx y = {path, dir, err, cfg, 0};
+	ymark(&y, "", fy_document_root(d.doc));
 	st = read_preset(&y, fy_document_root(d.doc), cfg);
 	ydoc_free(&d);
 	/* a table file is read here, once: runs and sweep points share it */
@@ -1075,6 +1138,8 @@ static fs_status set_one(fs_config *cfg, const char *assignment,
 		fs_status st = set_field(f, cfg, eq + 1, &o, err);
 		if (st)
 			*d = keep; /* a refused value changes nothing */
+		else
+			mark_set(cfg, path, -1, 0, 0);
 		return st;
 	}
 	fs_status st = set_vehicle(cfg, path, eq + 1, &o, err);
@@ -1207,24 +1272,73 @@ const char *fs_preset_paths(void)
 	return buf;
 }
 
+/* A table a preset names may be any file (/etc/passwd): its bytes are
+ * not the preset's, so a message about it keeps the place (file:line:col)
+ * and drops every quoted token ('...' -> "the field"), in place. */
+static char *unquote(char *msg)
+{
+	char out[FS_ERROR_MSG_MAX];
+	size_t k = 0;
+	for (const char *p = msg; *p && k + 10 < sizeof out;) {
+		const char *end = *p == '\'' ? strchr(p + 1, '\'') : NULL;
+		if (end) {
+			k += (size_t)snprintf(out + k, sizeof out - k, "the field");
+			p = end + 1;
+		} else {
+			out[k++] = *p++;
+		}
+	}
+	out[k] = '\0';
+	memcpy(msg, out, k + 1);
+	return msg;
+}
+
+/* Prefixes a check's message "FIELD: ..." with where FIELD came from: its
+ * file:line:col, or "--set"; a field without a mark takes the mark of the
+ * nearest enclosing one ("vehicle.links[2].k" -> "vehicle.links[2]" ->
+ * "vehicle.links" -> "vehicle" -> the document). */
+static fs_status at_mark(const fs_config *cfg, fs_status st, fs_error *err)
+{
+	char msg[FS_ERROR_MSG_MAX], key[64];
+	snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+	size_t len = strcspn(msg, ": (");
+	snprintf(key, sizeof key, "%.*s", (int)(len < sizeof key ? len : 0), msg);
+	int i;
+	while ((i = find_mark(cfg, key)) < 0 && key[0]) {
+		char *cut = strrchr(key, '.'), *br = strrchr(key, '[');
+		if (br && (!cut || br > cut))
+			cut = br;
+		if (cut)
+			*cut = '\0';
+		else
+			key[0] = '\0';
+	}
+	if (i < 0)
+		i = find_mark(cfg, "");
+	const fs_mark *m = i >= 0 ? &cfg->marks[i] : NULL;
+	if (m && m->file < 0) {
+		size_t pl = strlen(m->path);
+		bool same = !strncmp(msg, m->path, pl) && msg[pl] == ':';
+		return fs_error_set(err, st, "--set %s=...: %s", m->path,
+				    same ? msg + pl + 1 + (msg[pl + 1] == ' ') : msg);
+	}
+	const char *file = m && m->file == 1 ? cfg->model_path : cfg->path;
+	if (m)
+		return fs_error_set(err, st, "%s:%d:%d: %s", file, m->line, m->col, msg);
+	return fs_error_set(err, st, "%s: %s", file, msg);
+}
+
 fs_status fs_preset_finish(fs_config *cfg, fs_error *err)
 {
 	fs_deplete *d = &cfg->model.motor;
 	d->kind = d->isp_s > 0 ? FS_DEPLETE_ISP
 		  : d->burn_rate > 0 ? FS_DEPLETE_BURN_RATE
 		  : d->m_prop > 0 ? FS_DEPLETE_PROPELLANT : FS_DEPLETE_NONE;
-	const char *where = cfg->model_path[0] ? cfg->model_path : cfg->path;
 	fs_status st = fs_model_finish(&cfg->model, err);
-	if (st) {
-		char msg[FS_ERROR_MSG_MAX];
-		snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-		return fs_error_set(err, st, "%s: %s", where, msg);
-	}
-	if ((st = fs_config_validate(cfg, err))) {
-		char msg[FS_ERROR_MSG_MAX];
-		snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-		return fs_error_set(err, st, "%s: %s", cfg->path, msg);
-	}
+	if (st)
+		return at_mark(cfg, st, err);
+	if ((st = fs_config_validate(cfg, err)))
+		return at_mark(cfg, st, err);
 	/* a table is converted to the model's units on load */
 	cfg->thrust.system = cfg->model.units;
 	cfg->thrust.g = cfg->model.g;
@@ -1237,8 +1351,8 @@ fs_status fs_preset_finish(fs_config *cfg, fs_error *err)
 		/* table errors already name their file:line */
 		if (strncmp(msg, cfg->thrust.file, strlen(cfg->thrust.file)) == 0 &&
 		    cfg->thrust.file[0])
-			return fs_error_set(err, st, "%s", msg);
-		return fs_error_set(err, st, "%s: %s", cfg->path, msg);
+			return fs_error_set(err, st, "%s", unquote(msg));
+		return at_mark(cfg, st, err);
 	}
 	fs_thrust_free(&th);
 	return FS_OK;
@@ -1283,7 +1397,12 @@ fs_status fs_preset_write_values(const char *src, const char *dst,
 				 int n, fs_error *err)
 {
 	struct fy_parse_cfg pc = {.flags = FYPCF_QUIET | FYPCF_PARSE_COMMENTS};
-	struct fy_document *doc = fy_document_build_from_file(&pc, src);
+	char *in;
+	size_t len;
+	fs_status ls = fs_text_load(src, FS_PRESET_FILE_MAX, &in, &len, err);
+	if (ls)
+		return ls;
+	struct fy_document *doc = fy_document_build_from_malloc_string(&pc, in, len); /* owns in */
 	if (!doc || !fy_document_root(doc) ||
 	    fy_node_get_type(fy_document_root(doc)) != FYNT_MAPPING) {
 		fy_document_destroy(doc);
@@ -1292,10 +1411,17 @@ fs_status fs_preset_write_values(const char *src, const char *dst,
 	fs_status st = FS_OK;
 	for (int i = 0; !st && i < n; i++)
 		st = set_in_doc(doc, paths[i], values[i], err);
-	if (!st && fy_emit_document_to_file(doc, FYECF_MODE_PRETTY | FYECF_OUTPUT_COMMENTS, dst))
-		st = fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", dst,
-				  strerror(errno));
+	/* Emit to memory and let go of the source (libfyaml may have it
+	 * mapped) before the safe write replaces dst, which may be src. */
+	char *text = st ? NULL
+		     : fy_emit_document_to_string(doc, FYECF_MODE_PRETTY |
+						  FYECF_OUTPUT_COMMENTS);
 	fy_document_destroy(doc);
+	if (!st && !text)
+		st = fs_error_set(err, FS_ERR_NOMEM, "%s: cannot format the preset", dst);
+	if (!st)
+		st = fs_safefile_write(dst, text, strlen(text), err);
+	free(text);
 	return st;
 }
 
@@ -1438,10 +1564,11 @@ static void save_rest(FILE *fp, const fs_config *c)
 	const fs_run_spec *r = &c->run;
 	fprintf(fp, "run: {mode: %s, integrator: %s, computer: %s, mass_tol: %s, "
 		"duration: %s, output_rate: %s, rtol: %s, "
-		"atol: %s, max_step: %s, max_steps: %ld", mode_names[r->mode],
+		"atol: %s, max_step: %s, max_steps: %ld, max_wall: %s, max_memory: %s",
+		mode_names[r->mode],
 		integrator_names[r->integrator], computer_names[r->computer], D(r->mass_tol),
 		D(r->duration_s), D(r->output_rate_hz), D(r->rtol), D(r->atol), D(r->max_step_s),
-		r->max_steps);
+		r->max_steps, D(r->max_wall_s), D(r->max_memory_mb));
 	if (r->record_filter_hz > 0)
 		fprintf(fp, ", record_filter: %s", D(r->record_filter_hz));
 	fprintf(fp, "}\n");
@@ -1489,23 +1616,17 @@ fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 {
 	if (cfg->model.attach < 0 || cfg->model.attach >= cfg->model.n_masses)
 		return fs_error_set(err, FS_ERR_INPUT, "save: the model has no attach mass");
-	char tmp[FS_PATH_MAX + 8];
-	snprintf(tmp, sizeof tmp, "%s.tmp", path);
-	FILE *fp = fopen(tmp, "w");
-	if (!fp)
-		return fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+	fs_safefile *sf;
+	fs_status st = fs_safefile_open(path, FS_SAFEFILE_REPLACE, &sf, err);
+	if (st)
+		return st;
+	FILE *fp = fs_safefile_stream(sf);
 	fprintf(fp, "# written by flightstand; the model is inline\nname: ");
 	yaml_str(fp, cfg->name[0] ? cfg->name : "flightstand preset");
 	fputc('\n', fp);
 	save_model(fp, &cfg->model);
 	save_thrust(fp, &cfg->thrust);
 	save_rest(fp, cfg);
-	bool ok = !ferror(fp);
-	ok &= fclose(fp) == 0;
-	/* write then rename, so that a failed save loses nothing */
-	if (!ok || rename(tmp, path)) {
-		remove(tmp);
-		return fs_error_set(err, FS_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-	}
-	return FS_OK;
+	/* temp file, checked writes, fsync, rename: a failed save loses nothing */
+	return fs_safefile_commit(&sf, err);
 }

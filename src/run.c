@@ -13,6 +13,9 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+/* Lower bound of the wall time one output sample costs, s (see above). */
+#define FS_RUN_S_PER_SAMPLE 1.0e-6
+
 struct fs_run {
 	fs_system *sys;
 	fs_integ *integ;       /* CVODE, or                             */
@@ -51,7 +54,7 @@ static fs_status make_dstep(fs_run *r, const fs_config *cfg, fs_mode mode,
 static fs_status make_integ(fs_run *r, const fs_config *cfg, fs_error *err)
 {
 	fs_integ_opts o = {cfg->run.rtol, cfg->run.atol, cfg->run.max_step_s,
-			   cfg->run.max_steps};
+			   cfg->run.max_steps, cfg->run.max_wall_s};
 	fs_status s = fs_integ_create(fs_system_dim(r->sys), fs_system_rhs,
 				      fs_system_jacobian, fs_system_segment,
 				      r->sys, &o, &r->integ, err);
@@ -77,6 +80,29 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
 	r->dt = 1.0 / cfg->run.output_rate_hz;
 	r->n_total = (size_t)floor(r->duration * cfg->run.output_rate_hz + 1e-9) + 1;
 	r->trace.n_ch = fs_system_n_channels(r->sys);
+	double bytes = (double)r->n_total * r->trace.n_ch * sizeof(double);
+	double limit = fs_config_memory_limit(cfg);
+	if (bytes > limit) {
+		s = fs_error_set(err, FS_ERR_INPUT, "run: the output needs %.3g MB "
+				 "(%zu samples x %d channels x 8 bytes), over the "
+				 "limit of %.3g MB (%s); lower run.output_rate or "
+				 "run.duration, or raise run.max_memory (MB)",
+				 bytes / 1e6, r->n_total, r->trace.n_ch, limit / 1e6,
+				 cfg->run.max_memory_mb > 0 ? "run.max_memory"
+				 : "half the physical memory");
+		goto fail;
+	}
+	/* time: each output sample costs at least an interpolation and a row
+	   of channels (bench: ~1.2 us on the seed cases, idle 2-core VM) */
+	double est_s = (double)r->n_total * FS_RUN_S_PER_SAMPLE;
+	if (cfg->run.max_wall_s > 0 && est_s > cfg->run.max_wall_s) {
+		s = fs_error_set(err, FS_ERR_INPUT, "run: %zu output samples take "
+				 "about %.3g s at least, over the budget run.max_wall "
+				 "= %g s; lower run.output_rate or run.duration, or "
+				 "raise run.max_wall", r->n_total, est_s,
+				 cfg->run.max_wall_s);
+		goto fail;
+	}
 	r->trace.capacity = r->n_total;
 	r->trace.data = malloc(sizeof(double) * r->n_total * (size_t)r->trace.n_ch);
 	r->y = malloc(sizeof(double) * (size_t)fs_system_dim(r->sys));

@@ -130,6 +130,9 @@ fs_status fs_stabilizer_unit(fs_stab_unit *out, fs_error *err)
 	return FS_OK;
 }
 
+/* |log10(Omega^2 M_vm)| allowed: the design's products stay normal doubles */
+#define FS_STAB_MAX_LOG10 290
+
 fs_status fs_stabilizer_design(double omega, double mvm, double sk,
 			       double zeta, fs_stab_design *out, fs_error *err)
 {
@@ -150,9 +153,21 @@ fs_status fs_stabilizer_design(double omega, double mvm, double sk,
 	out->a = omega / out->unit.beta_star;           /* eq. 6.67 */
 	double b2 = out->unit.b2_over_a2 * out->a * out->a;
 	out->k = b2 * mvm / sk;                          /* eq. 6.70 */
-	out->ms = out->k / (out->a * out->a);            /* a^2 = K/M_s */
+	out->ms = out->unit.b2_over_a2 * mvm / sk;       /* a^2 = K/M_s */
 	out->c = 2 * zeta * out->ms * out->a;            /* C_c = 2 M_s a */
 	out->fout_coef = sk * out->k;                    /* eq. 6.69 */
+	/* K ~ Omega^2 M_vm: past double range the design is inf/NaN or 0 */
+	const double v[] = {out->a, out->k, out->ms, out->c, out->fout_coef};
+	double lg = 2 * log10(omega) + log10(mvm);
+	bool bad = !(fabs(lg) <= FS_STAB_MAX_LOG10);
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+		bad |= !isfinite(v[i]) || !(v[i] >= DBL_MIN);
+	if (bad)
+			return fs_error_set(err, FS_ERR_RANGE,
+				"stabilizer.omega: Omega = %g rad/s with M_vm = %g "
+				"gives K = %g, outside double precision; give Omega "
+				"and M_vm with Omega^2 M_vm between 1e-290 and 1e290",
+				omega, mvm, out->k);
 	return FS_OK;
 }
 

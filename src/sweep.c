@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "modes.h"
@@ -320,8 +321,7 @@ static void *worker(void *arg)
 	return NULL;
 }
 
-fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
-		       fs_sweep_progress_fn progress, void *ud, fs_error *err)
+static int thread_count(const fs_sweep *sw, int n_threads)
 {
 	if (n_threads <= 0) {
 		long cores = sysconf(_SC_NPROCESSORS_ONLN);
@@ -329,8 +329,45 @@ fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
 	}
 	if ((size_t)n_threads > sw->n_points)
 		n_threads = (int)sw->n_points;
-	if (n_threads > 256)
-		n_threads = 256;
+	return n_threads > 256 ? 256 : n_threads;
+}
+
+static double wall_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+fs_status fs_sweep_estimate(fs_sweep *sw, int n_threads, double *bytes,
+			    double *seconds, fs_error *err)
+{
+	int th = thread_count(sw, n_threads);
+	const fs_run_spec *r = &sw->base.run;
+	double samples = floor(r->duration_s * r->output_rate_hz) + 1;
+	double channels = sw->base.model.n_masses + 9; /* t, T, F, T_ind, x0, ... */
+	double per_run = wants_run(sw) ? samples * channels * sizeof(double) : 0;
+	*bytes = (double)sw->n_points * ((double)sw->n_metrics * sizeof(double) +
+					 sizeof(bool) + sizeof(char *)) +
+		 th * (per_run + sizeof(fs_config));
+	fs_config *c = malloc(sizeof *c);
+	if (!c)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	double out[FS_SWEEP_MAX_METRICS], t0 = wall_s();
+	fs_error perr;
+	fs_status s = run_point(sw, 0, c, out, &perr);
+	double t1 = wall_s() - t0;
+	free(c);
+	if (s)
+		t1 = wants_run(sw) ? samples * 1e-6 : 0;
+	*seconds = t1 * (double)sw->n_points / th;
+	return FS_OK;
+}
+
+fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
+		       fs_sweep_progress_fn progress, void *ud, fs_error *err)
+{
+	n_threads = thread_count(sw, n_threads);
 	/* GSL's default handler aborts; the core checks every GSL status, and
 	   the handler is one global that threads must not toggle under each
 	   other, so it is switched off for good here */

@@ -55,6 +55,15 @@ typedef void (*fs_sweep_progress_fn)(size_t done, size_t total, void *ud);
 fs_status fs_sweep_run(fs_sweep *sw, int n_threads, volatile const int *cancel,
 		       fs_sweep_progress_fn progress, void *ud, fs_error *err);
 
+/* Estimates the sweep on n_threads (0 = cores) before it runs: *bytes for
+ * the results plus one run's output per thread, *seconds of wall time
+ * from one timed probe run of the first point (its result is discarded),
+ * times the points, over the threads.  A probe that fails is not an
+ * error (the point will fail the same way, with its message): the time is
+ * then the output's lower bound. */
+fs_status fs_sweep_estimate(fs_sweep *sw, int n_threads, double *bytes /* OUT */,
+			    double *seconds /* OUT */, fs_error *err);
+
 size_t fs_sweep_n_points(const fs_sweep *sw);
 int fs_sweep_n_axes(const fs_sweep *sw);
 int fs_sweep_n_metrics(const fs_sweep *sw);

@@ -25,6 +25,7 @@ unit_tests = [
   'pulse',
   'rlocus',
   'routh',
+  'safefile',
   'save',
   'stabilizer',
   'stand',
@@ -83,3 +84,9 @@ test('tui-tmux', find_program('bash'),
 test('cli-units', find_program('bash'),
   args : [files('cli/test_units.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'cli', timeout : 120)
+
+# Issue 10's bad-input campaign: safe writes, no hangs, bounded sizes and
+# memory, refused out-of-range answers, file:line:col everywhere.
+test('robust', find_program('bash'),
+  args : [files('cli/test_robust.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 300)

@@ -428,8 +428,8 @@ static void bad_csv_files_name_path_and_line(void **state)
 			 "bad_text.csv:3:", "'abc'");
 	expect_csv_error("fourier/bad_columns.csv", FS_ERR_INPUT,
 			 "bad_columns.csv:1:", "two fields");
-	expect_csv_error("fourier/no_such_file.csv", FS_ERR_IO,
-			 "no_such_file.csv", "cannot read");
+	expect_csv_error("fourier/no_such_file.csv", FS_ERR_INPUT,
+			 "no_such_file.csv", "cannot open");
 }
 
 int main(void)

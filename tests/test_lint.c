@@ -55,7 +55,9 @@ static void csv_file_lists_every_problem_with_its_line(void **state)
 	assert_int_equal(r.warnings, 1);
 }
 
-static void good_files_are_clean_and_missing_is_io_error(void **state)
+/* A file that cannot be opened is bad input (exit 2) everywhere, like a
+ * missing preset (issue 10: one exit code per fault class). */
+static void good_files_are_clean_and_missing_is_input_error(void **state)
 {
 	(void)state;
 	fs_lint_report r;
@@ -63,7 +65,7 @@ static void good_files_are_clean_and_missing_is_io_error(void **state)
 	assert_int_equal(fs_lint_file(fs_test_path(FS_TESTDATA_DIR, "thrust/motors.eng"),
 				      &r, &err), FS_OK);
 	assert_int_equal(r.errors + r.warnings, 0);
-	assert_int_equal(fs_lint_file("/no/such/file.csv", &r, &err), FS_ERR_IO);
+	assert_int_equal(fs_lint_file("/no/such/file.csv", &r, &err), FS_ERR_INPUT);
 }
 
 /* Burn time is the span above 5 % of peak: a trapezoid of rise and fall
@@ -89,7 +91,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(rasp_file_lists_every_problem_with_its_line),
 		cmocka_unit_test(csv_file_lists_every_problem_with_its_line),
-		cmocka_unit_test(good_files_are_clean_and_missing_is_io_error),
+		cmocka_unit_test(good_files_are_clean_and_missing_is_input_error),
 		cmocka_unit_test(burn_time_above_5_percent_of_peak),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

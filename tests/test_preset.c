@@ -605,6 +605,18 @@ static void load_survives(scratch *s, const char *what, size_t arg)
 	free(cfg);
 }
 
+/* The prefixes worth loading: a cut inside a word behaves like a cut at
+ * its end, so only cuts next to YAML structure (line ends, indicators,
+ * quotes) and the two ends are tried, plus every 32nd byte.  That keeps
+ * each kind of truncation with a quarter of the loads of every prefix,
+ * which took 30 s under ASan on a busy machine (issue 10). */
+static bool worth_cutting(const char *text, size_t n, size_t k)
+{
+	static const char structure[] = "\n:{}[],#\"'-";
+	return k == 0 || k == n || k % 32 == 0 ||
+	       strchr(structure, text[k - 1]) || strchr(structure, text[k]);
+}
+
 static void truncated_presets_and_models_load_or_fail_cleanly(void **state)
 {
 	(void)state;
@@ -620,6 +632,8 @@ static void truncated_presets_and_models_load_or_fail_cleanly(void **state)
 		char *raw = slurp(preset(e->d_name), &n0);
 		char *text = absolute_model(raw, &n);
 		for (size_t k = 0; k <= n; k++) {
+			if (!worth_cutting(text, n, k))
+				continue;
 			spit(s.file, text, k);
 			load_survives(&s, e->d_name, k);
 		}
@@ -641,6 +655,8 @@ static void truncated_presets_and_models_load_or_fail_cleanly(void **state)
 		size_t n;
 		char *text = slurp(mp, &n);
 		for (size_t k = 0; k <= n; k++) {
+			if (!worth_cutting(text, n, k))
+				continue;
 			spit(s.model, text, k);
 			load_survives(&s, models[i], k);
 		}
@@ -650,6 +666,8 @@ static void truncated_presets_and_models_load_or_fail_cleanly(void **state)
 	size_t n;
 	char *text = slurp(fixture("good-inline.yaml"), &n);
 	for (size_t k = 0; k <= n; k++) {
+		if (!worth_cutting(text, n, k))
+			continue;
 		spit(s.file, text, k);
 		load_survives(&s, "good-inline.yaml", k);
 	}

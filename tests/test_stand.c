@@ -119,7 +119,7 @@ static void centre_of_mass_holds_still_with_e_f_1_ch_v(void **state)
 	if (fs_system_create(&c, FS_MODE_STAND, &sys, &err))
 		fail_msg("%s", err.msg);
 	int n = fs_system_dim(sys);
-	fs_integ_opts o = {1e-8, 1e-12, 0, 100000};
+	fs_integ_opts o = {1e-8, 1e-12, 0, 100000, 0};
 	fs_integ *in;
 	const double *bp;
 	size_t nbp = fs_thrust_breakpoints(fs_system_thrust(sys), &bp);

@@ -41,6 +41,7 @@
  * most over that many steps.
  */
 #include "fourier.h"
+#include "lines.h"
 
 #include <errno.h>
 #include <math.h>
@@ -449,45 +450,49 @@ static int field_num(char *s, double *v)
 }
 
 /* One data line "x,y"; the first one may be a header (skipped). */
-static fs_status csv_row(char *s, const char *path, long line, int first,
-			 xy_buf *b, fs_error *err)
+static fs_status csv_row(char *s, const char *bol, const char *path,
+			 long line, int first, xy_buf *b, fs_error *err)
 {
+	/* 1-based columns of the fields, for messages */
+	int cs = (int)(s - bol) + 1, cx = cs, cy = cs;
 	char *comma = strchr(s, ',');
 	if (!comma) {
 		double v;
 		if (first && !field_num(s, &v))
 			return FS_OK; /* one-word header */
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: expected two "
-				    "fields x,y, got '%.40s'", path, line, s);
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: expected two "
+				    "fields x,y, got '%.40s'", path, line, cs, s);
 	}
 	*comma = '\0';
 	char *fx = s, *fy = comma + 1;
+	cy = (int)(fy + strspn(fy, " \t") - bol) + 1;
 	if (strchr(fy, ','))
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: more than two "
-				    "fields; expected x,y", path, line);
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: more than two "
+				    "fields; expected x,y", path, line,
+				    (int)(strchr(fy, ',') - bol) + 1);
 	double x, y;
 	if (!field_num(fx, &x)) {
 		if (first)
 			return FS_OK; /* header line */
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: x: cannot parse "
-				    "'%.40s' as a number", path, line, trim(fx));
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: x: cannot parse "
+				    "'%.40s' as a number", path, line, cx, trim(fx));
 	}
 	if (!field_num(fy, &y))
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: y: cannot parse "
-				    "'%.40s' as a number", path, line, trim(fy));
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: y: cannot parse "
+				    "'%.40s' as a number", path, line, cy, trim(fy));
 	if (!isfinite(x) || !isfinite(y))
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: %s = %g is not "
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: %s = %g is not "
 				    "finite; points must be finite numbers",
-				    path, line, isfinite(x) ? "y" : "x",
+				    path, line, isfinite(x) ? cy : cx, isfinite(x) ? "y" : "x",
 				    isfinite(x) ? y : x);
 	if (b->n && x == b->x[b->n - 1])
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: duplicate x = %g "
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: duplicate x = %g "
 				    "(same as the previous point); x must "
-				    "increase strictly", path, line, x);
+				    "increase strictly", path, line, cx, x);
 	if (b->n && x < b->x[b->n - 1])
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: x = %g is below "
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: x = %g is below "
 				    "the previous x = %g; x must increase "
-				    "strictly", path, line, x, b->x[b->n - 1]);
+				    "strictly", path, line, cx, x, b->x[b->n - 1]);
 	if (xy_push(b, x, y))
 		return fs_error_set(err, FS_ERR_NOMEM, "%s:%ld: out of memory",
 				    path, line);
@@ -501,32 +506,27 @@ fs_status fs_fourier_load_csv(const char *path, double **x, double **y,
 		return fs_error_set(err, FS_ERR_INPUT, "fourier: no path or output");
 	*x = *y = NULL;
 	*n = 0;
-	FILE *fp = fopen(path, "r");
-	if (!fp)
-		return fs_error_set(err, FS_ERR_IO, "%s: cannot read: %s", path,
-				    strerror(errno));
+	fs_lines fp;
+	fs_status st = fs_lines_open(&fp, path, err);
+	if (st)
+		return st;
 	xy_buf b = { 0 };
-	char *buf = NULL;
-	size_t cap = 0;
+	char *buf;
 	long line = 0;
 	int first = 1;
-	fs_status st = FS_OK;
-	while (!st && getline(&buf, &cap, fp) >= 0) {
+	while (!st && (buf = fs_lines_next(&fp, 0, &st, err))) {
 		char *s = trim(buf);
-		line++;
+		line = fp.line;
 		if (!*s)
 			continue;
-		st = csv_row(s, path, line, first, &b, err);
+		st = csv_row(s, buf, path, line, first, &b, err);
 		first = 0;
 	}
-	if (!st && ferror(fp))
-		st = fs_error_set(err, FS_ERR_IO, "%s:%ld: read error", path, line);
 	if (!st && b.n < 2)
-		st = fs_error_set(err, FS_ERR_INPUT, "%s:%ld: %zu point%s, need at "
+		st = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: %zu point%s, need at "
 				  "least 2 x,y rows", path, line, b.n,
 				  b.n == 1 ? "" : "s");
-	free(buf);
-	fclose(fp);
+	fs_lines_close(&fp);
 	if (st) {
 		free(b.x);
 		free(b.y);

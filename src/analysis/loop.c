@@ -41,6 +41,10 @@
 #include "expm.h"
 
 #include <complex.h>
+/* glibc defines CMPLX for GCC only; clang has the same builtin */
+#if !defined(CMPLX) && defined(__clang__)
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
@@ -1021,6 +1025,13 @@ static fs_status eigen(int n, double *m, double **poles, size_t *n_out,
 	if (n == 0)
 		return FS_OK;
 	size_t nn = (size_t)n;
+	/* GSL's balancing never ends on an inf or NaN entry (gain 1e308) */
+	for (size_t i = 0; i < nn * nn; i++)
+		if (!isfinite(m[i]))
+			return fs_error_set(err, FS_ERR_RANGE, "loop: the state matrix "
+					    "overflows double precision (an entry is %g); "
+					    "scale the gain or the coefficients into "
+					    "|x| < 1e300", m[i]);
 	gsl_matrix_view M = gsl_matrix_view_array(m, nn, nn);
 	gsl_vector_complex *ev = gsl_vector_complex_alloc(nn);
 	gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc(nn);

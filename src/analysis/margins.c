@@ -51,12 +51,16 @@
 /* A phase "crossover" this close (relative) to an undamped open-loop pole
  * is the 180 deg jump of the phase at the pole, not a crossing. */
 #define FS_MARGINS_AXIS_REL 1e-6
+#define FS_MARGINS_MAX_LAG_RAD 1e12    /* w D past this: the lag's phase has   */
+				       /* lost its digits (error w D eps)     */
+#define FS_MARGINS_MAX_MAG 1e150       /* |L| past this: refused (|L|^2 ~ inf) */
+#define FS_MARGINS_BYTES_PER_POINT 64  /* grid + sweep (w, L, ok) + phase      */
 
 void fs_margins_opts_default(fs_margins_opts *o)
 {
 	*o = (fs_margins_opts){ .n_points = 2000, .max_step_deg = 30.0,
 				.max_refine = 200000, .xtol_rel = 1e-12,
-				.dc_tol = 1e-12 };
+				.dc_tol = 1e-12, .max_memory_mb = 512 };
 }
 
 void fs_margins_clear(fs_margins *m)
@@ -334,6 +338,37 @@ static double *base_grid(double lo, double hi, int n, const double *extra,
 	return g;
 }
 
+/* Refuses (FS_ERR_RANGE, with the figures) a scan over lo ... hi whose
+ * grid would not fit in o->max_memory_mb, or whose lag phase w D at hi is
+ * past the digits a double keeps.  Counted in double, so that no size_t
+ * conversion can overflow. */
+static fs_status grid_check(const scan_loop *s, const fs_margins_opts *o,
+			    double lo, double hi, int n, fs_error *err)
+{
+	double d = fs_loop_delay(s->l);
+	if (d > 0 && hi * d > FS_MARGINS_MAX_LAG_RAD)
+		return fs_error_set(err, FS_ERR_RANGE, "margins: a lag of %g s "
+				    "turns the phase by %.3g rad at %g rad/s, past "
+				    "the %g rad where double precision keeps the "
+				    "phase; give a shorter --delay or a lower --wmax",
+				    d, hi * d, hi, FS_MARGINS_MAX_LAG_RAD);
+	double pts = (double)n + (double)s->n_res + o->max_refine;
+	if (s->max_dw > 0) {
+		double r = pow(hi / lo, 1.0 / (n - 1));
+		double w0 = fmax(lo, s->max_dw / (r - 1));
+		if (hi > w0)
+			pts += (hi - w0) / s->max_dw + 1;
+	}
+	double mb = pts * FS_MARGINS_BYTES_PER_POINT / 1e6;
+	if (!(mb <= o->max_memory_mb))
+		return fs_error_set(err, FS_ERR_RANGE, "margins: the frequency grid "
+				    "needs %.3g points (about %.3g MB) up to %g rad/s "
+				    "for a lag of %g s, over the limit of %g MB; give a "
+				    "shorter --delay or a lower --wmax, or raise "
+				    "--max-memory (MB)", pts, mb, hi, d, o->max_memory_mb);
+	return FS_OK;
+}
+
 /* Branch of arg(L) (deg) nearest -90 q. */
 static double start_phase(double complex L, int q)
 {
@@ -441,6 +476,8 @@ static int phase_crossings(scan_loop *s, const sweep *sw, const double *ph,
 		if (!sw->ok[i - 1] || !sw->ok[i])
 			continue; /* phase lost in rounding */
 		double p0 = ph[i - 1], p1 = ph[i];
+		if (!isfinite(p0) || !isfinite(p1) || fabs(p1 - p0) > 64 * M_PI)
+			continue; /* no trustworthy phase: refused by the caller */
 		double lo = fmin(p0, p1), hi = fmax(p0, p1);
 		/* levels (2j + 1) pi in (lo, hi] or at p1 */
 		long j0 = (long)ceil((lo / M_PI - 1) / 2);
@@ -697,6 +734,9 @@ static fs_status check_opts(const fs_margins_opts *o, fs_error *err)
 		return fs_error_set(err, FS_ERR_INPUT, "margins: frequency range "
 				    "%g ... %g rad/s: give 0 < w_min < w_max (0 = "
 				    "automatic)", o->w_min_rad_s, o->w_max_rad_s);
+	if (!(o->max_memory_mb > 0))
+		return fs_error_set(err, FS_ERR_INPUT, "margins: max_memory_mb %g: "
+				    "give a positive size in MB", o->max_memory_mb);
 	if (!(o->xtol_rel > 0) || !(o->dc_tol >= 0) || o->max_refine < 0)
 		return fs_error_set(err, FS_ERR_INPUT, "margins: xtol_rel, dc_tol "
 				    "and max_refine must be positive");
@@ -758,9 +798,19 @@ static void noisy_bands(const sweep *sw, char *note, size_t cap)
 			 "reported there.");
 }
 
+/* The largest |L| on the sweep, where it exceeds FS_MARGINS_MAX_MAG (the
+ * scan squares |L| and loses crossings past about 1e154), else 0. */
+static size_t too_big(const sweep *sw)
+{
+	for (size_t i = 0; i < sw->n; i++)
+		if (!(cabs(sw->L[i]) <= FS_MARGINS_MAX_MAG))
+			return i + 1;
+	return 0;
+}
+
 static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 			   double hi, wlist *gw, wlist *pw, bool *exhausted,
-			   char *note, size_t note_cap)
+			   char *note, size_t note_cap, fs_error *err)
 {
 	size_t nb;
 	double *g = base_grid(lo, hi, o->n_points, s->res, s->n_res, s->max_dw,
@@ -769,6 +819,17 @@ static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 	double *ph = NULL;
 	int rc = !g || sweep_run(s, g, nb, 0.0, o->max_step_deg, o->max_refine,
 				 &sw);
+	size_t big = rc ? 0 : too_big(&sw);
+	if (big) {
+		double w_big = sw.w[big - 1], a = cabs(sw.L[big - 1]);
+		free(g);
+		sw_free(&sw);
+		return fs_error_set(err, FS_ERR_RANGE, "margins: |L| = %.3g at %.4g "
+				    "rad/s is past %g, where the scan keeps its "
+				    "digits; scale the gain or the coefficients down "
+				    "(the margins scale with the gain: GM(K) = GM(1)/K)",
+				    a, w_big, FS_MARGINS_MAX_MAG);
+	}
 	if (!rc)
 		rc = !(ph = unwrap(s, &sw));
 	double floor_l = 0;
@@ -785,7 +846,7 @@ static fs_status crossings(scan_loop *s, const fs_margins_opts *o, double lo,
 	free(ph);
 	sw_free(&sw);
 	if (rc)
-		return FS_ERR_NOMEM;
+		return fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
 	wl_unique(gw);
 	wl_unique(pw);
 	return FS_OK;
@@ -829,21 +890,23 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 		return fs_error_set(err, FS_ERR_INPUT, "margins: empty frequency "
 				    "range %g ... %g rad/s", lo, hi);
 	}
+	if ((st = grid_check(&s, o, lo, hi, o->n_points, err))) {
+		free(s.res);
+		return st;
+	}
 	m->w_lo_rad_s = lo;
 	m->w_hi_rad_s = hi;
 	wlist gw = { 0 }, pw = { 0 };
 	bool exh = false;
 	double w_jump = NAN;
 	char noisy[200] = "";
-	st = crossings(&s, o, lo, hi, &gw, &pw, &exh, noisy, sizeof noisy);
+	st = crossings(&s, o, lo, hi, &gw, &pw, &exh, noisy, sizeof noisy, err);
 	if (!st) {
 		m->gm = malloc((pw.n + 1) * sizeof *m->gm);
 		m->pm = malloc((gw.n + 1) * sizeof *m->pm);
 		if (!m->gm || !m->pm)
-			st = FS_ERR_NOMEM;
+			st = fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
 	}
-	if (st)
-		st = fs_error_set(err, FS_ERR_NOMEM, "margins: out of memory");
 	if (!st) {
 		fill_gm(&s, &pw, m, &w_jump);
 		fill_pm(&s, &gw, m);
@@ -886,6 +949,15 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 			     int n, double *w, double *gain_db,
 			     double *phase_deg, fs_error *err)
 {
+	return fs_margins_nichols_opts(l, NULL, w_lo, w_hi, n, w, gain_db,
+				       phase_deg, err);
+}
+
+fs_status fs_margins_nichols_opts(const fs_loop *l, const fs_margins_opts *oo,
+				  double w_lo, double w_hi, int n, double *w,
+				  double *gain_db, double *phase_deg,
+				  fs_error *err)
+{
 	fs_error_clear(err);
 	if (!l || !w || !gain_db || !phase_deg)
 		return fs_error_set(err, FS_ERR_INPUT, "nichols: NULL argument");
@@ -907,7 +979,13 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 		return st;
 	fs_margins_opts o;
 	fs_margins_opts_default(&o);
+	if (oo)
+		o = *oo;
+	if ((st = check_opts(&o, err)))
+		return st;
 	scan_lag(&s, o.max_step_deg);
+	if ((st = grid_check(&s, &o, w_lo, w_hi, n, err)))
+		return st;
 	size_t nb = 0, nw = 0;
 	double *g = base_grid(w_lo, w_hi, n, NULL, 0, s.max_dw, &nb);
 	double *wo = base_grid(w_lo, w_hi, n, NULL, 0, 0, &nw);

@@ -43,6 +43,8 @@ typedef struct {
 	int max_refine;      /* extra points the refinement may add (200000)   */
 	double xtol_rel;     /* Brent tolerance on w, relative (1e-12)         */
 	double dc_tol;       /* |L(0)| = 1 within this is a DC crossing (1e-12) */
+	double max_memory_mb; /* frequency grid memory allowed, MB (512); a  */
+			     /* larger grid (a long lag) is FS_ERR_RANGE     */
 } fs_margins_opts;
 
 /* A phase crossover (phase = -180 deg mod 360) and the gain margin there. */
@@ -101,5 +103,12 @@ fs_status fs_margins_nichols(const fs_loop *l, double w_lo, double w_hi,
 			     int n, double *w /* OUT */,
 			     double *gain_db /* OUT */,
 			     double *phase_deg /* OUT */, fs_error *err);
+
+/* As fs_margins_nichols with options (max_memory_mb, max_step_deg,
+ * max_refine are used; NULL = defaults). */
+fs_status fs_margins_nichols_opts(const fs_loop *l, const fs_margins_opts *o,
+				  double w_lo, double w_hi, int n,
+				  double *w /* OUT */, double *gain_db /* OUT */,
+				  double *phase_deg /* OUT */, fs_error *err);
 
 #endif

@@ -6,6 +6,7 @@
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdlib.h>
@@ -35,6 +36,10 @@ static int by_freq(const void *pa, const void *pb)
 		return a->freq_hz < b->freq_hz ? -1 : 1;
 	return (a->re > b->re) - (a->re < b->re);
 }
+
+/* A defective zero eigenvalue splits by about sqrt(eps) |lambda|_max in the
+ * solver; this many times that is still "zero". */
+#define FS_MODES_SPLIT 10.0
 
 static void classify(double re, double im, double rigid_tol, fs_mode_info *m)
 {
@@ -112,6 +117,21 @@ fs_status fs_modes_compute(const fs_config *cfg, fs_mode mode, double t_s,
 	/* a defective double root at zero splits by ~sqrt(eps) |A| in the
 	   solver, so "zero" is relative to the largest eigenvalue */
 	double tol = rigid_rel * biggest;
+	/* A mode well above that split but under tol is a real mode that the
+	   rule would call rigid (a 1e15 link makes the stabilizer's modes look
+	   "rigid"): the spread of the model is past what the rule resolves. */
+	double split = FS_MODES_SPLIT * sqrt(DBL_EPSILON) * biggest;
+	for (int i = 0; i < n; i++) {
+		double mag = hypot(re[i], im[i]);
+		if (mag > split && mag <= tol) {
+			st = fs_error_set(err, FS_ERR_RANGE, "modes: a mode at |s| = "
+				"%.4g 1/s is within %g of the fastest (%.4g 1/s), so it "
+				"cannot be told from a rigid mode; the stiffness spread "
+				"is too wide for the model (lower the stiffest link or "
+				"raise the softest)", mag, rigid_rel, biggest);
+			goto done;
+		}
+	}
 	for (int i = 0; i < n; i++) {
 		if (im[i] < 0 && fabs(im[i]) > FS_MODES_REAL_TOL * hypot(re[i], im[i]))
 			continue; /* the conjugate of a listed pair */

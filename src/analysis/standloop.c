@@ -209,7 +209,7 @@ fs_status fs_standloop_simulate(const fs_config *cfg, double ts, double delay,
 	double *queue = calloc((size_t)lag + 2, sizeof(double));
 	held h = {&o, 0};
 	fs_integ *in = NULL;
-	fs_integ_opts opt = {1e-9, 1e-15, 0, 1000000};
+	fs_integ_opts opt = {1e-9, 1e-15, 0, 1000000, 0};
 	if (!y || !queue)
 		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	if (!s)

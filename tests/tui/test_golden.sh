@@ -53,14 +53,14 @@ for keys in "$DIR"/keys/*.keys; do
 	fi
 done
 
-# the script format: an unknown key name is refused with FILE:LINE
+# the script format: an unknown key name is refused with FILE:LINE:COL
 printf 'F5\nNoSuchKey\n' >"$TMP/bad.keys"
 if "$FS" tui presets/kroeger-ch7.yaml --keys "$TMP/bad.keys" --dump "$TMP/bad.txt" 2>"$TMP/bad.err"; then
 	failed=$((failed + 1)); echo "not ok - tui script: an unknown key is refused"
-elif grep -q "bad.keys:2: unknown key 'NoSuchKey'" "$TMP/bad.err"; then
-	echo "ok - tui script: an unknown key is refused naming FILE:LINE"
+elif grep -q "bad.keys:2:1: unknown key 'NoSuchKey'" "$TMP/bad.err"; then
+	echo "ok - tui script: an unknown key is refused naming FILE:LINE:COL"
 else
-	failed=$((failed + 1)); echo "not ok - tui script: an unknown key is refused naming FILE:LINE"
+	failed=$((failed + 1)); echo "not ok - tui script: an unknown key is refused naming FILE:LINE:COL"
 	sed 's/^/#   /' "$TMP/bad.err"
 fi
 # a preset that does not load: exit 2 with the core's message, terminal untouched

@@ -22,9 +22,16 @@ enum {
 /* Prints "flightstand: msg" on stderr and returns the exit code of s. */
 int cli_fail(fs_status s, const char *msg);
 
-/* Opens path for writing ("-" = stdout); NULL with a message on failure. */
+/* Opens path for writing ("-" = stdout) through the core's safe write
+ * (safefile.h: temp file beside it, checked writes, fsync, rename); NULL
+ * with a message on stderr on failure. */
 FILE *cli_open_out(const char *path);
-void cli_close_out(FILE *fp);
+/* Finishes a file of cli_open_out: every write checked, fsync, rename (for
+ * stdout: flush checked).  Returns CLI_OK, or CLI_FAILURE with "PATH: cannot
+ * write: REASON" on stderr; the old file is then intact. */
+int cli_close_out(FILE *fp);
+/* Drops a file of cli_open_out unwritten (the old file stays). */
+void cli_abort_out(FILE *fp);
 
 /* ---- the command table (commands.c) ---------------------------------- */
 

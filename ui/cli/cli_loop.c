@@ -230,6 +230,11 @@ static int option(cli_loop_args *a, int argc, char **argv, int *i)
 		return parse_number(a, o, v, &a->delay);
 	else if (!strcmp(o, "--gain"))
 		return parse_number(a, o, v, &a->gain);
+	else if (!strcmp(o, "--max-memory")) {
+		int rc = parse_number(a, o, v, &a->max_memory_mb);
+		return rc ? rc : a->max_memory_mb > 0 ? CLI_OK
+			: cli_loop_bad(a, o, "expected a size in MB > 0");
+	}
 	else if (!strcmp(o, "--points")) {
 		char *end;
 		long n = strtol(v, &end, 10);

@@ -25,6 +25,7 @@ typedef struct {
 	bool have_ts, have_hold;
 	fs_hold hold;                        /* --hold (default ZOH)           */
 	int points;
+	double max_memory_mb;                /* --max-memory: grid MB, 0 = core's */
 } cli_loop_args;
 
 /* The option rows every loop command has, for its cli_cmd options list. */
@@ -38,7 +39,8 @@ typedef struct {
 	{ "--hold", "zoh|foh|impulse", "with --ts: the hold, as MATLAB's c2d (default zoh)" }, \
 	{ "--zoh", NULL, "with --ts: the same as --hold zoh" }, \
 	{ "--delay", "D", "transport lag D s" }, \
-	{ "--gain", "K", "scale the loop by K (default 1)" }
+	{ "--gain", "K", "scale the loop by K (default 1)" }, \
+	{ "--max-memory", "MB", "frequency grid memory allowed (default 512 MB)" }
 
 /* Parses argv (argv[0] = the command) into *a; co is kept for the loader.
  * Bad input gets one line on stderr naming the option; returns a CLI code. */

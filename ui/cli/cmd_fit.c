@@ -193,8 +193,7 @@ static int write_out(const char *path, const fs_fourier *f,
 	if (!fp)
 		return CLI_FAILURE;
 	fn(fp, f);
-	cli_close_out(fp);
-	return CLI_OK;
+	return cli_close_out(fp);
 }
 
 static int cmd_fit(int argc, char **argv, const cli_common *co)

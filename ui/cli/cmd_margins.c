@@ -145,13 +145,24 @@ static void write_margins_json(FILE *fp, const fs_loop *l, const fs_margins *m)
 	json_end(&w);
 }
 
+/* --max-memory of the command being run: the frequency grid memory
+ * allowed (MB; 0 = the core's default). */
+static double max_memory_mb;
+
+static void grid_opts(fs_margins_opts *o)
+{
+	fs_margins_opts_default(o);
+	if (max_memory_mb > 0)
+		o->max_memory_mb = max_memory_mb;
+}
+
 /* Margins of l as a table on stdout (unless json is "-") and as JSON into
  * json (NULL: none), over a grid of n_points (0: the default 2000).
  * Returns a CLI exit code. */
 int margins_report(fs_loop *l, const char *json, int n_points)
 {
 	fs_margins_opts o;
-	fs_margins_opts_default(&o);
+	grid_opts(&o);
 	if (n_points > 0)
 		o.n_points = n_points;
 	fs_margins m;
@@ -166,7 +177,7 @@ int margins_report(fs_loop *l, const char *json, int n_points)
 		FILE *fp = cli_open_out(json);
 		if (fp) {
 			write_margins_json(fp, l, &m);
-			cli_close_out(fp);
+			rc = cli_close_out(fp) ? CLI_FAILURE : rc;
 		} else {
 			rc = CLI_FAILURE;
 		}
@@ -223,7 +234,8 @@ static int critical_report(const cli_loop_args *a)
 		json_bool(&w, "confirmed", g_lo < 1 && g_hi > 1);
 		json_obj_close(&w);
 		json_end(&w);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	return g_lo < 1 && g_hi > 1 ? CLI_OK : CLI_CHECK_FAIL;
 }
@@ -273,6 +285,7 @@ static int cmd_margins(int argc, char **argv, const cli_common *co)
 		rc = cli_loop_build(&a, &l);
 	if (rc)
 		return rc;
+	max_memory_mb = a.max_memory_mb;
 	rc = margins_report(l, co->json, a.points);
 	fs_loop_free(&l);
 	return rc;
@@ -296,7 +309,8 @@ static int write_nichols(const char *csv, const char *json, const double *w,
 		fprintf(fp, "w_rad_s,gain_db,phase_deg\n");
 		for (int i = 0; i < n; i++)
 			fprintf(fp, "%.12g,%.12g,%.12g\n", w[i], g[i], ph[i]);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	if (json) {
 		FILE *fp = cli_open_out(json);
@@ -315,7 +329,8 @@ static int write_nichols(const char *csv, const char *json, const double *w,
 		}
 		json_obj_close(&jw);
 		json_end(&jw);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	return CLI_OK;
 }
@@ -325,9 +340,11 @@ static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 			  const char *csv, const char *json)
 {
 	fs_error err;
+	fs_margins_opts o;
+	grid_opts(&o);
 	if (!(w_lo > 0) || !(w_hi > 0)) {
 		fs_margins m;
-		fs_status s = fs_margins_compute(l, NULL, &m, &err);
+		fs_status s = fs_margins_compute(l, &o, &m, &err);
 		if (s)
 			return cli_fail(s, err.msg);
 		if (!(w_lo > 0))
@@ -339,8 +356,8 @@ static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 	double *w = malloc(3 * (size_t)n * sizeof *w);
 	if (!w)
 		return cli_fail(FS_ERR_NOMEM, "nichols: out of memory");
-	fs_status s = fs_margins_nichols(l, w_lo, w_hi, n, w, w + n, w + 2 * n,
-					 &err);
+	fs_status s = fs_margins_nichols_opts(l, &o, w_lo, w_hi, n, w, w + n,
+					      w + 2 * n, &err);
 	int rc = s ? cli_fail(s, err.msg)
 		   : write_nichols(csv, json, w, w + n, w + 2 * n, n);
 	free(w);
@@ -360,6 +377,7 @@ static int cmd_nichols(int argc, char **argv, const cli_common *co)
 		fs_loop_free(&l);
 		return cli_loop_bad(&a, "--csv/--json", "only one of them can be '-'");
 	}
+	max_memory_mb = a.max_memory_mb;
 	rc = nichols_report(l, a.wmin, a.wmax,
 			    a.points ? a.points : NICHOLS_POINTS, co->csv, co->json);
 	fs_loop_free(&l);
@@ -382,7 +400,8 @@ static const cli_opt margins_options[] = {
 const cli_cmd cli_cmd_margins = {
 	"margins", cmd_margins,
 	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P [--at T]) "
-	"[--ts T [--hold zoh|foh|impulse]] [--delay D] [--gain K] [--points N] [--json FILE]",
+	"[--ts T [--hold zoh|foh|impulse]] [--delay D] [--gain K] [--points N] "
+	"[--max-memory MB] [--json FILE]",
 	"every gain/phase crossing, margins, closed-loop stability",
 	margins_options, CLI_O_SET | CLI_O_JSON
 };
@@ -398,8 +417,8 @@ static const cli_opt nichols_options[] = {
 const cli_cmd cli_cmd_nichols = {
 	"nichols", cmd_nichols,
 	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--hold zoh|foh|impulse]] "
-	"[--delay D] [--gain K] [--points N] [--wmin W] [--wmax W] [--csv FILE] "
-	"[--json FILE]",
+	"[--delay D] [--gain K] [--points N] [--wmin W] [--wmax W] [--max-memory MB] "
+	"[--csv FILE] [--json FILE]",
 	"Nichols locus (gain, phase) of an open loop",
 	nichols_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV
 };

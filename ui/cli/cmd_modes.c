@@ -120,8 +120,7 @@ static int report(const char *json, const fs_config *cfg, double t,
 	json_list(&w, "flight", &r->flight, NULL, NULL, NULL);
 	json_obj_close(&w);
 	json_end(&w);
-	cli_close_out(fp);
-	return CLI_OK;
+	return cli_close_out(fp);
 }
 
 static int cmd_modes(int argc, char **argv, const cli_common *co)

@@ -120,7 +120,7 @@ typedef struct {
 	bool in_g;
 } chan_info;
 
-static void report(const psd_args *a, const chan_info *ci, const fs_psd *p,
+static int report(const psd_args *a, const chan_info *ci, const fs_psd *p,
 		   double (*b)[2], int nb, const double *pf, const double *pv,
 		   size_t np, double rms)
 {
@@ -137,13 +137,18 @@ static void report(const psd_args *a, const chan_info *ci, const fs_psd *p,
 			printf("  peak %10.3f Hz  %12.5g %s^2/Hz\n", pf[i], pv[i], u);
 	}
 	FILE *fp;
-	if (a->csv && (fp = cli_open_out(a->csv))) {
+	if (a->csv && !(fp = cli_open_out(a->csv)))
+		return CLI_FAILURE;
+	if (a->csv) {
 		fprintf(fp, "freq_hz,psd\n");
 		for (size_t k = 0; k < p->n; k++)
 			fprintf(fp, "%.9g,%.9g\n", p->freq[k], p->psd[k]);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
-	if (a->json && (fp = cli_open_out(a->json))) {
+	if (a->json && !(fp = cli_open_out(a->json)))
+		return CLI_FAILURE;
+	if (a->json) {
 		json_writer w;
 		json_begin(&w, fp);
 		json_obj_open(&w, NULL);
@@ -174,8 +179,9 @@ static void report(const psd_args *a, const chan_info *ci, const fs_psd *p,
 		json_arr_close(&w);
 		json_obj_close(&w);
 		json_end(&w);
-		cli_close_out(fp);
+		return cli_close_out(fp);
 	}
+	return CLI_OK;
 }
 
 /* Copies channel ci->name from t >= from out of the trace, scaled. */
@@ -239,7 +245,7 @@ static int cmd_psd(int argc, char **argv, const cli_common *co)
 		rc = parse_bands(a.bands, cfg->run.output_rate_hz / 2, bands, &nb);
 		size_t np = fs_psd_peaks(&p, (size_t)a.n_peaks, pf, pv);
 		if (!rc)
-			report(&a, &ci, &p, bands, nb, pf, pv, np,
+			rc = report(&a, &ci, &p, bands, nb, pf, pv, np,
 			       fs_psd_band_rms(&p, 0, cfg->run.output_rate_hz));
 	} else {
 		rc = cli_fail(s, err.msg);

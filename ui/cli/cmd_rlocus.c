@@ -95,16 +95,20 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 	if (!quiet)
 		rlocus_text(&r);
 	FILE *fp;
-	if (co->csv && (fp = cli_open_out(co->csv))) {
+	if (co->csv && !(fp = cli_open_out(co->csv)))
+		rc = CLI_FAILURE;
+	else if (co->csv) {
 		rlocus_csv(fp, &r);
-		cli_close_out(fp);
+		rc = cli_close_out(fp);
 	}
-	if (co->json && (fp = cli_open_out(co->json))) {
+	if (!rc && co->json && !(fp = cli_open_out(co->json)))
+		rc = CLI_FAILURE;
+	else if (!rc && co->json) {
 		rlocus_json(fp, &r);
-		cli_close_out(fp);
+		rc = cli_close_out(fp);
 	}
 	fs_rlocus_free(&r);
-	return CLI_OK;
+	return rc;
 }
 
 static const cli_opt rlocus_options[] = {

@@ -160,13 +160,27 @@ static void print_array(const fs_routh *r)
 	}
 }
 
+/* When the array and the roots disagree the array's count is not an
+ * answer (rounding in a deep array, s^64 + 1 gives 22 for 32): the headline
+ * is the roots' count, marked, and the command exits 3 (issue 10). */
+static bool reliable(const fs_routh *r)
+{
+	return fs_routh_consistent(r) || fs_routh_root_rhp(r) < 0;
+}
+
 static void print_summary(const fs_routh *r)
 {
 	int n = fs_routh_degree(r);
+	if (!reliable(r))
+		printf("right half plane: %d root%s, %d on the imaginary axis, from "
+		       "the polynomial's roots; the Routh array below disagrees "
+		       "and is NOT reliable here (exit 3)\n", fs_routh_root_rhp(r),
+		       fs_routh_root_rhp(r) == 1 ? "" : "s", fs_routh_root_imag_axis(r));
 	printf("first column: %d sign change%s -> %d root%s in the right half "
-	       "plane, %d on the imaginary axis\n", fs_routh_sign_changes(r),
+	       "plane, %d on the imaginary axis%s\n", fs_routh_sign_changes(r),
 	       fs_routh_sign_changes(r) == 1 ? "" : "s", fs_routh_rhp(r),
-	       fs_routh_rhp(r) == 1 ? "" : "s", fs_routh_imag_axis(r));
+	       fs_routh_rhp(r) == 1 ? "" : "s", fs_routh_imag_axis(r),
+	       reliable(r) ? "" : " (unreliable)");
 	for (int k = 0; k < fs_routh_special_count(r); k++) {
 		fs_routh_special sp = fs_routh_special_case(r, k);
 		if (sp.kind == FS_ROUTH_EPSILON)
@@ -245,8 +259,13 @@ static void write_json(FILE *fp, const fs_routh *r, const routh_args *a,
 		json_num(&w, NULL, fs_routh_first_column(r)[i]);
 	json_arr_close(&w);
 	json_int(&w, "sign_changes", fs_routh_sign_changes(r));
-	json_int(&w, "rhp", fs_routh_rhp(r));
-	json_int(&w, "imag_axis", fs_routh_imag_axis(r));
+	/* the answer: the array's when it is reliable, else the roots' */
+	json_int(&w, "rhp", reliable(r) ? fs_routh_rhp(r) : fs_routh_root_rhp(r));
+	json_int(&w, "imag_axis", reliable(r) ? fs_routh_imag_axis(r)
+					     : fs_routh_root_imag_axis(r));
+	json_bool(&w, "array_reliable", reliable(r));
+	json_int(&w, "array_rhp", fs_routh_rhp(r));
+	json_int(&w, "array_imag_axis", fs_routh_imag_axis(r));
 	json_arr_open(&w, "special_cases");
 	for (int i = 0; i < fs_routh_special_count(r); i++) {
 		fs_routh_special sp = fs_routh_special_case(r, i);
@@ -284,17 +303,24 @@ static int output(const fs_routh *r, const routh_args *a,
 			print_appb(a, k);
 		print_array(r);
 		print_summary(r);
-	} else if (!fs_routh_consistent(r)) {
-		fprintf(stderr, "flightstand routh: warning: %s\n", fs_routh_warning(r));
 	}
+	int rc = CLI_OK;
 	if (a->json) {
 		FILE *fp = cli_open_out(a->json);
 		if (!fp)
 			return CLI_FAILURE;
 		write_json(fp, r, a, k);
-		cli_close_out(fp);
+		rc = cli_close_out(fp);
 	}
-	return CLI_OK;
+	if (!rc && !reliable(r)) {
+		fprintf(stderr, "flightstand routh: no trustworthy count: the Routh "
+			"array gives %d right-half-plane roots, the polynomial's roots "
+			"%d (%d on the imaginary axis), reported as the answer; at this "
+			"order or conditioning double precision decides neither\n",
+			fs_routh_rhp(r), fs_routh_root_rhp(r), fs_routh_root_imag_axis(r));
+		rc = CLI_FAILURE;
+	}
+	return rc;
 }
 
 /* The S_k x S_c map of conditions 6.19-6.22 (Appendix B): a CSV and a
@@ -319,7 +345,7 @@ static int stability_map(const routh_args *a)
 			fs_routh_kroeger_cond k;
 			if (fs_routh_kroeger_conditions(sk, sc, APPB_M1, APPB_M2, APPB_K,
 							APPB_C, &k)) {
-				cli_close_out(fp);
+				cli_abort_out(fp);
 				fprintf(stderr, "flightstand routh: bad S_k, S_c %g, %g\n", sk, sc);
 				return CLI_BAD_INPUT;
 			}
@@ -333,8 +359,7 @@ static int stability_map(const routh_args *a)
 		if (text)
 			putchar('\n');
 	}
-	cli_close_out(fp);
-	return CLI_OK;
+	return fp ? cli_close_out(fp) : CLI_OK;
 }
 
 /* det(sI - A) of the linearised stand with the motor mass at its initial

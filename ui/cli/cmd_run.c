@@ -204,14 +204,16 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 		if (!fp)
 			return CLI_FAILURE;
 		write_csv(fp, run);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	if (a->json) {
 		FILE *fp = cli_open_out(a->json);
 		if (!fp)
 			return CLI_FAILURE;
 		write_json(fp, cfg, s, r);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	return r && !r->all_passed ? CLI_CHECK_FAIL : CLI_OK;
 }

@@ -207,7 +207,7 @@ static int run_design(const stab_args *a)
 		if (!fp)
 			return CLI_FAILURE;
 		write_json(fp, &d);
-		cli_close_out(fp);
+		return cli_close_out(fp);
 	}
 	return CLI_OK;
 }
@@ -277,8 +277,7 @@ static int write_out(const char *path, const sweep *s,
 	if (!fp)
 		return CLI_FAILURE;
 	write(fp, s);
-	cli_close_out(fp);
-	return CLI_OK;
+	return cli_close_out(fp);
 }
 
 static int fill_sweep(const stab_args *a, sweep *s)

@@ -13,17 +13,21 @@
 #include "json.h"
 #include "sweep.h"
 
+/* A sweep estimated to take longer is refused unless --max-time allows it. */
+#define SWEEP_MAX_TIME_S 3600.0
+
 typedef struct {
 	const char *preset, *csv, *json, *metric_list;
 	const char *params[FS_SWEEP_MAX_AXES];
 	int n_params, threads;
+	double max_time; /* --max-time: the estimate allowed, s (0: default) */
 } sweep_args;
 
 static int usage_error(const char *what)
 {
 	fprintf(stderr, "flightstand sweep: %s (usage: flightstand sweep PRESET "
 		"[--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M[,M...]] "
-		"[--set PATH=VALUE]... [--threads N] [--csv FILE] [--json FILE])\n",
+		"[--set PATH=VALUE]... [--threads N] [--max-time S] [--csv FILE] [--json FILE])\n",
 		what);
 	return CLI_BAD_INPUT;
 }
@@ -41,6 +45,11 @@ static int parse(int argc, char **argv, const cli_common *co, sweep_args *a)
 			if (a->n_params >= FS_SWEEP_MAX_AXES)
 				return usage_error("too many --param axes");
 			a->params[a->n_params++] = argv[++i];
+		} else if (!strcmp(o, "--max-time") && val) {
+			char *end;
+			a->max_time = strtod(argv[++i], &end);
+			if (*end || !(a->max_time > 0) || !isfinite(a->max_time))
+				return usage_error("--max-time: expected seconds > 0");
 		} else if (!strcmp(o, "--metric") && val)
 			a->metric_list = argv[++i];
 		else if (o[0] != '-' && !a->preset)
@@ -149,13 +158,15 @@ static int outputs(const sweep_args *a, const fs_sweep *sw)
 		if (!(fp = cli_open_out(a->csv)))
 			return CLI_FAILURE;
 		write_csv(fp, sw);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	if (a->json) {
 		if (!(fp = cli_open_out(a->json)))
 			return CLI_FAILURE;
 		write_json(fp, sw, a->preset);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	return CLI_OK;
 }
@@ -193,6 +204,28 @@ static fs_status make_sweep(const sweep_args *a, const fs_config *cfg,
 	return s;
 }
 
+/* Refuses (exit 2, with the figures) a sweep whose estimate is past the
+ * memory limit (run.max_memory or half the RAM) or --max-time. */
+static fs_status check_estimate(const sweep_args *a, const fs_config *cfg,
+				fs_sweep *sw, fs_error *err)
+{
+	double bytes, secs, limit = fs_config_memory_limit(cfg);
+	double max_s = a->max_time > 0 ? a->max_time : SWEEP_MAX_TIME_S;
+	fs_status s = fs_sweep_estimate(sw, a->threads, &bytes, &secs, err);
+	if (!s && bytes > limit)
+		s = fs_error_set(err, FS_ERR_INPUT, "sweep: %zu points need about "
+				 "%.3g MB, over the limit of %.3g MB; use fewer points, "
+				 "or raise it with --set run.max_memory=MB",
+				 fs_sweep_n_points(sw), bytes / 1e6, limit / 1e6);
+	if (!s && secs > max_s)
+		s = fs_error_set(err, FS_ERR_INPUT, "sweep: %zu points take about "
+				 "%.3g s (one probe run, times the points, over the "
+				 "threads), over the limit of %g s; use fewer points, or "
+				 "raise it with --max-time SECONDS",
+				 fs_sweep_n_points(sw), secs, max_s);
+	return s;
+}
+
 static int cmd_sweep(int argc, char **argv, const cli_common *co)
 {
 	sweep_args a;
@@ -206,6 +239,8 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = make_sweep(&a, cfg, &sw, &err);
+	if (!s)
+		s = check_estimate(&a, cfg, sw, &err);
 	if (!s) {
 		volatile int *interrupted = cli_sigint_arm();
 		s = fs_sweep_run(sw, a.threads, interrupted,
@@ -231,13 +266,15 @@ static const cli_opt sweep_options[] = {
 	  "over a preset field (repeatable; default: the preset's sweep:)" },
 	{ "--metric", "M[,M...]", "the run metrics to tabulate (default: the "
 	  "preset's sweep.metrics)" },
+	{ "--max-time", "S", "refuse a sweep estimated to take longer (default "
+	  "3600 s; one timed probe run, times the points, over the threads)" },
 	{ NULL, NULL, NULL }
 };
 
 const cli_cmd cli_cmd_sweep = {
 	"sweep", cmd_sweep,
 	"PRESET [--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M,...] "
-	"[--set PATH=VALUE]... [--mode M] [--threads N] [--csv FILE] [--json FILE]",
+	"[--set PATH=VALUE]... [--mode M] [--threads N] [--max-time S] [--csv FILE] [--json FILE]",
 	"a grid of runs on all cores (Ctrl-C keeps what finished)",
 	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV | CLI_O_JSON
 };

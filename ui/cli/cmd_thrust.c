@@ -148,7 +148,13 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 			}
 			json_obj_close(&w);
 			json_end(&w);
-			cli_close_out(fp);
+			if (cli_close_out(fp)) {
+				fs_thrust_free(&th);
+				return CLI_FAILURE;
+			}
+		} else {
+			fs_thrust_free(&th);
+			return CLI_FAILURE;
 		}
 	}
 	fs_thrust_free(&th);

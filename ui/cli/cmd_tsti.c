@@ -395,14 +395,16 @@ static int emit(const tsti_args *a, const fs_tsti *ts, const tsti_result *r)
 		if (!fp)
 			return CLI_FAILURE;
 		write_csv(fp, a, r);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	if (a->json) {
 		FILE *fp = cli_open_out(a->json);
 		if (!fp)
 			return CLI_FAILURE;
 		write_json(fp, a, ts, r);
-		cli_close_out(fp);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
 	}
 	return CLI_OK;
 }

@@ -173,8 +173,7 @@ static int write_json(const tune_args *a, const fs_tune_var *v, int n,
 	json_arr_close(&w);
 	json_obj_close(&w);
 	json_end(&w);
-	cli_close_out(fp);
-	return CLI_OK;
+	return cli_close_out(fp);
 }
 
 static int cmd_tune(int argc, char **argv, const cli_common *co)

@@ -14,6 +14,7 @@
 
 #include "cli.h"
 #include "preset.h"
+#include "safefile.h"
 #include "tui.h"
 
 int cli_fail(fs_status s, const char *msg)
@@ -24,23 +25,57 @@ int cli_fail(fs_status s, const char *msg)
 	return CLI_FAILURE;
 }
 
+/* The safe writes open at once (a command writes a CSV and a JSON file). */
+#define CLI_MAX_OUT 8
+static fs_safefile *open_out[CLI_MAX_OUT];
+
 FILE *cli_open_out(const char *path)
 {
 	if (strcmp(path, "-") == 0)
 		return stdout;
-	FILE *fp = fopen(path, "w");
-	if (!fp)
-		fprintf(stderr, "flightstand: %s: cannot write: %s\n", path,
-			strerror(errno));
-	return fp;
+	int slot = 0;
+	while (slot < CLI_MAX_OUT && open_out[slot])
+		slot++;
+	fs_error err;
+	fs_status s = slot == CLI_MAX_OUT
+		? fs_error_set(&err, FS_ERR_IO, "%s: cannot write: too many "
+			       "output files", path)
+		: fs_safefile_open(path, FS_SAFEFILE_REPLACE, &open_out[slot], &err);
+	if (s) {
+		fprintf(stderr, "flightstand: %s\n", err.msg);
+		return NULL;
+	}
+	return fs_safefile_stream(open_out[slot]);
 }
 
-void cli_close_out(FILE *fp)
+int cli_close_out(FILE *fp)
 {
-	if (fp && fp != stdout)
-		fclose(fp);
-	else if (fp)
-		fflush(fp);
+	if (!fp)
+		return CLI_FAILURE;
+	if (fp == stdout) {
+		if (fflush(fp) == 0 && !ferror(fp))
+			return CLI_OK;
+		fprintf(stderr, "flightstand: standard output: cannot write: %s\n",
+			strerror(errno ? errno : EIO));
+		return CLI_FAILURE;
+	}
+	for (int i = 0; i < CLI_MAX_OUT; i++) {
+		if (!open_out[i] || fs_safefile_stream(open_out[i]) != fp)
+			continue;
+		fs_error err;
+		if (fs_safefile_commit(&open_out[i], &err) == FS_OK)
+			return CLI_OK;
+		fprintf(stderr, "flightstand: %s\n", err.msg);
+		return CLI_FAILURE;
+	}
+	return CLI_FAILURE;
+}
+
+void cli_abort_out(FILE *fp)
+{
+	for (int i = 0; fp && fp != stdout && i < CLI_MAX_OUT; i++)
+		if (open_out[i] && fs_safefile_stream(open_out[i]) == fp)
+			fs_safefile_abort(&open_out[i]);
 }
 
 fs_status cli_load_preset(const char *path, const cli_common *co,

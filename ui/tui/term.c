@@ -5,6 +5,8 @@
  * screen dump read back from stdscr with mvin_wch (never by scraping the
  * terminal's output).
  */
+#include "lines.h"
+#include "safefile.h"
 #include "term.h"
 
 #include <errno.h>
@@ -175,9 +177,10 @@ void tui_term_close(tui_term **pt)
 
 bool tui_term_dump(const char *path)
 {
-	FILE *fp = fopen(path, "w");
-	if (!fp)
+	fs_safefile *sf;
+	if (fs_safefile_open(path, FS_SAFEFILE_REPLACE, &sf, NULL))
 		return false;
+	FILE *fp = fs_safefile_stream(sf);
 	for (int y = 0; y < LINES; y++) {
 		char line[8192];
 		size_t len = 0, keep = 0;
@@ -201,7 +204,7 @@ bool tui_term_dump(const char *path)
 		}
 		fprintf(fp, "%.*s\n", (int)keep, line);
 	}
-	return fclose(fp) == 0;
+	return fs_safefile_commit(&sf, NULL) == FS_OK;
 }
 
 /* ------------------------------------------------------------ script */
@@ -220,7 +223,28 @@ static bool push(tui_script *s, size_t *cap, tui_step st)
 }
 
 /* One script line into steps; false when it is not understood. */
-static bool parse_line(char *line, tui_script *s, size_t *cap)
+bool tui_size_parse(const char *s, int *cols, int *lines, char *err, size_t n)
+{
+	char *x, *end;
+	errno = 0;
+	long c = strtol(s, &x, 10);
+	long l = x != s && *x == 'x' ? strtol(x + 1, &end, 10) : 0;
+	if (x == s || *x != 'x' || end == x + 1 || *end || errno) {
+		snprintf(err, n, "expected COLSxLINES, e.g. 100x30");
+		return false;
+	}
+	if (c < 1 || c > TUI_MAX_COLS || l < 1 || l > TUI_MAX_LINES) {
+		snprintf(err, n, "%ldx%ld: give 1 ... %d columns and 1 ... %d lines",
+			 c, l, TUI_MAX_COLS, TUI_MAX_LINES);
+		return false;
+	}
+	*cols = (int)c;
+	*lines = (int)l;
+	return true;
+}
+
+static bool parse_line(char *line, tui_script *s, size_t *cap, char *why,
+		       size_t nwhy)
 {
 	int key, c, l;
 	if (!strncmp(line, "text:", 5)) {
@@ -229,8 +253,11 @@ static bool parse_line(char *line, tui_script *s, size_t *cap)
 				return false;
 		return true;
 	}
-	if (sscanf(line, "resize:%dx%d", &c, &l) == 2 && c > 0 && l > 0)
+	if (!strncmp(line, "resize:", 7)) {
+		if (!tui_size_parse(line + 7, &c, &l, why, nwhy))
+			return false;
 		return push(s, cap, (tui_step){TUI_STEP_RESIZE, 0, c, l});
+	}
 	if (!strcmp(line, "wait"))
 		return push(s, cap, (tui_step){TUI_STEP_WAIT, 0, 0, 0});
 	if (tui_key_parse(line, &key))
@@ -241,18 +268,18 @@ static bool parse_line(char *line, tui_script *s, size_t *cap)
 bool tui_script_load(const char *path, tui_script *s, char *err, size_t n)
 {
 	memset(s, 0, sizeof *s);
-	FILE *fp = fopen(path, "r");
-	if (!fp) {
-		snprintf(err, n, "%s: cannot read: %s", path, strerror(errno));
+	fs_lines lr;
+	fs_error ferr;
+	if (fs_lines_open(&lr, path, &ferr)) {
+		snprintf(err, n, "%s", ferr.msg);
 		return false;
 	}
-	char line[1024];
+	char *line;
 	size_t cap = 0;
-	int lineno = 0;
 	bool ok = true;
-	while (ok && fgets(line, sizeof line, fp)) {
-		lineno++;
-		line[strcspn(line, "\r\n")] = '\0';
+	fs_status rs = FS_OK;
+	while (ok && (line = fs_lines_next(&lr, 0, &rs, &ferr))) {
+		long lineno = lr.line;
 		bool text = !strncmp(line, "text:", 5);
 		char *p = line;
 		while (!text && (*p == ' ' || *p == '\t'))
@@ -262,16 +289,26 @@ bool tui_script_load(const char *path, tui_script *s, char *err, size_t n)
 			p[--l] = '\0';
 		if (!*p || (!text && *p == '#' && p[1]))
 			continue; /* blank or comment; "#" alone is the key */
-		if (!parse_line(p, s, &cap)) {
-			snprintf(err, n, "%s:%d: unknown key '%s' (names: F1-F12, Enter, "
-				 "Tab, BTab, Esc, Space, Up, Down, Left, Right, Home, End, "
-				 "PgUp, PgDn, Insert, Delete, Backspace, Ctrl-X, one "
-				 "character, text:STRING, resize:COLSxLINES, wait)",
-				 path, lineno, p);
+		char why[160] = "";
+		if (!parse_line(p, s, &cap, why, sizeof why)) {
+			long col = (long)(p - line) + 1;
+			if (why[0])
+				snprintf(err, n, "%s:%ld:%ld: %s: %s", path, lineno, col,
+					 "resize", why);
+			else
+				snprintf(err, n, "%s:%ld:%ld: unknown key '%.40s' (names: "
+					 "F1-F12, Enter, Tab, BTab, Esc, Space, Up, Down, Left, "
+					 "Right, Home, End, PgUp, PgDn, Insert, Delete, "
+					 "Backspace, Ctrl-X, one character, text:STRING, "
+					 "resize:COLSxLINES, wait)", path, lineno, col, p);
 			ok = false;
 		}
 	}
-	fclose(fp);
+	if (ok && rs) {
+		snprintf(err, n, "%s", ferr.msg);
+		ok = false;
+	}
+	fs_lines_close(&lr);
 	if (!ok)
 		tui_script_free(s);
 	return ok;

@@ -58,4 +58,8 @@ bool tui_script_load(const char *path, tui_script *s /* OUT */, char *err,
 		     size_t n);
 void tui_script_free(tui_script *s);
 
+/* Parses "COLSxLINES" with 1 <= COLS <= TUI_MAX_COLS and 1 <= LINES <=
+ * TUI_MAX_LINES; false (with why in err) otherwise. */
+bool tui_size_parse(const char *s, int *cols, int *lines, char *err, size_t n);
+
 #endif

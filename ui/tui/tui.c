@@ -20,6 +20,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "safefile.h"
 #include "preset.h"
 #include "term.h"
 #include "tui.h"
@@ -64,7 +65,8 @@ static double now_ms(void)
 
 static bool too_small(void)
 {
-	return COLS < TUI_MIN_COLS || LINES < TUI_MIN_LINES;
+	return COLS < TUI_MIN_COLS || LINES < TUI_MIN_LINES ||
+	       COLS > TUI_MAX_COLS || LINES > TUI_MAX_LINES;
 }
 
 static void draw_tabs(tui_app *app)
@@ -150,8 +152,15 @@ static void draw_help(tui_app *app, tui_rect body)
 static void draw_too_small(void)
 {
 	char a[80], b[80];
-	snprintf(a, sizeof a, "terminal too small: %dx%d", COLS, LINES);
-	snprintf(b, sizeof b, "needs at least %dx%d (q quits)", TUI_MIN_COLS, TUI_MIN_LINES);
+	bool big = COLS > TUI_MAX_COLS || LINES > TUI_MAX_LINES;
+	snprintf(a, sizeof a, "terminal too %s: %dx%d", big ? "large" : "small",
+		 COLS, LINES);
+	if (big)
+		snprintf(b, sizeof b, "lays out at most %dx%d (q quits)",
+			 TUI_MAX_COLS, TUI_MAX_LINES);
+	else
+		snprintf(b, sizeof b, "needs at least %dx%d (q quits)",
+			 TUI_MIN_COLS, TUI_MIN_LINES);
 	int y = LINES / 2 - 1;
 	tui_print(y < 0 ? 0 : y, (COLS - (int)strlen(a)) / 2 > 0 ? (COLS - (int)strlen(a)) / 2 : 0,
 		  COLS, A_BOLD, "%s", a);
@@ -355,11 +364,6 @@ static void run_loop(tui_app *app, loop_io *io)
 
 /* ----------------------------------------------------------- setup */
 
-static bool parse_size(const char *s, int *cols, int *lines)
-{
-	return sscanf(s, "%dx%d", cols, lines) == 2 && *cols > 0 && *lines > 0;
-}
-
 static int parse_args(int argc, char **argv, options *o)
 {
 	*o = (options){NULL, NULL, NULL, NULL, NULL, false, 100, 30};
@@ -374,9 +378,10 @@ static int parse_args(int argc, char **argv, options *o)
 		else if (!strcmp(a, "--integrator") && i + 1 < argc)
 			o->integrator = argv[++i];
 		else if (!strcmp(a, "--size") && i + 1 < argc) {
-			if (!parse_size(argv[++i], &o->cols, &o->lines))
-				return fprintf(stderr, "flightstand: --size %s: expected "
-					       "COLSxLINES, e.g. 100x30\n", argv[i]), 2;
+			char why[160];
+			if (!tui_size_parse(argv[++i], &o->cols, &o->lines, why, sizeof why))
+				return fprintf(stderr, "flightstand: tui: --size %s: %s\n",
+					       argv[i], why), 2;
 		} else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
 			return fputs(usage, stdout), -1;
 		else if (a[0] == '-' || o->preset)
@@ -452,13 +457,17 @@ static int run_tui(tui_app *app, const options *o, tui_script *script)
 			  : tui_term_open(&app->color, msg, sizeof msg);
 	if (!io.term)
 		return fprintf(stderr, "flightstand: tui: %s\n", msg), 3;
-	if (o->profile)
-		io.profile = fopen(o->profile, "a");
+	/* the profile log is appended to through the safe write too */
+	fs_safefile *prof = NULL;
+	fs_error perr;
+	if (o->profile && fs_safefile_open(o->profile, FS_SAFEFILE_APPEND, &prof, &perr) == FS_OK)
+		io.profile = fs_safefile_stream(prof);
 	run_loop(app, &io);
 	bool dumped = !o->dump || tui_term_dump(o->dump);
 	tui_term_close(&io.term);
-	if (io.profile)
-		fclose(io.profile);
+	bool logged = !o->profile || (prof && fs_safefile_commit(&prof, &perr) == FS_OK);
+	if (!logged)
+		return fprintf(stderr, "flightstand: %s\n", perr.msg), 3;
 	if (!dumped)
 		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->dump), 3;
 	return 0;

@@ -43,6 +43,10 @@ enum {
 #define TUI_MIN_LINES 24
 /* At most this many screens: F2 ... F10 and the digits 1 ... 9 select them. */
 #define TUI_MAX_SCREENS 9
+/* The largest terminal the TUI lays out (scripted sizes past these are
+ * refused; a real terminal past them shows "terminal too large"). */
+#define TUI_MAX_COLS 1000
+#define TUI_MAX_LINES 500
 
 /* ---------------------------------------------------------- actions */
 
