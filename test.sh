@@ -13,10 +13,11 @@ set +e
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 status=0
-meson test -C build --print-errorlogs --num-processes 2 || status=1
-# The sanitizer build runs several times slower, and more so on a busy
-# machine: its timeouts (which only catch hangs; no test asserts a time)
-# are multiplied, for meson's per-test limits and the CLI scripts' own.
+# Timeouts only catch hangs (no test asserts a time); on a busy machine
+# they are multiplied, for meson's per-test limits and the CLI scripts'
+# own, and more for the sanitizer build, which runs several times slower.
+FS_TIMEOUT_MULT=${FS_TIMEOUT_MULT:-2} meson test -C build --print-errorlogs \
+	--num-processes 2 --timeout-multiplier "${FS_TIMEOUT_MULT:-2}" || status=1
 mult=${FS_ASAN_TIMEOUT_MULT:-4}
 FS_TIMEOUT_MULT=$mult meson test -C build-asan --print-errorlogs --num-processes 2 \
 	--timeout-multiplier "$mult" || status=1
