@@ -6,13 +6,7 @@ fuzz_inc = include_directories('.', '../../ui/cli', '../../ui/tui')
 
 # the CLI's sources with main renamed, so that a harness can call the
 # loop parsers (cli_loop.h)
-fs_cli_fuzz_lib = static_library('fs_cli_fuzz',
-  '../../ui/cli/main.c', '../../ui/cli/commands.c', '../../ui/cli/cli_loop.c',
-  '../../ui/cli/cmd_fit.c', '../../ui/cli/cmd_margins.c', '../../ui/cli/cmd_modes.c',
-  '../../ui/cli/cmd_psd.c', '../../ui/cli/cmd_rlocus.c', '../../ui/cli/cmd_routh.c',
-  '../../ui/cli/cmd_run.c', '../../ui/cli/cmd_stabilizer.c', '../../ui/cli/cmd_sweep.c',
-  '../../ui/cli/cmd_thrust.c', '../../ui/cli/cmd_tsti.c', '../../ui/cli/cmd_tune.c',
-  '../../ui/cli/json.c',
+fs_cli_fuzz_lib = static_library('fs_cli_fuzz', cli_sources,
   c_args : ['-Dmain=fs_cli_main_unused', '-DFS_VERSION="' + meson.project_version() + '"'],
   dependencies : [flightstand_dep, fs_tui_dep])
 

@@ -143,7 +143,7 @@ static int cmd_fidelity(int argc, char **argv, const cli_common *co)
 			rc = CLI_FAILURE;
 		else if (fp) {
 			write_json(fp, cfg, f);
-			cli_close_out(fp);
+			rc = cli_close_out(fp);
 		}
 	}
 	free(f);

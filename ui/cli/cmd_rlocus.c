@@ -94,7 +94,7 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 	bool quiet = (co->json && !strcmp(co->json, "-")) || (co->csv && !strcmp(co->csv, "-"));
 	if (!quiet)
 		rlocus_text(&r);
-	FILE *fp;
+	FILE *fp = NULL;
 	if (co->csv && !(fp = cli_open_out(co->csv)))
 		rc = CLI_FAILURE;
 	else if (co->csv) {

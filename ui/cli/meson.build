@@ -1,6 +1,7 @@
 # The flightstand binary: main.c, the command table (commands.c) and one
 # cmd_NAME.c per command (its handler and its table row).
-flightstand_exe = executable('flightstand',
+# (cli_sources is also linked, main renamed, by the tests/fuzz harnesses.)
+cli_sources = files(
   'main.c',
   'commands.c',
   'cli_loop.c',
@@ -20,7 +21,8 @@ flightstand_exe = executable('flightstand',
   'cmd_tsti.c',
   'cmd_tune.c',
   'curve.c',
-  'json.c',
+  'json.c')
+flightstand_exe = executable('flightstand', cli_sources,
   c_args : ['-DFS_VERSION="' + meson.project_version() + '"'],
   dependencies : [flightstand_dep, fs_tui_dep],
   install : true)
