@@ -309,7 +309,8 @@ static int run(const live_args *a, fs_config *cfg)
 			rc = CLI_FAILURE;
 		else {
 			write_json(fp, cfg, a, r);
-			cli_close_out(fp);
+			if (cli_close_out(fp))
+				rc = CLI_FAILURE;
 		}
 	}
 	free(r);

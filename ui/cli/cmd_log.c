@@ -153,7 +153,8 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 			rc = CLI_FAILURE;
 		else {
 			write_csv(fp, &l);
-			cli_close_out(fp);
+			if (cli_close_out(fp))
+				rc = CLI_FAILURE;
 		}
 	}
 	if (json) {
@@ -162,7 +163,8 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 			rc = CLI_FAILURE;
 		else {
 			write_json(fp, file, &l, &sum);
-			cli_close_out(fp);
+			if (cli_close_out(fp))
+				rc = CLI_FAILURE;
 		}
 	}
 	fs_log_clear(&l);
