@@ -254,6 +254,18 @@ static fs_status check_table(const double *t, const double *f, size_t n,
 	fs_status st = check_interp(interp, n, where, err);
 	for (size_t i = 0; !st && i < n; i++)
 		st = check_knot(t, f, i, where, err);
+	/* every figure of the curve (impulse, burn time, averages) must stay
+	   a finite double: 1.8e308 s of thrust is not a curve (issue 10) */
+	double impulse = 0;
+	for (size_t i = 1; !st && i < n; i++) {
+		impulse += 0.5 * (t[i] - t[i - 1]) * (f[i] + f[i - 1]);
+		if (!isfinite(t[i] - t[i - 1]) || !isfinite(impulse))
+			st = fs_error_set(err, FS_ERR_INPUT, "%s: point %zu (t = %g s, "
+					  "thrust %g): the curve's span or impulse "
+					  "overflows double precision; expected times "
+					  "in seconds and thrusts in force units of a "
+					  "real motor", where, i + 1, t[i], f[i]);
+	}
 	return st;
 }
 
@@ -368,10 +380,10 @@ void fs_thrust_file_opts_default(fs_thrust_file_opts *o)
 static fs_status finding_error(const char *path, const fs_curve_finding *f,
 			       fs_error *err)
 {
-	if (f->col > 0)
-		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: %s", path,
-				    f->line, f->col, f->msg);
-	return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: %s", path, f->line,
+	/* a finding about a whole line (a header, a motor) points at its
+	   start: every file error names line:col (issue 10) */
+	return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: %s", path,
+			    f->line > 0 ? f->line : 1, f->col > 0 ? f->col : 1,
 			    f->msg);
 }
 
@@ -475,7 +487,7 @@ static fs_status load_parsed(const fs_curvefile *cf, const char *path,
 		f[i] = m->f[i] * src->factor * f_scale;
 	}
 	char where[FS_PATH_MAX + 32];
-	snprintf(where, sizeof where, "%s:%ld", path,
+	snprintf(where, sizeof where, "%s:%ld:1", path,
 		 m->last_line > 0 ? m->last_line : 1);
 	st = build_table(t, f, m->n, o->interp, where, out, err);
 	free(t);

@@ -122,6 +122,13 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 	if (s && !lint) {
 		return cli_fail(s, err.msg);
 	}
+	/* lint found nothing but the curve does not load (its impulse
+	   overflows, issue 10): that is a problem --check must report */
+	if (s && lint && !rep.errors) {
+		if (!quiet)
+			printf("%s\nerror: the curve does not load\n", err.msg);
+		rep.errors = 1;
+	}
 	if (!s && !quiet)
 		print_figures(th, units);
 	if (json) {
