@@ -28,9 +28,17 @@ cmocka_dep = dependency('cmocka', required : get_option('tests'))
 # MPI only reaches the CLI binary (ui/cli/mpi.c); the core never sees it.
 mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
 
+if get_option('fuzz')
+  # coverage for libFuzzer in every object; the harnesses link the fuzzer
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
+
 subdir('src')
 subdir('ui')
 if get_option('tests')
   subdir('tests')
+endif
+if get_option('tests') or get_option('fuzz')
+  subdir('tests/fuzz')
 endif
 subdir('bench')

@@ -461,8 +461,10 @@ static void csv_missing_file_is_io_error(void **state)
 	(void)state;
 	fs_thrust *th = NULL;
 	fs_error err;
+	/* a missing input file is bad input (exit 2), as for every command
+	   (issue 10: one exit code per fault class) */
 	assert_int_equal(fs_test_load_curve(data_path("no_such_file.csv"), NULL, FS_INTERP_LINEAR, &th, NULL, &err),
-			 FS_ERR_IO);
+			 FS_ERR_INPUT);
 	assert_null(th);
 	assert_contains(err.msg, "no_such_file.csv");
 	assert_contains(err.msg, "No such file");

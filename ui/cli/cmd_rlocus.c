@@ -137,18 +137,23 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 	bool quiet = (co->json && !strcmp(co->json, "-")) || (co->csv && !strcmp(co->csv, "-"));
 	if (!quiet)
 		rlocus_text(&r);
-	FILE *fp;
-	if (co->csv && (fp = cli_open_out(co->csv))) {
+	FILE *fp = NULL;
+	if (co->csv && !(fp = cli_open_out(co->csv)))
+		rc = CLI_FAILURE;
+	else if (co->csv) {
 		rlocus_csv(fp, &r);
-		cli_close_out(fp);
+		rc = cli_close_out(fp);
 	}
-	if (co->json && (fp = cli_open_out(co->json))) {
+	if (!rc && co->json && !(fp = cli_open_out(co->json)))
+		rc = CLI_FAILURE;
+	else if (!rc && co->json) {
 		rlocus_json(fp, &r);
-		cli_close_out(fp);
+		rc = cli_close_out(fp);
 	}
-	int rc2 = rlocus_plot(co, &r);
+	if (!rc)
+		rc = rlocus_plot(co, &r);
 	fs_rlocus_clear(&r);
-	return rc2;
+	return rc;
 }
 
 static const cli_opt rlocus_options[] = {

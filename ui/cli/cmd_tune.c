@@ -252,8 +252,7 @@ static int write_json(const tune_args *a, const fs_config *cfg, const fs_tune_va
 	json_arr_close(&w);
 	json_obj_close(&w);
 	json_end(&w);
-	cli_close_out(fp);
-	return CLI_OK;
+	return cli_close_out(fp);
 }
 
 /* The objective o of cfg with the variables at x. */

@@ -60,4 +60,8 @@ bool tui_script_load(const char *path, tui_script *s /* OUT */, char *err,
  * the caller holds takes T *, handles are freed with T ** and set NULL). */
 void tui_script_clear(tui_script *s);
 
+/* Parses "COLSxLINES" with 1 <= COLS <= TUI_MAX_COLS and 1 <= LINES <=
+ * TUI_MAX_LINES; false (with why in err) otherwise. */
+bool tui_size_parse(const char *s, int *cols, int *lines, char *err, size_t n);
+
 #endif
