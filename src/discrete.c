@@ -478,7 +478,18 @@ static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, int budget,
 	bool burn = w_hi > w_lo;
 	if (!s && burn)
 		s = cheb_make(d, &cb, w_lo, w_hi);
-	int K = burn ? (int)ceil((w_hi - w_lo) / w_lo / FS_DSTEP_FIRST_DW) : 0;
+	/* counted in double: a burn that takes the mass out of range
+	   (thrust.peak = 1e300) must not overflow the int (issue 10) */
+	double kd = burn ? ceil((w_hi - w_lo) / w_lo / FS_DSTEP_FIRST_DW) : 0;
+	if (!s && !(kd >= 0 && kd <= 1e6)) {
+		free(mid);
+		free(cb.val);
+		return fs_error_set(err, FS_ERR_INPUT, "discrete: the motor mass "
+				    "leaves the range the integrator can follow over "
+				    "the burn (1/mass from %g to %g); check thrust.peak "
+				    "and the motor's mass and depletion", w_lo, w_hi);
+	}
+	int K = (int)kd;
 	for (int tries = 0; !s; tries++) {
 		free(d->w), free(d->m);
 		d->w = dzalloc((size_t)K + 1);

@@ -893,6 +893,7 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 	}
 	if ((st = grid_check(&s, o, lo, hi, o->n_points, err))) {
 		free(s.res);
+		free(s.axis);
 		return st;
 	}
 	m->w_lo_rad_s = lo;

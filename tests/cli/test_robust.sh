@@ -141,7 +141,8 @@ expect "nichols --zpk with gain 1e308 ends (exit 2)" 2 "is past 1e+150" 20 \
 	nichols --zpk "-1+2j -1-2j;-1 -1 -1;1e308"
 expect "run thrust.peak=1e300 ends with exit 3 (CVODE: overflow)" 3 "overflows double" 30 \
 	run $P --set thrust.peak=1e300 --set run.integrator=cvode
-expect "run thrust.peak=1e300 ends with exit 3 (discrete integrator)" 3 "" 30 \
+expect "run thrust.peak=1e300 is refused (discrete integrator: mass out of range)" 2 \
+	"the motor mass leaves the range" 30 \
 	run $P --set thrust.peak=1e300
 expect "run.max_steps caps the whole run (1e15 link, rtol 1e-9)" 3 \
 	"run.max_steps = 2000 steps in all" 30 \
