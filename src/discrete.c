@@ -6,6 +6,7 @@
 #include "expm.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -191,6 +192,8 @@ void fs_computer_free(fs_computer **pc)
 #define FS_DSTEP_MAX_SUB 64
 /* First node spacing: relative change of w = 1/M_m per node interval. */
 #define FS_DSTEP_FIRST_DW 0.02
+/* Entries after the last node that the step kernel may read (and drop). */
+#define FS_DSTEP_PAD 4
 
 typedef struct {
 	long k;          /* sample interval [t_k, t_{k+1}] it falls in        */
@@ -228,6 +231,11 @@ struct fs_dstep {
 	/* knots of the thrust (breakpoints, and table knots), ascending */
 	double *knot;
 	size_t nknot, next_knot;
+	/* the thrust on the knot interval next_knot (from knot[next_knot - 1],
+	   or 0, to knot[next_knot], or past the end) as a polynomial in
+	   u = (s - poly_c) / poly_L, made once per interval */
+	size_t poly_k;
+	double poly_c, poly_rL, poly_hL, poly_q[4]; /* 1/L, h/L */
 	/* sampled computer */
 	fs_analog an;
 	int ix0;              /* the analog's x0 in the stand state        */
@@ -493,7 +501,8 @@ static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, int budget,
 	for (int tries = 0; !s; tries++) {
 		free(d->w), free(d->m);
 		d->w = dzalloc((size_t)K + 1);
-		d->m = malloc(sizeof(double) * S * ((size_t)K + 1));
+		/* zeroed, with the FS_DSTEP_PAD entries the kernel may read */
+		d->m = dzalloc(S * ((size_t)K + 1) + FS_DSTEP_PAD);
 		if (!d->w || !d->m) {
 			s = FS_ERR_NOMEM;
 			break;
@@ -771,6 +780,7 @@ void fs_dstep_reset(fs_dstep *d, const double *y0)
 	d->k = 0;
 	d->next_ev = 0;
 	d->next_knot = 0;
+	d->poly_k = SIZE_MAX;
 	d->cursor = 0;
 	d->st.steps = 0;
 }
@@ -778,8 +788,8 @@ void fs_dstep_reset(fs_dstep *d, const double *y0)
 /* Thrust over [a, b] (a piece: no knot inside) as a polynomial in
  * x = (s - t0) / h of degree deg: coefficients p[0..deg], from values at
  * interior Chebyshev points (exact for the piece's own polynomial). */
-static void piece_poly(const fs_dstep *d, double a, double b, double t0,
-		       double *p)
+static void piece_poly_scaled(const fs_dstep *d, double a, double b, double t0,
+			      double scale, double *p)
 {
 	/* cos((2i + 1) pi / 2m) for m = 2 and m = 4 */
 	static const double ch2[2] = {0.70710678118654752, -0.70710678118654752};
@@ -790,7 +800,7 @@ static void piece_poly(const fs_dstep *d, double a, double b, double t0,
 	for (int i = 0; i < m; i++) {
 		double c = m == 2 ? ch2[i] : ch4[i];
 		double s = 0.5 * (a + b) + 0.5 * (b - a) * c;
-		x[i] = (s - t0) / d->h;
+		x[i] = (s - t0) / scale;
 		v[i] = fs_thrust_eval(d->th, s);
 	}
 	/* Newton divided differences, then to monomials */
@@ -811,68 +821,148 @@ static void piece_poly(const fs_dstep *d, double a, double b, double t0,
 		p[j] = q[j];
 }
 
+static void piece_poly(const fs_dstep *d, double a, double b, double t0,
+		       double *p)
+{
+	piece_poly_scaled(d, a, b, t0, d->h, p);
+}
+
 /* Coefficients d_j of p in (r / sigma)^j / j!, r = s - tau, for p in
  * x = (s - t0)/h: d_j = (sigma/h)^j p^{(j)}(x_tau) with x-derivatives. */
 static void shift_poly(int deg, const double *p, double x_tau, double ratio,
 		       double *out)
 {
-	double fact[4] = {1, 1, 2, 6}, rj = 1;
+	/* i! / (i - j)!, row j, column i */
+	static const double falling[4][4] = {
+		{1, 1, 1, 1}, {0, 1, 2, 3}, {0, 0, 2, 6}, {0, 0, 0, 6}};
+	double rj = 1;
 	for (int j = 0; j <= deg; j++) {
 		double acc = 0;
 		for (int i = deg; i >= j; i--)
-			acc = acc * x_tau + p[i] * fact[i] / fact[i - j];
+			acc = acc * x_tau + p[i] * falling[j][i];
 		out[j] = acc * rj;
 		rj *= ratio;
 	}
 }
 
+/* The thrust's first piece in the step from t0 (it lies on the knot
+ * interval next_knot): cj[j] = h^j T^(j)(t0), its coefficients of
+ * (r/h)^j / j!.  The interval's polynomial is made once
+ * (piece_poly_scaled over the whole interval), so that a step costs a
+ * Taylor shift, not deg + 1 evaluations of the curve and a division. */
+static void thrust_piece(fs_dstep *d, double t0, double *cj)
+{
+	size_t k = d->next_knot;
+	if (k != d->poly_k) {
+		double c = k ? d->knot[k - 1] : 0.0;
+		double e = k < d->nknot ? d->knot[k] : fmax(c, d->duration) + d->h_out;
+		if (!(e > c))
+			e = c + d->h;
+		d->poly_c = c;
+		d->poly_rL = 1.0 / (e - c);
+		d->poly_hL = d->h * d->poly_rL;
+		piece_poly_scaled(d, c, e, c, e - c, d->poly_q);
+		d->poly_k = k;
+	}
+	shift_poly(d->deg, d->poly_q, (t0 - d->poly_c) * d->poly_rL, d->poly_hL, cj);
+}
+
 /* y = ((1 - lambda) M + lambda D) x, M and D column-major N x ncol (D may
- * be NULL: y = M x): axpy loops over columns, which the compiler
- * vectorises (GCC's -O2 cost model does not for an unknown trip count,
- * hence the attribute).  Defined twice: plain, and for AVX2 + FMA, chosen
- * once per stepper from what the CPU has. */
-#define FS_STEP_KERNEL_BODY                                                   \
-	for (int r = 0; r < N; r++)                                           \
-		y[r] = 0;                                                     \
+ * be NULL: y = M x).  Register-blocked: rows in vectors of 4 (GCC's vector
+ * extensions: AVX2 + FMA where the CPU has them, SSE2 otherwise), up to
+ * four vectors (16 rows) of y held in registers over all the columns, so
+ * each column costs its loads and FMAs only; the last vector of a block
+ * may read up to 3 entries past its column (the next column's, or the
+ * FS_DSTEP_PAD entries that end the node array) and drops them.  Each
+ * block of rows is a fixed-size loop the compiler unrolls (KERNEL_ROWS). */
+typedef double fs_v4 __attribute__((vector_size(32), aligned(8), may_alias));
+
+#define V4_LOAD(p) (*(const fs_v4 *)(p))
+
+/* One block of NV <= 4 row vectors (rows r0 .. r0 + 4 NV - 1) over all
+ * columns, the accumulators in registers; FMA(a, b, c) = a b + c. */
+#define KERNEL_BLOCK(FMA)                                                     \
+	fs_v4 a0 = {0, 0, 0, 0}, a1 = a0, a2 = a0, a3 = a0;                   \
 	if (D) {                                                              \
 		for (int j = 0; j < ncol; j++) {                              \
-			double a = (1 - lambda) * x[j], b = lambda * x[j];    \
-			const double *restrict cm = M + (size_t)j * (size_t)N; \
-			const double *restrict cd = D + (size_t)j * (size_t)N; \
-			for (int r = 0; r < N; r++)                           \
-				y[r] += cm[r] * a + cd[r] * b;                \
+			double xa = (1 - lambda) * x[j], xb = lambda * x[j];  \
+			fs_v4 va = {xa, xa, xa, xa}, vb = {xb, xb, xb, xb};   \
+			const double *cm = M + (size_t)j * (size_t)N + r0;    \
+			const double *cd = D + (size_t)j * (size_t)N + r0;    \
+			a0 = FMA(V4_LOAD(cd), vb, FMA(V4_LOAD(cm), va, a0));  \
+			if (NV > 1)                                           \
+				a1 = FMA(V4_LOAD(cd + 4), vb, FMA(V4_LOAD(cm + 4), va, a1)); \
+			if (NV > 2)                                           \
+				a2 = FMA(V4_LOAD(cd + 8), vb, FMA(V4_LOAD(cm + 8), va, a2)); \
+			if (NV > 3)                                           \
+				a3 = FMA(V4_LOAD(cd + 12), vb, FMA(V4_LOAD(cm + 12), va, a3)); \
 		}                                                             \
-		return;                                                       \
+	} else {                                                              \
+		for (int j = 0; j < ncol; j++) {                              \
+			double xa = x[j];                                     \
+			fs_v4 va = {xa, xa, xa, xa};                          \
+			const double *cm = M + (size_t)j * (size_t)N + r0;    \
+			a0 = FMA(V4_LOAD(cm), va, a0);                        \
+			if (NV > 1)                                           \
+				a1 = FMA(V4_LOAD(cm + 4), va, a1);            \
+			if (NV > 2)                                           \
+				a2 = FMA(V4_LOAD(cm + 8), va, a2);            \
+			if (NV > 3)                                           \
+				a3 = FMA(V4_LOAD(cm + 12), va, a3);           \
+		}                                                             \
 	}                                                                     \
-	for (int j = 0; j < ncol; j++) {                                      \
-		double a = x[j];                                              \
-		const double *restrict cm = M + (size_t)j * (size_t)N;        \
-		for (int r = 0; r < N; r++)                                   \
-			y[r] += cm[r] * a;                                    \
+	const fs_v4 acc[4] = {a0, a1, a2, a3};                                \
+	int nr = N - r0 < 4 * NV ? N - r0 : 4 * NV;                           \
+	for (int r = 0; r < nr; r++)                                          \
+		y[r0 + r] = acc[r / 4][r % 4];
+
+#define FMA_PLAIN(a, b, c) ((a) * (b) + (c))
+
+static inline __attribute__((always_inline)) void
+kernel_block(const int NV, int N, int r0, int ncol, const double *restrict M,
+	     const double *restrict D, double lambda, const double *restrict x,
+	     double *restrict y)
+{
+	KERNEL_BLOCK(FMA_PLAIN)
+}
+
+/* Rows in blocks of 16, the last block NV = ceil(rows left / 4). */
+#define KERNEL_LOOP(BLOCK)                                                    \
+	for (int r0 = 0; r0 < N; r0 += 16) {                                  \
+		switch ((N - r0 + 3) / 4) {                                   \
+		case 1: BLOCK(1, N, r0, ncol, M, D, lambda, x, y); break;    \
+		case 2: BLOCK(2, N, r0, ncol, M, D, lambda, x, y); break;    \
+		case 3: BLOCK(3, N, r0, ncol, M, D, lambda, x, y); break;    \
+		default: BLOCK(4, N, r0, ncol, M, D, lambda, x, y); break;   \
+		}                                                             \
 	}
 
-#if defined(__GNUC__) && !defined(__clang__)
-#define FS_VECTORISE __attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic")))
-#else
-#define FS_VECTORISE
-#endif
-
-FS_VECTORISE
 static void step_kernel(int N, int ncol, const double *restrict M,
 			const double *restrict D, double lambda,
 			const double *restrict x, double *restrict y)
 {
-	FS_STEP_KERNEL_BODY
+	KERNEL_LOOP(kernel_block)
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
 #define FS_HAVE_AVX2_KERNEL 1
-FS_VECTORISE __attribute__((target("avx2,fma")))
+#define FMA_AVX2(a, b, c) ((fs_v4)_mm256_fmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
+
+static inline __attribute__((always_inline, target("avx2,fma"))) void
+kernel_block_avx2(const int NV, int N, int r0, int ncol, const double *restrict M,
+		  const double *restrict D, double lambda, const double *restrict x,
+		  double *restrict y)
+{
+	KERNEL_BLOCK(FMA_AVX2)
+}
+
+__attribute__((target("avx2,fma")))
 static void step_kernel_avx2(int N, int ncol, const double *restrict M,
 			     const double *restrict D, double lambda,
 			     const double *restrict x, double *restrict y)
 {
-	FS_STEP_KERNEL_BODY
+	KERNEL_LOOP(kernel_block_avx2)
 }
 #endif
 
@@ -938,17 +1028,13 @@ static void internal_step(fs_dstep *d)
 	/* the thrust's first piece, on [t0, first knot inside or t1] */
 	while (d->next_knot < d->nknot && d->knot[d->next_knot] <= t0 + FS_DSTEP_GRID_EPS * h)
 		d->next_knot++;
-	double a_end = t1;
-	if (d->next_knot < d->nknot && d->knot[d->next_knot] < t1 - FS_DSTEP_GRID_EPS * h)
-		a_end = d->knot[d->next_knot];
-	double p[4] = {0}, cj[4];
-	piece_poly(d, t0, a_end, t0, p);
-	shift_poly(deg, p, 0.0, 1.0, cj);
+	double cj[4] = {0};
+	thrust_piece(d, t0, cj);
 	/* the weights of the thrust columns at the sample's midpoint mass */
 	double wm = wmid(d, d->k), wq[4];
 	for (int q = 0; q < d->nthr; q++)
 		wq[q] = d->thr_kind[q] == 0 ? 1.0 : d->thr_kind[q] == 1 ? wm
-			: d->thr_kind[q] == 2 ? 1.0 / (d->mv + 1.0 / wm)
+			: d->thr_kind[q] == 2 ? wm / (d->mv * wm + 1.0)
 			: fs_system_comp_weight(d->sys, 1.0 / wm);
 	double *c = d->c; /* (deg + 1) x ni, block j at c + j ni */
 	memset(c, 0, sizeof(double) * (size_t)(deg + 1) * (size_t)ni);
@@ -981,8 +1067,12 @@ static void internal_step(fs_dstep *d)
 	/* breakpoints inside: the jump of the polynomial, from there on */
 	while (d->next_ev < d->nev && d->ev[d->next_ev].k < d->k)
 		d->next_ev++;
+	/* the first piece in x = (s - t0) / h: p_j = c_j / j! */
 	double prev[4];
-	memcpy(prev, p, sizeof prev);
+	if (d->next_ev < d->nev && d->ev[d->next_ev].k == d->k) {
+		prev[0] = cj[0], prev[1] = cj[1];
+		prev[2] = 0.5 * cj[2], prev[3] = cj[3] * (1.0 / 6.0);
+	}
 	while (d->next_ev < d->nev && d->ev[d->next_ev].k == d->k) {
 		const event *e = &d->ev[d->next_ev++];
 		d->next_knot++;

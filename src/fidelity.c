@@ -106,14 +106,14 @@ static fs_status run_side_steps(side *sd, fs_run *run, double *ydot)
 	state_indices(sys, &sd->cfg->model, ix);
 	int cF = fs_system_channel_index(sys, "F");
 	int cRb = fs_system_channel_index(sys, "F_rb");
-	fs_status st = fs_run_set_streaming(run, true, &sd->err);
+	fs_status st = fs_run_set_keep(run, FS_RUN_KEEP_LATEST, &sd->err);
 	for (size_t i = 0; !st && !fs_run_done(run); i++) {
 		if (sd->cancel && *sd->cancel)
 			return fs_error_set(&sd->err, FS_ERR_CANCELLED,
 					    "fidelity cancelled");
 		if ((st = fs_run_step(run, &sd->err)))
 			return st;
-		const double *row = tr->data; /* streaming: the latest sample */
+		const double *row = tr->data; /* FS_RUN_KEEP_LATEST: the latest sample */
 		const double *y = fs_run_state(run);
 		fs_system_rhs(row[0], y, ydot, (void *)sys);
 		sample(sd, sys, ix, row[0], y, ydot, row, cF, cRb, i);

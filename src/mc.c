@@ -172,6 +172,8 @@ static fs_status run_sample(fs_mc *mc, size_t i, fs_config *c, double *out,
 	if (!s)
 		s = fs_run_create(c, c->run.mode, &r, err);
 	if (!s)
+		s = fs_run_set_keep(r, FS_RUN_KEEP_SUMMARY, err);
+	if (!s)
 		s = fs_run_all(r, mc->cancel, err);
 	if (!s) {
 		fs_run_summary(r, &sum);

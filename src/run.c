@@ -27,7 +27,10 @@ struct fs_run {
 	double wall_ns;
 	double thrust_peak;
 	double record_filter_hz; /* run.record_filter, 0 = none */
-	bool streaming;         /* trace holds only the latest sample */
+	fs_run_keep keep;       /* what the trace keeps (run.h)          */
+	double *x0col;          /* FS_RUN_KEEP_SUMMARY: x0 of every sample */
+	int sum_ch[5];          /* x0, x_m, F, T, T_ind channels         */
+	fs_reduce red;          /* FS_RUN_KEEP_SUMMARY: the running part  */
 };
 
 static double now_ns(void)
@@ -111,6 +114,9 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
 				 r->n_total);
 		goto fail;
 	}
+	static const char *const sum_names[5] = {"x0", "x_m", "F", "T", "T_ind"};
+	for (int k = 0; k < 5; k++)
+		r->sum_ch[k] = fs_system_channel_index(r->sys, sum_names[k]);
 	r->thrust_peak = fs_thrust_peak(fs_system_thrust(r->sys));
 	r->record_filter_hz = cfg->run.record_filter_hz;
 	double t0 = now_ns();
@@ -136,6 +142,7 @@ void fs_run_free(fs_run **run)
 	fs_dstep_free(&r->dstep);
 	fs_system_free(&r->sys);
 	free(r->trace.data);
+	free(r->x0col);
 	free(r->y);
 	free(r);
 	*run = NULL;
@@ -156,9 +163,13 @@ static fs_status step(fs_run *r, fs_error *err)
 		if (s)
 			return s;
 	}
-	size_t at = r->streaming ? 0 : r->next;
+	size_t at = r->keep == FS_RUN_KEEP_TRACE ? r->next : 0;
 	double *row = r->trace.data + at * (size_t)r->trace.n_ch;
 	fs_system_outputs(r->sys, t, r->y, row);
+	if (r->keep == FS_RUN_KEEP_SUMMARY) {
+		fs_reduce_row(&r->red, row, r->sum_ch);
+		r->x0col[r->next] = row[r->sum_ch[0]];
+	}
 	r->next++;
 	r->trace.n_samples = at + 1;
 	return FS_OK;
@@ -174,12 +185,19 @@ fs_status fs_run_step(fs_run *r, fs_error *err)
 	return s;
 }
 
-fs_status fs_run_set_streaming(fs_run *r, bool on, fs_error *err)
+fs_status fs_run_set_keep(fs_run *r, fs_run_keep keep, fs_error *err)
 {
 	if (r->next > 0)
-		return fs_error_set(err, FS_ERR_INPUT, "run: streaming must be set "
-				    "before the first sample");
-	r->streaming = on;
+		return fs_error_set(err, FS_ERR_INPUT, "run: what the trace keeps "
+				    "must be set before the first sample");
+	if (keep == FS_RUN_KEEP_SUMMARY && !r->x0col) {
+		r->x0col = malloc(sizeof(double) * r->n_total);
+		if (!r->x0col)
+			return fs_error_set(err, FS_ERR_NOMEM, "out of memory for "
+					    "%zu samples", r->n_total);
+	}
+	r->keep = keep;
+	fs_reduce_init(&r->red);
 	return FS_OK;
 }
 
@@ -199,67 +217,105 @@ fs_status fs_run_all(fs_run *r, volatile const int *cancel, fs_error *err)
 	return s;
 }
 
-/* min and max of one channel over the trace */
-static void range(const fs_trace *tr, int ch, double *lo, double *hi)
+void fs_reduce_init(fs_reduce *a)
 {
-	*lo = INFINITY;
-	*hi = -INFINITY;
-	for (size_t i = 0; i < tr->n_samples; i++) {
-		double v = tr->data[i * (size_t)tr->n_ch + (size_t)ch];
-		if (v < *lo) *lo = v;
-		if (v > *hi) *hi = v;
-	}
+	memset(a, 0, sizeof *a);
+	a->x0_lo = a->xm_lo = INFINITY;
+	a->x0_hi = a->xm_hi = a->F_hi = -INFINITY;
 }
+
+void fs_reduce_row(fs_reduce *a, const double *row, const int ch[5])
+{
+	double x0 = row[ch[0]], xm = row[ch[1]], F = row[ch[2]];
+	double T = row[ch[3]], e = fabs(row[ch[4]] - T);
+	if (x0 < a->x0_lo) a->x0_lo = x0;
+	if (x0 > a->x0_hi) a->x0_hi = x0;
+	if (xm < a->xm_lo) a->xm_lo = xm;
+	if (xm > a->xm_hi) a->xm_hi = xm;
+	if (F > a->F_hi) a->F_hi = F;
+	if (e > a->T_err || e != e)
+		a->T_err = e;
+	/* a trace alone: the trapezoid over its T samples */
+	if (a->n > 0)
+		a->impulse += 0.5 * (a->T_last + T) * (row[0] - a->t_last);
+	a->t_last = row[0];
+	a->T_last = T;
+	a->x0_last = x0;
+	a->n++;
+}
+
+/* One channel of n samples, stride doubles apart. */
+typedef struct {
+	const double *p;
+	size_t stride, n;
+} column;
+
+#define AT(c, i) ((c).p[(size_t)(i) * (c).stride])
 
 /* The stabilizer-mode drift of x0 (Figures 7-14, B-5 to B-7): x0 averaged
  * over FS_DRIFT_WINDOW_S to drop the vehicle modes, taken about its mean
  * over the second half of the run; the largest departure, signed as the
  * first departure of half that size (the motion's "sense", which reverses
  * as e passes the tuned value). */
-static double drift(const fs_trace *tr, int cx0, double dt)
+/* The moving average of x0 over w samples at i, from the running sum: the
+ * same operations in the same order on every pass, so the same bits. */
+#define DRIFT_LP(sum, i) ((sum) / (double)((i) + 1 < w ? (i) + 1 : w))
+#define DRIFT_SUM(sum, i)                                                     \
+	do {                                                                  \
+		(sum) += AT(x0, i);                                           \
+		if ((i) >= w)                                                 \
+			(sum) -= AT(x0, (i) - w);                             \
+	} while (0)
+
+static double drift(column x0, double dt)
 {
-	size_t n = tr->n_samples, w = (size_t)ceil(FS_DRIFT_WINDOW_S / dt);
+	size_t n = x0.n, w = (size_t)ceil(FS_DRIFT_WINDOW_S / dt);
 	if (w < 1)
 		w = 1;
 	if (n < 2 * w + 2)
 		return 0;
-	double *lp = malloc(sizeof(double) * n);
-	if (!lp)
-		return NAN;
+	/* three passes over x0 rather than a copy of the averaged signal (a
+	   run's worth of memory to fault in): the centre, the largest
+	   departure, the first half-size departure */
 	double sum = 0, center = 0;
 	for (size_t i = 0; i < n; i++) {
-		sum += tr->data[i * (size_t)tr->n_ch + (size_t)cx0];
-		if (i >= w)
-			sum -= tr->data[(i - w) * (size_t)tr->n_ch + (size_t)cx0];
-		lp[i] = sum / (double)(i + 1 < w ? i + 1 : w);
+		DRIFT_SUM(sum, i);
+		if (i >= n / 2)
+			center += DRIFT_LP(sum, i) / (double)(n - n / 2);
 	}
-	for (size_t i = n / 2; i < n; i++)
-		center += lp[i] / (double)(n - n / 2);
 	double worst = 0, first = 0;
-	for (size_t i = w; i < n; i++)
-		worst = fmax(worst, fabs(lp[i] - center));
+	sum = 0;
+	for (size_t i = 0; i < n; i++) {
+		DRIFT_SUM(sum, i);
+		if (i >= w)
+			worst = fmax(worst, fabs(DRIFT_LP(sum, i) - center));
+	}
 	/* the sense: the sign of the first large (half-amplitude) departure,
 	   which the vehicle-mode ripple left by the average cannot reach */
-	for (size_t i = w; i < n && first == 0; i++)
-		if (fabs(lp[i] - center) >= 0.5 * worst)
-			first = lp[i] - center;
-	free(lp);
+	sum = 0;
+	for (size_t i = 0; i < n && first == 0; i++) {
+		DRIFT_SUM(sum, i);
+		double lp = DRIFT_LP(sum, i);
+		if (i >= w && fabs(lp - center) >= 0.5 * worst)
+			first = lp - center;
+	}
 	return first < 0 ? -worst : worst;
 }
 
-/* Peak to peak of channel ch through the first-order low-pass
- * tau y' + y = u of corner fc (Hz), started at rest at the first sample,
- * stepped exactly for u linear between samples:
+#undef DRIFT_LP
+#undef DRIFT_SUM
+
+/* Peak to peak of u through the first-order low-pass tau y' + y = u of
+ * corner fc (Hz), started at rest at the first sample, stepped exactly
+ * for u linear between samples:
  *   y1 = u1 − tau s + (y0 − u0 + tau s) e^(−h/tau),  s = (u1 − u0)/h.
  * fc <= 0: the channel's own peak to peak. */
-static double recorded_pp(const fs_trace *tr, int ch, double dt, double fc)
+static double recorded_pp(column u, double dt, double fc)
 {
-	const double *d = tr->data;
-	size_t w = (size_t)tr->n_ch;
 	double tau = fc > 0 ? 1.0 / (2 * M_PI * fc) : 0, a = fc > 0 ? exp(-dt / tau) : 0;
-	double y = d[ch], lo = y, hi = y;
-	for (size_t i = 1; i < tr->n_samples; i++) {
-		double u0 = d[(i - 1) * w + (size_t)ch], u1 = d[i * w + (size_t)ch];
+	double y = AT(u, 0), lo = y, hi = y;
+	for (size_t i = 1; i < u.n; i++) {
+		double u0 = AT(u, i - 1), u1 = AT(u, i);
 		double ts = tau * (u1 - u0) / dt;
 		y = fc > 0 ? u1 - ts + (y - u0 + ts) * a : u1;
 		lo = fmin(lo, y);
@@ -268,68 +324,79 @@ static double recorded_pp(const fs_trace *tr, int ch, double dt, double fc)
 	return hi - lo;
 }
 
-/* Time after which |x0 − final| stays within band (0 if always). */
-static double settle(const fs_trace *tr, int cx0, double final, double band)
+/* The sample after which |x0 − final| stays within band (0 if always;
+ * the last sample if never). */
+static size_t settle(column x0, double final, double band)
 {
-	for (size_t i = tr->n_samples; i-- > 0;) {
-		const double *row = tr->data + i * (size_t)tr->n_ch;
-		if (fabs(row[cx0] - final) > band)
-			return i + 1 < tr->n_samples ? tr->data[(i + 1) * (size_t)tr->n_ch] : row[0];
-	}
+	for (size_t i = x0.n; i-- > 0;)
+		if (fabs(AT(x0, i) - final) > band)
+			return i + 1 < x0.n ? i + 1 : i;
 	return 0;
+}
+
+/* The summary from the running reduction and the x0 column; the settling
+ * time is that of sample index i, time_of(i). */
+static void summarise(const fs_reduce *a, column x0, double dt_s,
+		      double thrust_peak, double record_fc, fs_summary *out,
+		      size_t *settle_at)
+{
+	memset(out, 0, sizeof *out);
+	if (a->n == 0)
+		return;
+	out->x0_pp = a->x0_hi - a->x0_lo;
+	out->x0_max_abs = fmax(fabs(a->x0_lo), fabs(a->x0_hi));
+	out->x0_final = a->x0_last;
+	out->xm_pp = a->xm_hi - a->xm_lo;
+	out->F_max = a->F_hi;
+	out->T_ind_err_max = a->T_err;
+	out->T_ind_err_rel = thrust_peak > 0 ? out->T_ind_err_max / thrust_peak : 0;
+	out->x0_final_abs = fabs(out->x0_final);
+	out->drift_signed = drift(x0, dt_s);
+	out->drift_amplitude = fabs(out->drift_signed);
+	out->x0_pp_rec = recorded_pp(x0, dt_s, record_fc);
+	*settle_at = settle(x0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
+	out->duration = a->t_last;
+	out->impulse = a->impulse;
+	out->samples = a->n;
 }
 
 void fs_trace_summary(const fs_trace *tr, const int ch[5], double dt_s,
 		      double thrust_peak, fs_summary *out)
 {
-	memset(out, 0, sizeof *out);
-	if (tr->n_samples == 0)
-		return;
-	int cx0 = ch[0], cxm = ch[1], cF = ch[2], cT = ch[3], cTi = ch[4];
-	double lo, hi;
-	range(tr, cx0, &lo, &hi);
-	out->x0_pp = hi - lo;
-	out->x0_max_abs = fmax(fabs(lo), fabs(hi));
-	out->x0_final = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch + (size_t)cx0];
-	range(tr, cxm, &lo, &hi);
-	out->xm_pp = hi - lo;
-	range(tr, cF, &lo, &hi);
-	out->F_max = hi;
-	for (size_t i = 0; i < tr->n_samples; i++) {
-		const double *row = tr->data + i * (size_t)tr->n_ch;
-		double e = fabs(row[cTi] - row[cT]);
-		if (e > out->T_ind_err_max || e != e)
-			out->T_ind_err_max = e;
-	}
-	out->T_ind_err_rel = thrust_peak > 0 ? out->T_ind_err_max / thrust_peak : 0;
-	out->x0_final_abs = fabs(out->x0_final);
-	out->drift_signed = drift(tr, cx0, dt_s);
-	out->drift_amplitude = fabs(out->drift_signed);
-	out->x0_pp_rec = recorded_pp(tr, cx0, dt_s, 0);
-	out->settle_time = settle(tr, cx0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
-	out->duration = tr->data[(tr->n_samples - 1) * (size_t)tr->n_ch];
-	/* a trace alone: the trapezoid over its T samples */
-	for (size_t i = 1; i < tr->n_samples; i++) {
-		const double *a = tr->data + (i - 1) * (size_t)tr->n_ch;
-		const double *b = a + tr->n_ch;
-		out->impulse += 0.5 * (a[cT] + b[cT]) * (b[0] - a[0]);
-	}
-	out->samples = tr->n_samples;
+	fs_reduce a;
+	fs_reduce_init(&a);
+	size_t w = (size_t)tr->n_ch;
+	for (size_t i = 0; i < tr->n_samples; i++)
+		fs_reduce_row(&a, tr->data + i * w, ch);
+	column x0 = {tr->data + ch[0], w, tr->n_samples};
+	size_t at = 0;
+	summarise(&a, x0, dt_s, thrust_peak, 0, out, &at);
+	if (tr->n_samples)
+		out->settle_time = tr->data[at * w];
 }
 
 void fs_run_summary(const fs_run *r, fs_summary *out)
 {
-	const int ch[5] = {
-		fs_system_channel_index(r->sys, "x0"),
-		fs_system_channel_index(r->sys, "x_m"),
-		fs_system_channel_index(r->sys, "F"),
-		fs_system_channel_index(r->sys, "T"),
-		fs_system_channel_index(r->sys, "T_ind"),
-	};
-	fs_trace_summary(&r->trace, ch, r->dt, r->thrust_peak, out);
-	if (r->trace.n_samples == 0)
+	const fs_trace *tr = &r->trace;
+	fs_reduce a;
+	column x0;
+	const fs_reduce *red = &r->red;
+	if (r->keep == FS_RUN_KEEP_SUMMARY) {
+		x0 = (column){r->x0col, 1, r->next};
+	} else {
+		fs_reduce_init(&a);
+		for (size_t i = 0; i < tr->n_samples; i++)
+			fs_reduce_row(&a, tr->data + i * (size_t)tr->n_ch, r->sum_ch);
+		red = &a;
+		x0 = (column){tr->data + r->sum_ch[0], (size_t)tr->n_ch, tr->n_samples};
+	}
+	size_t at = 0;
+	summarise(red, x0, r->dt, r->thrust_peak, r->record_filter_hz, out, &at);
+	if (red->n == 0)
 		return;
-	out->x0_pp_rec = recorded_pp(&r->trace, ch[0], r->dt, r->record_filter_hz);
+	/* sample i is at t = i dt (step), the trace's time channel */
+	out->settle_time = r->keep == FS_RUN_KEEP_TRACE ? tr->data[at * (size_t)tr->n_ch]
+							: (double)at * r->dt;
 	/* the curve's exact impulse over the run */
 	out->impulse = fs_thrust_impulse(fs_system_thrust(r->sys), out->duration);
 	out->wall_ms = r->wall_ns / 1e6;

@@ -67,12 +67,23 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode,
 			fs_run **out /* OUT */, fs_error *err);
 void fs_run_free(fs_run **run);
 
-/* Streaming: the trace keeps only the latest sample (n_samples 1, row 0),
- * for a caller that reduces each sample as it comes (fidelity.h) and so
- * need not touch the memory of a whole run.  Call before the first
- * fs_run_step (FS_ERR_INPUT after); fs_run_summary then sees that one
- * sample only. */
-fs_status fs_run_set_streaming(fs_run *run, bool on, fs_error *err);
+/* What the trace keeps.  A caller that needs only the summary (check,
+ * sweep, tune, mc, `run` without a trace output) asks for
+ * FS_RUN_KEEP_SUMMARY: the trace then holds the latest sample only, and
+ * the run keeps the x0 column and a running reduction (fs_reduce) of the
+ * rest, so a 3 s firing at 10 kHz touches 240 kB instead of a few MB
+ * (first-touch page faults, not arithmetic, were most of its cost).  The
+ * summary is the same to the last bit.  FS_RUN_KEEP_LATEST keeps the
+ * latest sample only, for a caller that reduces each sample as it comes
+ * (fidelity.h); fs_run_summary then sees that one sample. */
+typedef enum {
+	FS_RUN_KEEP_TRACE,   /* every sample, every channel (the default)  */
+	FS_RUN_KEEP_SUMMARY, /* what fs_run_summary needs                  */
+	FS_RUN_KEEP_LATEST,  /* the latest sample                          */
+} fs_run_keep;
+
+/* Call before the first fs_run_step (FS_ERR_INPUT after). */
+fs_status fs_run_set_keep(fs_run *run, fs_run_keep keep, fs_error *err);
 
 /* Advances by one output sample (the first call records t = 0). */
 fs_status fs_run_step(fs_run *run, fs_error *err);
@@ -88,6 +99,19 @@ const fs_system *fs_run_system(const fs_run *run);
 const double *fs_run_state(const fs_run *run);
 /* Summary of the samples so far. */
 void fs_run_summary(const fs_run *run, fs_summary *out /* OUT */);
+
+/* The running part of a summary: extremes, the T_ind error and the
+ * trapezoid impulse over rows of channels ch[] = x0, x_m, F, T, T_ind
+ * (t is channel 0).  fs_trace_summary and a FS_RUN_KEEP_SUMMARY run share
+ * it. */
+typedef struct {
+	double x0_lo, x0_hi, xm_lo, xm_hi, F_hi, T_err;
+	double impulse, t_last, T_last, x0_last;
+	size_t n;
+} fs_reduce;
+
+void fs_reduce_init(fs_reduce *a /* OUT */);
+void fs_reduce_row(fs_reduce *a, const double *row, const int ch[5]);
 
 /* The same summary of any trace (the live loop's): ch[] gives the
  * channels x0, x_m, F, T, T_ind (in that order), t is channel 0, dt_s the

@@ -679,12 +679,13 @@ static double strut_force(const fs_system *s, const double *y)
 void fs_system_outputs(const fs_system *s, double t, const double *y,
 		       double *out)
 {
-	double T, w, g, h;
-	weights(s, t, &T, &w, &g, &h);
-	/* an output on a breakpoint reports the thrust after the jump, as
-	   fs_thrust_eval is right-continuous (the integrator's segment limit
-	   applies to the right-hand side only) */
-	T = fs_thrust_eval(s->thrust, t);
+	/* weights() without its thrust: an output on a breakpoint reports the
+	   thrust after the jump, as fs_thrust_eval is right-continuous (the
+	   integrator's segment limit applies to the right-hand side only) */
+	double mm = fs_system_motor_mass(s, t);
+	double T = fs_thrust_eval(s->thrust, t), w = 1.0 / mm;
+	double g = s->mode == FS_MODE_STAND ? 0.0 : 1.0 / (s->mv + mm);
+	double h = s->comp == FS_COMP_DALEMBERT ? fs_system_comp_weight(s, mm) : 0.0;
 	double F = strut_force(s, y);
 	double xcm = 0; /* flight: centre of mass, for the vibratory part */
 	if (s->mode == FS_MODE_FLIGHT) {

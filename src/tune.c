@@ -89,6 +89,8 @@ static fs_status nominal_value(const fs_config *cfg, const char *metric,
 	fs_summary sum;
 	fs_status s = fs_run_create(cfg, cfg->run.mode, &r, err);
 	if (!s)
+		s = fs_run_set_keep(r, FS_RUN_KEEP_SUMMARY, err);
+	if (!s)
 		s = fs_run_all(r, cancel, err);
 	if (!s) {
 		fs_run_summary(r, &sum);

@@ -337,6 +337,64 @@ static void f_halved_moves_x0_a_few_percent_T_ind_fully_fig_7_13(void **state)
 	assert_rel(s05.T_ind_err_rel, 0.5, 1e-6);
 }
 
+/* A run that keeps only what the summary needs (FS_RUN_KEEP_SUMMARY: the
+ * x0 column and a running reduction) gives the summary of the whole trace
+ * to the last bit, with a record filter and in every mode; and the
+ * summary of a whole trace by fs_trace_summary (the live loop's) agrees
+ * with the run's on every metric the run does not override. */
+static void summary_only_run_equals_whole_trace_summary(void **state)
+{
+	(void)state;
+	static const char *const modes[] = {"stand", "flight", "analog"};
+	for (int m = 0; m < 3; m++) {
+		fs_config c;
+		load(FS_PRESETS_DIR "/kroeger-ch7-step.yaml", &c);
+		char buf[64];
+		snprintf(buf, sizeof buf, "run.mode=%s", modes[m]);
+		set(&c, buf);
+		set(&c, "run.record_filter=20");
+		fs_summary whole, part, tr;
+		fs_run *r;
+		fs_error err;
+		simulate(&c, &whole, &r);
+		const int ch[5] = {
+			fs_system_channel_index(fs_run_system(r), "x0"),
+			fs_system_channel_index(fs_run_system(r), "x_m"),
+			fs_system_channel_index(fs_run_system(r), "F"),
+			fs_system_channel_index(fs_run_system(r), "T"),
+			fs_system_channel_index(fs_run_system(r), "T_ind"),
+		};
+		fs_trace_summary(fs_run_trace(r), ch, 1.0 / c.run.output_rate_hz,
+				 fs_thrust_peak(fs_system_thrust(fs_run_system(r))), &tr);
+		fs_run_free(&r);
+		if (fs_run_create(&c, c.run.mode, &r, &err) ||
+		    fs_run_set_keep(r, FS_RUN_KEEP_SUMMARY, &err) ||
+		    fs_run_all(r, NULL, &err))
+			fail_msg("%s", err.msg);
+		fs_run_summary(r, &part);
+		assert_int_equal(fs_run_trace(r)->n_samples, 1);
+		fs_run_free(&r);
+		size_t n;
+		const fs_metric_info *mt = fs_metrics(&n);
+		for (size_t i = 0; i < n; i++) {
+			double a, b, t;
+			if (!mt[i].from_summary || !strcmp(mt[i].name, "wall_ms"))
+				continue;
+			fs_summary_metric(&whole, mt[i].name, &a);
+			fs_summary_metric(&part, mt[i].name, &b);
+			if (memcmp(&a, &b, sizeof a))
+				fail_msg("%s mode: %s %.17g kept whole, %.17g summary only",
+					 modes[m], mt[i].name, a, b);
+			fs_summary_metric(&tr, mt[i].name, &t);
+			if (strcmp(mt[i].name, "impulse") && strcmp(mt[i].name, "x0_pp_rec") &&
+			    memcmp(&a, &t, sizeof a))
+				fail_msg("%s mode: %s %.17g run, %.17g fs_trace_summary",
+					 modes[m], mt[i].name, a, t);
+		}
+		assert_true(whole.x0_pp_rec < whole.x0_pp); /* the filter acted */
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -350,6 +408,7 @@ int main(void)
 		cmocka_unit_test(analog_simple_stabilizer_mode_matches_appendix_b),
 		cmocka_unit_test(sensor_errors_reach_T_ind_and_the_analog_eq_8_4),
 		cmocka_unit_test(f_halved_moves_x0_a_few_percent_T_ind_fully_fig_7_13),
+		cmocka_unit_test(summary_only_run_equals_whole_trace_summary),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
