@@ -9,21 +9,40 @@ cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 
 # Dependencies, declared once; each target links only what it uses.
+# The libraries of the core and the binary are linked from their static
+# archives where Debian ships them (option static_deps): a process then
+# starts without relocating seven shared objects, about 3 ms of every
+# short `flightstand run` on the 2-core VM (bench/bench-discrete; DESIGN
+# item: a firing in milliseconds, as a whole process).  PLplot and MPI
+# stay shared, in the modules of ui/module.
 m_dep = cc.find_library('m', required : false)
-gsl_dep = dependency('gsl')
-fyaml_dep = dependency('libfyaml')
+static_deps = get_option('static_deps')
+fs_deps = {}
+foreach name : ['gsl', 'libfyaml', 'ncursesw', 'zlib', 'jansson']
+  d = dependency(name, static : true, required : false)
+  if not static_deps or not d.found()
+    d = dependency(name)
+  endif
+  fs_deps += {name : d}
+endforeach
+gsl_dep = fs_deps['gsl']
+fyaml_dep = fs_deps['libfyaml']
+ncursesw_dep = fs_deps['ncursesw']
+zlib_dep = fs_deps['zlib']
+jansson_dep = fs_deps['jansson']
 nlopt_dep = dependency('nlopt')
-ncursesw_dep = dependency('ncursesw')
 threads_dep = dependency('threads')
-zlib_dep = dependency('zlib')
-jansson_dep = dependency('jansson')
 plplot_dep = dependency('plplot')
-cvode_dep = declare_dependency(dependencies : [
-  cc.find_library('sundials_cvode'),
-  cc.find_library('sundials_nvecserial'),
-  cc.find_library('sundials_sunmatrixdense'),
-  cc.find_library('sundials_sunlinsoldense'),
-])
+sundials = []
+foreach name : ['sundials_cvode', 'sundials_nvecserial', 'sundials_sunmatrixdense',
+                'sundials_sunlinsoldense']
+  d = cc.find_library(name, static : true, required : false)
+  if not static_deps or not d.found()
+    d = cc.find_library(name)
+  endif
+  sundials += d
+endforeach
+cvode_dep = declare_dependency(dependencies : sundials)
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 # MPI only reaches the CLI binary (ui/cli/mpi.c); the core never sees it.
 mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))

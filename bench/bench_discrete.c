@@ -49,14 +49,16 @@ static double median(double *v, int n)
 }
 
 /* One firing in process: create + integrate + summary, ms of wall time
- * (its CPU time into *cpu). */
-static double firing(const fs_config *cfg, fs_summary *s, double *cpu)
+ * (its CPU time into *cpu), keeping the trace or the summary only. */
+static double firing(const fs_config *cfg, fs_run_keep keep, fs_summary *s,
+		     double *cpu)
 {
 	fs_error err;
 	fs_run *r;
 	double c0 = cpu_ms();
 	double t0 = now_ms();
-	if (fs_run_create(cfg, cfg->run.mode, &r, &err) || fs_run_all(r, NULL, &err)) {
+	if (fs_run_create(cfg, cfg->run.mode, &r, &err) ||
+	    fs_run_set_keep(r, keep, &err) || fs_run_all(r, NULL, &err)) {
 		fprintf(stderr, "bench-discrete: %s\n", err.msg);
 		exit(3);
 	}
@@ -104,22 +106,30 @@ static void in_process(const char *path, int reps)
 	}
 	double *ms = malloc(sizeof(double) * (size_t)reps);
 	double *cpu = malloc(sizeof(double) * (size_t)reps);
-	double med[2], cmed[2];
+	double med[2][2], cmed[2][2];
 	fs_summary s[2];
-	for (int k = 0; k < 2; k++) {
-		cfg.run.integrator = k ? FS_INTEGRATOR_CVODE : FS_INTEGRATOR_DISCRETE;
-		for (int i = 0; i < reps; i++)
-			ms[i] = firing(&cfg, &s[k], &cpu[i]);
-		med[k] = median(ms, reps);
-		cmed[k] = median(cpu, reps);
-		printf("%-8s %s: wall median %.2f ms (min %.2f), CPU median %.2f ms "
-		       "(min %.2f) over %d runs, %ld steps, x0_pp %.7f in\n",
-		       fs_integrator_name(cfg.run.integrator), path, med[k], ms[0],
-		       cmed[k], cpu[0], reps, s[k].stats.steps, s[k].x0_pp);
+	static const char *const kept[2] = {"summary only (run, check, sweep)",
+					    "whole trace (--csv, --plot)"};
+	for (int keep = 0; keep < 2; keep++) {
+		printf("in process, %s:\n", kept[keep]);
+		for (int k = 0; k < 2; k++) {
+			cfg.run.integrator = k ? FS_INTEGRATOR_CVODE : FS_INTEGRATOR_DISCRETE;
+			for (int i = 0; i < reps; i++)
+				ms[i] = firing(&cfg, keep ? FS_RUN_KEEP_TRACE : FS_RUN_KEEP_SUMMARY,
+					       &s[k], &cpu[i]);
+			double first = ms[0];
+			med[keep][k] = median(ms, reps);
+			cmed[keep][k] = median(cpu, reps);
+			printf("  %-8s %s: wall median %.2f ms (min %.2f, first %.2f), CPU "
+			       "median %.2f ms over %d runs, %ld steps, x0_pp %.7f in\n",
+			       fs_integrator_name(cfg.run.integrator), path, med[keep][k],
+			       ms[0], first, cmed[keep][k], reps, s[k].stats.steps,
+			       s[k].x0_pp);
+		}
+		printf("  discrete: %d mass nodes, %ld matrix exponentials; CVODE/discrete "
+		       "ratio %.1f (wall), %.1f (CPU)\n", s[0].mass_nodes, s[0].expms,
+		       med[keep][1] / med[keep][0], cmed[keep][1] / cmed[keep][0]);
 	}
-	printf("  discrete: %d mass nodes, %ld matrix exponentials; CVODE/discrete "
-	       "ratio %.1f (wall), %.1f (CPU)\n", s[0].mass_nodes, s[0].expms,
-	       med[1] / med[0], cmed[1] / cmed[0]);
 	struct rusage ru;
 	getrusage(RUSAGE_SELF, &ru);
 	printf("  peak resident memory of this process: %.1f MiB\n", ru.ru_maxrss / 1024.0);
@@ -131,6 +141,14 @@ static void whole_process(const char *fs, const char *path, int reps)
 {
 	double *ms = malloc(sizeof(double) * (size_t)reps);
 	double *cpu = malloc(sizeof(double) * (size_t)reps);
+	/* the floor: a process that starts, prints a line and exits */
+	char *ver[] = {(char *)fs, "--version", NULL};
+	long vrss = 0;
+	for (int i = 0; i < reps; i++)
+		ms[i] = child(ver, &vrss, &cpu[i]);
+	printf("`flightstand --version` (process start and exit): wall median %.2f ms, "
+	       "CPU median %.2f ms, peak memory %.1f MiB\n", median(ms, reps),
+	       median(cpu, reps), vrss / 1024.0);
 	static const char *const integ[] = {"discrete", "cvode"};
 	double med[2], cmed[2];
 	for (int k = 0; k < 2; k++) {

@@ -96,6 +96,12 @@ test('cli-plot', find_program('bash'),
   args : [files('cli/test_plot.sh'), flightstand_exe, meson.project_source_root()],
   env : lsan_env, suite : 'cli', timeout : 600)
 
+# PLplot and MPI load only when used (ui/module): what a run maps, and a
+# missing module.
+test('cli-modules', find_program('bash'),
+  args : [files('cli/test_modules.sh'), flightstand_exe, meson.project_source_root()],
+  env : lsan_env, suite : 'cli', timeout : 120)
+
 # Written presets: relative model: paths, NAME.yaml~, split vehicles.
 test('cli-files', find_program('bash'),
   args : [files('cli/test_files.sh'), flightstand_exe, meson.project_source_root()],

@@ -1,3 +1,4 @@
+subdir('module')
 subdir('plot')
 subdir('tui')
 subdir('cli')

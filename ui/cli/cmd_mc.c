@@ -363,8 +363,10 @@ static int cmd_mc(int argc, char **argv, const cli_common *co)
 {
 	mc_args a;
 	cli_mpi mp;
-	cli_mpi_init(&mp, &argc, &argv);
-	int rc = parse(argc, argv, co, &a);
+	int rc = cli_mpi_init(&mp, &argc, &argv);
+	if (rc)
+		return rc;
+	rc = parse(argc, argv, co, &a);
 	fs_config *cfg = rc ? NULL : malloc(sizeof *cfg);
 	fs_error err;
 	fs_mc *mc = NULL;

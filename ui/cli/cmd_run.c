@@ -293,6 +293,9 @@ static int cmd_run(int argc, char **argv, const cli_common *co)
 			 : FS_ERR_NOMEM;
 	if (!s)
 		s = fs_run_create(cfg, cfg->run.mode, &run, &err);
+	/* the trace only for a file that shows it */
+	if (!s && !a.csv && !co->plot)
+		s = fs_run_set_keep(run, FS_RUN_KEEP_SUMMARY, &err);
 	if (!s)
 		s = fs_run_all(run, NULL, &err);
 	if (s) {

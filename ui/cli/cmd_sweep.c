@@ -363,8 +363,10 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 {
 	sweep_args a;
 	cli_mpi mp;
-	cli_mpi_init(&mp, &argc, &argv);
-	int rc = parse(argc, argv, co, &a);
+	int rc = cli_mpi_init(&mp, &argc, &argv);
+	if (rc)
+		return rc;
+	rc = parse(argc, argv, co, &a);
 	if (rc) {
 		cli_mpi_finalize(&mp);
 		return rc;

@@ -26,11 +26,21 @@ cli_sources = files(
   'curve.c',
   'json.c')
 flightstand_exe = executable('flightstand', cli_sources,
-  c_args : ['-DFS_VERSION="' + meson.project_version() + '"'] +
-    (mpi_dep.found() ? ['-DFS_HAVE_MPI'] : []),
-  dependencies : [flightstand_dep, fs_tui_dep, fs_plot_dep, jansson_dep] +
-    (mpi_dep.found() ? [mpi_dep] : []),
+  c_args : ['-DFS_VERSION="' + meson.project_version() + '"'],
+  dependencies : [flightstand_dep, fs_tui_dep, fs_plot_dep, jansson_dep],
   install : true)
+
+# The modules the binary loads when it needs them (ui/module/module.h),
+# built beside it, where it looks first: PLplot's figures, and MPI.
+fs_plot_module = shared_module('fs-plot', fs_plot_render_src,
+  name_prefix : '', include_directories : fs_plot_inc,
+  dependencies : [plplot_dep, m_dep],
+  install : true, install_dir : fs_module_dir)
+if mpi_dep.found()
+  fs_mpi_module = shared_module('fs-mpi', 'cli_mpi_impl.c',
+    name_prefix : '', dependencies : [mpi_dep],
+    install : true, install_dir : fs_module_dir)
+endif
 
 # The man page and the bash completion, written at build time from the
 # command table by the binary itself (`flightstand help --man`, `help

@@ -1,7 +1,13 @@
-# fs_plot: report figures through PLplot, shared by the CLI (--plot) and
-# the TUI (its plot key).
+# fs_plot: report figures, shared by the CLI (--plot) and the TUI (its
+# plot key).  The description of a figure is a static library; the
+# drawing through PLplot is the module fs-plot.so (plot_render.c), which
+# plot_write loads on first use, so that no other command maps PLplot.
+# The module is built beside the flightstand binary (ui/cli/meson.build),
+# where module.c looks first.
 fs_plot_lib = static_library('fs_plot', 'plot.c',
-  dependencies : [plplot_dep, m_dep])
+  dependencies : [fs_module_dep])
 fs_plot_dep = declare_dependency(link_with : fs_plot_lib,
   include_directories : include_directories('.'),
-  dependencies : [plplot_dep, m_dep])
+  dependencies : [fs_module_dep])
+fs_plot_render_src = files('plot_render.c')
+fs_plot_inc = include_directories('.')

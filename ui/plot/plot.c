@@ -1,25 +1,15 @@
 /*
- * plot.c - figures through PLplot (plot.h): one subpage a panel, plenv for
- * the axes (log10 axes take log10 data, as PLplot wants), pllab for the
- * axis labels and the title, pllegend for the legend, and a cmap0 made for
- * paper (white page, black axes, eight distinct series colours).  Written
- * to a temporary file beside the target, fsynced, then renamed.
+ * plot.c - figures (plot.h): the figure's description and the choice of
+ * format here; the drawing is PLplot's, in the module fs-plot.so
+ * (plot_render.c), loaded by the first plot_write of the process.
  */
 #include "plot.h"
+#include "module.h"
 
-#include <errno.h>
-#include <fcntl.h>
-#include <math.h>
-#include <plplot.h>
+#include <dlfcn.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#define DEFAULT_W 900
-#define DEFAULT_H 700
 
 const char *plot_device(const char *path)
 {
@@ -43,240 +33,28 @@ void plot_add(plot_panel *p, const char *label, const double *x,
 	p->s[p->n++] = (plot_series){ label, x, y, n, stride ? stride : 1, style };
 }
 
-/* ---- data ----------------------------------------------------------- */
-
-/* The plotted value of v on a linear or log axis; NaN when not drawable. */
-static double axis_value(double v, bool log)
-{
-	if (!isfinite(v))
-		return NAN;
-	return log ? (v > 0 ? log10(v) : NAN) : v;
-}
-
-static bool has_points(const plot_panel *p)
-{
-	for (int k = 0; k < p->n; k++)
-		if (p->s[k].style == PLOT_POINTS)
-			return true;
-	return false;
-}
-
-/* Range of a panel's x (ax = 0) or y (ax = 1) over every series, padded. */
-static void range(const plot_panel *p, int ax, double *lo, double *hi)
-{
-	bool log = ax ? p->ylog : p->xlog;
-	*lo = INFINITY;
-	*hi = -INFINITY;
-	for (int k = 0; k < p->n; k++) {
-		const plot_series *s = &p->s[k];
-		for (size_t i = 0; i < s->n; i++) {
-			double v = axis_value(ax ? s->y[i * s->stride] : s->x[i * s->stride], log);
-			if (isfinite(v) && isfinite(axis_value(ax ? s->x[i * s->stride]
-								  : s->y[i * s->stride],
-								  ax ? p->xlog : p->ylog))) {
-				*lo = fmin(*lo, v);
-				*hi = fmax(*hi, v);
-			}
-		}
-	}
-	if (!(*lo <= *hi)) {
-		*lo = 0;
-		*hi = 1;
-	}
-	double span = *hi - *lo;
-	if (span <= 1e-12 * fmax(1, fabs(*hi))) {
-		double d = fabs(*hi) > 0 ? 0.1 * fabs(*hi) : 1;
-		*lo -= d;
-		*hi += d;
-	} else if (ax || has_points(p)) { /* a time axis spans exactly the data */
-		*lo -= 0.05 * span;
-		*hi += 0.05 * span;
-	}
-}
-
-/* Draws the finite runs of s (PLplot draws no gaps itself). */
-static void draw_series(const plot_panel *p, const plot_series *s, int color)
-{
-	PLFLT *x = malloc(sizeof(PLFLT) * (s->n ? s->n : 1));
-	PLFLT *y = malloc(sizeof(PLFLT) * (s->n ? s->n : 1));
-	if (!x || !y) {
-		free(x);
-		free(y);
-		return;
-	}
-	plcol0(color);
-	pllsty(s->style == PLOT_DASHED ? 2 : 1);
-	size_t m = 0;
-	for (size_t i = 0; i <= s->n; i++) {
-		double xv = i < s->n ? axis_value(s->x[i * s->stride], p->xlog) : NAN;
-		double yv = i < s->n ? axis_value(s->y[i * s->stride], p->ylog) : NAN;
-		if (isfinite(xv) && isfinite(yv)) {
-			x[m] = xv;
-			y[m++] = yv;
-			continue;
-		}
-		if (s->style == PLOT_POINTS && m)
-			plpoin((PLINT)m, x, y, 17);
-		else if (m > 1)
-			plline((PLINT)m, x, y);
-		m = 0;
-	}
-	pllsty(1);
-	free(x);
-	free(y);
-}
-
-static void draw_legend(const plot_panel *p)
-{
-	PLINT opt[PLOT_MAX_SERIES], colors[PLOT_MAX_SERIES], styles[PLOT_MAX_SERIES];
-	PLINT sym_n[PLOT_MAX_SERIES];
-	PLFLT widths[PLOT_MAX_SERIES], sym_scale[PLOT_MAX_SERIES];
-	const char *text[PLOT_MAX_SERIES], *sym[PLOT_MAX_SERIES];
-	int n = 0;
-	for (int k = 0; k < p->n; k++) {
-		if (!p->s[k].label)
-			continue;
-		opt[n] = p->s[k].style == PLOT_POINTS ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
-		colors[n] = 2 + k % 8;
-		styles[n] = p->s[k].style == PLOT_DASHED ? 2 : 1;
-		widths[n] = 1;
-		sym_n[n] = 1;
-		sym_scale[n] = 1;
-		sym[n] = "#(728)";
-		text[n++] = p->s[k].label;
-	}
-	if (!n)
-		return;
-	PLFLT w, h;
-	plcol0(1);
-	pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-		 PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.01, 0.02,
-		 0.08, 0, 1, 1, 0, 0, n, opt, 0.8, 0.7, 1.6, 0, colors, text, NULL,
-		 NULL, NULL, NULL, colors, styles, widths, colors, sym_scale, sym_n, sym);
-}
-
-static void draw_figure(const plot_figure *fig)
-{
-	for (int i = 0; i < fig->n; i++) {
-		const plot_panel *p = &fig->p[i];
-		double x0, x1, y0, y1;
-		range(p, 0, &x0, &x1);
-		range(p, 1, &y0, &y1);
-		plcol0(1);
-		plenv(x0, x1, y0, y1, 0, (p->xlog ? 10 : 0) + (p->ylog ? 20 : 0));
-		pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "",
-		      i == 0 && fig->title ? fig->title : "");
-		for (int k = 0; k < p->n; k++)
-			draw_series(p, &p->s[k], 2 + k % 8);
-		draw_legend(p);
-	}
-}
-
-/* ---- the page and the file ------------------------------------------ */
-
-static bool have_device(const char *dev)
-{
-	const char *menu_a[128], *names_a[128];
-	const char **menu = menu_a, **names = names_a;
-	int n = 128;
-	plgDevs(&menu, &names, &n);
-	for (int i = 0; i < n; i++)
-		if (!strcmp(names[i], dev))
-			return true;
-	return false;
-}
-
-static void paper_colours(void)
-{
-	static const PLINT r[] = { 255, 0, 31, 214, 44, 148, 255, 23, 127, 140 };
-	static const PLINT g[] = { 255, 0, 119, 39, 160, 103, 127, 190, 127, 86 };
-	static const PLINT b[] = { 255, 0, 180, 40, 44, 189, 14, 207, 127, 75 };
-	plscmap0(r, g, b, 10);
-}
-
-/* mkstemp beside path: "DIR/.BASE.XXXXXX" into tmp; the fd, or -1. */
-static int temp_beside(const char *path, char *tmp, size_t n)
-{
-	const char *slash = strrchr(path, '/');
-	int dl = slash ? (int)(slash - path + 1) : 0;
-	if ((size_t)snprintf(tmp, n, "%.*s.%s.XXXXXX", dl, path, slash ? slash + 1 : path) >= n)
-		return -1;
-	int fd = mkstemp(tmp);
-	if (fd < 0)
-		return -1;
-	/* the permissions of the file it replaces, or of a new file */
-	struct stat st;
-	mode_t mode;
-	if (stat(path, &st) == 0) {
-		mode = st.st_mode & 07777;
-	} else {
-		mode_t mask = umask(0);
-		umask(mask);
-		mode = 0666 & ~mask;
-	}
-	fchmod(fd, mode);
-	return fd;
-}
-
-static int fail(char *msg, size_t n, const char *path, const char *why)
-{
-	snprintf(msg, n, "%s: cannot write the plot: %s", path, why);
-	return -1;
-}
-
-/* fsyncs the written file and its directory, then renames it over path. */
-static int commit(const char *tmp, const char *path, char *msg, size_t n)
-{
-	int fd = open(tmp, O_RDONLY);
-	off_t size = fd >= 0 ? lseek(fd, 0, SEEK_END) : -1;
-	bool ok = fd >= 0 && size > 0 && fsync(fd) == 0;
-	int e = errno;
-	if (fd >= 0)
-		close(fd);
-	if (!ok) {
-		unlink(tmp);
-		return fail(msg, n, path, size == 0 ? "PLplot wrote nothing" : strerror(e));
-	}
-	if (rename(tmp, path)) {
-		e = errno;
-		unlink(tmp);
-		return fail(msg, n, path, strerror(e));
-	}
-	char dir[4096];
-	const char *slash = strrchr(path, '/');
-	snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) + (slash == path) : 1,
-		 slash ? path : ".");
-	int dfd = open(dir, O_RDONLY);
-	if (dfd >= 0) {
-		fsync(dfd);
-		close(dfd);
-	}
-	return 0;
-}
+typedef int (*render_fn)(const plot_figure *, const char *, const char *,
+			 char *, size_t);
 
 int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n)
 {
+	static render_fn render;
 	const char *dev = plot_device(path);
-	if (!dev)
-		return fail(msg, n, path, "give a .svg, .png or .pdf file name");
-	if (!have_device(dev))
-		return fail(msg, n, path, "this PLplot has no driver for it (install "
-			    "plplot-driver-cairo for .png and .pdf)");
-	char tmp[4200];
-	int fd = temp_beside(path, tmp, sizeof tmp);
-	if (fd < 0)
-		return fail(msg, n, path, strerror(errno));
-	close(fd);
-	plsstrm(0);
-	plsdev(dev);
-	plsfnam(tmp);
-	plspage(0, 0, fig->width > 0 ? fig->width : DEFAULT_W,
-		fig->height > 0 ? fig->height : DEFAULT_H, 0, 0);
-	paper_colours();
-	plssub(1, fig->n > 0 ? fig->n : 1);
-	plinit();
-	plschr(0, fig->n > 2 ? 0.75 : 0.9);
-	draw_figure(fig);
-	plend();
-	return commit(tmp, path, msg, n);
+	if (!dev) {
+		snprintf(msg, n, "%s: cannot write the plot: give a .svg, .png or "
+			 ".pdf file name", path);
+		return -1;
+	}
+	if (!render) {
+		char why[1024];
+		void *p = fs_module_symbol("fs-plot.so", RTLD_NOW | RTLD_LOCAL,
+					   "fs_plot_render", why, sizeof why);
+		if (!p) {
+			snprintf(msg, n, "%s: cannot write the plot: %s", path, why);
+			return -1;
+		}
+		/* POSIX: a data pointer from dlsym converts to a function's */
+		memcpy(&render, &p, sizeof render);
+	}
+	return render(fig, path, dev, msg, n);
 }
