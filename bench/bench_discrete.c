@@ -11,10 +11,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+extern char **environ;
 
 #include "discrete.h"
 #include "preset.h"
@@ -68,32 +72,33 @@ static double firing(const fs_config *cfg, fs_run_keep keep, fs_summary *s,
 	return now_ms() - t0;
 }
 
-/* argv as a child process, stdout and stderr to /dev/null: wall ms, and
- * its peak resident memory in KiB through *rss. */
+/* argv as a child process (posix_spawn: no copy of this process's page
+ * tables is charged to it), stdout and stderr to /dev/null: wall ms, and
+ * its peak resident memory in KiB through *rss, CPU ms through *cpu. */
 static double child(char *const *argv, long *rss, double *cpu)
 {
-	fflush(stdout); /* else the child inherits and repeats the buffer */
+	fflush(stdout);
+	posix_spawn_file_actions_t fa;
+	posix_spawn_file_actions_init(&fa);
+	posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+	posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
 	double t0 = now_ms();
-	pid_t pid = fork();
-	if (pid == 0) {
-		if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
-			_exit(127);
-		execv(argv[0], argv);
-		_exit(127);
-	}
+	pid_t pid;
 	int st = 0;
 	struct rusage ru;
-	if (pid < 0 || wait4(pid, &st, 0, &ru) < 0 || !WIFEXITED(st) ||
-	    WEXITSTATUS(st) > 1) {
+	if (posix_spawn(&pid, argv[0], &fa, NULL, argv, environ) ||
+	    wait4(pid, &st, 0, &ru) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) > 1) {
 		fprintf(stderr, "bench-discrete: %s failed\n", argv[0]);
 		exit(3);
 	}
+	double ms = now_ms() - t0;
+	posix_spawn_file_actions_destroy(&fa);
 	if (rss)
 		*rss = ru.ru_maxrss;
 	if (cpu)
 		*cpu = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
 		       (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
-	return now_ms() - t0;
+	return ms;
 }
 
 static void in_process(const char *path, int reps)

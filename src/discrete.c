@@ -241,10 +241,10 @@ struct fs_dstep {
 	int ix0;              /* the analog's x0 in the stand state        */
 	bool ideal;           /* ideal actuator: x0 actual = held command  */
 	/* state */
-	double *buf;          /* the one block z, z1, tmp and c live in    */
+	double *buf;          /* the one block z, z1 and tmp live in       */
 	void (*kernel)(int, int, const double *restrict, const double *restrict,
 		       double, const double *restrict, double *restrict);
-	double *z, *z1, *tmp, *c;
+	double *z, *z1, *tmp;  /* z, z1: [state | input coefficients] */
 	long k;
 	int cursor;           /* node interval of the last step            */
 	fs_dstep_stats st;
@@ -757,7 +757,9 @@ fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
 		s = make_events(d, err);
 	size_t N = (size_t)d->N;
 	if (!s) {
-		d->buf = d->z = dzalloc(4 * N + 2 * (size_t)(d->deg + 1) * (size_t)d->ni);
+		/* z and z1 each [state (N) | input coefficients c], so that the
+		   kernel reads z as it is; tmp, N, for the plant's view */
+		d->buf = d->z = dzalloc(2 * (size_t)d->ncol + N);
 		if (!d->z)
 			s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	}
@@ -765,10 +767,9 @@ fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
 		fs_dstep_free(&d);
 		return s;
 	}
-	d->z1 = d->z + N;
-	d->tmp = d->z1 + N;
+	d->z1 = d->z + d->ncol;
+	d->tmp = d->z1 + d->ncol;
 	d->kernel = pick_kernel();
-	d->c = d->tmp + 2 * N + (size_t)(d->deg + 1) * (size_t)d->ni;
 	*out = d;
 	return FS_OK;
 }
@@ -874,7 +875,7 @@ static void thrust_piece(fs_dstep *d, double t0, double *cj)
  * each column costs its loads and FMAs only; the last vector of a block
  * may read up to 3 entries past its column (the next column's, or the
  * FS_DSTEP_PAD entries that end the node array) and drops them.  Each
- * block of rows is a fixed-size loop the compiler unrolls (KERNEL_ROWS). */
+ * block of rows is one fixed-size case the compiler unrolls (KERNEL_BLOCK). */
 typedef double fs_v4 __attribute__((vector_size(32), aligned(8), may_alias));
 
 #define V4_LOAD(p) (*(const fs_v4 *)(p))
@@ -1036,7 +1037,7 @@ static void internal_step(fs_dstep *d)
 		wq[q] = d->thr_kind[q] == 0 ? 1.0 : d->thr_kind[q] == 1 ? wm
 			: d->thr_kind[q] == 2 ? wm / (d->mv * wm + 1.0)
 			: fs_system_comp_weight(d->sys, 1.0 / wm);
-	double *c = d->c; /* (deg + 1) x ni, block j at c + j ni */
+	double *c = d->z + N; /* (deg + 1) x ni, block j at c + j ni */
 	memset(c, 0, sizeof(double) * (size_t)(deg + 1) * (size_t)ni);
 	for (int j = 0; j <= deg; j++)
 		for (int q = 0; q < d->nthr; q++)
@@ -1054,9 +1055,7 @@ static void internal_step(fs_dstep *d)
 	double lambda;
 	int i = locate(d, wm, &lambda);
 	/* z1 = (M_i + lambda D_i) [z; c] */
-	double *z1 = d->z1, *xe = d->tmp;
-	memcpy(xe, d->z, sizeof(double) * (size_t)N);
-	memcpy(xe + N, c, sizeof(double) * (size_t)(deg + 1) * (size_t)ni);
+	double *z1 = d->z1, *xe = d->z;
 	size_t MS = (size_t)N * (size_t)d->ncol;
 	const double *m = d->m + MS * (size_t)i;
 	/* one matrix at a node (before ignition, after burnout), two between */
