@@ -689,7 +689,6 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 	double F = strut_force(s, y);
 	double xcm = 0; /* flight: centre of mass, for the vibratory part */
 	if (s->mode == FS_MODE_FLIGHT) {
-		double mm = 1.0 / w;
 		xcm = mm * y[s->ixm];
 		for (int i = 0; i < s->nv; i++)
 			xcm += s->mass[i] * y[s->iq + i];
@@ -703,11 +702,10 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 	   the instruments see it: F_meas + f M_est a_meas */
 	double tind = 0, xddr = 0; /* stand: T_ind and x_r'' as the analog has them */
 	if (s->mode == FS_MODE_STAND) {
-		double mm = 1.0 / w;
 		tind = s->sf * F + s->sens.force_bias +
 		       noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
 		       s->fm_est * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
-		xddr = s->e * tind * (s->comp == FS_COMP_DALEMBERT ? h : 1.0 / s->mv);
+		xddr = s->comp == FS_COMP_DALEMBERT ? s->e * tind * h : s->e * tind / s->mv;
 		out[k++] = tind;
 	} else {
 		out[k++] = F + s->f * (T - F);
