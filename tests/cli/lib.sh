@@ -14,8 +14,10 @@ if [ $# -ne 3 ]; then
 	exit 2
 fi
 FS=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
-ROOT=$3
-cd "$ROOT" || exit 2
+[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
+cd "$3" || exit 2
+ROOT=$(pwd)
+command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
 
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-$1-test.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT

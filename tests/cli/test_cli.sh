@@ -5,36 +5,7 @@
 #
 # usage: tests/cli/test_cli.sh path/to/flightstand SOURCE_ROOT
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-cli-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-
-# run_fs ARGS...: runs the binary, stdout -> $TMP/out, stderr -> $TMP/err,
-# exit status -> $rc.
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err"
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" cli "$@"
 
 # bad_input NAME FIXTURE NEEDLE...: `run FIXTURE` exits 2 with one stderr
 # line that names the fixture file and contains every needle.
@@ -391,5 +362,4 @@ else
 fi
 expect_exit2 "margins with both --num and --zpk exits 2" "give one of" margins --num 1 --den "1 1" --zpk ";-1;1"
 
-echo "# $((n - failed))/$n passed"
-[ "$failed" -eq 0 ]
+finish

@@ -7,34 +7,7 @@
 #
 # usage: tests/cli/test_fidelity.sh path/to/flightstand SOURCE_ROOT
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-ROOT=$(pwd)
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-fidelity-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err"
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" fidelity "$@"
 # check NAME PYTHON-EXPR-ON-d FILE: the JSON in FILE satisfies the expression
 check() {
 	if python3 -c "import json,sys; d=json.load(open('$3')); sys.exit(0 if ($2) else 1)"; then
@@ -142,5 +115,4 @@ run_fs fidelity $P --json /nonexistent-dir/x.json
 if [ "$rc" -eq 3 ]; then pass "fidelity: an unwritable --json exits 3"
 else flunk "fidelity: an unwritable --json exits 3" "exit $rc"; fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -6,32 +6,7 @@
 # preset says it is meant (intended: {split: true}).
 #
 # usage: tests/cli/test_files.sh path/to/flightstand SOURCE_ROOT
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-files-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err" </dev/null
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" files "$@"
 
 P=presets/kroeger-ch7.yaml
 TUNE=(tune $P --vary reference.e --objective x0_pp --bounds reference.e=0.99:1.01
@@ -96,5 +71,4 @@ if [ "$rc" -eq 0 ]; then pass "check passes the whole Chapter VII vehicle"; else
 run_fs run tests/preset/split-vehicle.yaml
 if [ "$rc" -eq 0 ]; then pass "run still simulates a split vehicle (only check refuses it)"; else flunk "run simulates a split vehicle" "exit $rc"; fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish

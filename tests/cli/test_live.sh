@@ -8,34 +8,7 @@
 # clock) except where the clock is the point.
 #
 # usage: tests/cli/test_live.sh path/to/flightstand SOURCE_ROOT
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-ROOT=$(pwd)
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-live-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err"
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" live "$@"
 # json_py EXPR: evaluates EXPR on the JSON in $TMP/j (bound to d); prints it.
 json_py() { python3 -c "import json,sys; d=json.load(open('$TMP/j')); print($1)"; }
 
@@ -185,5 +158,4 @@ PY
 fi
 if [ -z "$why" ]; then pass "live: replay:LOG reproduces the logged x0 command bit for bit (17 digits)"; else flunk "live: replay" "$why"; fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish

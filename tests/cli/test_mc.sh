@@ -7,34 +7,7 @@
 #
 # usage: tests/cli/test_mc.sh path/to/flightstand SOURCE_ROOT
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-mc-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err"
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" mc "$@"
 
 # bad_mc NAME FIXTURE NEEDLE...: `mc FIXTURE` exits 2 with one stderr line
 # naming the fixture and containing every needle.
@@ -235,5 +208,4 @@ else
 	flunk "tui: the Monte Carlo mode's P(fail) is the CLI's" "tui '$tui_fails', cli '$cli_fails'"
 fi
 
-echo "$n tests, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -7,32 +7,7 @@
 # unwritable target is an I/O failure that leaves nothing behind.
 #
 # usage: tests/cli/test_plot.sh path/to/flightstand SOURCE_ROOT
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-plot-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err" </dev/null
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" plot "$@"
 
 # svg_has NAME FILE W H TEXT...: the SVG's root is W x H pt and its <text>
 # elements include every TEXT (exact element text).
@@ -139,5 +114,4 @@ else
 	flunk "--plot replaces an existing file" "exit $rc"
 fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -7,35 +7,7 @@
 #
 # usage: tests/cli/test_pulse.sh path/to/flightstand SOURCE_ROOT
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-pulse-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-
-# run_fs ARGS...: stdout -> $TMP/out, stderr -> $TMP/err, status -> $rc.
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err"
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" pulse "$@"
 
 # Figure 7-11: Kroeger's bound fails for a documented reason, flightstand's
 # own figure passes, exit 1, and the notes are printed under the results.
@@ -124,5 +96,4 @@ else
 	flunk "--set thrust.rise=thrust.peek=0.01 exits 2 naming thrust.peek" "exit $rc" "$(cat "$TMP/err")"
 fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish
