@@ -2,14 +2,15 @@
 # directory, and the TAP-like "ok - NAME" / "not ok - NAME" lines with the
 # closing count.  Sourced as
 #     . "$(dirname "$0")/lib.sh" NAME "$@"
-# with NAME the scratch directory's tag.  Sets FS (the flightstand binary,
+# with NAME the scratch directory's tag (arguments after the first two
+# are the script's own: it checks them).  Sets FS (the flightstand binary,
 # absolute), ROOT (the source root, the working directory from here on),
 # TMP (removed at exit), and defines pass, flunk, run_fs (output to
 # $TMP/out and $TMP/err, exit code in rc) and finish (the closing line and
 # the script's status).
 set -u
 
-if [ $# -ne 3 ]; then
+if [ $# -lt 3 ]; then
 	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
 	exit 2
 fi
@@ -19,7 +20,7 @@ cd "$3" || exit 2
 ROOT=$(pwd)
 command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
 
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-$1-test.XXXXXX")
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-$1.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
 
 failed=0

@@ -17,30 +17,8 @@ if [ $# -ne 3 ] && [ $# -ne 5 ]; then
 fi
 MAN=${4:+$(cd "$(dirname "$4")" && pwd)/$(basename "$4")}
 COMPLETION=${5:+$(cd "$(dirname "$5")" && pwd)/$(basename "$5")}
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
+. "$(dirname "$0")/lib.sh" cmd "$@"
 VERSION=$3
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-cmd-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-
-# run_fs ARGS...: stdout -> $TMP/out, stderr -> $TMP/err, status -> $rc.
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err" </dev/null
-	rc=$?
-}
 
 # bad NAME NEEDLE... -- ARGS...: exit 2, one stderr line with every needle.
 bad() {
@@ -259,5 +237,4 @@ if [ -n "$MAN" ]; then
 	if [ -z "$got" ]; then pass "completion: modes offers no option it does not take (--csv)"; else flunk "completion: modes --c" "got: $got"; fi
 fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish

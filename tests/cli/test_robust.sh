@@ -9,33 +9,11 @@
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
 # FS_TIMEOUT_MULT (test.sh sets it for the sanitizer build) scales the
 # per-case timeouts, which only catch hangs; no case asserts a time.
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$(cd "$2" && pwd)
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-robust-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
+. "$(dirname "$0")/lib.sh" robust "$@"
 MULT=${FS_TIMEOUT_MULT:-1}
 REG=tests/fuzz/regress
 
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
 skip() { n=$((n + 1)); echo "ok - $1 # SKIP $2"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-
 # run_fs SECONDS ARGS...: runs the binary under a timeout (times MULT),
 # stdout -> $TMP/out, stderr -> $TMP/err, exit status -> $rc (124 = hung).
 run_fs() {
@@ -309,5 +287,4 @@ else
 	flunk "foreign file not echoed" "exit $rc" "$(head -c 300 "$TMP/err")"
 fi
 
-echo "# $((n - failed))/$n passed"
-[ "$failed" -eq 0 ]
+finish

@@ -19,35 +19,13 @@
 # and the computer's lock-step wait is bounded by wait_us.
 #
 # usage: tests/cli/test_udp.sh path/to/flightstand SOURCE_ROOT
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-ROOT=$(pwd)
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-udp-test.XXXXXX")
+. "$(dirname "$0")/lib.sh" udp "$@"
 RIG_PID=""
 cleanup() {
 	[ -n "$RIG_PID" ] && kill "$RIG_PID" 2>/dev/null
 	rm -rf "$TMP"
 }
 trap cleanup EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
 # json_py FILE EXPR: EXPR on the JSON in FILE (bound to d).
 json_py() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
 
@@ -281,5 +259,4 @@ else
 	flunk "udp: no rig" "exit $rc: $(cat "$TMP/o")"
 fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -7,32 +7,7 @@
 #
 # usage: tests/cli/test_units.sh path/to/flightstand SOURCE_ROOT
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$(cd "$2" && pwd)
-[ -x "$FS" ] || { echo "$0: $FS is not executable" >&2; exit 2; }
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-units-test.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-pass() { echo "ok - $1"; }
-flunk() {
-	failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-run_fs() {
-	"$FS" "$@" >"$TMP/out" 2>"$TMP/err"
-	rc=$?
-}
+. "$(dirname "$0")/lib.sh" units "$@"
 # check NAME PYTHON: runs PYTHON on $TMP/out (as d = parsed JSON when it
 # parses) and passes when it exits 0.
 check() {
@@ -178,4 +153,4 @@ else
 	flunk "sweep: a bad --param path names --param, not --set" "exit $rc" "$(cat "$TMP/err")"
 fi
 
-exit $((failed > 0))
+finish

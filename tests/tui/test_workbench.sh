@@ -6,29 +6,8 @@
 # delete; the heat map reaches its last row.
 #
 # usage: tests/tui/test_workbench.sh path/to/flightstand SOURCE_ROOT
-set -u
-
-if [ $# -ne 2 ]; then
-	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
-	exit 2
-fi
-FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-ROOT=$2
-cd "$ROOT" || exit 2
-command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
+. "$(dirname "$0")/../cli/lib.sh" tui-wb "$@"
 export LC_ALL=C.UTF-8
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-tui-wb.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-
-failed=0
-n=0
-pass() { n=$((n + 1)); echo "ok - $1"; }
-flunk() {
-	n=$((n + 1)); failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
 
 # tui PRESET SIZE KEYS...: replays the keys (one argument a line) and dumps
 # the screen into $TMP/screen.txt; the exit status in $rc.
@@ -174,5 +153,4 @@ else
 	flunk "flightstand sweep runs the saved sweep set-up" "$(head -3 "$TMP/sweep.csv")" "$(cat "$TMP/err")"
 fi
 
-echo "# $n tests, $failed failed"
-[ "$failed" -eq 0 ]
+finish
