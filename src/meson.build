@@ -21,6 +21,7 @@ fs_sources = files(
   'live/interlock.c',
   'live/live.c',
   'live/livelog.c',
+  'live/monitor.c',
   'live/proto.c',
   'live/rig_replay.c',
   'live/rig_sim.c',

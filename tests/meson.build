@@ -48,6 +48,15 @@ foreach t : unit_tests
   test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
+# The live monitor (issue 14): its own executable, linked with the
+# allocator wrapped (-Wl,--wrap) to show that feeding it allocates nothing.
+test('monitor', executable('test-monitor', 'test_monitor.c',
+    include_directories : test_inc,
+    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc',
+                 '-Wl,--wrap=aligned_alloc'],
+    dependencies : [flightstand_dep, cmocka_dep]),
+  suite : 'unit', timeout : 120)
+
 # PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit,
 # libfyaml 0.7.12 a commented document's input (tests/lsan.supp says why).
 lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +

@@ -300,6 +300,8 @@ static void *rt_main(void *arg)
 static void keep(const fs_live_rec *rec, void *ud)
 {
 	live *L = ud;
+	if (L->o->monitor)
+		fs_monitor_feed(L->o->monitor, rec);
 	if (rec->kind == FS_REC_CYCLE && (rec->flags & FS_REC_F_NEW)) {
 		/* a cycle without a new sample (a lost datagram) holds the
 		   last one, as the computer side does */
@@ -466,6 +468,8 @@ static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 		return s;
 	fs_ilock_init(&L->il, &cfg->live, L->h);
 	L->last_cmd = cfg->live.hold;
+	if (o->monitor)
+		fs_monitor_begin(o->monitor, L->h, L->il.hold);
 	atomic_init(&L->phase, PH_WARM);
 	return L->ops->start(L->rig, err);
 }
@@ -534,14 +538,42 @@ static void summarise(live *L, fs_live_result *r)
 	r->have_summary = true;
 }
 
+static void stage(const fs_live_opts *o, fs_monitor_stage st)
+{
+	if (o->monitor)
+		fs_monitor_set_stage(o->monitor, st);
+}
+
+/* Armed, with o->fire: holds (the loop cycling at hold) until the
+ * operator fires (true) or aborts (false, r->refusal says so). */
+static bool wait_fire(const fs_live_opts *o, fs_live_result *r)
+{
+	if (!o->fire)
+		return true;
+	stage(o, FS_MON_READY);
+	struct timespec ms = {0, 1000000};
+	for (;;) {
+		if (o->abort && *o->abort)
+			return snprintf(r->refusal, sizeof r->refusal, "disarmed by the "
+					"operator before firing (the arming checks had "
+					"passed)"), false;
+		if (*o->fire)
+			return true;
+		nanosleep(&ms, NULL);
+	}
+}
+
 fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
 		      fs_live_result *r, fs_error *err)
 {
 	memset(r, 0, sizeof *r);
 	r->trip_cycle = -1;
+	stage(o, FS_MON_OPENING);
 	live *L = calloc(1, sizeof *L);
-	if (!L)
+	if (!L) {
+		stage(o, FS_MON_ENDED);
 		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
 	fs_status s = setup(L, cfg, o, r, err);
 	fs_log_writer *w = NULL;
 	fs_log_info info;
@@ -557,24 +589,31 @@ fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
 	if (s) {
 		fs_log_writer_finish(&w, NULL, NULL);
 		teardown(L);
+		stage(o, FS_MON_ENDED);
 		return s;
 	}
+	if (o->monitor)
+		fs_monitor_set_note(o->monitor, r->rt.fifo, r->rt.note);
+	stage(o, FS_MON_WARMUP);
 	struct timespec ms = {0, 1000000};
 	while (atomic_load(&L->phase) == PH_WARM)
 		nanosleep(&ms, NULL);
+	stage(o, FS_MON_CHECKS);
 	fs_status arm_st = FS_OK;
 	fs_error arm_err;
 	fs_error_clear(&arm_err);
 	if (o->abort && *o->abort) {
 		snprintf(r->refusal, sizeof r->refusal, "aborted by the operator before arming");
 		atomic_store(&L->phase, PH_STOP);
-	} else if (arm_checks(L, r, &arm_err, &arm_st)) {
+	} else if (arm_checks(L, r, &arm_err, &arm_st) && wait_fire(o, r)) {
 		r->armed = true;
+		stage(o, FS_MON_FIRING);
 		atomic_store_explicit(&L->phase, PH_GO, memory_order_release);
 	} else {
 		atomic_store(&L->phase, PH_STOP);
 	}
 	pthread_join(th, NULL);
+	stage(o, FS_MON_CLOSING);
 	results(L, r);
 	fs_log_end end = {0};
 	end.cycles = L->cycles;
@@ -597,6 +636,8 @@ fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
 	if (w)
 		r->log_bytes = fs_log_writer_bytes(w);
 	s = fs_log_writer_finish(&w, &end, err);
+	if (o->monitor)
+		fs_monitor_flush(o->monitor); /* the writer is joined: ours now */
 	summarise(L, r);
 	L->ops->stop(L->rig, NULL);
 	if (L->ops->report)
@@ -604,5 +645,6 @@ fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
 	teardown(L);
 	if (!s && arm_st)
 		s = fs_error_set(err, arm_st, "%s", arm_err.msg);
+	stage(o, FS_MON_ENDED);
 	return s;
 }

@@ -19,6 +19,11 @@
  * when the rig runs on the wall clock) is stable by the core's margins
  * analysis (standloop.h, margins.h: `margins --preset --ts --zoh
  * --delay`).
+ *
+ * A front end watches a session it runs on a thread of its own through
+ * o->monitor (decimated samples and the session's stage, fed by the log
+ * writer thread: the loop thread never waits on it) and steers it with
+ * o->fire (an operator's "fire" after arming) and o->abort.
  */
 #ifndef FS_LIVE_H
 #define FS_LIVE_H
@@ -28,6 +33,7 @@
 
 #include "config.h"
 #include "interlock.h"
+#include "monitor.h"
 #include "rig.h"
 #include "rt.h"
 #include "run.h"
@@ -53,6 +59,14 @@ typedef struct {
 				      and the timing check then mean nothing:
 				      skipped, overruns not counted)          */
 	volatile const int *abort; /* the operator's abort flag (may be NULL)   */
+	volatile const int *fire;  /* NULL: fire as soon as armed; else, once
+				      the arming checks pass, hold (loop
+				      cycling, command at hold) until *fire
+				      (fire) or *abort (disarm: refusal
+				      "disarmed by the operator")            */
+	fs_monitor *monitor;       /* NULL, or a front end's monitor
+				      (monitor.h; one per session): fed by
+				      the log writer, never by the loop      */
 } fs_live_opts;
 
 void fs_live_opts_default(fs_live_opts *o /* OUT */);
