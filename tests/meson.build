@@ -126,6 +126,10 @@ test('tui-workbench', find_program('bash'),
 test('tui-tmux', find_program('bash'),
   args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120, is_parallel : false)
+# The Live screen (issue 14): arm, fire, abort on the sim rig in tmux.
+test('tui-live', find_program('bash'),
+  args : [files('tui/test_tmux_live.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'tui', timeout : 180, is_parallel : false)
 
 # Issue 9: units of outside files, holds, small figures (CLI).
 test('cli-units', find_program('bash'),

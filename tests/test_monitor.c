@@ -172,8 +172,9 @@ static void drop_on_full_counted(void **state)
 
 /* The running counts against records made by hand: a gap of 7 cycles is
  * 7 lost, NONE flags are late, OVERRUN flags overruns, latencies fall in
- * their bins, the tare of the arm record comes off F, and the largest
- * command step and excursion from hold are kept. */
+ * their bins, the tare of the arm record comes off F, the largest
+ * command step and excursion from hold are kept, and each sample carries
+ * the range of its window (NaN where nothing was finite). */
 static void running_counts(void **state)
 {
 	(void)state;
@@ -216,6 +217,12 @@ static void running_counts(void **state)
 	assert_rel(last.cmd_dev_max, 0.064, 1e-12);
 	assert_rel(last.cmd_step_max, 0.015, 1e-12); /* 0.064 - 0.049 */
 	assert_true(last.flags & FS_REC_F_OVERRUN);
+	/* the window since the first sample: records 1 .. 8 */
+	assert_rel(last.x0_lo, 0.011, 1e-12);
+	assert_rel(last.x0_hi, 0.074, 1e-12);
+	assert_rel(last.F_lo, 100.0, 1e-15);
+	assert_rel(last.F_hi, 100.0, 1e-15);
+	assert_true(isnan(last.T_lo) && isnan(last.T_hi));
 	fs_monitor_free(&m);
 }
 

@@ -31,6 +31,8 @@ struct fs_monitor {
 	fs_monitor_sample cur;   /* the running sample                     */
 };
 
+static void window_clear(fs_monitor_sample *c);
+
 static const char *const stage_names[] = {
 #define FS_MON_STAGE_NAME(e, name) name,
 	FS_MONITOR_STAGE_LIST(FS_MON_STAGE_NAME)
@@ -88,6 +90,22 @@ void fs_monitor_begin(fs_monitor *m, double period_s, double hold)
 	memset(&m->cur, 0, sizeof m->cur);
 	m->cur.t_s = m->cur.T_ind = NAN;
 	m->cur.x0_cmd = hold;
+	window_clear(&m->cur);
+}
+
+static void window_clear(fs_monitor_sample *c)
+{
+	c->x0_lo = c->x0_hi = c->F_lo = c->F_hi = c->T_lo = c->T_hi = NAN;
+}
+
+static void widen(double *lo, double *hi, double v)
+{
+	if (!isfinite(v))
+		return;
+	if (!(v >= *lo)) /* NaN too */
+		*lo = v;
+	if (!(v <= *hi))
+		*hi = v;
 }
 
 static void push(fs_monitor *m)
@@ -98,6 +116,7 @@ static void push(fs_monitor *m)
 	m->last_push = m->cur.cycle;
 	m->pushed_any = true;
 	m->cur.flags = 0;
+	window_clear(&m->cur);
 }
 
 static int lat_bin(uint32_t ns)
@@ -160,6 +179,9 @@ void fs_monitor_feed(fs_monitor *m, const fs_live_rec *r)
 	c->trip = r->trip;
 	c->flags |= r->flags;
 	c->latency_ns = r->latency_ns;
+	widen(&c->x0_lo, &c->x0_hi, c->x0_cmd);
+	widen(&c->F_lo, &c->F_hi, c->F);
+	widen(&c->T_lo, &c->T_hi, c->T_ind);
 	m->have_rec = true;
 	if (!m->pushed_any || changed || r->cycle >= m->last_push + m->every)
 		push(m);

@@ -66,6 +66,9 @@ typedef struct {
 	double x0_cmd;          /* the command written, length               */
 	double F;               /* strut force, tared once armed, force      */
 	double T_ind;           /* indicated thrust (NaN when not stepped)   */
+	/* the range of each over the records since the last sample (what a
+	   20 Hz sample alone would alias away): NaN when none was finite */
+	double x0_lo, x0_hi, F_lo, F_hi, T_lo, T_hi;
 	uint8_t state, trip;    /* fs_live_state, fs_trip                    */
 	uint16_t flags;         /* FS_REC_F_* of the records since the last
 				   sample, or'ed                             */

@@ -9,7 +9,8 @@
 #include "tui.h"
 
 #define TUI_SCREEN_LIST(X) \
-	X(model) X(stabilizer) X(thrust) X(run) X(sweep) X(stability)
+	X(model) X(stabilizer) X(thrust) X(run) X(sweep) X(stability) \
+	X(live)
 
 #define TUI_DECLARE(name) extern const tui_screen_ops tui_screen_##name;
 TUI_SCREEN_LIST(TUI_DECLARE)

@@ -1,0 +1,208 @@
+#!/usr/bin/env bash
+# test_tmux_live.sh - the Live screen (issue 14) in a real terminal (tmux,
+# 100x30) on the sim rig: a asks before arming and n cancels; y arms
+# (warm-up, arming checks) and holds at the fire gate; f fires; two
+# captures during the firing differ and the charts have points; after it
+# the summary shows the x0 peak to peak that `flightstand live --backend
+# sim --free-run` gives for the same preset (the sim rig runs in lock-step:
+# the same firing whatever the clock does) and the log's path, and
+# `flightstand log` finds the firing's 60001 samples there; a second firing
+# aborted with x trips on abort and ramps to hold (the state and trip
+# lines say so, and the log's reason is abort, its final state safe and
+# its largest command step within the rate limit); a rate whose sampled
+# loop is unstable is refused to arm with the margins' reason on screen.
+#
+# The machine running the tests is shared and loaded, so the screen's
+# timing check is turned off (t) and the preset's overrun policy set to
+# tolerate: the loop still runs on the clock and counts its overruns, but
+# the test does not depend on this machine meeting a 50 us deadline.
+#
+# usage: tests/tui/test_tmux_live.sh path/to/flightstand SOURCE_ROOT
+# Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed, 0
+# with an "ok - ... skipped" line when tmux is not installed.
+set -u
+
+if [ $# -ne 2 ]; then
+	echo "usage: $0 FLIGHTSTAND SOURCE_ROOT" >&2
+	exit 2
+fi
+FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+ROOT=$2
+cd "$ROOT" || exit 2
+if ! command -v tmux >/dev/null; then
+	echo "ok - tui live tmux: skipped: no tmux"
+	exit 0
+fi
+command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-tui-live.XXXXXX")
+SOCK=fs-tui-live-$$
+T() { tmux -L "$SOCK" "$@"; }
+trap 'T kill-server 2>/dev/null; rm -rf "$TMP"' EXIT
+PRESET=presets/kroeger-ch7-live.yaml
+
+failed=0
+pass() { echo "ok - $1"; }
+flunk() {
+	failed=$((failed + 1)); echo "not ok - $1"
+	shift
+	for l in "$@"; do echo "#   $l"; done
+}
+screen() { T capture-pane -p -t live; }
+# wait_for REGEX [SECONDS]: polls the pane until a line matches.
+wait_for() {
+	local i n=$(( ${2:-10} * 20 ))
+	for ((i = 0; i < n; i++)); do
+		screen 2>/dev/null | grep -qE -- "$1" && return 0
+		sleep 0.05
+	done
+	return 1
+}
+dump_on_fail() { screen 2>/dev/null | sed 's/^/#   | /'; }
+# cols FROM TO: characters FROM..TO (1-based) of every line (cut -c counts
+# bytes, and the frames and braille cells are three bytes each)
+cols() { python3 -c 'import sys; a, b = int(sys.argv[1]), int(sys.argv[2]); [print(l.rstrip("\n")[a - 1:b]) for l in sys.stdin]' "$1" "$2"; }
+# the strip charts: columns 42.. of rows 2..17
+charts() { screen | sed -n '2,17p' | cols 42 100; }
+# the log's path as the Firing box shows it: the lines after "log:", joined
+shown_log() { screen | cols 73 99 | sed -n '/^log:/,$p' | sed '1d' | sed '/^ *$/q' | tr -d ' \n'; }
+# braille cells with dots (U+2801 .. U+28FF) in the charts
+points() { charts | python3 -c 'import sys; print(sum(1 for c in sys.stdin.read() if 0x2801 <= ord(c) <= 0x28FF))'; }
+same_digits() {
+	python3 - "$1" "$2" <<'EOF'
+import sys
+shown, value = sys.argv[1], float(sys.argv[2])
+digits = len(shown.lstrip('-+').split('e')[0].replace('.', '').lstrip('0')) or 1
+sys.exit(0 if float(f"{value:.{digits}g}") == float(shown) else 1)
+EOF
+}
+json_py() { python3 -c "import json,sys; d=json.load(open('$TMP/j')); print($1)"; }
+
+cat >"$TMP/tmux.conf" <<'EOF'
+set -g remain-on-exit on
+set -g status off
+set -sg escape-time 0
+EOF
+start_tui() { # start_tui NAME ARGS...: a TUI in session "live"
+	T kill-session -t live 2>/dev/null
+	T -f "$TMP/tmux.conf" new-session -d -s live -x 100 -y 30 \
+		"sh -c 'TMPDIR=\"$TMP\" LC_ALL=C.UTF-8 \"$FS\" tui $*; echo \$? > \"$TMP/rc\"'"
+	wait_for "7 Live" && T send-keys -t live 7 && wait_for "state +idle"
+}
+
+start_tui $PRESET --set live.overrun_policy=tolerate || flunk "tui live: the Live screen opens" "$(dump_on_fail)"
+T send-keys -t live t
+wait_for "timing OFF" >/dev/null
+
+# --- a asks; n cancels -------------------------------------------------------
+T send-keys -t live a
+if wait_for "arm the stand on sim at 20000 Hz for a 3 s firing\? \(y/n\)"; then
+	T send-keys -t live n
+	if wait_for "cancelled" && screen | grep -qE "state +idle"; then
+		pass "tui live: a asks before arming and n leaves the stand idle"
+	else
+		flunk "tui live: n cancels arming" "$(dump_on_fail)"
+	fi
+else
+	flunk "tui live: a asks before arming" "$(dump_on_fail)"
+fi
+
+# --- y arms (warm-up, checks) and holds at the fire gate ---------------------
+T send-keys -t live a
+wait_for "\(y/n\)" >/dev/null
+T send-keys -t live y
+if wait_for "state +ARMED: f fires" 20; then
+	pass "tui live: y arms: warm-up and arming checks pass, held at the fire gate"
+else
+	flunk "tui live: y arms and holds at the fire gate" "$(dump_on_fail)"
+fi
+
+# --- f fires; the charts move -------------------------------------------------
+T send-keys -t live f
+if wait_for "state +FIRING" 10; then
+	sleep 0.3
+	a=$(charts); pa=$(points)
+	sleep 0.6
+	b=$(charts); pb=$(points)
+	if [ "$a" != "$b" ] && [ "${pb:-0}" -gt "${pa:-0}" ] && [ "${pa:-0}" -gt 0 ]; then
+		pass "tui live: f fires and the strip charts move ($pa, then $pb braille cells with points)"
+	else
+		flunk "tui live: the strip charts move during the firing" "points $pa then $pb" "$(dump_on_fail)"
+	fi
+else
+	flunk "tui live: f fires" "$(dump_on_fail)"
+	flunk "tui live: the strip charts move during the firing"
+fi
+
+# --- the summary and the log after the firing ---------------------------------
+if wait_for "result +done" 30 && wait_for "firing done"; then
+	shown=$(screen | sed -n 's/.*x0 p-p *\([-+0-9.e]*\) .*/\1/p' | head -1)
+	cli=$("$FS" live $PRESET --backend sim --free-run --json - 2>/dev/null |
+	      python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["x0_pp"]))')
+	if [ -n "$shown" ] && [ -n "$cli" ] && same_digits "$shown" "$cli"; then
+		pass "tui live: the summary's x0 p-p $shown = flightstand live --backend sim --free-run ($cli)"
+	else
+		flunk "tui live: the summary's x0 p-p = flightstand live" "screen '$shown', cli '$cli'" "$(dump_on_fail)"
+	fi
+	# the log's path: the Firing box's lines after "log:", joined
+	log=$(shown_log)
+	if [ -n "$log" ] && [ -f "$log" ] && "$FS" log "$log" --json "$TMP/j" >/dev/null 2>&1 &&
+	   [ "$(json_py "d['state'], d['firing_samples'], d['lost_samples'], len(d['trips'])")" = "done 60001 0 0" ]; then
+		pass "tui live: the log's path is shown and flightstand log finds the 60001 samples there"
+	else
+		flunk "tui live: the log's path is shown and the log holds the firing" "path '$log'" "$(dump_on_fail)"
+	fi
+else
+	flunk "tui live: the summary appears after the firing" "$(dump_on_fail)"
+	flunk "tui live: the log's path is shown"
+fi
+
+# --- a second firing, aborted: trip on abort, ramp to hold -------------------
+T send-keys -t live a
+wait_for "\(y/n\)" >/dev/null
+T send-keys -t live y
+wait_for "state +ARMED: f fires" 20 >/dev/null
+T send-keys -t live f
+if wait_for "state +FIRING" 10 && sleep 0.4 && T send-keys -t live x &&
+   wait_for "state +TRIPPED, safe at hold" 10 && wait_for "trip +abort: ramped to hold" &&
+   wait_for "│abort +TRIPPED"; then
+	pass "tui live: x aborts the second firing: tripped on abort, ramped to hold, safe"
+else
+	flunk "tui live: x aborts the second firing with a ramp to hold" "$(dump_on_fail)"
+fi
+log=$(shown_log)
+step=$(python3 -c "print(10 / 20000)") # live.rate_limit / live.rate, in per period
+if [ -n "$log" ] && "$FS" log "$log" --json "$TMP/j" >/dev/null 2>&1 &&
+   [ "$(json_py "d['trips'][0]['reason'], d['state']")" = "abort safe" ] &&
+   [ "$(json_py "d['max_cmd_step'] <= $step * (1 + 1e-9)")" = True ]; then
+	pass "tui live: the aborted firing's log says abort, ends safe, never stepped beyond $step in a period"
+else
+	flunk "tui live: the aborted firing's log says abort and ramp" "path '$log'" \
+		"$(cat "$TMP/j" 2>/dev/null)" "$(dump_on_fail)"
+fi
+[ -n "${FS_TUI_LIVE_CAPTURE:-}" ] && screen >"$FS_TUI_LIVE_CAPTURE"
+
+# --- quit: y leaves with 0 ----------------------------------------------------
+T send-keys -t live q
+i=0
+while [ ! -s "$TMP/rc" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+if [ "$(cat "$TMP/rc" 2>/dev/null)" = 0 ]; then
+	pass "tui live: q quits with exit status 0"
+else
+	flunk "tui live: q quits with exit status 0" "exit status '$(cat "$TMP/rc" 2>/dev/null)'"
+fi
+
+# --- a rate whose sampled loop is unstable: refused, the reason shown --------
+rm -f "$TMP/rc"
+start_tui $PRESET --set live.rate=12000 || true
+T send-keys -t live t a
+wait_for "\(y/n\)" >/dev/null
+T send-keys -t live y
+if wait_for "state +not fired \(refused\)" 20 && wait_for "│margins: the stand loop" &&
+   screen | grep -q "not fired: margins"; then
+	pass "tui live: at 12 kHz arming is refused with the margins' reason on screen"
+else
+	flunk "tui live: at 12 kHz arming is refused with the margins' reason" "$(dump_on_fail)"
+fi
+T send-keys -t live q
+exit $((failed > 0))

@@ -1,0 +1,740 @@
+/*
+ * screen_live.c - the Live screen (issue 14): the stand in real time, as
+ * the operator watches it.  At a glance: the rig and the session's state,
+ * every interlock with OK or TRIPPED, strip charts of the x0 command, the
+ * strut force F and the indicated thrust T_ind, the wake-latency
+ * histogram and the counters (lost, late, overruns), and after a firing
+ * its summary and the log's path.
+ *
+ * The session is the core's fs_live_run (src/live/live.h), run on a
+ * thread this screen starts, exactly as `flightstand live` runs it: the
+ * loop thread it makes is real time, and this screen never talks to it.
+ * What the screen shows comes from the session's monitor (monitor.h:
+ * decimated samples at about 20 Hz of loop time, fed by the log writer
+ * thread, never by the loop), which the main loop's poll drains while it
+ * keeps redrawing.  a asks before arming and starts the session (warm-up,
+ * arming checks); once armed, f fires (the fire gate of fs_live_opts);
+ * x, Esc or ! aborts: the loop trips on `abort` and ramps the command to
+ * hold at the rate limit, never in a step, or disarms before the firing.
+ */
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "live.h"
+#include "monitor.h"
+#include "tui.h"
+
+#define LEFT_W 40       /* rig, interlocks, counters                  */
+#define BOTTOM_H 11     /* the latency and summary boxes               */
+#define LAT_W 30
+#define MON_CAPACITY 1024 /* 50 s of samples between two polls at most */
+#define PTS_MAX (1u << 20) /* chart points kept (14 h at 20 Hz)        */
+#define SPEC_MAX 512
+
+/* this screen's own actions (tui.h: numbered from ACT_SCREEN_OWN) */
+#define ACT_ARM ((tui_action)(ACT_SCREEN_OWN + 0))
+#define ACT_FIRE ((tui_action)(ACT_SCREEN_OWN + 1))
+#define ACT_ABORT ((tui_action)(ACT_SCREEN_OWN + 2))
+#define ACT_BACKEND ((tui_action)(ACT_SCREEN_OWN + 3))
+#define ACT_LOG ((tui_action)(ACT_SCREEN_OWN + 4))
+#define ACT_TIMING ((tui_action)(ACT_SCREEN_OWN + 5))
+enum { TAG_BACKEND, TAG_LOG };
+/* chart point columns: time, then each channel's low and high over the
+ * sample's window (the monitor's envelope: no aliasing at 20 Hz) */
+enum { P_T, P_X0, P_X0_HI, P_F, P_F_HI, P_TI, P_TI_HI, P_N };
+
+typedef struct {
+	/* settings */
+	char backend[SPEC_MAX]; /* sim | udp:HOST:PORT | replay:FILE         */
+	char log[FS_PATH_MAX];  /* "" = a new file under $TMPDIR             */
+	bool check_timing;
+	bool scripted;          /* the TUI's scripted mode (--keys)          */
+	/* the session: its thread owns cfg, o and res while running */
+	fs_config *cfg;
+	fs_live_opts o;
+	fs_live_result *res;
+	char rig_spec[SPEC_MAX];
+	fs_status rc;
+	fs_error err;
+	fs_monitor *mon;
+	pthread_t th;
+	atomic_bool running, joined;
+	volatile int fire, abort;
+	int sessions;
+	/* what the screen shows */
+	char log_path[FS_PATH_MAX]; /* of the session on show            */
+	double duration_s, rate_hz;
+	fs_monitor_stage stage;
+	bool have_last, have_note, have_result, fifo;
+	fs_monitor_sample last;
+	char note[384];
+	double *pts;
+	size_t n_pts, cap_pts;
+} live_state;
+
+/* ------------------------------------------------------- lifecycle */
+
+static void *live_create(tui_app *app)
+{
+	live_state *s = calloc(1, sizeof *s);
+	if (!s)
+		return NULL;
+	s->scripted = app->scripted;
+	s->cfg = malloc(sizeof *s->cfg);
+	s->res = calloc(1, sizeof *s->res);
+	if (!s->cfg || !s->res) {
+		free(s->cfg);
+		free(s->res);
+		free(s);
+		return NULL;
+	}
+	snprintf(s->backend, sizeof s->backend, "sim");
+	s->check_timing = true;
+	atomic_init(&s->running, false);
+	atomic_init(&s->joined, true);
+	return s;
+}
+
+static void live_destroy(void *p)
+{
+	live_state *s = p;
+	if (!atomic_load(&s->joined)) {
+		s->abort = 1; /* quitting mid-firing: ramp to hold, then go */
+		pthread_join(s->th, NULL);
+	}
+	fs_monitor_free(&s->mon);
+	free(s->pts);
+	free(s->cfg);
+	free(s->res);
+	free(s);
+}
+
+/* ---------------------------------------------------------- session */
+
+static void *session_main(void *arg)
+{
+	live_state *s = arg;
+	fs_error_clear(&s->err);
+	s->rc = fs_live_run(s->cfg, &s->o, s->res, &s->err);
+	atomic_store(&s->running, false);
+	return NULL;
+}
+
+/* The rig of s->backend into o, as `flightstand live --backend` reads it;
+ * false with a message when it is none of them. */
+static bool backend_opts(tui_app *app, live_state *s, fs_live_opts *o)
+{
+	const char *b = s->backend;
+	if (!strcmp(b, "sim")) {
+		o->rig = &fs_rig_sim_ops;
+	} else if (!strncmp(b, "replay:", 7) && b[7]) {
+		o->rig = &fs_rig_replay_ops;
+		snprintf(s->rig_spec, sizeof s->rig_spec, "%s", b + 7);
+		o->rig_path = s->rig_spec;
+	} else if (!strncmp(b, "udp:", 4) && b[4]) {
+		o->rig = &fs_rig_udp_ops;
+		snprintf(s->rig_spec, sizeof s->rig_spec, "%s", b + 4);
+		o->rig_path = s->rig_spec;
+	} else {
+		tui_msg(app, true, "backend '%s': expected sim, replay:FILE or udp:HOST:PORT", b);
+		return false;
+	}
+	return true;
+}
+
+/* The session's log: the file set with l, or a new one under $TMPDIR. */
+static bool log_choose(tui_app *app, live_state *s)
+{
+	if (s->log[0]) {
+		snprintf(s->log_path, sizeof s->log_path, "%s", s->log);
+		return true;
+	}
+	const char *dir = getenv("TMPDIR");
+	if (!dir || !*dir)
+		dir = "/tmp";
+	snprintf(s->log_path, sizeof s->log_path, "%s/flightstand-live-XXXXXX.log", dir);
+	int fd = mkstemps(s->log_path, 4);
+	if (fd < 0) {
+		tui_msg(app, true, "log: cannot make a file in %s: %s (l sets one)", dir,
+			strerror(errno));
+		return false;
+	}
+	close(fd); /* the log writer truncates and writes it */
+	return true;
+}
+
+static double firing_duration(const fs_config *c)
+{
+	return c->live.duration_s > 0 ? c->live.duration_s : c->run.duration_s;
+}
+
+/* y on "arm?": a new session on its thread, held at the fire gate. */
+static void arm_confirmed(tui_app *app, void *p)
+{
+	live_state *s = p;
+	if (!atomic_load(&s->joined))
+		return;
+	fs_live_opts o;
+	fs_live_opts_default(&o);
+	if (!backend_opts(app, s, &o) || !log_choose(app, s))
+		return;
+	fs_error err;
+	fs_monitor_free(&s->mon);
+	if (fs_monitor_create(FS_MONITOR_HZ, MON_CAPACITY, &s->mon, &err)) {
+		tui_msg(app, true, "%s", err.msg);
+		return;
+	}
+	*s->cfg = app->cfg;
+	o.log_path = s->log_path;
+	o.check_timing = s->check_timing;
+	o.fire = &s->fire;
+	o.abort = &s->abort;
+	o.monitor = s->mon;
+	s->o = o;
+	s->fire = s->abort = 0;
+	s->duration_s = firing_duration(s->cfg);
+	s->rate_hz = s->cfg->live.rate_hz;
+	s->stage = FS_MON_OPENING;
+	s->have_last = s->have_note = s->have_result = false;
+	s->n_pts = 0;
+	s->note[0] = '\0';
+	atomic_store(&s->running, true);
+	atomic_store(&s->joined, false);
+	if (pthread_create(&s->th, NULL, session_main, s)) {
+		atomic_store(&s->running, false);
+		atomic_store(&s->joined, true);
+		tui_msg(app, true, "cannot start the session's thread");
+		return;
+	}
+	s->sessions++;
+	tui_msg(app, false, "session %d: warm-up and arming checks on %s", s->sessions,
+		s->backend);
+}
+
+static void arm_ask(tui_app *app, live_state *s)
+{
+	if (!atomic_load(&s->joined)) {
+		tui_msg(app, true, "a session is running: x aborts it");
+		return;
+	}
+	tui_confirm(app, arm_confirmed, s, "arm the stand on %s at %g Hz for a %g s firing?",
+		    s->backend, app->cfg.live.rate_hz, firing_duration(&app->cfg));
+}
+
+static bool session_live(const live_state *s)
+{
+	return !atomic_load(&s->joined);
+}
+
+/* ------------------------------------------------------------- poll */
+
+static void keep_point(live_state *s, const fs_monitor_sample *m)
+{
+	if (!isfinite(m->t_s) || s->n_pts >= PTS_MAX)
+		return;
+	if (s->n_pts == s->cap_pts) {
+		size_t cap = s->cap_pts ? 2 * s->cap_pts : 1024;
+		double *d = realloc(s->pts, cap * P_N * sizeof *d);
+		if (!d)
+			return;
+		s->pts = d;
+		s->cap_pts = cap;
+	}
+	double *row = s->pts + s->n_pts++ * P_N;
+	row[P_T] = m->t_s;
+	row[P_X0] = isfinite(m->x0_lo) ? m->x0_lo : m->x0_cmd;
+	row[P_X0_HI] = isfinite(m->x0_hi) ? m->x0_hi : m->x0_cmd;
+	row[P_F] = isfinite(m->F_lo) ? m->F_lo : m->F;
+	row[P_F_HI] = isfinite(m->F_hi) ? m->F_hi : m->F;
+	row[P_TI] = isfinite(m->T_lo) ? m->T_lo : m->T_ind;
+	row[P_TI_HI] = isfinite(m->T_hi) ? m->T_hi : m->T_ind;
+}
+
+static void drain(live_state *s)
+{
+	fs_monitor_sample m;
+	while (s->mon && fs_monitor_pop(s->mon, &m)) {
+		s->last = m;
+		s->have_last = true;
+		keep_point(s, &m);
+	}
+	if (s->mon && !s->have_note)
+		s->have_note = fs_monitor_get_note(s->mon, &s->fifo, s->note, sizeof s->note);
+	if (s->mon)
+		s->stage = fs_monitor_get_stage(s->mon);
+}
+
+static void ended(tui_app *app, live_state *s)
+{
+	const fs_live_result *r = s->res;
+	s->have_result = true;
+	if (s->rc && !r->cycles)
+		tui_msg(app, true, "%s", s->err.msg);
+	else if (!r->armed)
+		tui_msg(app, true, "not fired: %s", r->refusal);
+	else if (r->trips)
+		tui_msg(app, r->trip != FS_TRIP_ABORT, "TRIPPED: %s at t = %.4f s; ramped to hold",
+			fs_trip_name(r->trip), r->trip_t_s);
+	else if (s->rc)
+		tui_msg(app, true, "%s", s->err.msg);
+	else
+		tui_msg(app, false, "firing done: x0 p-p %.5g %s, no trip",
+			r->summary.x0_pp, tui_unit(s->cfg, "length"));
+}
+
+static int live_poll(tui_app *app, void *p)
+{
+	live_state *s = p;
+	if (atomic_load(&s->joined))
+		return 0;
+	drain(s);
+	if (atomic_load(&s->running))
+		return TUI_REDRAW;
+	pthread_join(s->th, NULL);
+	atomic_store(&s->joined, true);
+	drain(s);
+	ended(app, s);
+	return TUI_REDRAW;
+}
+
+/* Busy while the session runs (the main loop then polls and redraws),
+ * except, in the scripted mode, while it waits for the operator (armed,
+ * at the fire gate): the script then sends its next key. */
+static bool live_busy(void *p)
+{
+	live_state *s = p;
+	if (!session_live(s))
+		return false;
+	return !s->scripted || !s->mon || fs_monitor_get_stage(s->mon) != FS_MON_READY;
+}
+
+/* ------------------------------------------------------------- draw */
+
+/* The operator's one-word state and what follows it. */
+static void state_text(const live_state *s, char *buf, size_t n, bool *alarm)
+{
+	*alarm = false;
+	bool live = session_live(s);
+	fs_live_state st = s->have_last ? (fs_live_state)s->last.state : FS_LIVE_IDLE;
+	if (!live && !s->have_result) {
+		snprintf(buf, n, "idle (a arms)");
+		return;
+	}
+	if (!live && !s->res->armed) {
+		*alarm = true;
+		snprintf(buf, n, "not fired (refused)");
+		return;
+	}
+	switch (st) {
+	case FS_LIVE_IDLE:
+		if (live && s->stage == FS_MON_READY)
+			snprintf(buf, n, "ARMED: f fires, x disarms");
+		else
+			snprintf(buf, n, "%s", live ? fs_monitor_stage_name(s->stage) : "idle");
+		return;
+	case FS_LIVE_ARMED: snprintf(buf, n, "ARMED: igniting"); return;
+	case FS_LIVE_FIRING: snprintf(buf, n, "FIRING"); return;
+	case FS_LIVE_DONE:
+		snprintf(buf, n, live ? "done: ramping to hold" : "done, at hold");
+		return;
+	case FS_LIVE_TRIPPED:
+		*alarm = true;
+		snprintf(buf, n, "TRIPPED: ramping to hold");
+		return;
+	case FS_LIVE_SAFE:
+		*alarm = true;
+		snprintf(buf, n, "TRIPPED, safe at hold");
+		return;
+	default: snprintf(buf, n, "?"); return;
+	}
+}
+
+static void row(int y, int x, int w, attr_t a, const char *label, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 6, 7)))
+#endif
+	;
+
+static void row(int y, int x, int w, attr_t a, const char *label, const char *fmt, ...)
+{
+	char v[512];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(v, sizeof v, fmt, ap);
+	va_end(ap);
+	tui_print(y, x, 10, 0, "%s", label);
+	tui_print(y, x + 10, w - 10, a, "%s", v);
+}
+
+static void draw_rig(tui_app *app, live_state *s, tui_rect r)
+{
+	tui_box(app, r, "Rig");
+	tui_rect in = tui_inner(r);
+	const fs_config *c = session_live(s) || s->have_result ? s->cfg : &app->cfg;
+	int y = in.y, end = in.y + in.h;
+	char st[96], b[32];
+	bool alarm;
+	if (y < end)
+		row(y++, in.x, in.w, 0, "backend", "%s  (b)", s->backend);
+	if (y < end)
+		row(y++, in.x, in.w, 0, "rate", "%s Hz, %g s firing", tui_num(b, sizeof b,
+		    c->live.rate_hz, 6), firing_duration(c));
+	state_text(s, st, sizeof st, &alarm);
+	if (y < end)
+		row(y++, in.x, in.w, A_BOLD | (alarm ? tui_color(app, TUI_C_ERROR)
+		    : tui_color(app, TUI_C_OK)), "state", "%s", st);
+	if (y < end) {
+		fs_trip t = s->have_last ? (fs_trip)s->last.trip : FS_TRIP_NONE;
+		if (t != FS_TRIP_NONE)
+			row(y++, in.x, in.w, A_BOLD, "trip", "%s: %s", fs_trip_name(t),
+			    s->last.state == FS_LIVE_SAFE ? "ramped to hold" : "ramping to hold");
+		else
+			row(y++, in.x, in.w, 0, "trip", "none");
+	}
+	if (y < end) {
+		if (!s->have_note)
+			row(y++, in.x, in.w, 0, "thread", "-");
+		else
+			row(y++, in.x, in.w, 0, "thread", "%s%s%s", s->fifo ? "SCHED_FIFO"
+			    : "normal", s->note[0] ? ": " : "", s->note);
+	}
+	if (y < end)
+		row(y++, in.x, in.w, 0, "checks", "timing %s (t), margins on",
+		    s->check_timing ? "on" : "OFF");
+	if (y < end) {
+		const char *lp = session_live(s) || s->have_result ? s->log_path : s->log;
+		int room = in.w - 10 - 5, n = (int)strlen(lp);
+		if (!*lp)
+			row(y++, in.x, in.w, 0, "log", "new file in $TMPDIR  (l)");
+		else if (n <= room)
+			row(y++, in.x, in.w, 0, "log", "%s  (l)", lp);
+		else /* the file's name matters more than its directory */
+			row(y++, in.x, in.w, 0, "log", "...%s  (l)", lp + n - (room - 3));
+	}
+}
+
+/* The interlocks: each one's state and what the monitor measured. */
+static void draw_interlocks(tui_app *app, live_state *s, tui_rect r)
+{
+	tui_box(app, r, "Interlocks");
+	tui_rect in = tui_inner(r);
+	const fs_config *c = session_live(s) || s->have_result ? s->cfg : &app->cfg;
+	const fs_monitor_sample *m = s->have_last ? &s->last : NULL;
+	double h = 1.0 / c->live.rate_hz;
+	for (int t = 1, y = in.y; t < FS_TRIP_COUNT && y < in.y + in.h; t++, y++) {
+		bool tripped = m && m->trip == t;
+		char d[64] = "", a[24], b[24];
+		switch (t) {
+		case FS_TRIP_STALE:
+			if (m) snprintf(d, sizeof d, "%llu late", (unsigned long long)m->late);
+			break;
+		case FS_TRIP_FORCE:
+			if (m) snprintf(d, sizeof d, "|F| %s / %s", tui_num(a, sizeof a, m->F_abs_max, 4),
+					tui_num(b, sizeof b, fmin(c->live.force_limit,
+					c->live.load_cell_rating), 4));
+			break;
+		case FS_TRIP_STROKE:
+			if (m) snprintf(d, sizeof d, "%s / %s", tui_num(a, sizeof a, m->cmd_dev_max, 3),
+					tui_num(b, sizeof b, c->live.stroke, 3));
+			break;
+		case FS_TRIP_RATE:
+			if (m) snprintf(d, sizeof d, "%s / %s", tui_num(a, sizeof a,
+					m->cmd_step_max, 2), tui_num(b, sizeof b,
+					c->live.rate_limit * h, 2));
+			break;
+		case FS_TRIP_OVERRUN:
+			if (m) snprintf(d, sizeof d, "%llu (%s)", (unsigned long long)m->overruns,
+					c->live.overrun_policy == FS_OVERRUN_TRIP ? "policy trip"
+					: "tolerated");
+			break;
+		default: break;
+		}
+		tui_print(y, in.x, 13, 0, "%s", fs_trip_name((fs_trip)t));
+		attr_t at = tripped ? A_BOLD | A_REVERSE | tui_color(app, TUI_C_ERROR)
+			    : tui_color(app, TUI_C_OK);
+		tui_print(y, in.x + 13, 7, at, "%s", tripped ? "TRIPPED" : "OK");
+		tui_print(y, in.x + 21, in.w - 21, 0, "%s", d);
+	}
+}
+
+static void draw_counters(tui_app *app, live_state *s, tui_rect r)
+{
+	if (r.h < 3)
+		return;
+	tui_box(app, r, "Counters");
+	tui_rect in = tui_inner(r);
+	const fs_monitor_sample *m = s->have_last ? &s->last : NULL;
+	int y = in.y, end = in.y + in.h;
+	unsigned long long z = 0;
+	if (y < end)
+		row(y++, in.x, in.w, 0, "cycles", "%llu", m ? (unsigned long long)m->records : z);
+	if (y < end)
+		row(y++, in.x, in.w, 0, "lost", "%llu (log ring full)",
+		    m ? (unsigned long long)m->lost : z);
+	if (y < end)
+		row(y++, in.x, in.w, 0, "late", "%llu (no new rig sample)",
+		    m ? (unsigned long long)m->late : z);
+	if (y < end)
+		row(y++, in.x, in.w, 0, "overruns", "%llu", m ? (unsigned long long)m->overruns : z);
+	if (y < end) {
+		if (m)
+			row(y++, in.x, in.w, 0, "latency", "%.1f us now, %.1f us max",
+			    m->latency_ns * 1e-3, m->latency_max_ns * 1e-3);
+		else
+			row(y++, in.x, in.w, 0, "latency", "-");
+	}
+	if (y < end)
+		row(y++, in.x, in.w, 0, "monitor", "%zu points, %llu dropped", s->n_pts,
+		    m ? (unsigned long long)m->dropped : z);
+}
+
+static void draw_strip(tui_app *app, live_state *s, tui_rect r, int col,
+		       const char *name, const char *unit, bool last, int color)
+{
+	tui_print(r.y, r.x, r.w, A_BOLD, " %s [%s] ", name, unit);
+	tui_series se[2] = {{NULL, NULL, 0, P_N, color, '*'}, {NULL, NULL, 0, P_N, color, '*'}};
+	for (int k = 0; k < 2 && s->n_pts; k++) {
+		se[k].x = s->pts + P_T;
+		se[k].y = s->pts + col + k; /* low, high */
+		se[k].n = s->n_pts;
+	}
+	double tmax = s->duration_s > 0 ? s->duration_s : 1;
+	if (s->n_pts && s->pts[(s->n_pts - 1) * P_N + P_T] > tmax)
+		tmax = s->pts[(s->n_pts - 1) * P_N + P_T];
+	tui_axes ax = {0, tmax, 0, 0, false, last, NULL, last ? "t [s]" : NULL};
+	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, se, s->n_pts ? 2 : 0, &ax);
+}
+
+static void draw_charts(tui_app *app, live_state *s, tui_rect r)
+{
+	const fs_config *c = session_live(s) || s->have_result ? s->cfg : &app->cfg;
+	if (s->duration_s <= 0)
+		s->duration_s = firing_duration(c);
+	int h = r.h / 3;
+	const char *len = tui_unit(c, "length"), *force = tui_unit(c, "force");
+	draw_strip(app, s, (tui_rect){r.y, r.x, h, r.w}, P_X0, "x0 command", len, false, TUI_C_S1);
+	draw_strip(app, s, (tui_rect){r.y + h, r.x, h, r.w}, P_F, "F", force, false, TUI_C_S2);
+	draw_strip(app, s, (tui_rect){r.y + 2 * h, r.x, r.h - 2 * h, r.w}, P_TI, "T_ind",
+		   force, true, TUI_C_S3);
+}
+
+static void draw_latency(tui_app *app, live_state *s, tui_rect r)
+{
+	tui_box(app, r, "Wake latency");
+	tui_rect in = tui_inner(r);
+	static const double edge[] = FS_MONITOR_LAT_EDGES_US;
+	const fs_monitor_sample *m = s->have_last ? &s->last : NULL;
+	uint64_t top = 0;
+	for (int k = 0; m && k < FS_MONITOR_LAT_BINS; k++)
+		if (m->lat_bin[k] > top)
+			top = m->lat_bin[k];
+	int bar_w = in.w - 16;
+	for (int k = 0; k < FS_MONITOR_LAT_BINS && k < in.h; k++) {
+		char lab[48];
+		if (k == 0)
+			snprintf(lab, sizeof lab, "<%g us", edge[0]);
+		else if (k == FS_MONITOR_LAT_BINS - 1)
+			snprintf(lab, sizeof lab, ">=%g", edge[k - 1]);
+		else
+			snprintf(lab, sizeof lab, "%g-%g", edge[k - 1], edge[k]);
+		int y = in.y + k;
+		tui_print(y, in.x, 8, 0, "%7s", lab);
+		uint64_t n = m ? m->lat_bin[k] : 0;
+		int w = top && bar_w > 0 ? (int)((double)n / (double)top * bar_w + 0.5) : 0;
+		if (n && w == 0)
+			w = 1;
+		for (int i = 0; i < w; i++) {
+			if (app->ascii)
+				mvaddch(y, in.x + 8 + i, '#');
+			else
+				tui_put_wc(y, in.x + 8 + i, L'█', tui_color(app, TUI_C_S4));
+		}
+		tui_print(y, in.x + in.w - 7, 7, 0, "%7llu", (unsigned long long)n);
+	}
+}
+
+/* text over rows y.. of width w, at most rows, broken after a space
+ * where there is one; returns the rows used */
+static int wrap(int y, int x, int w, int rows, attr_t a, const char *text)
+{
+	int used = 0;
+	while (*text && used < rows && w > 0) {
+		int n = (int)strlen(text), k = n <= w ? n : w;
+		if (n > w)
+			for (int j = w; j > w / 2; j--)
+				if (text[j] == ' ') {
+					k = j;
+					break;
+				}
+		tui_print(y + used++, x, w, a, "%.*s", k, text);
+		text += k;
+		while (*text == ' ')
+			text++;
+	}
+	return used;
+}
+
+static void draw_summary(tui_app *app, live_state *s, tui_rect r)
+{
+	tui_box(app, r, "Firing");
+	tui_rect in = tui_inner(r);
+	int y = in.y, end = in.y + in.h;
+	const fs_live_result *res = s->res;
+	if (!s->have_result) {
+		static const char *const idle[] = {
+			"a     arm (asks y/n)", "f     fire, once armed",
+			"x Esc abort: ramp to hold", "b     backend", "l     log file",
+			"t     timing check on/off"};
+		if (session_live(s) && y < end)
+			tui_print(y++, in.x, in.w, A_BOLD, "%s", fs_monitor_stage_name(s->stage));
+		for (size_t i = 0; i < sizeof idle / sizeof idle[0] && y < end; i++)
+			tui_print(y++, in.x, in.w, 0, "%s", idle[i]);
+		return;
+	}
+	const fs_config *c = s->cfg;
+	char b[32];
+	if (!res->armed) {
+		tui_print(y++, in.x, in.w, A_BOLD | tui_color(app, TUI_C_ERROR), "not fired:");
+		wrap(y, in.x, in.w, end - y, 0, s->rc && !res->cycles ? s->err.msg : res->refusal);
+		return;
+	}
+	if (res->trips && y < end)
+		row(y++, in.x, in.w, A_BOLD, "trip", "%s, t %.4g s", fs_trip_name(res->trip),
+		    res->trip_t_s);
+	else if (y < end)
+		row(y++, in.x, in.w, 0, "result", "%s", fs_live_state_name(res->state));
+	if (res->have_summary) {
+		if (y < end)
+			row(y++, in.x, in.w, 0, "x0 p-p", "%s %s", tui_num(b, sizeof b,
+			    res->summary.x0_pp, 6), tui_unit(c, "length"));
+		if (y < end)
+			row(y++, in.x, in.w, 0, "F max", "%s %s", tui_num(b, sizeof b,
+			    res->summary.F_max, 6), tui_unit(c, "force"));
+		if (y < end)
+			row(y++, in.x, in.w, 0, "T_ind err", "%.3g %% of peak",
+			    100 * res->summary.T_ind_err_rel);
+	}
+	if (y < end)
+		row(y++, in.x, in.w, 0, "samples", "%llu, lost %llu",
+		    (unsigned long long)res->firing_samples,
+		    (unsigned long long)res->lost_samples);
+	if (y < end)
+		tui_print(y++, in.x, in.w, 0, "log:");
+	if (y < end)
+		wrap(y, in.x, in.w, end - y, A_BOLD, s->log_path);
+}
+
+static void live_draw(tui_app *app, void *p, tui_rect r)
+{
+	live_state *s = p;
+	int lw = LEFT_W, rig_h = 9, il_h = FS_TRIP_COUNT + 1;
+	tui_rect rig = {r.y, r.x, rig_h, lw};
+	tui_rect il = {r.y + rig_h, r.x, il_h, lw};
+	tui_rect cnt = {r.y + rig_h + il_h, r.x, r.h - rig_h - il_h, lw};
+	draw_rig(app, s, rig);
+	draw_interlocks(app, s, il);
+	draw_counters(app, s, cnt);
+	int rx = r.x + lw + 1, rw = r.w - lw - 1;
+	int bh = r.h > 2 * BOTTOM_H ? BOTTOM_H : r.h / 2;
+	draw_charts(app, s, (tui_rect){r.y, rx, r.h - bh, rw});
+	draw_latency(app, s, (tui_rect){r.y + r.h - bh, rx, bh, LAT_W});
+	draw_summary(app, s, (tui_rect){r.y + r.h - bh, rx + LAT_W, bh, rw - LAT_W});
+}
+
+/* ---------------------------------------------------------- actions */
+
+static int live_action(tui_app *app, void *p, tui_action a)
+{
+	live_state *s = p;
+	bool live = session_live(s);
+	switch ((int)a) {
+	case ACT_ARM: arm_ask(app, s); break;
+	case ACT_FIRE:
+		if (live && s->mon && fs_monitor_get_stage(s->mon) == FS_MON_READY) {
+			s->fire = 1;
+			tui_msg(app, false, "fire: ignition");
+		} else if (live) {
+			tui_msg(app, true, "not armed yet: %s", fs_monitor_stage_name(s->stage));
+		} else {
+			tui_msg(app, true, "not armed: a arms first");
+		}
+		break;
+	case ACT_ABORT:
+		if (!live) {
+			tui_msg(app, true, "nothing to abort");
+			break;
+		}
+		s->abort = 1;
+		tui_msg(app, false, "ABORT: the command ramps to hold at %g %s/s",
+			s->cfg->live.rate_limit, tui_unit(s->cfg, "length"));
+		break;
+	case ACT_BACKEND:
+		if (live)
+			return tui_msg(app, true, "a session is running"), TUI_REDRAW;
+		tui_edit_begin(app, TAG_BACKEND, s->backend, NULL,
+			       "backend (sim | udp:HOST:PORT | replay:FILE)");
+		break;
+	case ACT_LOG:
+		if (live)
+			return tui_msg(app, true, "a session is running"), TUI_REDRAW;
+		tui_edit_begin(app, TAG_LOG, s->log, tui_complete_path,
+			       "log file (empty: a new file in $TMPDIR)");
+		break;
+	case ACT_TIMING:
+		s->check_timing = !s->check_timing;
+		tui_msg(app, false, s->check_timing ? "timing check on: arming is refused "
+			"on warm-up overruns or latency" : "timing check OFF: arms on a "
+			"loaded machine (overruns still counted)");
+		break;
+	default: return 0;
+	}
+	return TUI_REDRAW;
+}
+
+static int live_edit_done(tui_app *app, void *p, int tag, const char *text)
+{
+	live_state *s = p;
+	if (tag == TAG_BACKEND) {
+		bool ok = !strcmp(text, "sim") || (!strncmp(text, "udp:", 4) && text[4]) ||
+			  (!strncmp(text, "replay:", 7) && text[7]);
+		if (!ok)
+			return tui_msg(app, true, "backend '%s': expected sim, replay:FILE or "
+				       "udp:HOST:PORT", text), TUI_REDRAW;
+		snprintf(s->backend, sizeof s->backend, "%s", text);
+		tui_msg(app, false, "backend %s", s->backend);
+	} else if (tag == TAG_LOG) {
+		snprintf(s->log, sizeof s->log, "%s", text);
+		tui_msg(app, false, "log %s", s->log[0] ? s->log : "in a new file in $TMPDIR");
+	}
+	return TUI_REDRAW;
+}
+
+static const tui_binding live_keys[] = {
+	{'a', ACT_ARM, "arm: warm-up and arming checks (asks y/n)"},
+	{'f', ACT_FIRE, "fire, once armed"},
+	{'x', ACT_ABORT, "abort: trip, ramp the command to hold (disarm)"},
+	{27, ACT_ABORT, NULL},
+	{'!', ACT_ABORT, NULL},
+	{'b', ACT_BACKEND, "the rig: sim, udp:HOST:PORT or replay:FILE"},
+	{'l', ACT_LOG, "the log file (empty: a new one in $TMPDIR)"},
+	{'t', ACT_TIMING, "timing check on / off"},
+	{0, ACT_NONE, NULL}
+};
+
+const tui_screen_ops tui_screen_live = {
+	.keys = live_keys,
+	.name = "Live",
+	.create = live_create,
+	.destroy = live_destroy,
+	.draw = live_draw,
+	.action = live_action,
+	.edit_done = live_edit_done,
+	.busy = live_busy,
+	.poll = live_poll,
+};
