@@ -642,9 +642,10 @@ static void live_draw(tui_app *app, void *p, tui_rect r)
 	draw_counters(app, s, cnt);
 	int rx = r.x + lw + 1, rw = r.w - lw - 1;
 	int bh = r.h > 2 * BOTTOM_H ? BOTTOM_H : r.h / 2;
+	int lat_w = rw - LAT_W >= 28 ? LAT_W : rw / 2; /* 80 columns: halves */
 	draw_charts(app, s, (tui_rect){r.y, rx, r.h - bh, rw});
-	draw_latency(app, s, (tui_rect){r.y + r.h - bh, rx, bh, LAT_W});
-	draw_summary(app, s, (tui_rect){r.y + r.h - bh, rx + LAT_W, bh, rw - LAT_W});
+	draw_latency(app, s, (tui_rect){r.y + r.h - bh, rx, bh, lat_w});
+	draw_summary(app, s, (tui_rect){r.y + r.h - bh, rx + lat_w, bh, rw - lat_w});
 }
 
 /* ---------------------------------------------------------- actions */

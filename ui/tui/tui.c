@@ -96,8 +96,13 @@ static void draw_tabs(tui_app *app)
 	for (int x = 0; x < COLS; x++)
 		addch(' ');
 	attroff(bar);
-	tui_print(0, 0, 13, bar | A_BOLD, " flightstand");
-	int x = 13;
+	/* the tabs first: the title only when they all fit beside it */
+	int need = 0;
+	for (int i = 0; i < app->n_screens; i++)
+		need += (int)strlen(app->screens[i]->name) + 4;
+	int x = need + 13 <= COLS ? 13 : 0;
+	if (x)
+		tui_print(0, 0, 13, bar | A_BOLD, " flightstand");
 	for (int i = 0; i < app->n_screens; i++) {
 		char tab[32];
 		snprintf(tab, sizeof tab, " %d %s ", i + 1, app->screens[i]->name);
