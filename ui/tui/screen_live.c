@@ -76,6 +76,7 @@ typedef struct {
 	char note[384];
 	double *pts;
 	size_t n_pts, cap_pts;
+	char plot_title[FS_PATH_MAX + 64], plot_lab[3][64];
 } live_state;
 
 /* ------------------------------------------------------- lifecycle */
@@ -648,6 +649,31 @@ static void live_draw(tui_app *app, void *p, tui_rect r)
 	draw_summary(app, s, (tui_rect){r.y + r.h - bh, rx + lat_w, bh, rw - lat_w});
 }
 
+/* The strip charts as a figure for the plot key: each channel's low and
+ * high over the monitor's windows. */
+static bool live_plot(tui_app *app, void *p, plot_figure *fig)
+{
+	live_state *s = p;
+	if (!s->n_pts)
+		return false;
+	const fs_config *c = s->cfg;
+	snprintf(s->plot_title, sizeof s->plot_title, "%.200s (%.200s, session %d)",
+		 app->cfg.name[0] ? app->cfg.name : app->path, s->backend, s->sessions);
+	*fig = (plot_figure){ .title = s->plot_title };
+	static const char *const name[3] = {"x0 command", "F", "T_ind"};
+	const int col[3] = {P_X0, P_F, P_TI};
+	for (int i = 0; i < 3; i++) {
+		plot_panel *pn = &fig->p[fig->n++];
+		snprintf(s->plot_lab[i], sizeof s->plot_lab[i], "%s [%s]", name[i],
+			 tui_unit(c, i ? "force" : "length"));
+		pn->xlabel = "t [s]";
+		pn->ylabel = s->plot_lab[i];
+		plot_add(pn, "low", s->pts + P_T, s->pts + col[i], s->n_pts, P_N, PLOT_LINE);
+		plot_add(pn, "high", s->pts + P_T, s->pts + col[i] + 1, s->n_pts, P_N, PLOT_LINE);
+	}
+	return true;
+}
+
 /* ---------------------------------------------------------- actions */
 
 static int live_action(tui_app *app, void *p, tui_action a)
@@ -730,6 +756,7 @@ static const tui_binding live_keys[] = {
 
 const tui_screen_ops tui_screen_live = {
 	.keys = live_keys,
+	.plot = live_plot,
 	.name = "Live",
 	.create = live_create,
 	.destroy = live_destroy,
