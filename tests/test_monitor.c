@@ -88,7 +88,12 @@ static void decimates_to_20_hz(void **state)
 {
 	(void)state;
 	fs_monitor *m;
+	/* the wrap is wired: creating allocates (and is counted) */
+	atomic_store(&n_alloc, 0);
+	atomic_store(&counting, 1);
 	assert_int_equal(fs_monitor_create(FS_MONITOR_HZ, 256, &m, NULL), FS_OK);
+	atomic_store(&counting, 0);
+	assert_true(atomic_load(&n_alloc) >= 2);
 	fs_monitor_begin(m, 1.0 / 20000, 0);
 	atomic_store(&n_alloc, 0);
 	atomic_store(&counting, 1);
