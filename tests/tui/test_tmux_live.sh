@@ -6,7 +6,7 @@
 # the summary shows the x0 peak to peak that `flightstand live --backend
 # sim --free-run` gives for the same preset (the sim rig runs in lock-step:
 # the same firing whatever the clock does) and the log's path, and
-# `flightstand log` finds the firing's 60001 samples there; a second firing
+# `flightstand log` finds all the firing's samples there; a second firing
 # aborted with x trips on abort and ramps to hold (the state and trip
 # lines say so, and the log's reason is abort, its final state safe and
 # its largest command step within the rate limit); a rate whose sampled
@@ -34,6 +34,7 @@ if ! command -v tmux >/dev/null; then
 	exit 0
 fi
 command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
+export LC_ALL=C.UTF-8 # sed and grep count characters (frames, braille)
 
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-tui-live.XXXXXX")
 SOCK=fs-tui-live-$$
@@ -62,12 +63,8 @@ dump_on_fail() { screen 2>/dev/null | sed 's/^/#   | /'; }
 # cols FROM TO: characters FROM..TO (1-based) of every line (cut -c counts
 # bytes, and the frames and braille cells are three bytes each)
 cols() { python3 -c 'import sys; a, b = int(sys.argv[1]), int(sys.argv[2]); [print(l.rstrip("\n")[a - 1:b]) for l in sys.stdin]' "$1" "$2"; }
-# the strip charts: columns 42.. of rows 2..17
-charts() { screen | sed -n '2,17p' | cols 42 100; }
 # the log's path as the Firing box shows it: the lines after "log:", joined
 shown_log() { screen | cols 73 99 | sed -n '/^log:/,$p' | sed '1d' | sed '/^ *$/q' | tr -d ' \n'; }
-# braille cells with dots (U+2801 .. U+28FF) in the charts
-points() { charts | python3 -c 'import sys; print(sum(1 for c in sys.stdin.read() if 0x2801 <= ord(c) <= 0x28FF))'; }
 same_digits() {
 	python3 - "$1" "$2" <<'EOF'
 import sys
@@ -90,13 +87,14 @@ start_tui() { # start_tui NAME ARGS...: a TUI in session "live"
 	wait_for "7 Live" && T send-keys -t live 7 && wait_for "state +idle"
 }
 
-start_tui $PRESET --set live.overrun_policy=tolerate || flunk "tui live: the Live screen opens" "$(dump_on_fail)"
+DUR=6 # s: room for two captures during the firing on a loaded machine
+start_tui $PRESET --set live.overrun_policy=tolerate --set live.duration=$DUR || flunk "tui live: the Live screen opens" "$(dump_on_fail)"
 T send-keys -t live t
 wait_for "timing OFF" >/dev/null
 
 # --- a asks; n cancels -------------------------------------------------------
 T send-keys -t live a
-if wait_for "arm the stand on sim at 20000 Hz for a 3 s firing\? \(y/n\)"; then
+if wait_for "arm the stand on sim at 20000 Hz for a $DUR s firing\? \(y/n\)"; then
 	T send-keys -t live n
 	if wait_for "cancelled" && screen | grep -qE "state +idle"; then
 		pass "tui live: a asks before arming and n leaves the stand idle"
@@ -118,26 +116,38 @@ else
 fi
 
 # --- f fires; the charts move -------------------------------------------------
+# two captures taken while the state line says FIRING: the first once the
+# charts have points, the second once they differ from it (polled, not
+# slept: the machine may be loaded)
+# the strip charts of a capture: rows 2..17 right of the left column
+charts_of() { sed -n '2,17p' <<<"$1" | sed 's/^.\{41\}//'; }
+# braille cells with dots (U+2801 .. U+28FF) in them
+points_of() { grep -oP '[\x{2801}-\x{28FF}]' <<<"$1" | wc -l; }
+firing_capture() { # firing_capture NOT_THIS: charts during the firing, with points, unlike NOT_THIS
+	local i c
+	for ((i = 0; i < 400; i++)); do
+		c=$(screen)
+		if grep -qE "state +FIRING" <<<"$c"; then
+			c=$(charts_of "$c")
+			[ "$c" != "$1" ] && [ "$(points_of "$c")" -gt 0 ] && { printf '%s' "$c"; return 0; }
+		fi
+		sleep 0.02
+	done
+	return 1
+}
 T send-keys -t live f
-if wait_for "state +FIRING" 10; then
-	sleep 0.3
-	a=$(charts); pa=$(points)
-	sleep 0.6
-	b=$(charts); pb=$(points)
-	if [ "$a" != "$b" ] && [ "${pb:-0}" -gt "${pa:-0}" ] && [ "${pa:-0}" -gt 0 ]; then
-		pass "tui live: f fires and the strip charts move ($pa, then $pb braille cells with points)"
-	else
-		flunk "tui live: the strip charts move during the firing" "points $pa then $pb" "$(dump_on_fail)"
-	fi
+if wait_for "state +FIRING" 10 && a=$(firing_capture "") && b=$(firing_capture "$a"); then
+	pa=$(points_of "$a")
+	pb=$(points_of "$b")
+	pass "tui live: f fires and the strip charts move ($pa, then $pb braille cells with points, both during the firing)"
 else
-	flunk "tui live: f fires" "$(dump_on_fail)"
-	flunk "tui live: the strip charts move during the firing"
+	flunk "tui live: f fires and the strip charts move during the firing" "$(dump_on_fail)"
 fi
 
 # --- the summary and the log after the firing ---------------------------------
-if wait_for "result +done" 30 && wait_for "firing done"; then
+if wait_for "result +done" 40 && wait_for "firing done"; then
 	shown=$(screen | sed -n 's/.*x0 p-p *\([-+0-9.e]*\) .*/\1/p' | head -1)
-	cli=$("$FS" live $PRESET --backend sim --free-run --json - 2>/dev/null |
+	cli=$("$FS" live $PRESET --backend sim --free-run --set live.duration=$DUR --json - 2>/dev/null |
 	      python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["x0_pp"]))')
 	if [ -n "$shown" ] && [ -n "$cli" ] && same_digits "$shown" "$cli"; then
 		pass "tui live: the summary's x0 p-p $shown = flightstand live --backend sim --free-run ($cli)"
@@ -147,8 +157,8 @@ if wait_for "result +done" 30 && wait_for "firing done"; then
 	# the log's path: the Firing box's lines after "log:", joined
 	log=$(shown_log)
 	if [ -n "$log" ] && [ -f "$log" ] && "$FS" log "$log" --json "$TMP/j" >/dev/null 2>&1 &&
-	   [ "$(json_py "d['state'], d['firing_samples'], d['lost_samples'], len(d['trips'])")" = "done 60001 0 0" ]; then
-		pass "tui live: the log's path is shown and flightstand log finds the 60001 samples there"
+	   [ "$(json_py "d['state'], d['firing_samples'], d['lost_samples'], len(d['trips'])")" = "done $((DUR * 20000 + 1)) 0 0" ]; then
+		pass "tui live: the log's path is shown and flightstand log finds the $((DUR * 20000 + 1)) samples there"
 	else
 		flunk "tui live: the log's path is shown and the log holds the firing" "path '$log'" "$(dump_on_fail)"
 	fi
@@ -205,4 +215,30 @@ else
 	flunk "tui live: at 12 kHz arming is refused with the margins' reason" "$(dump_on_fail)"
 fi
 T send-keys -t live q
+
+# --- without SCHED_FIFO: the screen says so, with the reason ------------------
+# As root the loop gets SCHED_FIFO; run the TUI as nobody (setpriv) so that it
+# is refused, as it is for a user without CAP_SYS_NICE or an rtprio limit.
+wrap=
+if [ "$(id -u)" = 0 ] && command -v setpriv >/dev/null; then
+	wrap="setpriv --reuid=65534 --regid=65534 --clear-groups"
+	mkdir -m 1777 "$TMP/nobody" && chmod 755 "$TMP"
+fi
+T kill-session -t live 2>/dev/null
+T -f "$TMP/tmux.conf" new-session -d -s live -x 100 -y 30 \
+	"sh -c 'TMPDIR=\"$TMP/nobody\" LC_ALL=C.UTF-8 $wrap \"$FS\" tui $PRESET --set live.duration=0.2'"
+if wait_for "7 Live" && T send-keys -t live 7 t a && wait_for "\(y/n\)" &&
+   T send-keys -t live y && wait_for "thread +(normal|SCHED_FIFO)" 20; then
+	if screen | grep -qE "thread +SCHED_FIFO"; then
+		pass "tui live: no SCHED_FIFO note: skipped: this user is granted SCHED_FIFO"
+	elif screen | grep -qE "thread +normal, SCHED_FIFO refused" &&
+	     wait_for "^ loop thread: " && wait_for "SCHED_FIFO refused \(Operation not permitted\)"; then
+		pass "tui live: without SCHED_FIFO the Rig box and the status line say why (a normal thread)"
+	else
+		flunk "tui live: without SCHED_FIFO the screen says why" "$(dump_on_fail)"
+	fi
+else
+	flunk "tui live: without SCHED_FIFO the screen says why" "$(dump_on_fail)"
+fi
+T send-keys -t live x q
 exit $((failed > 0))

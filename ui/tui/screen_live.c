@@ -257,7 +257,7 @@ static void keep_point(live_state *s, const fs_monitor_sample *m)
 	row[P_TI_HI] = isfinite(m->T_hi) ? m->T_hi : m->T_ind;
 }
 
-static void drain(live_state *s)
+static void drain(tui_app *app, live_state *s)
 {
 	fs_monitor_sample m;
 	while (s->mon && fs_monitor_pop(s->mon, &m)) {
@@ -265,8 +265,11 @@ static void drain(live_state *s)
 		s->have_last = true;
 		keep_point(s, &m);
 	}
-	if (s->mon && !s->have_note)
+	if (s->mon && !s->have_note) {
 		s->have_note = fs_monitor_get_note(s->mon, &s->fifo, s->note, sizeof s->note);
+		if (s->have_note && s->note[0]) /* all of it: the Rig box clips it */
+			tui_msg(app, false, "loop thread: %s", s->note);
+	}
 	if (s->mon)
 		s->stage = fs_monitor_get_stage(s->mon);
 }
@@ -294,12 +297,12 @@ static int live_poll(tui_app *app, void *p)
 	live_state *s = p;
 	if (atomic_load(&s->joined))
 		return 0;
-	drain(s);
+	drain(app, s);
 	if (atomic_load(&s->running))
 		return TUI_REDRAW;
 	pthread_join(s->th, NULL);
 	atomic_store(&s->joined, true);
-	drain(s);
+	drain(app, s);
 	ended(app, s);
 	return TUI_REDRAW;
 }
@@ -401,9 +404,10 @@ static void draw_rig(tui_app *app, live_state *s, tui_rect r)
 	if (y < end) {
 		if (!s->have_note)
 			row(y++, in.x, in.w, 0, "thread", "-");
-		else
-			row(y++, in.x, in.w, 0, "thread", "%s%s%s", s->fifo ? "SCHED_FIFO"
-			    : "normal", s->note[0] ? ": " : "", s->note);
+		else /* the whole note went to the status line */
+			row(y++, in.x, in.w, s->fifo ? 0 : A_BOLD, "thread", "%s%s",
+			    s->fifo ? "SCHED_FIFO" : "normal, SCHED_FIFO refused",
+			    s->fifo && s->note[0] ? " (note below)" : "");
 	}
 	if (y < end)
 		row(y++, in.x, in.w, 0, "checks", "timing %s (t), margins on",
