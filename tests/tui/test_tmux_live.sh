@@ -217,6 +217,7 @@ fi
 T send-keys -t live q
 
 # --- without SCHED_FIFO: the screen says so, with the reason ------------------
+# (the reason is the core's note, long: the status line's two rows above it)
 # As root the loop gets SCHED_FIFO; run the TUI as nobody (setpriv) so that it
 # is refused, as it is for a user without CAP_SYS_NICE or an rtprio limit.
 wrap=
@@ -232,7 +233,8 @@ if wait_for "7 Live" && T send-keys -t live 7 t a && wait_for "\(y/n\)" &&
 	if screen | grep -qE "thread +SCHED_FIFO"; then
 		pass "tui live: no SCHED_FIFO note: skipped: this user is granted SCHED_FIFO"
 	elif screen | grep -qE "thread +normal, SCHED_FIFO refused" &&
-	     wait_for "^ loop thread: " && wait_for "SCHED_FIFO refused \(Operation not permitted\)"; then
+	     wait_for "^ loop thread: " &&
+	     screen | sed -n '28,29p' | sed 's/^ //' | tr -d '\n' | grep -q "SCHED_FIFO refused (Operation not permitted)"; then
 		pass "tui live: without SCHED_FIFO the Rig box and the status line say why (a normal thread)"
 	else
 		flunk "tui live: without SCHED_FIFO the screen says why" "$(dump_on_fail)"
