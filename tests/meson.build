@@ -48,6 +48,15 @@ foreach t : unit_tests
   test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
+# The live monitor (issue 14): its own executable, linked with the
+# allocator wrapped (-Wl,--wrap) to show that feeding it allocates nothing.
+test('monitor', executable('test-monitor', 'test_monitor.c',
+    include_directories : test_inc,
+    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc',
+                 '-Wl,--wrap=aligned_alloc'],
+    dependencies : [flightstand_dep, cmocka_dep]),
+  suite : 'unit', timeout : 120)
+
 # PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit,
 # libfyaml 0.7.12 a commented document's input (tests/lsan.supp says why).
 lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +
@@ -117,6 +126,10 @@ test('tui-workbench', find_program('bash'),
 test('tui-tmux', find_program('bash'),
   args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
   suite : 'tui', timeout : 120, is_parallel : false)
+# The Live screen (issue 14): arm, fire, abort on the sim rig in tmux.
+test('tui-live', find_program('bash'),
+  args : [files('tui/test_tmux_live.sh'), flightstand_exe, meson.project_source_root()],
+  suite : 'tui', timeout : 180, is_parallel : false)
 
 # Issue 9: units of outside files, holds, small figures (CLI).
 test('cli-units', find_program('bash'),
