@@ -106,15 +106,39 @@ static void warm_account(live *L, fs_rig_read rr, const fs_rig_sample *smp,
 	L->w_maxa = fmax(L->w_maxa, fabs(smp->xdd_m));
 }
 
+/* Free-running or paced: cycles not on the period's clock (live.h). */
+static bool untimed(const live *L)
+{
+	return L->o->free_run || L->o->paced;
+}
+
+/* Paced: cycle n starts no earlier than ref + (n - n0) h of wall time, so
+ * that simulated time keeps up with the clock on average; a lag of more
+ * than FS_LIVE_PACE_SLACK_NS (arming, a stall) restarts the reference
+ * rather than racing to catch up. */
+#define FS_LIVE_PACE_SLACK_NS 50000000
+#define FS_LIVE_PACE_BLOCK 64 /* cycles between two looks at the clock */
+
+static void pace(const live *L, uint64_t n, int64_t *ref, uint64_t *n0)
+{
+	int64_t due = *ref + (int64_t)(n - *n0) * L->h_ns, now = fs_rt_now_ns();
+	if (due > now) {
+		fs_rt_sleep_until(due, 0);
+	} else if (now - due > FS_LIVE_PACE_SLACK_NS) {
+		*ref = now;
+		*n0 = n;
+	}
+}
+
 static void push(live *L, const fs_live_rec *rec)
 {
 	if (fs_ring_push(L->ring, rec))
 		return;
-	if (!L->o->free_run) {
+	if (!untimed(L)) {
 		L->lost++;
 		return;
 	}
-	/* free-running is not real time: wait for the writer instead */
+	/* free-running or paced is not real time: wait for the writer */
 	struct timespec ts = {0, 20000};
 	while (!fs_ring_push(L->ring, rec))
 		nanosleep(&ts, NULL);
@@ -253,8 +277,10 @@ static void *rt_main(void *arg)
 	live *L = arg;
 	fs_rt_prefault_stack();
 	fs_live_rec rec;
-	const bool timed = !L->o->free_run;
+	const bool timed = !untimed(L);
 	int64_t deadline = fs_rt_now_ns() + 2 * L->h_ns;
+	int64_t pace_ref = deadline;
+	uint64_t pace_n = 0;
 	for (uint64_t n = 0; !L->ended; n++) {
 		if (!timed && atomic_load_explicit(&L->phase, memory_order_relaxed) == PH_WAIT) {
 			struct timespec ts = {0, 100000}; /* free-running: idle while arming */
@@ -291,6 +317,8 @@ static void *rt_main(void *arg)
 		push(L, &rec);
 		if (timed && done > deadline + 1000 * L->h_ns)
 			deadline = done; /* a stall of 1000 periods: do not race to catch up */
+		if (L->o->paced && (n + 1) % FS_LIVE_PACE_BLOCK == 0)
+			pace(L, n + 1, &pace_ref, &pace_n);
 	}
 	return NULL;
 }
@@ -402,7 +430,7 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 	}
 	L->tare_F = r->tare_F = F0;
 	L->tare_a = r->tare_xdd_m = a0;
-	if (!L->o->free_run && L->o->check_timing) {
+	if (!untimed(L) && L->o->check_timing) {
 		double used = r->warm_latency_us.p99 + r->warm_compute_us.p99;
 		if (L->w_overruns || used >= L->h * 1e6)
 			return snprintf(why, sz, "timing: the warm-up had %llu overruns "
@@ -438,10 +466,10 @@ static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 	fs_status s = L->ops->open(&L->rig, &p, err);
 	if (s)
 		return s;
-	if (o->free_run && !rig_lockstep(L))
-		return fs_error_set(err, FS_ERR_INPUT, "--free-run: only for a rig "
-				    "that runs in lockstep (sim, replay, udp to "
-				    "`flightstand rig --lockstep`)");
+	if ((o->free_run || o->paced) && !rig_lockstep(L))
+		return fs_error_set(err, FS_ERR_INPUT, "%s: only for a rig that runs "
+				    "in lockstep (sim, replay, udp to `flightstand rig "
+				    "--lockstep`)", o->free_run ? "--free-run" : "--paced");
 	double native = L->ops->native_period(L->rig);
 	if (native > 0 && !(o->rate_hz > 0))
 		rate = 1.0 / native;

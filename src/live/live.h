@@ -58,6 +58,11 @@ typedef struct {
 				      back, not on the clock (timing figures
 				      and the timing check then mean nothing:
 				      skipped, overruns not counted)          */
+	bool paced;                /* lockstep rigs only: like free_run, but
+				      paced to the wall clock in blocks of 64
+				      cycles, so a 3 s firing takes about 3 s:
+				      a demonstration on a machine that cannot
+				      hold the period (a classroom laptop) */
 	volatile const int *abort; /* the operator's abort flag (may be NULL)   */
 	volatile const int *fire;  /* NULL: fire as soon as armed; else, once
 				      the arming checks pass, hold (loop

@@ -32,6 +32,16 @@ why=""
 [ -z "$why" ] && [ "$(json_py "d['intact'], d['closed'], d['firing_samples'], d['lost_samples'], d['trips']")" != "True True 10001 0 []" ] && why="$(json_py "d['intact'], d['closed'], d['firing_samples'], d['lost_samples']")"
 if [ -z "$why" ]; then pass "log: the log of a complete firing verifies, 10001 samples (0.5 s at 20 kHz and t = 0), 0 lost"; else flunk "log: complete" "$why"; fi
 
+# --- --paced: the same lock-step firing, paced to the clock (a demonstration)
+run_fs live $P --backend sim --free-run --duration 0.5 --json "$TMP/free.json"
+run_fs live $P --backend sim --paced --duration 0.5 --json "$TMP/j"
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/err")"
+[ -z "$why" ] && [ "$(python3 -c "import json; a=json.load(open('$TMP/free.json')); b=json.load(open('$TMP/j')); print(all(a[k] == b[k] for k in ('x0_pp','F_max','T_ind_err_max','xm_pp')), b['paced'], b['state'], b['overruns'])")" != "True True done 0" ] && why="$(head -c 400 "$TMP/j")"
+if [ -z "$why" ]; then pass "live --paced: the free-running firing to the last bit (x0_pp, F_max, T_ind error, x_m), no overruns counted"; else flunk "live --paced" "$why"; fi
+run_fs live $P --backend sim --paced --free-run --duration 0.5
+if [ "$rc" -eq 2 ] && grep -q -- "--paced: give one of --free-run and --paced" "$TMP/err"; then pass "live: --paced with --free-run is bad input"; else flunk "live: --paced with --free-run" "exit $rc" "$(cat "$TMP/err")"; fi
+
 # --- a trip: exit 4, reason in the log and in the CSV
 run_fs live $P --backend sim --free-run --duration 0.5 --inject nan@2000 --json "$TMP/j" --log "$TMP/t.log"
 why=""

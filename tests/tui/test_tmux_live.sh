@@ -192,6 +192,30 @@ else
 fi
 [ -n "${FS_TUI_LIVE_CAPTURE:-}" ] && screen >"$FS_TUI_LIVE_CAPTURE"
 
+# --- c: the same firing on paced simulated time (a demonstration) -------------
+# the sim rig runs in lock-step, so the paced firing is the free-running
+# one; the latency box has no real-time latency to show
+T send-keys -t live c
+wait_for "rate +20000 Hz, $DUR s, paced \(c\)" >/dev/null
+T send-keys -t live a
+wait_for "\(y/n\)" >/dev/null
+T send-keys -t live y
+wait_for "state +ARMED: f fires" 20 >/dev/null
+T send-keys -t live f
+if wait_for "state +FIRING" 10 && wait_for "no real-time latency" &&
+   wait_for "result +done" 40 && wait_for "firing done"; then
+	shown=$(screen | sed -n 's/.*x0 p-p *\([-+0-9.e]*\) .*/\1/p' | head -1)
+	[ -n "${cli:-}" ] || cli=$("$FS" live $PRESET --backend sim --free-run --set live.duration=$DUR --json - 2>/dev/null |
+	      python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["x0_pp"]))')
+	if [ -n "$shown" ] && same_digits "$shown" "$cli"; then
+		pass "tui live: c paces the firing on simulated time: x0 p-p $shown, the free-running firing's"
+	else
+		flunk "tui live: the paced firing is the free-running one" "screen '$shown', cli '$cli'" "$(dump_on_fail)"
+	fi
+else
+	flunk "tui live: c paces a firing to its end" "$(dump_on_fail)"
+fi
+
 # --- quit: y leaves with 0 ----------------------------------------------------
 T send-keys -t live q
 i=0

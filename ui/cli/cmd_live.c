@@ -21,14 +21,14 @@ typedef struct {
 	const cli_common *co;
 	const char *preset, *backend, *log, *json, *bind;
 	double rate, duration;
-	bool free_run, no_fifo, no_margins;
+	bool free_run, paced, no_fifo, no_margins;
 	fs_rig_faults faults;
 } live_args;
 
 static const char synopsis[] =
 	"usage: flightstand live PRESET --backend sim|replay:FILE|udp:HOST:PORT [--bind ADDR] "
 	"[--rate HZ] [--duration S] [--log FILE] [--json FILE] [--set PATH=VALUE]... "
-	"[--inject nan|stuck|fault|force:ADD|stall:US[xN]@SAMPLE]... [--free-run] "
+	"[--inject nan|stuck|fault|force:ADD|stall:US[xN]@SAMPLE]... [--free-run | --paced] "
 	"[--no-fifo] [--no-margins-check]";
 
 static int bad(const char *opt, const char *what)
@@ -118,6 +118,8 @@ static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 				return rc;
 		} else if (!strcmp(o, "--free-run"))
 			a->free_run = true;
+		else if (!strcmp(o, "--paced"))
+			a->paced = true;
 		else if (!strcmp(o, "--no-fifo"))
 			a->no_fifo = true;
 		else if (!strcmp(o, "--no-margins-check"))
@@ -131,6 +133,8 @@ static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 		return bad("PRESET", "missing");
 	if (!a->backend)
 		return bad("--backend", "missing (sim, replay:FILE or udp:HOST:PORT)");
+	if (a->free_run && a->paced)
+		return bad("--paced", "give one of --free-run and --paced");
 	return CLI_OK;
 }
 
@@ -195,6 +199,7 @@ static void write_json(FILE *fp, const fs_config *c, const live_args *a,
 	json_str(&w, "sched", r->rt.fifo ? "fifo" : "other");
 	json_bool(&w, "memory_locked", r->rt.mem_locked);
 	json_bool(&w, "free_run", a->free_run);
+	json_bool(&w, "paced", a->paced);
 	timing_json(&w, "latency_us", &r->latency_us);
 	timing_json(&w, "compute_us", &r->compute_us);
 	timing_json(&w, "warmup_latency_us", &r->warm_latency_us);
@@ -222,7 +227,7 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 {
 	printf("%s: live on %s at %g Hz (%s thread%s)\n", c->path, a->backend,
 	       r->rate_hz, r->rt.fifo ? "SCHED_FIFO" : "normal",
-	       a->free_run ? ", free-running" : "");
+	       a->free_run ? ", free-running" : a->paced ? ", paced to the clock" : "");
 	if (r->rt.note[0])
 		printf("  note: %s\n", r->rt.note);
 	if (!r->armed) {
@@ -246,7 +251,7 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 	       c->live.rate_limit * r->period_s);
 	if (r->rig_report[0])
 		printf("  %s\n", r->rig_report);
-	if (!a->free_run)
+	if (!a->free_run && !a->paced)
 		printf("  latency us p50 %.2f p99 %.2f p99.9 %.2f max %.2f; compute "
 		       "us p50 %.2f p99 %.2f max %.2f\n", r->latency_us.p50,
 		       r->latency_us.p99, r->latency_us.p999, r->latency_us.max,
@@ -269,7 +274,7 @@ static int run(const live_args *a, fs_config *cfg)
 		   lock-step rig's answer */
 		int n = snprintf(udp_spec, sizeof udp_spec, "%s%s%s%s", a->backend + 4,
 				 a->bind ? ",bind=" : "", a->bind ? a->bind : "",
-				 a->free_run && !strstr(a->backend, "wait_us=")
+				 (a->free_run || a->paced) && !strstr(a->backend, "wait_us=")
 				 ? ",wait_us=200000" : "");
 		if (n < 0 || (size_t)n >= sizeof udp_spec)
 			return bad("--backend", "udp:HOST:PORT: too long");
@@ -286,6 +291,7 @@ static int run(const live_args *a, fs_config *cfg)
 	o.fifo = !a->no_fifo;
 	o.check_margins = !a->no_margins;
 	o.free_run = a->free_run;
+	o.paced = a->paced;
 	o.abort = &stop_flag;
 	struct sigaction sa = {0}, old_int, old_term;
 	sa.sa_handler = on_signal;
@@ -368,6 +374,8 @@ static const cli_opt live_options[] = {
 	  "fault, force:ADD, stall:US[xN] (repeatable)" },
 	{ "--free-run", NULL, "sim, replay and udp to a --lockstep rig: cycles back to back, not on the "
 	  "clock (the same firing, no timing figures)" },
+	{ "--paced", NULL, "as --free-run, but paced to the wall clock: a firing takes its "
+	  "own length, on a machine that cannot hold the rate (a demonstration)" },
 	{ "--no-fifo", NULL, "do not ask for SCHED_FIFO" },
 	{ "--no-margins-check", NULL, "arm even when the margins say the sampled "
 	  "loop is unstable (to show the instability on the sim)" },
@@ -378,7 +386,7 @@ const cli_cmd cli_cmd_live = {
 	"live", cmd_live,
 	"PRESET --backend sim|replay:FILE|udp:HOST:PORT [--bind ADDR] [--rate HZ] [--duration S] [--log FILE] "
 	"[--json FILE] [--set PATH=VALUE]... [--inject KIND@SAMPLE]... "
-	"[--free-run] [--no-fifo] [--no-margins-check]",
+	"[--free-run | --paced] [--no-fifo] [--no-margins-check]",
 	"drive the stand in real time behind the interlocks (exit 4: tripped)",
 	live_options, CLI_O_SET | CLI_O_JSON
 };

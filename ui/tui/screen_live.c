@@ -44,6 +44,7 @@
 #define ACT_BACKEND ((tui_action)(ACT_SCREEN_OWN + 3))
 #define ACT_LOG ((tui_action)(ACT_SCREEN_OWN + 4))
 #define ACT_TIMING ((tui_action)(ACT_SCREEN_OWN + 5))
+#define ACT_CLOCK ((tui_action)(ACT_SCREEN_OWN + 6))
 enum { TAG_BACKEND, TAG_LOG };
 /* chart point columns: time, then each channel's low and high over the
  * sample's window (the monitor's envelope: no aliasing at 20 Hz) */
@@ -54,6 +55,7 @@ typedef struct {
 	char backend[SPEC_MAX]; /* sim | udp:HOST:PORT | replay:FILE         */
 	char log[FS_PATH_MAX];  /* "" = a new file under $TMPDIR             */
 	bool check_timing;
+	bool paced;             /* the loop on a paced simulated clock (c)  */
 	bool scripted;          /* the TUI's scripted mode (--keys)          */
 	/* the session: its thread owns cfg, o and res while running */
 	fs_config *cfg;
@@ -194,6 +196,7 @@ static void arm_confirmed(tui_app *app, void *p)
 	*s->cfg = app->cfg;
 	o.log_path = s->log_path;
 	o.check_timing = s->check_timing;
+	o.paced = s->paced;
 	o.fire = &s->fire;
 	o.abort = &s->abort;
 	o.monitor = s->mon;
@@ -280,6 +283,9 @@ static void ended(tui_app *app, live_state *s)
 	s->have_result = true;
 	if (s->rc && !r->cycles)
 		tui_msg(app, true, "%s", s->err.msg);
+	else if (!r->armed && !s->paced && !strncmp(r->refusal, "timing", 6))
+		tui_msg(app, true, "not fired: %s (this machine cannot hold the rate: c "
+			"paces a demonstration)", r->refusal);
 	else if (!r->armed)
 		tui_msg(app, true, "not fired: %s", r->refusal);
 	else if (r->trips)
@@ -387,8 +393,8 @@ static void draw_rig(tui_app *app, live_state *s, tui_rect r)
 	if (y < end)
 		row(y++, in.x, in.w, 0, "backend", "%s  (b)", s->backend);
 	if (y < end)
-		row(y++, in.x, in.w, 0, "rate", "%s Hz, %g s firing", tui_num(b, sizeof b,
-		    c->live.rate_hz, 6), firing_duration(c));
+		row(y++, in.x, in.w, 0, "rate", "%s Hz, %g s, %s (c)", tui_num(b, sizeof b,
+		    c->live.rate_hz, 6), firing_duration(c), s->paced ? "paced" : "real time");
 	state_text(s, st, sizeof st, &alarm);
 	if (y < end)
 		row(y++, in.x, in.w, A_BOLD | (alarm ? tui_color(app, TUI_C_ERROR)
@@ -533,6 +539,12 @@ static void draw_latency(tui_app *app, live_state *s, tui_rect r)
 {
 	tui_box(app, r, "Wake latency");
 	tui_rect in = tui_inner(r);
+	if (session_live(s) ? s->o.paced : s->paced) {
+		/* cycles back to back, then a sleep: no period to be late for */
+		tui_print(in.y, in.x, in.w, 0, "paced simulated time:");
+		tui_print(in.y + 1, in.x, in.w, 0, "no real-time latency");
+		return;
+	}
 	static const double edge[] = FS_MONITOR_LAT_EDGES_US;
 	const fs_monitor_sample *m = s->have_last ? &s->last : NULL;
 	uint64_t top = 0;
@@ -595,7 +607,7 @@ static void draw_summary(tui_app *app, live_state *s, tui_rect r)
 		static const char *const idle[] = {
 			"a     arm (asks y/n)", "f     fire, once armed",
 			"x Esc abort: ramp to hold", "b     backend", "l     log file",
-			"t     timing check on/off"};
+			"t     timing check on/off", "c     real time / paced"};
 		if (session_live(s) && y < end)
 			tui_print(y++, in.x, in.w, A_BOLD, "%s", fs_monitor_stage_name(s->stage));
 		for (size_t i = 0; i < sizeof idle / sizeof idle[0] && y < end; i++)
@@ -723,6 +735,17 @@ static int live_action(tui_app *app, void *p, tui_action a)
 			"on warm-up overruns or latency" : "timing check OFF: arms on a "
 			"loaded machine (overruns still counted)");
 		break;
+	case ACT_CLOCK:
+		if (live)
+			return tui_msg(app, true, "a session is running"), TUI_REDRAW;
+		if (!s->paced && strcmp(s->backend, "sim") && strncmp(s->backend, "replay:", 7))
+			return tui_msg(app, true, "paced: only the sim and replay rigs run "
+				       "in lockstep"), TUI_REDRAW;
+		s->paced = !s->paced;
+		tui_msg(app, false, s->paced ? "paced: the loop runs on simulated time, "
+			"paced to the clock (a demonstration: no timing figures, no "
+			"overruns)" : "real time: the loop runs on the clock's periods");
+		break;
 	default: return 0;
 	}
 	return TUI_REDRAW;
@@ -755,6 +778,7 @@ static const tui_binding live_keys[] = {
 	{'b', ACT_BACKEND, "the rig: sim, udp:HOST:PORT or replay:FILE"},
 	{'l', ACT_LOG, "the log file (empty: a new one in $TMPDIR)"},
 	{'t', ACT_TIMING, "timing check on / off"},
+	{'c', ACT_CLOCK, "real time / paced simulated time (a demonstration)"},
 	{0, ACT_NONE, NULL}
 };
 
