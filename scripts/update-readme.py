@@ -25,10 +25,19 @@ def update(block):
     if not lines or not lines[0].startswith("$ "):
         return block
     out = []
-    for l in lines:
-        if l.startswith("$ "):
-            out.append(l)
-            out.extend(run(l[2:]))
+    i = 0
+    while i < len(lines):
+        l = lines[i]
+        i += 1
+        if not l.startswith("$ "):
+            continue
+        # a command continued with a trailing backslash: its next lines too
+        cmd = [l]
+        while cmd[-1].endswith("\\") and i < len(lines):
+            cmd.append(lines[i])
+            i += 1
+        out.extend(cmd)
+        out.extend(run("\n".join(cmd)[2:]))
     return "\n".join(out)
 
 def update_file(path):
