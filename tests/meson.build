@@ -62,82 +62,53 @@ test('monitor', executable('test-monitor', 'test_monitor.c',
 lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +
             ':print_suppressions=0']
 
-# The CLI, driven as a user would: real commands, exit codes, files.
-test('cli', find_program('bash'),
-  args : [files('cli/test_cli.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 300)
-test('cli-fidelity', find_program('bash'),
-  args : [files('cli/test_fidelity.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 120)
+# The CLI and the TUI, driven as a user would: real commands, exit codes,
+# files, terminals.  Each script takes FLIGHTSTAND SOURCE_ROOT (the cli/
+# ones source tests/cli/lib.sh); a row is NAME : [script, suite, timeout s,
+# options], the options 'lsan' (PLplot's caches suppressed) and 'serial'
+# (a real terminal: not beside another).
+shell_tests = {
+  'cli' : ['cli/test_cli.sh', 'cli', 300, []],
+  'cli-fidelity' : ['cli/test_fidelity.sh', 'cli', 120, []],
+  'cli-live' : ['cli/test_live.sh', 'cli', 300, []],
+  # live mode over the wire (docs/live-protocol.md): the udp backend
+  # against `flightstand rig` on loopback, every injected fault
+  'cli-udp' : ['cli/test_udp.sh', 'cli', 600, []],
+  # the pulse case of Figures 7-11/7-12 (docs/physics.md)
+  'cli-pulse' : ['cli/test_pulse.sh', 'cli', 120, []],
+  # --integrator discrete|cvode on every command that runs firings
+  'cli-integrator' : ['cli/test_integrator.sh', 'cli', 180, []],
+  # mc, tune --robust and MPI runs of mc and sweep (issue 16)
+  'cli-mc' : ['cli/test_mc.sh', 'cli', 300, []],
+  # --plot: SVG, PNG and PDF figures checked against their formats' specs
+  'cli-plot' : ['cli/test_plot.sh', 'cli', 600, ['lsan']],
+  # PLplot and MPI load only when used (ui/module): what a run maps, and a
+  # missing module
+  'cli-modules' : ['cli/test_modules.sh', 'cli', 120, ['lsan']],
+  # written presets: relative model: paths, NAME.yaml~, split vehicles
+  'cli-files' : ['cli/test_files.sh', 'cli', 600, ['lsan']],
+  # issue 9: units of outside files, holds, small figures
+  'cli-units' : ['cli/test_units.sh', 'cli', 120, []],
+  # issue 10's bad-input campaign: safe writes, no hangs, bounded sizes and
+  # memory, refused out-of-range answers, file:line:col everywhere
+  'robust' : ['cli/test_robust.sh', 'cli', 300, []],
+  # the TUI: golden screens of the scripted mode, its files, the real TUI
+  # in tmux, and the Live screen (arm, fire, abort on the sim rig)
+  'tui-golden' : ['tui/test_golden.sh', 'tui', 120, []],
+  'tui-workbench' : ['tui/test_workbench.sh', 'tui', 600, ['lsan']],
+  'tui-tmux' : ['tui/test_tmux.sh', 'tui', 120, ['serial']],
+  'tui-live' : ['tui/test_tmux_live.sh', 'tui', 180, ['serial']],
+}
+foreach name, t : shell_tests
+  test(name, find_program('bash'),
+    args : [files(t[0]), flightstand_exe, meson.project_source_root()],
+    env : 'lsan' in t[3] ? lsan_env : [],
+    suite : t[1], timeout : t[2], is_parallel : 'serial' not in t[3])
+endforeach
 
 # The command table: help for every row, --version, suggestions, the
-# shared options.
+# shared options, and the man page and completion the build wrote.
 test('cli-commands', find_program('bash'),
   args : [files('cli/test_commands.sh'), flightstand_exe, meson.project_source_root(),
           meson.project_version(), flightstand_man, flightstand_completion],
   suite : 'cli', timeout : 600)
-test('cli-live', find_program('bash'),
-  args : [files('cli/test_live.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 300)
-# Live mode over the wire (docs/live-protocol.md): udp backend against
-# `flightstand rig` on loopback, every injected fault.
-test('cli-udp', find_program('bash'),
-  args : [files('cli/test_udp.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 600)
-
-# The pulse case of Figures 7-11/7-12 (docs/physics.md) from the command line.
-test('cli-pulse', find_program('bash'),
-  args : [files('cli/test_pulse.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 120)
-
-# --integrator discrete|cvode on every command that runs firings.
-test('cli-integrator', find_program('bash'),
-  args : [files('cli/test_integrator.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 180)
-
-# mc, tune --robust and MPI runs of mc and sweep (issue 16).
-test('cli-mc', find_program('bash'),
-  args : [files('cli/test_mc.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 300)
-
-# --plot: SVG, PNG and PDF figures checked against their formats' specs.
-test('cli-plot', find_program('bash'),
-  args : [files('cli/test_plot.sh'), flightstand_exe, meson.project_source_root()],
-  env : lsan_env, suite : 'cli', timeout : 600)
-
-# PLplot and MPI load only when used (ui/module): what a run maps, and a
-# missing module.
-test('cli-modules', find_program('bash'),
-  args : [files('cli/test_modules.sh'), flightstand_exe, meson.project_source_root()],
-  env : lsan_env, suite : 'cli', timeout : 120)
-
-# Written presets: relative model: paths, NAME.yaml~, split vehicles.
-test('cli-files', find_program('bash'),
-  args : [files('cli/test_files.sh'), flightstand_exe, meson.project_source_root()],
-  env : lsan_env, suite : 'cli', timeout : 600)
-
-# The TUI: golden screens of the scripted mode, and the real TUI in tmux.
-test('tui-golden', find_program('bash'),
-  args : [files('tui/test_golden.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'tui', timeout : 120)
-test('tui-workbench', find_program('bash'),
-  args : [files('tui/test_workbench.sh'), flightstand_exe, meson.project_source_root()],
-  env : lsan_env, suite : 'tui', timeout : 600)
-test('tui-tmux', find_program('bash'),
-  args : [files('tui/test_tmux.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'tui', timeout : 120, is_parallel : false)
-# The Live screen (issue 14): arm, fire, abort on the sim rig in tmux.
-test('tui-live', find_program('bash'),
-  args : [files('tui/test_tmux_live.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'tui', timeout : 180, is_parallel : false)
-
-# Issue 9: units of outside files, holds, small figures (CLI).
-test('cli-units', find_program('bash'),
-  args : [files('cli/test_units.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 120)
-
-# Issue 10's bad-input campaign: safe writes, no hangs, bounded sizes and
-# memory, refused out-of-range answers, file:line:col everywhere.
-test('robust', find_program('bash'),
-  args : [files('cli/test_robust.sh'), flightstand_exe, meson.project_source_root()],
-  suite : 'cli', timeout : 300)
