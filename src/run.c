@@ -287,8 +287,9 @@ static double drift(column x0, double dt)
 	sum = 0;
 	for (size_t i = 0; i < n; i++) {
 		DRIFT_SUM(sum, i);
-		if (i >= w)
-			worst = fmax(worst, fabs(DRIFT_LP(sum, i) - center));
+		double dev = fabs(DRIFT_LP(sum, i) - center);
+		if (i >= w && dev > worst) /* fmax without the call: NaN keeps worst */
+			worst = dev;
 	}
 	/* the sense: the sign of the first large (half-amplitude) departure,
 	   which the vehicle-mode ripple left by the average cannot reach */
@@ -318,8 +319,10 @@ static double recorded_pp(column u, double dt, double fc)
 		double u0 = AT(u, i - 1), u1 = AT(u, i);
 		double ts = tau * (u1 - u0) / dt;
 		y = fc > 0 ? u1 - ts + (y - u0 + ts) * a : u1;
-		lo = fmin(lo, y);
-		hi = fmax(hi, y);
+		if (y < lo) /* fmin and fmax without the calls (NaN keeps them) */
+			lo = y;
+		if (y > hi)
+			hi = y;
 	}
 	return hi - lo;
 }
@@ -353,7 +356,8 @@ static void summarise(const fs_reduce *a, column x0, double dt_s,
 	out->x0_final_abs = fabs(out->x0_final);
 	out->drift_signed = drift(x0, dt_s);
 	out->drift_amplitude = fabs(out->drift_signed);
-	out->x0_pp_rec = recorded_pp(x0, dt_s, record_fc);
+	/* no recorder: the channel's own peak to peak, already reduced */
+	out->x0_pp_rec = record_fc > 0 ? recorded_pp(x0, dt_s, record_fc) : out->x0_pp;
 	*settle_at = settle(x0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
 	out->duration = a->t_last;
 	out->impulse = a->impulse;
