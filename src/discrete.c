@@ -707,6 +707,7 @@ fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
 	if (!d)
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	d->sys = sys;
+	d->poly_k = SIZE_MAX; /* no knot interval's polynomial yet */
 	d->th = fs_system_thrust(sys);
 	d->n = fs_system_dim(sys);
 	d->h = h_s;
@@ -876,6 +877,7 @@ static void thrust_piece(fs_dstep *d, double t0, double *cj)
  * may read up to 3 entries past its column (the next column's, or the
  * FS_DSTEP_PAD entries that end the node array) and drops them.  Each
  * block of rows is one fixed-size case the compiler unrolls (KERNEL_BLOCK). */
+#if defined(__GNUC__)
 typedef double fs_v4 __attribute__((vector_size(32), aligned(8), may_alias));
 
 #define V4_LOAD(p) (*(const fs_v4 *)(p))
@@ -966,6 +968,25 @@ static void step_kernel_avx2(int N, int ncol, const double *restrict M,
 	KERNEL_LOOP(kernel_block_avx2)
 }
 #endif
+
+#else /* no vector extensions: the same product, column by column */
+
+static void step_kernel(int N, int ncol, const double *restrict M,
+			const double *restrict D, double lambda,
+			const double *restrict x, double *restrict y)
+{
+	for (int r = 0; r < N; r++)
+		y[r] = 0;
+	for (int j = 0; j < ncol; j++) {
+		double xa = D ? (1 - lambda) * x[j] : x[j], xb = lambda * x[j];
+		const double *cm = M + (size_t)j * (size_t)N;
+		const double *cd = D ? D + (size_t)j * (size_t)N : NULL;
+		for (int r = 0; r < N; r++)
+			y[r] += cm[r] * xa + (cd ? cd[r] * xb : 0.0);
+	}
+}
+
+#endif /* __GNUC__ */
 
 static step_kernel_fn pick_kernel(void)
 {

@@ -126,7 +126,7 @@ static void *run_side(void *arg)
 	side *sd = arg;
 	fs_run *run = NULL;
 	double *ydot = NULL;
-	sd->st = fs_run_create(sd->cfg, sd->mode, &run, &sd->err);
+	sd->st = fs_run_create_keep(sd->cfg, sd->mode, FS_RUN_KEEP_LATEST, &run, &sd->err);
 	if (!sd->st) {
 		ydot = malloc(sizeof(double) * (size_t)fs_system_dim(fs_run_system(run)));
 		sd->st = ydot ? run_side_steps(sd, run, ydot)

@@ -170,9 +170,7 @@ static fs_status run_sample(fs_mc *mc, size_t i, fs_config *c, double *out,
 	fs_run *r = NULL;
 	fs_summary sum;
 	if (!s)
-		s = fs_run_create(c, c->run.mode, &r, err);
-	if (!s)
-		s = fs_run_set_keep(r, FS_RUN_KEEP_SUMMARY, err);
+		s = fs_run_create_keep(c, c->run.mode, FS_RUN_KEEP_SUMMARY, &r, err);
 	if (!s)
 		s = fs_run_all(r, mc->cancel, err);
 	if (!s) {

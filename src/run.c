@@ -5,6 +5,7 @@
 #include "discrete.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -31,6 +32,8 @@ struct fs_run {
 	double *x0col;          /* FS_RUN_KEEP_SUMMARY: x0 of every sample */
 	int sum_ch[5];          /* x0, x_m, F, T, T_ind channels         */
 	fs_reduce red;          /* FS_RUN_KEEP_SUMMARY: the running part  */
+	double limit;           /* bytes the output may take (run.max_memory) */
+	bool max_memory_set;
 };
 
 static double now_ns(void)
@@ -72,6 +75,61 @@ static fs_status make_integ(fs_run *r, const fs_config *cfg, fs_error *err)
 fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
 			fs_error *err)
 {
+	return fs_run_create_keep(cfg, mode, FS_RUN_KEEP_TRACE, out, err);
+}
+
+/* The samples the trace holds, and the x0 column's, for keep. */
+static size_t trace_rows(const fs_run *r, fs_run_keep keep)
+{
+	return keep == FS_RUN_KEEP_TRACE ? r->n_total : 1;
+}
+
+static size_t column_rows(const fs_run *r, fs_run_keep keep)
+{
+	return keep == FS_RUN_KEEP_SUMMARY ? r->n_total : 0;
+}
+
+/* The trace and the x0 column for keep, within cfg's memory limit. */
+static fs_status keep_alloc(fs_run *r, fs_run_keep keep, double limit,
+			    bool max_memory_set, fs_error *err)
+{
+	size_t rows = trace_rows(r, keep), col = column_rows(r, keep);
+	double bytes = ((double)rows * r->trace.n_ch + (double)col) * sizeof(double);
+	if (bytes > limit) {
+		char what[96];
+		if (keep == FS_RUN_KEEP_TRACE)
+			snprintf(what, sizeof what, "%zu samples x %d channels x 8 bytes",
+				 rows, r->trace.n_ch);
+		else
+			snprintf(what, sizeof what, "%zu samples of x0 x 8 bytes, for the "
+				 "summary", col);
+		return fs_error_set(err, FS_ERR_INPUT, "run: the output needs %.3g MB "
+				    "(%s), over the limit of %.3g MB (%s); lower "
+				    "run.output_rate or run.duration, or raise "
+				    "run.max_memory (MB)", bytes / 1e6, what, limit / 1e6,
+				    max_memory_set ? "run.max_memory" : "half the physical memory");
+	}
+	double *data = malloc(sizeof(double) * rows * (size_t)r->trace.n_ch);
+	double *x0col = col ? malloc(sizeof(double) * col) : NULL;
+	if (!data || (col && !x0col)) {
+		free(data);
+		free(x0col);
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory for %zu samples",
+				    r->n_total);
+	}
+	free(r->trace.data);
+	free(r->x0col);
+	r->trace.data = data;
+	r->trace.capacity = rows;
+	r->x0col = x0col;
+	r->keep = keep;
+	fs_reduce_init(&r->red);
+	return FS_OK;
+}
+
+fs_status fs_run_create_keep(const fs_config *cfg, fs_mode mode, fs_run_keep keep,
+			     fs_run **out, fs_error *err)
+{
 	*out = NULL;
 	fs_run *r = calloc(1, sizeof *r);
 	if (!r)
@@ -83,18 +141,8 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
 	r->dt = 1.0 / cfg->run.output_rate_hz;
 	r->n_total = (size_t)floor(r->duration * cfg->run.output_rate_hz + 1e-9) + 1;
 	r->trace.n_ch = fs_system_n_channels(r->sys);
-	double bytes = (double)r->n_total * r->trace.n_ch * sizeof(double);
-	double limit = fs_config_memory_limit(cfg);
-	if (bytes > limit) {
-		s = fs_error_set(err, FS_ERR_INPUT, "run: the output needs %.3g MB "
-				 "(%zu samples x %d channels x 8 bytes), over the "
-				 "limit of %.3g MB (%s); lower run.output_rate or "
-				 "run.duration, or raise run.max_memory (MB)",
-				 bytes / 1e6, r->n_total, r->trace.n_ch, limit / 1e6,
-				 cfg->run.max_memory_mb > 0 ? "run.max_memory"
-				 : "half the physical memory");
-		goto fail;
-	}
+	r->limit = fs_config_memory_limit(cfg);
+	r->max_memory_set = cfg->run.max_memory_mb > 0;
 	/* time: each output sample costs at least an interpolation and a row
 	   of channels (bench: ~1.2 us on the seed cases, idle 2-core VM) */
 	double est_s = (double)r->n_total * FS_RUN_S_PER_SAMPLE;
@@ -106,12 +154,11 @@ fs_status fs_run_create(const fs_config *cfg, fs_mode mode, fs_run **out,
 				 cfg->run.max_wall_s);
 		goto fail;
 	}
-	r->trace.capacity = r->n_total;
-	r->trace.data = malloc(sizeof(double) * r->n_total * (size_t)r->trace.n_ch);
+	if ((s = keep_alloc(r, keep, r->limit, r->max_memory_set, err)))
+		goto fail;
 	r->y = malloc(sizeof(double) * (size_t)fs_system_dim(r->sys));
-	if (!r->trace.data || !r->y) {
-		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory for %zu samples",
-				 r->n_total);
+	if (!r->y) {
+		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 		goto fail;
 	}
 	static const char *const sum_names[5] = {"x0", "x_m", "F", "T", "T_ind"};
@@ -190,15 +237,9 @@ fs_status fs_run_set_keep(fs_run *r, fs_run_keep keep, fs_error *err)
 	if (r->next > 0)
 		return fs_error_set(err, FS_ERR_INPUT, "run: what the trace keeps "
 				    "must be set before the first sample");
-	if (keep == FS_RUN_KEEP_SUMMARY && !r->x0col) {
-		r->x0col = malloc(sizeof(double) * r->n_total);
-		if (!r->x0col)
-			return fs_error_set(err, FS_ERR_NOMEM, "out of memory for "
-					    "%zu samples", r->n_total);
-	}
-	r->keep = keep;
-	fs_reduce_init(&r->red);
-	return FS_OK;
+	if (keep == r->keep)
+		return FS_OK;
+	return keep_alloc(r, keep, r->limit, r->max_memory_set, err);
 }
 
 fs_status fs_run_all(fs_run *r, volatile const int *cancel, fs_error *err)
@@ -356,8 +397,10 @@ static void summarise(const fs_reduce *a, column x0, double dt_s,
 	out->x0_final_abs = fabs(out->x0_final);
 	out->drift_signed = drift(x0, dt_s);
 	out->drift_amplitude = fabs(out->drift_signed);
-	/* no recorder: the channel's own peak to peak, already reduced */
-	out->x0_pp_rec = record_fc > 0 ? recorded_pp(x0, dt_s, record_fc) : out->x0_pp;
+	/* no recorder: the channel's own peak to peak, already reduced (NaN
+	   when no sample was finite, as the recorder pass gives) */
+	out->x0_pp_rec = record_fc > 0 ? recorded_pp(x0, dt_s, record_fc)
+		       : a->x0_lo <= a->x0_hi ? out->x0_pp : NAN;
 	*settle_at = settle(x0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
 	out->duration = a->t_last;
 	out->impulse = a->impulse;

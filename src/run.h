@@ -82,7 +82,13 @@ typedef enum {
 	FS_RUN_KEEP_LATEST,  /* the latest sample                          */
 } fs_run_keep;
 
-/* Call before the first fs_run_step (FS_ERR_INPUT after). */
+/* fs_run_create with what the trace keeps; the memory limit
+ * (run.max_memory) is checked against what that takes. */
+fs_status fs_run_create_keep(const fs_config *cfg, fs_mode mode, fs_run_keep keep,
+			     fs_run **out /* OUT */, fs_error *err);
+
+/* Changes what the trace keeps, before the first fs_run_step (FS_ERR_INPUT
+ * after); the memory limit is checked again. */
 fs_status fs_run_set_keep(fs_run *run, fs_run_keep keep, fs_error *err);
 
 /* Advances by one output sample (the first call records t = 0). */

@@ -268,9 +268,7 @@ static fs_status run_point(fs_sweep *sw, size_t i, fs_config *c, double *out,
 	fs_summary sum;
 	fs_run *r = NULL;
 	if (!s && wants_run(sw)) {
-		s = fs_run_create(c, c->run.mode, &r, err);
-		if (!s)
-			s = fs_run_set_keep(r, FS_RUN_KEEP_SUMMARY, err);
+		s = fs_run_create_keep(c, c->run.mode, FS_RUN_KEEP_SUMMARY, &r, err);
 		if (!s)
 			s = fs_run_all(r, sw->cancel, err);
 		if (!s)

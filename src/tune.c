@@ -87,9 +87,7 @@ static fs_status nominal_value(const fs_config *cfg, const char *metric,
 {
 	fs_run *r = NULL;
 	fs_summary sum;
-	fs_status s = fs_run_create(cfg, cfg->run.mode, &r, err);
-	if (!s)
-		s = fs_run_set_keep(r, FS_RUN_KEEP_SUMMARY, err);
+	fs_status s = fs_run_create_keep(cfg, cfg->run.mode, FS_RUN_KEEP_SUMMARY, &r, err);
 	if (!s)
 		s = fs_run_all(r, cancel, err);
 	if (!s) {

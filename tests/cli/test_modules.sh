@@ -57,16 +57,49 @@ if [ "$rc" -eq 0 ] && head -c 5 "$TMP/c.svg" | grep -q '<?xml'; then
 else
 	flunk "FLIGHTSTAND_MODULE_DIR" "exit $rc" "$(cat "$TMP/err")"
 fi
+# a module from another build (another interface version): refused
+# before it is called, in one line, exit 3
+if command -v cc >/dev/null; then
+	mkdir "$TMP/old"
+	cat >"$TMP/old/old.c" <<'EOF'
+typedef struct { unsigned abi, size_a, size_b; } tag;
+const tag fs_module_interface = {999, 1, 2};
+int fs_plot_render(void) { return 0; }
+EOF
+	cc -shared -fPIC -o "$TMP/old/fs-plot.so" "$TMP/old/old.c"
+	FLIGHTSTAND_MODULE_DIR=$TMP/old "$lone" run presets/kroeger-ch7.yaml --plot "$TMP/d.svg" \
+		>/dev/null 2>"$TMP/err" </dev/null
+	rc=$?
+	if [ "$rc" -eq 3 ] && [ "$(wc -l <"$TMP/err")" -eq 1 ] && [ ! -e "$TMP/d.svg" ] &&
+	   grep -q "fs-plot.so is from another build (interface 999, sizes 1/2; this binary's 1, " "$TMP/err"; then
+		pass "a fs-plot.so from another build is refused, not called: one line, exit 3"
+	else
+		flunk "a fs-plot.so from another build is refused" "exit $rc" "$(cat "$TMP/err")"
+	fi
+else
+	pass "a module from another build: skipped: no C compiler"
+fi
+
 # started as rank 0 of 2 by a PMI launcher, with no fs-mpi.so to load:
 # refused, rather than two ranks each doing all the work
 PMI_RANK=0 PMI_SIZE=2 "$lone" mc presets/kroeger-ch7-tolerance.yaml --samples 4 \
 	>"$TMP/out" 2>"$TMP/err" </dev/null
 rc=$?
-if [ "$rc" -eq 3 ] && grep -q 'started by an MPI launcher, but cannot load the module fs-mpi.so' "$TMP/err" &&
+if [ "$rc" -eq 3 ] && grep -q 'started by an MPI launcher as one of 2 ranks, but cannot load the module fs-mpi.so' "$TMP/err" &&
    [ "$(wc -l <"$TMP/err")" -eq 1 ]; then
-	pass "under a launcher without fs-mpi.so: one line, exit 3"
+	pass "two ranks under a launcher without fs-mpi.so: one line, exit 3"
 else
-	flunk "under a launcher without fs-mpi.so" "exit $rc" "$(cat "$TMP/err")"
+	flunk "two ranks under a launcher without fs-mpi.so" "exit $rc" "$(cat "$TMP/err")"
+fi
+# one rank, or PMIx without a size (Slurm's srun -n1 with pmix): a warning,
+# and the run goes on alone
+PMIX_RANK=0 "$lone" mc presets/kroeger-ch7-tolerance.yaml --samples 4 \
+	>"$TMP/out" 2>"$TMP/err" </dev/null
+rc=$?
+if [ "$rc" -eq 0 ] && grep -q 'running as one process' "$TMP/err" && [ -s "$TMP/out" ]; then
+	pass "PMIx without a world size and no fs-mpi.so: a warning, then one process"
+else
+	flunk "PMIx without a world size runs alone" "exit $rc" "$(cat "$TMP/err")"
 fi
 
 finish

@@ -158,9 +158,12 @@ expect "/dev/zero as a preset is refused with the size cap" 2 "larger than" 10 r
 python3 -c "print('0,' + '1' * 100000)" >"$TMP/long.csv"
 expect "a 100 kB line is refused at its column" 2 "long.csv:1:65537: line longer than 65536" 10 \
 	thrust "$TMP/long.csv"
-expect "run output memory counts the channels (1.6e7 Hz x 3 s x 14 ch)" 2 \
+expect "run output memory counts the channels (1.6e7 Hz x 3 s x 14 ch, a trace for --csv)" 2 \
 	"48000001 samples x 14 channels x 8 bytes), over the limit of 1e+03 MB" 10 \
-	run $P --set run.output_rate=1.6e7 --set run.max_memory=1000
+	run $P --set run.output_rate=1.6e7 --set run.max_memory=1000 --csv "$TMP/never.csv"
+expect "a summary-only run counts the x0 column it keeps (1.6e7 Hz x 3 s)" 2 \
+	"run: the output needs 384 MB (48000001 samples of x0 x 8 bytes, for the summary), over the limit of 100 MB" 10 \
+	run $P --set run.output_rate=1.6e7 --set run.max_memory=100
 expect "a 1e6-point sweep is refused with its time estimate" 2 "over the limit of 3600 s" 120 \
 	sweep $P --param reference.e=0.99:1.01:1000 --param reference.f=0.9:1:1000 --metric x0_pp
 expect "--max-time is the sweep's override" 2 "over the limit of 0.001 s" 120 \

@@ -23,9 +23,11 @@ typedef struct {
 } cli_mpi;
 
 /* Initialises MPI when started by a launcher.  Returns 0, or CLI_FAILURE
- * with a message on stderr when the launcher started it but the module
- * cannot be loaded or MPI_Init fails (N copies of a one-rank run would
- * each do all the work). */
+ * with a message on stderr when the launcher started more than one rank
+ * but the module cannot be loaded (N copies of a one-rank run would each
+ * do all the work), or MPI_Init fails.  One rank (or a size the launcher
+ * does not give, as with PMIx alone) without the module runs alone, with
+ * a warning. */
 int cli_mpi_init(cli_mpi *m, int *argc, char ***argv);
 void cli_mpi_finalize(cli_mpi *m);
 
@@ -55,6 +57,12 @@ int cli_mpi_gather(const cli_mpi *m, size_t n, int width, cli_mpi_get_fn get,
 
 /* Rank 0's value of *v on every rank (the exit code). */
 void cli_mpi_bcast_int(const cli_mpi *m, int *v);
+
+/* The interface of fs-mpi.so (module.h's tag): its version, to be raised
+ * when cli_mpi or cli_mpi_ops change. */
+#define CLI_MPI_ABI 1
+#define CLI_MPI_TAG {CLI_MPI_ABI, (unsigned)sizeof(cli_mpi), \
+		     (unsigned)sizeof(struct cli_mpi_ops)}
 
 /* What fs-mpi.so provides (its symbol fs_mpi_ops). */
 struct cli_mpi_ops {

@@ -5,6 +5,7 @@
  * pack, gather to rank 0 and unpack of mc and sweep results.
  */
 #include "cli_mpi.h"
+#include "module.h"
 
 #include <mpi.h>
 #include <stdio.h>
@@ -134,6 +135,8 @@ out:
 	return rc;
 }
 
-/* The module's one symbol (cli_mpi.c resolves it). */
+/* The module's symbols: what cli_mpi.c checks, and its calls. */
+extern const fs_module_tag fs_module_interface;
+const fs_module_tag fs_module_interface = CLI_MPI_TAG;
 extern const cli_mpi_ops fs_mpi_ops;
 const cli_mpi_ops fs_mpi_ops = {init, finalize, bcast_int, gather};

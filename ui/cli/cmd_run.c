@@ -292,10 +292,9 @@ static int cmd_run(int argc, char **argv, const cli_common *co)
 	fs_status s = cfg ? cli_load_preset(a.preset, co, cfg, &err)
 			 : FS_ERR_NOMEM;
 	if (!s)
-		s = fs_run_create(cfg, cfg->run.mode, &run, &err);
-	/* the trace only for a file that shows it */
-	if (!s && !a.csv && !co->plot)
-		s = fs_run_set_keep(run, FS_RUN_KEEP_SUMMARY, &err);
+		/* the trace only for a file that shows it */
+		s = fs_run_create_keep(cfg, cfg->run.mode, a.csv || co->plot ? FS_RUN_KEEP_TRACE
+				       : FS_RUN_KEEP_SUMMARY, &run, &err);
 	if (!s)
 		s = fs_run_all(run, NULL, &err);
 	if (s) {

@@ -33,12 +33,13 @@ flightstand_exe = executable('flightstand', cli_sources,
 # The modules the binary loads when it needs them (ui/module/module.h),
 # built beside it, where it looks first: PLplot's figures, and MPI.
 fs_plot_module = shared_module('fs-plot', fs_plot_render_src,
-  name_prefix : '', include_directories : fs_plot_inc,
+  name_prefix : '', include_directories : [fs_plot_inc, fs_module_inc],
   dependencies : [plplot_dep, m_dep],
   install : true, install_dir : fs_module_dir)
 if mpi_dep.found()
   fs_mpi_module = shared_module('fs-mpi', 'cli_mpi_impl.c',
-    name_prefix : '', dependencies : [mpi_dep],
+    name_prefix : '', include_directories : fs_module_inc,
+    dependencies : [mpi_dep],
     install : true, install_dir : fs_module_dir)
 endif
 

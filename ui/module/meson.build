@@ -5,6 +5,7 @@ dl_dep = cc.find_library('dl', required : false)
 fs_module_lib = static_library('fs_module', 'module.c',
   c_args : ['-DFS_MODULE_DIR="' + fs_module_dir + '"'],
   dependencies : [dl_dep])
+fs_module_inc = include_directories('.')
 fs_module_dep = declare_dependency(link_with : fs_module_lib,
-  include_directories : include_directories('.'),
+  include_directories : fs_module_inc,
   dependencies : [dl_dep])

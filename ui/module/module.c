@@ -30,8 +30,8 @@ static void exe_dir(char *dir, size_t n)
 		dir[0] = '\0';
 }
 
-void *fs_module_symbol(const char *name, int flags, const char *sym,
-		       char *msg, size_t n)
+void *fs_module_symbol(const char *name, int flags, const fs_module_tag *want,
+		       const char *sym, char *msg, size_t n)
 {
 	char here[PATH_MAX];
 	exe_dir(here, sizeof here);
@@ -52,10 +52,19 @@ void *fs_module_symbol(const char *name, int flags, const char *sym,
 			snprintf(why, sizeof why, ": %s", dlerror());
 			continue;
 		}
+		const fs_module_tag *tag = dlsym(h, "fs_module_interface");
 		void *p = dlsym(h, sym);
-		if (p)
+		if (tag && tag->abi == want->abi && tag->size_a == want->size_a &&
+		    tag->size_b == want->size_b && p)
 			return p;
-		snprintf(why, sizeof why, ": %s has no %s", path, sym);
+		if (!tag || !p)
+			snprintf(why, sizeof why, ": %s has no %s", path,
+				 tag ? sym : "fs_module_interface");
+		else
+			snprintf(why, sizeof why, ": %s is from another build "
+				 "(interface %u, sizes %u/%u; this binary's %u, %u/%u)",
+				 path, tag->abi, tag->size_a, tag->size_b, want->abi,
+				 want->size_a, want->size_b);
 		dlclose(h);
 	}
 	snprintf(msg, n, "cannot load the module %s (looked in %s%s%s%s%s)%s", name,

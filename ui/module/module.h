@@ -16,11 +16,22 @@
 
 #include <stddef.h>
 
+/* What a module and the binary loading it must agree on: the interface's
+ * version and the sizes of the structs that cross it.  Each module
+ * exports one, named fs_module_interface; a module from another build (an old
+ * install, a copied binary) is refused rather than called with another
+ * layout. */
+typedef struct {
+	unsigned abi;        /* the interface's version                  */
+	unsigned size_a, size_b; /* sizeof the structs passed across it  */
+} fs_module_tag;
+
 /* dlopen of NAME (e.g. "fs-plot.so") with flags (RTLD_NOW, RTLD_GLOBAL
- * ...), the symbol sym resolved from it; NULL with a one-line reason in
- * msg (the places looked in and dlerror's words) when it cannot be found
- * or loaded.  The module stays loaded. */
-void *fs_module_symbol(const char *name, int flags, const char *sym,
-		       char *msg, size_t n);
+ * ...) whose fs_module_interface equals *want, the symbol sym resolved from it;
+ * NULL with a one-line reason in msg (the places looked in, dlerror's
+ * words, or the tags that differ) when none can be found or loaded.  The
+ * module stays loaded. */
+void *fs_module_symbol(const char *name, int flags, const fs_module_tag *want,
+		       const char *sym, char *msg, size_t n);
 
 #endif

@@ -47,7 +47,8 @@ int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n)
 	}
 	if (!render) {
 		char why[1024];
-		void *p = fs_module_symbol("fs-plot.so", RTLD_NOW | RTLD_LOCAL,
+		static const fs_module_tag want = PLOT_MODULE_TAG;
+		void *p = fs_module_symbol("fs-plot.so", RTLD_NOW | RTLD_LOCAL, &want,
 					   "fs_plot_render", why, sizeof why);
 		if (!p) {
 			snprintf(msg, n, "%s: cannot write the plot: %s", path, why);

@@ -50,6 +50,12 @@ const char *plot_device(const char *path);
  * (naming path); the target is then unchanged. */
 int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n);
 
+/* The interface of the module fs-plot.so (plot_render.c): its version,
+ * to be raised when plot_figure or the render call change. */
+#define PLOT_MODULE_ABI 1
+#define PLOT_MODULE_TAG {PLOT_MODULE_ABI, (unsigned)sizeof(plot_figure), \
+			 (unsigned)sizeof(plot_series)}
+
 /* Adds a series to panel p (ignored past PLOT_MAX_SERIES). */
 void plot_add(plot_panel *p, const char *label, const double *x,
 	      const double *y, size_t n, size_t stride, plot_style style);

@@ -8,6 +8,7 @@
  * target, fsynced, then renamed.
  */
 #include "plot.h"
+#include "module.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -232,6 +233,10 @@ static int commit(const char *tmp, const char *path, char *msg, size_t n)
 	}
 	return 0;
 }
+
+/* What plot.c checks before it calls in (module.h). */
+extern const fs_module_tag fs_module_interface;
+const fs_module_tag fs_module_interface = PLOT_MODULE_TAG;
 
 /* The module's one entry (plot.c's plot_write resolves it): fig into path
  * with PLplot device dev. */

@@ -761,7 +761,14 @@ static int live_edit_done(tui_app *app, void *p, int tag, const char *text)
 			return tui_msg(app, true, "backend '%s': expected sim, replay:FILE or "
 				       "udp:HOST:PORT", text), TUI_REDRAW;
 		snprintf(s->backend, sizeof s->backend, "%s", text);
-		tui_msg(app, false, "backend %s", s->backend);
+		if (s->paced && !strncmp(text, "udp:", 4)) {
+			/* paced needs a lock-step rig the screen can vouch for */
+			s->paced = false;
+			tui_msg(app, false, "backend %s, real time (paced is for the sim "
+				"and replay rigs)", s->backend);
+		} else {
+			tui_msg(app, false, "backend %s", s->backend);
+		}
 	} else if (tag == TAG_LOG) {
 		snprintf(s->log, sizeof s->log, "%s", text);
 		tui_msg(app, false, "log %s", s->log[0] ? s->log : "in a new file in $TMPDIR");
