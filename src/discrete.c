@@ -1022,7 +1022,9 @@ static int locate(fs_dstep *d, double w, double *lambda)
  * that ends now (z[n + 2]), not the analog's x0. */
 static void plant_view(const fs_dstep *d, double *y)
 {
-	memcpy(y, d->z, sizeof(double) * (size_t)d->n);
+	const double *z = d->z;
+	for (int i = 0; i < d->n; i++) /* a dozen entries: no call to memcpy */
+		y[i] = z[i];
 	if (d->opts.sampled_computer && d->ideal)
 		y[d->ix0] = d->z[d->n + 2];
 }

@@ -3,18 +3,48 @@
  */
 #include "expm.h"
 
-#include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* out = e^{m t} (n x n, row-major): scaling and squaring with the (6, 6)
- * Padé approximant, ||m t / 2^j||_inf <= 1/2 (Golub & Van Loan 9.3.1). */
-static int pade(int n, const double *m, double t, double *out)
+#if defined(__GNUC__) && !defined(__clang__)
+#define FS_VECTORISE __attribute__((optimize("tree-vectorize")))
+#else
+#define FS_VECTORISE
+#endif
+
+/* c = a b, n x n row-major (i-k-j: the inner loop runs along rows, which
+ * the compiler vectorises); c must not alias a or b.  For the n of a stand
+ * (15 to 40) this is several times GSL's reference CBLAS. */
+FS_VECTORISE
+static void matmul(int n, const double *restrict a, const double *restrict b,
+		   double *restrict c)
 {
 	size_t nn = (size_t)n;
+	for (size_t i = 0; i < nn; i++) {
+		double *restrict ci = c + i * nn;
+		for (size_t j = 0; j < nn; j++)
+			ci[j] = 0;
+		for (size_t k = 0; k < nn; k++) {
+			double aik = a[i * nn + k];
+			const double *restrict bk = b + k * nn;
+			for (size_t j = 0; j < nn; j++)
+				ci[j] += aik * bk[j];
+		}
+	}
+}
+
+/* out = e^{m t} (n x n, row-major): scaling and squaring with the (6, 6)
+ * Padé approximant, ||m t / 2^j||_inf <= 1/2 (Golub & Van Loan 9.3.1).
+ * N = E + X O and D = E - X O from the even and odd parts
+ * E = c0 + c2 X^2 + c4 X^4 + c6 X^6, O = c1 + c3 X^2 + c5 X^4
+ * (Paterson-Stockmeyer: 4 products instead of 5), then D R = N by GSL's
+ * LU with partial pivoting, then j squarings. */
+static int pade(int n, const double *m, double t, double *out)
+{
+	size_t nn = (size_t)n, sz = nn * nn;
 	double norm = 0;
 	for (int i = 0; i < n; i++) {
 		double r = 0;
@@ -25,53 +55,54 @@ static int pade(int n, const double *m, double t, double *out)
 	int j = norm > 0.5 ? (int)ceil(log2(norm)) + 1 : 0;
 	double sc = ldexp(t, -j);
 	fs_gsl_errors_off();
-	gsl_matrix *A = gsl_matrix_alloc(nn, nn), *X = gsl_matrix_alloc(nn, nn),
-		   *T = gsl_matrix_alloc(nn, nn), *N = gsl_matrix_alloc(nn, nn),
-		   *D = gsl_matrix_alloc(nn, nn);
+	/* X, X^2, X^4, X^6, then E (in X4's place), O, X O, N, D */
+	double *w = malloc(sizeof(double) * sz * 8);
 	gsl_permutation *p = gsl_permutation_alloc(nn);
-	int rc = A && X && T && N && D && p ? GSL_SUCCESS : GSL_ENOMEM;
-	if (!rc) {
-		for (int r = 0; r < n; r++)
-			for (int c = 0; c < n; c++)
-				gsl_matrix_set(A, (size_t)r, (size_t)c,
-					       m[r * n + c] * sc);
-		gsl_matrix_memcpy(X, A);
-		gsl_matrix_set_identity(N);
-		gsl_matrix_set_identity(D);
-		double c = 0.5;
-		gsl_matrix_memcpy(T, A);
-		gsl_matrix_scale(T, c);
-		gsl_matrix_add(N, T);
-		gsl_matrix_sub(D, T);
-		const int q = 6;
-		for (int k = 2; k <= q; k++) {
-			c *= (double)(q - k + 1) / (double)(k * (2 * q - k + 1));
-			gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1.0, A, X, 0.0, T);
-			gsl_matrix_memcpy(X, T);
-			gsl_matrix_scale(T, c);
-			gsl_matrix_add(N, T);
-			if (k % 2)
-				gsl_matrix_sub(D, T);
-			else
-				gsl_matrix_add(D, T);
-		}
-		int sg;
-		rc = gsl_linalg_LU_decomp(D, p, &sg);
-		for (size_t col = 0; !rc && col < nn; col++) {
-			gsl_vector_view v = gsl_matrix_column(N, col);
-			rc = gsl_linalg_LU_svx(D, p, &v.vector);
-		}
-		for (int k = 0; !rc && k < j; k++) {
-			gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1.0, N, N, 0.0, T);
-			gsl_matrix_memcpy(N, T);
-		}
-		for (int r = 0; !rc && r < n; r++)
-			for (int c2 = 0; c2 < n; c2++)
-				out[r * n + c2] = gsl_matrix_get(N, (size_t)r,
-								 (size_t)c2);
+	if (!w || !p) {
+		free(w);
+		gsl_permutation_free(p);
+		return GSL_ENOMEM;
 	}
-	gsl_matrix_free(A), gsl_matrix_free(X), gsl_matrix_free(T);
-	gsl_matrix_free(N), gsl_matrix_free(D);
+	double *X = w, *X2 = X + sz, *X4 = X2 + sz, *X6 = X4 + sz, *O = X6 + sz,
+	       *XO = O + sz, *N = XO + sz, *D = N + sz;
+	for (size_t k = 0; k < sz; k++)
+		X[k] = m[k] * sc;
+	double c[7] = {1};
+	const int q = 6;
+	for (int k = 1; k <= q; k++)
+		c[k] = c[k - 1] * (double)(q - k + 1) / (double)(k * (2 * q - k + 1));
+	matmul(n, X, X, X2);
+	matmul(n, X2, X2, X4);
+	matmul(n, X2, X4, X6);
+	for (size_t k = 0; k < sz; k++) {
+		double id = k % (nn + 1) == 0 ? 1.0 : 0.0;
+		O[k] = c[1] * id + c[3] * X2[k] + c[5] * X4[k];
+		X4[k] = c[0] * id + c[2] * X2[k] + c[4] * X4[k] + c[6] * X6[k]; /* E */
+	}
+	matmul(n, X, O, XO);
+	for (size_t k = 0; k < sz; k++) {
+		N[k] = X4[k] + XO[k];
+		D[k] = X4[k] - XO[k];
+	}
+	int sg, rc;
+	gsl_matrix_view Dv = gsl_matrix_view_array(D, nn, nn);
+	gsl_matrix_view Nv = gsl_matrix_view_array(N, nn, nn);
+	rc = gsl_linalg_LU_decomp(&Dv.matrix, p, &sg);
+	for (size_t col = 0; !rc && col < nn; col++) {
+		gsl_vector_view v = gsl_matrix_column(&Nv.matrix, col);
+		rc = gsl_linalg_LU_svx(&Dv.matrix, p, &v.vector);
+	}
+	/* R = N, squared j times (ping-pong between N and X) */
+	double *R = N, *T = X;
+	for (int k = 0; !rc && k < j; k++) {
+		matmul(n, R, R, T);
+		double *sw = R;
+		R = T;
+		T = sw;
+	}
+	if (!rc)
+		memcpy(out, R, sizeof(double) * sz);
+	free(w);
 	gsl_permutation_free(p);
 	return rc;
 }

@@ -31,6 +31,7 @@ struct fs_system {
 	fs_thrust *thrust;
 	fs_deplete dep;
 	double mv;             /* vehicle mass M_v                            */
+	double e_mv;           /* e / M_v, for the outputs' x_r''              */
 	double e, f;
 	double kom;            /* strut stiffness K_om                        */
 	double klink, clink;   /* flight link (analog and flight modes)       */
@@ -481,6 +482,7 @@ fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
 	s->e = cfg->reference.e;
 	s->f = cfg->reference.f;
 	s->mv = fs_model_vehicle_mass(m);
+	s->e_mv = s->e / s->mv;
 	s->kom = m->kom;
 	s->klink = m->kam;
 	s->clink = m->cam;
@@ -705,7 +707,7 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 		tind = s->sf * F + s->sens.force_bias +
 		       noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
 		       s->fm_est * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
-		xddr = s->comp == FS_COMP_DALEMBERT ? s->e * tind * h : s->e * tind / s->mv;
+		xddr = s->comp == FS_COMP_DALEMBERT ? s->e * tind * h : s->e_mv * tind;
 		out[k++] = tind;
 	} else {
 		out[k++] = F + s->f * (T - F);
