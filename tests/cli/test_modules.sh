@@ -71,7 +71,7 @@ EOF
 		>/dev/null 2>"$TMP/err" </dev/null
 	rc=$?
 	if [ "$rc" -eq 3 ] && [ "$(wc -l <"$TMP/err")" -eq 1 ] && [ ! -e "$TMP/d.svg" ] &&
-	   grep -q "fs-plot.so is from another build (interface 999, sizes 1/2; this binary's 1, " "$TMP/err"; then
+	   grep -q "fs-plot.so is from another build (interface 999, sizes 1/2; this binary's [0-9]*, " "$TMP/err"; then
 		pass "a fs-plot.so from another build is refused, not called: one line, exit 3"
 	else
 		flunk "a fs-plot.so from another build is refused" "exit $rc" "$(cat "$TMP/err")"

@@ -1,15 +1,20 @@
 /*
  * plot.c - figures (plot.h): the figure's description and the choice of
  * format here; the drawing is PLplot's, in the module fs-plot.so
- * (plot_render.c), loaded by the first plot_write of the process.
+ * (plot_render.c), loaded by the first plot_write of the process.  PLplot
+ * opens its output by name, so it draws into a scratch file and the bytes
+ * reach the target through the one safe write (safefile.h).
  */
 #include "plot.h"
 #include "module.h"
+#include "safefile.h"
 
 #include <dlfcn.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
 const char *plot_device(const char *path)
 {
@@ -36,6 +41,37 @@ void plot_add(plot_panel *p, const char *label, const double *x,
 typedef int (*render_fn)(const plot_figure *, const char *, const char *,
 			 char *, size_t);
 
+/* The whole of a (binary) file into a malloc'd *data of *len bytes; -1
+ * on a failed open, read or allocation. */
+static int slurp(const char *path, char **data, size_t *len)
+{
+	*data = NULL;
+	*len = 0;
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return -1;
+	size_t cap = 0;
+	int rc = 0;
+	for (;;) {
+		if (*len == cap) {
+			char *p = realloc(*data, cap = cap ? 2 * cap : 1 << 16);
+			if (!p) {
+				rc = -1;
+				break;
+			}
+			*data = p;
+		}
+		size_t got = fread(*data + *len, 1, cap - *len, f);
+		*len += got;
+		if (got == 0)
+			break;
+	}
+	if (ferror(f))
+		rc = -1;
+	fclose(f);
+	return rc;
+}
+
 int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n)
 {
 	static render_fn render;
@@ -57,5 +93,39 @@ int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n)
 		/* POSIX: a data pointer from dlsym converts to a function's */
 		memcpy(&render, &p, sizeof render);
 	}
-	return render(fig, path, dev, msg, n);
+	const char *dir = getenv("TMPDIR");
+	char tmp[4096];
+	snprintf(tmp, sizeof tmp, "%s/flightstand-plot.XXXXXX", dir && *dir ? dir : "/tmp");
+	int fd = mkstemp(tmp);
+	if (fd < 0) {
+		snprintf(msg, n, "%s: cannot write the plot: no scratch file in %s", path,
+			 dir && *dir ? dir : "/tmp");
+		return -1;
+	}
+	close(fd);
+	int rc = render(fig, tmp, dev, msg, n);
+	if (!rc) {
+		char *data = NULL;
+		size_t len = 0;
+		fs_error err;
+		fs_error_clear(&err);
+		fs_status s = slurp(tmp, &data, &len)
+			? fs_error_set(&err, FS_ERR_IO, "%s: cannot write: cannot read "
+				       "PLplot's output", path) : FS_OK;
+		if (!s && len == 0)
+			s = fs_error_set(&err, FS_ERR_IO, "%s: cannot write: PLplot wrote "
+					 "nothing", path);
+		if (!s)
+			s = fs_safefile_write(path, data, len, &err);
+		if (s) {
+			/* "PATH: cannot write: REASON" as the plot's message */
+			const char *why = strstr(err.msg, ": cannot write: ");
+			snprintf(msg, n, "%s: cannot write the plot: %s", path,
+				 why ? why + 16 : err.msg);
+			rc = -1;
+		}
+		free(data);
+	}
+	unlink(tmp);
+	return rc;
 }

@@ -6,8 +6,8 @@
  * (PLplot's svg driver: text stays <text> elements), .png and .pdf (the
  * cairo drivers).  The CLI's --plot and the TUI's plot key share it.
  *
- * The file is written as a temporary file beside the target, fsynced and
- * renamed over it, so a failed plot never leaves half a file.
+ * The file reaches its target through the one safe write (safefile.h), so
+ * a failed plot never leaves half a file.
  */
 #ifndef FS_PLOT_H
 #define FS_PLOT_H
@@ -52,7 +52,7 @@ int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n);
 
 /* The interface of the module fs-plot.so (plot_render.c): its version,
  * to be raised when plot_figure or the render call change. */
-#define PLOT_MODULE_ABI 1
+#define PLOT_MODULE_ABI 2 /* 2: it draws into a scratch file */
 #define PLOT_MODULE_TAG {PLOT_MODULE_ABI, (unsigned)sizeof(plot_figure), \
 			 (unsigned)sizeof(plot_series)}
 

@@ -4,21 +4,17 @@
  * one subpage a panel, plenv for the axes (log10 axes take log10 data, as
  * PLplot wants), pllab for the axis labels and the title, pllegend for the
  * legend, and a cmap0 made for paper (white page, black axes, eight
- * distinct series colours).  Written to a temporary file beside the
- * target, fsynced, then renamed.
+ * distinct series colours), drawn into a scratch file that plot.c puts in
+ * place through the one safe write (safefile.h).
  */
 #include "plot.h"
 #include "module.h"
 
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #define DEFAULT_W 900
 #define DEFAULT_H 700
@@ -174,72 +170,19 @@ static void paper_colours(void)
 	plscmap0(r, g, b, 10);
 }
 
-/* mkstemp beside path: "DIR/.BASE.XXXXXX" into tmp; the fd, or -1. */
-static int temp_beside(const char *path, char *tmp, size_t n)
-{
-	const char *slash = strrchr(path, '/');
-	int dl = slash ? (int)(slash - path + 1) : 0;
-	if ((size_t)snprintf(tmp, n, "%.*s.%s.XXXXXX", dl, path, slash ? slash + 1 : path) >= n)
-		return -1;
-	int fd = mkstemp(tmp);
-	if (fd < 0)
-		return -1;
-	/* the permissions of the file it replaces, or of a new file */
-	struct stat st;
-	mode_t mode;
-	if (stat(path, &st) == 0) {
-		mode = st.st_mode & 07777;
-	} else {
-		mode_t mask = umask(0);
-		umask(mask);
-		mode = 0666 & ~mask;
-	}
-	fchmod(fd, mode);
-	return fd;
-}
-
 static int fail(char *msg, size_t n, const char *path, const char *why)
 {
 	snprintf(msg, n, "%s: cannot write the plot: %s", path, why);
 	return -1;
 }
 
-/* fsyncs the written file and its directory, then renames it over path. */
-static int commit(const char *tmp, const char *path, char *msg, size_t n)
-{
-	int fd = open(tmp, O_RDONLY);
-	off_t size = fd >= 0 ? lseek(fd, 0, SEEK_END) : -1;
-	bool ok = fd >= 0 && size > 0 && fsync(fd) == 0;
-	int e = errno;
-	if (fd >= 0)
-		close(fd);
-	if (!ok) {
-		unlink(tmp);
-		return fail(msg, n, path, size == 0 ? "PLplot wrote nothing" : strerror(e));
-	}
-	if (rename(tmp, path)) {
-		e = errno;
-		unlink(tmp);
-		return fail(msg, n, path, strerror(e));
-	}
-	char dir[4096];
-	const char *slash = strrchr(path, '/');
-	snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) + (slash == path) : 1,
-		 slash ? path : ".");
-	int dfd = open(dir, O_RDONLY);
-	if (dfd >= 0) {
-		fsync(dfd);
-		close(dfd);
-	}
-	return 0;
-}
-
 /* What plot.c checks before it calls in (module.h). */
 extern const fs_module_tag fs_module_interface;
 const fs_module_tag fs_module_interface = PLOT_MODULE_TAG;
 
-/* The module's one entry (plot.c's plot_write resolves it): fig into path
- * with PLplot device dev. */
+/* The module's one entry (plot.c's plot_write resolves it): fig drawn
+ * by PLplot's device dev into the scratch file path (PLplot opens it by
+ * name); plot.c then puts the bytes in place through the safe write. */
 int fs_plot_render(const plot_figure *fig, const char *path, const char *dev,
 		   char *msg, size_t n);
 
@@ -249,14 +192,9 @@ int fs_plot_render(const plot_figure *fig, const char *path, const char *dev,
 	if (!have_device(dev))
 		return fail(msg, n, path, "this PLplot has no driver for it (install "
 			    "plplot-driver-cairo for .png and .pdf)");
-	char tmp[4200];
-	int fd = temp_beside(path, tmp, sizeof tmp);
-	if (fd < 0)
-		return fail(msg, n, path, strerror(errno));
-	close(fd);
 	plsstrm(0);
 	plsdev(dev);
-	plsfnam(tmp);
+	plsfnam(path);
 	plspage(0, 0, fig->width > 0 ? fig->width : DEFAULT_W,
 		fig->height > 0 ? fig->height : DEFAULT_H, 0, 0);
 	paper_colours();
@@ -265,5 +203,5 @@ int fs_plot_render(const plot_figure *fig, const char *path, const char *dev,
 	plschr(0, fig->n > 2 ? 0.75 : 0.9);
 	draw_figure(fig);
 	plend();
-	return commit(tmp, path, msg, n);
+	return 0;
 }
