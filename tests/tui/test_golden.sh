@@ -5,6 +5,12 @@
 # with golden/NAME.txt.  A keys file's "# args: ..." line adds arguments,
 # "# preset: FILE" and "# size: COLSxLINES" replace the defaults.
 #
+# A screen's golden holds the screen's own area (every row but the first);
+# the first row, the tab bar that every screen shares, is checked against
+# golden/tabbar.txt ("COLS: the bar" per terminal width), so a new screen
+# changes tabbar.txt (and help.txt, which lists the screens) and adds its
+# own golden, and no other.
+#
 # usage: tests/tui/test_golden.sh path/to/flightstand SOURCE_ROOT
 # FS_TUI_UPDATE_GOLDEN=1 rewrites the golden files instead of comparing.
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
@@ -25,6 +31,26 @@ export LC_ALL=C.UTF-8
 unset NO_COLOR
 
 failed=0
+TABBAR=$DIR/golden/tabbar.txt
+: >"$TMP/tabbar.new"
+# check_tabbar NAME COLS DUMP: the dump's first row against tabbar.txt's
+# row for COLS (a terminal too small to draw has a blank first row)
+check_tabbar() {
+	local name=$1 cols=$2 bar want
+	bar=$(head -n 1 "$3")
+	[ -z "$bar" ] && return 0
+	printf '%s: %s\n' "$cols" "$bar" >>"$TMP/tabbar.new"
+	[ "${FS_TUI_UPDATE_GOLDEN:-0}" = 1 ] && return 0
+	want=$(sed -n "s/^$cols: //p" "$TABBAR" 2>/dev/null)
+	if [ "$bar" = "$want" ]; then
+		return 0
+	fi
+	failed=$((failed + 1))
+	echo "not ok - tui golden $name: the tab bar at $cols columns differs from $TABBAR"
+	echo "#   want '$want'"
+	echo "#   got  '$bar'"
+	return 1
+}
 for keys in "$DIR"/keys/*.keys; do
 	name=$(basename "$keys" .keys)
 	golden=$DIR/golden/$name.txt
@@ -41,13 +67,18 @@ for keys in "$DIR"/keys/*.keys; do
 		sed 's/^/#   /' "$TMP/$name.err"
 		continue
 	fi
+	# the final size: the last resize: in the script, else the start size
+	cols=$(sed -n 's/^resize:\([0-9]*\)x[0-9]*$/\1/p' "$keys" | tail -n 1)
+	[ -n "$cols" ] || cols=$(printf '%s' "${size:-100x30}" | cut -dx -f1)
+	check_tabbar "$name" "$cols" "$TMP/$name.txt" || continue
+	tail -n +2 "$TMP/$name.txt" >"$TMP/$name.area"
 	if [ "${FS_TUI_UPDATE_GOLDEN:-0}" = 1 ]; then
-		cp "$TMP/$name.txt" "$golden"
+		cp "$TMP/$name.area" "$golden"
 		echo "ok - tui golden $name (updated)"
 	elif [ ! -f "$golden" ]; then
 		failed=$((failed + 1))
 		echo "not ok - tui golden $name: no $golden (FS_TUI_UPDATE_GOLDEN=1 writes it)"
-	elif diff -u "$golden" "$TMP/$name.txt" >"$TMP/$name.diff"; then
+	elif diff -u "$golden" "$TMP/$name.area" >"$TMP/$name.diff"; then
 		echo "ok - tui golden $name"
 	else
 		failed=$((failed + 1))
@@ -55,6 +86,15 @@ for keys in "$DIR"/keys/*.keys; do
 		sed 's/^/#   /' "$TMP/$name.diff"
 	fi
 done
+if [ "${FS_TUI_UPDATE_GOLDEN:-0}" = 1 ]; then
+	sort -u "$TMP/tabbar.new" >"$TABBAR"
+	echo "ok - tui golden tabbar (updated)"
+elif [ -s "$TMP/tabbar.new" ] && [ "$(sort -u "$TMP/tabbar.new")" = "$(sort -u "$TABBAR")" ]; then
+	echo "ok - tui golden tabbar: every screen shows the one tab bar of its width"
+else
+	failed=$((failed + 1))
+	echo "not ok - tui golden tabbar: $TABBAR lists widths no screen was drawn at, or none"
+fi
 
 # the script format: an unknown key name is refused with FILE:LINE:COL
 printf 'F5\nNoSuchKey\n' >"$TMP/bad.keys"
