@@ -9,13 +9,11 @@
  * into the configuration.
  */
 #include <math.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "job.h"
 #include "preset.h"
 #include "run.h"
 #include "sweep.h"
@@ -38,10 +36,7 @@ typedef struct {
 	/* the job: the worker thread owns sw while running is set */
 	fs_config *base;
 	fs_sweep *sw;
-	pthread_t th;
-	atomic_bool running, joined;
-	atomic_size_t done, total;
-	volatile int cancel;
+	tui_job job;
 	fs_status rc;
 	fs_error err;
 	/* the Monte Carlo mode ('m'), drawn and driven by sweep_mc.c */
@@ -52,7 +47,6 @@ typedef struct {
 	const char *words[160];
 	/* the plot key's figure data (plot_buf) and labels */
 	double *plot_buf;
-	double t_start_ms; /* when the job started (CLOCK_MONOTONIC)       */
 	char plot_title[FS_PATH_MAX + 32], plot_lab[PLOT_MAX_SERIES][96];
 } sweep_state;
 
@@ -95,10 +89,7 @@ static void *sweep_create(tui_app *app)
 		free(s);
 		return NULL;
 	}
-	atomic_init(&s->running, false);
-	atomic_init(&s->joined, true);
-	atomic_init(&s->done, 0);
-	atomic_init(&s->total, 0);
+	tui_job_init(&s->job);
 	defaults(app, s);
 	if (!(s->mc = tui_mc_create(app))) {
 		free(s->base);
@@ -111,10 +102,7 @@ static void *sweep_create(tui_app *app)
 static void sweep_destroy(void *p)
 {
 	sweep_state *s = p;
-	if (!atomic_load(&s->joined)) {
-		s->cancel = 1;
-		pthread_join(s->th, NULL);
-	}
+	tui_job_clear(&s->job);
 	fs_sweep_free(&s->sw);
 	tui_mc_destroy(s->mc);
 	free(s->base);
@@ -123,28 +111,14 @@ static void sweep_destroy(void *p)
 	free(s);
 }
 
-static double now_ms(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
 /* -------------------------------------------------------------- job */
-
-static void on_progress(size_t done, size_t total, void *ud)
-{
-	sweep_state *s = ud;
-	atomic_store(&s->done, done);
-	atomic_store(&s->total, total);
-}
 
 static void *job_main(void *arg)
 {
 	sweep_state *s = arg;
 	fs_error_clear(&s->err);
-	s->rc = fs_sweep_run(s->sw, s->threads, &s->cancel, on_progress, s, &s->err);
-	atomic_store(&s->running, false);
+	s->rc = fs_sweep_run(s->sw, s->threads, &s->job.cancel, tui_job_progress,
+			     &s->job, &s->err);
 	return NULL;
 }
 
@@ -156,7 +130,7 @@ static int n_axes(const sweep_state *s)
 /* Builds the sweep from the fields and starts its thread. */
 static void start(tui_app *app, sweep_state *s)
 {
-	if (!atomic_load(&s->joined)) {
+	if (tui_job_busy(&s->job)) {
 		tui_msg(app, true, "a sweep is running: c cancels it");
 		return;
 	}
@@ -181,16 +155,8 @@ static void start(tui_app *app, sweep_state *s)
 		tui_msg(app, true, "%s", err.msg);
 		return;
 	}
-	s->cancel = 0;
 	s->pick[0] = s->pick[1] = 0;
-	atomic_store(&s->done, 0);
-	atomic_store(&s->total, fs_sweep_n_points(s->sw));
-	s->t_start_ms = now_ms();
-	atomic_store(&s->running, true);
-	atomic_store(&s->joined, false);
-	if (pthread_create(&s->th, NULL, job_main, s)) {
-		atomic_store(&s->running, false);
-		atomic_store(&s->joined, true);
+	if (!tui_job_start(&s->job, job_main, s, fs_sweep_n_points(s->sw))) {
 		fs_sweep_free(&s->sw);
 		tui_msg(app, true, "cannot start the sweep thread");
 		return;
@@ -201,20 +167,19 @@ static void start(tui_app *app, sweep_state *s)
 static bool sweep_busy(void *p)
 {
 	sweep_state *s = p;
-	return !atomic_load(&s->joined) || tui_mc_busy(s->mc);
+	return tui_job_busy(&s->job) || tui_mc_busy(s->mc);
 }
 
 static int sweep_poll(tui_app *app, void *p)
 {
 	sweep_state *s = p;
 	int mask = tui_mc_poll(app, s->mc);
-	if (atomic_load(&s->joined))
+	tui_job_state js = tui_job_poll(&s->job);
+	if (js == TUI_JOB_IDLE)
 		return mask;
-	if (atomic_load(&s->running))
+	if (js == TUI_JOB_RUNNING)
 		return TUI_REDRAW; /* the progress bar moves */
-	pthread_join(s->th, NULL);
-	atomic_store(&s->joined, true);
-	size_t done = atomic_load(&s->done), total = fs_sweep_n_points(s->sw);
+	size_t done = atomic_load(&s->job.done), total = fs_sweep_n_points(s->sw);
 	if (s->rc == FS_ERR_CANCELLED)
 		tui_msg(app, false, "sweep cancelled: %zu of %zu points kept", done, total);
 	else if (s->rc)
@@ -246,7 +211,7 @@ static size_t pick_index(const sweep_state *s)
 
 static void load_point(tui_app *app, sweep_state *s)
 {
-	if (!s->sw || !atomic_load(&s->joined)) {
+	if (!s->sw || tui_job_busy(&s->job)) {
 		tui_msg(app, true, "no finished sweep to load from");
 		return;
 	}
@@ -297,9 +262,9 @@ static void draw_form(tui_app *app, sweep_state *s, tui_rect r)
  * depend on the clock) the points per second and the time left. */
 static void draw_progress(tui_app *app, sweep_state *s, tui_rect r)
 {
-	size_t done = atomic_load(&s->done), total = atomic_load(&s->total);
+	size_t done = atomic_load(&s->job.done), total = atomic_load(&s->job.total);
 	if (!app->scripted && r.h >= 1) {
-		double dt = (now_ms() - s->t_start_ms) / 1e3;
+		double dt = (tui_job_now_ms() - s->job.t_start_ms) / 1e3;
 		double rate = dt > 0 ? (double)done / dt : 0;
 		if (done > 0 && rate > 0)
 			tui_print(r.y + 1, r.x, r.w, 0, "%.1f points/s, about %.0f s left",
@@ -307,14 +272,7 @@ static void draw_progress(tui_app *app, sweep_state *s, tui_rect r)
 		else
 			tui_print(r.y + 1, r.x, r.w, 0, "starting...");
 	}
-	int bw = r.w - 16;
-	int fill = total ? (int)((double)bw * (double)done / (double)total) : 0;
-	move(r.y, r.x);
-	addch('[');
-	for (int i = 0; i < bw; i++)
-		addch(i < fill ? ('#' | tui_color(app, TUI_C_OK)) : '.');
-	addch(']');
-	tui_print(r.y, r.x + bw + 3, 13, 0, "%zu/%zu", done, total);
+	tui_job_draw_bar(app, &s->job, r.y, r.x, r.w);
 }
 
 static void draw_table(tui_app *app, sweep_state *s, tui_rect r)
@@ -364,7 +322,7 @@ static void draw_chart1(tui_app *app, sweep_state *s, tui_rect r)
 static bool sweep_plot(tui_app *app, void *p, plot_figure *fig)
 {
 	sweep_state *s = p;
-	if (!s->sw || atomic_load(&s->running))
+	if (!s->sw || tui_job_busy(&s->job))
 		return false;
 	int two = fs_sweep_n_axes(s->sw) > 1;
 	size_t n1 = two ? axis_n(s, 0) : 1, n2 = two ? axis_n(s, 1) : fs_sweep_n_points(s->sw);
@@ -428,7 +386,7 @@ static void sweep_draw(tui_app *app, void *p, tui_rect r)
 	tui_rect form = {r.y, r.x, N_FIELDS + 5, FORM_W};
 	draw_form(app, s, form);
 	tui_rect res = {r.y, r.x + FORM_W + 1, r.h, r.w - FORM_W - 1};
-	if (!atomic_load(&s->joined)) {
+	if (tui_job_busy(&s->job)) {
 		tui_print(res.y, res.x, res.w, A_BOLD, "running on the core's threads...");
 		draw_progress(app, s, (tui_rect){res.y + 2, res.x, 2, res.w});
 		return;
@@ -533,7 +491,7 @@ static int sweep_edit_done(tui_app *app, void *p, int tag, const char *text)
 /* Moves the grid point (results focus). */
 static void move_pick(sweep_state *s, int d0, int d1)
 {
-	if (!s->sw || !atomic_load(&s->joined))
+	if (!s->sw || tui_job_busy(&s->job))
 		return;
 	int n0 = (int)axis_n(s, 0), n1 = (int)axis_n(s, 1);
 	s->pick[0] += d0, s->pick[1] += d1;
@@ -577,8 +535,8 @@ static int sweep_action(tui_app *app, void *p, tui_action a)
 		break;
 	case ACT_RUN: start(app, s); break;
 	case ACT_CANCEL:
-		if (!atomic_load(&s->joined)) {
-			s->cancel = 1;
+		if (tui_job_busy(&s->job)) {
+			tui_job_cancel(&s->job);
 			tui_msg(app, false, "cancelling the sweep...");
 		}
 		break;

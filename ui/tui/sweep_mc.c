@@ -7,12 +7,11 @@
 #include "sweep_mc.h"
 
 #include <math.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "job.h"
 #include "mc.h"
 #include "run.h"
 #include "uncertainty.h"
@@ -28,10 +27,7 @@ struct tui_mc {
 	/* the job: the worker thread owns mc while running is set */
 	fs_config *base;
 	fs_mc *mc;
-	pthread_t th;
-	atomic_bool running, joined;
-	atomic_size_t done, total;
-	volatile int cancel;
+	tui_job job;
 	fs_status rc;
 	fs_error err;
 };
@@ -49,10 +45,7 @@ tui_mc *tui_mc_create(const tui_app *app)
 	m->scheme = u->scheme;
 	snprintf(m->metric, sizeof m->metric, "%s",
 		 u->n_metrics ? u->metrics[0] : "x0_final_abs");
-	atomic_init(&m->running, false);
-	atomic_init(&m->joined, true);
-	atomic_init(&m->done, 0);
-	atomic_init(&m->total, 0);
+	tui_job_init(&m->job);
 	return m;
 }
 
@@ -60,10 +53,7 @@ void tui_mc_destroy(tui_mc *m)
 {
 	if (!m)
 		return;
-	if (!atomic_load(&m->joined)) {
-		m->cancel = 1;
-		pthread_join(m->th, NULL);
-	}
+	tui_job_clear(&m->job);
 	fs_mc_free(&m->mc);
 	free(m->base);
 	free(m);
@@ -71,30 +61,23 @@ void tui_mc_destroy(tui_mc *m)
 
 bool tui_mc_busy(const tui_mc *m)
 {
-	return !atomic_load(&m->joined);
+	return tui_job_busy(&m->job);
 }
 
 /* -------------------------------------------------------------- job */
-
-static void on_progress(size_t done, size_t total, void *ud)
-{
-	tui_mc *m = ud;
-	atomic_store(&m->done, done);
-	atomic_store(&m->total, total);
-}
 
 static void *job_main(void *arg)
 {
 	tui_mc *m = arg;
 	fs_error_clear(&m->err);
-	m->rc = fs_mc_run(m->mc, m->threads, &m->cancel, on_progress, m, &m->err);
-	atomic_store(&m->running, false);
+	m->rc = fs_mc_run(m->mc, m->threads, &m->job.cancel, tui_job_progress,
+			  &m->job, &m->err);
 	return NULL;
 }
 
 static void start(tui_app *app, tui_mc *m)
 {
-	if (!atomic_load(&m->joined)) {
+	if (tui_job_busy(&m->job)) {
 		tui_msg(app, true, "a study is running: c cancels it");
 		return;
 	}
@@ -114,14 +97,7 @@ static void start(tui_app *app, tui_mc *m)
 		tui_msg(app, true, "%s", err.msg);
 		return;
 	}
-	m->cancel = 0;
-	atomic_store(&m->done, 0);
-	atomic_store(&m->total, fs_mc_n_samples(m->mc));
-	atomic_store(&m->running, true);
-	atomic_store(&m->joined, false);
-	if (pthread_create(&m->th, NULL, job_main, m)) {
-		atomic_store(&m->running, false);
-		atomic_store(&m->joined, true);
+	if (!tui_job_start(&m->job, job_main, m, fs_mc_n_samples(m->mc))) {
 		fs_mc_free(&m->mc);
 		tui_msg(app, true, "cannot start the Monte Carlo thread");
 		return;
@@ -131,12 +107,9 @@ static void start(tui_app *app, tui_mc *m)
 
 int tui_mc_poll(tui_app *app, tui_mc *m)
 {
-	if (atomic_load(&m->joined))
-		return 0;
-	if (atomic_load(&m->running))
-		return TUI_REDRAW;
-	pthread_join(m->th, NULL);
-	atomic_store(&m->joined, true);
+	tui_job_state js = tui_job_poll(&m->job);
+	if (js != TUI_JOB_FINISHED)
+		return js == TUI_JOB_RUNNING ? TUI_REDRAW : 0;
 	size_t n = fs_mc_n_samples(m->mc);
 	if (m->rc == FS_ERR_CANCELLED)
 		tui_msg(app, false, "Monte Carlo cancelled: %zu of %zu samples kept",
@@ -173,15 +146,7 @@ static void draw_form(tui_app *app, tui_mc *m, tui_rect r)
 
 static void draw_progress(tui_app *app, tui_mc *m, tui_rect r)
 {
-	size_t done = atomic_load(&m->done), total = atomic_load(&m->total);
-	int bw = r.w - 16;
-	int fill = total ? (int)((double)bw * (double)done / (double)total) : 0;
-	move(r.y, r.x);
-	addch('[');
-	for (int i = 0; i < bw; i++)
-		addch(i < fill ? ('#' | tui_color(app, TUI_C_OK)) : '.');
-	addch(']');
-	tui_print(r.y, r.x + bw + 3, 13, 0, "%zu/%zu", done, total);
+	tui_job_draw_bar(app, &m->job, r.y, r.x, r.w);
 }
 
 /* A histogram of the metric's finished values in r: one column per bin. */
@@ -275,7 +240,7 @@ void tui_mc_draw(tui_app *app, tui_mc *m, tui_rect r, int form_w)
 	tui_rect form = {r.y, r.x, N_MC_FIELDS + 5, form_w};
 	draw_form(app, m, form);
 	tui_rect res = {r.y, r.x + form_w + 1, r.h, r.w - form_w - 1};
-	if (!atomic_load(&m->joined)) {
+	if (tui_job_busy(&m->job)) {
 		tui_print(res.y, res.x, res.w, A_BOLD, "running on the core's threads...");
 		draw_progress(app, m, (tui_rect){res.y + 2, res.x, 1, res.w});
 		return;
@@ -372,8 +337,8 @@ int tui_mc_action(tui_app *app, tui_mc *m, tui_action a)
 	case ACT_EDIT: begin_edit(app, m); break;
 	case ACT_RUN: start(app, m); break;
 	case ACT_CANCEL:
-		if (!atomic_load(&m->joined)) {
-			m->cancel = 1;
+		if (tui_job_busy(&m->job)) {
+			tui_job_cancel(&m->job);
 			tui_msg(app, false, "cancelling the Monte Carlo study...");
 		}
 		break;
