@@ -1,20 +1,13 @@
-# fs_tui: the ncurses workbench (issue 6), a static library the flightstand
+# fs_tui: the ncurses workbench (docs/tui.md), a static library the flightstand
 # binary links; it reaches the core only through its headers.
-fsmod = import('fs')
-
 tui_args = []
-# The TSTI chart needs src/analysis/tsti.c compiled into libflightstand;
-# tsti.h alone (being written elsewhere) leaves a labelled placeholder.
-src_root = meson.project_source_root() / 'src'
-if fsmod.exists(src_root / 'analysis/tsti.c') and fsmod.read(src_root / 'meson.build').contains('tsti.c')
-  tui_args += '-DFS_TUI_HAVE_TSTI=1'
-endif
 
 fs_tui_lib = static_library('fs_tui',
   'apply.c',
   'chart.c',
   'draw.c',
   'edit.c',
+  'fieldtext.c',
   'job.c',
   'keymap.c',
   'screens.c',

@@ -2,9 +2,7 @@
  * screen_thrust.c - the Thrust screen: the shape and its parameters
  * (Figure 7-4: step, pulse, trapezoid) or a CSV / RASP .eng file chosen at
  * a prompt with completion; the curve T(t) from fs_thrust_create with its
- * impulse, burn time and peak; and its TSTI spectrum (Chapter X) when the
- * core has tsti.c (FS_TUI_HAVE_TSTI, set by meson), otherwise a labelled
- * placeholder.
+ * impulse, burn time and peak; and its TSTI spectrum (Chapter X).
  */
 #include <math.h>
 #include <stdio.h>
@@ -14,9 +12,7 @@
 #include "preset.h"
 #include "thrust.h"
 #include "tui.h"
-#ifdef FS_TUI_HAVE_TSTI
 #include "tsti.h"
-#endif
 
 #define LEFT_W 44
 #define N_CURVE 480
@@ -120,7 +116,6 @@ static void sample_curve(thrust_state *s, double t_end)
 static void compute_tsti(thrust_state *s)
 {
 	s->n_tsti = 0;
-#ifdef FS_TUI_HAVE_TSTI
 	double wn[N_TSTI];
 	for (int i = 0; i < N_TSTI; i++) {
 		s->fn[i] = TSTI_F_LO_HZ * pow(TSTI_F_HI_HZ / TSTI_F_LO_HZ, (double)i / (N_TSTI - 1));
@@ -131,9 +126,6 @@ static void compute_tsti(thrust_state *s)
 		snprintf(s->tsti_err, sizeof s->tsti_err, "%s", err.msg);
 	else
 		s->n_tsti = N_TSTI;
-#else
-	(void)s;
-#endif
 }
 
 static void thrust_update(tui_app *app, void *p)
@@ -227,7 +219,6 @@ static bool thrust_plot(tui_app *app, void *p, plot_figure *fig)
 
 static void draw_tsti(tui_app *app, thrust_state *s, tui_rect r)
 {
-#ifdef FS_TUI_HAVE_TSTI
 	tui_print(r.y, r.x, r.w, A_BOLD, "TSTI vs stand natural frequency f_n [Hz] (zeta 0)");
 	if (!s->n_tsti) {
 		tui_print(r.y + 1, r.x, r.w, tui_color(app, TUI_C_ERROR), "%s", s->tsti_err);
@@ -236,17 +227,6 @@ static void draw_tsti(tui_app *app, thrust_state *s, tui_rect r)
 	tui_series se = {s->fn, s->tsti, (size_t)s->n_tsti, 1, TUI_C_S2, '*'};
 	tui_axes ax = {s->fn[0], s->fn[s->n_tsti - 1], 0, 0, true, true, NULL, "f_n [Hz]"};
 	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, &se, 1, &ax);
-#else
-	(void)s;
-	tui_box(app, r, "TSTI chart: not available in this build");
-	tui_rect in = tui_inner(r);
-	tui_print(in.y + 1, in.x + 1, in.w - 2, 0,
-		  "Placeholder. The TSTI spectrum (Chapter X) needs the core's");
-	tui_print(in.y + 2, in.x + 1, in.w - 2, 0,
-		  "src/analysis/tsti.c in libflightstand; only tsti.h exists yet.");
-	tui_print(in.y + 3, in.x + 1, in.w - 2, 0,
-		  "Rebuild once it is in src/meson.build and the chart appears here.");
-#endif
 }
 
 static void thrust_draw(tui_app *app, void *p, tui_rect r)

@@ -245,6 +245,8 @@ bool tui_redo(tui_app *app);
 /* Frees the undo and redo history. */
 void tui_undo_clear(tui_app *app);
 
+/* ---------------------------------------------------- fieldtext.c */
+
 /* The value of a field by its fs_preset_set path, as text (numbers with
  * %.6g, enums by name, masses by name); "?" when unknown. */
 void tui_field_text(const fs_config *cfg, const char *path, char *buf, size_t n);
