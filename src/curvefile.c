@@ -447,19 +447,33 @@ static fs_status read_eng(fs_lines *r, fs_curvefile *cf)
 
 /* ------------------------------------------------------------- API */
 
+/* One reader per curve format of format.h. */
+typedef fs_status (*curve_reader)(fs_lines *r, fs_curvefile *cf);
+static const struct {
+	fs_format format;
+	curve_reader read;
+} readers[] = {
+	{FS_FORMAT_CSV, read_csv},
+	{FS_FORMAT_ENG, read_eng},
+};
+
 fs_status fs_curvefile_read(const char *path, fs_format format,
 			    fs_curvefile *cf, fs_error *err)
 {
 	memset(cf, 0, sizeof *cf);
 	cf->format = format;
-	if (format != FS_FORMAT_CSV && format != FS_FORMAT_ENG)
+	curve_reader read = NULL;
+	for (size_t i = 0; i < sizeof readers / sizeof readers[0]; i++)
+		if (readers[i].format == format)
+			read = readers[i].read;
+	if (!read)
 		return fs_error_set(err, FS_ERR_INPUT, "%s: not a thrust-curve "
 				    "file (expected .csv or .eng)", path ? path : "");
 	fs_lines r;
 	fs_status st = fs_lines_open(&r, path, err);
 	if (st)
 		return st;
-	st = format == FS_FORMAT_CSV ? read_csv(&r, cf) : read_eng(&r, cf);
+	st = read(&r, cf);
 	long at = r.line + 1;
 	fs_error last = r.last;
 	fs_lines_close(&r);

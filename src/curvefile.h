@@ -20,10 +20,21 @@
 
 #include "format.h"
 #include "status.h"
-#include "thrust.h"
+
+#define FS_PATH_MAX 1024 /* a file name                                   */
+#define FS_NAME_MAX 64   /* a motor's, mass's or metric's name            */
 
 #define FS_CURVE_MAX_FINDINGS 256
 #define FS_CURVE_UNIT_MAX 16
+
+/* Header of a RASP .eng motor (units as in the file: mm, kg, N, s). */
+typedef struct {
+	char name[FS_NAME_MAX];
+	double diameter_mm, length_mm;
+	char delays[FS_NAME_MAX];
+	double prop_mass_kg, total_mass_kg;
+	char manufacturer[FS_NAME_MAX];
+} fs_eng_info;
 
 typedef struct {
 	long line;       /* 1-based; 0 for the whole file              */
@@ -53,9 +64,10 @@ typedef struct {
 	long lines;
 } fs_curvefile;
 
-/* Parses path as format (FS_FORMAT_CSV or FS_FORMAT_ENG) into *out.
- * FS_OK with the file's problems among out's findings; FS_ERR_IO when
- * the file cannot be read, FS_ERR_NOMEM, FS_ERR_INPUT for another format.
+/* Parses path as format (a curve format of format.h: its reader in
+ * curvefile.c's table) into *out.  FS_OK with the file's problems among
+ * out's findings; FS_ERR_IO when the file cannot be read, FS_ERR_NOMEM,
+ * FS_ERR_INPUT for a format that is not a curve.
  * Release with fs_curvefile_clear in every case. */
 fs_status fs_curvefile_read(const char *path, fs_format format,
 			    fs_curvefile *out /* OUT */, fs_error *err);

@@ -5,10 +5,13 @@
 #include <string.h>
 #include <strings.h>
 
+/* Indexed by fs_format (designated, so a row cannot sit at another's
+ * index); a new format is its enum value in format.h and its row here. */
 static const fs_format_info formats[FS_FORMAT_COUNT] = {
-	{FS_FORMAT_CSV, "csv", {".csv", NULL}, "thrust table", 1},
-	{FS_FORMAT_ENG, "eng", {".eng", NULL}, "RASP motor, N and kg", 1},
-	{FS_FORMAT_YAML, "yaml", {".yaml", ".yml", NULL}, "preset", 0},
+	[FS_FORMAT_CSV] = {FS_FORMAT_CSV, "csv", {".csv", NULL}, "thrust table", 1, 0, NULL},
+	/* RASP's specification: thrust in newtons, masses in kilograms */
+	[FS_FORMAT_ENG] = {FS_FORMAT_ENG, "eng", {".eng", NULL}, "RASP motor, N and kg", 1, 1, "N"},
+	[FS_FORMAT_YAML] = {FS_FORMAT_YAML, "yaml", {".yaml", ".yml", NULL}, "preset", 0, 0, NULL},
 };
 
 static int ends_with(const char *s, const char *ext)

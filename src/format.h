@@ -26,6 +26,9 @@ typedef struct {
 	const char *exts[3];     /* lower-case, with the dot; NULL-ended  */
 	const char *what;        /* for help and messages                 */
 	int is_curve;            /* a thrust-curve file (not a preset)    */
+	int named_motors;        /* holds named motors with their masses  */
+	const char *force_unit;  /* the unit its specification fixes for
+				    thrust (NULL: the file declares it)   */
 } fs_format_info;
 
 /* The format of path by its extension (case-insensitive);

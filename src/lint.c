@@ -35,7 +35,8 @@ fs_status fs_lint_file(const char *path, fs_lint_report *r, fs_error *err)
 		}
 		r->errors = cf->errors;
 		r->warnings = cf->warnings;
-		r->motors = fmt == FS_FORMAT_ENG ? cf->n_motors : 0;
+		const fs_format_info *fi = fs_format_get(fmt);
+		r->motors = fi && fi->named_motors ? cf->n_motors : 0;
 	}
 	fs_curvefile_clear(cf);
 	free(cf);

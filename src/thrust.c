@@ -420,7 +420,8 @@ static fs_status file_force(const fs_curvefile *cf, const char *path,
 			    fs_error *err)
 {
 	const char *opt = o->units && o->units[0] ? o->units : NULL;
-	const char *decl = cf->format == FS_FORMAT_ENG ? "N"
+	const fs_format_info *fi = fs_format_get(cf->format);
+	const char *decl = fi && fi->force_unit ? fi->force_unit
 			   : cf->thrust_unit[0] ? cf->thrust_unit : opt;
 	double n_opt = 0;
 	char list[64];
@@ -462,7 +463,9 @@ static fs_status load_parsed(const fs_curvefile *cf, const char *path,
 		return finding_error(path, bad, err);
 	const fs_curve_motor *m = cf->motor;
 	fs_status st = FS_OK;
-	if (cf->format == FS_FORMAT_ENG)
+	const fs_format_info *fi = fs_format_get(cf->format);
+	bool motors = fi && fi->named_motors;
+	if (motors)
 		st = pick_motor(cf, path, o->motor, &m, err);
 	memset(src, 0, sizeof *src);
 	src->format = cf->format;
@@ -474,7 +477,7 @@ static fs_status load_parsed(const fs_curvefile *cf, const char *path,
 	if (cf->time_unit[0])
 		fs_units_time_parse(cf->time_unit, &ts);
 	src->factor = src->newtons / fs_units_newtons_per_force(o->system);
-	if (cf->format == FS_FORMAT_ENG) {
+	if (motors) {
 		src->eng = m->info;
 		src->prop_mass = fs_units_mass_from_kg(o->system, m->info.prop_mass_kg, o->g);
 		src->total_mass = fs_units_mass_from_kg(o->system, m->info.total_mass_kg, o->g);

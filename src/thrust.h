@@ -16,12 +16,10 @@
 
 #include <stddef.h>
 
+#include "curvefile.h"
 #include "format.h"
 #include "status.h"
 #include "units.h"
-
-#define FS_PATH_MAX 1024
-#define FS_NAME_MAX 64
 
 typedef enum {
 	FS_THRUST_STEP,      /* T = peak for t >= start                      */
@@ -68,15 +66,6 @@ typedef struct {
 				 load; NULL or another file: the newest read
 				 of file (and motor), read once if none      */
 } fs_thrust_spec;
-
-/* Header of a RASP .eng motor (units as in the file: mm, kg, N, s). */
-typedef struct {
-	char name[FS_NAME_MAX];
-	double diameter_mm, length_mm;
-	char delays[FS_NAME_MAX];
-	double prop_mass_kg, total_mass_kg;
-	char manufacturer[FS_NAME_MAX];
-} fs_eng_info;
 
 typedef struct fs_thrust fs_thrust;
 

@@ -98,8 +98,15 @@ shell_tests = {
   'tui-workbench' : ['tui/test_workbench.sh', 'tui', 600, ['lsan']],
   'tui-tmux' : ['tui/test_tmux.sh', 'tui', 120, ['serial']],
   'tui-live' : ['tui/test_tmux_live.sh', 'tui', 180, ['serial']],
+  # docs/hacking.md's recipes applied to a scratch copy, built and used
+  # (it builds its own plain tree: once, in the plain build's suite)
+  'recipes' : ['recipes/test_recipes.sh', 'recipes', 900, ['plain-only']],
 }
+sanitized = get_option('b_sanitize') != 'none'
 foreach name, t : shell_tests
+  if sanitized and 'plain-only' in t[3]
+    continue
+  endif
   test(name, find_program('bash'),
     args : [files(t[0]), flightstand_exe, meson.project_source_root()],
     env : 'lsan' in t[3] ? lsan_env : [],
