@@ -101,6 +101,8 @@ shell_tests = {
   # docs/hacking.md's recipes applied to a scratch copy, built and used
   # (it builds its own plain tree: once, in the plain build's suite)
   'recipes' : ['recipes/test_recipes.sh', 'recipes', 900, ['plain-only']],
+  # README.md and docs/: every transcript re-run, every relative link
+  'docs' : ['docs/test_docs.sh', 'docs', 600, ['plain-only']],
 }
 sanitized = get_option('b_sanitize') != 'none'
 foreach name, t : shell_tests
