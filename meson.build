@@ -12,8 +12,8 @@ add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 # The libraries of the core and the binary are linked from their static
 # archives where Debian ships them (option static_deps): a process then
 # starts without relocating seven shared objects, about 3 ms of every
-# short `flightstand run` on the 2-core VM (bench/bench-discrete; DESIGN
-# item: a firing in milliseconds, as a whole process).  PLplot and MPI
+# short `flightstand run` on the 2-core VM (bench/bench-discrete;
+# docs/discrete.md, Speed: a firing in milliseconds, as a whole process).  PLplot and MPI
 # stay shared, in the modules of ui/module.
 m_dep = cc.find_library('m', required : false)
 static_deps = get_option('static_deps')
@@ -44,7 +44,8 @@ foreach name : ['sundials_cvode', 'sundials_nvecserial', 'sundials_sunmatrixdens
 endforeach
 cvode_dep = declare_dependency(dependencies : sundials)
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
-# MPI only reaches the CLI binary (ui/cli/mpi.c); the core never sees it.
+# MPI only reaches the fs-mpi.so module (ui/cli/cli_mpi_impl.c, loaded by
+# ui/cli/cli_mpi.c on first use); the core never sees it.
 mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
 
 if get_option('fuzz')
