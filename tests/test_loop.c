@@ -313,6 +313,34 @@ static void order16_tf_matches_zpk_over_three_decades(void **state)
 	fs_loop_free(&a), fs_loop_free(&b);
 }
 
+/* Numbers near DBL_MAX are refused before GSL's balance sees them (it
+ * never ends on them) and before a frequency scan reaches inf rad/s: a
+ * zero at 1e308, a 27-pole loop with one pole at -1e308, a denominator
+ * whose companion matrix holds 2e310. */
+static void overflowing_roots_and_gains_are_refused_before_gsl(void **state)
+{
+	(void)state;
+	fs_loop *l = NULL;
+	fs_error err;
+	const double z[] = { 1e308, 0 }, p2[] = { -1, 0, -2, 0 };
+	assert_int_equal(fs_loop_create_zpk(z, 1, p2, 2, 1, &l, &err), FS_ERR_INPUT);
+	assert_non_null(strstr(err.msg, "zero 1"));
+	assert_null(l);
+	double p27[54] = { 0 };
+	for (int i = 0; i < 27; i++)
+		p27[2 * i] = -(double)(i + 1);
+	p27[52] = -1e308;
+	assert_int_equal(fs_loop_create_zpk(NULL, 0, p27, 27, 1, &l, &err), FS_ERR_INPUT);
+	assert_non_null(strstr(err.msg, "pole 27"));
+	const double num[] = { 1 }, den[] = { 1e-10, 3, 2e300 };
+	assert_int_equal(fs_loop_create_tf(num, 1, den, 3, &l, &err), FS_ERR_INPUT);
+	assert_non_null(strstr(err.msg, "beyond"));
+	/* within the bounds the same shapes build */
+	const double z2[] = { 1e140, 0 };
+	l = zpk(z2, 1, p2, 2, 1);
+	fs_loop_free(&l);
+}
+
 static void bad_input_is_fs_err_input_with_message(void **state)
 {
 	(void)state;
@@ -364,6 +392,7 @@ int main(void)
 		cmocka_unit_test(tf_zpk_and_ss_forms_agree),
 		cmocka_unit_test(order16_tf_matches_zpk_over_three_decades),
 		cmocka_unit_test(bad_input_is_fs_err_input_with_message),
+		cmocka_unit_test(overflowing_roots_and_gains_are_refused_before_gsl),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -61,6 +61,10 @@
 #define FS_LOOP_ZERO_BETA_TOL 1e-9     /* QZ: |beta| below this = infinite */
 #define FS_LOOP_STACK_N 32             /* response workspace on the stack  */
 #define FS_LOOP_NOISE_FACTOR 10.0      /* rounding-error estimate x eps     */
+#define FS_LOOP_ROOT_MAX 1e150         /* |zero|, |pole|: their squares and
+					  products stay finite              */
+#define FS_LOOP_ENTRY_MAX 1e300        /* |entry| of A: GSL's balance stays
+					  finite                            */
 
 struct fs_loop {
 	int n;
@@ -171,12 +175,19 @@ static void transform(int n, const double *u, const double *b, double *ub,
 }
 
 /* Balances a (a <- S^-1 a S, b <- S^-1 b, c <- c S) and forms h, hb, hc. */
+static fs_status check_entries(const fs_loop *l, fs_error *err);
+
 static fs_status finish_continuous(fs_loop *l, fs_error *err)
 {
 	int n = l->n;
 	size_t nn = (size_t)n;
 	if (n == 0)
 		return FS_OK;
+	/* a scaling GSL's balance cannot represent never reaches it: it
+	 * loops on an entry near DBL_MAX */
+	fs_status st = check_entries(l, err);
+	if (st)
+		return st;
 	fs_gsl_errors_off();
 	gsl_matrix_view A = gsl_matrix_view_array(l->a, nn, nn);
 	gsl_vector *s = gsl_vector_alloc(nn);
@@ -209,6 +220,43 @@ static fs_status check_finite(const double *v, int n, const char *what,
 		if (!isfinite(v[i]))
 			return fs_error_set(err, FS_ERR_INPUT, "loop: %s[%d] = %g "
 					    "is not finite", what, i, v[i]);
+	return FS_OK;
+}
+
+/* Each of the n complex values (re, im pairs) within FS_LOOP_ROOT_MAX. */
+static fs_status check_roots(const double *v, int n, const char *what,
+			     fs_error *err)
+{
+	for (int i = 0; i < n; i++)
+		if (hypot(v[2 * i], v[2 * i + 1]) > FS_LOOP_ROOT_MAX)
+			return fs_error_set(err, FS_ERR_INPUT, "loop: %s %d (%g%+gj) "
+					    "is beyond %g rad/s in magnitude; give the "
+					    "loop in other time units (s -> ms) or drop "
+					    "it", what, i + 1, v[2 * i], v[2 * i + 1],
+					    FS_LOOP_ROOT_MAX);
+	return FS_OK;
+}
+
+/* The state matrix of l, which GSL balances, has every entry within
+ * FS_LOOP_ENTRY_MAX, and B, C, D are finite; a gain past what the
+ * scan resolves is the margins' to refuse, with its own message. */
+static fs_status check_entries(const fs_loop *l, fs_error *err)
+{
+	size_t n = (size_t)l->n;
+	for (size_t i = 0; i < n * n; i++)
+		if (!(fabs(l->a[i]) <= FS_LOOP_ENTRY_MAX))
+			return fs_error_set(err, FS_ERR_INPUT, "loop: the state matrix "
+					    "has an entry of %g, beyond %g: scale the "
+					    "coefficients (other time units)", l->a[i],
+					    FS_LOOP_ENTRY_MAX);
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(l->b[i]) || !isfinite(l->c[i]))
+			return fs_error_set(err, FS_ERR_INPUT, "loop: the gain and "
+					    "coefficients overflow double precision: "
+					    "scale the gain");
+	if (!isfinite(l->d))
+		return fs_error_set(err, FS_ERR_INPUT, "loop: the direct gain "
+				    "overflows double precision: scale the gain");
 	return FS_OK;
 }
 
@@ -493,6 +541,10 @@ fs_status fs_loop_create_zpk(const double *zeros, int n_zeros,
 	if (!s && !isfinite(k))
 		s = fs_error_set(err, FS_ERR_INPUT, "loop: gain k = %g is not "
 				 "finite", k);
+	if (!s)
+		s = check_roots(zeros, n_zeros, "zero", err);
+	if (!s)
+		s = check_roots(poles, n_poles, "pole", err);
 	if (s)
 		return s;
 	section *sec = calloc((size_t)n_poles + 1, sizeof *sec);

@@ -885,7 +885,7 @@ fs_status fs_margins_compute(const fs_loop *l, const fs_margins_opts *o,
 	scan_lag(&s, o->max_step_deg);
 	double lo, hi;
 	scan_range(&s, o, &lo, &hi);
-	if (!(lo > 0 && hi > lo)) {
+	if (!(lo > 0 && hi > lo && isfinite(hi))) {
 		free(s.res);
 		free(s.axis);
 		return fs_error_set(err, FS_ERR_INPUT, "margins: empty frequency "

@@ -117,6 +117,11 @@ expect "preset with a control byte is refused at its line:col" 2 \
 	"$REG/preset/control-byte.yaml:1:7: control byte" 5 run $REG/preset/control-byte.yaml
 expect "nichols --zpk with gain 1e308 ends (exit 2)" 2 "is past 1e+150" 20 \
 	nichols --zpk "-1+2j -1-2j;-1 -1 -1;1e308"
+expect "margins --zpk with a zero at 1e308 is refused, not scanned to inf rad/s (exit 2)" 2 \
+	"zero 1 (1e+308+0j) is beyond 1e+150 rad/s" 5 margins --zpk "1e308;-1,-2;1"
+Z27=";$(seq -s, -26 -1),-1e308;1"
+expect "margins --zpk of 27 poles with one at -1e308 is refused before GSL's balance (exit 2)" 2 \
+	"pole 27 (-1e+308+0j) is beyond 1e+150 rad/s" 5 margins --zpk "$Z27"
 expect "run thrust.peak=1e300 ends with exit 3 (CVODE: overflow)" 3 "overflows double" 30 \
 	run $P --set thrust.peak=1e300 --set run.integrator=cvode
 expect "run thrust.peak=1e300 is refused (discrete integrator: mass out of range)" 2 \
