@@ -313,7 +313,20 @@ fs_status fs_fidelity_compute(const fs_config *cfg, volatile const int *cancel,
 	double t0 = now_ms();
 	memset(out, 0, sizeof *out);
 	int n = fs_model_dim(&cfg->model, FS_ASM_FLIGHT);
-	size_t ns = (size_t)floor(cfg->run.duration_s * cfg->run.output_rate_hz + 1e-9) + 1;
+	int n_sig = 3 + cfg->model.n_masses;
+	/* both sides' signals, within run.max_memory like a run's trace */
+	double ns_d = floor(cfg->run.duration_s * cfg->run.output_rate_hz + 1e-9) + 1;
+	double bytes = 2 * ns_d * n_sig * (double)sizeof(float);
+	double limit = fs_config_memory_limit(cfg);
+	if (!(bytes <= limit))
+		return fs_error_set(err, FS_ERR_INPUT, "fidelity: the stand and flight "
+				    "signals need %.3g MB (2 x %.0f samples x %d "
+				    "channels x 4 bytes), over the limit of %.3g MB "
+				    "(%s); lower run.output_rate or run.duration, or "
+				    "raise run.max_memory (MB)", bytes / 1e6, ns_d,
+				    n_sig, limit / 1e6, cfg->run.max_memory_mb > 0
+				    ? "run.max_memory" : "half the physical memory");
+	size_t ns = (size_t)ns_d;
 	double *omega = malloc(sizeof(double) * (size_t)(n + n * n));
 	if (!omega)
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
@@ -321,7 +334,6 @@ fs_status fs_fidelity_compute(const fs_config *cfg, volatile const int *cancel,
 	out->n_modes = n - 1;
 	side sd[2];
 	memset(sd, 0, sizeof sd);
-	int n_sig = 3 + cfg->model.n_masses;
 	for (int k = 0; k < 2; k++) {
 		sd[k] = (side){cfg, k ? FS_MODE_FLIGHT : FS_MODE_STAND, cancel,
 			       omega + n, n, n_sig, out->n_modes, ns, NULL, {0}, FS_OK, {0}};

@@ -122,6 +122,8 @@ expect "margins --zpk with a zero at 1e308 is refused, not scanned to inf rad/s 
 Z27=";$(seq -s, -26 -1),-1e308;1"
 expect "margins --zpk of 27 poles with one at -1e308 is refused before GSL's balance (exit 2)" 2 \
 	"pole 27 (-1e+308+0j) is beyond 1e+150 rad/s" 5 margins --zpk "$Z27"
+expect "fidelity run.duration=1e6 is refused by the memory limit, not allocated (exit 2)" 2 \
+	"fidelity: the stand and flight signals need" 5 fidelity $P --set run.duration=1e6
 expect "run thrust.peak=1e300 ends with exit 3 (CVODE: overflow)" 3 "overflows double" 30 \
 	run $P --set thrust.peak=1e300 --set run.integrator=cvode
 expect "run thrust.peak=1e300 is refused (discrete integrator: mass out of range)" 2 \
