@@ -114,4 +114,40 @@ else
 	flunk "--plot replaces an existing file" "exit $rc"
 fi
 
+# A 3 s firing's SVG is decimated by pixel column keeping each column's
+# first, lowest, highest and last point: under 1 MB, and x0's extremes
+# still reach the panel's padded range exactly (1.05/1.1 and 0.05/1.1 of
+# its height, as plenv pads 5 %), which a stride decimation would miss.
+run_fs run $P --plot "$TMP/dec.svg"
+size=$(stat -c %s "$TMP/dec.svg" 2>/dev/null || echo 0)
+if [ "$rc" -eq 0 ] && [ "$size" -lt 1000000 ] && python3 - "$TMP/dec.svg" >"$TMP/dec.out" 2>&1 <<'PY'
+import re, sys
+svg = open(sys.argv[1]).read()
+lines = []
+for m in re.finditer(r'<polyline(.*?)/>', svg, re.S):
+    body = m.group(1)
+    st = re.search(r'stroke="(#[0-9A-Fa-f]+)"', body)
+    pts = re.search(r'points="([^"]*)"', body)
+    if st and pts:
+        p = [tuple(map(float, q.split(','))) for q in pts.group(1).split()]
+        lines.append((st.group(1).upper(), p))
+# horizontal black lines across the whole plot width: the panels' box edges
+xs = [p for c, p in lines if c == '#000000' and len(p) == 2 and p[0][1] == p[1][1]]
+wmax = max(abs(p[1][0] - p[0][0]) for p in xs)
+edges = sorted({round(p[0][1], 2) for p in xs if abs(abs(p[1][0] - p[0][0]) - wmax) < 0.5}, reverse=True)
+top, bottom = edges[0], edges[1]  # the first panel (y grows upward in the SVG's group)
+ys = [y for c, p in lines if c == '#1F77B4' for (x, y) in p if bottom - 0.5 <= y <= top + 0.5]
+rel_hi = (max(ys) - bottom) / (top - bottom)
+rel_lo = (min(ys) - bottom) / (top - bottom)
+ok = abs(rel_hi - 1.05 / 1.1) < 2e-3 and abs(rel_lo - 0.05 / 1.1) < 2e-3
+print("%d points; x0's highest and lowest at %.4f and %.4f of the panel (want %.4f, %.4f)"
+      % (len(ys), rel_hi, rel_lo, 1.05 / 1.1, 0.05 / 1.1))
+sys.exit(0 if ok else 1)
+PY
+then
+	pass "run --plot fig.svg is $size bytes (< 1 MB) and keeps x0's extremes: $(cat "$TMP/dec.out")"
+else
+	flunk "run --plot fig.svg is under 1 MB and keeps x0's extremes" "exit $rc, $size bytes" "$(cat "$TMP/dec.out")"
+fi
+
 finish

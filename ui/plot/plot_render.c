@@ -70,8 +70,49 @@ static void range(const plot_panel *p, int ax, double *lo, double *hi)
 	}
 }
 
-/* Draws the finite runs of s (PLplot draws no gaps itself). */
-static void draw_series(const plot_panel *p, const plot_series *s, int color)
+/* Points of a line per pixel column past which it is decimated. */
+#define DECIMATE_PER_COLUMN 4
+
+/* Draws the m points of a finite run as a line: as they are when there are
+ * few, else decimated to at most four points per column of the panel's
+ * width (the first, the lowest, the highest and the last of the column, in
+ * their order), which keeps every peak and every edge (a 1 ms ramp of a 3 s
+ * firing) while the file stays small. */
+static void draw_run(PLFLT *x, PLFLT *y, size_t m, double x0, double x1,
+		     int columns)
+{
+	size_t cap = (size_t)columns * DECIMATE_PER_COLUMN;
+	if (m <= cap || !(x1 > x0) || columns < 1) {
+		plline((PLINT)m, x, y);
+		return;
+	}
+	size_t out = 0, i = 0;
+	while (i < m) {
+		long col = (long)floor((x[i] - x0) / (x1 - x0) * columns);
+		size_t j = i, lo = i, hi = i;
+		while (j + 1 < m && (long)floor((x[j + 1] - x0) / (x1 - x0) * columns) == col) {
+			j++;
+			if (y[j] < y[lo])
+				lo = j;
+			if (y[j] > y[hi])
+				hi = j;
+		}
+		size_t keep[4] = { i, lo < hi ? lo : hi, lo < hi ? hi : lo, j };
+		for (int k = 0; k < 4; k++) {
+			if (k && keep[k] == keep[k - 1])
+				continue;
+			x[out] = x[keep[k]]; /* out <= keep[k]: in place */
+			y[out++] = y[keep[k]];
+		}
+		i = j + 1;
+	}
+	plline((PLINT)out, x, y);
+}
+
+/* Draws the finite runs of s (PLplot draws no gaps itself); lines with
+ * more points than the panel has columns are decimated (draw_run). */
+static void draw_series(const plot_panel *p, const plot_series *s, int color,
+			double x0, double x1, int columns)
 {
 	PLFLT *x = malloc(sizeof(PLFLT) * (s->n ? s->n : 1));
 	PLFLT *y = malloc(sizeof(PLFLT) * (s->n ? s->n : 1));
@@ -94,7 +135,7 @@ static void draw_series(const plot_panel *p, const plot_series *s, int color)
 		if (s->style == PLOT_POINTS && m)
 			plpoin((PLINT)m, x, y, 17);
 		else if (m > 1)
-			plline((PLINT)m, x, y);
+			draw_run(x, y, m, x0, x1, columns);
 		m = 0;
 	}
 	pllsty(1);
@@ -131,7 +172,7 @@ static void draw_legend(const plot_panel *p)
 		 NULL, NULL, NULL, colors, styles, widths, colors, sym_scale, sym_n, sym);
 }
 
-static void draw_figure(const plot_figure *fig)
+static void draw_figure(const plot_figure *fig, int columns)
 {
 	for (int i = 0; i < fig->n; i++) {
 		const plot_panel *p = &fig->p[i];
@@ -143,7 +184,7 @@ static void draw_figure(const plot_figure *fig)
 		pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "",
 		      i == 0 && fig->title ? fig->title : "");
 		for (int k = 0; k < p->n; k++)
-			draw_series(p, &p->s[k], 2 + k % 8);
+			draw_series(p, &p->s[k], 2 + k % 8, x0, x1, columns);
 		draw_legend(p);
 	}
 }
@@ -201,7 +242,7 @@ int fs_plot_render(const plot_figure *fig, const char *path, const char *dev,
 	plssub(1, fig->n > 0 ? fig->n : 1);
 	plinit();
 	plschr(0, fig->n > 2 ? 0.75 : 0.9);
-	draw_figure(fig);
+	draw_figure(fig, fig->width > 0 ? fig->width : DEFAULT_W);
 	plend();
 	return 0;
 }
