@@ -398,6 +398,50 @@ static void bad_options_are_fs_err_input(void **state)
 	fs_loop_free(&l);
 }
 
+/* The 49.44 Hz mode of the Chapter VII stand (zeta = 0.00867) as a lone
+ * second-order loop: 200 log-spaced points jump across its resonance
+ * (the figure's straight-edged polygon); the adaptive locus keeps every
+ * step within 0.5 dB and 1 deg, keeps the base points, and each point's
+ * gain and phase equal the closed form of w_n^2 / (w_n^2 - w^2 + 2 j zeta
+ * w_n w). */
+static void nichols_adaptive_locus_is_smooth_at_a_light_mode(void **state)
+{
+	(void)state;
+	const double wn = 2 * M_PI * 49.44, z = 0.00867;
+	const double num[] = { wn * wn }, den[] = { 1, 2 * z * wn, wn * wn };
+	fs_loop *l = NULL;
+	fs_error err;
+	assert_int_equal(fs_loop_create_tf(num, 1, den, 3, &l, &err), FS_OK);
+	double w[200], g[200], ph[200];
+	assert_int_equal(fs_margins_nichols(l, 1, 1e4, 200, w, g, ph, &err), FS_OK);
+	double jump = 0;
+	for (int i = 1; i < 200; i++)
+		jump = fmax(jump, fabs(g[i] - g[i - 1]));
+	assert_true(jump > 10); /* the fixed grid steps over the peak */
+	double *aw, *ag, *ap;
+	size_t n = 0;
+	assert_int_equal(fs_margins_nichols_adaptive(l, NULL, 1, 1e4, 200, 0.5, 1.0,
+						     20000, &aw, &ag, &ap, &n, &err), FS_OK);
+	assert_true(n > 200 && n < 20000);
+	assert_true(aw[0] == w[0] && aw[n - 1] == w[199]);
+	size_t k = 0;
+	for (size_t i = 0; i < n; i++) {
+		if (i > 0) {
+			assert_true(aw[i] > aw[i - 1]);
+			assert_true(fabs(ag[i] - ag[i - 1]) <= 0.5);
+			assert_true(fabs(ap[i] - ap[i - 1]) <= 1.0);
+		}
+		double complex L = wn * wn / (wn * wn - aw[i] * aw[i] + 2 * I * z * wn * aw[i]);
+		assert_true(fabs(ag[i] - 20 * log10(cabs(L))) < 1e-9);
+		assert_true(fabs(ap[i] - carg(L) * 180 / M_PI) < 1e-9);
+		if (k < 200 && aw[i] == w[k])
+			k++;
+	}
+	assert_int_equal(k, 200); /* every base point is there */
+	free(aw);
+	fs_loop_free(&l);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -413,6 +457,7 @@ int main(void)
 		cmocka_unit_test(phase_crossover_at_nyquist_frequency),
 		cmocka_unit_test(nichols_phase_of_lag_is_unwrapped),
 		cmocka_unit_test(bad_options_are_fs_err_input),
+		cmocka_unit_test(nichols_adaptive_locus_is_smooth_at_a_light_mode),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1017,3 +1017,111 @@ fs_status fs_margins_nichols_opts(const fs_loop *l, const fs_margins_opts *oo,
 	return k == n ? FS_OK : fs_error_set(err, FS_ERR_SOLVER, "nichols: "
 					     "lost %d of the %d points", n - k, n);
 }
+
+/* ---- the adaptive Nichols locus (figures) ---------------------------- */
+
+typedef struct {
+	double *w, *g, *p;
+	size_t n, cap, max_n;
+} locus;
+
+static int locus_push(locus *c, double w, double g, double p)
+{
+	if (c->n == c->cap) {
+		size_t cap = c->cap ? 2 * c->cap : 512;
+		double *nw = realloc(c->w, cap * sizeof *nw);
+		if (!nw)
+			return -1;
+		c->w = nw;
+		double *ng = realloc(c->g, cap * sizeof *ng);
+		if (!ng)
+			return -1;
+		c->g = ng;
+		double *np = realloc(c->p, cap * sizeof *np);
+		if (!np)
+			return -1;
+		c->p = np;
+		c->cap = cap;
+	}
+	c->w[c->n] = w;
+	c->g[c->n] = g;
+	c->p[c->n++] = p;
+	return 0;
+}
+
+/* Pushes the points strictly inside (w0, w1) that geometric bisection
+ * needs so that no step of the locus is over max_db in gain or max_deg in
+ * phase; the phase follows the curve by small steps (arg_step). */
+static int locus_refine(scan_loop *s, locus *c, double w0, double complex L0,
+			double g0, double p0, double w1, double g1, double p1,
+			double max_db, double max_deg, int depth)
+{
+	if ((fabs(g1 - g0) <= max_db && fabs(p1 - p0) <= max_deg) ||
+	    !isfinite(g0) || !isfinite(g1) || depth >= FS_MARGINS_MAX_DEPTH ||
+	    w1 - w0 <= 1e-13 * w1 || c->n >= c->max_n)
+		return 0;
+	double wm = sqrt(w0 * w1);
+	double complex Lm = eval(s, wm);
+	double gm = 20 * log10(cabs(Lm)), pm = p0 + arg_step(L0, Lm) * DEG;
+	if (locus_refine(s, c, w0, L0, g0, p0, wm, gm, pm, max_db, max_deg, depth + 1) ||
+	    locus_push(c, wm, gm, pm))
+		return -1;
+	return locus_refine(s, c, wm, Lm, gm, pm, w1, g1, p1, max_db, max_deg,
+			    depth + 1);
+}
+
+fs_status fs_margins_nichols_adaptive(const fs_loop *l, const fs_margins_opts *o,
+				      double w_lo, double w_hi, int n,
+				      double max_db, double max_deg, size_t max_n,
+				      double **w, double **gain_db,
+				      double **phase_deg, size_t *n_out,
+				      fs_error *err)
+{
+	if (!w || !gain_db || !phase_deg || !n_out)
+		return fs_error_set(err, FS_ERR_INPUT, "nichols: NULL argument");
+	*w = *gain_db = *phase_deg = NULL;
+	*n_out = 0;
+	if (!(max_db > 0) || !(max_deg > 0) || max_n < (size_t)(n > 2 ? n : 2))
+		return fs_error_set(err, FS_ERR_INPUT, "nichols: refinement steps "
+				    "%g dB, %g deg and at most %zu points: need steps "
+				    "> 0 and room for the %d base points", max_db,
+				    max_deg, max_n, n);
+	double *base = malloc(3 * (size_t)(n > 0 ? n : 1) * sizeof *base);
+	if (!base)
+		return fs_error_set(err, FS_ERR_NOMEM, "nichols: out of memory");
+	fs_status st = fs_margins_nichols_opts(l, o, w_lo, w_hi, n, base, base + n,
+					       base + 2 * n, err);
+	scan_loop s;
+	if (!st)
+		st = scan_init(&s, l, err);
+	if (st) {
+		free(base);
+		return st;
+	}
+	free(s.res);
+	free(s.axis);
+	locus c = { .max_n = max_n };
+	int rc = locus_push(&c, base[0], base[n], base[2 * n]);
+	for (int i = 1; !rc && i < n; i++) {
+		double complex L0 = eval(&s, base[i - 1]);
+		rc = locus_refine(&s, &c, base[i - 1], L0, base[n + i - 1],
+				  base[2 * n + i - 1], base[i], base[n + i],
+				  base[2 * n + i], max_db, max_deg, 0) ||
+		     locus_push(&c, base[i], base[n + i], base[2 * n + i]);
+	}
+	free(base);
+	double *out = rc ? NULL : malloc(3 * c.n * sizeof *out);
+	if (out) {
+		memcpy(out, c.w, c.n * sizeof *out);
+		memcpy(out + c.n, c.g, c.n * sizeof *out);
+		memcpy(out + 2 * c.n, c.p, c.n * sizeof *out);
+		*w = out;
+		*gain_db = out + c.n;
+		*phase_deg = out + 2 * c.n;
+		*n_out = c.n;
+	}
+	free(c.w);
+	free(c.g);
+	free(c.p);
+	return out ? FS_OK : fs_error_set(err, FS_ERR_NOMEM, "nichols: out of memory");
+}

@@ -111,4 +111,18 @@ fs_status fs_margins_nichols_opts(const fs_loop *l, const fs_margins_opts *o,
 				  double *w /* OUT */, double *gain_db /* OUT */,
 				  double *phase_deg /* OUT */, fs_error *err);
 
+/* The Nichols locus for a figure: the n base points of
+ * fs_margins_nichols_opts, then geometric bisection wherever the curve
+ * turns fast, until no step is over max_db in gain or max_deg in phase
+ * (a lightly damped mode's loop is drawn smooth, not as a polygon), with
+ * at most max_n points in all (the steps may then be longer).  *w, *gain_db
+ * and *phase_deg are one allocation the caller frees with free(*w);
+ * *n_out points, w increasing. */
+fs_status fs_margins_nichols_adaptive(const fs_loop *l, const fs_margins_opts *o,
+				      double w_lo, double w_hi, int n,
+				      double max_db, double max_deg, size_t max_n,
+				      double **w /* OUT */, double **gain_db /* OUT */,
+				      double **phase_deg /* OUT */,
+				      size_t *n_out /* OUT */, fs_error *err);
+
 #endif
