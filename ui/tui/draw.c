@@ -8,9 +8,18 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <wchar.h>
 
 #include "tui.h"
+
+static bool cut_ascii; /* the cut mark: '~' in --ascii mode, else U+2026 */
+
+void tui_draw_set_ascii(bool ascii)
+{
+	cut_ascii = ascii;
+}
 
 void tui_print(int y, int x, int w, attr_t attr, const char *fmt, ...)
 {
@@ -23,10 +32,34 @@ void tui_print(int y, int x, int w, attr_t attr, const char *fmt, ...)
 	va_end(ap);
 	if (x + w > COLS)
 		w = COLS - x;
-	if ((int)strlen(buf) > w)
-		buf[w] = '\0';
+	/* by display columns, not bytes: a cut never splits a character, and
+	 * a text that does not fit ends in a mark instead of a silent cut */
+	wchar_t wbuf[512];
+	size_t n = mbstowcs(wbuf, buf, sizeof wbuf / sizeof wbuf[0] - 1);
+	if (n == (size_t)-1) { /* not valid in this locale: bytes, as ASCII */
+		for (n = 0; buf[n] && n < sizeof wbuf / sizeof wbuf[0] - 1; n++)
+			wbuf[n] = (unsigned char)buf[n] < 128 ? (wchar_t)buf[n] : L'?';
+	}
+	wbuf[n] = L'\0';
+	int cols = 0;
+	size_t k = 0;
+	for (; k < n; k++) {
+		int cw = wcwidth(wbuf[k]);
+		if (cols + (cw > 0 ? cw : 0) > w)
+			break;
+		cols += cw > 0 ? cw : 0;
+	}
+	bool cut = k < n;
+	if (cut) { /* room for the mark: drop characters until it fits */
+		while (k > 0 && cols + 1 > w) {
+			int cw = wcwidth(wbuf[--k]);
+			cols -= cw > 0 ? cw : 0;
+		}
+		wbuf[k++] = cut_ascii ? L'~' : L'\u2026';
+	}
+	wbuf[k] = L'\0';
 	attron(attr);
-	mvaddstr(y, x, buf);
+	mvaddwstr(y, x, wbuf);
 	attroff(attr);
 }
 

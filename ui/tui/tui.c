@@ -530,6 +530,7 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 	if (o->keys && !tui_script_load(o->keys, script, msg, sizeof msg))
 		return fprintf(stderr, "flightstand: %s\n", msg), FS_EXIT_BAD_INPUT;
 	app->ascii = o->ascii || !utf8_locale();
+	tui_draw_set_ascii(app->ascii);
 	app->scripted = o->keys != NULL;
 	tui_msg(app, false, "%s%s", app->cfg.name[0] ? app->cfg.name : "preset loaded",
 		app->ascii && !o->ascii ? " (not a UTF-8 locale: ASCII charts)" : "");

@@ -266,7 +266,10 @@ void tui_choices_hint(const fs_config *cfg, const char *path, bool ground,
 
 /* ---------------------------------------------------- draw.c */
 
-/* Prints at (y, x) clipped to w columns (plain ASCII text). */
+/* Prints at (y, x) within w display columns; a text that does not fit
+ * ends in the cut mark (tui_draw_set_ascii) instead of being cut silently. */
+/* The cut mark of tui_print: '~' in --ascii mode, else the ellipsis. */
+void tui_draw_set_ascii(bool ascii);
 void tui_print(int y, int x, int w, attr_t attr, const char *fmt, ...)
 #if defined(__GNUC__)
 	__attribute__((format(printf, 5, 6)))
