@@ -53,6 +53,14 @@ if get_option('fuzz')
   add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
 endif
 
+# The shipped models and presets, in their FHS place
+# (PREFIX/share/flightstand/{models,presets}): the presets' relative
+# model: paths hold there as in the tree, and an installed flightstand
+# finds its default preset there (fs_data_dir reaches the binary).
+fs_data_dir = get_option('prefix') / get_option('datadir') / 'flightstand'
+install_subdir('models', install_dir : get_option('datadir') / 'flightstand')
+install_subdir('presets', install_dir : get_option('datadir') / 'flightstand')
+
 subdir('src')
 subdir('ui')
 if get_option('tests')
