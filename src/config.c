@@ -1,62 +1,31 @@
-/* config.c - scenario defaults and the checks that span modules. */
+/*
+ * config.c - a scenario's defaults and checks (from the field table,
+ * field.h, and the checks that span fields), its finishing after parsing
+ * and overrides, and the marks that place a message where a field came
+ * from.
+ */
 #include "config.h"
 
 #include <unistd.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
+
+#include "field.h"
 
 void fs_config_init(fs_config *c)
 {
 	memset(c, 0, sizeof *c);
-	fs_model_init(&c->model);
-	fs_thrust_spec_default(&c->thrust);
-	fs_stab_spec_default(&c->stabilizer);
-	c->reference.e = 1.0;
-	c->reference.f = 1.0;
-	c->actuator.kind = FS_ACT_IDEAL;
-	c->actuator.bandwidth_hz = 200.0;
-	c->actuator.zeta = 0.7;
-	c->sensors.noise_bandwidth_hz = 500.0;
-	c->sensors.seed = 1;
-	c->run.mode = FS_MODE_STAND;
-	c->run.integrator = FS_INTEGRATOR_DISCRETE;
-	c->run.computer = FS_COMPUTER_CONTINUOUS;
-	c->run.mass_tol = 1e-5; /* FS_DSTEP_MASS_TOL */
-	c->run.duration_s = 1.0;
-	c->run.output_rate_hz = 1000.0;
-	c->run.rtol = 1e-5;
-	c->run.atol = 1e-9;
-	c->run.max_step_s = 0.0;
-	c->run.max_steps = 1000000; /* whole run: ~2 s of CPU on the seed cases */
-	c->run.max_wall_s = 0;
-	c->run.max_memory_mb = 0;
-	fs_live_spec *l = &c->live;
-	l->rate_hz = 20000;
-	l->duration_s = 0;
-	l->warmup_s = 0.05;
-	l->stroke = 0.25;
-	l->rate_limit = 10;
-	l->hold = 0;
-	l->force_limit = 6000;
-	l->load_cell_rating = 10000;
-	l->accel_limit = 50000;
-	l->stale_periods = 4;
-	l->overrun_policy = FS_OVERRUN_TRIP;
-	l->overrun_limit = 3;
-	l->tare_max_force = 100;
-	l->tare_max_accel = 500;
-	l->adc_bits = 16;
-	l->force_range = 10000;
-	l->accel_range = 50000;
-	l->delay_samples = 0;
-	l->spin_us = 0;
-	l->cpu = -1;
-	l->priority = 80;
-	l->ring_samples = 131072;
+	fs_field_defaults(c);
+	/* outside the table: what a table thrust is converted to (finish
+	   copies the model's), the depletion kind (finish derives it), and
+	   the uncertainty section's settings */
+	c->thrust.system = FS_UNITS_LBF_IN_S;
+	c->thrust.g = FS_G_IN_PER_S2;
+	c->model.motor.kind = FS_DEPLETE_NONE;
 	c->uncertainty.samples = 1000;
 	c->uncertainty.seed = 1;
 	c->uncertainty.scheme = FS_SCHEME_RANDOM;
-	c->stability.hold = 1; /* FS_HOLD_ZOH, as margins --ts */
 }
 
 double fs_config_memory_limit(const fs_config *c)
@@ -101,47 +70,20 @@ const char *fs_integrator_name(fs_integrator i)
 
 static bool pos(double x) { return isfinite(x) && x > 0; }
 
+/* The checks that span fields; each field's own range is the table's. */
 static fs_status check_run(const fs_run_spec *r, fs_error *err)
 {
-	if (!pos(r->duration_s))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.duration: must be a positive time in s (got %g)",
-			r->duration_s);
-	if (!pos(r->output_rate_hz))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.output_rate: must be a positive rate in Hz (got %g)",
-			r->output_rate_hz);
 	/* the output memory (samples x channels) is checked by fs_run_create;
 	   this only keeps the sample count a size_t */
 	if (r->duration_s * r->output_rate_hz > 1e12)
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "run", 0, 0,
 			"run: %g samples is too many (duration x output_rate must "
 			"stay below 1e12)", r->duration_s * r->output_rate_hz);
-	if (!isfinite(r->max_wall_s) || r->max_wall_s < 0 ||
-	    !isfinite(r->max_memory_mb) || r->max_memory_mb < 0)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.max_wall, run.max_memory: must be >= 0 (0 = the default)");
-	if (!pos(r->rtol) || r->rtol >= 1)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.rtol: must be in (0, 1) (got %g)", r->rtol);
-	if (!pos(r->atol))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.atol: must be > 0 (got %g)", r->atol);
-	if (!isfinite(r->max_step_s) || r->max_step_s < 0)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.max_step: must be >= 0 s, 0 = no limit (got %g)",
-			r->max_step_s);
-	if (!pos(r->mass_tol) || r->mass_tol > 1e-2 || r->mass_tol < 1e-12)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.mass_tol: must be in [1e-12, 1e-2] (got %g)", r->mass_tol);
 	if (r->computer == FS_COMPUTER_SAMPLED &&
 	    (r->integrator != FS_INTEGRATOR_DISCRETE || r->mode != FS_MODE_STAND))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "run.computer", 0, 0,
 			"run.computer: sampled needs run.integrator discrete and "
 			"run.mode stand");
-	if (r->max_steps < 1)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"run.max_steps: must be >= 1 (got %ld)", r->max_steps);
 	return FS_OK;
 }
 
@@ -151,70 +93,148 @@ static fs_status check_stab(const fs_config *c, fs_error *err)
 	if (!s->enabled)
 		return FS_OK;
 	if (s->attach < 0 || s->attach >= c->model.n_masses)
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "stabilizer.attach", 0, 0,
 			"stabilizer.attach: must name one of the vehicle masses");
-	if (!isfinite(s->sk) || !isfinite(s->sc) || !isfinite(s->omega) ||
-	    !isfinite(s->zeta) || s->k_ref < 0 || s->c_ref < 0 || s->mvm < 0)
-		return fs_error_set(err, FS_ERR_INPUT,
+	if (s->k_ref < 0 || s->c_ref < 0 || s->mvm < 0)
+		return fs_error_at(err, FS_ERR_INPUT, "stabilizer", 0, 0,
 			"stabilizer: coefficients must be finite and k_ref, c_ref, "
 			"mvm >= 0");
-	return FS_OK;
-}
-
-static fs_status check_live(const fs_live_spec *l, fs_error *err)
-{
-	if (!pos(l->rate_hz) || l->rate_hz > 1e6)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"live.rate: must be a rate in (0, 1e6] Hz (got %g)", l->rate_hz);
-	if (!(l->duration_s >= 0) || !isfinite(l->duration_s))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"live.duration: must be >= 0 s, 0 = run.duration (got %g)",
-			l->duration_s);
-	if (!pos(l->stroke) || !pos(l->rate_limit) || !pos(l->force_limit) ||
-	    !pos(l->load_cell_rating) || !pos(l->accel_limit) ||
-	    !pos(l->force_range) || !pos(l->accel_range))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"live: stroke, rate_limit, force_limit, load_cell_rating, "
-			"accel_limit, force_range and accel_range must be > 0");
-	if (!isfinite(l->hold) || fabs(l->hold) >= l->stroke)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"live.hold: must lie inside the stroke (|hold| < %g, got %g)",
-			l->stroke, l->hold);
-	if (l->adc_bits < 0 || l->adc_bits > 32 || l->delay_samples < 0 ||
-	    l->delay_samples > 64 || l->cpu < -1 || l->priority < 1 ||
-	    l->priority > 99 || l->ring_samples < 1024)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"live: adc_bits in 0..32, delay_samples in 0..64, cpu >= -1, "
-			"priority in 1..99, ring_samples >= 1024");
-	if (!(l->spin_us >= 0) || !(l->warmup_s >= 0) || !isfinite(l->warmup_s) ||
-	    !(l->tare_max_force >= 0) || !(l->tare_max_accel >= 0))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"live: spin_us, warmup, tare_max_force and tare_max_accel "
-			"must be >= 0");
 	return FS_OK;
 }
 
 fs_status fs_config_validate(const fs_config *c, fs_error *err)
 {
 	fs_status s;
-	if ((s = check_run(&c->run, err)) || (s = check_stab(c, err)))
+	if ((s = fs_field_check(c, err)) || (s = check_run(&c->run, err)) ||
+	    (s = check_stab(c, err)))
 		return s;
 	if (c->actuator.kind == FS_ACT_SECOND_ORDER &&
 	    (!pos(c->actuator.bandwidth_hz) || !pos(c->actuator.zeta)))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "actuator", 0, 0,
 			"actuator: bandwidth (Hz) and zeta must be positive");
-	const fs_sensor_spec *n = &c->sensors;
-	if (!isfinite(n->force_bias) || !isfinite(n->accel_bias) ||
-	    !(n->force_scale > -1) || !(n->accel_scale > -1) ||
-	    !(n->mass_error > -1) || !(n->force_noise >= 0) ||
-	    !(n->accel_noise >= 0) || !pos(n->noise_bandwidth_hz) ||
-	    !isfinite(n->force_scale + n->accel_scale + n->mass_error) ||
-	    !(fabs(n->seed) <= 1e9))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"sensors: biases finite, scale and mass errors above -1, "
-			"noise RMS >= 0, noise_bandwidth > 0 Hz and |seed| <= 1e9");
-	if (!isfinite(c->reference.e) || !isfinite(c->reference.f))
-		return fs_error_set(err, FS_ERR_INPUT,
-			"reference: e and f must be finite numbers");
-	return check_live(&c->live, err);
+	const fs_live_spec *l = &c->live;
+	if (fabs(l->hold) >= l->stroke)
+		return fs_error_at(err, FS_ERR_INPUT, "live.hold", 0, 0,
+			"live.hold: must lie inside the stroke (|hold| < %g, got %g)",
+			l->stroke, l->hold);
+	return FS_OK;
+}
+
+/* ------------------------------------------------------------ marks */
+
+int fs_config_mark_find(const fs_config *c, const char *path)
+{
+	for (int i = 0; i < c->n_marks; i++)
+		if (strcmp(c->marks[i].path, path) == 0)
+			return i;
+	return -1;
+}
+
+void fs_config_mark(fs_config *c, const char *path, int file, int line, int col)
+{
+	if (!c || strlen(path) >= sizeof c->marks[0].path)
+		return;
+	int i = fs_config_mark_find(c, path);
+	if (i < 0 && c->n_marks == FS_MAX_MARKS)
+		return;
+	if (i < 0)
+		i = c->n_marks++;
+	fs_mark *m = &c->marks[i];
+	snprintf(m->path, sizeof m->path, "%s", path);
+	m->file = file;
+	m->line = line;
+	m->col = col;
+}
+
+/* ---------------------------------------------------------- finishing */
+
+/* A table a preset names may be any file (/etc/passwd): its bytes are
+ * not the preset's, so a message about it keeps the place (file:line:col)
+ * and drops every quoted token ('...' -> "the field"), in place. */
+static char *unquote(char *msg)
+{
+	char out[FS_ERROR_MSG_MAX];
+	size_t k = 0;
+	for (const char *p = msg; *p && k + 10 < sizeof out;) {
+		const char *end = *p == '\'' ? strchr(p + 1, '\'') : NULL;
+		if (end) {
+			k += (size_t)snprintf(out + k, sizeof out - k, "the field");
+			p = end + 1;
+		} else {
+			out[k++] = *p++;
+		}
+	}
+	out[k] = '\0';
+	memcpy(msg, out, k + 1);
+	return msg;
+}
+
+/* Prefixes a check's message with where its field (err->field) came from:
+ * its file:line:col, or "--set"; a field without a mark takes the mark of
+ * the nearest enclosing one ("vehicle.links[2].k" -> "vehicle.links[2]" ->
+ * "vehicle.links" -> "vehicle" -> the document). */
+static fs_status at_mark(const fs_config *cfg, fs_status st, fs_error *err)
+{
+	if (!err)
+		return st;
+	char msg[FS_ERROR_MSG_MAX], key[FS_ERROR_FIELD_MAX];
+	snprintf(msg, sizeof msg, "%s", err->msg);
+	snprintf(key, sizeof key, "%s", err->field);
+	int i;
+	while ((i = fs_config_mark_find(cfg, key)) < 0 && key[0]) {
+		char *cut = strrchr(key, '.'), *br = strrchr(key, '[');
+		if (br && (!cut || br > cut))
+			cut = br;
+		if (cut)
+			*cut = '\0';
+		else
+			key[0] = '\0';
+	}
+	if (i < 0)
+		i = fs_config_mark_find(cfg, "");
+	const fs_mark *m = i >= 0 ? &cfg->marks[i] : NULL;
+	char field[FS_ERROR_FIELD_MAX];
+	snprintf(field, sizeof field, "%s", err->field);
+	if (m && m->file < 0) {
+		size_t pl = strlen(m->path);
+		bool same = !strncmp(msg, m->path, pl) && msg[pl] == ':';
+		return fs_error_at(err, st, field, 0, 0, "--set %s=...: %s", m->path,
+				   same ? msg + pl + 1 + (msg[pl + 1] == ' ') : msg);
+	}
+	const char *file = m && m->file == 1 ? cfg->model_path : cfg->path;
+	if (m)
+		return fs_error_at(err, st, field, m->line, m->col, "%s:%d:%d: %s",
+				   file, m->line, m->col, msg);
+	return fs_error_at(err, st, field, 0, 0, "%s: %s", file, msg);
+}
+
+fs_status fs_config_finish(fs_config *cfg, fs_error *err)
+{
+	fs_deplete *d = &cfg->model.motor;
+	d->kind = d->isp_s > 0 ? FS_DEPLETE_ISP
+		  : d->burn_rate > 0 ? FS_DEPLETE_BURN_RATE
+		  : d->m_prop > 0 ? FS_DEPLETE_PROPELLANT : FS_DEPLETE_NONE;
+	fs_status st = fs_model_finish(&cfg->model, err);
+	if (st)
+		return at_mark(cfg, st, err);
+	if ((st = fs_config_validate(cfg, err)))
+		return at_mark(cfg, st, err);
+	/* a table is converted to the model's units on load */
+	cfg->thrust.system = cfg->model.units;
+	cfg->thrust.g = cfg->model.g;
+	fs_thrust *th = NULL;
+	if ((st = fs_thrust_create(&cfg->thrust, &th, err)) ||
+	    (st = fs_motor_mass_check(d, th, err))) {
+		fs_thrust_free(&th);
+		/* an error about no field, from a table, is about the table
+		   file and already names its file (and line) */
+		if (err && !err->field[0] && cfg->thrust.shape == FS_THRUST_TABLE &&
+		    cfg->thrust.file[0]) {
+			unquote(err->msg);
+			return st;
+		}
+		return at_mark(cfg, st, err);
+	}
+	fs_thrust_free(&th);
+	return FS_OK;
 }

@@ -265,9 +265,25 @@ typedef struct {
  * excursion; live settings as fs_live_spec documents. */
 void fs_config_init(fs_config *c);
 
-/* Validates the parts the model does not cover (run, reference,
- * stabilizer) after fs_model_finish; err names the field. */
+/* Validates the parts the model does not cover after fs_model_finish:
+ * every number of the field table (field.h) finite and inside its range,
+ * and the checks that span fields; err names the field (err->field). */
 fs_status fs_config_validate(const fs_config *c, fs_error *err);
+
+/* Derives and validates a configuration after parsing and overrides:
+ * the motor's depletion kind, fs_model_finish, fs_config_validate and the
+ * thrust curve (built once to check it).  A message about a field is
+ * placed where the field came from (its mark: "file:line:col: " or
+ * "--set PATH=...: "); err->field, line and col say the same as data. */
+fs_status fs_config_finish(fs_config *c, fs_error *err);
+
+/* Records where the field at path came from: file 0 the preset, 1 the
+ * model file, -1 a --set (line = col = 0).  Paths longer than a mark
+ * holds, and marks past FS_MAX_MARKS, are not kept. */
+void fs_config_mark(fs_config *c, const char *path, int file, int line, int col);
+
+/* The index of path's mark in c->marks, or -1. */
+int fs_config_mark_find(const fs_config *c, const char *path);
 
 /* M_vm for the stabilizer design: stabilizer.mvm when given, else the
  * vehicle plus the motor's initial mass (Chapter VII: 5.698). */

@@ -15,6 +15,7 @@ fs_sources = files(
   'curvefile.c',
   'fastops.c',
   'fidelity.c',
+  'field.c',
   'format.c',
   'integrate.c',
   'lines.c',

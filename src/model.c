@@ -43,7 +43,7 @@ static fs_status derive_strut(fs_model *m, fs_error *err)
 		return FS_OK;
 	}
 	if (!positive(m->transducer_k) || !positive(m->actuator_k))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "strut", 0, 0,
 			"strut: give transducer_k and actuator_k (> 0), or k");
 	/* series springs: 1/K_om = 1/K_t + 1/K_a  (Chapter VII) */
 	m->kom = 1.0 / (1.0 / m->transducer_k + 1.0 / m->actuator_k);
@@ -62,7 +62,7 @@ static fs_status derive_links(fs_model *m, fs_error *err)
 		return FS_OK;
 	if (m->motor_link_k > 0) {
 		if (m->motor_link_k >= kom)
-			return fs_error_set(err, FS_ERR_INPUT,
+			return fs_error_at(err, FS_ERR_INPUT, "motor.link.k", 0, 0,
 				"motor.link.k: %g must be below the strut stiffness "
 				"K_om = %g so that an analog link can exist (eq. 7.7)",
 				m->motor_link_k, kom);
@@ -77,7 +77,7 @@ static fs_status derive_links(fs_model *m, fs_error *err)
 		m->cam = m->cao * r * r;
 		return FS_OK;
 	}
-	return fs_error_set(err, FS_ERR_INPUT,
+	return fs_error_at(err, FS_ERR_INPUT, "motor.link", 0, 0,
 		"motor.link: give the flight link k (and c), or the analog link "
 		"strut.analog_link.k");
 }
@@ -85,18 +85,21 @@ static fs_status derive_links(fs_model *m, fs_error *err)
 static fs_status check_masses(const fs_model *m, fs_error *err)
 {
 	if (m->n_masses < 1)
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "vehicle.masses", 0, 0,
 			"vehicle.masses: need at least one mass");
+	char key[32];
 	for (int i = 0; i < m->n_masses; i++)
-		if (!positive(m->masses[i].m))
-			return fs_error_set(err, FS_ERR_INPUT,
+		if (!positive(m->masses[i].m)) {
+			snprintf(key, sizeof key, "vehicle.masses[%d]", i);
+			return fs_error_at(err, FS_ERR_INPUT, key, 0, 0,
 				"vehicle.masses[%d] (%s).m: must be a positive finite "
 				"mass (got %g)", i, m->masses[i].name, m->masses[i].m);
+		}
 	if (m->attach < 0 || m->attach >= m->n_masses)
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "vehicle.attach", 0, 0,
 			"vehicle.attach: must name one of the vehicle masses");
 	if (!positive(m->motor.m0))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "motor.mass", 0, 0,
 			"motor.mass: must be a positive finite mass (got %g)",
 			m->motor.m0);
 	return FS_OK;
@@ -106,19 +109,26 @@ static fs_status check_links(const fs_model *m, fs_error *err)
 {
 	for (int i = 0; i < m->n_links; i++) {
 		const fs_link *l = &m->links[i];
+		char key[40];
 		if (l->a < 0 || l->a >= m->n_masses || l->b >= m->n_masses ||
-		    l->a == l->b)
-			return fs_error_set(err, FS_ERR_INPUT,
+		    l->a == l->b) {
+			snprintf(key, sizeof key, "vehicle.links[%d]", i);
+			return fs_error_at(err, FS_ERR_INPUT, key, 0, 0,
 				"vehicle.links[%d]: must join two distinct vehicle "
 				"masses or a mass and ground", i);
-		if (!positive(l->k))
-			return fs_error_set(err, FS_ERR_INPUT,
+		}
+		if (!positive(l->k)) {
+			snprintf(key, sizeof key, "vehicle.links[%d].k", i);
+			return fs_error_at(err, FS_ERR_INPUT, key, 0, 0,
 				"vehicle.links[%d].k: must be a positive finite "
 				"stiffness (got %g)", i, l->k);
-		if (!nonneg(l->c))
-			return fs_error_set(err, FS_ERR_INPUT,
+		}
+		if (!nonneg(l->c)) {
+			snprintf(key, sizeof key, "vehicle.links[%d].c", i);
+			return fs_error_at(err, FS_ERR_INPUT, key, 0, 0,
 				"vehicle.links[%d].c: must be a finite damping >= 0 "
 				"(got %g)", i, l->c);
+		}
 	}
 	return FS_OK;
 }
@@ -129,14 +139,14 @@ fs_status fs_model_finish(fs_model *m, fs_error *err)
 	if ((s = check_masses(m, err)) || (s = check_links(m, err)))
 		return s;
 	if (!positive(m->g))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "units.g", 0, 0,
 			"units.g: must be a positive gravity (got %g)", m->g);
 	m->motor.g = m->g;
 	if ((s = derive_strut(m, err)) || (s = derive_links(m, err)))
 		return s;
 	if (!positive(m->kao) || !nonneg(m->cao) || !positive(m->kam) ||
 	    !nonneg(m->cam))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "motor.link", 0, 0,
 			"motor.link: stiffness must be > 0 and damping >= 0");
 	return FS_OK;
 }

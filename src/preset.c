@@ -1,8 +1,9 @@
 /*
- * preset.c - YAML model and preset files (libfyaml document API) and dotted
- * path overrides.  One table of scalar fields serves both: a YAML section is
- * read by looking each table entry up in its mapping, and --set finds the
- * same entry by its path.
+ * preset.c - YAML model and preset files in and out (libfyaml document
+ * API).  The scalar fields are the rows of the field table (field.h): a
+ * YAML section's keys are its rows, read and written by the table; the
+ * lists (masses, links, checks, sweep, uncertainty) are read and written
+ * here.  --set, get and text are field.h's (thin wrappers below).
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include "preset.h"
@@ -18,6 +19,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "field.h"
 #include "run.h"
 #include "safefile.h"
 #include "textfile.h"
@@ -25,139 +27,12 @@
 /* A preset or model file larger than this is refused before parsing. */
 #define FS_PRESET_FILE_MAX (4u << 20) /* bytes */
 
-typedef enum {
-	F_NUM,     /* any finite number              */
-	F_POS,     /* finite, > 0                    */
-	F_NONNEG,  /* finite, >= 0                   */
-	F_BOOL,
-	F_LONG,    /* integer >= 1                   */
-	F_INT,     /* any whole number (long)        */
-	F_STR,
-	F_PATH,    /* string, relative to the file   */
-	F_ENUM,
-	F_MASS     /* name of a vehicle mass -> index */
-} field_type;
-
-typedef struct {
-	const char *path;   /* dotted path, also section.key in YAML  */
-	field_type type;
-	size_t off;         /* offset in fs_config                    */
-	const char *const *names; /* F_ENUM values, NULL-terminated   */
-	const char *unit;   /* for messages                           */
-} field;
-
-static const char *const shape_names[] = {"step", "pulse", "trapezoid", "table", NULL};
-static const char *const interp_names[] = {"linear", "steffen", NULL};
-static const char *const stab_names[] = {"damper", "simple", NULL};
-#define mode_names fs_mode_names
-#define units_names fs_units_system_names
-/* the holds of loop.h's fs_hold, in its order */
-static const char *const stab_hold_names[] = {"impulse", "zoh", "foh", NULL};
-static const char *const actuator_names[] = {"ideal", "second_order", NULL};
-static const char *const overrun_names[] = {"trip", "tolerate", NULL};
-static const char *const integrator_names[] = {"discrete", "cvode", NULL};
-static const char *const computer_names[] = {"continuous", "sampled", NULL};
-
-#define OFF(member) offsetof(fs_config, member)
-
-static const field fields[] = {
-	{"units.system", F_ENUM, OFF(model.units), units_names, ""},
-	{"units.g", F_POS, OFF(model.g), NULL, "length/s^2"},
-	{"vehicle.attach", F_MASS, OFF(model.attach), NULL, ""},
-	{"motor.mass", F_POS, OFF(model.motor.m0), NULL, "mass"},
-	{"motor.isp", F_POS, OFF(model.motor.isp_s), NULL, "s"},
-	{"motor.burn_rate", F_NONNEG, OFF(model.motor.burn_rate), NULL, "mass/s"},
-	{"motor.propellant_mass", F_NONNEG, OFF(model.motor.m_prop), NULL, "mass"},
-	{"motor.link.k", F_POS, OFF(model.motor_link_k), NULL, "force/length"},
-	{"motor.link.c", F_NONNEG, OFF(model.motor_link_c), NULL, "force*s/length"},
-	{"strut.transducer_k", F_POS, OFF(model.transducer_k), NULL, "force/length"},
-	{"strut.actuator_k", F_POS, OFF(model.actuator_k), NULL, "force/length"},
-	{"strut.k", F_POS, OFF(model.strut_k), NULL, "force/length"},
-	{"strut.analog_link.k", F_POS, OFF(model.analog_k), NULL, "force/length"},
-	{"strut.analog_link.c", F_NONNEG, OFF(model.analog_c), NULL, "force*s/length"},
-	{"thrust.shape", F_ENUM, OFF(thrust.shape), shape_names, ""},
-	{"thrust.start", F_NONNEG, OFF(thrust.start_s), NULL, "s"},
-	{"thrust.peak", F_POS, OFF(thrust.peak), NULL, "force"},
-	{"thrust.rise", F_POS, OFF(thrust.rise_s), NULL, "s"},
-	{"thrust.fall", F_POS, OFF(thrust.fall_s), NULL, "s"},
-	{"thrust.impulse", F_POS, OFF(thrust.impulse), NULL, "force*s"},
-	{"thrust.burn_time", F_POS, OFF(thrust.burn_time_s), NULL, "s"},
-	{"thrust.duration", F_POS, OFF(thrust.duration_s), NULL, "s"},
-	{"thrust.file", F_PATH, OFF(thrust.file), NULL, ""},
-	{"thrust.motor", F_STR, OFF(thrust.motor), NULL, ""},
-	{"thrust.units", F_STR, OFF(thrust.units), NULL, ""},
-	{"thrust.interp", F_ENUM, OFF(thrust.interp), interp_names, ""},
-	{"thrust.scale", F_POS, OFF(thrust.scale), NULL, ""},
-	{"thrust.time_scale", F_POS, OFF(thrust.time_scale), NULL, ""},
-	{"stabilizer.kind", F_ENUM, OFF(stabilizer.kind), stab_names, ""},
-	{"stabilizer.enabled", F_BOOL, OFF(stabilizer.enabled), NULL, ""},
-	{"stabilizer.attach", F_MASS, OFF(stabilizer.attach), NULL, ""},
-	{"stabilizer.omega", F_POS, OFF(stabilizer.omega), NULL, "rad/s"},
-	{"stabilizer.sk", F_NUM, OFF(stabilizer.sk), NULL, ""},
-	{"stabilizer.zeta", F_POS, OFF(stabilizer.zeta), NULL, ""},
-	{"stabilizer.mvm", F_POS, OFF(stabilizer.mvm), NULL, "mass"},
-	{"stabilizer.sc", F_NUM, OFF(stabilizer.sc), NULL, ""},
-	{"stabilizer.k_ref", F_POS, OFF(stabilizer.k_ref), NULL, "force/length"},
-	{"stabilizer.c_ref", F_NONNEG, OFF(stabilizer.c_ref), NULL, "force*s/length"},
-	{"actuator.kind", F_ENUM, OFF(actuator.kind), actuator_names, ""},
-	{"actuator.bandwidth", F_POS, OFF(actuator.bandwidth_hz), NULL, "Hz"},
-	{"actuator.zeta", F_POS, OFF(actuator.zeta), NULL, ""},
-	{"sensors.force_bias", F_NUM, OFF(sensors.force_bias), NULL, "force"},
-	{"sensors.force_scale", F_NUM, OFF(sensors.force_scale), NULL, ""},
-	{"sensors.force_noise", F_NONNEG, OFF(sensors.force_noise), NULL, "force RMS"},
-	{"sensors.accel_bias", F_NUM, OFF(sensors.accel_bias), NULL, "length/s^2"},
-	{"sensors.accel_scale", F_NUM, OFF(sensors.accel_scale), NULL, ""},
-	{"sensors.accel_noise", F_NONNEG, OFF(sensors.accel_noise), NULL, "length/s^2 RMS"},
-	{"sensors.mass_error", F_NUM, OFF(sensors.mass_error), NULL, ""},
-	{"sensors.noise_bandwidth", F_POS, OFF(sensors.noise_bandwidth_hz), NULL, "Hz"},
-	{"sensors.seed", F_NUM, OFF(sensors.seed), NULL, ""},
-	{"reference.e", F_NUM, OFF(reference.e), NULL, ""},
-	{"reference.f", F_NUM, OFF(reference.f), NULL, ""},
-	{"reference.compensation", F_ENUM, OFF(reference.compensation),
-	 fs_compensation_names, ""},
-	{"run.mode", F_ENUM, OFF(run.mode), mode_names, ""},
-	{"run.integrator", F_ENUM, OFF(run.integrator), integrator_names, ""},
-	{"run.computer", F_ENUM, OFF(run.computer), computer_names, ""},
-	{"run.mass_tol", F_POS, OFF(run.mass_tol), NULL, ""},
-	{"run.duration", F_POS, OFF(run.duration_s), NULL, "s"},
-	{"run.output_rate", F_POS, OFF(run.output_rate_hz), NULL, "Hz"},
-	{"run.rtol", F_POS, OFF(run.rtol), NULL, ""},
-	{"run.atol", F_POS, OFF(run.atol), NULL, "length"},
-	{"run.max_step", F_NONNEG, OFF(run.max_step_s), NULL, "s"},
-	{"run.max_steps", F_LONG, OFF(run.max_steps), NULL, ""},
-	{"run.record_filter", F_NONNEG, OFF(run.record_filter_hz), NULL, "Hz"},
-	{"live.rate", F_POS, OFF(live.rate_hz), NULL, "Hz"},
-	{"live.duration", F_NONNEG, OFF(live.duration_s), NULL, "s"},
-	{"live.warmup", F_NONNEG, OFF(live.warmup_s), NULL, "s"},
-	{"live.stroke", F_POS, OFF(live.stroke), NULL, "length"},
-	{"live.rate_limit", F_POS, OFF(live.rate_limit), NULL, "length/s"},
-	{"live.hold", F_NUM, OFF(live.hold), NULL, "length"},
-	{"live.force_limit", F_POS, OFF(live.force_limit), NULL, "force"},
-	{"live.load_cell_rating", F_POS, OFF(live.load_cell_rating), NULL, "force"},
-	{"live.accel_limit", F_POS, OFF(live.accel_limit), NULL, "length/s^2"},
-	{"live.stale_periods", F_LONG, OFF(live.stale_periods), NULL, "periods"},
-	{"live.overrun_policy", F_ENUM, OFF(live.overrun_policy), overrun_names, ""},
-	{"live.overrun_limit", F_LONG, OFF(live.overrun_limit), NULL, "periods"},
-	{"live.tare_max_force", F_NONNEG, OFF(live.tare_max_force), NULL, "force"},
-	{"live.tare_max_accel", F_NONNEG, OFF(live.tare_max_accel), NULL, "length/s^2"},
-	{"live.adc_bits", F_INT, OFF(live.adc_bits), NULL, "bits"},
-	{"live.force_range", F_POS, OFF(live.force_range), NULL, "force"},
-	{"live.accel_range", F_POS, OFF(live.accel_range), NULL, "length/s^2"},
-	{"live.delay_samples", F_INT, OFF(live.delay_samples), NULL, "samples"},
-	{"live.spin_us", F_NONNEG, OFF(live.spin_us), NULL, "us"},
-	{"live.cpu", F_INT, OFF(live.cpu), NULL, ""},
-	{"live.priority", F_LONG, OFF(live.priority), NULL, ""},
-	{"live.ring_samples", F_LONG, OFF(live.ring_samples), NULL, "samples"},
-	{"stability.at", F_NONNEG, OFF(stability.at_s), NULL, "s"},
-	{"stability.ts", F_NONNEG, OFF(stability.ts_s), NULL, "s"},
-	{"stability.hold", F_ENUM, OFF(stability.hold), stab_hold_names, ""},
-	{"stability.delay", F_NONNEG, OFF(stability.delay_s), NULL, "s"},
-	{"intended.split", F_BOOL, OFF(intended.split), NULL, ""},
-	{"intended.grounded", F_BOOL, OFF(intended.grounded), NULL, ""},
-	{"run.max_wall", F_NONNEG, OFF(run.max_wall_s), NULL, "s"},
-	{"run.max_memory", F_NONNEG, OFF(run.max_memory_mb), NULL, "MB"},
-};
-#define N_FIELDS (sizeof fields / sizeof fields[0])
+/* The number types of list items (a mass's m, a link's k, a check's
+ * max), as the field table names them. */
+typedef fs_field_type field_type;
+#define F_NUM FS_FIELD_NUM
+#define F_POS FS_FIELD_POS
+#define F_NONNEG FS_FIELD_NONNEG
 
 /* Where a value came from, for messages: "file:line:col: " or "--set ". */
 typedef struct {
@@ -166,30 +41,6 @@ typedef struct {
 } origin;
 
 /* --------------------------------------------------------- value parse */
-
-static bool parse_number(const char *s, double *out)
-{
-	char *end;
-	errno = 0;
-	double v = strtod(s, &end);
-	while (end && isspace((unsigned char)*end))
-		end++;
-	if (end == s || *end || errno == ERANGE)
-		return false;
-	*out = v;
-	return true;
-}
-
-static bool parse_bool(const char *s, bool *out)
-{
-	static const char *const t[] = {"true", "yes", "on", "1"};
-	static const char *const f[] = {"false", "no", "off", "0"};
-	for (int i = 0; i < 4; i++) {
-		if (strcmp(s, t[i]) == 0) return (*out = true), true;
-		if (strcmp(s, f[i]) == 0) return (*out = false), true;
-	}
-	return false;
-}
 
 static void list_names(const char *const *names, char *buf, size_t n)
 {
@@ -209,127 +60,10 @@ static void list_masses(const fs_model *m, char *buf, size_t n)
 	}
 }
 
-static fs_status bad(const origin *o, const field *f, fs_error *err,
-		     const char *what, const char *text)
+static fs_status set_number(const char *path, field_type t, double *dst,
+			    const char *text, const origin *o, fs_error *err)
 {
-	return fs_error_set(err, FS_ERR_INPUT, "%s%s: %s (got '%s')", o->where,
-			    f->path, what, text);
-}
-
-static fs_status set_number(const field *f, double *dst, const char *text,
-			    const origin *o, fs_error *err)
-{
-	double v;
-	char what[128];
-	snprintf(what, sizeof what, "expected a %snumber%s%s",
-		 f->type == F_POS ? "positive finite " :
-		 f->type == F_NONNEG ? "finite non-negative " : "finite ",
-		 *f->unit ? " in " : "", f->unit);
-	if (!parse_number(text, &v) || !isfinite(v) ||
-	    (f->type == F_POS && v <= 0) || (f->type == F_NONNEG && v < 0))
-		return bad(o, f, err, what, text);
-	*dst = v;
-	return FS_OK;
-}
-
-static fs_status set_enum(const field *f, fs_config *c, const char *text,
-			  const origin *o, fs_error *err)
-{
-	for (int i = 0; f->names[i]; i++)
-		if (strcmp(text, f->names[i]) == 0) {
-			*(int *)((char *)c + f->off) = i;
-			if (f->off == OFF(model.units))
-				c->model.g = i == FS_UNITS_N_M_S ? FS_G_M_PER_S2 : FS_G_IN_PER_S2;
-			return FS_OK;
-		}
-	char list[256], what[300];
-	list_names(f->names, list, sizeof list);
-	snprintf(what, sizeof what, "expected one of %s", list);
-	return bad(o, f, err, what, text);
-}
-
-static fs_status set_mass(const field *f, fs_config *c, const char *text,
-			  const origin *o, fs_error *err)
-{
-	int i = fs_model_find_mass(&c->model, text);
-	if (i < 0) {
-		char list[1024], what[1100];
-		list_masses(&c->model, list, sizeof list);
-		snprintf(what, sizeof what, "unknown mass; expected one of %s", list);
-		return bad(o, f, err, what, text);
-	}
-	*(int *)((char *)c + f->off) = i;
-	return FS_OK;
-}
-
-static fs_status set_string(const field *f, fs_config *c, const char *text,
-			    const origin *o, fs_error *err)
-{
-	char *dst = (char *)c + f->off;
-	size_t cap = f->off == OFF(thrust.file) ? FS_PATH_MAX
-		     : f->off == OFF(thrust.units) ? FS_THRUST_UNIT_MAX : FS_NAME_MAX;
-	int n;
-	if (f->type == F_PATH && text[0] != '/' && o->dir && *o->dir)
-		n = snprintf(dst, cap, "%s/%s", o->dir, text);
-	else
-		n = snprintf(dst, cap, "%s", text);
-	if (n < 0 || (size_t)n >= cap)
-		return bad(o, f, err, "too long", text);
-	if (f->type == F_PATH) {
-		FILE *fp = fopen(dst, "r");
-		if (!fp) {
-			char what[300];
-			snprintf(what, sizeof what, "cannot open '%s': %s", dst,
-				 strerror(errno));
-			return bad(o, f, err, what, text);
-		}
-		fclose(fp);
-	}
-	return FS_OK;
-}
-
-static fs_status set_field(const field *f, fs_config *c, const char *text,
-			   const origin *o, fs_error *err)
-{
-	bool b;
-	double v;
-	switch (f->type) {
-	case F_NUM:
-	case F_POS:
-	case F_NONNEG:
-		return set_number(f, (double *)((char *)c + f->off), text, o, err);
-	case F_BOOL:
-		if (!parse_bool(text, &b))
-			return bad(o, f, err, "expected true or false", text);
-		*(bool *)((char *)c + f->off) = b;
-		return FS_OK;
-	case F_LONG:
-		if (!parse_number(text, &v) || v < 1 || v > 1e12 || v != floor(v))
-			return bad(o, f, err, "expected a whole number >= 1", text);
-		*(long *)((char *)c + f->off) = (long)v;
-		return FS_OK;
-	case F_INT:
-		if (!parse_number(text, &v) || fabs(v) > 1e12 || v != floor(v))
-			return bad(o, f, err, "expected a whole number", text);
-		*(long *)((char *)c + f->off) = (long)v;
-		return FS_OK;
-	case F_ENUM:
-		return set_enum(f, c, text, o, err);
-	case F_MASS:
-		return set_mass(f, c, text, o, err);
-	case F_STR:
-	case F_PATH:
-		return set_string(f, c, text, o, err);
-	}
-	return FS_ERR_INPUT;
-}
-
-static const field *find_field(const char *path)
-{
-	for (size_t i = 0; i < N_FIELDS; i++)
-		if (strcmp(fields[i].path, path) == 0)
-			return &fields[i];
-	return NULL;
+	return fs_field_parse_number(t, path, "", text, o->where, dst, err);
 }
 
 /* ------------------------------------------------------------- YAML walk */
@@ -342,32 +76,6 @@ typedef struct {
 	int file_id;      /* fs_mark.file: 0 the preset, 1 the model   */
 } yctx;
 
-/* ------------------------------------------------------------ marks */
-
-static int find_mark(const fs_config *c, const char *path)
-{
-	for (int i = 0; i < c->n_marks; i++)
-		if (strcmp(c->marks[i].path, path) == 0)
-			return i;
-	return -1;
-}
-
-static void mark_set(fs_config *c, const char *path, int file, int line, int col)
-{
-	if (!c || strlen(path) >= sizeof c->marks[0].path)
-		return;
-	int i = find_mark(c, path);
-	if (i < 0 && c->n_marks == FS_MAX_MARKS)
-		return;
-	if (i < 0)
-		i = c->n_marks++;
-	fs_mark *m = &c->marks[i];
-	snprintf(m->path, sizeof m->path, "%s", path);
-	m->file = file;
-	m->line = line;
-	m->col = col;
-}
-
 static void node_pos(struct fy_node *n, int *line, int *col);
 
 /* Records where the node of path is, for checks after parsing. */
@@ -376,7 +84,7 @@ static void ymark(const yctx *y, const char *path, struct fy_node *at)
 	int line, col;
 	node_pos(at, &line, &col);
 	if (line > 0)
-		mark_set(y->cfg, path, y->file_id, line, col);
+		fs_config_mark(y->cfg, path, y->file_id, line, col);
 }
 
 /* 1-based line and column of a node (the first scalar in it). */
@@ -522,10 +230,10 @@ static fs_status read_fields(const yctx *y, struct fy_node *map,
 			     const char *section, fs_config *c)
 {
 	size_t sl = strlen(section);
-	for (size_t i = 0; i < N_FIELDS; i++) {
-		const field *f = &fields[i];
-		if (strncmp(f->path, section, sl) || f->path[sl] != '.' ||
-		    strchr(f->path + sl + 1, '.'))
+	for (int i = 0; i < fs_field_count(); i++) {
+		const fs_field *f = fs_field_row(i);
+		if (f->item != FS_FIELD_SCALAR || strncmp(f->path, section, sl) ||
+		    f->path[sl] != '.' || strchr(f->path + sl + 1, '.'))
 			continue;
 		const char *key = f->path + sl + 1;
 		struct fy_node *v = fy_node_mapping_lookup_by_string(map, key, FY_NT);
@@ -538,7 +246,8 @@ static fs_status read_fields(const yctx *y, struct fy_node *map,
 		origin o;
 		yorigin(y, v, &o);
 		ymark(y, f->path, v);
-		if ((st = set_field(f, c, text, &o, y->err)))
+		fs_field_id id = {i, -1};
+		if ((st = fs_field_parse(c, id, text, o.where, o.dir, y->err)))
 			return st;
 	}
 	return FS_OK;
@@ -551,9 +260,9 @@ static fs_status section(const yctx *y, struct fy_node *map, const char *name,
 	const char *allowed[64];
 	int n = 0;
 	size_t sl = strlen(name);
-	for (size_t i = 0; i < N_FIELDS && n < 48; i++) {
-		const char *p = fields[i].path;
-		if (!strncmp(p, name, sl) && p[sl] == '.' && !strchr(p + sl + 1, '.'))
+	for (int i = 0; i < fs_field_count() && n < 48; i++) {
+		const char *p = fs_field_row(i)->path;
+		if (fs_field_row(i)->item == FS_FIELD_SCALAR && !strncmp(p, name, sl) && p[sl] == '.' && !strchr(p + sl + 1, '.'))
 			allowed[n++] = p + sl + 1;
 	}
 	for (int i = 0; extra && extra[i] && n < 63; i++)
@@ -589,11 +298,10 @@ static fs_status num_key(const yctx *y, struct fy_node *map, const char *key,
 	const char *text = scalar(y, v, map, path, &st);
 	if (st)
 		return st;
-	field f = {path, t, 0, NULL, ""};
 	origin o;
 	yorigin(y, v, &o);
 	ymark(y, path, v);
-	return set_number(&f, out, text, &o, y->err);
+	return set_number(path, t, out, text, &o, y->err);
 }
 
 static fs_status read_mass(const yctx *y, struct fy_node *item, int i,
@@ -1013,8 +721,6 @@ static fs_status read_sweep(const yctx *y, struct fy_node *root, fs_config *c)
 
 /* ------------------------------------------------ uncertainty section */
 
-static const char *section_paths(const char *path);
-
 static const char *const dist_names[] = {"normal", "uniform", "lognormal",
 					 "truncnormal", NULL};
 static const char *const scheme_names[] = {"random", "lhs", "sobol", NULL};
@@ -1082,12 +788,14 @@ static fs_status read_unc_param(const yctx *y, struct fy_node *item, int i,
 		return yerr(y, item, "%s: missing field '%s'", path, pn ? "dist" : "path");
 	const char *text = scalar(y, pn, item, path, &st);
 	double nominal;
-	fs_error e2;
+	fs_field_id fid;
+	char known[1024];
 	if (st)
 		return st;
-	if (strlen(text) >= sizeof u->path || fs_preset_get(c, text, &nominal, &e2))
+	if (strlen(text) >= sizeof u->path || fs_field_resolve(c, text, &fid, "", NULL) ||
+	    !fs_field_get_num(c, fid, &nominal))
 		return yerr(y, pn, "%s.path: '%s' is not a numeric preset field (%s)",
-			    path, text, section_paths(text));
+			    path, text, fs_field_known(text, known, sizeof known));
 	for (int j = 0; j < i; j++)
 		if (!strcmp(c->uncertainty.params[j].path, text))
 			return yerr(y, pn, "%s.path: %s has a distribution already",
@@ -1114,7 +822,7 @@ static fs_status read_unc_param(const yctx *y, struct fy_node *item, int i,
 		return st;
 	struct fy_node *rn = fy_node_mapping_lookup_by_string(item, "relative", FY_NT);
 	if (rn && ((text = scalar(y, rn, item, path, &st)) == NULL ||
-		   !parse_bool(text, &u->relative)))
+		   !fs_field_parse_bool(text, &u->relative)))
 		return st ? st : yerr(y, rn, "%s.relative: expected true or false "
 				      "(got '%s')", path, text);
 	return unc_param_check(y, item, path, u);
@@ -1214,8 +922,7 @@ static fs_status read_unc_settings(const yctx *y, struct fy_node *u, fs_config *
 	struct fy_node *sn = fy_node_mapping_lookup_by_string(u, "scheme", FY_NT);
 	if (st || !sn)
 		return st;
-	field f = {"uncertainty.scheme", F_ENUM, 0, scheme_names, ""};
-	const char *text = scalar(y, sn, u, f.path, &st);
+	const char *text = scalar(y, sn, u, "uncertainty.scheme", &st);
 	if (st)
 		return st;
 	for (int i = 0; scheme_names[i]; i++)
@@ -1225,7 +932,9 @@ static fs_status read_unc_settings(const yctx *y, struct fy_node *u, fs_config *
 		}
 	origin o;
 	yorigin(y, sn, &o);
-	return bad(&o, &f, y->err, "expected one of random, lhs, sobol", text);
+	return fs_error_at(y->err, FS_ERR_INPUT, "uncertainty.scheme", 0, 0,
+			   "%suncertainty.scheme: expected one of random, lhs, sobol "
+			   "(got '%s')", o.where, text);
 }
 
 static fs_status read_uncertainty(const yctx *y, struct fy_node *root,
@@ -1319,323 +1028,59 @@ fs_status fs_preset_load(const char *path, fs_config *cfg, fs_error *err)
 	return st ? st : fs_preset_finish(cfg, err);
 }
 
-/* ------------------------------------------------------------ overrides */
-
-/* vehicle.masses.NAME.m, vehicle.links.A-B.k|c */
-static fs_status set_vehicle(fs_config *c, const char *path, const char *val,
-			     const origin *o, fs_error *err)
-{
-	char name[2 * FS_NAME_MAX + 2], key[8];
-	field f = {path, F_POS, 0, NULL, ""};
-	if (sscanf(path, "vehicle.masses.%129[^.].%7s", name, key) == 2 &&
-	    strcmp(key, "m") == 0) {
-		int i = fs_model_find_mass(&c->model, name);
-		if (i < 0)
-			return fs_error_set(err, FS_ERR_INPUT, "%s%s: unknown mass '%s'",
-					    o->where, path, name);
-		return set_number(&f, &c->model.masses[i].m, val, o, err);
-	}
-	if (sscanf(path, "vehicle.links.%129[^.].%7s", name, key) == 2 &&
-	    (!strcmp(key, "k") || !strcmp(key, "c"))) {
-		char *dash = strchr(name, '-');
-		if (dash)
-			*dash++ = '\0';
-		int a = fs_model_find_mass(&c->model, name);
-		int b = dash && strcmp(dash, "ground") == 0 ? FS_GROUND
-			: dash ? fs_model_find_mass(&c->model, dash) : -2;
-		for (int i = 0; a >= 0 && b >= -1 && i < c->model.n_links; i++) {
-			fs_link *l = &c->model.links[i];
-			if ((l->a == a && l->b == b) || (l->a == b && l->b == a)) {
-				f.type = key[0] == 'k' ? F_POS : F_NONNEG;
-				return set_number(&f, key[0] == 'k' ? &l->k : &l->c,
-						  val, o, err);
-			}
-		}
-		return fs_error_set(err, FS_ERR_INPUT, "%s%s: no link between the "
-				    "named masses (write vehicle.links.A-B.k)",
-				    o->where, path);
-	}
-	return FS_ERR_RANGE; /* not a vehicle path */
-}
-
-/* The known paths of path's section ("reference.e reference.f"), or of all
- * sections when the section is unknown. */
-static const char *section_paths(const char *path)
-{
-	static char buf[1024];
-	size_t sl = strcspn(path, ".");
-	buf[0] = '\0';
-	for (size_t i = 0; i < N_FIELDS; i++) {
-		if (strncmp(fields[i].path, path, sl) || fields[i].path[sl] != '.')
-			continue;
-		size_t l = strlen(buf);
-		snprintf(buf + l, sizeof buf - l, "%s%s", l ? " " : "known: ", fields[i].path);
-	}
-	if (!buf[0])
-		snprintf(buf, sizeof buf, "sections: units vehicle motor strut thrust "
-			 "stabilizer reference actuator sensors run live");
-	return buf;
-}
-
-/* One "PATH=VALUE" (the first '=' ends the path); messages name option. */
-static fs_status set_one(fs_config *cfg, const char *assignment,
-			 const char *option, fs_error *err)
-{
-	const char *eq = strchr(assignment, '=');
-	char path[128];
-	if (!eq || eq == assignment || (size_t)(eq - assignment) >= sizeof path)
-		return fs_error_set(err, FS_ERR_INPUT,
-			"%s '%s': expected PATH=VALUE, e.g. reference.e=0.998",
-			option, assignment);
-	memcpy(path, assignment, (size_t)(eq - assignment));
-	path[eq - assignment] = '\0';
-	origin o = {"", NULL};
-	snprintf(o.where, sizeof o.where, "%s ", option);
-	const field *f = find_field(path);
-	if (f) {
-		/* a newly given depletion parameter replaces the other ones */
-		fs_deplete *d = &cfg->model.motor, keep = *d;
-		if (!strcmp(path, "motor.isp") || !strcmp(path, "motor.burn_rate") ||
-		    !strcmp(path, "motor.propellant_mass"))
-			d->isp_s = d->burn_rate = d->m_prop = 0;
-		fs_status st = set_field(f, cfg, eq + 1, &o, err);
-		if (st)
-			*d = keep; /* a refused value changes nothing */
-		else
-			mark_set(cfg, path, -1, 0, 0);
-		return st;
-	}
-	fs_status st = set_vehicle(cfg, path, eq + 1, &o, err);
-	if (st != FS_ERR_RANGE)
-		return st;
-	return fs_error_set(err, FS_ERR_INPUT, "%s %s: unknown field (%s)", option,
-			    path, section_paths(path));
-}
-
-/* "PATH=PATH2=...=VALUE": every path to the one value (a sweep axis that
- * moves two fields together, e.g. thrust.rise=thrust.fall), all or none. */
-static fs_status set_chained(fs_config *cfg, const char *assignment,
-			     const char *value, const char *option, fs_error *err)
-{
-	fs_config *tmp = malloc(sizeof *tmp);
-	if (!tmp)
-		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
-	*tmp = *cfg;
-	fs_status st = FS_OK;
-	for (const char *p = assignment; !st && p < value;) {
-		size_t n = strcspn(p, "=");
-		char one[192];
-		if (n == 0 || n + strlen(value) + 2 > sizeof one)
-			st = fs_error_set(err, FS_ERR_INPUT,
-				"%s '%s': expected PATH[=PATH...]=VALUE", option,
-				assignment);
-		else {
-			snprintf(one, sizeof one, "%.*s=%s", (int)n, p, value);
-			st = set_one(tmp, one, option, err);
-		}
-		p += n + 1;
-	}
-	if (!st)
-		*cfg = *tmp;
-	free(tmp);
-	return st;
-}
+/* ---------------------------------------------- the field table's calls */
 
 fs_status fs_preset_set_opt(fs_config *cfg, const char *assignment,
 			    const char *option, fs_error *err)
 {
-	const char *first = strchr(assignment, '='), *last = strrchr(assignment, '=');
-	if (first && first != last)
-		return set_chained(cfg, assignment, last + 1, option, err);
-	return set_one(cfg, assignment, option, err);
+	return fs_field_assign(cfg, assignment, option, err);
 }
 
 fs_status fs_preset_set(fs_config *cfg, const char *assignment, fs_error *err)
 {
-	return fs_preset_set_opt(cfg, assignment, "--set", err);
+	return fs_field_assign(cfg, assignment, "--set", err);
 }
 
 fs_status fs_preset_get(const fs_config *cfg, const char *path, double *value,
 			fs_error *err)
 {
-	const field *f = find_field(path);
-	if (f && (f->type == F_NUM || f->type == F_POS || f->type == F_NONNEG)) {
-		*value = *(const double *)((const char *)cfg + f->off);
+	fs_field_id id;
+	if (!fs_field_resolve(cfg, path, &id, "", NULL) &&
+	    fs_field_get_num(cfg, id, value))
 		return FS_OK;
-	}
-	char name[2 * FS_NAME_MAX + 2], key[8];
-	if (sscanf(path, "vehicle.masses.%129[^.].%7s", name, key) == 2 &&
-	    !strcmp(key, "m")) {
-		int i = fs_model_find_mass(&cfg->model, name);
-		if (i >= 0) {
-			*value = cfg->model.masses[i].m;
-			return FS_OK;
-		}
-	}
-	if (sscanf(path, "vehicle.links.%129[^.].%7s", name, key) == 2 &&
-	    (!strcmp(key, "k") || !strcmp(key, "c"))) {
-		char *dash = strchr(name, '-');
-		if (dash)
-			*dash++ = '\0';
-		int a = fs_model_find_mass(&cfg->model, name);
-		int b = dash && !strcmp(dash, "ground") ? FS_GROUND
-			: dash ? fs_model_find_mass(&cfg->model, dash) : -2;
-		for (int i = 0; a >= 0 && b >= -1 && i < cfg->model.n_links; i++) {
-			const fs_link *l = &cfg->model.links[i];
-			if ((l->a == a && l->b == b) || (l->a == b && l->b == a)) {
-				*value = key[0] == 'k' ? l->k : l->c;
-				return FS_OK;
-			}
-		}
-	}
-	return fs_error_set(err, FS_ERR_INPUT, "%s: not a numeric field (%s)", path,
-			    section_paths(path));
+	char known[1024];
+	return fs_error_at(err, FS_ERR_INPUT, path, 0, 0,
+			   "%s: not a numeric field (%s)", path,
+			   fs_field_known(path, known, sizeof known));
 }
-
-static const char *const bool_names[] = {"true", "false", NULL};
 
 const char *const *fs_preset_choices(const char *path)
 {
-	const field *f = find_field(path);
-	if (f && f->type == F_ENUM)
-		return f->names;
-	return f && f->type == F_BOOL ? bool_names : NULL;
+	return fs_field_choices(path);
 }
 
 bool fs_preset_text(const fs_config *cfg, const char *path, char *buf,
 		    size_t n)
 {
-	const field *f = find_field(path);
-	const char *p = f ? (const char *)cfg + f->off : NULL, *s = NULL;
-	int i;
-	if (!f)
+	fs_field_id id = {fs_field_find(path), -1};
+	if (id.row < 0)
 		return false;
-	switch (f->type) {
-	case F_ENUM:
-		i = *(const int *)p;
-		s = i >= 0 ? f->names[i] : "?";
-		break;
-	case F_BOOL:
-		s = *(const bool *)p ? "true" : "false";
-		break;
-	case F_STR:
-	case F_PATH:
-		s = p;
-		break;
-	case F_MASS:
-		i = *(const int *)p;
-		s = i >= 0 && i < cfg->model.n_masses ? cfg->model.masses[i].name
-						       : "(none)";
-		break;
-	case F_LONG:
-		snprintf(buf, n, "%ld", *(const long *)p);
-		return true;
-	default:
+	fs_field_type t = fs_field_row(id.row)->type;
+	if (t == FS_FIELD_NUM || t == FS_FIELD_POS || t == FS_FIELD_NONNEG ||
+	    t == FS_FIELD_INT)
 		return false;
-	}
-	snprintf(buf, n, "%s", s);
+	fs_field_value_text(cfg, id, buf, n, NULL);
 	return true;
 }
 
 const char *fs_preset_paths(void)
 {
-	static char buf[2048];
-	if (buf[0])
-		return buf;
-	for (size_t i = 0; i < N_FIELDS; i++) {
-		size_t l = strlen(buf);
-		snprintf(buf + l, sizeof buf - l, "%s ", fields[i].path);
-	}
-	size_t l = strlen(buf);
-	snprintf(buf + l, sizeof buf - l, "vehicle.masses.NAME.m vehicle.links.A-B.k "
-		 "vehicle.links.A-B.c");
-	return buf;
-}
-
-/* A table a preset names may be any file (/etc/passwd): its bytes are
- * not the preset's, so a message about it keeps the place (file:line:col)
- * and drops every quoted token ('...' -> "the field"), in place. */
-static char *unquote(char *msg)
-{
-	char out[FS_ERROR_MSG_MAX];
-	size_t k = 0;
-	for (const char *p = msg; *p && k + 10 < sizeof out;) {
-		const char *end = *p == '\'' ? strchr(p + 1, '\'') : NULL;
-		if (end) {
-			k += (size_t)snprintf(out + k, sizeof out - k, "the field");
-			p = end + 1;
-		} else {
-			out[k++] = *p++;
-		}
-	}
-	out[k] = '\0';
-	memcpy(msg, out, k + 1);
-	return msg;
-}
-
-/* Prefixes a check's message "FIELD: ..." with where FIELD came from: its
- * file:line:col, or "--set"; a field without a mark takes the mark of the
- * nearest enclosing one ("vehicle.links[2].k" -> "vehicle.links[2]" ->
- * "vehicle.links" -> "vehicle" -> the document). */
-static fs_status at_mark(const fs_config *cfg, fs_status st, fs_error *err)
-{
-	char msg[FS_ERROR_MSG_MAX], key[64];
-	snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-	size_t len = strcspn(msg, ": (");
-	snprintf(key, sizeof key, "%.*s", (int)(len < sizeof key ? len : 0), msg);
-	int i;
-	while ((i = find_mark(cfg, key)) < 0 && key[0]) {
-		char *cut = strrchr(key, '.'), *br = strrchr(key, '[');
-		if (br && (!cut || br > cut))
-			cut = br;
-		if (cut)
-			*cut = '\0';
-		else
-			key[0] = '\0';
-	}
-	if (i < 0)
-		i = find_mark(cfg, "");
-	const fs_mark *m = i >= 0 ? &cfg->marks[i] : NULL;
-	if (m && m->file < 0) {
-		size_t pl = strlen(m->path);
-		bool same = !strncmp(msg, m->path, pl) && msg[pl] == ':';
-		return fs_error_set(err, st, "--set %s=...: %s", m->path,
-				    same ? msg + pl + 1 + (msg[pl + 1] == ' ') : msg);
-	}
-	const char *file = m && m->file == 1 ? cfg->model_path : cfg->path;
-	if (m)
-		return fs_error_set(err, st, "%s:%d:%d: %s", file, m->line, m->col, msg);
-	return fs_error_set(err, st, "%s: %s", file, msg);
+	return fs_field_paths();
 }
 
 fs_status fs_preset_finish(fs_config *cfg, fs_error *err)
 {
-	fs_deplete *d = &cfg->model.motor;
-	d->kind = d->isp_s > 0 ? FS_DEPLETE_ISP
-		  : d->burn_rate > 0 ? FS_DEPLETE_BURN_RATE
-		  : d->m_prop > 0 ? FS_DEPLETE_PROPELLANT : FS_DEPLETE_NONE;
-	fs_status st = fs_model_finish(&cfg->model, err);
-	if (st)
-		return at_mark(cfg, st, err);
-	if ((st = fs_config_validate(cfg, err)))
-		return at_mark(cfg, st, err);
-	/* a table is converted to the model's units on load */
-	cfg->thrust.system = cfg->model.units;
-	cfg->thrust.g = cfg->model.g;
-	fs_thrust *th = NULL;
-	if ((st = fs_thrust_create(&cfg->thrust, &th, err)) ||
-	    (st = fs_motor_mass_check(d, th, err))) {
-		char msg[FS_ERROR_MSG_MAX];
-		snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-		fs_thrust_free(&th);
-		/* table errors already name their file:line */
-		if (strncmp(msg, cfg->thrust.file, strlen(cfg->thrust.file)) == 0 &&
-		    cfg->thrust.file[0])
-			return fs_error_set(err, st, "%s", unquote(msg));
-		return at_mark(cfg, st, err);
-	}
-	fs_thrust_free(&th);
-	return FS_OK;
+	return fs_config_finish(cfg, err);
 }
 
 /* ---------------------------------------------------- keeping old files */
@@ -1763,11 +1208,7 @@ static fs_status set_in_doc(struct fy_document *doc, const char *path,
 			return fs_error_set(err, FS_ERR_NOMEM, "--write: out of memory");
 	}
 	char buf[64];
-	for (int prec = 6; prec <= 17; prec++) { /* the shortest that reads back */
-		snprintf(buf, sizeof buf, "%.*g", prec, value);
-		if (strtod(buf, NULL) == value)
-			break;
-	}
+	fs_field_shortest(value, buf, sizeof buf); /* the shortest that reads back */
 	struct fy_node *v = fy_node_create_scalar_copy(doc, buf, FY_NT);
 	struct fy_node_pair *p = fy_node_mapping_lookup_pair_by_string(m, key, FY_NT);
 	int rc = !v ? -1 : p ? fy_node_pair_set_value(p, v)
@@ -1853,19 +1294,15 @@ fs_status fs_preset_write_values(const char *src, const char *dst,
 
 /* ------------------------------------------------------ saving a preset */
 
-/* The shortest decimal that reads back to x exactly, in one of sixteen
- * rotating buffers (one fprintf takes up to nine). */
-static const char *D(double x)
+/* A number as it reads back exactly (fs_field_shortest), into a buffer of
+ * the caller's: every value is formatted where it is written. */
+typedef struct {
+	char s[32];
+} num_text;
+
+static const char *N(num_text *b, double x)
 {
-	static char buf[16][32];
-	static int k;
-	k = (k + 1) % 16;
-	for (int prec = 6; prec <= 17; prec++) {
-		snprintf(buf[k], sizeof buf[k], "%.*g", prec, x);
-		if (strtod(buf[k], NULL) == x)
-			break;
-	}
-	return buf[k];
+	return fs_field_shortest(x, b->s, sizeof b->s);
 }
 
 static void yaml_str(FILE *fp, const char *s)
@@ -1884,14 +1321,94 @@ static const char *mass_name(const fs_model *m, int i)
 	return i == FS_GROUND ? "ground" : m->masses[i].name;
 }
 
-static void save_model(FILE *fp, const fs_model *m)
+/* "key: value" of row i; a table file absolute, so that the saved preset
+ * reads it from anywhere. */
+static void save_value(FILE *fp, const fs_config *c, int i)
 {
-	fprintf(fp, "model:\n  units: {system: %s, g: %s}\n  vehicle:\n    masses:\n",
-		units_names[m->units], D(m->g));
+	const fs_field *f = fs_field_row(i);
+	fs_field_id id = {i, -1};
+	char text[FS_PATH_MAX + 8], abs_path[PATH_MAX];
+	bool quote;
+	fs_field_value_text(c, id, text, sizeof text, &quote);
+	fprintf(fp, "%s: ", strrchr(f->path, '.') + 1);
+	if (f->type == FS_FIELD_PATH && realpath(text, abs_path))
+		yaml_str(fp, abs_path);
+	else if (quote)
+		yaml_str(fp, text);
+	else
+		fputs(text, fp);
+}
+
+/* Row i's path is section.KEY (one level below section). */
+static bool in_section(const fs_field *f, const char *section)
+{
+	size_t sl = strlen(section);
+	return f->item == FS_FIELD_SCALAR && !strncmp(f->path, section, sl) &&
+	       f->path[sl] == '.' && !strchr(f->path + sl + 1, '.');
+}
+
+/* The saved rows of section on one line, "{a: 1, b: 2}"; false (nothing
+ * written) when it has none. */
+static bool save_flow(FILE *fp, const fs_config *c, const char *section,
+		      int indent, const char *key)
+{
+	int n = 0;
+	for (int i = 0; i < fs_field_count(); i++) {
+		if (!in_section(fs_field_row(i), section) || !fs_field_is_saved(c, i))
+			continue;
+		fprintf(fp, n++ ? ", " : "%*s%s: {", indent, "", key);
+		save_value(fp, c, i);
+	}
+	if (n)
+		fprintf(fp, "}\n");
+	return n > 0;
+}
+
+/* The saved rows of section one per line at indent + 2 (the heading is
+ * the caller's), then its sub-sections ("motor.link") each on one line. */
+static void save_block(FILE *fp, const fs_config *c, const char *section,
+		       int indent)
+{
+	size_t sl = strlen(section);
+	for (int i = 0; i < fs_field_count(); i++)
+		if (in_section(fs_field_row(i), section) && fs_field_is_saved(c, i)) {
+			fprintf(fp, "%*s", indent + 2, "");
+			save_value(fp, c, i);
+			fputc('\n', fp);
+		}
+	char done[8][64];
+	int n_done = 0;
+	for (int i = 0; i < fs_field_count() && n_done < 8; i++) {
+		const fs_field *f = fs_field_row(i);
+		const char *key = f->path + sl + 1, *dot = strchr(key, '.');
+		if (f->item != FS_FIELD_SCALAR || strncmp(f->path, section, sl) ||
+		    f->path[sl] != '.' || !dot || (size_t)(dot - f->path) >= sizeof done[0])
+			continue;
+		char sub[64];
+		snprintf(sub, sizeof sub, "%.*s", (int)(dot - f->path), f->path);
+		bool seen = false;
+		for (int j = 0; j < n_done; j++)
+			seen |= !strcmp(done[j], sub);
+		if (seen)
+			continue;
+		snprintf(done[n_done++], sizeof done[0], "%s", sub);
+		char name[64];
+		snprintf(name, sizeof name, "%.*s", (int)(dot - key), key);
+		save_flow(fp, c, sub, indent + 2, name);
+	}
+}
+
+static void save_model(FILE *fp, const fs_config *c)
+{
+	const fs_model *m = &c->model;
+	num_text a, b;
+	fprintf(fp, "model:\n");
+	save_flow(fp, c, "units", 2, "units");
+	fprintf(fp, "  vehicle:\n    masses:\n");
 	for (int i = 0; i < m->n_masses; i++) {
 		fprintf(fp, "      - {name: ");
 		yaml_str(fp, m->masses[i].name);
-		fprintf(fp, ", m: %s}\n", D(m->masses[i].m));
+		fprintf(fp, ", m: %s}\n", N(&a, m->masses[i].m));
 	}
 	fprintf(fp, "    links:%s\n", m->n_links ? "" : " []");
 	for (int i = 0; i < m->n_links; i++) {
@@ -1900,132 +1417,36 @@ static void save_model(FILE *fp, const fs_model *m)
 		yaml_str(fp, mass_name(m, l->a));
 		fprintf(fp, ", b: ");
 		yaml_str(fp, mass_name(m, l->b));
-		fprintf(fp, ", k: %s, c: %s}\n", D(l->k), D(l->c));
+		fprintf(fp, ", k: %s, c: %s}\n", N(&a, l->k), N(&b, l->c));
 	}
-	fprintf(fp, "    attach: ");
-	yaml_str(fp, m->masses[m->attach].name);
-	fprintf(fp, "\n  motor:\n    mass: %s\n", D(m->motor.m0));
-	if (m->motor.isp_s > 0)
-		fprintf(fp, "    isp: %s\n", D(m->motor.isp_s));
-	if (m->motor.burn_rate > 0)
-		fprintf(fp, "    burn_rate: %s\n", D(m->motor.burn_rate));
-	if (m->motor.m_prop > 0)
-		fprintf(fp, "    propellant_mass: %s\n", D(m->motor.m_prop));
-	if (m->motor_link_k > 0)
-		fprintf(fp, "    link: {k: %s, c: %s}\n", D(m->motor_link_k), D(m->motor_link_c));
+	save_block(fp, c, "vehicle", 2);
+	fprintf(fp, "  motor:\n");
+	save_block(fp, c, "motor", 2);
 	fprintf(fp, "  strut:\n");
-	if (m->strut_k > 0)
-		fprintf(fp, "    k: %s\n", D(m->strut_k));
-	else
-		fprintf(fp, "    transducer_k: %s\n    actuator_k: %s\n", D(m->transducer_k), D(m->actuator_k));
-	if (m->analog_k > 0)
-		fprintf(fp, "    analog_link: {k: %s, c: %s}\n", D(m->analog_k), D(m->analog_c));
+	save_block(fp, c, "strut", 2);
 }
 
-static void save_thrust(FILE *fp, const fs_thrust_spec *t)
-{
-	fprintf(fp, "thrust:\n  shape: %s\n  start: %s\n", shape_names[t->shape], D(t->start_s));
-	switch (t->shape) {
-	case FS_THRUST_STEP:
-		fprintf(fp, "  peak: %s\n", D(t->peak));
-		break;
-	case FS_THRUST_PULSE:
-		fprintf(fp, "  peak: %s\n  duration: %s\n", D(t->peak), D(t->duration_s));
-		break;
-	case FS_THRUST_TRAPEZOID:
-		fprintf(fp, "  peak: %s\n  rise: %s\n  fall: %s\n", D(t->peak), D(t->rise_s), D(t->fall_s));
-		if (t->impulse > 0)
-			fprintf(fp, "  impulse: %s\n", D(t->impulse));
-		else
-			fprintf(fp, "  burn_time: %s\n", D(t->burn_time_s));
-		break;
-	case FS_THRUST_TABLE: {
-		/* absolute, so that the saved preset reads it from anywhere */
-		char abs_path[PATH_MAX];
-		fprintf(fp, "  file: ");
-		yaml_str(fp, realpath(t->file, abs_path) ? abs_path : t->file);
-		if (t->motor[0]) {
-			fprintf(fp, "\n  motor: ");
-			yaml_str(fp, t->motor);
-		}
-		if (t->units[0]) {
-			fprintf(fp, "\n  units: ");
-			yaml_str(fp, t->units);
-		}
-		fprintf(fp, "\n  interp: %s\n", interp_names[t->interp]);
-		if (t->scale > 0)
-			fprintf(fp, "  scale: %s\n", D(t->scale));
-		if (t->time_scale > 0)
-			fprintf(fp, "  time_scale: %s\n", D(t->time_scale));
-		break;
-	}
-	}
-}
+/* The preset's sections in the order a save writes them; a block section
+ * one field per line, the others on one line each. */
+static const struct {
+	const char *name;
+	bool block;
+} saved_sections[] = {
+	{"thrust", true}, {"stabilizer", true}, {"reference", false},
+	{"actuator", false}, {"sensors", false}, {"run", false}, {"live", false},
+	{"stability", false}, {"intended", false},
+};
 
-static void save_rest(FILE *fp, const fs_config *c)
+static void save_checks_sweep(FILE *fp, const fs_config *c)
 {
-	const fs_stab_spec *s = &c->stabilizer;
-	fprintf(fp, "stabilizer:\n  kind: %s\n  enabled: %s\n", stab_names[s->kind],
-		s->enabled ? "true" : "false");
-	if (s->attach >= 0) {
-		fprintf(fp, "  attach: ");
-		yaml_str(fp, c->model.masses[s->attach].name);
-		fputc('\n', fp);
-	}
-	fprintf(fp, "  omega: %s\n  sk: %s\n  zeta: %s\n  sc: %s\n", D(s->omega), D(s->sk), D(s->zeta), D(s->sc));
-	if (s->mvm > 0) fprintf(fp, "  mvm: %s\n", D(s->mvm));
-	if (s->k_ref > 0) fprintf(fp, "  k_ref: %s\n", D(s->k_ref));
-	if (s->c_ref > 0) fprintf(fp, "  c_ref: %s\n", D(s->c_ref));
-	fprintf(fp, "reference: {e: %s, f: %s", D(c->reference.e), D(c->reference.f));
-	if (c->reference.compensation != FS_COMP_NONE)
-		fprintf(fp, ", compensation: %s",
-			fs_compensation_names[c->reference.compensation]);
-	fprintf(fp, "}\n");
-	fprintf(fp, "actuator: {kind: %s, bandwidth: %s, zeta: %s}\n",
-		actuator_names[c->actuator.kind], D(c->actuator.bandwidth_hz), D(c->actuator.zeta));
-	const fs_sensor_spec *n = &c->sensors;
-	fprintf(fp, "sensors: {force_bias: %s, force_scale: %s, force_noise: %s, "
-		"accel_bias: %s, accel_scale: %s, accel_noise: %s, mass_error: "
-		"%s, noise_bandwidth: %s, seed: %s}\n", D(n->force_bias), D(n->force_scale), D(n->force_noise), D(n->accel_bias), D(n->accel_scale), D(n->accel_noise), D(n->mass_error), D(n->noise_bandwidth_hz), D(n->seed));
-	const fs_run_spec *r = &c->run;
-	fprintf(fp, "run: {mode: %s, integrator: %s, computer: %s, mass_tol: %s, "
-		"duration: %s, output_rate: %s, rtol: %s, "
-		"atol: %s, max_step: %s, max_steps: %ld, max_wall: %s, max_memory: %s",
-		mode_names[r->mode],
-		integrator_names[r->integrator], computer_names[r->computer], D(r->mass_tol),
-		D(r->duration_s), D(r->output_rate_hz), D(r->rtol), D(r->atol), D(r->max_step_s),
-		r->max_steps, D(r->max_wall_s), D(r->max_memory_mb));
-	if (r->record_filter_hz > 0)
-		fprintf(fp, ", record_filter: %s", D(r->record_filter_hz));
-	fprintf(fp, "}\n");
-	const fs_live_spec *l = &c->live;
-	fprintf(fp, "live: {rate: %s, duration: %s, warmup: %s, stroke: %s, "
-		"rate_limit: %s, hold: %s, force_limit: %s, load_cell_rating: %s, "
-		"accel_limit: %s, stale_periods: %ld, overrun_policy: %s, "
-		"overrun_limit: %ld, tare_max_force: %s, tare_max_accel: %s, "
-		"adc_bits: %ld, force_range: %s, accel_range: %s, delay_samples: "
-		"%ld, spin_us: %s, cpu: %ld, priority: %ld, ring_samples: %ld}\n",
-		D(l->rate_hz), D(l->duration_s), D(l->warmup_s), D(l->stroke),
-		D(l->rate_limit), D(l->hold), D(l->force_limit),
-		D(l->load_cell_rating), D(l->accel_limit), l->stale_periods,
-		overrun_names[l->overrun_policy], l->overrun_limit,
-		D(l->tare_max_force), D(l->tare_max_accel), l->adc_bits,
-		D(l->force_range), D(l->accel_range), l->delay_samples,
-		D(l->spin_us), l->cpu, l->priority, l->ring_samples);
-	const fs_stability_spec *st = &c->stability;
-	fprintf(fp, "stability: {at: %s, ts: %s, hold: %s, delay: %s}\n", D(st->at_s),
-		D(st->ts_s), stab_hold_names[st->hold], D(st->delay_s));
-	if (c->intended.split || c->intended.grounded)
-		fprintf(fp, "intended: {split: %s, grounded: %s}\n",
-			c->intended.split ? "true" : "false",
-			c->intended.grounded ? "true" : "false");
+	num_text a;
 	if (c->n_checks)
 		fprintf(fp, "checks:\n");
 	for (int i = 0; i < c->n_checks; i++) {
 		const fs_check *k = &c->checks[i];
 		fprintf(fp, "  - {metric: %s", k->metric);
-		if (k->has_min) fprintf(fp, ", min: %s", D(k->min));
-		if (k->has_max) fprintf(fp, ", max: %s", D(k->max));
+		if (k->has_min) fprintf(fp, ", min: %s", N(&a, k->min));
+		if (k->has_max) fprintf(fp, ", max: %s", N(&a, k->max));
 		if (k->note[0]) {
 			fprintf(fp, ", note: ");
 			yaml_str(fp, k->note);
@@ -2045,8 +1466,24 @@ static void save_rest(FILE *fp, const fs_config *c)
 	}
 }
 
+static void save_rest(FILE *fp, const fs_config *c)
+{
+	int n = (int)(sizeof saved_sections / sizeof saved_sections[0]);
+	for (int i = 0; i < n; i++) {
+		const char *name = saved_sections[i].name;
+		if (saved_sections[i].block) {
+			fprintf(fp, "%s:\n", name);
+			save_block(fp, c, name, 0);
+		} else {
+			save_flow(fp, c, name, 0, name);
+		}
+	}
+	save_checks_sweep(fp, c);
+}
+
 static void save_uncertainty(FILE *fp, const fs_unc_spec *u)
 {
+	num_text a, b;
 	if (!u->n_params)
 		return;
 	fprintf(fp, "uncertainty:\n  samples: %ld\n  seed: %lu\n  scheme: %s\n  params:\n",
@@ -2054,11 +1491,11 @@ static void save_uncertainty(FILE *fp, const fs_unc_spec *u)
 	for (int i = 0; i < u->n_params; i++) {
 		const fs_unc_param *p = &u->params[i];
 		fprintf(fp, "    - {path: %s, dist: %s", p->path, dist_names[p->dist]);
-		if (p->has_mean) fprintf(fp, ", mean: %s", D(p->mean));
-		if (p->has_sigma) fprintf(fp, ", sigma: %s", D(p->sigma));
-		if (p->has_tol) fprintf(fp, ", tol: %s, k: %s", D(p->tol), D(p->k));
-		if (p->has_min) fprintf(fp, ", min: %s", D(p->min));
-		if (p->has_max) fprintf(fp, ", max: %s", D(p->max));
+		if (p->has_mean) fprintf(fp, ", mean: %s", N(&a, p->mean));
+		if (p->has_sigma) fprintf(fp, ", sigma: %s", N(&a, p->sigma));
+		if (p->has_tol) fprintf(fp, ", tol: %s, k: %s", N(&a, p->tol), N(&b, p->k));
+		if (p->has_min) fprintf(fp, ", min: %s", N(&a, p->min));
+		if (p->has_max) fprintf(fp, ", max: %s", N(&a, p->max));
 		if (p->relative) fprintf(fp, ", relative: true");
 		fprintf(fp, "}\n");
 	}
@@ -2066,7 +1503,7 @@ static void save_uncertainty(FILE *fp, const fs_unc_spec *u)
 		fprintf(fp, "  correlations:\n");
 	for (int i = 0; i < u->n_corr; i++)
 		fprintf(fp, "    - {a: %s, b: %s, rho: %s}\n", u->params[u->corr[i].a].path,
-			u->params[u->corr[i].b].path, D(u->corr[i].rho));
+			u->params[u->corr[i].b].path, N(&a, u->corr[i].rho));
 	if (u->n_metrics) {
 		fprintf(fp, "  metrics: [");
 		for (int i = 0; i < u->n_metrics; i++)
@@ -2087,8 +1524,7 @@ fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 	fprintf(fp, "# written by flightstand; the model is inline\nname: ");
 	yaml_str(fp, cfg->name[0] ? cfg->name : "flightstand preset");
 	fputc('\n', fp);
-	save_model(fp, &cfg->model);
-	save_thrust(fp, &cfg->thrust);
+	save_model(fp, cfg);
 	save_rest(fp, cfg);
 	save_uncertainty(fp, &cfg->uncertainty);
 	/* keep the old file as path~, then temp file, checked writes, fsync,

@@ -25,6 +25,22 @@ void fs_error_clear(fs_error *err)
 		return;
 	err->status = FS_OK;
 	err->msg[0] = '\0';
+	err->field[0] = '\0';
+	err->line = err->col = 0;
+}
+
+static fs_status error_vset(fs_error *err, fs_status s, const char *field,
+			    int line, int col, const char *fmt, va_list ap)
+{
+	vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+	for (char *p = err->msg; *p; p++)
+		if (*p == '\n')
+			*p = ' ';
+	snprintf(err->field, sizeof err->field, "%s", field ? field : "");
+	err->line = line;
+	err->col = col;
+	err->status = s;
+	return s;
 }
 
 fs_status fs_error_set(fs_error *err, fs_status s, const char *fmt, ...)
@@ -33,12 +49,20 @@ fs_status fs_error_set(fs_error *err, fs_status s, const char *fmt, ...)
 		return s;
 	va_list ap;
 	va_start(ap, fmt);
-	vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+	error_vset(err, s, NULL, 0, 0, fmt, ap);
 	va_end(ap);
-	for (char *p = err->msg; *p; p++)
-		if (*p == '\n')
-			*p = ' ';
-	err->status = s;
+	return s;
+}
+
+fs_status fs_error_at(fs_error *err, fs_status s, const char *field, int line,
+		      int col, const char *fmt, ...)
+{
+	if (!err)
+		return s;
+	va_list ap;
+	va_start(ap, fmt);
+	error_vset(err, s, field, line, col, fmt, ap);
+	va_end(ap);
 	return s;
 }
 

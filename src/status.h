@@ -31,22 +31,41 @@ typedef enum {
 const char *fs_strerror(fs_status s);
 
 #define FS_ERROR_MSG_MAX 512
+#define FS_ERROR_FIELD_MAX 64
 
-/* The last error of a call: status and a one-line message (no newline). */
+/* The last error of a call: status and a one-line message (no newline),
+ * and, as data, what the message is about: the field by its dotted path
+ * ("run.rtol", "vehicle.links[2]", "" when the error is about no one
+ * field) and its 1-based line and column in the input (0 when unknown).
+ * Code that places or words an error again reads these members, never the
+ * message text. */
 typedef struct {
 	fs_status status;
 	char msg[FS_ERROR_MSG_MAX];
+	char field[FS_ERROR_FIELD_MAX];
+	int line, col;
 } fs_error;
 
 /* Clears err (status FS_OK, empty message).  err may be NULL. */
 void fs_error_clear(fs_error *err);
 
 /* Sets err to status s with a printf-style message and returns s, so that a
- * caller can write `return fs_error_set(err, FS_ERR_INPUT, "...")`.  err may
- * be NULL, in which case only s is returned. */
+ * caller can write `return fs_error_set(err, FS_ERR_INPUT, "...")`; the
+ * field is "" and line and column 0.  err may be NULL, in which case only
+ * s is returned. */
 fs_status fs_error_set(fs_error *err, fs_status s, const char *fmt, ...)
 #if defined(__GNUC__)
 	__attribute__((format(printf, 3, 4)))
+#endif
+	;
+
+/* As fs_error_set, recording the field the error is about (NULL = none)
+ * and its line and column (0 = unknown).  The message is fmt as given:
+ * it names the field itself. */
+fs_status fs_error_at(fs_error *err, fs_status s, const char *field, int line,
+		      int col, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 6, 7)))
 #endif
 	;
 

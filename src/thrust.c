@@ -78,7 +78,9 @@ static fs_status need_pos(double v, const char *field, const char *unit,
 {
 	if (isfinite(v) && v > 0)
 		return FS_OK;
-	return fs_error_set(err, FS_ERR_INPUT, "thrust.%s: must be > 0%s (got %g)",
+	char key[32];
+	snprintf(key, sizeof key, "thrust.%s", field);
+	return fs_error_at(err, FS_ERR_INPUT, key, 0, 0, "thrust.%s: must be > 0%s (got %g)",
 			    field, unit, v);
 }
 
@@ -90,7 +92,7 @@ static fs_status make_step(const fs_thrust_spec *s, fs_thrust **out,
 		return st;
 	fs_thrust *th = thrust_new(FS_THRUST_STEP);
 	if (!th)
-		return fs_error_set(err, FS_ERR_NOMEM, "thrust: out of memory");
+		return fs_error_at(err, FS_ERR_NOMEM, "thrust", 0, 0, "thrust: out of memory");
 	th->start = s->start_s;
 	th->end = INFINITY;
 	th->peak = s->peak;
@@ -110,7 +112,7 @@ static fs_status make_pulse(const fs_thrust_spec *s, fs_thrust **out,
 		return st;
 	fs_thrust *th = thrust_new(FS_THRUST_PULSE);
 	if (!th)
-		return fs_error_set(err, FS_ERR_NOMEM, "thrust: out of memory");
+		return fs_error_at(err, FS_ERR_NOMEM, "thrust", 0, 0, "thrust: out of memory");
 	th->start = s->start_s;
 	th->end = s->start_s + s->duration_s;
 	th->peak = s->peak;
@@ -133,7 +135,7 @@ static fs_status plateau_from_impulse(const fs_thrust_spec *s, double *p,
 		*p = 0;
 	if (*p >= 0)
 		return FS_OK;
-	return fs_error_set(err, FS_ERR_INPUT,
+	return fs_error_at(err, FS_ERR_INPUT, "thrust.impulse", 0, 0,
 			    "thrust.impulse: %g is less than the %g of rise and fall alone "
 			    "(plateau would be %g s); need impulse >= peak*(rise+fall)/2",
 			    s->impulse, edges, *p);
@@ -150,7 +152,7 @@ static fs_status plateau_from_burn_time(const fs_thrust_spec *s, double *p,
 		*p = 0;
 	if (*p >= 0)
 		return FS_OK;
-	return fs_error_set(err, FS_ERR_INPUT,
+	return fs_error_at(err, FS_ERR_INPUT, "thrust.burn_time", 0, 0,
 			    "thrust.burn_time: %g s is shorter than rise + fall = %g s "
 			    "(plateau would be %g s)",
 			    s->burn_time_s, s->rise_s + s->fall_s, *p);
@@ -161,7 +163,7 @@ static fs_status trapezoid_plateau(const fs_thrust_spec *s, double *p,
 {
 	int has_i = s->impulse != 0, has_b = s->burn_time_s != 0;
 	if (has_i == has_b)
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "thrust", 0, 0,
 				    "thrust: trapezoid needs exactly one of impulse and "
 				    "burn_time (got %s)", has_i ? "both" : "neither");
 	return has_i ? plateau_from_impulse(s, p, err)
@@ -183,7 +185,7 @@ static fs_status make_trapezoid(const fs_thrust_spec *s, fs_thrust **out,
 		return st;
 	fs_thrust *th = thrust_new(FS_THRUST_TRAPEZOID);
 	if (!th)
-		return fs_error_set(err, FS_ERR_NOMEM, "thrust: out of memory");
+		return fs_error_at(err, FS_ERR_NOMEM, "thrust", 0, 0, "thrust: out of memory");
 	th->start = s->start_s;
 	th->peak = s->peak;
 	th->rise = s->rise_s;
@@ -206,7 +208,7 @@ static fs_status check_interp(fs_interp interp, size_t n, const char *where,
 			      fs_error *err)
 {
 	if (interp != FS_INTERP_LINEAR && interp != FS_INTERP_STEFFEN)
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "thrust.interp", 0, 0,
 				    "thrust.interp: unknown interpolation %d (expected "
 				    "linear or steffen)", (int)interp);
 	if (n < 2)
@@ -360,7 +362,7 @@ fs_status fs_thrust_create_table(const double *t_s, const double *thrust,
 				 fs_error *err)
 {
 	if (!out)
-		return fs_error_set(err, FS_ERR_INPUT, "thrust: no output pointer");
+		return fs_error_at(err, FS_ERR_INPUT, "thrust", 0, 0, "thrust: no output pointer");
 	*out = NULL;
 	return build_table(t_s, thrust, n, interp, "thrust table", out, err);
 }
@@ -426,13 +428,13 @@ static fs_status file_force(const fs_curvefile *cf, const char *path,
 	char list[64];
 	fs_units_force_list(list, sizeof list);
 	if (opt && !fs_units_force_parse(opt, &n_opt))
-		return fs_error_set(err, FS_ERR_INPUT, "thrust.units: unknown force "
+		return fs_error_at(err, FS_ERR_INPUT, "thrust.units", 0, 0, "thrust.units: unknown force "
 				    "unit '%s' (expected %s)", opt, list);
 	if (opt && decl != opt) {
 		double n_decl = 0;
 		fs_units_force_parse(decl, &n_decl);
 		if (n_decl != n_opt)
-			return fs_error_set(err, FS_ERR_INPUT, "thrust.units: '%s' "
+			return fs_error_at(err, FS_ERR_INPUT, "thrust.units", 0, 0, "thrust.units: '%s' "
 					    "contradicts %s, whose thrust is in %s",
 					    opt, path, decl);
 	}
@@ -523,7 +525,7 @@ fs_status fs_thrust_load_file(const char *path, const fs_thrust_file_opts *o,
 			      fs_error *err)
 {
 	if (!out)
-		return fs_error_set(err, FS_ERR_INPUT, "thrust: no output pointer");
+		return fs_error_at(err, FS_ERR_INPUT, "thrust", 0, 0, "thrust: no output pointer");
 	*out = NULL;
 	fs_thrust_file_opts def;
 	fs_thrust_file_opts_default(&def);
@@ -640,7 +642,7 @@ static fs_status spec_table(const fs_thrust_spec *s, fs_thrust **out,
 	if (!st)
 		st = need_pos(ts, "time_scale", "", err);
 	if (!st && !s->file[0])
-		st = fs_error_set(err, FS_ERR_INPUT,
+		st = fs_error_at(err, FS_ERR_INPUT, "thrust.file", 0, 0,
 				  "thrust.file: a table needs a .csv or .eng file");
 	const fs_thrust_table *tb = NULL;
 	if (!st)
@@ -657,12 +659,12 @@ fs_status fs_thrust_create(const fs_thrust_spec *spec, fs_thrust **out,
 			   fs_error *err)
 {
 	if (!out)
-		return fs_error_set(err, FS_ERR_INPUT, "thrust: no output pointer");
+		return fs_error_at(err, FS_ERR_INPUT, "thrust", 0, 0, "thrust: no output pointer");
 	*out = NULL;
 	if (!spec)
-		return fs_error_set(err, FS_ERR_INPUT, "thrust: no spec given");
+		return fs_error_at(err, FS_ERR_INPUT, "thrust", 0, 0, "thrust: no spec given");
 	if (!(isfinite(spec->start_s) && spec->start_s >= 0))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "thrust.start", 0, 0,
 				    "thrust.start: must be >= 0 s (got %g)", spec->start_s);
 	switch (spec->shape) {
 	case FS_THRUST_STEP:
@@ -674,7 +676,7 @@ fs_status fs_thrust_create(const fs_thrust_spec *spec, fs_thrust **out,
 	case FS_THRUST_TABLE:
 		return spec_table(spec, out, err);
 	}
-	return fs_error_set(err, FS_ERR_INPUT,
+	return fs_error_at(err, FS_ERR_INPUT, "thrust.shape", 0, 0,
 			    "thrust.shape: unknown shape %d (expected step, pulse, "
 			    "trapezoid or table)", (int)spec->shape);
 }
@@ -949,7 +951,9 @@ static fs_status mass_pos(double v, const char *field, fs_error *err)
 {
 	if (isfinite(v) && v > 0)
 		return FS_OK;
-	return fs_error_set(err, FS_ERR_INPUT, "motor.%s: must be > 0 (got %g)",
+	char key[32];
+	snprintf(key, sizeof key, "motor.%s", field);
+	return fs_error_at(err, FS_ERR_INPUT, key, 0, 0, "motor.%s: must be > 0 (got %g)",
 			    field, v);
 }
 
@@ -962,7 +966,9 @@ static fs_status check_end_mass(const fs_deplete *d, const fs_thrust *th,
 	double m = fs_motor_mass(d, th, te);
 	if (m > 0)
 		return FS_OK;
-	return fs_error_set(err, FS_ERR_INPUT,
+	char key[32];
+	snprintf(key, sizeof key, "motor.%s", field);
+	return fs_error_at(err, FS_ERR_INPUT, key, 0, 0,
 			    "motor.%s: motor mass would reach %.4g at the end of the "
 			    "burn (t = %.4g s); propellant exceeds the motor mass "
 			    "m0 = %g", field, m, te, d->m0);
@@ -972,12 +978,12 @@ static fs_status check_propellant(const fs_deplete *d, const fs_thrust *th,
 				  fs_error *err)
 {
 	if (!(isfinite(d->m_prop) && d->m_prop >= 0 && d->m_prop < d->m0))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "motor.m_prop", 0, 0,
 				    "motor.m_prop: must be >= 0 and < m0 = %g (got %g)",
 				    d->m0, d->m_prop);
 	double total = fs_thrust_total_impulse(th);
 	if (d->m_prop > 0 && !(isfinite(total) && total > 0))
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "motor.m_prop", 0, 0,
 				    "motor.m_prop: propellant depletion needs a thrust "
 				    "curve of finite, positive total impulse (got %g)",
 				    total);
@@ -988,12 +994,12 @@ fs_status fs_motor_mass_check(const fs_deplete *d, const fs_thrust *th,
 			      fs_error *err)
 {
 	if (!d)
-		return fs_error_set(err, FS_ERR_INPUT, "motor: no mass parameters");
+		return fs_error_at(err, FS_ERR_INPUT, "motor", 0, 0, "motor: no mass parameters");
 	fs_status st = mass_pos(d->m0, "m0", err);
 	if (st || d->kind == FS_DEPLETE_NONE)
 		return st;
 	if (!th)
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "motor", 0, 0,
 				    "motor: mass depletion needs a thrust curve");
 	switch (d->kind) {
 	case FS_DEPLETE_ISP:
@@ -1003,14 +1009,14 @@ fs_status fs_motor_mass_check(const fs_deplete *d, const fs_thrust *th,
 		return st ? st : check_end_mass(d, th, "isp", err);
 	case FS_DEPLETE_BURN_RATE:
 		if (!(isfinite(d->burn_rate) && d->burn_rate >= 0))
-			return fs_error_set(err, FS_ERR_INPUT,
+			return fs_error_at(err, FS_ERR_INPUT, "motor.burn_rate", 0, 0,
 					    "motor.burn_rate: must be >= 0 (got %g)",
 					    d->burn_rate);
 		return check_end_mass(d, th, "burn_rate", err);
 	case FS_DEPLETE_PROPELLANT:
 		return check_propellant(d, th, err);
 	default:
-		return fs_error_set(err, FS_ERR_INPUT,
+		return fs_error_at(err, FS_ERR_INPUT, "motor.kind", 0, 0,
 				    "motor.kind: unknown depletion kind %d (expected none, "
 				    "isp, burn_rate or propellant)", (int)d->kind);
 	}
