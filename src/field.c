@@ -576,6 +576,48 @@ fs_status fs_field_set_num(fs_config *c, fs_field_id id, double v, fs_error *err
 	return override(c, id, &v, store_num_fn, "--set ", err);
 }
 
+static fs_status unknown_field(const char *option, const char *path, fs_error *err)
+{
+	char known[1024];
+	return fs_error_at(err, FS_ERR_INPUT, path, 0, 0, "%s %s: unknown field (%s)",
+			   option, path, fs_field_known(path, known, sizeof known));
+}
+
+fs_status fs_field_target_resolve(const fs_config *cfg, const char *paths,
+				  fs_field_target *t, fs_error *err)
+{
+	t->n = 0;
+	for (const char *p = paths; *p;) {
+		size_t n = strcspn(p, "=");
+		char path[128];
+		if (n == 0 || n >= sizeof path)
+			return fs_error_set(err, FS_ERR_INPUT, "--set '%s': expected "
+					    "PATH[=PATH...]", paths);
+		if (t->n == FS_FIELD_TARGET_MAX)
+			return fs_error_set(err, FS_ERR_INPUT, "--set '%s': at most %d "
+					    "fields move together", paths,
+					    FS_FIELD_TARGET_MAX);
+		snprintf(path, sizeof path, "%.*s", (int)n, p);
+		fs_status st = fs_field_resolve(cfg, path, &t->id[t->n], "--set ", err);
+		if (st == FS_ERR_RANGE)
+			return unknown_field("--set", path, err);
+		if (st)
+			return st;
+		t->n++;
+		p += n + (p[n] == '=');
+	}
+	return t->n ? FS_OK : fs_error_set(err, FS_ERR_INPUT, "--set '': expected PATH");
+}
+
+fs_status fs_field_target_set(fs_config *cfg, const fs_field_target *t,
+			      double v, fs_error *err)
+{
+	fs_status st = FS_OK;
+	for (int i = 0; !st && i < t->n; i++)
+		st = fs_field_set_num(cfg, t->id[i], v, err);
+	return st;
+}
+
 /* One "PATH=VALUE" (the first '=' ends the path); messages name option. */
 static fs_status assign_one(fs_config *cfg, const char *assignment,
 			    const char *option, fs_error *err)
@@ -594,11 +636,7 @@ static fs_status assign_one(fs_config *cfg, const char *assignment,
 	fs_status st = fs_field_resolve(cfg, path, &id, where, err);
 	if (!st)
 		return override(cfg, id, eq + 1, store_text_fn, where, err);
-	if (st != FS_ERR_RANGE)
-		return st;
-	char known[1024];
-	return fs_error_at(err, FS_ERR_INPUT, path, 0, 0, "%s %s: unknown field (%s)",
-			   option, path, fs_field_known(path, known, sizeof known));
+	return st == FS_ERR_RANGE ? unknown_field(option, path, err) : st;
 }
 
 /* "PATH=PATH2=...=VALUE": every path to the one value (a sweep axis that

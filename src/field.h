@@ -119,6 +119,25 @@ bool fs_field_parse_bool(const char *text, bool *out /* OUT */);
 fs_status fs_field_set_num(fs_config *cfg, fs_field_id id, double v,
 			   fs_error *err);
 
+/* The fields one number moves together: "thrust.rise=thrust.fall" (a
+ * sweep axis over both edges), resolved once. */
+#define FS_FIELD_TARGET_MAX 8
+typedef struct {
+	int n;
+	fs_field_id id[FS_FIELD_TARGET_MAX];
+} fs_field_target;
+
+/* Resolves "PATH[=PATH...]" against cfg; a path that is no field is
+ * FS_ERR_INPUT with --set's message ("--set PATH: unknown field (known:
+ * ...)"). */
+fs_status fs_field_target_resolve(const fs_config *cfg, const char *paths,
+				  fs_field_target *t /* OUT */, fs_error *err);
+
+/* fs_field_set_num of v on every field of t, in order; on refusal the
+ * fields before the refused one are set (the caller's scratch copy). */
+fs_status fs_field_target_set(fs_config *cfg, const fs_field_target *t,
+			      double v, fs_error *err);
+
 /* "PATH=VALUE" (and "PATH=PATH2=VALUE", all or none) as --set applies it;
  * messages name option ("--set", "--param"). */
 fs_status fs_field_assign(fs_config *cfg, const char *assignment,

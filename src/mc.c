@@ -15,7 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "preset.h"
+#include "field.h"
 #include "run.h"
 
 #define MAX_THREADS 256
@@ -30,6 +30,7 @@ struct fs_mc {
 	fs_config base;
 	fs_unc_sampler *smp;
 	int n_params, n_metrics;
+	fs_field_target targets[FS_UNC_MAX_PARAMS]; /* each parameter's field */
 	char metrics[FS_MC_MAX_METRICS][FS_NAME_MAX];
 	int check_metric[FS_MAX_CHECKS]; /* metric index of each check      */
 	size_t n, lo, hi;
@@ -98,6 +99,9 @@ static fs_status init_samples(fs_mc *mc, fs_error *err)
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	for (size_t i = 0; i < mc->n * (size_t)mc->n_metrics; i++)
 		mc->values[i] = NAN;
+	for (int p = 0; !s && p < mc->n_params; p++)
+		s = fs_field_target_resolve(&mc->base, u->params[p].path,
+					    &mc->targets[p], err);
 	for (size_t i = 0; !s && i < mc->n; i++)
 		s = fs_unc_draw(mc->smp, i, mc->params + i * (size_t)mc->n_params, err);
 	return s;
@@ -159,14 +163,10 @@ static fs_status run_sample(fs_mc *mc, size_t i, fs_config *c, double *out,
 	*c = mc->base;
 	const double *x = mc->params + i * (size_t)mc->n_params;
 	fs_status s = FS_OK;
-	for (int p = 0; !s && p < mc->n_params; p++) {
-		char buf[FS_UNC_PATH_MAX + 40];
-		snprintf(buf, sizeof buf, "%s=%.17g", mc->base.uncertainty.params[p].path,
-			 x[p]);
-		s = fs_preset_set(c, buf, err);
-	}
+	for (int p = 0; !s && p < mc->n_params; p++)
+		s = fs_field_target_set(c, &mc->targets[p], x[p], err);
 	if (!s)
-		s = fs_preset_finish(c, err);
+		s = fs_config_finish(c, err);
 	fs_run *r = NULL;
 	fs_summary sum;
 	if (!s)

@@ -13,8 +13,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "field.h"
 #include "modes.h"
-#include "preset.h"
 #include "run.h"
 
 #define FS_SWEEP_MAX_POINTS 10000000
@@ -23,6 +23,7 @@ struct fs_sweep {
 	fs_config base;
 	int n_axes, n_metrics;
 	fs_sweep_axis axes[FS_SWEEP_MAX_AXES];
+	fs_field_target targets[FS_SWEEP_MAX_AXES]; /* each axis's fields   */
 	char metrics[FS_SWEEP_MAX_METRICS][FS_NAME_MAX];
 	size_t n_points;
 	double *values;  /* n_points x n_metrics                         */
@@ -88,7 +89,7 @@ fs_status fs_sweep_axis_parse(const char *text, fs_sweep_axis *a, fs_error *err)
 {
 	memset(a, 0, sizeof *a);
 	/* the last '=' ends the path: "thrust.rise=thrust.fall=A:B:N" moves
-	   both fields together (fs_preset_set) */
+	   both fields together (fs_field_assign) */
 	const char *eq = strrchr(text, '=');
 	if (!eq || eq == text || (size_t)(eq - text) >= sizeof a->path)
 		return fs_error_set(err, FS_ERR_INPUT,
@@ -115,7 +116,8 @@ bool fs_sweep_metric_known(const char *name)
 	return fs_metric_find(name) != NULL;
 }
 
-/* Checks that the path is a field fs_preset_set accepts, on a scratch copy. */
+/* Checks that the path is a field --param accepts with its first value,
+ * on a scratch copy (the message names --param). */
 static fs_status check_path(const fs_config *base, const fs_sweep_axis *a,
 			    fs_error *err)
 {
@@ -125,7 +127,7 @@ static fs_status check_path(const fs_config *base, const fs_sweep_axis *a,
 	*c = *base;
 	char buf[FS_SWEEP_PATH_MAX + 40];
 	snprintf(buf, sizeof buf, "%s=%.17g", a->path, a->values[0]);
-	fs_status s = fs_preset_set_opt(c, buf, "--param", err);
+	fs_status s = fs_field_assign(c, buf, "--param", err);
 	free(c);
 	return s;
 }
@@ -139,6 +141,9 @@ static fs_status init_axes(fs_sweep *sw, const fs_sweep_axis *axes, int n,
 	sw->n_points = 1;
 	for (int i = 0; i < n; i++) {
 		fs_status s = check_path(&sw->base, &axes[i], err);
+		if (!s)
+			s = fs_field_target_resolve(&sw->base, axes[i].path,
+						    &sw->targets[i], err);
 		if (s)
 			return s;
 		sw->axes[i] = axes[i];
@@ -257,14 +262,11 @@ static fs_status run_point(fs_sweep *sw, size_t i, fs_config *c, double *out,
 {
 	*c = sw->base;
 	fs_status s = FS_OK;
-	for (int a = 0; !s && a < sw->n_axes; a++) {
-		char buf[FS_SWEEP_PATH_MAX + 40];
-		snprintf(buf, sizeof buf, "%s=%.17g", sw->axes[a].path,
-			 fs_sweep_param(sw, i, a));
-		s = fs_preset_set(c, buf, err);
-	}
+	for (int a = 0; !s && a < sw->n_axes; a++)
+		s = fs_field_target_set(c, &sw->targets[a], fs_sweep_param(sw, i, a),
+					err);
 	if (!s)
-		s = fs_preset_finish(c, err);
+		s = fs_config_finish(c, err);
 	fs_summary sum;
 	fs_run *r = NULL;
 	if (!s && wants_run(sw)) {

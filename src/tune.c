@@ -9,8 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "field.h"
 #include "mc.h"
-#include "preset.h"
 #include "run.h"
 
 static const char *const alg_names[] = {"bobyqa", "cobyla", "direct-l", "crs2"};
@@ -140,19 +140,17 @@ typedef struct {
 	size_t cap;
 	fs_status status;
 	fs_error *err;
+	fs_field_target targets[FS_TUNE_MAX_VARS]; /* each variable's fields */
 } tune_ctx;
 
 static fs_status evaluate(tune_ctx *c, const double *x, double *f)
 {
 	*c->work = *c->base;
 	fs_status s = FS_OK;
-	for (int i = 0; !s && i < c->n; i++) {
-		char buf[FS_TUNE_PATH_MAX + 40];
-		snprintf(buf, sizeof buf, "%s=%.17g", c->vars[i].path, x[i]);
-		s = fs_preset_set(c->work, buf, c->err);
-	}
+	for (int i = 0; !s && i < c->n; i++)
+		s = fs_field_target_set(c->work, &c->targets[i], x[i], c->err);
 	if (!s)
-		s = fs_preset_finish(c->work, c->err);
+		s = fs_config_finish(c->work, c->err);
 	if (!s)
 		s = fs_tune_objective(c->work, c->objective, c->opts, c->cancel, f,
 				      c->err);
@@ -257,7 +255,13 @@ fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n,
 		return fs_error_set(err, FS_ERR_INPUT, "--robust: %s has no "
 				    "uncertainty: section", base->path);
 	tune_ctx c = {base, vars, n, objective, opts, cancel, NULL,
-		      malloc(sizeof(fs_config)), out, 0, FS_OK, err};
+		      malloc(sizeof(fs_config)), out, 0, FS_OK, err, {{0}}};
+	for (int i = 0; !s && i < n; i++)
+		s = fs_field_target_resolve(base, vars[i].path, &c.targets[i], err);
+	if (s) {
+		free(c.work);
+		return s;
+	}
 	c.opt = nlopt_create(nlopt_algs[opts->algorithm], (unsigned)n);
 	if (!c.work || !c.opt) {
 		free(c.work);

@@ -23,7 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "preset.h"
+#include "field.h"
 
 #define SOBOL_MAX_DIM 40            /* gsl_qrng_sobol's limit            */
 #define TABLE_MAX_BYTES (2UL << 30) /* Sobol points / LHS strata in RAM  */
@@ -96,9 +96,14 @@ static fs_status resolve(const fs_unc_param *p, const fs_config *cfg,
 			 fs_unc_dist *d, fs_error *err)
 {
 	double nominal;
-	fs_status s = fs_preset_get(cfg, p->path, &nominal, err);
-	if (s)
-		return s;
+	fs_field_id id;
+	if (fs_field_resolve(cfg, p->path, &id, "", NULL) ||
+	    !fs_field_get_num(cfg, id, &nominal)) {
+		char known[1024];
+		return fs_error_at(err, FS_ERR_INPUT, p->path, 0, 0,
+				   "%s: not a numeric field (%s)", p->path,
+				   fs_field_known(p->path, known, sizeof known));
+	}
 	d->dist = p->dist;
 	d->centre = p->has_mean ? p->mean : nominal;
 	double scale = p->relative ? fabs(d->centre) : 1;
