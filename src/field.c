@@ -1018,8 +1018,10 @@ char *fs_field_doc_markdown(void)
 			char takes[300], def[64];
 			doc_takes(f, takes, sizeof takes);
 			doc_default(f, def, sizeof def);
-			sb_add(&b, "| `%s` | %s | %s | %s | %s |\n", f->path, takes,
-			       def, f->unit, f->meaning);
+			sb_add(&b, "| `%s` | %s | %s | %s | ", f->path, takes, def, f->unit);
+			for (const char *p = f->meaning; *p; p++) /* | ends a cell */
+				sb_add(&b, "%s%c", *p == '|' ? "\\" : "", *p);
+			sb_add(&b, " |\n");
 		}
 	}
 	if (b.failed) {

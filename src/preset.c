@@ -146,8 +146,17 @@ static fs_status yerr(const yctx *y, struct fy_node *at, const char *fmt, ...)
 	va_end(ap);
 	int line, col;
 	node_pos(at, &line, &col);
-	return fs_error_set(y->err, FS_ERR_INPUT, "%s:%d:%d: %s", y->file, line,
-			    col, msg);
+	return fs_error_at(y->err, FS_ERR_INPUT, NULL, line, col, "%s:%d:%d: %s",
+			   y->file, line, col, msg);
+}
+
+/* A value's refusal (its field named by the setter) gets the value's line
+ * and column as data too. */
+static fs_status yplace(struct fy_node *at, fs_status st, fs_error *err)
+{
+	if (st && err)
+		node_pos(at, &err->line, &err->col);
+	return st;
 }
 
 static void yorigin(const yctx *y, struct fy_node *at, origin *o)
@@ -248,7 +257,7 @@ static fs_status read_fields(const yctx *y, struct fy_node *map,
 		ymark(y, f->path, v);
 		fs_field_id id = {i, -1};
 		if ((st = fs_field_parse(c, id, text, o.where, o.dir, y->err)))
-			return st;
+			return yplace(v, st, y->err);
 	}
 	return FS_OK;
 }
@@ -301,7 +310,7 @@ static fs_status num_key(const yctx *y, struct fy_node *map, const char *key,
 	origin o;
 	yorigin(y, v, &o);
 	ymark(y, path, v);
-	return set_number(path, t, out, text, &o, y->err);
+	return yplace(v, set_number(path, t, out, text, &o, y->err), y->err);
 }
 
 static fs_status read_mass(const yctx *y, struct fy_node *item, int i,

@@ -11,6 +11,7 @@ test_inc = include_directories('.')
 unit_tests = [
   'captions',
   'fidelity',
+  'field',
   'discrete',
   'fourier',
   'holds',
@@ -47,6 +48,13 @@ foreach t : unit_tests
   # prefix of every preset and test_mc runs some 4,000 firings
   test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
+
+# docs/presets.md's field tables are generated from src/field.c: the test
+# fails when they drift (`field-doc --update docs/presets.md` rewrites them)
+field_doc_exe = executable('field-doc', 'field_doc.c', dependencies : [flightstand_dep])
+test('field-doc', field_doc_exe,
+  args : ['--check', meson.project_source_root() / 'docs' / 'presets.md'],
+  suite : 'unit')
 
 # The live monitor (issue 14): its own executable, linked with the
 # allocator wrapped (-Wl,--wrap) to show that feeding it allocates nothing.
