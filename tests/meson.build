@@ -56,6 +56,13 @@ test('field-doc', field_doc_exe,
   args : ['--check', meson.project_source_root() / 'docs' / 'presets.md'],
   suite : 'unit')
 
+# docs/hacking.md's preset-field recipe, applied to a scratch copy of the
+# tree and built there (some two minutes): the new field read, --set,
+# refused, saved and listed with only its member and its row added
+test('field-recipe', find_program('bash'),
+  args : [files('field_recipe.sh'), meson.project_source_root()],
+  suite : 'unit', timeout : 900, is_parallel : false)
+
 # The live monitor (issue 14): its own executable, linked with the
 # allocator wrapped (-Wl,--wrap) to show that feeding it allocates nothing.
 test('monitor', executable('test-monitor', 'test_monitor.c',
