@@ -1,7 +1,9 @@
 /*
  * config.h - one scenario as the core sees it: a model plus thrust,
- * stabilizer, reference (e, f), run settings and checks.  preset.c fills it
- * from YAML; the simulation, sweep, tuning and live code read it.
+ * stabilizer, reference (e, f), run settings and checks.  Its scalar
+ * fields are the rows of the field table (field.h), which gives their
+ * defaults and ranges; preset.c fills it from YAML; the simulation,
+ * sweep, tuning and live code read it.
  */
 #ifndef FS_CONFIG_H
 #define FS_CONFIG_H

@@ -1,6 +1,8 @@
 /*
- * preset.h - model and preset files (YAML, libfyaml) into an fs_config, and
- * `--set PATH=VALUE` overrides by dotted path (DESIGN §6.1).
+ * preset.h - model and preset files (YAML, libfyaml) into an fs_config and
+ * back out.  The fields themselves are the field table's (field.h): the
+ * set, get, text, choices and paths calls below are its, kept here for
+ * the front ends.
  *
  * Every problem is FS_ERR_INPUT with one line "file:line:col: field: what
  * was wrong; what would be right": unknown keys, missing fields, wrong types,
@@ -49,8 +51,8 @@ const char *const *fs_preset_choices(const char *path);
 bool fs_preset_text(const fs_config *cfg, const char *path, char *buf,
 		    size_t n);
 
-/* Derives and validates: fs_model_finish, fs_config_validate, the motor's
- * depletion kind, and the thrust curve (built once to check it). */
+/* fs_config_finish (config.h): derives and validates, placing a message
+ * where its field came from. */
 fs_status fs_preset_finish(fs_config *cfg, fs_error *err);
 
 /* Writes the preset src_path to dst_path (may be the same file) with the n
