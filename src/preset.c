@@ -1389,9 +1389,11 @@ static void save_block(FILE *fp, const fs_config *c, const char *section,
 	int n_done = 0;
 	for (int i = 0; i < fs_field_count() && n_done < 8; i++) {
 		const fs_field *f = fs_field_row(i);
-		const char *key = f->path + sl + 1, *dot = strchr(key, '.');
 		if (f->item != FS_FIELD_SCALAR || strncmp(f->path, section, sl) ||
-		    f->path[sl] != '.' || !dot || (size_t)(dot - f->path) >= sizeof done[0])
+		    f->path[sl] != '.')
+			continue;
+		const char *key = f->path + sl + 1, *dot = strchr(key, '.');
+		if (!dot || (size_t)(dot - f->path) >= sizeof done[0])
 			continue;
 		char sub[64];
 		snprintf(sub, sizeof sub, "%.*s", (int)(dot - f->path), f->path);
