@@ -219,6 +219,14 @@ static void defaults_come_from_the_table(void **state)
 		    c.stabilizer.attach == -1 && c.stability.hold == 1);
 }
 
+/* A new empty file from a mkstemp template (its path stays in tmpl). */
+static void temp_file(char *tmpl)
+{
+	int fd = mkstemp(tmpl);
+	assert_true(fd >= 0);
+	close(fd);
+}
+
 static void write_file(const char *path, const char *text)
 {
 	FILE *fp = fopen(path, "w");
@@ -233,9 +241,7 @@ static void every_row_reads_from_its_section(void **state)
 	(void)state;
 	static fs_config c;
 	char path[] = "/tmp/fs-field-XXXXXX";
-	int fd = mkstemp(path);
-	assert_true(fd >= 0);
-	close(fd);
+	temp_file(path);
 	int n = 0;
 	for (int i = 0; i < fs_field_count(); i++) {
 		const fs_field *f = fs_field_row(i);
@@ -279,9 +285,7 @@ static void every_row_sets_saves_and_refuses(void **state)
 	fs_error err;
 	assert_int_equal(fs_preset_parse(CH7, &base, &err), FS_OK);
 	char out[] = "/tmp/fs-field-save-XXXXXX";
-	int fd = mkstemp(out);
-	assert_true(fd >= 0);
-	close(fd);
+	temp_file(out);
 	int saved = 0;
 	for (int i = 0; i < fs_field_count(); i++) {
 		const fs_field *f = fs_field_row(i);
@@ -400,9 +404,7 @@ static void finish_places_errors_by_field(void **state)
 	assert_string_equal(err.field, "run.rtol");
 	assert_string_equal(err.msg, "--set run.rtol=...: must be in (0, 1) (got 2)");
 	char path[] = "/tmp/fs-field-mark-XXXXXX";
-	int fd = mkstemp(path);
-	assert_true(fd >= 0);
-	close(fd);
+	temp_file(path);
 	char text[512];
 	snprintf(text, sizeof text, "model: \"%s\"\nthrust: {shape: step, peak: 1}\n"
 		 "live:\n  rate: 1000\n  priority: 120\n", CH7_MODEL);
