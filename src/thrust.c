@@ -385,9 +385,10 @@ static fs_status finding_error(const char *path, const fs_curve_finding *f,
 {
 	/* a finding about a whole line (a header, a motor) points at its
 	   start: every file error names line:col (issue 10) */
-	return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: %s", path,
-			    f->line > 0 ? f->line : 1, f->col > 0 ? f->col : 1,
-			    f->msg);
+	long line = f->line > 0 ? f->line : 1;
+	int col = f->col > 0 ? f->col : 1;
+	return fs_error_at(err, FS_ERR_INPUT, NULL, (int)line, col, "%s:%ld:%d: %s",
+			   path, line, col, f->msg);
 }
 
 /* The motor named want ("" or NULL = the first) of a parsed .eng file. */
@@ -409,7 +410,8 @@ static fs_status pick_motor(const fs_curvefile *cf, const char *path,
 		else if (!strstr(names, "..."))
 			snprintf(names + len, sizeof names - len, ", ...");
 	}
-	return fs_error_set(err, FS_ERR_INPUT, "%s:%ld: no motor named '%s' up to "
+	return fs_error_at(err, FS_ERR_INPUT, NULL, (int)cf->lines, 0,
+			    "%s:%ld: no motor named '%s' up to "
 			    "the end of the file (available: %s)", path, cf->lines,
 			    want, names);
 }
@@ -440,7 +442,7 @@ static fs_status file_force(const fs_curvefile *cf, const char *path,
 	}
 	if (!decl) {
 		if (o->system != FS_UNITS_LBF_IN_S)
-			return fs_error_set(err, FS_ERR_INPUT, "%s:1: the table does "
+			return fs_error_at(err, FS_ERR_INPUT, NULL, 1, 0, "%s:1: the table does "
 					    "not say its units and the model's are "
 					    "%s: add a header such as time_s,thrust_N "
 					    "or set thrust.units (%s)", path,
