@@ -32,6 +32,7 @@ fs_sources = files(
   'lint.c',
   'mc.c',
   'model.c',
+  'noise.c',
   'preset.c',
   'run.c',
   'safefile.c',

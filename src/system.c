@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "noise.h"
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -58,8 +60,7 @@ struct fs_system {
 	double fm_est;        /* M^_m / M_m = f (1 + mass_error)            */
 	fs_sensor_spec sens;
 	double sf, sfi;       /* F_meas per F; Fi per (T - F)               */
-	double nf_w[FS_NOISE_TERMS], nf_p[FS_NOISE_TERMS], nf_amp;
-	double na_w[FS_NOISE_TERMS], na_p[FS_NOISE_TERMS], na_amp;
+	fs_noise nf, na;      /* n_F(t), n_a(t) (noise.h)                   */
 	double act_w, act_zeta; /* its natural frequency (rad/s), damping */
 	int n_ch;
 	char ch_name[FS_MAX_CHANNELS][FS_CHAN_NAME_MAX];
@@ -430,44 +431,12 @@ static fs_status assemble(fs_system *s, const fs_config *c, fs_error *err)
 	return rc;
 }
 
-/* A smooth reproducible noise: FS_NOISE_TERMS sinusoids at frequencies
- * spread over (0, bandwidth], phases from a linear congruential sequence of
- * the seed, amplitude so that the RMS is the one asked for. */
-static void noise_terms(double seed, double salt, double bw, double *w, double *p)
-{
-	uint64_t x = (uint64_t)(fabs(seed) * 1e6) * 6364136223846793005ULL +
-		     (uint64_t)salt * 1442695040888963407ULL + 1;
-	for (int i = 0; i < FS_NOISE_TERMS; i++) {
-		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-		double u = (double)(x >> 11) / 9007199254740992.0; /* [0, 1) */
-		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-		double v = (double)(x >> 11) / 9007199254740992.0;
-		w[i] = 2 * M_PI * bw * (i + u) / FS_NOISE_TERMS;
-		p[i] = 2 * M_PI * v;
-	}
-}
-
 static void noise_init(fs_system *s)
 {
-	double bw = s->sens.noise_bandwidth_hz;
-	noise_terms(s->sens.seed, 1, bw, s->nf_w, s->nf_p);
-	noise_terms(s->sens.seed, 2, bw, s->na_w, s->na_p);
-	/* a sum of N unit sinusoids of random phase has RMS sqrt(N/2) */
-	s->nf_amp = s->sens.force_noise / sqrt(FS_NOISE_TERMS / 2.0);
-	s->na_amp = s->sens.accel_noise / sqrt(FS_NOISE_TERMS / 2.0);
+	fs_sensor_noises(&s->sens, &s->nf, &s->na);
 	const fs_sensor_spec *n = &s->sens;
 	s->has_sensors = n->force_bias != 0 || n->force_noise != 0 ||
 			 n->accel_bias != 0 || n->accel_noise != 0;
-}
-
-static double noise(const double *w, const double *p, double amp, double t)
-{
-	if (amp == 0)
-		return 0;
-	double v = 0;
-	for (int i = 0; i < FS_NOISE_TERMS; i++)
-		v += sin(w[i] * t + p[i]);
-	return amp * v;
 }
 
 fs_status fs_system_create(const fs_config *cfg, fs_mode mode,
@@ -599,8 +568,8 @@ int fs_system_rhs(double t, const double *y, double *ydot, void *user_data)
 	for (int i = 0; i < n; i++)
 		ydot[i] = T * (s->b0[i] + w * s->b1[i] + g * s->b2[i] + h * s->b3[i]);
 	if (s->has_sensors) {
-		double mm = 1.0 / w, nf = noise(s->nf_w, s->nf_p, s->nf_amp, t);
-		double na = mm * noise(s->na_w, s->na_p, s->na_amp, t);
+		double mm = 1.0 / w, nf = fs_noise_eval(&s->nf, t);
+		double na = mm * fs_noise_eval(&s->na, t);
 		for (int i = 0; i < n; i++)
 			ydot[i] += s->bc[i] + mm * s->bm[i] + nf * s->vnf[i] + na * s->vna[i] +
 				   h * (s->hbc[i] + mm * s->hbm[i] + nf * s->hvnf[i] +
@@ -705,8 +674,8 @@ void fs_system_outputs(const fs_system *s, double t, const double *y,
 	double tind = 0, xddr = 0; /* stand: T_ind and x_r'' as the analog has them */
 	if (s->mode == FS_MODE_STAND) {
 		tind = s->sf * F + s->sens.force_bias +
-		       noise(s->nf_w, s->nf_p, s->nf_amp, t) + s->sfi * (T - F) +
-		       s->fm_est * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
+		       fs_noise_eval(&s->nf, t) + s->sfi * (T - F) +
+		       s->fm_est * mm * (s->sens.accel_bias + fs_noise_eval(&s->na, t));
 		xddr = s->comp == FS_COMP_DALEMBERT ? s->e * tind * h : s->e_mv * tind;
 		out[k++] = tind;
 	} else {
@@ -814,8 +783,8 @@ void fs_system_inputs(const fs_system *s, double t, double *u)
 	double mm = fs_system_motor_mass(s, t);
 	u[1] = 1.0;
 	u[2] = mm;
-	u[3] = noise(s->nf_w, s->nf_p, s->nf_amp, t);
-	u[4] = mm * noise(s->na_w, s->na_p, s->na_amp, t);
+	u[3] = fs_noise_eval(&s->nf, t);
+	u[4] = mm * fs_noise_eval(&s->na, t);
 }
 
 /* The analog's states in the stand's order: q, p, x0, then x_s, v_s. */
@@ -877,7 +846,7 @@ void fs_system_measured(const fs_system *s, double t, const double *y,
 	double mm = fs_system_motor_mass(s, t);
 	double fm = s->f * (1 + s->sens.mass_error);
 	*F_meas = s->sf * F + s->sens.force_bias +
-		  noise(s->nf_w, s->nf_p, s->nf_amp, t);
+		  fs_noise_eval(&s->nf, t);
 	*Fi = s->sfi * (T - F) +
-	      fm * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
+	      fm * mm * (s->sens.accel_bias + fs_noise_eval(&s->na, t));
 }

@@ -8,9 +8,10 @@
  *   command     u = the command written k samples earlier (transport
  *               delay), held between samples (zero-order hold)
  *   sensors     F_meas = (1 + force_scale) F + force_bias + n_F(t), and the
- *               same for x_m'' (the preset's sensors:, the same smooth
- *               reproducible noise as system.c), then an ADC of adc_bits
- *               over ±force_range / ±accel_range (rounding, clipping)
+ *               same for x_m'' (the preset's sensors:, the smooth
+ *               reproducible noise of noise.h, as system.c has it), then
+ *               an ADC of adc_bits over ±force_range / ±accel_range
+ *               (rounding, clipping)
  *
  * M_m(t) follows the impulse of the thrust curve (eq. 7.14).  Each read
  * advances the rig exactly one period (classical RK4 in FS_SIM_SUBSTEPS
@@ -26,6 +27,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "noise.h"
 #include "thrust.h"
 
 #ifndef M_PI
@@ -51,40 +53,13 @@ typedef struct {
 	double line[FS_SIM_MAX_DELAY + 1];
 	long k;
 	/* sensors */
-	double sf, sa, bf, ba, amp_f, amp_a;
-	double wf[FS_NOISE_TERMS], pf[FS_NOISE_TERMS];
-	double wa[FS_NOISE_TERMS], pa[FS_NOISE_TERMS];
+	double sf, sa, bf, ba;
+	fs_noise nf, na;       /* n_F(t), n_a(t) (noise.h)                  */
 	double qf, qa, rf, ra; /* ADC steps and ranges (q = 0: none)        */
 	fs_rig_faults fx;
 	bool faulted;
 	const char *fault;
 } sim;
-
-/* The noise of system.c (noise_terms): FS_NOISE_TERMS sinusoids up to the
- * bandwidth, phases from a linear congruential sequence of the seed. */
-static void noise_terms(double seed, double salt, double bw, double *w, double *p)
-{
-	uint64_t x = (uint64_t)(fabs(seed) * 1e6) * 6364136223846793005ULL +
-		     (uint64_t)salt * 1442695040888963407ULL + 1;
-	for (int i = 0; i < FS_NOISE_TERMS; i++) {
-		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-		double u = (double)(x >> 11) / 9007199254740992.0;
-		x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-		double v = (double)(x >> 11) / 9007199254740992.0;
-		w[i] = 2 * M_PI * bw * (i + u) / FS_NOISE_TERMS;
-		p[i] = 2 * M_PI * v;
-	}
-}
-
-static double noise(const double *w, const double *p, double amp, double t)
-{
-	if (amp == 0)
-		return 0;
-	double v = 0;
-	for (int i = 0; i < FS_NOISE_TERMS; i++)
-		v += sin(w[i] * t + p[i]);
-	return amp * v;
-}
 
 static void sensors_init(sim *s, const fs_config *c)
 {
@@ -93,10 +68,7 @@ static void sensors_init(sim *s, const fs_config *c)
 	s->sa = 1 + n->accel_scale;
 	s->bf = n->force_bias;
 	s->ba = n->accel_bias;
-	noise_terms(n->seed, 1, n->noise_bandwidth_hz, s->wf, s->pf);
-	noise_terms(n->seed, 2, n->noise_bandwidth_hz, s->wa, s->pa);
-	s->amp_f = n->force_noise / sqrt(FS_NOISE_TERMS / 2.0);
-	s->amp_a = n->accel_noise / sqrt(FS_NOISE_TERMS / 2.0);
+	fs_sensor_noises(n, &s->nf, &s->na);
 	const fs_live_spec *l = &c->live;
 	double levels = l->adc_bits > 0 ? ldexp(1.0, (int)l->adc_bits) : 0;
 	s->rf = l->force_range;
@@ -273,8 +245,8 @@ static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 	out->T_true = T;
 	out->x_m_true = s->xm;
 	out->t_rig_s = t_rig;
-	double Fm = s->sf * F + s->bf + noise(s->wf, s->pf, s->amp_f, tf);
-	double am = s->sa * a + s->ba + noise(s->wa, s->pa, s->amp_a, tf);
+	double Fm = s->sf * F + s->bf + fs_noise_eval(&s->nf, tf);
+	double am = s->sa * a + s->ba + fs_noise_eval(&s->na, tf);
 	if (at(fx->force_at, n))
 		Fm += fx->force_add;
 	if (at(fx->nan_at, n))
