@@ -111,7 +111,7 @@ int main(int argc, char **argv)
 		return 2;
 	}
 	cfg->live.overrun_policy = FS_OVERRUN_TOLERATE;
-	char addr[64], spec[128];
+	char addr[64], spec[160];
 	fs_live_result *r = calloc(1, sizeof *r);
 	fs_live_opts o;
 	double wall;
@@ -122,8 +122,8 @@ int main(int argc, char **argv)
 	if (pid < 0)
 		return 3;
 	fs_live_opts_default(&o);
-	o.rig = &fs_rig_udp_ops;
-	o.rig_path = addr;
+	snprintf(spec, sizeof spec, "udp:%s", addr);
+	o.rig = spec;
 	o.rate_hz = 20000;
 	/* SECONDS of warm-up at hold (the exchange without the firing's
 	   dynamics, which a late sample would make diverge), then a short
@@ -152,10 +152,9 @@ int main(int argc, char **argv)
 	pid = spawn_rig(c2, true, addr, sizeof addr);
 	if (pid < 0)
 		return 3;
-	snprintf(spec, sizeof spec, "%s,wait_us=200000", addr);
+	snprintf(spec, sizeof spec, "udp:%s,wait_us=200000", addr);
 	fs_live_opts_default(&o);
-	o.rig = &fs_rig_udp_ops;
-	o.rig_path = spec;
+	o.rig = spec;
 	o.free_run = true;
 	double wall_udp, wall_sim;
 	rc |= firing(c2, &o, r, &wall_udp);

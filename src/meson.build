@@ -23,6 +23,7 @@ fs_sources = files(
   'live/livelog.c',
   'live/monitor.c',
   'live/proto.c',
+  'live/rig.c',
   'live/rig_replay.c',
   'live/rig_sim.c',
   'live/rig_udp.c',

@@ -245,7 +245,7 @@ static void log_roundtrip_and_damage(void **state)
 	fs_log_info info = {.magic = "FSLIVE1", .rate_hz = 1000, .period_s = 1e-3};
 	fs_log_writer *w;
 	fs_error err;
-	assert_int_equal(fs_log_writer_start(path, ring, &info, NULL, NULL, &w, &err), FS_OK);
+	assert_int_equal(fs_log_writer_start(path, ring, &info, NULL, NULL, NULL, &w, &err), FS_OK);
 	const int n = 1000;
 	for (int i = 0; i < n; i++) {
 		fs_live_rec r = {.cycle = (uint64_t)i, .F = i * 1.5, .x0_cmd = i * 1e-6};
@@ -509,35 +509,40 @@ static void each_interlock_trips(void **state)
 	provoke(&c, NULL, FS_TRIP_RATE);
 }
 
-typedef struct { volatile int *flag; double after_s; } aborter;
+typedef struct { fs_live *L; double after_s; } aborter;
 
 static void *abort_later(void *arg)
 {
 	aborter *a = arg;
 	struct timespec ts = {(time_t)a->after_s, (long)(fmod(a->after_s, 1) * 1e9)};
 	nanosleep(&ts, NULL);
-	*a->flag = 1;
+	fs_live_abort(a->L);
 	return NULL;
 }
 
-/* The operator's abort (Ctrl-C, SIGTERM set this flag in the CLI). */
+/* The operator's abort from another thread (the CLI's SIGINT and SIGTERM
+ * handlers make the same call). */
 static void abort_trips(void **state)
 {
 	(void)state;
-	static volatile int flag;
-	flag = 0;
 	fs_live_opts o;
 	fs_live_opts_default(&o);
 	o.free_run = true;
 	o.duration_s = 200; /* far longer than the test waits */
-	o.abort = &flag;
 	o.log_path = tmp_path("abort.log");
-	aborter a = {&flag, 0.5};
+	fs_error err;
+	fs_live *L = NULL;
+	assert_int_equal(fs_live_create(&cfg, &o, &L, &err), FS_OK);
+	assert_int_equal(fs_live_start(L, &err), FS_OK);
+	fs_live_arm(L);
+	fs_live_fire(L);
+	aborter a = {L, 0.5};
 	pthread_t th;
 	pthread_create(&th, NULL, abort_later, &a);
-	fs_error err;
-	assert_int_equal(fs_live_run(&cfg, &o, &res, &err), FS_OK);
+	assert_int_equal(fs_live_wait(L, &err), FS_OK);
 	pthread_join(th, NULL);
+	res = *fs_live_get_result(L);
+	fs_live_free(&L);
 	assert_true(res.armed);
 	assert_int_equal(res.trip, FS_TRIP_ABORT);
 	assert_no_step(&cfg);
@@ -599,8 +604,9 @@ static void replay_bit_for_bit(void **state)
 	assert_true(fabs(res.tare_F - 12.5) < 3);
 	fs_live_opts o;
 	fs_live_opts_default(&o);
-	o.rig = &fs_rig_replay_ops;
-	o.rig_path = a;
+	char spec[FS_PATH_MAX + 16];
+	snprintf(spec, sizeof spec, "replay:%s", a);
+	o.rig = spec;
 	o.free_run = true;
 	o.log_path = b;
 	fs_error err;

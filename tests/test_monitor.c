@@ -256,7 +256,8 @@ static int setup(void **state)
 
 typedef struct {
 	fs_monitor *m;
-	volatile int fire, abort;
+	fs_live *L;               /* the session, driven through its handle  */
+	bool fired, aborted;      /* what this watcher asked                 */
 	bool disarm;              /* abort at READY instead of firing       */
 	double abort_at_t;        /* abort once a sample at this firing time */
 	atomic_bool stop;
@@ -273,8 +274,13 @@ static void *watch(void *arg)
 		bool stopping = atomic_load(&w->stop);
 		fs_monitor_stage st = fs_monitor_get_stage(w->m);
 		w->stages_seen |= 1 << st;
-		if (st == FS_MON_READY)
-			*(w->disarm ? &w->abort : &w->fire) = 1;
+		if (st == FS_MON_READY && !w->fired && !w->aborted) {
+			if (w->disarm)
+				fs_live_abort(w->L);
+			else
+				fs_live_fire(w->L);
+			*(w->disarm ? &w->aborted : &w->fired) = true;
+		}
 		fs_monitor_sample s;
 		while (fs_monitor_pop(w->m, &s)) {
 			if (w->n++ == 0)
@@ -282,10 +288,11 @@ static void *watch(void *arg)
 			w->last = s;
 			if (s.state == FS_LIVE_FIRING)
 				w->saw_firing = true;
-			if (w->abort_at_t > 0 && !w->abort && s.state == FS_LIVE_FIRING &&
+			if (w->abort_at_t > 0 && !w->aborted && s.state == FS_LIVE_FIRING &&
 			    s.t_s >= w->abort_at_t) {
 				w->at_abort = s;
-				w->abort = 1;
+				w->aborted = true;
+				fs_live_abort(w->L);
 			}
 		}
 		if (stopping)
@@ -304,15 +311,21 @@ static void session(watcher *w, double duration, fs_live_result *r)
 	o.fifo = false;
 	o.duration_s = duration;
 	o.monitor = w->m;
-	o.fire = &w->fire;
-	o.abort = &w->abort;
 	atomic_init(&w->stop, false);
+	fs_error err;
+	assert_int_equal(fs_live_create(&cfg, &o, &w->L, &err), FS_OK);
 	pthread_t th;
 	assert_int_equal(pthread_create(&th, NULL, watch, w), 0);
-	fs_error err;
-	fs_status st = fs_live_run(&cfg, &o, r, &err);
+	/* the Live screen's calls: start and arm now, fire at READY */
+	assert_int_equal(fs_live_start(w->L, &err), FS_OK);
+	fs_live_arm(w->L);
+	fs_status st = fs_live_wait(w->L, &err);
+	*r = *fs_live_get_result(w->L);
 	atomic_store(&w->stop, true);
 	pthread_join(th, NULL);
+	assert_int_equal(fs_live_get_stage(w->L), FS_MON_ENDED);
+	fs_live_free(&w->L);
+	assert_null(w->L);
 	assert_int_equal(st, FS_OK);
 	assert_int_equal(fs_monitor_get_stage(w->m), FS_MON_ENDED);
 }

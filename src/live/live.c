@@ -1,17 +1,26 @@
 /*
  * live.c - the live session and its real-time loop (live.h).
  *
- * Threads: the caller (sets up, decides arming, waits), the loop thread
- * (rt_main: the only one that touches the rig and the computer side once
- * started; it never allocates, locks, prints or does file I/O), and the
- * log writer (livelog.c), fed by one SPSC ring.  The caller and the loop
- * talk through one atomic phase word: the loop publishes its warm-up
- * figures and waits in WAIT (still cycling, command at hold); the caller
- * stores GO (after setting the tare) or STOP (after writing the refusal).
+ * Threads: the caller (create, start, the requests, wait), the session's
+ * control thread (control_main: sets up, decides arming, closes), the
+ * loop thread (rt_main: the only one that touches the rig and the
+ * computer side once started; it never allocates, locks, prints or does
+ * file I/O), and the log writer (livelog.c), fed by one SPSC ring.  The
+ * control thread and the loop talk through one atomic phase word: the
+ * loop publishes its warm-up figures and waits in WAIT (still cycling,
+ * command at hold); the control thread stores GO (after setting the tare)
+ * or STOP (after writing the refusal).  The control thread waits on the
+ * session's condition variable, which the requests (fs_live_arm, _fire)
+ * signal, and the writer's tick (tick) for what only atomics carry: the
+ * loop's phase and a signal handler's abort.
  */
 #include "live.h"
 
+#include <errno.h>
 #include <math.h>
+#include <pthread.h>
+#include <sched.h>
+#include <semaphore.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,9 +50,12 @@ enum { PH_WARM, PH_WAIT, PH_GO, PH_STOP };
 /* The firing's channels kept for the run summary (writer thread). */
 enum { CH_T, CH_TH, CH_F, CH_TI, CH_X0, CH_XM, N_CH };
 
-typedef struct {
-	const fs_config *cfg;
-	const fs_live_opts *o;
+typedef struct fs_live live;
+
+struct fs_live {
+	const fs_config *cfg;    /* &cfg_copy                                */
+	const fs_live_opts *o;   /* &opts                                    */
+	const fs_rig_backend *backend;
 	const fs_rig_ops *ops;
 	void *rig;
 	fs_computer *comp;
@@ -70,12 +82,34 @@ typedef struct {
 	fs_trace tr;
 	bool tr_nomem;
 	double k_T, k_xm, k_F; /* the last new sample's truth and force    */
-} live;
+	int seen_phase;        /* tick: what it last relayed               */
+	bool seen_abort;
+	/* the requests and what the loop publishes (atomics only) */
+	atomic_bool abort_req, arm_req, fire_req;
+	atomic_int stage;      /* fs_monitor_stage                          */
+	atomic_int space_wanted; /* untimed loop: waiting for ring room     */
+	sem_t space;           /* ... which the writer's tick posts         */
+	/* the control side */
+	pthread_mutex_t mu;
+	pthread_cond_t cv;     /* a request or a relayed change            */
+	bool done;             /* under mu: the control thread has ended   */
+	bool started, waited;
+	pthread_t control, loop;
+	fs_log_writer *w;
+	fs_status status;      /* the session's, once done                  */
+	fs_error err;
+	fs_live_result res;
+	/* the copies create makes */
+	fs_config cfg_copy;
+	fs_live_opts opts;
+	fs_rig_spec spec;
+	char *log_path;
+};
 
 void fs_live_opts_default(fs_live_opts *o)
 {
 	memset(o, 0, sizeof *o);
-	o->rig = &fs_rig_sim_ops;
+	o->rig = "sim";
 	fs_rig_faults_none(&o->faults);
 	o->fifo = true;
 	o->check_margins = true;
@@ -138,10 +172,18 @@ static void push(live *L, const fs_live_rec *rec)
 		L->lost++;
 		return;
 	}
-	/* free-running or paced is not real time: wait for the writer */
-	struct timespec ts = {0, 20000};
-	while (!fs_ring_push(L->ring, rec))
-		nanosleep(&ts, NULL);
+	/* free-running or paced is not real time: wait for the writer's next
+	   drain (it posts space when it sees space_wanted; the second try
+	   covers a drain between the first and the flag) */
+	for (;;) {
+		atomic_store(&L->space_wanted, 1);
+		if (fs_ring_push(L->ring, rec))
+			return;
+		while (sem_wait(&L->space) != 0 && errno == EINTR)
+			;
+		if (fs_ring_push(L->ring, rec))
+			return;
+	}
 }
 
 static void arm(live *L, uint64_t n)
@@ -214,7 +256,7 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 	bool fresh = false;
 	fs_trip why = rr == FS_RIG_END ? FS_TRIP_NONE
 		      : fs_ilock_check_input(il, rr, &smp, F, a, &fresh);
-	bool aborted = L->o->abort && *L->o->abort;
+	bool aborted = atomic_load_explicit(&L->abort_req, memory_order_relaxed);
 	int ph = atomic_load_explicit(&L->phase, memory_order_acquire);
 	bool commanded = false;
 	switch (il->state) {
@@ -279,13 +321,13 @@ static void *rt_main(void *arg)
 	fs_live_rec rec;
 	const bool timed = !untimed(L);
 	int64_t deadline = fs_rt_now_ns() + 2 * L->h_ns;
-	int64_t pace_ref = deadline;
-	uint64_t pace_n = 0;
+	int64_t pace_ref = deadline, wait_ref = 0;
+	uint64_t pace_n = 0, wait_n = 0;
 	for (uint64_t n = 0; !L->ended; n++) {
-		if (!timed && atomic_load_explicit(&L->phase, memory_order_relaxed) == PH_WAIT) {
-			struct timespec ts = {0, 100000}; /* free-running: idle while arming */
-			nanosleep(&ts, NULL);
-		}
+		/* untimed, while the session decides: hold on the period's clock
+		   rather than cycle back to back */
+		if (!timed && atomic_load_explicit(&L->phase, memory_order_relaxed) == PH_WAIT)
+			pace(L, n, &wait_ref, &wait_n);
 		int64_t wake = timed ? fs_rt_sleep_until(deadline, L->spin_ns) : fs_rt_now_ns();
 		int64_t lat = timed ? wake - deadline : 0;
 		cycle(L, n, &rec);
@@ -369,10 +411,11 @@ static void timing(const fs_hist *h, fs_live_timing *t)
 	t->max = fs_hist_max_us(h);
 }
 
-/* The rig's lock-step flag, as the backend says once open. */
+/* The rig's lock-step flag: its row's, or what the backend says once open. */
 static bool rig_lockstep(const live *L)
 {
-	return L->ops->is_lockstep ? L->ops->is_lockstep(L->rig) : L->ops->lockstep;
+	return L->ops->is_lockstep ? L->ops->is_lockstep(L->rig)
+				   : (L->backend->flags & FS_RIG_LOCKSTEP) != 0;
 }
 
 static fs_status margins_ok(live *L, fs_live_result *r, fs_error *err)
@@ -457,10 +500,7 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 		       fs_live_result *r, fs_error *err)
 {
-	L->cfg = cfg;
-	L->o = o;
-	L->ops = o->rig ? o->rig : &fs_rig_sim_ops;
-	fs_rig_params p = {cfg, 0, o->rig_path, o->faults};
+	fs_rig_params p = {cfg, 0, L->spec.arg, o->faults, o->free_run || o->paced};
 	double rate = o->rate_hz > 0 ? o->rate_hz : cfg->live.rate_hz;
 	p.period_s = 1.0 / rate;
 	fs_status s = L->ops->open(&L->rig, &p, err);
@@ -506,10 +546,11 @@ static void teardown(live *L)
 {
 	if (L->rig)
 		L->ops->close(L->rig);
+	L->rig = NULL;
 	fs_computer_free(&L->comp);
 	fs_ring_free(&L->ring);
 	free(L->tr.data);
-	free(L);
+	L->tr.data = NULL;
 }
 
 static void info_fill(const live *L, const fs_config *cfg, fs_log_info *in)
@@ -521,7 +562,7 @@ static void info_fill(const live *L, const fs_config *cfg, fs_log_info *in)
 	in->rate_hz = 1.0 / L->h;
 	in->period_s = L->h;
 	snprintf(in->preset, sizeof in->preset, "%.255s", cfg->path);
-	snprintf(in->backend, sizeof in->backend, "%s", L->ops->name);
+	snprintf(in->backend, sizeof in->backend, "%s", L->backend->name);
 	in->stroke = L->il.stroke;
 	in->rate_limit = L->il.rate_limit;
 	in->hold = L->il.hold;
@@ -554,8 +595,8 @@ static void summarise(live *L, fs_live_result *r)
 	L->tr.n_ch = N_CH;
 	double peak = 0;
 	fs_thrust *th = NULL;
-	/* the sim rig and the udp emulator run the preset's own thrust curve */
-	bool known = strcmp(L->ops->name, "sim") == 0 || strcmp(L->ops->name, "udp") == 0;
+	/* a rig that fires the preset's own curve (rig.h): its peak is known */
+	bool known = L->backend->flags & FS_RIG_RUNS_CURVE;
 	if (known && !fs_thrust_create(&L->cfg->thrust, &th, NULL))
 		peak = fs_thrust_peak(th);
 	fs_thrust_free(&th);
@@ -566,82 +607,73 @@ static void summarise(live *L, fs_live_result *r)
 	r->have_summary = true;
 }
 
-static void stage(const fs_live_opts *o, fs_monitor_stage st)
+static void stage(live *L, fs_monitor_stage st)
 {
-	if (o->monitor)
-		fs_monitor_set_stage(o->monitor, st);
+	atomic_store(&L->stage, (int)st);
+	if (L->o->monitor)
+		fs_monitor_set_stage(L->o->monitor, st);
 }
 
-/* Armed, with o->fire: holds (the loop cycling at hold) until the
- * operator fires (true) or aborts (false, r->refusal says so). */
-static bool wait_fire(const fs_live_opts *o, fs_live_result *r)
+/* Wakes the control thread (and fs_live_wait) to look again. */
+static void wake(live *L)
 {
-	if (!o->fire)
-		return true;
-	stage(o, FS_MON_READY);
-	struct timespec ms = {0, 1000000};
-	for (;;) {
-		if (o->abort && *o->abort)
-			return snprintf(r->refusal, sizeof r->refusal, "disarmed by the "
-					"operator before firing (the arming checks had "
-					"passed)"), false;
-		if (*o->fire)
-			return true;
-		nanosleep(&ms, NULL);
-	}
+	pthread_mutex_lock(&L->mu);
+	pthread_cond_broadcast(&L->cv);
+	pthread_mutex_unlock(&L->mu);
 }
 
-fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
-		      fs_live_result *r, fs_error *err)
+/* The writer's tick (livelog.h): an untimed loop waiting for ring room,
+ * and what only atomics carry (the loop's phase, a signal handler's
+ * abort) relayed to the control thread's condition variable. */
+static void tick(void *ud)
 {
-	memset(r, 0, sizeof *r);
-	r->trip_cycle = -1;
-	stage(o, FS_MON_OPENING);
-	live *L = calloc(1, sizeof *L);
-	if (!L) {
-		stage(o, FS_MON_ENDED);
-		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
-	}
-	fs_status s = setup(L, cfg, o, r, err);
-	fs_log_writer *w = NULL;
-	fs_log_info info;
-	if (!s) {
-		info_fill(L, cfg, &info);
-		s = fs_log_writer_start(o->log_path, L->ring, &info, keep, L, &w, err);
-	}
-	pthread_t th;
-	const fs_live_spec *l = &cfg->live;
-	fs_rt_request req = {o->fifo, (int)l->priority, (int)l->cpu, true};
-	if (!s)
-		s = fs_rt_thread_start(&th, rt_main, L, &req, &r->rt, err);
-	if (s) {
-		fs_log_writer_finish(&w, NULL, NULL);
-		teardown(L);
-		stage(o, FS_MON_ENDED);
-		return s;
-	}
-	if (o->monitor)
-		fs_monitor_set_note(o->monitor, r->rt.fifo, r->rt.note);
-	stage(o, FS_MON_WARMUP);
-	struct timespec ms = {0, 1000000};
-	while (atomic_load(&L->phase) == PH_WARM)
-		nanosleep(&ms, NULL);
-	stage(o, FS_MON_CHECKS);
-	fs_status arm_st = FS_OK;
-	fs_error arm_err;
-	fs_error_clear(&arm_err);
-	if (o->abort && *o->abort) {
-		snprintf(r->refusal, sizeof r->refusal, "aborted by the operator before arming");
-		atomic_store(&L->phase, PH_STOP);
-	} else if (arm_checks(L, r, &arm_err, &arm_st) && wait_fire(o, r)) {
-		r->armed = true;
-		stage(o, FS_MON_FIRING);
-		atomic_store_explicit(&L->phase, PH_GO, memory_order_release);
-	} else {
-		atomic_store(&L->phase, PH_STOP);
-	}
-	pthread_join(th, NULL);
-	stage(o, FS_MON_CLOSING);
+	live *L = ud;
+	if (atomic_exchange(&L->space_wanted, 0))
+		sem_post(&L->space);
+	int ph = atomic_load(&L->phase);
+	bool ab = atomic_load(&L->abort_req);
+	if (ph == L->seen_phase && ab == L->seen_abort)
+		return;
+	L->seen_phase = ph;
+	L->seen_abort = ab;
+	wake(L);
+}
+
+typedef bool (*until_fn)(live *L);
+
+/* The control thread: waits on the condition variable until done(L). */
+static void wait_until(live *L, until_fn done)
+{
+	pthread_mutex_lock(&L->mu);
+	while (!done(L))
+		pthread_cond_wait(&L->cv, &L->mu);
+	pthread_mutex_unlock(&L->mu);
+}
+
+static bool aborted(live *L) { return atomic_load(&L->abort_req); }
+static bool warm_over(live *L) { return atomic_load(&L->phase) != PH_WARM; }
+static bool arm_asked(live *L) { return aborted(L) || atomic_load(&L->arm_req); }
+static bool fire_asked(live *L) { return aborted(L) || atomic_load(&L->fire_req); }
+
+/* Armed: holds (the loop cycling at hold) until the operator fires
+ * (true) or aborts (false, r->refusal says so); at once when the fire
+ * was asked for before. */
+static bool wait_fire(live *L, fs_live_result *r)
+{
+	if (!atomic_load(&L->fire_req))
+		stage(L, FS_MON_READY);
+	wait_until(L, fire_asked);
+	if (aborted(L))
+		return snprintf(r->refusal, sizeof r->refusal, "disarmed by the "
+				"operator before firing (the arming checks had "
+				"passed)"), false;
+	return true;
+}
+
+/* After the loop: the log's end, the summary, the rig's report. */
+static fs_status close_session(live *L, fs_live_result *r, fs_error *err)
+{
+	stage(L, FS_MON_CLOSING);
 	results(L, r);
 	fs_log_end end = {0};
 	end.cycles = L->cycles;
@@ -661,18 +693,205 @@ fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
 	end.cmp_p99_us = r->compute_us.p99;
 	end.cmp_p999_us = r->compute_us.p999;
 	end.cmp_max_us = r->compute_us.max;
-	if (w)
-		r->log_bytes = fs_log_writer_bytes(w);
-	s = fs_log_writer_finish(&w, &end, err);
-	if (o->monitor)
-		fs_monitor_flush(o->monitor); /* the writer is joined: ours now */
+	if (L->w)
+		r->log_bytes = fs_log_writer_bytes(L->w);
+	fs_status s = fs_log_writer_finish(&L->w, &end, err);
+	if (L->o->monitor)
+		fs_monitor_flush(L->o->monitor); /* the writer is joined: ours now */
 	summarise(L, r);
 	L->ops->stop(L->rig, NULL);
 	if (L->ops->report)
 		L->ops->report(L->rig, r->rig_report, sizeof r->rig_report);
-	teardown(L);
+	return s;
+}
+
+/* The session, on its control thread: set-up, warm-up, arming, the
+ * firing, closing. */
+static fs_status session(live *L, fs_live_result *r, fs_error *err)
+{
+	const fs_live_opts *o = L->o;
+	fs_status s = setup(L, L->cfg, o, r, err);
+	fs_log_info info;
+	if (!s) {
+		info_fill(L, L->cfg, &info);
+		s = fs_log_writer_start(o->log_path, L->ring, &info, keep, tick, L, &L->w, err);
+	}
+	const fs_live_spec *l = &L->cfg->live;
+	fs_rt_request req = {o->fifo, (int)l->priority, (int)l->cpu, true};
+	if (!s)
+		s = fs_rt_thread_start(&L->loop, rt_main, L, &req, &r->rt, err);
+	if (s) {
+		fs_log_writer_finish(&L->w, NULL, NULL);
+		return s;
+	}
+	if (o->monitor)
+		fs_monitor_set_note(o->monitor, r->rt.fifo, r->rt.note);
+	stage(L, FS_MON_WARMUP);
+	wait_until(L, warm_over);
+	wait_until(L, arm_asked);
+	stage(L, FS_MON_CHECKS);
+	fs_status arm_st = FS_OK;
+	fs_error arm_err;
+	fs_error_clear(&arm_err);
+	if (aborted(L)) {
+		snprintf(r->refusal, sizeof r->refusal, "aborted by the operator before arming");
+		atomic_store(&L->phase, PH_STOP);
+	} else if (arm_checks(L, r, &arm_err, &arm_st) && wait_fire(L, r)) {
+		r->armed = true;
+		stage(L, FS_MON_FIRING);
+		atomic_store_explicit(&L->phase, PH_GO, memory_order_release);
+	} else {
+		atomic_store(&L->phase, PH_STOP);
+	}
+	pthread_join(L->loop, NULL);
+	s = close_session(L, r, err);
 	if (!s && arm_st)
 		s = fs_error_set(err, arm_st, "%s", arm_err.msg);
-	stage(o, FS_MON_ENDED);
+	return s;
+}
+
+static void *control_main(void *arg)
+{
+	live *L = arg;
+	fs_status s = session(L, &L->res, &L->err);
+	teardown(L);
+	pthread_mutex_lock(&L->mu);
+	L->status = s;
+	L->done = true;
+	stage(L, FS_MON_ENDED);
+	pthread_cond_broadcast(&L->cv);
+	pthread_mutex_unlock(&L->mu);
+	return NULL;
+}
+
+/* ------------------------------------------------------------- handle */
+
+fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **out,
+			 fs_error *err)
+{
+	*out = NULL;
+	fs_rig_spec spec;
+	fs_status s = fs_rig_from_spec(o->rig ? o->rig : "sim", &spec, err);
+	if (s)
+		return s;
+	live *L = calloc(1, sizeof *L);
+	if (!L || (o->log_path && !(L->log_path = strdup(o->log_path)))) {
+		free(L);
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	L->cfg_copy = *cfg;
+	L->opts = *o;
+	L->opts.log_path = L->log_path;
+	L->spec = spec;
+	L->opts.rig = NULL; /* the resolved spec is L->spec */
+	L->cfg = &L->cfg_copy;
+	L->o = &L->opts;
+	L->backend = spec.backend;
+	L->ops = spec.backend->ops;
+	memset(&L->res, 0, sizeof L->res);
+	L->res.trip_cycle = -1;
+	atomic_init(&L->phase, PH_WARM);
+	L->seen_phase = PH_WARM;
+	atomic_init(&L->abort_req, false);
+	atomic_init(&L->arm_req, false);
+	atomic_init(&L->fire_req, false);
+	atomic_init(&L->space_wanted, 0);
+	atomic_init(&L->stage, FS_MON_IDLE);
+	sem_init(&L->space, 0, 0);
+	pthread_mutex_init(&L->mu, NULL);
+	pthread_cond_init(&L->cv, NULL);
+	*out = L;
+	return FS_OK;
+}
+
+fs_status fs_live_start(fs_live *L, fs_error *err)
+{
+	if (L->started)
+		return fs_error_set(err, FS_ERR_INPUT, "live: the session was started already");
+	stage(L, FS_MON_OPENING);
+	int rc = pthread_create(&L->control, NULL, control_main, L);
+	if (rc) {
+		stage(L, FS_MON_ENDED);
+		return fs_error_set(err, FS_ERR_IO, "live: cannot start the session's "
+				    "thread: %s", strerror(rc));
+	}
+	L->started = true;
+	return FS_OK;
+}
+
+void fs_live_arm(fs_live *L)
+{
+	atomic_store(&L->arm_req, true);
+	wake(L);
+}
+
+void fs_live_fire(fs_live *L)
+{
+	atomic_store(&L->fire_req, true);
+	wake(L);
+}
+
+void fs_live_abort(fs_live *L)
+{
+	atomic_store(&L->abort_req, true); /* the writer's tick relays it */
+}
+
+fs_monitor_stage fs_live_get_stage(const fs_live *L)
+{
+	return (fs_monitor_stage)atomic_load(&((live *)L)->stage);
+}
+
+static bool ended(live *L) { return L->done; }
+
+fs_status fs_live_wait(fs_live *L, fs_error *err)
+{
+	if (!L->started)
+		return fs_error_set(err, FS_ERR_INPUT, "live: the session was not started");
+	if (!L->waited) {
+		wait_until(L, ended);
+		pthread_join(L->control, NULL);
+		L->waited = true;
+	}
+	if (L->status && err)
+		*err = L->err;
+	return L->status;
+}
+
+const fs_live_result *fs_live_get_result(const fs_live *L) { return &L->res; }
+
+void fs_live_free(fs_live **p)
+{
+	live *L = *p;
+	if (!L)
+		return;
+	if (L->started && !L->waited) {
+		fs_live_abort(L);
+		wake(L);
+		fs_live_wait(L, NULL);
+	}
+	sem_destroy(&L->space);
+	pthread_cond_destroy(&L->cv);
+	pthread_mutex_destroy(&L->mu);
+	free(L->log_path);
+	free(L);
+	*p = NULL;
+}
+
+fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
+		      fs_live_result *r, fs_error *err)
+{
+	memset(r, 0, sizeof *r);
+	r->trip_cycle = -1;
+	fs_live *L = NULL;
+	fs_status s = fs_live_create(cfg, o, &L, err);
+	if (!s)
+		s = fs_live_start(L, err);
+	if (!s) {
+		fs_live_arm(L);
+		fs_live_fire(L);
+		s = fs_live_wait(L, err);
+		*r = *fs_live_get_result(L);
+	}
+	fs_live_free(&L);
 	return s;
 }

@@ -20,10 +20,32 @@
  * analysis (standloop.h, margins.h: `margins --preset --ts --zoh
  * --delay`).
  *
- * A front end watches a session it runs on a thread of its own through
- * o->monitor (decimated samples and the session's stage, fed by the log
- * writer thread: the loop thread never waits on it) and steers it with
- * o->fire (an operator's "fire" after arming) and o->abort.
+ * The session is a handle, in the shape of the offline run (run.h):
+ *
+ *   fs_live_create   the preset and the options; the rig spec is resolved
+ *                    (rig.h, fs_rig_from_spec), nothing is opened yet
+ *   fs_live_start    the session's control thread opens the rig, starts
+ *                    the log writer and the loop: the warm-up runs
+ *   fs_live_arm      the arming checks, once the warm-up has ended
+ *   fs_live_fire     fires once armed (asked before, as soon as armed)
+ *   fs_live_abort    trips a firing (the command ramps to hold), or
+ *                    disarms before one; async-signal-safe
+ *   fs_live_get_stage  where the session is, at any time, never waiting
+ *   fs_live_wait     waits for the end; fs_live_get_result then holds it
+ *   fs_live_free
+ *
+ * Every call but fs_live_wait returns at once, so a front end with a main
+ * loop (the TUI's Live screen) drives a session with no thread of its own
+ * and reads its stage each redraw; a command (`flightstand live`) makes
+ * the same calls and waits.  The requests are C11 atomics that the loop
+ * reads each cycle; the control thread waits on a condition variable
+ * that the requests, and the log writer's tick for what the loop
+ * published, signal (docs/live.md, "The session handle").  The loop
+ * thread itself only loads and stores atomics.
+ *
+ * A front end watches the samples through o->monitor (decimated samples
+ * and the session's stage, fed by the log writer thread: the loop thread
+ * never waits on it).
  */
 #ifndef FS_LIVE_H
 #define FS_LIVE_H
@@ -40,8 +62,9 @@
 #include "status.h"
 
 typedef struct {
-	const fs_rig_ops *rig;     /* the backend (fs_rig_find)                 */
-	const char *rig_path;      /* replay: the recording                     */
+	const char *rig;           /* the backend's spec (rig.h): "sim" (also
+				      NULL), "replay:FILE", "udp:HOST:PORT"
+				      with its options                       */
 	fs_rig_faults faults;      /* sim: faults to inject                     */
 	double rate_hz;            /* 0: live.rate (a replay: its own rate)     */
 	double duration_s;         /* 0: live.duration, else run.duration; a
@@ -63,12 +86,6 @@ typedef struct {
 				      cycles, so a 3 s firing takes about 3 s:
 				      a demonstration on a machine that cannot
 				      hold the period (a classroom laptop) */
-	volatile const int *abort; /* the operator's abort flag (may be NULL)   */
-	volatile const int *fire;  /* NULL: fire as soon as armed; else, once
-				      the arming checks pass, hold (loop
-				      cycling, command at hold) until *fire
-				      (fire) or *abort (disarm: refusal
-				      "disarmed by the operator")            */
 	fs_monitor *monitor;       /* NULL, or a front end's monitor
 				      (monitor.h; one per session): fed by
 				      the log writer, never by the loop      */
@@ -104,11 +121,56 @@ typedef struct {
 	char rig_report[512];        /* the backend's counters (udp), or ""  */
 } fs_live_result;
 
-/* Runs one session of cfg (validated by fs_preset_finish) as o says.
- * Returns FS_OK when the session ran, whatever its outcome (done,
- * tripped, refused: see r); FS_ERR_INPUT for bad options, FS_ERR_IO /
- * FS_ERR_NOMEM when the rig, the log or a thread could not be set up or a
- * log write failed (r then still describes the run when it ran). */
+typedef struct fs_live fs_live;
+
+/* A session of cfg (validated by fs_preset_finish; copied, as are o and
+ * its strings) as o says.  FS_ERR_INPUT for a bad rig spec or bad
+ * options, FS_ERR_NOMEM. */
+fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o,
+			 fs_live **out /* OUT */, fs_error *err);
+
+/* Starts the session's control thread, which opens the rig and starts the
+ * log writer and the loop thread (the warm-up).  Returns at once:
+ * FS_ERR_INPUT when started already, FS_ERR_IO when the thread cannot be
+ * made.  A rig that cannot be opened ends the session (fs_live_wait
+ * returns why). */
+fs_status fs_live_start(fs_live *s, fs_error *err);
+
+/* Asks for the arming checks, which run on the control thread once the
+ * warm-up has ended (the loop keeps holding meanwhile).  A session that is
+ * never armed holds at the end of its warm-up until it is aborted. */
+void fs_live_arm(fs_live *s);
+
+/* Asks to fire: once the arming checks pass (at once, if they have). */
+void fs_live_fire(fs_live *s);
+
+/* Aborts: a firing trips (FS_TRIP_ABORT, the command ramps to hold), a
+ * session not yet firing is disarmed (r->refusal says so).  One atomic
+ * store: async-signal-safe (a SIGINT handler may call it); the loop acts
+ * on it within a cycle, the control thread within one log-writer drain
+ * (FS_LOG_DRAIN_MS). */
+void fs_live_abort(fs_live *s);
+
+/* The session's stage now (any thread, never waits). */
+fs_monitor_stage fs_live_get_stage(const fs_live *s);
+
+/* Waits for the session's end (fs_live_get_stage FS_MON_ENDED).  Returns
+ * FS_OK when the session ran, whatever its outcome (done, tripped,
+ * refused: see the result); FS_ERR_IO / FS_ERR_NOMEM when the rig, the
+ * log or a thread could not be set up or a log write failed (the result
+ * then still describes the run when it ran); FS_ERR_INPUT for options the
+ * rig refuses.  A session never started returns FS_ERR_INPUT. */
+fs_status fs_live_wait(fs_live *s, fs_error *err);
+
+/* The result, complete once fs_live_wait has returned; owned by s. */
+const fs_live_result *fs_live_get_result(const fs_live *s);
+
+/* Aborts a session still running, waits for it and frees it; *s = NULL. */
+void fs_live_free(fs_live **s);
+
+/* One whole session (create, start, arm, fire, wait), for callers with
+ * nothing to steer: *r is the result, the status that of fs_live_wait (or
+ * of a create or start that failed, r then zeroed with trip_cycle -1). */
 fs_status fs_live_run(const fs_config *cfg, const fs_live_opts *o,
 		      fs_live_result *r /* OUT */, fs_error *err);
 

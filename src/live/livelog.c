@@ -71,8 +71,11 @@ struct fs_log_writer {
 	int fd;                 /* -1: no file                              */
 	fs_ring *ring;
 	fs_log_rec_fn fn;
+	fs_log_tick_fn tick;
 	void *ud;
 	pthread_t th;
+	pthread_mutex_t mu;     /* guards the wait between drains           */
+	pthread_cond_t cv;      /* finish -> writer: stop now               */
 	atomic_int stop;
 	uint32_t seq;
 	uint64_t bytes;
@@ -141,6 +144,24 @@ static bool drain(fs_log_writer *w)
 	return any;
 }
 
+/* Waits until the next drain is due (FS_LOG_DRAIN_MS) or finish asks to
+ * stop, whichever comes first. */
+static void next_drain(fs_log_writer *w)
+{
+	struct timespec due;
+	clock_gettime(CLOCK_MONOTONIC, &due);
+	due.tv_nsec += FS_LOG_DRAIN_MS * 1000000L;
+	if (due.tv_nsec >= 1000000000L) {
+		due.tv_sec++;
+		due.tv_nsec -= 1000000000L;
+	}
+	pthread_mutex_lock(&w->mu);
+	while (!atomic_load(&w->stop) &&
+	       pthread_cond_timedwait(&w->cv, &w->mu, &due) == 0)
+		;
+	pthread_mutex_unlock(&w->mu);
+}
+
 static void *writer_main(void *arg)
 {
 	fs_log_writer *w = arg;
@@ -156,10 +177,11 @@ static void *writer_main(void *arg)
 		} else if (w->n == 0) {
 			last = now;
 		}
+		if (w->tick)
+			w->tick(w->ud);
 		if (stopping)
 			break;
-		struct timespec ts = {0, 1000000}; /* 1 ms */
-		nanosleep(&ts, NULL);
+		next_drain(w);
 	}
 	drain(w);
 	flush_records(w);
@@ -167,7 +189,8 @@ static void *writer_main(void *arg)
 }
 
 fs_status fs_log_writer_start(const char *path, fs_ring *ring,
-			      const fs_log_info *info, fs_log_rec_fn fn, void *ud,
+			      const fs_log_info *info, fs_log_rec_fn fn,
+			      fs_log_tick_fn tick, void *ud,
 			      fs_log_writer **out, fs_error *err)
 {
 	*out = NULL;
@@ -177,8 +200,15 @@ fs_status fs_log_writer_start(const char *path, fs_ring *ring,
 	w->fd = -1;
 	w->ring = ring;
 	w->fn = fn;
+	w->tick = tick;
 	w->ud = ud;
 	atomic_init(&w->stop, 0);
+	pthread_condattr_t ca;
+	pthread_condattr_init(&ca);
+	pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
+	pthread_cond_init(&w->cv, &ca);
+	pthread_condattr_destroy(&ca);
+	pthread_mutex_init(&w->mu, NULL);
 	if (path) {
 		w->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
 		if (w->fd < 0) {
@@ -216,7 +246,10 @@ fs_status fs_log_writer_finish(fs_log_writer **wp, const fs_log_end *end,
 	fs_log_writer *w = *wp;
 	if (!w)
 		return FS_OK;
+	pthread_mutex_lock(&w->mu);
 	atomic_store(&w->stop, 1);
+	pthread_cond_signal(&w->cv);
+	pthread_mutex_unlock(&w->mu);
 	pthread_join(w->th, NULL);
 	if (end)
 		put_block(w, FS_LOG_END, 0, end, sizeof *end);
@@ -230,6 +263,8 @@ fs_status fs_log_writer_finish(fs_log_writer **wp, const fs_log_end *end,
 	if (w->io_errno)
 		s = fs_error_set(err, FS_ERR_IO, "log: write failed: %s",
 				 strerror(w->io_errno));
+	pthread_cond_destroy(&w->cv);
+	pthread_mutex_destroy(&w->mu);
 	free(w);
 	*wp = NULL;
 	return s;

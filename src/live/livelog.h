@@ -107,13 +107,24 @@ typedef struct fs_log_writer fs_log_writer;
  * (the session keeps its summary with it). */
 typedef void (*fs_log_rec_fn)(const fs_live_rec *rec, void *ud);
 
+/* Called by the writer thread after each drain of the ring, about every
+ * FS_LOG_DRAIN_MS (the session relays what the loop published through
+ * atomics to the threads that wait on it: the loop itself never wakes
+ * anyone). */
+typedef void (*fs_log_tick_fn)(void *ud);
+
+#define FS_LOG_DRAIN_MS 1 /* the writer drains the ring this often */
+
 /* Starts the writer thread on ring.  path NULL: no file, the records only
- * go to fn.  The file is created (truncated), the info block written and
- * flushed before this returns.  On failure nothing runs and err says why. */
+ * go to fn.  fn and tick may be NULL; both get ud.  The file is created
+ * (truncated), the info block written and flushed before this returns.
+ * On failure nothing runs and err says why.  Between drains the writer
+ * waits on a condition variable with a deadline, which
+ * fs_log_writer_finish signals: the drain period, not a poll for a flag. */
 fs_status fs_log_writer_start(const char *path, fs_ring *ring,
 			      const fs_log_info *info, fs_log_rec_fn fn,
-			      void *ud, fs_log_writer **out /* OUT */,
-			      fs_error *err);
+			      fs_log_tick_fn tick, void *ud,
+			      fs_log_writer **out /* OUT */, fs_error *err);
 
 /* Drains the ring, writes the last records and (end not NULL) the end
  * block, fsyncs, closes and joins; FS_ERR_IO if any write failed. */

@@ -11,9 +11,17 @@
  * hardware rig would read a DMA buffer or a non-blocking socket).  open and
  * close run on the calling thread and may allocate.
  *
- * Backends: "sim" (rig_sim.c, a simulated stand with fault injection) and
- * "replay" (rig_replay.c, a recorded firing from a flightstand log or a
- * CSV of t, F, xdd_m).
+ * The backends are one table, the registry (rig.c): a row names the
+ * backend, the argument its spec takes, its flags (FS_RIG_* below) and its
+ * spec parser and operations.  A front end or the session turns a spec
+ * such as "udp:127.0.0.1:9750" into a row and an argument with
+ * fs_rig_from_spec and reads the row's flags; nothing outside rig.c
+ * compares a backend's name.  The rows today: "sim" (rig_sim.c, the
+ * simulated stand with fault injection), "replay:FILE" (rig_replay.c, a
+ * recorded firing from a flightstand log or a CSV of t, F, xdd_m) and
+ * "udp:HOST:PORT" (rig_udp.c, a rig on the wire protocol of
+ * docs/live-protocol.md).  docs/hacking.md, "Adding a rig backend", gives
+ * the recipe: the backend's file, one row and its test.
  */
 #ifndef FS_RIG_H
 #define FS_RIG_H
@@ -67,12 +75,23 @@ typedef struct {
 typedef struct {
 	const fs_config *cfg;   /* the preset (the sim models it)            */
 	double period_s;        /* the loop period                            */
-	const char *path;       /* replay: the recording                      */
-	fs_rig_faults faults;   /* sim only                                   */
+	const char *path;       /* the spec's argument (fs_rig_spec.arg): the
+				   recording of a replay, the address of udp */
+	fs_rig_faults faults;   /* backends with FS_RIG_FAULTS only           */
+	bool untimed;           /* the loop runs free or paced, not on the
+				   clock: a lock-step backend may wait longer
+				   for its rig's answer                      */
 } fs_rig_params;
 
+/* The version of fs_rig_ops below: a backend sets .version to it, and the
+ * registry refuses a row whose operations carry another. */
+#define FS_RIG_OPS_VERSION 2
+
+/* A backend's operations, set with designated initialisers
+ * (.version = FS_RIG_OPS_VERSION, .open = ..., ...); every member but the
+ * two marked optional must be set. */
 typedef struct {
-	const char *name;
+	int version;
 	/* Allocates the backend's state into *self; err says why not. */
 	fs_status (*open)(void **self, const fs_rig_params *p, fs_error *err);
 	/* Starts sampling: the next read returns the sample at rig time 0. */
@@ -96,24 +115,80 @@ typedef struct {
 	/* A recording's own tare offsets (a replayed log): true and *F0, *a0;
 	   false when the loop is to tare from its warm-up. */
 	bool (*recorded_tare)(void *self, double *F0 /* OUT */, double *a0 /* OUT */);
-	/* true when the rig's time advances one period per read whatever the
-	   wall clock does (sim, replay): the loop's latency then does not
-	   enter the rig's dynamics. */
-	bool lockstep;
-	/* Optional (NULL in sim and replay; issue 14's udp backend): */
-	/* after open, whether this rig runs in lock-step (overrides
-	   lockstep, for a rig that says so only when asked) */
+	/* Optional: after open, whether this rig runs in lock-step (for a
+	   backend without FS_RIG_LOCKSTEP whose rig says so when asked). */
 	bool (*is_lockstep)(void *self);
-	/* the backend's own counters as one line of text, for the report */
+	/* Optional: the backend's own counters as one line, for the report. */
 	void (*report)(void *self, char *buf, size_t n);
 } fs_rig_ops;
 
+/* A backend's flags, in its registry row. */
+enum {
+	/* the rig's time advances one period per read whatever the wall clock
+	   does (sim, replay): the loop's latency does not enter the rig's
+	   dynamics, and --free-run / --paced are open to it */
+	FS_RIG_LOCKSTEP = 1u << 0,
+	/* the rig fires the preset's own thrust curve (the sim, the udp
+	   emulator), so the run summary takes the curve's peak */
+	FS_RIG_RUNS_CURVE = 1u << 1,
+	/* the argument takes ",KEY=VALUE" options (fs_rig_spec_option) */
+	FS_RIG_OPTIONS = 1u << 2,
+	/* the backend injects fs_rig_params.faults (--inject) */
+	FS_RIG_FAULTS = 1u << 3,
+};
+
+/* One row of the registry. */
+typedef struct {
+	const char *name;   /* the spec's word before ':'                     */
+	const char *arg;    /* the argument after "NAME:", for messages
+			       ("FILE"); NULL when it takes none            */
+	const char *what;   /* one line for help texts                       */
+	unsigned flags;     /* FS_RIG_*                                      */
+	/* Checks an argument (the text after "NAME:", "" when there is
+	   none) without opening anything: FS_ERR_INPUT with what would be
+	   right. */
+	fs_status (*parse)(const char *arg, fs_error *err);
+	const fs_rig_ops *ops;
+} fs_rig_backend;
+
+#define FS_RIG_SPEC_MAX 512
+
+/* A spec resolved: the backend's row and its argument. */
+typedef struct {
+	const fs_rig_backend *backend;
+	char arg[FS_RIG_SPEC_MAX]; /* the text after "NAME:", "" when none   */
+} fs_rig_spec;
+
+/* The registry's rows, *n of them, in the order help texts list them. */
+const fs_rig_backend *fs_rig_backends(size_t *n /* OUT */);
+
+/* The row of a backend's name ("sim"), or NULL. */
+const fs_rig_backend *fs_rig_find(const char *name);
+
+/* "NAME" or "NAME:ARG" into *out: the row of NAME and its argument,
+ * checked by the row's parser.  FS_ERR_INPUT with a one-line message (an
+ * unknown name lists the registry's specs); *out is then unchanged. */
+fs_status fs_rig_from_spec(const char *text, fs_rig_spec *out /* OUT */,
+			   fs_error *err);
+
+/* Appends ",KEY=VALUE" to the argument of a backend with FS_RIG_OPTIONS
+ * and checks the result with its parser; FS_ERR_INPUT (and *s unchanged)
+ * when the backend takes no options, the text is too long or the parser
+ * refuses it. */
+fs_status fs_rig_spec_option(fs_rig_spec *s, const char *key, const char *value,
+			     fs_error *err);
+
+/* The spec as text, "NAME" or "NAME:ARG" (what fs_rig_from_spec reads). */
+void fs_rig_spec_text(const fs_rig_spec *s, char *buf, size_t n);
+
+/* The registry's specs for messages: "sim, replay:FILE or udp:HOST:PORT"
+ * (static storage). */
+const char *fs_rig_spec_list(void);
+
+/* The built-in backends' operations (their rows are in rig.c). */
 extern const fs_rig_ops fs_rig_sim_ops;
 extern const fs_rig_ops fs_rig_replay_ops;
 extern const fs_rig_ops fs_rig_udp_ops; /* rig_udp.c */
-
-/* The backend of a name ("sim", "replay", "udp"), or NULL. */
-const fs_rig_ops *fs_rig_find(const char *name);
 
 /* All faults off. */
 void fs_rig_faults_none(fs_rig_faults *f /* OUT */);

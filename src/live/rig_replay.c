@@ -283,8 +283,27 @@ static bool replay_tare(void *self, double *F0, double *a0)
 	return true;
 }
 
+/* "replay:FILE": the file must be named (it is read at open). */
+fs_status fs_rig_replay_parse(const char *arg, fs_error *err)
+{
+	if (!*arg)
+		return fs_error_set(err, FS_ERR_INPUT, "rig backend replay: the recording "
+				    "is missing (replay:FILE, a live log or a CSV of "
+				    "t,F,xdd_m)");
+	return FS_OK;
+}
+
 const fs_rig_ops fs_rig_replay_ops = {
-	"replay", replay_open, replay_start, replay_read, replay_write,
-	replay_stop, replay_close, replay_fault, replay_period, replay_delay,
-	replay_ignite, replay_tare, true, NULL, NULL,
+	.version = FS_RIG_OPS_VERSION,
+	.open = replay_open,
+	.start = replay_start,
+	.read = replay_read,
+	.write = replay_write,
+	.stop = replay_stop,
+	.close = replay_close,
+	.fault_text = replay_fault,
+	.native_period = replay_period,
+	.delay_samples = replay_delay,
+	.ignite = replay_ignite,
+	.recorded_tare = replay_tare,
 };

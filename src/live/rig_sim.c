@@ -305,24 +305,26 @@ static bool sim_tare(void *self, double *F0, double *a0)
 }
 static long sim_delay(void *self) { return ((sim *)self)->k; }
 
+/* The sim takes no argument: "sim". */
+fs_status fs_rig_sim_parse(const char *arg, fs_error *err)
+{
+	if (*arg)
+		return fs_error_set(err, FS_ERR_INPUT, "rig backend sim:%.200s: the sim "
+				    "takes no argument (give just sim)", arg);
+	return FS_OK;
+}
+
 const fs_rig_ops fs_rig_sim_ops = {
-	"sim", sim_open, sim_start, sim_read, sim_write, sim_stop, sim_close,
-	sim_fault_text, sim_native_period, sim_delay, sim_ignite, sim_tare, true,
-	NULL, NULL,
+	.version = FS_RIG_OPS_VERSION,
+	.open = sim_open,
+	.start = sim_start,
+	.read = sim_read,
+	.write = sim_write,
+	.stop = sim_stop,
+	.close = sim_close,
+	.fault_text = sim_fault_text,
+	.native_period = sim_native_period,
+	.delay_samples = sim_delay,
+	.ignite = sim_ignite,
+	.recorded_tare = sim_tare,
 };
-
-const fs_rig_ops *fs_rig_find(const char *name)
-{
-	static const fs_rig_ops *const all[] = {&fs_rig_sim_ops, &fs_rig_replay_ops,
-						   &fs_rig_udp_ops};
-	for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
-		if (strcmp(all[i]->name, name) == 0)
-			return all[i];
-	return NULL;
-}
-
-void fs_rig_faults_none(fs_rig_faults *f)
-{
-	memset(f, 0, sizeof *f);
-	f->nan_at = f->stuck_at = f->fault_at = f->stall_at = f->force_at = -1;
-}

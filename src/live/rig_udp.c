@@ -37,6 +37,7 @@
 #define FS_UDP_WINDOW 64         /* sequence numbers of duplicate memory  */
 #define FS_UDP_HELLO_TRIES 20    /* HELLO every 100 ms for 2 s            */
 #define FS_UDP_HELLO_MS 100
+#define FS_UDP_UNTIMED_WAIT_NS 200000000 /* lock-step, loop free or paced */
 
 typedef struct {
 	int fd;
@@ -211,8 +212,8 @@ static fs_status udp_open(void **self, const fs_rig_params *p, fs_error *err)
 	u->h = p->period_s;
 	u->period_ns = (uint64_t)llround(p->period_s * 1e9);
 	u->preset = p->cfg->path;
-	if (u->wait_ns < 0)
-		u->wait_ns = (int64_t)(u->period_ns / 2);
+	if (u->wait_ns < 0) /* a loop that is not real time may wait longer */
+		u->wait_ns = p->untimed ? FS_UDP_UNTIMED_WAIT_NS : (int64_t)(u->period_ns / 2);
 	u->fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
 	socklen_t len = sizeof u->local;
 	if (u->fd < 0 || bind(u->fd, (struct sockaddr *)&u->local, sizeof u->local) ||
@@ -451,8 +452,26 @@ void fs_rig_udp_local(void *self, char *buf, size_t n)
 	addr_text(&((udp *)self)->local, buf, n);
 }
 
+fs_status fs_rig_udp_parse(const char *arg, fs_error *err)
+{
+	udp scratch;
+	memset(&scratch, 0, sizeof scratch);
+	return parse_spec(&scratch, arg, err);
+}
+
 const fs_rig_ops fs_rig_udp_ops = {
-	"udp", udp_open, udp_start, udp_read, udp_write, udp_stop, udp_close,
-	udp_fault_text, udp_native_period, udp_delay, udp_ignite, udp_tare, false,
-	udp_is_lockstep, udp_report,
+	.version = FS_RIG_OPS_VERSION,
+	.open = udp_open,
+	.start = udp_start,
+	.read = udp_read,
+	.write = udp_write,
+	.stop = udp_stop,
+	.close = udp_close,
+	.fault_text = udp_fault_text,
+	.native_period = udp_native_period,
+	.delay_samples = udp_delay,
+	.ignite = udp_ignite,
+	.recorded_tare = udp_tare,
+	.is_lockstep = udp_is_lockstep,
+	.report = udp_report,
 };

@@ -8,8 +8,9 @@
  *   bind=ADDR    the local address to bind (default 127.0.0.1: nothing but
  *                loopback is bound unless told)
  *   wait_us=N    lock-step only: how long a read may spin for the rig's
- *                answer (default half a period; a free-running loop that is
- *                not real time may wait longer)
+ *                answer (default half a period, or 200 ms when the loop
+ *                runs free or paced, fs_rig_params.untimed: it is not real
+ *                time and may wait longer)
  * Datagrams from any other address are refused by the kernel (connect).
  */
 #ifndef FS_RIG_UDP_H
@@ -21,6 +22,10 @@
 #include "rig.h"
 
 extern const fs_rig_ops fs_rig_udp_ops;
+
+/* Checks a spec's argument "HOST:PORT[,OPTION...]" (the registry's
+ * parser for the udp row): FS_ERR_INPUT with what would be right. */
+fs_status fs_rig_udp_parse(const char *arg, fs_error *err);
 
 /* Every anomaly the backend counted (docs/live-protocol.md, "Anomalies"). */
 typedef struct {

@@ -502,7 +502,7 @@ static fs_status write_log(const fs_rigsrv *s, fs_error *err)
 	return FS_OK;
 }
 
-static bool stopped(const fs_rigsrv *s) { return s->o.stop && *s->o.stop; }
+static bool stopped(const fs_rigsrv *s) { return s->o.stop && atomic_load(s->o.stop); }
 
 fs_status fs_rigsrv_run(fs_rigsrv *s, fs_rigsrv_result *r, fs_error *err)
 {

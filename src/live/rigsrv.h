@@ -14,6 +14,7 @@
 #ifndef FS_RIGSRV_H
 #define FS_RIGSRV_H
 
+#include <stdatomic.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -38,7 +39,9 @@ typedef struct {
 				   next COMMAND in a session) after this     */
 	long sessions;          /* serve this many START..STOP, then return   */
 	const char *log_path;   /* the injection log (NULL: none)             */
-	volatile const int *stop; /* the operator's stop flag (may be NULL)  */
+	const atomic_int *stop; /* the operator's stop flag (may be NULL; a
+				   signal handler stores 1: a ppoll the
+				   signal interrupts sees it at once)    */
 } fs_rigsrv_opts;
 
 void fs_rigsrv_opts_default(fs_rigsrv_opts *o /* OUT */);

@@ -6,6 +6,7 @@
  * 3 system failure or lost samples, 4 an interlock tripped).
  */
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,7 +15,7 @@
 #include "cli.h"
 #include "json.h"
 #include "live.h"
-#include "rig_udp.h"
+#include "rig.h"
 #include "preset.h"
 
 typedef struct {
@@ -138,8 +139,16 @@ static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 	return CLI_OK;
 }
 
-static volatile int stop_flag;
-static void on_signal(int sig) { (void)sig; stop_flag = 1; }
+/* The session a SIGINT or SIGTERM aborts (fs_live_abort is one atomic
+ * store: async-signal-safe). */
+static _Atomic(fs_live *) running;
+static void on_signal(int sig)
+{
+	(void)sig;
+	fs_live *s = atomic_load(&running);
+	if (s)
+		fs_live_abort(s);
+}
 
 static void timing_json(json_writer *w, const char *key, const fs_live_timing *t)
 {
@@ -258,32 +267,60 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 		       r->compute_us.p50, r->compute_us.p99, r->compute_us.max);
 }
 
+/* The --backend spec with --bind as the registry reads it (rig.h) into
+ * buf; CLI_OK or the exit status of bad input. */
+static int rig_spec(const live_args *a, char *buf, size_t n)
+{
+	fs_rig_spec spec;
+	fs_error err;
+	fs_error_clear(&err);
+	if (fs_rig_from_spec(a->backend, &spec, &err))
+		return cli_fail(FS_ERR_INPUT, err.msg);
+	if (a->bind && !(spec.backend->flags & FS_RIG_OPTIONS))
+		return bad("--bind", "only with --backend udp:HOST:PORT");
+	if (a->bind && fs_rig_spec_option(&spec, "bind", a->bind, &err))
+		return cli_fail(FS_ERR_INPUT, err.msg);
+	fs_rig_spec_text(&spec, buf, n);
+	return CLI_OK;
+}
+
+/* One session through the handle (live.h), as the Live screen drives it:
+ * SIGINT and SIGTERM abort it. */
+static fs_status session(const fs_config *cfg, const fs_live_opts *o,
+			 fs_live_result *r, fs_error *err)
+{
+	fs_live *L = NULL;
+	fs_status s = fs_live_create(cfg, o, &L, err);
+	if (s)
+		return s;
+	atomic_store(&running, L);
+	struct sigaction sa = {0}, old_int, old_term;
+	sa.sa_handler = on_signal;
+	sigaction(SIGINT, &sa, &old_int);
+	sigaction(SIGTERM, &sa, &old_term);
+	s = fs_live_start(L, err);
+	if (!s) {
+		fs_live_arm(L);
+		fs_live_fire(L); /* at once, once armed */
+		s = fs_live_wait(L, err);
+		*r = *fs_live_get_result(L);
+	}
+	sigaction(SIGINT, &old_int, NULL);
+	sigaction(SIGTERM, &old_term, NULL);
+	atomic_store(&running, NULL);
+	fs_live_free(&L);
+	return s;
+}
+
 static int run(const live_args *a, fs_config *cfg)
 {
-	char udp_spec[512];
+	char spec[FS_RIG_SPEC_MAX + 64];
+	int rc = rig_spec(a, spec, sizeof spec);
+	if (rc)
+		return rc;
 	fs_live_opts o;
 	fs_live_opts_default(&o);
-	if (!strcmp(a->backend, "sim"))
-		o.rig = &fs_rig_sim_ops;
-	else if (!strncmp(a->backend, "replay:", 7) && a->backend[7]) {
-		o.rig = &fs_rig_replay_ops;
-		o.rig_path = a->backend + 7;
-	} else if (!strncmp(a->backend, "udp:", 4) && a->backend[4]) {
-		/* the udp backend's address with its options (rig_udp.h); a
-		   free-running computer is not real time and may wait for a
-		   lock-step rig's answer */
-		int n = snprintf(udp_spec, sizeof udp_spec, "%s%s%s%s", a->backend + 4,
-				 a->bind ? ",bind=" : "", a->bind ? a->bind : "",
-				 (a->free_run || a->paced) && !strstr(a->backend, "wait_us=")
-				 ? ",wait_us=200000" : "");
-		if (n < 0 || (size_t)n >= sizeof udp_spec)
-			return bad("--backend", "udp:HOST:PORT: too long");
-		o.rig = &fs_rig_udp_ops;
-		o.rig_path = udp_spec;
-	} else
-		return bad("--backend", "expected sim, replay:FILE or udp:HOST:PORT");
-	if (a->bind && o.rig != &fs_rig_udp_ops)
-		return bad("--bind", "only with --backend udp:HOST:PORT");
+	o.rig = spec;
 	o.faults = a->faults;
 	o.rate_hz = a->rate;
 	o.duration_s = a->duration;
@@ -292,18 +329,11 @@ static int run(const live_args *a, fs_config *cfg)
 	o.check_margins = !a->no_margins;
 	o.free_run = a->free_run;
 	o.paced = a->paced;
-	o.abort = &stop_flag;
-	struct sigaction sa = {0}, old_int, old_term;
-	sa.sa_handler = on_signal;
-	sigaction(SIGINT, &sa, &old_int);
-	sigaction(SIGTERM, &sa, &old_term);
 	fs_live_result *r = calloc(1, sizeof *r);
 	fs_error err;
 	fs_error_clear(&err);
-	fs_status s = r ? fs_live_run(cfg, &o, r, &err) : FS_ERR_NOMEM;
-	sigaction(SIGINT, &old_int, NULL);
-	sigaction(SIGTERM, &old_term, NULL);
-	int rc = CLI_OK;
+	fs_status s = r ? session(cfg, &o, r, &err) : FS_ERR_NOMEM;
+	rc = CLI_OK;
 	if (s && !(r && r->cycles)) {
 		rc = cli_fail(s, r ? err.msg : "out of memory");
 		free(r);

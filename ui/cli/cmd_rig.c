@@ -9,6 +9,7 @@
  */
 #include <pthread.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -117,8 +118,8 @@ static int option(fs_rigsrv_opts *o, const char *opt, const char *val)
 	return CLI_OK;
 }
 
-static volatile int stop_flag;
-static void on_signal(int sig) { (void)sig; stop_flag = 1; }
+static atomic_int stop_flag; /* lock-free: a signal handler may store it */
+static void on_signal(int sig) { (void)sig; atomic_store(&stop_flag, 1); }
 
 static void report(const char *addr, const fs_rigsrv_result *r)
 {
@@ -147,8 +148,11 @@ static void *serve_main(void *arg)
 	return NULL;
 }
 
-static int serve(const fs_rigsrv_opts *o, bool fifo)
+static int serve(const fs_rigsrv_opts *opts, bool fifo)
 {
+	fs_rigsrv_opts so = *opts;
+	so.stop = &stop_flag; /* SIGINT, SIGTERM: "stopped by the operator" */
+	const fs_rigsrv_opts *o = &so;
 	fs_rigsrv *srv = NULL;
 	fs_error err;
 	fs_error_clear(&err);
@@ -180,6 +184,12 @@ static int serve(const fs_rigsrv_opts *o, bool fifo)
 		fs_rigsrv_free(&srv);
 		return cli_fail(s, err.msg);
 	}
+	/* the signals go to the serving thread, whose ppoll they interrupt */
+	sigset_t sigs;
+	sigemptyset(&sigs);
+	sigaddset(&sigs, SIGINT);
+	sigaddset(&sigs, SIGTERM);
+	pthread_sigmask(SIG_BLOCK, &sigs, NULL);
 	if (fifo && info.note[0])
 		fprintf(stderr, "rig: note: %s\n", info.note);
 	pthread_join(th, NULL);

@@ -6,21 +6,20 @@
  * histogram and the counters (lost, late, overruns), and after a firing
  * its summary and the log's path.
  *
- * The session is the core's fs_live_run (src/live/live.h), run on a
- * thread this screen starts, exactly as `flightstand live` runs it: the
- * loop thread it makes is real time, and this screen never talks to it.
- * What the screen shows comes from the session's monitor (monitor.h:
- * decimated samples at about 20 Hz of loop time, fed by the log writer
- * thread, never by the loop), which the main loop's poll drains while it
- * keeps redrawing.  a asks before arming and starts the session (warm-up,
- * arming checks); once armed, f fires (the fire gate of fs_live_opts);
- * x, Esc or ! aborts: the loop trips on `abort` and ramps the command to
- * hold at the rate limit, never in a step, or disarms before the firing.
+ * The session is the core's session handle (src/live/live.h), driven
+ * with the calls `flightstand live` makes: create, start and arm on a,
+ * fire on f, abort on x, and at the end wait (which then returns at once)
+ * and the result.  None of them blocks, so the screen has no thread of
+ * its own: the main loop's poll reads the session's stage and drains the
+ * session's monitor (monitor.h: decimated samples at about 20 Hz of loop
+ * time, fed by the log writer thread, never by the loop) while it keeps
+ * redrawing.  The loop thread the session makes is real time, and this
+ * screen never talks to it.  a asks before arming; once armed, f fires;
+ * x, Esc or ! aborts: the loop trips and ramps the command to hold at the
+ * rate limit, never in a step, or disarms before the firing.
  */
 #include <errno.h>
 #include <math.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,17 +56,14 @@ typedef struct {
 	bool check_timing;
 	bool paced;             /* the loop on a paced simulated clock (c)  */
 	bool scripted;          /* the TUI's scripted mode (--keys)          */
-	/* the session: its thread owns cfg, o and res while running */
+	/* the session (NULL when none runs) and what it ran with */
+	fs_live *live;
 	fs_config *cfg;
-	fs_live_opts o;
-	fs_live_result *res;
-	char rig_spec[SPEC_MAX];
+	bool session_paced;
+	fs_live_result *res;    /* the last session's, once it ended       */
 	fs_status rc;
 	fs_error err;
 	fs_monitor *mon;
-	pthread_t th;
-	atomic_bool running, joined;
-	volatile int fire, abort;
 	int sessions;
 	/* what the screen shows */
 	char log_path[FS_PATH_MAX]; /* of the session on show            */
@@ -99,18 +95,13 @@ static void *live_create(tui_app *app)
 	}
 	snprintf(s->backend, sizeof s->backend, "sim");
 	s->check_timing = true;
-	atomic_init(&s->running, false);
-	atomic_init(&s->joined, true);
 	return s;
 }
 
 static void live_destroy(void *p)
 {
 	live_state *s = p;
-	if (!atomic_load(&s->joined)) {
-		s->abort = 1; /* quitting mid-firing: ramp to hold, then go */
-		pthread_join(s->th, NULL);
-	}
+	fs_live_free(&s->live); /* quitting mid-firing: ramp to hold, then go */
 	fs_monitor_free(&s->mon);
 	free(s->pts);
 	free(s->cfg);
@@ -120,35 +111,12 @@ static void live_destroy(void *p)
 
 /* ---------------------------------------------------------- session */
 
-static void *session_main(void *arg)
+/* The backend's registry row (rig.h), or NULL when the spec is none. */
+static const fs_rig_backend *backend_of(const char *spec)
 {
-	live_state *s = arg;
-	fs_error_clear(&s->err);
-	s->rc = fs_live_run(s->cfg, &s->o, s->res, &s->err);
-	atomic_store(&s->running, false);
-	return NULL;
-}
-
-/* The rig of s->backend into o, as `flightstand live --backend` reads it;
- * false with a message when it is none of them. */
-static bool backend_opts(tui_app *app, live_state *s, fs_live_opts *o)
-{
-	const char *b = s->backend;
-	if (!strcmp(b, "sim")) {
-		o->rig = &fs_rig_sim_ops;
-	} else if (!strncmp(b, "replay:", 7) && b[7]) {
-		o->rig = &fs_rig_replay_ops;
-		snprintf(s->rig_spec, sizeof s->rig_spec, "%s", b + 7);
-		o->rig_path = s->rig_spec;
-	} else if (!strncmp(b, "udp:", 4) && b[4]) {
-		o->rig = &fs_rig_udp_ops;
-		snprintf(s->rig_spec, sizeof s->rig_spec, "%s", b + 4);
-		o->rig_path = s->rig_spec;
-	} else {
-		tui_msg(app, true, "backend '%s': expected sim, replay:FILE or udp:HOST:PORT", b);
-		return false;
-	}
-	return true;
+	fs_rig_spec r;
+	fs_error err;
+	return fs_rig_from_spec(spec, &r, &err) ? NULL : r.backend;
 }
 
 /* The session's log: the file set with l, or a new one under $TMPDIR. */
@@ -177,45 +145,48 @@ static double firing_duration(const fs_config *c)
 	return c->live.duration_s > 0 ? c->live.duration_s : c->run.duration_s;
 }
 
-/* y on "arm?": a new session on its thread, held at the fire gate. */
+/* y on "arm?": a new session, started and asked to arm; it holds at the
+ * fire gate until f. */
 static void arm_confirmed(tui_app *app, void *p)
 {
 	live_state *s = p;
-	if (!atomic_load(&s->joined))
-		return;
-	fs_live_opts o;
-	fs_live_opts_default(&o);
-	if (!backend_opts(app, s, &o) || !log_choose(app, s))
+	if (s->live)
 		return;
 	fs_error err;
+	fs_error_clear(&err);
+	fs_rig_spec spec;
+	if (fs_rig_from_spec(s->backend, &spec, &err)) {
+		tui_msg(app, true, "%s", err.msg);
+		return;
+	}
+	if (!log_choose(app, s))
+		return;
 	fs_monitor_free(&s->mon);
 	if (fs_monitor_create(FS_MONITOR_HZ, MON_CAPACITY, &s->mon, &err)) {
 		tui_msg(app, true, "%s", err.msg);
 		return;
 	}
 	*s->cfg = app->cfg;
+	fs_live_opts o;
+	fs_live_opts_default(&o);
+	o.rig = s->backend;
 	o.log_path = s->log_path;
 	o.check_timing = s->check_timing;
 	o.paced = s->paced;
-	o.fire = &s->fire;
-	o.abort = &s->abort;
 	o.monitor = s->mon;
-	s->o = o;
-	s->fire = s->abort = 0;
+	if (fs_live_create(s->cfg, &o, &s->live, &err) || fs_live_start(s->live, &err)) {
+		fs_live_free(&s->live);
+		tui_msg(app, true, "%s", err.msg);
+		return;
+	}
+	fs_live_arm(s->live);
+	s->session_paced = o.paced;
 	s->duration_s = firing_duration(s->cfg);
 	s->rate_hz = s->cfg->live.rate_hz;
 	s->stage = FS_MON_OPENING;
 	s->have_last = s->have_note = s->have_result = false;
 	s->n_pts = 0;
 	s->note[0] = '\0';
-	atomic_store(&s->running, true);
-	atomic_store(&s->joined, false);
-	if (pthread_create(&s->th, NULL, session_main, s)) {
-		atomic_store(&s->running, false);
-		atomic_store(&s->joined, true);
-		tui_msg(app, true, "cannot start the session's thread");
-		return;
-	}
 	s->sessions++;
 	tui_msg(app, false, "session %d: warm-up and arming checks on %s", s->sessions,
 		s->backend);
@@ -223,7 +194,7 @@ static void arm_confirmed(tui_app *app, void *p)
 
 static void arm_ask(tui_app *app, live_state *s)
 {
-	if (!atomic_load(&s->joined)) {
+	if (s->live) {
 		tui_msg(app, true, "a session is running: x aborts it");
 		return;
 	}
@@ -233,7 +204,7 @@ static void arm_ask(tui_app *app, live_state *s)
 
 static bool session_live(const live_state *s)
 {
-	return !atomic_load(&s->joined);
+	return s->live != NULL;
 }
 
 /* ------------------------------------------------------------- poll */
@@ -273,8 +244,8 @@ static void drain(tui_app *app, live_state *s)
 		if (s->have_note && s->note[0]) /* all of it: the Rig box clips it */
 			tui_msg(app, false, "loop thread: %s", s->note);
 	}
-	if (s->mon)
-		s->stage = fs_monitor_get_stage(s->mon);
+	if (s->live)
+		s->stage = fs_live_get_stage(s->live);
 }
 
 static void ended(tui_app *app, live_state *s)
@@ -301,14 +272,18 @@ static void ended(tui_app *app, live_state *s)
 static int live_poll(tui_app *app, void *p)
 {
 	live_state *s = p;
-	if (atomic_load(&s->joined))
+	if (!s->live)
 		return 0;
 	drain(app, s);
-	if (atomic_load(&s->running))
+	if (s->stage != FS_MON_ENDED)
 		return TUI_REDRAW;
-	pthread_join(s->th, NULL);
-	atomic_store(&s->joined, true);
+	/* ended: the wait returns at once */
+	fs_error_clear(&s->err);
+	s->rc = fs_live_wait(s->live, &s->err);
+	*s->res = *fs_live_get_result(s->live);
 	drain(app, s);
+	fs_live_free(&s->live);
+	s->stage = FS_MON_ENDED;
 	ended(app, s);
 	return TUI_REDRAW;
 }
@@ -321,7 +296,7 @@ static bool live_busy(void *p)
 	live_state *s = p;
 	if (!session_live(s))
 		return false;
-	return !s->scripted || !s->mon || fs_monitor_get_stage(s->mon) != FS_MON_READY;
+	return !s->scripted || fs_live_get_stage(s->live) != FS_MON_READY;
 }
 
 /* ------------------------------------------------------------- draw */
@@ -539,7 +514,7 @@ static void draw_latency(tui_app *app, live_state *s, tui_rect r)
 {
 	tui_box(app, r, "Wake latency");
 	tui_rect in = tui_inner(r);
-	if (session_live(s) ? s->o.paced : s->paced) {
+	if (session_live(s) ? s->session_paced : s->paced) {
 		/* cycles back to back, then a sleep: no period to be late for */
 		tui_print(in.y, in.x, in.w, 0, "paced simulated time:");
 		tui_print(in.y + 1, in.x, in.w, 0, "no real-time latency");
@@ -699,8 +674,8 @@ static int live_action(tui_app *app, void *p, tui_action a)
 	switch ((int)a) {
 	case ACT_ARM: arm_ask(app, s); break;
 	case ACT_FIRE:
-		if (live && s->mon && fs_monitor_get_stage(s->mon) == FS_MON_READY) {
-			s->fire = 1;
+		if (live && fs_live_get_stage(s->live) == FS_MON_READY) {
+			fs_live_fire(s->live);
 			tui_msg(app, false, "fire: ignition");
 		} else if (live) {
 			tui_msg(app, true, "not armed yet: %s", fs_monitor_stage_name(s->stage));
@@ -713,7 +688,7 @@ static int live_action(tui_app *app, void *p, tui_action a)
 			tui_msg(app, true, "nothing to abort");
 			break;
 		}
-		s->abort = 1;
+		fs_live_abort(s->live);
 		tui_msg(app, false, "ABORT: the command ramps to hold at %g %s/s",
 			s->cfg->live.rate_limit, tui_unit(s->cfg, "length"));
 		break;
@@ -738,7 +713,8 @@ static int live_action(tui_app *app, void *p, tui_action a)
 	case ACT_CLOCK:
 		if (live)
 			return tui_msg(app, true, "a session is running"), TUI_REDRAW;
-		if (!s->paced && strcmp(s->backend, "sim") && strncmp(s->backend, "replay:", 7))
+		if (!s->paced && !(backend_of(s->backend) &&
+				   (backend_of(s->backend)->flags & FS_RIG_LOCKSTEP)))
 			return tui_msg(app, true, "paced: only the sim and replay rigs run "
 				       "in lockstep"), TUI_REDRAW;
 		s->paced = !s->paced;
@@ -755,13 +731,12 @@ static int live_edit_done(tui_app *app, void *p, int tag, const char *text)
 {
 	live_state *s = p;
 	if (tag == TAG_BACKEND) {
-		bool ok = !strcmp(text, "sim") || (!strncmp(text, "udp:", 4) && text[4]) ||
-			  (!strncmp(text, "replay:", 7) && text[7]);
-		if (!ok)
-			return tui_msg(app, true, "backend '%s': expected sim, replay:FILE or "
-				       "udp:HOST:PORT", text), TUI_REDRAW;
+		const fs_rig_backend *b = backend_of(text);
+		if (!b)
+			return tui_msg(app, true, "backend '%s': expected %s", text,
+				       fs_rig_spec_list()), TUI_REDRAW;
 		snprintf(s->backend, sizeof s->backend, "%s", text);
-		if (s->paced && !strncmp(text, "udp:", 4)) {
+		if (s->paced && !(b->flags & FS_RIG_LOCKSTEP)) {
 			/* paced needs a lock-step rig the screen can vouch for */
 			s->paced = false;
 			tui_msg(app, false, "backend %s, real time (paced is for the sim "
