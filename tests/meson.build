@@ -24,6 +24,7 @@ unit_tests = [
   'preset',
   'psd',
   'pulse',
+  'rig',
   'rlocus',
   'routh',
   'safefile',
@@ -74,6 +75,9 @@ shell_tests = {
   # live mode over the wire (docs/live-protocol.md): the udp backend
   # against `flightstand rig` on loopback, every injected fault
   'cli-udp' : ['cli/test_udp.sh', 'cli', 600, []],
+  # what live mode's code must not contain: volatile flags, polling sleeps,
+  # backend names compared outside the registry (docs/live.md)
+  'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
   # the pulse case of Figures 7-11/7-12 (docs/physics.md)
   'cli-pulse' : ['cli/test_pulse.sh', 'cli', 120, []],
   # --integrator discrete|cvode on every command that runs firings

@@ -4,7 +4,8 @@
  * on the sim rig (free-running, so that they are deterministic and do not
  * depend on this machine's timing): agreement with the offline run, the
  * critical sample period, every interlock provoked, the replay of a log
- * bit for bit and the refusal to arm.
+ * bit for bit and the refusal to arm; the session handle's steps (the
+ * fire gate, disarming, misuse).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -669,6 +670,135 @@ static void sim_deterministic(void **state)
 	assert_true(s1.x0_pp == res.summary.x0_pp && s1.F_max == res.summary.F_max);
 }
 
+/* ------------------------------------------------ the session handle */
+
+/* Waits (test-side, by looking every millisecond for at most 30 s) until
+ * the session reaches stage st; false if it ended or time ran out. */
+static bool reaches(const fs_live *L, fs_monitor_stage st)
+{
+	struct timespec ms = {0, 1000000};
+	for (int i = 0; i < 30000; i++) {
+		fs_monitor_stage now = fs_live_get_stage(L);
+		if (now == st)
+			return true;
+		if (now == FS_MON_ENDED)
+			return false;
+		nanosleep(&ms, NULL);
+	}
+	return false;
+}
+
+static fs_live *handle(const fs_config *c, double dur)
+{
+	fs_live_opts o;
+	fs_live_opts_default(&o);
+	o.free_run = true;
+	o.duration_s = dur;
+	fs_live *L = NULL;
+	fs_error err;
+	assert_int_equal(fs_live_create(c, &o, &L, &err), FS_OK);
+	assert_int_equal(fs_live_get_stage(L), FS_MON_IDLE);
+	assert_int_equal(fs_live_start(L, &err), FS_OK);
+	return L;
+}
+
+/* Armed without a fire request, the session holds at the fire gate
+ * (stage ready, the loop at hold) until fs_live_fire; the firing is then
+ * the one fs_live_run gives, to the last bit (the sim runs free). */
+static void handle_holds_at_the_gate(void **state)
+{
+	(void)state;
+	fs_config c = cfg;
+	c.sensors.force_noise = 5;
+	assert_int_equal(session(&c, 0, 0.2, NULL, NULL, true), FS_OK);
+	fs_live_result want = res;
+	fs_live *L = handle(&c, 0.2);
+	fs_live_arm(L);
+	assert_true(reaches(L, FS_MON_READY));
+	struct timespec t = {0, 20000000}; /* the gate holds: still ready 20 ms on */
+	nanosleep(&t, NULL);
+	assert_int_equal(fs_live_get_stage(L), FS_MON_READY);
+	fs_live_fire(L);
+	fs_error err;
+	assert_int_equal(fs_live_wait(L, &err), FS_OK);
+	assert_int_equal(fs_live_get_stage(L), FS_MON_ENDED);
+	const fs_live_result *r = fs_live_get_result(L);
+	assert_true(r->armed);
+	assert_int_equal(r->state, FS_LIVE_DONE);
+	assert_int_equal(r->firing_samples, want.firing_samples);
+	assert_true(r->summary.x0_pp == want.summary.x0_pp);
+	assert_true(r->summary.F_max == want.summary.F_max);
+	assert_true(r->tare_F == want.tare_F);
+	assert_int_equal(fs_live_wait(L, &err), FS_OK); /* a second wait: the same */
+	fs_live_free(&L);
+	assert_null(L);
+}
+
+/* Aborted at the gate, the session disarms; aborted before it was asked
+ * to arm, it never arms; neither fires a sample. */
+static void handle_disarms(void **state)
+{
+	(void)state;
+	fs_error err;
+	fs_live *L = handle(&cfg, 0.2);
+	fs_live_arm(L);
+	assert_true(reaches(L, FS_MON_READY));
+	fs_live_abort(L);
+	assert_int_equal(fs_live_wait(L, &err), FS_OK);
+	const fs_live_result *r = fs_live_get_result(L);
+	assert_false(r->armed);
+	assert_non_null(strstr(r->refusal, "disarmed by the operator"));
+	assert_int_equal(r->firing_samples, 0);
+	fs_live_free(&L);
+
+	L = handle(&cfg, 0.2); /* started, never asked to arm */
+	assert_true(reaches(L, FS_MON_WARMUP));
+	fs_live_abort(L);
+	assert_int_equal(fs_live_wait(L, &err), FS_OK);
+	r = fs_live_get_result(L);
+	assert_false(r->armed);
+	assert_non_null(strstr(r->refusal, "aborted by the operator before arming"));
+	assert_int_equal(r->firing_samples, 0);
+	assert_true(r->cycles >= 8); /* the warm-up ran */
+	fs_live_free(&L);
+}
+
+/* The handle refuses what it cannot do, and frees a running session
+ * (abort, wait) without hanging. */
+static void handle_misuse(void **state)
+{
+	(void)state;
+	fs_live_opts o;
+	fs_live_opts_default(&o);
+	o.rig = "simulator";
+	fs_live *L = NULL;
+	fs_error err;
+	assert_int_equal(fs_live_create(&cfg, &o, &L, &err), FS_ERR_INPUT);
+	assert_null(L);
+	assert_non_null(strstr(err.msg, "expected sim, replay:FILE or udp:HOST:PORT"));
+	o.rig = NULL; /* the sim */
+	assert_int_equal(fs_live_create(&cfg, &o, &L, &err), FS_OK);
+	assert_int_equal(fs_live_wait(L, &err), FS_ERR_INPUT); /* not started */
+	fs_live_free(&L);
+	L = handle(&cfg, 200);
+	assert_int_equal(fs_live_start(L, &err), FS_ERR_INPUT); /* twice */
+	fs_live_arm(L);
+	fs_live_fire(L);
+	assert_true(reaches(L, FS_MON_FIRING));
+	fs_live_free(&L); /* mid-firing: trips on abort, ramps to hold, ends */
+	assert_null(L);
+	/* a rig that cannot be opened ends the session: wait says why */
+	o.rig = "udp:127.0.0.1:9"; /* the discard port: no WELCOME */
+	o.free_run = false;
+	assert_int_equal(fs_live_create(&cfg, &o, &L, &err), FS_OK);
+	assert_int_equal(fs_live_start(L, &err), FS_OK);
+	fs_live_arm(L);
+	assert_int_equal(fs_live_wait(L, &err), FS_ERR_IO);
+	assert_non_null(strstr(err.msg, "no WELCOME"));
+	assert_int_equal(fs_live_get_stage(L), FS_MON_ENDED);
+	fs_live_free(&L);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -688,6 +818,9 @@ int main(void)
 		cmocka_unit_test(replay_bit_for_bit),
 		cmocka_unit_test(refuses_to_arm),
 		cmocka_unit_test(sim_deterministic),
+		cmocka_unit_test(handle_holds_at_the_gate),
+		cmocka_unit_test(handle_disarms),
+		cmocka_unit_test(handle_misuse),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);
 }
