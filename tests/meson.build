@@ -78,6 +78,9 @@ shell_tests = {
   # what live mode's code must not contain: volatile flags, polling sleeps,
   # backend names compared outside the registry (docs/live.md)
   'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
+  # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
+  # tree and built (a few minutes: the whole core and CLI)
+  'recipe-rig' : ['cli/test_recipe_rig.sh', 'cli', 1200, []],
   # the pulse case of Figures 7-11/7-12 (docs/physics.md)
   'cli-pulse' : ['cli/test_pulse.sh', 'cli', 120, []],
   # --integrator discrete|cvode on every command that runs firings

@@ -177,6 +177,7 @@ static void push(live *L, const fs_live_rec *rec)
 	   covers a drain between the first and the flag) */
 	for (;;) {
 		atomic_store(&L->space_wanted, 1);
+		atomic_thread_fence(memory_order_seq_cst); /* the flag before the look */
 		if (fs_ring_push(L->ring, rec))
 			return;
 		while (sem_wait(&L->space) != 0 && errno == EINTR)
@@ -628,6 +629,7 @@ static void wake(live *L)
 static void tick(void *ud)
 {
 	live *L = ud;
+	atomic_thread_fence(memory_order_seq_cst); /* the drain before the look */
 	if (atomic_exchange(&L->space_wanted, 0))
 		sem_post(&L->space);
 	int ph = atomic_load(&L->phase);
