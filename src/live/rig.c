@@ -124,3 +124,9 @@ void fs_rig_faults_none(fs_rig_faults *f)
 	memset(f, 0, sizeof *f);
 	f->nan_at = f->stuck_at = f->fault_at = f->stall_at = f->force_at = -1;
 }
+
+bool fs_rig_faults_any(const fs_rig_faults *f)
+{
+	return f->nan_at >= 0 || f->stuck_at >= 0 || f->fault_at >= 0 ||
+	       f->stall_at >= 0 || f->force_at >= 0;
+}

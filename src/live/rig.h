@@ -192,5 +192,8 @@ extern const fs_rig_ops fs_rig_udp_ops; /* rig_udp.c */
 
 /* All faults off. */
 void fs_rig_faults_none(fs_rig_faults *f /* OUT */);
+/* Whether any fault is set (for a backend without FS_RIG_FAULTS, an
+ * error). */
+bool fs_rig_faults_any(const fs_rig_faults *f);
 
 #endif

@@ -85,6 +85,18 @@ run_fs live $P --backend tcp
 why=""
 [ "$rc" -eq 2 ] && grep -q "backend" "$TMP/err" || why="exit $rc: $(cat "$TMP/err")"
 if [ -z "$why" ]; then pass "live: an unknown --backend exits 2"; else flunk "live: bad backend" "$why"; fi
+# the registry's refusals, each from a row's parser or flags (rig.h)
+why=""
+for args in "sim:fast|takes no argument" "replay:|recording is missing" \
+	    "tcp|expected sim, replay:FILE or udp:HOST:PORT" \
+	    "sim --bind 0.0.0.0|--bind: only with --backend udp" \
+	    "replay:$TMP/a.log --inject nan@5|--inject: only with --backend sim"; do
+	spec=${args%%|*}
+	run_fs live $P --backend $spec
+	{ [ "$rc" -eq 2 ] && grep -q -- "${args#*|}" "$TMP/err" && [ "$(wc -l <"$TMP/err")" -eq 1 ]; } ||
+		why="$why [--backend $spec: exit $rc: $(cat "$TMP/err")]"
+done
+if [ -z "$why" ]; then pass "live: the rig registry refuses sim:ARG, replay: without a file, an unknown name (listing the specs), --bind and --inject where the backend's row says no (exit 2, one line)"; else flunk "live: registry refusals" "$why"; fi
 run_fs log "$P"
 why=""
 [ "$rc" -eq 2 ] && grep -q "not a flightstand live log" "$TMP/err" || why="exit $rc: $(cat "$TMP/err")"

@@ -77,5 +77,9 @@ else flunk "recipe: const:lots" "exit $rc" "$(cat "$TMP/err")"; fi
 rc=$?
 if [ "$rc" -eq 2 ] && grep -q -- "--bind" "$TMP/err"; then pass "recipe: --bind on a backend without options is bad input (its row's flags)"
 else flunk "recipe: --bind on const" "exit $rc" "$(cat "$TMP/err")"; fi
+"$SF" live presets/kroeger-ch7-live.yaml --backend const:0 --inject nan@10 >"$TMP/out" 2>"$TMP/err" </dev/null
+rc=$?
+if [ "$rc" -eq 2 ] && grep -q -- "--inject" "$TMP/err"; then pass "recipe: --inject on a backend that injects no faults is bad input (its row's flags)"
+else flunk "recipe: --inject on const" "exit $rc" "$(cat "$TMP/err")"; fi
 
 finish

@@ -278,6 +278,8 @@ static int rig_spec(const live_args *a, char *buf, size_t n)
 		return cli_fail(FS_ERR_INPUT, err.msg);
 	if (a->bind && !(spec.backend->flags & FS_RIG_OPTIONS))
 		return bad("--bind", "only with --backend udp:HOST:PORT");
+	if (fs_rig_faults_any(&a->faults) && !(spec.backend->flags & FS_RIG_FAULTS))
+		return bad("--inject", "only with --backend sim (the rig that injects faults)");
 	if (a->bind && fs_rig_spec_option(&spec, "bind", a->bind, &err))
 		return cli_fail(FS_ERR_INPUT, err.msg);
 	fs_rig_spec_text(&spec, buf, n);
