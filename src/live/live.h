@@ -8,7 +8,7 @@
  * writer (livelog.h).
  *
  * A session: open the rig, warm up (command at hold; sensors, tare and
- * timing measured), arm (the checks below, on the calling thread), fire
+ * timing measured), arm (the checks below, on the control thread), fire
  * for the duration, ramp to hold, close.  Arming is refused, with the
  * reason, unless the sensors are alive and in range, the tare offsets are
  * within live.tare_max_*, the warm-up had no overrun and its p99 wake
