@@ -259,4 +259,23 @@ else
 	flunk "udp: no rig" "exit $rc: $(cat "$TMP/o")"
 fi
 
+# --- the operator stops the rig: SIGTERM ends it at once, exit 0
+"$FS" rig --listen 127.0.0.1:0 $P --no-fifo --idle-timeout 60 >"$TMP/stop.rig" 2>&1 &
+spid=$!
+for i in $(seq 50); do grep -q "listening on" "$TMP/stop.rig" && break; sleep 0.1; done
+kill -TERM "$spid"
+for i in $(seq 50); do kill -0 "$spid" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$spid" 2>/dev/null; then
+	kill -KILL "$spid"
+	flunk "udp: SIGTERM stops the rig" "still running 5 s after SIGTERM (idle timeout 60 s)"
+else
+	wait "$spid"
+	rc=$?
+	if [ "$rc" -eq 0 ] && grep -q "stopped by the operator" "$TMP/stop.rig"; then
+		pass "udp: SIGTERM stops an idle rig within 5 s (not its 60 s idle timeout), exit 0, 'stopped by the operator'"
+	else
+		flunk "udp: SIGTERM stops the rig" "exit $rc: $(cat "$TMP/stop.rig")"
+	fi
+fi
+
 finish
