@@ -15,6 +15,7 @@
 
 #include <cmocka.h>
 
+#include <stdio.h>
 #include <string.h>
 
 #include "rig.h"
@@ -41,7 +42,18 @@ static void rows_are_complete(void **state)
 			assert_string_not_equal(b[i].name, b[j].name);
 	}
 	assert_null(fs_rig_find("nosuch"));
-	assert_string_equal(fs_rig_spec_list(), "sim, replay:FILE or udp:HOST:PORT");
+	/* the list for messages names every row, its argument, in order */
+	const char *list = fs_rig_spec_list(), *at = list;
+	for (size_t i = 0; i < n; i++) {
+		char want[64];
+		snprintf(want, sizeof want, "%s%s%s%s", i == 0 ? "" : i + 1 == n ? " or " : ", ",
+			 b[i].name, b[i].arg ? ":" : "", b[i].arg ? b[i].arg : "");
+		if (strncmp(at, want, strlen(want)) != 0)
+			fail_msg("'%s' lacks '%s' at %d", list, want, (int)(at - list));
+		at += strlen(want);
+	}
+	assert_int_equal(*at, '\0');
+	assert_non_null(strstr(list, "sim, replay:FILE")); /* today's rows */
 }
 
 /* What each row takes, as --backend gives it. */

@@ -10,6 +10,7 @@
  */
 #include "rig.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -49,19 +50,25 @@ const fs_rig_backend *fs_rig_find(const char *name)
 	return NULL;
 }
 
-const char *fs_rig_spec_list(void)
+static char spec_list[256];
+
+static void spec_list_make(void)
 {
-	static char buf[256];
-	if (buf[0])
-		return buf;
+	char *buf = spec_list;
 	size_t k = 0;
-	for (size_t i = 0; i < N_ROWS && k < sizeof buf; i++) {
+	for (size_t i = 0; i < N_ROWS && k < sizeof spec_list; i++) {
 		const char *sep = i == 0 ? "" : i + 1 == N_ROWS ? " or " : ", ";
-		int m = snprintf(buf + k, sizeof buf - k, "%s%s%s%s", sep, table[i].name,
+		int m = snprintf(buf + k, sizeof spec_list - k, "%s%s%s%s", sep, table[i].name,
 				 table[i].arg ? ":" : "", table[i].arg ? table[i].arg : "");
 		k += m > 0 ? (size_t)m : 0;
 	}
-	return buf;
+}
+
+const char *fs_rig_spec_list(void)
+{
+	static pthread_once_t once = PTHREAD_ONCE_INIT;
+	pthread_once(&once, spec_list_make);
+	return spec_list;
 }
 
 fs_status fs_rig_from_spec(const char *text, fs_rig_spec *out, fs_error *err)
