@@ -775,7 +775,7 @@ static void handle_misuse(void **state)
 	fs_error err;
 	assert_int_equal(fs_live_create(&cfg, &o, &L, &err), FS_ERR_INPUT);
 	assert_null(L);
-	assert_non_null(strstr(err.msg, "expected sim, replay:FILE or udp:HOST:PORT"));
+	assert_non_null(strstr(err.msg, "expected sim, replay:FILE"));
 	o.rig = NULL; /* the sim */
 	assert_int_equal(fs_live_create(&cfg, &o, &L, &err), FS_OK);
 	assert_int_equal(fs_live_wait(L, &err), FS_ERR_INPUT); /* not started */

@@ -78,8 +78,8 @@ static void specs_resolve(void **state)
 	assert_string_equal(text, "udp:127.0.0.1:9750,wait_us=100");
 	/* and the registry's refusals: the spec is left as it was */
 	const struct { const char *spec, *says; } bad[] = {
-		{"simulator", "expected sim, replay:FILE or udp:HOST:PORT"},
-		{"", "expected sim, replay:FILE or udp:HOST:PORT"},
+		{"simulator", "expected sim, replay:FILE"},
+		{"", "expected sim, replay:FILE"},
 		{"sim:fast", "takes no argument"},
 		{"replay:", "recording is missing"},
 		{"udp:", "address is missing"},

@@ -88,7 +88,7 @@ if [ -z "$why" ]; then pass "live: an unknown --backend exits 2"; else flunk "li
 # the registry's refusals, each from a row's parser or flags (rig.h)
 why=""
 for args in "sim:fast|takes no argument" "replay:|recording is missing" \
-	    "tcp|expected sim, replay:FILE or udp:HOST:PORT" \
+	    "tcp|expected sim, replay:FILE" \
 	    "sim --bind 0.0.0.0|--bind: only with --backend udp" \
 	    "replay:$TMP/a.log --inject nan@5|--inject: only with --backend sim"; do
 	spec=${args%%|*}

@@ -45,7 +45,7 @@ if [ -z "$why" ]; then pass "recipe: a new backend is its file, one registry row
 else flunk "recipe: the edits" "$why"; fi
 
 if (cd "$T" && meson setup build -Dtests=true >"$TMP/setup.log" 2>&1 &&
-    ninja -C build -j2 ui/cli/flightstand tests/test-rig_const >"$TMP/build.log" 2>&1); then
+    ninja -C build -j2 ui/cli/flightstand tests/test-rig_const tests/test-rig >"$TMP/build.log" 2>&1); then
 	pass "recipe: the scratch tree with the const backend builds"
 else
 	flunk "recipe: the scratch tree builds" "$(tail -20 "$TMP/build.log" "$TMP/setup.log" 2>/dev/null)"
@@ -55,6 +55,8 @@ fi
 
 if "$T/build/tests/test-rig_const" >"$TMP/t.out" 2>&1; then pass "recipe: the backend's own test passes"
 else flunk "recipe: the backend's test" "$(tail -10 "$TMP/t.out")"; fi
+if "$T/build/tests/test-rig" >"$TMP/r.out" 2>&1; then pass "recipe: the registry's test passes unchanged with the new row"
+else flunk "recipe: the registry's test with the new row" "$(tail -10 "$TMP/r.out")"; fi
 
 SF="$T/build/ui/cli/flightstand"
 # the live preset without its checks (a constant force fires no thrust)
