@@ -51,7 +51,7 @@ enum { P_T, P_X0, P_X0_HI, P_F, P_F_HI, P_TI, P_TI_HI, P_N };
 
 typedef struct {
 	/* settings */
-	char backend[SPEC_MAX]; /* sim | udp:HOST:PORT | replay:FILE         */
+	char backend[SPEC_MAX]; /* a rig spec (rig.h): sim, replay:FILE, ... */
 	char log[FS_PATH_MAX];  /* "" = a new file under $TMPDIR             */
 	bool check_timing;
 	bool paced;             /* the loop on a paced simulated clock (c)  */
@@ -695,8 +695,8 @@ static int live_action(tui_app *app, void *p, tui_action a)
 	case ACT_BACKEND:
 		if (live)
 			return tui_msg(app, true, "a session is running"), TUI_REDRAW;
-		tui_edit_begin(app, TAG_BACKEND, s->backend, NULL,
-			       "backend (sim | udp:HOST:PORT | replay:FILE)");
+		tui_edit_begin(app, TAG_BACKEND, s->backend, NULL, "backend (%s)",
+			       fs_rig_spec_list());
 		break;
 	case ACT_LOG:
 		if (live)
