@@ -1,5 +1,8 @@
 # One test executable per module; paths of models/ and presets/ reach the
 # tests through a generated header.
+# The sanitizer build skips the tests that build a plain tree of their own.
+sanitized = get_option('b_sanitize') != 'none'
+
 test_conf = configuration_data()
 test_conf.set_quoted('FS_SOURCE_ROOT', meson.project_source_root())
 test_conf.set_quoted('FS_MODELS_DIR', meson.project_source_root() / 'models')
@@ -60,9 +63,12 @@ test('field-doc', field_doc_exe,
 # docs/hacking.md's preset-field recipe, applied to a scratch copy of the
 # tree and built there (some two minutes): the new field read, --set,
 # refused, saved and listed with only its member and its row added
-test('field-recipe', find_program('bash'),
-  args : [files('field_recipe.sh'), meson.project_source_root()],
-  suite : 'unit', timeout : 900, is_parallel : false)
+# (it builds its own plain tree: once, in the plain build's suite)
+if not sanitized
+  test('field-recipe', find_program('bash'),
+    args : [files('field_recipe.sh'), meson.project_source_root()],
+    suite : 'unit', timeout : 900, is_parallel : false)
+endif
 
 # The live monitor (issue 14): its own executable, linked with the
 # allocator wrapped (-Wl,--wrap) to show that feeding it allocates nothing.
@@ -95,7 +101,7 @@ shell_tests = {
   'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)
-  'recipe-rig' : ['cli/test_recipe_rig.sh', 'cli', 1200, []],
+  'recipe-rig' : ['cli/test_recipe_rig.sh', 'cli', 1200, ['plain-only']],
   # the pulse case of Figures 7-11/7-12 (docs/physics.md)
   'cli-pulse' : ['cli/test_pulse.sh', 'cli', 120, []],
   # --integrator discrete|cvode on every command that runs firings
@@ -126,7 +132,6 @@ shell_tests = {
   # README.md and docs/: every transcript re-run, every relative link
   'docs' : ['docs/test_docs.sh', 'docs', 600, ['plain-only']],
 }
-sanitized = get_option('b_sanitize') != 'none'
 foreach name, t : shell_tests
   if sanitized and 'plain-only' in t[3]
     continue
