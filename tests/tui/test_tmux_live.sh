@@ -37,8 +37,13 @@ command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
 export LC_ALL=C.UTF-8 # sed and grep count characters (frames, braille)
 
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-tui-live.XXXXXX")
-SOCK=fs-tui-live-$$
+# Each phase gets a tmux server of its own: a new session on the socket of
+# a server still exiting after its last session was killed fails with
+# "server exited unexpectedly" on a loaded machine.
+phase=0
+SOCK=fs-tui-live-$$-$phase
 T() { tmux -L "$SOCK" "$@"; }
+new_server() { T kill-server 2>/dev/null; phase=$((phase + 1)); SOCK=fs-tui-live-$$-$phase; }
 trap 'T kill-server 2>/dev/null; rm -rf "$TMP"' EXIT
 PRESET=presets/kroeger-ch7-live.yaml
 
@@ -81,7 +86,7 @@ set -g status off
 set -sg escape-time 0
 EOF
 start_tui() { # start_tui NAME ARGS...: a TUI in session "live"
-	T kill-session -t live 2>/dev/null
+	new_server
 	T -f "$TMP/tmux.conf" new-session -d -s live -x 100 -y 30 \
 		"sh -c 'TMPDIR=\"$TMP\" LC_ALL=C.UTF-8 \"$FS\" tui $*; echo \$? > \"$TMP/rc\"'"
 	wait_for "7 Live" && T send-keys -t live 7 && wait_for "state +idle"
@@ -249,7 +254,7 @@ if [ "$(id -u)" = 0 ] && command -v setpriv >/dev/null; then
 	wrap="setpriv --reuid=65534 --regid=65534 --clear-groups"
 	mkdir -m 1777 "$TMP/nobody" && chmod 755 "$TMP"
 fi
-T kill-session -t live 2>/dev/null
+new_server
 T -f "$TMP/tmux.conf" new-session -d -s live -x 100 -y 30 \
 	"sh -c 'TMPDIR=\"$TMP/nobody\" LC_ALL=C.UTF-8 $wrap \"$FS\" tui $PRESET --set live.duration=0.2'"
 if wait_for "7 Live" && T send-keys -t live 7 t a && wait_for "\(y/n\)" &&
