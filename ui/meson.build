@@ -1,3 +1,4 @@
+subdir('common')
 subdir('module')
 subdir('plot')
 subdir('tui')

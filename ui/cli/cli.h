@@ -5,6 +5,8 @@
 #ifndef FS_CLI_H
 #define FS_CLI_H
 
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdio.h>
 
 #include "config.h"
@@ -12,14 +14,38 @@
 #include "plot.h"
 #include "status.h"
 
-/* The exit codes, shared with the TUI (status.h). */
-enum {
-	CLI_OK = FS_EXIT_OK,                 /* success                     */
-	CLI_CHECK_FAIL = FS_EXIT_CHECK_FAIL, /* a check failed              */
-	CLI_BAD_INPUT = FS_EXIT_BAD_INPUT,   /* bad input: one stderr line  */
-	CLI_FAILURE = FS_EXIT_FAILURE,       /* solver or I/O failure       */
-	CLI_TRIPPED = 4                      /* a live interlock tripped    */
-};
+/* The exit codes: one row each, which `flightstand --help`, the man page's
+ * EXIT STATUS and docs/cli.md print whole.  The first four are the core's
+ * (status.h), shared with the TUI. */
+#define CLI_EXIT_LIST(X) \
+	X(CLI_OK, 0, "success") \
+	X(CLI_CHECK_FAIL, 1, "a check failed") \
+	X(CLI_BAD_INPUT, 2, "bad input: one line on standard error names the " \
+	  "file, line, column and field, or the option") \
+	X(CLI_FAILURE, 3, "could not write or run: a solver, system or I/O " \
+	  "failure; a write that failed is never exit 0") \
+	X(CLI_TRIPPED, 4, "a live interlock tripped") \
+	X(CLI_INTERRUPTED, 130, "interrupted: Ctrl-C stopped a sweep, a Monte " \
+	  "Carlo run or a tuning; what finished is written")
+
+#define CLI_EXIT_ENUM(name, code, text) name = code,
+enum { CLI_EXIT_LIST(CLI_EXIT_ENUM) };
+#undef CLI_EXIT_ENUM
+
+_Static_assert((int)CLI_OK == (int)FS_EXIT_OK &&
+	       (int)CLI_CHECK_FAIL == (int)FS_EXIT_CHECK_FAIL &&
+	       (int)CLI_BAD_INPUT == (int)FS_EXIT_BAD_INPUT &&
+	       (int)CLI_FAILURE == (int)FS_EXIT_FAILURE,
+	       "the CLI's exit codes are the core's");
+
+/* One row of the exit-code table. */
+typedef struct {
+	int code;
+	const char *text; /* lower case, no full stop */
+} cli_exit_code;
+
+/* The table, in order; *n gets its length. */
+const cli_exit_code *cli_exit_codes(size_t *n);
 
 /* Prints "flightstand: msg" on stderr and returns the exit code of s. */
 int cli_fail(fs_status s, const char *msg);
@@ -38,6 +64,81 @@ void cli_abort_out(FILE *fp);
 /* ---- the command table (commands.c) ---------------------------------- */
 
 #define CLI_MAX_SETS 64
+#define CLI_MAX_LIST CLI_MAX_SETS
+
+/* The values of a repeatable option (or the operands), in the order given. */
+typedef struct {
+	const char *v[CLI_MAX_LIST];
+	int n;
+} cli_list;
+
+/* ---- options, declared once (git's parse-options) --------------------
+ *
+ * Every option of a command is one cli_opt row: its name, its type, where
+ * its value goes (a member of the command's argument struct, by offset),
+ * the name of its value and one line of help.  The dispatcher, the parser
+ * (cli_parse), the usage line, --help, the man page and the bash
+ * completion all read the rows, so none of them can name an option the
+ * command does not take or leave out one it does. */
+typedef enum {
+	CLI_T_FLAG,     /* bool = true; takes no value                      */
+	CLI_T_STRING,   /* const char * = the value                         */
+	CLI_T_LIST,     /* cli_list: the value appended (repeatable)        */
+	CLI_T_NUMBER,   /* double: a finite number within [lo, hi]          */
+	CLI_T_INT,      /* int: a whole number within [lo, hi]              */
+	CLI_T_ENUM,     /* const char * = the value, one of arg's "a|b|c"   */
+	CLI_T_CALLBACK  /* cb(args, option, value); value NULL when arg is  */
+} cli_opt_type;
+
+enum {
+	CLI_F_LO_OPEN = 1 << 0,  /* NUMBER: lo itself is refused              */
+	CLI_F_HI_OPEN = 1 << 1,  /* NUMBER: hi itself is refused              */
+	CLI_F_QUOTE = 1 << 2,    /* a bad value's message starts "'VALUE': "  */
+	CLI_F_ONCE = 1 << 3,     /* STRING: refused when given twice          */
+	CLI_F_REQUIRED = 1 << 4, /* shown without brackets in the usage line  */
+	CLI_F_REPEAT = 1 << 5    /* CALLBACK: "..." after it in the usage     */
+};
+
+typedef int (*cli_opt_cb)(void *args, const char *opt, const char *value);
+
+typedef struct cli_opt {
+	const char *name;  /* "--rate"; NULL ends a command's list          */
+	char short_name;   /* 'h' for -h, or 0                              */
+	cli_opt_type type;
+	size_t target;     /* offsetof the member in the argument struct    */
+	const char *arg;   /* the value's name ("HZ"); NULL: a flag         */
+	const char *help;  /* one line                                      */
+	double lo, hi;     /* NUMBER, INT: the range                        */
+	unsigned flags;    /* CLI_F_*                                       */
+	const char *what;  /* a bad value's message (NULL: the type's own)  */
+	cli_opt_cb cb;     /* CALLBACK                                      */
+} cli_opt;
+
+/* The offset of member m of T, which must have type `type` (a compile-time
+ * check, so a row cannot write a double into a string). */
+#define CLI_AT(T, m, type) \
+	(offsetof(T, m) + 0 * sizeof(char[_Generic(((T *)0)->m, type: 1)]))
+
+#define CLI_FLAG(n, T, m, h) \
+	{ .name = (n), .type = CLI_T_FLAG, .target = CLI_AT(T, m, bool), .help = (h) }
+#define CLI_STRING(n, T, m, a, h) \
+	{ .name = (n), .type = CLI_T_STRING, .target = CLI_AT(T, m, const char *), \
+	  .arg = (a), .help = (h) }
+#define CLI_LIST(n, T, m, a, h) \
+	{ .name = (n), .type = CLI_T_LIST, .target = CLI_AT(T, m, cli_list), \
+	  .arg = (a), .help = (h) }
+#define CLI_NUMBER(n, T, m, a, l, u, fl, w, h) \
+	{ .name = (n), .type = CLI_T_NUMBER, .target = CLI_AT(T, m, double), \
+	  .arg = (a), .help = (h), .lo = (l), .hi = (u), .flags = (fl), .what = (w) }
+#define CLI_INT(n, T, m, a, l, u, fl, w, h) \
+	{ .name = (n), .type = CLI_T_INT, .target = CLI_AT(T, m, int), \
+	  .arg = (a), .help = (h), .lo = (l), .hi = (u), .flags = (fl), .what = (w) }
+#define CLI_ENUM(n, T, m, a, h) \
+	{ .name = (n), .type = CLI_T_ENUM, .target = CLI_AT(T, m, const char *), \
+	  .arg = (a), .help = (h), .flags = CLI_F_QUOTE }
+#define CLI_CALLBACK(n, a, fn, h) \
+	{ .name = (n), .type = CLI_T_CALLBACK, .arg = (a), .help = (h), .cb = (fn) }
+#define CLI_END { .name = NULL }
 
 /* The options several commands share, parsed once for every command by
  * cli_dispatch() from the CLI_O_* bits of the command's row, and removed
@@ -53,33 +154,74 @@ enum {
 };
 
 typedef struct {
-	const char *sets[CLI_MAX_SETS]; /* "PATH=VALUE", in the order given */
-	int n_sets;
+	cli_list sets;          /* "PATH=VALUE", in the order given         */
 	const char *json, *csv; /* output files, "-" = stdout               */
-	const char *mode;       /* checked by fs_mode_parse                 */
+	const char *mode;       /* stand, flight or analog                  */
 	int threads;            /* 1 ... 256; 0 = one per core              */
 	const char *integrator; /* run.integrator, applied after the sets   */
 	const char *plot;       /* a figure file, its format by extension   */
 } cli_common;
 
-/* One option of a command: its name, the value it takes (NULL: a flag)
- * and one line of help.  A command's list ends with { NULL }. */
-typedef struct {
-	const char *name, *arg, *help;
-} cli_opt;
+enum {
+	/* a bad value of one of the command's own options is reported with
+	   " (usage: flightstand NAME SYNOPSIS)" after it */
+	CLI_C_USAGE_IN_ERRORS = 1 << 0
+};
 
 /* One row of the command table: dispatch, --help, `help CMD`, the command
  * list, suggestions, the man page and the bash completion all read it.
- * run gets argv[0] = the command's name and only the command's own
- * options (the common ones are in *co); it returns a CLI exit code. */
+ * run gets argv[0] = the command's name, its operands and its own options
+ * (each "--opt=value" already split in two; the common ones are in *co);
+ * it parses them with cli_parse and returns a CLI exit code.
+ *
+ * synopsis is what the usage line says besides the rows: the operands and
+ * how options combine, with {--opt} standing for the row's "--opt ARG".
+ * Every row the synopsis does not name is appended to it, as "[--opt
+ * ARG]" ("...": repeatable; no brackets: CLI_F_REQUIRED), own rows first
+ * and then the common ones, in the order of --help. */
 typedef struct cli_cmd {
 	const char *name;
 	int (*run)(int argc, char **argv, const cli_common *co);
-	const char *synopsis; /* the arguments after the name             */
+	const char *synopsis; /* operands and groups; {--opt} = a row    */
 	const char *summary;  /* one line, lower case, no full stop       */
 	const cli_opt *options;
 	unsigned common;      /* the CLI_O_* options it takes             */
+	unsigned flags;       /* CLI_C_*                                  */
 } cli_cmd;
+
+/* Parses the command's own options of argv (as run gets them) into the
+ * struct at args by c's rows, and its operands into *operands (in order).
+ * A bad value gets one line on stderr naming the option; returns a CLI
+ * exit code. */
+int cli_parse(const cli_cmd *c, int argc, char **argv, void *args,
+	      cli_list *operands);
+
+/* The rows of the options several commands share (--set, --mode, ...),
+ * ended by CLI_END, their targets members of cli_common; the CLI_O_* bit
+ * of one of them. */
+const cli_opt *cli_common_options(void);
+unsigned cli_common_bit(const cli_opt *o);
+
+/* Applies value v of option o to the struct at base by o's type; a bad
+ * value gets one line on stderr.  Returns a CLI exit code. */
+int cli_opt_apply(const cli_cmd *c, const cli_opt *o, void *base, const char *v);
+
+/* "flightstand NAME: --opt: ['VALUE': ]what" on stderr (with the usage
+ * after it for an own option of a CLI_C_USAGE_IN_ERRORS command);
+ * returns CLI_BAD_INPUT. */
+int cli_bad_value(const cli_cmd *c, const cli_opt *o, const char *value,
+		  const char *what);
+
+/* "flightstand NAME: OPT: unknown option; did you mean ...?"; returns
+ * CLI_BAD_INPUT. */
+int cli_unknown_option(const cli_cmd *c, const char *opt);
+
+/* The whole usage line of c after "flightstand NAME " into buf. */
+void cli_synopsis(const cli_cmd *c, char *buf, size_t n);
+
+/* "flightstand NAME: msg (usage: flightstand NAME SYNOPSIS)" on stderr;
+ * returns CLI_BAD_INPUT. */
+int cli_usage_error(const cli_cmd *c, const char *msg);
 
 /* The table, in the order of `flightstand --help`; NULL-terminated. */
 extern const cli_cmd *const cli_commands[];
@@ -110,13 +252,6 @@ fs_status cli_load_preset(const char *path, const cli_common *co,
 fs_status cli_load_curve(const char *path, const char *motor, fs_interp interp,
 			 const cli_common *co, fs_units *units /* IN/OUT */,
 			 fs_thrust **th /* OUT */, fs_error *err);
-
-/* Walks "PRESET --opt VALUE ..." arguments: the one positional argument
- * into *preset, each option and its value to opt(ud, option, value).
- * Problems go to usage(message); returns a CLI exit code. */
-typedef int (*cli_opt_fn)(void *ud, const char *opt, const char *value);
-int cli_parse_pairs(int argc, char **argv, const char **preset, cli_opt_fn opt,
-		    void *ud, int (*usage)(const char *msg));
 
 /* Parses polynomial coefficients (highest power first) separated by spaces
  * or commas into c[0..max); at least min of them.  A bad token gets one

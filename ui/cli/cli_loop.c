@@ -177,81 +177,63 @@ int cli_loop_build(const cli_loop_args *a, fs_loop **l)
 	return CLI_OK;
 }
 
-/* The loop options; the dispatcher has already refused any option not in
- * the command's row and any missing value, so every value here exists. */
-static int option(cli_loop_args *a, int argc, char **argv, int *i)
+/* ---- the callbacks of the loop rows (cli_loop.h) --------------------- */
+
+int cli_loop_ts(void *ud, const char *o, const char *v)
 {
-	const char *o = argv[*i];
-	static const char *const flags[] = { "--zoh", "--kroeger" };
-	bool flag = !strcmp(o, flags[0]) || !strcmp(o, flags[1]);
-	if (!flag && *i + 1 >= argc)
-		return cli_loop_bad(a, o, "needs a value");
-	const char *v = flag ? NULL : argv[++*i];
-	if (!strcmp(o, "--num"))
-		a->num = v;
-	else if (!strcmp(o, "--den"))
-		a->den = v;
-	else if (!strcmp(o, "--zpk"))
-		a->zpk = v;
-	else if (!strcmp(o, "--preset"))
-		a->preset = v;
-	else if (!strcmp(o, "--gains")) {
-		char *e1, *e2 = NULL, *e3 = NULL;
-		a->k_lo = strtod(v, &e1);
-		a->k_hi = *e1 == ':' ? strtod(e1 + 1, &e2) : 0;
-		long n = *e1 == ':' && *e2 == ':' ? strtol(e2 + 1, &e3, 10) : 0;
-		if (!n || *e3 || n < 2 || n > 100000 || !(a->k_lo > 0) || !(a->k_hi > a->k_lo))
-			return cli_loop_bad(a, o, "expected LO:HI:N with 0 < LO < HI, 2 <= N <= 100000");
-		a->k_n = (int)n;
-	} else if (!strcmp(o, "--kroeger"))
-		a->kroeger = true;
-	else if (!strcmp(o, "--delay-frac"))
-		return parse_number(a, o, v, &a->delay_frac);
-	else if (!strcmp(o, "--critical")) {
-		char *end;
-		a->crit_lo = strtod(v, &end);
-		a->critical = *end == ':' && (a->crit_hi = strtod(end + 1, &end), !*end) &&
-			      a->crit_lo > 0 && a->crit_hi > a->crit_lo;
-		if (!a->critical)
-			return cli_loop_bad(a, o, "expected LO:HI sample periods in s, 0 < LO < HI");
-	} else if (!strcmp(o, "--at"))
-		return parse_number(a, o, v, &a->at);
-	else if (!strcmp(o, "--zoh")) /* the old flag, kept as a synonym */
-		a->hold = FS_HOLD_ZOH, a->have_hold = true;
-	else if (!strcmp(o, "--hold")) {
-		if (!fs_hold_parse(v, &a->hold))
-			return cli_loop_bad(a, o, "expected zoh, foh or impulse (MATLAB "
-					    "c2d's methods)");
-		a->have_hold = true;
-	}
-	else if (!strcmp(o, "--ts"))
-		return a->have_ts = true, parse_number(a, o, v, &a->ts);
-	else if (!strcmp(o, "--delay"))
-		return parse_number(a, o, v, &a->delay);
-	else if (!strcmp(o, "--gain"))
-		return parse_number(a, o, v, &a->gain);
-	else if (!strcmp(o, "--max-memory")) {
-		int rc = parse_number(a, o, v, &a->max_memory_mb);
-		return rc ? rc : a->max_memory_mb > 0 ? CLI_OK
-			: cli_loop_bad(a, o, "expected a size in MB > 0");
-	}
-	else if (!strcmp(o, "--points")) {
-		char *end;
-		long n = strtol(v, &end, 10);
-		if (end == v || *end || n < 2 || n > 10000000)
-			return cli_loop_bad(a, o, "expected a whole number of points, 2 ... "
-				   "1e7");
-		a->points = (int)n;
-	} else if (!strcmp(o, "--wmin"))
-		return parse_number(a, o, v, &a->wmin);
-	else if (!strcmp(o, "--wmax"))
-		return parse_number(a, o, v, &a->wmax);
-	else {
-		char msg[160];
-		snprintf(msg, sizeof msg, "unexpected argument (see flightstand %s --help)",
-			 a->cmd);
-		return cli_loop_bad(a, o, msg);
-	}
+	cli_loop_args *a = ud;
+	a->have_ts = true;
+	return parse_number(a, o, v, &a->ts);
+}
+
+int cli_loop_hold(void *ud, const char *o, const char *v)
+{
+	cli_loop_args *a = ud;
+	if (!fs_hold_parse(v, &a->hold))
+		return cli_loop_bad(a, o, "expected zoh, foh or impulse (MATLAB "
+				    "c2d's methods)");
+	a->have_hold = true;
+	return CLI_OK;
+}
+
+int cli_loop_zoh(void *ud, const char *o, const char *v)
+{
+	(void)o, (void)v; /* the old flag, kept as a synonym */
+	cli_loop_args *a = ud;
+	a->hold = FS_HOLD_ZOH, a->have_hold = true;
+	return CLI_OK;
+}
+
+int cli_loop_max_memory(void *ud, const char *o, const char *v)
+{
+	cli_loop_args *a = ud;
+	int rc = parse_number(a, o, v, &a->max_memory_mb);
+	return rc ? rc : a->max_memory_mb > 0 ? CLI_OK
+		: cli_loop_bad(a, o, "expected a size in MB > 0");
+}
+
+int cli_loop_gains(void *ud, const char *o, const char *v)
+{
+	cli_loop_args *a = ud;
+	char *e1, *e2 = NULL, *e3 = NULL;
+	a->k_lo = strtod(v, &e1);
+	a->k_hi = *e1 == ':' ? strtod(e1 + 1, &e2) : 0;
+	long n = *e1 == ':' && *e2 == ':' ? strtol(e2 + 1, &e3, 10) : 0;
+	if (!n || *e3 || n < 2 || n > 100000 || !(a->k_lo > 0) || !(a->k_hi > a->k_lo))
+		return cli_loop_bad(a, o, "expected LO:HI:N with 0 < LO < HI, 2 <= N <= 100000");
+	a->k_n = (int)n;
+	return CLI_OK;
+}
+
+int cli_loop_critical(void *ud, const char *o, const char *v)
+{
+	cli_loop_args *a = ud;
+	char *end;
+	a->crit_lo = strtod(v, &end);
+	a->critical = *end == ':' && (a->crit_hi = strtod(end + 1, &end), !*end) &&
+		      a->crit_lo > 0 && a->crit_hi > a->crit_lo;
+	if (!a->critical)
+		return cli_loop_bad(a, o, "expected LO:HI sample periods in s, 0 < LO < HI");
 	return CLI_OK;
 }
 
@@ -260,10 +242,16 @@ int cli_loop_parse(int argc, char **argv, const cli_common *co,
 {
 	*a = (cli_loop_args){ .cmd = argv[0], .co = co, .gain = 1.0,
 			      .hold = FS_HOLD_ZOH };
-	for (int i = 1; i < argc; i++) {
-		int rc = option(a, argc, argv, &i);
-		if (rc)
-			return rc;
+	const cli_cmd *c = cli_command_find(argv[0]);
+	cli_list ops;
+	int rc = c ? cli_parse(c, argc, argv, a, &ops) : CLI_FAILURE;
+	if (rc)
+		return rc;
+	if (ops.n) {
+		char msg[160];
+		snprintf(msg, sizeof msg, "unexpected argument (see flightstand %s --help)",
+			 a->cmd);
+		return cli_loop_bad(a, ops.v[0], msg);
 	}
 	if ((a->zpk != NULL) + (a->num || a->den) + (a->preset != NULL) != 1)
 		return cli_loop_bad(a, NULL, "give one of --num and --den, --zpk "
@@ -271,7 +259,7 @@ int cli_loop_parse(int argc, char **argv, const cli_common *co,
 	if (!a->zpk && !a->preset && (!a->num || !a->den))
 		return cli_loop_bad(a, a->num ? "--den" : "--num", "missing (--num and "
 			   "--den go together)");
-	if (co && co->n_sets && !a->preset)
+	if (co && co->sets.n && !a->preset)
 		return cli_loop_bad(a, "--set", "needs --preset P (it changes a preset field)");
 	if (a->have_hold && !a->have_ts && !a->critical)
 		return cli_loop_bad(a, "--hold", "needs --ts T (the sample period)");

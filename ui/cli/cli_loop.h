@@ -28,19 +28,40 @@ typedef struct {
 	double max_memory_mb;                /* --max-memory: grid MB, 0 = core's */
 } cli_loop_args;
 
+/* Callbacks of the loop rows (cli_loop.c). */
+int cli_loop_ts(void *a, const char *opt, const char *v);
+int cli_loop_hold(void *a, const char *opt, const char *v);
+int cli_loop_zoh(void *a, const char *opt, const char *v);
+int cli_loop_max_memory(void *a, const char *opt, const char *v);
+int cli_loop_gains(void *a, const char *opt, const char *v);
+int cli_loop_critical(void *a, const char *opt, const char *v);
+
 /* The option rows every loop command has, for its cli_cmd options list. */
 #define CLI_LOOP_OPTIONS \
-	{ "--num", "\"b_m ... b_0\"", "numerator coefficients, highest power first" }, \
-	{ "--den", "\"a_n ... a_0\"", "denominator coefficients, highest power first" }, \
-	{ "--zpk", "\"Z;P;K\"", "zeros;poles;gain, e.g. \";-1,-2+1j,-2-1j;10\"" }, \
-	{ "--preset", "P", "the stand's own loop, broken at the actuator command" }, \
-	{ "--at", "T", "with --preset: the motor mass at time T s (default 0)" }, \
-	{ "--ts", "T", "sample the loop with period T s" }, \
-	{ "--hold", "zoh|foh|impulse", "with --ts: the hold, as MATLAB's c2d (default zoh)" }, \
-	{ "--zoh", NULL, "with --ts: the same as --hold zoh" }, \
-	{ "--delay", "D", "transport lag D s" }, \
-	{ "--gain", "K", "scale the loop by K (default 1)" }, \
-	{ "--max-memory", "MB", "frequency grid memory allowed (default 512 MB)" }
+	CLI_STRING("--num", cli_loop_args, num, "\"b_m ... b_0\"", \
+		   "numerator coefficients, highest power first"), \
+	CLI_STRING("--den", cli_loop_args, den, "\"a_n ... a_0\"", \
+		   "denominator coefficients, highest power first"), \
+	CLI_STRING("--zpk", cli_loop_args, zpk, "\"Z;P;K\"", \
+		   "zeros;poles;gain, e.g. \";-1,-2+1j,-2-1j;10\""), \
+	CLI_STRING("--preset", cli_loop_args, preset, "P", \
+		   "the stand's own loop, broken at the actuator command"), \
+	CLI_NUMBER("--at", cli_loop_args, at, "T", 0, 0, 0, NULL, \
+		   "with --preset: the motor mass at time T s (default 0)"), \
+	CLI_CALLBACK("--ts", "T", cli_loop_ts, "sample the loop with period T s"), \
+	CLI_CALLBACK("--hold", "zoh|foh|impulse", cli_loop_hold, \
+		     "with --ts: the hold, as MATLAB's c2d (default zoh)"), \
+	CLI_CALLBACK("--zoh", NULL, cli_loop_zoh, "with --ts: the same as --hold zoh"), \
+	CLI_NUMBER("--delay", cli_loop_args, delay, "D", 0, 0, 0, NULL, \
+		   "transport lag D s"), \
+	CLI_NUMBER("--gain", cli_loop_args, gain, "K", 0, 0, 0, NULL, \
+		   "scale the loop by K (default 1)"), \
+	CLI_CALLBACK("--max-memory", "MB", cli_loop_max_memory, \
+		     "frequency grid memory allowed (default 512 MB)")
+
+/* The loop as the synopsis gives it: one of the three, then sampling. */
+#define CLI_LOOP_SYNOPSIS \
+	"({--num} {--den} | {--zpk} | {--preset} [{--at}]) [{--ts} [{--hold}]]"
 
 /* Parses argv (argv[0] = the command) into *a; co is kept for the loader.
  * Bad input gets one line on stderr naming the option; returns a CLI code. */

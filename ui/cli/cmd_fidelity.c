@@ -17,20 +17,11 @@ typedef struct {
 	const char *preset;
 } fid_args;
 
+extern const cli_cmd cli_cmd_fidelity;
+
 static int usage_error(const char *what)
 {
-	fprintf(stderr, "flightstand fidelity: %s (usage: flightstand fidelity "
-		"PRESET [--set PATH=VALUE]... [--json FILE])\n", what);
-	return CLI_BAD_INPUT;
-}
-
-static int opt(void *ud, const char *o, const char *v)
-{
-	(void)ud;
-	(void)v;
-	char msg[256];
-	snprintf(msg, sizeof msg, "unexpected option '%s'", o);
-	return usage_error(msg);
+	return cli_usage_error(&cli_cmd_fidelity, what);
 }
 
 static void print_report(const fs_config *c, const fs_fidelity *f)
@@ -116,9 +107,13 @@ static void write_json(FILE *fp, const fs_config *c, const fs_fidelity *f)
 static int cmd_fidelity(int argc, char **argv, const cli_common *co)
 {
 	fid_args a = {0};
-	int rc = cli_parse_pairs(argc, argv, &a.preset, opt, &a, usage_error);
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_fidelity, argc, argv, &a, &ops);
 	if (rc)
 		return rc;
+	if (ops.n > 1)
+		return usage_error("more than one PRESET");
+	a.preset = ops.n ? ops.v[0] : NULL;
 	if (!a.preset)
 		return usage_error("missing PRESET file");
 	fs_config *cfg = malloc(sizeof *cfg);
@@ -151,14 +146,11 @@ static int cmd_fidelity(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt fidelity_options[] = {
-	{ NULL, NULL, NULL }
-};
+static const cli_opt fidelity_options[] = { CLI_END };
 
 const cli_cmd cli_cmd_fidelity = {
-	"fidelity", cmd_fidelity,
-	"PRESET [--set PATH=VALUE]... [--json FILE]",
+	"fidelity", cmd_fidelity, "PRESET",
 	"the stand against flight per channel and elastic mode, beside the "
 	"predicted ratio (docs/fidelity.md)",
-	fidelity_options, CLI_O_SET | CLI_O_JSON
+	fidelity_options, CLI_O_SET | CLI_O_JSON, 0
 };

@@ -15,9 +15,7 @@
 #include "fourier.h"
 #include "json.h"
 
-static const char usage[] =
-	"usage: flightstand fit POINTS.csv --terms N [--period P] [--allow-aliasing] [--csv FILE] "
-	"[--json FILE]";
+extern const cli_cmd cli_cmd_fit;
 
 typedef struct {
 	const char *path, *csv, *json;
@@ -28,9 +26,9 @@ typedef struct {
 
 static int bad_arg(const char *msg, const char *what)
 {
-	fprintf(stderr, "flightstand fit: %s%s (%s)\n", msg, what ? what : "",
-		usage);
-	return CLI_BAD_INPUT;
+	char m[FS_PATH_MAX + 64];
+	snprintf(m, sizeof m, "%s%s", msg, what ? what : "");
+	return cli_usage_error(&cli_cmd_fit, m);
 }
 
 static int parse_terms(const char *v, int *terms)
@@ -58,31 +56,39 @@ static int parse_period(const char *v, double *p)
 	return CLI_OK;
 }
 
+static int terms_cb(void *a, const char *opt, const char *v)
+{
+	(void)opt;
+	return parse_terms(v, &((fit_args *)a)->terms);
+}
+
+static int period_cb(void *a, const char *opt, const char *v)
+{
+	(void)opt;
+	return parse_period(v, &((fit_args *)a)->period);
+}
+
+static const cli_opt fit_options[] = {
+	{ .name = "--terms", .type = CLI_T_CALLBACK, .cb = terms_cb, .arg = "N",
+	  .flags = CLI_F_REQUIRED, .help = "harmonics in the series (required)" },
+	CLI_CALLBACK("--period", "P", period_cb, "the period, in units of x "
+		     "(default: the span of x)"),
+	CLI_FLAG("--allow-aliasing", fit_args, allow_aliasing, "allow more terms "
+		 "than half the points (with a warning)"),
+	CLI_END
+};
+
 static int parse_args(int argc, char **argv, const cli_common *co,
 		      fit_args *a)
 {
 	*a = (fit_args){ .csv = co->csv, .json = co->json };
-	for (int i = 1; i < argc; i++) {
-		const char *o = argv[i];
-		bool takes = !strcmp(o, "--terms") || !strcmp(o, "--period");
-		if (takes && i + 1 >= argc)
-			return bad_arg(o, " needs a value");
-		int rc = CLI_OK;
-		if (!strcmp(o, "--terms"))
-			rc = parse_terms(argv[++i], &a->terms);
-		else if (!strcmp(o, "--period"))
-			rc = parse_period(argv[++i], &a->period);
-		else if (!strcmp(o, "--allow-aliasing"))
-			a->allow_aliasing = true;
-		else if (o[0] == '-' && o[1])
-			return bad_arg("unknown option ", o);
-		else if (a->path)
-			return bad_arg("more than one points file: ", o);
-		else
-			a->path = o;
-		if (rc)
-			return rc;
-	}
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_fit, argc, argv, a, &ops);
+	if (rc)
+		return rc;
+	if (ops.n > 1)
+		return bad_arg("more than one points file: ", ops.v[1]);
+	a->path = ops.n ? ops.v[0] : NULL;
 	if (!a->path)
 		return bad_arg("no points file given", NULL);
 	if (!a->terms)
@@ -240,16 +246,8 @@ static int cmd_fit(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt fit_options[] = {
-	{ "--terms", "N", "harmonics in the series (required)" },
-	{ "--period", "P", "the period, in units of x (default: the span of x)" },
-	{ "--allow-aliasing", NULL, "allow more terms than half the points (with a warning)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_fit = {
-	"fit", cmd_fit,
-	"POINTS.csv --terms N [--period P] [--allow-aliasing] [--csv FILE] [--json FILE]",
+	"fit", cmd_fit, "POINTS.csv",
 	"Fourier series of unequally spaced x,y points (seed 002 App. A)",
-	fit_options, CLI_O_CSV | CLI_O_JSON
+	fit_options, CLI_O_CSV | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

@@ -25,16 +25,13 @@ typedef struct {
 	fs_rig_faults faults;
 } live_args;
 
-static const char synopsis[] =
-	"usage: flightstand live PRESET --backend sim|replay:FILE|udp:HOST:PORT [--bind ADDR] "
-	"[--rate HZ] [--duration S] [--log FILE] [--json FILE] [--set PATH=VALUE]... "
-	"[--inject nan|stuck|fault|force:ADD|stall:US[xN]@SAMPLE]... [--free-run | --paced] "
-	"[--no-fifo] [--no-margins-check]";
+extern const cli_cmd cli_cmd_live;
 
 static int bad(const char *opt, const char *what)
 {
-	fprintf(stderr, "flightstand live: %s: %s (%s)\n", opt, what, synopsis);
-	return CLI_BAD_INPUT;
+	char msg[512];
+	snprintf(msg, sizeof msg, "%s: %s", opt, what);
+	return cli_usage_error(&cli_cmd_live, msg);
 }
 
 static bool number(const char *s, double *v)
@@ -88,47 +85,57 @@ static int inject(fs_rig_faults *f, const char *spec)
 	return CLI_OK;
 }
 
+static int inject_cb(void *a, const char *opt, const char *v)
+{
+	(void)opt;
+	return inject(&((live_args *)a)->faults, v);
+}
+
+static const cli_opt live_options[] = {
+	{ .name = "--backend", .type = CLI_T_STRING, .flags = CLI_F_REQUIRED,
+	  .target = CLI_AT(live_args, backend, const char *),
+	  .arg = "sim|replay:FILE|udp:HOST:PORT", .help = "the rig: the simulated "
+	  "stand, a recorded firing (a live log or a CSV of t,F,xdd_m), or a rig "
+	  "on the wire protocol (docs/live-protocol.md) (required)" },
+	CLI_STRING("--bind", live_args, bind, "ADDR", "udp: the local address to "
+		   "bind (default 127.0.0.1)"),
+	CLI_NUMBER("--rate", live_args, rate, "HZ", 0, 1e6, CLI_F_LO_OPEN,
+		   "expected a rate in (0, 1e6] Hz", "loop rate (default: live.rate; "
+		   "a replay runs at its own)"),
+	CLI_NUMBER("--duration", live_args, duration, "S", 0, 1e5, CLI_F_LO_OPEN,
+		   "expected a positive time in s", "firing length (default: "
+		   "live.duration, else run.duration)"),
+	CLI_STRING("--log", live_args, log, "FILE", "write every cycle to a "
+		   "checksummed block log"),
+	{ .name = "--inject", .type = CLI_T_CALLBACK, .cb = inject_cb,
+	  .flags = CLI_F_REPEAT, .arg = "KIND@SAMPLE", .help = "sim fault at a "
+	  "firing sample: nan, stuck, fault, force:ADD, stall:US[xN] (repeatable)" },
+	CLI_FLAG("--free-run", live_args, free_run, "sim, replay and udp to a "
+		 "--lockstep rig: cycles back to back, not on the clock (the same "
+		 "firing, no timing figures)"),
+	CLI_FLAG("--paced", live_args, paced, "as --free-run, but paced to the wall "
+		 "clock: a firing takes its own length, on a machine that cannot hold "
+		 "the rate (a demonstration)"),
+	CLI_FLAG("--no-fifo", live_args, no_fifo, "do not ask for SCHED_FIFO"),
+	CLI_FLAG("--no-margins-check", live_args, no_margins, "arm even when the "
+		 "margins say the sampled loop is unstable (to show the instability "
+		 "on the sim)"),
+	CLI_END
+};
+
 static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 {
 	memset(a, 0, sizeof *a);
 	a->co = co;
 	a->json = co->json;
 	fs_rig_faults_none(&a->faults);
-	for (int i = 1; i < argc; i++) {
-		const char *o = argv[i];
-		bool val = i + 1 < argc;
-		double v;
-		if (!strcmp(o, "--backend") && val)
-			a->backend = argv[++i];
-		else if (!strcmp(o, "--bind") && val)
-			a->bind = argv[++i];
-		else if (!strcmp(o, "--log") && val)
-			a->log = argv[++i];
-		else if (!strcmp(o, "--rate") && val) {
-			if (!number(argv[++i], &v) || !(v > 0) || v > 1e6)
-				return bad(o, "expected a rate in (0, 1e6] Hz");
-			a->rate = v;
-		} else if (!strcmp(o, "--duration") && val) {
-			if (!number(argv[++i], &v) || !(v > 0) || v > 1e5)
-				return bad(o, "expected a positive time in s");
-			a->duration = v;
-		} else if (!strcmp(o, "--inject") && val) {
-			int rc = inject(&a->faults, argv[++i]);
-			if (rc)
-				return rc;
-		} else if (!strcmp(o, "--free-run"))
-			a->free_run = true;
-		else if (!strcmp(o, "--paced"))
-			a->paced = true;
-		else if (!strcmp(o, "--no-fifo"))
-			a->no_fifo = true;
-		else if (!strcmp(o, "--no-margins-check"))
-			a->no_margins = true;
-		else if (o[0] != '-' && !a->preset)
-			a->preset = o;
-		else
-			return bad(o, "unexpected argument");
-	}
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_live, argc, argv, a, &ops);
+	if (rc)
+		return rc;
+	if (ops.n > 1)
+		return bad(ops.v[1], "unexpected argument");
+	a->preset = ops.n ? ops.v[0] : NULL;
 	if (!a->preset)
 		return bad("PRESET", "missing");
 	if (!a->backend)
@@ -362,31 +369,9 @@ static int cmd_live(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt live_options[] = {
-	{ "--backend", "sim|replay:FILE|udp:HOST:PORT", "the rig: the simulated "
-	  "stand, a recorded firing (a live log or a CSV of t,F,xdd_m), or a rig "
-	  "on the wire protocol (docs/live-protocol.md) (required)" },
-	{ "--bind", "ADDR", "udp: the local address to bind (default 127.0.0.1)" },
-	{ "--rate", "HZ", "loop rate (default: live.rate; a replay runs at its own)" },
-	{ "--duration", "S", "firing length (default: live.duration, else run.duration)" },
-	{ "--log", "FILE", "write every cycle to a checksummed block log" },
-	{ "--inject", "KIND@SAMPLE", "sim fault at a firing sample: nan, stuck, "
-	  "fault, force:ADD, stall:US[xN] (repeatable)" },
-	{ "--free-run", NULL, "sim, replay and udp to a --lockstep rig: cycles back to back, not on the "
-	  "clock (the same firing, no timing figures)" },
-	{ "--paced", NULL, "as --free-run, but paced to the wall clock: a firing takes its "
-	  "own length, on a machine that cannot hold the rate (a demonstration)" },
-	{ "--no-fifo", NULL, "do not ask for SCHED_FIFO" },
-	{ "--no-margins-check", NULL, "arm even when the margins say the sampled "
-	  "loop is unstable (to show the instability on the sim)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_live = {
-	"live", cmd_live,
-	"PRESET --backend sim|replay:FILE|udp:HOST:PORT [--bind ADDR] [--rate HZ] [--duration S] [--log FILE] "
-	"[--json FILE] [--set PATH=VALUE]... [--inject KIND@SAMPLE]... "
-	"[--free-run | --paced] [--no-fifo] [--no-margins-check]",
+	"live", cmd_live, "PRESET {--backend} [{--bind}] [{--rate}] [{--duration}] "
+	"[{--log}] [{--json}] [{--set}]... [{--inject}]... [{--free-run} | {--paced}]",
 	"drive the stand in real time behind the interlocks (exit 4: tripped)",
-	live_options, CLI_O_SET | CLI_O_JSON
+	live_options, CLI_O_SET | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

@@ -115,23 +115,23 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 	       s->cmp_us[1], s->cmp_us[2], s->cmp_us[3]);
 }
 
+extern const cli_cmd cli_cmd_log;
+
 static int cmd_log(int argc, char **argv, const cli_common *co)
 {
 	const char *file = NULL, *csv = co->csv, *json = co->json;
-	for (int i = 1; i < argc; i++) {
-		if (argv[i][0] != '-' && !file)
-			file = argv[i];
-		else {
-			fprintf(stderr, "flightstand log: unexpected argument '%s' (usage: "
-				"flightstand log FILE [--csv FILE] [--json FILE])\n", argv[i]);
-			return CLI_BAD_INPUT;
-		}
+	cli_list ops;
+	int prc = cli_parse(&cli_cmd_log, argc, argv, NULL, &ops);
+	if (prc)
+		return prc;
+	if (ops.n > 1) {
+		char msg[FS_PATH_MAX + 32];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[1]);
+		return cli_usage_error(&cli_cmd_log, msg);
 	}
-	if (!file) {
-		fprintf(stderr, "flightstand log: missing FILE (usage: flightstand log "
-			"FILE [--csv FILE] [--json FILE])\n");
-		return CLI_BAD_INPUT;
-	}
+	if (!ops.n)
+		return cli_usage_error(&cli_cmd_log, "missing FILE");
+	file = ops.v[0];
 	fs_log l;
 	fs_error err;
 	fs_error_clear(&err);
@@ -171,12 +171,10 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt log_options[] = {
-	{ NULL, NULL, NULL }
-};
+static const cli_opt log_options[] = { CLI_END };
 
 const cli_cmd cli_cmd_log = {
-	"log", cmd_log, "FILE [--csv FILE] [--json FILE]",
+	"log", cmd_log, "FILE",
 	"verify a live log, summarise it and export its samples",
-	log_options, CLI_O_CSV | CLI_O_JSON
+	log_options, CLI_O_CSV | CLI_O_JSON, 0
 };

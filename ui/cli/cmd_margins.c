@@ -406,36 +406,39 @@ static int cmd_nichols(int argc, char **argv, const cli_common *co)
 
 static const cli_opt margins_options[] = {
 	CLI_LOOP_OPTIONS,
-	{ "--points", "N", "frequencies scanned (default 2000)" },
-	{ "--critical", "LO:HI", "with --preset: the longest stable sample period "
-	  "in LO ... HI s, confirmed by time simulations" },
-	{ "--delay-frac", "F", "with --critical: a lag of F sample periods" },
-	{ "--kroeger", NULL, "with --preset: eq. 8.2's |J H| over 0.1 ... 1e5 rad/s" },
-	{ NULL, NULL, NULL }
+	CLI_INT("--points", cli_loop_args, points, "N", 2, 10000000, 0,
+		"expected a whole number of points, 2 ... 1e7",
+		"frequencies scanned (default 2000)"),
+	CLI_CALLBACK("--critical", "LO:HI", cli_loop_critical, "with --preset: the "
+		     "longest stable sample period in LO ... HI s, confirmed by time "
+		     "simulations"),
+	CLI_NUMBER("--delay-frac", cli_loop_args, delay_frac, "F", 0, 0, 0, NULL,
+		   "with --critical: a lag of F sample periods"),
+	CLI_FLAG("--kroeger", cli_loop_args, kroeger, "with --preset: eq. 8.2's "
+		 "|J H| over 0.1 ... 1e5 rad/s"),
+	CLI_END
 };
 
 const cli_cmd cli_cmd_margins = {
-	"margins", cmd_margins,
-	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P [--at T]) "
-	"[--ts T [--hold zoh|foh|impulse]] [--delay D] [--gain K] [--points N] "
-	"[--max-memory MB] [--json FILE]",
+	"margins", cmd_margins, CLI_LOOP_SYNOPSIS,
 	"every gain/phase crossing, margins, closed-loop stability",
-	margins_options, CLI_O_SET | CLI_O_JSON
+	margins_options, CLI_O_SET | CLI_O_JSON, 0
 };
 
 static const cli_opt nichols_options[] = {
 	CLI_LOOP_OPTIONS,
-	{ "--points", "N", "points on the locus (default 200)" },
-	{ "--wmin", "W", "lowest frequency, rad/s (default: the margins scan)" },
-	{ "--wmax", "W", "highest frequency, rad/s" },
-	{ NULL, NULL, NULL }
+	CLI_INT("--points", cli_loop_args, points, "N", 2, 10000000, 0,
+		"expected a whole number of points, 2 ... 1e7",
+		"points on the locus (default 200)"),
+	CLI_NUMBER("--wmin", cli_loop_args, wmin, "W", 0, 0, 0, NULL,
+		   "lowest frequency, rad/s (default: the margins scan)"),
+	CLI_NUMBER("--wmax", cli_loop_args, wmax, "W", 0, 0, 0, NULL,
+		   "highest frequency, rad/s"),
+	CLI_END
 };
 
 const cli_cmd cli_cmd_nichols = {
-	"nichols", cmd_nichols,
-	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--hold zoh|foh|impulse]] "
-	"[--delay D] [--gain K] [--points N] [--wmin W] [--wmax W] [--max-memory MB] "
-	"[--csv FILE] [--json FILE] [--plot FILE]",
+	"nichols", cmd_nichols, CLI_LOOP_SYNOPSIS,
 	"Nichols locus (gain, phase) of an open loop",
-	nichols_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV | CLI_O_PLOT
+	nichols_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV | CLI_O_PLOT, 0
 };

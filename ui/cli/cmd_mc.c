@@ -26,23 +26,17 @@ typedef struct {
 	double seed;  /* < 0: the preset's */
 } mc_args;
 
+extern const cli_cmd cli_cmd_mc;
+
 static int usage_error(const char *what)
 {
-	fprintf(stderr, "flightstand mc: %s (usage: flightstand mc PRESET "
-		"[--samples N] [--seed S] [--scheme random|lhs|sobol] "
-		"[--metric M[,M...]] [--set PATH=VALUE]... [--threads N] "
-		"[--csv FILE] [--json FILE])\n", what);
-	return CLI_BAD_INPUT;
+	return cli_usage_error(&cli_cmd_mc, what);
 }
 
 static int parse_opt(mc_args *a, const char *o, const char *v)
 {
 	char *end;
-	if (!strcmp(o, "--metric"))
-		a->metric_list = v;
-	else if (!strcmp(o, "--scheme"))
-		a->scheme = v;
-	else if (!strcmp(o, "--samples")) {
+	if (!strcmp(o, "--samples")) {
 		a->samples = strtol(v, &end, 10);
 		if (*end || a->samples < 1 || a->samples > FS_UNC_MAX_SAMPLES)
 			return usage_error("--samples: a whole number from 1 to 100000000");
@@ -64,6 +58,19 @@ static int opt_cb(void *ud, const char *o, const char *v)
 	return parse_opt(ud, o, v);
 }
 
+static const cli_opt mc_options[] = {
+	CLI_CALLBACK("--samples", "N", opt_cb, "the number of samples (default: "
+		     "uncertainty.samples)"),
+	CLI_CALLBACK("--seed", "S", opt_cb, "the seed, 0 ... 4294967295 (default: "
+		     "uncertainty.seed)"),
+	CLI_STRING("--scheme", mc_args, scheme, "random|lhs|sobol", "plain random, "
+		   "Latin hypercube or Sobol (gsl_qrng) sampling (default: "
+		   "uncertainty.scheme)"),
+	CLI_STRING("--metric", mc_args, metric_list, "M[,M...]", "the run metrics to "
+		   "study (default: uncertainty.metrics; the checks' metrics are added)"),
+	CLI_END
+};
+
 static int parse(int argc, char **argv, const cli_common *co, mc_args *a)
 {
 	memset(a, 0, sizeof *a);
@@ -71,9 +78,13 @@ static int parse(int argc, char **argv, const cli_common *co, mc_args *a)
 	a->csv = co->csv;
 	a->json = co->json;
 	a->threads = co->threads;
-	int rc = cli_parse_pairs(argc, argv, &a->preset, opt_cb, a, usage_error);
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_mc, argc, argv, a, &ops);
 	if (rc)
 		return rc;
+	if (ops.n > 1)
+		return usage_error("more than one PRESET");
+	a->preset = ops.n ? ops.v[0] : NULL;
 	return a->preset ? CLI_OK : usage_error("missing PRESET file");
 }
 
@@ -384,7 +395,7 @@ static int cmd_mc(int argc, char **argv, const cli_common *co)
 		if ((!s || s == FS_ERR_CANCELLED) && mp.rank == 0)
 			rc = outputs(&a, mc, cfg);
 		if (s == FS_ERR_CANCELLED && !rc)
-			rc = 130;
+			rc = CLI_INTERRUPTED;
 		if (s && s != FS_ERR_CANCELLED)
 			rc = mp.rank == 0 ? cli_fail(s, err.msg) : CLI_FAILURE;
 	}
@@ -395,23 +406,10 @@ static int cmd_mc(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt mc_options[] = {
-	{ "--samples", "N", "the number of samples (default: uncertainty.samples)" },
-	{ "--seed", "S", "the seed, 0 ... 4294967295 (default: uncertainty.seed)" },
-	{ "--scheme", "random|lhs|sobol", "plain random, Latin hypercube or "
-	  "Sobol (gsl_qrng) sampling (default: uncertainty.scheme)" },
-	{ "--metric", "M[,M...]", "the run metrics to study (default: "
-	  "uncertainty.metrics; the checks' metrics are added)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_mc = {
-	"mc", cmd_mc,
-	"PRESET [--samples N] [--seed S] [--scheme random|lhs|sobol] "
-	"[--metric M,...] [--set PATH=VALUE]... [--mode M] [--integrator discrete|cvode] [--threads N] "
-	"[--csv FILE] [--json FILE]",
+	"mc", cmd_mc, "PRESET",
 	"Monte Carlo over the preset's uncertainty: statistics, P(fail) per "
 	"check, influence ranking (mpirun -n N splits it)",
 	mc_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
-	CLI_O_JSON
+	CLI_O_JSON, 0
 };

@@ -123,26 +123,33 @@ static int report(const char *json, const fs_config *cfg, double t,
 	return cli_close_out(fp);
 }
 
+typedef struct {
+	double at; /* --at: the time of the burn, s */
+} modes_args;
+
+static const cli_opt modes_options[] = {
+	CLI_NUMBER("--at", modes_args, at, "T", 0, HUGE_VAL, 0, "expected a time "
+		   ">= 0 s", "the motor mass at time T s of the burn (default 0)"),
+	CLI_END
+};
+
+extern const cli_cmd cli_cmd_modes;
+
 static int cmd_modes(int argc, char **argv, const cli_common *co)
 {
 	const char *preset = NULL, *json = co->json;
-	double t = 0;
-	for (int i = 1; i < argc; i++) {
-		const char *o = argv[i];
-		bool val = i + 1 < argc;
-		char *end = NULL;
-		if (!strcmp(o, "--at") && val && (t = strtod(argv[++i], &end), *end == 0) &&
-			 t >= 0)
-			;
-		else if (o[0] != '-' && !preset)
-			preset = o;
-		else {
-			fprintf(stderr, "flightstand modes: unexpected argument '%s' "
-				"(usage: flightstand modes PRESET [--set PATH=VALUE]... "
-				"[--at T] [--json FILE])\n", o);
-			return CLI_BAD_INPUT;
-		}
+	modes_args a = { 0 };
+	cli_list ops;
+	int prc = cli_parse(&cli_cmd_modes, argc, argv, &a, &ops);
+	if (prc)
+		return prc;
+	if (ops.n > 1) {
+		char msg[FS_PATH_MAX + 32];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[1]);
+		return cli_usage_error(&cli_cmd_modes, msg);
 	}
+	preset = ops.n ? ops.v[0] : NULL;
+	double t = a.at;
 	if (!preset) {
 		fprintf(stderr, "flightstand modes: missing PRESET file\n");
 		return CLI_BAD_INPUT;
@@ -163,15 +170,9 @@ static int cmd_modes(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt modes_options[] = {
-	{ "--at", "T", "the motor mass at time T s of the burn (default 0)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_modes = {
-	"modes", cmd_modes,
-	"PRESET [--set PATH=VALUE]... [--at T] [--json FILE]",
+	"modes", cmd_modes, "PRESET [{--set}]... [{--at}] [{--json}]",
 	"eigenvalues of the stand (with and without stabilizer) and of the "
 	"free-free vehicle in flight",
-	modes_options, CLI_O_SET | CLI_O_JSON
+	modes_options, CLI_O_SET | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

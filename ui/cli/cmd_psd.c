@@ -24,21 +24,17 @@ typedef struct {
 	fs_window win;
 } psd_args;
 
+extern const cli_cmd cli_cmd_psd;
+
 static int usage_error(const char *what)
 {
-	fprintf(stderr, "flightstand psd: %s (usage: flightstand psd PRESET --channel "
-		"NAME [--mode M] [--set PATH=VALUE]... [--window hann|rect|hamming|"
-		"blackman] [--segment N] [--overlap F] [--from T] [--bands LO:HI,...] "
-		"[--peaks K] [--csv FILE] [--json FILE])\n", what);
-	return CLI_BAD_INPUT;
+	return cli_usage_error(&cli_cmd_psd, what);
 }
 
 static int parse_opt(psd_args *a, const char *o, const char *v)
 {
 	char *end;
-	if (!strcmp(o, "--channel")) a->channel = v;
-	else if (!strcmp(o, "--bands")) a->bands = v;
-	else if (!strcmp(o, "--window")) {
+	if (!strcmp(o, "--window")) {
 		if (!fs_window_parse(v, &a->win))
 			return usage_error("--window: one of hann, rect, hamming, blackman");
 	} else if (!strcmp(o, "--segment")) {
@@ -72,6 +68,22 @@ static int opt_cb(void *ud, const char *o, const char *v)
 	return parse_opt(ud, o, v);
 }
 
+static const cli_opt psd_options[] = {
+	{ .name = "--channel", .type = CLI_T_STRING, .flags = CLI_F_REQUIRED,
+	  .target = CLI_AT(psd_args, channel, const char *), .arg = "NAME",
+	  .help = "the output channel (t, T, F, T_ind, x0, x_m, xdd_m, ...)" },
+	CLI_CALLBACK("--window", "W", opt_cb, "hann (default), rect, hamming or blackman"),
+	CLI_CALLBACK("--segment", "N", opt_cb, "samples per Welch segment (default: "
+		     "about 8 segments)"),
+	CLI_CALLBACK("--overlap", "F", opt_cb, "segment overlap, a fraction in [0, 1) "
+		     "(default 0.5)"),
+	CLI_CALLBACK("--from", "T", opt_cb, "skip the samples before T s"),
+	CLI_STRING("--bands", psd_args, bands, "LO:HI,...", "band RMS in these bands, "
+		   "Hz (default: decades)"),
+	CLI_CALLBACK("--peaks", "K", opt_cb, "list the K highest peaks (default 5)"),
+	CLI_END
+};
+
 static int parse(int argc, char **argv, const cli_common *co, psd_args *a)
 {
 	memset(a, 0, sizeof *a);
@@ -80,9 +92,13 @@ static int parse(int argc, char **argv, const cli_common *co, psd_args *a)
 	a->overlap = 0.5;
 	a->n_peaks = 5;
 	a->win = FS_WIN_HANN;
-	int rc = cli_parse_pairs(argc, argv, &a->preset, opt_cb, a, usage_error);
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_psd, argc, argv, a, &ops);
 	if (rc)
 		return rc;
+	if (ops.n > 1)
+		return usage_error("more than one PRESET");
+	a->preset = ops.n ? ops.v[0] : NULL;
 	return a->preset && a->channel ? CLI_OK : usage_error("give PRESET and --channel");
 }
 
@@ -274,23 +290,9 @@ static int cmd_psd(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt psd_options[] = {
-	{ "--channel", "NAME", "the output channel (t, T, F, T_ind, x0, x_m, xdd_m, ...)" },
-	{ "--window", "W", "hann (default), rect, hamming or blackman" },
-	{ "--segment", "N", "samples per Welch segment (default: about 8 segments)" },
-	{ "--overlap", "F", "segment overlap, a fraction in [0, 1) (default 0.5)" },
-	{ "--from", "T", "skip the samples before T s" },
-	{ "--bands", "LO:HI,...", "band RMS in these bands, Hz (default: decades)" },
-	{ "--peaks", "K", "list the K highest peaks (default 5)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_psd = {
-	"psd", cmd_psd,
-	"PRESET --channel NAME [--set PATH=VALUE]... [--mode M] [--window W] "
-	"[--segment N] [--overlap F] [--from T] [--bands LO:HI,...] [--peaks K] "
-	"[--csv FILE] [--json FILE] [--plot FILE]",
+	"psd", cmd_psd, "PRESET",
 	"vibration spectrum (Welch PSD, band RMS, peaks) of a channel",
 	psd_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
-	CLI_O_PLOT
+	CLI_O_PLOT, 0
 };

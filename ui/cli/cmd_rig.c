@@ -7,6 +7,7 @@
  * 2 bad input, 3 when the socket or the log failed or no computer came
  * within --idle-timeout.
  */
+#include <math.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdbool.h>
@@ -18,17 +19,19 @@
 #include "rigsrv.h"
 #include "rt.h"
 
-static const char usage_text[] =
-	"usage: flightstand rig --listen HOST:PORT PRESET [--lockstep] [--no-fifo] [--drop P] "
-	"[--duplicate P] [--reorder P] [--corrupt P] [--delay US[:JITTER]] "
-	"[--nan-at T] [--freeze-at T] [--die-at T] [--force-spike T:LBF] "
-	"[--drop-run T:N] [--seed N] [--log FILE] [--idle-timeout S] [--sessions N]";
+extern const cli_cmd cli_cmd_rig;
 
 static int bad(const char *opt, const char *what)
 {
-	fprintf(stderr, "flightstand rig: %s: %s (%s)\n", opt, what, usage_text);
-	return CLI_BAD_INPUT;
+	char msg[512];
+	snprintf(msg, sizeof msg, "%s: %s", opt, what);
+	return cli_usage_error(&cli_cmd_rig, msg);
 }
+
+typedef struct {
+	fs_rigsrv_opts o;
+	bool no_fifo;
+} rig_args;
 
 static bool number(const char *s, double *v)
 {
@@ -50,45 +53,17 @@ static bool pair(const char *s, double *a, double *b)
 	return number(buf, a) && (!c || number(c + 1, b));
 }
 
-static int prob(const char *opt, const char *val, double *p)
+/* The options of more than one number (rows of type callback). */
+static int option(void *args, const char *opt, const char *val)
 {
-	if (!number(val, p) || *p < 0 || *p > 1)
-		return bad(opt, "expected a probability in [0, 1]");
-	return CLI_OK;
-}
-
-static int time_at(const char *opt, const char *val, double *t)
-{
-	if (!number(val, t) || *t < 0)
-		return bad(opt, "expected a firing time T >= 0 in s");
-	return CLI_OK;
-}
-
-static int option(fs_rigsrv_opts *o, const char *opt, const char *val)
-{
+	fs_rigsrv_opts *o = &((rig_args *)args)->o;
 	double v;
-	if (!strcmp(opt, "--listen"))
-		o->listen = val;
-	else if (!strcmp(opt, "--drop"))
-		return prob(opt, val, &o->drop_p);
-	else if (!strcmp(opt, "--duplicate"))
-		return prob(opt, val, &o->duplicate_p);
-	else if (!strcmp(opt, "--reorder"))
-		return prob(opt, val, &o->reorder_p);
-	else if (!strcmp(opt, "--corrupt"))
-		return prob(opt, val, &o->corrupt_p);
-	else if (!strcmp(opt, "--delay")) {
+	if (!strcmp(opt, "--delay")) {
 		o->jitter_us = 0;
 		if (!pair(val, &o->delay_us, &o->jitter_us) || o->delay_us < 0 ||
 		    o->jitter_us < 0 || o->delay_us + o->jitter_us > 1e7)
 			return bad(opt, "expected US[:JITTER], microseconds >= 0");
-	} else if (!strcmp(opt, "--nan-at"))
-		return time_at(opt, val, &o->nan_at_s);
-	else if (!strcmp(opt, "--freeze-at"))
-		return time_at(opt, val, &o->freeze_at_s);
-	else if (!strcmp(opt, "--die-at"))
-		return time_at(opt, val, &o->die_at_s);
-	else if (!strcmp(opt, "--force-spike")) {
+	} else if (!strcmp(opt, "--force-spike")) {
 		if (!strchr(val, ':') || !pair(val, &o->spike_at_s, &o->spike_lbf) ||
 		    o->spike_at_s < 0)
 			return bad(opt, "expected T:LBF (firing time s, force added)");
@@ -102,12 +77,6 @@ static int option(fs_rigsrv_opts *o, const char *opt, const char *val)
 		if (!number(val, &v) || v < 1 || v > 9e15)
 			return bad(opt, "expected an integer >= 1");
 		o->seed = (uint64_t)v;
-	} else if (!strcmp(opt, "--log"))
-		o->log_path = val;
-	else if (!strcmp(opt, "--idle-timeout")) {
-		if (!number(val, &o->idle_timeout_s) || !(o->idle_timeout_s > 0) ||
-		    o->idle_timeout_s > 86400)
-			return bad(opt, "expected seconds in (0, 86400]");
 	} else if (!strcmp(opt, "--sessions")) {
 		if (!number(val, &v) || v < 1 || v > 1e9)
 			return bad(opt, "expected an integer >= 1");
@@ -116,6 +85,42 @@ static int option(fs_rigsrv_opts *o, const char *opt, const char *val)
 		return bad(opt, "unknown option");
 	return CLI_OK;
 }
+
+#define PROB(n, m, h) CLI_NUMBER(n, rig_args, o.m, "P", 0, 1, 0, \
+				 "expected a probability in [0, 1]", h)
+#define TIME_AT(n, m, h) CLI_NUMBER(n, rig_args, o.m, "T", 0, HUGE_VAL, 0, \
+				    "expected a firing time T >= 0 in s", h)
+
+static const cli_opt rig_options[] = {
+	{ .name = "--listen", .type = CLI_T_STRING, .flags = CLI_F_REQUIRED,
+	  .target = CLI_AT(rig_args, o.listen, const char *), .arg = "HOST:PORT",
+	  .help = "the address to answer on (port 0: any free one, printed) "
+	  "(required)" },
+	CLI_FLAG("--lockstep", rig_args, o.lockstep, "one sample per command, for "
+		 "deterministic runs (default: free-running on the rig's own clock)"),
+	CLI_FLAG("--no-fifo", rig_args, no_fifo, "do not ask for SCHED_FIFO (by "
+		 "default the rig runs one priority below live.priority when it may)"),
+	PROB("--drop", drop_p, "drop each sample datagram with probability P"),
+	PROB("--duplicate", duplicate_p, "send each sample twice with probability P"),
+	PROB("--reorder", reorder_p, "send a sample after the next one with probability P"),
+	PROB("--corrupt", corrupt_p, "flip one bit of a sample datagram with probability P"),
+	CLI_CALLBACK("--delay", "US[:JITTER]", option, "send each sample US + "
+		     "U(0, JITTER) us late"),
+	TIME_AT("--nan-at", nan_at_s, "F reads NaN from firing time T s on"),
+	TIME_AT("--freeze-at", freeze_at_s, "the sequence number stops advancing at T s"),
+	TIME_AT("--die-at", die_at_s, "the rig stops answering at T s and exits"),
+	CLI_CALLBACK("--force-spike", "T:LBF", option, "one sample of F + LBF at T s"),
+	CLI_CALLBACK("--drop-run", "T:N", option, "drop N samples in a row from T s"),
+	CLI_CALLBACK("--seed", "N", option, "seed of the random faults (default 1)"),
+	CLI_STRING("--log", rig_args, o.log_path, "FILE", "the injection log: one "
+		   "line per fault injected"),
+	CLI_NUMBER("--idle-timeout", rig_args, o.idle_timeout_s, "S", 0, 86400,
+		   CLI_F_LO_OPEN, "expected seconds in (0, 86400]", "exit when no "
+		   "datagram came for S s (default 30)"),
+	CLI_CALLBACK("--sessions", "N", option, "serve N firings (START..STOP), "
+		     "then exit (default 1)"),
+	CLI_END
+};
 
 static volatile int stop_flag;
 static void on_signal(int sig) { (void)sig; stop_flag = 1; }
@@ -197,26 +202,18 @@ static int serve(const fs_rigsrv_opts *o, bool fifo)
 
 static int cmd_rig(int argc, char **argv, const cli_common *co)
 {
-	fs_rigsrv_opts o;
-	fs_rigsrv_opts_default(&o);
-	o.listen = NULL;
-	const char *preset = NULL;
-	bool fifo = true;
-	for (int i = 1; i < argc; i++) {
-		const char *a = argv[i];
-		if (!strcmp(a, "--lockstep"))
-			o.lockstep = true;
-		else if (!strcmp(a, "--no-fifo"))
-			fifo = false;
-		else if (a[0] == '-' && a[1] == '-' && i + 1 < argc) {
-			int rc = option(&o, a, argv[++i]);
-			if (rc)
-				return rc;
-		} else if (a[0] != '-' && !preset)
-			preset = a;
-		else
-			return bad(a, "unexpected argument");
-	}
+	rig_args a = { .no_fifo = false };
+	fs_rigsrv_opts_default(&a.o);
+	a.o.listen = NULL;
+	cli_list ops;
+	int prc = cli_parse(&cli_cmd_rig, argc, argv, &a, &ops);
+	if (prc)
+		return prc;
+	if (ops.n > 1)
+		return bad(ops.v[1], "unexpected argument");
+	const char *preset = ops.n ? ops.v[0] : NULL;
+	fs_rigsrv_opts o = a.o;
+	bool fifo = !a.no_fifo;
 	if (!preset)
 		return bad("PRESET", "missing");
 	if (!o.listen)
@@ -233,36 +230,8 @@ static int cmd_rig(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt rig_options[] = {
-	{ "--listen", "HOST:PORT", "the address to answer on (port 0: any free "
-	  "one, printed) (required)" },
-	{ "--lockstep", NULL, "one sample per command, for deterministic runs "
-	  "(default: free-running on the rig's own clock)" },
-	{ "--no-fifo", NULL, "do not ask for SCHED_FIFO (by default the rig runs "
-	  "one priority below live.priority when it may)" },
-	{ "--drop", "P", "drop each sample datagram with probability P" },
-	{ "--duplicate", "P", "send each sample twice with probability P" },
-	{ "--reorder", "P", "send a sample after the next one with probability P" },
-	{ "--corrupt", "P", "flip one bit of a sample datagram with probability P" },
-	{ "--delay", "US[:JITTER]", "send each sample US + U(0, JITTER) us late" },
-	{ "--nan-at", "T", "F reads NaN from firing time T s on" },
-	{ "--freeze-at", "T", "the sequence number stops advancing at T s" },
-	{ "--die-at", "T", "the rig stops answering at T s and exits" },
-	{ "--force-spike", "T:LBF", "one sample of F + LBF at T s" },
-	{ "--drop-run", "T:N", "drop N samples in a row from T s" },
-	{ "--seed", "N", "seed of the random faults (default 1)" },
-	{ "--log", "FILE", "the injection log: one line per fault injected" },
-	{ "--idle-timeout", "S", "exit when no datagram came for S s (default 30)" },
-	{ "--sessions", "N", "serve N firings (START..STOP), then exit (default 1)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_rig = {
-	"rig", cmd_rig,
-	"--listen HOST:PORT PRESET [--lockstep] [--no-fifo] [--drop P] [--duplicate P] "
-	"[--reorder P] [--corrupt P] [--delay US[:JITTER]] [--nan-at T] "
-	"[--freeze-at T] [--die-at T] [--force-spike T:LBF] [--drop-run T:N] [--seed N] [--log FILE] "
-	"[--idle-timeout S] [--sessions N] [--set PATH=VALUE]...",
+	"rig", cmd_rig, "{--listen} PRESET",
 	"a rig emulator on the wire protocol, with fault injection, for live --backend udp",
-	rig_options, CLI_O_SET
+	rig_options, CLI_O_SET, CLI_C_USAGE_IN_ERRORS
 };

@@ -158,14 +158,14 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 
 static const cli_opt rlocus_options[] = {
 	CLI_LOOP_OPTIONS,
-	{ "--gains", "LO:HI:N", "N gains from LO to HI (0 < LO < HI, N >= 2)" },
-	{ NULL, NULL, NULL }
+	{ .name = "--gains", .type = CLI_T_CALLBACK, .arg = "LO:HI:N",
+	  .cb = cli_loop_gains, .flags = CLI_F_REQUIRED,
+	  .help = "N gains from LO to HI (0 < LO < HI, N >= 2)" },
+	CLI_END
 };
 
 const cli_cmd cli_cmd_rlocus = {
-	"rlocus", cmd_rlocus,
-	"(--num \"B\" --den \"A\" | --zpk \"Z;P;K\" | --preset P) [--ts T [--hold zoh|foh|impulse]] "
-	"[--delay D] --gains LO:HI:N [--csv FILE] [--json FILE] [--plot FILE]",
+	"rlocus", cmd_rlocus, CLI_LOOP_SYNOPSIS,
 	"closed-loop poles against gain, stability crossings",
-	rlocus_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV | CLI_O_PLOT
+	rlocus_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV | CLI_O_PLOT, 0
 };

@@ -22,11 +22,7 @@
 #define APPB_K 5e5
 #define APPB_C 15.0
 
-static const char usage[] =
-	"usage: flightstand routh --poly \"c_n ... c_0\" | --preset P [--set PATH=V]... "
-	"[--no-stabilizer] | --appb --sk X --sc Y "
-	"[--no-scale] [--json FILE] | --appb --sk-range A:B:N --sc-range A:B:N "
-	"[--csv FILE]";
+extern const cli_cmd cli_cmd_routh;
 
 typedef struct {
 	double lo, hi;
@@ -36,7 +32,7 @@ typedef struct {
 typedef struct {
 	const char *poly, *json, *csv, *preset;
 	const cli_common *co;
-	bool appb, scale, have_sk, have_sc, map, no_stab;
+	bool appb, scale, no_scale, have_sk, have_sc, map, no_stab;
 	double sk, sc;
 	grid_range skr, scr; /* --sk-range, --sc-range: the stability map */
 } routh_args;
@@ -85,46 +81,64 @@ static double grid_at(const grid_range *r, int i)
 	return r->n == 1 ? r->lo : r->lo + (r->hi - r->lo) * i / (r->n - 1);
 }
 
+static int sk_cb(void *ud, const char *o, const char *v)
+{
+	routh_args *a = ud;
+	a->have_sk = true;
+	return parse_number(o, v, &a->sk);
+}
+
+static int sc_cb(void *ud, const char *o, const char *v)
+{
+	routh_args *a = ud;
+	a->have_sc = true;
+	return parse_number(o, v, &a->sc);
+}
+
+static int range_cb(void *ud, const char *o, const char *v)
+{
+	routh_args *a = ud;
+	a->map = true;
+	return parse_range(o, v, !strcmp(o, "--sk-range") ? &a->skr : &a->scr);
+}
+
+static const cli_opt routh_options[] = {
+	CLI_STRING("--poly", routh_args, poly, "\"c_n ... c_0\"", "the polynomial, "
+		   "highest power first"),
+	CLI_STRING("--preset", routh_args, preset, "P", "det(sI - A) of the preset's "
+		   "linearised stand"),
+	CLI_FLAG("--no-stabilizer", routh_args, no_stab, "with --preset: without its "
+		 "stabilizer"),
+	CLI_FLAG("--appb", routh_args, appb, "Kroeger's Appendix B quartic (two "
+		 "masses, a spring, a damper)"),
+	CLI_CALLBACK("--sk", "X", sk_cb, "with --appb: the stabilizer coefficient "
+		     "S_k (eq. 6.18)"),
+	CLI_CALLBACK("--sc", "Y", sc_cb, "with --appb: the stabilizer coefficient "
+		     "S_c (eq. 6.18)"),
+	CLI_FLAG("--no-scale", routh_args, no_scale, "build the array on the "
+		 "unscaled polynomial (s not scaled by omega0)"),
+	CLI_CALLBACK("--sk-range", "A:B:N", range_cb, "with --appb and --sc-range: "
+		     "the stability map"),
+	CLI_CALLBACK("--sc-range", "A:B:N", range_cb, "with --appb and --sk-range: "
+		     "the stability map"),
+	CLI_END
+};
+
 static int parse_args(int argc, char **argv, const cli_common *co,
 		      routh_args *a)
 {
-	*a = (routh_args){ .scale = true, .co = co, .json = co->json, .csv = co->csv };
-	for (int i = 1; i < argc; i++) {
-		const char *o = argv[i];
-		bool takes = !strcmp(o, "--poly") ||
-			     !strcmp(o, "--sk") || !strcmp(o, "--sc") ||
-			     !strcmp(o, "--sk-range") ||
-			     !strcmp(o, "--sc-range") || !strcmp(o, "--preset");
-		if (takes && i + 1 >= argc)
-			return bad_arg(o, " needs a value");
-		int rc = CLI_OK;
-		if (!strcmp(o, "--poly"))
-			a->poly = argv[++i];
-		else if (!strcmp(o, "--sk"))
-			rc = parse_number(o, argv[++i], &a->sk), a->have_sk = true;
-		else if (!strcmp(o, "--sc"))
-			rc = parse_number(o, argv[++i], &a->sc), a->have_sc = true;
-		else if (!strcmp(o, "--appb"))
-			a->appb = true;
-		else if (!strcmp(o, "--preset"))
-			a->preset = argv[++i];
-		else if (!strcmp(o, "--no-stabilizer"))
-			a->no_stab = true;
-		else if (!strcmp(o, "--sk-range"))
-			rc = parse_range(o, argv[++i], &a->skr), a->map = true;
-		else if (!strcmp(o, "--sc-range"))
-			rc = parse_range(o, argv[++i], &a->scr), a->map = true;
-		else if (!strcmp(o, "--no-scale"))
-			a->scale = false;
-		else {
-			fprintf(stderr, "flightstand routh: unexpected argument '%s' "
-				"(%s)\n", o, usage + strlen("usage: "));
-			return CLI_BAD_INPUT;
-		}
-		if (rc)
-			return rc;
+	*a = (routh_args){ .co = co, .json = co->json, .csv = co->csv };
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_routh, argc, argv, a, &ops);
+	if (rc)
+		return rc;
+	if (ops.n) {
+		char msg[FS_PATH_MAX + 32];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[0]);
+		return cli_usage_error(&cli_cmd_routh, msg);
 	}
-	if (co->n_sets && !a->preset)
+	a->scale = !a->no_scale;
+	if (co->sets.n && !a->preset)
 		return bad_arg("--set needs --preset P (it changes a preset field)", NULL);
 	if ((a->poly != NULL) + (a->preset != NULL) + a->appb != 1)
 		return bad_arg("give exactly one of --poly \"c_n ... c_0\", --preset P "
@@ -428,24 +442,11 @@ static int cmd_routh(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt routh_options[] = {
-	{ "--poly", "\"c_n ... c_0\"", "the polynomial, highest power first" },
-	{ "--preset", "P", "det(sI - A) of the preset's linearised stand" },
-	{ "--no-stabilizer", NULL, "with --preset: without its stabilizer" },
-	{ "--appb", NULL, "Kroeger's Appendix B quartic (two masses, a spring, a damper)" },
-	{ "--sk", "X", "with --appb: the stabilizer coefficient S_k (eq. 6.18)" },
-	{ "--sc", "Y", "with --appb: the stabilizer coefficient S_c (eq. 6.18)" },
-	{ "--no-scale", NULL, "build the array on the unscaled polynomial (s not scaled by omega0)" },
-	{ "--sk-range", "A:B:N", "with --appb and --sc-range: the stability map" },
-	{ "--sc-range", "A:B:N", "with --appb and --sk-range: the stability map" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_routh = {
 	"routh", cmd_routh,
-	"--poly \"c_n ... c_0\" | --preset P [--set PATH=VALUE]... [--no-stabilizer] "
-	"| --appb --sk X --sc Y [--no-scale] [--json FILE] | --appb --sk-range A:B:N "
-	"--sc-range A:B:N [--csv FILE]",
+	"{--poly} | {--preset} [{--set}]... [{--no-stabilizer}] | {--appb} {--sk} "
+	"{--sc} [{--no-scale}] [{--json}] | {--appb} {--sk-range} {--sc-range} "
+	"[{--csv}]",
 	"Routh-Hurwitz array, RHP count, special cases (eqs. 6.18-6.24)",
-	routh_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV
+	routh_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV, 0
 };

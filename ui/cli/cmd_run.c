@@ -28,18 +28,17 @@ static int parse(int argc, char **argv, const cli_common *co, run_args *a)
 	a->co = co;
 	a->csv = co->csv;
 	a->json = co->json;
-	for (int i = 1; i < argc; i++) {
-		const char *o = argv[i];
-		if (o[0] != '-' && !a->preset)
-			a->preset = o;
-		else {
-			fprintf(stderr, "flightstand %s: unexpected argument '%s' "
-				"(usage: flightstand %s PRESET [--set PATH=VALUE]... "
-				"[--mode stand|flight|analog] [--csv FILE] [--json FILE])\n",
-				argv[0], o, argv[0]);
-			return CLI_BAD_INPUT;
-		}
+	const cli_cmd *c = cli_command_find(argv[0]);
+	cli_list ops;
+	int rc = cli_parse(c, argc, argv, a, &ops);
+	if (rc)
+		return rc;
+	if (ops.n > 1) {
+		char msg[FS_PATH_MAX + 32];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[1]);
+		return cli_usage_error(c, msg);
 	}
+	a->preset = ops.n ? ops.v[0] : NULL;
 	if (!a->preset) {
 		fprintf(stderr, "flightstand %s: missing PRESET file\n", argv[0]);
 		return CLI_BAD_INPUT;
@@ -316,20 +315,17 @@ static int cmd_run(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt run_options[] = { { NULL, NULL, NULL } };
+static const cli_opt run_options[] = { CLI_END };
 
 const cli_cmd cli_cmd_run = {
-	"run", cmd_run,
-	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--csv FILE] "
-	"[--json FILE] [--plot FILE.svg|png|pdf]",
+	"run", cmd_run, "PRESET",
 	"simulate a firing and print its summary",
 	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
-	CLI_O_PLOT
+	CLI_O_PLOT, 0
 };
 
 const cli_cmd cli_cmd_check = {
-	"check", cmd_run,
-	"PRESET [--set PATH=VALUE]... [--mode stand|flight|analog] [--json FILE]",
+	"check", cmd_run, "PRESET",
 	"run and evaluate the preset's checks (exit 1 on failure)",
-	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON, 0
 };

@@ -16,10 +16,7 @@
 #include "json.h"
 #include "stabilizer.h"
 
-static const char usage[] =
-	"usage: flightstand stabilizer [--omega W] [--mvm M] [--sk S] [--zeta Z] "
-	"[--json FILE] | --scheme 6.37|6.42|6.48|6.49 [--sk S] [--zeta Z] "
-	"[--beta START:STOP:N] [--csv FILE] [--json FILE]";
+extern const cli_cmd cli_cmd_stabilizer;
 
 /* A --beta START:STOP:N sweep, evenly spaced, N >= 1. */
 typedef struct {
@@ -76,34 +73,49 @@ static int parse_beta(const char *v, beta_range *r)
 	return CLI_OK;
 }
 
+static int number_cb(void *ud, const char *o, const char *v)
+{
+	stab_args *a = ud;
+	double *dst = !strcmp(o, "--omega") ? &a->omega : !strcmp(o, "--mvm") ? &a->mvm
+		      : !strcmp(o, "--sk") ? &a->sk : &a->zeta;
+	if (!parse_double(v, dst))
+		return bad_number(o, v);
+	a->have_omega |= dst == &a->omega;
+	a->have_mvm |= dst == &a->mvm;
+	return CLI_OK;
+}
+
+static int beta_cb(void *ud, const char *o, const char *v)
+{
+	(void)o;
+	return parse_beta(v, &((stab_args *)ud)->beta) ? CLI_BAD_INPUT : CLI_OK;
+}
+
+static const cli_opt stabilizer_options[] = {
+	CLI_CALLBACK("--omega", "W", number_cb, "the operating frequency Omega, "
+		     "rad/s (default 20)"),
+	CLI_CALLBACK("--mvm", "M", number_cb, "the vehicle-plus-motor mass M_vm "
+		     "(default 5.698)"),
+	CLI_CALLBACK("--sk", "S", number_cb, "the stabilizer coefficient S_k "
+		     "(default 1.5)"),
+	CLI_CALLBACK("--zeta", "Z", number_cb, "the damping ratio (default 1)"),
+	CLI_STRING("--scheme", stab_args, scheme, "6.37|6.42|6.48|6.49", "an "
+		   "energy-dissipation scheme of Appendix C instead of the design"),
+	CLI_CALLBACK("--beta", "START:STOP:N", beta_cb, "with --scheme: the "
+		     "frequency ratios (default 0.2:2:10, the rows of Tables C-1 to C-4)"),
+	CLI_END
+};
+
 static int parse_args(int argc, char **argv, stab_args *a)
 {
-	for (int i = 1; i < argc; i++) {
-		const char *o = argv[i];
-		double *dst = !strcmp(o, "--omega") ? &a->omega : !strcmp(o, "--mvm") ? &a->mvm
-			      : !strcmp(o, "--sk") ? &a->sk : !strcmp(o, "--zeta") ? &a->zeta : NULL;
-		const char **str = !strcmp(o, "--scheme") ? &a->scheme : NULL;
-		bool beta = !strcmp(o, "--beta");
-		if (!dst && !str && !beta) {
-			fprintf(stderr, "flightstand stabilizer: unexpected argument "
-				"'%s' (%s)\n", o, usage);
-			return CLI_BAD_INPUT;
-		}
-		if (i + 1 >= argc) {
-			fprintf(stderr, "flightstand stabilizer: %s needs a value\n", o);
-			return CLI_BAD_INPUT;
-		}
-		const char *v = argv[++i];
-		if (dst && !parse_double(v, dst))
-			return bad_number(o, v);
-		if (dst == &a->omega)
-			a->have_omega = true;
-		if (dst == &a->mvm)
-			a->have_mvm = true;
-		if (str)
-			*str = v;
-		if (beta && parse_beta(v, &a->beta))
-			return CLI_BAD_INPUT;
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_stabilizer, argc, argv, a, &ops);
+	if (rc)
+		return rc;
+	if (ops.n) {
+		char msg[FS_PATH_MAX + 32];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[0]);
+		return cli_usage_error(&cli_cmd_stabilizer, msg);
 	}
 	if (a->json && a->csv && !strcmp(a->json, "-") && !strcmp(a->csv, "-"))
 		return bad_arg("--csv", "--csv and --json cannot both be '-'", NULL);
@@ -346,24 +358,11 @@ static int cmd_stabilizer(int argc, char **argv, const cli_common *co)
 	return run_design(&a);
 }
 
-static const cli_opt stabilizer_options[] = {
-	{ "--omega", "W", "the operating frequency Omega, rad/s (default 20)" },
-	{ "--mvm", "M", "the vehicle-plus-motor mass M_vm (default 5.698)" },
-	{ "--sk", "S", "the stabilizer coefficient S_k (default 1.5)" },
-	{ "--zeta", "Z", "the damping ratio (default 1)" },
-	{ "--scheme", "6.37|6.42|6.48|6.49", "an energy-dissipation scheme of "
-	  "Appendix C instead of the design" },
-	{ "--beta", "START:STOP:N", "with --scheme: the frequency ratios "
-	  "(default 0.2:2:10, the rows of Tables C-1 to C-4)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_stabilizer = {
 	"stabilizer", cmd_stabilizer,
-	"[--omega W] [--mvm M] [--sk S] [--zeta Z] [--json FILE] | "
-	"--scheme 6.37|6.42|6.48|6.49 [--sk S] [--zeta Z] [--beta START:STOP:N] "
-	"[--csv FILE] [--json FILE]",
+	"[{--omega}] [{--mvm}] [{--sk}] [{--zeta}] [{--json}] | "
+	"{--scheme} [{--sk}] [{--zeta}] [{--beta}] [{--csv}] [{--json}]",
 	"design the stabilizer-damper (eqs. 6.62-6.73), or a scheme's energy "
 	"dissipation (Tables C-1..C-4)",
-	stabilizer_options, CLI_O_CSV | CLI_O_JSON
+	stabilizer_options, CLI_O_CSV | CLI_O_JSON, 0
 };

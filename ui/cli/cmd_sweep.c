@@ -20,19 +20,30 @@
 
 typedef struct {
 	const char *preset, *csv, *json, *metric_list;
-	const char *params[FS_SWEEP_MAX_AXES];
-	int n_params, threads;
+	cli_list params; /* --param, repeatable */
+	int threads;
 	double max_time; /* --max-time: the estimate allowed, s (0: default) */
 } sweep_args;
 
+extern const cli_cmd cli_cmd_sweep;
+
 static int usage_error(const char *what)
 {
-	fprintf(stderr, "flightstand sweep: %s (usage: flightstand sweep PRESET "
-		"[--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M[,M...]] "
-		"[--set PATH=VALUE]... [--threads N] [--max-time S] [--csv FILE] [--json FILE])\n",
-		what);
-	return CLI_BAD_INPUT;
+	return cli_usage_error(&cli_cmd_sweep, what);
 }
+
+static const cli_opt sweep_options[] = {
+	CLI_LIST("--param", sweep_args, params, "PATH=START:STOP:N|PATH=v1,v2,...",
+		 "an axis of the grid over a preset field (repeatable; default: the "
+		 "preset's sweep:)"),
+	CLI_STRING("--metric", sweep_args, metric_list, "M[,M...]", "the run metrics "
+		   "to tabulate (default: the preset's sweep.metrics)"),
+	CLI_NUMBER("--max-time", sweep_args, max_time, "S", 0, HUGE_VAL, CLI_F_LO_OPEN,
+		   "expected seconds > 0", "refuse a sweep estimated to take longer "
+		   "(default 3600 s; one timed probe run, times the points, over the "
+		   "threads)"),
+	CLI_END
+};
 
 static int parse(int argc, char **argv, const cli_common *co, sweep_args *a)
 {
@@ -40,28 +51,18 @@ static int parse(int argc, char **argv, const cli_common *co, sweep_args *a)
 	a->csv = co->csv;
 	a->json = co->json;
 	a->threads = co->threads;
-	for (int i = 1; i < argc; i++) {
-		const char *o = argv[i];
-		bool val = i + 1 < argc;
-		if (!strcmp(o, "--param") && val) {
-			if (a->n_params >= FS_SWEEP_MAX_AXES)
-				return usage_error("too many --param axes");
-			a->params[a->n_params++] = argv[++i];
-		} else if (!strcmp(o, "--max-time") && val) {
-			char *end;
-			a->max_time = strtod(argv[++i], &end);
-			if (*end || !(a->max_time > 0) || !isfinite(a->max_time))
-				return usage_error("--max-time: expected seconds > 0");
-		} else if (!strcmp(o, "--metric") && val)
-			a->metric_list = argv[++i];
-		else if (o[0] != '-' && !a->preset)
-			a->preset = o;
-		else {
-			char msg[256];
-			snprintf(msg, sizeof msg, "unexpected argument '%s'", o);
-			return usage_error(msg);
-		}
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_sweep, argc, argv, a, &ops);
+	if (rc)
+		return rc;
+	if (a->params.n > FS_SWEEP_MAX_AXES)
+		return usage_error("too many --param axes");
+	if (ops.n > 1) {
+		char msg[256];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[1]);
+		return usage_error(msg);
 	}
+	a->preset = ops.n ? ops.v[0] : NULL;
 	return a->preset ? CLI_OK : usage_error("missing PRESET file");
 }
 
@@ -277,9 +278,9 @@ static fs_status make_sweep(const sweep_args *a, const fs_config *cfg,
 	char buf[1024];
 	int na = 0, nm = 0;
 	fs_status s = FS_OK;
-	int np = a->n_params ? a->n_params : cfg->sweep.n_params;
+	int np = a->params.n ? a->params.n : cfg->sweep.n_params;
 	for (; !s && na < np; na++) {
-		const char *t = a->n_params ? a->params[na] : cfg->sweep.params[na];
+		const char *t = a->params.n ? a->params.v[na] : cfg->sweep.params[na];
 		if ((s = fs_sweep_axis_parse(t, &axes[na], err)))
 			break;
 	}
@@ -388,7 +389,7 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 		if ((!s || s == FS_ERR_CANCELLED) && mp.rank == 0)
 			rc = outputs(&a, sw, co);
 		if (s == FS_ERR_CANCELLED && !rc)
-			rc = 130;
+			rc = CLI_INTERRUPTED;
 	}
 	if (s && s != FS_ERR_CANCELLED)
 		rc = mp.rank == 0 ? cli_fail(s, err.msg) : CLI_FAILURE;
@@ -399,22 +400,9 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt sweep_options[] = {
-	{ "--param", "PATH=START:STOP:N|PATH=v1,v2,...", "an axis of the grid "
-	  "over a preset field (repeatable; default: the preset's sweep:)" },
-	{ "--metric", "M[,M...]", "the run metrics to tabulate (default: the "
-	  "preset's sweep.metrics)" },
-	{ "--max-time", "S", "refuse a sweep estimated to take longer (default "
-	  "3600 s; one timed probe run, times the points, over the threads)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_sweep = {
-	"sweep", cmd_sweep,
-	"PRESET [--param PATH=START:STOP:N|PATH=v1,v2,...]... [--metric M,...] "
-	"[--set PATH=VALUE]... [--mode M] [--threads N] [--max-time S] [--csv FILE] [--json FILE] "
-	"[--plot FILE]",
+	"sweep", cmd_sweep, "PRESET",
 	"a grid of runs on all cores (Ctrl-C keeps what finished)",
 	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
-	CLI_O_JSON | CLI_O_PLOT
+	CLI_O_JSON | CLI_O_PLOT, 0
 };

@@ -71,33 +71,51 @@ static const char *col_text(int col)
 	return b;
 }
 
+typedef struct {
+	const char *motor;
+	bool check;
+	fs_units units;
+} thrust_args;
+
+static int units_cb(void *ud, const char *o, const char *v)
+{
+	(void)o;
+	if (fs_units_system_parse(v, &((thrust_args *)ud)->units))
+		return CLI_OK;
+	fprintf(stderr, "flightstand thrust: --units: unknown system '%s' (expected "
+		"lbf-in-s or N-m-s)\n", v);
+	return CLI_BAD_INPUT;
+}
+
+static const cli_opt thrust_options[] = {
+	CLI_STRING("--motor", thrust_args, motor, "NAME", "the motor of a "
+		   "multi-motor .eng file"),
+	CLI_CALLBACK("--units", "lbf-in-s|N-m-s", units_cb, "the unit system of the "
+		     "figures (default lbf-in-s; a preset: its model's)"),
+	CLI_FLAG("--check", thrust_args, check, "list every problem in the file with "
+		 "its line (exit 1 on an error)"),
+	CLI_END
+};
+
+extern const cli_cmd cli_cmd_thrust;
+
 static int cmd_thrust(int argc, char **argv, const cli_common *co)
 {
-	const char *path = NULL, *json = co->json, *motor = NULL;
-	bool check = false;
-	fs_units units = FS_UNITS_LBF_IN_S;
-	for (int i = 1; i < argc; i++) {
-		if (!strcmp(argv[i], "--check"))
-			check = true;
-		else if (!strcmp(argv[i], "--motor") && i + 1 < argc)
-			motor = argv[++i];
-		else if (!strcmp(argv[i], "--units") && i + 1 < argc) {
-			if (!fs_units_system_parse(argv[++i], &units)) {
-				fprintf(stderr, "flightstand thrust: --units: unknown "
-					"system '%s' (expected lbf-in-s or N-m-s)\n",
-					argv[i]);
-				return CLI_BAD_INPUT;
-			}
-		}
-		else if (argv[i][0] != '-' && !path)
-			path = argv[i];
-		else {
-			fprintf(stderr, "flightstand thrust: unexpected argument '%s' "
-				"(usage: flightstand thrust CURVE.csv|CURVE.eng|PRESET.yaml "
-				"[--motor NAME] [--units lbf-in-s|N-m-s] [--check] [--json FILE])\n", argv[i]);
-			return CLI_BAD_INPUT;
-		}
+	const char *path = NULL, *json = co->json;
+	thrust_args a = { .units = FS_UNITS_LBF_IN_S };
+	cli_list ops;
+	int prc = cli_parse(&cli_cmd_thrust, argc, argv, &a, &ops);
+	if (prc)
+		return prc;
+	if (ops.n > 1) {
+		char msg[FS_PATH_MAX + 32];
+		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[1]);
+		return cli_usage_error(&cli_cmd_thrust, msg);
 	}
+	path = ops.n ? ops.v[0] : NULL;
+	const char *motor = a.motor;
+	bool check = a.check;
+	fs_units units = a.units;
 	if (!path) {
 		fprintf(stderr, "flightstand thrust: missing CURVE file\n");
 		return CLI_BAD_INPUT;
@@ -168,17 +186,9 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 	return lint && rep.errors ? CLI_CHECK_FAIL : CLI_OK;
 }
 
-static const cli_opt thrust_options[] = {
-	{ "--motor", "NAME", "the motor of a multi-motor .eng file" },
-	{ "--units", "lbf-in-s|N-m-s", "the unit system of the figures (default lbf-in-s; a preset: its model's)" },
-	{ "--check", NULL, "list every problem in the file with its line (exit 1 on an error)" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_thrust = {
 	"thrust", cmd_thrust,
-	"CURVE.csv|CURVE.eng|PRESET.yaml [--set PATH=VALUE]... [--motor NAME] "
-	"[--units lbf-in-s|N-m-s] [--check] [--json FILE]",
+	"CURVE.csv|CURVE.eng|PRESET.yaml [{--set}]... [{--motor}] [{--units}] [{--check}] [{--json}]",
 	"impulse, burn time, peak, average; --check lists every problem",
-	thrust_options, CLI_O_SET | CLI_O_JSON
+	thrust_options, CLI_O_SET | CLI_O_JSON, 0
 };

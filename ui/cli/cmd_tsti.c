@@ -21,11 +21,7 @@
 #define TWO_PI 6.28318530717958647692
 #define MAX_POINTS 100000
 
-static const char usage[] =
-	"usage: flightstand tsti CURVE.csv|CURVE.eng|PRESET.yaml [--zeta Z] "
-	"[--fn START:STOP:N | --wn START:STOP:N] [--log] [--rated T] "
-	"[--interp linear|steffen] [--motor NAME] "
-	"[--budget ef=E,ea=E,em=E,mu=M[,target=E]] [--csv FILE] [--json FILE]";
+extern const cli_cmd cli_cmd_tsti;
 
 typedef struct {
 	const char *curve, *csv, *json, *motor;
@@ -35,7 +31,7 @@ typedef struct {
 	double zeta, rated;
 	double lo, hi; /* grid, Hz */
 	int n;
-	bool log, have_grid;
+	bool log, explicit_log, have_grid;
 	fs_interp interp;
 	bool budget, have_target;
 	fs_tsti_budget b;
@@ -137,23 +133,13 @@ static int parse_budget(const char *v, tsti_args *a)
 	return CLI_OK;
 }
 
-static int parse_option(int argc, char **argv, int *i, tsti_args *a)
+static int parse_option(void *ud, const char *o, const char *v)
 {
-	const char *o = argv[*i];
-	static const char *const takes[] = { "--zeta", "--fn", "--wn", "--rated",
-					     "--budget", "--interp", "--motor" };
-	bool known = false;
-	for (size_t k = 0; k < sizeof takes / sizeof *takes; k++)
-		known |= !strcmp(o, takes[k]);
+	tsti_args *a = ud;
 	if (!strcmp(o, "--log")) {
-		a->log = true;
+		a->log = a->explicit_log = true;
 		return CLI_OK;
 	}
-	if (!known)
-		return bad(o, "unknown option;", usage + strlen("usage: "));
-	if (*i + 1 >= argc)
-		return bad(o, "needs a value", NULL);
-	const char *v = argv[++*i];
 	if (!strcmp(o, "--zeta")) {
 		int rc = parse_num(o, v, &a->zeta);
 		return rc ? rc : a->zeta < 0 ? bad(o, "must be >= 0, got", v) : 0;
@@ -176,10 +162,26 @@ static int parse_option(int argc, char **argv, int *i, tsti_args *a)
 				return a->interp = (fs_interp)i, CLI_OK;
 		return bad(o, "expected linear or steffen, got", v);
 	}
-	if (!strcmp(o, "--motor"))
-		a->motor = v;
-	return CLI_OK;
+	return CLI_FAILURE;
 }
+
+static const cli_opt tsti_options[] = {
+	CLI_CALLBACK("--zeta", "Z", parse_option, "the stand's damping ratio (default 0)"),
+	CLI_CALLBACK("--fn", "START:STOP:N", parse_option, "natural frequencies, Hz "
+		     "(default 1:1000:200, log)"),
+	CLI_CALLBACK("--wn", "START:STOP:N", parse_option, "natural frequencies, rad/s"),
+	CLI_CALLBACK("--log", NULL, parse_option, "space an explicit grid "
+		     "logarithmically"),
+	CLI_CALLBACK("--rated", "T", parse_option, "the rated thrust the intensity is "
+		     "divided by (default: peak)"),
+	CLI_CALLBACK("--interp", "linear|steffen", parse_option, "interpolation of the "
+		     "curve (default linear)"),
+	CLI_STRING("--motor", tsti_args, motor, "NAME", "the motor of a multi-motor "
+		   ".eng file"),
+	CLI_CALLBACK("--budget", "ef=E,ea=E,em=E,mu=M[,target=E]", parse_option,
+		     "the error budget of eq. 8.5 and the lowest frequency meeting target"),
+	CLI_END
+};
 
 static int parse_args(int argc, char **argv, const cli_common *co,
 		      tsti_args *a)
@@ -187,22 +189,20 @@ static int parse_args(int argc, char **argv, const cli_common *co,
 	*a = (tsti_args){ .lo = 1, .hi = 1000, .n = 200, .log = true,
 			  .interp = FS_INTERP_LINEAR, .co = co, .csv = co->csv,
 			  .json = co->json };
-	bool explicit_log = false;
-	for (int i = 1; i < argc; i++) {
-		if (argv[i][0] == '-' && argv[i][1]) {
-			explicit_log |= !strcmp(argv[i], "--log");
-			int rc = parse_option(argc, argv, &i, a);
-			if (rc)
-				return rc;
-		} else if (!a->curve) {
-			a->curve = argv[i];
-		} else {
-			return bad(argv[i], "a second curve; give one CURVE", NULL);
-		}
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_tsti, argc, argv, a, &ops);
+	if (rc)
+		return rc;
+	if (ops.n > 1)
+		return bad(ops.v[1], "a second curve; give one CURVE", NULL);
+	a->curve = ops.n ? ops.v[0] : NULL;
+	if (!a->curve) {
+		char syn[2048];
+		cli_synopsis(&cli_cmd_tsti, syn, sizeof syn);
+		fprintf(stderr, "flightstand tsti: CURVE: missing; flightstand tsti %s\n", syn);
+		return CLI_BAD_INPUT;
 	}
-	if (!a->curve)
-		return bad("CURVE", "missing;", usage + strlen("usage: "));
-	if (a->have_grid && !explicit_log)
+	if (a->have_grid && !a->explicit_log)
 		a->log = false; /* an explicit grid is linear unless --log */
 	if (a->have_target && !a->budget)
 		return bad("--budget", "target needs the budget terms", NULL);
@@ -477,25 +477,9 @@ static int cmd_tsti(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt tsti_options[] = {
-	{ "--zeta", "Z", "the stand's damping ratio (default 0)" },
-	{ "--fn", "START:STOP:N", "natural frequencies, Hz (default 1:1000:200, log)" },
-	{ "--wn", "START:STOP:N", "natural frequencies, rad/s" },
-	{ "--log", NULL, "space an explicit grid logarithmically" },
-	{ "--rated", "T", "the rated thrust the intensity is divided by (default: peak)" },
-	{ "--interp", "linear|steffen", "interpolation of the curve (default linear)" },
-	{ "--motor", "NAME", "the motor of a multi-motor .eng file" },
-	{ "--budget", "ef=E,ea=E,em=E,mu=M[,target=E]",
-	  "the error budget of eq. 8.5 and the lowest frequency meeting target" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_tsti = {
 	"tsti", cmd_tsti,
-	"CURVE.csv|CURVE.eng|PRESET.yaml [--set PATH=VALUE]... [--zeta Z] "
-	"[--fn A:B:N | --wn A:B:N] [--log] [--rated T] [--interp linear|steffen] "
-	"[--motor NAME] [--budget ef=E,ea=E,em=E,mu=M[,target=E]] [--csv FILE] "
-	"[--json FILE] [--plot FILE]",
+	"CURVE.csv|CURVE.eng|PRESET.yaml [{--set}]... [{--zeta}] [{--fn} | {--wn}]",
 	"thrust spectral transient intensity, band vs eq. 10.13, eq. 8.5 budget",
-	tsti_options, CLI_O_SET | CLI_O_CSV | CLI_O_JSON | CLI_O_PLOT
+	tsti_options, CLI_O_SET | CLI_O_CSV | CLI_O_JSON | CLI_O_PLOT, 0
 };

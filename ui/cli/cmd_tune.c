@@ -24,37 +24,24 @@ typedef struct {
 	fs_tune_opts opts;
 } tune_args;
 
+extern const cli_cmd cli_cmd_tune;
+
 static int usage_error(const char *what)
 {
-	fprintf(stderr, "flightstand tune: %s (usage: flightstand tune PRESET "
-		"--vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI... "
-		"[--algorithm bobyqa|cobyla|direct-l|crs2] [--max-evals N] "
-		"[--xtol X] [--robust qNN|mean|pfail [--samples N] [--seed S] "
-		"[--scheme random|lhs|sobol] [--threads N]] [--set PATH=VALUE]... "
-		"[--write PRESET] [--json FILE])\n",
-		what);
-	return CLI_BAD_INPUT;
+	return cli_usage_error(&cli_cmd_tune, what);
 }
 
 static int parse_opt(tune_args *a, const char *o, const char *v)
 {
 	char *end;
-	if (!strcmp(o, "--vary"))
-		a->vary = v;
-	else if (!strcmp(o, "--objective"))
-		a->objective = v;
-	else if (!strcmp(o, "--bounds") && a->n_bounds < FS_TUNE_MAX_VARS)
+	if (!strcmp(o, "--bounds") && a->n_bounds < FS_TUNE_MAX_VARS)
 		a->bounds[a->n_bounds++] = v;
-	else if (!strcmp(o, "--write"))
-		a->write = v;
 	else if (!strcmp(o, "--robust")) {
 		a->robust = v;
 		if (!fs_tune_robust_parse(v, &a->opts))
 			return usage_error("--robust: q5..q99 (a quantile in percent), "
 					   "mean or pfail");
-	} else if (!strcmp(o, "--scheme"))
-		a->scheme = v;
-	else if (!strcmp(o, "--samples")) {
+	} else if (!strcmp(o, "--samples")) {
 		a->samples = strtol(v, &end, 10);
 		if (*end || a->samples < 2 || a->samples > 10000000)
 			return usage_error("--samples: a whole number from 2 to 10000000");
@@ -89,6 +76,35 @@ static int opt_cb(void *ud, const char *o, const char *v)
 	return parse_opt(ud, o, v);
 }
 
+static const cli_opt tune_options[] = {
+	{ .name = "--vary", .type = CLI_T_STRING, .flags = CLI_F_REQUIRED,
+	  .target = CLI_AT(tune_args, vary, const char *), .arg = "PATH[,PATH...]",
+	  .help = "the preset fields to adjust" },
+	{ .name = "--objective", .type = CLI_T_STRING, .flags = CLI_F_REQUIRED,
+	  .target = CLI_AT(tune_args, objective, const char *), .arg = "METRIC",
+	  .help = "the run metric to minimise" },
+	{ .name = "--bounds", .type = CLI_T_CALLBACK, .cb = opt_cb, .arg = "PATH=LO:HI",
+	  .flags = CLI_F_REQUIRED | CLI_F_REPEAT,
+	  .help = "the range of a varied field (one per field)" },
+	CLI_CALLBACK("--algorithm", "A", opt_cb, "bobyqa (default), cobyla, "
+		     "direct-l or crs2"),
+	CLI_CALLBACK("--max-evals", "N", opt_cb, "stop after N runs"),
+	CLI_CALLBACK("--xtol", "X", opt_cb, "relative tolerance on the fields"),
+	CLI_STRING("--write", tune_args, write, "PRESET", "save the preset with the "
+		   "tuned values"),
+	CLI_CALLBACK("--robust", "qNN|mean|pfail", opt_cb, "minimise the NN % "
+		     "quantile, the mean or P(any check fails) over the preset's "
+		     "uncertainty: samples (the same samples at every evaluation), "
+		     "reported beside the nominal optimum"),
+	CLI_CALLBACK("--samples", "N", opt_cb, "with --robust: the samples "
+		     "(default: uncertainty.samples)"),
+	CLI_CALLBACK("--seed", "S", opt_cb, "with --robust: the seed (default: "
+		     "uncertainty.seed)"),
+	CLI_STRING("--scheme", tune_args, scheme, "random|lhs|sobol", "with --robust: "
+		   "the sampling scheme"),
+	CLI_END
+};
+
 static int parse(int argc, char **argv, const cli_common *co, tune_args *a)
 {
 	memset(a, 0, sizeof *a);
@@ -96,9 +112,13 @@ static int parse(int argc, char **argv, const cli_common *co, tune_args *a)
 	a->seed = -1;
 	fs_tune_opts_default(&a->opts);
 	a->opts.threads = co->threads;
-	int rc = cli_parse_pairs(argc, argv, &a->preset, opt_cb, a, usage_error);
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_tune, argc, argv, a, &ops);
 	if (rc)
 		return rc;
+	if (ops.n > 1)
+		return usage_error("more than one PRESET");
+	a->preset = ops.n ? ops.v[0] : NULL;
 	if (!a->preset || !a->vary || !a->objective)
 		return usage_error("give PRESET, --vary and --objective");
 	return CLI_OK;
@@ -356,7 +376,7 @@ static int cmd_tune(int argc, char **argv, const cli_common *co)
 			rc = w ? cli_fail(w, err.msg) : rc;
 		}
 		if (s == FS_ERR_CANCELLED && !rc)
-			rc = 130;
+			rc = CLI_INTERRUPTED;
 	} else {
 		rc = cli_fail(s, err.msg);
 	}
@@ -366,29 +386,11 @@ static int cmd_tune(int argc, char **argv, const cli_common *co)
 	return rc;
 }
 
-static const cli_opt tune_options[] = {
-	{ "--vary", "PATH[,PATH...]", "the preset fields to adjust" },
-	{ "--objective", "METRIC", "the run metric to minimise" },
-	{ "--bounds", "PATH=LO:HI", "the range of a varied field (one per field)" },
-	{ "--algorithm", "A", "bobyqa (default), cobyla, direct-l or crs2" },
-	{ "--max-evals", "N", "stop after N runs" },
-	{ "--xtol", "X", "relative tolerance on the fields" },
-	{ "--write", "PRESET", "save the preset with the tuned values" },
-	{ "--robust", "qNN|mean|pfail", "minimise the NN % quantile, the mean or "
-	  "P(any check fails) over the preset's uncertainty: samples (the same "
-	  "samples at every evaluation), reported beside the nominal optimum" },
-	{ "--samples", "N", "with --robust: the samples (default: uncertainty.samples)" },
-	{ "--seed", "S", "with --robust: the seed (default: uncertainty.seed)" },
-	{ "--scheme", "random|lhs|sobol", "with --robust: the sampling scheme" },
-	{ NULL, NULL, NULL }
-};
-
 const cli_cmd cli_cmd_tune = {
 	"tune", cmd_tune,
-	"PRESET --vary PATH[,PATH...] --objective METRIC --bounds PATH=LO:HI... "
-	"[--algorithm bobyqa|cobyla|direct-l|crs2] [--max-evals N] [--xtol X] "
-	"[--robust qNN|mean|pfail [--samples N] [--seed S] [--scheme S]] "
-	"[--set PATH=VALUE]... [--mode M] [--threads N] [--write PRESET] [--json FILE]",
+	"PRESET {--vary} {--objective} {--bounds}... [{--robust} [{--samples}] "
+	"[{--seed}] [{--scheme}]]",
 	"NLopt search for the balance that minimises a run metric",
-	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_JSON
+	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS |
+	CLI_O_JSON, 0
 };

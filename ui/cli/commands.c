@@ -4,11 +4,14 @@
  * Redis's command table): dispatch, `flightstand --help`, `help CMD` and
  * `CMD --help`, suggestions for a mistyped command or option, --version,
  * and the one parser of the options several commands share (--set, --json,
- * --csv, --mode, --threads), so every command spells and checks them alike
- * and every error names the option the user typed.
+ * --csv, --mode, --threads, ...), so every command spells and checks them
+ * alike and every error names the option the user typed.  The usage lines
+ * come from each command's option rows (opts.c), and so do --help, the
+ * man page and the completion.
  *
- * A new command is its cmd_NAME.c (handler plus its const cli_cmd row), its
- * name in CLI_COMMAND_LIST below and its file in meson.build.
+ * A new command is its cmd_NAME.c (handler, its option rows and its const
+ * cli_cmd row), its name in CLI_COMMAND_LIST below and its file in
+ * meson.build.
  */
 #include <stdbool.h>
 #include <stdio.h>
@@ -19,6 +22,7 @@
 #include "plot.h"
 #include "preset.h"
 #include "run.h"
+#include "term.h"
 #include "tui.h"
 
 #ifndef FS_VERSION
@@ -40,28 +44,64 @@ CLI_COMMAND_LIST(CLI_DECLARE)
 const cli_cmd *const cli_commands[] = { CLI_COMMAND_LIST(CLI_ROW) NULL };
 #undef CLI_ROW
 
-/* The shared options: one row each, for help, parsing and completion. */
-static const struct {
-	unsigned bit;
-	cli_opt opt;
-} common_opts[] = {
-	{ CLI_O_SET, { "--set", "PATH=VALUE", "override a preset field, e.g. "
-		       "--set strut.k=5e5 (repeatable)" } },
-	{ CLI_O_MODE, { "--mode", "stand|flight|analog", "the run mode "
-			"(default: the preset's run.mode)" } },
-	{ CLI_O_THREADS, { "--threads", "N", "worker threads, 1 ... 256 "
-			   "(default: one per core)" } },
-	{ CLI_O_INTEGRATOR, { "--integrator", "discrete|cvode", "exact fixed-rate "
-			      "stepper or adaptive CVODE (default: the preset's "
-			      "run.integrator, discrete)" } },
-	{ CLI_O_CSV, { "--csv", "FILE", "write the results as CSV ('-': stdout)" } },
-	{ CLI_O_PLOT, { "--plot", "FILE.svg|png|pdf", "draw the results as a figure "
-			"(PLplot; the format from the extension)" } },
-	{ CLI_O_JSON, { "--json", "FILE", "write the results as JSON ('-': stdout)" } },
-};
-#define N_COMMON (sizeof common_opts / sizeof common_opts[0])
+/* The shared options: one row each, for parsing, help and completion. */
+static int set_cb(void *co, const char *opt, const char *v);
+static int mode_cb(void *co, const char *opt, const char *v);
+static int plot_cb(void *co, const char *opt, const char *v);
 
-static const cli_opt help_opt = { "--help", NULL, "print this help and exit" };
+static const cli_opt common_opts[] = {
+	{ .name = "--set", .type = CLI_T_CALLBACK, .arg = "PATH=VALUE", .cb = set_cb,
+	  .flags = CLI_F_REPEAT, .help = "override a preset field, e.g. --set "
+	  "strut.k=5e5 (repeatable)" },
+	CLI_CALLBACK("--mode", "stand|flight|analog", mode_cb, "the run mode "
+		     "(default: the preset's run.mode)"),
+	CLI_INT("--threads", cli_common, threads, "N", 1, 256, CLI_F_QUOTE,
+		"expected a whole number from 1 to 256", "worker threads, 1 ... 256 "
+		"(default: one per core)"),
+	CLI_ENUM("--integrator", cli_common, integrator, "discrete|cvode", "exact "
+		 "fixed-rate stepper or adaptive CVODE (default: the preset's "
+		 "run.integrator, discrete)"),
+	{ .name = "--csv", .type = CLI_T_STRING, .target = CLI_AT(cli_common, csv, const char *),
+	  .arg = "FILE", .flags = CLI_F_ONCE, .help = "write the results as CSV ('-': stdout)" },
+	CLI_CALLBACK("--plot", "FILE.svg|png|pdf", plot_cb, "draw the results as a "
+		     "figure (PLplot; the format from the extension)"),
+	{ .name = "--json", .type = CLI_T_STRING, .target = CLI_AT(cli_common, json, const char *),
+	  .arg = "FILE", .flags = CLI_F_ONCE, .help = "write the results as JSON ('-': stdout)" },
+	CLI_END
+};
+static const unsigned common_bits[] = {
+	CLI_O_SET, CLI_O_MODE, CLI_O_THREADS, CLI_O_INTEGRATOR, CLI_O_CSV, CLI_O_PLOT,
+	CLI_O_JSON
+};
+#define N_COMMON (sizeof common_bits / sizeof common_bits[0])
+_Static_assert(N_COMMON + 1 == sizeof common_opts / sizeof common_opts[0],
+	       "one CLI_O_* bit per common row");
+
+const cli_opt *cli_common_options(void)
+{
+	return common_opts;
+}
+
+unsigned cli_common_bit(const cli_opt *o)
+{
+	size_t i = (size_t)(o - common_opts);
+	return o >= common_opts && i < N_COMMON ? common_bits[i] : 0;
+}
+
+static const cli_opt help_opt = { .name = "--help", .short_name = 'h',
+	.type = CLI_T_FLAG, .help = "print this help and exit" };
+
+static const cli_exit_code exit_codes[] = {
+#define CLI_EXIT_ROW(name, code, text) { code, text },
+	CLI_EXIT_LIST(CLI_EXIT_ROW)
+#undef CLI_EXIT_ROW
+};
+
+const cli_exit_code *cli_exit_codes(size_t *n)
+{
+	*n = sizeof exit_codes / sizeof exit_codes[0];
+	return exit_codes;
+}
 
 const cli_cmd *cli_command_find(const char *name)
 {
@@ -189,12 +229,13 @@ static void print_opt(FILE *fp, const cli_opt *o)
 
 void cli_command_help(const cli_cmd *c, FILE *fp)
 {
-	char head[64];
+	char head[64], syn[2048];
 	snprintf(head, sizeof head, "usage: flightstand %s", c->name);
+	cli_synopsis(c, syn, sizeof syn);
 	fputs(head, fp);
-	if (c->synopsis[0]) {
+	if (syn[0]) {
 		fputc(' ', fp);
-		wrap(fp, c->synopsis, (int)strlen(head) + 1, (int)strlen(head) + 1, 79);
+		wrap(fp, syn, (int)strlen(head) + 1, (int)strlen(head) + 1, 79);
 	} else {
 		fputc('\n', fp);
 	}
@@ -203,8 +244,8 @@ void cli_command_help(const cli_cmd *c, FILE *fp)
 	for (const cli_opt *o = c->options; o && o->name; o++)
 		print_opt(fp, o);
 	for (size_t i = 0; i < N_COMMON; i++)
-		if (c->common & common_opts[i].bit)
-			print_opt(fp, &common_opts[i].opt);
+		if (c->common & common_bits[i])
+			print_opt(fp, &common_opts[i]);
 	print_opt(fp, &help_opt);
 }
 
@@ -219,9 +260,12 @@ static void print_usage(FILE *fp)
 		wrap(fp, cli_commands[i]->summary, 14, 14, 79);
 	}
 	fputs("\n`flightstand help COMMAND` or `flightstand COMMAND --help` shows a\n"
-	      "command's options.  FILE '-' is standard output.  Exit: 0 ok, 1 check\n"
-	      "failed, 2 bad input, 3 solver or I/O failure, 4 a live interlock\n"
-	      "tripped.\n", fp);
+	      "command's options; --opt=VALUE is the same as --opt VALUE.  FILE '-'\n"
+	      "is standard output.\n\nexit status:\n", fp);
+	for (size_t i = 0; i < sizeof exit_codes / sizeof exit_codes[0]; i++) {
+		fprintf(fp, "  %-5d", exit_codes[i].code);
+		wrap(fp, exit_codes[i].text, 7, 7, 79);
+	}
 }
 
 static int unknown_command(const char *name)
@@ -277,25 +321,32 @@ static void print_man(FILE *fp)
 		".I COMMAND\n[\\fIARGS\\fR]\n.br\n.B flightstand\n\\-\\-help | "
 		"\\-\\-version\n.SH DESCRIPTION\nWith no arguments on a terminal, the "
 		"interactive workbench on presets/kroeger\\-ch7.yaml; otherwise one of the "
-		"commands below.  FILE \\(aq\\-\\(aq is standard output.\n"
+		"commands below.  FILE \\(aq\\-\\(aq is standard output.  An option's "
+		"value follows it as the next argument or after an equals sign "
+		"(\\-\\-rate=20000).\n"
 		".SH COMMANDS\n", FS_VERSION);
 	for (int i = 0; cli_commands[i]; i++) {
 		const cli_cmd *c = cli_commands[i];
+		char syn[2048];
+		cli_synopsis(c, syn, sizeof syn);
 		fprintf(fp, ".SS \"%s\"\n.B flightstand %s\n", c->name, c->name);
-		roff(fp, c->synopsis);
+		roff(fp, syn);
 		fputs("\n.PP\n", fp);
 		roff(fp, c->summary);
 		fputs(".\n", fp);
 		for (const cli_opt *o = c->options; o && o->name; o++)
 			man_opt(fp, o);
 		for (size_t k = 0; k < N_COMMON; k++)
-			if (c->common & common_opts[k].bit)
-				man_opt(fp, &common_opts[k].opt);
+			if (c->common & common_bits[k])
+				man_opt(fp, &common_opts[k]);
 	}
-	fputs(".SH EXIT STATUS\n0 ok, 1 a check failed, 2 bad input (one line on "
-	      "standard error naming the file, line, column and field), 3 a solver "
-	      "or I/O failure; 130 after Ctrl\\-C stopped a sweep or a tuning (what "
-	      "finished is written).\n.SH SEE ALSO\nREADME.md, docs/cli.md, docs/tui.md, "
+	fputs(".SH EXIT STATUS\n", fp);
+	for (size_t i = 0; i < sizeof exit_codes / sizeof exit_codes[0]; i++) {
+		fprintf(fp, ".TP\n.B %d\n", exit_codes[i].code);
+		roff(fp, exit_codes[i].text);
+		fputs(".\n", fp);
+	}
+	fputs(".SH SEE ALSO\nREADME.md, docs/cli.md, docs/tui.md, "
 	      "docs/presets.md, docs/physics.md, docs/hacking.md in the source tree.\n", fp);
 }
 
@@ -352,14 +403,14 @@ static void print_completion(FILE *fp)
 		for (const cli_opt *o = c->options; o && o->name; o++)
 			complete_values(fp, o);
 		for (size_t k = 0; k < N_COMMON; k++)
-			if (c->common & common_opts[k].bit)
-				complete_values(fp, &common_opts[k].opt);
+			if (c->common & common_bits[k])
+				complete_values(fp, &common_opts[k]);
 		fputs("\t\tesac\n\t\topts=\"", fp);
 		for (const cli_opt *o = c->options; o && o->name; o++)
 			fprintf(fp, "%s ", o->name);
 		for (size_t k = 0; k < N_COMMON; k++)
-			if (c->common & common_opts[k].bit)
-				fprintf(fp, "%s ", common_opts[k].opt.name);
+			if (c->common & common_bits[k])
+				fprintf(fp, "%s ", common_opts[k].name);
 		fputs("--help\";;\n", fp);
 	}
 	fputs("\tesac\n\tif [ \"${COMP_WORDS[1]}\" = help ]; then\n\t\tCOMPREPLY=($(compgen -W \"", fp);
@@ -375,72 +426,124 @@ static void print_completion(FILE *fp)
  * line, for scripts and tests that loop over the table; --man and
  * --completion print the man page and the bash completion (the build
  * writes them from these). */
+typedef struct {
+	bool list, man, completion;
+} help_args;
+
+static const cli_opt help_options[] = {
+	CLI_FLAG("--list", help_args, list, "one line per command: its name, a tab, "
+		 "its synopsis"),
+	CLI_FLAG("--man", help_args, man, "the man page, flightstand(1), in roff"),
+	CLI_FLAG("--completion", help_args, completion, "the bash completion script"),
+	CLI_END
+};
+
+static int cmd_help(int argc, char **argv, const cli_common *co);
+
+const cli_cmd cli_cmd_help = {
+	"help", cmd_help, "[COMMAND | {--list} | {--man} | {--completion}]",
+	"the command list, or one command's options",
+	help_options, 0, 0
+};
+
 static int cmd_help(int argc, char **argv, const cli_common *co)
 {
 	(void)co;
-	if (argc < 2) {
-		print_usage(stdout);
-		return CLI_OK;
-	}
-	if (!strcmp(argv[1], "--list")) {
-		for (int i = 0; cli_commands[i]; i++)
-			printf("%s\t%s\n", cli_commands[i]->name, cli_commands[i]->synopsis);
-		return CLI_OK;
-	}
-	if (!strcmp(argv[1], "--man")) {
+	help_args a = { 0 };
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_help, argc, argv, &a, &ops);
+	if (rc)
+		return rc;
+	if (ops.n + a.list + a.man + a.completion > 1)
+		return cli_usage_error(&cli_cmd_help, "give one of COMMAND, --list, "
+				       "--man and --completion");
+	if (a.list) {
+		for (int i = 0; cli_commands[i]; i++) {
+			char syn[2048];
+			cli_synopsis(cli_commands[i], syn, sizeof syn);
+			printf("%s\t%s\n", cli_commands[i]->name, syn);
+		}
+	} else if (a.man) {
 		print_man(stdout);
-		return CLI_OK;
-	}
-	if (!strcmp(argv[1], "--completion")) {
+	} else if (a.completion) {
 		print_completion(stdout);
-		return CLI_OK;
+	} else if (ops.n) {
+		const cli_cmd *c = cli_command_find(ops.v[0]);
+		if (!c)
+			return unknown_command(ops.v[0]);
+		cli_command_help(c, stdout);
+	} else {
+		print_usage(stdout);
 	}
-	const cli_cmd *c = cli_command_find(argv[1]);
-	if (!c)
-		return unknown_command(argv[1]);
-	cli_command_help(c, stdout);
 	return CLI_OK;
 }
 
-static const cli_opt help_options[] = {
-	{ "--list", NULL, "one line per command: its name, a tab, its synopsis" },
-	{ "--man", NULL, "the man page, flightstand(1), in roff" },
-	{ "--completion", NULL, "the bash completion script" },
-	{ NULL, NULL, NULL }
+/* `flightstand tui`: its rows fill the TUI's own options (tui.h). */
+static int size_cb(void *args, const char *opt, const char *v);
+static int tui_set_cb(void *args, const char *opt, const char *v);
+static int cmd_tui(int argc, char **argv, const cli_common *co);
+
+static const cli_opt tui_options[] = {
+	CLI_FLAG("--ascii", fs_tui_opts, ascii, "plain ASCII charts and frames (no braille)"),
+	CLI_STRING("--keys", fs_tui_opts, keys, "FILE", "replay the keys of FILE headlessly "
+		   "(one key a line: F2, Enter, Down, Tab, Ctrl-S, q, text:1.6, resize:70x20)"),
+	CLI_STRING("--dump", fs_tui_opts, dump, "FILE", "with --keys: write the final "
+		   "screen there as text"),
+	CLI_CALLBACK("--size", "COLSxLINES", size_cb, "size of the scripted terminal "
+		     "(default 100x30)"),
+	CLI_ENUM("--integrator", fs_tui_opts, integrator, "discrete|cvode", "the firings' "
+		 "integrator (default: the preset's run.integrator)"),
+	{ .name = "--set", .type = CLI_T_CALLBACK, .arg = "PATH=VALUE", .cb = tui_set_cb,
+	  .flags = CLI_F_REPEAT, .help = "override a preset field before the first "
+	  "screen (repeatable; the TUI reads it itself)" },
+	CLI_END
 };
 
-const cli_cmd cli_cmd_help = {
-	"help", cmd_help, "[COMMAND | --list | --man | --completion]",
-	"the command list, or one command's options",
-	help_options, 0
+const cli_cmd cli_cmd_tui = {
+	"tui", cmd_tui, "[PRESET] [{--set}]... [{--ascii}] [{--keys} [{--dump}]]",
+	"the interactive workbench (scripted with --keys)",
+	tui_options, 0, 0
 };
+
+static int size_cb(void *args, const char *opt, const char *v)
+{
+	fs_tui_opts *o = args;
+	char why[160];
+	if (tui_size_parse(v, &o->cols, &o->lines, why, sizeof why))
+		return CLI_OK;
+	fprintf(stderr, "flightstand: tui: %s %s: %s\n", opt, v, why);
+	return CLI_BAD_INPUT;
+}
+
+static int tui_set_cb(void *args, const char *opt, const char *v)
+{
+	fs_tui_opts *o = args;
+	if (o->n_sets == FS_TUI_MAX_SETS) {
+		fprintf(stderr, "flightstand tui: %s: more than %d overrides\n", opt,
+			FS_TUI_MAX_SETS);
+		return CLI_BAD_INPUT;
+	}
+	o->sets[o->n_sets++] = v;
+	return CLI_OK;
+}
 
 static int cmd_tui(int argc, char **argv, const cli_common *co)
 {
 	(void)co;
-	return fs_tui_main(argc, argv);
+	fs_tui_opts o;
+	fs_tui_opts_default(&o);
+	cli_list ops;
+	int rc = cli_parse(&cli_cmd_tui, argc, argv, &o, &ops);
+	if (rc)
+		return rc;
+	if (ops.n > 1) {
+		fprintf(stderr, "flightstand: tui: unexpected '%s'\n", ops.v[1]);
+		return CLI_BAD_INPUT;
+	}
+	if (ops.n)
+		o.preset = ops.v[0];
+	return fs_tui_run(&o);
 }
-
-static const cli_opt tui_options[] = {
-	{ "--ascii", NULL, "plain ASCII charts and frames (no braille)" },
-	{ "--keys", "FILE", "replay the keys of FILE headlessly (one key a line: "
-	  "F2, Enter, Down, Tab, Ctrl-S, q, text:1.6, resize:70x20)" },
-	{ "--dump", "FILE", "with --keys: write the final screen there as text" },
-	{ "--size", "COLSxLINES", "size of the scripted terminal (default 100x30)" },
-	{ "--integrator", "discrete|cvode", "the firings' integrator (default: "
-	  "the preset's run.integrator)" },
-	{ "--set", "PATH=VALUE", "override a preset field before the first screen "
-	  "(repeatable; the TUI reads it itself)" },
-	{ NULL, NULL, NULL }
-};
-
-const cli_cmd cli_cmd_tui = {
-	"tui", cmd_tui,
-	"[PRESET] [--set PATH=VALUE]... [--ascii] [--keys FILE [--dump FILE]] "
-	"[--size COLSxLINES] [--integrator discrete|cvode]",
-	"the interactive workbench (scripted with --keys)",
-	tui_options, 0
-};
 
 /* ---- the shared options ----------------------------------------------- */
 
@@ -453,72 +556,79 @@ static int bad_opt(const cli_cmd *c, const char *opt, const char *fmt,
 	return CLI_BAD_INPUT;
 }
 
-static int set_common(const cli_cmd *c, cli_common *co, const char *o,
-		      const char *v)
+/* The command being dispatched, for the messages of the callbacks. */
+static const cli_cmd *current;
+
+static int set_cb(void *base, const char *o, const char *v)
 {
-	if (!strcmp(o, "--set")) {
-		const char *eq = strchr(v, '=');
-		if (!eq || eq == v || !eq[1])
-			return bad_opt(c, o, "'%s': expected PATH=VALUE, e.g. "
-				       "--set strut.k=5e5", v);
-		if (co->n_sets == CLI_MAX_SETS)
-			return bad_opt(c, o, "more than %s overrides", "64");
-		co->sets[co->n_sets++] = v;
-		return CLI_OK;
-	}
-	if (!strcmp(o, "--mode")) {
-		fs_mode m;
-		if (!fs_mode_parse(v, &m))
-			return bad_opt(c, o, "'%s': expected stand, flight or analog", v);
-		co->mode = v;
-		return CLI_OK;
-	}
-	if (!strcmp(o, "--integrator")) {
-		if (strcmp(v, "discrete") && strcmp(v, "cvode"))
-			return bad_opt(c, o, "'%s': expected discrete or cvode", v);
-		co->integrator = v;
-		return CLI_OK;
-	}
-	if (!strcmp(o, "--threads")) {
-		char *end;
-		long t = strtol(v, &end, 10);
-		if (end == v || *end || t < 1 || t > 256)
-			return bad_opt(c, o, "'%s': expected a whole number from 1 to 256", v);
-		co->threads = (int)t;
-		return CLI_OK;
-	}
-	if (!strcmp(o, "--plot") && !plot_device(v))
-		return bad_opt(c, o, "'%s': give a file name ending in .svg, .png or .pdf", v);
-	const char **dst = !strcmp(o, "--json") ? &co->json
-			 : !strcmp(o, "--plot") ? &co->plot : &co->csv;
-	if (*dst)
-		return bad_opt(c, o, "given twice (the second is '%s')", v);
-	*dst = v;
+	cli_common *co = base;
+	const char *eq = strchr(v, '=');
+	if (!eq || eq == v || !eq[1])
+		return bad_opt(current, o, "'%s': expected PATH=VALUE, e.g. "
+			       "--set strut.k=5e5", v);
+	if (co->sets.n == CLI_MAX_SETS)
+		return bad_opt(current, o, "more than %s overrides", "64");
+	co->sets.v[co->sets.n++] = v;
 	return CLI_OK;
 }
 
-static const cli_opt *find_opt(const cli_cmd *c, const char *name, bool *common)
+static int mode_cb(void *base, const char *o, const char *v)
+{
+	fs_mode m;
+	if (!fs_mode_parse(v, &m))
+		return bad_opt(current, o, "'%s': expected stand, flight or analog", v);
+	((cli_common *)base)->mode = v;
+	return CLI_OK;
+}
+
+static int plot_cb(void *base, const char *o, const char *v)
+{
+	cli_common *co = base;
+	if (!plot_device(v))
+		return bad_opt(current, o, "'%s': give a file name ending in .svg, .png "
+			       "or .pdf", v);
+	if (co->plot)
+		return bad_opt(current, o, "given twice (the second is '%s')", v);
+	co->plot = v;
+	return CLI_OK;
+}
+
+/* The row of c named by the len bytes at a ("--name", or "-x" for a short
+ * name), with *common set for a shared one; NULL if c takes none. */
+static const cli_opt *find_opt(const cli_cmd *c, const char *a, size_t len,
+			       bool *common)
 {
 	*common = false;
+	if (len == 2 && a[0] == '-' && a[1] != '-') {
+		if (a[1] == help_opt.short_name)
+			return &help_opt;
+		for (const cli_opt *o = c->options; o && o->name; o++)
+			if (o->short_name == a[1])
+				return o;
+		return NULL;
+	}
+	if (strlen(help_opt.name) == len && !strncmp(help_opt.name, a, len))
+		return &help_opt;
 	for (const cli_opt *o = c->options; o && o->name; o++)
-		if (!strcmp(o->name, name))
+		if (strlen(o->name) == len && !strncmp(o->name, a, len))
 			return o;
 	*common = true;
 	for (size_t i = 0; i < N_COMMON; i++)
-		if ((c->common & common_opts[i].bit) && !strcmp(common_opts[i].opt.name, name))
-			return &common_opts[i].opt;
+		if ((c->common & common_bits[i]) && strlen(common_opts[i].name) == len &&
+		    !strncmp(common_opts[i].name, a, len))
+			return &common_opts[i];
 	return NULL;
 }
 
-static int unknown_option(const cli_cmd *c, const char *o)
+int cli_unknown_option(const cli_cmd *c, const char *o)
 {
-	const char *names[64];
+	const char *names[80];
 	int n = 0;
-	for (const cli_opt *p = c->options; p && p->name && n < 60; p++)
+	for (const cli_opt *p = c->options; p && p->name && n < 70; p++)
 		names[n++] = p->name;
 	for (size_t i = 0; i < N_COMMON; i++)
-		if (c->common & common_opts[i].bit)
-			names[n++] = common_opts[i].opt.name;
+		if (c->common & common_bits[i])
+			names[n++] = common_opts[i].name;
 	names[n++] = help_opt.name;
 	char msg[256] = "";
 	suggest(msg, sizeof msg, o, names, n);
@@ -527,40 +637,51 @@ static int unknown_option(const cli_cmd *c, const char *o)
 	return CLI_BAD_INPUT;
 }
 
-/* Takes the shared options out of argv into *co, in place, and checks that
- * every other option is the command's and has its value.  *help is set on
- * --help / -h.  Returns a CLI code; *argc is the new count. */
-static int parse_common(const cli_cmd *c, int *argc, char **argv,
+/* Takes the shared options out of argv into *co and writes the rest to
+ * out (the operands, and each own option as its row's name and, when it
+ * takes one, its value: "--opt=value" becomes two words).  Every option
+ * must be c's, with its value.  *help is set on --help / -h.  Returns a
+ * CLI code; *argc is the count of out. */
+static int parse_common(const cli_cmd *c, int *argc, char **argv, char **out,
 			cli_common *co, bool *help)
 {
-	int j = 1;
+	int j = 0;
+	out[j++] = argv[0];
 	for (int i = 1; i < *argc; i++) {
 		const char *a = argv[i];
-		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+		if (a[0] != '-' || !a[1]) { /* an operand, or "-" */
+			out[j++] = argv[i];
+			continue;
+		}
+		const char *eq = a[1] == '-' ? strchr(a, '=') : NULL;
+		size_t len = eq ? (size_t)(eq - a) : strlen(a);
+		bool common;
+		const cli_opt *o = find_opt(c, a, len, &common);
+		if (!o) {
+			char name[128];
+			snprintf(name, sizeof name, "%.*s", (int)(len < 100 ? len : 100), a);
+			return cli_unknown_option(c, name);
+		}
+		if (o == &help_opt) {
 			*help = true;
 			return CLI_OK;
 		}
-		if (a[0] != '-' || !a[1]) { /* an operand, or "-" */
-			argv[j++] = argv[i];
-			continue;
-		}
-		bool common;
-		const cli_opt *o = find_opt(c, a, &common);
-		if (!o)
-			return unknown_option(c, a);
-		if (o->arg && i + 1 >= *argc)
-			return bad_opt(c, a, "needs a value (%s)", o->arg);
+		if (!o->arg && eq)
+			return bad_opt(c, o->name, "takes no value (given '%s')", eq + 1);
+		if (o->arg && !eq && i + 1 >= *argc)
+			return bad_opt(c, o->name, "needs a value (%s)", o->arg);
+		const char *v = !o->arg ? NULL : eq ? eq + 1 : argv[++i];
 		if (common) {
-			int rc = set_common(c, co, a, argv[++i]);
+			int rc = cli_opt_apply(c, o, co, v);
 			if (rc)
 				return rc;
 			continue;
 		}
-		argv[j++] = argv[i];
-		if (o->arg)
-			argv[j++] = argv[++i];
+		out[j++] = (char *)o->name;
+		if (v)
+			out[j++] = (char *)v;
 	}
-	argv[j] = NULL;
+	out[j] = NULL;
 	*argc = j;
 	return CLI_OK;
 }
@@ -589,12 +710,18 @@ int cli_dispatch(int argc, char **argv)
 	memset(&co, 0, sizeof co);
 	bool help = false;
 	int n = argc - 1;
-	int rc = parse_common(c, &n, argv + 1, &co, &help);
-	if (help) {
+	/* each "--opt=value" may become two words */
+	char **out = malloc(sizeof *out * (2 * (size_t)n + 1));
+	if (!out)
+		return cli_fail(FS_ERR_NOMEM, "out of memory");
+	current = c;
+	int rc = parse_common(c, &n, argv + 1, out, &co, &help);
+	if (help)
 		cli_command_help(c, stdout);
-		return CLI_OK;
-	}
-	return rc ? rc : c->run(n, argv + 1, &co);
+	else if (!rc)
+		rc = c->run(n, out, &co);
+	free(out);
+	return rc;
 }
 
 /* ---- --plot ----------------------------------------------------------- */

@@ -17,9 +17,9 @@ fs_status cli_load_curve(const char *path, const char *motor, fs_interp interp,
 	fs_status s = fs_format_require(path, 1, "CURVE", &f, err);
 	if (s)
 		return s;
-	if (co && co->n_sets && f != FS_FORMAT_YAML)
+	if (co && co->sets.n && f != FS_FORMAT_YAML)
 		return fs_error_set(err, FS_ERR_INPUT, "--set %s: needs a PRESET.yaml, "
-				    "not a curve file (%s)", co->sets[0], path);
+				    "not a curve file (%s)", co->sets.v[0], path);
 	if (f == FS_FORMAT_YAML) {
 		fs_config *cfg = malloc(sizeof *cfg);
 		s = cfg ? cli_load_preset(path, co, cfg, err)

@@ -1,9 +1,11 @@
-# The flightstand binary: main.c, the command table (commands.c) and one
-# cmd_NAME.c per command (its handler and its table row).
-# (cli_sources is also linked, main renamed, by the tests/fuzz harnesses.)
-cli_sources = files(
-  'main.c',
+# fs_cli: the command table (commands.c), the option rows' parser
+# (opts.c), the shared helpers (util.c) and one cmd_NAME.c per command
+# (its handler and its table row), a static library that the flightstand
+# binary (main.c) and the fuzz harnesses (tests/fuzz) link.
+fs_cli_lib = static_library('fs_cli',
   'commands.c',
+  'opts.c',
+  'util.c',
   'cli_loop.c',
   'cli_mpi.c',
   'cmd_fidelity.c',
@@ -24,10 +26,14 @@ cli_sources = files(
   'cmd_tsti.c',
   'cmd_tune.c',
   'curve.c',
-  'json.c')
-flightstand_exe = executable('flightstand', cli_sources,
+  'json.c',
   c_args : ['-DFS_VERSION="' + meson.project_version() + '"'],
-  dependencies : [flightstand_dep, fs_tui_dep, fs_plot_dep, jansson_dep],
+  dependencies : [flightstand_dep, fs_ui_common_dep, fs_tui_dep, fs_plot_dep, jansson_dep])
+fs_cli_dep = declare_dependency(link_with : fs_cli_lib,
+  include_directories : include_directories('.'),
+  dependencies : [flightstand_dep, fs_ui_common_dep, fs_tui_dep, fs_plot_dep, jansson_dep])
+flightstand_exe = executable('flightstand', 'main.c',
+  dependencies : [fs_cli_dep],
   install : true)
 
 # The modules the binary loads when it needs them (ui/module/module.h),

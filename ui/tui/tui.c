@@ -20,6 +20,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "overrides.h"
 #include "safefile.h"
 #include "preset.h"
 #include "term.h"
@@ -28,27 +29,9 @@
 #define TAG_SAVE (-1)
 #define TAG_PLOT (-2)
 
-static const char usage[] =
-	"usage: flightstand tui [PRESET] [--ascii] [--keys FILE [--dump FILE]]\n"
-	"                       [--size COLSxLINES] [--integrator discrete|cvode]\n"
-	"  PRESET       preset to open (default presets/kroeger-ch7.yaml)\n"
-	"  --ascii      plain ASCII charts and frames (no braille)\n"
-	"  --keys FILE  replay the keys of FILE headlessly (one key a line:\n"
-	"               F2, Enter, Down, Tab, Ctrl-S, q, text:1.6, resize:70x20)\n"
-	"  --dump FILE  write the final screen there as text\n"
-	"  --size WxH   size of the scripted terminal (default 100x30)\n"
-	"  --integrator discrete|cvode  the firing's integrator (default: the\n"
-	"               preset's run.integrator)\n"
-	"  --set PATH=VALUE  override a preset field (repeatable)\n";
-
-#define MAX_SETS 64
-
 typedef struct {
-	const char *preset, *keys, *dump, *profile, *integrator;
-	bool ascii;
-	int cols, lines;
-	const char *sets[MAX_SETS]; /* --set PATH=VALUE, applied after loading */
-	int n_sets;
+	fs_tui_opts o;
+	const char *preset, *profile;
 } options;
 
 void tui_msg(tui_app *app, bool error, const char *fmt, ...)
@@ -446,38 +429,17 @@ static void run_loop(tui_app *app, loop_io *io)
 
 /* ----------------------------------------------------------- setup */
 
-static int parse_args(int argc, char **argv, options *o)
+void fs_tui_opts_default(fs_tui_opts *o)
 {
-	*o = (options){NULL, NULL, NULL, NULL, NULL, false, 100, 30, {NULL}, 0};
-	for (int i = 1; i < argc; i++) {
-		const char *a = argv[i];
-		if (!strcmp(a, "--ascii"))
-			o->ascii = true;
-		else if (!strcmp(a, "--keys") && i + 1 < argc)
-			o->keys = argv[++i];
-		else if (!strcmp(a, "--dump") && i + 1 < argc)
-			o->dump = argv[++i];
-		else if (!strcmp(a, "--integrator") && i + 1 < argc)
-			o->integrator = argv[++i];
-		else if (!strcmp(a, "--set") && i + 1 < argc && o->n_sets < MAX_SETS)
-			o->sets[o->n_sets++] = argv[++i];
-		else if (!strcmp(a, "--size") && i + 1 < argc) {
-			char why[160];
-			if (!tui_size_parse(argv[++i], &o->cols, &o->lines, why, sizeof why))
-				return fprintf(stderr, "flightstand: tui: --size %s: %s\n",
-					       argv[i], why), FS_EXIT_BAD_INPUT;
-		} else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
-			return fputs(usage, stdout), -1;
-		else if (a[0] == '-' || o->preset)
-			return fprintf(stderr, "flightstand: tui: unexpected '%s'\n%s",
-				       a, usage), FS_EXIT_BAD_INPUT;
-		else
-			o->preset = a;
-	}
-	if (o->dump && !o->keys)
+	*o = (fs_tui_opts){ .cols = 100, .lines = 30 };
+}
+
+static int check_opts(const fs_tui_opts *in, options *o)
+{
+	o->o = *in;
+	if (o->o.dump && !o->o.keys)
 		return fprintf(stderr, "flightstand: tui: --dump needs --keys\n"), FS_EXIT_BAD_INPUT;
-	if (!o->preset)
-		o->preset = "presets/kroeger-ch7.yaml";
+	o->preset = in->preset ? in->preset : "presets/kroeger-ch7.yaml";
 	o->profile = getenv("FS_TUI_PROFILE");
 	return FS_EXIT_OK;
 }
@@ -512,27 +474,18 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 {
 	fs_error err;
 	fs_error_clear(&err);
-	fs_status st = fs_preset_parse(o->preset, &app->cfg, &err);
-	for (int i = 0; !st && i < o->n_sets; i++)
-		st = fs_preset_set(&app->cfg, o->sets[i], &err);
-	if (!st)
-		st = fs_preset_finish(&app->cfg, &err);
+	fs_overrides ov = { o->o.sets, o->o.n_sets, NULL, o->o.integrator };
+	fs_status st = fs_overrides_load(o->preset, &ov, &app->cfg, &err);
 	if (st)
 		return fprintf(stderr, "flightstand: %s\n", err.msg), fs_status_exit_code(st);
-	if (o->integrator) {
-		char set[64];
-		snprintf(set, sizeof set, "run.integrator=%s", o->integrator);
-		if (fs_preset_set(&app->cfg, set, &err) || fs_preset_finish(&app->cfg, &err))
-			return fprintf(stderr, "flightstand: --integrator: %s\n", err.msg), FS_EXIT_BAD_INPUT;
-	}
 	snprintf(app->path, sizeof app->path, "%s", o->preset);
 	char msg[600];
-	if (o->keys && !tui_script_load(o->keys, script, msg, sizeof msg))
+	if (o->o.keys && !tui_script_load(o->o.keys, script, msg, sizeof msg))
 		return fprintf(stderr, "flightstand: %s\n", msg), FS_EXIT_BAD_INPUT;
-	app->ascii = o->ascii || !utf8_locale();
-	app->scripted = o->keys != NULL;
+	app->ascii = o->o.ascii || !utf8_locale();
+	app->scripted = o->o.keys != NULL;
 	tui_msg(app, false, "%s%s", app->cfg.name[0] ? app->cfg.name : "preset loaded",
-		app->ascii && !o->ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
+		app->ascii && !o->o.ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
 	if (!create_screens(app))
 		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
 	return FS_EXIT_OK;
@@ -541,8 +494,8 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 static int run_tui(tui_app *app, const options *o, tui_script *script)
 {
 	char msg[256];
-	loop_io io = {NULL, o->keys ? script : NULL, NULL};
-	io.term = o->keys ? tui_term_open_virtual(o->cols, o->lines, &app->color, msg, sizeof msg)
+	loop_io io = {NULL, o->o.keys ? script : NULL, NULL};
+	io.term = o->o.keys ? tui_term_open_virtual(o->o.cols, o->o.lines, &app->color, msg, sizeof msg)
 			  : tui_term_open(&app->color, msg, sizeof msg);
 	if (!io.term)
 		return fprintf(stderr, "flightstand: tui: %s\n", msg), FS_EXIT_FAILURE;
@@ -552,22 +505,22 @@ static int run_tui(tui_app *app, const options *o, tui_script *script)
 	if (o->profile && fs_safefile_open(o->profile, FS_SAFEFILE_APPEND, &prof, &perr) == FS_OK)
 		io.profile = fs_safefile_stream(prof);
 	run_loop(app, &io);
-	bool dumped = !o->dump || tui_term_dump(o->dump);
+	bool dumped = !o->o.dump || tui_term_dump(o->o.dump);
 	tui_term_close(&io.term);
 	bool logged = !o->profile || (prof && fs_safefile_commit(&prof, &perr) == FS_OK);
 	if (!logged)
 		return fprintf(stderr, "flightstand: %s\n", perr.msg), 3;
 	if (!dumped)
-		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->dump), FS_EXIT_FAILURE;
+		return fprintf(stderr, "flightstand: %s: cannot write the dump\n", o->o.dump), FS_EXIT_FAILURE;
 	return FS_EXIT_OK;
 }
 
-int fs_tui_main(int argc, char **argv)
+int fs_tui_run(const fs_tui_opts *in)
 {
 	options o;
-	int rc = parse_args(argc, argv, &o);
+	int rc = check_opts(in, &o);
 	if (rc)
-		return rc < 0 ? FS_EXIT_OK : rc;
+		return rc;
 	setlocale(LC_ALL, "");
 	tui_app *app = calloc(1, sizeof *app);
 	tui_script script = {NULL, 0, 0};

@@ -25,12 +25,26 @@
 #include "plot.h"
 #include "status.h"
 
-/* Entry point of `flightstand tui [PRESET] [--ascii] [--keys FILE --dump
- * FILE] [--size COLSxLINES]`.  Returns a CLI exit code: 0 after a normal
- * quit, 2 for bad arguments or a preset that does not load (message on
+/* The options of `flightstand tui` (the CLI's rows fill them). */
+#define FS_TUI_MAX_SETS 64
+typedef struct {
+	const char *preset;      /* NULL: presets/kroeger-ch7.yaml          */
+	const char *keys, *dump; /* --keys FILE [--dump FILE]: scripted      */
+	const char *integrator;  /* discrete|cvode; NULL: the preset's       */
+	bool ascii;
+	int cols, lines;         /* the scripted terminal (default 100x30)  */
+	const char *sets[FS_TUI_MAX_SETS]; /* --set PATH=VALUE, in order    */
+	int n_sets;
+} fs_tui_opts;
+
+/* The defaults into *o (OUT). */
+void fs_tui_opts_default(fs_tui_opts *o);
+
+/* Runs the workbench with o.  Returns a CLI exit code: 0 after a normal
+ * quit, 2 for bad options or a preset that does not load (message on
  * stderr, before the terminal is touched), 3 when the terminal cannot be
  * set up. */
-int fs_tui_main(int argc, char **argv);
+int fs_tui_run(const fs_tui_opts *o);
 
 /* ------------------------------------------------------------ masks */
 
