@@ -152,5 +152,5 @@ const cli_cmd cli_cmd_fidelity = {
 	"fidelity", cmd_fidelity, "PRESET",
 	"the stand against flight per channel and elastic mode, beside the "
 	"predicted ratio (docs/fidelity.md)",
-	fidelity_options, CLI_O_SET | CLI_O_JSON, 0
+	fidelity_options, CLI_O_SET | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

@@ -294,5 +294,5 @@ const cli_cmd cli_cmd_psd = {
 	"psd", cmd_psd, "PRESET",
 	"vibration spectrum (Welch PSD, band RMS, peaks) of a channel",
 	psd_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
-	CLI_O_PLOT, 0
+	CLI_O_PLOT, CLI_C_USAGE_IN_ERRORS
 };

@@ -404,5 +404,5 @@ const cli_cmd cli_cmd_sweep = {
 	"sweep", cmd_sweep, "PRESET",
 	"a grid of runs on all cores (Ctrl-C keeps what finished)",
 	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
-	CLI_O_JSON | CLI_O_PLOT, 0
+	CLI_O_JSON | CLI_O_PLOT, CLI_C_USAGE_IN_ERRORS
 };

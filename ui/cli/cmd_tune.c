@@ -392,5 +392,5 @@ const cli_cmd cli_cmd_tune = {
 	"[{--seed}] [{--scheme}]]",
 	"NLopt search for the balance that minimises a run metric",
 	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS |
-	CLI_O_JSON, 0
+	CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

@@ -454,9 +454,6 @@ static int cmd_help(int argc, char **argv, const cli_common *co)
 	int rc = cli_parse(&cli_cmd_help, argc, argv, &a, &ops);
 	if (rc)
 		return rc;
-	if (ops.n + a.list + a.man + a.completion > 1)
-		return cli_usage_error(&cli_cmd_help, "give one of COMMAND, --list, "
-				       "--man and --completion");
 	if (a.list) {
 		for (int i = 0; cli_commands[i]; i++) {
 			char syn[2048];
@@ -491,8 +488,9 @@ static const cli_opt tui_options[] = {
 		   "screen there as text"),
 	CLI_CALLBACK("--size", "COLSxLINES", size_cb, "size of the scripted terminal "
 		     "(default 100x30)"),
-	CLI_ENUM("--integrator", fs_tui_opts, integrator, "discrete|cvode", "the firings' "
-		 "integrator (default: the preset's run.integrator)"),
+	/* checked by the loader, whose message names the core's choices */
+	CLI_STRING("--integrator", fs_tui_opts, integrator, "discrete|cvode", "the "
+		   "firings' integrator (default: the preset's run.integrator)"),
 	{ .name = "--set", .type = CLI_T_CALLBACK, .arg = "PATH=VALUE", .cb = tui_set_cb,
 	  .flags = CLI_F_REPEAT, .help = "override a preset field before the first "
 	  "screen (repeatable; the TUI reads it itself)" },
