@@ -4,7 +4,9 @@
 # `flightstand help --list`, so a new command is covered by itself),
 # --version against the meson project version, suggestions for mistyped
 # commands and options, and the one parser of the shared options (--set,
-# --json, --csv, --mode, --threads) on every command that takes them.
+# --json, --csv, --mode, --threads) on every command that takes them; every
+# option of every command in its usage line, man page and completion;
+# --opt=value; the exit-code table in --help, the man page and docs/cli.md.
 #
 # usage: tests/cli/test_commands.sh path/to/flightstand SOURCE_ROOT VERSION \
 #            [MAN_PAGE BASH_COMPLETION]   (the files the build generated)
@@ -70,6 +72,110 @@ while IFS=$'\t' read -r name synopsis; do
 		flunk "help $name prints the same as $name --help" "exit $rc"
 	fi
 done <"$TMP/list"
+
+# --- every option a command accepts is in its usage, --help, man page and
+# completion (all written from the option rows; checked here from outside) --
+# The options --help lists are accepted: "CMD OPT [VALUE] --help" reaches
+# --help (an option the command does not take is refused before it).
+man_section() { # the .SS section of command $1 in the man page
+	awk -v c=".SS \"$1\"" '$0 == c {on = 1; next} /^\.S[SH] / {on = 0} on' "$MAN"
+}
+why=""
+while IFS=$'\t' read -r name synopsis; do
+	run_fs "$name" --help
+	cp "$TMP/out" "$TMP/h.$name"
+	usage=$(sed '/^$/q' "$TMP/h.$name" | tr -s ' \n' '  ')
+	opts=$(sed '1,/^options:$/d' "$TMP/h.$name" | sed -n 's/^  \(--[a-z0-9-]*\).*/\1/p' | grep -vx -- --help)
+	if [ -n "$COMPLETION" ]; then
+		comp=" $(bash -c 'source "$1"; COMP_WORDS=(flightstand "$2" -); COMP_CWORD=2; _flightstand; printf "%s " "${COMPREPLY[@]}"' _ "$COMPLETION" "$name") "
+		sect=$(man_section "$name" | sed 's/\\-/-/g')
+	fi
+	for o in $opts; do
+		arg=$(sed -n "s/^  $o \([^ ]*\).*/\1/p" "$TMP/h.$name" | head -1)
+		# accepted: --help is reached, or the value (x) is what is refused
+		run_fs "$name" "$o" ${arg:+x} --help
+		{ [ "$rc" -eq 0 ] && head -1 "$TMP/out" | grep -q "^usage: flightstand $name"; } ||
+			{ [ "$rc" -eq 2 ] && ! grep -q "unknown option" "$TMP/err"; } ||
+			why="$why $name $o: not accepted (exit $rc: $(head -c 120 "$TMP/err"));"
+		case " $usage " in *[\ \[\(]"$o"[]\ \|\)]*) ;; *) why="$why $name $o: not in its usage line;" ;; esac
+		if [ -n "$COMPLETION" ]; then
+			case "$comp" in *" $o "*) ;; *) why="$why $name $o: not in the completion;" ;; esac
+			printf '%s\n' "$sect" | grep -q -- "^\.B $o\b" || why="$why $name $o: not in the man page;"
+		fi
+	done
+	# and the other way: the usage line names no option the command lacks
+	for o in $(echo "$usage" | grep -o -- '--[a-z][a-z0-9-]*' | sort -u); do
+		printf '%s\n' $opts --help | grep -qx -- "$o" || why="$why $name: usage names $o, which --help does not list;"
+	done
+done <"$TMP/list"
+if [ -z "$why" ]; then
+	pass "every option of every command is accepted and in its usage line, man page and completion"
+else
+	flunk "every option of every command is in its usage line, man page and completion" "$why"
+fi
+
+# --opt=value is --opt value; a flag takes no value.
+run_fs stabilizer --omega 21.5 --mvm 5.698 --json -
+cp "$TMP/out" "$TMP/sep"
+run_fs stabilizer --omega=21.5 --mvm=5.698 --json=-
+if [ "$rc" -eq 0 ] && [ -s "$TMP/out" ] && cmp -s "$TMP/out" "$TMP/sep"; then
+	pass "--omega=21.5 --json=- is --omega 21.5 --json -"
+else
+	flunk "--omega=21.5 --json=- is --omega 21.5 --json -" "exit $rc"
+fi
+run_fs thrust presets/kroeger-ch7.yaml --set=thrust.peak=5600 --json=-
+got=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["peak"])' "$TMP/out" 2>/dev/null)
+if [ "$rc" -eq 0 ] && [ "$got" = 5600.0 ] || [ "$got" = 5600 ]; then
+	pass "--set=PATH=VALUE splits at the first '=' (thrust.peak=5600)"
+else
+	flunk "--set=PATH=VALUE splits at the first '='" "exit $rc, peak $got"
+fi
+run_fs nichols --num 1 --den "1 1" --points=7 --json -
+a=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["w_rad_s"]))' "$TMP/out" 2>/dev/null)
+cp "$TMP/out" "$TMP/eq"
+run_fs nichols --num 1 --den "1 1" --points 7 --json -
+if [ "$a" = 7 ] && cmp -s "$TMP/out" "$TMP/eq"; then pass "--points=7 is --points 7 (nichols gives the same 7 points)"; else flunk "--points=7 is --points 7" "got ${a:-none} points"; fi
+bad "a flag given =VALUE is refused" "flightstand live: --no-fifo: takes no value" \
+	-- live presets/kroeger-ch7.yaml --backend sim --no-fifo=1
+bad "--thread=2 names --thread and suggests --threads" "flightstand sweep: --thread: unknown option" \
+	"did you mean '--threads'?" -- sweep presets/kroeger-ch7.yaml --thread=2
+bad "--rate= with a bad value names the option" "flightstand live: --rate: expected a rate in (0, 1e6] Hz" \
+	-- live presets/kroeger-ch7.yaml --backend=sim --rate=0
+bad "--json= (an empty value) is a value, not a missing one" "flightstand run: --json: given twice" \
+	-- run presets/kroeger-ch7.yaml --json= --json=b
+# a value that looks like an option is the option's value, not split
+run_fs fit tests/data/no-such.csv --terms=2 --period --5
+if [ "$rc" -eq 2 ] && grep -qF -- "--period '--5'" "$TMP/err"; then
+	pass "--period --5: the word after an option is its value"
+else
+	flunk "--period --5: the word after an option is its value" "exit $rc: $(head -c 200 "$TMP/err")"
+fi
+
+# --- the exit codes: one table, printed whole by --help, the man page's
+# EXIT STATUS and docs/cli.md -------------------------------------------------
+run_fs --help
+sed -n '/^exit status:$/,$p' "$TMP/out" | tail -n +2 | awk '/^  [0-9]/ {if (c != "") print c "\t" t; c = $1; $1 = ""; t = substr($0, 2); next} {sub(/^ +/, ""); t = t " " $0} END {print c "\t" t}' >"$TMP/exit.help"
+codes=$(cut -f1 "$TMP/exit.help" | tr '\n' ' ')
+if [ "$codes" = "0 1 2 3 4 130 " ]; then
+	pass "--help lists the exit codes 0 1 2 3 4 130"
+else
+	flunk "--help lists the exit codes 0 1 2 3 4 130" "got: $codes"
+fi
+if [ -n "$MAN" ]; then
+	awk '/^\.SH EXIT STATUS/ {on = 1; next} /^\.SH / {on = 0} on' "$MAN" |
+		awk '/^\.TP/ {next} /^\.B / {c = $2; next} c != "" {gsub(/\\-/, "-"); sub(/\.$/, ""); print c "\t" $0; c = ""}' >"$TMP/exit.man"
+	if cmp -s "$TMP/exit.help" "$TMP/exit.man"; then
+		pass "the man page's EXIT STATUS is --help's table, code for code and word for word"
+	else
+		flunk "the man page's EXIT STATUS is --help's table" "$(diff "$TMP/exit.help" "$TMP/exit.man" | head -5)"
+	fi
+fi
+sed -n 's/^| `\([0-9]*\)` | \(.*\) |$/\1\t\2/p' docs/cli.md >"$TMP/exit.doc"
+if cmp -s "$TMP/exit.help" "$TMP/exit.doc"; then
+	pass "docs/cli.md's exit-code table is --help's"
+else
+	flunk "docs/cli.md's exit-code table is --help's" "$(diff "$TMP/exit.help" "$TMP/exit.doc" | head -5)"
+fi
 
 # -h anywhere among a command's arguments is help, not an error.
 run_fs sweep presets/kroeger-ch7.yaml --param strut.k=1:2:2 -h
