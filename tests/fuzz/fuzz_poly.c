@@ -1,7 +1,8 @@
 /* fuzz_poly.c - the CLI's polynomial and zpk parsers (ui/cli) and the loop
  * they build.  The first byte picks --num/--den ("NUM|DEN") or --zpk
  * ("Z;P;K"); bad text gets a one-line message and exit 2, never a crash.
- * The CLI's parsers live in ui/cli/cli_loop.c (linked with main renamed). */
+ * The CLI's parsers live in ui/cli/cli_loop.c, in the fs_cli static library
+ * the flightstand binary links too. */
 #include <assert.h>
 
 #include "fuzz-util.h"
