@@ -108,7 +108,7 @@ typedef struct cli_opt {
 	size_t target;     /* offsetof the member in the argument struct    */
 	const char *arg;   /* the value's name ("HZ"); NULL: a flag         */
 	const char *help;  /* one line                                      */
-	double lo, hi;     /* NUMBER, INT: the range                        */
+	double lo, hi;     /* NUMBER, INT: the range (both 0: any value)    */
 	unsigned flags;    /* CLI_F_*                                       */
 	const char *what;  /* a bad value's message (NULL: the type's own)  */
 	cli_opt_cb cb;     /* CALLBACK                                      */

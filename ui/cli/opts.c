@@ -16,7 +16,7 @@
 
 /* ---- the usage line ---------------------------------------------------- */
 
-/* "--opt ARG" (or "--opt") of o into buf at *len. */
+/* Appends fmt with a and b to buf at *len (truncated at n). */
 static void put(char *buf, size_t n, size_t *len, const char *fmt, const char *a,
 		const char *b)
 {
@@ -24,6 +24,7 @@ static void put(char *buf, size_t n, size_t *len, const char *fmt, const char *a
 		*len += (size_t)snprintf(buf + *len, n - *len, fmt, a, b);
 }
 
+/* "--opt ARG" (or "--opt") of o into buf at *len. */
 static void put_row(char *buf, size_t n, size_t *len, const cli_opt *o)
 {
 	put(buf, n, len, "%s%s", o->name, o->arg ? " " : "");
@@ -116,6 +117,7 @@ int cli_bad_value(const cli_cmd *c, const cli_opt *o, const char *value,
 
 /* ---- values ------------------------------------------------------------ */
 
+/* Whether v is in o's range; lo = hi = 0 is no range. */
 static bool in_range(const cli_opt *o, double v)
 {
 	bool lo = o->flags & CLI_F_LO_OPEN ? v > o->lo : v >= o->lo;
@@ -226,10 +228,10 @@ int cli_parse(const cli_cmd *c, int argc, char **argv, void *args,
 				o = k;
 		if (!o)
 			return cli_unknown_option(c, a);
-		if (o->arg && i + 1 >= argc) {
-			char msg[128];
-			snprintf(msg, sizeof msg, "needs a value (%s)", o->arg);
-			return cli_bad_value(c, &(cli_opt){ .name = o->name }, "", msg);
+		if (o->arg && i + 1 >= argc) { /* the dispatcher checks this first */
+			fprintf(stderr, "flightstand %s: %s: needs a value (%s)\n",
+				c->name, o->name, o->arg);
+			return CLI_BAD_INPUT;
 		}
 		int rc = cli_opt_apply(c, o, args, o->arg ? argv[++i] : NULL);
 		if (rc)
