@@ -53,6 +53,7 @@ void fs_config_init(fs_config *c)
 	l->cpu = -1;
 	l->priority = 80;
 	l->ring_samples = 131072;
+	l->computer = FS_LIVE_COMPUTER_HELD;
 	c->uncertainty.samples = 1000;
 	c->uncertainty.seed = 1;
 	c->uncertainty.scheme = FS_SCHEME_RANDOM;
@@ -78,6 +79,7 @@ const char *const fs_mode_names[] = {"stand", "flight", "analog", NULL};
 #define mode_names fs_mode_names
 
 const char *const fs_compensation_names[] = {"none", "dalembert", NULL};
+const char *const fs_live_computer_names[] = {"held", "model", NULL};
 
 const char *fs_mode_name(fs_mode m)
 {

@@ -120,6 +120,13 @@ typedef enum {
 	FS_OVERRUN_TOLERATE  /* count them, never trip                        */
 } fs_overrun_policy;
 
+/* The computer side (computer.h, docs/live.md "The computer"). */
+typedef enum {
+	FS_LIVE_COMPUTER_HELD,  /* the analog with F and Fi held over the period */
+	FS_LIVE_COMPUTER_MODEL  /* the analog with a model of the motor on the
+				   strut, mean-matched command                 */
+} fs_live_computer;
+
 typedef struct {
 	double rate_hz;          /* loop rate (20000)                         */
 	double duration_s;       /* firing length; 0 = run.duration (0)       */
@@ -145,6 +152,7 @@ typedef struct {
 	long cpu;                /* CPU for the loop thread, -1 = any (-1)    */
 	long priority;           /* SCHED_FIFO priority, 1..99 (80)           */
 	long ring_samples;       /* log ring capacity, samples (131072)       */
+	fs_live_computer computer; /* held or model (held)                    */
 } fs_live_spec;
 
 #define FS_MAX_SWEEP_AXES 4
@@ -282,6 +290,7 @@ extern const char *const fs_mode_names[];
 const char *fs_mode_name(fs_mode m);
 /* "none", "dalembert" (the preset's names; NULL-terminated table). */
 extern const char *const fs_compensation_names[];
+extern const char *const fs_live_computer_names[];
 const char *fs_integrator_name(fs_integrator i);
 /* Parses "stand", "flight", "analog"; returns false if unknown. */
 bool fs_mode_parse(const char *s, fs_mode *out /* OUT */);

@@ -2,8 +2,8 @@
  * discrete.h - exact fixed-rate discretisation of the stand, flight and
  * analog equations (system.h), for offline runs and for the live computer.
  *
- * Two steppers share the discretisation (expm.h, Van Loan's block
- * exponential with a polynomial hold of the input):
+ * The stepper of the whole system (expm.h, Van Loan's block exponential
+ * with a polynomial hold of the input):
  *
  *  fs_dstep     the whole system of a mode, one output sample per step:
  *               y_{k+1} = Phi(M_m) y_k + sum_j Gam_j(M_m) c_j, with the
@@ -42,12 +42,10 @@
  *               sinusoids, system.h) enters with a first-order hold: error
  *               at most h^2/8 max|n''| per unit of its input column.
  *
- *  fs_computer  the computer side of the stand alone (DESIGN §6.3): the
- *               vehicle analog with stabilizer and reference, inputs the
- *               measured strut force F and motor acceleration xdd_m,
- *               output the x0 command, zero-order hold of the inputs,
- *               stepped one sample at a time with no allocation, no system
- *               call and no lock after create.
+ *  (the computer side of live mode, fs_computer, is in computer.h; a
+ *  stand run with its computer sampled steps fs_dstep with the held
+ *  computer folded into the state, or a model computer called each
+ *  sample: fs_dstep_opts.computer.)
  */
 #ifndef FS_DISCRETE_H
 #define FS_DISCRETE_H
@@ -58,74 +56,7 @@
 #include "config.h"
 #include "status.h"
 #include "system.h"
-
-/* ---- the computer side (live mode) -------------------------------------
- *
- * Sample k (time t_k = k h) of the real-time loop:
- *   1. M_est_k = (1 + sensors.mass_error) (M_m0 - I_k / (I_sp g))     (eq. 7.14)
- *      with I_k the trapezoid integral of T_ind up to t_k (solved with
- *      this sample's T_ind, which itself uses M_est_k: a closed form);
- *      with motor.burn_rate or motor.propellant the burnt mass is the
- *      propellant mass times I_k over the curve's total impulse;
- *   2. Fi = f M_est xdd_m,  T_ind = F + Fi (eq. B.26),
- *      xdd_r = e (F + Fi) / M_v (eqs. 6.9, B.2);
- *   3. x0_cmd = the analog's x0 at t_k, to hold until t_{k+1}: the
- *      standard zero-order-hold loop that the sampled-data analysis of
- *      analysis/standloop.c (`margins --preset P --ts T --zoh`) describes;
- *   4. the analog advances over [t_k, t_{k+1}] with F and Fi held (ZOH):
- *      x_c <- Phi x_c + Gam [F, Fi]  (exact for held inputs).
- * Holding the predicted x0(t_{k+1}) instead (it too depends on inputs up
- * to t_k only) was tried and rejected: its phase lead destabilises the
- * Figure 7-15 stand at 10 kHz (x0 grows past 16 in within 3 s), while this
- * loop is stable, as the margins analysis says (delay margin 1.07 samples).
- */
-
-typedef struct fs_computer fs_computer;
-
-typedef struct {
-	double x0_cmd;    /* command to hold until the next sample, length:
-			     the analog's x0 at t_k (step 3)                */
-	double x0;        /* the analog's x0 at t_k (the same value today;
-			     a command filter or latency compensation would
-			     make them differ)                              */
-	double T_ind;     /* indicated thrust F + f M_est xdd_m, force      */
-	double xdd_r;     /* reference acceleration e (F + Fi) / M_v        */
-	double mass_est;  /* M_est used at this sample, mass                */
-	double impulse;   /* I_k, the integral of T_ind to t_k, force*s     */
-} fs_computer_out;
-
-/* Builds the computer side of cfg's stand (cfg checked by
- * fs_config_validate; run.mode is ignored: it is always the stand's
- * analog) at sample period h_s > 0.  Allocates everything it will ever
- * use; the state starts at rest (fs_computer_reset).  On failure *out is
- * NULL and err says why. */
-fs_status fs_computer_create(const fs_config *cfg, double h_s,
-			     fs_computer **out /* OUT */, fs_error *err);
-
-/* Back to rest: analog states zero, impulse zero, sample counter 0.
- * Real-time safe. */
-void fs_computer_reset(fs_computer *c);
-
-/* One sample: F_meas (force, positive in compression) and xdd_m_meas
- * (acceleration, positive in the thrust direction) measured at t_k; fills
- * out and advances to t_{k+1}.  Real-time safe: no allocation, no system
- * call, no lock, bounded time (O(n^2), n = fs_computer_dim).  Returns
- * FS_ERR_INPUT and changes nothing (out untouched) when an input is not
- * finite; FS_OK otherwise.  Not thread-safe on one object: one thread
- * steps it. */
-fs_status fs_computer_step(fs_computer *c, double F_meas, double xdd_m_meas,
-			   fs_computer_out *out /* OUT */);
-
-int fs_computer_dim(const fs_computer *c);      /* analog states n    */
-double fs_computer_period(const fs_computer *c); /* h, s               */
-long fs_computer_samples(const fs_computer *c); /* steps since reset  */
-/* The analog state at the current time, n values (read-only view). */
-const double *fs_computer_state(const fs_computer *c);
-/* Bytes the object holds (struct and its one block); constant after
- * create: the no-allocation design checked by the tests. */
-size_t fs_computer_footprint(const fs_computer *c);
-
-void fs_computer_free(fs_computer **c);
+#include "computer.h"
 
 /* ---- the whole system (offline runs) ------------------------------------ */
 
@@ -143,6 +74,12 @@ typedef struct {
 	   outputs at t_k are the instruments' view before the new command:
 	   x0 is then the actuator's position (the command of t_{k-1}) */
 	bool sampled_computer;
+	/* with sampled_computer: NULL steps the held computer folded into
+	   the state (the analog fed by F and Fi held); else this computer
+	   (not owned; reset with the stepper) is called at every t_k with
+	   the instruments' F and xdd_m and its command is held to t_{k+1},
+	   the analog's states showing its own */
+	fs_computer *computer;
 } fs_dstep_opts;
 
 typedef struct {

@@ -9,6 +9,7 @@ fs_sources = files(
   'analysis/routh.c',
   'analysis/standloop.c',
   'analysis/tsti.c',
+  'computer.c',
   'config.c',
   'discrete.c',
   'expm.c',

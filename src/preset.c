@@ -148,6 +148,7 @@ static const field fields[] = {
 	{"live.cpu", F_INT, OFF(live.cpu), NULL, ""},
 	{"live.priority", F_LONG, OFF(live.priority), NULL, ""},
 	{"live.ring_samples", F_LONG, OFF(live.ring_samples), NULL, "samples"},
+	{"live.computer", F_ENUM, OFF(live.computer), fs_live_computer_names, ""},
 	{"stability.at", F_NONNEG, OFF(stability.at_s), NULL, "s"},
 	{"stability.ts", F_NONNEG, OFF(stability.ts_s), NULL, "s"},
 	{"stability.hold", F_ENUM, OFF(stability.hold), stab_hold_names, ""},

@@ -21,6 +21,7 @@ struct fs_run {
 	fs_system *sys;
 	fs_integ *integ;       /* CVODE, or                             */
 	fs_dstep *dstep;       /* the exact discrete stepper            */
+	fs_computer *comp;     /* run.computer sampled, live.computer model */
 	fs_trace trace;
 	double *y;
 	double dt, duration;
@@ -48,8 +49,13 @@ static fs_status make_dstep(fs_run *r, const fs_config *cfg, fs_mode mode,
 {
 	fs_dstep_opts o = {cfg->run.mass_tol,
 			   cfg->run.computer == FS_COMPUTER_SAMPLED &&
-			   mode == FS_MODE_STAND};
-	fs_status s = fs_dstep_create(r->sys, r->dt, r->duration, &o, &r->dstep, err);
+			   mode == FS_MODE_STAND, NULL};
+	fs_status s = FS_OK;
+	if (o.sampled_computer && cfg->live.computer == FS_LIVE_COMPUTER_MODEL)
+		s = fs_computer_create(cfg, r->dt, &r->comp, err);
+	o.computer = r->comp;
+	if (!s)
+		s = fs_dstep_create(r->sys, r->dt, r->duration, &o, &r->dstep, err);
 	if (s)
 		return s;
 	fs_system_initial_state(r->sys, r->y);
@@ -187,6 +193,7 @@ void fs_run_free(fs_run **run)
 	fs_run *r = *run;
 	fs_integ_free(&r->integ);
 	fs_dstep_free(&r->dstep);
+	fs_computer_free(&r->comp);
 	fs_system_free(&r->sys);
 	free(r->trace.data);
 	free(r->x0col);

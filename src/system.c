@@ -881,3 +881,15 @@ void fs_system_measured(const fs_system *s, double t, const double *y,
 	*Fi = s->sfi * (T - F) +
 	      fm * mm * (s->sens.accel_bias + noise(s->na_w, s->na_p, s->na_amp, t));
 }
+
+void fs_system_measured_xdd(const fs_system *s, double t, const double *y,
+			    double *F_meas, double *xdd_m)
+{
+	double T = fs_thrust_eval(s->thrust, t);
+	double F = strut_force(s, y);
+	double mm = fs_system_motor_mass(s, t);
+	double Fi;
+	fs_system_measured(s, t, y, F_meas, &Fi);
+	*xdd_m = (1 + s->sens.accel_scale) * (T - F) / mm + s->sens.accel_bias +
+		 noise(s->na_w, s->na_p, s->na_amp, t);
+}

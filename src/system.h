@@ -149,6 +149,11 @@ typedef struct {
 void fs_system_measured(const fs_system *sys, double t, const double *y,
 			double *F_meas /* OUT */, double *Fi /* OUT */);
 
+/* The same instruments as a live computer reads them: F_meas as above and
+ * xdd_m_meas = (1 + accel_scale) (T - F) / M_m + accel_bias + n_a(t). */
+void fs_system_measured_xdd(const fs_system *sys, double t, const double *y,
+			    double *F_meas /* OUT */, double *xdd_m /* OUT */);
+
 /* Fills an (A and B set by the caller) from a stand-mode system;
  * FS_ERR_INPUT in other modes. */
 fs_status fs_system_analog(const fs_system *sys, fs_analog *an /* OUT */,

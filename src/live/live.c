@@ -491,6 +491,10 @@ static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 	r->duration_s = dur;
 	if ((s = fs_computer_create(cfg, L->h, &L->comp, err)))
 		return s;
+	if (fs_computer_set_delay(L->comp, L->ops->delay_samples(L->rig)))
+		return fs_error_set(err, FS_ERR_INPUT, "live: the rig's transport "
+				    "delay of %ld samples is beyond the computer's %d",
+				    L->ops->delay_samples(L->rig), FS_COMPUTER_MAX_DELAY);
 	if ((s = fs_ring_create(sizeof(fs_live_rec), (size_t)cfg->live.ring_samples,
 				&L->ring, err)))
 		return s;
