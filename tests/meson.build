@@ -57,6 +57,14 @@ test('monitor', executable('test-monitor', 'test_monitor.c',
     dependencies : [flightstand_dep, cmocka_dep]),
   suite : 'unit', timeout : 120)
 
+# The computer side: its own executable with the allocator wrapped, as
+# the monitor's; it runs a dozen sessions on the sim rig.
+test('computer', executable('test-computer', 'test_computer.c',
+    include_directories : test_inc,
+    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc'],
+    dependencies : [flightstand_dep, cmocka_dep]),
+  suite : 'unit', timeout : 300)
+
 # PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit,
 # libfyaml 0.7.12 a commented document's input (tests/lsan.supp says why).
 lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +

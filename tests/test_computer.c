@@ -1,0 +1,303 @@
+/*
+ * test_computer.c - the computer side (src/computer.h): the model computer
+ * against the continuous analog of Figure 7-15 (Kroeger Chapter VII, the
+ * 0.001 s ramp, presets/kroeger-ch7.yaml), offline (run.computer: sampled)
+ * and live on the sim rig (free-running, so deterministic), with and
+ * without transport delay; the live computer against the offline one; no
+ * allocation in a step (the allocator is wrapped at link time).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stdatomic.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "computer.h"
+#include "live.h"
+#include "preset.h"
+#include "run.h"
+#include "system.h"
+#include "test-config.h"
+#include "test-util.h"
+
+/* ---------------------------------------------- allocation counting */
+
+static atomic_int counting;
+static atomic_long n_alloc;
+
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t k, size_t n);
+void *__real_realloc(void *p, size_t n);
+
+void *__wrap_malloc(size_t n)
+{
+	if (atomic_load(&counting))
+		atomic_fetch_add(&n_alloc, 1);
+	return __real_malloc(n);
+}
+void *__wrap_calloc(size_t k, size_t n)
+{
+	if (atomic_load(&counting))
+		atomic_fetch_add(&n_alloc, 1);
+	return __real_calloc(k, n);
+}
+void *__wrap_realloc(void *p, size_t n)
+{
+	if (atomic_load(&counting))
+		atomic_fetch_add(&n_alloc, 1);
+	return __real_realloc(p, n);
+}
+
+/* ---------------------------------------------------------- helpers */
+
+static fs_config cfg;      /* presets/kroeger-ch7.yaml                   */
+static fs_summary cont;    /* its continuous analog (the default run)    */
+
+static void offline(const fs_config *c, double rate, fs_summary *out)
+{
+	fs_config o = *c;
+	o.run.output_rate_hz = rate;
+	fs_run *run;
+	fs_error err;
+	if (fs_run_create(&o, FS_MODE_STAND, &run, &err) || fs_run_all(run, NULL, &err))
+		fail_msg("%s", err.msg);
+	fs_run_summary(run, out);
+	fs_run_free(&run);
+}
+
+static int setup(void **state)
+{
+	(void)state;
+	if (fs_test_load_preset(fs_test_path(FS_PRESETS_DIR, "kroeger-ch7.yaml"), &cfg))
+		return -1;
+	cfg.run.computer = FS_COMPUTER_CONTINUOUS;
+	fs_config c = cfg;
+	fs_run *run;
+	fs_error err;
+	if (fs_run_create(&c, FS_MODE_STAND, &run, &err) || fs_run_all(run, NULL, &err))
+		return -1;
+	fs_run_summary(run, &cont);
+	fs_run_free(&run);
+	return 0;
+}
+
+static fs_config model_cfg(void)
+{
+	fs_config c = cfg;
+	c.live.computer = FS_LIVE_COMPUTER_MODEL;
+	c.live.adc_bits = 0; /* the figures are the computer's, not the ADC's */
+	return c;
+}
+
+static fs_live_result res;
+
+static void session(const fs_config *c, double rate, long delay)
+{
+	fs_config k = *c;
+	k.live.delay_samples = delay;
+	fs_live_opts o;
+	fs_live_opts_default(&o);
+	o.free_run = true;
+	o.rate_hz = rate;
+	fs_error err;
+	if (fs_live_run(&k, &o, &res, &err))
+		fail_msg("%s", err.msg);
+}
+
+static double rel(double a, double b) { return fabs(a / b - 1); }
+
+/* -------------------------------------------------------------- tests */
+
+/* The continuous analog of Figure 7-15 as the issue quotes it. */
+static void continuous_reference(void **state)
+{
+	(void)state;
+	assert_rel(cont.x0_pp, 0.0396797, 2e-6);
+	assert_rel(cont.F_max, 3736.83, 2e-6);
+}
+
+/* Offline, run.computer: sampled with live.computer: model: x0_pp and
+ * F_max within 0.05 % at 20 kHz, 0.1 % at 10 kHz, 0.5 % at 5 kHz of the
+ * continuous analog; the held computer is 33 % high at 20 kHz (the
+ * negative dashpot, docs/live.md). */
+static void model_offline_meets_continuous(void **state)
+{
+	(void)state;
+	static const double rate[] = {20000, 10000, 5000}, tol[] = {5e-4, 1e-3, 5e-3};
+	fs_config c = model_cfg();
+	c.run.computer = FS_COMPUTER_SAMPLED;
+	for (int i = 0; i < 3; i++) {
+		fs_summary s;
+		offline(&c, rate[i], &s);
+		print_message("model offline %5.0f Hz: x0_pp %.7f (%+.4f %%), F_max %.3f "
+			      "(%+.4f %%)\n", rate[i], s.x0_pp, 100 * (s.x0_pp / cont.x0_pp - 1),
+			      s.F_max, 100 * (s.F_max / cont.F_max - 1));
+		assert_true(rel(s.x0_pp, cont.x0_pp) < tol[i]);
+		assert_true(rel(s.F_max, cont.F_max) < tol[i]);
+	}
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
+	fs_summary h;
+	offline(&c, 20000, &h);
+	assert_true(h.x0_pp / cont.x0_pp > 1.3);
+}
+
+/* Live on the sim rig (ideal actuator, no ADC, free-running): the same
+ * figures with 0, 1 and 2 periods of transport delay (the computer
+ * predicts through the committed commands); 1 kHz completes. */
+static void model_live_meets_continuous(void **state)
+{
+	(void)state;
+	static const double rate[] = {20000, 10000, 5000}, tol[] = {5e-4, 1e-3, 5e-3};
+	fs_config c = model_cfg();
+	for (long d = 0; d <= 2; d++)
+		for (int i = 0; i < 3; i++) {
+			session(&c, rate[i], d);
+			print_message("model live %5.0f Hz, delay %ld: %s, x0_pp %.7f "
+				      "(%+.4f %%), F_max %.3f (%+.4f %%)\n", rate[i], d,
+				      res.armed ? "armed" : res.refusal, res.summary.x0_pp,
+				      100 * (res.summary.x0_pp / cont.x0_pp - 1),
+				      res.summary.F_max, 100 * (res.summary.F_max / cont.F_max - 1));
+			assert_true(res.armed && res.state == FS_LIVE_DONE && !res.trips);
+			assert_true(rel(res.summary.x0_pp, cont.x0_pp) < tol[i]);
+			assert_true(rel(res.summary.F_max, cont.F_max) < tol[i]);
+		}
+	session(&c, 1000, 0);
+	assert_true(res.armed && res.state == FS_LIVE_DONE && !res.trips);
+	assert_true(rel(res.summary.x0_pp, cont.x0_pp) < 0.02);
+}
+
+/* Live on the sim rig against the offline run with the same computer at
+ * 20 kHz: they differ only by the sim rig's RK4 (two sub-steps a period)
+ * against the exact stepper, about 1e-8 relative. */
+static void model_live_matches_offline(void **state)
+{
+	(void)state;
+	fs_config c = model_cfg();
+	c.run.computer = FS_COMPUTER_SAMPLED;
+	fs_summary off;
+	offline(&c, 20000, &off);
+	session(&c, 20000, 0);
+	print_message("live %.12g / offline %.12g F_max, x_m pp %.12g / %.12g\n",
+		      res.summary.F_max, off.F_max, res.summary.xm_pp, off.xm_pp);
+	assert_true(rel(res.summary.F_max, off.F_max) < 1e-7);
+	assert_true(rel(res.summary.xm_pp, off.xm_pp) < 1e-6);
+}
+
+static int chan_index(const fs_run *r, const char *name)
+{
+	int j = fs_system_channel_index(fs_run_system(r), name);
+	if (j < 0)
+		fail_msg("no channel %s", name);
+	return j;
+}
+
+/* Fed the instruments of the offline model-computer run, a model computer
+ * of its own gives that run's commands (its x0 channel one sample later:
+ * the actuator holding the command) to rounding: offline and live run the
+ * one object the same way. */
+static void model_reproduces_offline_commands(void **state)
+{
+	(void)state;
+	fs_config c = model_cfg();
+	c.run.computer = FS_COMPUTER_SAMPLED;
+	c.run.output_rate_hz = 10000;
+	c.run.duration_s = 1.0;
+	fs_run *r;
+	fs_error err;
+	if (fs_run_create(&c, FS_MODE_STAND, &r, &err) || fs_run_all(r, NULL, &err))
+		fail_msg("%s", err.msg);
+	fs_computer *cp;
+	assert_int_equal(fs_computer_create(&c, 1e-4, &cp, &err), FS_OK);
+	const fs_trace *tr = fs_run_trace(r);
+	int cF = chan_index(r, "F"), ca = chan_index(r, "xdd_m"), cx = chan_index(r, "x0");
+	double worst = 0, big = 0;
+	for (size_t i = 0; i + 1 < tr->n_samples; i++) {
+		const double *row = tr->data + i * (size_t)tr->n_ch;
+		fs_computer_out o;
+		assert_int_equal(fs_computer_step(cp, row[cF], row[ca], &o), FS_OK);
+		double next = tr->data[(i + 1) * (size_t)tr->n_ch + (size_t)cx];
+		worst = fmax(worst, fabs(o.x0_cmd - next));
+		big = fmax(big, fabs(next));
+	}
+	print_message("commands: worst %.3g in of %.3g\n", worst, big);
+	assert_true(big > 0.01);
+	/* the trace keeps the instruments as doubles: the same bits */
+	assert_true(worst <= 1e-12 * big);
+	fs_computer_free(&cp);
+	fs_run_free(&r);
+}
+
+/* After create, a step allocates nothing (counted), the footprint stays,
+ * a non-finite input changes nothing, and reset returns to rest. */
+static void model_no_alloc(void **state)
+{
+	(void)state;
+	fs_config c = model_cfg();
+	fs_computer *cp;
+	fs_error err;
+	assert_int_equal(fs_computer_create(&c, 5e-5, &cp, &err), FS_OK);
+	assert_int_equal(fs_computer_set_delay(cp, 2), FS_OK);
+	assert_int_equal(fs_computer_set_delay(cp, FS_COMPUTER_MAX_DELAY + 1), FS_ERR_INPUT);
+	assert_int_equal(fs_computer_delay(cp), 2);
+	assert_true(fs_computer_mass_nodes(cp) > 2);
+	size_t bytes = fs_computer_footprint(cp);
+	fs_computer_out o;
+	atomic_store(&n_alloc, 0);
+	atomic_store(&counting, 1);
+	for (int k = 0; k < 20000; k++)
+		fs_computer_step(cp, 2800.0 * (k > 10), 10.0 * sin(k * 1e-3), &o);
+	atomic_store(&counting, 0);
+	assert_int_equal(atomic_load(&n_alloc), 0);
+	assert_int_equal(fs_computer_footprint(cp), bytes);
+	double x0 = fs_computer_state(cp)[0];
+	assert_int_equal(fs_computer_step(cp, NAN, 0, &o), FS_ERR_INPUT);
+	assert_int_equal(fs_computer_step(cp, 0, INFINITY, &o), FS_ERR_INPUT);
+	assert_true(fs_computer_state(cp)[0] == x0);
+	assert_int_equal(fs_computer_samples(cp), 20000);
+	fs_computer_reset(cp);
+	assert_int_equal(fs_computer_samples(cp), 0);
+	assert_true(fs_computer_state(cp)[0] == 0);
+	fs_computer_free(&cp);
+	assert_null(cp);
+}
+
+/* At rest with no thrust the model computer commands nothing, and a
+ * constant strut force at burnout-free rest is the static deflection:
+ * the re-anchored motor sits at F / K_om plus the actuator. */
+static void model_at_rest(void **state)
+{
+	(void)state;
+	fs_config c = model_cfg();
+	fs_computer *cp;
+	fs_error err;
+	assert_int_equal(fs_computer_create(&c, 5e-5, &cp, &err), FS_OK);
+	fs_computer_out o;
+	for (int k = 0; k < 100; k++) {
+		assert_int_equal(fs_computer_step(cp, 0, 0, &o), FS_OK);
+		assert_true(o.x0_cmd == 0 && o.x0 == 0);
+	}
+	assert_int_equal(fs_computer_step(cp, 1000, 0, &o), FS_OK);
+	assert_rel(fs_computer_state(cp)[fs_computer_dim(cp)], 1000 / c.model.kom, 1e-3);
+	fs_computer_free(&cp);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(continuous_reference),
+		cmocka_unit_test(model_offline_meets_continuous),
+		cmocka_unit_test(model_live_meets_continuous),
+		cmocka_unit_test(model_live_matches_offline),
+		cmocka_unit_test(model_reproduces_offline_commands),
+		cmocka_unit_test(model_no_alloc),
+		cmocka_unit_test(model_at_rest),
+	};
+	return cmocka_run_group_tests(tests, setup, NULL);
+}
