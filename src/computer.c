@@ -33,6 +33,7 @@ struct fs_computer {
 	double m0;          /* initial motor mass                          */
 	double burn_coef;   /* mass burnt per unit of indicated impulse    */
 	double m_min;       /* the estimate never goes below this          */
+	double m_burnt;     /* the motor's mass after the curve's impulse  */
 	double mass_scale;  /* 1 + sensors.mass_error                      */
 	double impulse;     /* trapezoid integral of T_ind to t_k          */
 	double t_ind_prev;  /* T_ind at t_{k-1}                            */
@@ -271,6 +272,10 @@ static fs_status computer_build(fs_computer *c, const fs_system *sys,
 		c->burn_coef = burn_coefficient(d, fs_system_thrust(sys));
 		c->m_min = 1e-6 * d->m0;
 		c->mass_scale = 1 + cfg->sensors.mass_error;
+		double total = fs_thrust_total_impulse(fs_system_thrust(sys));
+		c->m_burnt = isfinite(total) && total > 0 ? c->m0 - c->burn_coef * total : c->m0;
+		if (!(c->m_burnt > c->m_min))
+			c->m_burnt = c->m_min;
 		s = c->kind == FS_LIVE_COMPUTER_MODEL
 		    ? model_build(c, &an, cfg, fs_system_thrust(sys), err)
 		    : held_build(c, &an, err);
@@ -410,25 +415,27 @@ static void model_advance(const fs_computer *c, const double *y, double u,
 	}
 }
 
-static void model_step(fs_computer *c, double F, double a, double m,
-		       fs_computer_out *out)
+/* The model computer's sample on an explicit state (y: N values, *T_prev,
+ * line: d + 1 values, all updated): the command u_k; *x0_now the
+ * analog's x0 at t_k.  first: no slope yet (the first sample). */
+static double model_core(fs_computer *c, double F, double a, double m, double *y,
+			 double *T_prev, double *line, bool first, double *x0_now)
 {
 	int N = c->N, n = c->n;
 	long d = c->d;
 	model_blend(c, m);
 	/* the thrust estimate and its slope (T1 = h dT/dt, backward) */
-	double T0 = F + m * a, T1 = c->k > 0 ? T0 - c->T_prev : 0.0;
-	c->T_prev = T0;
+	double T0 = F + m * a, T1 = first ? 0.0 : T0 - *T_prev;
+	*T_prev = T0;
 	/* re-anchor the motor on the strut: x_a(t_k) is the command that
 	   acted over the period that ends now, u_{k-1-d} */
-	double *y = c->y;
-	y[n] = F / c->kom + c->line[d];
-	out->x0 = y[c->ix0];
+	y[n] = F / c->kom + line[d];
+	*x0_now = y[c->ix0];
 	/* predict through the d committed commands u_{k-d} .. u_{k-1} */
 	const double *yp = y;
 	double *p0 = c->yp, *p1 = c->yq;
 	for (long j = 0; j < d; j++) {
-		model_advance(c, yp, c->line[d - 1 - j], T0 + (double)j * T1, T1, p0);
+		model_advance(c, yp, line[d - 1 - j], T0 + (double)j * T1, T1, p0);
 		yp = p0;
 		double *t = p0;
 		p0 = p1;
@@ -440,13 +447,20 @@ static void model_step(fs_computer *c, double F, double a, double m,
 	for (int i = 0; i < N; i++)
 		mx += cz[i] * yp[i];
 	double u = mx / (1 - sc[0]);
-	out->x0_cmd = u;
 	/* advance with the command that acts now */
-	double u_now = d ? c->line[d - 1] : u;
+	double u_now = d ? line[d - 1] : u;
 	model_advance(c, y, u_now, T0, T1, c->yp);
 	memcpy(y, c->yp, sizeof(double) * (size_t)N);
-	memmove(c->line + 1, c->line, sizeof(double) * (size_t)d);
-	c->line[0] = u;
+	memmove(line + 1, line, sizeof(double) * (size_t)d);
+	line[0] = u;
+	return u;
+}
+
+static void model_step(fs_computer *c, double F, double a, double m,
+		       fs_computer_out *out)
+{
+	out->x0_cmd = model_core(c, F, a, m, c->y, &c->T_prev, c->line, c->k == 0,
+				 &out->x0);
 }
 
 fs_status fs_computer_step(fs_computer *c, double F, double a,
@@ -461,6 +475,122 @@ fs_status fs_computer_step(fs_computer *c, double F, double a,
 		held_step(c, F, c->f * m * a, out);
 	c->k++;
 	return FS_OK;
+}
+
+/* ------------------------------------------------- the sampled loop */
+
+/* The rig model of the loop: the motor on the strut (mass m, K_om), the
+ * actuator ideal (x_a = the command acting) or the preset's servo. */
+typedef struct {
+	int np;             /* 2: x_m, v_m; 4: and x_a, v_a                */
+	double phi[16], gam[4];
+	double K, m, sf, sa;
+} loop_plant;
+
+static fs_status plant_make(const fs_computer *c, const fs_config *cfg, double m,
+			    loop_plant *p)
+{
+	bool servo = cfg->actuator.kind == FS_ACT_SECOND_ORDER;
+	int np = p->np = servo ? 4 : 2;
+	double A[16] = {0}, B[4] = {0}, K = p->K = cfg->model.kom;
+	p->m = m;
+	p->sf = 1 + cfg->sensors.force_scale;
+	p->sa = 1 + cfg->sensors.accel_scale;
+	A[0 * np + 1] = 1;
+	A[1 * np + 0] = -K / m;
+	if (servo) {
+		double w = 2 * 3.14159265358979323846 * cfg->actuator.bandwidth_hz;
+		double z = cfg->actuator.zeta;
+		A[1 * np + 2] = K / m;
+		A[2 * np + 3] = 1;
+		A[3 * np + 2] = -w * w;
+		A[3 * np + 3] = -2 * z * w;
+		B[3] = w * w;
+	} else {
+		B[1] = K / m;
+	}
+	return fs_expm_hold(np, 1, A, B, c->h, 0, p->phi, p->gam);
+}
+
+int fs_computer_loop_dim(const fs_computer *c, const fs_config *cfg)
+{
+	int np = cfg->actuator.kind == FS_ACT_SECOND_ORDER ? 4 : 2;
+	int nc = c->kind == FS_LIVE_COMPUTER_MODEL ? c->N + 1 : c->n;
+	return np + nc + (int)c->d + 1;
+}
+
+/* One period of the closed loop with no thrust, z -> zo (linear in z):
+ * [plant (np) | computer (held: x_c; model: y, T_prev) | line (d + 1)]. */
+static void loop_step(fs_computer *c, const loop_plant *p, const double *z,
+		      double *zo, double *work)
+{
+	int np = p->np, nc = c->kind == FS_LIVE_COMPUTER_MODEL ? c->N + 1 : c->n;
+	long d = c->d;
+	const double *pl = z, *cs = z + np, *ln = z + np + nc;
+	double xa = np == 4 ? pl[2] : ln[d];
+	double Ft = p->K * (pl[0] - xa), F = p->sf * Ft, a = -p->sa * Ft / p->m;
+	double mhat = c->mass_scale * p->m, u;
+	double *cso = zo + np, *lno = zo + np + nc;
+	memcpy(cso, cs, sizeof(double) * (size_t)nc);
+	memcpy(lno, ln, sizeof(double) * (size_t)(d + 1));
+	if (c->kind == FS_LIVE_COMPUTER_MODEL) {
+		double x0;
+		u = model_core(c, F, a, mhat, cso, cso + c->N, lno, false, &x0);
+	} else {
+		int n = c->n;
+		double fi = c->f * mhat * a;
+		u = cs[c->ix0];
+		for (int i = 0; i < n; i++) {
+			double acc = c->gam[2 * i] * F + c->gam[2 * i + 1] * fi;
+			for (int j = 0; j < n; j++)
+				acc += c->phi[(size_t)i * (size_t)n + (size_t)j] * cs[j];
+			work[i] = acc;
+		}
+		memcpy(cso, work, sizeof(double) * (size_t)n);
+		memmove(lno + 1, lno, sizeof(double) * (size_t)d);
+		lno[0] = u;
+	}
+	double u_act = d ? ln[d - 1] : u;
+	for (int i = 0; i < np; i++) {
+		double acc = p->gam[i] * u_act;
+		for (int j = 0; j < np; j++)
+			acc += p->phi[i * np + j] * pl[j];
+		zo[i] = acc;
+	}
+}
+
+fs_status fs_computer_loop(fs_computer *c, const fs_config *cfg, double m_plant,
+			   double *A, fs_error *err)
+{
+	if (!(m_plant > 0) || !isfinite(m_plant))
+		return fs_error_set(err, FS_ERR_INPUT, "computer loop: the motor "
+				    "mass must be positive (got %g)", m_plant);
+	loop_plant p;
+	fs_status s = plant_make(c, cfg, m_plant, &p);
+	if (s)
+		return fs_error_set(err, s, "computer loop: discretisation of the "
+				    "rig at h = %g s failed", c->h);
+	int dim = fs_computer_loop_dim(c, cfg);
+	double *z = calloc(3 * (size_t)dim, sizeof(double));
+	if (!z)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	double *zo = z + dim, *work = zo + dim;
+	for (int j = 0; j < dim; j++) {
+		memset(z, 0, sizeof(double) * (size_t)dim);
+		z[j] = 1;
+		loop_step(c, &p, z, zo, work);
+		for (int i = 0; i < dim; i++)
+			A[(size_t)i * (size_t)dim + (size_t)j] = zo[i];
+	}
+	free(z);
+	fs_computer_reset(c); /* its scratch was used */
+	return FS_OK;
+}
+
+void fs_computer_burn_masses(const fs_computer *c, double *m_full, double *m_burnt)
+{
+	*m_full = c->m0;
+	*m_burnt = c->m_burnt;
 }
 
 fs_live_computer fs_computer_which(const fs_computer *c) { return c->kind; }

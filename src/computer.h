@@ -119,4 +119,24 @@ size_t fs_computer_footprint(const fs_computer *c);
 
 void fs_computer_free(fs_computer **c);
 
+/* ---- the sampled loop (analysis, not for the loop thread) -------------
+ *
+ * The exact discrete closed loop of this computer (its kind and delay)
+ * with cfg's rig: the motor on the strut at mass m_plant (K_om of cfg),
+ * the actuator ideal or cfg's second-order servo, the delay line, the
+ * sensors' scale errors, no thrust (the loop's own dynamics):
+ *   z_{k+1} = A z_k,  z = [rig | computer | delay line],
+ * dim = fs_computer_loop_dim values; A (dim x dim, row-major, caller's)
+ * is built column by column from the computer's own step, so that it is
+ * the loop the computer runs.  The computer's estimate is taken as
+ * (1 + sensors.mass_error) m_plant.  Resets the computer (it uses its
+ * scratch).  Allocates. */
+int fs_computer_loop_dim(const fs_computer *c, const fs_config *cfg);
+fs_status fs_computer_loop(fs_computer *c, const fs_config *cfg, double m_plant,
+			   double *A /* OUT */, fs_error *err);
+/* The motor's mass at ignition and after the curve's whole impulse (the
+ * burn's range of masses). */
+void fs_computer_burn_masses(const fs_computer *c, double *m_full /* OUT */,
+			     double *m_burnt /* OUT */);
+
 #endif

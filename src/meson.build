@@ -7,6 +7,7 @@ fs_sources = files(
   'analysis/psd.c',
   'analysis/rlocus.c',
   'analysis/routh.c',
+  'analysis/sampledloop.c',
   'analysis/standloop.c',
   'analysis/tsti.c',
   'computer.c',

@@ -21,22 +21,11 @@
 #include "discrete.h"
 #include "livelog.h"
 #include "margins.h"
-#include "standloop.h"
+#include "sampledloop.h"
 #include "thrust.h"
 
 enum { PH_WARM, PH_WAIT, PH_GO, PH_STOP };
 
-/* The lag, in periods, with which the arming check's margins analysis
- * (standloop.h: the continuous analog, its x0 sampled and held) stands in
- * for the digital loop, on top of the rig's transport delay.  Measured,
- * not derived: on the sim rig the Figure 7-15 stand loses stability at
- * T = 69 us (14.4 kHz, growth of x0 after burnout), where `margins
- * --critical --zoh` gives 385 us with no lag, 76.5 us with 1.5 periods
- * and 62.1 us with 2.  The digital computer holds F and x_m'' over each
- * period, which the continuous-analog model does not; 2 is the smallest
- * half-integer lag on the safe side (it refuses 14.4 ... 16.1 kHz, which
- * would run, and arms nothing that diverges). */
-#define FS_LIVE_LOOP_LAG_PERIODS 2.0
 
 /* The firing's channels kept for the run summary (writer thread). */
 enum { CH_T, CH_TH, CH_F, CH_TI, CH_X0, CH_XM, N_CH };
@@ -375,25 +364,23 @@ static bool rig_lockstep(const live *L)
 	return L->ops->is_lockstep ? L->ops->is_lockstep(L->rig) : L->ops->lockstep;
 }
 
-static fs_status margins_ok(live *L, fs_live_result *r, fs_error *err)
+/* The margins: the exact sampled loop of this computer, rig model and
+ * delay at the burn's masses (sampledloop.h); *ok false with the refusal
+ * (cause and remedy) in why. */
+static fs_status margins_ok(live *L, fs_live_result *r, bool *ok, char *why,
+			    size_t n, fs_error *err)
 {
-	double delay = (FS_LIVE_LOOP_LAG_PERIODS + (double)L->ops->delay_samples(L->rig)) * L->h;
-	if (!rig_lockstep(L))
-		delay += (r->warm_latency_us.p99 + r->warm_compute_us.p99) * 1e-6;
-	r->margins_delay_s = delay;
-	fs_loop *loop = NULL;
-	fs_status s = fs_standloop_create_sampled(L->cfg, 0, L->h, true, delay, &loop, err);
-	fs_margins m;
-	if (!s)
-		s = fs_margins_compute(loop, NULL, &m, err);
-	fs_loop_free(&loop);
+	long d = L->ops->delay_samples(L->rig);
+	fs_sampledloop sl;
+	fs_status s = fs_sampledloop_arming(L->cfg, L->cfg->path, L->h, d, &sl, ok,
+					    why, n, err);
 	if (s)
 		return s;
+	r->margins_delay_s = (double)d * L->h;
 	r->margins_checked = true;
-	r->margins_stable = m.closed_loop_stable;
-	r->margins_gm_db = m.gm_db;
-	r->margins_pm_deg = m.pm_deg;
-	fs_margins_clear(&m);
+	r->margins_stable = sl.stable;
+	r->margins_rho = sl.rho;
+	r->margins_growth_per_s = sl.growth_per_s;
 	return FS_OK;
 }
 
@@ -439,15 +426,13 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 					L->h * 1e6), false;
 	}
 	if (L->o->check_margins) {
-		*st = margins_ok(L, r, err);
+		bool ok = true;
+		char text[sizeof r->refusal - 16];
+		*st = margins_ok(L, r, &ok, text, sizeof text, err);
 		if (*st)
 			return snprintf(why, sz, "margins: %.480s", err->msg), false;
-		if (!r->margins_stable)
-			return snprintf(why, sz, "margins: the stand loop sampled at "
-					"T = %g s with a hold and a delay of %g s is unstable "
-					"(`flightstand margins --preset %.200s --ts %g --zoh --delay "
-					"%g`); raise live.rate", L->h, r->margins_delay_s,
-					L->cfg->path, L->h, r->margins_delay_s), false;
+		if (!ok)
+			return snprintf(why, sz, "margins: %s", text), false;
 	}
 	return true;
 }

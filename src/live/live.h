@@ -12,13 +12,10 @@
  * for the duration, ramp to hold, close.  Arming is refused, with the
  * reason, unless the sensors are alive and in range, the tare offsets are
  * within live.tare_max_*, the warm-up had no overrun and its p99 wake
- * latency plus p99 compute time fit in the period, and the stand loop
- * sampled at this period with a hold and the loop's delay (two periods
- * for the digital computer, live.c FS_LIVE_LOOP_LAG_PERIODS, plus the
- * rig's transport delay, plus the measured p99 latency and compute time
- * when the rig runs on the wall clock) is stable by the core's margins
- * analysis (standloop.h, margins.h: `margins --preset --ts --zoh
- * --delay`).
+ * latency plus p99 compute time fit in the period, and the exact
+ * sampled loop of the rig model, the rig's transport delay and the chosen
+ * computer at the burn's masses is stable (sampledloop.h: `margins
+ * --preset P --live`; a refusal names the cause and the remedy).
  *
  * A front end watches a session it runs on a thread of its own through
  * o->monitor (decimated samples and the session's stage, fed by the log
@@ -96,7 +93,8 @@ typedef struct {
 	double tare_F, tare_xdd_m;
 	double margins_delay_s;     /* the delay the arming check used        */
 	bool margins_checked, margins_stable;
-	double margins_gm_db, margins_pm_deg;
+	double margins_rho;         /* the sampled loop's spectral radius     */
+	double margins_growth_per_s; /* ln(rho) / T, 1/s                      */
 	double max_cmd_step;        /* largest |x0_cmd change| in one period  */
 	bool have_summary;
 	fs_summary summary;         /* the run metrics of the firing           */

@@ -228,11 +228,11 @@ fi
 
 # --- a rate whose sampled loop is unstable: refused, the reason shown --------
 rm -f "$TMP/rc"
-start_tui $PRESET --set live.rate=12000 || true
+start_tui $PRESET --set live.rate=12000 --set live.computer=held || true
 T send-keys -t live t a
 wait_for "\(y/n\)" >/dev/null
 T send-keys -t live y
-if wait_for "state +not fired \(refused\)" 20 && wait_for "│margins: the stand loop" &&
+if wait_for "state +not fired \(refused\)" 20 && wait_for "│margins: the sampled loop" &&
    screen | grep -q "not fired: margins"; then
 	pass "tui live: at 12 kHz arming is refused with the margins' reason on screen"
 else

@@ -182,8 +182,10 @@ int cli_loop_build(const cli_loop_args *a, fs_loop **l)
 static int option(cli_loop_args *a, int argc, char **argv, int *i)
 {
 	const char *o = argv[*i];
-	static const char *const flags[] = { "--zoh", "--kroeger" };
-	bool flag = !strcmp(o, flags[0]) || !strcmp(o, flags[1]);
+	static const char *const flags[] = { "--zoh", "--kroeger", "--live" };
+	bool flag = !strcmp(o, flags[0]) || !strcmp(o, flags[1]) || !strcmp(o, flags[2]);
+	if (o[0] != '-' && !a->preset) /* margins PRESET --live */
+		return a->preset = o, CLI_OK;
 	if (!flag && *i + 1 >= argc)
 		return cli_loop_bad(a, o, "needs a value");
 	const char *v = flag ? NULL : argv[++*i];
@@ -205,6 +207,8 @@ static int option(cli_loop_args *a, int argc, char **argv, int *i)
 		a->k_n = (int)n;
 	} else if (!strcmp(o, "--kroeger"))
 		a->kroeger = true;
+	else if (!strcmp(o, "--live"))
+		a->live = true;
 	else if (!strcmp(o, "--delay-frac"))
 		return parse_number(a, o, v, &a->delay_frac);
 	else if (!strcmp(o, "--critical")) {

@@ -215,8 +215,8 @@ static void write_json(FILE *fp, const fs_config *c, const live_args *a,
 	if (r->margins_checked) {
 		json_bool(&w, "stable", r->margins_stable);
 		json_num(&w, "delay_s", r->margins_delay_s);
-		json_num(&w, "gm_db", r->margins_gm_db);
-		json_num(&w, "pm_deg", r->margins_pm_deg);
+		json_num(&w, "spectral_radius", r->margins_rho);
+		json_num(&w, "growth_per_s", r->margins_growth_per_s);
 	}
 	json_obj_close(&w);
 	json_obj_close(&w);

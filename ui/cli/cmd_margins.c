@@ -16,6 +16,7 @@
 #include "json.h"
 #include "cli_loop.h"
 #include "margins.h"
+#include "sampledloop.h"
 #include "standloop.h"
 
 #ifndef M_PI
@@ -240,6 +241,81 @@ static int critical_report(const cli_loop_args *a)
 	return g_lo < 1 && g_hi > 1 ? CLI_OK : CLI_CHECK_FAIL;
 }
 
+/* The loop as the live computer closes it (sampledloop.h): at live.rate
+ * (or --ts) and live.delay_samples, its spectral radius and dominant pole,
+ * the arming verdict, and with --critical LO:HI its critical period. */
+static int live_report(const cli_loop_args *a)
+{
+	if (!a->preset)
+		return cli_loop_bad(a, "--live", "needs --preset P");
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_sampledloop r;
+	double tc = NAN;
+	bool ok = false;
+	char why[512] = "";
+	fs_status s = cfg ? cli_load_preset(a->preset, a->co, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	double h = a->have_ts ? a->ts : cfg ? 1 / cfg->live.rate_hz : 0;
+	if (!s)
+		s = fs_sampledloop_arming(cfg, a->preset, h, cfg->live.delay_samples, &r,
+					  &ok, why, sizeof why, &err);
+	fs_status sc = FS_OK;
+	if (!s && a->critical) {
+		sc = fs_sampledloop_critical(cfg, cfg->live.delay_samples, a->crit_lo,
+					     a->crit_hi, 1e-5, &tc, &err);
+		if (sc && sc != FS_ERR_RANGE)
+			s = sc;
+	}
+	free(cfg);
+	if (s)
+		return cli_fail(s, err.msg);
+	bool to_stdout = a->co->json && !strcmp(a->co->json, "-");
+	if (!to_stdout) {
+		printf("live loop: %s computer, T = %g s (%g Hz), delay %ld samples, "
+		       "%d states\n", fs_live_computer_names[r.computer], r.h, 1 / r.h,
+		       r.delay, r.dim);
+		printf("  spectral radius   %.9f (worst at motor mass %.5g)\n", r.rho, r.mass);
+		printf("  dominant pole     %.5g %+.5g i rad/s (%.5g Hz, growth %.4g /s)\n",
+		       r.pole_re, r.pole_im, r.pole_im / (2 * M_PI), r.growth_per_s);
+		printf("  %s\n", ok ? "stable: arming allowed" : why);
+		if (a->critical && !sc)
+			printf("  critical period   %.6g s (%.1f Hz): from the sampled "
+			       "loop's eigenvalues\n", tc, 1 / tc);
+		else if (a->critical)
+			printf("  critical period   none in %g ... %g s (%s there)\n",
+			       a->crit_lo, a->crit_hi, tc == a->crit_lo ? "unstable" : "stable");
+	}
+	if (a->co->json) {
+		FILE *fp = cli_open_out(a->co->json);
+		if (!fp)
+			return CLI_FAILURE;
+		json_writer w;
+		json_begin(&w, fp);
+		json_obj_open(&w, NULL);
+		json_str(&w, "computer", fs_live_computer_names[r.computer]);
+		json_num(&w, "ts", r.h);
+		json_int(&w, "delay_samples", r.delay);
+		json_num(&w, "spectral_radius", r.rho);
+		json_num(&w, "growth_per_s", r.growth_per_s);
+		json_num(&w, "dominant_pole_re", r.pole_re);
+		json_num(&w, "dominant_pole_im", r.pole_im);
+		json_num(&w, "worst_mass", r.mass);
+		json_bool(&w, "stable", r.stable);
+		if (!ok)
+			json_str(&w, "refusal", why);
+		if (a->critical && !sc) {
+			json_num(&w, "critical_ts", tc);
+			json_num(&w, "critical_rate_hz", 1 / tc);
+		}
+		json_obj_close(&w);
+		json_end(&w);
+		if (cli_close_out(fp))
+			return CLI_FAILURE;
+	}
+	return ok ? CLI_OK : CLI_CHECK_FAIL;
+}
+
 /* Eq. 8.2 as Kroeger states it: |J H| over frequency, and its largest. */
 static int kroeger_report(const cli_loop_args *a)
 {
@@ -277,6 +353,8 @@ static int cmd_margins(int argc, char **argv, const cli_common *co)
 	cli_loop_args a;
 	fs_loop *l = NULL;
 	int rc = cli_loop_parse(argc, argv, co, &a);
+	if (!rc && a.live)
+		return live_report(&a);
 	if (!rc && a.critical)
 		return critical_report(&a);
 	if (!rc && a.kroeger)
@@ -411,6 +489,8 @@ static const cli_opt margins_options[] = {
 	  "in LO ... HI s, confirmed by time simulations" },
 	{ "--delay-frac", "F", "with --critical: a lag of F sample periods" },
 	{ "--kroeger", NULL, "with --preset: eq. 8.2's |J H| over 0.1 ... 1e5 rad/s" },
+	{ "--live", NULL, "with --preset: the exact sampled loop of the live computer "
+	  "(live.computer, live.rate or --ts, live.delay_samples)" },
 	{ NULL, NULL, NULL }
 };
 

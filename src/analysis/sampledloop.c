@@ -1,0 +1,200 @@
+/*
+ * sampledloop.c - the live computer's discrete closed loop (sampledloop.h):
+ * its matrix from fs_computer_loop, eigenvalues by GSL's nonsymmetric
+ * solver (Francis QR), the worst over the burn's masses, and the critical
+ * period by bisection.
+ */
+#include "sampledloop.h"
+#include "computer.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "margins.h"
+#include "standloop.h"
+
+#include <stdio.h>
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_errno.h>
+
+/* The largest |lambda| of the dim x dim matrix A (overwritten), and that
+ * eigenvalue. */
+static fs_status spectral_radius(int dim, double *A, double *rho, double complex *lam)
+{
+	gsl_matrix_view m = gsl_matrix_view_array(A, (size_t)dim, (size_t)dim);
+	gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)dim);
+	gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)dim);
+	if (!ev || !w) {
+		gsl_vector_complex_free(ev);
+		gsl_eigen_nonsymm_free(w);
+		return FS_ERR_NOMEM;
+	}
+	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	int rc = gsl_eigen_nonsymm(&m.matrix, ev, w);
+	gsl_set_error_handler(old);
+	*rho = 0;
+	for (int i = 0; !rc && i < dim; i++) {
+		gsl_complex z = gsl_vector_complex_get(ev, (size_t)i);
+		double r = hypot(GSL_REAL(z), GSL_IMAG(z));
+		if (r > *rho) {
+			*rho = r;
+			*lam = GSL_REAL(z) + I * GSL_IMAG(z);
+		}
+	}
+	gsl_vector_complex_free(ev);
+	gsl_eigen_nonsymm_free(w);
+	return rc ? FS_ERR_SOLVER : FS_OK;
+}
+
+fs_status fs_sampledloop_eval(const fs_config *cfg, double h_s, long delay,
+			      fs_sampledloop *out, fs_error *err)
+{
+	memset(out, 0, sizeof *out);
+	out->h = h_s;
+	out->delay = delay;
+	out->computer = cfg->live.computer;
+	fs_computer *c = NULL;
+	fs_status s = fs_computer_create(cfg, h_s, &c, err);
+	if (!s && fs_computer_set_delay(c, delay))
+		s = fs_error_set(err, FS_ERR_INPUT, "sampled loop: a delay of %ld "
+				 "samples is outside 0..%d", delay, FS_COMPUTER_MAX_DELAY);
+	if (s) {
+		fs_computer_free(&c);
+		return s;
+	}
+	int dim = out->dim = fs_computer_loop_dim(c, cfg);
+	double *A = malloc(sizeof(double) * (size_t)dim * (size_t)dim);
+	if (!A)
+		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	double m_full, m_burnt;
+	fs_computer_burn_masses(c, &m_full, &m_burnt);
+	int nm = m_burnt < m_full ? FS_SAMPLEDLOOP_MASSES : 1;
+	out->rho = -1;
+	for (int i = 0; !s && i < nm; i++) {
+		double w = 1 / m_full + (1 / m_burnt - 1 / m_full) * (nm > 1 ? (double)i / (nm - 1) : 0);
+		double rho = 0;
+		double complex lam = 0;
+		s = fs_computer_loop(c, cfg, 1 / w, A, err);
+		if (!s && spectral_radius(dim, A, &rho, &lam))
+			s = fs_error_set(err, FS_ERR_SOLVER, "sampled loop: the eigenvalues "
+					 "at h = %g s did not converge", h_s);
+		if (!s && rho > out->rho) {
+			out->rho = rho;
+			out->mass = 1 / w;
+			double complex sp = clog(lam) / h_s;
+			out->pole_re = creal(sp);
+			out->pole_im = fabs(cimag(sp));
+		}
+	}
+	free(A);
+	fs_computer_free(&c);
+	if (s)
+		return s;
+	out->growth_per_s = log(out->rho) / h_s;
+	out->stable = out->rho < 1;
+	return FS_OK;
+}
+
+fs_status fs_sampledloop_critical(const fs_config *cfg, long delay, double lo_s,
+				  double hi_s, double rel_tol, double *tc, fs_error *err)
+{
+	if (!(lo_s > 0 && hi_s > lo_s && rel_tol > 0))
+		return fs_error_set(err, FS_ERR_INPUT, "sampled loop: the critical "
+				    "period needs 0 < LO < HI and a positive tolerance "
+				    "(got %g:%g, %g)", lo_s, hi_s, rel_tol);
+	fs_sampledloop r;
+	fs_status s = fs_sampledloop_eval(cfg, lo_s, delay, &r, err);
+	if (s)
+		return s;
+	*tc = lo_s;
+	if (!r.stable)
+		return FS_ERR_RANGE;
+	if ((s = fs_sampledloop_eval(cfg, hi_s, delay, &r, err)))
+		return s;
+	*tc = hi_s;
+	if (r.stable)
+		return FS_ERR_RANGE;
+	double lo = lo_s, hi = hi_s;
+	while (hi - lo > rel_tol * lo) {
+		double mid = sqrt(lo * hi);
+		if ((s = fs_sampledloop_eval(cfg, mid, delay, &r, err)))
+			return s;
+		if (r.stable)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	*tc = 0.5 * (lo + hi);
+	return FS_OK;
+}
+
+/* Is the continuous stand loop (the analog continuous, cfg's actuator)
+ * stable?  From its closed-loop poles (margins.h). */
+static fs_status continuous_stable(const fs_config *cfg, bool *stable, fs_error *err)
+{
+	fs_loop *loop = NULL;
+	fs_margins m;
+	fs_status s = fs_standloop_create(cfg, 0, &loop, err);
+	if (!s)
+		s = fs_margins_compute(loop, NULL, &m, err);
+	fs_loop_free(&loop);
+	if (s)
+		return s;
+	*stable = m.closed_loop_stable;
+	fs_margins_clear(&m);
+	return FS_OK;
+}
+
+fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double h_s,
+				long delay, fs_sampledloop *out, bool *ok, char *why,
+				size_t n, fs_error *err)
+{
+	*why = 0;
+	fs_status s = fs_sampledloop_eval(cfg, h_s, delay, out, err);
+	if (s)
+		return s;
+	*ok = out->stable;
+	if (*ok)
+		return FS_OK;
+	const char *name = fs_live_computer_names[cfg->live.computer];
+	int k = snprintf(why, n, "the sampled loop (%s computer, T = %g s, delay %ld "
+			 "samples) is unstable: spectral radius %.6f, growth %.3g /s at "
+			 "%.4g Hz (`flightstand margins --preset %s --live --set "
+			 "live.rate=%g`); ", name, h_s, delay, out->rho, out->growth_per_s,
+			 out->pole_im / (2 * 3.14159265358979323846), preset, 1 / h_s);
+	char *rest = why + (k > 0 && (size_t)k < n ? k : 0);
+	size_t left = k > 0 && (size_t)k < n ? n - (size_t)k : 0;
+	bool cont = true;
+	if ((s = continuous_stable(cfg, &cont, err)))
+		return s;
+	if (!cont) {
+		snprintf(rest, left, "the continuous stand loop is unstable too "
+			 "(`flightstand margins --preset %s`): no sample rate helps; "
+			 "change the actuator (a faster servo) or the stabilizer", preset);
+		return FS_OK;
+	}
+	if (cfg->live.computer == FS_LIVE_COMPUTER_HELD) {
+		fs_config m = *cfg;
+		m.live.computer = FS_LIVE_COMPUTER_MODEL;
+		fs_sampledloop alt;
+		if ((s = fs_sampledloop_eval(&m, h_s, delay, &alt, err)))
+			return s;
+		if (alt.stable) {
+			snprintf(rest, left, "use live.computer: model (spectral radius "
+				 "%.6f at this rate)", alt.rho);
+			return FS_OK;
+		}
+	}
+	double tc = 0;
+	s = fs_sampledloop_critical(cfg, delay, 1e-3 * h_s, h_s, 1e-3, &tc, err);
+	if (s == FS_ERR_RANGE)
+		snprintf(rest, left, "no rate up to %g Hz is stable with this delay: "
+			 "shorten the delay (live.delay_samples)", 1e3 / h_s);
+	else if (!s)
+		snprintf(rest, left, "raise live.rate above %.0f Hz (critical period "
+			 "%.4g s)", 1.0 / tc, tc);
+	return s == FS_ERR_RANGE ? FS_OK : s;
+}

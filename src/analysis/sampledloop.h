@@ -1,0 +1,59 @@
+/*
+ * sampledloop.h - the stand's loop as the live computer closes it, exactly
+ * in discrete time (computer.h, fs_computer_loop): the rig (motor on the
+ * strut, the actuator, the transport delay) with the chosen computer
+ * (held or model), at the burn's motor masses.  Its spectral radius
+ * decides stability (below 1: every disturbance decays); the critical
+ * sample period is where it reaches 1, found by bisection.  This is the
+ * arming check of live mode (docs/live.md, "Arming from the sampled
+ * loop"), in place of the continuous analog with an assumed extra lag.
+ */
+#ifndef FS_SAMPLEDLOOP_H
+#define FS_SAMPLEDLOOP_H
+
+#include <stdbool.h>
+
+#include "config.h"
+#include "status.h"
+
+/* Motor masses (uniform in 1/M from ignition to burnout) at which the loop
+ * is evaluated; the worst is reported. */
+#define FS_SAMPLEDLOOP_MASSES 9
+
+typedef struct {
+	double h;            /* sample period, s                            */
+	long delay;          /* transport delay, samples                    */
+	fs_live_computer computer;
+	int dim;             /* states of the discrete loop                 */
+	double rho;          /* spectral radius, the largest over the masses */
+	double mass;         /* the motor mass where it is largest          */
+	double growth_per_s; /* ln(rho) / h: > 0 grows, 1/s                 */
+	double pole_re, pole_im; /* the dominant pole as ln(lambda) / h,
+				    rad/s (the s-plane equivalent)            */
+	bool stable;         /* rho < 1                                     */
+} fs_sampledloop;
+
+/* The loop of cfg (live.computer) at period h_s with delay samples. */
+fs_status fs_sampledloop_eval(const fs_config *cfg, double h_s, long delay,
+			      fs_sampledloop *out /* OUT */, fs_error *err);
+
+/* The longest period in [lo_s, hi_s] at which the loop is stable, by
+ * bisection on rho = 1 to rel_tol.  FS_ERR_RANGE (no message) when the
+ * loop is unstable already at lo_s (*tc = lo_s) or stable at hi_s
+ * (*tc = hi_s). */
+fs_status fs_sampledloop_critical(const fs_config *cfg, long delay, double lo_s,
+				  double hi_s, double rel_tol, double *tc /* OUT */,
+				  fs_error *err);
+
+/* The arming verdict of live mode: the loop of cfg at h_s with delay
+ * samples (out), and when it is unstable a refusal in why (n bytes) that
+ * names the cause and the remedy that would work: the continuous stand
+ * loop itself unstable (no rate helps: the actuator, the stabilizer), the
+ * model computer (stable at this rate), or a rate above the critical one.
+ * preset names the preset in the commands it quotes.  *ok is the verdict. */
+fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double h_s,
+				long delay, fs_sampledloop *out /* OUT */,
+				bool *ok /* OUT */, char *why /* OUT */, size_t n,
+				fs_error *err);
+
+#endif
