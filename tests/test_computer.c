@@ -18,11 +18,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "computer.h"
 #include "live.h"
+#include "livelog.h"
 #include "preset.h"
 #include "run.h"
+#include "sampledloop.h"
 #include "system.h"
 #include "test-config.h"
 #include "test-util.h"
@@ -98,17 +101,23 @@ static fs_config model_cfg(void)
 
 static fs_live_result res;
 
-static void session(const fs_config *c, double rate, long delay)
+static void session_opt(const fs_config *c, double rate, long delay, bool margins)
 {
 	fs_config k = *c;
 	k.live.delay_samples = delay;
 	fs_live_opts o;
 	fs_live_opts_default(&o);
 	o.free_run = true;
+	o.check_margins = margins;
 	o.rate_hz = rate;
 	fs_error err;
 	if (fs_live_run(&k, &o, &res, &err))
 		fail_msg("%s", err.msg);
+}
+
+static void session(const fs_config *c, double rate, long delay)
+{
+	session_opt(c, rate, delay, true);
 }
 
 static double rel(double a, double b) { return fabs(a / b - 1); }
@@ -288,6 +297,117 @@ static void model_at_rest(void **state)
 	fs_computer_free(&cp);
 }
 
+/* The held computer's critical period from the sampled loop's eigenvalues
+ * (the worst over the burn's masses), checked against the loop at burnout
+ * alone, where the issue's independent model of the sampled stand puts it
+ * (63.6 us with no delay, 70.8 us with one period), and against the sim
+ * rig in time: at 0.8 T_c the firing arms and completes; at 1.25 T_c the
+ * arming check refuses (naming the model computer as the remedy) and,
+ * with the check off, an interlock trips. */
+static void held_critical_period(void **state)
+{
+	(void)state;
+	static const double at_burnout[2] = {63.6e-6, 70.8e-6};
+	fs_config c = cfg;
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
+	fs_error err;
+	for (long d = 0; d <= 1; d++) {
+		c.live.delay_samples = d;
+		double tc;
+		assert_int_equal(fs_sampledloop_critical(&c, d, 1e-5, 1e-3, 1e-6, &tc, &err), FS_OK);
+		/* at burnout alone: the motor's mass after the whole impulse */
+		fs_computer *cp;
+		double m_full, m_burnt;
+		assert_int_equal(fs_computer_create(&c, 5e-5, &cp, &err), FS_OK);
+		fs_computer_burn_masses(cp, &m_full, &m_burnt);
+		fs_computer_free(&cp);
+		fs_config b = c;
+		b.model.motor.m0 = m_burnt;
+		b.stabilizer.mvm = fs_config_mvm(&c); /* the same stabilizer */
+		b.thrust.peak = b.thrust.impulse = 1e-9; /* no burn: one mass */
+		double tb;
+		assert_int_equal(fs_sampledloop_critical(&b, d, 1e-5, 1e-3, 1e-6, &tb, &err), FS_OK);
+		print_message("held, delay %ld: T_c %.6g us (worst over the burn), %.6g us "
+			      "at burnout\n", d, tc * 1e6, tb * 1e6);
+		assert_true(rel(tb, at_burnout[d]) < 2e-3);
+		assert_true(rel(tc, at_burnout[d]) < 0.025 && tc <= tb * (1 + 4e-6));
+		session(&c, 1 / (0.8 * tc), d);
+		assert_true(res.armed && res.state == FS_LIVE_DONE && !res.trips);
+		session(&c, 1 / (1.25 * tc), d);
+		assert_false(res.armed);
+		assert_non_null(strstr(res.refusal, "unstable"));
+		assert_non_null(strstr(res.refusal, "live.computer: model"));
+		session_opt(&c, 1 / (1.25 * tc), d, false);
+		print_message("  1.25 T_c: tripped on %s at %.3f s\n", fs_trip_name(res.trip),
+			      res.trip_t_s);
+		assert_true(res.armed && res.trips == 1 && res.state == FS_LIVE_SAFE);
+	}
+}
+
+/* The sampled loop's growth rate against the sim rig's: with the limits
+ * off, the late/early ratio of the x0 envelope after burnout over a window
+ * of W seconds is e^{sigma W}; the eigenvalue's sigma (ln rho / T) and the
+ * time simulation agree (two ways to one figure, docs/live.md). */
+static void held_growth_two_ways(void **state)
+{
+	(void)state;
+	fs_config c = cfg;
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
+	c.live.adc_bits = 0;
+	c.live.stroke = c.live.rate_limit = c.live.force_limit = c.live.load_cell_rating = 1e9;
+	c.live.force_range = c.live.accel_range = c.live.accel_limit = 1e12;
+	c.live.duration_s = 6;
+	fs_error err;
+	fs_sampledloop sl;
+	assert_int_equal(fs_sampledloop_eval(&c, 1 / 13000.0, 0, &sl, &err), FS_OK);
+	fs_live_opts o;
+	fs_live_opts_default(&o);
+	o.free_run = true;
+	o.rate_hz = 13000;
+	o.check_margins = false;
+	char path[] = "/tmp/fs-test-computer-XXXXXX";
+	int fd = mkstemp(path);
+	assert_true(fd >= 0);
+	close(fd);
+	o.log_path = path;
+	assert_int_equal(fs_live_run(&c, &o, &res, &err), FS_OK);
+	fs_log l;
+	assert_int_equal(fs_log_read(path, &l, &err), FS_OK);
+	/* the envelope of x0 in 1 s windows from 2 s (burnout at 1 s, the
+	   stabilizer's 3 Hz transient gone) to 6 s */
+	double amp[4] = {0};
+	for (size_t i = 0; i < l.n_rec; i++) {
+		const fs_live_rec *r = &l.rec[i];
+		if (!(r->flags & FS_REC_F_STEPPED) || !(r->t_s >= 2) || r->t_s >= 6)
+			continue;
+		int w = (int)(r->t_s - 2);
+		amp[w] = fmax(amp[w], fabs(r->x0));
+	}
+	fs_log_clear(&l);
+	unlink(path);
+	double sim = log(amp[3] / amp[0]) / 3;
+	print_message("13 kHz held: growth %.4f /s from the eigenvalues, %.4f /s from "
+		      "the sim rig's x0 envelope\n", sl.growth_per_s, sim);
+	assert_true(sl.growth_per_s > 0 && sim > 0);
+	assert_true(fabs(sim - sl.growth_per_s) < 0.1 * sl.growth_per_s);
+}
+
+/* The servo of the issue (100 Hz, zeta 0.7): the continuous stand loop is
+ * unstable, so the refusal says that no rate helps and never asks for a
+ * higher one. */
+static void servo_refusal_names_the_cause(void **state)
+{
+	(void)state;
+	fs_config c = model_cfg();
+	c.actuator.kind = FS_ACT_SECOND_ORDER;
+	c.actuator.bandwidth_hz = 100;
+	c.actuator.zeta = 0.7;
+	session(&c, 20000, 0);
+	assert_false(res.armed);
+	assert_non_null(strstr(res.refusal, "continuous stand loop is unstable"));
+	assert_null(strstr(res.refusal, "raise live.rate"));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -298,6 +418,9 @@ int main(void)
 		cmocka_unit_test(model_reproduces_offline_commands),
 		cmocka_unit_test(model_no_alloc),
 		cmocka_unit_test(model_at_rest),
+		cmocka_unit_test(held_critical_period),
+		cmocka_unit_test(held_growth_two_ways),
+		cmocka_unit_test(servo_refusal_names_the_cause),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);
 }
