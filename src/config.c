@@ -53,7 +53,7 @@ void fs_config_init(fs_config *c)
 	l->cpu = -1;
 	l->priority = 80;
 	l->ring_samples = 131072;
-	l->computer = FS_LIVE_COMPUTER_HELD;
+	l->computer = FS_LIVE_COMPUTER_MODEL;
 	c->uncertainty.samples = 1000;
 	c->uncertainty.seed = 1;
 	c->uncertainty.scheme = FS_SCHEME_RANDOM;

@@ -2005,14 +2005,15 @@ static void save_rest(FILE *fp, const fs_config *c)
 		"accel_limit: %s, stale_periods: %ld, overrun_policy: %s, "
 		"overrun_limit: %ld, tare_max_force: %s, tare_max_accel: %s, "
 		"adc_bits: %ld, force_range: %s, accel_range: %s, delay_samples: "
-		"%ld, spin_us: %s, cpu: %ld, priority: %ld, ring_samples: %ld}\n",
+		"%ld, spin_us: %s, cpu: %ld, priority: %ld, ring_samples: %ld%s}\n",
 		D(l->rate_hz), D(l->duration_s), D(l->warmup_s), D(l->stroke),
 		D(l->rate_limit), D(l->hold), D(l->force_limit),
 		D(l->load_cell_rating), D(l->accel_limit), l->stale_periods,
 		overrun_names[l->overrun_policy], l->overrun_limit,
 		D(l->tare_max_force), D(l->tare_max_accel), l->adc_bits,
 		D(l->force_range), D(l->accel_range), l->delay_samples,
-		D(l->spin_us), l->cpu, l->priority, l->ring_samples);
+		D(l->spin_us), l->cpu, l->priority, l->ring_samples,
+		l->computer == FS_LIVE_COMPUTER_HELD ? ", computer: held" : "");
 	const fs_stability_spec *st = &c->stability;
 	fprintf(fp, "stability: {at: %s, ts: %s, hold: %s, delay: %s}\n", D(st->at_s),
 		D(st->ts_s), stab_hold_names[st->hold], D(st->delay_s));

@@ -5,6 +5,7 @@
 #include "discrete.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,7 @@ struct fs_run {
 	double wall_ns;
 	double thrust_peak;
 	double record_filter_hz; /* run.record_filter, 0 = none */
+	double bound;           /* |x0| bound of the divergence test     */
 	fs_run_keep keep;       /* what the trace keeps (run.h)          */
 	double *x0col;          /* FS_RUN_KEEP_SUMMARY: x0 of every sample */
 	int sum_ch[5];          /* x0, x_m, F, T, T_ind channels         */
@@ -172,6 +174,7 @@ fs_status fs_run_create_keep(const fs_config *cfg, fs_mode mode, fs_run_keep kee
 		r->sum_ch[k] = fs_system_channel_index(r->sys, sum_names[k]);
 	r->thrust_peak = fs_thrust_peak(fs_system_thrust(r->sys));
 	r->record_filter_hz = cfg->run.record_filter_hz;
+	r->bound = cfg->live.stroke;
 	double t0 = now_ns();
 	s = cfg->run.integrator == FS_INTEGRATOR_DISCRETE ? make_dstep(r, cfg, mode, err)
 							  : make_integ(r, cfg, err);
@@ -385,11 +388,51 @@ static size_t settle(column x0, double final, double band)
 	return 0;
 }
 
+/* The divergence test (fs_summary.unstable): envelopes of |x0| over
+ * FS_RUN_GROWTH_WINDOWS equal windows (a non-finite value counts as
+ * infinite), the first sample beyond bound, and the growth rate from the
+ * window where x0 left its bounds (or the run's middle, if later) to the
+ * last window with a finite envelope. */
+static void divergence(column x0, double dt_s, double bound, fs_summary *out)
+{
+	enum { W = FS_RUN_GROWTH_WINDOWS };
+	out->bound = bound;
+	out->left_bounds_t = NAN;
+	out->growth_per_s = NAN;
+	size_t n = x0.n, at = SIZE_MAX;
+	if (n < 2 * W || !(bound > 0))
+		return;
+	double e[W] = {0};
+	for (size_t i = 0; i < n; i++) {
+		double v = fabs(AT(x0, i));
+		if (!(v <= bound) && at == SIZE_MAX)
+			at = i;
+		int j = (int)(i * W / n);
+		e[j] = v == v ? fmax(e[j], v) : INFINITY;
+	}
+	if (at == SIZE_MAX)
+		return;
+	out->left_bounds_t = (double)at * dt_s;
+	bool grows = true;
+	for (int j = W - FS_RUN_GROWTH_LAST; j < W; j++)
+		grows &= e[j] > e[j - 1] || !isfinite(e[j - 1]);
+	if (!grows)
+		return;
+	out->unstable = true;
+	int k = (int)(at * W / n), last = W - 1;
+	if (k < W / 2)
+		k = W / 2;
+	while (last > 0 && !isfinite(e[last]))
+		last--;
+	double span = (double)(last - k) * (double)n / W * dt_s;
+	out->growth_per_s = last > k && e[k] > 0 ? log(e[last] / e[k]) / span : INFINITY;
+}
+
 /* The summary from the running reduction and the x0 column; the settling
  * time is that of sample index i, time_of(i). */
 static void summarise(const fs_reduce *a, column x0, double dt_s,
-		      double thrust_peak, double record_fc, fs_summary *out,
-		      size_t *settle_at)
+		      double thrust_peak, double record_fc, double bound,
+		      fs_summary *out, size_t *settle_at)
 {
 	memset(out, 0, sizeof *out);
 	if (a->n == 0)
@@ -410,6 +453,7 @@ static void summarise(const fs_reduce *a, column x0, double dt_s,
 		       : a->x0_lo <= a->x0_hi ? out->x0_pp : NAN;
 	*settle_at = settle(x0, out->x0_final, FS_SETTLE_FRACTION * out->x0_pp);
 	out->duration = a->t_last;
+	divergence(x0, dt_s, bound, out);
 	out->impulse = a->impulse;
 	out->samples = a->n;
 }
@@ -424,7 +468,7 @@ void fs_trace_summary(const fs_trace *tr, const int ch[5], double dt_s,
 		fs_reduce_row(&a, tr->data + i * w, ch);
 	column x0 = {tr->data + ch[0], w, tr->n_samples};
 	size_t at = 0;
-	summarise(&a, x0, dt_s, thrust_peak, 0, out, &at);
+	summarise(&a, x0, dt_s, thrust_peak, 0, 0, out, &at);
 	if (tr->n_samples)
 		out->settle_time = tr->data[at * w];
 }
@@ -445,7 +489,7 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 		x0 = (column){tr->data + r->sum_ch[0], (size_t)tr->n_ch, tr->n_samples};
 	}
 	size_t at = 0;
-	summarise(red, x0, r->dt, r->thrust_peak, r->record_filter_hz, out, &at);
+	summarise(red, x0, r->dt, r->thrust_peak, r->record_filter_hz, r->bound, out, &at);
 	if (red->n == 0)
 		return;
 	/* sample i is at t = i dt (step), the trace's time channel */

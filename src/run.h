@@ -54,7 +54,20 @@ typedef struct {
 	double mass_err;       /* discrete: largest checked per-step
 				  transition error of the mass update       */
 	double mass_step_tol;  /* discrete: its bound, mass_tol / N_burn   */
+	/* divergence: the run left its bounds (|x0| beyond live.stroke, the
+	   actuator's travel, or not finite) and x0's envelope grew over each
+	   of the last FS_RUN_GROWTH_LAST of FS_RUN_GROWTH_WINDOWS windows:
+	   the other figures then mean nothing */
+	bool unstable;
+	double growth_per_s;   /* the envelope's growth rate, ln(e2/e1)/dt, 1/s */
+	double left_bounds_t;  /* s: first |x0| beyond bound (NaN: never)      */
+	double bound;          /* that bound, length (live.stroke)             */
 } fs_summary;
+
+/* The divergence test's windows (equal parts of the run) and how many of
+ * the last must each have a larger |x0| envelope than the one before. */
+#define FS_RUN_GROWTH_WINDOWS 16
+#define FS_RUN_GROWTH_LAST 3
 
 /* Window of the moving average that separates the stabilizer-mode drift
  * (a few Hz) from the vehicle modes (tens of Hz and up), s. */

@@ -408,6 +408,42 @@ static void servo_refusal_names_the_cause(void **state)
 	assert_null(strstr(res.refusal, "raise live.rate"));
 }
 
+/* A diverging run is reported (fs_summary.unstable): the 100 Hz servo of
+ * Chapter VIII (eq. 8.2) and the held computer at 10 kHz; the envelope's
+ * growth rate in time equals the loop's eigenvalue (the servo: the sampled
+ * loop at 1 MHz, the continuous one to 1e-4; the held computer: its own
+ * sampled loop), two ways to one figure.  The Figure 7-15 run is not. */
+static void diverging_run_reported(void **state)
+{
+	(void)state;
+	assert_false(cont.unstable);
+	fs_config c = cfg;
+	c.actuator.kind = FS_ACT_SECOND_ORDER;
+	c.actuator.bandwidth_hz = 100;
+	c.actuator.zeta = 0.7;
+	fs_summary s;
+	offline(&c, 10000, &s);
+	fs_sampledloop sl;
+	fs_error err;
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
+	assert_int_equal(fs_sampledloop_eval(&c, 1e-6, 0, &sl, &err), FS_OK);
+	print_message("servo: growth %.5g /s in time, %.5g /s from the poles; left "
+		      "|x0| <= %g at %.4f s\n", s.growth_per_s, sl.growth_per_s, s.bound,
+		      s.left_bounds_t);
+	assert_true(s.unstable);
+	assert_true(rel(s.growth_per_s, sl.growth_per_s) < 2e-3);
+	assert_true(s.left_bounds_t > 0 && s.left_bounds_t < 0.1);
+	c = cfg;
+	c.run.computer = FS_COMPUTER_SAMPLED;
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
+	offline(&c, 10000, &s);
+	assert_int_equal(fs_sampledloop_eval(&c, 1e-4, 0, &sl, &err), FS_OK);
+	print_message("held at 10 kHz: growth %.5g /s in time, %.5g /s from the poles\n",
+		      s.growth_per_s, sl.growth_per_s);
+	assert_true(s.unstable);
+	assert_true(rel(s.growth_per_s, sl.growth_per_s) < 0.02);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -421,6 +457,7 @@ int main(void)
 		cmocka_unit_test(held_critical_period),
 		cmocka_unit_test(held_growth_two_ways),
 		cmocka_unit_test(servo_refusal_names_the_cause),
+		cmocka_unit_test(diverging_run_reported),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);
 }

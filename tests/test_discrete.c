@@ -182,6 +182,7 @@ static void test_computer_no_alloc(void **state)
 static double computer_vs_cvode(const fs_config *base, double rate)
 {
 	fs_config cfg = *base;
+	cfg.live.computer = FS_LIVE_COMPUTER_HELD; /* the hold's lag */
 	cfg.run.output_rate_hz = rate;
 	cfg.run.duration_s = 0.3;
 	cfg.run.rtol = 1e-10;
@@ -544,6 +545,7 @@ static void test_computer_reproduces_sampled_stand(void **state)
 	fs_config c;
 	load("kroeger-ch7.yaml", &c);
 	set(&c, "run.computer=sampled");
+	set(&c, "live.computer=held"); /* folded into the stepper's state */
 	/* the first 0.5 s: at 10 kHz this loop is unstable (see below) and
 	   x0 leaves the seed's range after about 1 s */
 	c.run.duration_s = 0.5;
@@ -599,6 +601,7 @@ static void test_sampled_stand_converges(void **state)
 	for (int i = 0; i < 2; i++) {
 		fs_config s = c;
 		s.run.computer = FS_COMPUTER_SAMPLED;
+		s.live.computer = FS_LIVE_COMPUTER_HELD;
 		s.run.output_rate_hz = rates[i];
 		fs_summary sm;
 		summarise(&s, FS_INTEGRATOR_DISCRETE, &sm, NULL);

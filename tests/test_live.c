@@ -36,7 +36,11 @@ static fs_config cfg; /* presets/kroeger-ch7.yaml */
 static int setup(void **state)
 {
 	(void)state;
-	return fs_test_load_preset(fs_test_path(FS_PRESETS_DIR, "kroeger-ch7.yaml"), &cfg);
+	int rc = fs_test_load_preset(fs_test_path(FS_PRESETS_DIR, "kroeger-ch7.yaml"), &cfg);
+	/* the sessions here are the held computer's (its rate table, its
+	   critical period); the model computer's are in test_computer.c */
+	cfg.live.computer = FS_LIVE_COMPUTER_HELD;
+	return rc;
 }
 
 /* --------------------------------------------------------------- CRC */

@@ -362,4 +362,28 @@ else
 fi
 expect_exit2 "margins with both --num and --zpk exits 2" "give one of" margins --num 1 --den "1 1" --zpk ";-1;1"
 
+# A diverging run (Chapter VIII's servo loop, eq. 8.2: the preset's own
+# second-order actuator at 100 Hz, zeta 0.7) is reported: "UNSTABLE" with
+# the growth rate and when x0 left its bounds, no figures, exit 1; check
+# and --json the same.
+SERVO="--set actuator.kind=second_order --set actuator.bandwidth=100 --set actuator.zeta=0.7"
+run_fs run presets/kroeger-ch7.yaml $SERVO
+if [ "$rc" -eq 1 ] && grep -q "UNSTABLE: x0 grows as e^(118.1 t)" "$TMP/out" &&
+   grep -q "left its bound of 0.25 in (live.stroke) at t = 0.04" "$TMP/out" &&
+   ! grep -q "e+1[0-9][0-9]" "$TMP/out" && ! grep -q "peak to peak" "$TMP/out"; then
+	pass "run: the 100 Hz servo run diverges and says so (exit 1, no figures)"
+else
+	flunk "run: the 100 Hz servo run diverges and says so" "exit $rc" "$(head -c 600 "$TMP/out")"
+fi
+run_fs check presets/kroeger-ch7.yaml $SERVO --json -
+if [ "$rc" -eq 1 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+if not d.get("unstable") or abs(d["growth_per_s"] - 118.1) > 0.5 or "x0_pp" in d or "checks" in d: sys.exit("%r" % d)
+' "$TMP/out" 2>&1); then
+	pass "check --json: the diverging run is unstable, its growth rate 118.1 /s, no metrics"
+else
+	flunk "check --json: the diverging run" "exit $rc ${why:-}"
+fi
+
 finish

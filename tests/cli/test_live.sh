@@ -57,8 +57,9 @@ why=""
 [ -z "$why" ] && ! grep -q ",nonfinite," "$TMP/t.csv" && why="CSV has no nonfinite row"
 if [ -z "$why" ]; then pass "log: the trip's reason in the summary and the --csv export"; else flunk "log: trip" "$why"; fi
 
-# --- refusal to arm: margins unstable at 8 kHz, exit 1 with the reason
-run_fs live $P --backend sim --free-run --rate 8000
+# --- refusal to arm: the held computer's sampled loop unstable at 8 kHz,
+# exit 1 with the reason
+run_fs live $P --backend sim --free-run --rate 8000 --set live.computer=held
 why=""
 [ "$rc" -eq 1 ] || why="exit $rc, expected 1"
 [ -z "$why" ] && ! grep -q "refused to arm: margins: .*unstable" "$TMP/out" && why="$(cat "$TMP/out")"

@@ -4,6 +4,7 @@
  * channel) and JSON (the summary), and for check evaluate the checks.
  */
 #include <stdbool.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,6 +73,14 @@ static void print_summary(const fs_config *c, const fs_summary *s)
 	const char *L = unit_of(c, 'L'), *F = unit_of(c, 'F');
 	printf("%s (%s mode)\n", c->name[0] ? c->name : c->path,
 	       fs_mode_name(c->run.mode));
+	if (s->unstable) { /* its figures mean nothing: none printed */
+		printf("  UNSTABLE: x0 grows as e^(%.4g t) (1/s), doubling every %.3g s; "
+		       "|x0| left its bound of %g %s (live.stroke) at t = %.4f s\n",
+		       s->growth_per_s, log(2) / s->growth_per_s, s->bound, L,
+		       s->left_bounds_t);
+		printf("  %.3f s simulated, %zu samples\n", s->duration, s->samples);
+		return;
+	}
 	printf("  x0 peak to peak   %10.5f %s\n", s->x0_pp, L);
 	printf("  max |x0|          %10.5f %s\n", s->x0_max_abs, L);
 	printf("  x0 final          %10.5f %s\n", s->x0_final, L);
@@ -171,6 +180,13 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_str(&w, "mode", fs_mode_name(c->run.mode));
 	size_t nm;
 	const fs_metric_info *mt = fs_metrics(&nm);
+	if (s->unstable) {
+		json_bool(&w, "unstable", true);
+		json_num(&w, "growth_per_s", s->growth_per_s);
+		json_num(&w, "left_bounds_t", s->left_bounds_t);
+		json_num(&w, "bound", s->bound);
+		nm = 0; /* the metrics of a diverging run mean nothing */
+	}
 	for (size_t i = 0; i < nm; i++) {
 		double v;
 		/* the recorder's x0 only when there is a recorder */
@@ -196,7 +212,7 @@ static void write_json(FILE *fp, const fs_config *c, const fs_summary *s,
 	json_str(&w, "impulse", fs_units_name(c->model.units, "force*s"));
 	json_str(&w, "system", fs_units_system_name(c->model.units));
 	json_obj_close(&w);
-	if (r) {
+	if (r && !s->unstable) {
 		json_arr_open(&w, "checks");
 		for (int i = 0; i < r->n; i++) {
 			json_obj_open(&w, NULL);
@@ -254,7 +270,7 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 	bool quiet = (a->csv && !strcmp(a->csv, "-")) || (a->json && !strcmp(a->json, "-"));
 	if (!quiet) {
 		print_summary(cfg, s);
-		if (r)
+		if (r && !s->unstable)
 			print_checks(cfg, r, a->split);
 	}
 	if (a->csv) {
@@ -276,7 +292,7 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 	int rc = plot(a->co, cfg, run);
 	if (rc)
 		return rc;
-	return r && (!r->all_passed || a->split) ? CLI_CHECK_FAIL : CLI_OK;
+	return s->unstable || (r && (!r->all_passed || a->split)) ? CLI_CHECK_FAIL : CLI_OK;
 }
 
 static int cmd_run(int argc, char **argv, const cli_common *co)
