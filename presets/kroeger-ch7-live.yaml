@@ -2,10 +2,10 @@
 # presets/kroeger-ch7.yaml (e = 0.998, f = 1.000, stabilizer on M2), the
 # stand computer at 20 kHz behind the interlocks.
 #   flightstand live presets/kroeger-ch7-live.yaml --backend sim --log fig715.log
-# The digital loop at 20 kHz rings longer than the continuous analog of the
-# offline run (the 49 Hz vehicle mode is lightly damped and sensitive to the
-# sample and hold; see docs/live.md), so the x0 check of the offline preset
-# is not repeated here.
+# The model computer (live.computer: model, the default) gives the motor the
+# continuous analog's x0 and F within 0.005 % at 20 kHz; the held computer
+# (live.computer: held) rings longer, 33 % high (docs/live.md, "The
+# computer"), so the x0 check of the offline preset is not repeated here.
 name: Kroeger Figure 7-15 (0.001 s ramp), live on the sim rig
 model: ../models/kroeger-ch7.yaml
 thrust:

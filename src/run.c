@@ -413,9 +413,18 @@ static void divergence(column x0, double dt_s, double bound, fs_summary *out)
 	if (at == SIZE_MAX)
 		return;
 	out->left_bounds_t = (double)at * dt_s;
-	bool grows = true;
+	/* grows: each of the last windows above the one before; and
+	   exponentially: its log growth per window does not slow (a drift of
+	   the neutral mode, polynomial in t, slows as 1/t: Figure 7-14) */
+	bool grows = true, finite = true;
 	for (int j = W - FS_RUN_GROWTH_LAST; j < W; j++)
 		grows &= e[j] > e[j - 1] || !isfinite(e[j - 1]);
+	for (int j = 0; j < W; j++)
+		finite &= isfinite(e[j]) && e[j] > 0;
+	if (grows && finite) {
+		double late = log(e[W - 1] / e[W - 3]), early = log(e[W - 5] / e[W - 7]);
+		grows = late >= FS_RUN_GROWTH_EXP * early;
+	}
 	if (!grows)
 		return;
 	out->unstable = true;

@@ -56,8 +56,11 @@ typedef struct {
 	double mass_step_tol;  /* discrete: its bound, mass_tol / N_burn   */
 	/* divergence: the run left its bounds (|x0| beyond live.stroke, the
 	   actuator's travel, or not finite) and x0's envelope grew over each
-	   of the last FS_RUN_GROWTH_LAST of FS_RUN_GROWTH_WINDOWS windows:
-	   the other figures then mean nothing */
+	   of the last FS_RUN_GROWTH_LAST of FS_RUN_GROWTH_WINDOWS windows,
+	   exponentially (its log growth over the last two windows at least
+	   FS_RUN_GROWTH_EXP of that over two windows four before; the drift
+	   of the neutral mode, polynomial in t, slows as 1/t and is not
+	   reported): the other figures then mean nothing */
 	bool unstable;
 	double growth_per_s;   /* the envelope's growth rate, ln(e2/e1)/dt, 1/s */
 	double left_bounds_t;  /* s: first |x0| beyond bound (NaN: never)      */
@@ -68,6 +71,7 @@ typedef struct {
  * the last must each have a larger |x0| envelope than the one before. */
 #define FS_RUN_GROWTH_WINDOWS 16
 #define FS_RUN_GROWTH_LAST 3
+#define FS_RUN_GROWTH_EXP 0.9
 
 /* Window of the moving average that separates the stabilizer-mode drift
  * (a few Hz) from the vehicle modes (tens of Hz and up), s. */

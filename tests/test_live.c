@@ -419,9 +419,10 @@ static double growth(const char *path)
 }
 
 /* The critical sample period of `margins --preset --critical --zoh` with
- * the digital loop's lag of two periods (live.c FS_LIVE_LOOP_LAG_PERIODS;
- * with no lag margins gives 385 us and the live loop is unstable there;
- * the live loop's own T_c is 69 us): at 0.8 T_c the firing completes with
+ * a lag of two periods (the former arming rule; with no lag margins gives
+ * 385 us and the live loop is unstable there; the held computer's own T_c
+ * from its sampled loop is 63.6 us, test_computer.c): at 0.8 T_c the
+ * firing completes with
  * x0 bounded and ringing down; at 1.25 T_c it grows and an interlock
  * trips, the command never stepping. */
 static void critical_period_holds_live(void **state)
