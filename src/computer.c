@@ -117,11 +117,14 @@ static fs_status model_node(const fs_computer *c, const fs_analog *an, double w,
 	double *Ph = calloc((size_t)Na * (size_t)Na, sizeof(double));
 	double *G = calloc((size_t)Na * 4, sizeof(double));
 	fs_status s = A && B && Ph && G ? FS_OK : FS_ERR_NOMEM;
+	/* the compensation's weight h = 1 / (M_v + f M^) (docs/fidelity.md) */
+	double hw = 1.0 / (c->mv + c->f / w);
 	if (!s) {
 		for (int i = 0; i < n; i++) {
 			for (int j = 0; j < n; j++)
 				A[i * Na + j] = an->A[i * n + j];
-			double bf = an->B[2 * i], bi = an->B[2 * i + 1];
+			double bf = an->B[2 * i] + hw * an->Bh[2 * i];
+			double bi = an->B[2 * i + 1] + hw * an->Bh[2 * i + 1];
 			double kf = K * (bf - c->f * bi); /* dF of K (x_m - u) */
 			A[i * Na + ixm] = kf;
 			B[i * 2] = -kf;
@@ -259,7 +262,12 @@ static fs_status computer_build(fs_computer *c, const fs_system *sys,
 	fs_analog an;
 	an.A = malloc(sizeof(double) * (size_t)nmax * (size_t)nmax);
 	an.B = malloc(sizeof(double) * (size_t)nmax * 2);
-	fs_status s = an.A && an.B ? fs_system_analog(sys, &an, err)
+	/* the model computer carries reference.compensation (its nodes are
+	   per mass); the held one refuses a compensated stand */
+	an.Bh = c->kind == FS_LIVE_COMPUTER_MODEL ? calloc((size_t)nmax * 2, sizeof(double))
+						  : NULL;
+	fs_status s = an.A && an.B && (an.Bh || c->kind != FS_LIVE_COMPUTER_MODEL)
+			? fs_system_analog(sys, &an, err)
 			: fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	if (!s) {
 		c->n = an.n;
@@ -282,6 +290,7 @@ static fs_status computer_build(fs_computer *c, const fs_system *sys,
 	}
 	free(an.A);
 	free(an.B);
+	free(an.Bh);
 	return s;
 }
 

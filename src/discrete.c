@@ -470,7 +470,10 @@ static fs_status sampled_setup(fs_dstep *d, fs_error *err)
 	int n = d->n;
 	d->an.A = dzalloc((size_t)n * (size_t)n);
 	d->an.B = dzalloc((size_t)n * 2);
-	if (!d->an.A || !d->an.B)
+	/* a computer object carries what it carries (the model computer: the
+	   compensation too); only the folded held computer refuses it */
+	d->an.Bh = d->opts.computer ? dzalloc((size_t)n * 2) : NULL;
+	if (!d->an.A || !d->an.B || (d->opts.computer && !d->an.Bh))
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	fs_status s = fs_system_analog(d->sys, &d->an, err);
 	if (s)
@@ -999,7 +1002,7 @@ void fs_dstep_free(fs_dstep **pd)
 		free(d->ev[i].gam);
 	free(d->ev);
 	free(d->knot);
-	free(d->an.A), free(d->an.B), free(d->thr_vec);
+	free(d->an.A), free(d->an.B), free(d->an.Bh), free(d->thr_vec);
 	free(d->buf); /* z and z1 swap every step */
 	free(d);
 	*pd = NULL;

@@ -52,7 +52,7 @@ struct fs_system {
 	double *hbc, *hbm, *hvnf, *hvna; /* the same, each also x h(t)      */
 	/* stand analog rows: their F_meas and Fi coefficients, and the F
 	   coefficient folded into the x_m and actual-x0 columns of A0 */
-	double *cm, *ci, *cfx;
+	double *cm, *ci, *cfx, *hcm, *hci;
 	bool has_sensors;
 	fs_compensation comp; /* stand mode only; NONE elsewhere             */
 	double fm_est;        /* M^_m / M_m = f (1 + mass_error)            */
@@ -106,7 +106,7 @@ static fs_status alloc_arrays(fs_system *s)
 	s->b1 = calloc((size_t)s->n, sizeof(double));
 	s->b2 = calloc((size_t)s->n, sizeof(double));
 	s->b3 = calloc((size_t)s->n, sizeof(double));
-	s->bc = calloc((size_t)s->n * 11, sizeof(double));
+	s->bc = calloc((size_t)s->n * 13, sizeof(double));
 	if (s->bc) {
 		s->bm = s->bc + s->n;
 		s->vnf = s->bm + s->n;
@@ -118,6 +118,8 @@ static fs_status alloc_arrays(fs_system *s)
 		s->cm = s->hvna + s->n;
 		s->ci = s->cm + s->n;
 		s->cfx = s->ci + s->n;
+		s->hcm = s->cfx + s->n;
+		s->hci = s->hcm + s->n;
 	}
 	if (!s->A0 || !s->A1 || !s->A2 || !s->A3 || !s->b0 || !s->b1 || !s->b2 ||
 	    !s->b3 || !s->bc)
@@ -212,6 +214,9 @@ static void measured_forces_w(fs_system *s, bool h, int r, double coef_m,
 		s->cm[r] += coef_m;
 		s->ci[r] += coef_i;
 		s->cfx[r] += cf;
+	} else {
+		s->hcm[r] += coef_m;
+		s->hci[r] += coef_i;
 	}
 }
 
@@ -839,11 +844,11 @@ fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
 	if (s->mode != FS_MODE_STAND)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"analog: only the stand has a computer side (run.mode stand)");
-	if (s->comp != FS_COMP_NONE)
+	if (s->comp != FS_COMP_NONE && !an->Bh)
 		return fs_error_set(err, FS_ERR_INPUT,
-			"analog: reference.compensation %s is not carried by the "
-			"computer-side stepper yet (live mode, run.computer sampled); "
-			"use reference.compensation none", fs_compensation_names[s->comp]);
+			"analog: reference.compensation %s is carried by the model "
+			"computer only (live.computer: model); use it, or "
+			"reference.compensation none", fs_compensation_names[s->comp]);
 	int n = analog_states(s, an->state);
 	an->n = n;
 	int xa = actual_col(s);
@@ -860,6 +865,10 @@ fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
 		}
 		an->B[r * 2] = s->cm[sr];
 		an->B[r * 2 + 1] = s->ci[sr];
+		if (an->Bh) {
+			an->Bh[r * 2] = s->hcm[sr];
+			an->Bh[r * 2 + 1] = s->hci[sr];
+		}
 		if (sr == s->ix0)
 			an->ix0 = r;
 	}

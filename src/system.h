@@ -141,6 +141,10 @@ typedef struct {
 	double *A;        /* caller's array of fs_system_dim^2: n x n        */
 	double *B;        /* caller's array of 2 fs_system_dim: n x 2,
 			     columns F_meas, Fi                              */
+	double *Bh;       /* NULL, or the caller's array like B: the part of
+			     the input weighted by h = 1 / (M_v + M^_m) (the
+			     compensation's; B + h Bh is the input matrix).
+			     NULL refuses a compensated stand              */
 	double e, f, mv;  /* reference parameters, vehicle mass M_v          */
 } fs_analog;
 

@@ -444,6 +444,36 @@ static void diverging_run_reported(void **state)
 	assert_true(rel(s.growth_per_s, sl.growth_per_s) < 0.02);
 }
 
+/* Fidelity live (docs/fidelity.md): the model computer carries
+ * reference.compensation: dalembert (its input weight 1 / (M_v + M^_m)
+ * is per mass node); at 20 kHz offline and on the sim rig it gives the
+ * compensated continuous stand within 0.05 %; the held computer refuses. */
+static void model_carries_dalembert(void **state)
+{
+	(void)state;
+	fs_config c = cfg;
+	c.reference.compensation = FS_COMP_DALEMBERT;
+	fs_summary ref, s;
+	offline(&c, 10000, &ref);
+	c = model_cfg();
+	c.reference.compensation = FS_COMP_DALEMBERT;
+	c.run.computer = FS_COMPUTER_SAMPLED;
+	offline(&c, 20000, &s);
+	print_message("dalembert: continuous x0_pp %.7f F_max %.3f; model offline %.7f "
+		      "%.3f\n", ref.x0_pp, ref.F_max, s.x0_pp, s.F_max);
+	assert_true(rel(ref.x0_pp, cont.x0_pp) > 0.05); /* it does change the run */
+	assert_true(rel(s.x0_pp, ref.x0_pp) < 5e-4 && rel(s.F_max, ref.F_max) < 5e-4);
+	session(&c, 20000, 0);
+	assert_true(res.armed && res.state == FS_LIVE_DONE);
+	assert_true(rel(res.summary.x0_pp, ref.x0_pp) < 5e-4);
+	assert_true(rel(res.summary.F_max, ref.F_max) < 5e-4);
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
+	fs_computer *cp;
+	fs_error err;
+	assert_int_equal(fs_computer_create(&c, 5e-5, &cp, &err), FS_ERR_INPUT);
+	assert_non_null(strstr(err.msg, "live.computer: model"));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -458,6 +488,7 @@ int main(void)
 		cmocka_unit_test(held_growth_two_ways),
 		cmocka_unit_test(servo_refusal_names_the_cause),
 		cmocka_unit_test(diverging_run_reported),
+		cmocka_unit_test(model_carries_dalembert),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);
 }
