@@ -494,6 +494,8 @@ typedef struct {
 	int np;             /* 2: x_m, v_m; 4: and x_a, v_a                */
 	double phi[16], gam[4];
 	double K, m, sf, sa;
+	double gain;        /* on the command as the rig receives it       */
+	long dp;            /* the rig's transport delay, samples          */
 } loop_plant;
 
 static fs_status plant_make(const fs_computer *c, const fs_config *cfg, double m,
@@ -521,27 +523,30 @@ static fs_status plant_make(const fs_computer *c, const fs_config *cfg, double m
 	return fs_expm_hold(np, 1, A, B, c->h, 0, p->phi, p->gam);
 }
 
-int fs_computer_loop_dim(const fs_computer *c, const fs_config *cfg)
+int fs_computer_loop_dim(const fs_computer *c, const fs_config *cfg, long rig_delay)
 {
 	int np = cfg->actuator.kind == FS_ACT_SECOND_ORDER ? 4 : 2;
 	int nc = c->kind == FS_LIVE_COMPUTER_MODEL ? c->N + 1 : c->n;
-	return np + nc + (int)c->d + 1;
+	long L = rig_delay > c->d ? rig_delay : c->d;
+	return np + nc + (int)L + 1;
 }
 
 /* One period of the closed loop with no thrust, z -> zo (linear in z):
- * [plant (np) | computer (held: x_c; model: y, T_prev) | line (d + 1)]. */
+ * [plant (np) | computer (held: x_c; model: y, T_prev) | line (L + 1)],
+ * line[j] = u_{k-1-j}, L the longer of the computer's delay d (what it
+ * predicts through) and the rig's dp (what the rig does). */
 static void loop_step(fs_computer *c, const loop_plant *p, const double *z,
 		      double *zo, double *work)
 {
 	int np = p->np, nc = c->kind == FS_LIVE_COMPUTER_MODEL ? c->N + 1 : c->n;
-	long d = c->d;
+	long d = c->d, dp = p->dp, L = dp > d ? dp : d;
 	const double *pl = z, *cs = z + np, *ln = z + np + nc;
-	double xa = np == 4 ? pl[2] : ln[d];
+	double xa = np == 4 ? pl[2] : p->gain * ln[dp];
 	double Ft = p->K * (pl[0] - xa), F = p->sf * Ft, a = -p->sa * Ft / p->m;
 	double mhat = c->mass_scale * p->m, u;
 	double *cso = zo + np, *lno = zo + np + nc;
 	memcpy(cso, cs, sizeof(double) * (size_t)nc);
-	memcpy(lno, ln, sizeof(double) * (size_t)(d + 1));
+	memcpy(lno, ln, sizeof(double) * (size_t)(L + 1));
 	if (c->kind == FS_LIVE_COMPUTER_MODEL) {
 		double x0;
 		u = model_core(c, F, a, mhat, cso, cso + c->N, lno, false, &x0);
@@ -556,10 +561,14 @@ static void loop_step(fs_computer *c, const loop_plant *p, const double *z,
 			work[i] = acc;
 		}
 		memcpy(cso, work, sizeof(double) * (size_t)n);
-		memmove(lno + 1, lno, sizeof(double) * (size_t)d);
-		lno[0] = u;
 	}
-	double u_act = d ? ln[d - 1] : u;
+	/* the whole line shifts (model_core shifted its first d + 1) */
+	for (long j = L; j > 0; j--)
+		lno[j] = ln[j - 1];
+	lno[0] = u;
+	/* the rig moves by gain x the command; the computer's line keeps
+	   what it wrote */
+	double u_act = p->gain * (dp ? ln[dp - 1] : u);
 	for (int i = 0; i < np; i++) {
 		double acc = p->gam[i] * u_act;
 		for (int j = 0; j < np; j++)
@@ -571,15 +580,23 @@ static void loop_step(fs_computer *c, const loop_plant *p, const double *z,
 fs_status fs_computer_loop(fs_computer *c, const fs_config *cfg, double m_plant,
 			   double *A, fs_error *err)
 {
+	return fs_computer_loop_gain(c, cfg, m_plant, 1.0, -1, A, err);
+}
+
+fs_status fs_computer_loop_gain(fs_computer *c, const fs_config *cfg, double m_plant,
+				double gain, long rig_delay, double *A, fs_error *err)
+{
 	if (!(m_plant > 0) || !isfinite(m_plant))
 		return fs_error_set(err, FS_ERR_INPUT, "computer loop: the motor "
 				    "mass must be positive (got %g)", m_plant);
 	loop_plant p;
 	fs_status s = plant_make(c, cfg, m_plant, &p);
+	p.gain = gain;
+	p.dp = rig_delay < 0 ? c->d : rig_delay;
 	if (s)
 		return fs_error_set(err, s, "computer loop: discretisation of the "
 				    "rig at h = %g s failed", c->h);
-	int dim = fs_computer_loop_dim(c, cfg);
+	int dim = fs_computer_loop_dim(c, cfg, p.dp);
 	double *z = calloc(3 * (size_t)dim, sizeof(double));
 	if (!z)
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");

@@ -126,14 +126,23 @@ void fs_computer_free(fs_computer **c);
  * the actuator ideal or cfg's second-order servo, the delay line, the
  * sensors' scale errors, no thrust (the loop's own dynamics):
  *   z_{k+1} = A z_k,  z = [rig | computer | delay line],
- * dim = fs_computer_loop_dim values; A (dim x dim, row-major, caller's)
+ * dim = fs_computer_loop_dim(c, cfg, -1) values; A (dim x dim, row-major, caller's)
  * is built column by column from the computer's own step, so that it is
  * the loop the computer runs.  The computer's estimate is taken as
  * (1 + sensors.mass_error) m_plant.  Resets the computer (it uses its
  * scratch).  Allocates. */
-int fs_computer_loop_dim(const fs_computer *c, const fs_config *cfg);
+int fs_computer_loop_dim(const fs_computer *c, const fs_config *cfg,
+			 long rig_delay /* < 0: the computer's */);
 fs_status fs_computer_loop(fs_computer *c, const fs_config *cfg, double m_plant,
 			   double *A /* OUT */, fs_error *err);
+/* The same loop with the rig moving by gain x the command (the loop
+ * broken at the command and scaled: the gain margins) and a transport
+ * delay of rig_delay samples (< 0: the computer's own; another: a delay
+ * the computer does not know of); dim = fs_computer_loop_dim(c, cfg,
+ * rig_delay). */
+fs_status fs_computer_loop_gain(fs_computer *c, const fs_config *cfg, double m_plant,
+				double gain, long rig_delay, double *A /* OUT */,
+				fs_error *err);
 /* The motor's mass at ignition and after the curve's whole impulse (the
  * burn's range of masses). */
 void fs_computer_burn_masses(const fs_computer *c, double *m_full /* OUT */,

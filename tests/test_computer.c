@@ -474,6 +474,29 @@ static void model_carries_dalembert(void **state)
 	assert_non_null(strstr(err.msg, "live.computer: model"));
 }
 
+/* The margins of the sampled loop (eigenvalues, the loop broken at the
+ * command): the held computer at 20 kHz loses stability with two more
+ * samples of delay (one is stable: the table of docs/live.md), and just
+ * above its upward gain margin. */
+static void sampled_loop_margins(void **state)
+{
+	(void)state;
+	fs_config c = cfg;
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
+	fs_sampledloop_margin m;
+	fs_error err;
+	assert_int_equal(fs_sampledloop_margins(&c, 5e-5, 0, &m, &err), FS_OK);
+	print_message("held 20 kHz: gain margins x %.4f, x %.4f; delay margin %ld\n",
+		      m.gain_up, m.gain_down, m.delay_margin);
+	assert_int_equal(m.delay_margin, 2);
+	fs_sampledloop r1, r2;
+	assert_int_equal(fs_sampledloop_eval(&c, 5e-5, 1, &r1, &err), FS_OK);
+	assert_int_equal(fs_sampledloop_eval(&c, 5e-5, 2, &r2, &err), FS_OK);
+	assert_true(r1.stable && !r2.stable);
+	assert_true(m.gain_up > 1 && m.gain_up < FS_SAMPLEDLOOP_GAIN_MAX);
+	assert_true(m.gain_down < 1);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -489,6 +512,7 @@ int main(void)
 		cmocka_unit_test(servo_refusal_names_the_cause),
 		cmocka_unit_test(diverging_run_reported),
 		cmocka_unit_test(model_carries_dalembert),
+		cmocka_unit_test(sampled_loop_margins),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -49,6 +49,56 @@ static fs_status spectral_radius(int dim, double *A, double *rho, double complex
 	return rc ? FS_ERR_SOLVER : FS_OK;
 }
 
+/* The worst spectral radius over the burn's masses of c's loop with the
+ * rig's gain on the command; out (when not NULL) gets it all. */
+static fs_status radius(fs_computer *c, const fs_config *cfg, double h_s, double gain,
+			long rig_delay, double *rho_out, fs_sampledloop *out, fs_error *err)
+{
+	int dim = fs_computer_loop_dim(c, cfg, rig_delay);
+	double *A = malloc(sizeof(double) * (size_t)dim * (size_t)dim);
+	if (!A)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	double m_full, m_burnt;
+	fs_computer_burn_masses(c, &m_full, &m_burnt);
+	int nm = m_burnt < m_full ? FS_SAMPLEDLOOP_MASSES : 1;
+	fs_status s = FS_OK;
+	*rho_out = -1;
+	for (int i = 0; !s && i < nm; i++) {
+		double w = 1 / m_full + (1 / m_burnt - 1 / m_full) * (nm > 1 ? (double)i / (nm - 1) : 0);
+		double rho = 0;
+		double complex lam = 0;
+		s = fs_computer_loop_gain(c, cfg, 1 / w, gain, rig_delay, A, err);
+		if (!s && spectral_radius(dim, A, &rho, &lam))
+			s = fs_error_set(err, FS_ERR_SOLVER, "sampled loop: the eigenvalues "
+					 "at h = %g s did not converge", h_s);
+		if (!s && rho > *rho_out) {
+			*rho_out = rho;
+			if (out) {
+				out->dim = dim;
+				out->rho = rho;
+				out->mass = 1 / w;
+				double complex sp = clog(lam) / h_s;
+				out->pole_re = creal(sp);
+				out->pole_im = fabs(cimag(sp));
+			}
+		}
+	}
+	free(A);
+	return s;
+}
+
+static fs_status make_computer(const fs_config *cfg, double h_s, long delay,
+			       fs_computer **c, fs_error *err)
+{
+	fs_status s = fs_computer_create(cfg, h_s, c, err);
+	if (!s && fs_computer_set_delay(*c, delay))
+		s = fs_error_set(err, FS_ERR_INPUT, "sampled loop: a delay of %ld "
+				 "samples is outside 0..%d", delay, FS_COMPUTER_MAX_DELAY);
+	if (s)
+		fs_computer_free(c);
+	return s;
+}
+
 fs_status fs_sampledloop_eval(const fs_config *cfg, double h_s, long delay,
 			      fs_sampledloop *out, fs_error *err)
 {
@@ -57,45 +107,71 @@ fs_status fs_sampledloop_eval(const fs_config *cfg, double h_s, long delay,
 	out->delay = delay;
 	out->computer = cfg->live.computer;
 	fs_computer *c = NULL;
-	fs_status s = fs_computer_create(cfg, h_s, &c, err);
-	if (!s && fs_computer_set_delay(c, delay))
-		s = fs_error_set(err, FS_ERR_INPUT, "sampled loop: a delay of %ld "
-				 "samples is outside 0..%d", delay, FS_COMPUTER_MAX_DELAY);
-	if (s) {
-		fs_computer_free(&c);
-		return s;
-	}
-	int dim = out->dim = fs_computer_loop_dim(c, cfg);
-	double *A = malloc(sizeof(double) * (size_t)dim * (size_t)dim);
-	if (!A)
-		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
-	double m_full, m_burnt;
-	fs_computer_burn_masses(c, &m_full, &m_burnt);
-	int nm = m_burnt < m_full ? FS_SAMPLEDLOOP_MASSES : 1;
-	out->rho = -1;
-	for (int i = 0; !s && i < nm; i++) {
-		double w = 1 / m_full + (1 / m_burnt - 1 / m_full) * (nm > 1 ? (double)i / (nm - 1) : 0);
-		double rho = 0;
-		double complex lam = 0;
-		s = fs_computer_loop(c, cfg, 1 / w, A, err);
-		if (!s && spectral_radius(dim, A, &rho, &lam))
-			s = fs_error_set(err, FS_ERR_SOLVER, "sampled loop: the eigenvalues "
-					 "at h = %g s did not converge", h_s);
-		if (!s && rho > out->rho) {
-			out->rho = rho;
-			out->mass = 1 / w;
-			double complex sp = clog(lam) / h_s;
-			out->pole_re = creal(sp);
-			out->pole_im = fabs(cimag(sp));
-		}
-	}
-	free(A);
+	fs_status s = make_computer(cfg, h_s, delay, &c, err);
+	double rho;
+	if (!s)
+		s = radius(c, cfg, h_s, 1.0, -1, &rho, out, err);
 	fs_computer_free(&c);
 	if (s)
 		return s;
 	out->growth_per_s = log(out->rho) / h_s;
 	out->stable = out->rho < 1;
 	return FS_OK;
+}
+
+/* The gain (from 1 towards `to`) at which the loop first loses stability,
+ * by a geometric scan of FS_SAMPLEDLOOP_GAIN_STEPS and bisection to 1e-4;
+ * `to` itself when it never does. */
+static fs_status gain_limit(fs_computer *c, const fs_config *cfg, double h_s,
+			    double to, double *k, fs_error *err)
+{
+	double prev = 1, rho = 0;
+	fs_status s = FS_OK;
+	*k = to;
+	for (int i = 1; i <= FS_SAMPLEDLOOP_GAIN_STEPS; i++) {
+		double g = pow(to, (double)i / FS_SAMPLEDLOOP_GAIN_STEPS);
+		if ((s = radius(c, cfg, h_s, g, -1, &rho, NULL, err)))
+			return s;
+		if (rho < 1) {
+			prev = g;
+			continue;
+		}
+		double lo = prev, hi = g; /* stable at lo, not at hi */
+		while (fabs(hi / lo - 1) > 1e-4) {
+			double mid = sqrt(lo * hi);
+			if ((s = radius(c, cfg, h_s, mid, -1, &rho, NULL, err)))
+				return s;
+			if (rho < 1)
+				lo = mid;
+			else
+				hi = mid;
+		}
+		*k = 0.5 * (lo + hi);
+		return FS_OK;
+	}
+	return FS_OK;
+}
+
+fs_status fs_sampledloop_margins(const fs_config *cfg, double h_s, long delay,
+				 fs_sampledloop_margin *m, fs_error *err)
+{
+	fs_computer *c = NULL;
+	fs_status s = make_computer(cfg, h_s, delay, &c, err);
+	if (!s)
+		s = gain_limit(c, cfg, h_s, FS_SAMPLEDLOOP_GAIN_MAX, &m->gain_up, err);
+	if (!s)
+		s = gain_limit(c, cfg, h_s, 1 / FS_SAMPLEDLOOP_GAIN_MAX, &m->gain_down, err);
+	m->delay_margin = -1;
+	for (long d = delay + 1; !s && d <= delay + FS_SAMPLEDLOOP_DELAY_MAX; d++) {
+		double rho; /* a delay the computer does not know of */
+		s = radius(c, cfg, h_s, 1.0, d, &rho, NULL, err);
+		if (!s && rho >= 1) {
+			m->delay_margin = d - delay;
+			break;
+		}
+	}
+	fs_computer_free(&c);
+	return s;
 }
 
 fs_status fs_sampledloop_critical(const fs_config *cfg, long delay, double lo_s,

@@ -37,6 +37,23 @@ typedef struct {
 fs_status fs_sampledloop_eval(const fs_config *cfg, double h_s, long delay,
 			      fs_sampledloop *out /* OUT */, fs_error *err);
 
+/* The loop's margins, from its eigenvalues: the factors on the command as
+ * the rig receives it at which it loses stability (above and below 1;
+ * FS_SAMPLEDLOOP_GAIN_MAX or its inverse when it does not within them:
+ * the loop broken at the command and scaled), and the extra whole samples
+ * of transport delay, unknown to the computer, that make it unstable (-1:
+ * none within FS_SAMPLEDLOOP_DELAY_MAX).  For a loop stable at gain 1. */
+#define FS_SAMPLEDLOOP_GAIN_MAX 100.0
+#define FS_SAMPLEDLOOP_GAIN_STEPS 40
+#define FS_SAMPLEDLOOP_DELAY_MAX 16
+typedef struct {
+	double gain_up, gain_down; /* ratios: gain margins 20 log10 of them */
+	long delay_margin;         /* samples                               */
+} fs_sampledloop_margin;
+
+fs_status fs_sampledloop_margins(const fs_config *cfg, double h_s, long delay,
+				 fs_sampledloop_margin *m /* OUT */, fs_error *err);
+
 /* The longest period in [lo_s, hi_s] at which the loop is stable, by
  * bisection on rho = 1 to rel_tol.  FS_ERR_RANGE (no message) when the
  * loop is unstable already at lo_s (*tc = lo_s) or stable at hi_s

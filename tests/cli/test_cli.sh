@@ -386,4 +386,26 @@ else
 	flunk "check --json: the diverging run" "exit $rc ${why:-}"
 fi
 
+# margins --live: the held computer's sampled loop (docs/live.md): its
+# critical period from the eigenvalues, 63.57 us with no delay, 69.38 us
+# with one period (worst over the burn)
+for d in 0:6.3569e-05 1:6.9382e-05; do
+	run_fs margins presets/kroeger-ch7.yaml --live --set live.computer=held --set live.delay_samples=${d%%:*} --critical 1e-5:1e-3 --json -
+	if [ "$rc" -eq 0 ] && why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+if abs(d["critical_ts"] / float(sys.argv[2]) - 1) > 1e-3 or not d["stable"] or d["computer"] != "held": sys.exit("%r" % d)
+' "$TMP/out" "${d#*:}" 2>&1); then
+		pass "margins --live --critical: held, delay ${d%%:*}: T_c ${d#*:} s"
+	else
+		flunk "margins --live --critical: held, delay ${d%%:*}" "exit $rc ${why:-}" "$(head -c 300 "$TMP/err")"
+	fi
+done
+run_fs margins presets/kroeger-ch7.yaml --live --set live.computer=held --set live.rate=12000
+if [ "$rc" -eq 1 ] && grep -q "unstable: spectral radius 1.0000" "$TMP/out" && grep -q "use live.computer: model" "$TMP/out"; then
+	pass "margins --live: the held computer at 12 kHz is unstable; the remedy named is the model computer (exit 1)"
+else
+	flunk "margins --live at 12 kHz" "exit $rc" "$(head -c 400 "$TMP/out")"
+fi
+
 finish

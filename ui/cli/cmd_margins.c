@@ -260,6 +260,9 @@ static int live_report(const cli_loop_args *a)
 	if (!s)
 		s = fs_sampledloop_arming(cfg, a->preset, h, cfg->live.delay_samples, &r,
 					  &ok, why, sizeof why, &err);
+	fs_sampledloop_margin mg = {0, 0, -1};
+	if (!s && ok)
+		s = fs_sampledloop_margins(cfg, h, cfg->live.delay_samples, &mg, &err);
 	fs_status sc = FS_OK;
 	if (!s && a->critical) {
 		sc = fs_sampledloop_critical(cfg, cfg->live.delay_samples, a->crit_lo,
@@ -279,6 +282,21 @@ static int live_report(const cli_loop_args *a)
 		printf("  dominant pole     %.5g %+.5g i rad/s (%.5g Hz, growth %.4g /s)\n",
 		       r.pole_re, r.pole_im, r.pole_im / (2 * M_PI), r.growth_per_s);
 		printf("  %s\n", ok ? "stable: arming allowed" : why);
+		if (ok && mg.gain_up < FS_SAMPLEDLOOP_GAIN_MAX)
+			printf("  gain margin up    x %.5g (%+.3f dB)\n", mg.gain_up,
+			       20 * log10(mg.gain_up));
+		else if (ok)
+			printf("  gain margin up    none up to x %g\n", FS_SAMPLEDLOOP_GAIN_MAX);
+		if (ok && mg.gain_down > 1 / FS_SAMPLEDLOOP_GAIN_MAX)
+			printf("  gain margin down  x %.5g (%+.3f dB)\n", mg.gain_down,
+			       20 * log10(mg.gain_down));
+		else if (ok)
+			printf("  gain margin down  none down to x %g\n", 1 / FS_SAMPLEDLOOP_GAIN_MAX);
+		if (ok && mg.delay_margin > 0)
+			printf("  delay margin      %ld samples unknown to the computer make "
+			       "it unstable\n", mg.delay_margin);
+		else if (ok)
+			printf("  delay margin      over %d samples\n", FS_SAMPLEDLOOP_DELAY_MAX);
 		if (a->critical && !sc)
 			printf("  critical period   %.6g s (%.1f Hz): from the sampled "
 			       "loop's eigenvalues\n", tc, 1 / tc);
@@ -302,6 +320,13 @@ static int live_report(const cli_loop_args *a)
 		json_num(&w, "dominant_pole_im", r.pole_im);
 		json_num(&w, "worst_mass", r.mass);
 		json_bool(&w, "stable", r.stable);
+		if (ok) {
+			json_num(&w, "gain_margin_up", mg.gain_up);
+			json_num(&w, "gain_margin_down", mg.gain_down);
+			json_num(&w, "gm_up_db", 20 * log10(mg.gain_up));
+			json_num(&w, "gm_down_db", 20 * log10(mg.gain_down));
+			json_int(&w, "delay_margin_samples", mg.delay_margin);
+		}
 		if (!ok)
 			json_str(&w, "refusal", why);
 		if (a->critical && !sc) {
