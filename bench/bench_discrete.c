@@ -174,12 +174,14 @@ static void whole_process(const char *fs, const char *path, int reps)
 	free(cpu);
 }
 
-static void computer_step(const char *path)
+static void computer_step(const char *path, fs_live_computer kind)
 {
 	static fs_config cfg;
 	fs_error err;
 	fs_computer *c;
-	if (fs_preset_load(path, &cfg, &err) || fs_computer_create(&cfg, 1e-4, &c, &err)) {
+	if (!fs_preset_load(path, &cfg, &err))
+		cfg.live.computer = kind;
+	if (cfg.live.computer != kind || fs_computer_create(&cfg, 1e-4, &c, &err)) {
 		fprintf(stderr, "bench-discrete: %s\n", err.msg);
 		exit(2);
 	}
@@ -197,9 +199,9 @@ static void computer_step(const char *path)
 		us[b] = (now_ms() - t0) * 1e3 / BLOCK;
 	}
 	double med = median(us, BLOCKS);
-	printf("computer-side step (%d states, 2 inputs): median %.3f us, min %.3f "
-	       "us (blocks of %d steps; x0_cmd %.3g)\n", fs_computer_dim(c), med,
-	       us[0], BLOCK, o.x0_cmd);
+	printf("computer-side step, %s (%d states, 2 inputs): median %.3f us, min %.3f "
+	       "us (blocks of %d steps; x0_cmd %.3g)\n", fs_live_computer_names[kind],
+	       fs_computer_dim(c), med, us[0], BLOCK, o.x0_cmd);
 	fs_computer_free(&c);
 }
 
@@ -237,7 +239,8 @@ int main(int argc, char **argv)
 	const char *f715 = "presets/kroeger-ch7.yaml";
 	in_process(f715, reps);
 	whole_process(argv[1], f715, reps);
-	computer_step(f715);
+	computer_step(f715, FS_LIVE_COMPUTER_HELD);
+	computer_step(f715, FS_LIVE_COMPUTER_MODEL);
 	sweeps(argv[1], reps > 5 ? 5 : reps);
 	return 0;
 }

@@ -57,7 +57,7 @@ struct fs_computer {
 	double line[FS_COMPUTER_MAX_DELAY + 1]; /* line[j] = u_{k-1-j}    */
 	long d;             /* transport delay, samples                    */
 	double T_prev;      /* thrust estimate at t_{k-1}                  */
-	int cursor;
+	double blend_w;     /* the w c->blend was made at (NAN: none)      */
 	double *block;      /* the one allocation                          */
 };
 
@@ -338,7 +338,7 @@ void fs_computer_reset(fs_computer *c)
 		memset(c->x, 0, sizeof(double) * (size_t)c->n);
 	memset(c->line, 0, sizeof c->line);
 	c->T_prev = 0;
-	c->cursor = 0;
+	c->blend_w = NAN;
 	c->impulse = 0;
 	c->t_ind_prev = 0;
 	c->k = 0;
@@ -395,6 +395,9 @@ static void model_blend(fs_computer *c, double m)
 		return;
 	}
 	double w = fmin(fmax(1.0 / m, c->w_lo), c->w_hi);
+	if (w == c->blend_w) /* before ignition and after burnout */
+		return;
+	c->blend_w = w;
 	double x = (w - c->w_lo) / (c->w_hi - c->w_lo) * (c->nn - 1);
 	int i = (int)x;
 	if (i > c->nn - 2)
