@@ -47,6 +47,7 @@ const char *const fs_mode_names[] = {"stand", "flight", "analog", NULL};
 #define mode_names fs_mode_names
 
 const char *const fs_compensation_names[] = {"none", "dalembert", NULL};
+const char *const fs_live_computer_names[] = {"held", "model", NULL};
 
 const char *fs_mode_name(fs_mode m)
 {

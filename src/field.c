@@ -36,6 +36,8 @@ static bool has_motor_link(const fs_config *c) { return c->model.motor_link_k > 
 static bool has_analog_link(const fs_config *c) { return c->model.analog_k > 0; }
 static bool strut_in_series(const fs_config *c) { return !(c->model.strut_k > 0); }
 static bool intended_any(const fs_config *c) { return c->intended.split || c->intended.grounded; }
+/* a saved preset names the computer only when it is not the default */
+static bool computer_held(const fs_config *c) { return c->live.computer == FS_LIVE_COMPUTER_HELD; }
 
 /* units.system also sets the gravity of that system (an explicit units.g
  * read after it wins) */
@@ -153,6 +155,7 @@ static const fs_field fields[] = {
 	ROW("live.cpu", INT, live.cpu, -1, "", "the CPU of the loop thread (-1: any)", .range = ">= -1"),
 	ROW("live.priority", LONG, live.priority, 80, "", "the loop thread's SCHED_FIFO priority", .range = "[1, 99]"),
 	ROW("live.ring_samples", LONG, live.ring_samples, 131072, "samples", "the log ring's capacity", .range = ">= 1024"),
+	ROW("live.computer", ENUM, live.computer, FS_LIVE_COMPUTER_MODEL, "", "the stand computer: model (carries the motor on the strut, exact over the held period) or held (the sampled force held; docs/live.md)", .names = fs_live_computer_names, .saved = computer_held),
 	ROW("stability.at", NONNEG, stability.at_s, 0, "s", "the Stability screen: the time the stand is linearised at"),
 	ROW("stability.ts", NONNEG, stability.ts_s, 0, "s", "the Stability screen: sample period (0: continuous)"),
 	ROW("stability.hold", ENUM, stability.hold, 1, "", "the Stability screen: the sampler's hold", .names = stab_hold_names),

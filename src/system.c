@@ -54,7 +54,7 @@ struct fs_system {
 	double *hbc, *hbm, *hvnf, *hvna; /* the same, each also x h(t)      */
 	/* stand analog rows: their F_meas and Fi coefficients, and the F
 	   coefficient folded into the x_m and actual-x0 columns of A0 */
-	double *cm, *ci, *cfx;
+	double *cm, *ci, *cfx, *hcm, *hci;
 	bool has_sensors;
 	fs_compensation comp; /* stand mode only; NONE elsewhere             */
 	double fm_est;        /* M^_m / M_m = f (1 + mass_error)            */
@@ -107,7 +107,7 @@ static fs_status alloc_arrays(fs_system *s)
 	s->b1 = calloc((size_t)s->n, sizeof(double));
 	s->b2 = calloc((size_t)s->n, sizeof(double));
 	s->b3 = calloc((size_t)s->n, sizeof(double));
-	s->bc = calloc((size_t)s->n * 11, sizeof(double));
+	s->bc = calloc((size_t)s->n * 13, sizeof(double));
 	if (s->bc) {
 		s->bm = s->bc + s->n;
 		s->vnf = s->bm + s->n;
@@ -119,6 +119,8 @@ static fs_status alloc_arrays(fs_system *s)
 		s->cm = s->hvna + s->n;
 		s->ci = s->cm + s->n;
 		s->cfx = s->ci + s->n;
+		s->hcm = s->cfx + s->n;
+		s->hci = s->hcm + s->n;
 	}
 	if (!s->A0 || !s->A1 || !s->A2 || !s->A3 || !s->b0 || !s->b1 || !s->b2 ||
 	    !s->b3 || !s->bc)
@@ -213,6 +215,9 @@ static void measured_forces_w(fs_system *s, bool h, int r, double coef_m,
 		s->cm[r] += coef_m;
 		s->ci[r] += coef_i;
 		s->cfx[r] += cf;
+	} else {
+		s->hcm[r] += coef_m;
+		s->hci[r] += coef_i;
 	}
 }
 
@@ -808,11 +813,11 @@ fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
 	if (s->mode != FS_MODE_STAND)
 		return fs_error_set(err, FS_ERR_INPUT,
 			"analog: only the stand has a computer side (run.mode stand)");
-	if (s->comp != FS_COMP_NONE)
+	if (s->comp != FS_COMP_NONE && !an->Bh)
 		return fs_error_set(err, FS_ERR_INPUT,
-			"analog: reference.compensation %s is not carried by the "
-			"computer-side stepper yet (live mode, run.computer sampled); "
-			"use reference.compensation none", fs_compensation_names[s->comp]);
+			"analog: reference.compensation %s is carried by the model "
+			"computer only (live.computer: model); use it, or "
+			"reference.compensation none", fs_compensation_names[s->comp]);
 	int n = analog_states(s, an->state);
 	an->n = n;
 	int xa = actual_col(s);
@@ -829,6 +834,10 @@ fs_status fs_system_analog(const fs_system *s, fs_analog *an, fs_error *err)
 		}
 		an->B[r * 2] = s->cm[sr];
 		an->B[r * 2 + 1] = s->ci[sr];
+		if (an->Bh) {
+			an->Bh[r * 2] = s->hcm[sr];
+			an->Bh[r * 2 + 1] = s->hci[sr];
+		}
 		if (sr == s->ix0)
 			an->ix0 = r;
 	}
@@ -849,4 +858,16 @@ void fs_system_measured(const fs_system *s, double t, const double *y,
 		  fs_noise_eval(&s->nf, t);
 	*Fi = s->sfi * (T - F) +
 	      fm * mm * (s->sens.accel_bias + fs_noise_eval(&s->na, t));
+}
+
+void fs_system_measured_xdd(const fs_system *s, double t, const double *y,
+			    double *F_meas, double *xdd_m)
+{
+	double T = fs_thrust_eval(s->thrust, t);
+	double F = strut_force(s, y);
+	double mm = fs_system_motor_mass(s, t);
+	double Fi;
+	fs_system_measured(s, t, y, F_meas, &Fi);
+	*xdd_m = (1 + s->sens.accel_scale) * (T - F) / mm + s->sens.accel_bias +
+		 fs_noise_eval(&s->na, t);
 }

@@ -141,6 +141,10 @@ typedef struct {
 	double *A;        /* caller's array of fs_system_dim^2: n x n        */
 	double *B;        /* caller's array of 2 fs_system_dim: n x 2,
 			     columns F_meas, Fi                              */
+	double *Bh;       /* NULL, or the caller's array like B: the part of
+			     the input weighted by h = 1 / (M_v + M^_m) (the
+			     compensation's; B + h Bh is the input matrix).
+			     NULL refuses a compensated stand              */
 	double e, f, mv;  /* reference parameters, vehicle mass M_v          */
 } fs_analog;
 
@@ -148,6 +152,11 @@ typedef struct {
  * Fi = f M_est a_meas (system.c, measured_forces), F from y's actual x0. */
 void fs_system_measured(const fs_system *sys, double t, const double *y,
 			double *F_meas /* OUT */, double *Fi /* OUT */);
+
+/* The same instruments as a live computer reads them: F_meas as above and
+ * xdd_m_meas = (1 + accel_scale) (T - F) / M_m + accel_bias + n_a(t). */
+void fs_system_measured_xdd(const fs_system *sys, double t, const double *y,
+			    double *F_meas /* OUT */, double *xdd_m /* OUT */);
 
 /* Fills an (A and B set by the caller) from a stand-mode system;
  * FS_ERR_INPUT in other modes. */
