@@ -83,7 +83,8 @@ test('monitor', executable('test-monitor', 'test_monitor.c',
 # the monitor's; it runs a dozen sessions on the sim rig.
 test('computer', executable('test-computer', 'test_computer.c',
     include_directories : test_inc,
-    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc'],
+    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc',
+                 '-Wl,--wrap=aligned_alloc'],
     dependencies : [flightstand_dep, cmocka_dep]),
   suite : 'unit', timeout : 300)
 

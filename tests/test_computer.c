@@ -32,31 +32,7 @@
 
 /* ---------------------------------------------- allocation counting */
 
-static atomic_int counting;
-static atomic_long n_alloc;
-
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t k, size_t n);
-void *__real_realloc(void *p, size_t n);
-
-void *__wrap_malloc(size_t n)
-{
-	if (atomic_load(&counting))
-		atomic_fetch_add(&n_alloc, 1);
-	return __real_malloc(n);
-}
-void *__wrap_calloc(size_t k, size_t n)
-{
-	if (atomic_load(&counting))
-		atomic_fetch_add(&n_alloc, 1);
-	return __real_calloc(k, n);
-}
-void *__wrap_realloc(void *p, size_t n)
-{
-	if (atomic_load(&counting))
-		atomic_fetch_add(&n_alloc, 1);
-	return __real_realloc(p, n);
-}
+#include "alloc-count.h"
 
 /* ---------------------------------------------------------- helpers */
 
