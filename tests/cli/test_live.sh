@@ -118,7 +118,14 @@ if [ -z "$why" ]; then pass "live: SIGTERM during a firing trips 'abort', ramps 
 # --- SIGKILL during a firing
 "$FS" live $P --backend sim --free-run --duration 600 --log "$TMP/k.log" >/dev/null 2>&1 &
 pid=$!
-sleep 1
+# kill it once the log holds 1000 firing samples (the warm-up and the
+# arming checks take longer under a sanitizer on a loaded machine)
+for ((i = 0; i < 600 * ${FS_TIMEOUT_MULT:-1}; i++)); do
+	sleep 0.1
+	got=$("$FS" log "$TMP/k.log" --json - 2>/dev/null |
+	      python3 -c "import json,sys; print(json.load(sys.stdin)['firing_samples'])" 2>/dev/null)
+	[ "${got:-0}" -ge 1000 ] 2>/dev/null && break
+done
 kill -KILL $pid
 wait $pid 2>/dev/null
 run_fs log "$TMP/k.log" --csv "$TMP/k.csv" --json "$TMP/j"
