@@ -118,13 +118,13 @@ if [ -z "$why" ]; then pass "live: SIGTERM during a firing trips 'abort', ramps 
 # --- SIGKILL during a firing
 "$FS" live $P --backend sim --free-run --duration 600 --log "$TMP/k.log" >/dev/null 2>&1 &
 pid=$!
-# kill it once the log holds 1000 firing samples (the warm-up and the
-# arming checks take longer under a sanitizer on a loaded machine)
-for ((i = 0; i < 600 * ${FS_TIMEOUT_MULT:-1}; i++)); do
-	sleep 0.1
-	got=$("$FS" log "$TMP/k.log" --json - 2>/dev/null |
-	      python3 -c "import json,sys; print(json.load(sys.stdin)['firing_samples'])" 2>/dev/null)
-	[ "${got:-0}" -ge 1000 ] 2>/dev/null && break
+# kill it once the log has grown to 4 MB (about 37,000 cycles of some
+# 112 bytes: the warm-up and some thousands of firing samples), not after
+# a fixed time: the arming checks take longer under a sanitizer on a
+# loaded machine, and a free-running firing writes 100 MB a second
+for ((i = 0; i < 3000 * ${FS_TIMEOUT_MULT:-1}; i++)); do
+	[ "$(stat -c %s "$TMP/k.log" 2>/dev/null || echo 0)" -ge 4000000 ] && break
+	sleep 0.02
 done
 kill -KILL $pid
 wait $pid 2>/dev/null
