@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bench-mc.sh - the speed figures of issue 16: N Chapter VII firings (3 s
+# bench-mc.sh - the speed figures of docs/uncertainty.md: N Chapter VII firings (3 s
 # each, presets/kroeger-ch7-tolerance.yaml) as a Monte Carlo study on 2
 # cores: wall time, CPU time, firings per second per core (by wall time on
 # 2 cores, and per CPU-second, which a loaded machine does not distort);

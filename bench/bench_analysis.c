@@ -1,8 +1,8 @@
 /*
- * bench_analysis.c - the speed figures of the analyses (issue 3): modes of
+ * bench_analysis.c - the speed figures of the analyses (docs/physics.md): modes of
  * the Chapter VII stand, a Routh array of order 30, margins of a 20th-order
- * sampled loop with a delay over 2,000 frequencies (issue 3); TSTI and the
- * Fourier fit (issue 5).  A benchmark, not a test:
+ * sampled loop with a delay over 2,000 frequencies (docs/physics.md); TSTI and the
+ * Fourier fit (docs/physics.md).  A benchmark, not a test:
  * build/bench/bench-analysis [PRESETS_DIR]
  */
 #include <math.h>
@@ -139,7 +139,7 @@ static void run_fit(void *arg)
 }
 
 /* TSTI of a 1,000-segment table at 500 frequencies; a 52-term fit of 100
- * unequally spaced points (issue 5). */
+ * unequally spaced points (docs/physics.md). */
 static void bench_thrust_tools(void)
 {
 	static double t[1001], T[1001];

@@ -1,5 +1,5 @@
 /*
- * bench_discrete.c - the speed figures of issue 12: the exact discrete
+ * bench_discrete.c - the speed figures of docs/discrete.md: the exact discrete
  * stepper against CVODE on one Figure 7-15 firing (in process and as a
  * whole `flightstand run` process, with peak memory), one step of the
  * computer side, and the 21 x 21 Appendix B and 41-point e sweeps on both

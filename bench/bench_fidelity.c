@@ -1,5 +1,5 @@
 /*
- * bench_fidelity.c - the speed figure of issue 15: `flightstand fidelity`
+ * bench_fidelity.c - the speed figure of docs/fidelity.md: `flightstand fidelity`
  * on Figure 7-15 (both 3 s runs at 10 kHz output and the comparison) as a
  * whole process, and fs_fidelity_compute alone in this process.  A
  * benchmark, not a test:

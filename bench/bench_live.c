@@ -1,5 +1,5 @@
 /*
- * bench_live.c - the speed figures of issue 13 (a benchmark, not a test):
+ * bench_live.c - the speed figures of docs/live.md (a benchmark, not a test):
  *   build/bench/bench-live [SECONDS] [PRESET]
  * For each thread setting (SCHED_FIFO if the process may have it, then a
  * normal thread), in one run of this program:

@@ -1,6 +1,6 @@
 /*
  * bench_run.c - wall time and peak memory of one Figure 7-15 firing (3 s at
- * 10 kHz output), the speed figure of issue 2.  A benchmark, not a test:
+ * 10 kHz output), the speed figure of docs/hacking.md.  A benchmark, not a test:
  *   build/bench/bench-run [PRESET] [REPEATS]
  */
 #include <stdio.h>

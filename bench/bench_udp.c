@@ -1,5 +1,5 @@
 /*
- * bench_udp.c - the speed figures of issue 14 (a benchmark, not a test):
+ * bench_udp.c - the speed figures of docs/live-protocol.md (a benchmark, not a test):
  *   build/bench/bench-udp [SECONDS] [PRESET]
  * In one run of this program, with the rig emulator (rigsrv.h, the code of
  * `flightstand rig`) in a child process on 127.0.0.1:

@@ -95,7 +95,7 @@ typedef struct {
 	char note[FS_CHECK_NOTE_MAX];
 } fs_check;
 
-/* Instrument and analog imperfections (issue 4): what the analog is fed,
+/* Instrument and analog imperfections (docs/presets.md): what the analog is fed,
  *   F_meas  = (1 + force_scale) F + force_bias + n_F(t)
  *   a_meas  = (1 + accel_scale) x_m'' + accel_bias + n_a(t)
  *   M_m est = (1 + mass_error) M_m
@@ -112,7 +112,7 @@ typedef struct {
 
 #define FS_NOISE_TERMS 32
 
-/* Live mode (`live:`, issue 13): the real-time loop's rate and timing
+/* Live mode (`live:`, docs/live.md): the real-time loop's rate and timing
  * settings, the interlock limits and the simulated rig's ADC and delay.
  * Lengths, forces and accelerations are in the preset's units; the
  * defaults (fs_config_init, tested in tests/test_live.c) suit the
@@ -169,7 +169,7 @@ typedef struct {
 	char metrics[FS_MAX_SWEEP_METRICS][FS_NAME_MAX];
 } fs_sweep_spec;
 
-/* A preset's `uncertainty:` section (issue 16): a distribution per preset
+/* A preset's `uncertainty:` section (docs/uncertainty.md): a distribution per preset
  * field by its dotted path, optional correlations, the sample count, seed
  * and sampling scheme.  The numbers are kept as written; uncertainty.c
  * resolves them against the configuration's nominal values when a sampler

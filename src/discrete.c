@@ -323,7 +323,7 @@ static fs_status make_nodes(fs_dstep *d, double w_lo, double w_hi, int budget,
 	if (!s && burn)
 		s = cheb_make(d, &cb, w_lo, w_hi);
 	/* counted in double: a burn that takes the mass out of range
-	   (thrust.peak = 1e300) must not overflow the int (issue 10) */
+	   (thrust.peak = 1e300) must not overflow the int (docs/robustness.md) */
 	double kd = burn ? ceil((w_hi - w_lo) / w_lo / FS_DSTEP_FIRST_DW) : 0;
 	if (!s && !(kd >= 0 && kd <= 1e6)) {
 		free(mid);

@@ -1,6 +1,6 @@
 /* lines.c - the core's one line reader (lines.h), bounded: a line longer
  * than FS_TEXT_LINE_MAX, a file past FS_TEXT_FILE_MAX and a NUL or control
- * byte stop it with path:line:col (issue 10: /dev/zero grew memory
+ * byte stop it with path:line:col (docs/robustness.md: /dev/zero grew memory
  * without limit). */
 #define _POSIX_C_SOURCE 200809L
 #include "lines.h"

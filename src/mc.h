@@ -1,5 +1,5 @@
 /*
- * mc.h - Monte Carlo tolerance studies (issue 16): N firings of a preset
+ * mc.h - Monte Carlo tolerance studies (docs/uncertainty.md): N firings of a preset
  * with its `uncertainty:` parameters drawn per sample (uncertainty.h), on
  * worker threads, each sample on its own configuration copy; then each
  * metric's mean, standard deviation and quantiles, each check's failure

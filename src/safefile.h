@@ -1,6 +1,6 @@
 /*
  * safefile.h - the one way libflightstand and its front ends write a file
- * (DESIGN §6.2: "every file the program writes goes through one safe-write
+ * (docs/design.md §6.2: "every file the program writes goes through one safe-write
  * routine").
  *
  * fs_safefile_open makes a unique temporary file beside the target

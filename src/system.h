@@ -12,7 +12,7 @@
  * system serves CVODE (offline), the fixed-step live stepper and the
  * analyses (A at a frozen time).
  *
- * Stand (DESIGN §4.2, Table 7-1), state [x_m, v_m, q_1..q_n, p_1..p_n, x0,
+ * Stand (docs/design.md §4.2, Table 7-1), state [x_m, v_m, q_1..q_n, p_1..p_n, x0,
  * (x_s, v_s)]:
  *   M_m x_m'' = T − F,                 F = K_om (x_m − x0)
  *   K_aO (x0 − q_a) + C_aO (x0' − q_a') = F                (point O)
@@ -127,7 +127,7 @@ double fs_system_vehicle_mass(const fs_system *sys); /* M_v */
 /* u(t) (n_inputs), the thrust right-continuous at a jump. */
 void fs_system_inputs(const fs_system *sys, double t, double *u /* OUT */);
 
-/* The vehicle analog of the stand alone, as the computer runs it (DESIGN
+/* The vehicle analog of the stand alone, as the computer runs it (docs/design.md
  * §6.3): x_c' = A x_c + B [F_meas, Fi], with Fi = f M_est xdd_m_meas the
  * inertial-force estimate; states are the stand's q, p, x0 and (x_s, v_s),
  * state[i] their index in the stand state.  Every analog row sees the

@@ -257,7 +257,7 @@ static fs_status check_table(const double *t, const double *f, size_t n,
 	for (size_t i = 0; !st && i < n; i++)
 		st = check_knot(t, f, i, where, err);
 	/* every figure of the curve (impulse, burn time, averages) must stay
-	   a finite double: 1.8e308 s of thrust is not a curve (issue 10) */
+	   a finite double: 1.8e308 s of thrust is not a curve (docs/robustness.md) */
 	double impulse = 0;
 	for (size_t i = 1; !st && i < n; i++) {
 		impulse += 0.5 * (t[i] - t[i - 1]) * (f[i] + f[i - 1]);
@@ -384,7 +384,7 @@ static fs_status finding_error(const char *path, const fs_curve_finding *f,
 			       fs_error *err)
 {
 	/* a finding about a whole line (a header, a motor) points at its
-	   start: every file error names line:col (issue 10) */
+	   start: every file error names line:col (docs/robustness.md) */
 	long line = f->line > 0 ? f->line : 1;
 	int col = f->col > 0 ? f->col : 1;
 	return fs_error_at(err, FS_ERR_INPUT, NULL, (int)line, col, "%s:%ld:%d: %s",
@@ -558,7 +558,7 @@ void fs_thrust_spec_default(fs_thrust_spec *spec)
 	spec->g = FS_G_IN_PER_S2;
 }
 
-/* Tables read once (issue 12): each file as parsed (curvefile.h), newest
+/* Tables read once (docs/discrete.md): each file as parsed (curvefile.h), newest
  * first, never changed and never freed (configurations share them; a
  * reload makes a new one).  The motor, the units and the scales are
  * applied when a curve is built, so one parse serves every spec of the

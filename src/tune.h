@@ -47,7 +47,7 @@ typedef struct {
 /* x_opt within this fraction of (HI - LO) of a bound is on it. */
 #define FS_TUNE_BOUND_REL 1e-6
 
-/* Robust tuning (issue 16): the objective becomes a statistic of the
+/* Robust tuning (docs/uncertainty.md): the objective becomes a statistic of the
  * metric over the configuration's `uncertainty:` samples (its samples,
  * seed and scheme), the same samples at every evaluation (common random
  * numbers), so that NLopt sees a deterministic, piecewise smooth function

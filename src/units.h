@@ -1,6 +1,6 @@
 /*
  * units.h - the unit systems of a model and the units of files from
- * outside, one table each (DESIGN §3).  A preset's `units.system` is
+ * outside, one table each (docs/design.md §3).  A preset's `units.system` is
  * lbf-in-s (Kroeger's: mass lbf*s^2/in = weight / g) or N-m-s; a RASP .eng
  * file is in newtons and kilograms; a CSV table says its units in its
  * header (`time_s,thrust_N`, `thrust [lbf]`) or in the preset

@@ -70,7 +70,7 @@ if not sanitized
     suite : 'unit', timeout : 900, is_parallel : false)
 endif
 
-# The live monitor (issue 14): its own executable, linked with the
+# The live monitor (docs/live-protocol.md): its own executable, linked with the
 # allocator wrapped (-Wl,--wrap) to show that feeding it allocates nothing.
 test('monitor', executable('test-monitor', 'test_monitor.c',
     include_directories : test_inc,
@@ -115,7 +115,7 @@ shell_tests = {
   'cli-pulse' : ['cli/test_pulse.sh', 'cli', 120, []],
   # --integrator discrete|cvode on every command that runs firings
   'cli-integrator' : ['cli/test_integrator.sh', 'cli', 180, []],
-  # mc, tune --robust and MPI runs of mc and sweep (issue 16)
+  # mc, tune --robust and MPI runs of mc and sweep (docs/uncertainty.md)
   'cli-mc' : ['cli/test_mc.sh', 'cli', 300, []],
   # --plot: SVG, PNG and PDF figures checked against their formats' specs
   'cli-plot' : ['cli/test_plot.sh', 'cli', 600, ['lsan']],
@@ -124,9 +124,9 @@ shell_tests = {
   'cli-modules' : ['cli/test_modules.sh', 'cli', 120, ['lsan']],
   # written presets: relative model: paths, NAME.yaml~, split vehicles
   'cli-files' : ['cli/test_files.sh', 'cli', 600, ['lsan']],
-  # issue 9: units of outside files, holds, small figures
+  # docs/units.md: units of outside files, holds, small figures
   'cli-units' : ['cli/test_units.sh', 'cli', 120, []],
-  # issue 10's bad-input campaign: safe writes, no hangs, bounded sizes and
+  # docs/robustness.md's bad-input campaign: safe writes, no hangs, bounded sizes and
   # memory, refused out-of-range answers, file:line:col everywhere
   'robust' : ['cli/test_robust.sh', 'cli', 300, []],
   # the TUI: golden screens of the scripted mode, its files, the real TUI

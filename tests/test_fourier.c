@@ -1,6 +1,6 @@
 /*
  * test_fourier.c - Fourier series of unequally spaced points (seed 002,
- * Appendix A, eqs. 1-6; DESIGN §4.8): polylines whose exact series is known
+ * Appendix A, eqs. 1-6; docs/design.md §4.8): polylines whose exact series is known
  * (triangle, sawtooth, an offset asymmetric trapezoid), exactness under
  * refinement, the 1965 program's test run (x from 0 to 0.70, 25 terms), the
  * fit error at the input points, user periods, sampling and bad input.
@@ -229,7 +229,7 @@ static void wes_1965_appendix_a_test_listing_25_terms(void **state)
 		assert_rel(t.alpha_1965, alpha_listing[i - 1], LISTING_7_DIGITS);
 		if (i <= 8)
 			assert_rel(t.c_1965, c_card[i - 1], LISTING_7_DIGITS);
-		/* DESIGN's pair describes the same harmonic */
+		/* docs/physics.md's pair describes the same harmonic */
 		assert_abs(t.c * sin(t.alpha), t.a, EXACT);
 		assert_abs(t.c * cos(t.alpha), t.b, EXACT);
 	}

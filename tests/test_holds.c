@@ -11,7 +11,7 @@
  * and its crossings are found by bisection on a fine grid.  The published
  * figures: Octave's margin.m test (zoh: GM 1.41 at 2.48 rad/s, PM 18.60 deg
  * at 2.04 rad/s, 3 digits) and the impulse GM 8.02 dB of MATLAB's
- * convention quoted in issue 9.
+ * convention quoted in docs/units.md.
  */
 #include <complex.h>
 #include <math.h>

@@ -56,7 +56,7 @@ static void csv_file_lists_every_problem_with_its_line(void **state)
 }
 
 /* A file that cannot be opened is bad input (exit 2) everywhere, like a
- * missing preset (issue 10: one exit code per fault class). */
+ * missing preset (docs/robustness.md: one exit code per fault class). */
 static void good_files_are_clean_and_missing_is_input_error(void **state)
 {
 	(void)state;

@@ -1,5 +1,5 @@
 /*
- * test_live.c - live mode (issue 13): the ring, the log's CRC and blocks,
+ * test_live.c - live mode (docs/live.md): the ring, the log's CRC and blocks,
  * the interlocks, the documented live: defaults, and end-to-end sessions
  * on the sim rig (free-running, so that they are deterministic and do not
  * depend on this machine's timing): agreement with the offline run, the
@@ -353,7 +353,7 @@ static void assert_no_step(const fs_config *c)
 /* The sim rig at 20 kHz with an ideal actuator, no sensor errors and no
  * ADC against the offline `run` of presets/kroeger-ch7.yaml (Figure 7-15)
  * with the computer sampled as live mode runs it (`run.computer: sampled`,
- * the discrete stepper of issue 12 at the same period): x0_pp and F_max
+ * the discrete stepper of docs/discrete.md at the same period): x0_pp and F_max
  * within 1 % (they agree to ~1e-9), T_ind error within 1 % of peak thrust.
  * Against the continuous analog (the default run) the digital loop rings
  * more: x0_pp is 33 % high at 20 kHz (docs/live.md); the live run

@@ -156,7 +156,7 @@ static void sampled_24_loop_goes_unstable_at_1_5_times_gain(void **state)
 	assert_int_equal(m.closed_loop_unstable_poles, 2);
 	assert_true(m.gm_db < 0);
 	assert_true(m.pm_deg < 0);
-	/* an unstable closed loop has no delay margin (issue 9) */
+	/* an unstable closed loop has no delay margin (docs/units.md) */
 	assert_true(isnan(m.delay_margin_s));
 	assert_true(isnan(m.delay_margin_samples));
 	assert_non_null(strstr(m.note, "no delay margin"));

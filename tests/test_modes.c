@@ -1,6 +1,6 @@
 /*
  * test_modes.c - modes of the Chapter VII stand: the stabilizer's roots sit
- * where DESIGN §4.3 puts them (eq. 6.66, a = sqrt(3) Omega), the stand
+ * where docs/design.md §4.3 puts them (eq. 6.66, a = sqrt(3) Omega), the stand
  * without stabilizer has the neutral double root at zero (Chapter V), and
  * the stand's elastic modes are the free-free flight modes (Chapter VI).
  */
@@ -101,7 +101,7 @@ static void stand_elastic_modes_match_free_free_flight_modes(void **state)
 	fs_modes_clear(&fl);
 }
 
-/* Issue 3 / Chapter V: Routh on det(sI - A) of the Chapter VII stand finds
+/* docs/physics.md / Chapter V: Routh on det(sI - A) of the Chapter VII stand finds
  * the neutral double root at zero without the stabilizer, and no right
  * half-plane root with it. */
 static void routh_of_stand_double_root_at_zero_without_stabilizer(void **state)

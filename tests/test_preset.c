@@ -609,7 +609,7 @@ static void load_survives(scratch *s, const char *what, size_t arg)
  * its end, so only cuts next to YAML structure (line ends, indicators,
  * quotes) and the two ends are tried, plus every 32nd byte.  That keeps
  * each kind of truncation with a quarter of the loads of every prefix,
- * which took 30 s under ASan on a busy machine (issue 10). */
+ * which took 30 s under ASan on a busy machine (docs/robustness.md). */
 static bool worth_cutting(const char *text, size_t n, size_t k)
 {
 	static const char structure[] = "\n:{}[],#\"'-";

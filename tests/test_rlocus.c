@@ -98,7 +98,7 @@ static void closed_stand_loop_poles_are_the_stand_modes_eq_8_1(void **state)
 	fs_loop_free(&l);
 }
 
-/* Issue 3: the sample period below which the live loop must run, found
+/* docs/physics.md: the sample period below which the live loop must run, found
  * from the sampled loop's poles and confirmed by a time simulation of the
  * sampled loop (CVODE between samples, command held). */
 static void critical_sample_period_confirmed_by_simulation(void **state)

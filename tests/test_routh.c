@@ -145,7 +145,7 @@ static void kroeger_eq_6_54_has_no_rhp_root(void **state)
 	fs_routh_free(&r);
 }
 
-/* DESIGN §4.5: order 30, roots over 1e-2 … 1e3: no overflow, no sign lost. */
+/* docs/design.md §4.5: order 30, roots over 1e-2 … 1e3: no overflow, no sign lost. */
 static void order30_spread_five_decades_is_stable_and_consistent(void **state)
 {
 	(void)state;

@@ -75,7 +75,7 @@ static void design_constants_match_eqs_6_70_to_6_73(void **state)
 	assert_rel(d.c / d.ms, 2 * sqrt(3.0) * omega, 1e-12);
 	assert_rel(d.fout_coef / w2m, 1.09874, SEED_5_DIGITS);
 	/* eq. 7.17 / B.24: x_s'' = 1200 (x_in - x_s) - 69.282 x_s'  (B.24's
-	 * 69.308 is the seed typo DESIGN §5 names) */
+	 * 69.308 is the seed typo docs/design.md §5 names) */
 	assert_rel(d.a * d.a, 1200.0, 1e-12);
 	assert_rel(d.c / d.ms, 69.282, 1e-5);
 	/* Appendix B: F_out = 2504.3 x_in - 1669.5 x_s for M_vm = 5.698 */
@@ -148,7 +148,7 @@ static void scheme_at(fs_stab_scheme sc, double sk, double z, double b,
 			 z, b, err.msg);
 }
 
-/* DESIGN.md 4.3's values of eq. 6.37 (Table C-1). */
+/* docs/design.md 4.3's values of eq. 6.37 (Table C-1). */
 static void eq_6_37_design_md_values_table_C1(void **state)
 {
 	(void)state;

@@ -462,7 +462,7 @@ static void csv_missing_file_is_io_error(void **state)
 	fs_thrust *th = NULL;
 	fs_error err;
 	/* a missing input file is bad input (exit 2), as for every command
-	   (issue 10: one exit code per fault class) */
+	   (docs/robustness.md: one exit code per fault class) */
 	assert_int_equal(fs_test_load_curve(data_path("no_such_file.csv"), NULL, FS_INTERP_LINEAR, &th, NULL, &err),
 			 FS_ERR_INPUT);
 	assert_null(th);

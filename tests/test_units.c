@@ -1,6 +1,6 @@
 /*
  * test_units.c - files from outside are converted to the model's units on
- * load (DESIGN §3): RASP .eng thrust in N and masses in kg (the format of
+ * load (docs/design.md §3): RASP .eng thrust in N and masses in kg (the format of
  * thrustcurve.org's RASP files), a CSV's units from its header or
  * thrust.units, a table with unknown units refused for an N-m-s model;
  * and the one burn-time definition.  The C6 of tests/data/thrust/motors.eng

@@ -1,7 +1,7 @@
 /*
  * fourier.c - Fourier series of unequally spaced points, integrated exactly
  * over their piecewise-linear interpolant (seed 002, Appendix A, eqs. 1-6;
- * DESIGN §4.8).
+ * docs/design.md §4.8).
  *
  * What the 1965 program does, read from its listing (OCR of seed 002):
  *  - PTT = T(M) - T(1), PT = .5*PTT: the period is the span, the integrals
@@ -11,7 +11,7 @@
  *    the phase is the principal arctangent of a/b and the amplitude takes
  *    the sign of b.  Term 1 of the test listing shows it: A = -2.614571,
  *    B = -0.3611200, ANGLE (RAD) = +1.433546 = atan(a/b), amplitude punched
- *    as -0.2639392E+01.  We keep DESIGN's c >= 0, alpha = atan2(a, b) (the
+ *    as -0.2639392E+01.  We keep docs/physics.md's c >= 0, alpha = atan2(a, b) (the
  *    same series) and also return the program's pair.
  *  - Angles are printed in radians ("ANGLE (RAD)").
  *  - PCDIF = |DIFF/AI(I)|, 0 when AI(I) = 0; the "full scale error" is the

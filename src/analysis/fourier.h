@@ -1,5 +1,5 @@
 /*
- * fourier.h - Fourier series of unequally spaced points (DESIGN §4.8; seed
+ * fourier.h - Fourier series of unequally spaced points (docs/design.md §4.8; seed
  * 002, WES 1965, Appendix A "Fourier Series Curve Fit for Unequally Spaced
  * Points", J. F. Smith after Zettlemoyer and Bowman).
  *
@@ -27,7 +27,7 @@
  *    cuts the profile at x0 + P (interpolated there) and ignores later
  *    points.
  *  - c_i = sqrt(a_i^2 + b_i^2) >= 0 and alpha_i = atan2(a_i, b_i) in
- *    (-pi, pi], radians (DESIGN §4.8).  The program printed the equivalent
+ *    (-pi, pi], radians (docs/design.md §4.8).  The program printed the equivalent
  *    pair c_i sign(b_i), atan(a_i/b_i) (principal value, radians, "ANGLE
  *    (RAD)"); fs_fourier_term also returns that form.
  */

@@ -10,7 +10,7 @@
  * n4 > 0 (eqs. 6.19–6.23; S_k > 1 from 6.22) are provided for Appendix B;
  * eq. 6.54 is the stabilizer-damper quartic Kroeger checks the same way.
  *
- * Special cases (DESIGN §4.5):
+ * Special cases (docs/design.md §4.5):
  *  - a zero first-column element with the rest of its row non-zero is
  *    replaced by epsilon = eps_rel times the row's largest magnitude
  *    (epsilon method); the signs are those of the limit epsilon -> 0+, and

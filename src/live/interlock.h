@@ -1,5 +1,5 @@
 /*
- * interlock.h - the live loop's states and interlocks (issue 13, DESIGN
+ * interlock.h - the live loop's states and interlocks (docs/live.md, docs/design.md
  * §6.3): idle -> armed -> firing -> done, or -> tripped -> safe.
  *
  * Pure logic on plain data, called once per cycle on the real-time thread

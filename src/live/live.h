@@ -1,5 +1,5 @@
 /*
- * live.h - live mode (issue 13, DESIGN §6.3): Kroeger's stand computer
+ * live.h - live mode (docs/live.md, docs/design.md §6.3): Kroeger's stand computer
  * (Figure 8-1) in real time.  Every period a thread on absolute deadlines
  * reads the strut force F and the motor acceleration x_m'' from a rig
  * (rig.h), steps the computer side (discrete.h: vehicle analog,

@@ -1,5 +1,5 @@
 /*
- * monitor.h - watching a live session from a front end (issue 14, the
+ * monitor.h - watching a live session from a front end (docs/live-protocol.md, the
  * TUI's Live screen) without touching the real-time thread.
  *
  * The loop thread already hands every cycle to the log writer through the

@@ -1,5 +1,5 @@
 /*
- * proto.h - the rig wire protocol (docs/live-protocol.md, issue 14): one
+ * proto.h - the rig wire protocol (docs/live-protocol.md, docs/live-protocol.md): one
  * UDP datagram per sample and per direction between the stand computer
  * (the `udp` rig backend, rig_udp.c) and a rig (`flightstand rig`, or a
  * vendor's controller).

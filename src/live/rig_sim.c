@@ -1,6 +1,6 @@
 /*
  * rig_sim.c - the simulated rig (rig.h, "sim"): the physical side of
- * Kroeger's stand (Figure 8-1, DESIGN §4.2) in process.
+ * Kroeger's stand (Figure 8-1, docs/design.md §4.2) in process.
  *
  *   motor       M_m(t) x_m'' = T(t) − F,   F = K_om (x_m − x_a)
  *   servo       x_a = u (ideal), or x_a'' = w² (u − x_a) − 2ζw x_a'

@@ -1,5 +1,5 @@
 /*
- * rig_udp.h - the `udp` rig backend (rig.h, issue 14): the stand computer's
+ * rig_udp.h - the `udp` rig backend (rig.h, docs/live-protocol.md): the stand computer's
  * side of the wire protocol (proto.h, docs/live-protocol.md), talking to a
  * rig over one connected, non-blocking UDP socket.
  *

@@ -1,5 +1,5 @@
 /*
- * rigsrv.h - the rig emulator behind `flightstand rig` (issue 14): the sim
+ * rigsrv.h - the rig emulator behind `flightstand rig` (docs/live-protocol.md): the sim
  * rig's physics (rig_sim.c, the same code the `sim` backend runs) served
  * over the wire protocol (docs/live-protocol.md) from its own process,
  * free-running on its own clock or in lock-step with the computer (one

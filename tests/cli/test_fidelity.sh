@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # test_fidelity.sh - `flightstand fidelity` and reference.compensation end to
-# end: the JSON schema of issue 15, the stand and flight peak interface
-# forces of the 0.010 s ramp that `run` reports (issue 15 quotes 3141 and
+# end: the JSON schema of docs/fidelity.md, the stand and flight peak interface
+# forces of the 0.010 s ramp that `run` reports (docs/fidelity.md quotes 3141 and
 # about 2858 lbf), the compensation through run, sweep and tune, and bad
 # input refused with exit 2 naming file:line:col and the field.
 #
@@ -36,7 +36,7 @@ else
 	flunk "fidelity: the text report shows the prediction" "$(head -5 "$TMP/out")"
 fi
 
-# --- the interface force is run's F of both modes (issue 15: 3141, ~2858 lbf) ----
+# --- the interface force is run's F of both modes (docs/fidelity.md: 3141, ~2858 lbf) ----
 "$FS" run $P --json "$TMP/st.json" >/dev/null
 "$FS" run $P --mode flight --json "$TMP/fl.json" >/dev/null
 if python3 - "$TMP/fid.json" "$TMP/st.json" "$TMP/fl.json" <<'PY'

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# test_robust.sh - issue 10's bad-input campaign, one case per reproducer:
+# test_robust.sh - docs/robustness.md's bad-input campaign, one case per reproducer:
 # files are never lost (safe write: temp + checked writes + fsync + rename),
 # nothing hangs (every case ends within a timeout with exit 2 or 3), sizes
 # are bounded, silently wrong answers are refused or right, every file

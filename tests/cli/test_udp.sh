@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# test_udp.sh - live mode over the wire (issue 14): `flightstand live
+# test_udp.sh - live mode over the wire (docs/live-protocol.md): `flightstand live
 # --backend udp:HOST:PORT` against `flightstand rig` in a separate process
 # on loopback.
 #   - lock-step over UDP gives the same firing as the in-process sim rig

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# test_units.sh - issue 9 from the command line: files from outside are
+# test_units.sh - docs/units.md from the command line: files from outside are
 # converted to the model's units (RASP .eng: N, kg), the units are printed,
 # one burn time, the sampler holds follow MATLAB's c2d conventions with
 # ZOH the default in the CLI as in the TUI, and the small figures of
@@ -74,7 +74,7 @@ fi
 
 # --- holds: MATLAB c2d conventions on 24/((s+1)(s+2)(s+3)), T = 0.3 s ----
 # Octave margin.m (zoh): GM 1.41 at 2.48 rad/s, PM 18.60 deg at 2.04 rad/s;
-# MATLAB's c2d 'impulse' (factor T): GM 8.02 dB (issue 9)
+# MATLAB's c2d 'impulse' (factor T): GM 8.02 dB (docs/units.md)
 for h in default zoh foh impulse; do
 	if [ "$h" = default ]; then
 		run_fs margins --zpk ";-1,-2,-3;24" --ts 0.3 --json -

@@ -1,4 +1,4 @@
-# tests/fuzz: libFuzzer harnesses (issue 10).  Every build replays the seed
+# tests/fuzz: libFuzzer harnesses (docs/robustness.md).  Every build replays the seed
 # corpora and the regression inputs through each harness (replay.c, no
 # clang needed); with -Dfuzz=true (scripts/fuzz.sh, clang-14) each harness
 # is also built as a libFuzzer binary.

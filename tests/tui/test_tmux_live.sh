@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# test_tmux_live.sh - the Live screen (issue 14) in a real terminal (tmux,
+# test_tmux_live.sh - the Live screen (docs/live-protocol.md) in a real terminal (tmux,
 # 100x30) on the sim rig: a asks before arming and n cancels; y arms
 # (warm-up, arming checks) and holds at the fire gate; f fires; two
 # captures during the firing differ and the charts have points; after it

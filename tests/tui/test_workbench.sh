@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # test_workbench.sh - the TUI as a workbench engineers trust with their
-# files (issue 11), by scripted keys (`tui --keys FILE --dump OUT`): the
+# files (docs/tui.md), by scripted keys (`tui --keys FILE --dump OUT`): the
 # plot key writes the chart on show as a real SVG; Ctrl-S keeps the previous
 # file as NAME.yaml~ and every section; undo restores the model after a
 # delete; the heat map reaches its last row.

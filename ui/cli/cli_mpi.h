@@ -1,5 +1,5 @@
 /*
- * cli_mpi.h - the CLI's use of MPI (issue 16): `mpirun -n N flightstand mc|sweep`
+ * cli_mpi.h - the CLI's use of MPI (docs/uncertainty.md): `mpirun -n N flightstand mc|sweep`
  * splits the samples or grid points into N contiguous blocks, one per rank,
  * gathers every block's rows on rank 0, and rank 0 alone writes the output,
  * the same bytes as a single-process run.  The MPI calls are in the

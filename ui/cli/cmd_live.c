@@ -2,7 +2,7 @@
  * cmd_live.c - `flightstand live PRESET --backend sim|replay:FILE|udp:HOST:PORT`: one live
  * session (src/live/live.h) on the simulated rig or a replayed recording,
  * with the log, the summary, the JSON report and the exit codes of
- * DESIGN §6.2 (0 done, 1 refused to arm or a check failed, 2 bad input,
+ * docs/design.md §6.2 (0 done, 1 refused to arm or a check failed, 2 bad input,
  * 3 system failure or lost samples, 4 an interlock tripped).
  */
 #include <signal.h>

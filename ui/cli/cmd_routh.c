@@ -176,7 +176,7 @@ static void print_array(const fs_routh *r)
 
 /* When the array and the roots disagree the array's count is not an
  * answer (rounding in a deep array, s^64 + 1 gives 22 for 32): the headline
- * is the roots' count, marked, and the command exits 3 (issue 10). */
+ * is the roots' count, marked, and the command exits 3 (docs/robustness.md). */
 static bool reliable(const fs_routh *r)
 {
 	return fs_routh_consistent(r) || fs_routh_root_rhp(r) < 0;

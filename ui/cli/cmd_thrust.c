@@ -141,7 +141,7 @@ static int cmd_thrust(int argc, char **argv, const cli_common *co)
 		return cli_fail(s, err.msg);
 	}
 	/* lint found nothing but the curve does not load (its impulse
-	   overflows, issue 10): that is a problem --check must report */
+	   overflows, docs/robustness.md): that is a problem --check must report */
 	if (s && lint && !rep.errors) {
 		if (!quiet)
 			printf("%s\nerror: the curve does not load\n", err.msg);

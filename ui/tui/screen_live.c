@@ -1,5 +1,5 @@
 /*
- * screen_live.c - the Live screen (issue 14): the stand in real time, as
+ * screen_live.c - the Live screen (docs/live-protocol.md): the stand in real time, as
  * the operator watches it.  At a glance: the rig and the session's state,
  * every interlock with OK or TRIPPED, strip charts of the x0 command, the
  * strut force F and the indicated thrust T_ind, the wake-latency

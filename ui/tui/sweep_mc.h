@@ -1,5 +1,5 @@
 /*
- * sweep_mc.h - the Sweep screen's Monte Carlo mode (issue 16): the preset's
+ * sweep_mc.h - the Sweep screen's Monte Carlo mode (docs/uncertainty.md): the preset's
  * `uncertainty:` section run by the core (mc.h) on a thread of the screen,
  * with the histogram of a chosen metric, the failure probability of the
  * preset's checks with its 95 % Wilson interval, and the parameters ranked

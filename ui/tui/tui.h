@@ -1,9 +1,9 @@
 /*
- * tui.h - the ncurses workbench (issue 6): the application record shared by
+ * tui.h - the ncurses workbench (docs/tui.md): the application record shared by
  * the main loop and the screens, the screen vtable, the key actions, and the
  * drawing, form, chart and editor helpers the screens use.
  *
- * Shape (STYLE.md, "The TUI"): every screen is a const tui_screen_ops in its
+ * Shape (docs/design.md §7, "The TUI"): every screen is a const tui_screen_ops in its
  * own file; its handlers return a TUI_* bitmask and never draw; the one main
  * loop in tui.c recomputes (update), draws and handles KEY_RESIZE.  The
  * screens are the rows of one table (screens.c); each carries its own key
