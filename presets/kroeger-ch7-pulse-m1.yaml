@@ -14,9 +14,11 @@ reference: {e: 0.998, f: 1.000}
 run: {mode: stand, duration: 3.0, output_rate: 10000}
 checks:
   # Kroeger's bound.  It FAILS here, on purpose: an ideal pulse at the
-  # caption's e = 0.998 gives 0.0487 in (0.0434 at e = 1).
+  # caption's e = 0.998 gives 0.0487 in (0.0434 at e = 1).  `expect: fail`
+  # reports it as an expected failure, so `check` passes the preset.
   - metric: x0_pp
     max: 0.04
+    expect: fail
     note: >-
       Kroeger: "never greater than 0.04 inches peak to peak". Fails: the
       exact equations give 0.0487 in. Only an effective e of 1.0015 to

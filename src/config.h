@@ -93,6 +93,9 @@ typedef struct {
 	/* why the bound is what it is, or why the check fails (shown beside
 	   the result); "" if none */
 	char note[FS_CHECK_NOTE_MAX];
+	/* expect: fail - the check fails for the reason its note gives (an
+	   expected failure: reported, not counted as a failure) */
+	bool expect_fail;
 } fs_check;
 
 /* Instrument and analog imperfections (issue 4): what the analog is fed,

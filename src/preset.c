@@ -613,7 +613,8 @@ static fs_status read_model(const yctx *y, struct fy_node *root, fs_config *c)
 static fs_status read_check(const yctx *y, struct fy_node *item, int i,
 			    fs_config *c)
 {
-	static const char *const keys[] = {"metric", "min", "max", "note", NULL};
+	static const char *const keys[] = {"metric", "min", "max", "note", "expect",
+					     NULL};
 	char path[64];
 	snprintf(path, sizeof path, "checks[%d]", i);
 	fs_check *k = &c->checks[i];
@@ -641,6 +642,17 @@ static fs_status read_check(const yctx *y, struct fy_node *item, int i,
 		return yerr(y, nt, "%s: too long (%zu characters; at most %zu)", sub,
 			    strlen(note), sizeof k->note - 1);
 	snprintf(k->note, sizeof k->note, "%s", note);
+	struct fy_node *ex = fy_node_mapping_lookup_by_string(item, "expect", FY_NT);
+	snprintf(sub, sizeof sub, "%s.expect", path);
+	const char *expect = ex ? scalar(y, ex, item, sub, &st) : "pass";
+	if (st)
+		return st;
+	if (strcmp(expect, "pass") && strcmp(expect, "fail"))
+		return yerr(y, ex, "%s: '%s': expected pass or fail", sub, expect);
+	k->expect_fail = !strcmp(expect, "fail");
+	if (k->expect_fail && !note[0])
+		return yerr(y, ex, "%s: fail needs a note saying why the check fails",
+			    sub);
 	int line, col;
 	node_pos(mn, &line, &col);
 	k->line = line;
@@ -1462,6 +1474,8 @@ static void save_checks_sweep(FILE *fp, const fs_config *c)
 			fprintf(fp, ", note: ");
 			yaml_str(fp, k->note);
 		}
+		if (k->expect_fail)
+			fprintf(fp, ", expect: fail");
 		fprintf(fp, "}\n");
 	}
 	if (c->sweep.n_params || c->sweep.n_metrics) {

@@ -102,6 +102,8 @@ shell_tests = {
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)
   'recipe-rig' : ['cli/test_recipe_rig.sh', 'cli', 1200, ['plain-only']],
+  # check for CI pipelines: several presets, JUnit XML, TAP 14, --strict
+  'cli-pipelines' : ['cli/test_pipelines.sh', 'cli', 300, []],
   # the pulse case of Figures 7-11/7-12 (docs/physics.md)
   'cli-pulse' : ['cli/test_pulse.sh', 'cli', 120, []],
   # --integrator discrete|cvode on every command that runs firings

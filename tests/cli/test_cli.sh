@@ -53,7 +53,8 @@ else
 	if why=$(python3 -c '
 import json, sys
 d = json.load(open(sys.argv[1]))
-keys = "x0_pp x0_max_abs x0_final F_max T_ind_err_max T_ind_err_rel xm_pp duration samples wall_ms".split()
+keys = "x0_pp x0_max_abs x0_final F_max T_ind_err_max T_ind_err_rel xm_pp duration samples".split()
+d["wall_ms"] = d["timing"]["wall_ms"]; keys.append("wall_ms")
 missing = [k for k in keys if k not in d]
 if missing: sys.exit("missing keys: %s" % missing)
 bad = [k for k in keys if not isinstance(d[k], (int, float)) or isinstance(d[k], bool)]

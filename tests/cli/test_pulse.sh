@@ -9,16 +9,17 @@
 # Prints "ok - NAME" / "not ok - NAME" per case; exits 1 if any failed.
 . "$(dirname "$0")/lib.sh" pulse "$@"
 
-# Figure 7-11: Kroeger's bound fails for a documented reason, flightstand's
-# own figure passes, exit 1, and the notes are printed under the results.
+# Figure 7-11: Kroeger's bound fails for a documented reason (an expected
+# failure, expect: fail), flightstand's own figure passes, exit 0, and the
+# notes are printed under the results.
 run_fs check presets/kroeger-ch7-pulse-m1.yaml
-if [ "$rc" -eq 1 ] && grep -q "FAIL  x0_pp          = 0.04874.*(want <= 0.04)" "$TMP/out" &&
+if [ "$rc" -eq 0 ] && grep -q "XFAIL x0_pp          = 0.04874.*(want <= 0.04)" "$TMP/out" &&
    grep -q "PASS  x0_pp          = 0.04874.*(want in \[0.0482, 0.0492\])" "$TMP/out" &&
    grep -q "never greater than 0.04 inches peak to peak" "$TMP/out" &&
    grep -q 'docs/physics.md' "$TMP/out"; then
-	pass "check fig 7-11: 0.04 in bound fails with its note, flightstand's 0.0487 passes, exit 1"
+	pass "check fig 7-11: 0.04 in bound fails as expected with its note, flightstand's 0.0487 passes, exit 0"
 else
-	flunk "check fig 7-11: 0.04 in bound fails with its note, flightstand's 0.0487 passes, exit 1" \
+	flunk "check fig 7-11: 0.04 in bound fails as expected with its note, flightstand's 0.0487 passes, exit 0" \
 		"exit $rc" "$(head -c 1500 "$TMP/out")"
 fi
 

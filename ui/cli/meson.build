@@ -27,6 +27,7 @@ fs_cli_lib = static_library('fs_cli',
   'cmd_tune.c',
   'curve.c',
   'json.c',
+  'report.c',
   c_args : ['-DFS_VERSION="' + meson.project_version() + '"'],
   dependencies : [flightstand_dep, fs_ui_common_dep, fs_tui_dep, fs_plot_dep, jansson_dep])
 fs_cli_dep = declare_dependency(link_with : fs_cli_lib,
