@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # test_live.sh - `flightstand live` and `flightstand log` as a user drives
-# them: exit codes (0 done, 1 refused, 2 bad input, 4 tripped), the JSON
+# them: exit codes (0 done, 2 bad input, 4 tripped, 5 refused), the JSON
 # fields, the trip reason in the log, SIGTERM as an abort, and a SIGKILL in
 # the middle of a firing: `flightstand log` finds every flushed sample,
 # reports the damaged tail, and those samples equal the same run's when it
@@ -57,12 +57,12 @@ why=""
 [ -z "$why" ] && ! grep -q ",nonfinite," "$TMP/t.csv" && why="CSV has no nonfinite row"
 if [ -z "$why" ]; then pass "log: the trip's reason in the summary and the --csv export"; else flunk "log: trip" "$why"; fi
 
-# --- refusal to arm: margins unstable at 8 kHz, exit 1 with the reason
+# --- refusal to arm: margins unstable at 8 kHz, exit 5 with the reason
 run_fs live $P --backend sim --free-run --rate 8000
 why=""
-[ "$rc" -eq 1 ] || why="exit $rc, expected 1"
+[ "$rc" -eq 5 ] || why="exit $rc, expected 5"
 [ -z "$why" ] && ! grep -q "refused to arm: margins: .*unstable" "$TMP/out" && why="$(cat "$TMP/out")"
-if [ -z "$why" ]; then pass "live: refuses to arm at 8 kHz, where the margins say the sampled loop is unstable (exit 1)"; else flunk "live: refusal" "$why"; fi
+if [ -z "$why" ]; then pass "live: refuses to arm at 8 kHz, where the margins say the sampled loop is unstable (exit 5)"; else flunk "live: refusal" "$why"; fi
 
 # --- bad input: exit 2, one line naming the field or option
 cat >"$TMP/badlive.yaml" <<YAML

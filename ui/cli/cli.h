@@ -25,6 +25,8 @@
 	X(CLI_FAILURE, 3, "could not write or run: a solver, system or I/O " \
 	  "failure; a write that failed is never exit 0") \
 	X(CLI_TRIPPED, 4, "a live interlock tripped") \
+	X(CLI_REFUSED, 5, "live refused to arm: a margin, a rig or a preset " \
+	  "check said no, and the reason is printed") \
 	X(CLI_INTERRUPTED, 130, "interrupted: Ctrl-C stopped a sweep, a Monte " \
 	  "Carlo run or a tuning; what finished is written")
 

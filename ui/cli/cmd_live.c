@@ -2,8 +2,9 @@
  * cmd_live.c - `flightstand live PRESET --backend sim|replay:FILE|udp:HOST:PORT`: one live
  * session (src/live/live.h) on the simulated rig or a replayed recording,
  * with the log, the summary, the JSON report and the exit codes of
- * DESIGN §6.2 (0 done, 1 refused to arm or a check failed, 2 bad input,
- * 3 system failure or lost samples, 4 an interlock tripped).
+ * docs/cli.md's exit status (0 done, 1 a check failed, 2 bad input,
+ * 3 system failure or lost samples, 4 an interlock tripped, 5 refused to
+ * arm).
  */
 #include <signal.h>
 #include <stdatomic.h>
@@ -356,7 +357,7 @@ static int run(const live_args *a, fs_config *cfg)
 	else if (r->trips)
 		rc = CLI_TRIPPED;
 	else if (!r->armed)
-		rc = CLI_CHECK_FAIL;
+		rc = CLI_REFUSED;
 	else if (r->lost_samples && a->log)
 		rc = cli_fail(FS_ERR_IO, "the log lost samples (ring overflow): raise "
 			      "live.ring_samples");
