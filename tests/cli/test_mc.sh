@@ -88,6 +88,71 @@ PY
 then pass "mc: JSON has quantiles, Wilson and Clopper-Pearson intervals, rankings"
 else flunk "mc: JSON has quantiles, Wilson and Clopper-Pearson intervals, rankings" "$(head -c 300 "$TMP/t1.json")"; fi
 
+# ------------------------------------------------------------------ the gate
+# --max-pfail gates on the upper end of the 95 % Wilson score interval of
+# P(fail) (Wilson 1927: (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) /
+# (1 + z^2/n), z = 1.959964), recomputed here from the counts printed.
+T=presets/kroeger-ch7-tolerance.yaml
+gate_case() { # NAME EXPECTED_RC ARGS...
+	local name=$1 want=$2
+	shift 2
+	run_fs mc $T "$@"
+	local why=""
+	[ "$rc" -eq "$want" ] || why="exit $rc, expected $want"
+	[ -z "$why" ] && ! grep -q "^gate: " "$TMP/out" && why="no gate line"
+	if [ -z "$why" ]; then pass "$name"; else flunk "$name" "$why" "$(tail -3 "$TMP/out")" "$(cat "$TMP/err")"; fi
+}
+gate_case "mc --max-pfail 0.05: the Wilson interval lies above it, exit 1" 1 --max-pfail 0.05
+gate_case "mc --max-pfail 0.15: the Wilson interval lies below it, exit 0" 0 --max-pfail 0.15
+gate_case "mc --max-pfail 0.1: P(fail) below it but the interval's upper end above, exit 1" 1 --max-pfail 0.1
+run_fs mc $T --max-pfail 0.05
+if python3 - "$TMP/out" <<'PY'
+import math, re, sys
+t = open(sys.argv[1]).read()
+m = re.search(r"^gate: P\(fail\) ([0-9.]+) \(([0-9]+)/([0-9]+)\), Wilson 95 % \[([0-9.]+), ([0-9.]+)\]: upper > --max-pfail 0.05: FAILED$", t, re.M)
+assert m, t[-400:]
+k, n = int(m.group(2)), int(m.group(3))
+z = 1.959963984540054
+p = k / n
+c = (p + z * z / (2 * n)) / (1 + z * z / n)
+h = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+assert abs(float(m.group(4)) - (c - h)) < 6e-5 and abs(float(m.group(5)) - (c + h)) < 6e-5, (c - h, c + h, m.groups())
+assert float(m.group(4)) > 0.05
+# the gate counts as "any check" does (no check of this preset is expect: fail)
+a = re.search(r"^  any check +[0-9.]+  ([0-9]+)/([0-9]+)", t, re.M)
+assert a and (int(a.group(1)), int(a.group(2))) == (k, n), a
+PY
+then
+	pass "mc gate: the interval printed is the Wilson interval of the counts, above 0.05"
+else
+	flunk "mc gate: the interval printed is the Wilson interval of the counts, above 0.05"
+fi
+gate_case "mc --min-margin 0: a sample outside a limit, exit 1" 1 --min-margin 0
+gate_case "mc --min-margin -0.5: every sample within half a limit of it, exit 0" 0 --min-margin -0.5
+run_fs mc $T --max-pfail 0.15 --json -
+if [ "$rc" -eq 0 ] && python3 -c '
+import json, sys
+g = json.load(open(sys.argv[1]))["gate"]
+assert g["passed"] and g["max_pfail"] == 0.15 and g["wilson_95"][1] < 0.15, g
+' "$TMP/out"; then
+	pass "mc --max-pfail --json -: the gate with its interval in the JSON"
+else
+	flunk "mc --max-pfail --json -: the gate with its interval in the JSON" "exit $rc" "$(head -c 300 "$TMP/out")"
+fi
+run_fs mc $T --max-pfail 1.5
+if [ "$rc" -eq 2 ] && grep -q -- "--max-pfail: a probability from 0 to 1" "$TMP/err"; then
+	pass "mc --max-pfail 1.5 exits 2"
+else
+	flunk "mc --max-pfail 1.5 exits 2" "exit $rc" "$(cat "$TMP/err")"
+fi
+sed -e '/^checks:/d' -e '/^  - {metric/d' -e "s#\.\./models/#$ROOT/models/#" $T >"$TMP/nochecks.yaml"
+run_fs mc "$TMP/nochecks.yaml" --max-pfail 0.1
+if [ "$rc" -eq 2 ] && grep -q "no checks to gate on" "$TMP/err"; then
+	pass "mc --max-pfail on a preset without checks exits 2"
+else
+	flunk "mc --max-pfail on a preset without checks exits 2" "exit $rc" "$(cat "$TMP/err")"
+fi
+
 # -------------------------------------------------------------------- MPI
 # CI runs as root; Open MPI refuses that unless told.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1

@@ -3,7 +3,9 @@
  * `uncertainty:` section (mc.h): each metric's mean, standard deviation and
  * quantiles, each check's failure probability with its 95 % Wilson and
  * Clopper-Pearson intervals, the parameters ranked by Spearman rank
- * correlation; progress on a terminal, Ctrl-C keeps what finished; under
+ * correlation; a gate for pipelines (--max-pfail on the upper end of the
+ * Wilson interval, --min-margin on the smallest relative margin, exit 1);
+ * progress on a terminal, Ctrl-C keeps what finished; under
  * mpirun the samples are split across ranks and rank 0 writes the same
  * output as one process.
  */
@@ -24,6 +26,7 @@ typedef struct {
 	int threads;
 	long samples;
 	double seed;  /* < 0: the preset's */
+	double max_pfail, min_margin; /* the gate; NAN: not given */
 } mc_args;
 
 extern const cli_cmd cli_cmd_mc;
@@ -68,6 +71,12 @@ static const cli_opt mc_options[] = {
 		   "uncertainty.scheme)"),
 	CLI_STRING("--metric", mc_args, metric_list, "M[,M...]", "the run metrics to "
 		   "study (default: uncertainty.metrics; the checks' metrics are added)"),
+	CLI_NUMBER("--max-pfail", mc_args, max_pfail, "P", 0, 1, 0,
+		   "a probability from 0 to 1", "exit 1 when the upper end of the "
+		   "95 % Wilson interval of P(fail) of the checks is above P"),
+	CLI_NUMBER("--min-margin", mc_args, min_margin, "M", -1e300, 1e300, 0,
+		   NULL, "exit 1 when a sample comes closer than M (a fraction of "
+		   "the limit) to a check's limit"),
 	CLI_END
 };
 
@@ -75,6 +84,7 @@ static int parse(int argc, char **argv, const cli_common *co, mc_args *a)
 {
 	memset(a, 0, sizeof *a);
 	a->seed = -1;
+	a->max_pfail = a->min_margin = NAN;
 	a->csv = co->csv;
 	a->json = co->json;
 	a->threads = co->threads;
@@ -197,8 +207,117 @@ static void json_metric(json_writer *w, const fs_mc *mc, int m)
 	json_obj_close(w);
 }
 
+/* ------------------------------------------------------------------ gate */
+
+typedef struct mc_gate {
+	bool on, passed;
+	fs_mc_prob p;        /* P(fail) of the gated checks                  */
+	double margin;       /* the smallest relative margin (NAN: none)     */
+	int margin_check;    /* its check, -1: none                          */
+	size_t margin_sample;
+} mc_gate;
+
+/* How far v is inside check c's limits, as a fraction of each limit (of 1
+ * for a limit of 0); negative outside, -inf for a value that is not
+ * finite. */
+static double rel_margin(const fs_check *c, double v)
+{
+	if (!isfinite(v))
+		return -INFINITY;
+	double m = INFINITY;
+	if (c->has_min)
+		m = fmin(m, (v - c->min) / (c->min ? fabs(c->min) : 1));
+	if (c->has_max)
+		m = fmin(m, (c->max - v) / (c->max ? fabs(c->max) : 1));
+	return m;
+}
+
+/* The gate over the finished samples and the checks not marked expect:
+ * fail (those fail on purpose): P(fail) as fs_mc_check_prob counts it
+ * (a sample that could not run, or a value not finite, fails), and the
+ * smallest margin. */
+static void gate_eval(const mc_args *a, const fs_mc *mc, const fs_config *cfg,
+		      mc_gate *g)
+{
+	memset(g, 0, sizeof *g);
+	g->on = !isnan(a->max_pfail) || !isnan(a->min_margin);
+	g->margin = NAN;
+	g->margin_check = -1;
+	if (!g->on)
+		return;
+	size_t n = 0, fails = 0;
+	for (size_t i = 0; i < fs_mc_n_samples(mc); i++) {
+		if (!fs_mc_done(mc, i))
+			continue;
+		bool f = false;
+		for (int k = 0; k < cfg->n_checks; k++) {
+			const fs_check *c = &cfg->checks[k];
+			if (c->expect_fail)
+				continue;
+			int m = fs_mc_metric_index(mc, c->metric);
+			double v = m < 0 ? NAN : fs_mc_metric(mc, i, m);
+			double r = rel_margin(c, v);
+			f |= r < 0;
+			if (g->margin_check < 0 || r < g->margin) {
+				g->margin = r;
+				g->margin_check = k;
+				g->margin_sample = i;
+			}
+		}
+		n++;
+		fails += f;
+	}
+	fs_mc_binomial_interval(fails, n, &g->p);
+	g->passed = !(g->p.wilson_hi > a->max_pfail) && !(g->margin < a->min_margin);
+	if (!isnan(a->max_pfail) && !n)
+		g->passed = false;
+}
+
+static void print_gate(const mc_args *a, const fs_config *cfg, const mc_gate *g)
+{
+	if (!isnan(a->max_pfail))
+		printf("gate: P(fail) %.4f (%zu/%zu), Wilson 95 %% [%.4f, %.4f]: upper "
+		       "%s --max-pfail %g: %s\n", g->p.p, g->p.fails, g->p.n,
+		       g->p.wilson_lo, g->p.wilson_hi,
+		       g->p.wilson_hi > a->max_pfail ? ">" : "<=", a->max_pfail,
+		       g->p.wilson_hi > a->max_pfail || !g->p.n ? "FAILED" : "passed");
+	if (!isnan(a->min_margin)) {
+		char label[160] = "no check";
+		if (g->margin_check >= 0)
+			check_label(&cfg->checks[g->margin_check], label, sizeof label);
+		printf("gate: smallest margin %.4g of the limit (%s, sample %zu) %s "
+		       "--min-margin %g: %s\n", g->margin, label, g->margin_sample,
+		       g->margin < a->min_margin ? "<" : ">=", a->min_margin,
+		       g->margin < a->min_margin ? "FAILED" : "passed");
+	}
+}
+
+static void json_gate(json_writer *w, const mc_args *a, const fs_config *cfg,
+		      const mc_gate *g)
+{
+	if (!g->on)
+		return;
+	json_obj_open(w, "gate");
+	if (!isnan(a->max_pfail)) {
+		json_num(w, "max_pfail", a->max_pfail);
+		json_prob(w, &g->p);
+	}
+	if (!isnan(a->min_margin)) {
+		json_num(w, "min_margin", a->min_margin);
+		json_num(w, "margin", g->margin);
+		if (g->margin_check >= 0) {
+			char label[160];
+			check_label(&cfg->checks[g->margin_check], label, sizeof label);
+			json_str(w, "margin_check", label);
+			json_int(w, "margin_sample", (long)g->margin_sample);
+		}
+	}
+	json_bool(w, "passed", g->passed);
+	json_obj_close(w);
+}
+
 static void write_json(FILE *fp, const fs_mc *mc, const fs_config *cfg,
-		       const char *preset)
+		       const char *preset, const mc_args *a, const mc_gate *g)
 {
 	const fs_unc_spec *u = &cfg->uncertainty;
 	json_writer w;
@@ -237,6 +356,7 @@ static void write_json(FILE *fp, const fs_mc *mc, const fs_config *cfg,
 		json_prob(&w, &p);
 		json_obj_close(&w);
 	}
+	json_gate(&w, a, cfg, g);
 	json_obj_close(&w);
 	json_end(&w);
 }
@@ -291,10 +411,14 @@ static void print_report(const fs_mc *mc, const fs_config *cfg, const char *pres
 
 static int outputs(const mc_args *a, const fs_mc *mc, const fs_config *cfg)
 {
+	mc_gate g;
+	gate_eval(a, mc, cfg, &g);
 	bool to_stdout = (a->csv && !strcmp(a->csv, "-")) ||
 			 (a->json && !strcmp(a->json, "-"));
-	if (!to_stdout)
+	if (!to_stdout) {
 		print_report(mc, cfg, a->preset);
+		print_gate(a, cfg, &g);
+	}
 	FILE *fp;
 	if (a->csv) {
 		if (!(fp = cli_open_out(a->csv)))
@@ -305,10 +429,10 @@ static int outputs(const mc_args *a, const fs_mc *mc, const fs_config *cfg)
 	if (a->json) {
 		if (!(fp = cli_open_out(a->json)))
 			return CLI_FAILURE;
-		write_json(fp, mc, cfg, a->preset);
+		write_json(fp, mc, cfg, a->preset, a, &g);
 		cli_close_out(fp);
 	}
-	return CLI_OK;
+	return g.on && !g.passed ? CLI_CHECK_FAIL : CLI_OK;
 }
 
 /* --------------------------------------------------------------- running */
@@ -324,6 +448,14 @@ static fs_status make_mc(const mc_args *a, fs_config *cfg, fs_mc **mc,
 	if (a->scheme && !fs_unc_scheme_parse(a->scheme, &u->scheme))
 		return fs_error_set(err, FS_ERR_INPUT, "--scheme %s: expected random, "
 				    "lhs or sobol", a->scheme);
+	int gated = 0;
+	for (int k = 0; k < cfg->n_checks; k++)
+		gated += !cfg->checks[k].expect_fail;
+	if ((!isnan(a->max_pfail) || !isnan(a->min_margin)) && !gated)
+		return fs_error_set(err, FS_ERR_INPUT, "%s: %s: the preset has no "
+				    "checks to gate on (expect: fail ones do not "
+				    "count)", a->preset, isnan(a->max_pfail)
+				    ? "--min-margin" : "--max-pfail");
 	const char *names[FS_MC_MAX_METRICS];
 	char buf[1024];
 	int n = 0;
