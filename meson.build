@@ -56,7 +56,8 @@ endif
 # The shipped models and presets, in their FHS place
 # (PREFIX/share/flightstand/{models,presets}): the presets' relative
 # model: paths hold there as in the tree, and an installed flightstand
-# finds its default preset there (fs_data_dir reaches the binary).
+# finds its default preset there (fs_data_dir reaches the binary as
+# FS_DATA_DIR, ui/cli/util.c's cli_default_preset).
 fs_data_dir = get_option('prefix') / get_option('datadir') / 'flightstand'
 install_subdir('models', install_dir : get_option('datadir') / 'flightstand')
 install_subdir('presets', install_dir : get_option('datadir') / 'flightstand')

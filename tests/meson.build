@@ -144,6 +144,15 @@ foreach name, t : shell_tests
     suite : t[1], timeout : t[2], is_parallel : 'serial' not in t[3])
 endforeach
 
+# meson install into a DESTDIR: the FHS places, and the installed binary
+# run from / with its installed default preset (plain build only)
+if not sanitized
+  test('cli-install', find_program('bash'),
+    args : [files('cli/test_install.sh'), flightstand_exe, meson.project_source_root(),
+            meson.project_build_root()],
+    suite : 'cli', timeout : 120)
+endif
+
 # The command table: help for every row, --version, suggestions, the
 # shared options, and the man page and completion the build wrote.
 test('cli-commands', find_program('bash'),

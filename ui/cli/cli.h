@@ -266,6 +266,14 @@ int cli_parse_poly(const char *cmd, const char *opt, const char *text,
 volatile int *cli_sigint_arm(void);
 void cli_sigint_disarm(void);
 
+/* The default preset, presets/kroeger-ch7.yaml, looked for in order in
+ * the working directory, in $FLIGHTSTAND_DATA_DIR (when set), in the
+ * data directory of the install (PREFIX/share/flightstand) and in the
+ * one beside the running binary's PREFIX (a relocated or DESTDIR
+ * install).  Its path into buf and true when found; else false and, in
+ * looked, the paths tried ("A, B and C"). */
+bool cli_default_preset(char *buf, size_t n, char *looked, size_t ln);
+
 /* Margins of l printed (unless json is "-") and as JSON into json (NULL:
  * none) over n_points frequencies (0: 2000); returns a CLI exit code. */
 int margins_report(fs_loop *l, const char *json, int n_points);

@@ -538,8 +538,16 @@ static int cmd_tui(int argc, char **argv, const cli_common *co)
 		fprintf(stderr, "flightstand: tui: unexpected '%s'\n", ops.v[1]);
 		return CLI_BAD_INPUT;
 	}
-	if (ops.n)
+	char preset[FS_PATH_MAX + 32], looked[4 * FS_PATH_MAX];
+	if (ops.n) {
 		o.preset = ops.v[0];
+	} else if (cli_default_preset(preset, sizeof preset, looked, sizeof looked)) {
+		o.preset = preset;
+	} else {
+		fprintf(stderr, "flightstand tui: no default preset: looked for %s; "
+			"give a PRESET\n", looked);
+		return CLI_BAD_INPUT;
+	}
 	return fs_tui_run(&o);
 }
 
@@ -690,6 +698,13 @@ int cli_dispatch(int argc, char **argv)
 {
 	if (argc < 2) {
 		print_usage(stderr);
+		char preset[FS_PATH_MAX + 32], looked[4 * FS_PATH_MAX];
+		if (cli_default_preset(preset, sizeof preset, looked, sizeof looked))
+			fprintf(stderr, "\nOn a terminal, `flightstand` alone opens the TUI "
+				"on %s.\n", preset);
+		else
+			fprintf(stderr, "\nflightstand: no default preset for the TUI: looked "
+				"for %s; give a command, or `flightstand tui PRESET`\n", looked);
 		return CLI_BAD_INPUT;
 	}
 	const char *name = argv[1];

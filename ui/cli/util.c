@@ -84,6 +84,77 @@ fs_status cli_load_preset(const char *path, const cli_common *co,
 	return fs_overrides_load(path, &ov, cfg, err);
 }
 
+#ifndef FS_DATA_DIR
+#define FS_DATA_DIR "/usr/local/share/flightstand"
+#endif
+#ifndef FS_BINDIR
+#define FS_BINDIR "bin"
+#endif
+#ifndef FS_DATADIR_REL
+#define FS_DATADIR_REL "share/flightstand"
+#endif
+#define CLI_DEFAULT_PRESET "presets/kroeger-ch7.yaml"
+
+/* The data directory beside the running binary: /P/bin/flightstand gives
+ * /P/share/flightstand (with the install's bindir and datadir); "" when
+ * the binary is not in a bindir. */
+static void data_dir_of_exe(char *buf, size_t n)
+{
+	char exe[FS_PATH_MAX];
+	buf[0] = '\0';
+	ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+	if (len <= 0 || FS_BINDIR[0] == '/')
+		return;
+	exe[len] = '\0';
+	char *slash = strrchr(exe, '/');
+	if (!slash)
+		return;
+	*slash = '\0'; /* the binary's directory */
+	size_t bl = strlen(FS_BINDIR), dl = strlen(exe);
+	if (dl <= bl || strcmp(exe + dl - bl, FS_BINDIR) || exe[dl - bl - 1] != '/')
+		return;
+	exe[dl - bl - 1] = '\0'; /* its prefix */
+	snprintf(buf, n, "%s/%s", exe, FS_DATADIR_REL);
+}
+
+bool cli_default_preset(char *buf, size_t n, char *looked, size_t ln)
+{
+	char exe_dir[FS_PATH_MAX];
+	data_dir_of_exe(exe_dir, sizeof exe_dir);
+	const char *env = getenv("FLIGHTSTAND_DATA_DIR");
+	const char *dirs[4];
+	int nd = 0;
+	dirs[nd++] = ".";
+	if (env && env[0])
+		dirs[nd++] = env;
+	dirs[nd++] = FS_DATA_DIR;
+	if (exe_dir[0] && strcmp(exe_dir, FS_DATA_DIR))
+		dirs[nd++] = exe_dir;
+	size_t used = 0;
+	if (ln)
+		looked[0] = '\0';
+	for (int i = 0; i < nd; i++) {
+		char path[FS_PATH_MAX + 32];
+		if (i == 0)
+			snprintf(path, sizeof path, "%s", CLI_DEFAULT_PRESET);
+		else
+			snprintf(path, sizeof path, "%s/%s", dirs[i], CLI_DEFAULT_PRESET);
+		if (access(path, R_OK) == 0) {
+			snprintf(buf, n, "%s", path);
+			return true;
+		}
+		char cwd[FS_PATH_MAX];
+		if (i == 0 && getcwd(cwd, sizeof cwd))
+			snprintf(path, sizeof path, "%s/%s", strcmp(cwd, "/") ? cwd : "",
+				 CLI_DEFAULT_PRESET);
+		if (used < ln)
+			used += (size_t)snprintf(looked + used, ln - used, "%s%s",
+						 i == 0 ? "" : i == nd - 1 ? " and " : ", ",
+						 path);
+	}
+	return false;
+}
+
 int cli_parse_poly(const char *cmd, const char *opt, const char *text,
 		   double *c, int max, int min, int *n_out)
 {
