@@ -247,7 +247,9 @@ int cli_loop_parse(int argc, char **argv, const cli_common *co,
 	int rc = c ? cli_parse(c, argc, argv, a, &ops) : CLI_FAILURE;
 	if (rc)
 		return rc;
-	if (ops.n) {
+	if (ops.n == 1 && !a->preset) /* margins PRESET --live */
+		a->preset = ops.v[0];
+	else if (ops.n) {
 		char msg[160];
 		snprintf(msg, sizeof msg, "unexpected argument (see flightstand %s --help)",
 			 a->cmd);

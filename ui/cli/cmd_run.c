@@ -6,6 +6,7 @@
  * JUnit and TAP reports (report.h).
  */
 #include <stdbool.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -89,6 +90,14 @@ static void print_summary(FILE *fp, const fs_config *c, const fs_summary *s,
 	const char *L = unit_of(c, 'L'), *F = unit_of(c, 'F');
 	fprintf(fp, "%s (%s mode)\n", c->name[0] ? c->name : c->path,
 		fs_mode_name(c->run.mode));
+	if (s->unstable) { /* its figures mean nothing: none printed */
+		fprintf(fp, "  UNSTABLE: x0 grows as e^(%.4g t) (1/s), doubling every "
+			"%.3g s; |x0| left its bound of %g %s (live.stroke) at t = "
+			"%.4f s\n", s->growth_per_s, log(2) / s->growth_per_s, s->bound,
+			L, s->left_bounds_t);
+		fprintf(fp, "  %.3f s simulated, %zu samples\n", s->duration, s->samples);
+		return;
+	}
 	fprintf(fp, "  x0 peak to peak   %10.5f %s\n", s->x0_pp, L);
 	fprintf(fp, "  max |x0|          %10.5f %s\n", s->x0_max_abs, L);
 	fprintf(fp, "  x0 final          %10.5f %s\n", s->x0_final, L);
@@ -330,6 +339,13 @@ static void write_json(json_writer *w, const run_args *a, const fs_config *c,
 	json_str(w, "mode", fs_mode_name(c->run.mode));
 	size_t nm;
 	const fs_metric_info *mt = fs_metrics(&nm);
+	if (s->unstable) {
+		json_bool(w, "unstable", true);
+		json_num(w, "growth_per_s", s->growth_per_s);
+		json_num(w, "left_bounds_t", s->left_bounds_t);
+		json_num(w, "bound", s->bound);
+		nm = 0; /* the metrics of a diverging run mean nothing */
+	}
 	for (size_t i = 0; i < nm; i++) {
 		double v;
 		/* the recorder's x0 only when there is a recorder */
@@ -357,7 +373,7 @@ static void write_json(json_writer *w, const run_args *a, const fs_config *c,
 	json_str(w, "impulse", fs_units_name(c->model.units, "force*s"));
 	json_str(w, "system", fs_units_system_name(c->model.units));
 	json_obj_close(w);
-	if (r) {
+	if (r && !s->unstable) {
 		json_arr_open(w, "checks");
 		for (int i = 0; i < r->n; i++) {
 			const fs_check *k = &c->checks[i];
@@ -494,8 +510,19 @@ static void run_one(const run_args *a, const char *path, fs_config *cfg,
 	FILE *fp = open_memstream(&o->text, &o->text_len);
 	FILE *text = fp ? fp : stdout;
 	print_summary(text, cfg, &sum, !a->no_timing);
-	if (a->check)
+	if (sum.unstable) { /* a diverging run fails, its checks mean nothing */
+		o->rc = CLI_CHECK_FAIL;
+		report_case *k = add_case(o, "stable");
+		k->kind = REPORT_FAIL;
+		snprintf(o->message[o->suite.n - 1], sizeof o->message[0],
+			 "UNSTABLE: x0 grows as e^(%.4g t) (1/s); |x0| left its bound "
+			 "of %g at t = %.4f s", sum.growth_per_s, sum.bound,
+			 sum.left_bounds_t);
+		if (a->check)
+			fprintf(text, "%s: UNSTABLE, FAILED\n", cfg->path);
+	} else if (a->check) {
 		checks_outcome(text, a, cfg, &res, split, o);
+	}
 	if (fp) {
 		fclose(fp);
 		if (!quiet(a))
