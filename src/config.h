@@ -158,6 +158,8 @@ typedef struct {
 	long priority;           /* SCHED_FIFO priority, 1..99 (80)           */
 	long ring_samples;       /* log ring capacity, samples (131072)       */
 	fs_live_computer computer; /* held or model (held)                    */
+	char backend[FS_PATH_MAX]; /* the rig of `live` without --backend:
+				     sim, replay:FILE, udp:HOST:PORT ("": sim) */
 } fs_live_spec;
 
 #define FS_MAX_SWEEP_AXES 4

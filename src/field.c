@@ -155,6 +155,7 @@ static const fs_field fields[] = {
 	ROW("live.cpu", INT, live.cpu, -1, "", "the CPU of the loop thread (-1: any)", .range = ">= -1"),
 	ROW("live.priority", LONG, live.priority, 80, "", "the loop thread's SCHED_FIFO priority", .range = "[1, 99]"),
 	ROW("live.ring_samples", LONG, live.ring_samples, 131072, "samples", "the log ring's capacity", .range = ">= 1024"),
+	ROW("live.backend", STR, live.backend, 0, "", "the rig `flightstand live` drives without --backend: sim, replay:FILE or udp:HOST:PORT (empty: sim)", .save_if_set = true),
 	ROW("live.computer", ENUM, live.computer, FS_LIVE_COMPUTER_MODEL, "", "the stand computer: model (carries the motor on the strut, exact over the held period) or held (the sampled force held; docs/live.md)", .names = fs_live_computer_names, .saved = computer_held),
 	ROW("stability.at", NONNEG, stability.at_s, 0, "s", "the Stability screen: the time the stand is linearised at"),
 	ROW("stability.ts", NONNEG, stability.ts_s, 0, "s", "the Stability screen: sample period (0: continuous)"),

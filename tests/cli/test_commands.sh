@@ -156,10 +156,10 @@ fi
 run_fs --help
 sed -n '/^exit status:$/,$p' "$TMP/out" | tail -n +2 | awk '/^  [0-9]/ {if (c != "") print c "\t" t; c = $1; $1 = ""; t = substr($0, 2); next} {sub(/^ +/, ""); t = t " " $0} END {print c "\t" t}' >"$TMP/exit.help"
 codes=$(cut -f1 "$TMP/exit.help" | tr '\n' ' ')
-if [ "$codes" = "0 1 2 3 4 130 " ]; then
-	pass "--help lists the exit codes 0 1 2 3 4 130"
+if [ "$codes" = "0 1 2 3 4 5 130 " ]; then
+	pass "--help lists the exit codes 0 1 2 3 4 5 130"
 else
-	flunk "--help lists the exit codes 0 1 2 3 4 130" "got: $codes"
+	flunk "--help lists the exit codes 0 1 2 3 4 5 130" "got: $codes"
 fi
 if [ -n "$MAN" ]; then
 	awk '/^\.SH EXIT STATUS/ {on = 1; next} /^\.SH / {on = 0} on' "$MAN" |
@@ -219,8 +219,8 @@ P=presets/kroeger-ch7.yaml
 bad "a mistyped option names it and suggests the right one" \
 	"flightstand sweep: --thread: unknown option" "did you mean '--threads'?" \
 	-- sweep $P --thread 2
-bad "an option of another command is unknown here" "flightstand modes: --csv: unknown option" \
-	-- modes $P --csv -
+bad "an option of another command is unknown here" "flightstand modes: --threads: unknown option" \
+	-- modes $P --threads 2
 bad "a missing value names the option and what it takes" \
 	"flightstand run: --json: needs a value (FILE)" -- run $P --json
 bad "--mode names itself and the choices" "flightstand psd: --mode: 'orbit'" \
@@ -234,7 +234,7 @@ bad "an unknown --set field names --set and the path" "--set thrust.nope" "unkno
 	-- thrust $P --set thrust.nope=1
 bad "--set on a curve file says it needs a preset" "--set thrust.peak=1" "needs a PRESET.yaml" \
 	-- tsti tests/data/tsti/$(ls tests/data/tsti | grep -m1 '\.csv$') --set thrust.peak=1
-bad "--set on margins without --preset names both" "--set" "needs --preset" \
+bad "--set on margins without a preset names both" "--set" "needs a PRESET" \
 	-- margins --num 1 --den "1 1" --set strut.k=1
 
 # tsti and thrust take --set now.  A linear ramp to a step of rise time tau
@@ -339,8 +339,86 @@ if [ -n "$MAN" ]; then
 	if [ "$got" = "stand flight analog " ]; then pass "completion: --mode offers stand flight analog"; else flunk "completion of --mode" "got: $got"; fi
 	got=$(complete_words flightstand run P --set strut.)
 	if echo "$got" | grep -qx 'strut.k='; then pass "completion: --set offers the preset's fields (strut.k=)"; else flunk "completion of --set" "got: $got"; fi
-	got=$(complete_words flightstand modes P --c)
-	if [ -z "$got" ]; then pass "completion: modes offers no option it does not take (--csv)"; else flunk "completion: modes --c" "got: $got"; fi
+	got=$(complete_words flightstand modes P --thr)
+	if [ -z "$got" ]; then pass "completion: modes offers no option it does not take (--threads)"; else flunk "completion: modes --thr" "got: $got"; fi
+fi
+
+# --- a preset is the operand of every command that reads one ----------------------
+# routh, margins, nichols, rlocus and stabilizer: PRESET gives what --preset
+# PRESET gives (the alias stays), --set works with either
+P7=presets/kroeger-ch7.yaml
+for args in "routh" "margins" "nichols --points 50" "rlocus --gains 0.5:2:3" "stabilizer"; do
+	set -- $args
+	cmd=$1
+	shift
+	run_fs $cmd $P7 "$@" --set strut.k=7e5
+	rc1=$rc
+	cp "$TMP/out" "$TMP/operand"
+	run_fs $cmd --preset $P7 "$@" --set strut.k=7e5
+	if [ "$rc1" -eq 0 ] && [ "$rc" -eq 0 ] && [ -s "$TMP/out" ] && cmp -s "$TMP/operand" "$TMP/out"; then
+		pass "$cmd PRESET is $cmd --preset PRESET"
+	else
+		flunk "$cmd PRESET is $cmd --preset PRESET" "exit $rc1 / $rc" "$(diff "$TMP/operand" "$TMP/out" | head -4)"
+	fi
+done
+# the stabilizer design of the preset's damper: Figure 7-15's Omega = 20
+# rad/s and M_vm = 5.698 (Chapter VII), as given by hand
+run_fs stabilizer --omega 20 --mvm 5.698
+cp "$TMP/out" "$TMP/byhand"
+run_fs stabilizer $P7
+if [ "$rc" -eq 0 ] && cmp -s "$TMP/byhand" "$TMP/out" && grep -q "Omega = 20 rad/s, M_vm = 5.698" "$TMP/out"; then
+	pass "stabilizer PRESET designs for the preset's Omega and M_vm"
+else
+	flunk "stabilizer PRESET designs for the preset's Omega and M_vm" "exit $rc" "$(diff "$TMP/byhand" "$TMP/out" | head -4)"
+fi
+run_fs stabilizer $P7 --set stabilizer.omega=30
+if [ "$rc" -eq 0 ] && grep -q "Omega = 30 rad/s" "$TMP/out"; then
+	pass "stabilizer PRESET --set stabilizer.omega=30 designs for 30 rad/s"
+else
+	flunk "stabilizer PRESET --set stabilizer.omega=30 designs for 30 rad/s" "exit $rc" "$(head -3 "$TMP/out")"
+fi
+bad "stabilizer on a simple stabilizer's preset says the design is the damper's" \
+	"stabilizer.kind is simple" -- stabilizer presets/kroeger-appb-analog.yaml
+bad "stabilizer --set without a preset needs a PRESET" "--set" "needs a PRESET" \
+	-- stabilizer --set stabilizer.omega=30
+
+# live: the preset's live.backend, else sim
+run_fs live presets/kroeger-ch7-live.yaml --free-run --duration 0.02
+if [ "$rc" -eq 0 ] && grep -q "live on sim at" "$TMP/out"; then
+	pass "live without --backend drives the sim rig"
+else
+	flunk "live without --backend drives the sim rig" "exit $rc" "$(head -3 "$TMP/out")" "$(cat "$TMP/err")"
+fi
+run_fs live presets/kroeger-ch7-live.yaml --free-run --duration 0.02 --set live.backend=replay:$TMP/no-such-log.csv
+if [ "$rc" -ne 0 ] && grep -q "$TMP/no-such-log.csv" "$TMP/err"; then
+	pass "live without --backend drives the preset's live.backend"
+else
+	flunk "live without --backend drives the preset's live.backend" "exit $rc" "$(cat "$TMP/err")"
+fi
+
+# modes --csv: one row a mode, the numbers of --json
+run_fs modes $P7 --json -
+cp "$TMP/out" "$TMP/modes.json"
+run_fs modes $P7 --csv -
+if [ "$rc" -eq 0 ] && python3 - "$TMP/modes.json" "$TMP/out" <<'PY'
+import csv, json, math, sys
+j = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+for system, key in (("stand", "modes"), ("stand_no_stabilizer", "stand_no_stabilizer"), ("flight", "flight")):
+    r = [x for x in rows if x["system"] == system]
+    assert len(r) == len(j[key]) > 0, (system, len(r), len(j[key]))
+    for x, m in zip(r, j[key]):
+        assert float(x["freq_hz"]) == m["freq_hz"] and float(x["re"]) == m["re"], (x, m)
+        assert x["kind"] == m["kind"] and int(x["multiplicity"]) == m["multiplicity"]
+        z = m["zeta"]
+        assert (x["zeta"] == "") == (z is None or (isinstance(z, float) and math.isnan(z))), (x, m)
+        if "stabilizer_shift_hz" in m:
+            assert float(x["stabilizer_shift_hz"]) == m["stabilizer_shift_hz"], (x, m)
+PY
+then
+	pass "modes --csv -: a row per mode of the three systems, the JSON's numbers bit for bit"
+else
+	flunk "modes --csv -: a row per mode of the three systems, the JSON's numbers bit for bit" "exit $rc" "$(head -3 "$TMP/out")"
 fi
 
 finish

@@ -247,7 +247,7 @@ int cli_loop_parse(int argc, char **argv, const cli_common *co,
 	int rc = c ? cli_parse(c, argc, argv, a, &ops) : CLI_FAILURE;
 	if (rc)
 		return rc;
-	if (ops.n == 1 && !a->preset) /* margins PRESET --live */
+	if (ops.n == 1 && !a->preset) /* PRESET, as --preset P */
 		a->preset = ops.v[0];
 	else if (ops.n) {
 		char msg[160];
@@ -256,13 +256,13 @@ int cli_loop_parse(int argc, char **argv, const cli_common *co,
 		return cli_loop_bad(a, ops.v[0], msg);
 	}
 	if ((a->zpk != NULL) + (a->num || a->den) + (a->preset != NULL) != 1)
-		return cli_loop_bad(a, NULL, "give one of --num and --den, --zpk "
-			   "\"zeros;poles;gain\", or --preset P");
+		return cli_loop_bad(a, NULL, "give one of a PRESET, --num and --den, "
+			   "or --zpk \"zeros;poles;gain\"");
 	if (!a->zpk && !a->preset && (!a->num || !a->den))
 		return cli_loop_bad(a, a->num ? "--den" : "--num", "missing (--num and "
 			   "--den go together)");
 	if (co && co->sets.n && !a->preset)
-		return cli_loop_bad(a, "--set", "needs --preset P (it changes a preset field)");
+		return cli_loop_bad(a, "--set", "needs a PRESET (it changes a preset field)");
 	if (a->have_hold && !a->have_ts && !a->critical)
 		return cli_loop_bad(a, "--hold", "needs --ts T (the sample period)");
 	if (a->have_ts && !(a->ts > 0))

@@ -46,9 +46,9 @@ int cli_loop_critical(void *a, const char *opt, const char *v);
 	CLI_STRING("--zpk", cli_loop_args, zpk, "\"Z;P;K\"", \
 		   "zeros;poles;gain, e.g. \";-1,-2+1j,-2-1j;10\""), \
 	CLI_STRING("--preset", cli_loop_args, preset, "P", \
-		   "the stand's own loop, broken at the actuator command"), \
+		   "the same as the PRESET operand"), \
 	CLI_NUMBER("--at", cli_loop_args, at, "T", 0, 0, 0, NULL, \
-		   "with --preset: the motor mass at time T s (default 0)"), \
+		   "with a PRESET: the motor mass at time T s (default 0)"), \
 	CLI_CALLBACK("--ts", "T", cli_loop_ts, "sample the loop with period T s"), \
 	CLI_CALLBACK("--hold", "zoh|foh|impulse", cli_loop_hold, \
 		     "with --ts: the hold, as MATLAB's c2d (default zoh)"), \
@@ -60,9 +60,11 @@ int cli_loop_critical(void *a, const char *opt, const char *v);
 	CLI_CALLBACK("--max-memory", "MB", cli_loop_max_memory, \
 		     "frequency grid memory allowed (default 512 MB)")
 
-/* The loop as the synopsis gives it: one of the three, then sampling. */
+/* The loop as the synopsis gives it: one of the three (PRESET: the
+ * stand's own loop, broken at the actuator command; --preset P the same),
+ * then sampling. */
 #define CLI_LOOP_SYNOPSIS \
-	"({--num} {--den} | {--zpk} | {--preset} [{--at}]) [{--ts} [{--hold}]]"
+	"(PRESET [{--at}] | {--num} {--den} | {--zpk}) [{--ts} [{--hold}]]"
 
 /* Parses argv (argv[0] = the command) into *a; co is kept for the loader.
  * Bad input gets one line on stderr naming the option; returns a CLI code. */

@@ -94,11 +94,12 @@ static int inject_cb(void *a, const char *opt, const char *v)
 }
 
 static const cli_opt live_options[] = {
-	{ .name = "--backend", .type = CLI_T_STRING, .flags = CLI_F_REQUIRED,
+	{ .name = "--backend", .type = CLI_T_STRING,
 	  .target = CLI_AT(live_args, backend, const char *),
 	  .arg = "sim|replay:FILE|udp:HOST:PORT", .help = "the rig: the simulated "
 	  "stand, a recorded firing (a live log or a CSV of t,F,xdd_m), or a rig "
-	  "on the wire protocol (docs/live-protocol.md) (required)" },
+	  "on the wire protocol (docs/live-protocol.md) (default: the preset's "
+	  "live.backend, else sim)" },
 	CLI_STRING("--bind", live_args, bind, "ADDR", "udp: the local address to "
 		   "bind (default 127.0.0.1)"),
 	CLI_NUMBER("--rate", live_args, rate, "HZ", 0, 1e6, CLI_F_LO_OPEN,
@@ -140,8 +141,6 @@ static int parse(int argc, char **argv, const cli_common *co, live_args *a)
 	a->preset = ops.n ? ops.v[0] : NULL;
 	if (!a->preset)
 		return bad("PRESET", "missing");
-	if (!a->backend)
-		return bad("--backend", "missing (sim, replay:FILE or udp:HOST:PORT)");
 	if (a->free_run && a->paced)
 		return bad("--paced", "give one of --free-run and --paced");
 	return CLI_OK;
@@ -397,13 +396,15 @@ static int cmd_live(int argc, char **argv, const cli_common *co)
 	fs_error err;
 	fs_error_clear(&err);
 	fs_status s = cli_load_preset(a.preset, co, cfg, &err);
+	if (!s && !a.backend) /* the preset's live.backend, else the sim rig */
+		a.backend = cfg->live.backend[0] ? cfg->live.backend : "sim";
 	rc = s ? cli_fail(s, err.msg) : run(&a, cfg);
 	free(cfg);
 	return rc;
 }
 
 const cli_cmd cli_cmd_live = {
-	"live", cmd_live, "PRESET {--backend} [{--bind}] [{--rate}] [{--duration}] "
+	"live", cmd_live, "PRESET [{--backend}] [{--bind}] [{--rate}] [{--duration}] "
 	"[{--log}] [{--json}] [{--set}]... [{--inject}]... [{--free-run} | {--paced}]",
 	"drive the stand in real time behind the interlocks (exit 4: tripped)",
 	live_options, CLI_O_SET | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS

@@ -68,6 +68,51 @@ static void json_list(json_writer *w, const char *key, const fs_mode_list *l,
 	json_arr_close(w);
 }
 
+/* A number for the CSV: %.17g (reads back bit for bit), empty when it is
+ * not finite (a rigid mode's zeta, a shift that does not apply). */
+static void csv_num(FILE *fp, double v)
+{
+	if (isfinite(v))
+		fprintf(fp, "%.17g", v);
+}
+
+static void csv_list(FILE *fp, const char *system, const fs_mode_list *l,
+		     const double *sh, const double *sz, const double *fh)
+{
+	for (size_t i = 0; i < l->n; i++) {
+		const fs_mode_info *m = &l->mode[i];
+		fprintf(fp, "%s,%zu,", system, i + 1);
+		csv_num(fp, m->freq_hz);
+		fputc(',', fp);
+		csv_num(fp, m->zeta);
+		fputc(',', fp);
+		csv_num(fp, m->re);
+		fputc(',', fp);
+		csv_num(fp, m->im);
+		fprintf(fp, ",%s,%d,", fs_mode_kind_name(m->kind), m->multiplicity);
+		csv_num(fp, sh ? sh[i] : NAN);
+		fputc(',', fp);
+		csv_num(fp, sz ? sz[i] : NAN);
+		fputc(',', fp);
+		csv_num(fp, fh ? fh[i] : NAN);
+		fputc('\n', fp);
+	}
+}
+
+/* Every mode of the three systems, one row each. */
+static int write_csv(const char *path, const modes_result *r)
+{
+	FILE *fp = cli_open_out(path);
+	if (!fp)
+		return CLI_FAILURE;
+	fputs("system,mode,freq_hz,zeta,re,im,kind,multiplicity,"
+	      "stabilizer_shift_hz,stabilizer_shift_zeta,flight_shift_hz\n", fp);
+	csv_list(fp, "stand", &r->stand, r->stab_hz, r->stab_zeta, r->flight_hz);
+	csv_list(fp, "stand_no_stabilizer", &r->bare, NULL, NULL, NULL);
+	csv_list(fp, "flight", &r->flight, NULL, NULL, NULL);
+	return cli_close_out(fp);
+}
+
 static fs_status compute(fs_config *cfg, double t, modes_result *r, fs_error *err)
 {
 	fs_status s = fs_modes_compute(cfg, FS_MODE_STAND, t, RIGID_REL, &r->stand, err);
@@ -95,16 +140,18 @@ static fs_status compute(fs_config *cfg, double t, modes_result *r, fs_error *er
 	return FS_OK;
 }
 
-static int report(const char *json, const fs_config *cfg, double t,
-		  const modes_result *r)
+static int report(const char *json, const char *csv, const fs_config *cfg,
+		  double t, const modes_result *r)
 {
-	if (!json || strcmp(json, "-")) {
+	if ((!json || strcmp(json, "-")) && (!csv || strcmp(csv, "-"))) {
 		printf("%s: modes at t = %g s (motor mass as then)\n",
 		       cfg->name[0] ? cfg->name : cfg->path, t);
 		print_list("stand, with stabilizer", &r->stand, r->stab_hz, r->flight_hz);
 		print_list("stand, stabilizer off", &r->bare, NULL, NULL);
 		print_list("flight, free-free", &r->flight, NULL, NULL);
 	}
+	if (csv && write_csv(csv, r))
+		return CLI_FAILURE;
 	if (!json)
 		return CLI_OK;
 	FILE *fp = cli_open_out(json);
@@ -148,6 +195,9 @@ static int cmd_modes(int argc, char **argv, const cli_common *co)
 		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[1]);
 		return cli_usage_error(&cli_cmd_modes, msg);
 	}
+	if (json && co->csv && !strcmp(json, "-") && !strcmp(co->csv, "-"))
+		return cli_usage_error(&cli_cmd_modes, "--csv and --json cannot both "
+				       "be '-'");
 	preset = ops.n ? ops.v[0] : NULL;
 	double t = a.at;
 	if (!preset) {
@@ -161,7 +211,7 @@ static int cmd_modes(int argc, char **argv, const cli_common *co)
 			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = compute(cfg, t, &r, &err);
-	int rc = s ? cli_fail(s, err.msg) : report(json, cfg, t, &r);
+	int rc = s ? cli_fail(s, err.msg) : report(json, co->csv, cfg, t, &r);
 	fs_modes_clear(&r.stand);
 	fs_modes_clear(&r.bare);
 	fs_modes_clear(&r.flight);
@@ -171,8 +221,8 @@ static int cmd_modes(int argc, char **argv, const cli_common *co)
 }
 
 const cli_cmd cli_cmd_modes = {
-	"modes", cmd_modes, "PRESET [{--set}]... [{--at}] [{--json}]",
+	"modes", cmd_modes, "PRESET [{--set}]... [{--at}] [{--csv}] [{--json}]",
 	"eigenvalues of the stand (with and without stabilizer) and of the "
 	"free-free vehicle in flight",
-	modes_options, CLI_O_SET | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
+	modes_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV, CLI_C_USAGE_IN_ERRORS
 };

@@ -105,8 +105,8 @@ static int range_cb(void *ud, const char *o, const char *v)
 static const cli_opt routh_options[] = {
 	CLI_STRING("--poly", routh_args, poly, "\"c_n ... c_0\"", "the polynomial, "
 		   "highest power first"),
-	CLI_STRING("--preset", routh_args, preset, "P", "det(sI - A) of the preset's "
-		   "linearised stand"),
+	CLI_STRING("--preset", routh_args, preset, "P", "the same as the PRESET "
+		   "operand: det(sI - A) of the preset's linearised stand"),
 	CLI_FLAG("--no-stabilizer", routh_args, no_stab, "with --preset: without its "
 		 "stabilizer"),
 	CLI_FLAG("--appb", routh_args, appb, "Kroeger's Appendix B quartic (two "
@@ -132,16 +132,18 @@ static int parse_args(int argc, char **argv, const cli_common *co,
 	int rc = cli_parse(&cli_cmd_routh, argc, argv, a, &ops);
 	if (rc)
 		return rc;
-	if (ops.n) {
+	if (ops.n == 1 && !a->preset) /* routh PRESET, as --preset P */
+		a->preset = ops.v[0];
+	else if (ops.n) {
 		char msg[FS_PATH_MAX + 32];
 		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[0]);
 		return cli_usage_error(&cli_cmd_routh, msg);
 	}
 	a->scale = !a->no_scale;
 	if (co->sets.n && !a->preset)
-		return bad_arg("--set needs --preset P (it changes a preset field)", NULL);
+		return bad_arg("--set needs a PRESET (it changes a preset field)", NULL);
 	if ((a->poly != NULL) + (a->preset != NULL) + a->appb != 1)
-		return bad_arg("give exactly one of --poly \"c_n ... c_0\", --preset P "
+		return bad_arg("give exactly one of a PRESET, --poly \"c_n ... c_0\" "
 			       "and --appb", NULL);
 	if (a->map && (!a->appb || !a->skr.n || !a->scr.n))
 		return bad_arg("the stability map needs --appb with both --sk-range "
@@ -444,7 +446,7 @@ static int cmd_routh(int argc, char **argv, const cli_common *co)
 
 const cli_cmd cli_cmd_routh = {
 	"routh", cmd_routh,
-	"{--poly} | {--preset} [{--set}]... [{--no-stabilizer}] | {--appb} {--sk} "
+	"PRESET [{--set}]... [{--no-stabilizer}] | {--poly} | {--appb} {--sk} "
 	"{--sc} [{--no-scale}] [{--json}] | {--appb} {--sk-range} {--sc-range} "
 	"[{--csv}]",
 	"Routh-Hurwitz array, RHP count, special cases (eqs. 6.18-6.24)",

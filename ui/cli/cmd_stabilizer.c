@@ -4,7 +4,9 @@
  * Kroeger's S_k = 1.5, zeta = 1 (the quintic 6.62, eqs. 6.63-6.73) or any
  * S_k > 1, zeta > 0 (beta* of eq. 6.42, the Figure 6-7 quartic); and, with
  * --scheme, a frequency sweep of one energy-dissipation scheme (eqs. 6.37,
- * 6.42, 6.48, 6.49; Tables C-1 to C-4).  Every number comes from the core.
+ * 6.42, 6.48, 6.49; Tables C-1 to C-4).  With a PRESET (or --preset P),
+ * Omega, M_vm, S_k and zeta are the preset's damper's unless given.  Every
+ * number comes from the core.
  */
 #include <math.h>
 #include <stdbool.h>
@@ -26,8 +28,8 @@ typedef struct {
 
 typedef struct {
 	double omega, mvm, sk, zeta;
-	bool have_omega, have_mvm;
-	const char *json, *csv, *scheme;
+	bool have_omega, have_mvm, have_sk, have_zeta;
+	const char *json, *csv, *scheme, *preset;
 	beta_range beta;
 } stab_args;
 
@@ -82,6 +84,8 @@ static int number_cb(void *ud, const char *o, const char *v)
 		return bad_number(o, v);
 	a->have_omega |= dst == &a->omega;
 	a->have_mvm |= dst == &a->mvm;
+	a->have_sk |= dst == &a->sk;
+	a->have_zeta |= dst == &a->zeta;
 	return CLI_OK;
 }
 
@@ -103,20 +107,57 @@ static const cli_opt stabilizer_options[] = {
 		   "energy-dissipation scheme of Appendix C instead of the design"),
 	CLI_CALLBACK("--beta", "START:STOP:N", beta_cb, "with --scheme: the "
 		     "frequency ratios (default 0.2:2:10, the rows of Tables C-1 to C-4)"),
+	CLI_STRING("--preset", stab_args, preset, "P", "the same as the PRESET "
+		   "operand"),
 	CLI_END
 };
 
-static int parse_args(int argc, char **argv, stab_args *a)
+/* Omega, M_vm, S_k and zeta of the preset's damper, where no option gave
+ * them. */
+static int from_preset(stab_args *a, const cli_common *co)
+{
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	fs_status s = cfg ? cli_load_preset(a->preset, co, cfg, &err)
+			  : fs_error_set(&err, FS_ERR_NOMEM, "out of memory");
+	if (!s && cfg->stabilizer.kind != FS_STAB_DAMPER)
+		s = fs_error_set(&err, FS_ERR_INPUT, "%s: stabilizer.kind is simple: "
+				 "the design is the damper's (give a preset with "
+				 "stabilizer.kind: damper, or --omega and --mvm)",
+				 a->preset);
+	if (!s) {
+		const fs_stab_spec *st = &cfg->stabilizer;
+		if (!a->have_omega)
+			a->omega = st->omega;
+		if (!a->have_mvm && !a->scheme)
+			a->mvm = fs_config_mvm(cfg);
+		if (!a->have_sk)
+			a->sk = st->sk;
+		if (!a->have_zeta)
+			a->zeta = st->zeta;
+	}
+	int rc = s ? cli_fail(s, err.msg) : CLI_OK;
+	free(cfg);
+	return rc;
+}
+
+static int parse_args(int argc, char **argv, stab_args *a, const cli_common *co)
 {
 	cli_list ops;
 	int rc = cli_parse(&cli_cmd_stabilizer, argc, argv, a, &ops);
 	if (rc)
 		return rc;
-	if (ops.n) {
+	if (ops.n == 1 && !a->preset)
+		a->preset = ops.v[0];
+	else if (ops.n) {
 		char msg[FS_PATH_MAX + 32];
 		snprintf(msg, sizeof msg, "unexpected argument '%s'", ops.v[0]);
 		return cli_usage_error(&cli_cmd_stabilizer, msg);
 	}
+	if (co->sets.n && !a->preset)
+		return bad_arg("--set", "needs a PRESET (it changes a preset field)", NULL);
+	if (a->preset && (rc = from_preset(a, co)))
+		return rc;
 	if (a->json && a->csv && !strcmp(a->json, "-") && !strcmp(a->csv, "-"))
 		return bad_arg("--csv", "--csv and --json cannot both be '-'", NULL);
 	return CLI_OK;
@@ -347,7 +388,7 @@ static int cmd_stabilizer(int argc, char **argv, const cli_common *co)
 {
 	stab_args a = {.omega = 20, .mvm = 5.698, .sk = 1.5, .zeta = 1.0,
 		       .json = co->json, .csv = co->csv};
-	int rc = parse_args(argc, argv, &a);
+	int rc = parse_args(argc, argv, &a, co);
 	if (rc)
 		return rc;
 	if (a.scheme) {
@@ -360,9 +401,9 @@ static int cmd_stabilizer(int argc, char **argv, const cli_common *co)
 
 const cli_cmd cli_cmd_stabilizer = {
 	"stabilizer", cmd_stabilizer,
-	"[{--omega}] [{--mvm}] [{--sk}] [{--zeta}] [{--json}] | "
-	"{--scheme} [{--sk}] [{--zeta}] [{--beta}] [{--csv}] [{--json}]",
+	"[PRESET] [{--omega}] [{--mvm}] [{--sk}] [{--zeta}] [{--json}] | "
+	"[PRESET] {--scheme} [{--sk}] [{--zeta}] [{--beta}] [{--csv}] [{--json}]",
 	"design the stabilizer-damper (eqs. 6.62-6.73), or a scheme's energy "
 	"dissipation (Tables C-1..C-4)",
-	stabilizer_options, CLI_O_CSV | CLI_O_JSON, 0
+	stabilizer_options, CLI_O_SET | CLI_O_CSV | CLI_O_JSON, 0
 };
