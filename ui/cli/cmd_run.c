@@ -655,8 +655,8 @@ static const cli_opt check_options[] = {
 	CLI_FLAG("--strict", run_args, strict,
 		 "fail a preset with no checks, and an expected failure that passed"),
 	CLI_FLAG("--no-timing", run_args, no_timing,
-		 "leave out wall times (JSON's timing object, JUnit's time, the "
-		 "text's ms)"),
+		 "leave out wall times (JSON's timing object, JUnit's case times "
+		 "and suite times made 0, the text's ms)"),
 	CLI_END
 };
 
