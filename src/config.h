@@ -93,6 +93,9 @@ typedef struct {
 	/* why the bound is what it is, or why the check fails (shown beside
 	   the result); "" if none */
 	char note[FS_CHECK_NOTE_MAX];
+	/* expect: fail - the check fails for the reason its note gives (an
+	   expected failure: reported, not counted as a failure) */
+	bool expect_fail;
 } fs_check;
 
 /* Instrument and analog imperfections (docs/presets.md): what the analog is fed,
@@ -155,6 +158,8 @@ typedef struct {
 	long priority;           /* SCHED_FIFO priority, 1..99 (80)           */
 	long ring_samples;       /* log ring capacity, samples (131072)       */
 	fs_live_computer computer; /* held or model (held)                    */
+	char backend[FS_PATH_MAX]; /* the rig of `live` without --backend:
+				     sim, replay:FILE, udp:HOST:PORT ("": sim) */
 } fs_live_spec;
 
 #define FS_MAX_SWEEP_AXES 4

@@ -111,6 +111,8 @@ shell_tests = {
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)
   'recipe-rig' : ['cli/test_recipe_rig.sh', 'cli', 1200, ['plain-only']],
+  # check for CI pipelines: several presets, JUnit XML, TAP 14, --strict
+  'cli-pipelines' : ['cli/test_pipelines.sh', 'cli', 300, []],
   # the pulse case of Figures 7-11/7-12 (docs/physics.md)
   'cli-pulse' : ['cli/test_pulse.sh', 'cli', 120, []],
   # --integrator discrete|cvode on every command that runs firings
@@ -150,6 +152,15 @@ foreach name, t : shell_tests
     env : 'lsan' in t[3] ? lsan_env : [],
     suite : t[1], timeout : t[2], is_parallel : 'serial' not in t[3])
 endforeach
+
+# meson install into a DESTDIR: the FHS places, and the installed binary
+# run from / with its installed default preset (plain build only)
+if not sanitized
+  test('cli-install', find_program('bash'),
+    args : [files('cli/test_install.sh'), flightstand_exe, meson.project_source_root(),
+            meson.project_build_root()],
+    suite : 'cli', timeout : 120)
+endif
 
 # The command table: help for every row, --version, suggestions, the
 # shared options, and the man page and completion the build wrote.

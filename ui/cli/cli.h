@@ -25,6 +25,8 @@
 	X(CLI_FAILURE, 3, "could not write or run: a solver, system or I/O " \
 	  "failure; a write that failed is never exit 0") \
 	X(CLI_TRIPPED, 4, "a live interlock tripped") \
+	X(CLI_REFUSED, 5, "live refused to arm: a margin, a rig or a preset " \
+	  "check said no, and the reason is printed") \
 	X(CLI_INTERRUPTED, 130, "interrupted: Ctrl-C stopped a sweep, a Monte " \
 	  "Carlo run or a tuning; what finished is written")
 
@@ -263,6 +265,14 @@ int cli_parse_poly(const char *cmd, const char *opt, const char *text,
  * core cancel argument) instead of killing the process. */
 volatile int *cli_sigint_arm(void);
 void cli_sigint_disarm(void);
+
+/* The default preset, presets/kroeger-ch7.yaml, looked for in order in
+ * the working directory, in $FLIGHTSTAND_DATA_DIR (when set), in the
+ * data directory of the install (PREFIX/share/flightstand) and in the
+ * one beside the running binary's PREFIX (a relocated or DESTDIR
+ * install).  Its path into buf and true when found; else false and, in
+ * looked, the paths tried ("A, B and C"). */
+bool cli_default_preset(char *buf, size_t n, char *looked, size_t ln);
 
 /* Margins of l printed (unless json is "-") and as JSON into json (NULL:
  * none) over n_points frequencies (0: 2000); returns a CLI exit code. */
