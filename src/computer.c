@@ -48,6 +48,10 @@ struct fs_computer {
 	   mean-x0 row cz (N) and scalars du, d0, d1 (model_node) */
 	int N;
 	double kom;         /* K_om estimate                               */
+	bool servo;         /* the preset's second-order actuator: y also
+			       carries x_a, v_a, and the mean-x0 row is the
+			       servo's inverse (model_node)                */
+	double wn, zeta;    /* its natural frequency (rad/s) and damping   */
 	int nn;             /* mass nodes, uniform in w = 1/M_est           */
 	double w_lo, w_hi;
 	size_t S;
@@ -101,6 +105,11 @@ static fs_status held_build(fs_computer *c, const fs_analog *an, fs_error *err)
 
 /* ------------------------------------------------------------ model */
 
+static void servo_row(const fs_computer *c, const double *A, const double *B,
+		      const double *P, const double *gu, const double *g0,
+		      const double *g1, const double *Ph, const double *G,
+		      const double *G1, double *cz, double *sc);
+
 /* The node at motor mass 1/w: the exact discretisation over h of
  *   x_c' = A x_c + B_F F + B_i f (T - F),  F = K (x_m - u),
  *   x_m' = v_m,  v_m' = w (T - F),  z' = x0,  z(0) = 0,
@@ -111,6 +120,7 @@ static fs_status model_node(const fs_computer *c, const fs_analog *an, double w,
 			    double *out)
 {
 	int n = c->n, N = c->N, Na = N + 1, iz = N, ixm = n, ivm = n + 1;
+	int ixa = n + 2, iva = n + 3;
 	double K = c->kom;
 	double *A = calloc((size_t)Na * (size_t)Na, sizeof(double));
 	double *B = calloc((size_t)Na * 2, sizeof(double));
@@ -127,12 +137,24 @@ static fs_status model_node(const fs_computer *c, const fs_analog *an, double w,
 			double bi = an->B[2 * i + 1] + hw * an->Bh[2 * i + 1];
 			double kf = K * (bf - c->f * bi); /* dF of K (x_m - u) */
 			A[i * Na + ixm] = kf;
-			B[i * 2] = -kf;
+			if (c->servo)
+				A[i * Na + ixa] = -kf;
+			else
+				B[i * 2] = -kf;
 			B[i * 2 + 1] = c->f * bi;
 		}
 		A[ixm * Na + ivm] = 1;
 		A[ivm * Na + ixm] = -K * w;
-		B[ivm * 2] = K * w;
+		if (c->servo) {
+			/* x_a'' = wn^2 (u - x_a) - 2 zeta wn x_a' */
+			A[ivm * Na + ixa] = K * w;
+			A[ixa * Na + iva] = 1;
+			A[iva * Na + ixa] = -c->wn * c->wn;
+			A[iva * Na + iva] = -2 * c->zeta * c->wn;
+			B[iva * 2] = c->wn * c->wn;
+		} else {
+			B[ivm * 2] = K * w;
+		}
 		B[ivm * 2 + 1] = w;
 		A[iz * Na + c->ix0] = 1;
 		s = fs_expm_hold(Na, 2, A, B, c->h, 1, Ph, G);
@@ -152,9 +174,47 @@ static fs_status model_node(const fs_computer *c, const fs_analog *an, double w,
 		sc[0] = G[iz * 2] * rh;
 		sc[1] = G[iz * 2 + 1] * rh;
 		sc[2] = G1[iz * 2 + 1] * rh;
+		if (c->servo)
+			servo_row(c, A, B, P, gu, g0, g1, Ph, G, G1, cz, sc);
 	}
 	free(A), free(B), free(Ph), free(G);
 	return s;
+}
+
+/* The servo's inverse over one period (docs/live.md, "The servo in the
+ * computer"): the actuator obeys u = x_a + (2 zeta / wn) x_a' + x_a'' / wn^2
+ * at every instant, so the held u that makes x_a follow the analog's x0
+ * over the period is the period's mean of x0 + (2 zeta / wn) x0' +
+ * x0'' / wn^2:
+ *   Q = mean x0 + (2 zeta / wn) (x0(h) - x0(0)) / h
+ *       + (x0'(h) - x0'(0)) / (wn^2 h),
+ * x0' = a y + b_T T (the augmented system's x0 row), all linear in y, u,
+ * T0, T1; written over the mean row cz, sc (the ideal actuator's Q is the
+ * mean alone). */
+static void servo_row(const fs_computer *c, const double *A, const double *B,
+		      const double *P, const double *gu, const double *g0,
+		      const double *g1, const double *Ph, const double *G,
+		      const double *G1, double *cz, double *sc)
+{
+	int N = c->N, Na = N + 1, i0 = c->ix0;
+	double rh = 1.0 / c->h, k1 = 2 * c->zeta / c->wn * rh;
+	double k2 = rh / (c->wn * c->wn);
+	const double *a = A + (size_t)i0 * (size_t)Na; /* x0' = a y + b_T T */
+	double bT = B[i0 * 2 + 1];
+	double au = 0, a0 = 0, a1 = 0;
+	for (int j = 0; j < N; j++) {
+		/* a (P - I) */
+		double apj = -a[j];
+		for (int i = 0; i < N; i++)
+			apj += a[i] * P[i * N + j];
+		cz[j] += k1 * (Ph[i0 * Na + j] - (j == i0)) + k2 * apj;
+		au += a[j] * gu[j];
+		a0 += a[j] * g0[j];
+		a1 += a[j] * g1[j];
+	}
+	sc[0] += k1 * G[i0 * 2] + k2 * au;
+	sc[1] += k1 * G[i0 * 2 + 1] + k2 * a0;
+	sc[2] += k1 * G1[i0 * 2 + 1] + k2 * (a1 + bT);
 }
 
 /* Relative distance of the mean of nodes a and b from the exact m, block
@@ -224,7 +284,10 @@ static fs_status model_build(fs_computer *c, const fs_analog *an,
 			     const fs_config *cfg, const fs_thrust *th, fs_error *err)
 {
 	c->kom = cfg->model.kom;
-	c->N = c->n + 2;
+	c->servo = cfg->actuator.kind == FS_ACT_SECOND_ORDER;
+	c->wn = 2 * 3.14159265358979323846 * cfg->actuator.bandwidth_hz;
+	c->zeta = cfg->actuator.zeta;
+	c->N = c->n + (c->servo ? 4 : 2);
 	size_t N = (size_t)c->N;
 	c->S = N * N + 4 * N + 3;
 	/* the estimate's range: from the full motor to past burnout */
@@ -430,8 +493,9 @@ static void model_advance(const fs_computer *c, const double *y, double u,
 /* The model computer's sample on an explicit state (y: N values, *T_prev,
  * line: d + 1 values, all updated): the command u_k; *x0_now the
  * analog's x0 at t_k.  first: no slope yet (the first sample). */
-static double model_core(fs_computer *c, double F, double a, double m, double *y,
-			 double *T_prev, double *line, bool first, double *x0_now)
+static double model_core(fs_computer *c, double F, double a, double xa, double m,
+			 double *y, double *T_prev, double *line, bool first,
+			 double *x0_now)
 {
 	int N = c->N, n = c->n;
 	long d = c->d;
@@ -440,8 +504,11 @@ static double model_core(fs_computer *c, double F, double a, double m, double *y
 	double T0 = F + m * a, T1 = first ? 0.0 : T0 - *T_prev;
 	*T_prev = T0;
 	/* re-anchor the motor on the strut: x_a(t_k) is the command that
-	   acted over the period that ends now, u_{k-1-d} */
-	y[n] = F / c->kom + line[d];
+	   acted over the period that ends now, u_{k-1-d}; a servo's is its
+	   measured position (the model's own when none is measured) */
+	if (c->servo && isfinite(xa))
+		y[n + 2] = xa;
+	y[n] = F / c->kom + (c->servo ? y[n + 2] : line[d]);
 	*x0_now = y[c->ix0];
 	/* predict through the d committed commands u_{k-d} .. u_{k-1} */
 	const double *yp = y;
@@ -468,21 +535,27 @@ static double model_core(fs_computer *c, double F, double a, double m, double *y
 	return u;
 }
 
-static void model_step(fs_computer *c, double F, double a, double m,
+static void model_step(fs_computer *c, double F, double a, double xa, double m,
 		       fs_computer_out *out)
 {
-	out->x0_cmd = model_core(c, F, a, m, c->y, &c->T_prev, c->line, c->k == 0,
+	out->x0_cmd = model_core(c, F, a, xa, m, c->y, &c->T_prev, c->line, c->k == 0,
 				 &out->x0);
 }
 
 fs_status fs_computer_step(fs_computer *c, double F, double a,
 			   fs_computer_out *out)
 {
+	return fs_computer_step_lvdt(c, F, a, NAN, out);
+}
+
+fs_status fs_computer_step_lvdt(fs_computer *c, double F, double a, double x_a,
+				fs_computer_out *out)
+{
 	if (!isfinite(F) || !isfinite(a))
 		return FS_ERR_INPUT;
 	double m = estimate(c, F, a, out);
 	if (c->kind == FS_LIVE_COMPUTER_MODEL)
-		model_step(c, F, a, m, out);
+		model_step(c, F, a, x_a, m, out);
 	else
 		held_step(c, F, c->f * m * a, out);
 	c->k++;
@@ -552,7 +625,8 @@ static void loop_step(fs_computer *c, const loop_plant *p, const double *z,
 	memcpy(lno, ln, sizeof(double) * (size_t)(L + 1));
 	if (c->kind == FS_LIVE_COMPUTER_MODEL) {
 		double x0;
-		u = model_core(c, F, a, mhat, cso, cso + c->N, lno, false, &x0);
+		u = model_core(c, F, a, np == 4 ? pl[2] : NAN, mhat, cso, cso + c->N,
+			       lno, false, &x0);
 	} else {
 		int n = c->n;
 		double fi = c->f * mhat * a;

@@ -105,6 +105,13 @@ void fs_computer_reset(fs_computer *c);
 fs_status fs_computer_step(fs_computer *c, double F_meas, double xdd_m_meas,
 			   fs_computer_out *out /* OUT */);
 
+/* The same with the actuator's measured position x_a (an LVDT, length,
+ * the command's frame) at t_k: the model computer with a second-order
+ * actuator re-anchors its servo on it (NaN: not measured, the model's
+ * own); the ideal actuator and the held computer do not use it. */
+fs_status fs_computer_step_lvdt(fs_computer *c, double F_meas, double xdd_m_meas,
+				double x_a_meas, fs_computer_out *out /* OUT */);
+
 fs_live_computer fs_computer_which(const fs_computer *c);
 int fs_computer_dim(const fs_computer *c);      /* analog states n    */
 double fs_computer_period(const fs_computer *c); /* h, s               */

@@ -134,6 +134,7 @@ typedef struct {
 	double duration_s;       /* firing length; 0 = run.duration (0)       */
 	double warmup_s;         /* arming warm-up: tare and timing (0.05)    */
 	double stroke;           /* |x0 command| limit, length (0.25)         */
+	double velocity_limit;   /* the sim servo's |x_a'| interlock, length/s */
 	double rate_limit;       /* |dx0/dt| limit and trip ramp rate,
 				    length/s (10)                             */
 	double hold;             /* safe hold position, length (0)            */

@@ -392,13 +392,78 @@ static void held_growth_two_ways(void **state)
 	assert_true(fabs(sim - sl.growth_per_s) < 0.1 * sl.growth_per_s);
 }
 
-/* The servo of the issue (100 Hz, zeta 0.7): the continuous stand loop is
- * unstable, so the refusal says that no rate helps and never asks for a
- * higher one. */
+static fs_config servo_cfg(void)
+{
+	fs_config c = model_cfg();
+	c.actuator.kind = FS_ACT_SECOND_ORDER;
+	c.actuator.bandwidth_hz = 100;
+	c.actuator.zeta = 0.7;
+	c.live.rate_limit = 15; /* the command leads the servo (12 in/s at 5 kHz) */
+	return c;
+}
+
+/* The servo in the model computer (docs/live.md, "The servo in the
+ * computer"): Chapter VIII's 100 Hz, zeta 0.7 servo (eq. 8.2), one period
+ * of transport delay, the sim rig free-running with its LVDT: the motor
+ * feels the continuous ideal stand of Figure 7-15, x0 p-p within 0.5 %
+ * and F_max within 0.1 % at 20 kHz, 1 % and 0.5 % at 5 kHz. */
+static void servo_live_meets_continuous(void **state)
+{
+	(void)state;
+	static const double rate[] = {20000, 5000}, tx[] = {5e-3, 1e-2}, tf[] = {1e-3, 5e-3};
+	fs_config c = servo_cfg();
+	for (int i = 0; i < 2; i++) {
+		session(&c, rate[i], 1);
+		print_message("servo live %5.0f Hz, delay 1: %s, x0_pp %.7f (%+.4f %%), "
+			      "F_max %.3f (%+.4f %%)\n", rate[i],
+			      res.armed ? "armed" : res.refusal, res.summary.x0_pp,
+			      100 * (res.summary.x0_pp / cont.x0_pp - 1), res.summary.F_max,
+			      100 * (res.summary.F_max / cont.F_max - 1));
+		print_message("  peak command rate %.4g in/s\n", res.max_cmd_step * rate[i]);
+		if (res.trips)
+			print_message("trip %d at %.4f s: %s\n", (int)res.trip, res.trip_t_s,
+				      fs_trip_text(res.trip));
+		assert_true(res.armed && res.state == FS_LIVE_DONE && !res.trips);
+		assert_true(rel(res.summary.x0_pp, cont.x0_pp) < tx[i]);
+		assert_true(rel(res.summary.F_max, cont.F_max) < tf[i]);
+	}
+}
+
+/* The exact sampled loop carries the servo (rig and computer): with the
+ * 100 Hz servo and one period of delay at 20 kHz its dominant pole is the
+ * ideal stand's (the same computer on an ideal actuator) to 1e-3, the
+ * servo's own pair (-440 +- 449j rad/s) being far faster than the 3 Hz
+ * stabilizer mode; the loop's critical rate with the servo is printed. */
+static void servo_sampled_loop(void **state)
+{
+	(void)state;
+	fs_config c = servo_cfg(), i = model_cfg();
+	fs_sampledloop ls, li;
+	fs_error err;
+	assert_int_equal(fs_sampledloop_eval(&c, 5e-5, 1, &ls, &err), FS_OK);
+	assert_int_equal(fs_sampledloop_eval(&i, 5e-5, 1, &li, &err), FS_OK);
+	print_message("servo loop: dim %d, rho %.9f, pole %.5g %+.5gj; ideal: dim %d, "
+		      "rho %.9f, pole %.5g %+.5gj\n", ls.dim, ls.rho, ls.pole_re,
+		      ls.pole_im, li.dim, li.rho, li.pole_re, li.pole_im);
+	assert_int_equal(ls.dim, li.dim + 4); /* x_a, v_a in the rig and the model */
+	assert_true(ls.stable);
+	assert_true(fabs(ls.pole_re / li.pole_re - 1) < 1e-3);
+	assert_true(fabs(ls.pole_im / li.pole_im - 1) < 1e-3);
+	double tc = 0;
+	fs_status st = fs_sampledloop_critical(&c, 1, 5e-5, 1e-2, 1e-3, &tc, &err);
+	print_message("servo loop, delay 1: critical period %.4g s (%.4g Hz), status %d\n",
+		      tc, 1 / tc, (int)st);
+	assert_int_equal(st, FS_OK);
+}
+
+/* The servo of the issue (100 Hz, zeta 0.7) with the held computer: the
+ * continuous stand loop is unstable, so the refusal says that no rate
+ * helps and never asks for a higher one. */
 static void servo_refusal_names_the_cause(void **state)
 {
 	(void)state;
 	fs_config c = model_cfg();
+	c.live.computer = FS_LIVE_COMPUTER_HELD;
 	c.actuator.kind = FS_ACT_SECOND_ORDER;
 	c.actuator.bandwidth_hz = 100;
 	c.actuator.zeta = 0.7;
@@ -509,6 +574,8 @@ int main(void)
 		cmocka_unit_test(model_at_rest),
 		cmocka_unit_test(held_critical_period),
 		cmocka_unit_test(held_growth_two_ways),
+		cmocka_unit_test(servo_live_meets_continuous),
+		cmocka_unit_test(servo_sampled_loop),
 		cmocka_unit_test(servo_refusal_names_the_cause),
 		cmocka_unit_test(diverging_run_reported),
 		cmocka_unit_test(model_carries_dalembert),

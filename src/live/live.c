@@ -62,7 +62,7 @@ struct fs_live {
 	double tare_F, tare_a;
 	long fired;
 	double max_step, last_cmd;
-	double lastF, lasta;
+	double lastF, lasta, lastxa;
 	bool ended;
 	uint64_t ign_cycle;
 	bool have_trip_smp;
@@ -194,15 +194,16 @@ static void arm(live *L, uint64_t n)
 /* The firing's step: the computer side on this sample (or, while a
  * sample is missing but not yet stale, on the last one held). */
 static bool fire_step(live *L, fs_live_rec *rec, bool fresh, double F, double a,
-		      long n)
+		      double xa, long n)
 {
 	fs_ilock *il = &L->il;
 	if (fresh) {
 		L->lastF = F;
 		L->lasta = a;
+		L->lastxa = xa;
 	}
 	fs_computer_out out;
-	if (fs_computer_step(L->comp, L->lastF, L->lasta, &out) != FS_OK) {
+	if (fs_computer_step_lvdt(L->comp, L->lastF, L->lasta, L->lastxa, &out) != FS_OK) {
 		fs_ilock_trip(il, FS_TRIP_NONFINITE, n);
 		return false;
 	}
@@ -225,7 +226,7 @@ static bool fire_step(live *L, fs_live_rec *rec, bool fresh, double F, double a,
 static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 {
 	fs_ilock *il = &L->il;
-	fs_rig_sample smp = {0};
+	fs_rig_sample smp = {.x_a = NAN}; /* a rig without an LVDT leaves it */
 	fs_rig_read rr = L->ops->read(L->rig, &smp);
 	memset(rec, 0, sizeof *rec);
 	rec->cycle = n;
@@ -276,7 +277,7 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 			break;
 		if (aborted && fs_ilock_trip(il, FS_TRIP_ABORT, (long)n))
 			break;
-		commanded = fire_step(L, rec, fresh, F, a, (long)n);
+		commanded = fire_step(L, rec, fresh, F, a, smp.x_a, (long)n);
 		break;
 	default:
 		L->cycles++;

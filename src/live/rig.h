@@ -41,6 +41,8 @@ typedef struct {
 	double xdd_m;    /* motor acceleration, length/s^2                    */
 	double T_true;   /* the thrust, when the rig knows it (sim), else NaN */
 	double x_m_true; /* the motor position, likewise                      */
+	double x_a;      /* the actuator's measured position (LVDT), length,
+			    the command's frame; NaN when the rig has none  */
 	uint32_t flags;  /* FS_RIG_F_* below                                  */
 } fs_rig_sample;
 

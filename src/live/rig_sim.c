@@ -5,6 +5,10 @@
  *   motor       M_m(t) x_m'' = T(t) − F,   F = K_om (x_m − x_a)
  *   servo       x_a = u (ideal), or x_a'' = w² (u − x_a) − 2ζw x_a'
  *               (the preset's actuator:, as the offline stand has it)
+ *               with the MB 30-15's limits as interlocks: the rig
+ *               reports a fault when |x_a| reaches live.stroke or |x_a'|
+ *               passes live.velocity_limit
+ *   LVDT        x_a as it is (the actuator-position channel)
  *   command     u = the command written k samples earlier (transport
  *               delay), held between samples (zero-order hold)
  *   sensors     F_meas = (1 + force_scale) F + force_bias + n_F(t), and the
@@ -50,6 +54,7 @@ typedef struct {
 	long n_ign;     /* the sample index of ignition, -1 before           */
 	uint64_t seq;
 	double cmd;     /* the last command written                          */
+	double stroke, vmax; /* the servo's interlocks: |x_a|, |x_a'|          */
 	double line[FS_SIM_MAX_DELAY + 1];
 	long k;
 	/* sensors */
@@ -102,6 +107,8 @@ static fs_status sim_open(void **self, const fs_rig_params *p, fs_error *err)
 	s->w = 2 * M_PI * c->actuator.bandwidth_hz;
 	s->zeta = c->actuator.zeta;
 	s->hold = c->live.hold;
+	s->stroke = c->live.stroke;
+	s->vmax = c->live.velocity_limit;
 	s->k = c->live.delay_samples;
 	s->fx = p->faults;
 	sensors_init(s, c);
@@ -231,8 +238,20 @@ static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 	if (at(fx->stall_at, n) && n < fx->stall_at + fx->stall_count)
 		spin_us(fx->stall_us);
 	if (at(fx->fault_at, n) || s->faulted) {
+		if (!s->faulted)
+			s->fault = "sim rig: injected fault (servo valve feedback lost)";
 		s->faulted = true;
-		s->fault = "sim rig: injected fault (servo valve feedback lost)";
+		return FS_RIG_FAULT;
+	}
+	/* the servo's own limits (the MB 30-15's stroke and velocity) */
+	if (s->servo && !(fabs(s->xa) < s->stroke)) {
+		s->faulted = true;
+		s->fault = "sim rig: actuator at its stroke (|x_a| >= live.stroke)";
+		return FS_RIG_FAULT;
+	}
+	if (s->servo && !(fabs(s->va) <= s->vmax)) {
+		s->faulted = true;
+		s->fault = "sim rig: actuator velocity above live.velocity_limit";
 		return FS_RIG_FAULT;
 	}
 	double F = s->kom * (s->xm - s->xa);
@@ -244,6 +263,7 @@ static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 	out->flags = 0;
 	out->T_true = T;
 	out->x_m_true = s->xm;
+	out->x_a = s->xa;
 	out->t_rig_s = t_rig;
 	double Fm = s->sf * F + s->bf + fs_noise_eval(&s->nf, tf);
 	double am = s->sa * a + s->ba + fs_noise_eval(&s->na, tf);
