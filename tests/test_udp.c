@@ -48,10 +48,10 @@ static void test_command_golden(void **state)
 {
 	(void)state;
 	static const uint8_t want[44] = {
-		0x46, 0x53, 0x54, 0x44, 0x01, 0x06, 0x00, 0x10, 0x00, 0x00, 0x00,
+		0x46, 0x53, 0x54, 0x44, 0x02, 0x06, 0x00, 0x10, 0x00, 0x00, 0x00,
 		0x00, 0x00, 0x00, 0x00, 0x01, 0x01, 0x02, 0x03, 0x04, 0x05, 0x06,
 		0x07, 0x08, 0x3f, 0xe0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-		0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x02, 0x03, 0xb9, 0x9d};
+		0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x66, 0xe3, 0xc2, 0x63};
 	fs_msg m;
 	memset(&m, 0, sizeof m);
 	m.type = FS_MSG_COMMAND;
@@ -88,22 +88,24 @@ static fs_msg sample_msg(uint64_t seq, double F)
 	m.u.sample.cmd_t_ns = 999;
 	m.u.sample.dwell_ns = 4321;
 	m.u.sample.flags = FS_SMP_FIRING | FS_SMP_A_CLIPPED;
+	m.u.sample.x_a = -0.1 - 0.2;
 	return m;
 }
 
 /* Every type survives encode/decode exactly (doubles bit for bit, NaN
- * stays NaN); the sizes are the table's; 92 bytes per sample. */
+ * stays NaN); the sizes are the table's; 100 bytes per sample. */
 static void test_round_trip(void **state)
 {
 	(void)state;
 	uint8_t buf[FS_PROTO_MAX];
 	fs_msg m = sample_msg(7, 2800.123456789), d;
 	size_t n = fs_proto_encode(&m, buf, sizeof buf);
-	assert_int_equal(n, 92);
+	assert_int_equal(n, 100);
 	assert_int_equal(fs_proto_decode(buf, n, &d), FS_PROTO_OK);
 	assert_memory_equal(&d.u.sample.F, &m.u.sample.F, sizeof(double));
 	assert_memory_equal(&d.u.sample.x_m_true, &m.u.sample.x_m_true, sizeof(double));
 	assert_true(isnan(d.u.sample.T_true));
+	assert_memory_equal(&d.u.sample.x_a, &m.u.sample.x_a, sizeof(double));
 	assert_true(d.u.sample.cmd_seq == 6 && d.u.sample.cmd_t_ns == 999 &&
 		    d.u.sample.dwell_ns == 4321);
 	assert_int_equal(d.u.sample.flags, FS_SMP_FIRING | FS_SMP_A_CLIPPED);
@@ -144,7 +146,7 @@ static void test_decode_refusals(void **state)
 	bad[0] ^= 1;
 	assert_int_equal(fs_proto_decode(bad, n, &d), FS_PROTO_BAD_MAGIC);
 	memcpy(bad, buf, n);
-	bad[4] = 2;
+	bad[4] = 1; /* version 1: the SAMPLE without x_a */
 	assert_int_equal(fs_proto_decode(bad, n, &d), FS_PROTO_BAD_VERSION);
 	memcpy(bad, buf, n);
 	bad[5] = 99;

@@ -101,6 +101,7 @@ static void put_payload(const fs_msg *m, uint8_t *p)
 		put64(p + 48, s->cmd_t_ns);
 		put32(p + 56, s->dwell_ns);
 		put32(p + 60, s->flags);
+		putd(p + 64, s->x_a);
 		break;
 	}
 	case FS_MSG_COMMAND:
@@ -160,6 +161,7 @@ static void get_payload(fs_msg *m, const uint8_t *p)
 		s->cmd_t_ns = get64(p + 48);
 		s->dwell_ns = get32(p + 56);
 		s->flags = get32(p + 60);
+		s->x_a = getd(p + 64);
 		break;
 	}
 	case FS_MSG_COMMAND:

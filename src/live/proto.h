@@ -20,7 +20,7 @@
 #include <stdint.h>
 
 #define FS_PROTO_MAGIC 0x46535444u /* "FSTD"                             */
-#define FS_PROTO_VERSION 1u
+#define FS_PROTO_VERSION 2u /* 2: SAMPLE carries x_a (the LVDT)       */
 #define FS_PROTO_HEADER 24u        /* bytes before the payload           */
 #define FS_PROTO_CRC 4u            /* bytes after it                     */
 #define FS_PROTO_NAME 48u          /* bytes of a name or text field      */
@@ -32,7 +32,7 @@
 	X(FS_MSG_WELCOME, 2, "welcome", 16 + FS_PROTO_NAME) \
 	X(FS_MSG_START, 3, "start", 0)                     \
 	X(FS_MSG_STOP, 4, "stop", 0)                       \
-	X(FS_MSG_SAMPLE, 5, "sample", 64)                  \
+	X(FS_MSG_SAMPLE, 5, "sample", 72)                  \
 	X(FS_MSG_COMMAND, 6, "command", 16)                \
 	X(FS_MSG_HEARTBEAT, 7, "heartbeat", 0)             \
 	X(FS_MSG_FAULT, 8, "fault", 4 + FS_PROTO_NAME)
@@ -67,6 +67,7 @@ typedef struct {
 	uint64_t cmd_t_ns;   /* that COMMAND's header time, echoed           */
 	uint32_t dwell_ns;   /* from its arrival to this datagram's send     */
 	uint32_t flags;      /* FS_SMP_*                                     */
+	double x_a;          /* actuator position (LVDT), length, else NaN   */
 } fs_msg_sample;
 
 typedef struct {

@@ -361,6 +361,7 @@ static fs_rig_read udp_read(void *self, fs_rig_sample *out)
 	out->xdd_m = s->xdd_m;
 	out->T_true = s->T_true;
 	out->x_m_true = s->x_m_true;
+	out->x_a = s->x_a;
 	out->flags = (s->flags & FS_SMP_F_CLIPPED ? FS_RIG_F_F_CLIPPED : 0) |
 		     (s->flags & FS_SMP_A_CLIPPED ? FS_RIG_F_A_CLIPPED : 0);
 	return FS_RIG_NEW;

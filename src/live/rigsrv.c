@@ -285,6 +285,7 @@ static void produce(fs_rigsrv *s)
 	o->xdd_m = smp.xdd_m;
 	o->T_true = smp.T_true;
 	o->x_m_true = smp.x_m_true;
+	o->x_a = smp.x_a;
 	o->flags = (smp.flags & FS_RIG_F_F_CLIPPED ? FS_SMP_F_CLIPPED : 0) |
 		   (smp.flags & FS_RIG_F_A_CLIPPED ? FS_SMP_A_CLIPPED : 0) |
 		   (s->ignited ? FS_SMP_FIRING : 0);
