@@ -74,6 +74,7 @@ struct fs_dstep {
 	fs_analog an;
 	int ix0;              /* the analog's x0 in the stand state        */
 	bool ideal;           /* ideal actuator: x0 actual = held command  */
+	int ixa;              /* a servo's x_a among the states, else -1   */
 	/* state */
 	double *buf;          /* the one block z, z1 and tmp live in       */
 	void (*kernel)(int, int, const double *restrict, const double *restrict,
@@ -481,7 +482,8 @@ static fs_status sampled_setup(fs_dstep *d, fs_error *err)
 	d->ix0 = d->an.state[d->an.ix0];
 	/* an ideal actuator stands at the held command; a servo has its own
 	   position state and the command is its input */
-	d->ideal = fs_system_state_index(d->sys, "x_a") < 0;
+	d->ixa = fs_system_state_index(d->sys, "x_a");
+	d->ideal = d->ixa < 0;
 	return FS_OK;
 }
 
@@ -882,7 +884,8 @@ static void sampled_reset(fs_dstep *d, double t)
 		double a;
 		fs_computer_out o;
 		fs_system_measured_xdd(d->sys, t, d->tmp, &F, &a);
-		if (fs_computer_step(d->opts.computer, F, a, &o) == FS_OK)
+		double xa = d->ixa >= 0 ? d->tmp[d->ixa] : NAN; /* the LVDT */
+		if (fs_computer_step_lvdt(d->opts.computer, F, a, xa, &o) == FS_OK)
 			d->z[n + 2] = o.x0_cmd;
 		const double *xc = fs_computer_state(d->opts.computer);
 		for (int i = 0; i < d->an.n; i++)

@@ -427,6 +427,17 @@ static void servo_live_meets_continuous(void **state)
 		assert_true(rel(res.summary.x0_pp, cont.x0_pp) < tx[i]);
 		assert_true(rel(res.summary.F_max, cont.F_max) < tf[i]);
 	}
+	/* offline (run.computer: sampled, the stand's own servo as the
+	   LVDT): the same computer, the same figure to the sim rig's RK4 */
+	fs_summary off;
+	c.run.computer = FS_COMPUTER_SAMPLED;
+	c.live.delay_samples = 0;
+	offline(&c, 20000, &off);
+	session(&c, 20000, 0);
+	print_message("servo offline 20 kHz: F_max %.9g, live %.9g\n", off.F_max,
+		      res.summary.F_max);
+	assert_true(rel(off.F_max, cont.F_max) < 1e-3);
+	assert_true(rel(res.summary.F_max, off.F_max) < 1e-6);
 }
 
 /* The exact sampled loop carries the servo (rig and computer): with the
