@@ -283,7 +283,7 @@ static fs_status model_nodes(fs_computer *c, const fs_analog *an, double tol,
 static fs_status model_build(fs_computer *c, const fs_analog *an,
 			     const fs_config *cfg, const fs_thrust *th, fs_error *err)
 {
-	c->kom = cfg->model.kom;
+	c->kom = cfg->live.kom > 0 ? cfg->live.kom : cfg->model.kom;
 	c->servo = cfg->actuator.kind == FS_ACT_SECOND_ORDER;
 	c->wn = 2 * 3.14159265358979323846 * cfg->actuator.bandwidth_hz;
 	c->zeta = cfg->actuator.zeta;
@@ -579,7 +579,10 @@ static fs_status plant_make(const fs_computer *c, const fs_config *cfg, double m
 {
 	bool servo = cfg->actuator.kind == FS_ACT_SECOND_ORDER;
 	int np = p->np = servo ? 4 : 2;
-	double A[16] = {0}, B[4] = {0}, K = p->K = cfg->model.kom;
+	/* the rig as the preset knows it: an identified K_om (live.kom) is
+	   the best knowledge of its strut */
+	double A[16] = {0}, B[4] = {0};
+	double K = p->K = cfg->live.kom > 0 ? cfg->live.kom : cfg->model.kom;
 	p->m = m;
 	p->sf = 1 + cfg->sensors.force_scale;
 	p->sa = 1 + cfg->sensors.accel_scale;

@@ -135,6 +135,8 @@ typedef struct {
 	double warmup_s;         /* arming warm-up: tare and timing (0.05)    */
 	double stroke;           /* |x0 command| limit, length (0.25)         */
 	double velocity_limit;   /* the sim servo's |x_a'| interlock, length/s */
+	double kom;              /* the computer's K_om, force/length (0: the
+				    strut's; flightstand identify writes it) */
 	double rate_limit;       /* |dx0/dt| limit and trip ramp rate,
 				    length/s (10)                             */
 	double hold;             /* safe hold position, length (0)            */

@@ -21,6 +21,7 @@ fs_sources = files(
   'format.c',
   'integrate.c',
   'lines.c',
+  'live/identify.c',
   'live/interlock.c',
   'live/live.c',
   'live/livelog.c',

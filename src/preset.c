@@ -1197,13 +1197,13 @@ static fs_status set_in_doc(struct fy_document *doc, const char *path,
 			    double value, fs_error *err)
 {
 	static const char *const sections[] = {"thrust", "stabilizer", "reference",
-					       "actuator", "sensors", "run"};
+					       "actuator", "sensors", "run", "live"};
 	char sec[64], key[64];
 	if (sscanf(path, "%63[^.].%63s", sec, key) != 2 || strchr(key, '.'))
 		return fs_error_set(err, FS_ERR_INPUT, "--write: '%s' is not SECTION.KEY",
 				    path);
 	bool ok = false;
-	for (int i = 0; i < 6; i++)
+	for (int i = 0; i < 7; i++)
 		ok |= strcmp(sec, sections[i]) == 0;
 	if (!ok)
 		return fs_error_set(err, FS_ERR_INPUT,

@@ -87,6 +87,13 @@ test('computer', executable('test-computer', 'test_computer.c',
     dependencies : [flightstand_dep, cmocka_dep]),
   suite : 'unit', timeout : 300)
 
+# Identifying the rig (K_om, the servo, the delay) on the sim rig, and a
+# firing with what it found.
+test('identify', executable('test-identify', 'test_identify.c',
+    include_directories : test_inc,
+    dependencies : [flightstand_dep, cmocka_dep]),
+  suite : 'unit', timeout : 300)
+
 # PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit,
 # libfyaml 0.7.12 a commented document's input (tests/lsan.supp says why).
 lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +

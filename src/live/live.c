@@ -90,6 +90,7 @@ struct fs_live {
 	fs_live_result res;
 	/* the copies create makes */
 	fs_config cfg_copy;
+	fs_config rig_copy;      /* o->rig_cfg's, when given                  */
 	fs_live_opts opts;
 	fs_rig_spec spec;
 	char *log_path;
@@ -487,7 +488,8 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 		       fs_live_result *r, fs_error *err)
 {
-	fs_rig_params p = {cfg, 0, L->spec.arg, o->faults, o->free_run || o->paced};
+	fs_rig_params p = {o->rig_cfg ? o->rig_cfg : cfg, 0, L->spec.arg, o->faults,
+			   o->free_run || o->paced};
 	double rate = o->rate_hz > 0 ? o->rate_hz : cfg->live.rate_hz;
 	p.period_s = 1.0 / rate;
 	fs_status s = L->ops->open(&L->rig, &p, err);
@@ -773,6 +775,10 @@ fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **
 	}
 	L->cfg_copy = *cfg;
 	L->opts = *o;
+	if (o->rig_cfg) {
+		L->rig_copy = *o->rig_cfg;
+		L->opts.rig_cfg = &L->rig_copy;
+	}
 	L->opts.log_path = L->log_path;
 	L->spec = spec;
 	L->opts.rig = NULL; /* the resolved spec is L->spec */

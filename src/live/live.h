@@ -63,6 +63,8 @@ typedef struct {
 				      NULL), "replay:FILE", "udp:HOST:PORT"
 				      with its options                       */
 	fs_rig_faults faults;      /* sim: faults to inject                     */
+	const fs_config *rig_cfg;  /* sim: the rig's own true values (--rig-set;
+				      copied), NULL: the preset's            */
 	double rate_hz;            /* 0: live.rate (a replay: its own rate)     */
 	double duration_s;         /* 0: live.duration, else run.duration; a
 				      replay: the recording's length          */
