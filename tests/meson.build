@@ -113,6 +113,8 @@ shell_tests = {
   'cli-udp' : ['cli/test_udp.sh', 'cli', 600, []],
   # what live mode's code must not contain: volatile flags, polling sleeps,
   # backend names compared outside the registry (docs/live.md)
+  # identify the rig (K_om, the servo, the delay) and fire with it
+  'cli-identify' : ['cli/test_identify.sh', 'cli', 300, []],
   'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)

@@ -22,6 +22,7 @@
 #include <nlopt.h>
 
 #include "expm.h"
+#include "preset.h"
 #include "rig.h"
 
 #ifndef M_PI
@@ -382,4 +383,16 @@ fs_status fs_identify_run(const fs_config *cfg, const fs_identify_opts *o,
 	}
 	free(blk);
 	return s;
+}
+
+fs_status fs_rig_config(const fs_config *cfg, const char *const *sets, int n,
+			fs_config *out, fs_error *err)
+{
+	*out = *cfg;
+	for (int i = 0; i < n; i++) {
+		fs_status s = fs_preset_set_opt(out, sets[i], "--rig-set", err);
+		if (s)
+			return s;
+	}
+	return n ? fs_preset_finish(out, err) : FS_OK;
 }

@@ -54,6 +54,12 @@ typedef struct {
 	char fault[128];          /* the rig's fault text, when it reported one */
 } fs_identify_result;
 
+/* The sim rig's own true values: cfg with the n "PATH=VALUE" overrides
+ * (fs_preset_set, messages naming --rig-set) applied and derived again,
+ * into *out.  FS_ERR_INPUT naming the override when one is bad. */
+fs_status fs_rig_config(const fs_config *cfg, const char *const *sets, int n,
+			fs_config *out /* OUT */, fs_error *err);
+
 /* Runs the chirp on the rig o->rig and estimates.  FS_OK with r filled
  * (r->trip set and no estimates when an interlock tripped or the rig
  * faulted: FS_ERR_RANGE then); FS_ERR_INPUT for a bad spec or a rig that

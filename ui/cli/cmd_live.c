@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "identify.h"
 #include "json.h"
 #include "live.h"
 #include "rig.h"
@@ -24,6 +25,7 @@ typedef struct {
 	double rate, duration;
 	bool free_run, paced, no_fifo, no_margins;
 	fs_rig_faults faults;
+	cli_list rig_set;   /* --rig-set PATH=VALUE: the sim rig's own values */
 } live_args;
 
 extern const cli_cmd cli_cmd_live;
@@ -92,6 +94,15 @@ static int inject_cb(void *a, const char *opt, const char *v)
 	return inject(&((live_args *)a)->faults, v);
 }
 
+static int rig_set_cb(void *a, const char *opt, const char *v)
+{
+	cli_list *l = &((live_args *)a)->rig_set;
+	if (l->n >= CLI_MAX_LIST)
+		return bad(opt, "given too many times");
+	l->v[l->n++] = v;
+	return CLI_OK;
+}
+
 static const cli_opt live_options[] = {
 	{ .name = "--backend", .type = CLI_T_STRING, .flags = CLI_F_REQUIRED,
 	  .target = CLI_AT(live_args, backend, const char *),
@@ -111,6 +122,10 @@ static const cli_opt live_options[] = {
 	{ .name = "--inject", .type = CLI_T_CALLBACK, .cb = inject_cb,
 	  .flags = CLI_F_REPEAT, .arg = "KIND@SAMPLE", .help = "sim fault at a "
 	  "firing sample: nan, stuck, fault, force:ADD, stall:US[xN] (repeatable)" },
+	{ .name = "--rig-set", .type = CLI_T_CALLBACK, .cb = rig_set_cb,
+	  .flags = CLI_F_REPEAT, .arg = "PATH=VALUE", .help = "sim: the rig's own "
+	  "true value of a preset field, where it differs from the preset "
+	  "(e.g. strut.k=7.8e5, actuator.bandwidth=110; repeatable)" },
 	CLI_FLAG("--free-run", live_args, free_run, "sim, replay and udp to a "
 		 "--lockstep rig: cycles back to back, not on the clock (the same "
 		 "firing, no timing figures)"),
@@ -287,6 +302,8 @@ static int rig_spec(const live_args *a, char *buf, size_t n)
 		return bad("--bind", "only with --backend udp:HOST:PORT");
 	if (fs_rig_faults_any(&a->faults) && !(spec.backend->flags & FS_RIG_FAULTS))
 		return bad("--inject", "only with --backend sim (the rig that injects faults)");
+	if (a->rig_set.n && !(spec.backend->flags & FS_RIG_FAULTS))
+		return bad("--rig-set", "only with --backend sim (the rig modelled in process)");
 	if (a->bind && fs_rig_spec_option(&spec, "bind", a->bind, &err))
 		return cli_fail(FS_ERR_INPUT, err.msg);
 	fs_rig_spec_text(&spec, buf, n);
@@ -338,10 +355,19 @@ static int run(const live_args *a, fs_config *cfg)
 	o.check_margins = !a->no_margins;
 	o.free_run = a->free_run;
 	o.paced = a->paced;
-	fs_live_result *r = calloc(1, sizeof *r);
 	fs_error err;
 	fs_error_clear(&err);
+	fs_config *rig = a->rig_set.n ? malloc(sizeof *rig) : NULL;
+	if (a->rig_set.n && !rig)
+		return cli_fail(FS_ERR_NOMEM, "out of memory");
+	if (rig && fs_rig_config(cfg, a->rig_set.v, a->rig_set.n, rig, &err)) {
+		free(rig);
+		return cli_fail(FS_ERR_INPUT, err.msg);
+	}
+	o.rig_cfg = rig;
+	fs_live_result *r = calloc(1, sizeof *r);
 	fs_status s = r ? session(cfg, &o, r, &err) : FS_ERR_NOMEM;
+	free(rig);
 	rc = CLI_OK;
 	if (s && !(r && r->cycles)) {
 		rc = cli_fail(s, r ? err.msg : "out of memory");
@@ -403,7 +429,8 @@ static int cmd_live(int argc, char **argv, const cli_common *co)
 
 const cli_cmd cli_cmd_live = {
 	"live", cmd_live, "PRESET {--backend} [{--bind}] [{--rate}] [{--duration}] "
-	"[{--log}] [{--json}] [{--set}]... [{--inject}]... [{--free-run} | {--paced}]",
+	"[{--log}] [{--json}] [{--set}]... [{--rig-set}]... [{--inject}]... "
+	"[{--free-run} | {--paced}]",
 	"drive the stand in real time behind the interlocks (exit 4: tripped)",
 	live_options, CLI_O_SET | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

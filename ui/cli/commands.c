@@ -34,7 +34,7 @@
 #define CLI_COMMAND_LIST(X) \
 	X(tui) X(run) X(check) X(modes) X(fidelity) X(routh) X(sweep) X(mc) X(tune) X(psd) \
 	X(margins) X(nichols) X(rlocus) X(thrust) X(tsti) X(fit) \
-	X(stabilizer) X(live) X(rig) X(log) X(help)
+	X(stabilizer) X(identify) X(live) X(rig) X(log) X(help)
 
 #define CLI_DECLARE(name) extern const cli_cmd cli_cmd_##name;
 CLI_COMMAND_LIST(CLI_DECLARE)
