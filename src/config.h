@@ -137,6 +137,7 @@ typedef struct {
 	double velocity_limit;   /* the sim servo's |x_a'| interlock, length/s */
 	double kom;              /* the computer's K_om, force/length (0: the
 				    strut's; flightstand identify writes it) */
+	double identified;       /* when identify wrote it, s since 1970 UTC  */
 	double rate_limit;       /* |dx0/dt| limit and trip ramp rate,
 				    length/s (10)                             */
 	double hold;             /* safe hold position, length (0)            */

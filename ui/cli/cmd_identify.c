@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cli.h"
 #include "identify.h"
@@ -180,10 +181,10 @@ static int run(const id_args *a, fs_config *cfg)
 			       "and delay are not identified\n");
 		}
 	}
-	const char *paths[4] = {"live.kom", "actuator.bandwidth", "actuator.zeta",
-				"live.delay_samples"};
-	double vals[4] = {r.kom, r.wn_hz, r.zeta, (double)r.delay};
-	int n = r.have_servo ? 4 : 1;
+	const char *paths[5] = {"live.identified", "live.kom", "actuator.bandwidth",
+				"actuator.zeta", "live.delay_samples"};
+	double vals[5] = {(double)time(NULL), r.kom, r.wn_hz, r.zeta, (double)r.delay};
+	int n = r.have_servo ? 5 : 2;
 	const char *dst = a->out ? a->out : a->preset;
 	char wrote[512] = "";
 	if (!a->dry_run) {
@@ -191,8 +192,9 @@ static int run(const id_args *a, fs_config *cfg)
 			return cli_fail(s, err.msg);
 		snprintf(wrote, sizeof wrote, "%s", dst);
 		if (!quiet)
-			printf("  wrote %s%s into %s\n", n == 4 ? "live.kom, actuator.bandwidth, "
-			       "actuator.zeta, live.delay_samples" : "live.kom",
+			printf("  wrote %s, live.identified (now)%s into %s\n", n == 5 ?
+			       "live.kom, actuator.bandwidth, actuator.zeta, live.delay_samples"
+			       : "live.kom",
 			       r.have_servo && cfg->actuator.kind != FS_ACT_SECOND_ORDER
 			       ? " (set actuator.kind: second_order to use the servo)" : "",
 			       dst);
