@@ -19,7 +19,14 @@
  *         (x_m = F / K_om + actuator position); predicted through the
  *         commands already in the transport delay; the command is the one
  *         whose hold makes the period's mean actuator position equal the
- *         analog's mean x0 over that period.
+ *         analog's mean x0 over that period.  With a second-order
+ *         actuator (the preset's actuator:) the model carries it too
+ *         (x_a, v_a, re-anchored on the measured position,
+ *         fs_computer_step_lvdt) and the command is the servo's inverse
+ *         on the analog's x0: the period's mean of
+ *         x0 + (2 zeta / wn) x0' + x0'' / wn^2 (docs/live.md, "The servo in
+ *         the computer").  K_om is live.kom when set (flightstand
+ *         identify), else the strut's.
  *
  * After create, reset, set-up and step allocate nothing, make no system
  * call and take no lock; step costs O(n^2) (model: O((1 + d) n^2), d the

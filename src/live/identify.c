@@ -89,7 +89,7 @@ static fs_status run_rig(const fs_config *cfg, const fs_identify_opts *o,
 	fs_ilock_init(&il, l, h);
 	il.state = FS_LIVE_FIRING; /* the limits act: trips ramp to hold */
 	long nt = (long)ceil(TARE_S / h), nc = rec->n - (long)ceil(SETTLE_S / h);
-	double sF = 0, sa = 0, tF = 0, ta = 0;
+	double sF = 0, sa = 0, tF = 0, ta = 0, lastF = 0, lasta = 0, lastxa = NAN;
 	long ntare = 0;
 	struct timespec next;
 	clock_gettime(CLOCK_MONOTONIC, &next);
@@ -125,9 +125,15 @@ static fs_status run_rig(const fs_config *cfg, const fs_identify_opts *o,
 				ta = sa / (double)ntare;
 			}
 		} else if (il.state == FS_LIVE_FIRING && ++j < rec->n) {
-			rec->F[j] = F;
-			rec->a[j] = a;
-			rec->xa[j] = smp.x_a - rec->hold;
+			/* a missing sample holds the last one (as the live loop) */
+			if (fresh || j == 0) {
+				lastF = F;
+				lasta = a;
+				lastxa = smp.x_a - rec->hold;
+			}
+			rec->F[j] = lastF;
+			rec->a[j] = lasta;
+			rec->xa[j] = lastxa;
 			if (j < nc) {
 				double t = (double)j * h;
 				double ph = 2 * M_PI * f0 * T / lr * (exp(lr * t / T) - 1);
