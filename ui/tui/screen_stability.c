@@ -17,10 +17,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "margins.h"
 #include "modes.h"
 #include "routh.h"
+#include "sampledloop.h"
 #include "standloop.h"
 #include "tui.h"
 
@@ -31,6 +33,7 @@
 
 enum { F_TIME, F_TS, F_HOLD, F_DELAY, N_FIELDS };
 #define NOTE_ROWS 3      /* the margins' reliability notes under the chart */
+#define LIVE_H 6         /* the live loop's box under the Routh array */
 
 typedef struct {
 	unsigned long gen;
@@ -50,6 +53,10 @@ typedef struct {
 	double w[N_NICHOLS], gdb[N_NICHOLS], ph[N_NICHOLS];
 	int n_nichols;
 	fs_config *tmp;
+	/* the live computer's exact sampled loop (margins --live) */
+	fs_sampledloop live;
+	double live_tc;      /* its critical period, s (NAN: none in range) */
+	char live_err[FS_ERROR_MSG_MAX];
 	char plot_title[FS_PATH_MAX + 48];
 } stab_state;
 
@@ -173,6 +180,37 @@ static fs_loop *compute_loop(tui_app *app, stab_state *s)
 	return l;
 }
 
+/* The live loop at live.rate with live.delay_samples, and its critical
+ * period: the first unstable one of a geometric scan from that period to
+ * 0.1 s (24 steps; the loop need not lose stability only once), then
+ * bisection to 1 %. */
+static void compute_live(tui_app *app, stab_state *s)
+{
+	const fs_config *c = &app->cfg;
+	double h = 1 / c->live.rate_hz;
+	fs_error err;
+	s->live_err[0] = '\0';
+	s->live_tc = NAN;
+	if (fs_sampledloop_eval(c, h, c->live.delay_samples, &s->live, &err)) {
+		snprintf(s->live_err, sizeof s->live_err, "%s", err.msg);
+		return;
+	}
+	double lo = h, tc;
+	for (int i = 1; s->live.stable && i <= 24; i++) {
+		double hi = h * pow(0.1 / h, i / 24.0);
+		fs_sampledloop r;
+		if (fs_sampledloop_eval(c, hi, c->live.delay_samples, &r, &err))
+			return;
+		if (!r.stable) {
+			if (fs_sampledloop_critical(c, c->live.delay_samples, lo, hi, 1e-2,
+						    &tc, &err) == FS_OK)
+				s->live_tc = tc;
+			return;
+		}
+		lo = hi;
+	}
+}
+
 static void stab_update(tui_app *app, void *p)
 {
 	stab_state *s = p;
@@ -186,6 +224,7 @@ static void stab_update(tui_app *app, void *p)
 	compute_routh(app, s, l);
 	fs_loop_free(&l);
 	compute_modes(app, s);
+	compute_live(app, s);
 	s->gen = app->gen;
 	s->dirty = false;
 }
@@ -416,11 +455,61 @@ static void draw_nichols(tui_app *app, stab_state *s, tui_rect r)
 	draw_margins(app, s, in.y + in.h - mr, in.x, in.w, narrow);
 }
 
+/* The live computer and its sampled loop: which computer, K_om and the
+ * servo as identified (with their age) or as the preset has them, the
+ * spectral radius, the dominant pole and the critical rate. */
+static void draw_live(tui_app *app, stab_state *s, tui_rect r)
+{
+	const fs_config *c = &app->cfg;
+	tui_box(app, r, "Live loop (margins --live)");
+	tui_rect in = tui_inner(r);
+	int y = in.y, end = in.y + in.h;
+	char b[24], b2[24];
+	if (y < end)
+		tui_print(y++, in.x, in.w, 0, "%s computer, %s Hz, delay %ld",
+			  fs_live_computer_names[c->live.computer],
+			  tui_num(b, sizeof b, c->live.rate_hz, 6), c->live.delay_samples);
+	if (y < end) {
+		double age = c->live.identified > 0 ? difftime(time(NULL), (time_t)c->live.identified) : -1;
+		if (c->live.kom > 0 && age >= 0)
+			tui_print(y++, in.x, in.w, 0, "K_om %s identified %s ago",
+				  tui_num(b, sizeof b, c->live.kom, 6),
+				  age < 5400 ? (snprintf(b2, sizeof b2, "%.0f min", age / 60), b2)
+				  : age < 172800 ? (snprintf(b2, sizeof b2, "%.0f h", age / 3600), b2)
+				  : (snprintf(b2, sizeof b2, "%.0f d", age / 86400), b2));
+		else
+			tui_print(y++, in.x, in.w, 0, "K_om %s %s, not identified",
+				  tui_num(b, sizeof b, c->live.kom > 0 ? c->live.kom : c->model.kom, 6),
+				  c->live.kom > 0 ? "live.kom" : "strut");
+	}
+	if (s->live_err[0]) {
+		if (y < end)
+			tui_print(y++, in.x, in.w, tui_color(app, TUI_C_ERROR), "%s", s->live_err);
+		return;
+	}
+	if (y < end)
+		tui_print(y++, in.x, in.w, A_BOLD | tui_color(app, s->live.stable ? TUI_C_OK
+			  : TUI_C_ERROR), "rho %.6f, pole %s%+.4gj", s->live.rho,
+			  tui_num(b, sizeof b, s->live.pole_re, 4), s->live.pole_im);
+	if (y < end) {
+		if (isfinite(s->live_tc))
+			tui_print(y++, in.x, in.w, 0, "critical rate %s Hz (%s)",
+				  tui_num(b, sizeof b, 1 / s->live_tc, 4),
+				  s->live.stable ? "stable" : "UNSTABLE");
+		else
+			tui_print(y++, in.x, in.w, 0, "critical rate %s",
+				  s->live.stable ? "below 10 Hz" : "above live.rate");
+	}
+}
+
 static void stab_draw(tui_app *app, void *p, tui_rect r)
 {
 	stab_state *s = p;
 	draw_fields(s, (tui_rect){r.y, r.x + 1, 1, r.w - 1});
-	draw_routh(app, s, (tui_rect){r.y + 1, r.x, r.h - 1, LEFT_W});
+	int lh = r.h - 1 >= 2 * LIVE_H ? LIVE_H : 0;
+	draw_routh(app, s, (tui_rect){r.y + 1, r.x, r.h - 1 - lh, LEFT_W});
+	if (lh)
+		draw_live(app, s, (tui_rect){r.y + r.h - lh, r.x, lh, LEFT_W});
 	int mh = (int)s->with.n + 3;
 	if (mh > (r.h - 1) / 2 - 1)
 		mh = (r.h - 1) / 2 - 1;
