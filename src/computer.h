@@ -19,7 +19,14 @@
  *         (x_m = F / K_om + actuator position); predicted through the
  *         commands already in the transport delay; the command is the one
  *         whose hold makes the period's mean actuator position equal the
- *         analog's mean x0 over that period.
+ *         analog's mean x0 over that period.  With a second-order
+ *         actuator (the preset's actuator:) the model carries it too
+ *         (x_a, v_a, re-anchored on the measured position,
+ *         fs_computer_step_lvdt) and the command is the servo's inverse
+ *         on the analog's x0: the period's mean of
+ *         x0 + (2 zeta / wn) x0' + x0'' / wn^2 (docs/live.md, "The servo in
+ *         the computer").  K_om is live.kom when set (flightstand
+ *         identify), else the strut's.
  *
  * After create, reset, set-up and step allocate nothing, make no system
  * call and take no lock; step costs O(n^2) (model: O((1 + d) n^2), d the
@@ -104,6 +111,13 @@ void fs_computer_reset(fs_computer *c);
  * thread-safe on one object: one thread steps it. */
 fs_status fs_computer_step(fs_computer *c, double F_meas, double xdd_m_meas,
 			   fs_computer_out *out /* OUT */);
+
+/* The same with the actuator's measured position x_a (an LVDT, length,
+ * the command's frame) at t_k: the model computer with a second-order
+ * actuator re-anchors its servo on it (NaN: not measured, the model's
+ * own); the ideal actuator and the held computer do not use it. */
+fs_status fs_computer_step_lvdt(fs_computer *c, double F_meas, double xdd_m_meas,
+				double x_a_meas, fs_computer_out *out /* OUT */);
 
 fs_live_computer fs_computer_which(const fs_computer *c);
 int fs_computer_dim(const fs_computer *c);      /* analog states n    */

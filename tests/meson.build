@@ -88,6 +88,13 @@ test('computer', executable('test-computer', 'test_computer.c',
     dependencies : [flightstand_dep, cmocka_dep]),
   suite : 'unit', timeout : 300)
 
+# Identifying the rig (K_om, the servo, the delay) on the sim rig, and a
+# firing with what it found.
+test('identify', executable('test-identify', 'test_identify.c',
+    include_directories : test_inc,
+    dependencies : [flightstand_dep, cmocka_dep]),
+  suite : 'unit', timeout : 300)
+
 # PLplot's cairo drivers leave fontconfig's and libltdl's caches at exit,
 # libfyaml 0.7.12 a commented document's input (tests/lsan.supp says why).
 lsan_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' +
@@ -107,6 +114,8 @@ shell_tests = {
   'cli-udp' : ['cli/test_udp.sh', 'cli', 600, []],
   # what live mode's code must not contain: volatile flags, polling sleeps,
   # backend names compared outside the registry (docs/live.md)
+  # identify the rig (K_om, the servo, the delay) and fire with it
+  'cli-identify' : ['cli/test_identify.sh', 'cli', 300, []],
   'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)
