@@ -239,3 +239,22 @@ fs_status fs_safefile_write(const char *path, const void *data, size_t n,
 	}
 	return fs_safefile_commit(&f, err);
 }
+
+bool fs_file_same(const char *a, const char *b)
+{
+	struct stat sa, sb;
+	if (!a || !b || stat(a, &sa) != 0 || stat(b, &sb) != 0)
+		return false;
+	return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+int fs_fsync_checked(int fd)
+{
+	if (fsync(fd) == 0)
+		return 0;
+	int e = errno;
+	struct stat st;
+	if ((e == EINVAL || e == EROFS) && fstat(fd, &st) == 0 && !S_ISREG(st.st_mode))
+		return 0;
+	return e;
+}

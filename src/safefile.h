@@ -22,6 +22,7 @@
 #ifndef FS_SAFEFILE_H
 #define FS_SAFEFILE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -56,5 +57,16 @@ void fs_safefile_abort(fs_safefile **f);
 /* Writes n bytes of data to path in one safe write. */
 fs_status fs_safefile_write(const char *path, const void *data, size_t n,
 			    fs_error *err);
+
+/* True when a and b both name an existing file and it is the same one (the
+ * same device and inode, through any link): an output that would replace
+ * or overwrite one of the command's inputs. */
+bool fs_file_same(const char *a, const char *b);
+
+/* fsync(fd) as the writes here treat it: FS_OK when it synced, and also
+ * when fd is not a regular file and fsync says EINVAL or EROFS (a device
+ * such as /dev/null, a FIFO or a socket has nothing to sync); else the
+ * errno.  */
+int fs_fsync_checked(int fd);
 
 #endif

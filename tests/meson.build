@@ -98,6 +98,9 @@ shell_tests = {
   'cli-udp' : ['cli/test_udp.sh', 'cli', 600, []],
   # what live mode's code must not contain: volatile flags, polling sleeps,
   # backend names compared outside the registry (docs/live.md)
+  # live mode's perimeter: files never replaced, numbers from outside
+  # checked, signals that end every wait, a log reader that resynchronises
+  'cli-live-perimeter' : ['cli/test_live_perimeter.sh', 'cli', 300, []],
   'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)

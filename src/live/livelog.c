@@ -2,6 +2,7 @@
  * livelog.c - the block log: CRC-32, writer thread, reader (livelog.h).
  */
 #include "livelog.h"
+#include "safefile.h"
 
 #include <errno.h>
 #include <math.h>
@@ -255,8 +256,8 @@ fs_status fs_log_writer_finish(fs_log_writer **wp, const fs_log_end *end,
 		put_block(w, FS_LOG_END, 0, end, sizeof *end);
 	fs_status s = FS_OK;
 	if (w->fd >= 0) {
-		if (!w->io_errno && fsync(w->fd) != 0)
-			w->io_errno = errno;
+		if (!w->io_errno)
+			w->io_errno = fs_fsync_checked(w->fd);
 		if (close(w->fd) != 0 && !w->io_errno)
 			w->io_errno = errno;
 	}

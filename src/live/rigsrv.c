@@ -13,6 +13,7 @@
  */
 #define _GNU_SOURCE
 #include "rigsrv.h"
+#include "safefile.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -470,36 +471,25 @@ static int64_t next_event(const fs_rigsrv *s, int64_t now)
 	return t;
 }
 
+/* The injection log through the one safe write (safefile.h): a symbolic
+ * link at the path stays and the file it names is replaced, a device or a
+ * FIFO is written as it is, never replaced by a regular file. */
 static fs_status write_log(const fs_rigsrv *s, fs_error *err)
 {
 	const char *path = s->o.log_path;
 	if (!path)
 		return FS_OK;
-	char tmp[4096];
-	if (snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid()) >= (int)sizeof tmp)
-		return fs_error_set(err, FS_ERR_INPUT, "--log %s: path too long", path);
-	int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-	if (fd < 0)
-		return fs_error_set(err, FS_ERR_IO, "--log %s: %s", tmp, strerror(errno));
-	const char *head = "# flightstand rig injection log: t_rig_s seq kind [detail]\n";
-	bool ok = write(fd, head, strlen(head)) == (ssize_t)strlen(head);
-	for (size_t off = 0; ok && off < s->log_len;) {
-		ssize_t w = write(fd, s->log + off, s->log_len - off);
-		ok = w > 0;
-		off += ok ? (size_t)w : 0;
-	}
-	if (s->log_nomem) {
-		const char *t = "# log truncated: out of memory\n";
-		ok = ok && write(fd, t, strlen(t)) == (ssize_t)strlen(t);
-	}
-	ok = ok && fsync(fd) == 0;
-	ok = close(fd) == 0 && ok;
-	if (!ok || rename(tmp, path) != 0) {
-		fs_status st = fs_error_set(err, FS_ERR_IO, "--log %s: %s", path, strerror(errno));
-		unlink(tmp);
+	fs_safefile *f = NULL;
+	fs_status st = fs_safefile_open(path, FS_SAFEFILE_REPLACE, &f, err);
+	if (st)
 		return st;
-	}
-	return FS_OK;
+	FILE *fp = fs_safefile_stream(f);
+	fputs("# flightstand rig injection log: t_rig_s seq kind [detail]\n", fp);
+	if (s->log_len)
+		fwrite(s->log, 1, s->log_len, fp);
+	if (s->log_nomem)
+		fputs("# log truncated: out of memory\n", fp);
+	return fs_safefile_commit(&f, err);
 }
 
 static bool stopped(const fs_rigsrv *s) { return s->o.stop && atomic_load(s->o.stop); }

@@ -16,6 +16,7 @@
 #include "json.h"
 #include "live.h"
 #include "rig.h"
+#include "safefile.h"
 #include "preset.h"
 
 typedef struct {
@@ -30,7 +31,7 @@ extern const cli_cmd cli_cmd_live;
 
 static int bad(const char *opt, const char *what)
 {
-	char msg[512];
+	char msg[FS_PATH_MAX + 1024];
 	snprintf(msg, sizeof msg, "%s: %s", opt, what);
 	return cli_usage_error(&cli_cmd_live, msg);
 }
@@ -289,6 +290,21 @@ static int rig_spec(const live_args *a, char *buf, size_t n)
 		return bad("--inject", "only with --backend sim (the rig that injects faults)");
 	if (a->bind && fs_rig_spec_option(&spec, "bind", a->bind, &err))
 		return cli_fail(FS_ERR_INPUT, err.msg);
+	/* no output may be one of the inputs: a log over its own recording or
+	   over the preset would destroy what the session reads */
+	const char *in[2] = {a->preset, spec.arg}, *inname[2] = {"the preset",
+								 "the --backend file"};
+	const char *out[2] = {a->log, a->json}, *outname[2] = {"--log", "--json"};
+	for (int i = 0; i < 2; i++)
+		for (int k = 0; k < 2; k++)
+			if (out[i] && strcmp(out[i], "-") && fs_file_same(out[i], in[k])) {
+				char msg[FS_PATH_MAX + 128];
+				snprintf(msg, sizeof msg, "%s is %s; write the output to "
+					 "another file", out[i], inname[k]);
+				return bad(outname[i], msg);
+			}
+	if (a->log && a->json && strcmp(a->json, "-") && fs_file_same(a->log, a->json))
+		return bad("--json", "the same file as --log; give each its own file");
 	fs_rig_spec_text(&spec, buf, n);
 	return CLI_OK;
 }

@@ -15,6 +15,7 @@
 #include "interlock.h"
 #include "json.h"
 #include "livelog.h"
+#include "safefile.h"
 
 static void write_csv(FILE *fp, const fs_log *l)
 {
@@ -132,6 +133,14 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 	if (!ops.n)
 		return cli_usage_error(&cli_cmd_log, "missing FILE");
 	file = ops.v[0];
+	const char *outs[2] = {csv, json}, *names[2] = {"--csv", "--json"};
+	for (int i = 0; i < 2; i++)
+		if (outs[i] && strcmp(outs[i], "-") && fs_file_same(outs[i], file)) {
+			char msg[FS_PATH_MAX + 64];
+			snprintf(msg, sizeof msg, "%s: %s is the log itself; write it to "
+				 "another file", names[i], outs[i]);
+			return cli_usage_error(&cli_cmd_log, msg);
+		}
 	fs_log l;
 	fs_error err;
 	fs_error_clear(&err);

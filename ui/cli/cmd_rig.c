@@ -19,6 +19,7 @@
 #include "cli.h"
 #include "rigsrv.h"
 #include "rt.h"
+#include "safefile.h"
 
 extern const cli_cmd cli_cmd_rig;
 
@@ -228,6 +229,8 @@ static int cmd_rig(int argc, char **argv, const cli_common *co)
 		return bad("PRESET", "missing");
 	if (!o.listen)
 		return bad("--listen", "missing (e.g. --listen 127.0.0.1:9750)");
+	if (o.log_path && fs_file_same(o.log_path, preset))
+		return bad("--log", "the log file is the preset; write it to another file");
 	fs_config *cfg = malloc(sizeof *cfg);
 	if (!cfg)
 		return cli_fail(FS_ERR_NOMEM, "out of memory");
