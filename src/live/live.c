@@ -29,6 +29,7 @@
 
 #include "discrete.h"
 #include "livelog.h"
+#include "safefile.h"
 #include "margins.h"
 #include "standloop.h"
 #include "thrust.h"
@@ -262,6 +263,11 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 	bool commanded = false;
 	switch (il->state) {
 	case FS_LIVE_IDLE:
+		if (ph == PH_WARM && aborted) {
+			L->ended = true; /* a signal during the warm-up ends it */
+			L->cycles++;
+			break;
+		}
 		if (ph == PH_WARM)
 			warm_account(L, rr, &smp, fresh, why);
 		if (ph == PH_WARM && ++L->cycles >= (uint64_t)L->n_warm)
@@ -606,6 +612,13 @@ static void summarise(live *L, fs_live_result *r)
 	const int ch[5] = {CH_X0, CH_XM, CH_F, CH_TH, CH_TI};
 	fs_trace_summary(&L->tr, ch, L->h, peak, &r->summary);
 	r->have_summary = true;
+	/* the protocol's NaN thrust is "not known": the T_ind error is then
+	   not measured, never a number made of the samples that had one */
+	r->T_measured = true;
+	for (size_t i = 0; r->T_measured && i < L->tr.n_samples; i++)
+		r->T_measured = isfinite(L->tr.data[i * N_CH + CH_TH]);
+	if (!r->T_measured)
+		r->summary.T_ind_err_max = r->summary.T_ind_err_rel = NAN;
 }
 
 static void stage(live *L, fs_monitor_stage st)
@@ -653,7 +666,10 @@ static void wait_until(live *L, until_fn done)
 }
 
 static bool aborted(live *L) { return atomic_load(&L->abort_req); }
-static bool warm_over(live *L) { return atomic_load(&L->phase) != PH_WARM; }
+static bool warm_over(live *L)
+{
+	return aborted(L) || atomic_load(&L->phase) != PH_WARM;
+}
 static bool arm_asked(live *L) { return aborted(L) || atomic_load(&L->arm_req); }
 static bool fire_asked(live *L) { return aborted(L) || atomic_load(&L->fire_req); }
 
@@ -768,6 +784,44 @@ static void *control_main(void *arg)
 
 /* ------------------------------------------------------------- handle */
 
+/* The bounds of live.h on what the options and the preset ask for, and no
+ * log over an input: the preset, or the rig's file (a replay's recording). */
+static fs_status check_bounds(const fs_config *cfg, const fs_live_opts *o,
+			      const fs_rig_spec *spec, fs_error *err)
+{
+	if (o->rate_hz != 0 && !(o->rate_hz >= FS_LIVE_RATE_MIN && o->rate_hz <= FS_LIVE_RATE_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "--rate %g: expected a rate in "
+				    "[%g, %g] Hz", o->rate_hz, FS_LIVE_RATE_MIN, FS_LIVE_RATE_MAX);
+	if (o->duration_s != 0 && !(o->duration_s > 0 && o->duration_s <= FS_LIVE_DURATION_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "--duration %g: expected a "
+				    "firing length in (0, %g] s", o->duration_s,
+				    FS_LIVE_DURATION_MAX);
+	const fs_live_spec *l = &cfg->live;
+	const char *what = o->duration_s > 0 ? NULL : l->duration_s > 0 ? "live.duration"
+			   : "run.duration";
+	double dur = o->duration_s > 0 ? o->duration_s : l->duration_s > 0
+		     ? l->duration_s : cfg->run.duration_s;
+	if (what && !(dur > 0 && dur <= FS_LIVE_DURATION_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "%s: %s = %g s: a live firing "
+				    "is in (0, %g] s (give --duration)", cfg->path, what,
+				    dur, FS_LIVE_DURATION_MAX);
+	if (!(l->rate_hz >= FS_LIVE_RATE_MIN && l->rate_hz <= FS_LIVE_RATE_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "%s: live.rate = %g Hz: expected "
+				    "[%g, %g]", cfg->path, l->rate_hz, FS_LIVE_RATE_MIN,
+				    FS_LIVE_RATE_MAX);
+	if (!(l->warmup_s >= 0 && l->warmup_s <= FS_LIVE_WARMUP_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "%s: live.warmup = %g s: expected "
+				    "[0, %g]", cfg->path, l->warmup_s, FS_LIVE_WARMUP_MAX);
+	if (o->log_path && fs_file_same(o->log_path, cfg->path))
+		return fs_error_set(err, FS_ERR_INPUT, "--log %s: that is the preset; "
+				    "write the log to another file", o->log_path);
+	if (o->log_path && spec->arg[0] && fs_file_same(o->log_path, spec->arg))
+		return fs_error_set(err, FS_ERR_INPUT, "--log %s: that is the rig's file "
+				    "(%s); write the log to another file", o->log_path,
+				    spec->arg);
+	return FS_OK;
+}
+
 fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **out,
 			 fs_error *err)
 {
@@ -775,6 +829,8 @@ fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **
 	fs_rig_spec spec;
 	fs_status s = fs_rig_from_spec(o->rig ? o->rig : "sim", &spec, err);
 	if (s)
+		return s;
+	if ((s = check_bounds(cfg, o, &spec, err)))
 		return s;
 	live *L = calloc(1, sizeof *L);
 	if (!L || (o->log_path && !(L->log_path = strdup(o->log_path)))) {

@@ -117,15 +117,28 @@ typedef struct {
 	double max_cmd_step;        /* largest |x0_cmd change| in one period  */
 	bool have_summary;
 	fs_summary summary;         /* the run metrics of the firing           */
+	bool T_measured;            /* the rig reported the thrust T on every
+				      sample; false: T_ind_err_* are NaN, not
+				      measured                               */
 	uint64_t log_bytes;
 	char rig_report[512];        /* the backend's counters (udp), or ""  */
 } fs_live_result;
 
 typedef struct fs_live fs_live;
 
+/* The bounds of what a session runs (docs/live.md, "The perimeter"): the
+ * loop's rate (a replay's period must fall within it too), the firing's
+ * length and the warm-up's, so that every count of cycles fits a long and
+ * every wait ends within one period of an abort. */
+#define FS_LIVE_RATE_MIN 1.0      /* Hz                                */
+#define FS_LIVE_RATE_MAX 1e6      /* Hz                                */
+#define FS_LIVE_DURATION_MAX 1e5  /* s, the firing                     */
+#define FS_LIVE_WARMUP_MAX 60.0   /* s                                 */
+
 /* A session of cfg (validated by fs_preset_finish; copied, as are o and
  * its strings) as o says.  FS_ERR_INPUT for a bad rig spec or bad
- * options, FS_ERR_NOMEM. */
+ * options (a rate, duration or warm-up outside the bounds above, a log
+ * that is the preset or the rig's file), FS_ERR_NOMEM. */
 fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o,
 			 fs_live **out /* OUT */, fs_error *err);
 

@@ -450,6 +450,15 @@ fs_status fs_log_summarize(const fs_log *l, fs_log_summary *o, fs_error *err)
 		fs_hist_add(&h[0], r->latency_ns);
 		fs_hist_add(&h[1], r->compute_ns);
 	}
+	o->lost_total = o->lost;
+	if (l->has_end) {
+		const fs_log_end *e = &l->end;
+		o->end_implausible = e->lost_samples > e->cycles ||
+				     e->firing_samples > e->cycles ||
+				     (any && e->cycles < o->cycles);
+		if (!o->end_implausible && e->lost_samples > o->lost_total)
+			o->lost_total = e->lost_samples;
+	}
 	for (int k = 0; k < 2; k++) {
 		double *q = k ? o->cmp_us : o->lat_us;
 		q[0] = fs_hist_quantile_us(&h[k], 0.5);

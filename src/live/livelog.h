@@ -153,6 +153,12 @@ typedef struct {
 	uint64_t cycles;          /* cycle records                            */
 	uint64_t firing_samples;  /* records the computer side stepped on     */
 	uint64_t lost;            /* cycles missing between the first and last */
+	uint64_t lost_total;      /* the log's lost samples: the gaps, or the
+				     end block's ring count when larger and
+				     plausible (at most its cycle count)      */
+	bool end_implausible;     /* the end block's counts contradict the
+				     records (more lost than cycles, fewer
+				     cycles than were recorded)               */
 	uint64_t overruns;
 	uint64_t first_cycle, last_cycle;
 	int trips;                /* records flagged FS_REC_F_TRIP            */

@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "live.h"
 #include "livelog.h"
 
 typedef struct {
@@ -41,6 +42,12 @@ typedef struct {
 	size_t w;       /* next warm-up sample                              */
 	uint64_t seq;
 } replay;
+
+/* A period the loop runs at (live.h's rates), NaN and infinities false. */
+static bool period_ok(double h)
+{
+	return h >= 1 / FS_LIVE_RATE_MAX * (1 - 1e-9) && h <= 1 / FS_LIVE_RATE_MIN;
+}
 
 static fs_status from_log(replay *r, const char *path, fs_error *err)
 {
@@ -69,7 +76,13 @@ static fs_status from_log(replay *r, const char *path, fs_error *err)
 			r->warm[r->n_warm++] = x;
 	}
 	r->period = l.info.period_s;
+	double rate = l.info.rate_hz;
 	fs_log_clear(&l);
+	if (!period_ok(r->period) || !(fabs(rate * r->period - 1) < 1e-6))
+		return fs_error_set(err, FS_ERR_INPUT, "%s:1:1: info block: period_s = "
+				    "%g s at rate_hz = %g: a recording's period is within "
+				    "[%g, %g] s and its rate 1/period", path, r->period, rate,
+				    1 / FS_LIVE_RATE_MAX, 1 / FS_LIVE_RATE_MIN);
 	if (r->n_fire == 0)
 		return fs_error_set(err, FS_ERR_INPUT, "%s: the log holds no firing "
 				    "samples to replay", path);
@@ -178,6 +191,11 @@ static fs_status from_csv(replay *r, const char *path, fs_error *err)
 			return fs_error_set(err, FS_ERR_INPUT, "%s:%zu:1: samples are not "
 					    "equally spaced (step %g s, mean %g s)", path, i + 2,
 					    r->fire[i].t - r->fire[i - 1].t, h);
+	if (!period_ok(h))
+		return fs_error_set(err, FS_ERR_INPUT, "%s:3:1: t: the rows are %g s "
+				    "apart; a replay runs at %g to %g Hz (rows %g to %g s "
+				    "apart)", path, h, FS_LIVE_RATE_MIN, FS_LIVE_RATE_MAX,
+				    1 / FS_LIVE_RATE_MAX, 1 / FS_LIVE_RATE_MIN);
 	r->period = h;
 	r->warm = malloc(sizeof *r->warm);
 	if (!r->warm)

@@ -275,7 +275,13 @@ static void rtt_add(udp *u, const fs_msg_sample *s, int64_t now)
 {
 	if (s->cmd_seq == 0 || s->cmd_t_ns == 0)
 		return;
-	int64_t rtt = now - (int64_t)s->cmd_t_ns - (int64_t)s->dwell_ns;
+	/* the rig's echo of our clock is a number from outside: in unsigned
+	   arithmetic, and only when it lies before now */
+	uint64_t t = (uint64_t)(now > 0 ? now : 0);
+	if (s->cmd_t_ns > t || s->dwell_ns > t - s->cmd_t_ns)
+		return;
+	uint64_t d = t - s->cmd_t_ns - s->dwell_ns;
+	int64_t rtt = d > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)d;
 	if (rtt > 0) {
 		fs_hist_add(&u->rtt, rtt);
 		u->st.rtt_n++;
@@ -304,6 +310,10 @@ static void take(udp *u, const uint8_t *buf, size_t n, fs_msg *best, bool *got)
 	}
 	if (m.type != FS_MSG_SAMPLE)
 		return; /* heartbeats and stray control messages */
+	if (m.seq == 0) {
+		u->st.malformed++; /* samples count from 1 (live-protocol.md) */
+		return;
+	}
 	u->st.received++;
 	if (!account(u, m.seq))
 		return;
@@ -421,7 +431,7 @@ void fs_rig_udp_get_stats(void *self, fs_rig_udp_stats *out)
 {
 	udp *u = self;
 	*out = u->st;
-	out->lost = u->high - u->distinct;
+	out->lost = u->high > u->distinct ? u->high - u->distinct : 0;
 	out->rtt_p50_us = fs_hist_quantile_us(&u->rtt, 0.5);
 	out->rtt_p99_us = fs_hist_quantile_us(&u->rtt, 0.99);
 	out->rtt_max_us = fs_hist_max_us(&u->rtt);

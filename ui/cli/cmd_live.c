@@ -5,6 +5,7 @@
  * DESIGN §6.2 (0 done, 1 refused to arm or a check failed, 2 bad input,
  * 3 system failure or lost samples, 4 an interlock tripped).
  */
+#include <math.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdbool.h>
@@ -36,26 +37,48 @@ static int bad(const char *opt, const char *what)
 	return cli_usage_error(&cli_cmd_live, msg);
 }
 
+/* A finite number, the whole of s. */
 static bool number(const char *s, double *v)
 {
 	char *end;
 	*v = strtod(s, &end);
-	return end != s && !*end;
+	return end != s && !*end && isfinite(*v);
 }
+
+/* The bounds of an injected fault (docs/live.md, "The sim rig"): the
+ * sample within a firing's reach, one stall of at most a second in all
+ * (stall:US[xN], US x N), so that an abort is never kept waiting longer. */
+#define INJECT_SAMPLE_MAX 1e12
+#define INJECT_STALL_TOTAL_US 1e6
 
 /* KIND[:ARG]@SAMPLE into the sim rig's fault hooks. */
 static int inject(fs_rig_faults *f, const char *spec)
 {
+	static const char kinds[] = "kinds: nan@N, stuck@N, fault@N, force:ADD@N, "
+				    "stall:US[xN]@N";
 	char kind[16] = "";
 	const char *at = strchr(spec, '@');
 	double n, arg = 0, count = 1;
-	if (!at || !number(at + 1, &n) || n < 0)
-		return bad("--inject", "expected KIND[:ARG]@SAMPLE, e.g. nan@2000");
+	if (!at || !number(at + 1, &n) || n < 0 || n > INJECT_SAMPLE_MAX || n != floor(n))
+		return bad("--inject", "expected KIND[:ARG]@SAMPLE with SAMPLE a whole "
+			   "number in [0, 1e12], e.g. nan@2000");
 	size_t kl = strcspn(spec, ":@");
 	if (kl >= sizeof kind)
-		return bad("--inject", "unknown kind");
+		return bad("--inject", kinds);
 	memcpy(kind, spec, kl);
-	if (spec[kl] == ':') {
+	bool has_arg = spec[kl] == ':';
+	bool wants_arg = !strcmp(kind, "force") || !strcmp(kind, "stall");
+	if (!strcmp(kind, "nan") || !strcmp(kind, "stuck") || !strcmp(kind, "fault")) {
+		if (has_arg)
+			return bad("--inject", "nan, stuck and fault take no argument "
+				   "(KIND@SAMPLE)");
+	} else if (!wants_arg)
+		return bad("--inject", kinds);
+	else if (!has_arg)
+		return bad("--inject", !strcmp(kind, "force")
+			   ? "force needs the force to add: force:ADD@SAMPLE"
+			   : "stall needs its length: stall:US[xN]@SAMPLE");
+	if (has_arg) {
 		char buf[64];
 		size_t al = (size_t)(at - spec) - kl - 1;
 		if (al >= sizeof buf)
@@ -65,11 +88,12 @@ static int inject(fs_rig_faults *f, const char *spec)
 		char *x = strchr(buf, 'x');
 		if (x) {
 			*x = '\0';
-			if (!number(x + 1, &count) || count < 1)
-				return bad("--inject", "stall:USxN needs a count N >= 1");
+			if (strcmp(kind, "stall") || !number(x + 1, &count) || count < 1 ||
+			    count != floor(count) || count > INJECT_STALL_TOTAL_US)
+				return bad("--inject", "stall:USxN needs a whole count N >= 1");
 		}
 		if (!number(buf, &arg))
-			return bad("--inject", "the argument is not a number");
+			return bad("--inject", "the argument is not a finite number");
 	}
 	long s = (long)n;
 	if (!strcmp(kind, "nan"))
@@ -80,10 +104,11 @@ static int inject(fs_rig_faults *f, const char *spec)
 		f->fault_at = s;
 	else if (!strcmp(kind, "force"))
 		f->force_at = s, f->force_add = arg;
-	else if (!strcmp(kind, "stall") && arg > 0)
-		f->stall_at = s, f->stall_us = arg, f->stall_count = (long)count;
+	else if (!(arg > 0) || arg * count > INJECT_STALL_TOTAL_US)
+		return bad("--inject", "stall:US[xN]: US > 0 and US x N at most 1e6 us "
+			   "(one second of stalls in all)");
 	else
-		return bad("--inject", "kinds: nan, stuck, fault, force:ADD, stall:US[xN]");
+		f->stall_at = s, f->stall_us = arg, f->stall_count = (long)count;
 	return CLI_OK;
 }
 
@@ -101,8 +126,8 @@ static const cli_opt live_options[] = {
 	  "on the wire protocol (docs/live-protocol.md) (required)" },
 	CLI_STRING("--bind", live_args, bind, "ADDR", "udp: the local address to "
 		   "bind (default 127.0.0.1)"),
-	CLI_NUMBER("--rate", live_args, rate, "HZ", 0, 1e6, CLI_F_LO_OPEN,
-		   "expected a rate in (0, 1e6] Hz", "loop rate (default: live.rate; "
+	CLI_NUMBER("--rate", live_args, rate, "HZ", FS_LIVE_RATE_MIN, FS_LIVE_RATE_MAX, 0,
+		   "expected a rate in [1, 1e6] Hz", "loop rate (default: live.rate; "
 		   "a replay runs at its own)"),
 	CLI_NUMBER("--duration", live_args, duration, "S", 0, 1e5, CLI_F_LO_OPEN,
 		   "expected a positive time in s", "firing length (default: "
@@ -190,6 +215,7 @@ static void write_json(FILE *fp, const fs_config *c, const live_args *a,
 		json_num(&w, "F_max", s->F_max);
 		json_num(&w, "T_ind_err_max", s->T_ind_err_max);
 		json_num(&w, "T_ind_err_rel", s->T_ind_err_rel);
+		json_bool(&w, "T_measured", r->T_measured);
 		json_num(&w, "xm_pp", s->xm_pp);
 		json_num(&w, "x0_final_abs", s->x0_final_abs);
 		json_num(&w, "drift_amplitude", s->drift_amplitude);
@@ -259,9 +285,13 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 		       "to hold at %g %s/s\n", fs_trip_name(r->trip), fs_trip_text(r->trip),
 		       r->trip_t_s, r->trip_cycle, c->live.rate_limit,
 		       c->model.units == FS_UNITS_N_M_S ? "m" : "in");
-	if (r->have_summary)
+	if (r->have_summary && r->T_measured)
 		printf("  x0 peak to peak %.5f, F max %.1f, T_ind error %.2f %% of peak\n",
 		       r->summary.x0_pp, r->summary.F_max, 100 * r->summary.T_ind_err_rel);
+	else if (r->have_summary)
+		printf("  x0 peak to peak %.5f, F max %.1f, T_ind error not measured "
+		       "(the rig does not report the thrust T)\n", r->summary.x0_pp,
+		       r->summary.F_max);
 	printf("  lost samples %llu, overruns %llu, largest command step %.3g "
 	       "(limit %.3g per period)\n", (unsigned long long)r->lost_samples,
 	       (unsigned long long)r->overruns, r->max_cmd_step,
@@ -380,11 +410,21 @@ static int run(const live_args *a, fs_config *cfg)
 		fs_check_result res;
 		if ((s = fs_checks_eval(cfg, &r->summary, &res, &err)))
 			rc = cli_fail(s, err.msg);
-		else if (!res.all_passed)
-			rc = CLI_CHECK_FAIL;
-		for (int i = 0; !s && !quiet && i < res.n; i++)
-			printf("  %s  %-14s = %.6g\n", res.passed[i] ? "PASS" : "FAIL",
-			       cfg->checks[i].metric, res.value[i]);
+		/* a metric the rig could not measure (NaN) is no failure */
+		bool all = true;
+		for (int i = 0; !s && i < res.n; i++) {
+			bool na = isnan(res.value[i]) && !r->T_measured &&
+				  !strncmp(cfg->checks[i].metric, "T_ind_err", 9);
+			all &= res.passed[i] || na;
+			if (!quiet && na)
+				printf("  n/a   %-14s   not measured (no T from the rig)\n",
+				       cfg->checks[i].metric);
+			else if (!quiet)
+				printf("  %s  %-14s = %.6g\n", res.passed[i] ? "PASS" : "FAIL",
+				       cfg->checks[i].metric, res.value[i]);
+		}
+		if (!s)
+			rc = all ? CLI_OK : CLI_CHECK_FAIL;
 	}
 	if (a->json) {
 		FILE *fp = cli_open_out(a->json);

@@ -55,7 +55,9 @@ static void write_json(FILE *fp, const char *path, const fs_log *l,
 	json_int(&w, "blocks", (long)l->n_blocks);
 	json_int(&w, "cycles", (long)s->cycles);
 	json_int(&w, "firing_samples", (long)s->firing_samples);
-	json_int(&w, "lost_samples", (long)(s->lost + (l->has_end ? l->end.lost_samples : 0)));
+	json_int(&w, "lost_samples", (long)s->lost_total);
+	json_int(&w, "cycle_gaps_lost", (long)s->lost);
+	json_bool(&w, "end_implausible", s->end_implausible);
 	json_int(&w, "overruns", (long)s->overruns);
 	json_str(&w, "state", fs_live_state_name((fs_live_state)s->final_state));
 	json_arr_open(&w, "trips");
@@ -96,9 +98,13 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 	printf("  %llu cycles (%llu..%llu), %llu firing samples, %llu lost, %llu "
 	       "overruns, final state %s\n", (unsigned long long)s->cycles,
 	       (unsigned long long)s->first_cycle, (unsigned long long)s->last_cycle,
-	       (unsigned long long)s->firing_samples, (unsigned long long)s->lost,
+	       (unsigned long long)s->firing_samples, (unsigned long long)s->lost_total,
 	       (unsigned long long)s->overruns,
 	       fs_live_state_name((fs_live_state)s->final_state));
+	if (s->end_implausible)
+		printf("  the end block's counts contradict the records (%llu cycles, "
+		       "%llu lost): ignored\n", (unsigned long long)l->end.cycles,
+		       (unsigned long long)l->end.lost_samples);
 	if (s->armed)
 		printf("  tare F %g, xdd_m %g\n", s->tare_F, s->tare_xdd_m);
 	if (s->trips)
@@ -155,7 +161,7 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 	bool quiet = (csv && !strcmp(csv, "-")) || (json && !strcmp(json, "-"));
 	if (!quiet)
 		print(file, &l, &sum);
-	int rc = l.damaged || !l.has_end ? CLI_CHECK_FAIL : CLI_OK;
+	int rc = l.damaged || !l.has_end || sum.end_implausible ? CLI_CHECK_FAIL : CLI_OK;
 	if (csv) {
 		FILE *fp = cli_open_out(csv);
 		if (!fp)
