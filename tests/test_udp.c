@@ -254,7 +254,9 @@ static void *open_against(script *s, uint32_t mode, const char *opts)
 		print_error("%s\n", err.msg);
 	assert_int_equal(st, FS_OK);
 	assert_true(s->hello_period == 50000);
-	assert_string_equal(s->preset, cfg.path);
+	/* the HELLO carries the preset's name cut to its field (FS_PROTO_NAME
+	   bytes with the NUL): a checkout's absolute path may be longer */
+	assert_int_equal(strncmp(s->preset, cfg.path, FS_PROTO_NAME - 1), 0);
 	assert_int_equal(fs_rig_udp_ops.start(rig, &err), FS_OK);
 	return rig;
 }
@@ -332,6 +334,41 @@ static void test_backend_anomalies(void **state)
 	settle();
 	assert_int_equal(fs_rig_udp_ops.read(rig, &smp), FS_RIG_FAULT);
 	assert_non_null(strstr(fs_rig_udp_ops.fault_text(rig), "servo valve feedback lost"));
+	close_against(&s, rig);
+}
+
+/* Numbers from a hostile rig with valid CRCs: an echoed command time of
+ * 2^63 and more (the round trip is not computed: no signed overflow, which
+ * the sanitizer build would report), and a sample numbered 0 (samples count
+ * from 1: malformed), after which the lost count is still exact and never
+ * wraps below zero. */
+static void test_backend_hostile_numbers(void **state)
+{
+	(void)state;
+	script s;
+	void *rig = open_against(&s, FS_MODE_FREE, "");
+	fs_rig_sample smp;
+	fs_rig_udp_stats st;
+	uint8_t buf[FS_PROTO_MAX];
+	const uint64_t huge[3] = {UINT64_C(1) << 63, UINT64_MAX, (UINT64_C(1) << 63) - 1};
+	for (int i = 0; i < 3; i++) {
+		fs_msg m = sample_msg((uint64_t)i + 1, 1.0);
+		m.u.sample.flags = 0;
+		m.u.sample.cmd_seq = 1;
+		m.u.sample.cmd_t_ns = huge[i];
+		m.u.sample.dwell_ns = UINT32_MAX;
+		send_raw(&s, buf, fs_proto_encode(&m, buf, sizeof buf));
+		settle();
+		assert_int_equal(fs_rig_udp_ops.read(rig, &smp), FS_RIG_NEW);
+	}
+	send_sample(&s, 0, 0.0);
+	settle();
+	assert_int_equal(fs_rig_udp_ops.read(rig, &smp), FS_RIG_NONE);
+	fs_rig_udp_get_stats(rig, &st);
+	assert_int_equal(st.malformed, 1);
+	assert_int_equal(st.lost, 0);
+	assert_int_equal(st.used, 3);
+	assert_int_equal(st.rtt_n, 0); /* no round trip from a time in the future */
 	close_against(&s, rig);
 }
 
@@ -428,6 +465,7 @@ int main(void)
 		cmocka_unit_test(test_round_trip),
 		cmocka_unit_test(test_decode_refusals),
 		cmocka_unit_test(test_backend_anomalies),
+		cmocka_unit_test(test_backend_hostile_numbers),
 		cmocka_unit_test(test_backend_commands),
 		cmocka_unit_test(test_backend_lockstep_bind),
 		cmocka_unit_test(test_bad_specs),

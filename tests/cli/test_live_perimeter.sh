@@ -90,4 +90,111 @@ why=""
 [ -s "$TMP/fifo.out" ] || why="$why; nothing came through the FIFO"
 if [ -z "$why" ]; then pass "live --log FIFO: exit 0, the log comes through the FIFO (D13)"; else flunk "live --log FIFO" "$why"; fi
 
+# ---- 3. every number from outside is checked
+
+# forge.py LOG OUT WHAT VALUE: a copy of LOG with one field rewritten and
+# its block's CRCs made valid again (docs/live.md, "The log": the header,
+# little-endian, CRC-32 of the payload at 24 and of bytes 0-27 at 28)
+cat >"$TMP/forge.py" <<'PY'
+import struct, sys, zlib
+src, dst, what, val = sys.argv[1:5]
+b = bytearray(open(src, 'rb').read())
+pos = 0
+while pos + 32 <= len(b):
+    magic, typ, size, seq = struct.unpack_from('<IIII', b, pos)
+    pl = pos + 32
+    if what == 'period' and typ == 1:   # fs_log_info: period_s at 24
+        v = float(val)                   # and rate_hz at 16 to match
+        struct.pack_into('<d', b, pl + 24, v)
+        struct.pack_into('<d', b, pl + 16, 1 / v if v == v and v != 0 else 0.0)
+    elif what == 'end_lost' and typ == 3:  # fs_log_end: lost_samples at 16
+        struct.pack_into('<Q', b, pl + 16, int(val))
+    else:
+        pos = pl + size
+        continue
+    struct.pack_into('<I', b, pos + 24, zlib.crc32(bytes(b[pl:pl + size])))
+    struct.pack_into('<I', b, pos + 28, zlib.crc32(bytes(b[pos:pos + 28])))
+    pos = pl + size
+open(dst, 'wb').write(b)
+PY
+
+# D6: a replay's period: 1e300, 0, negative, NaN, 1e-7 s, refused with file:line
+for per in 1e300 0 -5e-5 nan 1e-7; do
+	python3 "$TMP/forge.py" "$TMP/rec.log" "$TMP/per.log" period "$per" 2>"$TMP/py.err"
+	run_t 5 live $P --backend "replay:$TMP/per.log" --free-run
+	expect "replay of a log whose period is $per s: refused, exit 2, file:line (D6)" 2 "per.log:1:1: info block: period_s"
+done
+printf 't,F,xdd_m\n0,0,0\n1e300,0,0\n2e300,0,0\n' >"$TMP/big.csv"
+run_t 5 live $P --backend "replay:$TMP/big.csv" --free-run
+expect "replay of a CSV whose rows are 1e300 s apart: refused, exit 2, file:line (D6)" 2 "big.csv:3:1: t: the rows are"
+printf 't,F,xdd_m\n0,0,0\n1e-7,0,0\n2e-7,0,0\n' >"$TMP/fast.csv"
+run_t 5 live $P --backend "replay:$TMP/fast.csv" --free-run
+expect "replay of a CSV 1e-7 s apart (10 MHz): refused, exit 2 (D6)" 2 "fast.csv:3:1"
+printf 't,F,xdd_m\n0,0,0\n0,0,0\n' >"$TMP/zero.csv"
+run_t 5 live $P --backend "replay:$TMP/zero.csv" --free-run
+expect "replay of a CSV with a zero period: refused, exit 2, the line (D6)" 2 "zero.csv:3:1: t = 0 does not increase"
+
+# D7: the preset's live fields have the CLI's bounds
+run_t 5 live $P --backend sim --set live.duration=1e15
+expect "live.duration=1e15: refused, exit 2, the field and its range (D7)" 2 "live.duration.*\[0, 1e5\]"
+run_t 5 live $P --backend sim --set live.warmup=1e10
+expect "live.warmup=1e10: refused, exit 2 (D3: the warm-up is bounded)" 2 "live.warmup.*\[0, 60\]"
+run_t 5 live $P --backend sim --set live.rate=0.001
+expect "live.rate=0.001: refused, exit 2 (a period past every abort's reach)" 2 "live.rate.*\[1, 1e6\]"
+run_t 5 live $P --backend sim --rate 1e7
+expect "--rate 1e7: refused, exit 2" 2 "--rate"
+
+# D8, D4: --inject's numbers
+for spec in nan@nan nan@inf nan@-1 nan@2.5 stall:10x1e30@5 stall:1e12@5 stall:nan@5 force@5 force:inf@5 stuck:3@5 bogus@5; do
+	run_t 5 live $P --backend sim --free-run --inject "$spec"
+	expect "--inject $spec: refused, exit 2 (D8, D4)" 2 "--inject"
+done
+run_t 20 live $P --backend sim --free-run --duration 0.05 --inject stall:1000x5@10 --json "$TMP/j"
+expect "--inject stall:1000x5@10 (5 ms of stalls) is still taken, exit 0" 0
+
+# D3: a signal during a long warm-up ends the session at once
+"$FS" live $P --backend sim --no-fifo --set live.warmup=30 >"$TMP/out" 2>"$TMP/err" </dev/null &
+pid=$!
+sleep 0.5
+t0=$(date +%s%N)
+kill -INT $pid
+( sleep 5; kill -KILL $pid 2>/dev/null ) &
+killer=$!
+wait $pid
+rc=$?
+kill $killer 2>/dev/null
+wait $killer 2>/dev/null
+ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+expect "SIGINT during a 30 s warm-up: refused to arm, exit 1, ended in ${ms} ms (< 5 s) (D3)" 1 "aborted by the operator before arming"
+
+# D18: a rig that does not know the thrust (a CSV of t, F, xdd_m only):
+# the T_ind error is "not measured", its check no failure
+run_t 20 run $P --csv "$TMP/r.csv" --set run.duration=0.1
+python3 - "$TMP/r.csv" "$TMP/nt.csv" <<'PY'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+keep = [i for i, n in enumerate(rows[0]) if n in ('t', 'F', 'xdd_m')]
+open(sys.argv[2], 'w').write('\n'.join(','.join(r[i] for i in keep) for r in rows) + '\n')
+PY
+run_t 20 live $P --backend "replay:$TMP/nt.csv" --free-run --json "$TMP/j"
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/err")"
+grep -q "T_ind error not measured" "$TMP/out" || why="$why; $(cat "$TMP/out")"
+grep -q "n/a   T_ind_err_rel" "$TMP/out" || why="$why; the check is not n/a"
+[ "$(python3 -c "import json; d=json.load(open('$TMP/j')); print(d['T_measured'], d['T_ind_err_rel'])")" = "False None" ] || why="$why; JSON $(head -c 300 "$TMP/j")"
+if [ -z "$why" ]; then pass "replay without T: T_ind error not measured, its check n/a, exit 0 (D18)"; else flunk "NaN T" "$why"; fi
+
+# D14: the log's lost count is one figure in text and JSON; a forged end
+# block (more lost than cycles) is ignored and said so, exit 1
+run_t 20 log "$TMP/rec.log" --json "$TMP/j"
+t=$(grep -o "[0-9]* lost" "$TMP/out" | head -1)
+[ "$t" = "$(python3 -c "import json; print(json.load(open('$TMP/j'))['lost_samples'])") lost" ] && pass "log: text and JSON give the same lost count ($t) (D14)" || flunk "log lost text vs JSON" "$t vs $(head -c 200 "$TMP/j")"
+python3 "$TMP/forge.py" "$TMP/rec.log" "$TMP/forged.log" end_lost 9223372036854775809
+run_t 5 log "$TMP/forged.log" --json "$TMP/j"
+why=""
+[ "$rc" -eq 1 ] || why="exit $rc"
+grep -q "contradict the records" "$TMP/out" || why="$why; $(cat "$TMP/out")"
+[ "$(python3 -c "import json; d=json.load(open('$TMP/j')); print(d['lost_samples'] >= 0, d['end_implausible'])")" = "True True" ] || why="$why; $(head -c 300 "$TMP/j")"
+if [ -z "$why" ]; then pass "log: a forged end count of 2^63+1 lost: ignored, said so, no negative count, exit 1 (D14)"; else flunk "forged end" "$why"; fi
+
 finish
