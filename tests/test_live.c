@@ -276,9 +276,14 @@ static void log_roundtrip_and_damage(void **state)
 	assert_true(l.n_rec > 0 && l.n_rec < (size_t)n && l.n_rec % FS_LOG_BLOCK_RECORDS == 0);
 	for (size_t i = 0; i < l.n_rec; i++)
 		assert_true(l.rec[i].cycle == i && l.rec[i].F == (double)i * 1.5);
+	size_t cut_rec = l.n_rec;
+	assert_int_equal(l.n_gaps, 1); /* the tail */
 	fs_log_clear(&l);
 
-	/* one flipped byte in a payload: a CRC mismatch, nothing misread */
+	/* one flipped byte in the first record block's payload: a CRC
+	   mismatch, nothing misread; the reader resynchronises on the next
+	   block and recovers every record after the gap, which it names by
+	   its cycles (0..127: the next block's header says it starts at 128) */
 	FILE *fp = fopen(path, "r+b");
 	assert_non_null(fp);
 	fseek(fp, (long)(sizeof(fs_log_info) + 32 + 32 + 40), SEEK_SET);
@@ -289,7 +294,15 @@ static void log_roundtrip_and_damage(void **state)
 	assert_int_equal(fs_log_read(path, &l, &err), FS_OK);
 	assert_true(l.damaged);
 	assert_non_null(strstr(l.damage, "CRC"));
-	assert_int_equal(l.n_rec, 0);
+	assert_int_equal(l.n_rec, cut_rec - FS_LOG_BLOCK_RECORDS);
+	for (size_t i = 0; i < l.n_rec; i++)
+		assert_true(l.rec[i].cycle == i + FS_LOG_BLOCK_RECORDS &&
+			    l.rec[i].F == (double)(i + FS_LOG_BLOCK_RECORDS) * 1.5);
+	assert_int_equal(l.n_gaps, 2);
+	assert_true(l.gaps[0].cycles_known && l.gaps[0].first_cycle == 0 &&
+		    l.gaps[0].n_cycles == FS_LOG_BLOCK_RECORDS);
+	assert_int_equal(l.gaps[0].bytes, 32 + FS_LOG_BLOCK_RECORDS * sizeof(fs_live_rec));
+	assert_false(l.gaps[1].cycles_known); /* the tail: no block after it */
 	fs_log_clear(&l);
 	unlink(path);
 

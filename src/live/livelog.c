@@ -278,194 +278,372 @@ void fs_log_clear(fs_log *l)
 	if (!l)
 		return;
 	free(l->rec);
+	free(l->config);
 	memset(l, 0, sizeof *l);
 }
 
-static bool damaged(fs_log *l, uint64_t at, const char *fmt, unsigned a, unsigned b)
+/* The reader streams the file through a window of one largest block and a
+ * read-ahead, so its memory is bounded whatever the file's size. */
+#define WIN_CAP (2 * (sizeof(block_header) + FS_LOG_PAYLOAD_MAX))
+
+typedef struct {
+	FILE *fp;
+	unsigned char *buf;
+	size_t len;       /* bytes in buf                                   */
+	uint64_t off;     /* the file offset of buf[0]                      */
+	bool eof;
+	int io_errno;
+} window;
+
+/* Makes bytes [pos, pos + n) of the file available (pos never goes back
+ * before w->off); returns a pointer to pos and sets *got to how many of
+ * the n are there (fewer only at the end of the file). */
+static const unsigned char *win_get(window *w, uint64_t pos, size_t n, size_t *got)
 {
-	l->damaged = true;
-	l->good_bytes = at;
-	char what[200];
-	snprintf(what, sizeof what, fmt, a, b);
-	snprintf(l->damage, sizeof l->damage, "at byte %llu: %s",
-		 (unsigned long long)at, what);
-	return false;
+	if (pos > w->off + w->len) { /* skipping ahead: drop everything */
+		if (fseeko(w->fp, (off_t)pos, SEEK_SET) != 0)
+			w->io_errno = errno;
+		w->off = pos;
+		w->len = 0;
+		w->eof = false;
+	} else if (pos - w->off + n > WIN_CAP) { /* slide */
+		size_t drop = (size_t)(pos - w->off);
+		memmove(w->buf, w->buf + drop, w->len - drop);
+		w->len -= drop;
+		w->off = pos;
+	}
+	size_t at = (size_t)(pos - w->off);
+	while (w->len < at + n && !w->eof && !w->io_errno) {
+		size_t k = fread(w->buf + w->len, 1, WIN_CAP - w->len, w->fp);
+		w->len += k;
+		if (k == 0) {
+			if (ferror(w->fp))
+				w->io_errno = errno ? errno : EIO;
+			w->eof = true;
+		}
+	}
+	*got = w->len > at ? (w->len - at < n ? w->len - at : n) : 0;
+	return w->buf + at;
 }
 
-/* One block at *pos of buf[0..n); false at the end or the damage. */
-static bool next_block(fs_log *l, const unsigned char *buf, size_t n, size_t *pos,
-		       uint32_t seq, block_header *h, const unsigned char **payload)
+/* The block at pos, checked: 0 good (h and *payload set, the payload valid
+ * until the next call), 1 the end of the file, -1 bad (why says what). */
+static int block_at(window *w, uint64_t pos, uint64_t file_bytes, block_header *h,
+		    const unsigned char **payload, char *why, size_t whyn)
 {
-	size_t p = *pos;
-	if (p == n)
-		return false;
-	if (n - p < sizeof *h)
-		return damaged(l, p, "a block header cut short (%u of %u bytes)",
-			       (unsigned)(n - p), (unsigned)sizeof *h);
-	memcpy(h, buf + p, sizeof *h);
+	if (pos >= file_bytes)
+		return 1;
+	size_t got;
+	const unsigned char *p = win_get(w, pos, sizeof *h, &got);
+	if (got < sizeof *h)
+		return snprintf(why, whyn, "a block header cut short (%u of %u bytes)",
+				(unsigned)got, (unsigned)sizeof *h), -1;
+	memcpy(h, p, sizeof *h);
 	if (h->magic != FS_LOG_MAGIC)
-		return damaged(l, p, "no block magic (%08x, want %08x)", h->magic, FS_LOG_MAGIC);
-	if (fs_crc32(h, offsetof(block_header, crc_header)) != h->crc_header)
-		return damaged(l, p, "header CRC mismatch (%08x, stored %08x)",
-			       fs_crc32(h, offsetof(block_header, crc_header)), h->crc_header);
-	if (h->seq != seq)
-		return damaged(l, p, "block %u where block %u belongs", h->seq, seq);
-	if (n - p - sizeof *h < h->size)
-		return damaged(l, p, "a block cut short (%u of %u payload bytes)",
-			       (unsigned)(n - p - sizeof *h), h->size);
-	*payload = buf + p + sizeof *h;
-	if (fs_crc32(*payload, h->size) != h->crc_payload)
-		return damaged(l, p, "payload CRC mismatch (%08x, stored %08x)",
-			       fs_crc32(*payload, h->size), h->crc_payload);
+		return snprintf(why, whyn, "no block magic (%08x, want %08x)", h->magic,
+				FS_LOG_MAGIC), -1;
+	uint32_t c = fs_crc32(h, offsetof(block_header, crc_header));
+	if (c != h->crc_header)
+		return snprintf(why, whyn, "header CRC mismatch (%08x, stored %08x)", c,
+				h->crc_header), -1;
 	bool size_ok = h->type == FS_LOG_INFO ? h->size == sizeof(fs_log_info)
 		     : h->type == FS_LOG_END ? h->size == sizeof(fs_log_end)
-		     : h->type == FS_LOG_RECORDS && h->size % sizeof(fs_live_rec) == 0;
+		     : h->type == FS_LOG_RECORDS ? h->size % sizeof(fs_live_rec) == 0 &&
+						   h->size <= FS_LOG_PAYLOAD_MAX
+		     : h->type == FS_LOG_CONFIG && h->size <= FS_LOG_PAYLOAD_MAX;
 	if (!size_ok)
-		return damaged(l, p, "block type %u of %u bytes", h->type, h->size);
-	*pos = p + sizeof *h + h->size;
-	return true;
+		return snprintf(why, whyn, "block type %u of %u bytes", h->type, h->size), -1;
+	p = win_get(w, pos + sizeof *h, h->size, &got);
+	if (got < h->size)
+		return snprintf(why, whyn, "a block cut short (%u of %u payload bytes)",
+				(unsigned)got, h->size), -1;
+	c = fs_crc32(p, h->size);
+	if (c != h->crc_payload)
+		return snprintf(why, whyn, "payload CRC mismatch (%08x, stored %08x)", c,
+				h->crc_payload), -1;
+	*payload = p;
+	return 0;
 }
 
-static fs_status slurp(const char *path, unsigned char **buf, size_t *n, fs_error *err)
+/* The next good block after a bad one at pos: the first offset past pos
+ * where a block with a later sequence number than last_seq checks out;
+ * file_bytes when there is none. */
+static uint64_t resync(window *w, uint64_t pos, uint64_t file_bytes, uint32_t last_seq,
+		       block_header *h, const unsigned char **payload)
 {
-	FILE *fp = fopen(path, "rb");
-	if (!fp)
+	static const unsigned char magic[4] = {0x46, 0x53, 0x4C, 0x42}; /* "FSLB" */
+	char why[160];
+	for (uint64_t q = pos + 1; q + sizeof *h <= file_bytes && !w->io_errno; q++) {
+		size_t got;
+		const unsigned char *p = win_get(w, q, 4, &got);
+		if (got < 4)
+			break;
+		if (memcmp(p, magic, 4) != 0)
+			continue;
+		if (block_at(w, q, file_bytes, h, payload, why, sizeof why) == 0 &&
+		    h->seq > last_seq && h->type != FS_LOG_INFO)
+			return q;
+	}
+	return file_bytes;
+}
+
+static void add_gap(fs_log *l, uint64_t at, uint64_t bytes, uint64_t c0, uint64_t nc,
+		    bool cycles_known, const char *why)
+{
+	if (!l->damaged)
+		snprintf(l->damage, sizeof l->damage, "at byte %llu: %s",
+			 (unsigned long long)at, why);
+	l->damaged = true;
+	l->n_gaps_total++;
+	if (l->n_gaps == FS_LOG_GAPS_MAX)
+		return;
+	fs_log_gap *g = &l->gaps[l->n_gaps++];
+	g->at = at;
+	g->bytes = bytes;
+	g->cycles_known = cycles_known;
+	g->first_cycle = c0;
+	g->n_cycles = nc;
+	snprintf(g->why, sizeof g->why, "%s", why);
+}
+
+fs_status fs_log_scan(const char *path, fs_log *l, fs_log_rec_cb cb, void *ud,
+		      fs_error *err)
+{
+	memset(l, 0, sizeof *l);
+	window w = {0};
+	w.fp = fopen(path, "rb");
+	if (!w.fp)
 		return fs_error_set(err, FS_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
 	struct stat st;
-	if (fstat(fileno(fp), &st) != 0 || st.st_size < 0) {
-		fclose(fp);
-		return fs_error_set(err, FS_ERR_IO, "%s: cannot stat: %s", path, strerror(errno));
+	if (fstat(fileno(w.fp), &st) != 0 || st.st_size < 0 || S_ISDIR(st.st_mode)) {
+		fclose(w.fp);
+		return fs_error_set(err, FS_ERR_IO, "%s: cannot read: %s", path,
+				    S_ISDIR(st.st_mode) ? "a directory" : strerror(errno));
 	}
-	*n = (size_t)st.st_size;
-	*buf = malloc(*n ? *n : 1);
-	if (!*buf) {
-		fclose(fp);
+	uint64_t n = (uint64_t)st.st_size;
+	l->file_bytes = n;
+	w.buf = malloc(WIN_CAP);
+	if (!w.buf) {
+		fclose(w.fp);
 		return fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", path);
 	}
-	size_t got = fread(*buf, 1, *n, fp);
-	fclose(fp);
-	if (got != *n) {
-		free(*buf);
-		return fs_error_set(err, FS_ERR_IO, "%s: short read", path);
+	block_header h;
+	const unsigned char *pl;
+	char why[160];
+	fs_status s = FS_OK;
+	if (block_at(&w, 0, n, &h, &pl, why, sizeof why) != 0 || h.type != FS_LOG_INFO ||
+	    h.seq != 0 || memcmp(((const fs_log_info *)pl)->magic, "FSLIVE1", 8) != 0) {
+		s = fs_error_set(err, FS_ERR_INPUT, "%s:1:1: not a flightstand live "
+				 "log (no valid info block at the start)", path);
+		goto out;
 	}
-	return FS_OK;
+	memcpy(&l->info, pl, sizeof l->info);
+	/* the strings are bounded by their fields whatever the file says */
+	l->info.preset[sizeof l->info.preset - 1] = '\0';
+	l->info.backend[sizeof l->info.backend - 1] = '\0';
+	l->n_blocks = 1;
+	l->good_bytes = sizeof h + h.size;
+	uint64_t pos = sizeof h + h.size, next_cycle = 0;
+	uint32_t seq = 0;
+	for (;;) {
+		int r = block_at(&w, pos, n, &h, &pl, why, sizeof why);
+		if (r == 1)
+			break;
+		if (r == 0 && h.seq != seq + 1) {
+			snprintf(why, sizeof why, "block %u where block %u belongs", h.seq, seq + 1);
+			r = -1;
+		}
+		if (r < 0) {
+			uint64_t q = resync(&w, pos, n, seq, &h, &pl);
+			/* the cycles the gap lost: from the one after the last
+			   read to the first of the next good block, which a
+			   record block's header and the end block give */
+			uint64_t upto = 0;
+			bool known = q < n && (h.type == FS_LOG_RECORDS || h.type == FS_LOG_END);
+			if (known)
+				upto = h.type == FS_LOG_RECORDS ? h.first
+				       : ((const fs_log_end *)pl)->cycles;
+			known = known && upto >= next_cycle;
+			add_gap(l, pos, q - pos, next_cycle, known ? upto - next_cycle : 0,
+				known, why);
+			if (q >= n)
+				break;
+			pos = q;
+		}
+		seq = h.seq;
+		l->n_blocks++;
+		l->good_bytes += sizeof h + h.size;
+		pos += sizeof h + h.size;
+		if (h.type == FS_LOG_END) {
+			memcpy(&l->end, pl, sizeof l->end);
+			l->has_end = true;
+		} else if (h.type == FS_LOG_CONFIG) {
+			if (l->config)
+				continue; /* the first one holds */
+			l->config = malloc((size_t)h.size + 1);
+			if (!l->config) {
+				s = fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", path);
+				goto out;
+			}
+			memcpy(l->config, pl, h.size);
+			l->config[h.size] = '\0';
+			l->config_bytes = h.size;
+		} else if (h.type == FS_LOG_RECORDS) {
+			size_t k = h.size / sizeof(fs_live_rec);
+			for (size_t i = 0; i < k; i++) {
+				fs_live_rec rec;
+				memcpy(&rec, pl + i * sizeof rec, sizeof rec);
+				if (rec.kind == FS_REC_CYCLE)
+					next_cycle = rec.cycle + 1;
+				if (cb && !cb(&rec, ud)) {
+					s = fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", path);
+					goto out;
+				}
+				l->n_rec_seen++;
+			}
+		}
+	}
+	if (w.io_errno)
+		s = fs_error_set(err, FS_ERR_IO, "%s: cannot read: %s", path, strerror(w.io_errno));
+out:
+	free(w.buf);
+	fclose(w.fp);
+	if (s)
+		fs_log_clear(l);
+	return s;
+}
+
+typedef struct {
+	fs_log *l;
+	size_t cap;
+} keep_all;
+
+static bool keep_rec(const fs_live_rec *r, void *ud)
+{
+	keep_all *k = ud;
+	fs_log *l = k->l;
+	if (l->n_rec == k->cap) {
+		size_t nc = k->cap ? 2 * k->cap : 4096;
+		fs_live_rec *p = realloc(l->rec, nc * sizeof *p);
+		if (!p)
+			return false;
+		l->rec = p;
+		k->cap = nc;
+	}
+	l->rec[l->n_rec++] = *r;
+	return true;
 }
 
 fs_status fs_log_read(const char *path, fs_log *l, fs_error *err)
 {
-	memset(l, 0, sizeof *l);
-	unsigned char *buf = NULL;
-	size_t n = 0, pos = 0;
-	fs_status s = slurp(path, &buf, &n, err);
-	if (s)
+	fs_log tmp; /* the records gather here as the scan goes */
+	memset(&tmp, 0, sizeof tmp);
+	keep_all k = {&tmp, 0};
+	fs_status s = fs_log_scan(path, l, keep_rec, &k, err);
+	if (s) {
+		free(tmp.rec);
 		return s;
-	l->file_bytes = n;
-	block_header h;
-	const unsigned char *pl;
-	if (!next_block(l, buf, n, &pos, 0, &h, &pl) || h.type != FS_LOG_INFO ||
-	    memcmp(((const fs_log_info *)pl)->magic, "FSLIVE1", 8) != 0) {
-		free(buf);
-		fs_log_clear(l);
-		return fs_error_set(err, FS_ERR_INPUT, "%s:1:1: not a flightstand live "
-				    "log (no valid info block at the start)", path);
 	}
-	memcpy(&l->info, pl, sizeof l->info);
-	l->n_blocks = 1;
-	size_t cap = 0;
-	while (next_block(l, buf, n, &pos, (uint32_t)l->n_blocks, &h, &pl)) {
-		l->n_blocks++;
-		if (h.type == FS_LOG_END) {
-			memcpy(&l->end, pl, sizeof l->end);
-			l->has_end = true;
-			continue;
-		}
-		if (h.type != FS_LOG_RECORDS)
-			continue;
-		size_t k = h.size / sizeof(fs_live_rec);
-		if (l->n_rec + k > cap) {
-			size_t nc = cap ? 2 * cap : 4096;
-			while (nc < l->n_rec + k)
-				nc *= 2;
-			fs_live_rec *r = realloc(l->rec, nc * sizeof *r);
-			if (!r) {
-				free(buf);
-				fs_log_clear(l);
-				return fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", path);
-			}
-			l->rec = r;
-			cap = nc;
-		}
-		memcpy(l->rec + l->n_rec, pl, h.size);
-		l->n_rec += k;
-	}
-	if (!l->damaged)
-		l->good_bytes = pos;
-	free(buf);
+	l->rec = tmp.rec;
+	l->n_rec = tmp.n_rec;
 	return FS_OK;
 }
 
-fs_status fs_log_summarize(const fs_log *l, fs_log_summary *o, fs_error *err)
+struct fs_log_acc {
+	fs_log_summary o;
+	fs_hist h[2];
+	bool any, started;
+	double last_cmd;
+};
+
+fs_status fs_log_acc_create(fs_log_acc **out, fs_error *err)
 {
-	memset(o, 0, sizeof *o);
-	fs_hist *h = calloc(2, sizeof *h);
-	if (!h)
-		return fs_error_set(err, FS_ERR_NOMEM, "log: out of memory");
-	bool any = false;
-	double last_cmd = l->info.hold;
-	for (size_t i = 0; i < l->n_rec; i++) {
-		const fs_live_rec *r = &l->rec[i];
-		if (r->kind == FS_REC_ARM) {
-			o->armed = true;
-			o->tare_F = r->F;
-			o->tare_xdd_m = r->xdd_m;
-			continue;
-		}
-		bool gap = any && r->cycle != o->last_cycle + 1;
-		if (!any)
-			o->first_cycle = r->cycle;
-		else if (r->cycle > o->last_cycle + 1)
-			o->lost += r->cycle - o->last_cycle - 1;
-		any = true;
-		if (gap)
-			last_cmd = r->x0_cmd; /* no step across lost cycles */
-		o->last_cycle = r->cycle;
-		o->cycles++;
-		if (r->flags & FS_REC_F_STEPPED)
-			o->firing_samples++;
-		if (r->flags & FS_REC_F_OVERRUN)
-			o->overruns++;
-		if ((r->flags & FS_REC_F_TRIP) && o->trips++ == 0) {
-			o->trip = r->trip;
-			o->trip_t_s = r->t_s;
-			o->trip_cycle = r->cycle;
-			o->trip_F = r->F;
-			o->trip_xdd_m = r->xdd_m;
-			o->trip_x0_cmd = r->x0_cmd;
-		}
-		double d = fabs(r->x0_cmd - last_cmd);
-		if (d > o->max_cmd_step)
-			o->max_cmd_step = d;
-		last_cmd = r->x0_cmd;
-		o->final_state = r->state;
-		fs_hist_add(&h[0], r->latency_ns);
-		fs_hist_add(&h[1], r->compute_ns);
+	*out = calloc(1, sizeof **out);
+	return *out ? FS_OK : fs_error_set(err, FS_ERR_NOMEM, "log: out of memory");
+}
+
+void fs_log_acc_add(fs_log_acc *a, double hold, const fs_live_rec *r)
+{
+	fs_log_summary *o = &a->o;
+	if (!a->started) {
+		a->started = true;
+		a->last_cmd = hold;
 	}
+	if (r->kind == FS_REC_ARM) {
+		o->armed = true;
+		o->tare_F = r->F;
+		o->tare_xdd_m = r->xdd_m;
+		return;
+	}
+	bool gap = a->any && r->cycle != o->last_cycle + 1;
+	if (!a->any)
+		o->first_cycle = r->cycle;
+	else if (r->cycle > o->last_cycle + 1)
+		o->lost += r->cycle - o->last_cycle - 1;
+	a->any = true;
+	if (gap)
+		a->last_cmd = r->x0_cmd; /* no step across lost cycles */
+	o->last_cycle = r->cycle;
+	o->cycles++;
+	if (r->flags & FS_REC_F_STEPPED)
+		o->firing_samples++;
+	if (r->flags & FS_REC_F_OVERRUN)
+		o->overruns++;
+	if ((r->flags & FS_REC_F_TRIP) && o->trips++ == 0) {
+		o->trip = r->trip;
+		o->trip_t_s = r->t_s;
+		o->trip_cycle = r->cycle;
+		o->trip_F = r->F;
+		o->trip_xdd_m = r->xdd_m;
+		o->trip_x0_cmd = r->x0_cmd;
+	}
+	double d = fabs(r->x0_cmd - a->last_cmd);
+	if (d > o->max_cmd_step)
+		o->max_cmd_step = d;
+	a->last_cmd = r->x0_cmd;
+	o->final_state = r->state;
+	fs_hist_add(&a->h[0], r->latency_ns);
+	fs_hist_add(&a->h[1], r->compute_ns);
+}
+
+void fs_log_acc_finish(fs_log_acc *a, const fs_log *l, fs_log_summary *out)
+{
+	fs_log_summary *o = &a->o;
 	o->lost_total = o->lost;
 	if (l->has_end) {
 		const fs_log_end *e = &l->end;
 		o->end_implausible = e->lost_samples > e->cycles ||
 				     e->firing_samples > e->cycles ||
-				     (any && e->cycles < o->cycles);
+				     (a->any && e->cycles < o->cycles);
 		if (!o->end_implausible && e->lost_samples > o->lost_total)
 			o->lost_total = e->lost_samples;
 	}
 	for (int k = 0; k < 2; k++) {
 		double *q = k ? o->cmp_us : o->lat_us;
-		q[0] = fs_hist_quantile_us(&h[k], 0.5);
-		q[1] = fs_hist_quantile_us(&h[k], 0.99);
-		q[2] = fs_hist_quantile_us(&h[k], 0.999);
-		q[3] = fs_hist_max_us(&h[k]);
+		q[0] = fs_hist_quantile_us(&a->h[k], 0.5);
+		q[1] = fs_hist_quantile_us(&a->h[k], 0.99);
+		q[2] = fs_hist_quantile_us(&a->h[k], 0.999);
+		q[3] = fs_hist_max_us(&a->h[k]);
 	}
-	free(h);
+	*out = *o;
+}
+
+void fs_log_acc_free(fs_log_acc **a)
+{
+	free(*a);
+	*a = NULL;
+}
+
+fs_status fs_log_summarize(const fs_log *l, fs_log_summary *o, fs_error *err)
+{
+	memset(o, 0, sizeof *o);
+	fs_log_acc *a;
+	fs_status s = fs_log_acc_create(&a, err);
+	if (s)
+		return s;
+	for (size_t i = 0; i < l->n_rec; i++)
+		fs_log_acc_add(a, l->info.hold, &l->rec[i]);
+	fs_log_acc_finish(a, l, o);
+	fs_log_acc_free(&a);
 	return FS_OK;
 }

@@ -17,9 +17,9 @@
  *     payload, u32 CRC-32 of the header's first 28 bytes
  *   payload: type 1 (first block) fs_log_info; type 2 an array of
  *     fs_live_rec; type 3 (last block of a clean close) fs_log_end.
- * A reader stops at the first block whose magic, sequence, size or either
- * CRC is wrong, or that is cut short: everything before it is good, the
- * rest is the damaged tail.
+ * A block whose magic, sequence, size or either CRC is wrong, or that is
+ * cut short, is never misread: the reader reports it as a gap and
+ * resynchronises on the next block that checks out.
  */
 #ifndef FS_LIVELOG_H
 #define FS_LIVELOG_H
@@ -36,7 +36,12 @@
 #define FS_LOG_MAGIC 0x424C5346u
 #define FS_LOG_VERSION 1
 
-enum { FS_LOG_INFO = 1, FS_LOG_RECORDS = 2, FS_LOG_END = 3 };
+enum { FS_LOG_INFO = 1, FS_LOG_RECORDS = 2, FS_LOG_END = 3,
+       FS_LOG_CONFIG = 4 /* text: what ran (the resolved preset), once, after the info */ };
+
+/* The largest payload a reader takes (a record block is at most
+ * FS_LOG_BLOCK_RECORDS records; a config block at most this). */
+#define FS_LOG_PAYLOAD_MAX (1u << 20)
 
 /* Record kinds. */
 enum {
@@ -136,16 +141,32 @@ uint64_t fs_log_writer_bytes(const fs_log_writer *w);
 
 /* ---- the reader ---- */
 
+/* A stretch of the file that did not check out, between good blocks. */
 typedef struct {
-	fs_log_info info;
-	fs_live_rec *rec;     /* the cycle and arm records, in order          */
+	uint64_t at, bytes;        /* where, and how long                     */
+	bool cycles_known;         /* the next good block says which cycles   */
+	uint64_t first_cycle;      /* the first cycle it may hold             */
+	uint64_t n_cycles;         /* cycles lost in it (cycles_known)        */
+	char why[160];             /* what was wrong at its start            */
+} fs_log_gap;
+
+#define FS_LOG_GAPS_MAX 64 /* gaps kept in detail; more are only counted */
+
+typedef struct {
+	fs_log_info info;          /* its strings NUL-terminated in their fields */
+	fs_live_rec *rec;     /* the cycle and arm records, in order (fs_log_read) */
 	size_t n_rec;
-	size_t n_blocks;
+	uint64_t n_rec_seen;  /* records in good blocks                      */
+	size_t n_blocks;      /* good blocks                                 */
 	bool has_end;
 	fs_log_end end;
-	bool damaged;         /* a damaged tail follows the good blocks       */
+	char *config;         /* the config block's text (NUL-terminated), or NULL */
+	size_t config_bytes;
+	bool damaged;         /* some of the file did not check out          */
 	uint64_t good_bytes, file_bytes;
 	char damage[256];     /* what was wrong with the first bad block      */
+	fs_log_gap gaps[FS_LOG_GAPS_MAX];
+	size_t n_gaps, n_gaps_total;
 } fs_log;
 
 /* What a log says, from its records (whatever its end block says). */
@@ -173,13 +194,36 @@ typedef struct {
 	double lat_us[4], cmp_us[4]; /* p50, p99, p99.9, max                  */
 } fs_log_summary;
 
+/* The summary as the records stream past (fs_log_scan's callback): add
+ * each record with the log's hold (info.hold), then finish with the log
+ * the scan filled. */
+typedef struct fs_log_acc fs_log_acc;
+fs_status fs_log_acc_create(fs_log_acc **out /* OUT */, fs_error *err);
+void fs_log_acc_add(fs_log_acc *a, double hold, const fs_live_rec *rec);
+void fs_log_acc_finish(fs_log_acc *a, const fs_log *l, fs_log_summary *out /* OUT */);
+void fs_log_acc_free(fs_log_acc **a);
+
 /* Summarises l's records; FS_ERR_NOMEM only. */
 fs_status fs_log_summarize(const fs_log *l, fs_log_summary *out /* OUT */,
 			   fs_error *err);
 
-/* Reads and verifies path: every good block into l.  A damaged tail is not
- * an error (l->damaged says so); FS_ERR_IO when the file cannot be read,
- * FS_ERR_INPUT when it is not a flightstand log at all. */
+/* Called for each record of a good block, in order; false stops the scan
+ * (FS_ERR_NOMEM). */
+typedef bool (*fs_log_rec_cb)(const fs_live_rec *rec, void *ud);
+
+/* Streams path block by block in bounded memory (one window of two
+ * largest blocks), verifying each: every record of a good block goes to
+ * cb, and l gets the info, the end, the config text and the gaps (l->rec
+ * stays empty).  After a bad block the reader resynchronises on the next
+ * offset where a block with a later sequence number checks out, and
+ * reports the bad stretch as a gap, with the cycles it lost when the next
+ * good block says; a gap that runs to the end of the file is the damaged
+ * tail.  Damage is not an error (l->damaged); FS_ERR_IO when the file
+ * cannot be read, FS_ERR_INPUT when it is not a flightstand log at all. */
+fs_status fs_log_scan(const char *path, fs_log *l /* OUT */, fs_log_rec_cb cb,
+		      void *ud, fs_error *err);
+
+/* fs_log_scan keeping every record in l->rec (a replay, the tests). */
 fs_status fs_log_read(const char *path, fs_log *l /* OUT */, fs_error *err);
 void fs_log_clear(fs_log *l);
 

@@ -17,23 +17,39 @@
 #include "livelog.h"
 #include "safefile.h"
 
-static void write_csv(FILE *fp, const fs_log *l)
+static void csv_header(FILE *fp)
 {
 	fputs("cycle,rig_seq,t,t_rig,F,xdd_m,x0_cmd,x0,T_ind,xdd_r,T,x_m,state,"
 	      "trip,flags,latency_us,compute_us\n", fp);
-	for (size_t i = 0; i < l->n_rec; i++) {
-		const fs_live_rec *r = &l->rec[i];
-		if (r->kind != FS_REC_CYCLE)
-			continue;
-		fprintf(fp, "%llu,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-			"%.17g,%.17g,%.17g,%s,%s,%u,%.3f,%.3f\n",
-			(unsigned long long)r->cycle, (unsigned long long)r->rig_seq,
-			r->t_s, r->t_rig_s, r->F, r->xdd_m, r->x0_cmd, r->x0, r->T_ind,
-			r->xdd_r, r->T_true, r->x_m_true,
-			fs_live_state_name((fs_live_state)r->state),
-			fs_trip_name((fs_trip)r->trip), (unsigned)r->flags,
-			r->latency_ns / 1e3, r->compute_ns / 1e3);
+}
+
+static void csv_row(FILE *fp, const fs_live_rec *r)
+{
+	if (r->kind != FS_REC_CYCLE)
+		return;
+	fprintf(fp, "%llu,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+		"%.17g,%.17g,%.17g,%s,%s,%u,%.3f,%.3f\n",
+		(unsigned long long)r->cycle, (unsigned long long)r->rig_seq,
+		r->t_s, r->t_rig_s, r->F, r->xdd_m, r->x0_cmd, r->x0, r->T_ind,
+		r->xdd_r, r->T_true, r->x_m_true,
+		fs_live_state_name((fs_live_state)r->state),
+		fs_trip_name((fs_trip)r->trip), (unsigned)r->flags,
+		r->latency_ns / 1e3, r->compute_ns / 1e3);
+}
+
+/* A string from the file, printable: control bytes and non-ASCII as \xHH,
+ * at most n - 1 bytes of out. */
+static const char *clean(const char *in, char *out, size_t n)
+{
+	size_t k = 0;
+	for (const unsigned char *p = (const unsigned char *)in; *p && k + 5 < n; p++) {
+		if (*p >= 0x20 && *p < 0x7f && *p != '\\')
+			out[k++] = (char)*p;
+		else
+			k += (size_t)snprintf(out + k, n - k, "\\x%02x", *p);
 	}
+	out[k] = '\0';
+	return out;
 }
 
 static void write_json(FILE *fp, const char *path, const fs_log *l,
@@ -43,13 +59,28 @@ static void write_json(FILE *fp, const char *path, const fs_log *l,
 	json_begin(&w, fp);
 	json_obj_open(&w, NULL);
 	json_str(&w, "log", path);
-	json_str(&w, "preset", l->info.preset);
+	json_str(&w, "preset", l->info.preset); /* NUL-bounded; json escapes */
 	json_str(&w, "backend", l->info.backend);
 	json_num(&w, "rate_hz", l->info.rate_hz);
 	json_bool(&w, "intact", !l->damaged);
 	json_bool(&w, "closed", l->has_end);
 	if (l->damaged)
 		json_str(&w, "damage", l->damage);
+	json_arr_open(&w, "gaps");
+	for (size_t i = 0; i < l->n_gaps; i++) {
+		const fs_log_gap *g = &l->gaps[i];
+		json_obj_open(&w, NULL);
+		json_int(&w, "byte", (long)g->at);
+		json_int(&w, "bytes", (long)g->bytes);
+		json_bool(&w, "cycles_known", g->cycles_known);
+		json_int(&w, "first_cycle", (long)g->first_cycle);
+		if (g->cycles_known)
+			json_int(&w, "cycles", (long)g->n_cycles);
+		json_str(&w, "why", g->why);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_int(&w, "gaps_total", (long)l->n_gaps_total);
 	json_int(&w, "good_bytes", (long)l->good_bytes);
 	json_int(&w, "file_bytes", (long)l->file_bytes);
 	json_int(&w, "blocks", (long)l->n_blocks);
@@ -87,13 +118,36 @@ static void write_json(FILE *fp, const char *path, const fs_log *l,
 
 static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 {
+	char pre[4 * sizeof l->info.preset + 1], be[4 * sizeof l->info.backend + 1];
 	printf("%s: %s log of %s at %g Hz, %zu blocks, %llu of %llu bytes good\n",
-	       path, l->info.backend, l->info.preset, l->info.rate_hz, l->n_blocks,
+	       path, clean(l->info.backend, be, sizeof be),
+	       clean(l->info.preset, pre, sizeof pre), l->info.rate_hz, l->n_blocks,
 	       (unsigned long long)l->good_bytes, (unsigned long long)l->file_bytes);
-	if (l->damaged)
-		printf("  DAMAGED TAIL %s; %llu bytes after the last good block ignored\n",
-		       l->damage, (unsigned long long)(l->file_bytes - l->good_bytes));
-	else if (!l->has_end)
+	for (size_t i = 0; i < l->n_gaps; i++) {
+		const fs_log_gap *g = &l->gaps[i];
+		bool tail = g->at + g->bytes >= l->file_bytes;
+		if (tail)
+			printf("  DAMAGED TAIL at byte %llu: %s; %llu bytes after the last "
+			       "good block ignored (cycles from %llu on)\n",
+			       (unsigned long long)g->at, g->why,
+			       (unsigned long long)g->bytes,
+			       (unsigned long long)g->first_cycle);
+		else if (g->cycles_known && g->n_cycles)
+			printf("  GAP at byte %llu (%llu bytes): %s; cycles %llu..%llu lost, "
+			       "read on from the next good block\n", (unsigned long long)g->at,
+			       (unsigned long long)g->bytes, g->why,
+			       (unsigned long long)g->first_cycle,
+			       (unsigned long long)(g->first_cycle + g->n_cycles - 1));
+		else
+			printf("  GAP at byte %llu (%llu bytes): %s; %s, read on from the "
+			       "next good block\n", (unsigned long long)g->at,
+			       (unsigned long long)g->bytes, g->why,
+			       g->cycles_known ? "no cycle lost" : "cycles unknown");
+	}
+	if (l->n_gaps_total > l->n_gaps)
+		printf("  ... and %llu more gaps\n",
+		       (unsigned long long)(l->n_gaps_total - l->n_gaps));
+	if (!l->has_end)
 		printf("  no end block: the run did not close the log (killed?)\n");
 	printf("  %llu cycles (%llu..%llu), %llu firing samples, %llu lost, %llu "
 	       "overruns, final state %s\n", (unsigned long long)s->cycles,
@@ -124,6 +178,22 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 
 extern const cli_cmd cli_cmd_log;
 
+/* One pass over the file: each record into the summary and the CSV. */
+typedef struct {
+	const fs_log *l;
+	fs_log_acc *acc;
+	FILE *csv;
+} log_job;
+
+static bool take(const fs_live_rec *r, void *ud)
+{
+	log_job *j = ud;
+	fs_log_acc_add(j->acc, j->l->info.hold, r);
+	if (j->csv)
+		csv_row(j->csv, r);
+	return true;
+}
+
 static int cmd_log(int argc, char **argv, const cli_common *co)
 {
 	const char *file = NULL, *csv = co->csv, *json = co->json;
@@ -147,31 +217,37 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 				 "another file", names[i], outs[i]);
 			return cli_usage_error(&cli_cmd_log, msg);
 		}
-	fs_log l;
+	log_job j = {0};
 	fs_error err;
 	fs_error_clear(&err);
-	fs_status s = fs_log_read(file, &l, &err);
-	if (s)
-		return cli_fail(s, err.msg);
-	fs_log_summary sum;
-	if ((s = fs_log_summarize(&l, &sum, &err))) {
-		fs_log_clear(&l);
+	int rc = CLI_OK;
+	bool quiet = (csv && !strcmp(csv, "-")) || (json && !strcmp(json, "-"));
+	if (csv) {
+		j.csv = cli_open_out(csv);
+		if (!j.csv)
+			return CLI_FAILURE;
+		csv_header(j.csv);
+	}
+	fs_status s = fs_log_acc_create(&j.acc, &err);
+	fs_log l;
+	memset(&l, 0, sizeof l);
+	j.l = &l;
+	if (!s)
+		s = fs_log_scan(file, &l, take, &j, &err);
+	if (s) {
+		fs_log_acc_free(&j.acc);
+		if (j.csv)
+			cli_abort_out(j.csv); /* the old file stays */
 		return cli_fail(s, err.msg);
 	}
-	bool quiet = (csv && !strcmp(csv, "-")) || (json && !strcmp(json, "-"));
+	fs_log_summary sum;
+	fs_log_acc_finish(j.acc, &l, &sum);
+	fs_log_acc_free(&j.acc);
 	if (!quiet)
 		print(file, &l, &sum);
-	int rc = l.damaged || !l.has_end || sum.end_implausible ? CLI_CHECK_FAIL : CLI_OK;
-	if (csv) {
-		FILE *fp = cli_open_out(csv);
-		if (!fp)
-			rc = CLI_FAILURE;
-		else {
-			write_csv(fp, &l);
-			if (cli_close_out(fp))
-				rc = CLI_FAILURE;
-		}
-	}
+	rc = l.damaged || !l.has_end || sum.end_implausible ? CLI_CHECK_FAIL : CLI_OK;
+	if (j.csv && cli_close_out(j.csv))
+		rc = CLI_FAILURE;
 	if (json) {
 		FILE *fp = cli_open_out(json);
 		if (!fp)
