@@ -373,16 +373,24 @@ static uint64_t resync(window *w, uint64_t pos, uint64_t file_bytes, uint32_t la
 {
 	static const unsigned char magic[4] = {0x46, 0x53, 0x4C, 0x42}; /* "FSLB" */
 	char why[160];
-	for (uint64_t q = pos + 1; q + sizeof *h <= file_bytes && !w->io_errno; q++) {
+	const size_t chunk = WIN_CAP / 4;
+	for (uint64_t q = pos + 1; q + sizeof *h <= file_bytes && !w->io_errno;) {
 		size_t got;
-		const unsigned char *p = win_get(w, q, 4, &got);
+		const unsigned char *p = win_get(w, q, chunk, &got);
 		if (got < 4)
 			break;
-		if (memcmp(p, magic, 4) != 0)
+		/* the next candidate in this chunk: its first byte, then the rest */
+		const unsigned char *c = memchr(p, magic[0], got - 3);
+		if (!c) {
+			q += got - 3;
 			continue;
-		if (block_at(w, q, file_bytes, h, payload, why, sizeof why) == 0 &&
+		}
+		q += (uint64_t)(c - p);
+		if (memcmp(c, magic, 4) == 0 &&
+		    block_at(w, q, file_bytes, h, payload, why, sizeof why) == 0 &&
 		    h->seq > last_seq && h->type != FS_LOG_INFO)
 			return q;
+		q++;
 	}
 	return file_bytes;
 }

@@ -197,4 +197,61 @@ grep -q "contradict the records" "$TMP/out" || why="$why; $(cat "$TMP/out")"
 [ "$(python3 -c "import json; d=json.load(open('$TMP/j')); print(d['lost_samples'] >= 0, d['end_implausible'])")" = "True True" ] || why="$why; $(head -c 300 "$TMP/j")"
 if [ -z "$why" ]; then pass "log: a forged end count of 2^63+1 lost: ignored, said so, no negative count, exit 1 (D14)"; else flunk "forged end" "$why"; fi
 
+# ---- 5. readers that stream, resynchronise and never misread
+
+# ten flipped bits spread through a log, one in each of ten record blocks
+# (headers and payloads): `log` exits 1, names each gap by its cycles, and
+# recovers every record of every intact block, to the bit (the CSV rows of
+# the damaged log are exactly the intact log's, less the ten blocks')
+run_t 30 live $P --backend sim --free-run --duration 0.5 --log "$TMP/ten.log"
+run_t 30 log "$TMP/ten.log" --csv "$TMP/ten.csv"
+python3 - "$TMP/ten.log" "$TMP/flip.log" "$TMP/lost.txt" <<'PY'
+import struct, sys
+b = bytearray(open(sys.argv[1], 'rb').read())
+blocks, pos = [], 0
+while pos + 32 <= len(b):
+    magic, typ, size, seq, first = struct.unpack_from('<IIIIQ', b, pos)
+    blocks.append((pos, typ, size, first))
+    pos += 32 + size
+rec = [x for x in blocks if x[1] == 2 and x[2] == 128 * 112]
+pick = [rec[1 + i * (len(rec) - 2) // 10] for i in range(10)]
+lost = []
+for k, (pos, typ, size, first) in enumerate(pick):
+    off = pos + (k * 7 if k % 3 == 0 else 32 + (k * 997) % size)  # header or payload
+    b[off] ^= 1 << (k % 8)
+    lost.append('%d..%d' % (first, first + 127))
+open(sys.argv[2], 'wb').write(b)
+open(sys.argv[3], 'w').write('\n'.join(lost) + '\n')
+PY
+run_t 5 log "$TMP/flip.log" --csv "$TMP/flip.csv" --json "$TMP/j"
+why=""
+[ "$rc" -eq 1 ] || why="exit $rc: $(head -c 300 "$TMP/err")"
+got=$(grep -o "cycles [0-9]*\.\.[0-9]* lost" "$TMP/out" | sed 's/cycles //; s/ lost//')
+[ "$got" = "$(cat "$TMP/lost.txt")" ] || why="$why; gaps named: $(echo $got) want $(echo $(cat "$TMP/lost.txt"))"
+python3 - "$TMP/ten.csv" "$TMP/flip.csv" "$TMP/lost.txt" <<'PY' || why="$why; the recovered rows differ"
+import sys
+full = open(sys.argv[1]).read().splitlines()
+part = open(sys.argv[2]).read().splitlines()
+gaps = [tuple(map(int, g.split('..'))) for g in open(sys.argv[3]).read().split()]
+want = [r for r in full[1:] if not any(a <= int(r.split(',')[0]) <= z for a, z in gaps)]
+sys.exit(0 if part[0] == full[0] and part[1:] == want and len(want) == len(full) - 1 - 1280 else 1)
+PY
+grep -q "closed.: true" "$TMP/j" || why="$why; the end block after the gaps was not read"
+if [ -z "$why" ]; then pass "log with 10 flipped bits: exit 1, 10 gaps named by cycle range, every intact block's record recovered bit for bit (item 5)"; else flunk "ten flipped bits" "$why"; fi
+
+# D20: a log followed by a 2 GB sparse hole (a disk that kept the size and
+# lost the data): streamed in bounded memory, the hole reported as the
+# damaged tail after every block before it
+cp "$TMP/ten.log" "$TMP/sparse.log"
+truncate -s +2000000000 "$TMP/sparse.log"
+/usr/bin/time -f "%M" -o "$TMP/rss" timeout -s KILL 120 "$FS" log "$TMP/sparse.log" >"$TMP/out" 2>"$TMP/err" </dev/null
+rc=$?
+kb=$(tail -1 "$TMP/rss")
+why=""
+[ "$rc" -eq 1 ] || why="exit $rc: $(head -c 200 "$TMP/err")"
+grep -q "DAMAGED TAIL at byte $(stat -c %s "$TMP/ten.log"): no block magic" "$TMP/out" || why="$why; $(head -c 300 "$TMP/out")"
+[ "${kb:-999999}" -lt 65536 ] || why="$why; peak RSS ${kb} kB"
+if [ -z "$why" ]; then pass "log of a log + a 2 GB hole: exit 1, the hole is the damaged tail, peak RSS ${kb} kB (< 64 MB) (D20)"; else flunk "sparse log" "$why"; fi
+rm -f "$TMP/sparse.log"
+
 finish
