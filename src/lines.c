@@ -58,7 +58,7 @@ char *fs_lines_next(fs_lines *r, char comment, fs_status *st, fs_error *err)
 		any = true;
 		if (++r->total > FS_TEXT_FILE_MAX)
 			return stop(r, st, err, n + 1, "file larger than 64 MiB; "
-				    "expected a thrust table");
+				    "expected a text table within that");
 		if (c == '\n')
 			break;
 		if (c == 0)

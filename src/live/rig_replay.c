@@ -24,11 +24,13 @@
 #include <string.h>
 
 #include "live.h"
+#include "lines.h"
 #include "livelog.h"
 
 typedef struct {
 	double t, F, a, T, xm;
 	uint64_t seq;
+	long line;      /* a CSV's line of it, for messages (0: a log)     */
 } rsample;
 
 typedef struct {
@@ -69,7 +71,7 @@ static fs_status from_log(replay *r, const char *path, fs_error *err)
 			r->tare_a = c->xdd_m;
 			continue;
 		}
-		rsample x = {c->t_rig_s, c->F, c->xdd_m, c->T_true, c->x_m_true, c->rig_seq};
+		rsample x = {c->t_rig_s, c->F, c->xdd_m, c->T_true, c->x_m_true, c->rig_seq, 0};
 		if (c->flags & FS_REC_F_STEPPED)
 			r->fire[r->n_fire++] = x;
 		else if (c->state == 0 /* idle */ && (c->flags & FS_REC_F_NEW))
@@ -89,6 +91,11 @@ static fs_status from_log(replay *r, const char *path, fs_error *err)
 	return FS_OK;
 }
 
+/* The most samples a CSV replay holds (3.5 min at 20 kHz, 200 MB), and
+ * the most columns of its header. */
+#define REPLAY_ROWS_MAX (1u << 22)
+#define REPLAY_COLS_MAX 256
+
 /* Column index of name in the header, or -1. */
 static int column(char *const *names, int n, const char *name)
 {
@@ -98,12 +105,16 @@ static int column(char *const *names, int n, const char *name)
 	return -1;
 }
 
+/* Splits line at commas into f (at most max fields, blanks around each
+ * removed); the number of fields, or max + 1 when there are more. */
 static int split(char *line, char **f, int max)
 {
 	int n = 0;
-	for (char *p = line; n < max;) {
+	for (char *p = line;;) {
 		while (*p == ' ' || *p == '\t')
 			p++;
+		if (n == max)
+			return max + 1;
 		f[n++] = p;
 		char *c = strchr(p, ',');
 		if (!c)
@@ -119,33 +130,60 @@ static int split(char *line, char **f, int max)
 	return n;
 }
 
+/* A CSV of t, F, xdd_m (and T, x_m) through the project's line reader
+ * (lines.h: its line and file caps, NUL and control bytes refused, the
+ * line numbers of messages). */
 static fs_status from_csv(replay *r, const char *path, fs_error *err)
 {
-	FILE *fp = fopen(path, "r");
-	if (!fp)
-		return fs_error_set(err, FS_ERR_IO, "%s: cannot read", path);
-	char line[4096], hdr[4096];
-	char *names[64], *f[64];
-	fs_status s = FS_OK;
-	if (!fgets(hdr, sizeof hdr, fp)) {
-		fclose(fp);
+	fs_lines in;
+	fs_status s = fs_lines_open(&in, path, err);
+	if (s)
+		return s;
+	char *names[REPLAY_COLS_MAX], *f[REPLAY_COLS_MAX];
+	char *hdr = NULL, *line;
+	size_t cap = 0;
+	while (!s && (line = fs_lines_next(&in, '#', &s, err)) && !line[strspn(line, " \t")])
+		;
+	if (s) {
+		fs_lines_close(&in);
+		return s;
+	}
+	if (!line) {
+		fs_lines_close(&in);
 		return fs_error_set(err, FS_ERR_INPUT, "%s:1:1: empty file (want a "
 				    "header naming t, F and xdd_m)", path);
 	}
-	int nh = split(hdr, names, 64);
+	long hline = in.line;
+	hdr = strdup(line);
+	if (!hdr) {
+		fs_lines_close(&in);
+		return fs_error_set(err, FS_ERR_NOMEM, "replay: out of memory");
+	}
+	int nh = split(hdr, names, REPLAY_COLS_MAX);
+	if (nh > REPLAY_COLS_MAX) {
+		s = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: header: more than %d "
+				 "columns", path, hline, REPLAY_COLS_MAX);
+		goto out;
+	}
 	int ct = column(names, nh, "t"), cF = column(names, nh, "F");
 	int ca = column(names, nh, "xdd_m"), cT = column(names, nh, "T");
 	int cx = column(names, nh, "x_m");
 	if (ct < 0 || cF < 0 || ca < 0) {
-		fclose(fp);
-		return fs_error_set(err, FS_ERR_INPUT, "%s:1:1: header: columns t, F "
-				    "and xdd_m are needed (got '%s'...)", path, names[0]);
+		s = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: header: columns t, F "
+				 "and xdd_m are needed (got '%.40s'...)", path, hline, names[0]);
+		goto out;
 	}
-	size_t cap = 0;
-	for (int ln = 2; !s && fgets(line, sizeof line, fp); ln++) {
-		if (line[0] == '\n' || line[0] == '#')
+	while (!s && (line = fs_lines_next(&in, '#', &s, err))) {
+		long ln = in.line;
+		if (!line[strspn(line, " \t")])
 			continue;
-		int nf = split(line, f, 64);
+		char *row = line;
+		int nf = split(row, f, REPLAY_COLS_MAX);
+		if (nf > REPLAY_COLS_MAX) {
+			s = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: more than %d fields, "
+					 "the header has %d", path, ln, REPLAY_COLS_MAX, nh);
+			break;
+		}
 		double v[5] = {0, 0, 0, NAN, NAN};
 		int cols[5] = {ct, cF, ca, cT, cx};
 		for (int k = 0; k < 5 && !s; k++) {
@@ -153,18 +191,25 @@ static fs_status from_csv(replay *r, const char *path, fs_error *err)
 				continue;
 			char *end;
 			if (cols[k] >= nf) {
-				s = fs_error_set(err, FS_ERR_INPUT, "%s:%d:1: %d fields, the "
+				s = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: %d fields, the "
 						 "header has %d", path, ln, nf, nh);
 				break;
 			}
 			v[k] = strtod(f[cols[k]], &end);
 			if (end == f[cols[k]] || *end || !isfinite(v[k]))
-				s = fs_error_set(err, FS_ERR_INPUT, "%s:%d:%d: %s: '%s' is not "
-						 "a finite number", path, ln,
-						 (int)(f[cols[k]] - line) + 1, names[cols[k]], f[cols[k]]);
+				s = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:%d: %s: '%.40s' is "
+						 "not a finite number", path, ln,
+						 (int)(f[cols[k]] - row) + 1, names[cols[k]],
+						 f[cols[k]]);
 		}
 		if (s)
 			break;
+		if (r->n_fire == REPLAY_ROWS_MAX) {
+			s = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: more than %u samples; "
+					 "a replay holds at most that", path, ln,
+					 (unsigned)REPLAY_ROWS_MAX);
+			break;
+		}
 		if (r->n_fire == cap) {
 			cap = cap ? 2 * cap : 4096;
 			rsample *n = realloc(r->fire, cap * sizeof *n);
@@ -175,12 +220,16 @@ static fs_status from_csv(replay *r, const char *path, fs_error *err)
 			r->fire = n;
 		}
 		size_t i = r->n_fire;
-		if (i > 0 && !(v[0] > r->fire[i - 1].t))
-			s = fs_error_set(err, FS_ERR_INPUT, "%s:%d:1: t = %g does not "
+		if (i > 0 && !(v[0] > r->fire[i - 1].t)) {
+			s = fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: t = %g does not "
 					 "increase", path, ln, v[0]);
-		r->fire[r->n_fire++] = (rsample){v[0], v[1], v[2], v[3], v[4], i + 1};
+			break;
+		}
+		r->fire[r->n_fire++] = (rsample){v[0], v[1], v[2], v[3], v[4], i + 1, ln};
 	}
-	fclose(fp);
+out:
+	free(hdr);
+	fs_lines_close(&in);
 	if (s)
 		return s;
 	if (r->n_fire < 2)
@@ -188,14 +237,14 @@ static fs_status from_csv(replay *r, const char *path, fs_error *err)
 	double h = (r->fire[r->n_fire - 1].t - r->fire[0].t) / (double)(r->n_fire - 1);
 	for (size_t i = 1; i < r->n_fire; i++)
 		if (fabs(r->fire[i].t - r->fire[i - 1].t - h) > 1e-6 * h)
-			return fs_error_set(err, FS_ERR_INPUT, "%s:%zu:1: samples are not "
-					    "equally spaced (step %g s, mean %g s)", path, i + 2,
-					    r->fire[i].t - r->fire[i - 1].t, h);
+			return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: samples are not "
+					    "equally spaced (step %g s, mean %g s)", path,
+					    r->fire[i].line, r->fire[i].t - r->fire[i - 1].t, h);
 	if (!period_ok(h))
-		return fs_error_set(err, FS_ERR_INPUT, "%s:3:1: t: the rows are %g s "
+		return fs_error_set(err, FS_ERR_INPUT, "%s:%ld:1: t: the rows are %g s "
 				    "apart; a replay runs at %g to %g Hz (rows %g to %g s "
-				    "apart)", path, h, FS_LIVE_RATE_MIN, FS_LIVE_RATE_MAX,
-				    1 / FS_LIVE_RATE_MAX, 1 / FS_LIVE_RATE_MIN);
+				    "apart)", path, r->fire[1].line, h, FS_LIVE_RATE_MIN,
+				    FS_LIVE_RATE_MAX, 1 / FS_LIVE_RATE_MAX, 1 / FS_LIVE_RATE_MIN);
 	r->period = h;
 	r->warm = malloc(sizeof *r->warm);
 	if (!r->warm)

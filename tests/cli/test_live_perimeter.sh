@@ -254,4 +254,52 @@ grep -q "DAMAGED TAIL at byte $(stat -c %s "$TMP/ten.log"): no block magic" "$TM
 if [ -z "$why" ]; then pass "log of a log + a 2 GB hole: exit 1, the hole is the damaged tail, peak RSS ${kb} kB (< 64 MB) (D20)"; else flunk "sparse log" "$why"; fi
 rm -f "$TMP/sparse.log"
 
+# D19: the replay CSV through the project's line reader
+python3 - "$TMP" <<'PY'
+import sys
+d = sys.argv[1]
+rows = ['%.6f,%g,%g' % (i * 5e-5, 10.0 * (i % 7), -1.0 * (i % 5)) for i in range(1200)]
+# a line of 5000 bytes (an extra column): one row, not two
+open(d + '/long.csv', 'w').write('t,F,xdd_m,note\n' + '\n'.join(r + ',' + 'x' * (5000 if i == 3 else 1) for i, r in enumerate(rows)) + '\n')
+# a NUL byte on line 5
+b = ('t,F,xdd_m\n' + '\n'.join(rows) + '\n').encode()
+k = b.index(b'\n', b.index(b'\n', b.index(b'\n', b.index(b'\n') + 1) + 1) + 1) + 3
+open(d + '/nul.csv', 'wb').write(b[:k] + b'\0' + b[k + 1:])
+# 100 columns, xdd_m the 80th: read by name, whatever the count
+names = ['c%d' % i for i in range(100)]
+names[0], names[40], names[79] = 't', 'F', 'xdd_m'
+out = [','.join(names)]
+for i in range(1200):
+    v = ['0'] * 100
+    v[0], v[40], v[79] = '%.6f' % (i * 5e-5), '%g' % (10.0 * (i % 7)), '%g' % (-1.0 * (i % 5))
+    out.append(','.join(v))
+open(d + '/wide.csv', 'w').write('\n'.join(out) + '\n')
+# a bad number after comment lines: its own line number
+open(d + '/lineno.csv', 'w').write('# a comment\nt,F,xdd_m\n# another\n\n' + '\n'.join(rows[:5]) + '\n0.5,abc,0\n')
+# more rows than a replay holds
+with open(d + '/many.csv', 'w') as f:
+    f.write('t,F,xdd_m\n')
+    f.write(''.join('%d,0,0\n' % i for i in range(4194400)))
+PY
+printf 't,F,xdd_m\n' >"$TMP/narrow.csv"
+python3 -c "print('\n'.join('%.6f,%g,%g' % (i * 5e-5, 10.0 * (i % 7), -1.0 * (i % 5)) for i in range(1200)))" >>"$TMP/narrow.csv"
+run_t 20 live $P --backend "replay:$TMP/narrow.csv" --free-run --json "$TMP/narrow.json"
+run_t 20 live $P --backend "replay:$TMP/long.csv" --free-run --json "$TMP/j"
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/err")"
+[ -z "$why" ] && [ "$(python3 -c "import json; a=json.load(open('$TMP/narrow.json')); b=json.load(open('$TMP/j')); print(a['firing_samples'] == b['firing_samples'] == 1200, a['x0_pp'] == b['x0_pp'])")" != "True True" ] && why="not the same replay: $(head -c 200 "$TMP/j")"
+if [ -z "$why" ]; then pass "replay CSV with a 5000-byte line: one row, 1200 samples, the same firing (D19)"; else flunk "long CSV line" "$why"; fi
+run_t 5 live $P --backend "replay:$TMP/nul.csv" --free-run
+expect "replay CSV with a NUL byte: refused at file:line:col, exit 2 (D19)" 2 "nul.csv:5:3: NUL byte"
+run_t 20 live $P --backend "replay:$TMP/wide.csv" --free-run --json "$TMP/j"
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/err")"
+[ -z "$why" ] && [ "$(python3 -c "import json; a=json.load(open('$TMP/narrow.json')); b=json.load(open('$TMP/j')); print(a['x0_pp'] == b['x0_pp'])")" != "True" ] && why="not the same replay"
+if [ -z "$why" ]; then pass "replay CSV of 100 columns, xdd_m the 80th: the same firing as the narrow CSV (D19)"; else flunk "wide CSV" "$why"; fi
+run_t 5 live $P --backend "replay:$TMP/lineno.csv" --free-run
+expect "replay CSV: a bad number after comments and a blank line is named at its own line (D19)" 2 "lineno.csv:10:[0-9]*: F: 'abc'"
+run_t 10 live $P --backend "replay:$TMP/many.csv" --free-run
+expect "replay CSV of 4.2 M rows: refused at the first row past the cap, exit 2 (D19)" 2 "many.csv:4194306:1: more than 4194304 samples"
+rm -f "$TMP/many.csv"
+
 finish
