@@ -38,6 +38,7 @@ fs_sources = files(
   'preset.c',
   'run.c',
   'safefile.c',
+  'sha256.c',
   'stabilizer.c',
   'sweep.c',
   'status.c',

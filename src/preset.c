@@ -1523,6 +1523,19 @@ static void save_uncertainty(FILE *fp, const fs_unc_spec *u)
 	}
 }
 
+fs_status fs_preset_write_stream(const fs_config *cfg, FILE *fp, fs_error *err)
+{
+	if (cfg->model.attach < 0 || cfg->model.attach >= cfg->model.n_masses)
+		return fs_error_set(err, FS_ERR_INPUT, "save: the model has no attach mass");
+	fprintf(fp, "# written by flightstand; the model is inline\nname: ");
+	yaml_str(fp, cfg->name[0] ? cfg->name : "flightstand preset");
+	fputc('\n', fp);
+	save_model(fp, cfg);
+	save_rest(fp, cfg);
+	save_uncertainty(fp, &cfg->uncertainty);
+	return FS_OK;
+}
+
 fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 {
 	if (cfg->model.attach < 0 || cfg->model.attach >= cfg->model.n_masses)
@@ -1532,12 +1545,7 @@ fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 	if (st)
 		return st;
 	FILE *fp = fs_safefile_stream(sf);
-	fprintf(fp, "# written by flightstand; the model is inline\nname: ");
-	yaml_str(fp, cfg->name[0] ? cfg->name : "flightstand preset");
-	fputc('\n', fp);
-	save_model(fp, cfg);
-	save_rest(fp, cfg);
-	save_uncertainty(fp, &cfg->uncertainty);
+	fs_preset_write_stream(cfg, fp, err);
 	/* keep the old file as path~, then temp file, checked writes, fsync,
 	 * rename: a failed save loses nothing and a mistaken one can be undone */
 	st = keep_previous(path, err);

@@ -12,6 +12,8 @@
 #ifndef FS_PRESET_H
 #define FS_PRESET_H
 
+#include <stdio.h>
+
 #include "config.h"
 #include "status.h"
 
@@ -69,6 +71,10 @@ fs_status fs_preset_write_values(const char *src_path, const char *dst_path,
  * motor, strut, thrust, stabilizer, reference, actuator, sensors, run,
  * checks, sweep.  Table thrust files are written as the path cfg holds. */
 fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err);
+
+/* The text fs_preset_save writes, to fp (a memory stream: a live log keeps
+ * it); FS_ERR_INPUT as fs_preset_save.  The caller checks fp's writes. */
+fs_status fs_preset_write_stream(const fs_config *cfg, FILE *fp, fs_error *err);
 
 /* Space-separated list of the paths fs_preset_set accepts (static). */
 const char *fs_preset_paths(void);

@@ -25,6 +25,7 @@
 #include "interlock.h"
 #include "live.h"
 #include "livelog.h"
+#include "sha256.h"
 #include "preset.h"
 #include "ring.h"
 #include "run.h"
@@ -235,6 +236,21 @@ static const char *tmp_path(const char *name)
 	snprintf(buf[k], sizeof buf[k], "%s/fs-test-live-%ld-%s",
 		 getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp", (long)getpid(), name);
 	return buf[k];
+}
+
+/* SHA-256 against FIPS 180-4's examples (the one-block "abc", the
+ * two-block 448-bit message) and the empty string's digest. */
+static void sha256_vectors(void **state)
+{
+	(void)state;
+	char h[65];
+	fs_sha256_hex("abc", 3, h);
+	assert_string_equal(h, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+	const char *m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+	fs_sha256_hex(m, strlen(m), h);
+	assert_string_equal(h, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+	fs_sha256_hex("", 0, h);
+	assert_string_equal(h, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 static void log_roundtrip_and_damage(void **state)
@@ -822,6 +838,7 @@ int main(void)
 		cmocka_unit_test(live_preset_section),
 		cmocka_unit_test(interlock_ramp_never_steps),
 		cmocka_unit_test(interlock_each_check),
+		cmocka_unit_test(sha256_vectors),
 		cmocka_unit_test(log_roundtrip_and_damage),
 		cmocka_unit_test(sim_reproduces_offline),
 		cmocka_unit_test(critical_period_holds_live),

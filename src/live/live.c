@@ -29,7 +29,9 @@
 
 #include "discrete.h"
 #include "livelog.h"
+#include "preset.h"
 #include "safefile.h"
+#include "sha256.h"
 #include "margins.h"
 #include "standloop.h"
 #include "thrust.h"
@@ -105,6 +107,7 @@ struct fs_live {
 	fs_live_opts opts;
 	fs_rig_spec spec;
 	char *log_path;
+	char *config_text;  /* the log's config block (make_config), or NULL */
 };
 
 void fs_live_opts_default(fs_live_opts *o)
@@ -732,7 +735,8 @@ static fs_status session(live *L, fs_live_result *r, fs_error *err)
 	fs_log_info info;
 	if (!s) {
 		info_fill(L, L->cfg, &info);
-		s = fs_log_writer_start(o->log_path, L->ring, &info, keep, tick, L, &L->w, err);
+		s = fs_log_writer_start_config(o->log_path, L->ring, &info, L->config_text,
+					       keep, tick, L, &L->w, err);
 	}
 	const fs_live_spec *l = &L->cfg->live;
 	fs_rt_request req = {o->fifo, (int)l->priority, (int)l->cpu, true};
@@ -822,6 +826,65 @@ static fs_status check_bounds(const fs_config *cfg, const fs_live_opts *o,
 	return FS_OK;
 }
 
+/* What ran, for the log's config block (docs/live.md, "What ran"): the
+ * program, the preset's path, its overrides as given, the options that
+ * stand in for preset fields, then the resolved preset (fs_preset_save's
+ * YAML with the options applied: --rate as live.rate, --duration as
+ * live.duration) after a "--- preset" line, with its SHA-256. */
+static fs_status make_config(const fs_config *cfg, const fs_live_opts *o, char **out,
+			     fs_error *err)
+{
+	*out = NULL;
+	fs_config *c = malloc(sizeof *c);
+	char *yaml = NULL, *text = NULL;
+	size_t yn = 0, tn = 0;
+	FILE *fp = c ? open_memstream(&yaml, &yn) : NULL;
+	if (!fp) {
+		free(c);
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	*c = *cfg;
+	if (o->rate_hz > 0)
+		c->live.rate_hz = o->rate_hz;
+	if (o->duration_s > 0)
+		c->live.duration_s = o->duration_s;
+	fs_status s = fs_preset_write_stream(c, fp, err);
+	bool bad = ferror(fp);
+	free(c);
+	if (fclose(fp) != 0 || bad)
+		s = s ? s : fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	if (s) {
+		free(yaml);
+		return s;
+	}
+	char sha[65];
+	fs_sha256_hex(yaml, yn, sha);
+	fp = open_memstream(&text, &tn);
+	if (!fp) {
+		free(yaml);
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	fprintf(fp, "program: %s\npreset_path: %s\n", o->program ? o->program : "",
+		cfg->path);
+	for (int i = 0; i < o->n_overrides; i++)
+		fprintf(fp, "override: %s\n", o->overrides[i]);
+	if (o->rate_hz > 0)
+		fprintf(fp, "option: --rate %.17g\n", o->rate_hz);
+	if (o->duration_s > 0)
+		fprintf(fp, "option: --duration %.17g\n", o->duration_s);
+	fprintf(fp, "backend: %s\npreset_sha256: %s\n--- preset\n", o->rig ? o->rig : "sim",
+		sha);
+	fwrite(yaml, 1, yn, fp);
+	bad = ferror(fp);
+	free(yaml);
+	if (fclose(fp) != 0 || bad) {
+		free(text);
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	*out = text;
+	return FS_OK;
+}
+
 fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **out,
 			 fs_error *err)
 {
@@ -837,9 +900,17 @@ fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **
 		free(L);
 		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
 	}
+	if (o->log_path && (s = make_config(cfg, o, &L->config_text, err))) {
+		free(L->log_path);
+		free(L);
+		return s;
+	}
 	L->cfg_copy = *cfg;
 	L->opts = *o;
 	L->opts.log_path = L->log_path;
+	L->opts.program = NULL; /* in config_text; not kept */
+	L->opts.overrides = NULL;
+	L->opts.n_overrides = 0;
 	L->spec = spec;
 	L->opts.rig = NULL; /* the resolved spec is L->spec */
 	L->cfg = &L->cfg_copy;
@@ -931,6 +1002,7 @@ void fs_live_free(fs_live **p)
 	pthread_cond_destroy(&L->cv);
 	pthread_mutex_destroy(&L->mu);
 	free(L->log_path);
+	free(L->config_text);
 	free(L);
 	*p = NULL;
 }

@@ -86,6 +86,12 @@ typedef struct {
 				      cycles, so a 3 s firing takes about 3 s:
 				      a demonstration on a machine that cannot
 				      hold the period (a classroom laptop) */
+	const char *program;       /* what runs the session ("flightstand
+				      0.1.0"), for the log's config block  */
+	const char *const *overrides; /* the preset's overrides as the user
+				      gave them ("reference.e=0.95"), for
+				      the log's config block (n_overrides) */
+	int n_overrides;
 	fs_monitor *monitor;       /* NULL, or a front end's monitor
 				      (monitor.h; one per session): fed by
 				      the log writer, never by the loop      */

@@ -120,6 +120,23 @@ static void put_block(fs_log_writer *w, uint32_t type, uint64_t first,
 		w->bytes += sizeof h + size;
 }
 
+/* A block larger than the writer's buffer (the config text): header, then
+ * payload, before the writer thread starts. */
+static void put_large(fs_log_writer *w, uint32_t type, const void *payload, uint32_t size)
+{
+	if (w->fd < 0 || w->io_errno)
+		return;
+	block_header h;
+	header_make(&h, type, w->seq++, 0, payload, size);
+	int e = write_all(w->fd, &h, sizeof h);
+	if (!e)
+		e = write_all(w->fd, payload, size);
+	if (e)
+		w->io_errno = e;
+	else
+		w->bytes += sizeof h + size;
+}
+
 static void flush_records(fs_log_writer *w)
 {
 	if (w->n == 0)
@@ -194,6 +211,19 @@ fs_status fs_log_writer_start(const char *path, fs_ring *ring,
 			      fs_log_tick_fn tick, void *ud,
 			      fs_log_writer **out, fs_error *err)
 {
+	return fs_log_writer_start_config(path, ring, info, NULL, fn, tick, ud, out, err);
+}
+
+fs_status fs_log_writer_start_config(const char *path, fs_ring *ring,
+				     const fs_log_info *info, const char *config,
+				     fs_log_rec_fn fn, fs_log_tick_fn tick, void *ud,
+				     fs_log_writer **out, fs_error *err)
+{
+	size_t config_n = config ? strlen(config) : 0;
+	if (config_n > FS_LOG_PAYLOAD_MAX)
+		return fs_error_set(err, FS_ERR_INPUT, "log: the configuration text is "
+				    "%zu bytes, over the %u a log block holds", config_n,
+				    FS_LOG_PAYLOAD_MAX);
 	*out = NULL;
 	fs_log_writer *w = calloc(1, sizeof *w);
 	if (!w)
@@ -219,6 +249,8 @@ fs_status fs_log_writer_start(const char *path, fs_ring *ring,
 			return s;
 		}
 		put_block(w, FS_LOG_INFO, 0, info, sizeof *info);
+		if (config)
+			put_large(w, FS_LOG_CONFIG, config, (uint32_t)config_n);
 		if (w->io_errno) {
 			fs_status s = fs_error_set(err, FS_ERR_IO, "%s: cannot write the log: %s",
 						   path, strerror(w->io_errno));
@@ -562,6 +594,8 @@ struct fs_log_acc {
 	fs_hist h[2];
 	bool any, started;
 	double last_cmd;
+	double k_F, k_T;          /* the last new sample's F and T           */
+	double x0_lo, x0_hi, T_hi;
 };
 
 fs_status fs_log_acc_create(fs_log_acc **out, fs_error *err)
@@ -582,6 +616,26 @@ void fs_log_acc_add(fs_log_acc *a, double hold, const fs_live_rec *r)
 		o->tare_F = r->F;
 		o->tare_xdd_m = r->xdd_m;
 		return;
+	}
+	if (r->flags & FS_REC_F_NEW) {
+		a->k_F = r->F;
+		a->k_T = r->T_true;
+	}
+	if (r->flags & FS_REC_F_STEPPED) {
+		if (!o->have_firing) {
+			o->have_firing = o->T_measured = true;
+			a->x0_lo = a->x0_hi = r->x0;
+			o->F_max = a->k_F - o->tare_F;
+			a->T_hi = a->k_T;
+		}
+		a->x0_lo = fmin(a->x0_lo, r->x0);
+		a->x0_hi = fmax(a->x0_hi, r->x0);
+		o->F_max = fmax(o->F_max, a->k_F - o->tare_F);
+		a->T_hi = fmax(a->T_hi, a->k_T);
+		double e = fabs(r->T_ind - a->k_T);
+		o->T_measured &= isfinite(a->k_T);
+		if (e > o->T_ind_err_max)
+			o->T_ind_err_max = e;
 	}
 	bool gap = a->any && r->cycle != o->last_cycle + 1;
 	if (!a->any)
@@ -617,6 +671,13 @@ void fs_log_acc_add(fs_log_acc *a, double hold, const fs_live_rec *r)
 void fs_log_acc_finish(fs_log_acc *a, const fs_log *l, fs_log_summary *out)
 {
 	fs_log_summary *o = &a->o;
+	if (o->have_firing) {
+		o->x0_pp = a->x0_hi - a->x0_lo;
+		if (!o->T_measured)
+			o->T_ind_err_max = o->T_ind_err_rel = NAN;
+		else
+			o->T_ind_err_rel = a->T_hi > 0 ? o->T_ind_err_max / a->T_hi : 0;
+	}
 	o->lost_total = o->lost;
 	if (l->has_end) {
 		const fs_log_end *e = &l->end;

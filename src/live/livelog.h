@@ -15,7 +15,8 @@
  *     u32 block sequence number (0, 1, ...), u64 first cycle of the block
  *     (records) or 0, u32 CRC-32 (IEEE 802.3, the zlib/PNG one) of the
  *     payload, u32 CRC-32 of the header's first 28 bytes
- *   payload: type 1 (first block) fs_log_info; type 2 an array of
+ *   payload: type 1 (first block) fs_log_info; type 4 (the second, when
+ *     there is one) the configuration text; type 2 an array of
  *     fs_live_rec; type 3 (last block of a clean close) fs_log_end.
  * A block whose magic, sequence, size or either CRC is wrong, or that is
  * cut short, is never misread: the reader reports it as a gap and
@@ -131,6 +132,14 @@ fs_status fs_log_writer_start(const char *path, fs_ring *ring,
 			      fs_log_tick_fn tick, void *ud,
 			      fs_log_writer **out /* OUT */, fs_error *err);
 
+/* As fs_log_writer_start, with config (NULL: none) written as the config
+ * block right after the info: the text of what ran (live.c writes the
+ * resolved preset with its provenance, docs/live.md "What ran"). */
+fs_status fs_log_writer_start_config(const char *path, fs_ring *ring,
+				     const fs_log_info *info, const char *config,
+				     fs_log_rec_fn fn, fs_log_tick_fn tick, void *ud,
+				     fs_log_writer **out /* OUT */, fs_error *err);
+
 /* Drains the ring, writes the last records and (end not NULL) the end
  * block, fsyncs, closes and joins; FS_ERR_IO if any write failed. */
 fs_status fs_log_writer_finish(fs_log_writer **w, const fs_log_end *end,
@@ -192,6 +201,12 @@ typedef struct {
 	double tare_F, tare_xdd_m;
 	double max_cmd_step;      /* largest |x0_cmd change| between cycles   */
 	double lat_us[4], cmp_us[4]; /* p50, p99, p99.9, max                  */
+	/* the firing's metrics, as the session reduces them (run.h's
+	   fs_summary): over the stepped records, F tared, the held last new
+	   sample; T_ind's error relative to the peak of the recorded T */
+	bool have_firing;
+	double x0_pp, F_max, T_ind_err_max, T_ind_err_rel;
+	bool T_measured;          /* every stepped sample had a finite T     */
 } fs_log_summary;
 
 /* The summary as the records stream past (fs_log_scan's callback): add

@@ -302,4 +302,35 @@ run_t 10 live $P --backend "replay:$TMP/many.csv" --free-run
 expect "replay CSV of 4.2 M rows: refused at the first row past the cap, exit 2 (D19)" 2 "many.csv:4194306:1: more than 4194304 samples"
 rm -f "$TMP/many.csv"
 
+# ---- 6. the log says what ran
+
+# a firing with an override; `log` prints its metrics and what ran, and
+# `log --preset` writes the embedded preset back: re-run with no override,
+# the x0 command of every firing sample is the same to the bit
+run_t 30 live $P --backend sim --free-run --duration 0.5 --set reference.e=0.95 --log "$TMP/e.log" --json "$TMP/e.json"
+run_t 10 log "$TMP/e.log" --preset "$TMP/out.yaml" --json "$TMP/ej"
+why=""
+[ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/err")"
+grep -q "ran: override: reference.e=0.95" "$TMP/out" || why="$why; no override listed"
+grep -q "ran: preset_sha256: $(sha256sum <"$TMP/out.yaml" | cut -c1-64)" "$TMP/out" || why="$why; the SHA-256 is not the written preset's (sha256sum)"
+grep -q "ran: program: flightstand " "$TMP/out" || why="$why; no program version"
+[ "$(python3 -c "import json; a=json.load(open('$TMP/e.json')); b=json.load(open('$TMP/ej')); print(a['x0_pp'] == b['x0_pp'], a['F_max'] == b['F_max'], b['T_measured'])")" = "True True True" ] || why="$why; log metrics differ from the run's: $(head -c 300 "$TMP/ej")"
+grep -q "firing: x0 peak to peak 0.21068, F max 3888.5" "$TMP/out" || why="$why; $(grep firing "$TMP/out")"
+if [ -z "$why" ]; then pass "log: the firing's metrics as the run gave them, the override, the program, the preset's SHA-256 (item 6)"; else flunk "log says what ran" "$why"; fi
+run_t 30 live "$TMP/out.yaml" --backend sim --free-run --log "$TMP/e2.log"
+[ "$rc" -eq 0 ] || flunk "re-run of log --preset" "exit $rc: $(head -c 300 "$TMP/err")"
+run_t 10 log "$TMP/e.log" --csv "$TMP/e.csv"
+run_t 10 log "$TMP/e2.log" --csv "$TMP/e2.csv"
+cmp=$(python3 - "$TMP/e.csv" "$TMP/e2.csv" <<'PY'
+import csv, sys, struct
+def cmds(p):
+    return [struct.pack('<d', float(r['x0_cmd'])) for r in csv.DictReader(open(p)) if int(r['flags']) & 64]
+a, b = cmds(sys.argv[1]), cmds(sys.argv[2])
+print(len(a), len(b), a == b)
+PY
+)
+[ "$cmp" = "10001 10001 True" ] && pass "live on log --preset's file: the same 10001 x0 commands to the bit, with no --set (item 6)" || flunk "re-run bit for bit" "$cmp"
+run_t 5 log "$TMP/e.log" --preset "$TMP/e.log"
+expect "log L --preset L: refused, exit 2 (D12)" 2 "is the log itself"
+
 finish

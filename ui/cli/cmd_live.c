@@ -384,6 +384,9 @@ static int run(const live_args *a, fs_config *cfg)
 	o.check_margins = !a->no_margins;
 	o.free_run = a->free_run;
 	o.paced = a->paced;
+	o.program = "flightstand " FS_VERSION;
+	o.overrides = (const char *const *)a->co->sets.v;
+	o.n_overrides = (int)a->co->sets.n;
 	fs_live_result *r = calloc(1, sizeof *r);
 	fs_error err;
 	fs_error_clear(&err);

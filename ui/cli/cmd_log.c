@@ -16,6 +16,7 @@
 #include "json.h"
 #include "livelog.h"
 #include "safefile.h"
+#include "sha256.h"
 
 static void csv_header(FILE *fp)
 {
@@ -103,6 +104,14 @@ static void write_json(FILE *fp, const char *path, const fs_log *l,
 	}
 	json_arr_close(&w);
 	json_num(&w, "max_cmd_step", s->max_cmd_step);
+	if (s->have_firing) {
+		json_num(&w, "x0_pp", s->x0_pp);
+		json_num(&w, "F_max", s->F_max);
+		json_num(&w, "T_ind_err_max", s->T_ind_err_max);
+		json_num(&w, "T_ind_err_rel", s->T_ind_err_rel);
+		json_bool(&w, "T_measured", s->T_measured);
+	}
+	json_bool(&w, "has_config", l->config != NULL);
 	const char *q[4] = {"p50", "p99", "p99_9", "max"};
 	json_obj_open(&w, "latency_us");
 	for (int i = 0; i < 4; i++)
@@ -168,6 +177,27 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 		       s->trip_xdd_m);
 	else
 		printf("  no trip\n");
+	if (s->have_firing && s->T_measured)
+		printf("  firing: x0 peak to peak %.5f, F max %.1f, T_ind error %.2f %% "
+		       "of peak\n", s->x0_pp, s->F_max, 100 * s->T_ind_err_rel);
+	else if (s->have_firing)
+		printf("  firing: x0 peak to peak %.5f, F max %.1f, T_ind error not "
+		       "measured (no T from the rig)\n", s->x0_pp, s->F_max);
+	if (l->config) {
+		/* what ran: the config block's lines before the preset */
+		const char *e = strstr(l->config, "\n--- preset\n");
+		size_t n = e ? (size_t)(e - l->config) : strlen(l->config);
+		char line[FS_PATH_MAX + 64];
+		for (const char *p = l->config; p < l->config + n;) {
+			const char *q = memchr(p, '\n', (size_t)(l->config + n - p));
+			size_t k = q ? (size_t)(q - p) : (size_t)(l->config + n - p);
+			char raw[FS_PATH_MAX + 64];
+			snprintf(raw, sizeof raw, "%.*s", (int)(k < sizeof raw ? k : sizeof raw - 1), p);
+			printf("  ran: %s\n", clean(raw, line, sizeof line));
+			p += k + 1;
+		}
+	} else
+		printf("  no configuration block: a log of an older flightstand\n");
 	printf("  largest command step %.3g (limit %.3g per period)\n",
 	       s->max_cmd_step, l->info.rate_limit * l->info.period_s);
 	printf("  latency us p50 %.2f p99 %.2f p99.9 %.2f max %.2f\n", s->lat_us[0],
@@ -177,6 +207,33 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 }
 
 extern const cli_cmd cli_cmd_log;
+
+typedef struct {
+	const char *preset;
+} log_args;
+
+/* --preset FILE: the config block's preset, through the one safe write;
+ * CLI_OK, or the exit status of a log without one or a failed write. */
+static int write_preset(const fs_log *l, const char *path)
+{
+	const char *e = l->config ? strstr(l->config, "\n--- preset\n") : NULL;
+	if (!e)
+		return cli_fail(FS_ERR_INPUT, "--preset: the log holds no configuration "
+				"block (a log of an older flightstand, or it was damaged)");
+	const char *yaml = e + strlen("\n--- preset\n");
+	size_t n = strlen(yaml);
+	/* the digest the log keeps: the text is the one that ran */
+	const char *h = strstr(l->config, "preset_sha256: ");
+	char sha[65];
+	fs_sha256_hex(yaml, n, sha);
+	if (!h || h > e || strncmp(h + 15, sha, 64) != 0)
+		return cli_fail(FS_ERR_INPUT, "--preset: the embedded preset does not "
+				"match its SHA-256; not written");
+	fs_error err;
+	fs_error_clear(&err);
+	fs_status s = fs_safefile_write(path, yaml, n, &err);
+	return s ? cli_fail(s, err.msg) : CLI_OK;
+}
 
 /* One pass over the file: each record into the summary and the CSV. */
 typedef struct {
@@ -197,8 +254,9 @@ static bool take(const fs_live_rec *r, void *ud)
 static int cmd_log(int argc, char **argv, const cli_common *co)
 {
 	const char *file = NULL, *csv = co->csv, *json = co->json;
+	log_args a = {0};
 	cli_list ops;
-	int prc = cli_parse(&cli_cmd_log, argc, argv, NULL, &ops);
+	int prc = cli_parse(&cli_cmd_log, argc, argv, &a, &ops);
 	if (prc)
 		return prc;
 	if (ops.n > 1) {
@@ -209,8 +267,9 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 	if (!ops.n)
 		return cli_usage_error(&cli_cmd_log, "missing FILE");
 	file = ops.v[0];
-	const char *outs[2] = {csv, json}, *names[2] = {"--csv", "--json"};
-	for (int i = 0; i < 2; i++)
+	const char *outs[3] = {csv, json, a.preset};
+	const char *names[3] = {"--csv", "--json", "--preset"};
+	for (int i = 0; i < 3; i++)
 		if (outs[i] && strcmp(outs[i], "-") && fs_file_same(outs[i], file)) {
 			char msg[FS_PATH_MAX + 64];
 			snprintf(msg, sizeof msg, "%s: %s is the log itself; write it to "
@@ -258,14 +317,24 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 				rc = CLI_FAILURE;
 		}
 	}
+	if (a.preset) {
+		int prc2 = write_preset(&l, a.preset);
+		if (prc2)
+			rc = prc2;
+	}
 	fs_log_clear(&l);
 	return rc;
 }
 
-static const cli_opt log_options[] = { CLI_END };
+static const cli_opt log_options[] = {
+	CLI_STRING("--preset", log_args, preset, "FILE", "write the preset the "
+		   "firing ran (embedded in the log, every override applied) to "
+		   "FILE, to re-run it: `flightstand live FILE --backend ...`"),
+	CLI_END
+};
 
 const cli_cmd cli_cmd_log = {
-	"log", cmd_log, "FILE",
+	"log", cmd_log, "FILE [{--preset}]",
 	"verify a live log, summarise it and export its samples",
 	log_options, CLI_O_CSV | CLI_O_JSON, 0
 };
