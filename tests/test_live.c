@@ -788,7 +788,9 @@ static void handle_disarms(void **state)
 	assert_false(r->armed);
 	assert_non_null(strstr(r->refusal, "aborted by the operator before arming"));
 	assert_int_equal(r->firing_samples, 0);
-	assert_true(r->cycles >= 8); /* the warm-up ran */
+	/* an abort ends the warm-up where it is (a signal during a long one
+	   must not wait for its end), and nothing was stepped */
+	assert_true(r->cycles >= 1);
 	fs_live_free(&L);
 }
 

@@ -139,7 +139,7 @@ bad "a flag given =VALUE is refused" "flightstand live: --no-fifo: takes no valu
 	-- live presets/kroeger-ch7.yaml --backend sim --no-fifo=1
 bad "--thread=2 names --thread and suggests --threads" "flightstand sweep: --thread: unknown option" \
 	"did you mean '--threads'?" -- sweep presets/kroeger-ch7.yaml --thread=2
-bad "--rate= with a bad value names the option" "flightstand live: --rate: expected a rate in (0, 1e6] Hz" \
+bad "--rate= with a bad value names the option" "flightstand live: --rate: expected a rate in [1, 1e6] Hz" \
 	-- live presets/kroeger-ch7.yaml --backend=sim --rate=0
 bad "--json= (an empty value) is a value, not a missing one" "flightstand run: --json: given twice" \
 	-- run presets/kroeger-ch7.yaml --json= --json=b

@@ -152,20 +152,19 @@ done
 run_t 20 live $P --backend sim --free-run --duration 0.05 --inject stall:1000x5@10 --json "$TMP/j"
 expect "--inject stall:1000x5@10 (5 ms of stalls) is still taken, exit 0" 0
 
-# D3: a signal during a long warm-up ends the session at once
-"$FS" live $P --backend sim --no-fifo --set live.warmup=30 >"$TMP/out" 2>"$TMP/err" </dev/null &
-pid=$!
-sleep 0.5
-t0=$(date +%s%N)
-kill -INT $pid
-( sleep 5; kill -KILL $pid 2>/dev/null ) &
-killer=$!
-wait $pid
-rc=$?
-kill $killer 2>/dev/null
-wait $killer 2>/dev/null
-ms=$(( ($(date +%s%N) - t0) / 1000000 ))
-expect "SIGINT during a 30 s warm-up: refused to arm, exit 1, ended in ${ms} ms (< 5 s) (D3)" 1 "aborted by the operator before arming"
+# D3: a signal during a long warm-up ends the session at once (SIGINT and
+# SIGTERM; timeout(1) forwards the signal it gets and kills at 8 s)
+for sig in INT TERM; do
+	timeout -s KILL 8 "$FS" live $P --backend sim --no-fifo --set live.warmup=30 >"$TMP/out" 2>"$TMP/err" </dev/null &
+	pid=$!
+	sleep 0.5
+	t0=$(date +%s%N)
+	kill -$sig $pid
+	wait $pid
+	rc=$?
+	ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+	expect "SIG$sig during a 30 s warm-up: refused to arm, exit 1, ended in ${ms} ms (< 5 s) (D3)" 1 "aborted by the operator before arming"
+done
 
 # D18: a rig that does not know the thrust (a CSV of t, F, xdd_m only):
 # the T_ind error is "not measured", its check no failure
