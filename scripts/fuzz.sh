@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 SECONDS_TOTAL=${1:-600}
 CLANG=${CLANG:-clang-14}
 JOBS=${FUZZ_JOBS:-$(nproc)}
-TARGETS=(preset set thrust points lint poly keys)
+TARGETS=(preset set thrust points lint poly keys proto livelog)
 command -v "$CLANG" >/dev/null || {
 	echo "fuzz.sh: $CLANG not found (apt-get install clang-14 libclang-rt-14-dev)" >&2
 	exit 2

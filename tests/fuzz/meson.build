@@ -15,6 +15,8 @@ fuzz_targets = {
   'lint' : [[], ['corpus/lint']],
   'poly' : [[fs_cli_dep], ['corpus/poly', 'regress/poly']],
   'keys' : [[], ['corpus/keys', 'regress/keys']],
+  'proto' : [[], ['corpus/proto']],
+  'livelog' : [[], ['corpus/livelog']],
 }
 fuzz_c_args = ['-DFS_FUZZ_PRESET="' + src / 'presets/kroeger-ch7.yaml' + '"']
 foreach name, t : fuzz_targets
