@@ -330,8 +330,37 @@ static void end_session(fs_rigsrv *s, const char *why)
 		s->done = true;
 }
 
+/* A running session belongs to the computer that said HELLO: anyone
+ * else's HELLO is refused with a FAULT to its sender alone, and the
+ * session goes on (docs/live-protocol.md, "datagrams from anyone else are
+ * ignored"). */
+static void refuse_busy(fs_rigsrv *s, const struct sockaddr_in *from)
+{
+	fs_msg m;
+	memset(&m, 0, sizeof m);
+	m.type = FS_MSG_FAULT;
+	m.seq = ++s->ctl_seq;
+	m.u.fault.code = 2;
+	char a[INET_ADDRSTRLEN] = "?";
+	inet_ntop(AF_INET, &s->peer.sin_addr, a, sizeof a);
+	snprintf(m.u.fault.text, sizeof m.u.fault.text, "busy: serving %.20s:%u", a,
+		 (unsigned)ntohs(s->peer.sin_port));
+	m.t_ns = (uint64_t)fs_rt_now_ns();
+	uint8_t buf[FS_PROTO_MAX];
+	size_t n = fs_proto_encode(&m, buf, sizeof buf);
+	sendto(s->fd, buf, n, MSG_DONTWAIT | MSG_NOSIGNAL, (const struct sockaddr *)from,
+	       sizeof *from);
+	logf_(s, "# HELLO from another computer refused: %s\n", m.u.fault.text);
+}
+
 static void on_hello(fs_rigsrv *s, const fs_msg *m, const struct sockaddr_in *from)
 {
+	bool same = s->have_peer && from->sin_addr.s_addr == s->peer.sin_addr.s_addr &&
+		    from->sin_port == s->peer.sin_port;
+	if (s->running && !same) {
+		refuse_busy(s, from);
+		return;
+	}
 	s->peer = *from;
 	s->have_peer = true;
 	if (s->running)

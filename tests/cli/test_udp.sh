@@ -278,4 +278,24 @@ else
 	fi
 fi
 
+# D16: a second computer's HELLO never steals a running session: the rig
+# refuses it with a FAULT ("busy") to that computer alone, and the first
+# firing runs to its end
+start_rig busy --lockstep
+"$FS" live $P --backend "udp:127.0.0.1:$PORT$WAIT" --paced --duration 2 --json "$TMP/first.json" >"$TMP/first.out" 2>&1 </dev/null &
+first=$!
+sleep 1 # the first is firing (paced: a 2 s firing takes 2 s)
+run_fs live $P --backend "udp:127.0.0.1:$PORT$WAIT" --free-run --duration 0.1
+second_rc=$rc
+second_err=$(cat "$TMP/err")
+wait $first
+first_rc=$?
+wait_rig
+why=""
+[ "$first_rc" -eq 0 ] || why="the first session: exit $first_rc: $(head -c 300 "$TMP/first.out")"
+[ "$second_rc" -ne 0 ] || why="$why; the second was served"
+echo "$second_err" | grep -q "busy: serving 127.0.0.1:" || why="$why; second: $second_err"
+[ -z "$why" ] && [ "$(json_py "$TMP/first.json" "d['state'], d['firing_samples']")" != "done 40001" ] && why="first: $(head -c 300 "$TMP/first.json")"
+if [ -z "$why" ]; then pass "udp: a second live on a busy rig is refused (exit $second_rc, 'busy'), the first firing completes (D16)"; else flunk "udp: second HELLO" "$why"; fi
+
 finish
