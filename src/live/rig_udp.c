@@ -219,8 +219,17 @@ static fs_status udp_open(void **self, const fs_rig_params *p, fs_error *err)
 	if (u->fd < 0 || bind(u->fd, (struct sockaddr *)&u->local, sizeof u->local) ||
 	    connect(u->fd, (struct sockaddr *)&u->peer, sizeof u->peer) ||
 	    getsockname(u->fd, (struct sockaddr *)&u->local, &len)) {
-		s = fs_error_set(err, FS_ERR_IO, "udp %s: socket: %s", u->peer_text,
-				 strerror(errno));
+		int e = errno;
+		bool loop_local = ntohl(u->local.sin_addr.s_addr) >> 24 == 127;
+		bool loop_peer = ntohl(u->peer.sin_addr.s_addr) >> 24 == 127;
+		if (loop_local && !loop_peer)
+			s = fs_error_set(err, FS_ERR_INPUT, "udp %s: the loop binds "
+					 "127.0.0.1 by default, which cannot reach a remote "
+					 "rig: give --bind ADDR, this machine's address on "
+					 "the rig's network (or 0.0.0.0)", u->peer_text);
+		else
+			s = fs_error_set(err, FS_ERR_IO, "udp %s: socket: %s", u->peer_text,
+					 strerror(e));
 	}
 	if (!s)
 		s = handshake(u, err);

@@ -332,4 +332,10 @@ PY
 run_t 5 log "$TMP/e.log" --preset "$TMP/e.log"
 expect "log L --preset L: refused, exit 2 (D12)" 2 "is the log itself"
 
+# ---- 7. messages a user can act on
+
+# a remote rig without --bind: the loopback default cannot reach it; say so
+run_t 5 live $P --backend udp:192.0.2.7:9750 --free-run
+expect "live --backend udp:REMOTE without --bind: exit 2, says to give --bind" 2 "give --bind ADDR"
+
 finish
