@@ -321,24 +321,25 @@ void fs_log_clear(fs_log *l)
 typedef struct {
 	FILE *fp;
 	unsigned char *buf;
+	size_t cap;       /* WIN_CAP, or less for a smaller file            */
 	size_t len;       /* bytes in buf                                   */
 	uint64_t off;     /* the file offset of buf[0]                      */
 	bool eof;
 	int io_errno;
 } window;
 
-/* Makes bytes [pos, pos + n) of the file available (pos never goes back
- * before w->off); returns a pointer to pos and sets *got to how many of
+/* Makes bytes [pos, pos + n) of the file available (a pos before the
+ * window, after a payload slid it on, seeks back); returns a pointer to pos and sets *got to how many of
  * the n are there (fewer only at the end of the file). */
 static const unsigned char *win_get(window *w, uint64_t pos, size_t n, size_t *got)
 {
-	if (pos > w->off + w->len) { /* skipping ahead: drop everything */
+	if (pos < w->off || pos > w->off + w->len) { /* back or far ahead: re-read */
 		if (fseeko(w->fp, (off_t)pos, SEEK_SET) != 0)
 			w->io_errno = errno;
 		w->off = pos;
 		w->len = 0;
 		w->eof = false;
-	} else if (pos - w->off + n > WIN_CAP) { /* slide */
+	} else if (pos - w->off + n > w->cap) { /* slide */
 		size_t drop = (size_t)(pos - w->off);
 		memmove(w->buf, w->buf + drop, w->len - drop);
 		w->len -= drop;
@@ -346,7 +347,7 @@ static const unsigned char *win_get(window *w, uint64_t pos, size_t n, size_t *g
 	}
 	size_t at = (size_t)(pos - w->off);
 	while (w->len < at + n && !w->eof && !w->io_errno) {
-		size_t k = fread(w->buf + w->len, 1, WIN_CAP - w->len, w->fp);
+		size_t k = fread(w->buf + w->len, 1, w->cap - w->len, w->fp);
 		w->len += k;
 		if (k == 0) {
 			if (ferror(w->fp))
@@ -405,7 +406,7 @@ static uint64_t resync(window *w, uint64_t pos, uint64_t file_bytes, uint32_t la
 {
 	static const unsigned char magic[4] = {0x46, 0x53, 0x4C, 0x42}; /* "FSLB" */
 	char why[160];
-	const size_t chunk = WIN_CAP / 4;
+	const size_t chunk = w->cap / 4 ? w->cap / 4 : 1;
 	for (uint64_t q = pos + 1; q + sizeof *h <= file_bytes && !w->io_errno;) {
 		size_t got;
 		const unsigned char *p = win_get(w, q, chunk, &got);
@@ -462,7 +463,8 @@ fs_status fs_log_scan(const char *path, fs_log *l, fs_log_rec_cb cb, void *ud,
 	}
 	uint64_t n = (uint64_t)st.st_size;
 	l->file_bytes = n;
-	w.buf = malloc(WIN_CAP);
+	w.cap = n < WIN_CAP ? (size_t)n + 1 : WIN_CAP; /* the whole of a small file */
+	w.buf = malloc(w.cap);
 	if (!w.buf) {
 		fclose(w.fp);
 		return fs_error_set(err, FS_ERR_NOMEM, "%s: out of memory", path);
@@ -472,7 +474,7 @@ fs_status fs_log_scan(const char *path, fs_log *l, fs_log_rec_cb cb, void *ud,
 	char why[160];
 	fs_status s = FS_OK;
 	if (block_at(&w, 0, n, &h, &pl, why, sizeof why) != 0 || h.type != FS_LOG_INFO ||
-	    h.seq != 0 || memcmp(((const fs_log_info *)pl)->magic, "FSLIVE1", 8) != 0) {
+	    h.seq != 0 || memcmp(pl + offsetof(fs_log_info, magic), "FSLIVE1", 8) != 0) {
 		s = fs_error_set(err, FS_ERR_INPUT, "%s:1:1: not a flightstand live "
 				 "log (no valid info block at the start)", path);
 		goto out;
@@ -500,9 +502,10 @@ fs_status fs_log_scan(const char *path, fs_log *l, fs_log_rec_cb cb, void *ud,
 			   record block's header and the end block give */
 			uint64_t upto = 0;
 			bool known = q < n && (h.type == FS_LOG_RECORDS || h.type == FS_LOG_END);
-			if (known)
-				upto = h.type == FS_LOG_RECORDS ? h.first
-				       : ((const fs_log_end *)pl)->cycles;
+			if (known && h.type == FS_LOG_RECORDS)
+				upto = h.first;
+			else if (known) /* the payload may sit at any offset */
+				memcpy(&upto, pl + offsetof(fs_log_end, cycles), sizeof upto);
 			known = known && upto >= next_cycle;
 			add_gap(l, pos, q - pos, next_cycle, known ? upto - next_cycle : 0,
 				known, why);

@@ -16,7 +16,7 @@ fuzz_targets = {
   'poly' : [[fs_cli_dep], ['corpus/poly', 'regress/poly']],
   'keys' : [[], ['corpus/keys', 'regress/keys']],
   'proto' : [[], ['corpus/proto']],
-  'livelog' : [[], ['corpus/livelog']],
+  'livelog' : [[], ['corpus/livelog', 'regress/livelog']],
 }
 fuzz_c_args = ['-DFS_FUZZ_PRESET="' + src / 'presets/kroeger-ch7.yaml' + '"']
 foreach name, t : fuzz_targets
