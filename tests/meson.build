@@ -116,6 +116,9 @@ shell_tests = {
   # backend names compared outside the registry (docs/live.md)
   # identify the rig (K_om, the servo, the delay) and fire with it
   'cli-identify' : ['cli/test_identify.sh', 'cli', 300, []],
+  # live mode's perimeter: files never replaced, numbers from outside
+  # checked, signals that end every wait, a log reader that resynchronises
+  'cli-live-perimeter' : ['cli/test_live_perimeter.sh', 'cli', 300, []],
   'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)

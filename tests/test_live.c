@@ -25,6 +25,7 @@
 #include "interlock.h"
 #include "live.h"
 #include "livelog.h"
+#include "sha256.h"
 #include "preset.h"
 #include "ring.h"
 #include "run.h"
@@ -241,6 +242,21 @@ static const char *tmp_path(const char *name)
 	return buf[k];
 }
 
+/* SHA-256 against FIPS 180-4's examples (the one-block "abc", the
+ * two-block 448-bit message) and the empty string's digest. */
+static void sha256_vectors(void **state)
+{
+	(void)state;
+	char h[65];
+	fs_sha256_hex("abc", 3, h);
+	assert_string_equal(h, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+	const char *m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+	fs_sha256_hex(m, strlen(m), h);
+	assert_string_equal(h, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+	fs_sha256_hex("", 0, h);
+	assert_string_equal(h, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+}
+
 static void log_roundtrip_and_damage(void **state)
 {
 	(void)state;
@@ -280,9 +296,14 @@ static void log_roundtrip_and_damage(void **state)
 	assert_true(l.n_rec > 0 && l.n_rec < (size_t)n && l.n_rec % FS_LOG_BLOCK_RECORDS == 0);
 	for (size_t i = 0; i < l.n_rec; i++)
 		assert_true(l.rec[i].cycle == i && l.rec[i].F == (double)i * 1.5);
+	size_t cut_rec = l.n_rec;
+	assert_int_equal(l.n_gaps, 1); /* the tail */
 	fs_log_clear(&l);
 
-	/* one flipped byte in a payload: a CRC mismatch, nothing misread */
+	/* one flipped byte in the first record block's payload: a CRC
+	   mismatch, nothing misread; the reader resynchronises on the next
+	   block and recovers every record after the gap, which it names by
+	   its cycles (0..127: the next block's header says it starts at 128) */
 	FILE *fp = fopen(path, "r+b");
 	assert_non_null(fp);
 	fseek(fp, (long)(sizeof(fs_log_info) + 32 + 32 + 40), SEEK_SET);
@@ -293,7 +314,15 @@ static void log_roundtrip_and_damage(void **state)
 	assert_int_equal(fs_log_read(path, &l, &err), FS_OK);
 	assert_true(l.damaged);
 	assert_non_null(strstr(l.damage, "CRC"));
-	assert_int_equal(l.n_rec, 0);
+	assert_int_equal(l.n_rec, cut_rec - FS_LOG_BLOCK_RECORDS);
+	for (size_t i = 0; i < l.n_rec; i++)
+		assert_true(l.rec[i].cycle == i + FS_LOG_BLOCK_RECORDS &&
+			    l.rec[i].F == (double)(i + FS_LOG_BLOCK_RECORDS) * 1.5);
+	assert_int_equal(l.n_gaps, 2);
+	assert_true(l.gaps[0].cycles_known && l.gaps[0].first_cycle == 0 &&
+		    l.gaps[0].n_cycles == FS_LOG_BLOCK_RECORDS);
+	assert_int_equal(l.gaps[0].bytes, 32 + FS_LOG_BLOCK_RECORDS * sizeof(fs_live_rec));
+	assert_false(l.gaps[1].cycles_known); /* the tail: no block after it */
 	fs_log_clear(&l);
 	unlink(path);
 
@@ -764,7 +793,9 @@ static void handle_disarms(void **state)
 	assert_false(r->armed);
 	assert_non_null(strstr(r->refusal, "aborted by the operator before arming"));
 	assert_int_equal(r->firing_samples, 0);
-	assert_true(r->cycles >= 8); /* the warm-up ran */
+	/* an abort ends the warm-up where it is (a signal during a long one
+	   must not wait for its end), and nothing was stepped */
+	assert_true(r->cycles >= 1);
 	fs_live_free(&L);
 }
 
@@ -814,6 +845,7 @@ int main(void)
 		cmocka_unit_test(live_preset_section),
 		cmocka_unit_test(interlock_ramp_never_steps),
 		cmocka_unit_test(interlock_each_check),
+		cmocka_unit_test(sha256_vectors),
 		cmocka_unit_test(log_roundtrip_and_damage),
 		cmocka_unit_test(sim_reproduces_offline),
 		cmocka_unit_test(critical_period_holds_live),

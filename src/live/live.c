@@ -29,6 +29,9 @@
 
 #include "discrete.h"
 #include "livelog.h"
+#include "preset.h"
+#include "safefile.h"
+#include "sha256.h"
 #include "margins.h"
 #include "sampledloop.h"
 #include "thrust.h"
@@ -94,6 +97,7 @@ struct fs_live {
 	fs_live_opts opts;
 	fs_rig_spec spec;
 	char *log_path;
+	char *config_text;  /* the log's config block (make_config), or NULL */
 };
 
 void fs_live_opts_default(fs_live_opts *o)
@@ -253,6 +257,11 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 	bool commanded = false;
 	switch (il->state) {
 	case FS_LIVE_IDLE:
+		if (ph == PH_WARM && aborted) {
+			L->ended = true; /* a signal during the warm-up ends it */
+			L->cycles++;
+			break;
+		}
 		if (ph == PH_WARM)
 			warm_account(L, rr, &smp, fresh, why);
 		if (ph == PH_WARM && ++L->cycles >= (uint64_t)L->n_warm)
@@ -598,6 +607,13 @@ static void summarise(live *L, fs_live_result *r)
 	const int ch[5] = {CH_X0, CH_XM, CH_F, CH_TH, CH_TI};
 	fs_trace_summary(&L->tr, ch, L->h, peak, &r->summary);
 	r->have_summary = true;
+	/* the protocol's NaN thrust is "not known": the T_ind error is then
+	   not measured, never a number made of the samples that had one */
+	r->T_measured = true;
+	for (size_t i = 0; r->T_measured && i < L->tr.n_samples; i++)
+		r->T_measured = isfinite(L->tr.data[i * N_CH + CH_TH]);
+	if (!r->T_measured)
+		r->summary.T_ind_err_max = r->summary.T_ind_err_rel = NAN;
 }
 
 static void stage(live *L, fs_monitor_stage st)
@@ -645,7 +661,10 @@ static void wait_until(live *L, until_fn done)
 }
 
 static bool aborted(live *L) { return atomic_load(&L->abort_req); }
-static bool warm_over(live *L) { return atomic_load(&L->phase) != PH_WARM; }
+static bool warm_over(live *L)
+{
+	return aborted(L) || atomic_load(&L->phase) != PH_WARM;
+}
 static bool arm_asked(live *L) { return aborted(L) || atomic_load(&L->arm_req); }
 static bool fire_asked(live *L) { return aborted(L) || atomic_load(&L->fire_req); }
 
@@ -708,7 +727,8 @@ static fs_status session(live *L, fs_live_result *r, fs_error *err)
 	fs_log_info info;
 	if (!s) {
 		info_fill(L, L->cfg, &info);
-		s = fs_log_writer_start(o->log_path, L->ring, &info, keep, tick, L, &L->w, err);
+		s = fs_log_writer_start_config(o->log_path, L->ring, &info, L->config_text,
+					       keep, tick, L, &L->w, err);
 	}
 	const fs_live_spec *l = &L->cfg->live;
 	fs_rt_request req = {o->fifo, (int)l->priority, (int)l->cpu, true};
@@ -760,6 +780,103 @@ static void *control_main(void *arg)
 
 /* ------------------------------------------------------------- handle */
 
+/* The bounds of live.h on what the options and the preset ask for, and no
+ * log over an input: the preset, or the rig's file (a replay's recording). */
+static fs_status check_bounds(const fs_config *cfg, const fs_live_opts *o,
+			      const fs_rig_spec *spec, fs_error *err)
+{
+	if (o->rate_hz != 0 && !(o->rate_hz >= FS_LIVE_RATE_MIN && o->rate_hz <= FS_LIVE_RATE_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "--rate %g: expected a rate in "
+				    "[%g, %g] Hz", o->rate_hz, FS_LIVE_RATE_MIN, FS_LIVE_RATE_MAX);
+	if (o->duration_s != 0 && !(o->duration_s > 0 && o->duration_s <= FS_LIVE_DURATION_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "--duration %g: expected a "
+				    "firing length in (0, %g] s", o->duration_s,
+				    FS_LIVE_DURATION_MAX);
+	const fs_live_spec *l = &cfg->live;
+	const char *what = o->duration_s > 0 ? NULL : l->duration_s > 0 ? "live.duration"
+			   : "run.duration";
+	double dur = o->duration_s > 0 ? o->duration_s : l->duration_s > 0
+		     ? l->duration_s : cfg->run.duration_s;
+	if (what && !(dur > 0 && dur <= FS_LIVE_DURATION_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "%s: %s = %g s: a live firing "
+				    "is in (0, %g] s (give --duration)", cfg->path, what,
+				    dur, FS_LIVE_DURATION_MAX);
+	if (!(l->rate_hz >= FS_LIVE_RATE_MIN && l->rate_hz <= FS_LIVE_RATE_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "%s: live.rate = %g Hz: expected "
+				    "[%g, %g]", cfg->path, l->rate_hz, FS_LIVE_RATE_MIN,
+				    FS_LIVE_RATE_MAX);
+	if (!(l->warmup_s >= 0 && l->warmup_s <= FS_LIVE_WARMUP_MAX))
+		return fs_error_set(err, FS_ERR_INPUT, "%s: live.warmup = %g s: expected "
+				    "[0, %g]", cfg->path, l->warmup_s, FS_LIVE_WARMUP_MAX);
+	if (o->log_path && fs_file_same(o->log_path, cfg->path))
+		return fs_error_set(err, FS_ERR_INPUT, "--log %s: that is the preset; "
+				    "write the log to another file", o->log_path);
+	if (o->log_path && spec->arg[0] && fs_file_same(o->log_path, spec->arg))
+		return fs_error_set(err, FS_ERR_INPUT, "--log %s: that is the rig's file "
+				    "(%s); write the log to another file", o->log_path,
+				    spec->arg);
+	return FS_OK;
+}
+
+/* What ran, for the log's config block (docs/live.md, "What ran"): the
+ * program, the preset's path, its overrides as given, the options that
+ * stand in for preset fields, then the resolved preset (fs_preset_save's
+ * YAML with the options applied: --rate as live.rate, --duration as
+ * live.duration) after a "--- preset" line, with its SHA-256. */
+static fs_status make_config(const fs_config *cfg, const fs_live_opts *o, char **out,
+			     fs_error *err)
+{
+	*out = NULL;
+	fs_config *c = malloc(sizeof *c);
+	char *yaml = NULL, *text = NULL;
+	size_t yn = 0, tn = 0;
+	FILE *fp = c ? open_memstream(&yaml, &yn) : NULL;
+	if (!fp) {
+		free(c);
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	*c = *cfg;
+	if (o->rate_hz > 0)
+		c->live.rate_hz = o->rate_hz;
+	if (o->duration_s > 0)
+		c->live.duration_s = o->duration_s;
+	fs_status s = fs_preset_write_stream(c, fp, err);
+	bool bad = ferror(fp);
+	free(c);
+	if (fclose(fp) != 0 || bad)
+		s = s ? s : fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	if (s) {
+		free(yaml);
+		return s;
+	}
+	char sha[65];
+	fs_sha256_hex(yaml, yn, sha);
+	fp = open_memstream(&text, &tn);
+	if (!fp) {
+		free(yaml);
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	fprintf(fp, "program: %s\npreset_path: %s\n", o->program ? o->program : "",
+		cfg->path);
+	for (int i = 0; i < o->n_overrides; i++)
+		fprintf(fp, "override: %s\n", o->overrides[i]);
+	if (o->rate_hz > 0)
+		fprintf(fp, "option: --rate %.17g\n", o->rate_hz);
+	if (o->duration_s > 0)
+		fprintf(fp, "option: --duration %.17g\n", o->duration_s);
+	fprintf(fp, "backend: %s\npreset_sha256: %s\n--- preset\n", o->rig ? o->rig : "sim",
+		sha);
+	fwrite(yaml, 1, yn, fp);
+	bad = ferror(fp);
+	free(yaml);
+	if (fclose(fp) != 0 || bad) {
+		free(text);
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	*out = text;
+	return FS_OK;
+}
+
 fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **out,
 			 fs_error *err)
 {
@@ -768,10 +885,17 @@ fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **
 	fs_status s = fs_rig_from_spec(o->rig ? o->rig : "sim", &spec, err);
 	if (s)
 		return s;
+	if ((s = check_bounds(cfg, o, &spec, err)))
+		return s;
 	live *L = calloc(1, sizeof *L);
 	if (!L || (o->log_path && !(L->log_path = strdup(o->log_path)))) {
 		free(L);
 		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	}
+	if (o->log_path && (s = make_config(cfg, o, &L->config_text, err))) {
+		free(L->log_path);
+		free(L);
+		return s;
 	}
 	L->cfg_copy = *cfg;
 	L->opts = *o;
@@ -780,6 +904,9 @@ fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **
 		L->opts.rig_cfg = &L->rig_copy;
 	}
 	L->opts.log_path = L->log_path;
+	L->opts.program = NULL; /* in config_text; not kept */
+	L->opts.overrides = NULL;
+	L->opts.n_overrides = 0;
 	L->spec = spec;
 	L->opts.rig = NULL; /* the resolved spec is L->spec */
 	L->cfg = &L->cfg_copy;
@@ -871,6 +998,7 @@ void fs_live_free(fs_live **p)
 	pthread_cond_destroy(&L->cv);
 	pthread_mutex_destroy(&L->mu);
 	free(L->log_path);
+	free(L->config_text);
 	free(L);
 	*p = NULL;
 }

@@ -15,11 +15,12 @@
  *     u32 block sequence number (0, 1, ...), u64 first cycle of the block
  *     (records) or 0, u32 CRC-32 (IEEE 802.3, the zlib/PNG one) of the
  *     payload, u32 CRC-32 of the header's first 28 bytes
- *   payload: type 1 (first block) fs_log_info; type 2 an array of
+ *   payload: type 1 (first block) fs_log_info; type 4 (the second, when
+ *     there is one) the configuration text; type 2 an array of
  *     fs_live_rec; type 3 (last block of a clean close) fs_log_end.
- * A reader stops at the first block whose magic, sequence, size or either
- * CRC is wrong, or that is cut short: everything before it is good, the
- * rest is the damaged tail.
+ * A block whose magic, sequence, size or either CRC is wrong, or that is
+ * cut short, is never misread: the reader reports it as a gap and
+ * resynchronises on the next block that checks out.
  */
 #ifndef FS_LIVELOG_H
 #define FS_LIVELOG_H
@@ -36,7 +37,12 @@
 #define FS_LOG_MAGIC 0x424C5346u
 #define FS_LOG_VERSION 1
 
-enum { FS_LOG_INFO = 1, FS_LOG_RECORDS = 2, FS_LOG_END = 3 };
+enum { FS_LOG_INFO = 1, FS_LOG_RECORDS = 2, FS_LOG_END = 3,
+       FS_LOG_CONFIG = 4 /* text: what ran (the resolved preset), once, after the info */ };
+
+/* The largest payload a reader takes (a record block is at most
+ * FS_LOG_BLOCK_RECORDS records; a config block at most this). */
+#define FS_LOG_PAYLOAD_MAX (1u << 20)
 
 /* Record kinds. */
 enum {
@@ -126,6 +132,14 @@ fs_status fs_log_writer_start(const char *path, fs_ring *ring,
 			      fs_log_tick_fn tick, void *ud,
 			      fs_log_writer **out /* OUT */, fs_error *err);
 
+/* As fs_log_writer_start, with config (NULL: none) written as the config
+ * block right after the info: the text of what ran (live.c writes the
+ * resolved preset with its provenance, docs/live.md "What ran"). */
+fs_status fs_log_writer_start_config(const char *path, fs_ring *ring,
+				     const fs_log_info *info, const char *config,
+				     fs_log_rec_fn fn, fs_log_tick_fn tick, void *ud,
+				     fs_log_writer **out /* OUT */, fs_error *err);
+
 /* Drains the ring, writes the last records and (end not NULL) the end
  * block, fsyncs, closes and joins; FS_ERR_IO if any write failed. */
 fs_status fs_log_writer_finish(fs_log_writer **w, const fs_log_end *end,
@@ -136,16 +150,32 @@ uint64_t fs_log_writer_bytes(const fs_log_writer *w);
 
 /* ---- the reader ---- */
 
+/* A stretch of the file that did not check out, between good blocks. */
 typedef struct {
-	fs_log_info info;
-	fs_live_rec *rec;     /* the cycle and arm records, in order          */
+	uint64_t at, bytes;        /* where, and how long                     */
+	bool cycles_known;         /* the next good block says which cycles   */
+	uint64_t first_cycle;      /* the first cycle it may hold             */
+	uint64_t n_cycles;         /* cycles lost in it (cycles_known)        */
+	char why[160];             /* what was wrong at its start            */
+} fs_log_gap;
+
+#define FS_LOG_GAPS_MAX 64 /* gaps kept in detail; more are only counted */
+
+typedef struct {
+	fs_log_info info;          /* its strings NUL-terminated in their fields */
+	fs_live_rec *rec;     /* the cycle and arm records, in order (fs_log_read) */
 	size_t n_rec;
-	size_t n_blocks;
+	uint64_t n_rec_seen;  /* records in good blocks                      */
+	size_t n_blocks;      /* good blocks                                 */
 	bool has_end;
 	fs_log_end end;
-	bool damaged;         /* a damaged tail follows the good blocks       */
+	char *config;         /* the config block's text (NUL-terminated), or NULL */
+	size_t config_bytes;
+	bool damaged;         /* some of the file did not check out          */
 	uint64_t good_bytes, file_bytes;
 	char damage[256];     /* what was wrong with the first bad block      */
+	fs_log_gap gaps[FS_LOG_GAPS_MAX];
+	size_t n_gaps, n_gaps_total;
 } fs_log;
 
 /* What a log says, from its records (whatever its end block says). */
@@ -153,6 +183,12 @@ typedef struct {
 	uint64_t cycles;          /* cycle records                            */
 	uint64_t firing_samples;  /* records the computer side stepped on     */
 	uint64_t lost;            /* cycles missing between the first and last */
+	uint64_t lost_total;      /* the log's lost samples: the gaps, or the
+				     end block's ring count when larger and
+				     plausible (at most its cycle count)      */
+	bool end_implausible;     /* the end block's counts contradict the
+				     records (more lost than cycles, fewer
+				     cycles than were recorded)               */
 	uint64_t overruns;
 	uint64_t first_cycle, last_cycle;
 	int trips;                /* records flagged FS_REC_F_TRIP            */
@@ -165,15 +201,44 @@ typedef struct {
 	double tare_F, tare_xdd_m;
 	double max_cmd_step;      /* largest |x0_cmd change| between cycles   */
 	double lat_us[4], cmp_us[4]; /* p50, p99, p99.9, max                  */
+	/* the firing's metrics, as the session reduces them (run.h's
+	   fs_summary): over the stepped records, F tared, the held last new
+	   sample; T_ind's error relative to the peak of the recorded T */
+	bool have_firing;
+	double x0_pp, F_max, T_ind_err_max, T_ind_err_rel;
+	bool T_measured;          /* every stepped sample had a finite T     */
 } fs_log_summary;
+
+/* The summary as the records stream past (fs_log_scan's callback): add
+ * each record with the log's hold (info.hold), then finish with the log
+ * the scan filled. */
+typedef struct fs_log_acc fs_log_acc;
+fs_status fs_log_acc_create(fs_log_acc **out /* OUT */, fs_error *err);
+void fs_log_acc_add(fs_log_acc *a, double hold, const fs_live_rec *rec);
+void fs_log_acc_finish(fs_log_acc *a, const fs_log *l, fs_log_summary *out /* OUT */);
+void fs_log_acc_free(fs_log_acc **a);
 
 /* Summarises l's records; FS_ERR_NOMEM only. */
 fs_status fs_log_summarize(const fs_log *l, fs_log_summary *out /* OUT */,
 			   fs_error *err);
 
-/* Reads and verifies path: every good block into l.  A damaged tail is not
- * an error (l->damaged says so); FS_ERR_IO when the file cannot be read,
- * FS_ERR_INPUT when it is not a flightstand log at all. */
+/* Called for each record of a good block, in order; false stops the scan
+ * (FS_ERR_NOMEM). */
+typedef bool (*fs_log_rec_cb)(const fs_live_rec *rec, void *ud);
+
+/* Streams path block by block in bounded memory (one window of two
+ * largest blocks), verifying each: every record of a good block goes to
+ * cb, and l gets the info, the end, the config text and the gaps (l->rec
+ * stays empty).  After a bad block the reader resynchronises on the next
+ * offset where a block with a later sequence number checks out, and
+ * reports the bad stretch as a gap, with the cycles it lost when the next
+ * good block says; a gap that runs to the end of the file is the damaged
+ * tail.  Damage is not an error (l->damaged); FS_ERR_IO when the file
+ * cannot be read, FS_ERR_INPUT when it is not a flightstand log at all. */
+fs_status fs_log_scan(const char *path, fs_log *l /* OUT */, fs_log_rec_cb cb,
+		      void *ud, fs_error *err);
+
+/* fs_log_scan keeping every record in l->rec (a replay, the tests). */
 fs_status fs_log_read(const char *path, fs_log *l /* OUT */, fs_error *err);
 void fs_log_clear(fs_log *l);
 

@@ -6,6 +6,7 @@
  * 3 system failure or lost samples, 4 an interlock tripped, 5 refused to
  * arm).
  */
+#include <math.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdbool.h>
@@ -18,6 +19,7 @@
 #include "json.h"
 #include "live.h"
 #include "rig.h"
+#include "safefile.h"
 #include "preset.h"
 
 typedef struct {
@@ -33,31 +35,53 @@ extern const cli_cmd cli_cmd_live;
 
 static int bad(const char *opt, const char *what)
 {
-	char msg[512];
+	char msg[FS_PATH_MAX + 1024];
 	snprintf(msg, sizeof msg, "%s: %s", opt, what);
 	return cli_usage_error(&cli_cmd_live, msg);
 }
 
+/* A finite number, the whole of s. */
 static bool number(const char *s, double *v)
 {
 	char *end;
 	*v = strtod(s, &end);
-	return end != s && !*end;
+	return end != s && !*end && isfinite(*v);
 }
+
+/* The bounds of an injected fault (docs/live.md, "The sim rig"): the
+ * sample within a firing's reach, one stall of at most a second in all
+ * (stall:US[xN], US x N), so that an abort is never kept waiting longer. */
+#define INJECT_SAMPLE_MAX 1e12
+#define INJECT_STALL_TOTAL_US 1e6
 
 /* KIND[:ARG]@SAMPLE into the sim rig's fault hooks. */
 static int inject(fs_rig_faults *f, const char *spec)
 {
+	static const char kinds[] = "kinds: nan@N, stuck@N, fault@N, force:ADD@N, "
+				    "stall:US[xN]@N";
 	char kind[16] = "";
 	const char *at = strchr(spec, '@');
 	double n, arg = 0, count = 1;
-	if (!at || !number(at + 1, &n) || n < 0)
-		return bad("--inject", "expected KIND[:ARG]@SAMPLE, e.g. nan@2000");
+	if (!at || !number(at + 1, &n) || n < 0 || n > INJECT_SAMPLE_MAX || n != floor(n))
+		return bad("--inject", "expected KIND[:ARG]@SAMPLE with SAMPLE a whole "
+			   "number in [0, 1e12], e.g. nan@2000");
 	size_t kl = strcspn(spec, ":@");
 	if (kl >= sizeof kind)
-		return bad("--inject", "unknown kind");
+		return bad("--inject", kinds);
 	memcpy(kind, spec, kl);
-	if (spec[kl] == ':') {
+	bool has_arg = spec[kl] == ':';
+	bool wants_arg = !strcmp(kind, "force") || !strcmp(kind, "stall");
+	if (!strcmp(kind, "nan") || !strcmp(kind, "stuck") || !strcmp(kind, "fault")) {
+		if (has_arg)
+			return bad("--inject", "nan, stuck and fault take no argument "
+				   "(KIND@SAMPLE)");
+	} else if (!wants_arg)
+		return bad("--inject", kinds);
+	else if (!has_arg)
+		return bad("--inject", !strcmp(kind, "force")
+			   ? "force needs the force to add: force:ADD@SAMPLE"
+			   : "stall needs its length: stall:US[xN]@SAMPLE");
+	if (has_arg) {
 		char buf[64];
 		size_t al = (size_t)(at - spec) - kl - 1;
 		if (al >= sizeof buf)
@@ -67,11 +91,12 @@ static int inject(fs_rig_faults *f, const char *spec)
 		char *x = strchr(buf, 'x');
 		if (x) {
 			*x = '\0';
-			if (!number(x + 1, &count) || count < 1)
-				return bad("--inject", "stall:USxN needs a count N >= 1");
+			if (strcmp(kind, "stall") || !number(x + 1, &count) || count < 1 ||
+			    count != floor(count) || count > INJECT_STALL_TOTAL_US)
+				return bad("--inject", "stall:USxN needs a whole count N >= 1");
 		}
 		if (!number(buf, &arg))
-			return bad("--inject", "the argument is not a number");
+			return bad("--inject", "the argument is not a finite number");
 	}
 	long s = (long)n;
 	if (!strcmp(kind, "nan"))
@@ -82,10 +107,11 @@ static int inject(fs_rig_faults *f, const char *spec)
 		f->fault_at = s;
 	else if (!strcmp(kind, "force"))
 		f->force_at = s, f->force_add = arg;
-	else if (!strcmp(kind, "stall") && arg > 0)
-		f->stall_at = s, f->stall_us = arg, f->stall_count = (long)count;
+	else if (!(arg > 0) || arg * count > INJECT_STALL_TOTAL_US)
+		return bad("--inject", "stall:US[xN]: US > 0 and US x N at most 1e6 us "
+			   "(one second of stalls in all)");
 	else
-		return bad("--inject", "kinds: nan, stuck, fault, force:ADD, stall:US[xN]");
+		f->stall_at = s, f->stall_us = arg, f->stall_count = (long)count;
 	return CLI_OK;
 }
 
@@ -113,8 +139,8 @@ static const cli_opt live_options[] = {
 	  "live.backend, else sim)" },
 	CLI_STRING("--bind", live_args, bind, "ADDR", "udp: the local address to "
 		   "bind (default 127.0.0.1)"),
-	CLI_NUMBER("--rate", live_args, rate, "HZ", 0, 1e6, CLI_F_LO_OPEN,
-		   "expected a rate in (0, 1e6] Hz", "loop rate (default: live.rate; "
+	CLI_NUMBER("--rate", live_args, rate, "HZ", FS_LIVE_RATE_MIN, FS_LIVE_RATE_MAX, 0,
+		   "expected a rate in [1, 1e6] Hz", "loop rate (default: live.rate; "
 		   "a replay runs at its own)"),
 	CLI_NUMBER("--duration", live_args, duration, "S", 0, 1e5, CLI_F_LO_OPEN,
 		   "expected a positive time in s", "firing length (default: "
@@ -204,6 +230,7 @@ static void write_json(FILE *fp, const fs_config *c, const live_args *a,
 		json_num(&w, "F_max", s->F_max);
 		json_num(&w, "T_ind_err_max", s->T_ind_err_max);
 		json_num(&w, "T_ind_err_rel", s->T_ind_err_rel);
+		json_bool(&w, "T_measured", r->T_measured);
 		json_num(&w, "xm_pp", s->xm_pp);
 		json_num(&w, "x0_final_abs", s->x0_final_abs);
 		json_num(&w, "drift_amplitude", s->drift_amplitude);
@@ -273,9 +300,13 @@ static void print_summary(const fs_config *c, const live_args *a, const fs_live_
 		       "to hold at %g %s/s\n", fs_trip_name(r->trip), fs_trip_text(r->trip),
 		       r->trip_t_s, r->trip_cycle, c->live.rate_limit,
 		       c->model.units == FS_UNITS_N_M_S ? "m" : "in");
-	if (r->have_summary)
+	if (r->have_summary && r->T_measured)
 		printf("  x0 peak to peak %.5f, F max %.1f, T_ind error %.2f %% of peak\n",
 		       r->summary.x0_pp, r->summary.F_max, 100 * r->summary.T_ind_err_rel);
+	else if (r->have_summary)
+		printf("  x0 peak to peak %.5f, F max %.1f, T_ind error not measured "
+		       "(the rig does not report the thrust T)\n", r->summary.x0_pp,
+		       r->summary.F_max);
 	printf("  lost samples %llu, overruns %llu, largest command step %.3g "
 	       "(limit %.3g per period)\n", (unsigned long long)r->lost_samples,
 	       (unsigned long long)r->overruns, r->max_cmd_step,
@@ -306,6 +337,21 @@ static int rig_spec(const live_args *a, char *buf, size_t n)
 		return bad("--rig-set", "only with --backend sim (the rig modelled in process)");
 	if (a->bind && fs_rig_spec_option(&spec, "bind", a->bind, &err))
 		return cli_fail(FS_ERR_INPUT, err.msg);
+	/* no output may be one of the inputs: a log over its own recording or
+	   over the preset would destroy what the session reads */
+	const char *in[2] = {a->preset, spec.arg}, *inname[2] = {"the preset",
+								 "the --backend file"};
+	const char *out[2] = {a->log, a->json}, *outname[2] = {"--log", "--json"};
+	for (int i = 0; i < 2; i++)
+		for (int k = 0; k < 2; k++)
+			if (out[i] && strcmp(out[i], "-") && fs_file_same(out[i], in[k])) {
+				char msg[FS_PATH_MAX + 128];
+				snprintf(msg, sizeof msg, "%s is %s; write the output to "
+					 "another file", out[i], inname[k]);
+				return bad(outname[i], msg);
+			}
+	if (a->log && a->json && strcmp(a->json, "-") && fs_file_same(a->log, a->json))
+		return bad("--json", "the same file as --log; give each its own file");
 	fs_rig_spec_text(&spec, buf, n);
 	return CLI_OK;
 }
@@ -355,6 +401,9 @@ static int run(const live_args *a, fs_config *cfg)
 	o.check_margins = !a->no_margins;
 	o.free_run = a->free_run;
 	o.paced = a->paced;
+	o.program = "flightstand " FS_VERSION;
+	o.overrides = (const char *const *)a->co->sets.v;
+	o.n_overrides = (int)a->co->sets.n;
 	fs_error err;
 	fs_error_clear(&err);
 	fs_config *rig = a->rig_set.n ? malloc(sizeof *rig) : NULL;
@@ -390,11 +439,21 @@ static int run(const live_args *a, fs_config *cfg)
 		fs_check_result res;
 		if ((s = fs_checks_eval(cfg, &r->summary, &res, &err)))
 			rc = cli_fail(s, err.msg);
-		else if (!res.all_passed)
-			rc = CLI_CHECK_FAIL;
-		for (int i = 0; !s && !quiet && i < res.n; i++)
-			printf("  %s  %-14s = %.6g\n", res.passed[i] ? "PASS" : "FAIL",
-			       cfg->checks[i].metric, res.value[i]);
+		/* a metric the rig could not measure (NaN) is no failure */
+		bool all = true;
+		for (int i = 0; !s && i < res.n; i++) {
+			bool na = isnan(res.value[i]) && !r->T_measured &&
+				  !strncmp(cfg->checks[i].metric, "T_ind_err", 9);
+			all &= res.passed[i] || na;
+			if (!quiet && na)
+				printf("  n/a   %-14s   not measured (no T from the rig)\n",
+				       cfg->checks[i].metric);
+			else if (!quiet)
+				printf("  %s  %-14s = %.6g\n", res.passed[i] ? "PASS" : "FAIL",
+				       cfg->checks[i].metric, res.value[i]);
+		}
+		if (!s)
+			rc = all ? CLI_OK : CLI_CHECK_FAIL;
 	}
 	if (a->json) {
 		FILE *fp = cli_open_out(a->json);

@@ -15,24 +15,42 @@
 #include "interlock.h"
 #include "json.h"
 #include "livelog.h"
+#include "safefile.h"
+#include "sha256.h"
 
-static void write_csv(FILE *fp, const fs_log *l)
+static void csv_header(FILE *fp)
 {
 	fputs("cycle,rig_seq,t,t_rig,F,xdd_m,x0_cmd,x0,T_ind,xdd_r,T,x_m,state,"
 	      "trip,flags,latency_us,compute_us\n", fp);
-	for (size_t i = 0; i < l->n_rec; i++) {
-		const fs_live_rec *r = &l->rec[i];
-		if (r->kind != FS_REC_CYCLE)
-			continue;
-		fprintf(fp, "%llu,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-			"%.17g,%.17g,%.17g,%s,%s,%u,%.3f,%.3f\n",
-			(unsigned long long)r->cycle, (unsigned long long)r->rig_seq,
-			r->t_s, r->t_rig_s, r->F, r->xdd_m, r->x0_cmd, r->x0, r->T_ind,
-			r->xdd_r, r->T_true, r->x_m_true,
-			fs_live_state_name((fs_live_state)r->state),
-			fs_trip_name((fs_trip)r->trip), (unsigned)r->flags,
-			r->latency_ns / 1e3, r->compute_ns / 1e3);
+}
+
+static void csv_row(FILE *fp, const fs_live_rec *r)
+{
+	if (r->kind != FS_REC_CYCLE)
+		return;
+	fprintf(fp, "%llu,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+		"%.17g,%.17g,%.17g,%s,%s,%u,%.3f,%.3f\n",
+		(unsigned long long)r->cycle, (unsigned long long)r->rig_seq,
+		r->t_s, r->t_rig_s, r->F, r->xdd_m, r->x0_cmd, r->x0, r->T_ind,
+		r->xdd_r, r->T_true, r->x_m_true,
+		fs_live_state_name((fs_live_state)r->state),
+		fs_trip_name((fs_trip)r->trip), (unsigned)r->flags,
+		r->latency_ns / 1e3, r->compute_ns / 1e3);
+}
+
+/* A string from the file, printable: control bytes and non-ASCII as \xHH,
+ * at most n - 1 bytes of out. */
+static const char *clean(const char *in, char *out, size_t n)
+{
+	size_t k = 0;
+	for (const unsigned char *p = (const unsigned char *)in; *p && k + 5 < n; p++) {
+		if (*p >= 0x20 && *p < 0x7f && *p != '\\')
+			out[k++] = (char)*p;
+		else
+			k += (size_t)snprintf(out + k, n - k, "\\x%02x", *p);
 	}
+	out[k] = '\0';
+	return out;
 }
 
 static void write_json(FILE *fp, const char *path, const fs_log *l,
@@ -42,19 +60,36 @@ static void write_json(FILE *fp, const char *path, const fs_log *l,
 	json_begin(&w, fp);
 	json_obj_open(&w, NULL);
 	json_str(&w, "log", path);
-	json_str(&w, "preset", l->info.preset);
+	json_str(&w, "preset", l->info.preset); /* NUL-bounded; json escapes */
 	json_str(&w, "backend", l->info.backend);
 	json_num(&w, "rate_hz", l->info.rate_hz);
 	json_bool(&w, "intact", !l->damaged);
 	json_bool(&w, "closed", l->has_end);
 	if (l->damaged)
 		json_str(&w, "damage", l->damage);
+	json_arr_open(&w, "gaps");
+	for (size_t i = 0; i < l->n_gaps; i++) {
+		const fs_log_gap *g = &l->gaps[i];
+		json_obj_open(&w, NULL);
+		json_int(&w, "byte", (long)g->at);
+		json_int(&w, "bytes", (long)g->bytes);
+		json_bool(&w, "cycles_known", g->cycles_known);
+		json_int(&w, "first_cycle", (long)g->first_cycle);
+		if (g->cycles_known)
+			json_int(&w, "cycles", (long)g->n_cycles);
+		json_str(&w, "why", g->why);
+		json_obj_close(&w);
+	}
+	json_arr_close(&w);
+	json_int(&w, "gaps_total", (long)l->n_gaps_total);
 	json_int(&w, "good_bytes", (long)l->good_bytes);
 	json_int(&w, "file_bytes", (long)l->file_bytes);
 	json_int(&w, "blocks", (long)l->n_blocks);
 	json_int(&w, "cycles", (long)s->cycles);
 	json_int(&w, "firing_samples", (long)s->firing_samples);
-	json_int(&w, "lost_samples", (long)(s->lost + (l->has_end ? l->end.lost_samples : 0)));
+	json_int(&w, "lost_samples", (long)s->lost_total);
+	json_int(&w, "cycle_gaps_lost", (long)s->lost);
+	json_bool(&w, "end_implausible", s->end_implausible);
 	json_int(&w, "overruns", (long)s->overruns);
 	json_str(&w, "state", fs_live_state_name((fs_live_state)s->final_state));
 	json_arr_open(&w, "trips");
@@ -69,6 +104,14 @@ static void write_json(FILE *fp, const char *path, const fs_log *l,
 	}
 	json_arr_close(&w);
 	json_num(&w, "max_cmd_step", s->max_cmd_step);
+	if (s->have_firing) {
+		json_num(&w, "x0_pp", s->x0_pp);
+		json_num(&w, "F_max", s->F_max);
+		json_num(&w, "T_ind_err_max", s->T_ind_err_max);
+		json_num(&w, "T_ind_err_rel", s->T_ind_err_rel);
+		json_bool(&w, "T_measured", s->T_measured);
+	}
+	json_bool(&w, "has_config", l->config != NULL);
 	const char *q[4] = {"p50", "p99", "p99_9", "max"};
 	json_obj_open(&w, "latency_us");
 	for (int i = 0; i < 4; i++)
@@ -84,20 +127,47 @@ static void write_json(FILE *fp, const char *path, const fs_log *l,
 
 static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 {
+	char pre[4 * sizeof l->info.preset + 1], be[4 * sizeof l->info.backend + 1];
 	printf("%s: %s log of %s at %g Hz, %zu blocks, %llu of %llu bytes good\n",
-	       path, l->info.backend, l->info.preset, l->info.rate_hz, l->n_blocks,
+	       path, clean(l->info.backend, be, sizeof be),
+	       clean(l->info.preset, pre, sizeof pre), l->info.rate_hz, l->n_blocks,
 	       (unsigned long long)l->good_bytes, (unsigned long long)l->file_bytes);
-	if (l->damaged)
-		printf("  DAMAGED TAIL %s; %llu bytes after the last good block ignored\n",
-		       l->damage, (unsigned long long)(l->file_bytes - l->good_bytes));
-	else if (!l->has_end)
+	for (size_t i = 0; i < l->n_gaps; i++) {
+		const fs_log_gap *g = &l->gaps[i];
+		bool tail = g->at + g->bytes >= l->file_bytes;
+		if (tail)
+			printf("  DAMAGED TAIL at byte %llu: %s; %llu bytes after the last "
+			       "good block ignored (cycles from %llu on)\n",
+			       (unsigned long long)g->at, g->why,
+			       (unsigned long long)g->bytes,
+			       (unsigned long long)g->first_cycle);
+		else if (g->cycles_known && g->n_cycles)
+			printf("  GAP at byte %llu (%llu bytes): %s; cycles %llu..%llu lost, "
+			       "read on from the next good block\n", (unsigned long long)g->at,
+			       (unsigned long long)g->bytes, g->why,
+			       (unsigned long long)g->first_cycle,
+			       (unsigned long long)(g->first_cycle + g->n_cycles - 1));
+		else
+			printf("  GAP at byte %llu (%llu bytes): %s; %s, read on from the "
+			       "next good block\n", (unsigned long long)g->at,
+			       (unsigned long long)g->bytes, g->why,
+			       g->cycles_known ? "no cycle lost" : "cycles unknown");
+	}
+	if (l->n_gaps_total > l->n_gaps)
+		printf("  ... and %llu more gaps\n",
+		       (unsigned long long)(l->n_gaps_total - l->n_gaps));
+	if (!l->has_end)
 		printf("  no end block: the run did not close the log (killed?)\n");
 	printf("  %llu cycles (%llu..%llu), %llu firing samples, %llu lost, %llu "
 	       "overruns, final state %s\n", (unsigned long long)s->cycles,
 	       (unsigned long long)s->first_cycle, (unsigned long long)s->last_cycle,
-	       (unsigned long long)s->firing_samples, (unsigned long long)s->lost,
+	       (unsigned long long)s->firing_samples, (unsigned long long)s->lost_total,
 	       (unsigned long long)s->overruns,
 	       fs_live_state_name((fs_live_state)s->final_state));
+	if (s->end_implausible)
+		printf("  the end block's counts contradict the records (%llu cycles, "
+		       "%llu lost): ignored\n", (unsigned long long)l->end.cycles,
+		       (unsigned long long)l->end.lost_samples);
 	if (s->armed)
 		printf("  tare F %g, xdd_m %g\n", s->tare_F, s->tare_xdd_m);
 	if (s->trips)
@@ -107,6 +177,27 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 		       s->trip_xdd_m);
 	else
 		printf("  no trip\n");
+	if (s->have_firing && s->T_measured)
+		printf("  firing: x0 peak to peak %.5f, F max %.1f, T_ind error %.2f %% "
+		       "of peak\n", s->x0_pp, s->F_max, 100 * s->T_ind_err_rel);
+	else if (s->have_firing)
+		printf("  firing: x0 peak to peak %.5f, F max %.1f, T_ind error not "
+		       "measured (no T from the rig)\n", s->x0_pp, s->F_max);
+	if (l->config) {
+		/* what ran: the config block's lines before the preset */
+		const char *e = strstr(l->config, "\n--- preset\n");
+		size_t n = e ? (size_t)(e - l->config) : strlen(l->config);
+		char line[FS_PATH_MAX + 64];
+		for (const char *p = l->config; p < l->config + n;) {
+			const char *q = memchr(p, '\n', (size_t)(l->config + n - p));
+			size_t k = q ? (size_t)(q - p) : (size_t)(l->config + n - p);
+			char raw[FS_PATH_MAX + 64];
+			snprintf(raw, sizeof raw, "%.*s", (int)(k < sizeof raw ? k : sizeof raw - 1), p);
+			printf("  ran: %s\n", clean(raw, line, sizeof line));
+			p += k + 1;
+		}
+	} else
+		printf("  no configuration block: a log of an older flightstand\n");
 	printf("  largest command step %.3g (limit %.3g per period)\n",
 	       s->max_cmd_step, l->info.rate_limit * l->info.period_s);
 	printf("  latency us p50 %.2f p99 %.2f p99.9 %.2f max %.2f\n", s->lat_us[0],
@@ -117,11 +208,55 @@ static void print(const char *path, const fs_log *l, const fs_log_summary *s)
 
 extern const cli_cmd cli_cmd_log;
 
+typedef struct {
+	const char *preset;
+} log_args;
+
+/* --preset FILE: the config block's preset, through the one safe write;
+ * CLI_OK, or the exit status of a log without one or a failed write. */
+static int write_preset(const fs_log *l, const char *path)
+{
+	const char *e = l->config ? strstr(l->config, "\n--- preset\n") : NULL;
+	if (!e)
+		return cli_fail(FS_ERR_INPUT, "--preset: the log holds no configuration "
+				"block (a log of an older flightstand, or it was damaged)");
+	const char *yaml = e + strlen("\n--- preset\n");
+	size_t n = strlen(yaml);
+	/* the digest the log keeps: the text is the one that ran */
+	const char *h = strstr(l->config, "preset_sha256: ");
+	char sha[65];
+	fs_sha256_hex(yaml, n, sha);
+	if (!h || h > e || strncmp(h + 15, sha, 64) != 0)
+		return cli_fail(FS_ERR_INPUT, "--preset: the embedded preset does not "
+				"match its SHA-256; not written");
+	fs_error err;
+	fs_error_clear(&err);
+	fs_status s = fs_safefile_write(path, yaml, n, &err);
+	return s ? cli_fail(s, err.msg) : CLI_OK;
+}
+
+/* One pass over the file: each record into the summary and the CSV. */
+typedef struct {
+	const fs_log *l;
+	fs_log_acc *acc;
+	FILE *csv;
+} log_job;
+
+static bool take(const fs_live_rec *r, void *ud)
+{
+	log_job *j = ud;
+	fs_log_acc_add(j->acc, j->l->info.hold, r);
+	if (j->csv)
+		csv_row(j->csv, r);
+	return true;
+}
+
 static int cmd_log(int argc, char **argv, const cli_common *co)
 {
 	const char *file = NULL, *csv = co->csv, *json = co->json;
+	log_args a = {0};
 	cli_list ops;
-	int prc = cli_parse(&cli_cmd_log, argc, argv, NULL, &ops);
+	int prc = cli_parse(&cli_cmd_log, argc, argv, &a, &ops);
 	if (prc)
 		return prc;
 	if (ops.n > 1) {
@@ -132,31 +267,46 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 	if (!ops.n)
 		return cli_usage_error(&cli_cmd_log, "missing FILE");
 	file = ops.v[0];
-	fs_log l;
+	const char *outs[3] = {csv, json, a.preset};
+	const char *names[3] = {"--csv", "--json", "--preset"};
+	for (int i = 0; i < 3; i++)
+		if (outs[i] && strcmp(outs[i], "-") && fs_file_same(outs[i], file)) {
+			char msg[FS_PATH_MAX + 64];
+			snprintf(msg, sizeof msg, "%s: %s is the log itself; write it to "
+				 "another file", names[i], outs[i]);
+			return cli_usage_error(&cli_cmd_log, msg);
+		}
+	log_job j = {0};
 	fs_error err;
 	fs_error_clear(&err);
-	fs_status s = fs_log_read(file, &l, &err);
-	if (s)
-		return cli_fail(s, err.msg);
-	fs_log_summary sum;
-	if ((s = fs_log_summarize(&l, &sum, &err))) {
-		fs_log_clear(&l);
+	int rc = CLI_OK;
+	bool quiet = (csv && !strcmp(csv, "-")) || (json && !strcmp(json, "-"));
+	if (csv) {
+		j.csv = cli_open_out(csv);
+		if (!j.csv)
+			return CLI_FAILURE;
+		csv_header(j.csv);
+	}
+	fs_status s = fs_log_acc_create(&j.acc, &err);
+	fs_log l;
+	memset(&l, 0, sizeof l);
+	j.l = &l;
+	if (!s)
+		s = fs_log_scan(file, &l, take, &j, &err);
+	if (s) {
+		fs_log_acc_free(&j.acc);
+		if (j.csv)
+			cli_abort_out(j.csv); /* the old file stays */
 		return cli_fail(s, err.msg);
 	}
-	bool quiet = (csv && !strcmp(csv, "-")) || (json && !strcmp(json, "-"));
+	fs_log_summary sum;
+	fs_log_acc_finish(j.acc, &l, &sum);
+	fs_log_acc_free(&j.acc);
 	if (!quiet)
 		print(file, &l, &sum);
-	int rc = l.damaged || !l.has_end ? CLI_CHECK_FAIL : CLI_OK;
-	if (csv) {
-		FILE *fp = cli_open_out(csv);
-		if (!fp)
-			rc = CLI_FAILURE;
-		else {
-			write_csv(fp, &l);
-			if (cli_close_out(fp))
-				rc = CLI_FAILURE;
-		}
-	}
+	rc = l.damaged || !l.has_end || sum.end_implausible ? CLI_CHECK_FAIL : CLI_OK;
+	if (j.csv && cli_close_out(j.csv))
+		rc = CLI_FAILURE;
 	if (json) {
 		FILE *fp = cli_open_out(json);
 		if (!fp)
@@ -167,14 +317,24 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 				rc = CLI_FAILURE;
 		}
 	}
+	if (a.preset) {
+		int prc2 = write_preset(&l, a.preset);
+		if (prc2)
+			rc = prc2;
+	}
 	fs_log_clear(&l);
 	return rc;
 }
 
-static const cli_opt log_options[] = { CLI_END };
+static const cli_opt log_options[] = {
+	CLI_STRING("--preset", log_args, preset, "FILE", "write the preset the "
+		   "firing ran (embedded in the log, every override applied) to "
+		   "FILE, to re-run it: `flightstand live FILE --backend ...`"),
+	CLI_END
+};
 
 const cli_cmd cli_cmd_log = {
-	"log", cmd_log, "FILE",
+	"log", cmd_log, "FILE [{--preset}]",
 	"verify a live log, summarise it and export its samples",
 	log_options, CLI_O_CSV | CLI_O_JSON, 0
 };
