@@ -44,6 +44,7 @@ fs_sources = files(
   'system.c',
   'textfile.c',
   'thrust.c',
+  'tour.c',
   'tune.c',
   'uncertainty.c',
   'units.c',

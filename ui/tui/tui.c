@@ -26,6 +26,7 @@
 #include "term.h"
 #include "tui.h"
 
+#define FS_TUI_TOUR_DEFAULT "tour/kroeger.yaml"
 #define TAG_SAVE (-1)
 #define TAG_PLOT (-2)
 
@@ -185,7 +186,11 @@ static void draw_all(tui_app *app)
 	} else {
 		tui_rect body = {1, 0, LINES - 2, COLS};
 		draw_tabs(app);
+		int th = tui_tour_height(app, body.h);
+		body.h -= th;
 		app->screens[app->cur]->draw(app, app->st[app->cur], body);
+		if (th)
+			tui_tour_draw(app, (tui_rect){body.y + body.h, 0, th, COLS});
 		if (app->help)
 			draw_help(app, body);
 		draw_status(app);
@@ -316,6 +321,10 @@ static int dispatch(tui_app *app, int key)
 	}
 	if (app->help) {
 		app->help = false;
+		if (key == 't' && !app->tour) {
+			const char *tf = getenv("FS_TOUR");
+			tui_tour_start(app, tf && *tf ? tf : FS_TUI_TOUR_DEFAULT, 1);
+		}
 		return TUI_REDRAW;
 	}
 	if (app->confirm_fn) {
@@ -329,6 +338,11 @@ static int dispatch(tui_app *app, int key)
 	}
 	if (app->edit.active)
 		return tui_edit_key(app, key);
+	if (app->tour) {
+		int m = tui_tour_key(app, key);
+		if (m >= 0)
+			return m;
+	}
 	tui_action a = tui_keymap_lookup(app->cur, key);
 	if (a == ACT_NONE)
 		return 0;
@@ -469,6 +483,52 @@ static void destroy_screens(tui_app *app)
 			app->screens[i]->destroy(app->st[i]);
 }
 
+int tui_screen_find(const char *name)
+{
+	for (int i = 0; tui_screens[i]; i++)
+		if (!strcmp(tui_screens[i]->name, name))
+			return i;
+	return -1;
+}
+
+bool tui_load_preset(tui_app *app, const char *path, const char *const *sets,
+		     int n, const char *save_as)
+{
+	if (any_busy(app)) {
+		tui_msg(app, true, "%s: wait for the work running to finish (or cancel it)",
+			path);
+		return false;
+	}
+	fs_config *cfg = malloc(sizeof *cfg);
+	if (!cfg) {
+		tui_msg(app, true, "out of memory");
+		return false;
+	}
+	fs_error err;
+	fs_error_clear(&err);
+	fs_overrides ov = {sets, n, NULL, NULL};
+	if (fs_overrides_load(path, &ov, cfg, &err)) {
+		tui_msg(app, true, "%s", err.msg);
+		free(cfg);
+		return false;
+	}
+	destroy_screens(app);
+	memset(app->st, 0, sizeof app->st);
+	app->cfg = *cfg;
+	free(cfg);
+	snprintf(app->path, sizeof app->path, "%s", save_as ? save_as : path);
+	app->modified = false;
+	app->gen++;
+	tui_undo_clear(app);
+	app->n_undo = app->n_redo = 0;
+	if (!create_screens(app)) {
+		tui_msg(app, true, "out of memory");
+		return false;
+	}
+	tui_msg(app, false, "%s", app->cfg.name[0] ? app->cfg.name : path);
+	return true;
+}
+
 /* Loads the preset, the script and the screens; an exit code or 0. */
 static int prepare(tui_app *app, const options *o, tui_script *script)
 {
@@ -489,6 +549,8 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 		app->ascii && !o->o.ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
 	if (!create_screens(app))
 		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
+	if (o->o.tour && !tui_tour_start(app, o->o.tour, o->o.tour_step))
+		return fprintf(stderr, "flightstand: %s\n", app->msg), FS_EXIT_BAD_INPUT;
 	return FS_EXIT_OK;
 }
 
@@ -531,6 +593,7 @@ int fs_tui_run(const fs_tui_opts *in)
 	if (!rc)
 		rc = run_tui(app, &o, &script);
 	destroy_screens(app);
+	tui_tour_free(app);
 	tui_undo_clear(app);
 	tui_script_clear(&script);
 	free(app);

@@ -35,6 +35,8 @@ typedef struct {
 	int cols, lines;         /* the scripted terminal (default 100x30)  */
 	const char *sets[FS_TUI_MAX_SETS]; /* --set PATH=VALUE, in order    */
 	int n_sets;
+	const char *tour;        /* a tour file (tour.h) to walk, or NULL   */
+	int tour_step;           /* its step to start at, from 1            */
 } fs_tui_opts;
 
 /* The defaults into *o (OUT). */
@@ -190,6 +192,7 @@ typedef struct tui_app {
 	tui_undo_step undo[TUI_UNDO_MAX], redo[TUI_UNDO_MAX];
 	int n_undo, n_redo;
 	int cursor_y, cursor_x;     /* where the editor wants the cursor    */
+	struct tui_tour *tour;      /* the guided tour on show, or NULL     */
 } tui_app;
 
 /* Colour pairs (used only when app->color). */
@@ -221,6 +224,36 @@ void tui_confirm(tui_app *app, void (*fn)(tui_app *app, void *st), void *st,
 /* The editor's accepted text for the TUI's own edits (tag < 0: the save
  * prompt); returns a TUI_* mask. */
 int tui_global_edit_done(tui_app *app, int tag, const char *text);
+
+/* Replaces the configuration with the preset at path and the overrides
+ * sets[0..n) (fs_overrides_load), every screen made afresh, the undo
+ * history cleared; the preset's saves go to save_as (NULL: path).  Refused
+ * with a message while a screen has work running; on a bad preset the old
+ * configuration stays.  True when loaded. */
+bool tui_load_preset(tui_app *app, const char *path, const char *const *sets,
+		     int n, const char *save_as);
+/* The screen named name (a tab's label), or -1. */
+int tui_screen_find(const char *name);
+
+/* ---------------------------------------------------- tui_tour.c */
+
+/* The guided tour (tour.h, docs/tour.md) over the workbench: a panel
+ * under the current screen with the step's figure, caption, what to look
+ * at and the keys that show it; > and < walk the steps, T replays the
+ * step (its preset afresh), Esc leaves the tour.  Each step loads its
+ * preset with tui_load_preset, saving to a copy (tour-NN-NAME.yaml in the
+ * working directory), never to the shipped file. */
+/* Opens the tour at path on step (from 1); false with a message. */
+bool tui_tour_start(tui_app *app, const char *path, int step);
+/* A key while the tour is on show: a TUI_* mask, or -1 when the key is not
+ * the tour's. */
+int tui_tour_key(tui_app *app, int key);
+/* The panel's rows for a body of h rows (0 without a tour). */
+int tui_tour_height(const tui_app *app, int h);
+/* Draws the panel into r. */
+void tui_tour_draw(tui_app *app, tui_rect r);
+/* Frees the tour. */
+void tui_tour_free(tui_app *app);
 
 /* ---------------------------------------------------- keymap.c */
 
