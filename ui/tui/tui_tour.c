@@ -44,8 +44,7 @@ static bool show(tui_app *app, int i)
 	int scr = tui_screen_find(s->screen);
 	if (scr >= 0)
 		app->cur = scr;
-	tui_msg(app, false, "tour step %d of %d: %s (edits save to %s)", i + 1, tt->t.n,
-		s->figure, copy);
+	tui_msg(app, false, "tour step %d of %d", i + 1, tt->t.n);
 	return true;
 }
 
