@@ -60,6 +60,7 @@ endif
 fs_data_dir = get_option('prefix') / get_option('datadir') / 'flightstand'
 install_subdir('models', install_dir : get_option('datadir') / 'flightstand')
 install_subdir('presets', install_dir : get_option('datadir') / 'flightstand')
+install_subdir('tour', install_dir : get_option('datadir') / 'flightstand')
 
 subdir('src')
 subdir('ui')

@@ -128,6 +128,7 @@ shell_tests = {
   'tui-workbench' : ['tui/test_workbench.sh', 'tui', 600, ['lsan']],
   'tui-tmux' : ['tui/test_tmux.sh', 'tui', 120, ['serial']],
   'tui-live' : ['tui/test_tmux_live.sh', 'tui', 180, ['serial']],
+  'tui-tour' : ['tui/test_tmux_tour.sh', 'tui', 300, ['serial']],
   # docs/hacking.md's recipes applied to a scratch copy, built and used
   # (it builds its own plain tree: once, in the plain build's suite)
   'recipes' : ['recipes/test_recipes.sh', 'recipes', 900, ['plain-only']],

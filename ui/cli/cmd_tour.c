@@ -211,6 +211,7 @@ static int cmd_tour(int argc, char **argv, const cli_common *co)
 		o.ascii = a.ascii;
 		o.tour = path;
 		o.tour_step = a.step ? a.step : 1;
+		o.preset = t.steps[o.tour_step - 1].preset;
 		rc = fs_tui_run(&o);
 	}
 	fs_tour_clear(&t);

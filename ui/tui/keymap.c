@@ -166,6 +166,8 @@ void tui_keymap_draw_help(tui_app *app, int screen, tui_rect r)
 	tui_print(y++, right.x, right.w, A_BOLD, "Everywhere");
 	help_screens(app, right, &y);
 	help_table(app, global_keys, right, &y);
+	if (y < right.y + right.h)
+		help_row(app, right, y++, "? t", "the guided tour (> < T Esc)");
 	tui_print(r.y + r.h - 1, r.x, r.w, 0, "Editor: Enter accepts, Esc cancels, Tab "
 		  "completes, Left/Right/Home/End move, Ctrl-U clears.");
 }

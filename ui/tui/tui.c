@@ -323,7 +323,10 @@ static int dispatch(tui_app *app, int key)
 		app->help = false;
 		if (key == 't' && !app->tour) {
 			const char *tf = getenv("FS_TOUR");
-			tui_tour_start(app, tf && *tf ? tf : FS_TUI_TOUR_DEFAULT, 1);
+			char path[FS_PATH_MAX];
+			snprintf(path, sizeof path, "%s", app->tour_path[0] ? app->tour_path
+				 : tf && *tf ? tf : FS_TUI_TOUR_DEFAULT);
+			tui_tour_start(app, path, 1);
 		}
 		return TUI_REDRAW;
 	}

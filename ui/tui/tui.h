@@ -193,6 +193,7 @@ typedef struct tui_app {
 	int n_undo, n_redo;
 	int cursor_y, cursor_x;     /* where the editor wants the cursor    */
 	struct tui_tour *tour;      /* the guided tour on show, or NULL     */
+	char tour_path[FS_PATH_MAX]; /* the last tour opened ("": none)     */
 } tui_app;
 
 /* Colour pairs (used only when app->color). */

@@ -92,6 +92,7 @@ bool tui_tour_start(tui_app *app, const char *path, int step)
 	}
 	tui_tour_free(app);
 	app->tour = tt;
+	snprintf(app->tour_path, sizeof app->tour_path, "%s", path);
 	if (!show(app, step - 1)) {
 		char why[sizeof app->msg];
 		snprintf(why, sizeof why, "%s", app->msg);
