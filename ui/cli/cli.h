@@ -160,6 +160,8 @@ typedef struct {
 	int threads;            /* 1 ... 256; 0 = one per core              */
 	const char *integrator; /* run.integrator, applied after the sets   */
 	const char *plot;       /* a figure file, its format by extension   */
+	int plot_w, plot_h;     /* --plot-size WxH (0: the figure's own)    */
+	double font_scale;      /* --font-scale F (0: 1)                    */
 } cli_common;
 
 enum {
@@ -236,8 +238,10 @@ int cli_dispatch(int argc, char **argv);
 /* Prints `flightstand NAME --help` of c on fp. */
 void cli_command_help(const cli_cmd *c, FILE *fp);
 
-/* Writes fig to co->plot when --plot was given (plot.h); returns a CLI
- * exit code (CLI_FAILURE with a message when it cannot be written). */
+/* Writes fig to co->plot when --plot was given (plot.h), at --plot-size
+ * and --font-scale, its title followed by the --set overrides in force
+ * ("TITLE, with reference.e=1.002"); returns a CLI exit code (CLI_FAILURE
+ * with a message when it cannot be written). */
 int cli_plot(const cli_common *co, const plot_figure *fig);
 
 /* Loads a preset, applies the --set overrides and --mode of co (co may be

@@ -48,6 +48,9 @@ const cli_cmd *const cli_commands[] = { CLI_COMMAND_LIST(CLI_ROW) NULL };
 static int set_cb(void *co, const char *opt, const char *v);
 static int mode_cb(void *co, const char *opt, const char *v);
 static int plot_cb(void *co, const char *opt, const char *v);
+static int plot_size_cb(void *co, const char *opt, const char *v);
+
+static int plot_size_cb(void *base, const char *o, const char *v);
 
 static const cli_opt common_opts[] = {
 	{ .name = "--set", .type = CLI_T_CALLBACK, .arg = "PATH=VALUE", .cb = set_cb,
@@ -65,13 +68,18 @@ static const cli_opt common_opts[] = {
 	  .arg = "FILE", .flags = CLI_F_ONCE, .help = "write the results as CSV ('-': stdout)" },
 	CLI_CALLBACK("--plot", "FILE.svg|png|pdf", plot_cb, "draw the results as a "
 		     "figure (PLplot; the format from the extension)"),
+	CLI_CALLBACK("--plot-size", "WxH", plot_size_cb, "with --plot: the page, "
+		     "pixels (points for .svg, .pdf), e.g. 1600x1000 (default 900x700)"),
+	CLI_NUMBER("--font-scale", cli_common, font_scale, "F", 0.25, 8, CLI_F_QUOTE,
+		   "expected a number from 0.25 to 8", "with --plot: every text's "
+		   "size times F, e.g. 1.6 for a projector"),
 	{ .name = "--json", .type = CLI_T_STRING, .target = CLI_AT(cli_common, json, const char *),
 	  .arg = "FILE", .flags = CLI_F_ONCE, .help = "write the results as JSON ('-': stdout)" },
 	CLI_END
 };
 static const unsigned common_bits[] = {
 	CLI_O_SET, CLI_O_MODE, CLI_O_THREADS, CLI_O_INTEGRATOR, CLI_O_CSV, CLI_O_PLOT,
-	CLI_O_JSON
+	CLI_O_PLOT, CLI_O_PLOT, CLI_O_JSON
 };
 #define N_COMMON (sizeof common_bits / sizeof common_bits[0])
 _Static_assert(N_COMMON + 1 == sizeof common_opts / sizeof common_opts[0],
@@ -591,6 +599,19 @@ static int plot_cb(void *base, const char *o, const char *v)
 	return CLI_OK;
 }
 
+static int plot_size_cb(void *base, const char *o, const char *v)
+{
+	cli_common *co = base;
+	int w, h, end = 0;
+	if (sscanf(v, "%dx%d%n", &w, &h, &end) != 2 || v[end] || w < 200 || h < 150 ||
+	    w > 10000 || h > 10000)
+		return bad_opt(current, o, "'%s': expected WIDTHxHEIGHT, 200x150 ... "
+			       "10000x10000, e.g. 1600x1000", v);
+	co->plot_w = w;
+	co->plot_h = h;
+	return CLI_OK;
+}
+
 /* The row of c named by the len bytes at a ("--name", or "-x" for a short
  * name), with *common set for a shared one; NULL if c takes none. */
 static const cli_opt *find_opt(const cli_cmd *c, const char *a, size_t len,
@@ -728,8 +749,26 @@ int cli_plot(const cli_common *co, const plot_figure *fig)
 {
 	if (!co->plot)
 		return CLI_OK;
+	plot_figure *f = malloc(sizeof *f);
+	if (!f)
+		return cli_fail(FS_ERR_NOMEM, "plot: out of memory");
+	*f = *fig;
+	if (co->plot_w)
+		f->width = co->plot_w, f->height = co->plot_h;
+	if (co->font_scale > 0)
+		f->font_scale = co->font_scale;
+	char title[1024];
+	if (fig->title && co->sets.n) {
+		int len = snprintf(title, sizeof title, "%s, with", fig->title);
+		for (int i = 0; i < co->sets.n && len > 0 && (size_t)len < sizeof title; i++)
+			len += snprintf(title + len, sizeof title - (size_t)len, "%s %s",
+					i ? "," : "", co->sets.v[i]);
+		f->title = title;
+	}
 	char msg[512];
-	if (plot_write(fig, co->plot, msg, sizeof msg)) {
+	int bad = plot_write(f, co->plot, msg, sizeof msg);
+	free(f);
+	if (bad) {
 		fprintf(stderr, "flightstand: %s\n", msg);
 		return CLI_FAILURE;
 	}

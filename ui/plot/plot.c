@@ -38,6 +38,16 @@ void plot_add(plot_panel *p, const char *label, const double *x,
 	p->s[p->n++] = (plot_series){ label, x, y, n, stride ? stride : 1, style };
 }
 
+void plot_add_label(plot_panel *p, double x, double y, const char *text)
+{
+	if (p->n_labels >= PLOT_MAX_LABELS)
+		return;
+	plot_label *l = &p->labels[p->n_labels++];
+	l->x = x;
+	l->y = y;
+	snprintf(l->text, sizeof l->text, "%s", text);
+}
+
 typedef int (*render_fn)(const plot_figure *, const char *, const char *,
 			 char *, size_t);
 

@@ -17,6 +17,7 @@
 
 #define PLOT_MAX_SERIES 8
 #define PLOT_MAX_PANELS 6
+#define PLOT_MAX_LABELS 24
 
 typedef enum { PLOT_LINE = 0, PLOT_DASHED, PLOT_POINTS } plot_style;
 
@@ -28,16 +29,25 @@ typedef struct {
 	plot_style style;
 } plot_series;
 
+/* A text at a data point (a frequency on a locus), drawn beside a dot. */
+typedef struct {
+	double x, y;
+	char text[32];
+} plot_label;
+
 typedef struct {
 	const char *xlabel, *ylabel; /* with units, e.g. "t [s]", "x0 [in]" */
 	bool xlog, ylog;             /* log10 axes (points <= 0 skipped)     */
 	plot_series s[PLOT_MAX_SERIES];
 	int n;
+	plot_label labels[PLOT_MAX_LABELS];
+	int n_labels;
 } plot_panel;
 
 typedef struct {
 	const char *title;   /* over the first panel                         */
 	int width, height;   /* page size, pixels (points for SVG/PDF); 0: 900x700 */
+	double font_scale;   /* every text's size times this (0: 1)          */
 	plot_panel p[PLOT_MAX_PANELS];
 	int n;
 } plot_figure;
@@ -52,12 +62,15 @@ int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n);
 
 /* The interface of the module fs-plot.so (plot_render.c): its version,
  * to be raised when plot_figure or the render call change. */
-#define PLOT_MODULE_ABI 2 /* 2: it draws into a scratch file */
+#define PLOT_MODULE_ABI 3 /* 2: it draws into a scratch file; 3: labels, font_scale */
 #define PLOT_MODULE_TAG {PLOT_MODULE_ABI, (unsigned)sizeof(plot_figure), \
 			 (unsigned)sizeof(plot_series)}
 
 /* Adds a series to panel p (ignored past PLOT_MAX_SERIES). */
 void plot_add(plot_panel *p, const char *label, const double *x,
 	      const double *y, size_t n, size_t stride, plot_style style);
+
+/* Adds a text label at (x, y) of panel p (ignored past PLOT_MAX_LABELS). */
+void plot_add_label(plot_panel *p, double x, double y, const char *text);
 
 #endif

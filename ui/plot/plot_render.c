@@ -143,7 +143,36 @@ static void draw_series(const plot_panel *p, const plot_series *s, int color,
 	free(y);
 }
 
-static void draw_legend(const plot_panel *p)
+/* The corner of the plot (0 top right, 1 top left, 2 bottom right, 3
+ * bottom left) with the fewest data points in its third of each axis: the
+ * legend goes there, where it hides the least of the curves. */
+static int emptiest_corner(const plot_panel *p, double x0, double x1,
+			   double y0, double y1)
+{
+	size_t count[4] = {0, 0, 0, 0};
+	for (int k = 0; k < p->n; k++) {
+		const plot_series *s = &p->s[k];
+		for (size_t i = 0; i < s->n; i++) {
+			double x = axis_value(s->x[i * s->stride], p->xlog);
+			double y = axis_value(s->y[i * s->stride], p->ylog);
+			if (!isfinite(x) || !isfinite(y))
+				continue;
+			double u = (x - x0) / (x1 - x0), v = (y - y0) / (y1 - y0);
+			bool right = u > 0.55, left = u < 0.45, top = v > 0.6, bottom = v < 0.4;
+			count[0] += right && top;
+			count[1] += left && top;
+			count[2] += right && bottom;
+			count[3] += left && bottom;
+		}
+	}
+	int best = 0;
+	for (int c = 1; c < 4; c++)
+		if (count[c] < count[best])
+			best = c;
+	return best;
+}
+
+static void draw_legend(const plot_panel *p, int corner)
 {
 	PLINT opt[PLOT_MAX_SERIES], colors[PLOT_MAX_SERIES], styles[PLOT_MAX_SERIES];
 	PLINT sym_n[PLOT_MAX_SERIES];
@@ -167,9 +196,33 @@ static void draw_legend(const plot_panel *p)
 	PLFLT w, h;
 	plcol0(1);
 	pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-		 PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.01, 0.02,
+		 (corner < 2 ? PL_POSITION_TOP : PL_POSITION_BOTTOM) |
+		 (corner % 2 ? PL_POSITION_LEFT : PL_POSITION_RIGHT) | PL_POSITION_INSIDE,
+		 0.01, 0.02,
 		 0.08, 0, 1, 1, 0, 0, n, opt, 0.8, 0.7, 1.6, 0, colors, text, NULL,
 		 NULL, NULL, NULL, colors, styles, widths, colors, sym_scale, sym_n, sym);
+}
+
+/* Each label a small dot with its text to the right of it. */
+static void draw_labels(const plot_panel *p)
+{
+	if (!p->n_labels)
+		return;
+	PLFLT ch_def, ch_cur;
+	plgchr(&ch_def, &ch_cur);
+	plschr(0, ch_cur / ch_def * 0.8);
+	plcol0(1);
+	for (int i = 0; i < p->n_labels; i++) {
+		const plot_label *l = &p->labels[i];
+		PLFLT x = axis_value(l->x, p->xlog), y = axis_value(l->y, p->ylog);
+		if (!isfinite(x) || !isfinite(y))
+			continue;
+		plpoin(1, &x, &y, 1);
+		char t[40];
+		snprintf(t, sizeof t, " %s", l->text);
+		plptex(x, y, 1, 0, 0, t);
+	}
+	plschr(0, ch_cur / ch_def);
 }
 
 static void draw_figure(const plot_figure *fig, int columns)
@@ -185,7 +238,8 @@ static void draw_figure(const plot_figure *fig, int columns)
 		      i == 0 && fig->title ? fig->title : "");
 		for (int k = 0; k < p->n; k++)
 			draw_series(p, &p->s[k], 2 + k % 8, x0, x1, columns);
-		draw_legend(p);
+		draw_labels(p);
+		draw_legend(p, emptiest_corner(p, x0, x1, y0, y1));
 	}
 }
 
@@ -241,7 +295,7 @@ int fs_plot_render(const plot_figure *fig, const char *path, const char *dev,
 	paper_colours();
 	plssub(1, fig->n > 0 ? fig->n : 1);
 	plinit();
-	plschr(0, fig->n > 2 ? 0.75 : 0.9);
+	plschr(0, (fig->n > 2 ? 0.75 : 0.9) * (fig->font_scale > 0 ? fig->font_scale : 1));
 	draw_figure(fig, fig->width > 0 ? fig->width : DEFAULT_W);
 	plend();
 	return 0;
