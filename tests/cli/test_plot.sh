@@ -73,16 +73,69 @@ fi
 # The other commands that draw.
 run_fs sweep $P --param stabilizer.omega=15:30:4 --metric x0_pp --plot "$TMP/sweep.svg"
 [ "$rc" -eq 0 ] && svg_has "sweep --plot: the metric against the axis" "$TMP/sweep.svg" 900 700 \
-	"stabilizer.omega" "x0_pp" || { [ "$rc" -eq 0 ] || flunk "sweep --plot" "exit $rc"; }
+	"stabilizer.omega" "x0_pp [in]" "x0_pp" || { [ "$rc" -eq 0 ] || flunk "sweep --plot" "exit $rc"; }
 run_fs nichols --num 1 --den "1 2 1 0" --plot "$TMP/nichols.svg"
 [ "$rc" -eq 0 ] && svg_has "nichols --plot: gain [dB] against phase [deg]" "$TMP/nichols.svg" 900 700 \
 	"open-loop phase [deg]" "open-loop gain [dB]" || { [ "$rc" -eq 0 ] || flunk "nichols --plot" "exit $rc"; }
 run_fs rlocus --num 1 --den "1 3 2 0" --gains 0.1:10:50 --plot "$TMP/rlocus.svg"
 [ "$rc" -eq 0 ] && svg_has "rlocus --plot: the s plane with its imaginary axis" "$TMP/rlocus.svg" 900 700 \
-	"Re s [1/s]" "Im s [rad/s]" "imaginary axis" || { [ "$rc" -eq 0 ] || flunk "rlocus --plot" "exit $rc"; }
+	"Re s [1/s]" "Im s [rad/s]" "imaginary axis" "open-loop poles (K -> 0)" || { [ "$rc" -eq 0 ] || flunk "rlocus --plot" "exit $rc"; }
+# the open-loop poles of 1/(s (s+1) (s+2)) drawn where they are: 0, -1, -2
+# (the locus's starting points), and no zeros (there are none)
+run_fs rlocus --num "1 3" --den "1 3 2 0" --gains 0.1:10:50 --plot "$TMP/rlocus-z.svg"
+[ "$rc" -eq 0 ] && svg_has "rlocus --plot: open-loop poles and zeros marked" "$TMP/rlocus-z.svg" 900 700 \
+	"open-loop poles (K -> 0)" "open-loop zeros (K -> inf)" || { [ "$rc" -eq 0 ] || flunk "rlocus --plot zeros" "exit $rc"; }
 run_fs tsti $P --plot "$TMP/tsti.svg"
 [ "$rc" -eq 0 ] && svg_has "tsti --plot: TSTI against f_n" "$TMP/tsti.svg" 900 700 \
-	"stand natural frequency f_n [Hz]" "TSTI (peak response / rated thrust)" || { [ "$rc" -eq 0 ] || flunk "tsti --plot" "exit $rc"; }
+	"stand natural frequency f_n [Hz]" "TSTI (peak response / rated thrust)" \
+	"band level 1.1" "band level 1.9" || { [ "$rc" -eq 0 ] || flunk "tsti --plot" "exit $rc"; }
+
+# The Nichols chart of the default preset (Figure 7-15's stand loop): the
+# critical point, frequency labels, and the locus refined where it turns
+# fast.  Measured on the figure's own points (nichols --adaptive prints
+# them): near the 49.2 Hz mode (zeta 0.0086, `modes`) no straight segment
+# is longer than 2 % of the plot's diagonal, in the figure's axes; the 200
+# points of the table (nichols without --adaptive) are far coarser there,
+# which the same measure shows.
+run_fs nichols --preset $P --plot "$TMP/nichols-715.svg"
+[ "$rc" -eq 0 ] && svg_has "nichols --plot: the critical point and frequency labels" "$TMP/nichols-715.svg" 900 700 \
+	"critical point (180 deg, 0 dB)" "1 Hz" "10 Hz" "1000 Hz" || { [ "$rc" -eq 0 ] || flunk "nichols --plot preset" "exit $rc"; }
+"$FS" nichols --preset $P --adaptive --csv "$TMP/nich-a.csv" && "$FS" nichols --preset $P --csv "$TMP/nich-b.csv"
+seg() { python3 - "$1" "$TMP/nich-a.csv" <<'PY'
+import sys, csv, math
+pts = lambda f: [tuple(map(float, r)) for r in list(csv.reader(open(f)))[1:]]
+rows, full = pts(sys.argv[1]), pts(sys.argv[2])
+# the figure's axes (cmd_margins.c): the phase over the locus padded 5 %
+# a side; the gain clipped to [-120, 60] dB, padded 5 %; a 900 x 700 page
+ph = [r[2] for r in full]; g = [r[1] for r in full]
+xspan = 1.1 * (max(ph) - min(ph))
+glo = max(min(min(g), -6), -120); ghi = min(max(max(g), 6), 60)
+yspan = 1.1 * (ghi - glo)
+W, H = 900.0, 700.0
+worst = 0.0
+for a, b in zip(rows, rows[1:]):
+    if 40 <= math.sqrt(a[0] * b[0]) / (2 * math.pi) <= 60:
+        worst = max(worst, math.hypot((b[2] - a[2]) / xspan * W, (b[1] - a[1]) / yspan * H) / math.hypot(W, H))
+print("%.4f" % worst)
+PY
+}
+sa=$(seg "$TMP/nich-a.csv"); sb=$(seg "$TMP/nich-b.csv")
+if python3 -c "import sys; sys.exit(0 if float('$sa') < 0.02 and float('$sb') > 0.02 else 1)" 2>/dev/null; then
+	pass "nichols --plot: near 49 Hz the longest segment is $sa of the diagonal (< 0.02; the 200-point table: $sb)"
+else
+	flunk "nichols --plot: no segment over 2 % of the diagonal near 49 Hz" "adaptive '$sa', table '$sb'"
+fi
+
+# Titles carry the overrides; --plot-size and --font-scale for slides.
+run_fs run presets/kroeger-ch7-step.yaml --set reference.e=1.002 --plot "$TMP/e1002.svg" --plot-size 1600x1000 --font-scale 1.6
+[ "$rc" -eq 0 ] && svg_has "run --plot: the title names --set reference.e=1.002; --plot-size 1600x1000" "$TMP/e1002.svg" 1600 1000 \
+	"Kroeger Figure 7-14 (step, e = 0.998) (stand mode), with reference.e=1.002" || { [ "$rc" -eq 0 ] || flunk "run --plot title" "exit $rc"; }
+run_fs run $P --plot "$TMP/x.svg" --plot-size 12x5000
+if [ "$rc" -eq 2 ] && grep -q "^flightstand run: --plot-size: '12x5000': expected WIDTHxHEIGHT" "$TMP/err"; then pass "--plot-size 12x5000 is bad input naming the option"
+else flunk "--plot-size 12x5000 is bad input" "exit $rc" "$(cat "$TMP/err")"; fi
+run_fs run $P --plot "$TMP/x.svg" --font-scale 20
+if [ "$rc" -eq 2 ] && grep -q -- "--font-scale" "$TMP/err"; then pass "--font-scale 20 is bad input naming the option"
+else flunk "--font-scale 20 is bad input" "exit $rc" "$(cat "$TMP/err")"; fi
 run_fs psd $P --channel xdd_m --plot "$TMP/psd.svg"
 [ "$rc" -eq 0 ] && svg_has "psd --plot: the PSD in g^2/Hz against f" "$TMP/psd.svg" 900 700 \
 	"f [Hz]" "PSD of xdd_m [g^2/Hz]" || { [ "$rc" -eq 0 ] || flunk "psd --plot" "exit $rc"; }

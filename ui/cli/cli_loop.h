@@ -20,6 +20,7 @@ typedef struct {
 	double crit_lo, crit_hi, delay_frac; /* --critical LO:HI, --delay-frac */
 	double k_lo, k_hi;                   /* rlocus --gains LO:HI:N         */
 	bool kroeger;                        /* --kroeger: eq. 8.2's |J H|     */
+	bool adaptive;                       /* nichols --adaptive             */
 	int k_n;
 	bool critical;
 	bool have_ts, have_hold;

@@ -335,24 +335,132 @@ static int write_nichols(const char *csv, const char *json, const double *w,
 	return CLI_OK;
 }
 
-/* The locus as a Nichols chart: open-loop gain against phase. */
-static int nichols_plot(const cli_common *co, const double *g, const double *ph,
-			int n)
+/* The figure's locus is refined until no step is over these (a mode with
+ * zeta = 0.009 is drawn smooth, not as a polygon), in at most so many
+ * points. */
+#define NICHOLS_PLOT_DB 0.5
+#define NICHOLS_PLOT_DEG 1.0
+#define NICHOLS_PLOT_MAX 40000
+
+/* The locus's point at frequency wl (rad/s), interpolated in log w; false
+ * outside w[0] ... w[n-1]. */
+static bool locus_at(const double *w, const double *g, const double *ph, size_t n,
+		     double wl, double *x, double *y)
+{
+	for (size_t k = 0; k + 1 < n; k++)
+		if (w[k] <= wl && wl <= w[k + 1]) {
+			double u = (log(wl) - log(w[k])) / (log(w[k + 1]) - log(w[k]));
+			*x = ph[k] + u * (ph[k + 1] - ph[k]);
+			*y = g[k] + u * (g[k + 1] - g[k]);
+			return isfinite(*x) && isfinite(*y);
+		}
+	return false;
+}
+
+/* The gain range of the figure: the locus's, but at most NICHOLS_PLOT_UP
+ * dB over 0 dB (a mode of near-zero damping peaks hundreds of dB high and
+ * would flatten the rest; its label gives its peak). */
+#define NICHOLS_PLOT_UP 60.0
+#define NICHOLS_PLOT_DOWN 120.0
+
+/* Adds a label unless one is within 5 % of the axes' spans of it. */
+static void add_apart(plot_panel *p, double x, double y, const char *t,
+		      double xspan, double yspan)
+{
+	for (int i = 0; i < p->n_labels; i++)
+		if (hypot((p->labels[i].x - x) / xspan, (p->labels[i].y - y) / yspan) < 0.05)
+			return;
+	plot_add_label(p, x, y, t);
+}
+
+/* Frequency labels: the resonant peaks of the gain (the lightly damped
+ * modes, the highest four) first, then 1-2-5 steps in Hz (decades alone
+ * over a wide range), none on top of another. */
+static void nichols_labels(plot_panel *p, const double *w, const double *g,
+			   const double *ph, size_t n, double xspan)
+{
+	double yspan = p->ymax > p->ymin ? p->ymax - p->ymin : 1;
+	size_t peak[4];
+	int np = 0;
+	for (size_t i = 1; i + 1 < n; i++) {
+		if (!(g[i] > g[i - 1] && g[i] >= g[i + 1]))
+			continue;
+		if (np == 4 && g[peak[3]] >= g[i])
+			continue;
+		int at = np < 4 ? np++ : 3;
+		peak[at] = i;
+		for (int k = at; k > 0 && g[peak[k]] > g[peak[k - 1]]; k--) {
+			size_t t = peak[k];
+			peak[k] = peak[k - 1];
+			peak[k - 1] = t;
+		}
+	}
+	for (int k = 0; k < np; k++) {
+		char t[32];
+		double y = g[peak[k]];
+		if (y > p->ymax)
+			snprintf(t, sizeof t, "%.3g Hz, %.0f dB", w[peak[k]] / (2 * M_PI), y);
+		else
+			snprintf(t, sizeof t, "%.3g Hz", w[peak[k]] / (2 * M_PI));
+		add_apart(p, ph[peak[k]], fmin(y, p->ymax - 0.03 * yspan), t, xspan, yspan);
+	}
+	double f_lo = w[0] / (2 * M_PI), f_hi = w[n - 1] / (2 * M_PI);
+	bool wide = f_hi / f_lo > 1e4;
+	static const double steps[3] = {1, 2, 5};
+	for (double dec = pow(10, floor(log10(f_lo))); dec <= f_hi; dec *= 10)
+		for (int k = 0; k < (wide ? 1 : 3); k++) {
+			double f = dec * steps[k], x, y;
+			char t[32];
+			snprintf(t, sizeof t, "%g Hz", f);
+			if (f >= f_lo && f <= f_hi && locus_at(w, g, ph, n, 2 * M_PI * f, &x, &y) &&
+			    y >= p->ymin && y <= p->ymax)
+				add_apart(p, x, y, t, xspan, yspan);
+		}
+}
+
+/* The locus as a Nichols chart: open-loop gain against phase, with the
+ * critical point and frequency labels. */
+static int nichols_plot(const cli_common *co, const double *w, const double *g,
+			const double *ph, size_t n)
 {
 	if (!co->plot)
 		return CLI_OK;
 	plot_figure fig = { .title = "Nichols chart of the open loop", .n = 1 };
 	fig.p[0] = (plot_panel){ .xlabel = "open-loop phase [deg]",
 				 .ylabel = "open-loop gain [dB]" };
-	plot_add(&fig.p[0], "L(jw)", ph, g, (size_t)n, 1, PLOT_LINE);
-	static const double cx[1] = { -180 }, cy[1] = { 0 };
-	plot_add(&fig.p[0], "critical point (-180 deg, 0 dB)", cx, cy, 1, 1, PLOT_POINTS);
+	plot_add(&fig.p[0], "L(jw)", ph, g, n, 1, PLOT_LINE);
+	/* the critical point on the locus's own branch: -180 deg + k 360 */
+	double lo = INFINITY, hi = -INFINITY, glo = INFINITY, ghi = -INFINITY;
+	for (size_t i = 0; i < n; i++)
+		if (isfinite(ph[i]) && isfinite(g[i])) {
+			lo = fmin(lo, ph[i]), hi = fmax(hi, ph[i]);
+			glo = fmin(glo, g[i]), ghi = fmax(ghi, g[i]);
+		}
+	if (isfinite(glo)) {
+		glo = fmax(fmin(glo, -6), -NICHOLS_PLOT_DOWN);
+		ghi = fmin(fmax(ghi, 6), NICHOLS_PLOT_UP);
+		fig.p[0].ymin = glo - 0.05 * (ghi - glo);
+		fig.p[0].ymax = ghi + 0.05 * (ghi - glo);
+	}
+	double c = -180;
+	if (isfinite(lo)) {
+		double mid = 0.5 * (lo + hi);
+		c = -180 + 360 * round((mid + 180) / 360);
+		if (c < lo - 180 || c > hi + 180)
+			c = -180;
+	}
+	double cx[1] = { c }, cy[1] = { 0 };
+	char cl[64];
+	snprintf(cl, sizeof cl, "critical point (%g deg, 0 dB)", c);
+	plot_add(&fig.p[0], cl, cx, cy, 1, 1, PLOT_POINTS);
+	nichols_labels(&fig.p[0], w, g, ph, n, isfinite(lo) && hi > lo ? 1.1 * (hi - lo) : 360);
 	return cli_plot(co, &fig);
 }
 
 /* Nichols locus of l over w_lo ... w_hi (0: the range margins scans). */
 static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
-			  const char *csv, const char *json, const cli_common *co)
+			  bool adaptive, const char *csv, const char *json,
+			  const cli_common *co)
 {
 	fs_error err;
 	fs_margins_opts o;
@@ -368,6 +476,23 @@ static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 			w_hi = m.w_hi_rad_s;
 		fs_margins_clear(&m);
 	}
+	if (adaptive || co->plot) {
+		/* the figure's points: the n base points refined where the locus
+		   turns fast (--adaptive prints these instead of the n) */
+		double *w, *g, *ph;
+		size_t m;
+		fs_status s = fs_margins_nichols_adaptive(l, &o, w_lo, w_hi, n,
+							  NICHOLS_PLOT_DB, NICHOLS_PLOT_DEG,
+							  NICHOLS_PLOT_MAX, &w, &g, &ph, &m, &err);
+		if (s)
+			return cli_fail(s, err.msg);
+		int rc = adaptive ? write_nichols(csv, json, w, g, ph, (int)m) : CLI_OK;
+		if (!rc)
+			rc = nichols_plot(co, w, g, ph, m);
+		free(w);
+		if (rc || adaptive)
+			return rc;
+	}
 	double *w = malloc(3 * (size_t)n * sizeof *w);
 	if (!w)
 		return cli_fail(FS_ERR_NOMEM, "nichols: out of memory");
@@ -375,8 +500,6 @@ static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 					      w + 2 * n, &err);
 	int rc = s ? cli_fail(s, err.msg)
 		   : write_nichols(csv, json, w, w + n, w + 2 * n, n);
-	if (!rc)
-		rc = nichols_plot(co, w + n, w + 2 * n, n);
 	free(w);
 	return rc;
 }
@@ -396,7 +519,8 @@ static int cmd_nichols(int argc, char **argv, const cli_common *co)
 	}
 	max_memory_mb = a.max_memory_mb;
 	rc = nichols_report(l, a.wmin, a.wmax,
-			    a.points ? a.points : NICHOLS_POINTS, co->csv, co->json, co);
+			    a.points ? a.points : NICHOLS_POINTS, a.adaptive, co->csv,
+			    co->json, co);
 	fs_loop_free(&l);
 	return rc;
 }
@@ -434,6 +558,8 @@ static const cli_opt nichols_options[] = {
 		   "lowest frequency, rad/s (default: the margins scan)"),
 	CLI_NUMBER("--wmax", cli_loop_args, wmax, "W", 0, 0, 0, NULL,
 		   "highest frequency, rad/s"),
+	CLI_FLAG("--adaptive", cli_loop_args, adaptive, "print the figure's locus: "
+		 "the N points refined until no step is over 0.5 dB or 1 deg"),
 	CLI_END
 };
 

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -81,7 +82,25 @@ static void rlocus_json(FILE *fp, const fs_rlocus *r)
 
 /* Every closed-loop pole over the gains, in the s or z plane, with the
  * stability boundary (the imaginary axis or the unit circle) dashed. */
-static int rlocus_plot(const cli_common *co, const fs_rlocus *r)
+/* The open-loop poles (where the branches start, K -> 0) and zeros (where
+ * they end, K -> infinity; those of G(s), so for a continuous loop only)
+ * of l as (re, im) pairs for the figure; NULL when there are none. */
+typedef struct {
+	double *p, *z;
+	size_t np, nz;
+} open_loop;
+
+static void open_loop_get(const fs_loop *l, open_loop *o)
+{
+	fs_error err;
+	*o = (open_loop){0};
+	if (fs_loop_open_loop_poles(l, &o->p, &o->np, &err))
+		o->p = NULL, o->np = 0;
+	if (fs_loop_is_sampled(l) || fs_loop_zeros(l, &o->z, &o->nz, &err))
+		o->z = NULL, o->nz = 0;
+}
+
+static int rlocus_plot(const cli_common *co, const fs_rlocus *r, const open_loop *ol)
 {
 	if (!co->plot)
 		return CLI_OK;
@@ -93,6 +112,12 @@ static int rlocus_plot(const cli_common *co, const fs_rlocus *r)
 				 .ylabel = r->sampled ? "Im z" : "Im s [rad/s]" };
 	size_t n = r->n_gains * r->n_poles;
 	plot_add(&fig.p[0], "closed-loop poles", r->re, r->im, n, 1, PLOT_POINTS);
+	if (ol->np)
+		plot_add(&fig.p[0], "open-loop poles (K -> 0)", ol->p, ol->p + 1, ol->np, 2,
+			 PLOT_POINTS);
+	if (ol->nz)
+		plot_add(&fig.p[0], "open-loop zeros (K -> inf)", ol->z, ol->z + 1, ol->nz, 2,
+			 PLOT_POINTS);
 	enum { CIRCLE = 181 };
 	double bx[CIRCLE], by[CIRCLE];
 	double ylo = 0, yhi = 0;
@@ -131,6 +156,9 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 	fs_rlocus r;
 	fs_error err;
 	fs_status s = fs_rlocus_compute(l, a.k_lo, a.k_hi, (size_t)a.k_n, 1e-6, &r, &err);
+	open_loop ol = {0};
+	if (!s && co->plot)
+		open_loop_get(l, &ol);
 	fs_loop_free(&l);
 	if (s)
 		return cli_fail(s, err.msg);
@@ -151,7 +179,9 @@ static int cmd_rlocus(int argc, char **argv, const cli_common *co)
 		rc = cli_close_out(fp);
 	}
 	if (!rc)
-		rc = rlocus_plot(co, &r);
+		rc = rlocus_plot(co, &r, &ol);
+	free(ol.p);
+	free(ol.z);
 	fs_rlocus_clear(&r);
 	return rc;
 }

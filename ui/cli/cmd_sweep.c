@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "run.h"
+#include "units.h"
 #include "cli_mpi.h"
 #include "json.h"
 #include "sweep.h"
@@ -207,7 +209,8 @@ static bool on_line(const fs_sweep *sw, size_t i, double a1)
 	return fs_sweep_point_done(sw, i) && !fs_sweep_point_error(sw, i);
 }
 
-static int plot(const cli_common *co, const fs_sweep *sw, const char *preset)
+static int plot(const cli_common *co, const fs_sweep *sw, const char *preset,
+		fs_units units)
 {
 	if (!co->plot)
 		return CLI_OK;
@@ -220,6 +223,7 @@ static int plot(const cli_common *co, const fs_sweep *sw, const char *preset)
 	if (!mem)
 		return cli_fail(FS_ERR_NOMEM, "sweep: out of memory");
 	char title[FS_PATH_MAX + 16], labels[PLOT_MAX_SERIES][96];
+	char ylabels[PLOT_MAX_PANELS][96];
 	snprintf(title, sizeof title, "sweep of %s", preset);
 	plot_figure fig = { .title = title, .n = nm };
 	for (int l = 0; l < nl && fs_sweep_n_axes(sw) > 1; l++)
@@ -227,7 +231,16 @@ static int plot(const cli_common *co, const fs_sweep *sw, const char *preset)
 	for (int m = 0; m < nm; m++) {
 		plot_panel *p = &fig.p[m];
 		p->xlabel = fs_sweep_axis_path(sw, 0);
-		p->ylabel = fs_sweep_metric_name(sw, m);
+		/* the metric with its unit in the preset's units */
+		const char *mn = fs_sweep_metric_name(sw, m);
+		const fs_metric_info *mi = fs_metric_find(mn);
+		const char *unit = mi && mi->unit && mi->unit[0]
+				   ? fs_units_name(units, mi->unit) : "";
+		if (unit && unit[0])
+			snprintf(ylabels[m], sizeof ylabels[m], "%s [%s]", mn, unit);
+		else
+			snprintf(ylabels[m], sizeof ylabels[m], "%s [1]", mn);
+		p->ylabel = ylabels[m];
 		for (int l = 0; l < nl; l++) {
 			plot_buf b = { mem + 2 * np * (size_t)(m * nl + l), NULL, 0 };
 			b.y = b.x + np;
@@ -237,7 +250,7 @@ static int plot(const cli_common *co, const fs_sweep *sw, const char *preset)
 					b.y[b.n++] = fs_sweep_metric(sw, i, m);
 				}
 			sort_by_x(&b);
-			plot_add(p, fs_sweep_n_axes(sw) > 1 ? labels[l] : p->ylabel, b.x, b.y,
+			plot_add(p, fs_sweep_n_axes(sw) > 1 ? labels[l] : mn, b.x, b.y,
 				 b.n, 1, b.n < 12 ? PLOT_POINTS : PLOT_LINE);
 		}
 	}
@@ -246,7 +259,8 @@ static int plot(const cli_common *co, const fs_sweep *sw, const char *preset)
 	return rc;
 }
 
-static int outputs(const sweep_args *a, const fs_sweep *sw, const cli_common *co)
+static int outputs(const sweep_args *a, const fs_sweep *sw, const cli_common *co,
+		   fs_units units)
 {
 	bool to_stdout = (a->csv && !strcmp(a->csv, "-")) || (a->json && !strcmp(a->json, "-"));
 	if (!to_stdout)
@@ -266,7 +280,7 @@ static int outputs(const sweep_args *a, const fs_sweep *sw, const cli_common *co
 		if (cli_close_out(fp))
 			return CLI_FAILURE;
 	}
-	return plot(co, sw, a->preset);
+	return plot(co, sw, a->preset, units);
 }
 
 /* Axes and metrics from the command line, else from the preset's sweep:. */
@@ -387,7 +401,7 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 			fprintf(stderr, "\nflightstand sweep: %s; writing what finished\n",
 				err.msg);
 		if ((!s || s == FS_ERR_CANCELLED) && mp.rank == 0)
-			rc = outputs(&a, sw, co);
+			rc = outputs(&a, sw, co, cfg->model.units);
 		if (s == FS_ERR_CANCELLED && !rc)
 			rc = CLI_INTERRUPTED;
 	}

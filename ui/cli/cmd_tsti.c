@@ -404,9 +404,11 @@ static int plot(const tsti_args *a, const tsti_result *r)
 	double lx[2] = { fn[0], fn[r->n ? r->n - 1 : 0] };
 	double l1[2] = { FS_TSTI_BAND_HI_LEVEL, FS_TSTI_BAND_HI_LEVEL };
 	double l2[2] = { FS_TSTI_BAND_LO_LEVEL, FS_TSTI_BAND_LO_LEVEL };
-	plot_add(&fig.p[0], "band levels 1.1, 1.9", lx, l1, 2, 1, PLOT_DASHED);
-	plot_add(&fig.p[0], NULL, lx, l2, 2, 1, PLOT_DASHED);
-	fig.p[0].s[2].style = PLOT_DASHED;
+	char b1[48], b2[48];
+	snprintf(b1, sizeof b1, "band level %g", FS_TSTI_BAND_HI_LEVEL);
+	snprintf(b2, sizeof b2, "band level %g", FS_TSTI_BAND_LO_LEVEL);
+	plot_add(&fig.p[0], b1, lx, l1, 2, 1, PLOT_DASHED);
+	plot_add(&fig.p[0], b2, lx, l2, 2, 1, PLOT_DASHED);
 	int rc = cli_plot(a->co, &fig);
 	free(fn);
 	return rc;

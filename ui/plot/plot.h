@@ -42,6 +42,8 @@ typedef struct {
 	int n;
 	plot_label labels[PLOT_MAX_LABELS];
 	int n_labels;
+	double ymin, ymax;           /* ymin < ymax: the y axis's range (the
+					curves clipped to it); else the data's */
 } plot_panel;
 
 typedef struct {

@@ -204,7 +204,7 @@ static void draw_legend(const plot_panel *p, int corner)
 }
 
 /* Each label a small dot with its text to the right of it. */
-static void draw_labels(const plot_panel *p)
+static void draw_labels(const plot_panel *p, double x0, double x1)
 {
 	if (!p->n_labels)
 		return;
@@ -219,8 +219,9 @@ static void draw_labels(const plot_panel *p)
 			continue;
 		plpoin(1, &x, &y, 1);
 		char t[40];
-		snprintf(t, sizeof t, " %s", l->text);
-		plptex(x, y, 1, 0, 0, t);
+		bool right = x > x0 + 0.75 * (x1 - x0); /* text to the left of the dot */
+		snprintf(t, sizeof t, right ? "%s " : " %s", l->text);
+		plptex(x, y, 1, 0, right ? 1 : 0, t);
 	}
 	plschr(0, ch_cur / ch_def);
 }
@@ -232,13 +233,15 @@ static void draw_figure(const plot_figure *fig, int columns)
 		double x0, x1, y0, y1;
 		range(p, 0, &x0, &x1);
 		range(p, 1, &y0, &y1);
+		if (p->ymin < p->ymax)
+			y0 = p->ymin, y1 = p->ymax;
 		plcol0(1);
 		plenv(x0, x1, y0, y1, 0, (p->xlog ? 10 : 0) + (p->ylog ? 20 : 0));
 		pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "",
 		      i == 0 && fig->title ? fig->title : "");
 		for (int k = 0; k < p->n; k++)
 			draw_series(p, &p->s[k], 2 + k % 8, x0, x1, columns);
-		draw_labels(p);
+		draw_labels(p, x0, x1);
 		draw_legend(p, emptiest_corner(p, x0, x1, y0, y1));
 	}
 }
