@@ -27,6 +27,13 @@
 #define RIGID_REL 1e-6   /* as `flightstand modes` and `routh --preset` */
 #define MAX_DEGREE 256
 #define N_NICHOLS 600
+/* the locus refined where it turns fast (a lightly damped mode drawn
+   smooth): no step over these, in at most NICHOLS_MAX points */
+#define NICHOLS_DB 1.0
+#define NICHOLS_DEG 2.0
+#define NICHOLS_MAX 20000
+#define NICHOLS_UP 60.0    /* dB: the gain axis's top at most   */
+#define NICHOLS_DOWN 120.0 /* dB: its bottom at least           */
 #define LEFT_W 36
 
 enum { F_TIME, F_TS, F_HOLD, F_DELAY, N_FIELDS };
@@ -47,10 +54,12 @@ typedef struct {
 	fs_margins mg;
 	bool have_mg;
 	char mg_err[FS_ERROR_MSG_MAX];
-	double w[N_NICHOLS], gdb[N_NICHOLS], ph[N_NICHOLS];
+	double *w, *gdb, *ph; /* one allocation, at w */
 	int n_nichols;
 	fs_config *tmp;
 	char plot_title[FS_PATH_MAX + 48];
+	double crit[2];       /* the figure's critical point (phase, gain) */
+	char crit_label[64];
 } stab_state;
 
 static void *stab_create(tui_app *app)
@@ -78,6 +87,8 @@ static void clear_results(stab_state *s)
 	if (s->have_mg)
 		fs_margins_clear(&s->mg);
 	s->have_mg = false;
+	free(s->w);
+	s->w = s->gdb = s->ph = NULL;
 	s->n_nichols = 0;
 	s->routh_err[0] = s->modes_err[0] = s->mg_err[0] = '\0';
 }
@@ -164,9 +175,12 @@ static fs_loop *compute_loop(tui_app *app, stab_state *s)
 		s->have_mg = true;
 		double lo, hi;
 		nichols_range(&s->mg, &lo, &hi);
-		st = fs_margins_nichols(l, lo, hi, N_NICHOLS, s->w, s->gdb, s->ph, &err);
+		size_t n = 0;
+		st = fs_margins_nichols_adaptive(l, NULL, lo, hi, N_NICHOLS, NICHOLS_DB,
+						 NICHOLS_DEG, NICHOLS_MAX, &s->w, &s->gdb,
+						 &s->ph, &n, &err);
 		if (!st)
-			s->n_nichols = N_NICHOLS;
+			s->n_nichols = (int)n;
 	}
 	if (st)
 		snprintf(s->mg_err, sizeof s->mg_err, "%s", err.msg);
@@ -391,6 +405,20 @@ static bool stab_plot(tui_app *app, void *p, plot_figure *fig)
 	fig->p[0] = (plot_panel){ .xlabel = "open-loop phase [deg]",
 				  .ylabel = "open-loop gain [dB]" };
 	plot_add(&fig->p[0], "L(jw)", s->ph, s->gdb, (size_t)s->n_nichols, 1, PLOT_LINE);
+	double gmin = INFINITY, gmax = -INFINITY;
+	for (int i = 0; i < s->n_nichols; i++)
+		if (isfinite(s->gdb[i]))
+			gmin = fmin(gmin, s->gdb[i]), gmax = fmax(gmax, s->gdb[i]);
+	gmin = fmax(fmin(gmin, -6), -NICHOLS_DOWN);
+	gmax = fmin(fmax(gmax, 6), NICHOLS_UP);
+	fig->p[0].ymin = gmin - 0.05 * (gmax - gmin);
+	fig->p[0].ymax = gmax + 0.05 * (gmax - gmin);
+	double lo, hi;
+	phase_range(s, &lo, &hi);
+	s->crit[0] = -180.0 + 360.0 * floor((0.5 * (lo + hi) + 180.0) / 360.0 + 0.5);
+	s->crit[1] = 0;
+	snprintf(s->crit_label, sizeof s->crit_label, "critical point (%g deg, 0 dB)", s->crit[0]);
+	plot_add(&fig->p[0], s->crit_label, &s->crit[0], &s->crit[1], 1, 1, PLOT_POINTS);
 	return true;
 }
 
@@ -405,7 +433,15 @@ static void draw_nichols(tui_app *app, stab_state *s, tui_rect r)
 	double pmin, pmax;
 	phase_range(s, &pmin, &pmax);
 	tui_series se = {s->ph, s->gdb, (size_t)s->n_nichols, 1, TUI_C_S1, '*'};
-	tui_axes ax = {pmin, pmax, 0, 0, false, true, NULL, "phase [deg]"};
+	/* a mode of near-zero damping peaks hundreds of dB high: the gain axis
+	   stops NICHOLS_UP over 0 dB so the rest stays readable */
+	double gmin = INFINITY, gmax = -INFINITY;
+	for (int i = 0; i < s->n_nichols; i++)
+		if (isfinite(s->gdb[i]))
+			gmin = fmin(gmin, s->gdb[i]), gmax = fmax(gmax, s->gdb[i]);
+	gmin = fmax(fmin(gmin, -6), -NICHOLS_DOWN);
+	gmax = fmin(fmax(gmax, 6), NICHOLS_UP);
+	tui_axes ax = {pmin, pmax, gmin, gmax, false, true, NULL, "phase [deg]"};
 	bool narrow = in.w < 60;
 	int mr = (narrow ? 3 : 2) + NOTE_ROWS;
 	tui_chart_map m = tui_chart_lines(app, (tui_rect){in.y + 1, in.x, in.h - 1 - mr, in.w}, &se, 1, &ax);
