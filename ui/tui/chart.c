@@ -19,6 +19,7 @@ typedef struct {
 	unsigned char *bits;
 	short *pair;
 	char *glyph;
+	bool *as_glyph; /* the cell shows its glyph, not braille */
 } canvas;
 
 static bool canvas_init(canvas *c, int w, int h, bool ascii)
@@ -30,12 +31,13 @@ static bool canvas_init(canvas *c, int w, int h, bool ascii)
 	c->bits = calloc(n, 1);
 	c->pair = calloc(n, sizeof *c->pair);
 	c->glyph = calloc(n, 1);
-	return c->bits && c->pair && c->glyph;
+	c->as_glyph = calloc(n, sizeof *c->as_glyph);
+	return c->bits && c->pair && c->glyph && c->as_glyph;
 }
 
 static void canvas_clear(canvas *c)
 {
-	free(c->bits), free(c->pair), free(c->glyph);
+	free(c->bits), free(c->pair), free(c->glyph), free(c->as_glyph);
 }
 
 /* Braille dot bit of dot (dx, dy) within a cell (dx 0..1, dy 0..3). */
@@ -80,7 +82,7 @@ static void canvas_blit(const tui_app *app, const canvas *c, int y0, int x0)
 			if (!c->bits[i])
 				continue;
 			attr_t a = tui_color(app, c->pair[i]);
-			if (c->sx == 1)
+			if (c->sx == 1 || c->as_glyph[i])
 				mvaddch(y0 + y, x0 + x, (chtype)c->glyph[i] | a);
 			else
 				tui_put_wc(y0 + y, x0 + x, (wchar_t)(0x2800 + c->bits[i]), a);
@@ -142,6 +144,23 @@ static void data_range(const tui_series *s, int n, double xmin, double xmax,
 		double d = fabs(*lo) > 0 ? 0.1 * fabs(*lo) : 1;
 		*lo -= d, *hi += d;
 	}
+}
+
+static bool glyph_mode;
+
+void tui_chart_glyphs(bool on)
+{
+	glyph_mode = on;
+}
+
+/* The cells last drawn by the series of pair and glyph show the glyph
+ * (on) or braille (off). */
+static void mark_glyphs(canvas *c, short pair, char glyph, bool on)
+{
+	size_t n = (size_t)c->w * (size_t)c->h;
+	for (size_t i = 0; i < n; i++)
+		if (c->bits[i] && c->pair[i] == pair && c->glyph[i] == glyph)
+			c->as_glyph[i] = on;
 }
 
 static void draw_series(canvas *c, const tui_chart_map *m, const tui_series *s)
@@ -235,8 +254,11 @@ tui_chart_map tui_chart_lines(tui_app *app, tui_rect r, const tui_series *s,
 		return m;
 	canvas c;
 	if (canvas_init(&c, m.plot.w, m.plot.h, app->ascii)) {
-		for (int k = 0; k < n; k++)
+		for (int k = 0; k < n; k++) {
 			draw_series(&c, &m, &s[k]);
+			if (glyph_mode && !app->color && c.sx > 1)
+				mark_glyphs(&c, (short)s[k].color, s[k].glyph, k > 0);
+		}
 		canvas_blit(app, &c, m.plot.y, m.plot.x);
 	}
 	canvas_clear(&c);

@@ -29,6 +29,8 @@
 
 enum { VIEW_STAND, VIEW_FLIGHT, VIEW_BOTH };
 enum { TAG_EF = 1, TAG_CHANNEL };
+#define ACT_PIN ((tui_action)(ACT_SCREEN_OWN + 0))
+#define ACT_UNPIN ((tui_action)(ACT_SCREEN_OWN + 1))
 
 typedef struct {
 	fs_run *run;
@@ -44,8 +46,17 @@ typedef struct {
 	char err[FS_ERROR_MSG_MAX];
 } fidelity_view;
 
+/* Pinned runs: earlier stand firings kept on the strips, oldest first. */
+#define MAX_PINS 6
+typedef struct {
+	fs_run *run;
+	char label[48];
+} pin;
+
 typedef struct {
 	firing stand, flight;
+	pin pins[MAX_PINS];
+	int n_pins;
 	fidelity_view fid;
 	int view;
 	char ch[MAX_STRIPS][FS_NAME_MAX];
@@ -72,6 +83,8 @@ static void *run_create(tui_app *app)
 static void run_destroy(void *p)
 {
 	run_state *s = p;
+	for (int i = 0; i < s->n_pins; i++)
+		fs_run_free(&s->pins[i].run);
 	fs_run_free(&s->stand.run);
 	fs_run_free(&s->flight.run);
 	free(s);
@@ -141,13 +154,13 @@ static void window(const tui_app *app, const run_state *s, double *t0, double *t
 }
 
 /* A series of channel name from firing f (n = 0 if absent). */
-static tui_series series_of(const firing *f, const char *name, int color, char glyph)
+static tui_series series_run(const fs_run *run, const char *name, int color, char glyph)
 {
 	tui_series se = {NULL, NULL, 0, 1, color, glyph};
-	if (!f->run)
+	if (!run)
 		return se;
-	const fs_system *sys = fs_run_system(f->run);
-	const fs_trace *tr = fs_run_trace(f->run);
+	const fs_system *sys = fs_run_system(run);
+	const fs_trace *tr = fs_run_trace(run);
 	int c = fs_system_channel_index(sys, name), ct = fs_system_channel_index(sys, "t");
 	if (c < 0 || ct < 0)
 		return se;
@@ -157,6 +170,17 @@ static tui_series series_of(const firing *f, const char *name, int color, char g
 	se.stride = (size_t)tr->n_ch;
 	return se;
 }
+
+static tui_series series_of(const firing *f, const char *name, int color, char glyph)
+{
+	return series_run(f->run, name, color, glyph);
+}
+
+/* Each pin's colour and, without colours, glyph: apart from the current
+ * run's (TUI_C_S1, braille or '*') and the flight's (TUI_C_S2, '+'). */
+static const int pin_color[MAX_PINS] = {TUI_C_S3, TUI_C_S4, TUI_C_MARK, TUI_C_S2,
+					TUI_C_HEAT0 + 1, TUI_C_HEAT0 + 3};
+static const char pin_glyph[MAX_PINS] = {'o', 'x', '#', '%', '@', '&'};
 
 static void draw_strip(tui_app *app, run_state *s, int i, tui_rect r, bool last)
 {
@@ -168,15 +192,19 @@ static void draw_strip(tui_app *app, run_state *s, int i, tui_rect r, bool last)
 	if (c < 0)
 		tui_print(r.y, r.x + 26, r.w - 26, tui_color(app, TUI_C_ERROR),
 			  "no channel '%s' in this mode", s->ch[i]);
-	tui_series se[2];
+	tui_series se[2 + MAX_PINS];
 	int n = 0;
 	if (s->view != VIEW_FLIGHT)
 		se[n++] = series_of(&s->stand, s->ch[i], TUI_C_S1, '*');
 	if (s->view != VIEW_STAND)
 		se[n++] = series_of(&s->flight, s->ch[i], TUI_C_S2, '+');
+	for (int k = 0; k < s->n_pins; k++)
+		se[n++] = series_run(s->pins[k].run, s->ch[i], pin_color[k], pin_glyph[k]);
 	tui_axes ax = {0, 0, 0, 0, false, last, NULL, last ? "t [s]" : NULL};
 	window(app, s, &ax.xmin, &ax.xmax);
+	tui_chart_glyphs(s->n_pins > 0);
 	tui_chart_lines(app, (tui_rect){r.y + 1, r.x, r.h - 1, r.w}, se, n, &ax);
+	tui_chart_glyphs(false);
 }
 
 /* The strips on show as a figure: the same channels, modes and window. */
@@ -212,6 +240,17 @@ static bool run_plot(tui_app *app, void *p, plot_figure *fig)
 				plot_add(pn, k ? "flight" : "stand", se.x + i0 * se.stride,
 					 se.y + i0 * se.stride, i1 - i0, se.stride, PLOT_LINE);
 		}
+		for (int k = 0; k < s->n_pins; k++) {
+			tui_series se = series_run(s->pins[k].run, s->ch[i], 0, 0);
+			size_t i0 = 0, i1 = se.n;
+			while (i0 < se.n && se.x[i0 * se.stride] < t0)
+				i0++;
+			while (i1 > i0 && se.x[(i1 - 1) * se.stride] > t1)
+				i1--;
+			if (i1 > i0)
+				plot_add(pn, s->pins[k].label, se.x + i0 * se.stride,
+					 se.y + i0 * se.stride, i1 - i0, se.stride, PLOT_LINE);
+		}
 	}
 	return true;
 }
@@ -231,9 +270,29 @@ static void draw_header(tui_app *app, run_state *s, tui_rect r)
 		  tui_num(a, sizeof a, t0, 4), tui_num(b, sizeof b, t1, 4));
 }
 
+/* The pins' legend: each pin's glyph (its colour) and label, then the
+ * current run's. */
+static void draw_legend(tui_app *app, run_state *s, int y, int x, int w)
+{
+	int at = x;
+	for (int k = 0; k < s->n_pins && at < x + w; k++) {
+		char e[64];
+		int len = snprintf(e, sizeof e, "%c %s", pin_glyph[k], s->pins[k].label);
+		tui_print(y, at, x + w - at, A_BOLD | tui_color(app, pin_color[k]), "%s", e);
+		at += len + 2;
+	}
+	if (at < x + w)
+		tui_print(y, at, x + w - at, A_BOLD | tui_color(app, TUI_C_S1), "%s now",
+			  app->color ? "-" : (app->ascii ? "*" : "braille"));
+}
+
 static void draw_strips(tui_app *app, run_state *s, tui_rect r)
 {
 	draw_header(app, s, r);
+	if (s->n_pins) {
+		draw_legend(app, s, r.y + 1, r.x, r.w);
+		r.y++, r.h--;
+	}
 	int avail = r.h - 2; /* header and the time labels */
 	if (s->n_ch == 0) {
 		tui_print(r.y + 2, r.x + 2, r.w - 4, 0, "no strips: press a to add a channel");
@@ -437,13 +496,41 @@ static int run_action(tui_app *app, void *p, tui_action a)
 {
 	run_state *s = p;
 	fs_reference *ref = &app->cfg.reference;
-	switch (a) {
+	switch ((int)a) {
 	case ACT_RUN: s->stand.gen = s->flight.gen = 0; tui_msg(app, false, "run again"); break;
 	case ACT_E_DOWN: nudge(app, s, "e", ref->e, -1); break;
 	case ACT_E_UP: nudge(app, s, "e", ref->e, +1); break;
 	case ACT_F_DOWN: nudge(app, s, "f", ref->f, -1); break;
 	case ACT_F_UP: nudge(app, s, "f", ref->f, +1); break;
 	case ACT_STEP: s->coarse = !s->coarse; break;
+	case ACT_PIN:
+		if (!s->stand.run) {
+			tui_msg(app, true, "pin: no stand run to keep (m to the stand view)");
+			break;
+		}
+		if (s->n_pins == MAX_PINS) {
+			fs_run_free(&s->pins[0].run);
+			memmove(s->pins, s->pins + 1, (MAX_PINS - 1) * sizeof s->pins[0]);
+			s->n_pins--;
+		}
+		{
+			pin *pn = &s->pins[s->n_pins++];
+			char e[24], f[24];
+			snprintf(pn->label, sizeof pn->label, "e=%s f=%s",
+				 tui_num(e, sizeof e, ref->e, 6), tui_num(f, sizeof f, ref->f, 6));
+			pn->run = s->stand.run;
+			s->stand.run = NULL;
+			s->stand.gen = 0; /* the current run again, as itself */
+			tui_msg(app, false, "pinned %s (%d of %d kept; D drops them)", pn->label,
+				s->n_pins, MAX_PINS);
+		}
+		break;
+	case ACT_UNPIN:
+		for (int k = 0; k < s->n_pins; k++)
+			fs_run_free(&s->pins[k].run);
+		tui_msg(app, false, "dropped %d pinned run%s", s->n_pins, s->n_pins == 1 ? "" : "s");
+		s->n_pins = 0;
+		break;
 	case ACT_MODE: s->view = (s->view + 1) % 3; break;
 	case ACT_TOGGLE:
 		tui_apply_setf(app, "reference.compensation=%s",
@@ -512,6 +599,8 @@ static const tui_binding run_keys[] = {
 	{'f', ACT_F_DOWN, "f down one step"},
 	{'F', ACT_F_UP, "f up one step"},
 	{'s', ACT_STEP, "step: fine 0.001 / coarse 0.01"},
+	{'P', ACT_PIN, "pin this run on the strips (up to 6)"},
+	{'D', ACT_UNPIN, "drop the pinned runs"},
 	{'m', ACT_MODE, "stand, flight, both overlaid"},
 	{'c', ACT_TOGGLE, "compensation none / dalembert"},
 	{'+', ACT_ZOOM_IN, "zoom in (time)"},

@@ -395,6 +395,9 @@ typedef struct {
  * when ax->x_labels); returns the mapping for markers. */
 tui_chart_map tui_chart_lines(tui_app *app, tui_rect r, const tui_series *s,
 			      int n, const tui_axes *ax);
+/* While on, without colours, the line charts draw series 1, 2, ... as
+ * their glyphs (series 0 stays braille), so overlaid runs stay apart. */
+void tui_chart_glyphs(bool on);
 /* The cell of (x, y) in a chart; false when outside. */
 bool tui_chart_cell(const tui_chart_map *m, double x, double y, int *cy /* OUT */,
 		    int *cx /* OUT */);
