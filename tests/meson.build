@@ -129,6 +129,7 @@ shell_tests = {
   'tui-tmux' : ['tui/test_tmux.sh', 'tui', 120, ['serial']],
   'tui-live' : ['tui/test_tmux_live.sh', 'tui', 180, ['serial']],
   'tui-tour' : ['tui/test_tmux_tour.sh', 'tui', 300, ['serial']],
+  'tui-pins' : ['tui/test_tmux_pins.sh', 'tui', 120, ['serial']],
   # docs/hacking.md's recipes applied to a scratch copy, built and used
   # (it builds its own plain tree: once, in the plain build's suite)
   'recipes' : ['recipes/test_recipes.sh', 'recipes', 900, ['plain-only']],
