@@ -112,7 +112,7 @@ if pin_three "NO_COLOR=1"; then
 	missing=""
 	for g in o x '#'; do printf '%s' "$strip" | grep -qF -- "$g" || missing="$missing $g"; done
 	if [ -z "$missing" ] && screen | grep -qE "${LEGEND}braille now" &&
-	   printf '%s' "$strip" | LC_ALL=C.UTF-8 grep -q '[⠁-⣿]'; then
+	   printf '%s' "$strip" | python3 -c 'import sys; sys.exit(0 if any(0x2801 <= ord(c) <= 0x28ff for c in sys.stdin.read()) else 1)'; then
 		pass "tui pins: under NO_COLOR the three pins are drawn as o, x, # beside the braille of the current run, legend 'o ... x ... # ... braille now'"
 	else
 		flunk "tui pins: under NO_COLOR each pin its glyph" "missing:$missing" "$(dump_on_fail)"
