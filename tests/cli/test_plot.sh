@@ -126,6 +126,18 @@ else
 	flunk "nichols --plot: no segment over 2 % of the diagonal near 49 Hz" "adaptive '$sa', table '$sb'"
 fi
 
+# Figure 7-14's family in one figure: a firing at each e, one legend entry each.
+run_fs run presets/kroeger-ch7-step.yaml --plot "$TMP/fam.svg" --vary reference.e=0.99,0.998,1.0
+[ "$rc" -eq 0 ] && svg_has "run --plot --vary reference.e=0.99,0.998,1.0: Figure 7-14's family, a legend entry a value" "$TMP/fam.svg" 900 700 \
+	"reference.e=0.99" "reference.e=0.998" "reference.e=1.0" \
+	"Kroeger Figure 7-14 (step, e = 0.998) (stand mode), reference.e family" || { [ "$rc" -eq 0 ] || flunk "run --plot --vary" "exit $rc $(cat "$TMP/err")"; }
+run_fs run presets/kroeger-ch7-step.yaml --vary reference.e=0.99,1.0
+if [ "$rc" -eq 2 ] && grep -q -- "--vary draws a family of firings: it needs --plot FILE" "$TMP/err"; then pass "run --vary without --plot is bad input"
+else flunk "run --vary without --plot is bad input" "exit $rc" "$(cat "$TMP/err")"; fi
+run_fs run presets/kroeger-ch7-step.yaml --plot "$TMP/fam2.svg" --vary reference.e=0.99,x
+if [ "$rc" -eq 2 ] && grep -q -- "--vary" "$TMP/err" && [ ! -e "$TMP/fam2.svg" ]; then pass "run --vary with a bad value names --vary, writes nothing"
+else flunk "run --vary bad value" "exit $rc" "$(cat "$TMP/err")"; fi
+
 # Titles carry the overrides; --plot-size and --font-scale for slides.
 run_fs run presets/kroeger-ch7-step.yaml --set reference.e=1.002 --plot "$TMP/e1002.svg" --plot-size 1600x1000 --font-scale 1.6
 [ "$rc" -eq 0 ] && svg_has "run --plot: the title names --set reference.e=1.002; --plot-size 1600x1000" "$TMP/e1002.svg" 1600 1000 \

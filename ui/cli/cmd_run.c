@@ -19,6 +19,7 @@ typedef struct {
 	const char *preset, *csv, *json;
 	const cli_common *co;
 	const char *split; /* check: why the vehicle is not whole, or NULL */
+	const char *vary;  /* run --vary PATH=V1,V2,...: the figure's family */
 } run_args;
 
 static int parse(int argc, char **argv, const cli_common *co, run_args *a)
@@ -39,6 +40,8 @@ static int parse(int argc, char **argv, const cli_common *co, run_args *a)
 		return cli_usage_error(c, msg);
 	}
 	a->preset = ops.n ? ops.v[0] : NULL;
+	if (a->vary && !co->plot)
+		return cli_usage_error(c, "--vary draws a family of firings: it needs --plot FILE");
 	if (!a->preset) {
 		fprintf(stderr, "flightstand %s: missing PRESET file\n", argv[0]);
 		return CLI_BAD_INPUT;
@@ -247,6 +250,70 @@ static int plot(const cli_common *co, const fs_config *c, const fs_run *run)
 	return cli_plot(co, &fig);
 }
 
+/* run --plot F --vary PATH=V1,V2,...: a firing at each value, overlaid
+ * on the strips of plot() (Figure 7-14's family of e values). */
+static int plot_family(const cli_common *co, const fs_config *base, const char *vary)
+{
+	const char *eq = strchr(vary, '=');
+	if (!eq || eq == vary || !eq[1])
+		return cli_fail(FS_ERR_INPUT, "run: --vary: expected PATH=V1,V2,..., e.g. "
+				"reference.e=0.99,0.998,1.0");
+	fs_run *runs[PLOT_MAX_SERIES] = {0};
+	char lab[PLOT_MAX_SERIES][96];
+	int n = 0, rc = CLI_OK;
+	fs_config *cfg = malloc(sizeof *cfg);
+	if (!cfg)
+		return cli_fail(FS_ERR_NOMEM, "run: out of memory");
+	for (const char *v = eq + 1; *v && !rc; n++) {
+		size_t len = strcspn(v, ",");
+		if (n == PLOT_MAX_SERIES) {
+			rc = cli_fail(FS_ERR_INPUT, "run: --vary: at most 8 values");
+			break;
+		}
+		snprintf(lab[n], sizeof lab[n], "%.*s=%.*s", (int)(eq - vary), vary, (int)len, v);
+		fs_error err;
+		fs_error_clear(&err);
+		*cfg = *base;
+		fs_status st = fs_preset_set_opt(cfg, lab[n], "--vary", &err);
+		if (!st)
+			st = fs_preset_finish(cfg, &err);
+		if (!st)
+			st = fs_run_create_keep(cfg, cfg->run.mode, FS_RUN_KEEP_TRACE, &runs[n], &err);
+		if (!st)
+			st = fs_run_all(runs[n], NULL, &err);
+		if (st)
+			rc = cli_fail(st, err.msg);
+		v += len + (v[len] == ',');
+	}
+	free(cfg);
+	char title[FS_PATH_MAX + 64], ylab[3][48];
+	snprintf(title, sizeof title, "%s (%s mode), %.*s family",
+		 base->name[0] ? base->name : base->path, fs_mode_name(base->run.mode),
+		 (int)(eq - vary), vary);
+	plot_figure fig = { .title = title };
+	static const char *const strips[] = { "x0", "F", "T_ind" };
+	for (int k = 0; k < 3 && !rc && n; k++) {
+		const fs_system *sys = fs_run_system(runs[0]);
+		int j = fs_system_channel_index(sys, strips[k]), jt = fs_system_channel_index(sys, "t");
+		if (j < 0 || jt < 0)
+			continue;
+		plot_panel *p = &fig.p[fig.n++];
+		snprintf(ylab[k], sizeof ylab[k], "%s [%s]", strips[k], fs_system_channel_unit(sys, j));
+		p->xlabel = "t [s]";
+		p->ylabel = ylab[k];
+		for (int i = 0; i < n; i++) {
+			const fs_trace *tr = fs_run_trace(runs[i]);
+			plot_add(p, lab[i], tr->data + jt, tr->data + j, tr->n_samples,
+				 (size_t)tr->n_ch, PLOT_LINE);
+		}
+	}
+	if (!rc)
+		rc = cli_plot(co, &fig);
+	for (int i = 0; i < PLOT_MAX_SERIES; i++)
+		fs_run_free(&runs[i]);
+	return rc;
+}
+
 static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 		   const fs_summary *s, const fs_check_result *r)
 {
@@ -272,7 +339,7 @@ static int outputs(const run_args *a, const fs_config *cfg, const fs_run *run,
 		if (cli_close_out(fp))
 			return CLI_FAILURE;
 	}
-	int rc = plot(a->co, cfg, run);
+	int rc = a->vary ? plot_family(a->co, cfg, a->vary) : plot(a->co, cfg, run);
 	if (rc)
 		return rc;
 	return r && (!r->all_passed || a->split) ? CLI_CHECK_FAIL : CLI_OK;
@@ -316,11 +383,16 @@ static int cmd_run(int argc, char **argv, const cli_common *co)
 }
 
 static const cli_opt run_options[] = { CLI_END };
+static const cli_opt run_plot_options[] = {
+	CLI_STRING("--vary", run_args, vary, "PATH=V1,V2,...", "with --plot: a firing "
+		   "at each value overlaid, e.g. reference.e=0.99,0.998,1.0"),
+	CLI_END
+};
 
 const cli_cmd cli_cmd_run = {
 	"run", cmd_run, "PRESET",
 	"simulate a firing and print its summary",
-	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
+	run_plot_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
 	CLI_O_PLOT, 0
 };
 
