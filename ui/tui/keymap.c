@@ -20,6 +20,8 @@ static const tui_binding global_keys[] = {
 	{'?', ACT_HELP, "this help (any key closes it)"},
 	{KEY_F(1), ACT_HELP, NULL},
 	{CTRL('s'), ACT_SAVE, "save the preset (asks the file name)"},
+	{'o', ACT_OPEN_PRESET, "open a preset (Tab completes)"},
+	{CTRL('o'), ACT_OPEN_PRESET, NULL},
 	{'p', ACT_PLOT, "write the chart to .svg/.png/.pdf"},
 	{'u', ACT_UNDO, "undo the last change"},
 	{CTRL('r'), ACT_REDO, "redo what was undone"},

@@ -29,6 +29,7 @@
 #define FS_TUI_TOUR_DEFAULT "tour/kroeger.yaml"
 #define TAG_SAVE (-1)
 #define TAG_PLOT (-2)
+#define TAG_OPEN (-3)
 
 typedef struct {
 	fs_tui_opts o;
@@ -260,6 +261,12 @@ int tui_global_edit_done(tui_app *app, int tag, const char *text)
 		save_to(app, text);
 	else if (tag == TAG_PLOT)
 		plot_to(app, text);
+	else if (tag == TAG_OPEN && !*text)
+		tui_msg(app, true, "open: no file name given");
+	else if (tag == TAG_OPEN && app->modified)
+		tui_msg(app, true, "open %s: save or undo this preset's edits first", text);
+	else if (tag == TAG_OPEN)
+		tui_load_preset(app, text, NULL, 0, NULL);
 	return TUI_REDRAW;
 }
 
@@ -303,6 +310,18 @@ static int global_action(tui_app *app, tui_action a, int key)
 	case ACT_REDRAW:
 		clearok(curscr, TRUE);
 		return TUI_REDRAW;
+	case ACT_OPEN_PRESET: {
+		/* the directory of the preset on show, for Tab to complete in */
+		char dir[FS_PATH_MAX];
+		snprintf(dir, sizeof dir, "%s", app->path);
+		char *slash = strrchr(dir, '/');
+		if (slash)
+			slash[1] = '\0';
+		else
+			dir[0] = '\0';
+		tui_edit_begin(app, TAG_OPEN, dir, tui_complete_path, "open preset");
+		return TUI_REDRAW;
+	}
 	default:
 		return 0;
 	}
@@ -349,7 +368,7 @@ static int dispatch(tui_app *app, int key)
 	tui_action a = tui_keymap_lookup(app->cur, key);
 	if (a == ACT_NONE)
 		return 0;
-	if (a <= ACT_REDRAW)
+	if (a <= ACT_OPEN_PRESET)
 		return global_action(app, a, key);
 	if (too_small())
 		return 0;

@@ -74,7 +74,7 @@ typedef enum {
 	ACT_NONE = 0,
 	/* global (the screen keys F2... and 1... come from the screens table) */
 	ACT_SCREEN, ACT_HELP, ACT_SAVE, ACT_PLOT, ACT_UNDO, ACT_REDO, ACT_QUIT,
-	ACT_REDRAW,
+	ACT_REDRAW, ACT_OPEN_PRESET, /* the last global one */
 	/* shared by screens */
 	ACT_UP, ACT_DOWN, ACT_LEFT, ACT_RIGHT, ACT_PGUP, ACT_PGDN, ACT_HOME, ACT_END,
 	ACT_NEXT, ACT_PREV, ACT_EDIT, ACT_INSERT, ACT_DELETE,
