@@ -222,8 +222,15 @@ static fs_status read_root(const tctx *c, struct fy_node *root,
 	if (st)
 		return st;
 	struct fy_node *sn = fy_node_mapping_lookup_by_string(root, "steps", FY_NT);
-	if (!sn || fy_node_get_type(sn) != FYNT_SEQUENCE || !fy_node_sequence_item_count(sn))
-		return terr(c, sn ? sn : root, "steps", "expected a list of at least one step");
+	if (!sn || fy_node_get_type(sn) != FYNT_SEQUENCE || !fy_node_sequence_item_count(sn)) {
+		/* an empty list has no position of its own: its key's */
+		struct fy_node *at = root;
+		it = NULL;
+		while ((p = fy_node_mapping_iterate(root, &it)))
+			if (fy_node_pair_value(p) == sn)
+				at = fy_node_pair_key(p);
+		return terr(c, at, "steps", "expected a list of at least one step");
+	}
 	int n = fy_node_sequence_item_count(sn);
 	if (n > FS_TOUR_MAX_STEPS)
 		return terr(c, sn, "steps", "%d steps; at most %d", n, FS_TOUR_MAX_STEPS);

@@ -37,6 +37,7 @@ unit_tests = [
   'stand',
   'sweep',
   'thrust',
+  'tour',
   'tsti',
   'tune',
   'udp',
