@@ -50,20 +50,56 @@ typedef struct {
 	char plot_title[FS_PATH_MAX + 32], plot_lab[PLOT_MAX_SERIES][96];
 } sweep_state;
 
-/* Splits the space-separated list into s->words (NULL-terminated). */
-static void split_words(sweep_state *s, const char *list, const char *extra)
+/* Splits the space-separated list into s->words (NULL-terminated).  With a
+ * model, a path with a placeholder (vehicle.masses.NAME.m,
+ * vehicle.links.A-B.k) becomes one word per mass or link of the model, so
+ * that completion never inserts the placeholder itself. */
+static void split_words(sweep_state *s, const char *list, const char *extra,
+			const fs_model *m)
 {
 	free(s->word_buf);
-	size_t n = strlen(list) + (extra ? strlen(extra) : 0) + 2;
-	s->word_buf = malloc(n);
 	s->words[0] = NULL;
+	size_t n = strlen(list) + (extra ? strlen(extra) : 0) + 2;
+	if (m)
+		n += (size_t)(m->n_masses + 2 * m->n_links) * (2 * FS_NAME_MAX + 32);
+	s->word_buf = malloc(n);
 	if (!s->word_buf)
 		return;
-	snprintf(s->word_buf, n, "%s %s", list, extra ? extra : "");
+	size_t ns = strlen(list) + (extra ? strlen(extra) : 0) + 2;
+	char *src = malloc(ns);
+	if (!src)
+		return;
+	snprintf(src, ns, "%s %s", list, extra ? extra : "");
+	size_t at = 0;
 	int k = 0;
-	for (char *t = strtok(s->word_buf, " "); t && k < 159; t = strtok(NULL, " "))
-		s->words[k++] = t;
+	char *save = NULL;
+	for (char *t = strtok_r(src, " ", &save); t && k < 159; t = strtok_r(NULL, " ", &save)) {
+		const char *name = m ? strstr(t, ".NAME.") : NULL;
+		const char *link = m ? strstr(t, ".A-B.") : NULL;
+		int count = name ? m->n_masses : link ? m->n_links : 1;
+		for (int i = 0; i < count && k < 159; i++) {
+			char w[3 * FS_NAME_MAX + 64];
+			if (name) {
+				snprintf(w, sizeof w, "%.*s.%s.%s", (int)(name - t), t,
+					 m->masses[i].name, name + 6);
+			} else if (link) {
+				const fs_link *l = &m->links[i];
+				snprintf(w, sizeof w, "%.*s.%s-%s.%s", (int)(link - t), t,
+					 m->masses[l->a].name,
+					 l->b == FS_GROUND ? "ground" : m->masses[l->b].name, link + 5);
+			} else {
+				snprintf(w, sizeof w, "%s", t);
+			}
+			size_t len = strlen(w) + 1;
+			if (at + len > n)
+				break;
+			memcpy(s->word_buf + at, w, len);
+			s->words[k++] = s->word_buf + at;
+			at += len;
+		}
+	}
 	s->words[k] = NULL;
+	free(src);
 }
 
 /* The preset's own sweep (its first axis and metric), or e over 0.99..1.01. */
@@ -421,10 +457,10 @@ static void begin_edit(tui_app *app, sweep_state *s)
 				      s->metric, thr};
 	tui_complete_fn c = NULL;
 	if (s->field == F_PATH1 || s->field == F_PATH2) {
-		split_words(s, fs_preset_paths(), NULL);
+		split_words(s, fs_preset_paths(), NULL, &app->cfg.model);
 		c = complete_field;
 	} else if (s->field == F_METRIC) {
-		split_words(s, fs_metric_names(), NULL);
+		split_words(s, fs_metric_names(), NULL, NULL);
 		c = complete_field;
 	}
 	tui_edit_begin(app, s->field, init[s->field], c, "%s", prompts[s->field]);
