@@ -20,9 +20,12 @@ if ! command -v tmux >/dev/null; then
 	exit 0
 fi
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/fs-tui-pins.XXXXXX")
-SOCK=fs-tui-pins-$$
+# each phase on a tmux server of its own: a new session on the socket of a
+# server still exiting can fail under load
+PHASE=0
+SOCK=fs-tui-pins-$$-0
 T() { tmux -L "$SOCK" "$@"; }
-trap 'T kill-server 2>/dev/null; rm -rf "$TMP"' EXIT
+trap 'for p in 1 2; do tmux -L fs-tui-pins-$$-$p kill-server 2>/dev/null; done; rm -rf "$TMP"' EXIT
 failed=0
 pass() { echo "ok - $1"; }
 flunk() {
@@ -50,6 +53,8 @@ LEGEND="^o e=0\.998 f=1  x e=0\.997 f=1  # e=0\.996 f=1  "
 # pin_three ENV: a TUI with ENV, three pins, the legend on show
 pin_three() {
 	T kill-server 2>/dev/null
+	PHASE=$((PHASE + 1))
+	SOCK=fs-tui-pins-$$-$PHASE
 	T -f "$TMP/tmux.conf" new-session -d -s pins -x 100 -y 30 \
 		"sh -c '$1 LC_ALL=C.UTF-8 \"$FS\" tui presets/kroeger-ch7.yaml; echo \$? > \"$TMP/rc\"'"
 	wait_for "4 Run" && T send-keys -t pins 4 && wait_for "Summary" 20 &&
