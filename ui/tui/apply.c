@@ -62,12 +62,21 @@ static bool step(tui_app *app, tui_undo_step *from, int *nf, tui_undo_step *to,
 		return false;
 	}
 	app->cfg = *top->cfg;
-	app->modified = true;
+	/* back at the saved configuration: nothing left to save */
+	app->modified = !app->saved || memcmp(&app->cfg, app->saved, sizeof app->cfg) != 0;
 	app->gen++;
 	tui_msg(app, false, "%s: %s (%d more)", verb, top->what, *nf - 1);
 	free(top->cfg);
 	(*nf)--;
 	return true;
+}
+
+void tui_mark_saved(tui_app *app)
+{
+	if (!app->saved)
+		app->saved = malloc(sizeof *app->saved);
+	if (app->saved)
+		*app->saved = app->cfg;
 }
 
 bool tui_undo(tui_app *app)

@@ -222,6 +222,7 @@ static void save_to(tui_app *app, const char *path)
 	}
 	snprintf(app->path, sizeof app->path, "%s", path);
 	app->modified = false;
+	tui_mark_saved(app);
 	tui_msg(app, false, "saved %s", path);
 }
 
@@ -541,6 +542,7 @@ bool tui_load_preset(tui_app *app, const char *path, const char *const *sets,
 	snprintf(app->path, sizeof app->path, "%s", save_as ? save_as : path);
 	app->modified = false;
 	app->gen++;
+	tui_mark_saved(app);
 	tui_undo_clear(app);
 	app->n_undo = app->n_redo = 0;
 	if (!create_screens(app)) {
@@ -561,6 +563,7 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 	if (st)
 		return fprintf(stderr, "flightstand: %s\n", err.msg), fs_status_exit_code(st);
 	snprintf(app->path, sizeof app->path, "%s", o->preset);
+	tui_mark_saved(app);
 	char msg[600];
 	if (o->o.keys && !tui_script_load(o->o.keys, script, msg, sizeof msg))
 		return fprintf(stderr, "flightstand: %s\n", msg), FS_EXIT_BAD_INPUT;
@@ -617,6 +620,7 @@ int fs_tui_run(const fs_tui_opts *in)
 	destroy_screens(app);
 	tui_tour_free(app);
 	tui_undo_clear(app);
+	free(app->saved);
 	tui_script_clear(&script);
 	free(app);
 	return rc;

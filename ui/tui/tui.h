@@ -194,6 +194,8 @@ typedef struct tui_app {
 	int cursor_y, cursor_x;     /* where the editor wants the cursor    */
 	struct tui_tour *tour;      /* the guided tour on show, or NULL     */
 	char tour_path[FS_PATH_MAX]; /* the last tour opened ("": none)     */
+	fs_config *saved;           /* the configuration as loaded or last
+				       saved: an undo back to it is unmodified */
 } tui_app;
 
 /* Colour pairs (used only when app->color). */
@@ -292,6 +294,8 @@ bool tui_undo(tui_app *app);
 bool tui_redo(tui_app *app);
 /* Frees the undo and redo history. */
 void tui_undo_clear(tui_app *app);
+/* Records the configuration as the saved one (after a load or a save). */
+void tui_mark_saved(tui_app *app);
 
 /* ---------------------------------------------------- fieldtext.c */
 
