@@ -37,6 +37,7 @@ unit_tests = [
   'stand',
   'sweep',
   'thrust',
+  'tour',
   'tsti',
   'tune',
   'udp',
@@ -133,6 +134,8 @@ shell_tests = {
   'cli-mc' : ['cli/test_mc.sh', 'cli', 300, []],
   # --plot: SVG, PNG and PDF figures checked against their formats' specs
   'cli-plot' : ['cli/test_plot.sh', 'cli', 600, ['lsan']],
+  # the classroom tour headless: --list, --step N --dump, its errors
+  'cli-tour' : ['cli/test_tour.sh', 'cli', 120, []],
   # PLplot and MPI load only when used (ui/module): what a run maps, and a
   # missing module
   'cli-modules' : ['cli/test_modules.sh', 'cli', 120, ['lsan']],
@@ -149,6 +152,8 @@ shell_tests = {
   'tui-workbench' : ['tui/test_workbench.sh', 'tui', 600, ['lsan']],
   'tui-tmux' : ['tui/test_tmux.sh', 'tui', 120, ['serial']],
   'tui-live' : ['tui/test_tmux_live.sh', 'tui', 180, ['serial']],
+  'tui-tour' : ['tui/test_tmux_tour.sh', 'tui', 300, ['serial']],
+  'tui-pins' : ['tui/test_tmux_pins.sh', 'tui', 120, ['serial']],
   # docs/hacking.md's recipes applied to a scratch copy, built and used
   # (it builds its own plain tree: once, in the plain build's suite)
   'recipes' : ['recipes/test_recipes.sh', 'recipes', 900, ['plain-only']],

@@ -21,6 +21,7 @@ typedef struct {
 	double k_lo, k_hi;                   /* rlocus --gains LO:HI:N         */
 	bool kroeger;                        /* --kroeger: eq. 8.2's |J H|     */
 	bool live;                           /* --live: the live computer's loop */
+	bool adaptive;                       /* nichols --adaptive             */
 	int k_n;
 	bool critical;
 	bool have_ts, have_hold;

@@ -20,6 +20,8 @@ static const tui_binding global_keys[] = {
 	{'?', ACT_HELP, "this help (any key closes it)"},
 	{KEY_F(1), ACT_HELP, NULL},
 	{CTRL('s'), ACT_SAVE, "save the preset (asks the file name)"},
+	{'o', ACT_OPEN_PRESET, "open a preset (Tab completes)"},
+	{CTRL('o'), ACT_OPEN_PRESET, NULL},
 	{'p', ACT_PLOT, "write the chart to .svg/.png/.pdf"},
 	{'u', ACT_UNDO, "undo the last change"},
 	{CTRL('r'), ACT_REDO, "redo what was undone"},
@@ -166,6 +168,8 @@ void tui_keymap_draw_help(tui_app *app, int screen, tui_rect r)
 	tui_print(y++, right.x, right.w, A_BOLD, "Everywhere");
 	help_screens(app, right, &y);
 	help_table(app, global_keys, right, &y);
+	if (y < right.y + right.h)
+		help_row(app, right, y++, "? t", "the guided tour (> < T Esc)");
 	tui_print(r.y + r.h - 1, r.x, r.w, 0, "Editor: Enter accepts, Esc cancels, Tab "
 		  "completes, Left/Right/Home/End move, Ctrl-U clears.");
 }

@@ -26,8 +26,10 @@
 #include "term.h"
 #include "tui.h"
 
+#define FS_TUI_TOUR_DEFAULT "tour/kroeger.yaml"
 #define TAG_SAVE (-1)
 #define TAG_PLOT (-2)
+#define TAG_OPEN (-3)
 
 typedef struct {
 	fs_tui_opts o;
@@ -185,7 +187,11 @@ static void draw_all(tui_app *app)
 	} else {
 		tui_rect body = {1, 0, LINES - 2, COLS};
 		draw_tabs(app);
+		int th = tui_tour_height(app, body.h);
+		body.h -= th;
 		app->screens[app->cur]->draw(app, app->st[app->cur], body);
+		if (th)
+			tui_tour_draw(app, (tui_rect){body.y + body.h, 0, th, COLS});
 		if (app->help)
 			draw_help(app, body);
 		draw_status(app);
@@ -216,6 +222,7 @@ static void save_to(tui_app *app, const char *path)
 	}
 	snprintf(app->path, sizeof app->path, "%s", path);
 	app->modified = false;
+	tui_mark_saved(app);
 	tui_msg(app, false, "saved %s", path);
 }
 
@@ -255,6 +262,12 @@ int tui_global_edit_done(tui_app *app, int tag, const char *text)
 		save_to(app, text);
 	else if (tag == TAG_PLOT)
 		plot_to(app, text);
+	else if (tag == TAG_OPEN && !*text)
+		tui_msg(app, true, "open: no file name given");
+	else if (tag == TAG_OPEN && app->modified)
+		tui_msg(app, true, "open %s: save or undo this preset's edits first", text);
+	else if (tag == TAG_OPEN)
+		tui_load_preset(app, text, NULL, 0, NULL);
 	return TUI_REDRAW;
 }
 
@@ -298,6 +311,18 @@ static int global_action(tui_app *app, tui_action a, int key)
 	case ACT_REDRAW:
 		clearok(curscr, TRUE);
 		return TUI_REDRAW;
+	case ACT_OPEN_PRESET: {
+		/* the directory of the preset on show, for Tab to complete in */
+		char dir[FS_PATH_MAX];
+		snprintf(dir, sizeof dir, "%s", app->path);
+		char *slash = strrchr(dir, '/');
+		if (slash)
+			slash[1] = '\0';
+		else
+			dir[0] = '\0';
+		tui_edit_begin(app, TAG_OPEN, dir, tui_complete_path, "open preset");
+		return TUI_REDRAW;
+	}
 	default:
 		return 0;
 	}
@@ -316,6 +341,13 @@ static int dispatch(tui_app *app, int key)
 	}
 	if (app->help) {
 		app->help = false;
+		if (key == 't' && !app->tour) {
+			const char *tf = getenv("FS_TOUR");
+			char path[FS_PATH_MAX];
+			snprintf(path, sizeof path, "%s", app->tour_path[0] ? app->tour_path
+				 : tf && *tf ? tf : FS_TUI_TOUR_DEFAULT);
+			tui_tour_start(app, path, 1);
+		}
 		return TUI_REDRAW;
 	}
 	if (app->confirm_fn) {
@@ -329,10 +361,15 @@ static int dispatch(tui_app *app, int key)
 	}
 	if (app->edit.active)
 		return tui_edit_key(app, key);
+	if (app->tour) {
+		int m = tui_tour_key(app, key);
+		if (m >= 0)
+			return m;
+	}
 	tui_action a = tui_keymap_lookup(app->cur, key);
 	if (a == ACT_NONE)
 		return 0;
-	if (a <= ACT_REDRAW)
+	if (a <= ACT_OPEN_PRESET)
 		return global_action(app, a, key);
 	if (too_small())
 		return 0;
@@ -469,6 +506,53 @@ static void destroy_screens(tui_app *app)
 			app->screens[i]->destroy(app->st[i]);
 }
 
+int tui_screen_find(const char *name)
+{
+	for (int i = 0; tui_screens[i]; i++)
+		if (!strcmp(tui_screens[i]->name, name))
+			return i;
+	return -1;
+}
+
+bool tui_load_preset(tui_app *app, const char *path, const char *const *sets,
+		     int n, const char *save_as)
+{
+	if (any_busy(app)) {
+		tui_msg(app, true, "%s: wait for the work running to finish (or cancel it)",
+			path);
+		return false;
+	}
+	fs_config *cfg = malloc(sizeof *cfg);
+	if (!cfg) {
+		tui_msg(app, true, "out of memory");
+		return false;
+	}
+	fs_error err;
+	fs_error_clear(&err);
+	fs_overrides ov = {sets, n, NULL, NULL};
+	if (fs_overrides_load(path, &ov, cfg, &err)) {
+		tui_msg(app, true, "%s", err.msg);
+		free(cfg);
+		return false;
+	}
+	destroy_screens(app);
+	memset(app->st, 0, sizeof app->st);
+	app->cfg = *cfg;
+	free(cfg);
+	snprintf(app->path, sizeof app->path, "%s", save_as ? save_as : path);
+	app->modified = false;
+	app->gen++;
+	tui_mark_saved(app);
+	tui_undo_clear(app);
+	app->n_undo = app->n_redo = 0;
+	if (!create_screens(app)) {
+		tui_msg(app, true, "out of memory");
+		return false;
+	}
+	tui_msg(app, false, "%s", app->cfg.name[0] ? app->cfg.name : path);
+	return true;
+}
+
 /* Loads the preset, the script and the screens; an exit code or 0. */
 static int prepare(tui_app *app, const options *o, tui_script *script)
 {
@@ -479,6 +563,7 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 	if (st)
 		return fprintf(stderr, "flightstand: %s\n", err.msg), fs_status_exit_code(st);
 	snprintf(app->path, sizeof app->path, "%s", o->preset);
+	tui_mark_saved(app);
 	char msg[600];
 	if (o->o.keys && !tui_script_load(o->o.keys, script, msg, sizeof msg))
 		return fprintf(stderr, "flightstand: %s\n", msg), FS_EXIT_BAD_INPUT;
@@ -489,6 +574,8 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 		app->ascii && !o->o.ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
 	if (!create_screens(app))
 		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
+	if (o->o.tour && !tui_tour_start(app, o->o.tour, o->o.tour_step))
+		return fprintf(stderr, "flightstand: %s\n", app->msg), FS_EXIT_BAD_INPUT;
 	return FS_EXIT_OK;
 }
 
@@ -531,7 +618,9 @@ int fs_tui_run(const fs_tui_opts *in)
 	if (!rc)
 		rc = run_tui(app, &o, &script);
 	destroy_screens(app);
+	tui_tour_free(app);
 	tui_undo_clear(app);
+	free(app->saved);
 	tui_script_clear(&script);
 	free(app);
 	return rc;

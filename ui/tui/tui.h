@@ -35,6 +35,8 @@ typedef struct {
 	int cols, lines;         /* the scripted terminal (default 100x30)  */
 	const char *sets[FS_TUI_MAX_SETS]; /* --set PATH=VALUE, in order    */
 	int n_sets;
+	const char *tour;        /* a tour file (tour.h) to walk, or NULL   */
+	int tour_step;           /* its step to start at, from 1            */
 } fs_tui_opts;
 
 /* The defaults into *o (OUT). */
@@ -72,7 +74,7 @@ typedef enum {
 	ACT_NONE = 0,
 	/* global (the screen keys F2... and 1... come from the screens table) */
 	ACT_SCREEN, ACT_HELP, ACT_SAVE, ACT_PLOT, ACT_UNDO, ACT_REDO, ACT_QUIT,
-	ACT_REDRAW,
+	ACT_REDRAW, ACT_OPEN_PRESET, /* the last global one */
 	/* shared by screens */
 	ACT_UP, ACT_DOWN, ACT_LEFT, ACT_RIGHT, ACT_PGUP, ACT_PGDN, ACT_HOME, ACT_END,
 	ACT_NEXT, ACT_PREV, ACT_EDIT, ACT_INSERT, ACT_DELETE,
@@ -190,6 +192,10 @@ typedef struct tui_app {
 	tui_undo_step undo[TUI_UNDO_MAX], redo[TUI_UNDO_MAX];
 	int n_undo, n_redo;
 	int cursor_y, cursor_x;     /* where the editor wants the cursor    */
+	struct tui_tour *tour;      /* the guided tour on show, or NULL     */
+	char tour_path[FS_PATH_MAX]; /* the last tour opened ("": none)     */
+	fs_config *saved;           /* the configuration as loaded or last
+				       saved: an undo back to it is unmodified */
 } tui_app;
 
 /* Colour pairs (used only when app->color). */
@@ -221,6 +227,36 @@ void tui_confirm(tui_app *app, void (*fn)(tui_app *app, void *st), void *st,
 /* The editor's accepted text for the TUI's own edits (tag < 0: the save
  * prompt); returns a TUI_* mask. */
 int tui_global_edit_done(tui_app *app, int tag, const char *text);
+
+/* Replaces the configuration with the preset at path and the overrides
+ * sets[0..n) (fs_overrides_load), every screen made afresh, the undo
+ * history cleared; the preset's saves go to save_as (NULL: path).  Refused
+ * with a message while a screen has work running; on a bad preset the old
+ * configuration stays.  True when loaded. */
+bool tui_load_preset(tui_app *app, const char *path, const char *const *sets,
+		     int n, const char *save_as);
+/* The screen named name (a tab's label), or -1. */
+int tui_screen_find(const char *name);
+
+/* ---------------------------------------------------- tui_tour.c */
+
+/* The guided tour (tour.h, docs/tour.md) over the workbench: a panel
+ * under the current screen with the step's figure, caption, what to look
+ * at and the keys that show it; > and < walk the steps, T replays the
+ * step (its preset afresh), Esc leaves the tour.  Each step loads its
+ * preset with tui_load_preset, saving to a copy (tour-NN-NAME.yaml in the
+ * working directory), never to the shipped file. */
+/* Opens the tour at path on step (from 1); false with a message. */
+bool tui_tour_start(tui_app *app, const char *path, int step);
+/* A key while the tour is on show: a TUI_* mask, or -1 when the key is not
+ * the tour's. */
+int tui_tour_key(tui_app *app, int key);
+/* The panel's rows for a body of h rows (0 without a tour). */
+int tui_tour_height(const tui_app *app, int h);
+/* Draws the panel into r. */
+void tui_tour_draw(tui_app *app, tui_rect r);
+/* Frees the tour. */
+void tui_tour_free(tui_app *app);
 
 /* ---------------------------------------------------- keymap.c */
 
@@ -258,6 +294,8 @@ bool tui_undo(tui_app *app);
 bool tui_redo(tui_app *app);
 /* Frees the undo and redo history. */
 void tui_undo_clear(tui_app *app);
+/* Records the configuration as the saved one (after a load or a save). */
+void tui_mark_saved(tui_app *app);
 
 /* ---------------------------------------------------- fieldtext.c */
 
@@ -361,6 +399,9 @@ typedef struct {
  * when ax->x_labels); returns the mapping for markers. */
 tui_chart_map tui_chart_lines(tui_app *app, tui_rect r, const tui_series *s,
 			      int n, const tui_axes *ax);
+/* While on, without colours, the line charts draw series 1, 2, ... as
+ * their glyphs (series 0 stays braille), so overlaid runs stay apart. */
+void tui_chart_glyphs(bool on);
 /* The cell of (x, y) in a chart; false when outside. */
 bool tui_chart_cell(const tui_chart_map *m, double x, double y, int *cy /* OUT */,
 		    int *cx /* OUT */);
