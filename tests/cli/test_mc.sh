@@ -96,16 +96,15 @@ T=presets/kroeger-ch7-tolerance.yaml
 gate_case() { # NAME EXPECTED_RC ARGS...
 	local name=$1 want=$2
 	shift 2
-	run_fs mc $T "$@"
+	run_fs mc $T --samples 100 "$@"
 	local why=""
 	[ "$rc" -eq "$want" ] || why="exit $rc, expected $want"
 	[ -z "$why" ] && ! grep -q "^gate: " "$TMP/out" && why="no gate line"
 	if [ -z "$why" ]; then pass "$name"; else flunk "$name" "$why" "$(tail -3 "$TMP/out")" "$(cat "$TMP/err")"; fi
 }
+gate_case "mc --max-pfail 0.25: the Wilson interval lies below it, exit 0" 0 --max-pfail 0.25
+gate_case "mc --max-pfail 0.15: P(fail) below it but the interval's upper end above, exit 1" 1 --max-pfail 0.15
 gate_case "mc --max-pfail 0.05: the Wilson interval lies above it, exit 1" 1 --max-pfail 0.05
-gate_case "mc --max-pfail 0.15: the Wilson interval lies below it, exit 0" 0 --max-pfail 0.15
-gate_case "mc --max-pfail 0.1: P(fail) below it but the interval's upper end above, exit 1" 1 --max-pfail 0.1
-run_fs mc $T --max-pfail 0.05
 if python3 - "$TMP/out" <<'PY'
 import math, re, sys
 t = open(sys.argv[1]).read()
@@ -129,11 +128,11 @@ else
 fi
 gate_case "mc --min-margin 0: a sample outside a limit, exit 1" 1 --min-margin 0
 gate_case "mc --min-margin -0.5: every sample within half a limit of it, exit 0" 0 --min-margin -0.5
-run_fs mc $T --max-pfail 0.15 --json -
+run_fs mc $T --samples 100 --max-pfail 0.25 --json -
 if [ "$rc" -eq 0 ] && python3 -c '
 import json, sys
 g = json.load(open(sys.argv[1]))["gate"]
-assert g["passed"] and g["max_pfail"] == 0.15 and g["wilson_95"][1] < 0.15, g
+assert g["passed"] and g["max_pfail"] == 0.25 and g["wilson_95"][1] < 0.25, g
 ' "$TMP/out"; then
 	pass "mc --max-pfail --json -: the gate with its interval in the JSON"
 else
