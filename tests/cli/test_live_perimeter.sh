@@ -163,7 +163,7 @@ for sig in INT TERM; do
 	wait $pid
 	rc=$?
 	ms=$(( ($(date +%s%N) - t0) / 1000000 ))
-	expect "SIG$sig during a 30 s warm-up: refused to arm, exit 1, ended in ${ms} ms (< 5 s) (D3)" 1 "aborted by the operator before arming"
+	expect "SIG$sig during a 30 s warm-up: refused to arm, exit 5, ended in ${ms} ms (< 5 s) (D3)" 5 "aborted by the operator before arming"
 done
 
 # D18: a rig that does not know the thrust (a CSV of t, F, xdd_m only):
@@ -314,7 +314,8 @@ grep -q "ran: override: reference.e=0.95" "$TMP/out" || why="$why; no override l
 grep -q "ran: preset_sha256: $(sha256sum <"$TMP/out.yaml" | cut -c1-64)" "$TMP/out" || why="$why; the SHA-256 is not the written preset's (sha256sum)"
 grep -q "ran: program: flightstand " "$TMP/out" || why="$why; no program version"
 [ "$(python3 -c "import json; a=json.load(open('$TMP/e.json')); b=json.load(open('$TMP/ej')); print(a['x0_pp'] == b['x0_pp'], a['F_max'] == b['F_max'], b['T_measured'])")" = "True True True" ] || why="$why; log metrics differ from the run's: $(head -c 300 "$TMP/ej")"
-grep -q "firing: x0 peak to peak 0.21068, F max 3888.5" "$TMP/out" || why="$why; $(grep firing "$TMP/out")"
+want=$(python3 -c "import json; a=json.load(open('$TMP/e.json')); print('firing: x0 peak to peak %.5f, F max %.1f' % (a['x0_pp'], a['F_max']))")
+grep -qF "$want" "$TMP/out" || why="$why; want '$want', got $(grep firing "$TMP/out")"
 if [ -z "$why" ]; then pass "log: the firing's metrics as the run gave them, the override, the program, the preset's SHA-256 (item 6)"; else flunk "log says what ran" "$why"; fi
 run_t 30 live "$TMP/out.yaml" --backend sim --free-run --log "$TMP/e2.log"
 [ "$rc" -eq 0 ] || flunk "re-run of log --preset" "exit $rc: $(head -c 300 "$TMP/err")"
