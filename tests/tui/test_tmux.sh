@@ -33,24 +33,8 @@ trap 'T kill-server 2>/dev/null; rm -rf "$TMP"' EXIT
 PRESET=presets/kroeger-ch7.yaml
 SET=vehicle.masses.M1.m=1.6
 
-failed=0
-pass() { echo "ok - $1"; }
-flunk() {
-	failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-screen() { T capture-pane -p -t tui; }
-# wait_for REGEX [SECONDS]: polls the pane until a line matches.
-wait_for() {
-	local i n=$(( ${2:-10} * 20 ))
-	for ((i = 0; i < n; i++)); do
-		screen 2>/dev/null | grep -qE -- "$1" && return 0
-		sleep 0.05
-	done
-	return 1
-}
-dump_on_fail() { screen 2>/dev/null | sed 's/^/#   | /'; }
+PANE=tui
+. "$(dirname "$0")/tmux_lib.sh"
 # same_digits SHOWN VALUE: VALUE rounded to SHOWN's significant digits
 same_digits() {
 	python3 - "$1" "$2" <<'EOF'

@@ -47,24 +47,8 @@ new_server() { T kill-server 2>/dev/null; phase=$((phase + 1)); SOCK=fs-tui-live
 trap 'T kill-server 2>/dev/null; rm -rf "$TMP"' EXIT
 PRESET=presets/kroeger-ch7-live.yaml
 
-failed=0
-pass() { echo "ok - $1"; }
-flunk() {
-	failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-screen() { T capture-pane -p -t live; }
-# wait_for REGEX [SECONDS]: polls the pane until a line matches.
-wait_for() {
-	local i n=$(( ${2:-10} * 20 ))
-	for ((i = 0; i < n; i++)); do
-		screen 2>/dev/null | grep -qE -- "$1" && return 0
-		sleep 0.05
-	done
-	return 1
-}
-dump_on_fail() { screen 2>/dev/null | sed 's/^/#   | /'; }
+PANE=live
+. "$(dirname "$0")/tmux_lib.sh"
 # cols FROM TO: characters FROM..TO (1-based) of every line (cut -c counts
 # bytes, and the frames and braille cells are three bytes each)
 cols() { python3 -c 'import sys; a, b = int(sys.argv[1]), int(sys.argv[2]); [print(l.rstrip("\n")[a - 1:b]) for l in sys.stdin]' "$1" "$2"; }

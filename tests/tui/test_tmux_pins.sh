@@ -26,23 +26,8 @@ PHASE=0
 SOCK=fs-tui-pins-$$-0
 T() { tmux -L "$SOCK" "$@"; }
 trap 'for p in 1 2; do tmux -L fs-tui-pins-$$-$p kill-server 2>/dev/null; done; rm -rf "$TMP"' EXIT
-failed=0
-pass() { echo "ok - $1"; }
-flunk() {
-	failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-screen() { T capture-pane -p -t pins; }
-wait_for() {
-	local i n=$(( ${2:-10} * 20 ))
-	for ((i = 0; i < n; i++)); do
-		screen 2>/dev/null | grep -qE -- "$1" && return 0
-		sleep 0.05
-	done
-	return 1
-}
-dump_on_fail() { screen 2>/dev/null | sed 's/^/#   | /'; }
+PANE=pins
+. "$(dirname "$0")/tmux_lib.sh"
 cat >"$TMP/tmux.conf" <<'EOF2'
 set -g remain-on-exit on
 set -g status off

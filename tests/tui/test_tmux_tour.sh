@@ -27,23 +27,8 @@ SOCK=fs-tui-tour-$$
 T() { tmux -L "$SOCK" "$@"; }
 trap 'T kill-server 2>/dev/null; rm -rf "$TMP"' EXIT
 
-failed=0
-pass() { echo "ok - $1"; }
-flunk() {
-	failed=$((failed + 1)); echo "not ok - $1"
-	shift
-	for l in "$@"; do echo "#   $l"; done
-}
-screen() { T capture-pane -p -t tour; }
-wait_for() {
-	local i n=$(( ${2:-10} * 20 ))
-	for ((i = 0; i < n; i++)); do
-		screen 2>/dev/null | grep -qE -- "$1" && return 0
-		sleep 0.05
-	done
-	return 1
-}
-dump_on_fail() { screen 2>/dev/null | sed 's/^/#   | /'; }
+PANE=tour
+. "$(dirname "$0")/tmux_lib.sh"
 sums() { (cd "$ROOT" && sha256sum presets/* models/* tour/*); }
 sums >"$TMP/before"
 
