@@ -24,7 +24,7 @@ fi
 # docs beside the same models and presets
 C=$TMP/copy
 mkdir -p "$C"
-cp -r README.md docs models presets scripts "$C"/
+cp -r README.md docs models presets scripts tour "$C"/
 mkdir -p "$C/tests" && cp -r tests/data "$C/tests/"
 python3 - "$C/README.md" <<'PY'
 import sys, re
