@@ -49,6 +49,7 @@ fs_sources = files(
   'textfile.c',
   'thrust.c',
   'tour.c',
+  'yamlpos.c',
   'tune.c',
   'uncertainty.c',
   'units.c',

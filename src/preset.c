@@ -23,6 +23,7 @@
 #include "run.h"
 #include "safefile.h"
 #include "textfile.h"
+#include "yamlpos.h"
 
 /* A preset or model file larger than this is refused before parsing. */
 #define FS_PRESET_FILE_MAX (4u << 20) /* bytes */
@@ -87,36 +88,12 @@ static void ymark(const yctx *y, const char *path, struct fy_node *at)
 		fs_config_mark(y->cfg, path, y->file_id, line, col);
 }
 
-/* 1-based line and column of a node (the first scalar in it). */
-static void node_pos_own(struct fy_node *n, int *line, int *col)
-{
-	*line = *col = 0;
-	while (n) {
-		if (fy_node_get_type(n) == FYNT_SCALAR) {
-			struct fy_token *t = fy_node_get_scalar_token(n);
-			const struct fy_mark *m = t ? fy_token_start_mark(t) : NULL;
-			if (m) {
-				*line = m->line + 1;
-				*col = m->column + 1;
-			}
-			return;
-		}
-		void *it = NULL;
-		if (fy_node_get_type(n) == FYNT_MAPPING) {
-			struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
-			n = p ? fy_node_pair_key(p) : NULL;
-		} else {
-			n = fy_node_sequence_iterate(n, &it);
-		}
-	}
-}
-
 /* As node_pos_own; a node with no scalar token of its own (a null value,
  * {} or []) takes the position of the mapping key that holds it, or of an
  * enclosing one. */
 static void node_pos(struct fy_node *n, int *line, int *col)
 {
-	node_pos_own(n, line, col);
+	fs_yaml_node_pos(n, line, col);
 	for (struct fy_node *c = n; c && !*line; c = fy_node_get_parent(c)) {
 		struct fy_node *p = fy_node_get_parent(c);
 		if (!p || fy_node_get_type(p) != FYNT_MAPPING)
@@ -125,7 +102,7 @@ static void node_pos(struct fy_node *n, int *line, int *col)
 		struct fy_node_pair *pr;
 		while ((pr = fy_node_mapping_iterate(p, &it)))
 			if (fy_node_pair_value(pr) == c) {
-				node_pos_own(fy_node_pair_key(pr), line, col);
+				fs_yaml_node_pos(fy_node_pair_key(pr), line, col);
 				break;
 			}
 	}

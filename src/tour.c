@@ -12,36 +12,12 @@
 
 #include "textfile.h"
 #include "tour.h"
+#include "yamlpos.h"
 
 typedef struct {
 	const char *path;
 	fs_error *err;
 } tctx;
-
-/* 1-based line and column of a node: of its first scalar (a mapping's
- * first key, a sequence's first item). */
-static void pos(struct fy_node *n, int *line, int *col)
-{
-	*line = *col = 0;
-	while (n) {
-		if (fy_node_get_type(n) == FYNT_SCALAR) {
-			struct fy_token *t = fy_node_get_scalar_token(n);
-			const struct fy_mark *m = t ? fy_token_start_mark(t) : NULL;
-			if (m) {
-				*line = m->line + 1;
-				*col = m->column + 1;
-			}
-			return;
-		}
-		void *it = NULL;
-		if (fy_node_get_type(n) == FYNT_MAPPING) {
-			struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
-			n = p ? fy_node_pair_key(p) : NULL;
-		} else {
-			n = fy_node_sequence_iterate(n, &it);
-		}
-	}
-}
 
 static fs_status terr(const tctx *c, struct fy_node *at, const char *field,
 		      const char *fmt, ...)
@@ -59,7 +35,7 @@ static fs_status terr(const tctx *c, struct fy_node *at, const char *field,
 	vsnprintf(what, sizeof what, fmt, ap);
 	va_end(ap);
 	int line, col;
-	pos(at, &line, &col);
+	fs_yaml_node_pos(at, &line, &col);
 	if (line < 1)
 		line = col = 1;
 	return fs_error_at(c->err, FS_ERR_INPUT, field, line, col, "%s:%d:%d: %s: %s",
@@ -113,7 +89,7 @@ static fs_status read_sets(const tctx *c, struct fy_node *v, const char *where,
 			return terr(c, e, field, "'%s': expected PATH=VALUE, "
 				    "e.g. reference.e=1.002", dst);
 		int col;
-		pos(e, &s->set_line[s->n_sets], &col);
+		fs_yaml_node_pos(e, &s->set_line[s->n_sets], &col);
 		s->n_sets++;
 	}
 	return FS_OK;
@@ -125,7 +101,7 @@ static fs_status read_step(const tctx *c, struct fy_node *m, int i,
 {
 	char where[32], field[64];
 	snprintf(where, sizeof where, "steps[%d]", i + 1);
-	pos(m, &s->line, &s->col);
+	fs_yaml_node_pos(m, &s->line, &s->col);
 	if (fy_node_get_type(m) != FYNT_MAPPING)
 		return terr(c, m, where, "expected a mapping (figure:, title:, preset:, ...)");
 	void *it = NULL;
