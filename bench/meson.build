@@ -5,3 +5,4 @@ executable('bench-fidelity', 'bench_fidelity.c', dependencies : [flightstand_dep
 executable('bench-live', 'bench_live.c', dependencies : [flightstand_dep])
 executable('bench-discrete', 'bench_discrete.c', dependencies : [flightstand_dep])
 executable('bench-udp', 'bench_udp.c', dependencies : [flightstand_dep])
+executable('bench-process', 'bench_process.c', dependencies : [flightstand_dep])

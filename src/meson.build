@@ -37,6 +37,7 @@ fs_sources = files(
   'lint.c',
   'mc.c',
   'model.c',
+  'nloptdl.c',
   'noise.c',
   'preset.c',
   'run.c',
@@ -54,9 +55,12 @@ fs_sources = files(
   'uncertainty.c',
   'units.c',
 )
+# NLopt: its headers only; src/nloptdl.c opens libnlopt.so.0 on first use.
+nlopt_headers = nlopt_dep.partial_dependency(compile_args : true, includes : true)
+dl_lib = cc.find_library('dl', required : false)
 libflightstand = static_library('flightstand', fs_sources,
   include_directories : include_directories('.', 'analysis', 'live'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, zlib_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_headers, threads_dep, zlib_dep, dl_lib, m_dep])
 flightstand_dep = declare_dependency(link_with : libflightstand,
   include_directories : include_directories('.', 'analysis', 'live'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_dep, threads_dep, zlib_dep, m_dep])
+  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_headers, threads_dep, zlib_dep, dl_lib, m_dep])

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "field.h"
+#include "nloptdl.h"
 #include "mc.h"
 #include "run.h"
 
@@ -261,6 +262,11 @@ fs_status fs_tune_run(const fs_config *base, const fs_tune_var *vars, int n,
 	if (s) {
 		free(c.work);
 		return s;
+	}
+	const char *no_nlopt = fs_nlopt_unavailable();
+	if (no_nlopt) {
+		free(c.work);
+		return fs_error_set(err, FS_ERR_SOLVER, "tune: %s", no_nlopt);
 	}
 	c.opt = nlopt_create(nlopt_algs[opts->algorithm], (unsigned)n);
 	if (!c.work || !c.opt) {
