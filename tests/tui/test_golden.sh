@@ -3,7 +3,9 @@
 # keys/NAME.keys is replayed headlessly on a 100x30 virtual terminal
 # (`flightstand tui PRESET --keys FILE --dump OUT`) and the dump is compared
 # with golden/NAME.txt.  A keys file's "# args: ..." line adds arguments,
-# "# preset: FILE" and "# size: COLSxLINES" replace the defaults.
+# "# preset: FILE" and "# size: COLSxLINES" replace the defaults, and
+# "# sizes: 80x24 120x40" replays it at those sizes too, against
+# golden/NAME-80x24.txt and golden/NAME-120x40.txt.
 #
 # A screen's golden holds the screen's own area (every row but the first);
 # the first row, the tab bar that every screen shares, is checked against
@@ -51,15 +53,27 @@ check_tabbar() {
 	echo "#   got  '$bar'"
 	return 1
 }
-for keys in "$DIR"/keys/*.keys; do
-	name=$(basename "$keys" .keys)
+# every case: a keys file at its size (golden/NAME.txt), and at each of
+# its "# sizes:" (golden/NAME-COLSxLINES.txt)
+cases() {
+	local keys name size
+	for keys in "$DIR"/keys/*.keys; do
+		name=$(basename "$keys" .keys)
+		size=$(sed -n 's/^# size: //p' "$keys")
+		echo "$keys $name ${size:-100x30}"
+		for size in $(sed -n 's/^# sizes: //p' "$keys"); do
+			echo "$keys $name-$size $size"
+		done
+	done
+}
+cases >"$TMP/cases"
+while read -r keys name size; do
 	golden=$DIR/golden/$name.txt
 	args=$(sed -n 's/^# args: //p' "$keys")
 	preset=$(sed -n 's/^# preset: //p' "$keys")
-	size=$(sed -n 's/^# size: //p' "$keys")
 	# shellcheck disable=SC2086
-	"$FS" tui "${preset:-presets/kroeger-ch7.yaml}" $args --size "${size:-100x30}" --keys "$keys" \
-		--dump "$TMP/$name.txt" 2>"$TMP/$name.err"
+	"$FS" tui "${preset:-presets/kroeger-ch7.yaml}" $args --size "$size" --keys "$keys" \
+		--dump "$TMP/$name.txt" 2>"$TMP/$name.err" </dev/null
 	rc=$?
 	if [ "$rc" -ne 0 ]; then
 		failed=$((failed + 1))
@@ -69,7 +83,7 @@ for keys in "$DIR"/keys/*.keys; do
 	fi
 	# the final size: the last resize: in the script, else the start size
 	cols=$(sed -n 's/^resize:\([0-9]*\)x[0-9]*$/\1/p' "$keys" | tail -n 1)
-	[ -n "$cols" ] || cols=$(printf '%s' "${size:-100x30}" | cut -dx -f1)
+	[ -n "$cols" ] || cols=$(printf '%s' "$size" | cut -dx -f1)
 	check_tabbar "$name" "$cols" "$TMP/$name.txt" || continue
 	tail -n +2 "$TMP/$name.txt" >"$TMP/$name.area"
 	if [ "${FS_TUI_UPDATE_GOLDEN:-0}" = 1 ]; then
@@ -85,7 +99,7 @@ for keys in "$DIR"/keys/*.keys; do
 		echo "not ok - tui golden $name: the screen differs from $golden"
 		sed 's/^/#   /' "$TMP/$name.diff"
 	fi
-done
+done <"$TMP/cases"
 if [ "${FS_TUI_UPDATE_GOLDEN:-0}" = 1 ]; then
 	sort -u "$TMP/tabbar.new" >"$TABBAR"
 	echo "ok - tui golden tabbar (updated)"

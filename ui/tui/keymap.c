@@ -121,55 +121,102 @@ static const tui_binding *entry_keys(const tui_binding *t, char *buf, size_t n)
 	return t;
 }
 
-/* One help row: keys in bold, then what they do. */
-static void help_row(tui_app *app, tui_rect r, int y, const char *keys,
-		     const char *help)
-{
-	int kw = r.w > 44 ? 12 : 10;
-	tui_print(y, r.x, kw - 1, A_BOLD | tui_color(app, TUI_C_TITLE), "%s", keys);
-	tui_print(y, r.x + kw, r.w - kw, 0, "%s", help);
-}
+/* One entry of the help: its keys and what they do. */
+typedef struct {
+	char keys[64];
+	char help[128];
+} help_entry;
 
-/* Draws the entries of a key table in column r from row *y. */
-static void help_table(tui_app *app, const tui_binding *t, tui_rect r, int *y)
+#define HELP_MAX 64
+
+/* The entries of a key table appended to e[*n]. */
+static void help_collect(const tui_binding *t, help_entry *e, int *n)
 {
-	while (t && t->action != ACT_NONE && *y < r.y + r.h) {
+	while (t && t->action != ACT_NONE && *n < HELP_MAX) {
 		if (!t->help) {
 			t++;
 			continue;
 		}
-		char keys[64];
-		const tui_binding *next = entry_keys(t, keys, sizeof keys);
-		help_row(app, r, (*y)++, keys, t->help);
-		t = next;
+		const char *help = t->help;
+		t = entry_keys(t, e[*n].keys, sizeof e[*n].keys);
+		snprintf(e[*n].help, sizeof e[*n].help, "%s", help);
+		(*n)++;
 	}
 }
 
-/* The screen keys, one row a screen of the screens table. */
-static void help_screens(tui_app *app, tui_rect r, int *y)
+/* The screen keys, one entry a screen of the screens table. */
+static void help_screens(help_entry *e, int *n)
 {
-	for (int i = 0; tui_screens[i] && *y < r.y + r.h; i++) {
-		char keys[32], what[48];
-		snprintf(keys, sizeof keys, "F%d %d", i + 2, i + 1);
-		snprintf(what, sizeof what, "%s screen", tui_screens[i]->name);
-		help_row(app, r, (*y)++, keys, what);
+	for (int i = 0; tui_screens[i] && *n < HELP_MAX; i++, (*n)++) {
+		snprintf(e[*n].keys, sizeof e[*n].keys, "F%d %d", i + 2, i + 1);
+		snprintf(e[*n].help, sizeof e[*n].help, "%s screen", tui_screens[i]->name);
 	}
+}
+
+/* The rows an entry takes in a column of width w with keys in kw: both
+ * sides wrap at words. */
+static int entry_rows(const help_entry *e, int w, int kw)
+{
+	int a = tui_wrap_rows(kw - 1, e->keys), b = tui_wrap_rows(w - kw, e->help);
+	return a > b ? a : b;
+}
+
+/* Draws a column of entries from row r.y under its title; entries that do
+ * not fit are counted in a "more" row. */
+static void help_column(tui_app *app, tui_rect r, const char *title,
+			const help_entry *e, int n, int kw)
+{
+	int y = r.y, end = r.y + r.h;
+	tui_print(y++, r.x, r.w, A_BOLD, "%s", title);
+	for (int i = 0; i < n; i++) {
+		int need = entry_rows(&e[i], r.w, kw);
+		int room = end - y - (i < n - 1 ? 1 : 0); /* a row for the mark */
+		if (need > room) {
+			tui_print(y < end ? y : end - 1, r.x, r.w, 0,
+				  "%s %d more keys",
+				  app->ascii ? "..." : "\u2026", n - i);
+			return;
+		}
+		tui_print_wrap(y, r.x, kw - 1, need, A_BOLD | tui_color(app, TUI_C_TITLE), e[i].keys);
+		tui_print_wrap(y, r.x + kw, r.w - kw, need, 0, e[i].help);
+		y += need;
+	}
+}
+
+/* The keys' column: the widest keys of either column and a blank, at
+ * most a third of a column (wider keys wrap). */
+static int keys_width(const help_entry *a, int na, const help_entry *b, int nb, int w)
+{
+	int kw = 10;
+	for (int i = 0; i < na + nb; i++) {
+		int c = tui_text_cols(i < na ? a[i].keys : b[i - na].keys) + 2;
+		kw = c > kw ? c : kw;
+	}
+	return kw > w / 3 ? w / 3 : kw;
 }
 
 void tui_keymap_draw_help(tui_app *app, int screen, tui_rect r)
 {
+	static help_entry own[HELP_MAX], every[HELP_MAX];
+	int n_own = 0, n_every = 0;
+	help_collect(tui_screens[screen]->keys, own, &n_own);
+	help_screens(every, &n_every);
+	help_collect(global_keys, every, &n_every);
+	if (n_every < HELP_MAX) {
+		snprintf(every[n_every].keys, sizeof every[0].keys, "? t");
+		snprintf(every[n_every++].help, sizeof every[0].help, "the guided tour (> < T Esc)");
+	}
+	const char *editor = "Editor: Enter accepts, Esc cancels, Tab completes, "
+			     "Left/Right/Home/End move, Ctrl-U clears.";
+	int fh = tui_wrap_rows(r.w, editor);
+	fh = fh > 2 ? 2 : fh;
 	int half = r.w / 2;
-	tui_rect left = {r.y, r.x, r.h - 2, half - 1};
-	tui_rect right = {r.y, r.x + half + 1, r.h - 2, r.w - half - 1};
-	int y = left.y;
-	tui_print(y++, left.x, left.w, A_BOLD, "On the %s screen", tui_screens[screen]->name);
-	help_table(app, tui_screens[screen]->keys, left, &y);
-	y = right.y;
-	tui_print(y++, right.x, right.w, A_BOLD, "Everywhere");
-	help_screens(app, right, &y);
-	help_table(app, global_keys, right, &y);
-	if (y < right.y + right.h)
-		help_row(app, right, y++, "? t", "the guided tour (> < T Esc)");
-	tui_print(r.y + r.h - 1, r.x, r.w, 0, "Editor: Enter accepts, Esc cancels, Tab "
-		  "completes, Left/Right/Home/End move, Ctrl-U clears.");
+	tui_rect left = {r.y, r.x, r.h - fh - 1, half - 1};
+	tui_rect right = {r.y, r.x + half + 1, r.h - fh - 1, r.w - half - 1};
+	int kw = keys_width(own, n_own, every, n_every, left.w);
+	char title[64];
+	snprintf(title, sizeof title, "On the %s screen", tui_screens[screen]->name);
+	help_column(app, left, title, own, n_own, kw);
+	help_column(app, right, "Everywhere", every, n_every, kw);
+	tui_print_wrap(r.y + r.h - fh, r.x, r.w, fh, 0, editor);
 }

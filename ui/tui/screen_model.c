@@ -425,27 +425,23 @@ static attr_t cell_attr(const model_state *s, int sec, int row, int col)
 	return s->sec == sec && s->row[sec] == row && s->col[sec] == col ? A_REVERSE : 0;
 }
 
-static int first_row(int sel, int visible)
-{
-	return sel >= visible ? sel - visible + 1 : 0;
-}
-
 static void draw_masses(tui_app *app, model_state *s, tui_rect r)
 {
 	const fs_model *m = &app->cfg.model;
 	tui_box(app, r, s->sec == SEC_MASSES ? "Masses *" : "Masses");
 	tui_rect in = tui_inner(r);
-	tui_print(in.y, in.x, in.w, A_BOLD, "%-3s%-10s m [%s]", "#", "name",
+	tui_print(in.y, in.x, in.w - 1, A_BOLD, "%-3s%-10sm [%s]", "#", "name",
 		  tui_unit(&app->cfg, "mass"));
-	int vis = in.h - 1, f = first_row(s->row[SEC_MASSES], vis);
-	for (int i = f; i < m->n_masses && i - f < vis; i++) {
+	int f, vis = tui_list_window(m->n_masses, in.h - 1, s->row[SEC_MASSES], &f);
+	for (int i = f; i < f + vis; i++) {
 		int y = in.y + 1 + i - f;
 		char v[24];
 		tui_print(y, in.x, 3, 0, "%-3d", i + 1);
 		tui_print(y, in.x + 3, 9, cell_attr(s, SEC_MASSES, i, 0), "%-9s", m->masses[i].name);
-		tui_print(y, in.x + 13, in.w - 13, cell_attr(s, SEC_MASSES, i, 1), "%-10s",
-			  tui_num(v, sizeof v, m->masses[i].m, 6));
+		tui_print(y, in.x + 13, in.w - 14, cell_attr(s, SEC_MASSES, i, 1), "%-10s",
+			  tui_num_fit(v, sizeof v, m->masses[i].m, 6, NULL, in.w - 14));
 	}
+	tui_list_more(in.y + 1 + vis, in.x, in.w - 1, 0, f, vis, m->n_masses);
 }
 
 static void draw_links(tui_app *app, model_state *s, tui_rect r)
@@ -456,9 +452,9 @@ static void draw_links(tui_app *app, model_state *s, tui_rect r)
 	char k[32], c[32];
 	snprintf(k, sizeof k, "k [%s]", tui_unit(&app->cfg, "force/length"));
 	snprintf(c, sizeof c, "c [%s]", tui_unit(&app->cfg, "force*s/length"));
-	tui_print(in.y, in.x, in.w, A_BOLD, "%-3s%-8s%-8s%-14s%s", "#", "from", "to", k, c);
-	int vis = in.h - 1, f = first_row(s->row[SEC_LINKS], vis);
-	for (int i = f; i < m->n_links && i - f < vis; i++) {
+	tui_print(in.y, in.x, in.w - 1, A_BOLD, "%-3s%-8s%-8s%-14s%s", "#", "from", "to", k, c);
+	int f, vis = tui_list_window(m->n_links, in.h - 1, s->row[SEC_LINKS], &f);
+	for (int i = f; i < f + vis; i++) {
 		const fs_link *l = &m->links[i];
 		int y = in.y + 1 + i - f;
 		char k[24], c[24];
@@ -466,17 +462,28 @@ static void draw_links(tui_app *app, model_state *s, tui_rect r)
 		tui_print(y, in.x + 3, 7, cell_attr(s, SEC_LINKS, i, 0), "%-7s", m->masses[l->a].name);
 		tui_print(y, in.x + 11, 7, cell_attr(s, SEC_LINKS, i, 1), "%-7s",
 			  l->b == FS_GROUND ? "ground" : m->masses[l->b].name);
-		tui_print(y, in.x + 19, 12, cell_attr(s, SEC_LINKS, i, 2), "%-12s", tui_num(k, sizeof k, l->k, 6));
-		tui_print(y, in.x + 33, in.w - 33, cell_attr(s, SEC_LINKS, i, 3), "%-10s", tui_num(c, sizeof c, l->c, 6));
+		tui_print(y, in.x + 19, 12, cell_attr(s, SEC_LINKS, i, 2), "%-12s",
+			  tui_num_fit(k, sizeof k, l->k, 6, NULL, 12));
+		tui_print(y, in.x + 33, in.w - 34, cell_attr(s, SEC_LINKS, i, 3), "%-10s",
+			  tui_num_fit(c, sizeof c, l->c, 6, NULL, in.w - 34));
 	}
+	tui_list_more(in.y + 1 + vis, in.x, in.w - 1, 0, f, vis, m->n_links);
 }
 
+/* One derived value; its value column is as wide as the widest unit of
+ * the box leaves it (11 at most), so the units stay in one column. */
 static void derived_row(tui_app *app, int y, int x, int w, const char *label,
 			double v, const char *unit)
 {
-	char b[24];
-	tui_print(y, x, w, 0, "%-12s%-11s %s", label, tui_num(b, sizeof b, v, 6),
-		  tui_unit(&app->cfg, unit));
+	static const char *const units[] = {"mass", "force/length", "force*s/length"};
+	int uw = 0;
+	for (size_t i = 0; i < sizeof units / sizeof units[0]; i++) {
+		int c = tui_text_cols(tui_unit(&app->cfg, units[i]));
+		uw = c > uw ? c : uw;
+	}
+	int vw = w - 1 - 12 - 1 - uw;
+	tui_num_row(y, x, w, 0, label, 12, v, 6, tui_unit(&app->cfg, unit),
+		    vw > 11 ? 11 : vw);
 }
 
 static void draw_derived(tui_app *app, model_state *s, tui_rect r)
@@ -502,11 +509,17 @@ static void draw_derived(tui_app *app, model_state *s, tui_rect r)
 	fs_model_connectivity_text(m, &k, text, sizeof text);
 	bool whole = (k.n_pieces <= 1 || c->intended.split) &&
 		     (!k.n_ground || c->intended.grounded);
-	tui_print(y++, in.x, in.w, whole ? 0 : A_BOLD | tui_color(app, TUI_C_ERROR),
-		  "%s %s", whole ? "vehicle:" : "WARNING", text);
-	if (s->previewing && app->edit.active && !s->preview_ok)
-		tui_print(y, in.x, in.w, A_BOLD | tui_color(app, TUI_C_ERROR),
-			  "as typed: %s", s->preview_err);
+	char line[600];
+	bool typed_err = s->previewing && app->edit.active && !s->preview_ok;
+	int end = in.y + in.h;
+	snprintf(line, sizeof line, "%s %s", whole ? "vehicle:" : "WARNING", text);
+	y += tui_print_wrap(y, in.x, in.w - 1, end - y - (typed_err ? 1 : 0),
+			    whole ? 0 : A_BOLD | tui_color(app, TUI_C_ERROR), line);
+	if (typed_err) {
+		snprintf(line, sizeof line, "as typed: %s", s->preview_err);
+		tui_print_wrap(y, in.x, in.w - 1, end - y, A_BOLD | tui_color(app, TUI_C_ERROR),
+			       line);
+	}
 }
 
 static void model_draw(tui_app *app, void *p, tui_rect r)

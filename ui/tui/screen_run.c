@@ -262,12 +262,21 @@ static void draw_header(tui_app *app, run_state *s, tui_rect r)
 	double t0, t1;
 	window(app, s, &t0, &t1);
 	fs_compensation comp = app->cfg.reference.compensation;
-	tui_print(r.y, r.x, r.w, 0, "mode %s  e = %s  f = %s%s%s  step %s %s  t %s..%s s",
-		  views[s->view], tui_num(e, sizeof e, app->cfg.reference.e, 6),
-		  tui_num(f, sizeof f, app->cfg.reference.f, 6),
-		  comp ? "  comp " : "", comp ? fs_compensation_names[comp] : "",
-		  s->coarse ? "0.01" : "0.001", s->coarse ? "coarse" : "fine",
-		  tui_num(a, sizeof a, t0, 4), tui_num(b, sizeof b, t1, 4));
+	char step[32], line[160];
+	snprintf(step, sizeof step, "  step %s %s", s->coarse ? "0.01" : "0.001",
+		 s->coarse ? "coarse" : "fine");
+	/* the step goes first when it does not fit, then the blanks around = */
+	for (int k = 0; k < 3; k++) {
+		snprintf(line, sizeof line, k < 2 ? "mode %s  e = %s  f = %s%s%s%s  t %s..%s s"
+			 : "mode %s  e=%s f=%s%s%s%s  t %s..%s s",
+			 views[s->view], tui_num(e, sizeof e, app->cfg.reference.e, 6),
+			 tui_num(f, sizeof f, app->cfg.reference.f, 6),
+			 comp ? "  comp " : "", comp ? fs_compensation_names[comp] : "",
+			 k ? "" : step, tui_num(a, sizeof a, t0, 4), tui_num(b, sizeof b, t1, 4));
+		if (tui_text_cols(line) <= r.w)
+			break;
+	}
+	tui_print(r.y, r.x, r.w, 0, "%s", line);
 }
 
 /* The pins' legend: each pin's glyph (its colour) and label, then the
@@ -308,12 +317,11 @@ static void draw_strips(tui_app *app, run_state *s, tui_rect r)
 	}
 }
 
-/* v with 5 significant digits, or 4 when that is more than 10 characters
- * ("-1.1369e-13"): a column of the "both" summary. */
+/* v with 5 significant digits, or fewer when that is more than 9
+ * characters ("-1.137e-13"): a column of the "both" summary. */
 static const char *col_num(char *buf, size_t n, double v)
 {
-	tui_num(buf, n, v, 5);
-	return strlen(buf) > 10 ? tui_num(buf, n, v, 4) : buf;
+	return tui_num_fit(buf, n, v, 5, NULL, 9);
 }
 
 /* One summary row: label, stand value, flight value, unit. */
@@ -325,15 +333,17 @@ static void sum_row(tui_app *app, run_state *s, int y, int x, const char *label,
 	if (s->stand.run) fs_summary_metric(&s->stand.sum, metric, &vs);
 	if (s->flight.run) fs_summary_metric(&s->flight.sum, metric, &vf);
 	const char *u = tui_unit(&app->cfg, unit);
-	if (s->view == VIEW_BOTH) /* at most 10 characters a value, so the
+	if (s->view == VIEW_BOTH) /* at most 9 characters a value, so the
 				   * columns always keep a space between them */
-		tui_print(y, x, SUMMARY_W_BOTH - 2, 0, "%-10s%-11s%-11s%s", label,
+		tui_print(y, x, SUMMARY_W_BOTH - 3, 0, "%-10s%-10s%-10s%s", label,
 			  col_num(a, sizeof a, vs), col_num(b, sizeof b, vf), u);
 	else
-		tui_print(y, x, SUMMARY_W - 2, 0, "%-11s%-11s %s", label,
-			  tui_num(a, sizeof a, s->view == VIEW_STAND ? vs : vf, 6), u);
+		tui_num_row(y, x, SUMMARY_W - 2, 0, label, 11,
+			    s->view == VIEW_STAND ? vs : vf, 6, u, 11);
 }
 
+/* The checks as `check` reports them: a failure marked expect: fail is
+ * XFAIL and does not fail the verdict; a pass marked so is XPASS. */
 static void draw_checks(tui_app *app, const firing *f, int y, int x, int ymax)
 {
 	fs_check_result res;
@@ -341,19 +351,33 @@ static void draw_checks(tui_app *app, const firing *f, int y, int x, int ymax)
 	if (!f->run || app->cfg.n_checks == 0)
 		return;
 	if (fs_checks_eval(&app->cfg, &f->sum, &res, &err)) {
-		tui_print(y, x, SUMMARY_W - 2, tui_color(app, TUI_C_ERROR), "%s", err.msg);
+		tui_print_wrap(y, x, SUMMARY_W - 3, ymax - y, tui_color(app, TUI_C_ERROR),
+			       err.msg);
 		return;
 	}
-	tui_print(y++, x, SUMMARY_W - 2, A_BOLD, "checks (stand): %s",
-		  res.all_passed ? "PASS" : "FAIL");
-	for (int i = 0; i < res.n && y < ymax; i++) {
-		const fs_check *c = &app->cfg.checks[i];
-		char v[24];
-		tui_print(y++, x, SUMMARY_W - 2,
-			  tui_color(app, res.passed[i] ? TUI_C_OK : TUI_C_ERROR),
-			  "%s %s %s", res.passed[i] ? "ok  " : "FAIL", c->metric,
-			  tui_num(v, sizeof v, res.value[i], 5));
+	int failed = 0, xfail = 0;
+	for (int i = 0; i < res.n; i++) {
+		bool xf = app->cfg.checks[i].expect_fail;
+		failed += !res.passed[i] && !xf;
+		xfail += !res.passed[i] && xf;
 	}
+	char extra[48] = "";
+	if (xfail)
+		snprintf(extra, sizeof extra, " (%d expected failure%s)", xfail, xfail > 1 ? "s" : "");
+	char verdict[96];
+	snprintf(verdict, sizeof verdict, "checks (stand): %s%s", failed ? "FAIL" : "PASS", extra);
+	y += tui_print_wrap(y, x, SUMMARY_W - 3, ymax - y > 2 ? 2 : ymax - y, A_BOLD, verdict);
+	int first, shown = tui_list_window(res.n, ymax - y, 0, &first);
+	for (int i = 0; i < shown; i++) {
+		const fs_check *c = &app->cfg.checks[i];
+		bool xf = c->expect_fail, ok = res.passed[i];
+		const char *tag = ok ? (xf ? "XPASS" : "ok  ") : (xf ? "XFAIL" : "FAIL");
+		char line[FS_NAME_MAX + 32];
+		int lw = snprintf(line, sizeof line, "%s %s ", tag, c->metric);
+		tui_num_row(y++, x, SUMMARY_W - 2, tui_color(app, ok || xf ? TUI_C_OK : TUI_C_ERROR),
+			    line, lw, res.value[i], 5, NULL, SUMMARY_W - 3 - lw);
+	}
+	tui_list_more(y, x, SUMMARY_W - 3, 0, first, shown, res.n);
 }
 
 static void draw_summary(tui_app *app, run_state *s, tui_rect r)
@@ -361,7 +385,7 @@ static void draw_summary(tui_app *app, run_state *s, tui_rect r)
 	tui_box(app, r, "Summary");
 	int x = r.x + 1, y = r.y + 1;
 	if (s->view == VIEW_BOTH)
-		tui_print(y++, x, r.w - 2, A_BOLD, "%-10s%-11s%s", "", "stand", "flight");
+		tui_print(y++, x, r.w - 2, A_BOLD, "%-10s%-10s%s", "", "stand", "flight");
 	static const char *const rows[][3] = {
 		{"x0 p-p", "x0_pp", "length"}, {"max |x0|", "x0_max_abs", "length"},
 		{"x0 final", "x0_final", "length"}, {"F max", "F_max", "force"},
@@ -432,6 +456,20 @@ static void draw_fidelity(tui_app *app, run_state *s, tui_rect r)
 		tui_print(y, x, w, 0, "%s", line);
 }
 
+/* The fidelity box in one line, when it has no room: the predicted and
+ * the elastic F_interface ratio. */
+static void draw_fidelity_line(tui_app *app, run_state *s, int y, int x, int w)
+{
+	const fs_fidelity *f = &s->fid.fid;
+	char a[24], b[24];
+	if (s->fid.err[0])
+		tui_print(y, x, w - 1, tui_color(app, TUI_C_ERROR), "fidelity: %s", s->fid.err);
+	else if (s->fid.gen && f->n_channels >= 3)
+		tui_print(y, x, w - 1, 0, "fidelity: %s %s, predicted %s", f->ch[0].name,
+			  tui_num(a, sizeof a, f->ch[0].ratio_pp, 4),
+			  tui_num(b, sizeof b, f->predicted_ratio, 4));
+}
+
 static void run_draw(tui_app *app, void *p, tui_rect r)
 {
 	run_state *s = p;
@@ -442,6 +480,9 @@ static void run_draw(tui_app *app, void *p, tui_rect r)
 	if (s->view == VIEW_BOTH && r.h > 2 * FIDELITY_H) {
 		right.h -= FIDELITY_H;
 		draw_fidelity(app, s, (tui_rect){right.y + right.h, right.x, FIDELITY_H, sw});
+	} else if (s->view == VIEW_BOTH) { /* no room for the box: its one line */
+		right.h -= 1;
+		draw_fidelity_line(app, s, right.y + right.h, right.x, sw);
 	}
 	draw_summary(app, s, right);
 }

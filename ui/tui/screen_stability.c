@@ -278,8 +278,10 @@ static void draw_routh(tui_app *app, stab_state *s, tui_rect r)
 	const double *fc = fs_routh_first_column(s->routh);
 	char b[24];
 	tui_print(in.y, in.x, in.w, A_BOLD, "row    first column  sign");
-	int vis = in.h - 3, y = in.y + 1;
-	for (int i = 0; i < rows && i < vis; i++, y++) {
+	/* the rows, then (when they do not all fit) the more mark, then the
+	 * two verdict lines at the bottom */
+	int first, vis = tui_list_window(rows, in.h - 3, 0, &first), y = in.y + 1;
+	for (int i = 0; i < vis; i++, y++) {
 		bool neg = fc[i] < 0;
 		bool change = i > 0 && (fc[i] < 0) != (fc[i - 1] < 0);
 		tui_print(y, in.x, in.w, 0, "%s^%-4d %12s", s->routh_kind == ROUTH_SAMPLED ? "w" : "s",
@@ -289,8 +291,7 @@ static void draw_routh(tui_app *app, stab_state *s, tui_rect r)
 		if (change)
 			tui_print(y, in.x + 24, in.w - 24, A_BOLD | tui_color(app, TUI_C_ERROR), "<- change");
 	}
-	if (rows > vis)
-		tui_print(y++, in.x, in.w, 0, "... %d more rows", rows - vis);
+	tui_list_more(y, in.x, in.w - 1, 0, first, vis, rows);
 	int rhp = fs_routh_rhp(s->routh);
 	tui_print(in.y + in.h - 2, in.x, in.w, A_BOLD | tui_color(app, rhp ? TUI_C_ERROR : TUI_C_OK),
 		  "%s: %d  (sign changes %d)",
@@ -308,19 +309,23 @@ static void draw_modes(tui_app *app, stab_state *s, tui_rect r)
 		tui_print(in.y, in.x, in.w, tui_color(app, TUI_C_ERROR), "%s", s->modes_err);
 		return;
 	}
-	tui_print(in.y, in.x, in.w, A_BOLD, "%9s %8s %-11s %s", "f [Hz]", "zeta", "kind",
-		  "stab. shift");
-	for (size_t i = 0; i < s->with.n && (int)i < in.h - 1; i++) {
+	/* 31 columns before the shift: "stab. shift" when it leaves a blank */
+	tui_print(in.y, in.x, in.w - 1, A_BOLD, "%9s %8s %-11s %s", "f [Hz]", "zeta", "kind",
+		  in.w - 1 >= 31 + 11 ? "stab. shift" : "shift");
+	int first, shown = tui_list_window((int)s->with.n, in.h - 1, 0, &first);
+	for (size_t i = 0; (int)i < shown; i++) {
 		const fs_mode_info *m = &s->with.mode[i];
 		char f[24], z[24], sh[32] = "";
 		if (s->shift_hz && !isnan(s->shift_hz[i]))
 			snprintf(sh, sizeof sh, "%+.4f Hz", s->shift_hz[i]);
 		else if (m->kind == FS_MODE_KIND_OSCILLATORY)
 			snprintf(sh, sizeof sh, "(its own)");
-		tui_print(in.y + 1 + (int)i, in.x, in.w, 0, "%9s %8s %-11s %s",
-			  tui_num(f, sizeof f, m->freq_hz, 6), tui_num(z, sizeof z, m->zeta, 4),
+		tui_print(in.y + 1 + (int)i, in.x, in.w - 1, 0, "%9s %8s %-11s %s",
+			  tui_num_fit(f, sizeof f, m->freq_hz, 6, NULL, 9),
+			  tui_num_fit(z, sizeof z, m->zeta, 4, NULL, 8),
 			  fs_mode_kind_name(m->kind), sh);
 	}
+	tui_list_more(in.y + 1 + shown, in.x, in.w - 1, 0, first, shown, (int)s->with.n);
 }
 
 /* Interpolates the Nichols locus at w (log w) into (phase, gain). */
@@ -361,26 +366,6 @@ static void draw_marks(tui_app *app, stab_state *s, const tui_chart_map *m)
 		mark(m, -180.0 + 360.0 * k, 0.0, 'X', a);
 }
 
-/* Wraps text into at most rows lines of width w from (y, x). */
-static void draw_wrapped(int y, int x, int w, int rows, attr_t a, const char *text)
-{
-	const char *p = text;
-	for (int r = 0; r < rows && *p; r++) {
-		int n = (int)strlen(p);
-		if (n > w) {
-			n = w;
-			while (n > 0 && p[n] != ' ')
-				n--;
-			if (n == 0)
-				n = w;
-		}
-		tui_print(y + r, x, w, a, "%.*s", n, p);
-		p += n;
-		while (*p == ' ')
-			p++;
-	}
-}
-
 /* The margins under the chart (the smallest by magnitude with its sign,
  * as MATLAB's allmargin), the verdict, the delay margin only for a stable
  * loop, and the core's reliability notes; returns the rows used. */
@@ -399,21 +384,31 @@ static int draw_margins(tui_app *app, stab_state *s, int y, int x, int w, bool n
 			 tui_num(d, sizeof d, m->pm_w_rad_s, 4));
 	else
 		snprintf(pm, sizeof pm, "PM none (no gain crossover)");
+	/* the verdict, short on a narrow chart, and the delay margin in the
+	 * columns left (fewer digits when it needs them) */
+	char verdict[64];
+	if (narrow && m->closed_loop_stable)
+		snprintf(verdict, sizeof verdict, "closed loop stable");
+	else if (narrow)
+		snprintf(verdict, sizeof verdict, "UNSTABLE (%d poles)", m->closed_loop_unstable_poles);
+	else
+		snprintf(verdict, sizeof verdict, "closed loop %s (%d unstable)",
+			 m->closed_loop_stable ? "stable" : "UNSTABLE", m->closed_loop_unstable_poles);
+	int room = w - 1 - (int)strlen(verdict) - 2 - 3;
 	if (isnan(m->delay_margin_s))
 		snprintf(dm, sizeof dm, "no delay margin");
 	else
-		snprintf(dm, sizeof dm, "DM %s s", tui_num(b, sizeof b, m->delay_margin_s, 4));
+		snprintf(dm, sizeof dm, "DM %s", tui_num_fit(b, sizeof b, m->delay_margin_s, 4, "s",
+							     room > 1 ? room : 1));
 	int r = 0;
 	if (narrow) {
-		tui_print(y + r++, x, w, 0, "%s", gm);
-		tui_print(y + r++, x, w, 0, "%s", pm);
+		tui_print(y + r++, x, w - 1, 0, "%s", gm);
+		tui_print(y + r++, x, w - 1, 0, "%s", pm);
 	} else {
-		tui_print(y + r++, x, w, 0, "%s   %s", gm, pm);
+		tui_print(y + r++, x, w - 1, 0, "%s   %s", gm, pm);
 	}
-	tui_print(y + r++, x, w, st, "closed loop %s (%d unstable)  %s",
-		  m->closed_loop_stable ? "stable" : "UNSTABLE",
-		  m->closed_loop_unstable_poles, dm);
-	draw_wrapped(y + r, x, w, NOTE_ROWS, tui_color(app, TUI_C_MARK), m->note);
+	tui_print(y + r++, x, w - 1, st, "%s  %s", verdict, dm);
+	tui_print_wrap(y + r, x, w - 1, NOTE_ROWS, tui_color(app, TUI_C_MARK), m->note);
 	return r + NOTE_ROWS;
 }
 
@@ -483,10 +478,15 @@ static void draw_nichols(tui_app *app, stab_state *s, tui_rect r)
 	tui_axes ax = {pmin, pmax, gmin, gmax, false, true, NULL, "phase [deg]"};
 	bool narrow = in.w < 60;
 	int mr = (narrow ? 3 : 2) + NOTE_ROWS;
-	tui_chart_map m = tui_chart_lines(app, (tui_rect){in.y + 1, in.x, in.h - 1 - mr, in.w}, &se, 1, &ax);
-	char w0[24], w1[24];
-	tui_print(in.y, in.x, in.w, 0, "dB; X -1  o |L|=1  # GM;  %s..%s rad/s",
-		  tui_num(w0, sizeof w0, s->w[0], 3), tui_num(w1, sizeof w1, s->w[s->n_nichols - 1], 3));
+	/* the chart keeps a blank column before the box's edge, as text does */
+	tui_chart_map m = tui_chart_lines(app, (tui_rect){in.y + 1, in.x, in.h - 1 - mr, in.w - 1},
+					  &se, 1, &ax);
+	char w0[24], w1[24], head[96];
+	tui_num(w0, sizeof w0, s->w[0], 3), tui_num(w1, sizeof w1, s->w[s->n_nichols - 1], 3);
+	snprintf(head, sizeof head, "dB; X -1  o |L|=1  # GM;  %s..%s rad/s", w0, w1);
+	if ((int)strlen(head) > in.w - 1) /* the legend's short form */
+		snprintf(head, sizeof head, "X -1 o |L|=1 # GM; %s..%s rad/s", w0, w1);
+	tui_print(in.y, in.x, in.w - 1, 0, "%s", head);
 	draw_marks(app, s, &m);
 	draw_margins(app, s, in.y + in.h - mr, in.x, in.w, narrow);
 }

@@ -89,9 +89,7 @@ static void stabi_update(tui_app *app, void *p)
 static void row(tui_app *app, int y, int x, int w, const char *label, double v,
 		const char *unit)
 {
-	char b[24];
-	tui_print(y, x, w, 0, "%-7s%-12s %s", label, tui_num(b, sizeof b, v, 6),
-		  tui_unit(&app->cfg, unit));
+	tui_num_row(y, x, w, 0, label, 7, v, 6, tui_unit(&app->cfg, unit), 12);
 }
 
 static void draw_design(tui_app *app, stabi_state *s, tui_rect r)

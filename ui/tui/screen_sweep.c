@@ -318,17 +318,19 @@ static void draw_table(tui_app *app, sweep_state *s, tui_rect r)
 	size_t n = fs_sweep_n_points(s->sw), sel = pick_index(s);
 	int na = fs_sweep_n_axes(s->sw);
 	tui_print(in.y, in.x, in.w, A_BOLD, "%-10s%-10s%s", "axis 1", na > 1 ? "axis 2" : "", s->metric);
-	int vis = in.h - 1;
-	size_t first = sel >= (size_t)vis ? sel - (size_t)vis + 1 : 0;
-	for (size_t i = first; i < n && (int)(i - first) < vis; i++) {
+	int f, vis = tui_list_window((int)n, in.h - 1, (int)sel, &f);
+	size_t first = (size_t)f;
+	for (size_t i = first; i < first + (size_t)vis; i++) {
 		char a[24], b[24] = "", m[24];
-		tui_num(a, sizeof a, fs_sweep_param(s->sw, i, 0), 5);
+		tui_num_fit(a, sizeof a, fs_sweep_param(s->sw, i, 0), 5, NULL, 9);
 		if (na > 1)
-			tui_num(b, sizeof b, fs_sweep_param(s->sw, i, 1), 5);
+			tui_num_fit(b, sizeof b, fs_sweep_param(s->sw, i, 1), 5, NULL, 9);
 		const char *e = fs_sweep_point_error(s->sw, i);
-		tui_print(in.y + 1 + (int)(i - first), in.x, in.w, i == sel ? A_REVERSE : 0,
-			  "%-10s%-10s%s", a, b, e ? "failed" : tui_num(m, sizeof m, fs_sweep_metric(s->sw, i, 0), 6));
+		tui_print(in.y + 1 + (int)(i - first), in.x, in.w - 1, i == sel ? A_REVERSE : 0,
+			  "%-10s%-10s%s", a, b, e ? "failed" :
+			  tui_num_fit(m, sizeof m, fs_sweep_metric(s->sw, i, 0), 6, NULL, in.w - 21));
 	}
+	tui_list_more(in.y + 1 + vis, in.x, in.w - 1, 0, f, vis, (int)n);
 }
 
 static void draw_chart1(tui_app *app, sweep_state *s, tui_rect r)

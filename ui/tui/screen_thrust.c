@@ -219,7 +219,9 @@ static bool thrust_plot(tui_app *app, void *p, plot_figure *fig)
 
 static void draw_tsti(tui_app *app, thrust_state *s, tui_rect r)
 {
-	tui_print(r.y, r.x, r.w, A_BOLD, "TSTI vs stand natural frequency f_n [Hz] (zeta 0)");
+	const char *title = "TSTI vs stand natural frequency f_n [Hz] (zeta 0)";
+	tui_print(r.y, r.x, r.w, A_BOLD, "%s", tui_text_cols(title) <= r.w ? title
+		  : "TSTI vs f_n [Hz] (zeta 0)");
 	if (!s->n_tsti) {
 		tui_print(r.y + 1, r.x, r.w, tui_color(app, TUI_C_ERROR), "%s", s->tsti_err);
 		return;

@@ -133,14 +133,15 @@ static void draw_status(tui_app *app)
 	if ((int)strlen(full) <= room) {
 		tui_print(y, x, room, ma, "%s", full);
 	} else {
-		/* a long message (the core's, say) gets the two rows above */
-		int w = COLS - 1, n = (int)strlen(full);
-		int rows = (n + w - 1) / w > 2 ? 2 : (n + w - 1) / w;
+		/* a long message (the core's, say) gets the two rows above,
+		 * wrapped at words */
+		int w = COLS - 2, rows = tui_wrap_rows(w, full);
+		rows = rows > 2 ? 2 : rows;
 		for (int k = 0; k < rows; k++) {
 			move(y - rows + k, 0);
 			clrtoeol();
-			tui_print(y - rows + k, 1, w, ma, "%.*s", w, full + k * w);
 		}
+		tui_print_wrap(y - rows, 1, w, rows, ma, full);
 		tui_print(y, x, room, ma, "%s", app->msg_error ? "error: see above" : "see above");
 	}
 	tui_print(y, COLS - (int)strlen(hint), (int)strlen(hint), bar, "%s", hint);

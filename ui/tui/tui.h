@@ -319,7 +319,9 @@ void tui_choices_hint(const fs_config *cfg, const char *path, bool ground,
 /* ---------------------------------------------------- draw.c */
 
 /* Prints at (y, x) within w display columns; a text that does not fit
- * ends in the cut mark (tui_draw_set_ascii) instead of being cut silently. */
+ * ends in the cut mark (tui_draw_set_ascii) instead of being cut silently,
+ * placed after the last blank shown so that no word or number is cut
+ * (a text without a blank is cut where it reaches w). */
 /* The cut mark of tui_print: '~' in --ascii mode, else the ellipsis. */
 void tui_draw_set_ascii(bool ascii);
 void tui_print(int y, int x, int w, attr_t attr, const char *fmt, ...)
@@ -337,6 +339,33 @@ attr_t tui_color(const tui_app *app, int pair);
 void tui_put_wc(int y, int x, wchar_t wc, attr_t attr);
 /* Formats v with %.*g and sig significant digits into buf ("-" for NaN). */
 const char *tui_num(char *buf, size_t n, double v, int sig);
+/* The display columns of a UTF-8 text. */
+int tui_text_cols(const char *s);
+/* v and its unit (" unit"; none when unit is NULL or "") in at most w
+ * display columns: sig significant digits, or as many fewer as it takes to
+ * fit (the exponent shortened, "1.5e-4", before a digit goes); when not
+ * even one digit fits, the cut mark alone.  Returns buf. */
+const char *tui_num_fit(char *buf, size_t n, double v, int sig, const char *unit,
+			int w);
+/* Draws text from (y, x) in rows of at most w columns, broken at blanks
+ * (a word longer than w is split), in at most rows rows; a text that needs
+ * more ends its last row in the cut mark.  Returns the rows drawn. */
+int tui_print_wrap(int y, int x, int w, int rows, attr_t a, const char *text);
+/* The rows text needs wrapped at w columns (tui_print_wrap). */
+int tui_wrap_rows(int w, const char *text);
+/* A row "label value unit" in w columns, the last one left blank (a row
+ * that fills its box is never taken for a cut one): label in lw columns,
+ * v (tui_num_fit, sig digits at most) in a column of vw, narrower when
+ * the unit would not fit, then the unit. */
+void tui_num_row(int y, int x, int w, attr_t a, const char *label, int lw,
+		 double v, int sig, const char *unit, int vw);
+/* A list of n rows in h rows keeping row sel on show: sets *first and
+ * returns how many rows to draw, one fewer than h when they do not all
+ * fit, for tui_list_more's mark under them. */
+int tui_list_window(int n, int h, int sel, int *first /* OUT */);
+/* The "more" mark under a list window (nothing when all n are shown):
+ * "... rows a-b of n, more below" (above, above and below). */
+void tui_list_more(int y, int x, int w, attr_t a, int first, int shown, int n);
 
 /* A form row: label, value, unit; highlighted when selected. */
 typedef struct {
