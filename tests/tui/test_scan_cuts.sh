@@ -69,17 +69,24 @@ check_finds "a number cut with the mark" "$TMP/mark.txt" \
 check_finds "a number run into an --ascii border" "$TMP/ascii.txt" \
 	"ascii.txt:3:[0-9]+: '12' runs into the box's border"
 
-# 3. every screen but Live, and its help, at sizes from 80x24 up
+# 3. every screen of the tab bar but Live, and its help, at sizes from
+# 80x24 up (the screens' digits read from the tab bar, so a new screen is
+# scanned too)
+printf 'q\n' >"$TMP/bar.keys"
+"$FS" tui presets/kroeger-ch7.yaml --size 200x60 --keys "$TMP/bar.keys" --dump "$TMP/bar.txt" </dev/null
+screens=$(head -n 1 "$TMP/bar.txt" | grep -oE ' [1-9] [A-Za-z]+' | grep -v ' Live$' | awk '{print $1}' | tr '\n' ' ')
+screens=$(echo $screens)
 sizes="80x24 81x25 90x28 100x30 120x40 132x43 160x50 200x60"
 n=0
 for size in $sizes; do
-	for scr in 1 2 3 4 5 6; do
+	for scr in $screens; do
 		for help in "" "?"; do
 			for args in "" "--ascii"; do
 				[ -n "$args" ] && [ "$size" != 80x24 ] && [ "$size" != 120x40 ] && continue
 				k=$TMP/s$scr$help.keys
 				printf '%s\n' "$scr" >"$k"
-				[ "$scr" = 5 ] && printf 'r\nwait\n' >>"$k"
+				# the Sweep screen with its sweep run
+				grep -q " $scr Sweep" "$TMP/bar.txt" && printf 'r\nwait\n' >>"$k"
 				[ -n "$help" ] && printf '?\n' >>"$k"
 				out=$TMP/dump-$size-$scr${help:+-help}${args:+-ascii}.txt
 				# shellcheck disable=SC2086
@@ -91,9 +98,9 @@ for size in $sizes; do
 	done
 done
 if $SCAN "$TMP"/dump-*.txt >"$TMP/sizes.out"; then
-	pass "scan_cuts: no cut number on any screen or its help at $n sizes and modes (80x24 to 200x60)"
+	pass "scan_cuts: no cut number on screens $screens or their help, $n dumps at sizes 80x24 to 200x60"
 else
-	flunk "scan_cuts: no cut number on any screen or its help at $n sizes and modes (80x24 to 200x60)" \
+	flunk "scan_cuts: no cut number on screens $screens or their help, $n dumps at sizes 80x24 to 200x60" \
 		"$TMP/sizes.out"
 fi
 exit $((failed > 0))

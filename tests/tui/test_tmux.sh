@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # test_tmux.sh - drives the real TUI in a real terminal (tmux, 100x30):
-# edits M1 in the Model table, runs, and reads on the Run screen the x0 peak
+# edits M1 in the Model table (digits typed there and into the save
+# prompt stay in the editor, not switching screens), runs, and reads on the Run screen the x0 peak
 # to peak that `flightstand run --set vehicle.masses.M1.m=1.6` prints; reads
 # the Routh right-half-plane count and the phase margin on the Stability
 # screen and compares them with `flightstand routh` / `margins`; starts and
@@ -59,6 +60,30 @@ if wait_for "Masses" && T send-keys -t tui Right Enter && wait_for "^M1 m \[" &&
 	pass "tui tmux: edit M1 to 1.6 in the Model table"
 else
 	flunk "tui tmux: edit M1 to 1.6 in the Model table" "$(dump_on_fail)"
+fi
+
+# --- digits type into the field being edited, never switch screens --------
+# (4 and 7 are the Run and Live screens' keys when nothing is edited)
+if T send-keys -t tui Enter && wait_for "^M1 m \[.*: 1\.6" &&
+   T send-keys -t tui 4 7 && wait_for "^M1 m \[.*: 1\.647" &&
+   screen | grep -q "Masses" && ! screen | grep -qE "Summary|Rig"; then
+	pass "tui tmux: digits typed while a cell is edited go into it (no screen switch)"
+else
+	flunk "tui tmux: digits typed while a cell is edited go into it (no screen switch)" "$(dump_on_fail)"
+fi
+T send-keys -t tui Escape
+if wait_for "edit cancelled" && screen | grep -qE "^│1  M1 +1\.6 "; then
+	T send-keys -t tui C-s
+	if wait_for "^save preset to: " && T send-keys -t tui 6 && wait_for "^save preset to: .*6" &&
+	   screen | grep -q "Masses"; then
+		pass "tui tmux: a digit typed into the save prompt stays in it"
+	else
+		flunk "tui tmux: a digit typed into the save prompt stays in it" "$(dump_on_fail)"
+	fi
+	T send-keys -t tui Escape
+	wait_for "edit cancelled" >/dev/null
+else
+	flunk "tui tmux: Esc cancels the edit and keeps M1 at 1.6" "$(dump_on_fail)"
 fi
 
 # --- Run: x0 peak to peak ---------------------------------------------------
