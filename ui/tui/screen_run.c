@@ -465,7 +465,7 @@ static void draw_fidelity_line(tui_app *app, run_state *s, int y, int x, int w)
 	if (s->fid.err[0])
 		tui_print(y, x, w - 1, tui_color(app, TUI_C_ERROR), "fidelity: %s", s->fid.err);
 	else if (s->fid.gen && f->n_channels >= 3)
-		tui_print(y, x, w - 1, 0, "fidelity: %s %s, predicted %s", f->ch[0].name,
+		tui_print(y, x, w - 1, 0, "%s st/fl %s, pred %s", f->ch[0].name,
 			  tui_num(a, sizeof a, f->ch[0].ratio_pp, 4),
 			  tui_num(b, sizeof b, f->predicted_ratio, 4));
 }
