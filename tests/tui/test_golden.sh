@@ -67,6 +67,7 @@ cases() {
 	done
 }
 cases >"$TMP/cases"
+sha256sum presets/*.yaml models/*.yaml >"$TMP/shipped.sha"
 while read -r keys name size; do
 	golden=$DIR/golden/$name.txt
 	args=$(sed -n 's/^# args: //p' "$keys")
@@ -109,6 +110,37 @@ else
 	failed=$((failed + 1))
 	echo "not ok - tui golden tabbar: $TABBAR lists widths no screen was drawn at, or none"
 fi
+
+# no case wrote a shipped preset or model (save_shipped asks and stops)
+if sha256sum --quiet -c "$TMP/shipped.sha" >"$TMP/sha.out" 2>&1; then
+	echo "ok - tui golden: presets/ and models/ are byte-identical after every case"
+else
+	failed=$((failed + 1))
+	echo "not ok - tui golden: presets/ and models/ are byte-identical after every case"
+	sed 's/^/#   /' "$TMP/sha.out"
+fi
+# Ctrl-S on a shipped preset (a copy of the data directory's layout):
+# n keeps the file, y writes it
+mkdir -p "$TMP/data/presets" && cp -r models "$TMP/data/" &&
+	cp presets/kroeger-ch7.yaml "$TMP/data/presets/"
+for answer in n y; do
+	printf 'F5\nE\nCtrl-S\nEnter\n%s\n' "$answer" >"$TMP/ship.keys"
+	cp presets/kroeger-ch7.yaml "$TMP/data/presets/kroeger-ch7.yaml"
+	"$FS" tui "$TMP/data/presets/kroeger-ch7.yaml" --keys "$TMP/ship.keys" \
+		--dump "$TMP/ship-$answer.txt" 2>"$TMP/ship.err" </dev/null
+	same=no
+	cmp -s presets/kroeger-ch7.yaml "$TMP/data/presets/kroeger-ch7.yaml" && same=yes
+	if [ "$answer" = n ] && [ $same = yes ] && grep -q "cancelled" "$TMP/ship-n.txt"; then
+		echo "ok - tui: Ctrl-S on a shipped preset asks, and n leaves it as it was"
+	elif [ "$answer" = y ] && [ $same = no ] && grep -q "saved $TMP/data/presets/kroeger-ch7.yaml" "$TMP/ship-y.txt" &&
+	     "$FS" run "$TMP/data/presets/kroeger-ch7.yaml" --set reference.e=0.999 >/dev/null 2>&1; then
+		echo "ok - tui: Ctrl-S on a shipped preset asks, and y overwrites it"
+	else
+		failed=$((failed + 1))
+		echo "not ok - tui: Ctrl-S on a shipped preset asks, and $answer does what it says"
+		tail -2 "$TMP/ship-$answer.txt" | sed 's/^/#   | /'
+	fi
+done
 
 # the script format: an unknown key name is refused with FILE:LINE:COL
 printf 'F5\nNoSuchKey\n' >"$TMP/bad.keys"

@@ -12,12 +12,14 @@
  * work to finish, so that a dump is deterministic.
  */
 #include <langinfo.h>
+#include <limits.h>
 #include <locale.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "overrides.h"
@@ -209,14 +211,57 @@ static void draw_all(tui_app *app)
 
 /* --------------------------------------------------------- actions */
 
+/* Whether path is an existing preset shipped with flightstand: a file in
+ * a presets/ directory beside a models/ one, the layout of the source
+ * tree and of the installed data directory (PREFIX/share/flightstand). */
+static bool shipped_preset(const char *path)
+{
+	char real[PATH_MAX], models[PATH_MAX + 16];
+	struct stat st;
+	if (!realpath(path, real) || stat(real, &st) || !S_ISREG(st.st_mode))
+		return false;
+	char *slash = strrchr(real, '/');
+	if (!slash)
+		return false;
+	*slash = '\0'; /* its directory */
+	char *dir = strrchr(real, '/');
+	if (!dir || strcmp(dir + 1, "presets"))
+		return false;
+	*dir = '\0';
+	snprintf(models, sizeof models, "%s/models", real);
+	return stat(models, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+static void save_write(tui_app *app, const char *path);
+
+static void save_confirmed(tui_app *app, void *st)
+{
+	(void)st;
+	save_write(app, app->save_ask);
+	app->save_ask[0] = '\0';
+}
+
 static void save_to(tui_app *app, const char *path)
 {
-	fs_error err;
-	fs_error_clear(&err);
 	if (!*path) {
 		tui_msg(app, true, "save: no file name given");
 		return;
 	}
+	if (shipped_preset(path)) { /* a copy is what one usually wants */
+		snprintf(app->save_ask, sizeof app->save_ask, "%s", path);
+		tui_confirm(app, save_confirmed, NULL, "%s is a shipped preset: overwrite it?",
+			    path);
+		return;
+	}
+	save_write(app, path);
+}
+
+/* Writes the preset to path, keeping the comments of the file it replaces
+ * (fs_preset_save). */
+static void save_write(tui_app *app, const char *path)
+{
+	fs_error err;
+	fs_error_clear(&err);
 	if (fs_preset_save(&app->cfg, path, &err)) {
 		tui_msg(app, true, "%s", err.msg);
 		return;

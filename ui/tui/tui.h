@@ -196,6 +196,8 @@ typedef struct tui_app {
 	char tour_path[FS_PATH_MAX]; /* the last tour opened ("": none)     */
 	fs_config *saved;           /* the configuration as loaded or last
 				       saved: an undo back to it is unmodified */
+	char save_ask[FS_PATH_MAX]; /* a save waiting for its y (a shipped
+				       preset it would replace)            */
 } tui_app;
 
 /* Colour pairs (used only when app->color). */
