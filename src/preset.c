@@ -1527,16 +1527,449 @@ fs_status fs_preset_write_stream(const fs_config *cfg, FILE *fp, fs_error *err)
 	return FS_OK;
 }
 
+/* ------------------------------------------- the comments a save keeps */
+
+/* A save writes the whole preset afresh (fs_preset_write_stream), then
+ * puts back the comments of the file the configuration came from: each
+ * comment belongs to the key of the line it is on (inline) or of the line
+ * under it (whole lines), by the key's dotted path ("thrust.peak",
+ * "checks[0]"), and goes back beside the line of that path, or of its
+ * nearest ancestor when the save writes the key inside a flow mapping.
+ * The model file's comments come back under model (inline in the save).
+ * The paths come from the indentation of block YAML, the way presets are
+ * written: block scalars (| >) are skipped, flow collections are one
+ * line. */
+
+#define KEEP_DEPTH 32
+
+typedef struct {
+	char path[FS_PATH_MAX];
+	char *before;   /* whole comment lines above the key ("# ...\n"), or NULL */
+	char *inl;      /* the comment on the key's line, or NULL */
+	bool used;
+} kept_comment;
+
+typedef struct {
+	kept_comment *c;
+	size_t n, cap;
+	char *head, *tail; /* comment lines before the first key / after the last */
+} kept_comments;
+
+typedef struct {
+	struct { int indent, items; bool item; char name[64]; } s[KEEP_DEPTH];
+	int depth, root_items;
+	int scalar_indent; /* >= 0: inside a block scalar of a key at this indent */
+} yaml_paths;
+
+/* Appends text (n bytes) and a newline to *buf; false when out of memory. */
+static bool cat_line(char **buf, const char *text, size_t n)
+{
+	size_t have = *buf ? strlen(*buf) : 0;
+	char *g = realloc(*buf, have + n + 2);
+	if (!g)
+		return false;
+	memcpy(g + have, text, n);
+	g[have + n] = '\n', g[have + n + 1] = '\0';
+	*buf = g;
+	return true;
+}
+
+/* Where the comment of line s starts (a '#' at the start or after a blank,
+ * outside quotes), or NULL. */
+static const char *comment_start(const char *s)
+{
+	char q = 0;
+	for (const char *p = s; *p; p++) {
+		if (q) {
+			if (*p == q)
+				q = 0;
+		} else if (*p == '"' || *p == '\'') {
+			q = *p;
+		} else if (*p == '#' && (p == s || p[-1] == ' ' || p[-1] == '\t')) {
+			return p;
+		}
+	}
+	return NULL;
+}
+
+/* The key of "key: ..." or "key:" into key (n bytes); false when s is not
+ * a key line. */
+static bool line_key(const char *s, char *key, size_t n)
+{
+	size_t k = 0;
+	while (s[k] && (isalnum((unsigned char)s[k]) || strchr("_-.", s[k])))
+		k++;
+	if (k == 0 || s[k] != ':' || (s[k + 1] && s[k + 1] != ' ' && s[k + 1] != '\n'))
+		return false;
+	snprintf(key, n, "%.*s", (int)k, s);
+	return true;
+}
+
+static void path_push(yaml_paths *y, int indent, bool item, const char *name)
+{
+	if (y->depth >= KEEP_DEPTH)
+		return;
+	y->s[y->depth].indent = indent;
+	y->s[y->depth].items = 0;
+	y->s[y->depth].item = item;
+	snprintf(y->s[y->depth].name, sizeof y->s[0].name, "%s", name);
+	y->depth++;
+}
+
+/* Whether the value after a key's colon opens a block scalar (| or >). */
+static bool opens_scalar(const char *v)
+{
+	while (*v == ' ')
+		v++;
+	return (*v == '|' || *v == '>') && (!v[1] || strchr("-+0123456789 ", v[1]));
+}
+
+/* The dotted path of content line s (its comment cut off) into path;
+ * false for a line with no key of its own (blank, a block scalar's text). */
+static bool line_path(yaml_paths *y, const char *s, char *path, size_t n)
+{
+	int ind = 0;
+	while (s[ind] == ' ')
+		ind++;
+	const char *c = s + ind;
+	if (!*c)
+		return false;
+	if (y->scalar_indent >= 0 && ind > y->scalar_indent)
+		return false;
+	y->scalar_indent = -1;
+	char key[64];
+	const char *value = NULL;
+	if (c[0] == '-' && (c[1] == ' ' || !c[1])) {
+		while (y->depth && (y->s[y->depth - 1].indent > ind ||
+				    (y->s[y->depth - 1].indent == ind && y->s[y->depth - 1].item)))
+			y->depth--;
+		int *items = y->depth ? &y->s[y->depth - 1].items : &y->root_items;
+		char name[24];
+		snprintf(name, sizeof name, "[%d]", (*items)++);
+		path_push(y, ind, true, name);
+		const char *r = c + 1;
+		while (*r == ' ')
+			r++;
+		if (line_key(r, key, sizeof key)) {
+			path_push(y, (int)(r - s), false, key);
+			value = strchr(r, ':') + 1;
+		}
+	} else if (line_key(c, key, sizeof key)) {
+		while (y->depth && y->s[y->depth - 1].indent >= ind)
+			y->depth--;
+		path_push(y, ind, false, key);
+		value = strchr(c, ':') + 1;
+	} else {
+		return false; /* a plain scalar's continuation */
+	}
+	if (value && opens_scalar(value))
+		y->scalar_indent = ind;
+	size_t len = 0;
+	path[0] = '\0';
+	for (int i = 0; i < y->depth && len < n; i++)
+		len += (size_t)snprintf(path + len, n - len, "%s%s",
+					i && !y->s[i].item ? "." : "", y->s[i].name);
+	return true;
+}
+
+static void kept_clear(kept_comments *k)
+{
+	for (size_t i = 0; i < k->n; i++)
+		free(k->c[i].before), free(k->c[i].inl);
+	free(k->c), free(k->head), free(k->tail);
+	memset(k, 0, sizeof *k);
+}
+
+/* Adds the comment of path; takes before and inl (malloc'ed or NULL). */
+static bool kept_add(kept_comments *k, const char *path, char *before, char *inl)
+{
+	if (k->n == k->cap) {
+		size_t cap = k->cap ? 2 * k->cap : 64;
+		kept_comment *g = realloc(k->c, cap * sizeof *g);
+		if (!g) {
+			free(before), free(inl);
+			return false;
+		}
+		k->c = g, k->cap = cap;
+	}
+	kept_comment *e = &k->c[k->n++];
+	*e = (kept_comment){.before = before, .inl = inl};
+	snprintf(e->path, sizeof e->path, "%s", path);
+	return true;
+}
+
+/* Whether line (its indentation ind) is the text of the block scalar open
+ * in y: more indented than its key, or blank. */
+static bool scalar_text(const yaml_paths *y, const char *line)
+{
+	int ind = 0;
+	while (line[ind] == ' ')
+		ind++;
+	return y->scalar_indent >= 0 && (!line[ind] || ind > y->scalar_indent);
+}
+
+/* The comments of text (a YAML file) added to k, their paths under prefix
+ * ("" or "model"); for prefix "" the comments above the first key are the
+ * head and those after the last the tail, for "model" both go above the
+ * model's line.  False when out of memory. */
+static bool kept_read(kept_comments *k, const char *text, const char *prefix)
+{
+	yaml_paths y = {.scalar_indent = -1};
+	char *pending = NULL, *opening = NULL, line[4096], body[4096], path[FS_PATH_MAX];
+	bool any = false, ok = true;
+	for (const char *p = text; ok && *p;) {
+		size_t n = strcspn(p, "\n");
+		snprintf(line, sizeof line, "%.*s", (int)(n < sizeof line ? n : sizeof line - 1), p);
+		p += n + (p[n] == '\n');
+		if (scalar_text(&y, line))
+			continue;
+		const char *cs = comment_start(line);
+		snprintf(body, sizeof body, "%.*s", cs ? (int)(cs - line) : (int)strlen(line), line);
+		size_t bl = strlen(body);
+		while (bl && body[bl - 1] == ' ')
+			body[--bl] = '\0';
+		if (!body[strspn(body, " ")]) { /* a comment line, or blank */
+			if (cs)
+				ok = cat_line(&pending, cs, strlen(cs));
+			continue;
+		}
+		if (!line_path(&y, body, path, sizeof path - 8))
+			continue; /* a plain scalar's next line */
+		if (!any) /* the comments above the first key */
+			opening = pending, pending = NULL;
+		any = true;
+		if (!pending && !cs)
+			continue;
+		char full[FS_PATH_MAX];
+		snprintf(full, sizeof full, "%s%s%.*s", prefix, *prefix && path[0] != '[' ? "." : "",
+			 (int)(sizeof full - strlen(prefix) - 2), path);
+		ok = kept_add(k, full, pending, cs ? strdup(cs) : NULL);
+		pending = NULL;
+	}
+	if (!*prefix) {
+		k->head = opening, k->tail = pending;
+		return ok;
+	}
+	/* a model file's opening and closing comments: above the model */
+	if (opening && pending)
+		ok = cat_line(&opening, pending, strlen(pending) - 1), free(pending), pending = NULL;
+	char *above = opening ? opening : pending;
+	return above ? kept_add(k, prefix, above, NULL) && ok : ok;
+}
+
+/* Appends n bytes of s to *out (length *len); false when out of memory. */
+static bool put(char **out, size_t *len, size_t *cap, const char *s, size_t n)
+{
+	if (*len + n + 1 > *cap) {
+		size_t c = 2 * (*cap + n) + 256;
+		char *g = realloc(*out, c);
+		if (!g)
+			return false;
+		*out = g, *cap = c;
+	}
+	memcpy(*out + *len, s, n);
+	*len += n;
+	(*out)[*len] = '\0';
+	return true;
+}
+
+/* Comment lines (each "# ...\n") indented by ind blanks onto *out. */
+static bool put_comments(char **out, size_t *len, size_t *cap, const char *lines, int ind)
+{
+	for (const char *p = lines; p && *p;) {
+		size_t n = strcspn(p, "\n");
+		for (int i = 0; i < ind; i++)
+			if (!put(out, len, cap, " ", 1))
+				return false;
+		if (!put(out, len, cap, p, n) || !put(out, len, cap, "\n", 1))
+			return false;
+		p += n + (p[n] == '\n');
+	}
+	return true;
+}
+
+/* The dotted paths of text's lines, one malloc'ed string each (NULL for a
+ * line without a key); *n lines.  NULL when out of memory. */
+static char **text_paths(const char *text, size_t *n)
+{
+	size_t lines = 1;
+	for (const char *p = text; *p; p++)
+		lines += *p == '\n';
+	char **paths = calloc(lines, sizeof *paths);
+	if (!paths)
+		return NULL;
+	yaml_paths y = {.scalar_indent = -1};
+	char line[4096], path[FS_PATH_MAX];
+	size_t i = 0;
+	for (const char *p = text; *p && i < lines; i++) {
+		size_t len = strcspn(p, "\n");
+		snprintf(line, sizeof line, "%.*s", (int)(len < sizeof line ? len : sizeof line - 1), p);
+		p += len + (p[len] == '\n');
+		if (scalar_text(&y, line))
+			continue;
+		const char *cs = comment_start(line);
+		if (cs)
+			line[cs - line] = '\0';
+		if (line_path(&y, line, path, sizeof path))
+			paths[i] = strdup(path);
+	}
+	*n = i;
+	return paths;
+}
+
+/* Points every comment whose key the save does not write as a line at its
+ * nearest ancestor that it does (an inline comment becomes a whole line
+ * above it), or at the tail. */
+static bool kept_adopt(kept_comments *k, char *const *paths, size_t n)
+{
+	for (size_t i = 0; i < k->n; i++) {
+		kept_comment *e = &k->c[i];
+		char p[FS_PATH_MAX];
+		snprintf(p, sizeof p, "%s", e->path);
+		bool found = false;
+		while (!found && p[0]) {
+			for (size_t j = 0; j < n && !found; j++)
+				found = paths[j] && !strcmp(paths[j], p);
+			if (found)
+				break;
+			char *dot = strrchr(p, '.'), *br = strrchr(p, '[');
+			char *cut = dot > br ? dot : br;
+			if (!cut)
+				p[0] = '\0';
+			else
+				*cut = '\0';
+		}
+		if (found && !strcmp(p, e->path))
+			continue;
+		if (e->inl) { /* a whole line now, above the ancestor */
+			if (!cat_line(&e->before, e->inl, strlen(e->inl)))
+				return false;
+			free(e->inl), e->inl = NULL;
+		}
+		if (found) {
+			snprintf(e->path, sizeof e->path, "%s", p);
+		} else {
+			if (e->before && !cat_line(&k->tail, e->before, strlen(e->before) - 1))
+				return false;
+			free(e->before), e->before = NULL;
+		}
+	}
+	return true;
+}
+
+/* text (a save) with k's comments put back; malloc'ed, NULL when out of
+ * memory.  The save's own opening line stays unless the kept head already
+ * has it (a file written by a save before). */
+static char *kept_merge(kept_comments *k, const char *text)
+{
+	size_t n;
+	char **paths = text_paths(text, &n);
+	if (!paths || !kept_adopt(k, paths, n)) {
+		for (size_t i = 0; paths && i < n; i++)
+			free(paths[i]);
+		free(paths);
+		return NULL;
+	}
+	char *out = NULL;
+	size_t len = 0, cap = 0;
+	bool ok = put(&out, &len, &cap, "", 0);
+	const char *p = text;
+	size_t i = 0;
+	if (*p == '#') { /* the save's opening line */
+		size_t l = strcspn(p, "\n");
+		bool have = false;
+		for (const char *h = k->head; h && *h && !have; h += strcspn(h, "\n") + 1)
+			have = !strncmp(h, p, l) && (h[l] == '\n' || !h[l]);
+		if (!have)
+			ok = ok && put(&out, &len, &cap, p, l + 1);
+		p += l + (p[l] == '\n'), i++;
+	}
+	ok = ok && put_comments(&out, &len, &cap, k->head, 0);
+	for (; ok && *p; i++) {
+		size_t l = strcspn(p, "\n");
+		int ind = (int)strspn(p, " ");
+		for (size_t c = 0; ok && i < n && paths[i] && c < k->n; c++) {
+			kept_comment *e = &k->c[c];
+			if (!e->used && !strcmp(e->path, paths[i]) && e->before) {
+				ok = put_comments(&out, &len, &cap, e->before, ind);
+			}
+		}
+		ok = ok && put(&out, &len, &cap, p, l);
+		for (size_t c = 0; ok && i < n && paths[i] && c < k->n; c++) {
+			kept_comment *e = &k->c[c];
+			if (!e->used && !strcmp(e->path, paths[i])) {
+				if (e->inl)
+					ok = put(&out, &len, &cap, "  ", 2) &&
+					     put(&out, &len, &cap, e->inl, strlen(e->inl));
+				e->used = true;
+			}
+		}
+		ok = ok && put(&out, &len, &cap, "\n", 1);
+		p += l + (p[l] == '\n');
+	}
+	ok = ok && put_comments(&out, &len, &cap, k->tail, 0);
+	for (size_t j = 0; j < n; j++)
+		free(paths[j]);
+	free(paths);
+	if (!ok)
+		free(out);
+	return ok ? out : NULL;
+}
+
+/* The comments of the files cfg came from (its preset, and its model file
+ * when the model was not inline) into k; a file that cannot be read has
+ * none.  False when out of memory. */
+static bool kept_of_config(const fs_config *cfg, kept_comments *k)
+{
+	const char *files[2] = {cfg->path, cfg->model_path};
+	const char *prefix[2] = {"", "model"};
+	for (int i = 0; i < 2; i++) {
+		char *text;
+		size_t len;
+		fs_error ignored;
+		if (!files[i][0] || fs_text_load(files[i], FS_PRESET_FILE_MAX, &text, &len, &ignored))
+			continue;
+		bool ok = kept_read(k, text, prefix[i]);
+		free(text);
+		if (!ok)
+			return false;
+	}
+	return true;
+}
+
 fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err)
 {
 	if (cfg->model.attach < 0 || cfg->model.attach >= cfg->model.n_masses)
 		return fs_error_set(err, FS_ERR_INPUT, "save: the model has no attach mass");
-	fs_safefile *sf;
-	fs_status st = fs_safefile_open(path, FS_SAFEFILE_REPLACE, &sf, err);
-	if (st)
+	/* the text in memory first: the comments of the files the
+	 * configuration came from go back in before it is written (path may
+	 * be that file) */
+	char *text = NULL, *merged = NULL;
+	size_t tlen = 0;
+	FILE *mem = open_memstream(&text, &tlen);
+	if (!mem)
+		return fs_error_set(err, FS_ERR_NOMEM, "save: out of memory");
+	fs_status st = fs_preset_write_stream(cfg, mem, err);
+	if (fclose(mem) && !st)
+		st = fs_error_set(err, FS_ERR_NOMEM, "save: out of memory");
+	kept_comments k = {0};
+	if (!st && !(kept_of_config(cfg, &k) && (merged = kept_merge(&k, text))))
+		st = fs_error_set(err, FS_ERR_NOMEM, "save: out of memory");
+	kept_clear(&k);
+	free(text);
+	if (st) {
+		free(merged);
 		return st;
+	}
+	fs_safefile *sf;
+	st = fs_safefile_open(path, FS_SAFEFILE_REPLACE, &sf, err);
+	if (st) {
+		free(merged);
+		return st;
+	}
 	FILE *fp = fs_safefile_stream(sf);
-	fs_preset_write_stream(cfg, fp, err);
+	fputs(merged, fp);
+	free(merged);
 	/* keep the old file as path~, then temp file, checked writes, fsync,
 	 * rename: a failed save loses nothing and a mistaken one can be undone */
 	st = keep_previous(path, err);

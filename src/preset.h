@@ -69,7 +69,12 @@ fs_status fs_preset_write_values(const char *src_path, const char *dst_path,
 /* Writes cfg as a complete preset with its model inline (YAML that
  * fs_preset_load reads back to the same configuration): units, vehicle,
  * motor, strut, thrust, stabilizer, reference, actuator, sensors, run,
- * checks, sweep.  Table thrust files are written as the path cfg holds. */
+ * checks, sweep.  Table thrust files are written as the path cfg holds.
+ * The comments of the files cfg came from (cfg->path, and
+ * cfg->model_path's under model) are kept: each beside the key it was on
+ * or above (by the key's dotted path), or above the nearest enclosing key
+ * the save writes as a line; a save of a saved file gives the same bytes.
+ * The old file is kept as path~; FS_ERR_NOMEM, FS_ERR_IO as the safe write. */
 fs_status fs_preset_save(const fs_config *cfg, const char *path, fs_error *err);
 
 /* The text fs_preset_save writes, to fp (a memory stream: a live log keeps

@@ -142,6 +142,38 @@ for answer in n y; do
 	fi
 done
 
+# Ctrl-S keeps the comments: every shipped preset saved (its model
+# inline) has every comment of the preset, in order, and of its model
+# file; a second save of the saved file is byte for byte the first
+for p in presets/*.yaml; do
+	b=$(basename "$p" .yaml)
+	printf 'Ctrl-S\nCtrl-U\ntext:%s\nEnter\n' "$TMP/$b.saved.yaml" >"$TMP/keep.keys"
+	"$FS" tui "$p" --keys "$TMP/keep.keys" --dump "$TMP/keep.txt" </dev/null 2>"$TMP/keep.err"
+	printf 'Ctrl-S\nCtrl-U\ntext:%s\nEnter\n' "$TMP/$b.again.yaml" >"$TMP/keep.keys"
+	"$FS" tui "$TMP/$b.saved.yaml" --keys "$TMP/keep.keys" --dump "$TMP/keep.txt" </dev/null 2>>"$TMP/keep.err"
+	m=$(sed -n 's/^model: *\([^ #]*\).*/\1/p' "$p")
+	if python3 "$DIR/comments_kept.py" "$TMP/$b.saved.yaml" "$p" ${m:+"presets/$m"} >"$TMP/keep.out" &&
+	   cmp -s "$TMP/$b.saved.yaml" "$TMP/$b.again.yaml"; then
+		echo "ok - tui: Ctrl-S of $b keeps its $(grep -c '#' "$p") comment lines${m:+ and those of its model}; saved again, the same bytes"
+	else
+		failed=$((failed + 1))
+		echo "not ok - tui: Ctrl-S of $b keeps every comment, and a second save the same bytes"
+		sed 's/^/#   /' "$TMP/keep.out" "$TMP/keep.err"
+		diff "$TMP/$b.saved.yaml" "$TMP/$b.again.yaml" | head -20 | sed 's/^/#   /'
+	fi
+done
+# and the checker finds a comment lost: the saved file without one
+b=kroeger-ch7
+grep -v 'lbf\*s (Figure 7-4)' "$TMP/$b.saved.yaml" >"$TMP/lost.yaml"
+if ! python3 "$DIR/comments_kept.py" "$TMP/lost.yaml" presets/$b.yaml >"$TMP/lost.out" &&
+   grep -q 'missing: presets/kroeger-ch7.yaml: # lbf\*s (Figure 7-4)' "$TMP/lost.out"; then
+	echo "ok - tui: the comment check finds a comment a save lost"
+else
+	failed=$((failed + 1))
+	echo "not ok - tui: the comment check finds a comment a save lost"
+	sed 's/^/#   /' "$TMP/lost.out"
+fi
+
 # the script format: an unknown key name is refused with FILE:LINE:COL
 printf 'F5\nNoSuchKey\n' >"$TMP/bad.keys"
 if "$FS" tui presets/kroeger-ch7.yaml --keys "$TMP/bad.keys" --dump "$TMP/bad.txt" 2>"$TMP/bad.err"; then
