@@ -122,8 +122,8 @@ tui_rect tui_inner(tui_rect r)
 	return (tui_rect){r.y + 1, r.x + 1, r.h - 2, r.w - 2};
 }
 
-/* v with sig digits in %g, and the same with its exponent shortened
- * ("1.5e-04" as "1.5e-4") when short is set. */
+/* v with sig digits in %g, with its exponent shortened ("1.5e-04" as
+ * "1.5e-4") when shorter is set. */
 static void num_text(char *buf, size_t n, double v, int sig, bool shorter)
 {
 	tui_num(buf, n, v, sig);
