@@ -6,7 +6,8 @@
 # --ascii; and it does find the cuts put into copies of a golden on purpose.
 #
 # The Live screen's goldens (live*.txt) and the Live screen are left out
-# of the scan for now: its histogram's counts end at its box's border.
+# of the scan for now: its histogram's counts end at its box's border, and
+# some of its text does at 90x28 (seen beside its help).
 #
 # usage: tests/tui/test_scan_cuts.sh path/to/flightstand SOURCE_ROOT
 # Prints "ok - NAME" / "not ok - NAME"; exits 1 if any failed.
