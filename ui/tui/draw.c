@@ -212,8 +212,10 @@ static int wrap_text(const char *text, int w, int max,
 		wmemcpy(line, t + p, len);
 		line[len] = 0;
 		bool last = max >= 0 && rows == max - 1;
-		if (last && end < n) { /* more than fits: the rest marked */
+		if (last && end < n) { /* more than fits: the rest, marked */
 			size_t rest = n - p;
+			while (rest > len && t[p + rest - 1] == L' ')
+				rest--;
 			wmemcpy(line, t + p, rest);
 			line[rest] = 0;
 		}
@@ -238,9 +240,11 @@ typedef struct {
 static void wrap_row(const wchar_t *line, int i, void *arg)
 {
 	const wrap_at *at = arg;
-	char b[2048];
-	if (wcstombs(b, line, sizeof b) == (size_t)-1)
+	char b[4 * 1024 + 1]; /* a row of 1024 characters of up to 4 bytes */
+	size_t n = wcstombs(b, line, sizeof b - 1);
+	if (n == (size_t)-1)
 		return;
+	b[n] = '\0';
 	tui_print(at->y + i, at->x, at->w, at->a, "%s", b);
 }
 

@@ -197,7 +197,7 @@ static int keys_width(const help_entry *a, int na, const help_entry *b, int nb, 
 
 void tui_keymap_draw_help(tui_app *app, int screen, tui_rect r)
 {
-	static help_entry own[HELP_MAX], every[HELP_MAX];
+	help_entry own[HELP_MAX], every[HELP_MAX]; /* 24 kB: fine on the stack */
 	int n_own = 0, n_every = 0;
 	help_collect(tui_screens[screen]->keys, own, &n_own);
 	help_screens(every, &n_every);
