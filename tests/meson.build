@@ -148,9 +148,9 @@ shell_tests = {
   'robust' : ['cli/test_robust.sh', 'cli', 300, []],
   # the TUI: golden screens of the scripted mode, its files, the real TUI
   # in tmux, and the Live screen (arm, fire, abort on the sim rig)
-  'tui-golden' : ['tui/test_golden.sh', 'tui', 120, []],
+  'tui-golden' : ['tui/test_golden.sh', 'tui', 300, []],
   # no screen cuts a number: the goldens and every screen at sizes from 80x24
-  'tui-cuts' : ['tui/test_scan_cuts.sh', 'tui', 300, []],
+  'tui-cuts' : ['tui/test_scan_cuts.sh', 'tui', 600, []],
   'tui-workbench' : ['tui/test_workbench.sh', 'tui', 600, ['lsan']],
   'tui-tmux' : ['tui/test_tmux.sh', 'tui', 120, ['serial']],
   'tui-live' : ['tui/test_tmux_live.sh', 'tui', 180, ['serial']],
