@@ -149,10 +149,12 @@ for p in presets/*.yaml; do
 	b=$(basename "$p" .yaml)
 	printf 'Ctrl-S\nCtrl-U\ntext:%s\nEnter\n' "$TMP/$b.saved.yaml" >"$TMP/keep.keys"
 	"$FS" tui "$p" --keys "$TMP/keep.keys" --dump "$TMP/keep.txt" </dev/null 2>"$TMP/keep.err"
+	rc1=$?
 	printf 'Ctrl-S\nCtrl-U\ntext:%s\nEnter\n' "$TMP/$b.again.yaml" >"$TMP/keep.keys"
 	"$FS" tui "$TMP/$b.saved.yaml" --keys "$TMP/keep.keys" --dump "$TMP/keep.txt" </dev/null 2>>"$TMP/keep.err"
+	rc2=$?
 	m=$(sed -n 's/^model: *\([^ #]*\).*/\1/p' "$p")
-	if python3 "$DIR/comments_kept.py" "$TMP/$b.saved.yaml" "$p" ${m:+"presets/$m"} >"$TMP/keep.out" &&
+	if [ $rc1 = 0 ] && [ $rc2 = 0 ] && python3 "$DIR/comments_kept.py" "$TMP/$b.saved.yaml" "$p" ${m:+"presets/$m"} >"$TMP/keep.out" &&
 	   cmp -s "$TMP/$b.saved.yaml" "$TMP/$b.again.yaml"; then
 		echo "ok - tui: Ctrl-S of $b keeps its $(grep -c '#' "$p") comment lines${m:+ and those of its model}; saved again, the same bytes"
 	else
