@@ -71,8 +71,8 @@ check_finds "a number run into an --ascii border" "$TMP/ascii.txt" \
 	"ascii.txt:3:[0-9]+: '12' runs into the box's border"
 
 # 3. every screen of the tab bar but Live, and its help, at sizes from
-# 80x24 up (the screens' digits read from the tab bar, so a new screen is
-# scanned too)
+# 80x24 up, and beside the tour's panel at 80x24 and 120x40 (the screens'
+# digits read from the tab bar, so a new screen is scanned too)
 printf 'q\n' >"$TMP/bar.keys"
 "$FS" tui presets/kroeger-ch7.yaml --size 200x60 --keys "$TMP/bar.keys" --dump "$TMP/bar.txt" </dev/null
 screens=$(head -n 1 "$TMP/bar.txt" | grep -oE ' [1-9] [A-Za-z]+' | grep -v ' Live$' | awk '{print $1}' | tr '\n' ' ')
@@ -98,10 +98,22 @@ for size in $sizes; do
 		done
 	done
 done
+# and with the tour's panel under them (fewer rows for the screen)
+for size in 80x24 120x40; do
+	for scr in $screens; do
+		k=$TMP/t$scr.keys
+		printf '?\nt\n%s\n' "$scr" >"$k"
+		grep -q " $scr Sweep" "$TMP/bar.txt" && printf 'r\nwait\n' >>"$k"
+		"$FS" tui presets/kroeger-ch7.yaml --size "$size" --keys "$k" \
+			--dump "$TMP/dump-$size-$scr-tour.txt" </dev/null 2>"$TMP/err" ||
+			{ flunk "tui $size screen $scr with the tour: exit" "$TMP/err"; continue; }
+		n=$((n + 1))
+	done
+done
 if $SCAN "$TMP"/dump-*.txt >"$TMP/sizes.out"; then
-	pass "scan_cuts: no cut number on screens $screens or their help, $n dumps at sizes 80x24 to 200x60"
+	pass "scan_cuts: no cut number on screens $screens, their help or beside the tour, $n dumps at 80x24 to 200x60"
 else
-	flunk "scan_cuts: no cut number on screens $screens or their help, $n dumps at sizes 80x24 to 200x60" \
+	flunk "scan_cuts: no cut number on screens $screens, their help or beside the tour, $n dumps at 80x24 to 200x60" \
 		"$TMP/sizes.out"
 fi
 exit $((failed > 0))
