@@ -1297,3 +1297,119 @@ fs_status fs_loop_bilinear_charpoly(const fs_loop *l, double *coef, int max,
 	free(c);
 	return FS_OK;
 }
+
+/* ---- the closed loop's zeros and step response ------------------------- */
+
+fs_status fs_loop_closed_loop_zeros(const fs_loop *l, double **zeros,
+				    size_t *n_out, fs_error *err)
+{
+	fs_error_clear(err);
+	if (!l || !zeros || !n_out)
+		return fs_error_set(err, FS_ERR_INPUT, "loop: NULL argument");
+	if (l->ts_s <= 0)
+		return fs_loop_zeros(l, zeros, n_out, err);
+	*zeros = NULL;
+	*n_out = 0;
+	/* the invariant zeros of the discrete open loop (delay states in):
+	   those of L(z), and so of L / (1 + L) */
+	double *a, *b, *c, d = 0;
+	int N = discrete_ss(l, &a, &b, &c, &d);
+	fs_loop *z = NULL;
+	fs_status s = N < 0 ? fs_error_set(err, FS_ERR_NOMEM, "loop: out of memory")
+			    : fs_loop_create_ss(N, a, b, c, d, &z, err);
+	free(a), free(b), free(c);
+	if (!s)
+		s = fs_loop_zeros(z, zeros, n_out, err);
+	fs_loop_free(&z);
+	return s;
+}
+
+fs_status fs_loop_closed_loop_step(const fs_loop *l, double t_end, size_t n,
+				   double *t, double *y, size_t *n_out,
+				   fs_error *err)
+{
+	fs_error_clear(err);
+	if (!l || !t || !y || !n_out)
+		return fs_error_set(err, FS_ERR_INPUT, "loop: NULL argument");
+	*n_out = 0;
+	if (!(t_end > 0) || !isfinite(t_end) || n < 2)
+		return fs_error_set(err, FS_ERR_INPUT, "step: %zu points over %g s: "
+				    "need at least 2 points over a time > 0", n, t_end);
+	if (l->ts_s <= 0 && l->delay_s > 0)
+		return fs_error_set(err, FS_ERR_INPUT, "step: a continuous loop with a "
+				    "transport lag (%g s) is a delay equation; sample it "
+				    "(--ts) for its step response", l->delay_s);
+	bool sampled = l->ts_s > 0;
+	double *a, *b, *c, d = 0;
+	int N;
+	if (sampled) {
+		N = discrete_ss(l, &a, &b, &c, &d);
+	} else {
+		N = l->n;
+		size_t nn = (size_t)N;
+		a = dalloc(nn * nn), b = dalloc(nn), c = dalloc(nn);
+		if (a && b && c) {
+			memcpy(a, l->a, nn * nn * sizeof *a);
+			memcpy(b, l->b, nn * sizeof *b);
+			for (int i = 0; i < N; i++)
+				c[i] = l->k * l->c[i];
+			d = l->k * l->d;
+		} else {
+			N = -1;
+		}
+	}
+	fs_status s = FS_OK;
+	size_t nn = N > 0 ? (size_t)N : 1;
+	double *phi = N >= 0 ? dalloc(nn * nn) : NULL, *gam = N >= 0 ? dalloc(nn) : NULL;
+	double *x = N >= 0 ? dalloc(nn) : NULL, *xn = N >= 0 ? dalloc(nn) : NULL;
+	if (N < 0 || !phi || !gam || !x || !xn)
+		s = fs_error_set(err, FS_ERR_NOMEM, "loop: out of memory");
+	else if (1 + d == 0)
+		s = fs_error_set(err, FS_ERR_INPUT, "loop: 1 + L(inf) = 0: the "
+				 "closed loop L/(1 + L) is not proper (feedthrough %g)", d);
+	/* r = 1, u = r - y, y = (c x + d u):  y = (c x + d) / (1 + d),
+	   the state driven by b u = b (1 - c x) / (1 + d) */
+	for (int i = 0; !s && i < N; i++) {
+		for (int j = 0; j < N; j++)
+			a[i * N + j] -= b[i] * c[j] / (1 + d);
+		b[i] /= 1 + d;
+	}
+	double h = t_end / (double)(n - 1);
+	if (sampled) { /* one value a sample, held between them */
+		h = l->ts_s;
+		size_t m = (size_t)floor(t_end / h + 1e-9) + 1;
+		n = m < n ? m : n;
+		if (!s) {
+			memcpy(phi, a, nn * nn * sizeof *phi);
+			memcpy(gam, b, nn * sizeof *gam);
+		}
+	} else if (!s && N > 0) { /* exact over each step: the input is constant */
+		s = fs_expm_hold(N, 1, a, b, h, 0, phi, gam);
+		if (s)
+			fs_error_set(err, s, "step: the closed loop's matrix exponential "
+				     "failed (%s)", s == FS_ERR_NOMEM ? "out of memory"
+				     : "not finite");
+	}
+	for (size_t k = 0; !s && k < n; k++) {
+		double cx = 0;
+		for (int i = 0; i < N; i++)
+			cx += c[i] * x[i];
+		t[k] = (double)k * h;
+		y[k] = (cx + d) / (1 + d);
+		for (int i = 0; i < N; i++) {
+			double v = gam[i];
+			for (int j = 0; j < N; j++)
+				v += phi[i * N + j] * x[j];
+			xn[i] = v;
+		}
+		memcpy(x, xn, nn * sizeof *x);
+		if (!isfinite(y[k])) {
+			n = k;
+			break;
+		}
+	}
+	if (!s)
+		*n_out = n;
+	free(a), free(b), free(c), free(phi), free(gam), free(x), free(xn);
+	return s;
+}

@@ -116,6 +116,25 @@ fs_status fs_loop_open_loop_poles(const fs_loop *l, double **poles /* OUT */,
 fs_status fs_loop_zeros(const fs_loop *l, double **zeros /* OUT */,
 			size_t *n_out /* OUT */, fs_error *err);
 
+/* Zeros of the closed loop L / (1 + L) (those of L): in the s plane
+ * (fs_loop_zeros) for a continuous loop, in the z plane (the invariant
+ * zeros of the pulse transfer function, delay states included) for a
+ * sampled one; a newly allocated (re, im) array of *n_out pairs, NULL
+ * when there are none; free() it. */
+fs_status fs_loop_closed_loop_zeros(const fs_loop *l, double **zeros /* OUT */,
+				    size_t *n_out /* OUT */, fs_error *err);
+
+/* The closed loop's response y(t) to a unit step of the reference (u = r
+ * - y, unity negative feedback), from rest: a continuous loop at n
+ * instants t_k = k t_end / (n - 1), exact over each step (the matrix
+ * exponential of the closed loop); a sampled one at its samples t_k = k T
+ * up to t_end (at most n).  *n_out values into t and y (callers' arrays
+ * of n); fewer when y overflows (an unstable closed loop).  A continuous
+ * loop with a transport lag is refused (a delay equation). */
+fs_status fs_loop_closed_loop_step(const fs_loop *l, double t_end, size_t n,
+				   double *t /* OUT */, double *y /* OUT */,
+				   size_t *n_out /* OUT */, fs_error *err);
+
 void fs_loop_free(fs_loop **l);
 
 #endif

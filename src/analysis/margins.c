@@ -1049,25 +1049,42 @@ static int locus_push(locus *c, double w, double g, double p)
 	return 0;
 }
 
+/* Whether the step from (g0, p0) to (g1, p1) is short enough: at most
+ * r->max_db in gain and r->max_deg in phase, and, with r->max_chord, at
+ * most that long in the complex plane where either end is within
+ * r->chord_radius of the origin (a Nyquist plot's view). */
+static bool step_ok(const fs_margins_refine *r, double g0, double p0, double g1,
+		    double p1)
+{
+	if (fabs(g1 - g0) > r->max_db || fabs(p1 - p0) > r->max_deg)
+		return false;
+	if (!(r->max_chord > 0))
+		return true;
+	double m0 = pow(10, g0 / 20), m1 = pow(10, g1 / 20);
+	if (r->chord_radius > 0 && m0 > r->chord_radius && m1 > r->chord_radius)
+		return true;
+	double complex a = m0 * cexp(I * p0 / DEG), b = m1 * cexp(I * p1 / DEG);
+	return cabs(b - a) <= r->max_chord;
+}
+
 /* Pushes the points strictly inside (w0, w1) that geometric bisection
- * needs so that no step of the locus is over max_db in gain or max_deg in
- * phase; the phase follows the curve by small steps (arg_step). */
+ * needs so that every step of the locus passes step_ok; the phase follows
+ * the curve by small steps (arg_step). */
 static int locus_refine(scan_loop *s, locus *c, double w0, double complex L0,
 			double g0, double p0, double w1, double g1, double p1,
-			double max_db, double max_deg, int depth)
+			const fs_margins_refine *r, int depth)
 {
-	if ((fabs(g1 - g0) <= max_db && fabs(p1 - p0) <= max_deg) ||
+	if (step_ok(r, g0, p0, g1, p1) ||
 	    !isfinite(g0) || !isfinite(g1) || depth >= FS_MARGINS_MAX_DEPTH ||
 	    w1 - w0 <= 1e-13 * w1 || c->n >= c->max_n)
 		return 0;
 	double wm = sqrt(w0 * w1);
 	double complex Lm = eval(s, wm);
 	double gm = 20 * log10(cabs(Lm)), pm = p0 + arg_step(L0, Lm) * DEG;
-	if (locus_refine(s, c, w0, L0, g0, p0, wm, gm, pm, max_db, max_deg, depth + 1) ||
+	if (locus_refine(s, c, w0, L0, g0, p0, wm, gm, pm, r, depth + 1) ||
 	    locus_push(c, wm, gm, pm))
 		return -1;
-	return locus_refine(s, c, wm, Lm, gm, pm, w1, g1, p1, max_db, max_deg,
-			    depth + 1);
+	return locus_refine(s, c, wm, Lm, gm, pm, w1, g1, p1, r, depth + 1);
 }
 
 fs_status fs_margins_nichols_adaptive(const fs_loop *l, const fs_margins_opts *o,
@@ -1077,15 +1094,30 @@ fs_status fs_margins_nichols_adaptive(const fs_loop *l, const fs_margins_opts *o
 				      double **phase_deg, size_t *n_out,
 				      fs_error *err)
 {
-	if (!w || !gain_db || !phase_deg || !n_out)
+	fs_margins_refine r = { .max_db = max_db, .max_deg = max_deg, .max_n = max_n };
+	return fs_margins_response_adaptive(l, o, w_lo, w_hi, n, &r, w, gain_db,
+					    phase_deg, n_out, err);
+}
+
+fs_status fs_margins_response_adaptive(const fs_loop *l, const fs_margins_opts *o,
+				       double w_lo, double w_hi, int n,
+				       const fs_margins_refine *r,
+				       double **w, double **gain_db,
+				       double **phase_deg, size_t *n_out,
+				       fs_error *err)
+{
+	if (!w || !gain_db || !phase_deg || !n_out || !r)
 		return fs_error_set(err, FS_ERR_INPUT, "nichols: NULL argument");
 	*w = *gain_db = *phase_deg = NULL;
 	*n_out = 0;
-	if (!(max_db > 0) || !(max_deg > 0) || max_n < (size_t)(n > 2 ? n : 2))
+	size_t max_n = r->max_n;
+	if (!(r->max_db > 0) || !(r->max_deg > 0) || r->max_chord < 0 ||
+	    !(r->chord_radius >= 0) || max_n < (size_t)(n > 2 ? n : 2))
 		return fs_error_set(err, FS_ERR_INPUT, "nichols: refinement steps "
-				    "%g dB, %g deg and at most %zu points: need steps "
-				    "> 0 and room for the %d base points", max_db,
-				    max_deg, max_n, n);
+				    "%g dB, %g deg, chord %g within %g and at most %zu "
+				    "points: need steps > 0, a chord and radius >= 0 "
+				    "and room for the %d base points", r->max_db,
+				    r->max_deg, r->max_chord, r->chord_radius, max_n, n);
 	double *base = malloc(3 * (size_t)(n > 0 ? n : 1) * sizeof *base);
 	if (!base)
 		return fs_error_set(err, FS_ERR_NOMEM, "nichols: out of memory");
@@ -1106,7 +1138,7 @@ fs_status fs_margins_nichols_adaptive(const fs_loop *l, const fs_margins_opts *o
 		double complex L0 = eval(&s, base[i - 1]);
 		rc = locus_refine(&s, &c, base[i - 1], L0, base[n + i - 1],
 				  base[2 * n + i - 1], base[i], base[n + i],
-				  base[2 * n + i], max_db, max_deg, 0) ||
+				  base[2 * n + i], r, 0) ||
 		     locus_push(&c, base[i], base[n + i], base[2 * n + i]);
 	}
 	free(base);

@@ -111,7 +111,8 @@ fs_status fs_margins_nichols_opts(const fs_loop *l, const fs_margins_opts *o,
 				  double *w /* OUT */, double *gain_db /* OUT */,
 				  double *phase_deg /* OUT */, fs_error *err);
 
-/* The Nichols locus for a figure: the n base points of
+/* The Nichols locus for a figure (fs_margins_response_adaptive with
+ * max_db, max_deg and max_n alone): the n base points of
  * fs_margins_nichols_opts, then geometric bisection wherever the curve
  * turns fast, until no step is over max_db in gain or max_deg in phase
  * (a lightly damped mode's loop is drawn smooth, not as a polygon), with
@@ -124,5 +125,30 @@ fs_status fs_margins_nichols_adaptive(const fs_loop *l, const fs_margins_opts *o
 				      double **w /* OUT */, double **gain_db /* OUT */,
 				      double **phase_deg /* OUT */,
 				      size_t *n_out /* OUT */, fs_error *err);
+
+/* How finely fs_margins_response_adaptive samples: no step over max_db
+ * in gain nor max_deg in phase; with max_chord > 0 also none longer than
+ * max_chord in the complex plane (|L(jw_k+1) - L(jw_k)|) where either end
+ * has |L| <= chord_radius (0: everywhere), so that a Nyquist plot of that
+ * view is smooth; at most max_n points in all (the steps may then be
+ * longer). */
+typedef struct {
+	double max_db, max_deg;
+	double max_chord, chord_radius;
+	size_t max_n;
+} fs_margins_refine;
+
+/* The frequency response for a figure (Bode, Nichols, Nyquist): the n
+ * base points of fs_margins_nichols_opts, then geometric bisection of
+ * every step that r does not allow; outputs as
+ * fs_margins_nichols_adaptive (w rad/s increasing, gain dB, the phase in
+ * degrees unwrapped along the curve).  re, im of L are 10^(g/20) e^{j
+ * phase}. */
+fs_status fs_margins_response_adaptive(const fs_loop *l, const fs_margins_opts *o,
+				       double w_lo, double w_hi, int n,
+				       const fs_margins_refine *r,
+				       double **w /* OUT */, double **gain_db /* OUT */,
+				       double **phase_deg /* OUT */,
+				       size_t *n_out /* OUT */, fs_error *err);
 
 #endif

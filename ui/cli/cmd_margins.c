@@ -15,6 +15,7 @@
 #include "cli.h"
 #include "json.h"
 #include "cli_loop.h"
+#include "loopfig.h"
 #include "margins.h"
 #include "sampledloop.h"
 #include "standloop.h"
@@ -373,6 +374,31 @@ static int kroeger_report(const cli_loop_args *a)
 	return CLI_OK;
 }
 
+/* margins --plot: the Bode diagram with the margins marked, as MATLAB's
+ * margin(sys) draws it (loopfig.h; the same figure as bode --plot). */
+static int margins_plot(const cli_loop_args *a, fs_loop *l)
+{
+	fs_margins_opts o;
+	grid_opts(&o);
+	if (a->points > 0)
+		o.n_points = a->points;
+	fs_margins m;
+	fs_error err;
+	fs_status s = fs_margins_compute(l, &o, &m, &err);
+	if (s)
+		return cli_fail(s, err.msg);
+	loopfig_response r;
+	int rc = loopfig_response_get(l, &o, m.w_lo_rad_s, m.w_hi_rad_s, 0.5, 1.0, 0,
+				      0, &r);
+	char subject[768];
+	loopfig_subject(a, subject, sizeof subject);
+	if (!rc)
+		rc = loopfig_bode(a->co, subject, &m, &r);
+	free(r.w);
+	fs_margins_clear(&m);
+	return rc;
+}
+
 static int cmd_margins(int argc, char **argv, const cli_common *co)
 {
 	cli_loop_args a;
@@ -390,6 +416,8 @@ static int cmd_margins(int argc, char **argv, const cli_common *co)
 		return rc;
 	max_memory_mb = a.max_memory_mb;
 	rc = margins_report(l, co->json, a.points);
+	if (!rc && co->plot)
+		rc = margins_plot(&a, l);
 	fs_loop_free(&l);
 	return rc;
 }
@@ -652,7 +680,7 @@ static const cli_opt margins_options[] = {
 const cli_cmd cli_cmd_margins = {
 	"margins", cmd_margins, CLI_LOOP_SYNOPSIS,
 	"every gain/phase crossing, margins, closed-loop stability",
-	margins_options, CLI_O_SET | CLI_O_JSON, 0
+	margins_options, CLI_O_SET | CLI_O_JSON | CLI_O_PLOT, 0
 };
 
 static const cli_opt nichols_options[] = {

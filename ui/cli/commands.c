@@ -33,7 +33,7 @@
  * is a `const cli_cmd cli_cmd_name` defined beside its handler. */
 #define CLI_COMMAND_LIST(X) \
 	X(tui) X(run) X(check) X(modes) X(fidelity) X(routh) X(sweep) X(mc) X(tune) X(psd) \
-	X(margins) X(nichols) X(rlocus) X(thrust) X(tsti) X(fit) X(tour) \
+	X(margins) X(bode) X(nyquist) X(nichols) X(rlocus) X(pzmap) X(step) X(thrust) X(tsti) X(fit) X(tour) \
 	X(stabilizer) X(identify) X(live) X(rig) X(log) X(help)
 
 #define CLI_DECLARE(name) extern const cli_cmd cli_cmd_##name;

@@ -35,7 +35,7 @@ void plot_add(plot_panel *p, const char *label, const double *x,
 {
 	if (p->n >= PLOT_MAX_SERIES)
 		return;
-	p->s[p->n++] = (plot_series){ label, x, y, n, stride ? stride : 1, style };
+	p->s[p->n++] = (plot_series){ label, x, y, n, stride ? stride : 1, style, 0 };
 }
 
 void plot_add_label(plot_panel *p, double x, double y, const char *text)

@@ -19,7 +19,10 @@
 #define PLOT_MAX_PANELS 6
 #define PLOT_MAX_LABELS 24
 
-typedef enum { PLOT_LINE = 0, PLOT_DASHED, PLOT_POINTS } plot_style;
+/* A line, a dashed line, or markers at the points: filled dots, crosses
+ * (poles, as MATLAB's pzmap and rlocus draw them) or open circles (zeros). */
+typedef enum { PLOT_LINE = 0, PLOT_DASHED, PLOT_POINTS, PLOT_CROSSES,
+	       PLOT_CIRCLES } plot_style;
 
 /* n points (x[i * stride], y[i * stride]); non-finite points are skipped. */
 typedef struct {
@@ -27,12 +30,15 @@ typedef struct {
 	const double *x, *y;
 	size_t n, stride;  /* stride 0 means 1                                */
 	plot_style style;
+	int color;         /* 0: by its place in the panel; 1 ... 8: the
+			      colour of the series at that place (an
+			      arrowhead in its curve's colour)        */
 } plot_series;
 
 /* A text at a data point (a frequency on a locus), drawn beside a dot. */
 typedef struct {
 	double x, y;
-	char text[32];
+	char text[64];
 } plot_label;
 
 typedef struct {
@@ -42,8 +48,12 @@ typedef struct {
 	int n;
 	plot_label labels[PLOT_MAX_LABELS];
 	int n_labels;
-	double ymin, ymax;           /* ymin < ymax: the y axis's range (the
-					curves clipped to it); else the data's */
+	double ymin, ymax;           /* ymin < ymax: the y axis's range, in
+					data units (the curves clipped to
+					it); else the data's                */
+	double xmin, xmax;           /* the same for the x axis             */
+	bool equal;                  /* one unit is as long on both axes (a
+					Nyquist plot, a pole map)           */
 } plot_panel;
 
 typedef struct {
@@ -64,7 +74,8 @@ int plot_write(const plot_figure *fig, const char *path, char *msg, size_t n);
 
 /* The interface of the module fs-plot.so (plot_render.c): its version,
  * to be raised when plot_figure or the render call change. */
-#define PLOT_MODULE_ABI 3 /* 2: it draws into a scratch file; 3: labels, font_scale */
+#define PLOT_MODULE_ABI 4 /* 2: it draws into a scratch file; 3: labels,
+			     font_scale; 4: x range, equal axes, markers */
 #define PLOT_MODULE_TAG {PLOT_MODULE_ABI, (unsigned)sizeof(plot_figure), \
 			 (unsigned)sizeof(plot_series)}
 

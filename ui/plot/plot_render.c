@@ -29,12 +29,29 @@ static double axis_value(double v, bool log)
 	return log ? (v > 0 ? log10(v) : NAN) : v;
 }
 
+static bool is_marker(plot_style st)
+{
+	return st == PLOT_POINTS || st == PLOT_CROSSES || st == PLOT_CIRCLES;
+}
+
 static bool has_points(const plot_panel *p)
 {
 	for (int k = 0; k < p->n; k++)
-		if (p->s[k].style == PLOT_POINTS)
+		if (is_marker(p->s[k].style))
 			return true;
 	return false;
+}
+
+/* plpoin's code of a marker style, and the same glyph as pllegend's
+ * Hershey string: a filled dot, a cross, an open circle. */
+static int marker_code(plot_style st)
+{
+	return st == PLOT_CROSSES ? 5 : st == PLOT_CIRCLES ? 4 : 17;
+}
+
+static const char *marker_glyph(plot_style st)
+{
+	return st == PLOT_CROSSES ? "#(846)" : st == PLOT_CIRCLES ? "#(840)" : "#(850)";
 }
 
 /* Range of a panel's x (ax = 0) or y (ax = 1) over every series, padded. */
@@ -132,8 +149,8 @@ static void draw_series(const plot_panel *p, const plot_series *s, int color,
 			y[m++] = yv;
 			continue;
 		}
-		if (s->style == PLOT_POINTS && m)
-			plpoin((PLINT)m, x, y, 17);
+		if (is_marker(s->style) && m)
+			plpoin((PLINT)m, x, y, marker_code(s->style));
 		else if (m > 1)
 			draw_run(x, y, m, x0, x1, columns);
 		m = 0;
@@ -143,35 +160,134 @@ static void draw_series(const plot_panel *p, const plot_series *s, int color,
 	free(y);
 }
 
-/* The corner of the plot (0 top right, 1 top left, 2 bottom right, 3
- * bottom left) with the fewest data points in its third of each axis: the
- * legend goes there, where it hides the least of the curves. */
-static int emptiest_corner(const plot_panel *p, double x0, double x1,
-			   double y0, double y1)
+/* How much of the panel's drawing falls in each corner (0 top right, 1
+ * top left, 2 bottom right, 3 bottom left: the right or left 45 % and the
+ * top or bottom 40 % of the box): a line counts by its length there (each
+ * segment walked in steps of 1/200 of the box), so that a densely sampled
+ * curve weighs no more than a sparse one of the same length and a straight
+ * reference line through a corner counts too; a marker and a label by the
+ * room they take. */
+/* Whether (u, v) (0 ... 1 across the box) is under a legend of lw x lh
+ * (fractions of the box) in corner c. */
+static bool in_corner(double u, double v, double lw, double lh, int c)
 {
-	size_t count[4] = {0, 0, 0, 0};
+	bool x = c % 2 ? u < lw : u > 1 - lw, y = c < 2 ? v > 1 - lh : v < lh;
+	return x && y;
+}
+
+static void corner_counts(const plot_panel *p, double x0, double x1, double y0,
+			  double y1, double lw, double lh, double count[4])
+{
+	for (int c = 0; c < 4; c++)
+		count[c] = 0;
+	enum { STEPS = 200 };
 	for (int k = 0; k < p->n; k++) {
 		const plot_series *s = &p->s[k];
+		double pu = NAN, pv = NAN;
 		for (size_t i = 0; i < s->n; i++) {
 			double x = axis_value(s->x[i * s->stride], p->xlog);
 			double y = axis_value(s->y[i * s->stride], p->ylog);
-			if (!isfinite(x) || !isfinite(y))
+			if (!isfinite(x) || !isfinite(y)) {
+				pu = pv = NAN;
 				continue;
+			}
 			double u = (x - x0) / (x1 - x0), v = (y - y0) / (y1 - y0);
-			bool right = u > 0.55, left = u < 0.45, top = v > 0.6, bottom = v < 0.4;
-			count[0] += right && top;
-			count[1] += left && top;
-			count[2] += right && bottom;
-			count[3] += left && bottom;
+			double du = u - pu, dv = v - pv;
+			int m = is_marker(s->style) || !isfinite(pu)
+				? 1 : (int)fmin(4 * STEPS, ceil(hypot(du, dv) * STEPS));
+			for (int j = 1; j <= m; j++) {
+				double a = is_marker(s->style) || !isfinite(pu) ? 1 : (double)j / m;
+				double uu = pu + a * du, vv = pv + a * dv;
+				if (is_marker(s->style) || !isfinite(pu))
+					uu = u, vv = v;
+				if (uu < 0 || uu > 1 || vv < 0 || vv > 1)
+					continue;
+				double wgt = is_marker(s->style) ? 4 : 1;
+				for (int c = 0; c < 4; c++)
+					count[c] += wgt * in_corner(uu, vv, lw, lh, c);
+			}
+			pu = u, pv = v;
 		}
 	}
+	for (int i = 0; i < p->n_labels; i++) {
+		double u = (axis_value(p->labels[i].x, p->xlog) - x0) / (x1 - x0);
+		double v = (axis_value(p->labels[i].y, p->ylog) - y0) / (y1 - y0);
+		if (!(u >= 0 && u <= 1 && v >= 0 && v <= 1))
+			continue;
+		for (int c = 0; c < 4; c++) /* a label's text runs right of it */
+			count[c] += 20 * (in_corner(u, v, lw, lh, c) ||
+					  in_corner(u + 0.1, v, lw, lh, c));
+	}
+}
+
+/* The current viewport in normalised subpage coordinates (what plvpor
+ * takes; plgvpd gives the page's) into v[4], and its size in mm. */
+static void viewport_sub(double v[4], double *wmm, double *hmm)
+{
+	PLFLT d[4], s[4], mm[4], wx0, wx1, wy0, wy1;
+	plgvpd(&d[0], &d[1], &d[2], &d[3]);
+	plgvpw(&wx0, &wx1, &wy0, &wy1);
+	plvpor(0, 1, 0, 1);
+	plgvpd(&s[0], &s[1], &s[2], &s[3]);
+	plgspa(&mm[0], &mm[1], &mm[2], &mm[3]);
+	v[0] = (d[0] - s[0]) / (s[1] - s[0]), v[1] = (d[1] - s[0]) / (s[1] - s[0]);
+	v[2] = (d[2] - s[2]) / (s[3] - s[2]), v[3] = (d[3] - s[2]) / (s[3] - s[2]);
+	plvpor(v[0], v[1], v[2], v[3]);
+	plwind(wx0, wx1, wy0, wy1);
+	*wmm = (v[1] - v[0]) * (mm[1] - mm[0]);
+	*hmm = (v[3] - v[2]) * (mm[3] - mm[2]);
+}
+
+/* The legend's size as fractions of the box (after plenv): its entries'
+ * lines of text, its longest text and the line sample, in the current
+ * character height, against the viewport's size in mm. */
+static void legend_size(const plot_panel *p, double *lw, double *lh)
+{
+	int n = 0;
+	size_t chars = 0;
+	for (int k = 0; k < p->n; k++)
+		if (p->s[k].label) {
+			n++;
+			chars = strlen(p->s[k].label) > chars ? strlen(p->s[k].label) : chars;
+		}
+	PLFLT ch_def, ch;
+	double v[4], wmm, hmm;
+	plgchr(&ch_def, &ch);
+	viewport_sub(v, &wmm, &hmm);
+	if (!(wmm > 0) || !(hmm > 0)) {
+		*lw = 0.45, *lh = 0.4;
+		return;
+	}
+	*lw = fmin(0.9, (0.5 * ch * (double)chars + 4.5 * ch) / wmm + 0.02);
+	*lh = fmin(0.9, (1.75 * ch * n + ch) / hmm + 0.04);
+}
+
+/* The corner with the least drawn under the legend's box there
+ * (corner_counts), or 4 when each has more than LEGEND_BUSY under it: the
+ * legend then goes outside the box (draw_figure makes room). */
+#define LEGEND_BUSY 3.0
+static int emptiest_corner(const plot_panel *p, double x0, double x1,
+			   double y0, double y1)
+{
+	double count[4], lw, lh;
+	legend_size(p, &lw, &lh);
+	corner_counts(p, x0, x1, y0, y1, lw, lh, count);
 	int best = 0;
 	for (int c = 1; c < 4; c++)
 		if (count[c] < count[best])
 			best = c;
-	return best;
+	return count[best] > LEGEND_BUSY ? 4 : best;
 }
 
+/* The cmap0 index of series k: its own colour, or by its place. */
+static int series_color(const plot_panel *p, int k)
+{
+	int c = p->s[k].color;
+	return 2 + (c >= 1 && c <= 8 ? c - 1 : k % 8);
+}
+
+/* The legend in corner (0 ... 3) inside the box, or (corner 4) outside
+ * it, on its right. */
 static void draw_legend(const plot_panel *p, int corner)
 {
 	PLINT opt[PLOT_MAX_SERIES], colors[PLOT_MAX_SERIES], styles[PLOT_MAX_SERIES];
@@ -182,13 +298,13 @@ static void draw_legend(const plot_panel *p, int corner)
 	for (int k = 0; k < p->n; k++) {
 		if (!p->s[k].label)
 			continue;
-		opt[n] = p->s[k].style == PLOT_POINTS ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
-		colors[n] = 2 + k % 8;
+		opt[n] = is_marker(p->s[k].style) ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
+		colors[n] = series_color(p, k);
 		styles[n] = p->s[k].style == PLOT_DASHED ? 2 : 1;
 		widths[n] = 1;
 		sym_n[n] = 1;
-		sym_scale[n] = 1;
-		sym[n] = "#(728)";
+		sym_scale[n] = p->s[k].style == PLOT_POINTS ? 1.6 : 1;
+		sym[n] = marker_glyph(p->s[k].style);
 		text[n++] = p->s[k].label;
 	}
 	if (!n)
@@ -196,9 +312,10 @@ static void draw_legend(const plot_panel *p, int corner)
 	PLFLT w, h;
 	plcol0(1);
 	pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-		 (corner < 2 ? PL_POSITION_TOP : PL_POSITION_BOTTOM) |
-		 (corner % 2 ? PL_POSITION_LEFT : PL_POSITION_RIGHT) | PL_POSITION_INSIDE,
-		 0.01, 0.02,
+		 corner == 4 ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
+		 : (corner < 2 ? PL_POSITION_TOP : PL_POSITION_BOTTOM) |
+		   (corner % 2 ? PL_POSITION_LEFT : PL_POSITION_RIGHT) | PL_POSITION_INSIDE,
+		 corner == 4 ? 0.015 : 0.01, corner == 4 ? 0 : 0.02,
 		 0.08, 0, 1, 1, 0, 0, n, opt, 0.8, 0.7, 1.6, 0, colors, text, NULL,
 		 NULL, NULL, NULL, colors, styles, widths, colors, sym_scale, sym_n, sym);
 }
@@ -218,7 +335,7 @@ static void draw_labels(const plot_panel *p, double x0, double x1)
 		if (!isfinite(x) || !isfinite(y))
 			continue;
 		plpoin(1, &x, &y, 1);
-		char t[40];
+		char t[72];
 		bool right = x > x0 + 0.75 * (x1 - x0); /* text to the left of the dot */
 		snprintf(t, sizeof t, right ? "%s " : " %s", l->text);
 		plptex(x, y, 1, 0, right ? 1 : 0, t);
@@ -226,23 +343,122 @@ static void draw_labels(const plot_panel *p, double x0, double x1)
 	plschr(0, ch_cur / ch_def);
 }
 
+/* The viewport and window of a panel over *x0 ... *x1, *y0 ... *y1 in
+ * the standard viewport (plenv's), narrowed by room (a fraction of its
+ * width) on the right for an outside legend; equal: one unit as long on
+ * both axes, the shorter range widened about its centre to fill the box
+ * (the caller's ranges are what must show). */
+static void panel_box(const plot_panel *p, double *x0, double *x1, double *y0,
+		      double *y1, double room)
+{
+	plvsta();
+	plwind(0, 1, 0, 1);
+	double v[4], wmm, hmm;
+	viewport_sub(v, &wmm, &hmm);
+	double vx0 = v[0], vx1 = v[1] - room * (v[1] - v[0]), vy0 = v[2], vy1 = v[3];
+	wmm *= 1 - room;
+	if (p->equal) {
+		double dx = *x1 - *x0, dy = *y1 - *y0;
+		if (dx / wmm < dy / hmm) {
+			double c = 0.5 * (*x0 + *x1), h = 0.5 * dy / hmm * wmm;
+			*x0 = c - h, *x1 = c + h;
+		} else {
+			double c = 0.5 * (*y0 + *y1), h = 0.5 * dx / wmm * hmm;
+			*y0 = c - h, *y1 = c + h;
+		}
+	}
+	plvpor(vx0, vx1, vy0, vy1);
+	plwind(*x0, *x1, *y0, *y1);
+}
+
+static void draw_title_lines(const char *title, double ch, double sx0, double sx1);
+
+/* The title over the first panel, in two lines (split at the last ", "
+ * or ": " that fits) when it is wider than the page. */
+static void draw_title(const char *title)
+{
+	PLFLT ch_def, ch, sx0, sx1, sy0, sy1, wx0, wx1, wy0, wy1;
+	double v[4], wmm, hmm;
+	plgchr(&ch_def, &ch);
+	plgspa(&sx0, &sx1, &sy0, &sy1);
+	viewport_sub(v, &wmm, &hmm);
+	plgvpw(&wx0, &wx1, &wy0, &wy1);
+	plvpor(0.05, 0.95, v[2], v[3]); /* centred on the page, not the box */
+	plwind(0, 1, 0, 1);
+	draw_title_lines(title, ch, sx0, sx1);
+	plvpor(v[0], v[1], v[2], v[3]);
+	plwind(wx0, wx1, wy0, wy1);
+}
+
+static void draw_title_lines(const char *title, double ch, double sx0, double sx1)
+{
+	size_t fit = (size_t)(0.92 * (sx1 - sx0) / (0.6 * ch * 1.2));
+	size_t len = strlen(title);
+	if (len <= fit) {
+		plmtex("t", 2.0, 0.5, 0.5, title);
+		return;
+	}
+	size_t cut = 0;
+	for (size_t i = 1; i + 1 < len && i <= fit; i++)
+		if ((title[i] == ',' || title[i] == ':') && title[i + 1] == ' ')
+			cut = i + 1;
+	if (!cut)
+		cut = fit < len ? fit : len;
+	char a[1024], b[1024];
+	snprintf(a, sizeof a, "%.*s", (int)cut, title);
+	snprintf(b, sizeof b, "%s", title + cut + (title[cut] == ' '));
+	plmtex("t", 3.3, 0.5, 0.5, a);
+	plmtex("t", 1.7, 0.5, 0.5, b);
+}
+
+/* The ranges of panel p: its own, else the data's, padded. */
+static void panel_ranges(const plot_panel *p, double r[4])
+{
+	range(p, 0, &r[0], &r[1]);
+	range(p, 1, &r[2], &r[3]);
+	if (p->ymin < p->ymax)
+		r[2] = axis_value(p->ymin, p->ylog), r[3] = axis_value(p->ymax, p->ylog);
+	if (p->xmin < p->xmax)
+		r[0] = axis_value(p->xmin, p->xlog), r[1] = axis_value(p->xmax, p->xlog);
+}
+
 static void draw_figure(const plot_figure *fig, int columns)
 {
+	/* first where each legend goes: where one would hide part of every
+	   corner of its box, every box is narrowed alike (their w axes stay
+	   aligned) and that legend goes outside, on the right */
+	int corner[PLOT_MAX_PANELS];
+	double room = 0;
 	for (int i = 0; i < fig->n; i++) {
 		const plot_panel *p = &fig->p[i];
-		double x0, x1, y0, y1;
-		range(p, 0, &x0, &x1);
-		range(p, 1, &y0, &y1);
-		if (p->ymin < p->ymax)
-			y0 = p->ymin, y1 = p->ymax;
+		double r[4];
+		panel_ranges(p, r);
+		pladv(i + 1);
+		panel_box(p, &r[0], &r[1], &r[2], &r[3], 0);
+		corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3]);
+		if (corner[i] == 4) {
+			double lw, lh;
+			legend_size(p, &lw, &lh);
+			room = fmax(room, fmin(0.6, lw + 0.02));
+		}
+	}
+	for (int i = 0; i < fig->n; i++) {
+		const plot_panel *p = &fig->p[i];
+		double r[4];
+		panel_ranges(p, r);
 		plcol0(1);
-		plenv(x0, x1, y0, y1, 0, (p->xlog ? 10 : 0) + (p->ylog ? 20 : 0));
-		pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "",
-		      i == 0 && fig->title ? fig->title : "");
+		pladv(i + 1);
+		panel_box(p, &r[0], &r[1], &r[2], &r[3], room);
+		if (corner[i] != 4 && room > 0) /* inside a narrower box */
+			corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3]) % 4;
+		plbox(p->xlog ? "bclnst" : "bcnst", 0, 0, p->ylog ? "bclnstv" : "bcnstv", 0, 0);
+		pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
+		if (i == 0 && fig->title)
+			draw_title(fig->title);
 		for (int k = 0; k < p->n; k++)
-			draw_series(p, &p->s[k], 2 + k % 8, x0, x1, columns);
-		draw_labels(p, x0, x1);
-		draw_legend(p, emptiest_corner(p, x0, x1, y0, y1));
+			draw_series(p, &p->s[k], series_color(p, k), r[0], r[1], columns);
+		draw_labels(p, r[0], r[1]);
+		draw_legend(p, corner[i]);
 	}
 }
 
