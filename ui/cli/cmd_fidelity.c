@@ -104,6 +104,74 @@ static void write_json(FILE *fp, const fs_config *c, const fs_fidelity *f)
 	json_end(&w);
 }
 
+/* The stand over flight, mode by mode (the modal amplitude ratio against
+ * the flight frequency) and channel by channel (the ratios of peak, peak
+ * to peak and RMS, each channel named at its marks), beside the predicted
+ * ratio at ignition and at burnout (docs/fidelity.md §2). */
+static int fidelity_plot(const cli_common *co, const fs_config *cfg,
+			 const fs_fidelity *f)
+{
+	if (!co->plot)
+		return CLI_OK;
+	enum { N = 4 + FS_MAX_MASSES };
+	static double mf[FS_MAX_MASSES], mr[FS_MAX_MASSES], cx[N], rp[N], rpp[N],
+		rr[N], px[2][2], py[2][2], qx[2][2];
+	int nm = f->n_modes < FS_MAX_MASSES ? f->n_modes : FS_MAX_MASSES;
+	int nc = f->n_channels < N ? f->n_channels : N;
+	double flo = INFINITY, fhi = 0;
+	for (int i = 0; i < nm; i++) {
+		mf[i] = f->mode[i].freq_flight_hz;
+		mr[i] = f->mode[i].amplitude_ratio;
+		if (mf[i] > 0)
+			flo = fmin(flo, mf[i]), fhi = fmax(fhi, mf[i]);
+	}
+	for (int i = 0; i < nc; i++) {
+		cx[i] = i + 1;
+		rp[i] = f->ch[i].ratio_peak;
+		rpp[i] = f->ch[i].ratio_pp;
+		rr[i] = f->ch[i].ratio_rms;
+	}
+	if (!(fhi > 0))
+		flo = 1, fhi = 10;
+	double pr[2] = { f->predicted_ratio, f->predicted_ratio_end };
+	for (int k = 0; k < 2; k++) {
+		px[k][0] = flo - 0.08 * (fhi - flo), px[k][1] = fhi + 0.08 * (fhi - flo);
+		qx[k][0] = 0.5, qx[k][1] = nc + 0.5;
+		py[k][0] = py[k][1] = pr[k];
+	}
+	char title[FS_PATH_MAX + 64], l0[80], l1[80];
+	snprintf(title, sizeof title, "%s: stand against flight (compensation %s)",
+		 cfg->name[0] ? cfg->name : cfg->path,
+		 fs_compensation_names[f->compensation]);
+	snprintf(l0, sizeof l0, "predicted at ignition, %.5f", pr[0]);
+	snprintf(l1, sizeof l1, "predicted at burnout, %.5f", pr[1]);
+	plot_figure fig = { .title = title, .n = 2 };
+	plot_panel *a = &fig.p[0], *b = &fig.p[1];
+	*a = (plot_panel){ .xlabel = "elastic mode, flight frequency f [Hz]",
+			   .ylabel = "stand / flight, modal amplitude [1]",
+			   .xmin = flo - 0.08 * (fhi - flo), .xmax = fhi + 0.08 * (fhi - flo) };
+	*b = (plot_panel){ .xlabel = "channel (named at its marks), elastic part",
+			   .ylabel = "stand / flight [1]", .xmin = 0.5, .xmax = nc + 0.5 };
+	plot_add(a, "modal amplitude ratio", mf, mr, (size_t)nm, 1, PLOT_CROSSES);
+	plot_add(a, l0, px[0], py[0], 2, 1, PLOT_DASHED);
+	plot_add(a, l1, px[1], py[1], 2, 1, PLOT_DASHED);
+	plot_add(b, "peak", cx, rp, (size_t)nc, 1, PLOT_CROSSES);
+	plot_add(b, "peak to peak", cx, rpp, (size_t)nc, 1, PLOT_CIRCLES);
+	plot_add(b, "RMS", cx, rr, (size_t)nc, 1, PLOT_POINTS);
+	plot_add(b, l0, qx[0], py[0], 2, 1, PLOT_DASHED);
+	b->s[b->n - 1].color = 2; /* the colours of the upper panel's */
+	plot_add(b, l1, qx[1], py[1], 2, 1, PLOT_DASHED);
+	b->s[b->n - 1].color = 3;
+	for (int i = 0; i < nc; i++)
+		plot_add_label(b, cx[i], fmax(rp[i], fmax(rpp[i], rr[i])), f->ch[i].name);
+	for (int i = 0; i < nm; i++) {
+		char t[32];
+		snprintf(t, sizeof t, "%.4g Hz", mf[i]);
+		plot_add_label(a, mf[i], mr[i], t);
+	}
+	return cli_plot(co, &fig);
+}
+
 static int cmd_fidelity(int argc, char **argv, const cli_common *co)
 {
 	fid_args a = {0};
@@ -140,6 +208,8 @@ static int cmd_fidelity(int argc, char **argv, const cli_common *co)
 			write_json(fp, cfg, f);
 			rc = cli_close_out(fp);
 		}
+		if (!rc)
+			rc = fidelity_plot(co, cfg, f);
 	}
 	free(f);
 	free(cfg);
@@ -152,5 +222,5 @@ const cli_cmd cli_cmd_fidelity = {
 	"fidelity", cmd_fidelity, "PRESET",
 	"the stand against flight per channel and elastic mode, beside the "
 	"predicted ratio (docs/fidelity.md)",
-	fidelity_options, CLI_O_SET | CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
+	fidelity_options, CLI_O_SET | CLI_O_JSON | CLI_O_PLOT, CLI_C_USAGE_IN_ERRORS
 };

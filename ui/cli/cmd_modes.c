@@ -170,6 +170,52 @@ static int report(const char *json, const char *csv, const fs_config *cfg,
 	return cli_close_out(fp);
 }
 
+/* The modes as a chart of damping ratio against natural frequency (both
+ * on log axes): the stand with and without its stabilizer and the
+ * free-free vehicle, so that a stand mode sitting on its flight mode
+ * shows as a cross on a dot; the stand's oscillatory modes labelled. */
+static int modes_plot(const cli_common *co, const fs_config *cfg, double t,
+		      const modes_result *r)
+{
+	if (!co->plot)
+		return CLI_OK;
+	const fs_mode_list *l[3] = { &r->flight, &r->bare, &r->stand };
+	static const char *const names[3] = { "flight, free-free",
+		"stand, stabilizer off", "stand, with stabilizer" };
+	static const plot_style st[3] = { PLOT_POINTS, PLOT_CIRCLES, PLOT_CROSSES };
+	size_t n = r->stand.n + r->bare.n + r->flight.n;
+	double *v = malloc(2 * (n ? n : 1) * sizeof *v);
+	if (!v)
+		return cli_fail(FS_ERR_NOMEM, "modes: out of memory");
+	char title[FS_PATH_MAX + 64];
+	snprintf(title, sizeof title, "%s: modes at t = %g s",
+		 cfg->name[0] ? cfg->name : cfg->path, t);
+	plot_figure fig = { .title = title, .n = 1 };
+	plot_panel *p = &fig.p[0];
+	*p = (plot_panel){ .xlabel = "natural frequency f [Hz]",
+			   .ylabel = "damping ratio zeta [1]", .xlog = true, .ylog = true };
+	size_t at = 0;
+	for (int k = 0; k < 3; k++) {
+		double *f = v + at, *z = v + n + at;
+		for (size_t i = 0; i < l[k]->n; i++) {
+			f[i] = l[k]->mode[i].freq_hz;
+			z[i] = l[k]->mode[i].zeta; /* NaN for a rigid mode: left out */
+		}
+		plot_add(p, names[k], f, z, l[k]->n, 1, st[k]);
+		at += l[k]->n;
+	}
+	for (size_t i = 0; i < r->stand.n; i++) {
+		const fs_mode_info *m = &r->stand.mode[i];
+		char t2[32];
+		snprintf(t2, sizeof t2, "%.4g Hz", m->freq_hz);
+		if (m->kind == FS_MODE_KIND_OSCILLATORY && m->freq_hz > 0 && m->zeta > 0)
+			plot_add_label(p, m->freq_hz, m->zeta, t2);
+	}
+	int rc = cli_plot(co, &fig);
+	free(v);
+	return rc;
+}
+
 typedef struct {
 	double at; /* --at: the time of the burn, s */
 } modes_args;
@@ -212,6 +258,8 @@ static int cmd_modes(int argc, char **argv, const cli_common *co)
 	if (!s)
 		s = compute(cfg, t, &r, &err);
 	int rc = s ? cli_fail(s, err.msg) : report(json, co->csv, cfg, t, &r);
+	if (!rc)
+		rc = modes_plot(co, cfg, t, &r);
 	fs_modes_clear(&r.stand);
 	fs_modes_clear(&r.bare);
 	fs_modes_clear(&r.flight);
@@ -224,5 +272,6 @@ const cli_cmd cli_cmd_modes = {
 	"modes", cmd_modes, "PRESET [{--set}]... [{--at}] [{--csv}] [{--json}]",
 	"eigenvalues of the stand (with and without stabilizer) and of the "
 	"free-free vehicle in flight",
-	modes_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV, CLI_C_USAGE_IN_ERRORS
+	modes_options, CLI_O_SET | CLI_O_JSON | CLI_O_CSV | CLI_O_PLOT,
+	CLI_C_USAGE_IN_ERRORS
 };

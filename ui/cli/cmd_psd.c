@@ -200,18 +200,32 @@ static int report(const psd_args *a, const chan_info *ci, const fs_psd *p,
 	return CLI_OK;
 }
 
-/* The spectrum against frequency, the PSD on a log axis. */
+/* The spectrum against frequency, both on log axes (a decade a mode
+ * group, as vibration spectra are read), the peaks marked with their
+ * frequencies; titled with the run mode and the resolution. */
 static int plot(const cli_common *co, const fs_config *cfg, const chan_info *ci,
-		const fs_psd *p)
+		const fs_psd *p, const double *pf, const double *pv, size_t np)
 {
-	char title[FS_PATH_MAX + 64], ylab[64];
-	snprintf(title, sizeof title, "%s: Welch PSD of %s",
-		 cfg->name[0] ? cfg->name : cfg->path, ci->name);
+	if (!co->plot)
+		return CLI_OK;
+	char title[FS_PATH_MAX + 128], ylab[64], lab[64];
+	snprintf(title, sizeof title, "%s (%s mode): Welch PSD of %s, df = %.4g Hz",
+		 cfg->name[0] ? cfg->name : cfg->path, fs_mode_name(cfg->run.mode),
+		 ci->name, p->n > 1 ? p->freq[1] - p->freq[0] : 0.0);
 	snprintf(ylab, sizeof ylab, "PSD of %s [%s^2/Hz]", ci->name,
 		 ci->in_g ? "g" : ci->unit);
+	snprintf(lab, sizeof lab, "%s (Welch)", ci->name);
 	plot_figure fig = { .title = title, .n = 1 };
-	fig.p[0] = (plot_panel){ .xlabel = "f [Hz]", .ylabel = ylab, .ylog = true };
-	plot_add(&fig.p[0], ci->name, p->freq, p->psd, p->n, 1, PLOT_LINE);
+	fig.p[0] = (plot_panel){ .xlabel = "f [Hz]", .ylabel = ylab, .xlog = true,
+				 .ylog = true };
+	plot_add(&fig.p[0], lab, p->freq, p->psd, p->n, 1, PLOT_LINE);
+	if (np)
+		plot_add(&fig.p[0], "spectral peaks", pf, pv, np, 1, PLOT_CIRCLES);
+	for (size_t i = 0; i < np; i++) {
+		char t[32];
+		snprintf(t, sizeof t, "%.4g Hz", pf[i]);
+		plot_add_label(&fig.p[0], pf[i], pv[i], t);
+	}
 	return cli_plot(co, &fig);
 }
 
@@ -279,7 +293,7 @@ static int cmd_psd(int argc, char **argv, const cli_common *co)
 			rc = report(&a, &ci, &p, bands, nb, pf, pv, np,
 			       fs_psd_band_rms(&p, 0, cfg->run.output_rate_hz));
 		if (!rc)
-			rc = plot(co, cfg, &ci, &p);
+			rc = plot(co, cfg, &ci, &p, pf, pv, np);
 	} else {
 		rc = cli_fail(s, err.msg);
 	}
