@@ -6,6 +6,7 @@
  * no end block (a killed run: the good blocks are still summarised and
  * exported), 2 when FILE is not a flightstand log, 3 on I/O failure.
  */
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -235,11 +236,41 @@ static int write_preset(const fs_log *l, const char *path)
 	return s ? cli_fail(s, err.msg) : CLI_OK;
 }
 
-/* One pass over the file: each record into the summary and the CSV. */
+/* The cycles a figure draws: t, x0_cmd, x0, F, T_ind, T (the rig's). */
+enum { PLOT_COLS = 6 };
+typedef struct {
+	double *v;   /* PLOT_COLS a cycle, row-major */
+	size_t n, cap;
+	bool failed; /* out of memory */
+	bool have_T; /* the rig gave its thrust */
+} log_series;
+
+static void series_push(log_series *p, const fs_live_rec *r)
+{
+	if (p->failed || r->kind != FS_REC_CYCLE)
+		return;
+	if (p->n == p->cap) {
+		size_t cap = p->cap ? 2 * p->cap : 65536;
+		double *v = realloc(p->v, cap * PLOT_COLS * sizeof *v);
+		if (!v) {
+			p->failed = true;
+			return;
+		}
+		p->v = v, p->cap = cap;
+	}
+	double *row = p->v + p->n++ * PLOT_COLS;
+	row[0] = r->t_s, row[1] = r->x0_cmd, row[2] = r->x0, row[3] = r->F;
+	row[4] = r->T_ind, row[5] = r->T_true;
+	p->have_T = p->have_T || isfinite(r->T_true);
+}
+
+/* One pass over the file: each record into the summary, the CSV and the
+ * figure's series. */
 typedef struct {
 	const fs_log *l;
 	fs_log_acc *acc;
 	FILE *csv;
+	log_series *plot;
 } log_job;
 
 static bool take(const fs_live_rec *r, void *ud)
@@ -248,7 +279,87 @@ static bool take(const fs_live_rec *r, void *ud)
 	fs_log_acc_add(j->acc, j->l->info.hold, r);
 	if (j->csv)
 		csv_row(j->csv, r);
+	if (j->plot)
+		series_push(j->plot, r);
 	return true;
+}
+
+/* A line "KEY: value" of the embedded preset (the config block after its
+ * "--- preset" line) into buf; false when there is none. */
+static bool preset_line(const fs_log *l, const char *key, char *buf, size_t n)
+{
+	const char *e = l->config ? strstr(l->config, "\n--- preset\n") : NULL;
+	size_t kl = strlen(key);
+	for (const char *p = e ? e + 12 : NULL; p && *p;) {
+		const char *q = strchr(p, '\n');
+		size_t len = q ? (size_t)(q - p) : strlen(p);
+		if (len > kl + 1 && !strncmp(p, key, kl) && p[kl] == ':') {
+			const char *v = p + kl + 1;
+			while (*v == ' ')
+				v++;
+			size_t vl = len - (size_t)(v - p);
+			const char *hash = memchr(v, '#', vl);
+			if (hash)
+				vl = (size_t)(hash - v);
+			while (vl && (v[vl - 1] == ' ' || v[vl - 1] == '\r'))
+				vl--;
+			if (vl >= 2 && (v[0] == '"' || v[0] == '\'') && v[vl - 1] == v[0])
+				v++, vl -= 2; /* a quoted scalar */
+			char raw[512];
+			snprintf(raw, sizeof raw, "%.*s", (int)vl, v);
+			clean(raw, buf, n);
+			return vl > 0;
+		}
+		p = q ? q + 1 : NULL;
+	}
+	return false;
+}
+
+/* The firing as Figure 7-15's strips, from the log's own records: the x0
+ * command (and the analog's x0), F and T_ind against the firing time,
+ * each over the rig's thrust when the rig knew it.  The units are the
+ * preset's (the preset the log names, loaded; else the embedded text's
+ * units.system; else lbf-in-s, the default). */
+static int log_plot(const cli_common *co, const char *file, const fs_log *l,
+		    const log_series *ps)
+{
+	if (ps->failed)
+		return cli_fail(FS_ERR_NOMEM, "log --plot: out of memory");
+	if (ps->n < 2)
+		return cli_fail(FS_ERR_INPUT, "log --plot: the log holds no cycles to draw");
+	fs_units u = FS_UNITS_LBF_IN_S;
+	char sys[64], name[256];
+	fs_config *cfg = malloc(sizeof *cfg);
+	fs_error err;
+	if (cfg && l->info.preset[0] && !cli_load_preset(l->info.preset, NULL, cfg, &err))
+		u = cfg->model.units;
+	else if (preset_line(l, "  system", sys, sizeof sys) && !strcmp(sys, "N-m-s"))
+		u = FS_UNITS_N_M_S;
+	free(cfg);
+	if (!preset_line(l, "name", name, sizeof name))
+		snprintf(name, sizeof name, "%s", l->info.preset[0] ? l->info.preset : file);
+	const char *len = fs_units_name(u, "length"), *force = fs_units_name(u, "force");
+	char title[1024], yl[3][64], lt[64];
+	snprintf(title, sizeof title, "%s: live firing on %s at %g Hz (%s)", name,
+		 l->info.backend, l->info.rate_hz, file);
+	snprintf(yl[0], sizeof yl[0], "x0 [%s]", len);
+	snprintf(yl[1], sizeof yl[1], "F [%s]", force);
+	snprintf(yl[2], sizeof yl[2], "T_ind [%s]", force);
+	snprintf(lt, sizeof lt, "T (the rig's)");
+	plot_figure fig = { .title = title, .n = 3 };
+	const double *v = ps->v;
+	size_t n = ps->n, st = PLOT_COLS;
+	for (int k = 0; k < 3; k++)
+		fig.p[k] = (plot_panel){ .xlabel = "firing time t [s]", .ylabel = yl[k] };
+	plot_add(&fig.p[0], "x0 command (written)", v, v + 1, n, st, PLOT_LINE);
+	plot_add(&fig.p[0], "x0 (the analog)", v, v + 2, n, st, PLOT_DASHED);
+	plot_add(&fig.p[1], "F (measured)", v, v + 3, n, st, PLOT_LINE);
+	plot_add(&fig.p[2], "T_ind", v, v + 4, n, st, PLOT_LINE);
+	if (ps->have_T) {
+		plot_add(&fig.p[1], lt, v, v + 5, n, st, PLOT_DASHED);
+		plot_add(&fig.p[2], lt, v, v + 5, n, st, PLOT_DASHED);
+	}
+	return cli_plot(co, &fig);
 }
 
 static int cmd_log(int argc, char **argv, const cli_common *co)
@@ -277,6 +388,9 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 			return cli_usage_error(&cli_cmd_log, msg);
 		}
 	log_job j = {0};
+	log_series ps = {0};
+	if (co->plot)
+		j.plot = &ps;
 	fs_error err;
 	fs_error_clear(&err);
 	int rc = CLI_OK;
@@ -295,6 +409,7 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 		s = fs_log_scan(file, &l, take, &j, &err);
 	if (s) {
 		fs_log_acc_free(&j.acc);
+		free(ps.v);
 		if (j.csv)
 			cli_abort_out(j.csv); /* the old file stays */
 		return cli_fail(s, err.msg);
@@ -322,6 +437,12 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 		if (prc2)
 			rc = prc2;
 	}
+	if (co->plot) {
+		int prc3 = log_plot(co, file, &l, &ps);
+		if (prc3)
+			rc = prc3;
+	}
+	free(ps.v);
 	fs_log_clear(&l);
 	return rc;
 }
@@ -336,5 +457,5 @@ static const cli_opt log_options[] = {
 const cli_cmd cli_cmd_log = {
 	"log", cmd_log, "FILE [{--preset}]",
 	"verify a live log, summarise it and export its samples",
-	log_options, CLI_O_CSV | CLI_O_JSON, 0
+	log_options, CLI_O_CSV | CLI_O_JSON | CLI_O_PLOT, 0
 };

@@ -258,7 +258,7 @@ static void legend_size(const plot_panel *p, double *lw, double *lh)
 		*lw = 0.45, *lh = 0.4;
 		return;
 	}
-	*lw = fmin(0.9, (0.5 * ch * (double)chars + 4.5 * ch) / wmm + 0.02);
+	*lw = fmin(0.9, (0.6 * ch * (double)chars + 6 * ch) / wmm + 0.02);
 	*lh = fmin(0.9, (1.75 * ch * n + ch) / hmm + 0.04);
 }
 
