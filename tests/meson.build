@@ -134,6 +134,10 @@ shell_tests = {
   'cli-mc' : ['cli/test_mc.sh', 'cli', 300, []],
   # --plot: SVG, PNG and PDF figures checked against their formats' specs
   'cli-plot' : ['cli/test_plot.sh', 'cli', 600, ['lsan']],
+  # the loop's figures (bode, nyquist, pzmap, step, margins --plot) and
+  # those of modes, psd, fidelity and log: margins read from the plotted
+  # points, MATLAB's margin example, legends, sizes
+  'cli-figures' : ['cli/test_figures.sh', 'cli', 600, ['lsan']],
   # the classroom tour headless: --list, --step N --dump, its errors
   'cli-tour' : ['cli/test_tour.sh', 'cli', 120, []],
   # PLplot and MPI load only when used (ui/module): what a run maps, and a

@@ -192,6 +192,11 @@ static int cmd_pzmap(int argc, char **argv, const cli_common *co)
 		fs_loop_free(&l);
 		return cli_loop_bad(&a, "--csv/--json", "only one of them can be '-'");
 	}
+	if (!fs_loop_is_sampled(l) && fs_loop_delay(l) > 0) {
+		fs_loop_free(&l);
+		return cli_loop_bad(&a, "--delay", "a continuous loop with a transport lag "
+				    "has infinitely many closed-loop poles; sample it (--ts T)");
+	}
 	pz q;
 	rc = get_pz(l, &q);
 	fs_loop_free(&l);
@@ -336,6 +341,12 @@ static int cmd_step(int argc, char **argv, const cli_common *co)
 	if (on_stdout(co->csv) && on_stdout(co->json)) {
 		fs_loop_free(&l);
 		return cli_loop_bad(&a, "--csv/--json", "only one of them can be '-'");
+	}
+	if (!fs_loop_is_sampled(l) && fs_loop_delay(l) > 0) {
+		fs_loop_free(&l);
+		return cli_loop_bad(&a, "--delay", "a continuous loop with a transport lag "
+				    "is a delay equation; sample it (--ts T) for its step "
+				    "response");
 	}
 	pz q;
 	rc = get_pz(l, &q);
