@@ -207,7 +207,7 @@ else
 	flunk "no command off a terminal: usage on stderr, exit 2" "exit $rc"
 fi
 
-bad "a mistyped command gets a suggestion" "unknown command 'swep'" "did you mean 'sweep'?" \
+bad "a mistyped command gets a suggestion" "unknown command 'swep'" "did you mean 'sweep' or 'step'?" \
 	-- swep presets/kroeger-ch7.yaml
 bad "a cut-short command gets its completion" "did you mean 'stabilizer'?" -- stab
 bad "a far-off command gets no suggestion" "unknown command 'xyzzy'" "flightstand --help" -- xyzzy
