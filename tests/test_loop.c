@@ -378,6 +378,64 @@ static void bad_input_is_fs_err_input_with_message(void **state)
 	fs_loop_free(NULL);
 }
 
+/* L = a / s closes to a / (s + a): the step response is 1 - e^{-a t}
+ * exactly (the closed loop's exponential, no integration error); sampled
+ * with ZOH at T, L(z) = a T / (z - 1) closes to y_k = 1 - (1 - a T)^k
+ * (Franklin, Powell & Workman, the ZOH equivalent of an integrator). */
+static void closed_loop_step_of_an_integrator_is_first_order(void **state)
+{
+	(void)state;
+	const double a = 3, num[] = { a }, den[] = { 1, 0 };
+	fs_loop *l = NULL;
+	fs_error err;
+	assert_int_equal(fs_loop_create_tf(num, 1, den, 2, &l, &err), FS_OK);
+	double t[101], y[101];
+	size_t n = 0;
+	assert_int_equal(fs_loop_closed_loop_step(l, 2, 101, t, y, &n, &err), FS_OK);
+	assert_int_equal(n, 101);
+	for (size_t i = 0; i < n; i++) {
+		assert_true(fabs(t[i] - 0.02 * (double)i) < 1e-12);
+		assert_true(fabs(y[i] - (1 - exp(-a * t[i]))) < 1e-12);
+	}
+	const double T = 0.05;
+	assert_int_equal(fs_loop_set_sampling(l, T, FS_HOLD_ZOH, &err), FS_OK);
+	assert_int_equal(fs_loop_closed_loop_step(l, 1, 101, t, y, &n, &err), FS_OK);
+	assert_int_equal(n, 21); /* the samples 0, T, ..., 1 s */
+	for (size_t i = 0; i < n; i++) {
+		assert_true(fabs(t[i] - T * (double)i) < 1e-12);
+		assert_true(fabs(y[i] - (1 - pow(1 - a * T, (double)i))) < 1e-12);
+	}
+	fs_loop_free(&l);
+	assert_int_equal(fs_loop_create_tf(num, 1, den, 2, &l, &err), FS_OK);
+	assert_int_equal(fs_loop_set_delay(l, 0.1, &err), FS_OK);
+	assert_int_equal(fs_loop_closed_loop_step(l, 1, 101, t, y, &n, &err), FS_ERR_INPUT);
+	fs_loop_free(&l);
+}
+
+/* c2d(1 / (s (s + 1)), T, 'zoh') = (b1 z + b0) / ((z - 1)(z - e^{-T})),
+ * b1 = T - 1 + e^{-T}, b0 = 1 - e^{-T} - T e^{-T}: one zero at -b0 / b1
+ * (-0.9355 at T = 0.2); the continuous loop has none. */
+static void closed_loop_zeros_of_a_zoh_loop_are_its_pulse_zeros(void **state)
+{
+	(void)state;
+	const double num[] = { 1 }, den[] = { 1, 1, 0 }, T = 0.2;
+	fs_loop *l = NULL;
+	fs_error err;
+	assert_int_equal(fs_loop_create_tf(num, 1, den, 3, &l, &err), FS_OK);
+	double *z = NULL;
+	size_t nz = 9;
+	assert_int_equal(fs_loop_closed_loop_zeros(l, &z, &nz, &err), FS_OK);
+	assert_int_equal(nz, 0);
+	free(z);
+	assert_int_equal(fs_loop_set_sampling(l, T, FS_HOLD_ZOH, &err), FS_OK);
+	assert_int_equal(fs_loop_closed_loop_zeros(l, &z, &nz, &err), FS_OK);
+	double e = exp(-T), b1 = T - 1 + e, b0 = 1 - e - T * e;
+	assert_int_equal(nz, 1);
+	assert_true(fabs(z[0] + b0 / b1) < 1e-9 && fabs(z[1]) < 1e-12);
+	free(z);
+	fs_loop_free(&l);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -393,6 +451,8 @@ int main(void)
 		cmocka_unit_test(order16_tf_matches_zpk_over_three_decades),
 		cmocka_unit_test(bad_input_is_fs_err_input_with_message),
 		cmocka_unit_test(overflowing_roots_and_gains_are_refused_before_gsl),
+		cmocka_unit_test(closed_loop_step_of_an_integrator_is_first_order),
+		cmocka_unit_test(closed_loop_zeros_of_a_zoh_loop_are_its_pulse_zeros),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

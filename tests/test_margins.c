@@ -404,6 +404,51 @@ static void bad_options_are_fs_err_input(void **state)
  * step within 0.5 dB and 1 deg, keeps the base points, and each point's
  * gain and phase equal the closed form of w_n^2 / (w_n^2 - w^2 + 2 j zeta
  * w_n w). */
+/* The Nyquist plot of the same light mode (w_n^2 / (s^2 + 2 zeta w_n s +
+ * w_n^2), a circle of diameter 1 / (2 zeta) = 57.7 through the origin):
+ * with the chord criterion every step of L inside |L| <= 4 is at most
+ * 4/150 long in the plane, the 0.5 dB / 1 deg grid alone has longer ones
+ * there, and outside the view the chord does not refine. */
+static void response_adaptive_bounds_the_nyquist_chord(void **state)
+{
+	(void)state;
+	const double wn = 2 * M_PI * 49.44, z = 0.00867;
+	const double num[] = { wn * wn }, den[] = { 1, 2 * z * wn, wn * wn };
+	fs_loop *l = NULL;
+	fs_error err;
+	assert_int_equal(fs_loop_create_tf(num, 1, den, 3, &l, &err), FS_OK);
+	double longest[2] = { 0, 0 };
+	size_t count[2] = { 0, 0 };
+	for (int k = 0; k < 2; k++) {
+		fs_margins_refine r = { .max_db = 0.5, .max_deg = 1, .max_n = 100000,
+					.max_chord = k ? 4.0 / 150 : 0, .chord_radius = 4 };
+		double *w, *g, *p;
+		size_t n;
+		assert_int_equal(fs_margins_response_adaptive(l, NULL, 1, 1e4, 200, &r, &w,
+							      &g, &p, &n, &err), FS_OK);
+		for (size_t i = 1; i < n; i++) {
+			double m0 = pow(10, g[i - 1] / 20), m1 = pow(10, g[i] / 20);
+			double complex a = m0 * cexp(I * p[i - 1] * M_PI / 180);
+			double complex b = m1 * cexp(I * p[i] * M_PI / 180);
+			if (m0 <= 4 || m1 <= 4)
+				longest[k] = fmax(longest[k], cabs(b - a));
+		}
+		count[k] = n;
+		free(w);
+	}
+	assert_true(longest[0] > 4.0 / 150);
+	assert_true(longest[1] <= 4.0 / 150 * (1 + 1e-12));
+	assert_true(count[1] > count[0]);
+	fs_margins_refine bad = { .max_db = 0.5, .max_deg = 1, .max_n = 1000,
+				  .max_chord = -1 };
+	double *w;
+	double *g, *p;
+	size_t n;
+	assert_int_equal(fs_margins_response_adaptive(l, NULL, 1, 1e4, 200, &bad, &w, &g,
+						      &p, &n, &err), FS_ERR_INPUT);
+	fs_loop_free(&l);
+}
+
 static void nichols_adaptive_locus_is_smooth_at_a_light_mode(void **state)
 {
 	(void)state;
@@ -458,6 +503,7 @@ int main(void)
 		cmocka_unit_test(nichols_phase_of_lag_is_unwrapped),
 		cmocka_unit_test(bad_options_are_fs_err_input),
 		cmocka_unit_test(nichols_adaptive_locus_is_smooth_at_a_light_mode),
+		cmocka_unit_test(response_adaptive_bounds_the_nyquist_chord),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

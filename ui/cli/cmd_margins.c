@@ -551,12 +551,14 @@ static void nichols_labels(plot_panel *p, const double *w, const double *g,
 
 /* The locus as a Nichols chart: open-loop gain against phase, with the
  * critical point and frequency labels. */
-static int nichols_plot(const cli_common *co, const double *w, const double *g,
-			const double *ph, size_t n)
+static int nichols_plot(const cli_common *co, const char *subject, const double *w,
+			const double *g, const double *ph, size_t n)
 {
 	if (!co->plot)
 		return CLI_OK;
-	plot_figure fig = { .title = "Nichols chart of the open loop", .n = 1 };
+	char title[1024];
+	snprintf(title, sizeof title, "%s: Nichols chart", subject);
+	plot_figure fig = { .title = title, .n = 1 };
 	fig.p[0] = (plot_panel){ .xlabel = "open-loop phase [deg]",
 				 .ylabel = "open-loop gain [dB]" };
 	plot_add(&fig.p[0], "L(jw)", ph, g, n, 1, PLOT_LINE);
@@ -591,7 +593,7 @@ static int nichols_plot(const cli_common *co, const double *w, const double *g,
 /* Nichols locus of l over w_lo ... w_hi (0: the range margins scans). */
 static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 			  bool adaptive, const char *csv, const char *json,
-			  const cli_common *co)
+			  const cli_common *co, const char *subject)
 {
 	fs_error err;
 	fs_margins_opts o;
@@ -619,7 +621,7 @@ static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 			return cli_fail(s, err.msg);
 		int rc = adaptive ? write_nichols(csv, json, w, g, ph, (int)m) : CLI_OK;
 		if (!rc)
-			rc = nichols_plot(co, w, g, ph, m);
+			rc = nichols_plot(co, subject, w, g, ph, m);
 		free(w);
 		if (rc || adaptive)
 			return rc;
@@ -649,9 +651,12 @@ static int cmd_nichols(int argc, char **argv, const cli_common *co)
 		return cli_loop_bad(&a, "--csv/--json", "only one of them can be '-'");
 	}
 	max_memory_mb = a.max_memory_mb;
+	char subject[768] = "";
+	if (co->plot)
+		loopfig_subject(&a, subject, sizeof subject);
 	rc = nichols_report(l, a.wmin, a.wmax,
 			    a.points ? a.points : NICHOLS_POINTS, a.adaptive, co->csv,
-			    co->json, co);
+			    co->json, co, subject);
 	fs_loop_free(&l);
 	return rc;
 }
