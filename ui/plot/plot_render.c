@@ -258,8 +258,11 @@ static void legend_size(const plot_panel *p, double *lw, double *lh)
 		*lw = 0.45, *lh = 0.4;
 		return;
 	}
-	*lw = fmin(0.9, (0.6 * ch * (double)chars + 6 * ch) / wmm + 0.02);
-	*lh = fmin(0.9, (1.75 * ch * n + ch) / hmm + 0.04);
+	/* pllegend's: a line sample of 0.08 of the box, the text 0.7 of the
+	   character height (about 0.6 of that a character) after an offset of
+	   0.8 of it, and a margin */
+	*lw = fmin(0.9, 0.08 + (2.2 + 0.42 * (double)chars) * ch / wmm + 0.02);
+	*lh = fmin(0.9, (1.15 * ch * n + 1.2 * ch) / hmm + 0.05);
 }
 
 /* The corner with the least drawn under the legend's box there
@@ -346,10 +349,11 @@ static void draw_labels(const plot_panel *p, double x0, double x1)
 /* The viewport and window of a panel over *x0 ... *x1, *y0 ... *y1 in
  * the standard viewport (plenv's), narrowed by room (a fraction of its
  * width) on the right for an outside legend; equal: one unit as long on
- * both axes, the shorter range widened about its centre to fill the box
- * (the caller's ranges are what must show). */
+ * both axes, the shorter range widened to fill the box, bias of the room
+ * added below (or left of) it and the rest above (the caller's ranges are
+ * what must show). */
 static void panel_box(const plot_panel *p, double *x0, double *x1, double *y0,
-		      double *y1, double room)
+		      double *y1, double room, double bias)
 {
 	plvsta();
 	plwind(0, 1, 0, 1);
@@ -360,11 +364,11 @@ static void panel_box(const plot_panel *p, double *x0, double *x1, double *y0,
 	if (p->equal) {
 		double dx = *x1 - *x0, dy = *y1 - *y0;
 		if (dx / wmm < dy / hmm) {
-			double c = 0.5 * (*x0 + *x1), h = 0.5 * dy / hmm * wmm;
-			*x0 = c - h, *x1 = c + h;
+			double extra = dy / hmm * wmm - dx;
+			*x0 -= bias * extra, *x1 += (1 - bias) * extra;
 		} else {
-			double c = 0.5 * (*y0 + *y1), h = 0.5 * dx / wmm * hmm;
-			*y0 = c - h, *y1 = c + h;
+			double extra = dx / wmm * hmm - dy;
+			*y0 -= bias * extra, *y1 += (1 - bias) * extra;
 		}
 	}
 	plvpor(vx0, vx1, vy0, vy1);
@@ -428,15 +432,23 @@ static void draw_figure(const plot_figure *fig, int columns)
 	   corner of its box, every box is narrowed alike (their w axes stay
 	   aligned) and that legend goes outside, on the right */
 	int corner[PLOT_MAX_PANELS];
-	double room = 0;
+	double room = 0, bias[PLOT_MAX_PANELS];
+	static const double biases[3] = { 0.5, 0.1, 0.9 }; /* centred, then the
+							      room on one side */
 	for (int i = 0; i < fig->n; i++) {
 		const plot_panel *p = &fig->p[i];
 		double r[4];
-		panel_ranges(p, r);
 		pladv(i + 1);
-		panel_box(p, &r[0], &r[1], &r[2], &r[3], 0);
-		corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3]);
+		for (int b = 0; b < (p->equal ? 3 : 1); b++) {
+			panel_ranges(p, r);
+			bias[i] = biases[b];
+			panel_box(p, &r[0], &r[1], &r[2], &r[3], 0, bias[i]);
+			corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3]);
+			if (corner[i] != 4)
+				break;
+		}
 		if (corner[i] == 4) {
+			bias[i] = 0.5;
 			double lw, lh;
 			legend_size(p, &lw, &lh);
 			room = fmax(room, fmin(0.6, lw + 0.02));
@@ -448,7 +460,7 @@ static void draw_figure(const plot_figure *fig, int columns)
 		panel_ranges(p, r);
 		plcol0(1);
 		pladv(i + 1);
-		panel_box(p, &r[0], &r[1], &r[2], &r[3], room);
+		panel_box(p, &r[0], &r[1], &r[2], &r[3], room, bias[i]);
 		if (corner[i] != 4 && room > 0) /* inside a narrower box */
 			corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3]) % 4;
 		plbox(p->xlog ? "bclnst" : "bcnst", 0, 0, p->ylog ? "bclnstv" : "bcnstv", 0, 0);
