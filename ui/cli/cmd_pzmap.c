@@ -314,8 +314,17 @@ static int step_plot(const cli_common *co, const char *subject, const double *t,
 	plot_panel *p = &fig.p[0];
 	*p = (plot_panel){ .xlabel = "t [s]", .ylabel = "y, output per unit step of the "
 			   "reference [1]" };
-	plot_add(p, sampled ? "y(kT), held between samples" : "y(t)", t, y, n, 1,
-		 PLOT_LINE);
+	/* a sampled loop's output is held between its samples: a staircase */
+	double *sx = sampled ? malloc(4 * n * sizeof *sx) : NULL, *sy = sx ? sx + 2 * n : NULL;
+	if (sx) {
+		for (size_t i = 0; i < n; i++) {
+			sx[2 * i] = t[i], sy[2 * i] = y[i];
+			sx[2 * i + 1] = i + 1 < n ? t[i + 1] : t[i], sy[2 * i + 1] = y[i];
+		}
+		plot_add(p, "y(kT), held between samples", sx, sy, 2 * n, 1, PLOT_LINE);
+	} else {
+		plot_add(p, "y(t)", t, y, n, 1, PLOT_LINE);
+	}
 	static double fx[2], fy[2];
 	fx[0] = t[0], fx[1] = t[n - 1], fy[0] = fy[1] = si->final;
 	snprintf(fl, sizeof fl, "final value %.5g", si->final);
@@ -325,7 +334,9 @@ static int step_plot(const cli_common *co, const char *subject, const double *t,
 	px[0] = si->t_peak, py[0] = si->peak;
 	snprintf(pk, sizeof pk, "peak %.5g at %.4g s", si->peak, si->t_peak);
 	plot_add(p, pk, px, py, 1, 1, PLOT_CIRCLES);
-	return cli_plot(co, &fig);
+	int rc = cli_plot(co, &fig);
+	free(sx);
+	return rc;
 }
 
 static int cmd_step(int argc, char **argv, const cli_common *co)

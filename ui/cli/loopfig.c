@@ -301,7 +301,7 @@ int loopfig_nyquist(const cli_common *co, const char *subject,
 		 mmax > radius ? " about -1" : "");
 	plot_figure fig = { .title = title, .n = 1 };
 	plot_panel *p = &fig.p[0];
-	*p = (plot_panel){ .xlabel = "Re L(jw)", .ylabel = "Im L(jw)", .equal = true,
+	*p = (plot_panel){ .xlabel = "Re L(jw) [1]", .ylabel = "Im L(jw) [1]", .equal = true,
 			   .xmin = x0 - pad, .xmax = x1 + pad, .ymin = y0 - pad,
 			   .ymax = y1 + pad };
 	plot_add(p, "L(jw), w > 0", re, im, r->n, 1, PLOT_LINE);
