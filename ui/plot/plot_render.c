@@ -167,18 +167,25 @@ static void draw_series(const plot_panel *p, const plot_series *s, int color,
  * curve weighs no more than a sparse one of the same length and a straight
  * reference line through a corner counts too; a marker and a label by the
  * room they take. */
+/* The places of a legend inside the box: the four corners (0 top right,
+ * 1 top left, 2 bottom right, 3 bottom left), then the middle of the
+ * right and of the left side (4, 5); LEGEND_OUTSIDE is outside it, on the
+ * right. */
+enum { LEGEND_PLACES = 6, LEGEND_OUTSIDE = 6 };
+
 /* Whether (u, v) (0 ... 1 across the box) is under a legend of lw x lh
- * (fractions of the box) in corner c. */
+ * (fractions of the box) at place c. */
 static bool in_corner(double u, double v, double lw, double lh, int c)
 {
-	bool x = c % 2 ? u < lw : u > 1 - lw, y = c < 2 ? v > 1 - lh : v < lh;
+	bool x = c % 2 ? u < lw : u > 1 - lw;
+	bool y = c < 2 ? v > 1 - lh : c < 4 ? v < lh : fabs(v - 0.5) < 0.5 * lh;
 	return x && y;
 }
 
 static void corner_counts(const plot_panel *p, double x0, double x1, double y0,
-			  double y1, double lw, double lh, double count[4])
+			  double y1, double lw, double lh, double count[LEGEND_PLACES])
 {
-	for (int c = 0; c < 4; c++)
+	for (int c = 0; c < LEGEND_PLACES; c++)
 		count[c] = 0;
 	enum { STEPS = 200 };
 	for (int k = 0; k < p->n; k++) {
@@ -203,7 +210,7 @@ static void corner_counts(const plot_panel *p, double x0, double x1, double y0,
 				if (uu < 0 || uu > 1 || vv < 0 || vv > 1)
 					continue;
 				double wgt = is_marker(s->style) ? 4 : 1;
-				for (int c = 0; c < 4; c++)
+				for (int c = 0; c < LEGEND_PLACES; c++)
 					count[c] += wgt * in_corner(uu, vv, lw, lh, c);
 			}
 			pu = u, pv = v;
@@ -214,7 +221,7 @@ static void corner_counts(const plot_panel *p, double x0, double x1, double y0,
 		double v = (axis_value(p->labels[i].y, p->ylog) - y0) / (y1 - y0);
 		if (!(u >= 0 && u <= 1 && v >= 0 && v <= 1))
 			continue;
-		for (int c = 0; c < 4; c++) /* a label's text runs right of it */
+		for (int c = 0; c < LEGEND_PLACES; c++) /* a label's text runs right */
 			count[c] += 20 * (in_corner(u, v, lw, lh, c) ||
 					  in_corner(u + 0.1, v, lw, lh, c));
 	}
@@ -265,21 +272,22 @@ static void legend_size(const plot_panel *p, double *lw, double *lh)
 	*lh = fmin(0.9, (1.15 * ch * n + 1.2 * ch) / hmm + 0.05);
 }
 
-/* The corner with the least drawn under the legend's box there
- * (corner_counts), or 4 when each has more than LEGEND_BUSY under it: the
- * legend then goes outside the box (draw_figure makes room). */
+/* The place with the least drawn under the legend's box there
+ * (corner_counts; a corner before a side's middle when they tie), or, when
+ * outside is allowed and each has more than LEGEND_BUSY under it,
+ * LEGEND_OUTSIDE (draw_figure makes room there). */
 #define LEGEND_BUSY 3.0
 static int emptiest_corner(const plot_panel *p, double x0, double x1,
-			   double y0, double y1)
+			   double y0, double y1, bool outside)
 {
-	double count[4], lw, lh;
+	double count[LEGEND_PLACES], lw, lh;
 	legend_size(p, &lw, &lh);
 	corner_counts(p, x0, x1, y0, y1, lw, lh, count);
 	int best = 0;
-	for (int c = 1; c < 4; c++)
+	for (int c = 1; c < LEGEND_PLACES; c++)
 		if (count[c] < count[best])
 			best = c;
-	return count[best] > LEGEND_BUSY ? 4 : best;
+	return outside && count[best] > LEGEND_BUSY ? LEGEND_OUTSIDE : best;
 }
 
 /* The cmap0 index of series k: its own colour, or by its place. */
@@ -289,8 +297,7 @@ static int series_color(const plot_panel *p, int k)
 	return 2 + (c >= 1 && c <= 8 ? c - 1 : k % 8);
 }
 
-/* The legend in corner (0 ... 3) inside the box, or (corner 4) outside
- * it, on its right. */
+/* The legend at place corner (emptiest_corner). */
 static void draw_legend(const plot_panel *p, int corner)
 {
 	PLINT opt[PLOT_MAX_SERIES], colors[PLOT_MAX_SERIES], styles[PLOT_MAX_SERIES];
@@ -315,10 +322,11 @@ static void draw_legend(const plot_panel *p, int corner)
 	PLFLT w, h;
 	plcol0(1);
 	pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-		 corner == 4 ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
-		 : (corner < 2 ? PL_POSITION_TOP : PL_POSITION_BOTTOM) |
+		 corner == LEGEND_OUTSIDE ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
+		 : (corner < 2 ? PL_POSITION_TOP : corner < 4 ? PL_POSITION_BOTTOM : 0) |
 		   (corner % 2 ? PL_POSITION_LEFT : PL_POSITION_RIGHT) | PL_POSITION_INSIDE,
-		 corner == 4 ? 0.015 : 0.01, corner == 4 ? 0 : 0.02,
+		 corner == LEGEND_OUTSIDE ? 0.015 : 0.01,
+		 corner == LEGEND_OUTSIDE || corner >= 4 ? 0 : 0.02,
 		 0.08, 0, 1, 1, 0, 0, n, opt, 0.8, 0.7, 1.6, 0, colors, text, NULL,
 		 NULL, NULL, NULL, colors, styles, widths, colors, sym_scale, sym_n, sym);
 }
@@ -443,11 +451,11 @@ static void draw_figure(const plot_figure *fig, int columns)
 			panel_ranges(p, r);
 			bias[i] = biases[b];
 			panel_box(p, &r[0], &r[1], &r[2], &r[3], 0, bias[i]);
-			corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3]);
-			if (corner[i] != 4)
+			corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3], true);
+			if (corner[i] != LEGEND_OUTSIDE)
 				break;
 		}
-		if (corner[i] == 4) {
+		if (corner[i] == LEGEND_OUTSIDE) {
 			bias[i] = 0.5;
 			double lw, lh;
 			legend_size(p, &lw, &lh);
@@ -461,8 +469,8 @@ static void draw_figure(const plot_figure *fig, int columns)
 		plcol0(1);
 		pladv(i + 1);
 		panel_box(p, &r[0], &r[1], &r[2], &r[3], room, bias[i]);
-		if (corner[i] != 4 && room > 0) /* inside a narrower box */
-			corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3]) % 4;
+		if (corner[i] != LEGEND_OUTSIDE && room > 0) /* inside a narrower box */
+			corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3], false);
 		plbox(p->xlog ? "bclnst" : "bcnst", 0, 0, p->ylog ? "bclnstv" : "bcnstv", 0, 0);
 		pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
 		if (i == 0 && fig->title)
