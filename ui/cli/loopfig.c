@@ -212,7 +212,8 @@ int loopfig_bode(const cli_common *co, const char *subject, const fs_margins *m,
 		if (isfinite(cy[i]))
 			ylo = fmin(ylo, cy[i]), yhi = fmax(yhi, cy[i]);
 	double ysp = yhi - ylo > 1 ? yhi - ylo : 10;
-	pp->ymin = ylo - 0.45 * ysp, pp->ymax = yhi + 0.06 * ysp;
+	double fs = co->font_scale > 1 ? co->font_scale : 1; /* bigger text, more room */
+	pp->ymin = ylo - 0.45 * fs * ysp, pp->ymax = yhi + 0.06 * ysp;
 	/* the margins: a segment from the curve to 0 dB at each phase
 	   crossover, from -180 deg to the curve at each gain crossover */
 	static double gx[3 * MAX_MARKS], gy[3 * MAX_MARKS], qx[3 * MAX_MARKS],
@@ -245,7 +246,7 @@ int loopfig_bode(const cli_common *co, const char *subject, const fs_margins *m,
 						       pg->ymin), t);
 	} else {
 		snprintf(gml, sizeof gml, "no phase crossover: gain margin infinite");
-		plot_add_label(pg, w0, pg->ymin + 0.05 * (pg->ymax - pg->ymin), gml);
+		plot_add_label(pg, w0, pg->ymax - 0.08 * (pg->ymax - pg->ymin), gml);
 	}
 	if (m->n_pm && isfinite(m->pm_w_rad_s)) {
 		snprintf(pml, sizeof pml, "phase margin%s (smallest %.4g deg at %.4g rad/s)",

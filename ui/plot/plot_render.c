@@ -277,6 +277,7 @@ static void legend_size(const plot_panel *p, double *lw, double *lh)
  * outside is allowed and each has more than LEGEND_BUSY under it,
  * LEGEND_OUTSIDE (draw_figure makes room there). */
 #define LEGEND_BUSY 3.0
+#define LEGEND_MAX_ROOM 0.4 /* of the box's width, for a legend outside it */
 static int emptiest_corner(const plot_panel *p, double x0, double x1,
 			   double y0, double y1, bool outside)
 {
@@ -456,10 +457,18 @@ static void draw_figure(const plot_figure *fig, int columns)
 				break;
 		}
 		if (corner[i] == LEGEND_OUTSIDE) {
-			bias[i] = 0.5;
 			double lw, lh;
 			legend_size(p, &lw, &lh);
-			room = fmax(room, fmin(0.6, lw + 0.02));
+			if (lw + 0.02 > LEGEND_MAX_ROOM) {
+				/* a legend that wide would crush the box: inside, where
+				   the least is under it */
+				panel_ranges(p, r);
+				panel_box(p, &r[0], &r[1], &r[2], &r[3], 0, bias[i]);
+				corner[i] = emptiest_corner(p, r[0], r[1], r[2], r[3], false);
+				continue;
+			}
+			bias[i] = 0.5;
+			room = fmax(room, lw + 0.02);
 		}
 	}
 	for (int i = 0; i < fig->n; i++) {
