@@ -167,9 +167,9 @@ PY
 )
 case $why in ok*) pass "zeta = 0.009 mode drawn smooth: $why" ;; *) flunk "zeta = 0.009 mode drawn smooth" "$why" ;; esac
 
-# 4. Every figure: an SVG (root svg in the W3C namespace), under 1 MB, and
-# in each legend (PLplot draws its white background box first) one entry
-# per labelled line, the entries named.
+# 4. Every figure: an SVG (root svg in the W3C namespace), under 1 MB, in
+# each legend (PLplot draws its white background box first) one entry per
+# labelled line, the entries named, and no point of a curve under it.
 # legend FILE ENTRIES...: the texts inside the legend boxes, all of them,
 # are exactly ENTRIES ("|"-separated per legend box, in page order).
 legend() {
@@ -199,7 +199,18 @@ for t in root.iter(ns + "text"):
             if len(txt) > 1:  # a marker's glyph is not an entry's text
                 b[4].append(txt)
 got = ["|".join(b[4]) for b in boxes]
-if got != want: print("legends %s, want %s" % (got, want))
+if got != want: print("legends %s, want %s" % (got, want)); sys.exit()
+# it hides nothing: no vertex of a line drawn in colour (the data, not the
+# black box and ticks) inside a legend's box, but for the legend's own
+# samples and glyphs (lines wholly inside it)
+hidden = 0
+for pl in root.iter(ns + "polyline"):
+    if pl.get("stroke", "").upper() in ("#000000", "#FFFFFF"): continue
+    pts = [tuple(map(float, q.split(","))) for q in pl.get("points").split()]
+    for b in boxes:
+        inside = [b[0] < x < b[1] and b[2] < y < b[3] for x, y in pts]
+        if not all(inside): hidden += sum(inside)
+if hidden: print("%d points of the curves under a legend" % hidden)
 PY
 }
 check_fig() {
@@ -212,7 +223,7 @@ check_fig() {
 check_fig "bode --plot" "$TMP/b3.svg" \
 	"|L(jw)||0 dB|gain margin (smallest 15.56 dB at 1.414 rad/s)" \
 	"arg L(jw)|-180 deg (+ k 360)|phase margin (smallest 53.41 deg at 0.4457 rad/s)"
-check_fig "nyquist --plot" "$TMP/n3.svg" "L(jw), w > 0|L(-jw), w < 0|-1, circled 0 times ccw (P 0, Z 0)"
+check_fig "nyquist --plot" "$TMP/n3.svg" "L(jw), w > 0|L(-jw), w < 0|-1: N = 0 ccw"
 run_fs margins $L3 --plot "$TMP/mg.svg"
 if [ "$rc" -eq 0 ] && cmp -s "$TMP/mg.svg" "$TMP/b3.svg"; then pass "margins --plot draws the same Bode figure as bode --plot"
 else flunk "margins --plot draws bode's figure" "exit $rc"; fi

@@ -346,8 +346,12 @@ int loopfig_nyquist(const cli_common *co, const char *subject,
 	}
 	static double mx[1] = { -1 }, my[1] = { 0 };
 	int enc = m->open_loop_unstable_poles - m->closed_loop_unstable_poles;
-	snprintf(crit, sizeof crit, "-1, circled %d times ccw (P %d, Z %d)", enc,
-		 m->open_loop_unstable_poles, m->closed_loop_unstable_poles);
+	/* N: the net counter-clockwise turns about -1, = P - Z */
+	if (m->open_loop_unstable_poles || m->closed_loop_unstable_poles)
+		snprintf(crit, sizeof crit, "-1: N = %d ccw (P %d, Z %d)", enc,
+			 m->open_loop_unstable_poles, m->closed_loop_unstable_poles);
+	else
+		snprintf(crit, sizeof crit, "-1: N = 0 ccw");
 	plot_add(p, crit, mx, my, 1, 1, PLOT_CROSSES);
 	int rc = cli_plot(co, &fig);
 	free(re);

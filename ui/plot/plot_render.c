@@ -182,6 +182,27 @@ static bool in_corner(double u, double v, double lw, double lh, int c)
 	return x && y;
 }
 
+/* The part [*ta, *tb] of the segment (u, v) + t (du, dv), 0 <= t <= 1,
+ * inside the unit box; false when none is (Liang-Barsky). */
+static bool clip_unit(double u, double v, double du, double dv, double *ta,
+		      double *tb)
+{
+	const double p[4] = { -du, du, -dv, dv }, q[4] = { u, 1 - u, v, 1 - v };
+	for (int k = 0; k < 4; k++) {
+		if (p[k] == 0) {
+			if (q[k] < 0)
+				return false;
+			continue;
+		}
+		double t = q[k] / p[k];
+		if (p[k] < 0)
+			*ta = fmax(*ta, t);
+		else
+			*tb = fmin(*tb, t);
+	}
+	return *ta <= *tb;
+}
+
 static void corner_counts(const plot_panel *p, double x0, double x1, double y0,
 			  double y1, double lw, double lh, double count[LEGEND_PLACES])
 {
@@ -199,13 +220,19 @@ static void corner_counts(const plot_panel *p, double x0, double x1, double y0,
 				continue;
 			}
 			double u = (x - x0) / (x1 - x0), v = (y - y0) / (y1 - y0);
-			double du = u - pu, dv = v - pv;
-			int m = is_marker(s->style) || !isfinite(pu)
-				? 1 : (int)fmin(4 * STEPS, ceil(hypot(du, dv) * STEPS));
+			/* the segment from the last point, clipped to the box first
+			   (Liang-Barsky), so that one from far outside is walked
+			   where it is seen */
+			double ta = 0, tb = 1, du = u - pu, dv = v - pv;
+			bool line = !is_marker(s->style) && isfinite(pu);
+			if (line && !clip_unit(pu, pv, du, dv, &ta, &tb))
+				ta = 1, tb = 0;
+			int m = !line ? 1 : tb > ta
+				? (int)fmin(4 * STEPS, ceil((tb - ta) * hypot(du, dv) * STEPS)) : 0;
 			for (int j = 1; j <= m; j++) {
-				double a = is_marker(s->style) || !isfinite(pu) ? 1 : (double)j / m;
+				double a = ta + (tb - ta) * (double)j / m;
 				double uu = pu + a * du, vv = pv + a * dv;
-				if (is_marker(s->style) || !isfinite(pu))
+				if (!line)
 					uu = u, vv = v;
 				if (uu < 0 || uu > 1 || vv < 0 || vv > 1)
 					continue;
@@ -265,10 +292,10 @@ static void legend_size(const plot_panel *p, double *lw, double *lh)
 		*lw = 0.45, *lh = 0.4;
 		return;
 	}
-	/* pllegend's: a line sample of 0.08 of the box, the text 0.7 of the
-	   character height (about 0.6 of that a character) after an offset of
-	   0.8 of it, and a margin */
-	*lw = fmin(0.9, 0.08 + (2.2 + 0.42 * (double)chars) * ch / wmm + 0.02);
+	/* pllegend's: a line sample of 0.08 of the box, then the text after
+	   an offset; 0.67 of the character height a character, measured on
+	   its SVG boxes (a 49-character entry 0.57 of a 768-point box) */
+	*lw = fmin(0.9, 0.08 + (3.0 + 0.67 * (double)chars) * ch / wmm + 0.02);
 	*lh = fmin(0.9, (1.15 * ch * n + 1.2 * ch) / hmm + 0.05);
 }
 
@@ -277,7 +304,7 @@ static void legend_size(const plot_panel *p, double *lw, double *lh)
  * outside is allowed and each has more than LEGEND_BUSY under it,
  * LEGEND_OUTSIDE (draw_figure makes room there). */
 #define LEGEND_BUSY 3.0
-#define LEGEND_MAX_ROOM 0.4 /* of the box's width, for a legend outside it */
+#define LEGEND_MAX_ROOM 0.5 /* of the box's width, for a legend outside it */
 static int emptiest_corner(const plot_panel *p, double x0, double x1,
 			   double y0, double y1, bool outside)
 {
