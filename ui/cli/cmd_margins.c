@@ -15,6 +15,7 @@
 #include "cli.h"
 #include "json.h"
 #include "cli_loop.h"
+#include "loopfig.h"
 #include "margins.h"
 #include "sampledloop.h"
 #include "standloop.h"
@@ -373,6 +374,31 @@ static int kroeger_report(const cli_loop_args *a)
 	return CLI_OK;
 }
 
+/* margins --plot: the Bode diagram with the margins marked, as MATLAB's
+ * margin(sys) draws it (loopfig.h; the same figure as bode --plot). */
+static int margins_plot(const cli_loop_args *a, fs_loop *l)
+{
+	fs_margins_opts o;
+	grid_opts(&o);
+	if (a->points > 0)
+		o.n_points = a->points;
+	fs_margins m;
+	fs_error err;
+	fs_status s = fs_margins_compute(l, &o, &m, &err);
+	if (s)
+		return cli_fail(s, err.msg);
+	loopfig_response r;
+	int rc = loopfig_response_get(l, &o, m.w_lo_rad_s, m.w_hi_rad_s, 0.5, 1.0, 0,
+				      0, &r);
+	char subject[768];
+	loopfig_subject(a, subject, sizeof subject);
+	if (!rc)
+		rc = loopfig_bode(a->co, subject, &m, &r);
+	free(r.w);
+	fs_margins_clear(&m);
+	return rc;
+}
+
 static int cmd_margins(int argc, char **argv, const cli_common *co)
 {
 	cli_loop_args a;
@@ -390,6 +416,8 @@ static int cmd_margins(int argc, char **argv, const cli_common *co)
 		return rc;
 	max_memory_mb = a.max_memory_mb;
 	rc = margins_report(l, co->json, a.points);
+	if (!rc && co->plot)
+		rc = margins_plot(&a, l);
 	fs_loop_free(&l);
 	return rc;
 }
@@ -523,12 +551,14 @@ static void nichols_labels(plot_panel *p, const double *w, const double *g,
 
 /* The locus as a Nichols chart: open-loop gain against phase, with the
  * critical point and frequency labels. */
-static int nichols_plot(const cli_common *co, const double *w, const double *g,
-			const double *ph, size_t n)
+static int nichols_plot(const cli_common *co, const char *subject, const double *w,
+			const double *g, const double *ph, size_t n)
 {
 	if (!co->plot)
 		return CLI_OK;
-	plot_figure fig = { .title = "Nichols chart of the open loop", .n = 1 };
+	char title[1024];
+	snprintf(title, sizeof title, "%s: Nichols chart", subject);
+	plot_figure fig = { .title = title, .n = 1 };
 	fig.p[0] = (plot_panel){ .xlabel = "open-loop phase [deg]",
 				 .ylabel = "open-loop gain [dB]" };
 	plot_add(&fig.p[0], "L(jw)", ph, g, n, 1, PLOT_LINE);
@@ -563,7 +593,7 @@ static int nichols_plot(const cli_common *co, const double *w, const double *g,
 /* Nichols locus of l over w_lo ... w_hi (0: the range margins scans). */
 static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 			  bool adaptive, const char *csv, const char *json,
-			  const cli_common *co)
+			  const cli_common *co, const char *subject)
 {
 	fs_error err;
 	fs_margins_opts o;
@@ -591,7 +621,7 @@ static int nichols_report(fs_loop *l, double w_lo, double w_hi, int n,
 			return cli_fail(s, err.msg);
 		int rc = adaptive ? write_nichols(csv, json, w, g, ph, (int)m) : CLI_OK;
 		if (!rc)
-			rc = nichols_plot(co, w, g, ph, m);
+			rc = nichols_plot(co, subject, w, g, ph, m);
 		free(w);
 		if (rc || adaptive)
 			return rc;
@@ -621,9 +651,12 @@ static int cmd_nichols(int argc, char **argv, const cli_common *co)
 		return cli_loop_bad(&a, "--csv/--json", "only one of them can be '-'");
 	}
 	max_memory_mb = a.max_memory_mb;
+	char subject[768] = "";
+	if (co->plot)
+		loopfig_subject(&a, subject, sizeof subject);
 	rc = nichols_report(l, a.wmin, a.wmax,
 			    a.points ? a.points : NICHOLS_POINTS, a.adaptive, co->csv,
-			    co->json, co);
+			    co->json, co, subject);
 	fs_loop_free(&l);
 	return rc;
 }
@@ -652,7 +685,7 @@ static const cli_opt margins_options[] = {
 const cli_cmd cli_cmd_margins = {
 	"margins", cmd_margins, CLI_LOOP_SYNOPSIS,
 	"every gain/phase crossing, margins, closed-loop stability",
-	margins_options, CLI_O_SET | CLI_O_JSON, 0
+	margins_options, CLI_O_SET | CLI_O_JSON | CLI_O_PLOT, 0
 };
 
 static const cli_opt nichols_options[] = {
