@@ -75,6 +75,9 @@ struct fs_dstep {
 	int ix0;              /* the analog's x0 in the stand state        */
 	bool ideal;           /* ideal actuator: x0 actual = held command  */
 	int ixa;              /* a servo's x_a among the states, else -1   */
+	long delay;           /* the computer's transport delay, samples   */
+	double line[FS_COMPUTER_MAX_DELAY + 1]; /* line[j] = u_{k-1-j}     */
+	double *rest;         /* command_input: the node before ignition   */
 	/* state */
 	double *buf;          /* the one block z, z1 and tmp live in       */
 	void (*kernel)(int, int, const double *restrict, const double *restrict,
@@ -88,6 +91,13 @@ struct fs_dstep {
 static double *dzalloc(size_t n)
 {
 	return calloc(n ? n : 1, sizeof(double));
+}
+
+/* The command comes from outside the analog's rows (a computer object, or
+ * the caller): those rows stand still. */
+static bool own_command(const fs_dstep *d)
+{
+	return d->opts.computer || d->opts.command_input;
 }
 
 /* A (N x N) and B (N x ni) of the stepped system at motor mass mm. */
@@ -130,7 +140,7 @@ static void step_coeffs(const fs_dstep *d, double mm, double *A, double *B)
 		/* analog rows: the analog alone, fed by the held u_h (n, n + 1);
 		   with a computer object they stay zero (its own states are
 		   copied in at each sample) */
-		int na = d->opts.computer ? 0 : d->an.n;
+		int na = own_command(d) ? 0 : d->an.n;
 		for (int i = 0; i < na; i++) {
 			int r = d->an.state[i];
 			for (int j = 0; j < na; j++)
@@ -473,8 +483,8 @@ static fs_status sampled_setup(fs_dstep *d, fs_error *err)
 	d->an.B = dzalloc((size_t)n * 2);
 	/* a computer object carries what it carries (the model computer: the
 	   compensation too); only the folded held computer refuses it */
-	d->an.Bh = d->opts.computer ? dzalloc((size_t)n * 2) : NULL;
-	if (!d->an.A || !d->an.B || (d->opts.computer && !d->an.Bh))
+	d->an.Bh = own_command(d) ? dzalloc((size_t)n * 2) : NULL;
+	if (!d->an.A || !d->an.B || (own_command(d) && !d->an.Bh))
 		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	fs_status s = fs_system_analog(d->sys, &d->an, err);
 	if (s)
@@ -597,6 +607,15 @@ fs_status fs_dstep_create(const fs_system *sys, double h_s, double duration_s,
 		s = fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	if (!s)
 		s = make_events(d, err);
+	if (!s && d->opts.sampled_computer && d->opts.command_input) {
+		/* zeroed, with the kernel's pad */
+		d->rest = dzalloc(node_size(d) + FS_DSTEP_PAD);
+		s = d->rest ? node_at(d, 1.0 / fs_system_motor_mass(sys, 0.0), d->rest)
+			    : FS_ERR_NOMEM;
+		if (s)
+			s = fs_error_set(err, s, "discrete: discretisation at rest "
+					 "failed (%s)", fs_strerror(s));
+	}
 	size_t N = (size_t)d->N;
 	if (!s) {
 		/* z and z1 each [state (N) | input coefficients c], so that the
@@ -626,6 +645,8 @@ void fs_dstep_reset(fs_dstep *d, const double *y0)
 	d->poly_k = SIZE_MAX;
 	d->cursor = 0;
 	d->st.steps = 0;
+	memset(d->line, 0, sizeof d->line);
+	d->delay = d->opts.computer ? fs_computer_delay(d->opts.computer) : 0;
 	if (d->opts.computer)
 		fs_computer_reset(d->opts.computer);
 }
@@ -878,15 +899,22 @@ static void sampled_reset(fs_dstep *d, double t)
 {
 	int n = d->n;
 	double F, Fi;
+	if (d->opts.command_input)
+		return; /* the caller's, in z[n + 2] already */
 	plant_view(d, d->tmp);
 	if (d->opts.computer) {
-		/* the computer's command of t_k, held; its analog shown */
+		/* the computer's command of t_k (a refused sample repeats the
+		   last one), acting after the transport delay; its analog shown */
 		double a;
 		fs_computer_out o;
 		fs_system_measured_xdd(d->sys, t, d->tmp, &F, &a);
 		double xa = d->ixa >= 0 ? d->tmp[d->ixa] : NAN; /* the LVDT */
-		if (fs_computer_step_lvdt(d->opts.computer, F, a, xa, &o) == FS_OK)
-			d->z[n + 2] = o.x0_cmd;
+		double u = fs_computer_step_lvdt(d->opts.computer, F, a, xa, &o) == FS_OK
+			   ? o.x0_cmd : d->line[0];
+		long dl = d->delay;
+		d->z[n + 2] = dl ? d->line[dl - 1] : u;
+		memmove(d->line + 1, d->line, sizeof(double) * (size_t)dl);
+		d->line[0] = u;
 		const double *xc = fs_computer_state(d->opts.computer);
 		for (int i = 0; i < d->an.n; i++)
 			d->z[d->an.state[i]] = xc[i];
@@ -988,6 +1016,25 @@ fs_status fs_dstep_advance(fs_dstep *d, double *y, fs_error *err)
 	return FS_OK;
 }
 
+void fs_dstep_advance_held(fs_dstep *d, double u, double *y)
+{
+	d->z[d->n + 2] = u;
+	internal_step(d);
+	plant_view(d, y);
+}
+
+void fs_dstep_advance_rest(fs_dstep *d, double u, double *y)
+{
+	int N = d->N;
+	d->z[d->n + 2] = u;
+	memset(d->z + N, 0, sizeof(double) * (size_t)(d->ncol - N)); /* no thrust */
+	d->kernel(N, d->ncol, d->rest, NULL, 0, d->z, d->z1);
+	double *sw = d->z;
+	d->z = d->z1;
+	d->z1 = sw;
+	plant_view(d, y);
+}
+
 void fs_dstep_get_stats(const fs_dstep *d, fs_dstep_stats *st)
 {
 	*st = d->st;
@@ -1005,6 +1052,7 @@ void fs_dstep_free(fs_dstep **pd)
 		free(d->ev[i].gam);
 	free(d->ev);
 	free(d->knot);
+	free(d->rest);
 	free(d->an.A), free(d->an.B), free(d->an.Bh), free(d->thr_vec);
 	free(d->buf); /* z and z1 swap every step */
 	free(d);

@@ -78,8 +78,17 @@ typedef struct {
 	   the state (the analog fed by F and Fi held); else this computer
 	   (not owned; reset with the stepper) is called at every t_k with
 	   the instruments' F and xdd_m and its command is held to t_{k+1},
-	   the analog's states showing its own */
+	   the analog's states showing its own.  The computer's transport
+	   delay (fs_computer_set_delay, d samples) is the stand's too: the
+	   command of t_k acts over [t_{k+d}, t_{k+d+1}], the commands before
+	   t_0 at rest (0) */
 	fs_computer *computer;
+	/* with sampled_computer and no computer: the command is the caller's,
+	   one per sample (fs_dstep_advance_held); the analog's states stay as
+	   they are.  This is the sim rig's stand (live/rig_sim.c): the same
+	   matrices and the same step as an offline run's, so that live on
+	   the sim rig and offline agree to rounding */
+	bool command_input;
 } fs_dstep_opts;
 
 typedef struct {
@@ -106,6 +115,17 @@ void fs_dstep_reset(fs_dstep *d, const double *y0);
 
 /* Advances one sample, t_k -> t_{k+1} = (k + 1) h, and writes y(t_{k+1}). */
 fs_status fs_dstep_advance(fs_dstep *d, double *y /* OUT */, fs_error *err);
+
+/* With opts.command_input: one sample with the actuator command u held
+ * over it, t_k -> t_{k+1}, y(t_{k+1}) into y (the instruments' view: an
+ * ideal actuator's x0 is u). */
+void fs_dstep_advance_held(fs_dstep *d, double u, double *y /* OUT */);
+
+/* With opts.command_input: one period of the stand before ignition, the
+ * command u held, no thrust, the motor full (its mass at t = 0: one more
+ * exact discretisation, made at create); the stepper's time does not
+ * move (fs_dstep_reset starts the firing from the state then). */
+void fs_dstep_advance_rest(fs_dstep *d, double u, double *y /* OUT */);
 
 void fs_dstep_get_stats(const fs_dstep *d, fs_dstep_stats *st /* OUT */);
 

@@ -51,10 +51,16 @@ static fs_status make_dstep(fs_run *r, const fs_config *cfg, fs_mode mode,
 {
 	fs_dstep_opts o = {cfg->run.mass_tol,
 			   cfg->run.computer == FS_COMPUTER_SAMPLED &&
-			   mode == FS_MODE_STAND, NULL};
+			   mode == FS_MODE_STAND, NULL, false};
 	fs_status s = FS_OK;
-	if (o.sampled_computer && cfg->live.computer == FS_LIVE_COMPUTER_MODEL)
+	if (o.sampled_computer && cfg->live.computer == FS_LIVE_COMPUTER_MODEL) {
 		s = fs_computer_create(cfg, r->dt, &r->comp, err);
+		/* the sim rig's transport delay, which the computer predicts
+		   through and the stepper applies (live.delay_samples) */
+		if (!s && fs_computer_set_delay(r->comp, cfg->live.delay_samples))
+			s = fs_error_set(err, FS_ERR_INPUT, "live.delay_samples: at most %d",
+					 FS_COMPUTER_MAX_DELAY);
+	}
 	o.computer = r->comp;
 	if (!s)
 		s = fs_dstep_create(r->sys, r->dt, r->duration, &o, &r->dstep, err);

@@ -159,8 +159,8 @@ static void model_live_meets_continuous(void **state)
 }
 
 /* Live on the sim rig against the offline run with the same computer at
- * 20 kHz: they differ only by the sim rig's RK4 (two sub-steps a period)
- * against the exact stepper, about 1e-8 relative. */
+ * 20 kHz: the sim rig steps the stand with the offline stepper, so they
+ * agree to rounding (live_equals_offline below: to the bit here). */
 static void model_live_matches_offline(void **state)
 {
 	(void)state;
@@ -171,8 +171,81 @@ static void model_live_matches_offline(void **state)
 	session(&c, 20000, 0);
 	print_message("live %.12g / offline %.12g F_max, x_m pp %.12g / %.12g\n",
 		      res.summary.F_max, off.F_max, res.summary.xm_pp, off.xm_pp);
-	assert_true(rel(res.summary.F_max, off.F_max) < 1e-7);
-	assert_true(rel(res.summary.xm_pp, off.xm_pp) < 1e-6);
+	assert_true(rel(res.summary.F_max, off.F_max) < 1e-12);
+	assert_true(rel(res.summary.xm_pp, off.xm_pp) < 1e-12);
+}
+
+/* Peak to peak of the commands a live firing wrote (its log's stepped
+ * records). */
+static double logged_cmd_pp(const char *path)
+{
+	fs_log l;
+	fs_error err;
+	if (fs_log_read(path, &l, &err))
+		fail_msg("%s", err.msg);
+	double lo = INFINITY, hi = -INFINITY;
+	for (size_t i = 0; i < l.n_rec; i++)
+		if (l.rec[i].flags & FS_REC_F_STEPPED) {
+			lo = fmin(lo, l.rec[i].x0_cmd);
+			hi = fmax(hi, l.rec[i].x0_cmd);
+		}
+	fs_log_clear(&l);
+	return hi - lo;
+}
+
+/* Offline (run.computer: sampled) and live on the sim rig run one stand
+ * the same way (the sim rig steps it with the offline stepper, the
+ * computer is the same object): on the Figure 7-15 live preset
+ * (presets/kroeger-ch7-live.yaml) at 20 kHz, no ADC, free-running, the
+ * ideal actuator with 0 and 1 period of transport delay and Chapter VIII's
+ * 100 Hz, zeta 0.7 servo (eq. 8.2) with one: x0 p-p, F_max and x_m p-p
+ * agree to 1e-9 relative.  The ideal actuator's offline x0 is the
+ * actuator's position (the command held), so live's is the commands'
+ * p-p; with the servo both are the analog's x0. */
+static void live_equals_offline(void **state)
+{
+	(void)state;
+	fs_config base;
+	if (fs_test_load_preset(fs_test_path(FS_PRESETS_DIR, "kroeger-ch7-live.yaml"), &base))
+		fail_msg("kroeger-ch7-live.yaml");
+	base.live.adc_bits = 0;
+	base.run.computer = FS_COMPUTER_SAMPLED;
+	assert_int_equal(base.live.computer, FS_LIVE_COMPUTER_MODEL);
+	for (int k = 0; k < 3; k++) {
+		fs_config c = base;
+		bool servo = k == 2;
+		c.live.delay_samples = k > 0;
+		if (servo) {
+			c.actuator.kind = FS_ACT_SECOND_ORDER;
+			c.actuator.bandwidth_hz = 100;
+			c.actuator.zeta = 0.7;
+		}
+		fs_summary off;
+		offline(&c, 20000, &off);
+		fs_live_opts o;
+		fs_live_opts_default(&o);
+		o.free_run = true;
+		o.rate_hz = 20000;
+		char path[] = "/tmp/fs-test-computer-XXXXXX";
+		int fd = mkstemp(path);
+		assert_true(fd >= 0);
+		close(fd);
+		o.log_path = path;
+		fs_error err;
+		assert_int_equal(fs_live_run(&c, &o, &res, &err), FS_OK);
+		assert_true(res.armed && res.state == FS_LIVE_DONE && !res.trips);
+		double x0 = servo ? res.summary.x0_pp : logged_cmd_pp(path);
+		unlink(path);
+		print_message("%s, delay %ld: x0 pp %.12g / %.12g, F_max %.12g / %.12g, "
+			      "x_m pp %.12g / %.12g (live / offline)\n", servo ? "servo" : "ideal",
+			      c.live.delay_samples, x0, off.x0_pp, res.summary.F_max, off.F_max,
+			      res.summary.xm_pp, off.xm_pp);
+		assert_true(rel(x0, off.x0_pp) < 1e-9);
+		assert_true(rel(res.summary.F_max, off.F_max) < 1e-9);
+		assert_true(rel(res.summary.xm_pp, off.xm_pp) < 1e-9);
+		/* the figure itself, against the continuous ideal stand */
+		assert_true(rel(off.F_max, cont.F_max) < 1e-3);
+	}
 }
 
 static int chan_index(const fs_run *r, const char *name)
@@ -374,7 +447,10 @@ static fs_config servo_cfg(void)
 	c.actuator.kind = FS_ACT_SECOND_ORDER;
 	c.actuator.bandwidth_hz = 100;
 	c.actuator.zeta = 0.7;
-	c.live.rate_limit = 15; /* the command leads the servo (12 in/s at 5 kHz) */
+	/* the default live.rate_limit (10 in/s) holds: with a servo it bounds
+	   the modelled actuator's velocity, not the command's, which leads
+	   the servo (12 in/s at 5 kHz) */
+	assert_true(c.live.rate_limit == 10);
 	return c;
 }
 
@@ -404,7 +480,7 @@ static void servo_live_meets_continuous(void **state)
 		assert_true(rel(res.summary.F_max, cont.F_max) < tf[i]);
 	}
 	/* offline (run.computer: sampled, the stand's own servo as the
-	   LVDT): the same computer, the same figure to the sim rig's RK4 */
+	   LVDT): the same computer and stepper, the same figure */
 	fs_summary off;
 	c.run.computer = FS_COMPUTER_SAMPLED;
 	c.live.delay_samples = 0;
@@ -413,7 +489,31 @@ static void servo_live_meets_continuous(void **state)
 	print_message("servo offline 20 kHz: F_max %.9g, live %.9g\n", off.F_max,
 		      res.summary.F_max);
 	assert_true(rel(off.F_max, cont.F_max) < 1e-3);
-	assert_true(rel(res.summary.F_max, off.F_max) < 1e-6);
+	assert_true(rel(res.summary.F_max, off.F_max) < 1e-12);
+}
+
+/* With a servo the command-rate check is the actuator's (docs/live.md,
+ * "The rate check and the servo"): at 20 kHz the command leads the 100 Hz
+ * servo at 10.6 in/s, above the default live.rate_limit of 10 in/s, and
+ * the firing completes, the modelled actuator's peak speed under the
+ * limit; with the limit below that speed it trips on rate. */
+static void servo_rate_check_is_the_actuators(void **state)
+{
+	(void)state;
+	fs_config c = servo_cfg();
+	session(&c, 20000, 1);
+	double cmd_rate = res.max_cmd_step * 20000, act = res.max_act_speed;
+	print_message("servo 20 kHz: peak command rate %.4g in/s, modelled actuator "
+		      "%.4g in/s (limit %g)\n", cmd_rate, act, c.live.rate_limit);
+	assert_true(res.armed && res.state == FS_LIVE_DONE && !res.trips);
+	assert_true(cmd_rate > c.live.rate_limit && act <= c.live.rate_limit);
+	c.live.rate_limit = 0.9 * act;
+	session(&c, 20000, 1);
+	assert_true(res.trips && res.trip == FS_TRIP_RATE);
+	/* the ideal actuator: the command's own rate, as before */
+	c = model_cfg();
+	session(&c, 20000, 0);
+	assert_true(isnan(res.max_act_speed));
 }
 
 /* The exact sampled loop carries the servo (rig and computer): with the
@@ -556,12 +656,14 @@ int main(void)
 		cmocka_unit_test(model_offline_meets_continuous),
 		cmocka_unit_test(model_live_meets_continuous),
 		cmocka_unit_test(model_live_matches_offline),
+		cmocka_unit_test(live_equals_offline),
 		cmocka_unit_test(model_reproduces_offline_commands),
 		cmocka_unit_test(model_no_alloc),
 		cmocka_unit_test(model_at_rest),
 		cmocka_unit_test(held_critical_period),
 		cmocka_unit_test(held_growth_two_ways),
 		cmocka_unit_test(servo_live_meets_continuous),
+		cmocka_unit_test(servo_rate_check_is_the_actuators),
 		cmocka_unit_test(servo_sampled_loop),
 		cmocka_unit_test(servo_refusal_names_the_cause),
 		cmocka_unit_test(diverging_run_reported),

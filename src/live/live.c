@@ -28,6 +28,7 @@
 #include <time.h>
 
 #include "discrete.h"
+#include "expm.h"
 #include "livelog.h"
 #include "preset.h"
 #include "safefile.h"
@@ -66,6 +67,9 @@ struct fs_live {
 	long fired;
 	double max_step, last_cmd;
 	double lastF, lasta, lastxa;
+	/* a second-order actuator: the rate check's model of it (act_*) */
+	bool act_model;
+	double act_P[4], act_G[2], act_x, act_v, act_vmax;
 	bool ended;
 	uint64_t ign_cycle;
 	bool have_trip_smp;
@@ -196,6 +200,35 @@ static void arm(live *L, uint64_t n)
 	L->ign_cycle = n + 1;
 }
 
+/* With a second-order actuator the command-rate check is the actuator's:
+ * the velocity the preset's servo (stepped exactly, the command held)
+ * reaches at the end of the period this command is held, against
+ * live.rate_limit, in place of the command's own rate, which by design
+ * leads the servo (docs/live.md, "The rate check and the servo"). */
+static double act_velocity(const live *L, double cmd)
+{
+	return L->act_P[2] * L->act_x + L->act_P[3] * L->act_v + L->act_G[1] * cmd;
+}
+
+static void act_advance(live *L, double cmd)
+{
+	double x = L->act_P[0] * L->act_x + L->act_P[1] * L->act_v + L->act_G[0] * cmd;
+	L->act_v = act_velocity(L, cmd);
+	L->act_x = x;
+	if (fabs(L->act_v) > L->act_vmax)
+		L->act_vmax = fabs(L->act_v);
+}
+
+static fs_trip command_check(const live *L, double x0)
+{
+	const fs_ilock *il = &L->il;
+	fs_trip why = fs_ilock_check_command(il, x0);
+	if (!L->act_model || (why != FS_TRIP_NONE && why != FS_TRIP_RATE))
+		return why;
+	return fabs(act_velocity(L, il->hold + x0)) <= il->rate_limit ? FS_TRIP_NONE
+								       : FS_TRIP_RATE;
+}
+
 /* The firing's step: the computer side on this sample (or, while a
  * sample is missing but not yet stale, on the last one held). */
 static bool fire_step(live *L, fs_live_rec *rec, bool fresh, double F, double a,
@@ -217,7 +250,7 @@ static bool fire_step(live *L, fs_live_rec *rec, bool fresh, double F, double a,
 	rec->T_ind = out.T_ind;
 	rec->xdd_r = out.xdd_r;
 	L->fired++;
-	fs_trip why = fs_ilock_check_command(il, out.x0_cmd);
+	fs_trip why = command_check(L, out.x0_cmd);
 	if (why) {
 		fs_ilock_trip(il, why, n);
 		return false;
@@ -308,6 +341,8 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 	if ((il->state == FS_LIVE_SAFE || il->state == FS_LIVE_DONE) && cmd == il->hold)
 		L->ended = true;
 	L->ops->write(L->rig, cmd);
+	if (L->act_model)
+		act_advance(L, cmd);
 	double step = fabs(cmd - L->last_cmd);
 	if (step > L->max_step)
 		L->max_step = step;
@@ -494,6 +529,21 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 
 /* ------------------------------------------------------------ session */
 
+/* The rate check's servo (act_velocity), at rest at hold. */
+static fs_status act_model_make(live *L, const fs_config *cfg, fs_error *err)
+{
+	L->act_model = cfg->actuator.kind == FS_ACT_SECOND_ORDER;
+	if (!L->act_model)
+		return FS_OK;
+	double w = 2 * 3.14159265358979323846 * cfg->actuator.bandwidth_hz;
+	double A[4] = {0, 1, -w * w, -2 * cfg->actuator.zeta * w}, B[2] = {0, w * w};
+	L->act_x = cfg->live.hold;
+	L->act_v = 0;
+	fs_status s = fs_expm_hold(2, 1, A, B, L->h, 0, L->act_P, L->act_G);
+	return s ? fs_error_set(err, s, "live: discretisation of the actuator at "
+				"h = %g s failed", L->h) : FS_OK;
+}
+
 static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 		       fs_live_result *r, fs_error *err)
 {
@@ -538,6 +588,8 @@ static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 		return s;
 	fs_ilock_init(&L->il, &cfg->live, L->h);
 	L->last_cmd = cfg->live.hold;
+	if ((s = act_model_make(L, cfg, err)))
+		return s;
 	if (o->monitor)
 		fs_monitor_begin(o->monitor, L->h, L->il.hold);
 	atomic_init(&L->phase, PH_WARM);
@@ -588,6 +640,7 @@ static void results(live *L, fs_live_result *r)
 	timing(&all, &r->latency_us);
 	timing(&L->cmp, &r->compute_us);
 	r->max_cmd_step = L->max_step;
+	r->max_act_speed = L->act_model ? L->act_vmax : NAN;
 }
 
 static void summarise(live *L, fs_live_result *r)

@@ -121,6 +121,10 @@ typedef struct {
 	double margins_rho;         /* the sampled loop's spectral radius     */
 	double margins_growth_per_s; /* ln(rho) / T, 1/s                      */
 	double max_cmd_step;        /* largest |x0_cmd change| in one period  */
+	double max_act_speed;       /* a second-order actuator: the largest
+				      |velocity| of the rate check's model of
+				      it (bounded by live.rate_limit), length/s;
+				      NaN for an ideal one                  */
 	bool have_summary;
 	fs_summary summary;         /* the run metrics of the firing           */
 	bool T_measured;            /* the rig reported the thrust T on every

@@ -18,10 +18,14 @@
  *               (rounding, clipping)
  *
  * M_m(t) follows the impulse of the thrust curve (eq. 7.14).  Each read
- * advances the rig exactly one period (classical RK4 in FS_SIM_SUBSTEPS
- * sub-steps; the motor-on-strut mode at 186 Hz is resolved to ~1e-9 per
- * step at 20 kHz), so a run is deterministic and repeats bit for bit.
- * Time 0 of the thrust curve is the first sample after ignite.
+ * advances the rig exactly one period with the command held, by the
+ * offline stand's own stepper (discrete.h, fs_dstep with command_input:
+ * the same matrices at the same mass nodes, the thrust as the polynomial
+ * it is), so that live on the sim rig and an offline run with
+ * run.computer: sampled step the same stand the same way; before
+ * ignition the stand stands with no thrust at the full motor mass (one
+ * more exact discretisation).  A run is deterministic and repeats bit for
+ * bit.  Time 0 of the thrust curve is the first sample after ignite.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "rig.h"
@@ -31,24 +35,24 @@
 #include <string.h>
 #include <time.h>
 
+#include "discrete.h"
 #include "noise.h"
+#include "system.h"
 #include "thrust.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-
-#define FS_SIM_SUBSTEPS 2
 #define FS_SIM_MAX_DELAY 64
 
 typedef struct {
-	fs_thrust *thrust;
+	fs_system *sys;        /* the stand (run.mode stand)                */
+	fs_dstep *ds;          /* its stepper, the command the rig's        */
+	const fs_thrust *thrust; /* the system's                           */
 	fs_deplete dep;
 	double kom, h;
 	bool servo;
-	double w, zeta;
-	/* state: motor x, v; servo x, v */
-	double xm, vm, xa, va;
+	int ixm, ixa, iva;     /* x_m, and a servo's x_a, v_a, in y          */
+	double *y;             /* the stand's state (fs_system_dim)         */
+	/* the state read off y: motor x; servo x, v */
+	double xm, xa, va;
 	double hold;
 	long n;         /* samples read so far                               */
 	long n_ign;     /* the sample index of ignition, -1 before           */
@@ -92,20 +96,38 @@ static fs_status sim_open(void **self, const fs_rig_params *p, fs_error *err)
 	sim *s = calloc(1, sizeof *s);
 	if (!s)
 		return fs_error_set(err, FS_ERR_NOMEM, "sim rig: out of memory");
-	fs_status st = fs_thrust_create(&c->thrust, &s->thrust, err);
-	if (!st)
+	fs_status st = fs_system_create(c, FS_MODE_STAND, &s->sys, err);
+	if (!st) {
+		s->thrust = fs_system_thrust(s->sys);
 		st = fs_motor_mass_check(&c->model.motor, s->thrust, err);
+	}
+	if (!st) {
+		/* the stepper's span: the preset's firing, and the whole burn,
+		   past which the stand's matrices no longer change */
+		double dur = c->live.duration_s > 0 ? c->live.duration_s : c->run.duration_s;
+		double be = fs_thrust_burn_end(s->thrust);
+		if (isfinite(be) && be + p->period_s > dur)
+			dur = be + p->period_s;
+		fs_dstep_opts o = {c->run.mass_tol, true, NULL, true};
+		st = fs_dstep_create(s->sys, p->period_s, dur, &o, &s->ds, err);
+	}
+	s->y = st ? NULL : calloc((size_t)fs_system_dim(s->sys), sizeof(double));
+	if (!st && !s->y)
+		st = fs_error_set(err, FS_ERR_NOMEM, "sim rig: out of memory");
 	if (st) {
-		fs_thrust_free(&s->thrust);
+		fs_dstep_free(&s->ds);
+		fs_system_free(&s->sys);
+		free(s->y);
 		free(s);
 		return st;
 	}
+	s->ixm = fs_system_state_index(s->sys, "x_m");
+	s->ixa = fs_system_state_index(s->sys, "x_a");
+	s->iva = fs_system_state_index(s->sys, "v_a");
 	s->dep = c->model.motor;
 	s->kom = c->model.kom;
 	s->h = p->period_s;
-	s->servo = c->actuator.kind == FS_ACT_SECOND_ORDER;
-	s->w = 2 * M_PI * c->actuator.bandwidth_hz;
-	s->zeta = c->actuator.zeta;
+	s->servo = s->ixa >= 0;
 	s->hold = c->live.hold;
 	s->stroke = c->live.stroke;
 	s->vmax = c->live.velocity_limit;
@@ -120,8 +142,15 @@ static fs_status sim_start(void *self, fs_error *err)
 {
 	(void)err;
 	sim *s = self;
+	int n = fs_system_dim(s->sys);
+	memset(s->y, 0, sizeof(double) * (size_t)n);
+	/* at rest at hold: the motor, the actuator (the command's column for
+	   an ideal one) */
+	s->y[s->ixm] = s->hold;
+	s->y[s->servo ? s->ixa : fs_system_state_index(s->sys, "x0")] = s->hold;
+	fs_dstep_reset(s->ds, s->y);
 	s->xm = s->xa = s->cmd = s->hold;
-	s->vm = s->va = 0;
+	s->va = 0;
 	s->n = 0;
 	s->seq = 0;
 	s->faulted = false;
@@ -129,27 +158,6 @@ static fs_status sim_start(void *self, fs_error *err)
 	for (int i = 0; i <= FS_SIM_MAX_DELAY; i++)
 		s->line[i] = s->hold;
 	return FS_OK;
-}
-
-typedef struct { double xm, vm, xa, va; } sstate;
-
-static void deriv(const sim *s, double T, double mm, double u, const sstate *y,
-		  sstate *d)
-{
-	double xa = s->servo ? y->xa : u;
-	double F = s->kom * (y->xm - xa);
-	d->xm = y->vm;
-	d->vm = (T - F) / mm;
-	d->xa = s->servo ? y->va : 0;
-	d->va = s->servo ? s->w * s->w * (u - y->xa) - 2 * s->zeta * s->w * y->va : 0;
-}
-
-static void axpy(sstate *o, const sstate *y, double a, const sstate *d)
-{
-	o->xm = y->xm + a * d->xm;
-	o->vm = y->vm + a * d->vm;
-	o->xa = y->xa + a * d->xa;
-	o->va = y->va + a * d->va;
 }
 
 /* t is the firing time (from ignition; NaN or negative before). */
@@ -163,39 +171,21 @@ static double mass_at(const sim *s, double t)
 	return fs_motor_mass(&s->dep, s->thrust, !(t >= 0) ? 0 : t);
 }
 
-/* Firing time of sample n, exact in the sample count (so that a run does
- * not depend on how long arming took). */
-static double fire_time(const sim *s, long n)
+/* The period that ends at sample n, the command u held: before ignition
+ * at rest (no thrust, the full motor), from the firing's time 0 on the
+ * firing's stand (its stepper started then, from the state then). */
+static void advance(sim *s, long n, double u)
 {
-	return s->n_ign >= 0 ? (double)(n - s->n_ign) * s->h : NAN;
-}
-
-/* One period from t0 with the command u held (RK4). */
-static void advance(sim *s, double t0, double u)
-{
-	sstate y = {s->xm, s->vm, s->xa, s->va}, k1, k2, k3, k4, tmp;
-	double dt = s->h / FS_SIM_SUBSTEPS;
-	for (int i = 0; i < FS_SIM_SUBSTEPS; i++) {
-		double t = t0 + i * dt;
-		double mm = mass_at(s, t + 0.5 * dt);
-		double Ta = thrust_at(s, t), Tb = thrust_at(s, t + 0.5 * dt);
-		double Tc = thrust_at(s, nextafter(t + dt, -INFINITY));
-		deriv(s, Ta, mm, u, &y, &k1);
-		axpy(&tmp, &y, 0.5 * dt, &k1);
-		deriv(s, Tb, mm, u, &tmp, &k2);
-		axpy(&tmp, &y, 0.5 * dt, &k2);
-		deriv(s, Tb, mm, u, &tmp, &k3);
-		axpy(&tmp, &y, dt, &k3);
-		deriv(s, Tc, mm, u, &tmp, &k4);
-		y.xm += dt / 6 * (k1.xm + 2 * k2.xm + 2 * k3.xm + k4.xm);
-		y.vm += dt / 6 * (k1.vm + 2 * k2.vm + 2 * k3.vm + k4.vm);
-		y.xa += dt / 6 * (k1.xa + 2 * k2.xa + 2 * k3.xa + k4.xa);
-		y.va += dt / 6 * (k1.va + 2 * k2.va + 2 * k3.va + k4.va);
-	}
-	s->xm = y.xm;
-	s->vm = y.vm;
-	s->xa = s->servo ? y.xa : u;
-	s->va = y.va;
+	bool firing = s->n_ign >= 0 && n - 1 >= s->n_ign;
+	if (firing && n - 1 == s->n_ign)
+		fs_dstep_reset(s->ds, s->y);
+	if (firing)
+		fs_dstep_advance_held(s->ds, u, s->y);
+	else
+		fs_dstep_advance_rest(s->ds, u, s->y);
+	s->xm = s->y[s->ixm];
+	s->xa = s->servo ? s->y[s->ixa] : u;
+	s->va = s->servo ? s->y[s->iva] : 0;
 }
 
 static double adc(double v, double q, double range, uint32_t *flags, uint32_t bit)
@@ -230,7 +220,7 @@ static fs_rig_read sim_read(void *self, fs_rig_sample *out)
 		/* the delay line: the command of k samples ago drives the servo */
 		memmove(s->line + 1, s->line, sizeof(double) * (size_t)s->k);
 		s->line[0] = s->cmd;
-		advance(s, fire_time(s, n - 1), s->line[s->k]);
+		advance(s, n, s->line[s->k]);
 	}
 	s->n++;
 	const fs_rig_faults *fx = &s->fx;
@@ -298,7 +288,9 @@ static void sim_close(void *self)
 	sim *s = self;
 	if (!s)
 		return;
-	fs_thrust_free(&s->thrust);
+	fs_dstep_free(&s->ds);
+	fs_system_free(&s->sys);
+	free(s->y);
 	free(s);
 }
 
