@@ -141,6 +141,9 @@ typedef struct {
 	double kom;              /* the computer's K_om, force/length (0: the
 				    strut's; flightstand identify writes it) */
 	double identified;       /* when identify wrote it, s since 1970 UTC  */
+	bool calibrate;          /* estimate K_om again in every warm-up and
+				    use it (docs/live.md, "Calibrating in the
+				    warm-up")                              */
 	double rate_limit;       /* |dx0/dt| limit and trip ramp rate,
 				    length/s (10)                             */
 	double hold;             /* safe hold position, length (0)            */

@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "identify.h"
 #include "interlock.h"
 #include "live.h"
 #include "livelog.h"
@@ -835,6 +836,82 @@ static void handle_misuse(void **state)
 	fs_live_free(&L);
 }
 
+/* live.calibrate (docs/live.md, "Calibrating in the warm-up"): on a sim
+ * rig whose strut K_om is 10 % above the preset's (as --rig-set
+ * strut.k gives it), the warm-up's step at hold measures it within
+ * 0.5 %, the step's ringing is cancelled, and the Figure 7-15 firing
+ * with the model computer at 20 kHz meets the ideal-actuator figures
+ * against that rig's own continuous stand (its analog link designed for
+ * its strut, eq. 7.7): x0 p-p and F_max within 0.05 %.  Without
+ * calibrating, the 10 % error shows. */
+static void calibrate_measures_kom(void **state)
+{
+	(void)state;
+	fs_config c;
+	if (fs_test_load_preset(fs_test_path(FS_PRESETS_DIR, "kroeger-ch7-live.yaml"), &c))
+		fail_msg("kroeger-ch7-live.yaml");
+	c.live.adc_bits = 0;
+	/* the rig's strut 10 % stiffer: --rig-set strut.k=1.1 K_om */
+	fs_config rig;
+	char buf[64];
+	const char *set[] = {buf};
+	fs_error err;
+	double k0 = c.model.kom;
+	snprintf(buf, sizeof buf, "strut.k=%.17g", 1.1 * k0);
+	assert_int_equal(fs_rig_config(&c, set, 1, &rig, &err), FS_OK);
+	assert_true(fabs(rig.model.kom / k0 - 1.1) < 1e-12);
+	/* that rig's continuous stand: its analog designed for its strut */
+	fs_config t = rig;
+	t.run.computer = FS_COMPUTER_CONTINUOUS;
+	fs_summary ref;
+	fs_run *run;
+	if (fs_run_create(&t, FS_MODE_STAND, &run, &err) || fs_run_all(run, NULL, &err))
+		fail_msg("%s", err.msg);
+	fs_run_summary(run, &ref);
+	fs_run_free(&run);
+	fs_live_opts o;
+	fs_live_opts_default(&o);
+	o.free_run = true;
+	o.rate_hz = 20000;
+	o.rig_cfg = &rig;
+	fs_live_result r;
+	for (int cal = 0; cal < 2; cal++) {
+		c.live.calibrate = cal;
+		assert_int_equal(fs_live_run(&c, &o, &r, &err), FS_OK);
+		print_message("calibrate %d: %s, K_om %.7g +- %.2g (true %.7g, preset %.7g); "
+			      "x0_pp %.7f (%+.4f %% of %.7f), F_max %.3f (%+.4f %% of %.3f)\n",
+			      cal, r.armed ? "armed" : r.refusal, r.kom_calibrated,
+			      r.kom_calibrated_ci, rig.model.kom, r.kom_before, r.summary.x0_pp,
+			      100 * (r.summary.x0_pp / ref.x0_pp - 1), ref.x0_pp, r.summary.F_max,
+			      100 * (r.summary.F_max / ref.F_max - 1), ref.F_max);
+		assert_true(r.armed && r.state == FS_LIVE_DONE && !r.trips);
+		assert_int_equal(r.calibrated, cal);
+		double ex = fabs(r.summary.x0_pp / ref.x0_pp - 1);
+		double ef = fabs(r.summary.F_max / ref.F_max - 1);
+		if (cal) {
+			assert_true(fabs(r.kom_calibrated / rig.model.kom - 1) < 5e-3);
+			assert_true(r.kom_before == k0);
+			assert_true(ex < 5e-4 && ef < 5e-4);
+		} else {
+			assert_true(ex > 5e-4 && ef > 5e-3); /* the 10 % shows */
+		}
+	}
+	/* with the preset's 16-bit ADC (0.3 lbf steps) the estimate holds */
+	c.live.adc_bits = 16;
+	fs_config rq = rig;
+	rq.live.adc_bits = 16;
+	o.rig_cfg = &rq;
+	assert_int_equal(fs_live_run(&c, &o, &r, &err), FS_OK);
+	print_message("calibrate, 16-bit ADC: K_om %.7g +- %.2g\n", r.kom_calibrated,
+		      r.kom_calibrated_ci);
+	assert_true(r.calibrated && fabs(r.kom_calibrated / rig.model.kom - 1) < 5e-3);
+	/* a warm-up too short for the step is bad input */
+	c.live.calibrate = true;
+	c.live.warmup_s = 0.005;
+	assert_int_equal(fs_live_run(&c, &o, &r, &err), FS_ERR_INPUT);
+	assert_non_null(strstr(err.msg, "live.warmup"));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -858,6 +935,7 @@ int main(void)
 		cmocka_unit_test(handle_holds_at_the_gate),
 		cmocka_unit_test(handle_disarms),
 		cmocka_unit_test(handle_misuse),
+		cmocka_unit_test(calibrate_measures_kom),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);
 }

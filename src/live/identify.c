@@ -168,12 +168,10 @@ static fs_status run_rig(const fs_config *cfg, const fs_identify_opts *o,
  * acceleration by Numerov's rule (exact to O((w h)^4 / 240)); no offset
  * survives the differences (the tare's, the motor's position and
  * velocity).  K by least squares through the origin. */
-static fs_status fit_kom(const record *rec, const double *xa, fs_identify_result *r,
-			 fs_error *err)
+fs_status fs_identify_kom(const double *F, const double *a, const double *xa, long n,
+			  double h, double *K_out, double *ci, double *rms_F)
 {
-	long n = rec->n;
-	double h2 = rec->h * rec->h / 12, sxx = 0, sxy = 0, syy = 0;
-	const double *F = rec->F, *a = rec->a;
+	double h2 = h * h / 12, sxx = 0, sxy = 0, syy = 0;
 	for (long j = 1; j + 1 < n; j++) {
 		double y = F[j + 1] - 2 * F[j] + F[j - 1];
 		double x = h2 * (a[j + 1] + 10 * a[j] + a[j - 1]) -
@@ -182,14 +180,25 @@ static fs_status fit_kom(const record *rec, const double *xa, fs_identify_result
 		sxy += x * y;
 		syy += y * y;
 	}
-	if (!(sxx > 0))
-		return fs_error_set(err, FS_ERR_SOLVER, "identify: the force record "
-				    "does not determine K_om (no motion of the actuator?)");
+	if (!(sxx > 0) || n < 4)
+		return FS_ERR_SOLVER;
 	double K = sxy / sxx, sse = fmax(syy - K * sxy, 0);
 	long m = n - 2;
-	r->kom = K;
-	r->kom_ci = Z95 * sqrt(sse / (double)(m - 1) / sxx);
-	r->rms_F = sqrt(sse / (double)m);
+	*K_out = K;
+	if (ci)
+		*ci = Z95 * sqrt(sse / (double)(m - 1) / sxx);
+	if (rms_F)
+		*rms_F = sqrt(sse / (double)m);
+	return FS_OK;
+}
+
+static fs_status fit_kom(const record *rec, const double *xa, fs_identify_result *r,
+			 fs_error *err)
+{
+	if (fs_identify_kom(rec->F, rec->a, xa, rec->n, rec->h, &r->kom, &r->kom_ci,
+			    &r->rms_F))
+		return fs_error_set(err, FS_ERR_SOLVER, "identify: the force record "
+				    "does not determine K_om (no motion of the actuator?)");
 	return FS_OK;
 }
 

@@ -54,6 +54,19 @@ typedef struct {
 	char fault[128];          /* the rig's fault text, when it reported one */
 } fs_identify_result;
 
+/* K_om from a record at hold (the method above): n samples of the tared
+ * strut force F, the motor's acceleration a and the actuator's position
+ * x_a at period h; least squares through the origin on
+ *   F_{j+1} - 2 F_j + F_{j-1} = K (h^2/12 (a_{j+1} + 10 a_j + a_{j-1})
+ *                                  - (x_a,{j+1} - 2 x_a,j + x_a,{j-1})),
+ * into *K, its 95 % half-width *ci and the residual's rms *rms_F (any of
+ * the three may be NULL but K).  No allocation, no system call: the live
+ * loop's warm-up calibration (live.calibrate) calls it on its thread.
+ * FS_ERR_SOLVER when the record does not determine K (no motion). */
+fs_status fs_identify_kom(const double *F, const double *a, const double *x_a, long n,
+			  double h, double *K /* OUT */, double *ci /* OUT */,
+			  double *rms_F /* OUT */);
+
 /* The sim rig's own true values: cfg with the n "PATH=VALUE" overrides
  * (fs_preset_set, messages naming --rig-set) applied and derived again,
  * into *out.  FS_ERR_INPUT naming the override when one is bad. */

@@ -29,6 +29,7 @@
 
 #include "discrete.h"
 #include "expm.h"
+#include "identify.h"
 #include "livelog.h"
 #include "preset.h"
 #include "safefile.h"
@@ -44,6 +45,37 @@ enum { PH_WARM, PH_WAIT, PH_GO, PH_STOP };
 enum { CH_T, CH_TH, CH_F, CH_TI, CH_X0, CH_XM, N_CH };
 
 typedef struct fs_live live;
+
+/* live.calibrate (docs/live.md, "Calibrating in the warm-up"): at the end
+ * of the warm-up, after the tare, a step of the command at hold, the
+ * motor's free ringing on the strut recorded, K_om fitted (identify.h's
+ * method), the ringing cancelled by three steps that bring the command
+ * back to hold, and K_om fitted again over the whole record.  The loop
+ * thread runs the steps, the record and the first fit in preallocated
+ * buffers; the control thread the last fit and the computer with it. */
+#define FS_CAL_RING_S 0.01   /* free ringing recorded after the step      */
+#define FS_CAL_TARE_MIN 8    /* warm-up samples before it, for the tare   */
+
+typedef struct {
+	bool on;
+	long d;              /* the rig's transport delay, samples          */
+	long n0;             /* the warm-up cycle of the step               */
+	long n_ring;         /* samples of free ringing before the cancelling */
+	long n_rec;          /* the record's length (from cycle n0 - 2)     */
+	double A;            /* the step, length                            */
+	double *F, *a, *xa, *u; /* the record (n_rec each): tared F and x_m'',
+				   the actuator, the command's offset       */
+	long j;              /* samples recorded                            */
+	double last_F, last_a, last_xa;
+	double off;          /* the command's offset from hold now          */
+	long at[3];          /* the cancelling steps: warm-up cycles, sizes  */
+	double step[3];
+	int next;            /* the next of them                            */
+	const char *fail;    /* why it failed (static text), or NULL        */
+	double k1;           /* the first fit (for the cancelling)          */
+	double kom, kom_ci;  /* the last fit                                */
+	double tare_F, tare_a;
+} calib;
 
 struct fs_live {
 	const fs_config *cfg;    /* &cfg_copy                                */
@@ -70,6 +102,8 @@ struct fs_live {
 	/* a second-order actuator: the rate check's model of it (act_*) */
 	bool act_model;
 	double act_P[4], act_G[2], act_x, act_v, act_vmax;
+	calib cal;
+	long w_ntare;          /* warm-up samples in the tare               */
 	bool ended;
 	uint64_t ign_cycle;
 	bool have_trip_smp;
@@ -132,8 +166,12 @@ static void warm_account(live *L, fs_rig_read rr, const fs_rig_sample *smp,
 	}
 	if (why == FS_TRIP_RANGE || why == FS_TRIP_FORCE)
 		L->w_range++;
-	L->w_sumF += smp->F;
-	L->w_suma += smp->xdd_m;
+	/* the tare: the warm-up at rest (before a calibration's step) */
+	if (!L->cal.on || (long)L->cycles < L->cal.n0 - 2) {
+		L->w_sumF += smp->F;
+		L->w_suma += smp->xdd_m;
+		L->w_ntare++;
+	}
 	L->w_maxF = fmax(L->w_maxF, fabs(smp->F));
 	L->w_maxa = fmax(L->w_maxa, fabs(smp->xdd_m));
 }
@@ -198,6 +236,125 @@ static void arm(live *L, uint64_t n)
 	L->il.state = FS_LIVE_ARMED;
 	L->ops->ignite(L->rig);
 	L->ign_cycle = n + 1;
+}
+
+/* The cancelling steps (calib): the motor's ringing on the strut at hold
+ * is r = x_m - x_a = F / K, free: r(t) = Re(p e^{i w (t - t_c)}).  A step
+ * D of the actuator at t takes D from p there.  Three steps at the cycles
+ * c, c + m, c + 2m (acting d samples later), with theta = w h and
+ * phi = m theta near pi/2, bring p to zero and the command back to hold:
+ *   p e^{i theta (2m + d)} = D1 e^{2 i phi} + D2 e^{i phi} + D3,
+ *   D1 + D2 + D3 = -A.
+ * cos(theta) from the ringing's own recurrence F_{k+1} + F_{k-1} =
+ * 2 cos(theta) F_k (no mass needed), p by least squares over it. */
+static void cal_plan(live *L, long c, long nj)
+{
+	calib *k = &L->cal;
+	long j1 = 3 + k->d, jc = nj - 1; /* the free ringing, by record index */
+	if (fs_identify_kom(k->F, k->a, k->xa, nj, L->h, &k->k1, NULL, NULL) ||
+	    !(k->k1 > 0)) {
+		k->fail = "the force did not answer the step (no K_om)";
+		return;
+	}
+	double num = 0, den = 0;
+	for (long q = j1 + 1; q < jc; q++) {
+		num += k->F[q] * (k->F[q + 1] + k->F[q - 1]);
+		den += 2 * k->F[q] * k->F[q];
+	}
+	double ct = den > 0 ? num / den : NAN;
+	if (!(ct > -1 && ct < 1)) {
+		k->fail = "the motor's ringing on the strut was not found";
+		return;
+	}
+	double th = acos(ct);
+	long m = lround(0.5 * 3.14159265358979323846 / th);
+	if (m < 1)
+		m = 1;
+	if (c + 2 * m >= L->n_warm) {
+		k->fail = "the ringing is too slow for the warm-up";
+		return;
+	}
+	/* p = pr + i pi at t_c: r_q = pr cos(theta tau) - pi sin(theta tau) */
+	double scc = 0, sss = 0, scs = 0, sc = 0, ss = 0;
+	for (long q = j1; q <= jc; q++) {
+		double tau = th * (double)(q - jc), cq = cos(tau), sq = sin(tau);
+		double r = k->F[q] / k->k1;
+		scc += cq * cq;
+		sss += sq * sq;
+		scs += cq * sq;
+		sc += r * cq;
+		ss -= r * sq;
+	}
+	double dt = scc * sss - scs * scs;
+	if (!(fabs(dt) > 0)) {
+		k->fail = "the motor's ringing on the strut was not found";
+		return;
+	}
+	double pr = (sc * sss + ss * scs) / dt, pi = (ss * scc + sc * scs) / dt;
+	double ang = th * (double)(2 * m + k->d), phi = th * (double)m;
+	double br = pr * cos(ang) - pi * sin(ang), bi = pr * sin(ang) + pi * cos(ang);
+	/* [cos 2phi, cos phi, 1; sin 2phi, sin phi, 0; 1, 1, 1] D = [br; bi; -A] */
+	double a11 = cos(2 * phi), a12 = cos(phi), a21 = sin(2 * phi), a22 = sin(phi);
+	double det = a11 * a22 - a12 * a21 + a21 - a22;
+	if (!(fabs(det) > 1e-6)) {
+		k->fail = "the cancelling steps are not determined at this rate";
+		return;
+	}
+	double b3 = -k->A;
+	/* Cramer's rule */
+	double D1 = (br * a22 - a12 * bi + bi - a22 * b3) / det;
+	double D2 = (a11 * bi - br * a21 + a21 * b3 - bi) / det;
+	double D3 = b3 - D1 - D2;
+	double lim = L->il.step_max;
+	if (!(fabs(D1) <= lim && fabs(D2) <= lim && fabs(D3) <= lim)) {
+		k->fail = "the cancelling steps would pass live.rate_limit";
+		return;
+	}
+	k->at[0] = c;
+	k->at[1] = c + m;
+	k->at[2] = c + 2 * m;
+	k->step[0] = D1;
+	k->step[1] = D2;
+	k->step[2] = D3;
+	k->next = 0;
+}
+
+/* One warm-up cycle of the calibration (loop thread): records, plans,
+ * and sets the command's offset from hold for this cycle. */
+static void cal_cycle(live *L, long n, const fs_rig_sample *smp, bool fresh)
+{
+	calib *k = &L->cal;
+	if (k->fail || n < k->n0 - 2)
+		return;
+	if (n == k->n0 - 2 && L->w_ntare > 0) {
+		k->tare_F = L->w_sumF / (double)L->w_ntare;
+		k->tare_a = L->w_suma / (double)L->w_ntare;
+	}
+	if (k->j < k->n_rec) {
+		if (fresh || k->j == 0) {
+			k->last_F = smp->F - k->tare_F;
+			k->last_a = smp->xdd_m - k->tare_a;
+			/* the LVDT, else the command that acted over the period
+			   ending now */
+			long q = k->j - 1 - k->d;
+			k->last_xa = isfinite(smp->x_a) ? smp->x_a - L->il.hold
+				     : q >= 0 ? k->u[q] : 0;
+		}
+		k->F[k->j] = k->last_F;
+		k->a[k->j] = k->last_a;
+		k->xa[k->j] = k->last_xa;
+	}
+	if (n == k->n0)
+		k->off = k->A;
+	if (n == k->n0 + k->d + 1 + k->n_ring)
+		cal_plan(L, n, k->j + 1);
+	if (!k->fail && k->next < 3 && n == k->at[k->next]) {
+		k->off += k->step[k->next++];
+		if (k->next == 3)
+			k->off = 0; /* back at hold, exactly */
+	}
+	if (k->j < k->n_rec)
+		k->u[k->j++] = k->off;
 }
 
 /* With a second-order actuator the command-rate check is the actuator's:
@@ -297,6 +454,8 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 		}
 		if (ph == PH_WARM)
 			warm_account(L, rr, &smp, fresh, why);
+		if (ph == PH_WARM && L->cal.on)
+			cal_cycle(L, (long)L->cycles, &smp, fresh);
 		if (ph == PH_WARM && ++L->cycles >= (uint64_t)L->n_warm)
 			atomic_store_explicit(&L->phase, PH_WAIT, memory_order_release);
 		else if (ph == PH_WARM)
@@ -335,6 +494,8 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 	/* one move per cycle: the computer's command, or a ramp step */
 	double cmd = commanded || il->state == FS_LIVE_IDLE || il->state == FS_LIVE_ARMED
 		     ? il->cmd : fs_ilock_command(il, 0);
+	if (il->state == FS_LIVE_IDLE && ph == PH_WARM && L->cal.on)
+		cmd = il->hold + L->cal.off; /* the calibration's steps */
 	if (il->state == FS_LIVE_TRIPPED || il->state == FS_LIVE_SAFE ||
 	    il->state == FS_LIVE_DONE)
 		rec->flags |= FS_REC_F_RAMP;
@@ -497,7 +658,7 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 				L->w_maxF, L->w_maxa), false;
 	double F0 = 0, a0 = 0;
 	if (!L->ops->recorded_tare(L->rig, &F0, &a0)) {
-		long k = L->w_new;
+		long k = L->w_ntare;
 		F0 = L->w_sumF / (double)k;
 		a0 = L->w_suma / (double)k;
 		if (fabs(F0) > l->tare_max_force || fabs(a0) > l->tare_max_accel)
@@ -544,6 +705,94 @@ static fs_status act_model_make(live *L, const fs_config *cfg, fs_error *err)
 				"h = %g s failed", L->h) : FS_OK;
 }
 
+/* live.calibrate's plan and record (calib), made before the loop starts. */
+static fs_status cal_make(live *L, const fs_config *cfg, fs_error *err)
+{
+	calib *k = &L->cal;
+	memset(k, 0, sizeof *k);
+	if (!cfg->live.calibrate)
+		return FS_OK;
+	if (cfg->actuator.kind == FS_ACT_SECOND_ORDER)
+		return fs_error_set(err, FS_ERR_INPUT, "live.calibrate: the warm-up's "
+				    "steps are an ideal actuator's; with actuator.kind "
+				    "second_order measure K_om with flightstand identify "
+				    "(live.kom) instead");
+	k->on = true;
+	k->d = L->ops->delay_samples(L->rig);
+	k->n_ring = (long)ceil(FS_CAL_RING_S / L->h);
+	if (k->n_ring < 8)
+		k->n_ring = 8;
+	/* the step, the ringing, three cancelling steps up to n_ring apart,
+	   and half a ringing's time at hold after them */
+	k->n_rec = 3 + k->d + 3 * k->n_ring + k->n_ring / 2;
+	k->n0 = L->n_warm - (k->n_rec - 2);
+	if (k->n0 - 2 < FS_CAL_TARE_MIN)
+		return fs_error_set(err, FS_ERR_INPUT, "live.calibrate: a warm-up of "
+				    "%ld samples is too short for the tare and the step "
+				    "(it needs %ld at %g Hz); raise live.warmup to %g s",
+				    L->n_warm, k->n_rec + FS_CAL_TARE_MIN, 1 / L->h,
+				    ceil((double)(k->n_rec + FS_CAL_TARE_MIN) * L->h * 1e3) / 1e3);
+	/* a step well inside the rate limit, so that the cancelling ones are
+	   too (they come to about 1.5 of it) */
+	k->A = fmin(0.4 * L->il.step_max, 0.02 * cfg->live.stroke);
+	k->F = calloc(4 * (size_t)k->n_rec, sizeof(double));
+	if (!k->F)
+		return fs_error_set(err, FS_ERR_NOMEM, "live: out of memory");
+	k->a = k->F + k->n_rec;
+	k->xa = k->a + k->n_rec;
+	k->u = k->xa + k->n_rec;
+	k->at[0] = k->at[1] = k->at[2] = -1;
+	k->next = 3; /* none planned yet */
+	return FS_OK;
+}
+
+/* The calibration's last fit and the computer with it (control thread,
+ * the loop holding at hold); false with the refusal when it failed. */
+static bool cal_finish(live *L, fs_live_result *r)
+{
+	calib *k = &L->cal;
+	if (!k->on)
+		return true;
+	r->kom_before = L->cfg_copy.live.kom > 0 ? L->cfg_copy.live.kom
+						 : L->cfg_copy.model.kom;
+	if (!k->fail && k->next < 3)
+		k->fail = "the warm-up ended before the cancelling steps";
+	if (!k->fail && fs_identify_kom(k->F, k->a, k->xa, k->j, L->h, &k->kom,
+					&k->kom_ci, NULL))
+		k->fail = "the force did not answer the steps (no K_om)";
+	if (!k->fail && !(k->kom > 0))
+		k->fail = "the fitted K_om is not positive";
+	if (k->fail)
+		return snprintf(r->refusal, sizeof r->refusal, "calibration "
+				"(live.calibrate): %s", k->fail), false;
+	r->calibrated = true;
+	r->kom_calibrated = k->kom;
+	r->kom_calibrated_ci = k->kom_ci;
+	/* the computer (and the arming check's rig model) with it: its motor
+	   model, and the analog's link, designed for the strut it compensates
+	   (eq. 7.7: K_aO from the motor link and K_om) */
+	fs_model m = L->cfg_copy.model;
+	m.strut_k = k->kom;
+	fs_computer *c = NULL;
+	fs_error e;
+	fs_status st = fs_model_finish(&m, &e);
+	if (!st) {
+		L->cfg_copy.model = m;
+		L->cfg_copy.live.kom = k->kom;
+		st = fs_computer_create(L->cfg, L->h, &c, &e);
+	}
+	if (st ||
+	    fs_computer_set_delay(c, fs_computer_delay(L->comp))) {
+		fs_computer_free(&c);
+		return snprintf(r->refusal, sizeof r->refusal, "calibration "
+				"(live.calibrate): the computer with K_om %g: %.400s",
+				k->kom, e.msg), false;
+	}
+	fs_computer_free(&L->comp);
+	L->comp = c;
+	return true;
+}
+
 static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 		       fs_live_result *r, fs_error *err)
 {
@@ -588,7 +837,7 @@ static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 		return s;
 	fs_ilock_init(&L->il, &cfg->live, L->h);
 	L->last_cmd = cfg->live.hold;
-	if ((s = act_model_make(L, cfg, err)))
+	if ((s = act_model_make(L, cfg, err)) || (s = cal_make(L, cfg, err)))
 		return s;
 	if (o->monitor)
 		fs_monitor_begin(o->monitor, L->h, L->il.hold);
@@ -602,6 +851,8 @@ static void teardown(live *L)
 		L->ops->close(L->rig);
 	L->rig = NULL;
 	fs_computer_free(&L->comp);
+	free(L->cal.F);
+	L->cal.F = NULL;
 	fs_ring_free(&L->ring);
 	free(L->tr.data);
 	L->tr.data = NULL;
@@ -803,7 +1054,8 @@ static fs_status session(live *L, fs_live_result *r, fs_error *err)
 	if (aborted(L)) {
 		snprintf(r->refusal, sizeof r->refusal, "aborted by the operator before arming");
 		atomic_store(&L->phase, PH_STOP);
-	} else if (arm_checks(L, r, &arm_err, &arm_st) && wait_fire(L, r)) {
+	} else if (cal_finish(L, r) && arm_checks(L, r, &arm_err, &arm_st) &&
+		   wait_fire(L, r)) {
 		r->armed = true;
 		stage(L, FS_MON_FIRING);
 		atomic_store_explicit(&L->phase, PH_GO, memory_order_release);

@@ -125,6 +125,12 @@ typedef struct {
 				      |velocity| of the rate check's model of
 				      it (bounded by live.rate_limit), length/s;
 				      NaN for an ideal one                  */
+	bool calibrated;            /* live.calibrate: the warm-up measured K_om,
+				      and the computer fired with it         */
+	double kom_calibrated, kom_calibrated_ci; /* that K_om and its 95 %
+				      half-width, force/length               */
+	double kom_before;          /* the K_om the preset gave (live.kom, else
+				      the strut's)                           */
 	bool have_summary;
 	fs_summary summary;         /* the run metrics of the firing           */
 	bool T_measured;            /* the rig reported the thrust T on every
