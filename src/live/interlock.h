@@ -35,7 +35,8 @@
 	X(FS_TRIP_STROKE, "stroke", "x0 command outside +-live.stroke")            \
 	X(FS_TRIP_RATE, "rate", "x0 command rate above live.rate_limit")           \
 	X(FS_TRIP_OVERRUN, "overrun", "live.overrun_limit consecutive overruns")   \
-	X(FS_TRIP_ABORT, "abort", "operator abort (Ctrl-C or SIGTERM)")
+	X(FS_TRIP_ABORT, "abort", "operator abort (Ctrl-C or SIGTERM)")           \
+	X(FS_TRIP_ABORT_TUI, "abort_tui", "operator abort from the TUI (x, Esc, ! or q)")
 
 typedef enum {
 #define FS_TRIP_ENUM(e, name, text) e,

@@ -116,6 +116,7 @@ struct fs_live {
 	bool seen_abort;
 	/* the requests and what the loop publishes (atomics only) */
 	atomic_bool abort_req, arm_req, fire_req;
+	atomic_int abort_why;  /* the trip an abort records               */
 	atomic_int stage;      /* fs_monitor_stage                          */
 	atomic_int space_wanted; /* untimed loop: waiting for ring room     */
 	sem_t space;           /* ... which the writer's tick posts         */
@@ -477,7 +478,8 @@ static void cycle(live *L, uint64_t n, fs_live_rec *rec)
 		}
 		if (fs_ilock_trip(il, why, (long)n))
 			break;
-		if (aborted && fs_ilock_trip(il, FS_TRIP_ABORT, (long)n))
+		if (aborted && fs_ilock_trip(il, (fs_trip)atomic_load_explicit(&L->abort_why,
+						memory_order_relaxed), (long)n))
 			break;
 		commanded = fire_step(L, rec, fresh, F, a, smp.x_a, (long)n);
 		break;
@@ -1223,6 +1225,7 @@ fs_status fs_live_create(const fs_config *cfg, const fs_live_opts *o, fs_live **
 	atomic_init(&L->phase, PH_WARM);
 	L->seen_phase = PH_WARM;
 	atomic_init(&L->abort_req, false);
+	atomic_init(&L->abort_why, FS_TRIP_ABORT);
 	atomic_init(&L->arm_req, false);
 	atomic_init(&L->fire_req, false);
 	atomic_init(&L->space_wanted, 0);
@@ -1263,6 +1266,15 @@ void fs_live_fire(fs_live *L)
 
 void fs_live_abort(fs_live *L)
 {
+	fs_live_abort_as(L, FS_TRIP_ABORT);
+}
+
+void fs_live_abort_as(fs_live *L, fs_trip why)
+{
+	if (why != FS_TRIP_ABORT_TUI)
+		why = FS_TRIP_ABORT;
+	/* the reason before the request: the loop reads it after it */
+	atomic_store(&L->abort_why, (int)why);
 	atomic_store(&L->abort_req, true); /* the writer's tick relays it */
 }
 

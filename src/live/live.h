@@ -180,6 +180,11 @@ void fs_live_fire(fs_live *s);
  * (FS_LOG_DRAIN_MS). */
 void fs_live_abort(fs_live *s);
 
+/* The same with the trip a firing records: FS_TRIP_ABORT (what
+ * fs_live_abort records: Ctrl-C or SIGTERM) or FS_TRIP_ABORT_TUI (the
+ * operator's abort from the TUI); async-signal-safe as well. */
+void fs_live_abort_as(fs_live *s, fs_trip why);
+
 /* The session's stage now (any thread, never waits). */
 fs_monitor_stage fs_live_get_stage(const fs_live *s);
 

@@ -7,10 +7,14 @@
 # sim --free-run` gives for the same preset (the sim rig runs in lock-step:
 # the same firing whatever the clock does) and the log's path, and
 # `flightstand log` finds all the firing's samples there; a second firing
-# aborted with x trips on abort and ramps to hold (the state and trip
-# lines say so, and the log's reason is abort, its final state safe and
-# its largest command step within the rate limit); a rate whose sampled
-# loop is unstable is refused to arm with the margins' reason on screen.
+# aborted with x trips on the operator's abort from the TUI and ramps to
+# hold (the state and trip lines say so, and the log's reason is
+# abort_tui, not a signal's abort, its final state safe and its largest
+# command step within the rate limit); after arming the status line says
+# armed; a rate whose sampled loop is unstable is refused to arm with the
+# margins' reason on screen.  Before the terminal cases, without tmux: a
+# scripted firing (--keys: 7 c a y f) ends the same way five times (the
+# script waits for the firing after f rather than racing it).
 #
 # The machine running the tests is shared and loaded, so the screen's
 # timing check is turned off (t) and the preset's overrun policy set to
@@ -29,9 +33,31 @@ fi
 FS=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 ROOT=$2
 cd "$ROOT" || exit 2
+
+# --- scripted: after f the script waits for the firing; five runs agree ------
+SCR=$(mktemp -d "${TMPDIR:-/tmp}/fs-tui-live-keys.XXXXXX")
+printf '7\nc\na\ny\nf\nwait\n' >"$SCR/fire.keys"
+firing_box() { sed -n '19,24p' "$1" | python3 -c 'import sys; [print(l.rstrip("\n")[72:99].rstrip()) for l in sys.stdin]'; }
+same=0
+for i in 1 2 3 4 5; do
+	TMPDIR=$SCR "$FS" tui presets/kroeger-ch7-live.yaml --set live.duration=0.2 \
+		--set live.overrun_policy=tolerate --size 100x30 --keys "$SCR/fire.keys" \
+		--dump "$SCR/dump.$i" 2>"$SCR/err.$i" || break
+	firing_box "$SCR/dump.$i" >"$SCR/box.$i"
+	grep -qE "result +done" "$SCR/box.$i" && cmp -s "$SCR/box.1" "$SCR/box.$i" && same=$((same + 1))
+done
+if [ "$same" = 5 ]; then
+	echo "ok - tui live scripted: 7 c a y f fires to the end, 5 of 5 runs the same ($(grep 'x0 p-p' "$SCR/box.1" | tr -s ' '))"
+else
+	echo "not ok - tui live scripted: 5 runs of 7 c a y f end done and the same ($same did)"
+	for i in 1 2 3 4 5; do [ -f "$SCR/box.$i" ] && sed "s/^/#   $i: /" "$SCR/box.$i"; done
+	failed_scripted=1
+fi
+rm -rf "$SCR"
+
 if ! command -v tmux >/dev/null; then
 	echo "ok - tui live tmux: skipped: no tmux"
-	exit 0
+	exit "${failed_scripted:-0}"
 fi
 command -v python3 >/dev/null || { echo "$0: python3 is needed" >&2; exit 2; }
 export LC_ALL=C.UTF-8 # sed and grep count characters (frames, braille)
@@ -98,8 +124,8 @@ fi
 T send-keys -t live a
 wait_for "\(y/n\)" >/dev/null
 T send-keys -t live y
-if wait_for "state +ARMED: f fires" 20; then
-	pass "tui live: y arms: warm-up and arming checks pass, held at the fire gate"
+if wait_for "state +ARMED: f fires" 20 && wait_for "session 1 armed: f fires"; then
+	pass "tui live: y arms: warm-up and arming checks pass, held at the fire gate, the status line says armed"
 else
 	flunk "tui live: y arms and holds at the fire gate" "$(dump_on_fail)"
 fi
@@ -163,18 +189,18 @@ T send-keys -t live y
 wait_for "state +ARMED: f fires" 20 >/dev/null
 T send-keys -t live f
 if wait_for "state +FIRING" 10 && sleep 0.4 && T send-keys -t live x &&
-   wait_for "state +TRIPPED, safe at hold" 10 && wait_for "trip +abort: ramped to hold" &&
+   wait_for "state +TRIPPED, safe at hold" 10 && wait_for "trip +abort_tui: ramped to hold" &&
    wait_for "│abort +TRIPPED"; then
-	pass "tui live: x aborts the second firing: tripped on abort, ramped to hold, safe"
+	pass "tui live: x aborts the second firing: tripped on the TUI's abort, ramped to hold, safe"
 else
 	flunk "tui live: x aborts the second firing with a ramp to hold" "$(dump_on_fail)"
 fi
 log=$(shown_log)
 step=$(python3 -c "print(10 / 20000)") # live.rate_limit / live.rate, in per period
 if [ -n "$log" ] && "$FS" log "$log" --json "$TMP/j" >/dev/null 2>&1 &&
-   [ "$(json_py "d['trips'][0]['reason'], d['state']")" = "abort safe" ] &&
+   [ "$(json_py "d['trips'][0]['reason'], d['state']")" = "abort_tui safe" ] &&
    [ "$(json_py "d['max_cmd_step'] <= $step * (1 + 1e-9)")" = True ]; then
-	pass "tui live: the aborted firing's log says abort, ends safe, never stepped beyond $step in a period"
+	pass "tui live: the aborted firing's log says abort_tui (the operator's abort from the TUI), ends safe, never stepped beyond $step in a period"
 else
 	flunk "tui live: the aborted firing's log says abort and ramp" "path '$log'" \
 		"$(cat "$TMP/j" 2>/dev/null)" "$(dump_on_fail)"
@@ -246,7 +272,7 @@ if wait_for "7 Live" && T send-keys -t live 7 t a && wait_for "\(y/n\)" &&
 	if screen | grep -qE "thread +SCHED_FIFO"; then
 		pass "tui live: no SCHED_FIFO note: skipped: this user is granted SCHED_FIFO"
 	elif screen | grep -qE "thread +normal, SCHED_FIFO refused" &&
-	     wait_for "^ loop thread: " &&
+	     wait_for "loop thread: " &&
 	     screen | sed -n '28,29p' | sed 's/^ //' | tr -d '\n' | grep -q "SCHED_FIFO refused (Operation not permitted)"; then
 		pass "tui live: without SCHED_FIFO the Rig box and the status line say why (a normal thread)"
 	else
@@ -256,4 +282,4 @@ else
 	flunk "tui live: without SCHED_FIFO the screen says why" "$(dump_on_fail)"
 fi
 T send-keys -t live x q
-exit $((failed > 0))
+exit $((failed > 0 || ${failed_scripted:-0}))

@@ -23,13 +23,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "live.h"
 #include "monitor.h"
+#include "sampledloop.h"
 #include "tui.h"
 
-#define LEFT_W 40       /* rig, interlocks, counters                  */
+#define LEFT_W 40       /* rig, interlocks, computer, counters        */
+#define COMP_H 7        /* the Computer box: five lines               */
+#define COUNT_H 8       /* the Counters box: six lines                */
 #define BOTTOM_H 11     /* the latency and summary boxes               */
 #define LAT_W 30
 #define MON_CAPACITY 1024 /* 50 s of samples between two polls at most */
@@ -60,6 +64,7 @@ typedef struct {
 	fs_live *live;
 	fs_config *cfg;
 	bool session_paced;
+	bool fire_sent;         /* f was pressed at the fire gate            */
 	fs_live_result *res;    /* the last session's, once it ended       */
 	fs_status rc;
 	fs_error err;
@@ -75,6 +80,14 @@ typedef struct {
 	double *pts;
 	size_t n_pts, cap_pts;
 	char plot_title[FS_PATH_MAX + 64], plot_lab[3][64];
+	uint64_t warm_overruns; /* overruns before arming (the warm-up's)  */
+	/* the sampled loop of the preset's computer at its rate and delay
+	   (sampledloop.h), made on update, off the loop thread */
+	unsigned long loop_gen;
+	bool have_loop;
+	fs_sampledloop loop;
+	double loop_tc;         /* its critical period, s (NAN: none found) */
+	char loop_err[160];
 } live_state;
 
 /* ------------------------------------------------------- lifecycle */
@@ -95,13 +108,18 @@ static void *live_create(tui_app *app)
 	}
 	snprintf(s->backend, sizeof s->backend, "sim");
 	s->check_timing = true;
+	s->loop_gen = (unsigned long)-1;
 	return s;
 }
 
 static void live_destroy(void *p)
 {
 	live_state *s = p;
-	fs_live_free(&s->live); /* quitting mid-firing: ramp to hold, then go */
+	/* quitting mid-firing: the operator's abort from the TUI, the ramp to
+	   hold, then go */
+	if (s->live)
+		fs_live_abort_as(s->live, FS_TRIP_ABORT_TUI);
+	fs_live_free(&s->live);
 	fs_monitor_free(&s->mon);
 	free(s->pts);
 	free(s->cfg);
@@ -180,11 +198,13 @@ static void arm_confirmed(tui_app *app, void *p)
 		return;
 	}
 	fs_live_arm(s->live);
+	s->fire_sent = false;
 	s->session_paced = o.paced;
 	s->duration_s = firing_duration(s->cfg);
 	s->rate_hz = s->cfg->live.rate_hz;
 	s->stage = FS_MON_OPENING;
 	s->have_last = s->have_note = s->have_result = false;
+	s->warm_overruns = 0;
 	s->n_pts = 0;
 	s->note[0] = '\0';
 	s->sessions++;
@@ -237,6 +257,9 @@ static void drain(tui_app *app, live_state *s)
 	while (s->mon && fs_monitor_pop(s->mon, &m)) {
 		s->last = m;
 		s->have_last = true;
+		/* the warm-up's (the wait at the fire gate is not) */
+		if (m.state == FS_LIVE_IDLE && s->stage <= FS_MON_WARMUP)
+			s->warm_overruns = m.overruns;
 		keep_point(s, &m);
 	}
 	if (s->mon && !s->have_note) {
@@ -244,8 +267,15 @@ static void drain(tui_app *app, live_state *s)
 		if (s->have_note && s->note[0]) /* all of it: the Rig box clips it */
 			tui_msg(app, false, "loop thread: %s", s->note);
 	}
-	if (s->live)
+	if (s->live) {
+		fs_monitor_stage was = s->stage;
 		s->stage = fs_live_get_stage(s->live);
+		if (s->stage == FS_MON_READY && was != FS_MON_READY)
+			tui_msg(app, false, "session %d armed: f fires, x disarms%s%s",
+				s->sessions,
+				s->have_note && s->note[0] ? "; loop thread: " : "",
+				s->have_note ? s->note : "");
+	}
 }
 
 static void ended(tui_app *app, live_state *s)
@@ -260,7 +290,8 @@ static void ended(tui_app *app, live_state *s)
 	else if (!r->armed)
 		tui_msg(app, true, "not fired: %s", r->refusal);
 	else if (r->trips)
-		tui_msg(app, r->trip != FS_TRIP_ABORT, "TRIPPED: %s at t = %.4f s; ramped to hold",
+		tui_msg(app, r->trip != FS_TRIP_ABORT && r->trip != FS_TRIP_ABORT_TUI,
+			"TRIPPED: %s at t = %.4f s; ramped to hold",
 			fs_trip_name(r->trip), r->trip_t_s);
 	else if (s->rc)
 		tui_msg(app, true, "%s", s->err.msg);
@@ -290,13 +321,16 @@ static int live_poll(tui_app *app, void *p)
 
 /* Busy while the session runs (the main loop then polls and redraws),
  * except, in the scripted mode, while it waits for the operator (armed,
- * at the fire gate): the script then sends its next key. */
+ * at the fire gate, f not pressed): the script then sends its next key.
+ * After f the stage stays at the gate until the session's control thread
+ * takes the request, so a script's next key waits for the firing's end
+ * rather than racing it. */
 static bool live_busy(void *p)
 {
 	live_state *s = p;
 	if (!session_live(s))
 		return false;
-	return !s->scripted || fs_live_get_stage(s->live) != FS_MON_READY;
+	return !s->scripted || s->fire_sent || fs_live_get_stage(s->live) != FS_MON_READY;
 }
 
 /* ------------------------------------------------------------- draw */
@@ -414,7 +448,13 @@ static void draw_interlocks(tui_app *app, live_state *s, tui_rect r)
 	const fs_monitor_sample *m = s->have_last ? &s->last : NULL;
 	double h = 1.0 / c->live.rate_hz;
 	for (int t = 1, y = in.y; t < FS_TRIP_COUNT && y < in.y + in.h; t++, y++) {
-		bool tripped = m && m->trip == t;
+		if (t == FS_TRIP_ABORT_TUI) { /* the abort's row holds both */
+			y--;
+			continue;
+		}
+		bool tripped = m && (m->trip == t || (t == FS_TRIP_ABORT &&
+						      m->trip == FS_TRIP_ABORT_TUI));
+		bool warn = false; /* not OK, not tripped */
 		char d[64] = "", a[24], b[24];
 		switch (t) {
 		case FS_TRIP_STALE:
@@ -435,29 +475,68 @@ static void draw_interlocks(tui_app *app, live_state *s, tui_rect r)
 					c->live.rate_limit * h, 2));
 			break;
 		case FS_TRIP_OVERRUN:
-			if (m) snprintf(d, sizeof d, "%llu (%s)", (unsigned long long)m->overruns,
-					c->live.overrun_policy == FS_OVERRUN_TRIP ? "policy trip"
-					: "tolerated");
+			/* overruns in the warm-up refuse arming (timing check) */
+			warn = s->warm_overruns > 0;
+			if (m && warn)
+				snprintf(d, sizeof d, "%llu warm-up",
+					 (unsigned long long)s->warm_overruns);
+			else if (m)
+				snprintf(d, sizeof d, "%llu (%s)", (unsigned long long)m->overruns,
+					 c->live.overrun_policy == FS_OVERRUN_TRIP ? "policy trip"
+					 : "tolerated");
 			break;
 		default: break;
 		}
 		tui_print(y, in.x, 13, 0, "%s", fs_trip_name((fs_trip)t));
 		attr_t at = tripped ? A_BOLD | A_REVERSE | tui_color(app, TUI_C_ERROR)
-			    : tui_color(app, TUI_C_OK);
-		tui_print(y, in.x + 13, 7, at, "%s", tripped ? "TRIPPED" : "OK");
+			    : warn ? A_BOLD | tui_color(app, TUI_C_ERROR) : tui_color(app, TUI_C_OK);
+		tui_print(y, in.x + 13, 7, at, "%s", tripped ? "TRIPPED" : warn ? "NOT OK" : "OK");
 		tui_print(y, in.x + 21, in.w - 21, 0, "%s", d);
 	}
 }
 
+/* A box of rows lines of content in r, or, when r has not the room, its
+ * title and a summary on one line (bold title): false then.  The summary
+ * is the n parts, joined by ", ", as many whole ones as fit: a number is
+ * never cut. */
+static bool box_or_line(tui_app *app, tui_rect r, const char *title, int rows,
+			const char *const *part, int n)
+{
+	if (r.h >= rows + 2) {
+		tui_box(app, r, title);
+		return true;
+	}
+	if (r.h < 1)
+		return false;
+	tui_print(r.y, r.x, r.w, A_BOLD, "%s:", title);
+	int x = (int)strlen(title) + 2, room = r.w - x;
+	char sum[160] = "";
+	size_t used = 0;
+	for (int i = 0; i < n; i++) {
+		size_t l = strlen(part[i]) + (used ? 2 : 0);
+		if ((int)(used + l) > room || used + l >= sizeof sum)
+			break;
+		used += (size_t)snprintf(sum + used, sizeof sum - used, "%s%s",
+					 used ? ", " : "", part[i]);
+	}
+	tui_print(r.y, r.x + x, room, 0, "%s", sum);
+	return false;
+}
+
 static void draw_counters(tui_app *app, live_state *s, tui_rect r)
 {
-	if (r.h < 3)
-		return;
-	tui_box(app, r, "Counters");
-	tui_rect in = tui_inner(r);
 	const fs_monitor_sample *m = s->have_last ? &s->last : NULL;
-	int y = in.y, end = in.y + in.h;
 	unsigned long long z = 0;
+	char p[4][40];
+	snprintf(p[0], sizeof p[0], "lost %llu", m ? (unsigned long long)m->lost : z);
+	snprintf(p[1], sizeof p[1], "late %llu", m ? (unsigned long long)m->late : z);
+	snprintf(p[2], sizeof p[2], "overruns %llu", m ? (unsigned long long)m->overruns : z);
+	snprintf(p[3], sizeof p[3], "%llu cycles", m ? (unsigned long long)m->records : z);
+	const char *const part[4] = {p[0], p[1], p[2], p[3]};
+	if (!box_or_line(app, r, "Counters", COUNT_H - 2, part, 4))
+		return;
+	tui_rect in = tui_inner(r);
+	int y = in.y, end = in.y + in.h;
 	if (y < end)
 		row(y++, in.x, in.w, 0, "cycles", "%llu", m ? (unsigned long long)m->records : z);
 	if (y < end)
@@ -478,6 +557,121 @@ static void draw_counters(tui_app *app, live_state *s, tui_rect r)
 	if (y < end)
 		row(y++, in.x, in.w, 0, "monitor", "%zu points, %llu dropped", s->n_pts,
 		    m ? (unsigned long long)m->dropped : z);
+}
+
+/* "N min" / "N h" / "N d" since the time stamp t (s since 1970 UTC). */
+static const char *age_text(char *b, size_t n, double t)
+{
+	double age = difftime(time(NULL), (time_t)t);
+	if (age < 5400)
+		snprintf(b, n, "%.0f min ago", fmax(age, 0) / 60);
+	else if (age < 172800)
+		snprintf(b, n, "%.0f h ago", age / 3600);
+	else
+		snprintf(b, n, "%.0f d ago", age / 86400);
+	return b;
+}
+
+/* The computer in use, what it knows of the rig (identified or
+ * calibrated, with its age) and the sampled loop it closes. */
+static void draw_computer(tui_app *app, live_state *s, tui_rect r)
+{
+	const fs_config *c = session_live(s) || s->have_result ? s->cfg : &app->cfg;
+	const fs_live_result *res = s->res;
+	bool cal = s->have_result && !session_live(s) && res->calibrated;
+	char b[24], b2[24], b3[32], p[3][48];
+	const char *who = fs_live_computer_names[c->live.computer];
+	double kom = cal ? res->kom_calibrated : c->live.kom > 0 ? c->live.kom : c->model.kom;
+	bool ident = c->live.identified > 0;
+	snprintf(p[0], sizeof p[0], "%s", who);
+	snprintf(p[1], sizeof p[1], "rho %s", s->have_loop ? tui_num(b2, sizeof b2,
+		 s->loop.rho, 6) : "-");
+	snprintf(p[2], sizeof p[2], "K_om %s%s", tui_num(b, sizeof b, kom, 6),
+		 cal ? " calibrated" : ident ? " identified" : "");
+	const char *const part[3] = {p[0], p[1], p[2]};
+	if (!box_or_line(app, r, "Computer", COMP_H - 2, part, 3))
+		return;
+	tui_rect in = tui_inner(r);
+	int y = in.y, end = in.y + in.h;
+	if (y < end)
+		row(y++, in.x, in.w, 0, "computer", "%s, delay %ld%s", who,
+		    c->live.delay_samples, c->live.calibrate ? ", calibrates" : "");
+	if (y < end) {
+		if (cal)
+			row(y++, in.x, in.w, 0, "K_om", "%s calibrated", tui_num(b, sizeof b, kom, 6));
+		else if (c->live.kom > 0 && ident)
+			row(y++, in.x, in.w, 0, "K_om", "%s ident. %s", tui_num(b, sizeof b, kom, 6),
+			    age_text(b3, sizeof b3, c->live.identified));
+		else
+			row(y++, in.x, in.w, 0, "K_om", "%s %s", tui_num(b, sizeof b, kom, 6),
+			    c->live.kom > 0 ? "(live.kom)" : "strut, not ident.");
+	}
+	if (y < end) {
+		if (c->actuator.kind == FS_ACT_SECOND_ORDER)
+			row(y++, in.x, in.w, 0, "servo", "%s Hz, zeta %s%s%s",
+			    tui_num(b, sizeof b, c->actuator.bandwidth_hz, 4),
+			    tui_num(b2, sizeof b2, c->actuator.zeta, 3), ident ? ", " : "",
+			    ident ? age_text(b3, sizeof b3, c->live.identified) : "");
+		else
+			row(y++, in.x, in.w, 0, "servo", "ideal actuator");
+	}
+	if (s->loop_err[0]) {
+		if (y < end)
+			row(y++, in.x, in.w, tui_color(app, TUI_C_ERROR), "loop", "%s", s->loop_err);
+		return;
+	}
+	if (y < end && s->have_loop)
+		row(y++, in.x, in.w, A_BOLD | tui_color(app, s->loop.stable ? TUI_C_OK
+		    : TUI_C_ERROR), "poles", "%s +-%sj rad/s",
+		    tui_num(b, sizeof b, s->loop.pole_re, 4), tui_num(b2, sizeof b2,
+		    fabs(s->loop.pole_im), 4));
+	if (y < end && s->have_loop) {
+		tui_num(b3, sizeof b3, s->loop.rho, 6);
+		if (isfinite(s->loop_tc))
+			row(y++, in.x, in.w, 0, "critical", "%s Hz, rho %s",
+			    tui_num(b, sizeof b, 1 / s->loop_tc, 4), b3);
+		else
+			row(y++, in.x, in.w, 0, "critical", "%s, rho %s", s->loop.stable
+			    ? "below 10 Hz" : "above live.rate", b3);
+	}
+}
+
+/* The sampled loop of the preset's computer at live.rate and
+ * live.delay_samples (sampledloop.h) and its critical period: the first
+ * unstable period of a geometric scan from that period to 0.1 s (24
+ * steps; the loop need not lose stability only once), then bisection to
+ * 1 %.  On the TUI's thread when the preset changed: never the loop's. */
+static void live_update(tui_app *app, void *p)
+{
+	live_state *s = p;
+	if (s->loop_gen == app->gen)
+		return;
+	s->loop_gen = app->gen;
+	const fs_config *c = &app->cfg;
+	double h = 1 / c->live.rate_hz;
+	long d = c->live.delay_samples;
+	fs_error err;
+	s->have_loop = false;
+	s->loop_err[0] = '\0';
+	s->loop_tc = NAN;
+	if (fs_sampledloop_eval(c, h, d, &s->loop, &err)) {
+		snprintf(s->loop_err, sizeof s->loop_err, "%.150s", err.msg);
+		return;
+	}
+	s->have_loop = true;
+	double lo = h, tc;
+	for (int i = 1; s->loop.stable && i <= 24; i++) {
+		double hi = h * pow(0.1 / h, i / 24.0);
+		fs_sampledloop r;
+		if (fs_sampledloop_eval(c, hi, d, &r, &err))
+			return;
+		if (!r.stable) {
+			if (fs_sampledloop_critical(c, d, lo, hi, 1e-2, &tc, &err) == FS_OK)
+				s->loop_tc = tc;
+			return;
+		}
+		lo = hi;
+	}
 }
 
 static void draw_strip(tui_app *app, live_state *s, tui_rect r, int col,
@@ -526,7 +720,7 @@ static void draw_latency(tui_app *app, live_state *s, tui_rect r)
 	for (int k = 0; m && k < FS_MONITOR_LAT_BINS; k++)
 		if (m->lat_bin[k] > top)
 			top = m->lat_bin[k];
-	int bar_w = in.w - 16;
+	int bar_w = in.w - 17;
 	for (int k = 0; k < FS_MONITOR_LAT_BINS && k < in.h; k++) {
 		char lab[48];
 		if (k == 0)
@@ -547,7 +741,7 @@ static void draw_latency(tui_app *app, live_state *s, tui_rect r)
 			else
 				tui_put_wc(y, in.x + 8 + i, L'█', tui_color(app, TUI_C_S4));
 		}
-		tui_print(y, in.x + in.w - 7, 7, 0, "%7llu", (unsigned long long)n);
+		tui_print(y, in.x + in.w - 8, 7, 0, "%7llu", (unsigned long long)n);
 	}
 }
 
@@ -625,13 +819,24 @@ static void draw_summary(tui_app *app, live_state *s, tui_rect r)
 static void live_draw(tui_app *app, void *p, tui_rect r)
 {
 	live_state *s = p;
-	int lw = LEFT_W, rig_h = 9, il_h = FS_TRIP_COUNT + 1;
+	/* the left column: the Rig and the Interlocks (every interlock but
+	   the TUI's abort, which shares the abort's row) in full, then the
+	   Computer and the Counters, each a one-line summary when the
+	   column has not the room for its box */
+	int lw = LEFT_W, rig_h = 9, il_h = FS_TRIP_COUNT;
+	int left = r.h - rig_h - il_h;
+	int comp_h = left >= COMP_H + 1 ? COMP_H : left > 0 ? 1 : 0;
+	int cnt_h = left - comp_h;
 	tui_rect rig = {r.y, r.x, rig_h, lw};
 	tui_rect il = {r.y + rig_h, r.x, il_h, lw};
-	tui_rect cnt = {r.y + rig_h + il_h, r.x, r.h - rig_h - il_h, lw};
+	tui_rect comp = {r.y + rig_h + il_h, r.x, comp_h, lw};
+	tui_rect cnt = {r.y + rig_h + il_h + comp_h, r.x, cnt_h, lw};
 	draw_rig(app, s, rig);
 	draw_interlocks(app, s, il);
-	draw_counters(app, s, cnt);
+	if (comp_h > 0)
+		draw_computer(app, s, comp);
+	if (cnt_h > 0)
+		draw_counters(app, s, cnt);
 	int rx = r.x + lw + 1, rw = r.w - lw - 1;
 	int bh = r.h > 2 * BOTTOM_H ? BOTTOM_H : r.h / 2;
 	int lat_w = rw - LAT_W >= 28 ? LAT_W : rw / 2; /* 80 columns: halves */
@@ -676,6 +881,7 @@ static int live_action(tui_app *app, void *p, tui_action a)
 	case ACT_FIRE:
 		if (live && fs_live_get_stage(s->live) == FS_MON_READY) {
 			fs_live_fire(s->live);
+			s->fire_sent = true;
 			tui_msg(app, false, "fire: ignition");
 		} else if (live) {
 			tui_msg(app, true, "not armed yet: %s", fs_monitor_stage_name(s->stage));
@@ -688,7 +894,7 @@ static int live_action(tui_app *app, void *p, tui_action a)
 			tui_msg(app, true, "nothing to abort");
 			break;
 		}
-		fs_live_abort(s->live);
+		fs_live_abort_as(s->live, FS_TRIP_ABORT_TUI);
 		tui_msg(app, false, "ABORT: the command ramps to hold at %g %s/s",
 			s->cfg->live.rate_limit, tui_unit(s->cfg, "length"));
 		break;
@@ -770,6 +976,7 @@ const tui_screen_ops tui_screen_live = {
 	.name = "Live",
 	.create = live_create,
 	.destroy = live_destroy,
+	.update = live_update,
 	.draw = live_draw,
 	.action = live_action,
 	.edit_done = live_edit_done,
