@@ -139,7 +139,7 @@ static const fs_field fields[] = {
 	ROW("live.stroke", POS, live.stroke, 0.25, "length", "limit of |x0 command|", .range = "> 0"),
 	ROW("live.kom", NONNEG, live.kom, 0, "force/length", "the stand computer's strut stiffness K_om (flightstand identify writes it; 0: the strut's)", .save_if_set = true),
 	ROW("live.identified", NONNEG, live.identified, 0, "s", "when flightstand identify measured the rig, seconds since 1970 UTC (0: never)", .save_if_set = true),
-	ROW("live.calibrate", BOOL, live.calibrate, 0, "", "estimate K_om again in every warm-up (a small step at hold, its ringing cancelled) and fire with it"),
+	ROW("live.calibrate", BOOL, live.calibrate, 0, "", "estimate K_om again in every warm-up (a small step at hold, its ringing cancelled) and fire with it", .save_if_set = true),
 	ROW("live.velocity_limit", POS, live.velocity_limit, 15, "length/s", "the sim rig's second-order actuator trips above this |velocity| (MB 30-15: 15 in/s)", .range = "> 0"),
 	ROW("live.rate_limit", POS, live.rate_limit, 10, "length/s", "limit of |dx0/dt|, and the trip's ramp rate", .range = "> 0"),
 	ROW("live.hold", NUM, live.hold, 0, "length", "the safe hold position, inside the stroke"),
