@@ -43,7 +43,7 @@ check "src and ui: no backend's ops compared or named outside the registry's use
 for f in ui/cli/cmd_live.c ui/tui/screen_live.c; do
 	missing=""
 	for call in fs_live_create fs_live_start fs_live_arm fs_live_fire fs_live_abort fs_live_wait fs_live_get_result fs_live_free; do
-		grep -q "$call(" "$f" || missing="$missing $call"
+		grep -qE "$call(_as)?\(" "$f" || missing="$missing $call" # fs_live_abort_as counts as the abort
 	done
 	grep -q "fs_live_run(" "$f" && missing="$missing (calls fs_live_run)"
 	if [ -z "$missing" ]; then pass "$f drives the session handle (create, start, arm, fire, abort, wait, result, free)"
