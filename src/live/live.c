@@ -757,7 +757,7 @@ static bool cal_finish(live *L, fs_live_result *r)
 		return true;
 	r->kom_before = L->cfg_copy.live.kom > 0 ? L->cfg_copy.live.kom
 						 : L->cfg_copy.model.kom;
-	if (!k->fail && k->next < 3)
+	if (!k->fail && (k->at[0] < 0 || k->next < 3))
 		k->fail = "the warm-up ended before the cancelling steps";
 	if (!k->fail && fs_identify_kom(k->F, k->a, k->xa, k->j, L->h, &k->kom,
 					&k->kom_ci, NULL))
