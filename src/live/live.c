@@ -50,10 +50,11 @@ typedef struct fs_live live;
  * of the warm-up, after the tare, a step of the command at hold, the
  * motor's free ringing on the strut recorded, K_om fitted (identify.h's
  * method), the ringing cancelled by three steps that bring the command
- * back to hold, and K_om fitted again over the whole record.  The loop
+ * back to hold, what is left of it recorded and cancelled again by three
+ * more (summing to nothing), and K_om fitted again over the whole record.  The loop
  * thread runs the steps, the record and the first fit in preallocated
  * buffers; the control thread the last fit and the computer with it. */
-#define FS_CAL_RING_S 0.01   /* free ringing recorded after the step      */
+#define FS_CAL_RING_S 0.005  /* free ringing recorded before each plan    */
 #define FS_CAL_TARE_MIN 8    /* warm-up samples before it, for the tare   */
 
 typedef struct {
@@ -71,6 +72,11 @@ typedef struct {
 	long at[3];          /* the cancelling steps: warm-up cycles, sizes  */
 	double step[3];
 	int next;            /* the next of them                            */
+	int round;           /* the plan made last: 0 none, 1, 2           */
+	bool done1;          /* the first three steps were made             */
+	long plan2, j2;      /* the second plan's cycle, its ringing's start */
+	double th;           /* omega h of the ringing (the first plan's)   */
+	long m;              /* the steps' spacing, samples                 */
 	const char *fail;    /* why it failed (static text), or NULL        */
 	double k1;           /* the first fit (for the cancelling)          */
 	double kom, kom_ci;  /* the last fit                                */
@@ -248,33 +254,33 @@ static void arm(live *L, uint64_t n)
  *   D1 + D2 + D3 = -A.
  * cos(theta) from the ringing's own recurrence F_{k+1} + F_{k-1} =
  * 2 cos(theta) F_k (no mass needed), p by least squares over it. */
-static void cal_plan(live *L, long c, long nj)
+static const char *cal_plan(live *L, long c, long nj, long j1, double b3, bool first)
 {
 	calib *k = &L->cal;
-	long j1 = 3 + k->d, jc = nj - 1; /* the free ringing, by record index */
-	if (fs_identify_kom(k->F, k->a, k->xa, nj, L->h, &k->k1, NULL, NULL) ||
-	    !(k->k1 > 0)) {
-		k->fail = "the force did not answer the step (no K_om)";
-		return;
+	long jc = nj - 1; /* the free ringing, j1 .. jc by record index */
+	if (first) {
+		if (fs_identify_kom(k->F, k->a, k->xa, nj, L->h, &k->k1, NULL, NULL) ||
+		    !(k->k1 > 0))
+			return "the force did not answer the step (no K_om)";
+		double num = 0, den = 0;
+		for (long q = j1 + 1; q < jc; q++) {
+			num += k->F[q] * (k->F[q + 1] + k->F[q - 1]);
+			den += 2 * k->F[q] * k->F[q];
+		}
+		double ct = den > 0 ? num / den : NAN;
+		if (!(ct > -1 && ct < 1))
+			return "the motor's ringing on the strut was not found";
+		k->th = acos(ct);
+		k->m = lround(0.5 * 3.14159265358979323846 / k->th);
+		if (k->m < 1)
+			k->m = 1;
+		if (k->m > k->n_ring)
+			return "the ringing is too slow for the warm-up";
 	}
-	double num = 0, den = 0;
-	for (long q = j1 + 1; q < jc; q++) {
-		num += k->F[q] * (k->F[q + 1] + k->F[q - 1]);
-		den += 2 * k->F[q] * k->F[q];
-	}
-	double ct = den > 0 ? num / den : NAN;
-	if (!(ct > -1 && ct < 1)) {
-		k->fail = "the motor's ringing on the strut was not found";
-		return;
-	}
-	double th = acos(ct);
-	long m = lround(0.5 * 3.14159265358979323846 / th);
-	if (m < 1)
-		m = 1;
-	if (c + 2 * m >= L->n_warm) {
-		k->fail = "the ringing is too slow for the warm-up";
-		return;
-	}
+	double th = k->th;
+	long m = k->m;
+	if (c + 2 * m >= L->n_warm)
+		return "the ringing is too slow for the warm-up";
 	/* p = pr + i pi at t_c: r_q = pr cos(theta tau) - pi sin(theta tau) */
 	double scc = 0, sss = 0, scs = 0, sc = 0, ss = 0;
 	for (long q = j1; q <= jc; q++) {
@@ -287,30 +293,23 @@ static void cal_plan(live *L, long c, long nj)
 		ss -= r * sq;
 	}
 	double dt = scc * sss - scs * scs;
-	if (!(fabs(dt) > 0)) {
-		k->fail = "the motor's ringing on the strut was not found";
-		return;
-	}
+	if (!(fabs(dt) > 0))
+		return "the motor's ringing on the strut was not found";
 	double pr = (sc * sss + ss * scs) / dt, pi = (ss * scc + sc * scs) / dt;
 	double ang = th * (double)(2 * m + k->d), phi = th * (double)m;
 	double br = pr * cos(ang) - pi * sin(ang), bi = pr * sin(ang) + pi * cos(ang);
 	/* [cos 2phi, cos phi, 1; sin 2phi, sin phi, 0; 1, 1, 1] D = [br; bi; -A] */
 	double a11 = cos(2 * phi), a12 = cos(phi), a21 = sin(2 * phi), a22 = sin(phi);
 	double det = a11 * a22 - a12 * a21 + a21 - a22;
-	if (!(fabs(det) > 1e-6)) {
-		k->fail = "the cancelling steps are not determined at this rate";
-		return;
-	}
-	double b3 = -k->A;
+	if (!(fabs(det) > 1e-6))
+		return "the cancelling steps are not determined at this rate";
 	/* Cramer's rule */
 	double D1 = (br * a22 - a12 * bi + bi - a22 * b3) / det;
 	double D2 = (a11 * bi - br * a21 + a21 * b3 - bi) / det;
 	double D3 = b3 - D1 - D2;
 	double lim = L->il.step_max;
-	if (!(fabs(D1) <= lim && fabs(D2) <= lim && fabs(D3) <= lim)) {
-		k->fail = "the cancelling steps would pass live.rate_limit";
-		return;
-	}
+	if (!(fabs(D1) <= lim && fabs(D2) <= lim && fabs(D3) <= lim))
+		return "the cancelling steps would pass live.rate_limit";
 	k->at[0] = c;
 	k->at[1] = c + m;
 	k->at[2] = c + 2 * m;
@@ -318,6 +317,7 @@ static void cal_plan(live *L, long c, long nj)
 	k->step[1] = D2;
 	k->step[2] = D3;
 	k->next = 0;
+	return NULL;
 }
 
 /* One warm-up cycle of the calibration (loop thread): records, plans,
@@ -347,12 +347,25 @@ static void cal_cycle(live *L, long n, const fs_rig_sample *smp, bool fresh)
 	}
 	if (n == k->n0)
 		k->off = k->A;
-	if (n == k->n0 + k->d + 1 + k->n_ring)
-		cal_plan(L, n, k->j + 1);
+	if (n == k->n0 + k->d + 1 + k->n_ring) {
+		k->fail = cal_plan(L, n, k->j + 1, 3 + k->d, -k->A, true);
+		k->round = 1;
+		/* the second plan: n_ring samples of what is left, once the
+		   last step acts */
+		k->plan2 = n + 2 * k->m + k->d + 1 + k->n_ring;
+		k->j2 = k->j + 2 * k->m + k->d + 1;
+	}
+	if (!k->fail && k->round == 1 && k->done1 && n == k->plan2 &&
+	    n + 2 * k->m < L->n_warm && k->j < k->n_rec) {
+		/* a failure here only leaves the first cancelling's rest */
+		k->round = cal_plan(L, n, k->j + 1, k->j2, 0.0, false) ? 1 : 2;
+	}
 	if (!k->fail && k->next < 3 && n == k->at[k->next]) {
 		k->off += k->step[k->next++];
-		if (k->next == 3)
+		if (k->next == 3) {
 			k->off = 0; /* back at hold, exactly */
+			k->done1 = true;
+		}
 	}
 	if (k->j < k->n_rec)
 		k->u[k->j++] = k->off;
@@ -725,8 +738,8 @@ static fs_status cal_make(live *L, const fs_config *cfg, fs_error *err)
 	if (k->n_ring < 8)
 		k->n_ring = 8;
 	/* the step, the ringing, three cancelling steps up to n_ring apart,
-	   and half a ringing's time at hold after them */
-	k->n_rec = 3 + k->d + 3 * k->n_ring + k->n_ring / 2;
+	   twice, and half a ringing's time at hold after them */
+	k->n_rec = 5 + 2 * k->d + 6 * k->n_ring + k->n_ring / 2;
 	k->n0 = L->n_warm - (k->n_rec - 2);
 	if (k->n0 - 2 < FS_CAL_TARE_MIN)
 		return fs_error_set(err, FS_ERR_INPUT, "live.calibrate: a warm-up of "
@@ -757,7 +770,7 @@ static bool cal_finish(live *L, fs_live_result *r)
 		return true;
 	r->kom_before = L->cfg_copy.live.kom > 0 ? L->cfg_copy.live.kom
 						 : L->cfg_copy.model.kom;
-	if (!k->fail && (k->at[0] < 0 || k->next < 3))
+	if (!k->fail && (!k->done1 || k->next < 3))
 		k->fail = "the warm-up ended before the cancelling steps";
 	if (!k->fail && fs_identify_kom(k->F, k->a, k->xa, k->j, L->h, &k->kom,
 					&k->kom_ci, NULL))
