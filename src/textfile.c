@@ -135,6 +135,8 @@ fs_status fs_text_load(const char *path, size_t max_bytes, char **buf,
 				 "expected a preset or model file", path, max_bytes);
 	fclose(fp);
 	if (!s)
+		b[n] = '\0'; /* strspn below reads up to it */
+	if (!s)
 		s = fs_text_check(b, n, path, err);
 	if (!s && n == strspn(b, " \t\r\n"))
 		s = at(err, path, 1, 1, "empty file; expected a YAML mapping");
