@@ -121,6 +121,16 @@ typedef struct {
 	double margins_rho;         /* the sampled loop's spectral radius     */
 	double margins_growth_per_s; /* ln(rho) / T, 1/s                      */
 	double max_cmd_step;        /* largest |x0_cmd change| in one period  */
+	double max_act_speed;       /* a second-order actuator: the largest
+				      |velocity| of the rate check's model of
+				      it (bounded by live.rate_limit), length/s;
+				      NaN for an ideal one                  */
+	bool calibrated;            /* live.calibrate: the warm-up measured K_om,
+				      and the computer fired with it         */
+	double kom_calibrated, kom_calibrated_ci; /* that K_om and its 95 %
+				      half-width, force/length               */
+	double kom_before;          /* the K_om the preset gave (live.kom, else
+				      the strut's)                           */
 	bool have_summary;
 	fs_summary summary;         /* the run metrics of the firing           */
 	bool T_measured;            /* the rig reported the thrust T on every
@@ -169,6 +179,11 @@ void fs_live_fire(fs_live *s);
  * on it within a cycle, the control thread within one log-writer drain
  * (FS_LOG_DRAIN_MS). */
 void fs_live_abort(fs_live *s);
+
+/* The same with the trip a firing records: FS_TRIP_ABORT (what
+ * fs_live_abort records: Ctrl-C or SIGTERM) or FS_TRIP_ABORT_TUI (the
+ * operator's abort from the TUI); async-signal-safe as well. */
+void fs_live_abort_as(fs_live *s, fs_trip why);
 
 /* The session's stage now (any thread, never waits). */
 fs_monitor_stage fs_live_get_stage(const fs_live *s);
