@@ -5,10 +5,6 @@
 # in every screen and its help drawn at sizes from 80x24 up, braille and
 # --ascii; and it does find the cuts put into copies of a golden on purpose.
 #
-# The Live screen's goldens (live*.txt) and the Live screen are left out
-# of the scan for now: its histogram's counts end at its box's border, and
-# some of its text does at 90x28 (seen beside its help).
-#
 # usage: tests/tui/test_scan_cuts.sh path/to/flightstand SOURCE_ROOT
 # Prints "ok - NAME" / "not ok - NAME"; exits 1 if any failed.
 set -u
@@ -38,7 +34,7 @@ flunk() {
 goldens=()
 for g in "$DIR"/golden/*.txt "$DIR"/mc/*.txt; do
 	case $(basename "$g") in
-	live*.txt | tabbar.txt) continue ;;
+	tabbar.txt) continue ;;
 	esac
 	goldens+=("$g")
 done
@@ -70,12 +66,12 @@ check_finds "a number cut with the mark" "$TMP/mark.txt" \
 check_finds "a number run into an --ascii border" "$TMP/ascii.txt" \
 	"ascii.txt:3:[0-9]+: '12' runs into the box's border"
 
-# 3. every screen of the tab bar but Live, and its help, at sizes from
+# 3. every screen of the tab bar, and its help, at sizes from
 # 80x24 up, and beside the tour's panel at 80x24 and 120x40 (the screens'
 # digits read from the tab bar, so a new screen is scanned too)
 printf 'q\n' >"$TMP/bar.keys"
 "$FS" tui presets/kroeger-ch7.yaml --size 200x60 --keys "$TMP/bar.keys" --dump "$TMP/bar.txt" </dev/null
-screens=$(head -n 1 "$TMP/bar.txt" | grep -oE ' [1-9] [A-Za-z]+' | grep -v ' Live$' | awk '{print $1}' | tr '\n' ' ')
+screens=$(head -n 1 "$TMP/bar.txt" | grep -oE ' [1-9] [A-Za-z]+' | awk '{print $1}' | tr '\n' ' ')
 screens=$(echo $screens)
 sizes="80x24 81x25 90x28 100x30 120x40 132x43 160x50 200x60"
 n=0

@@ -387,8 +387,10 @@ static void row(int y, int x, int w, attr_t a, const char *label, const char *fm
 	va_start(ap, fmt);
 	vsnprintf(v, sizeof v, fmt, ap);
 	va_end(ap);
-	tui_print(y, x, 10, 0, "%s", label);
-	tui_print(y, x + 10, w - 10, a, "%s", v);
+	/* labels of up to 7 letters in 9 columns; the value keeps a blank
+	   column before the box's border, so nothing reads as cut */
+	tui_print(y, x, 9, 0, "%s", label);
+	tui_print(y, x + 9, w - 10, a, "%s", v);
 }
 
 static void draw_rig(tui_app *app, live_state *s, tui_rect r)
@@ -429,7 +431,7 @@ static void draw_rig(tui_app *app, live_state *s, tui_rect r)
 		    s->check_timing ? "on" : "OFF");
 	if (y < end) {
 		const char *lp = session_live(s) || s->have_result ? s->log_path : s->log;
-		int room = in.w - 10 - 5, n = (int)strlen(lp);
+		int room = in.w - 10 - 5, n = (int)strlen(lp); /* as row() leaves it */
 		if (!*lp)
 			row(y++, in.x, in.w, 0, "log", "new file in $TMPDIR  (l)");
 		else if (n <= room)
@@ -780,7 +782,7 @@ static void draw_summary(tui_app *app, live_state *s, tui_rect r)
 		if (session_live(s) && y < end)
 			tui_print(y++, in.x, in.w, A_BOLD, "%s", fs_monitor_stage_name(s->stage));
 		for (size_t i = 0; i < sizeof idle / sizeof idle[0] && y < end; i++)
-			tui_print(y++, in.x, in.w, 0, "%s", idle[i]);
+			tui_print(y++, in.x, in.w - 1, 0, "%s", idle[i]); /* a blank before the border */
 		return;
 	}
 	const fs_config *c = s->cfg;
