@@ -104,9 +104,16 @@ why=""
 if [ -z "$why" ]; then pass "log: a file that is not a log exits 2"; else flunk "log: not a log" "$why"; fi
 
 # --- SIGTERM during a firing: the operator's abort, exit 4
-"$FS" live $P --backend sim --free-run --duration 600 --json "$TMP/j" >"$TMP/out" 2>"$TMP/err" &
+"$FS" live $P --backend sim --free-run --duration 600 --json "$TMP/j" --log "$TMP/t.log" \
+	>"$TMP/out" 2>"$TMP/err" &
 pid=$!
-sleep 1
+# once the firing runs: the log past 4 MB (as the SIGKILL case below), not
+# after a fixed second, which under load can still be the warm-up (a
+# signal there ends the warm-up: exit 5, not a firing's trip)
+for ((i = 0; i < 3000 * ${FS_TIMEOUT_MULT:-1}; i++)); do
+	[ "$(stat -c %s "$TMP/t.log" 2>/dev/null || echo 0)" -ge 4000000 ] && break
+	sleep 0.02
+done
 kill -TERM $pid
 wait $pid
 rc=$?
