@@ -217,6 +217,7 @@ typedef struct {
 typedef struct {
 	int a, b;         /* indices into params                            */
 	double rho;       /* correlation of the normal scores               */
+	int line, col;    /* in the preset, for messages; 0 if unknown      */
 } fs_unc_corr;
 
 typedef struct {

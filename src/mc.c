@@ -325,6 +325,14 @@ size_t fs_mc_n_failed(const fs_mc *mc)
 	return k;
 }
 
+const char *fs_mc_first_error(const fs_mc *mc)
+{
+	for (size_t i = 0; i < mc->n; i++)
+		if (mc->errors[i])
+			return mc->errors[i];
+	return NULL;
+}
+
 /* ---------------------------------------------------------- statistics */
 
 /* The finite values of metric m over finished samples, in index order,

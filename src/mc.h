@@ -78,6 +78,8 @@ bool fs_mc_done(const fs_mc *mc, size_t i);
 const char *fs_mc_error(const fs_mc *mc, size_t i);      /* NULL if none */
 size_t fs_mc_n_done(const fs_mc *mc);
 size_t fs_mc_n_failed(const fs_mc *mc);  /* samples whose run failed */
+/* The error of the lowest-numbered sample that failed; NULL if none did. */
+const char *fs_mc_first_error(const fs_mc *mc);
 /* The distribution of parameter p as resolved (uncertainty.h). */
 const fs_unc_dist *fs_mc_dist(const fs_mc *mc, int p);
 

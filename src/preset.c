@@ -841,6 +841,7 @@ static fs_status read_unc_corr(const yctx *y, struct fy_node *item, int i,
 	char path[64];
 	snprintf(path, sizeof path, "uncertainty.correlations[%d]", i);
 	fs_unc_corr *k = &c->uncertainty.corr[i];
+	node_pos(item, &k->line, &k->col);
 	fs_status st = need_map(y, item, item, path);
 	if (st || (st = check_keys(y, item, path, keys)))
 		return st;
@@ -869,6 +870,16 @@ static fs_status read_unc_corr(const yctx *y, struct fy_node *item, int i,
 		return yerr(y, fy_node_mapping_lookup_by_string(item, "rho", FY_NT),
 			    "%s: expected a correlation strictly between -1 and 1 "
 			    "(got %g)", sub, k->rho);
+	for (int j = 0; j < i; j++) { /* one pair, two values: which is meant? */
+		const fs_unc_corr *o = &c->uncertainty.corr[j];
+		if (((o->a == k->a && o->b == k->b) || (o->a == k->b && o->b == k->a)) &&
+		    o->rho != k->rho)
+			return yerr(y, item, "%s: %s with %s has rho %g here and %g in "
+				    "uncertainty.correlations[%d] at line %d; give each "
+				    "pair once", path, c->uncertainty.params[k->a].path,
+				    c->uncertainty.params[k->b].path, k->rho, o->rho, j,
+				    o->line);
+	}
 	return FS_OK;
 }
 

@@ -140,31 +140,50 @@ static fs_status resolve(const fs_unc_param *p, const fs_config *cfg,
 	return FS_OK;
 }
 
-static fs_status factor(fs_unc_sampler *s, const fs_unc_spec *spec,
-			fs_error *err)
+/* The correlation matrix of the first m correlations, Cholesky-factored in
+ * place; false when it is not positive definite. */
+static bool chol_first(gsl_matrix *r, const fs_unc_spec *spec, int m)
 {
-	int n = s->dim;
-	gsl_matrix *r = gsl_matrix_alloc((size_t)n, (size_t)n);
-	if (!r)
-		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
 	gsl_matrix_set_identity(r);
-	for (int k = 0; k < spec->n_corr; k++) {
+	for (int k = 0; k < m; k++) {
 		gsl_matrix_set(r, (size_t)spec->corr[k].a, (size_t)spec->corr[k].b,
 			       spec->corr[k].rho);
 		gsl_matrix_set(r, (size_t)spec->corr[k].b, (size_t)spec->corr[k].a,
 			       spec->corr[k].rho);
 	}
-	int rc = gsl_linalg_cholesky_decomp1(r);
-	for (int i = 0; !rc && i < n; i++)
+	return gsl_linalg_cholesky_decomp1(r) == 0;
+}
+
+static fs_status factor(fs_unc_sampler *s, const fs_unc_spec *spec,
+			const fs_config *cfg, fs_error *err)
+{
+	int n = s->dim;
+	gsl_matrix *r = gsl_matrix_alloc((size_t)n, (size_t)n);
+	if (!r)
+		return fs_error_set(err, FS_ERR_NOMEM, "out of memory");
+	bool ok = chol_first(r, spec, spec->n_corr);
+	for (int i = 0; ok && i < n; i++)
 		for (int j = 0; j <= i; j++)
 			s->chol[i][j] = gsl_matrix_get(r, (size_t)i, (size_t)j);
+	/* not positive definite: name the first correlation that makes it so
+	   (the ones before it still factor) */
+	int bad = spec->n_corr - 1;
+	for (int m = 1; !ok && m < spec->n_corr; m++)
+		if (!chol_first(r, spec, m)) {
+			bad = m - 1;
+			break;
+		}
 	gsl_matrix_free(r);
 	s->correlated = true;
-	if (rc)
-		return fs_error_set(err, FS_ERR_INPUT, "uncertainty.correlations: "
-				    "the correlation matrix is not positive "
-				    "definite; weaken the correlations");
-	return FS_OK;
+	if (ok)
+		return FS_OK;
+	const fs_unc_corr *c = &spec->corr[bad];
+	return fs_error_set(err, FS_ERR_INPUT, "%s:%d:%d: uncertainty.correlations[%d]: "
+			    "%s with %s at rho %g%s makes the correlation matrix "
+			    "not positive definite; weaken the correlations",
+			    cfg->path, c->line, c->col, bad,
+			    spec->params[c->a].path, spec->params[c->b].path, c->rho,
+			    bad ? ", with the ones before it," : "");
 }
 
 /* Latin hypercube: dimension d's strata, a shuffle of 0 .. n-1. */
@@ -248,7 +267,7 @@ fs_status fs_unc_sampler_create(const fs_unc_spec *spec, const fs_config *cfg,
 	for (int d = 0; !st && d < s->dim; d++)
 		st = resolve(&spec->params[d], cfg, &s->dist[d], err);
 	if (!st && spec->n_corr)
-		st = factor(s, spec, err);
+		st = factor(s, spec, cfg, err);
 	if (!st && scheme == FS_SCHEME_LHS)
 		st = make_strata(s, err);
 	if (!st && scheme == FS_SCHEME_SOBOL)

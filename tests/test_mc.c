@@ -289,7 +289,7 @@ static void schemes_and_correlation(void **state)
 	set_param(&u->params[1], "motor.mass", FS_DIST_NORMAL, 0.03, false);
 	u->n_params = 2;
 	u->n_corr = 1;
-	u->corr[0] = (fs_unc_corr){0, 1, 0.8};
+	u->corr[0] = (fs_unc_corr){.a = 0, .b = 1, .rho = 0.8};
 	const size_t n = 512;
 	fs_error err;
 	for (int sc = 0; sc < 3; sc++) {

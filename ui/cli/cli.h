@@ -60,6 +60,13 @@ FILE *cli_open_out(const char *path);
  * stdout: flush checked).  Returns CLI_OK, or CLI_FAILURE with "PATH: cannot
  * write: REASON" on stderr; the old file is then intact. */
 int cli_close_out(FILE *fp);
+/* Flushes stdout and checks every write to it so far (a full disk, a
+ * closed descriptor, /dev/full): rc when they all went through, else
+ * "standard output: cannot write: REASON" on stderr (once per process) and
+ * CLI_FAILURE in place of CLI_OK or CLI_CHECK_FAIL (a trip, a refusal or
+ * an interruption keeps its own code).  cli_dispatch calls it last, so no
+ * command's output to stdout is ever lost with exit 0. */
+int cli_finish_stdout(int rc);
 /* Drops a file of cli_open_out unwritten (the old file stays). */
 void cli_abort_out(FILE *fp);
 

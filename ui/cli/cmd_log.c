@@ -248,7 +248,7 @@ static bool take(const fs_live_rec *r, void *ud)
 	fs_log_acc_add(j->acc, j->l->info.hold, r);
 	if (j->csv)
 		csv_row(j->csv, r);
-	return true;
+	return !(j->csv && ferror(j->csv)); /* a full disk: stop streaming */
 }
 
 static int cmd_log(int argc, char **argv, const cli_common *co)
@@ -295,6 +295,8 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 		s = fs_log_scan(file, &l, take, &j, &err);
 	if (s) {
 		fs_log_acc_free(&j.acc);
+		if (j.csv && ferror(j.csv)) /* the scan stopped on the CSV's write */
+			return cli_close_out(j.csv) ? CLI_FAILURE : cli_fail(s, err.msg);
 		if (j.csv)
 			cli_abort_out(j.csv); /* the old file stays */
 		return cli_fail(s, err.msg);

@@ -524,6 +524,11 @@ static int cmd_mc(int argc, char **argv, const cli_common *co)
 		if (s == FS_ERR_CANCELLED && mp.rank == 0)
 			fprintf(stderr, "\nflightstand mc: %s; writing what finished\n",
 				err.msg);
+		/* no sample ran: there are no statistics, only the reason */
+		if (!s && mp.rank == 0 && !fs_mc_n_done(mc) && fs_mc_n_failed(mc))
+			s = fs_error_set(&err, FS_ERR_SOLVER, "mc %s: all %zu samples "
+					 "failed to run (first: %s)", a.preset,
+					 fs_mc_n_failed(mc), fs_mc_first_error(mc));
 		if ((!s || s == FS_ERR_CANCELLED) && mp.rank == 0)
 			rc = outputs(&a, mc, cfg);
 		if (s == FS_ERR_CANCELLED && !rc)

@@ -731,11 +731,11 @@ int cli_dispatch(int argc, char **argv)
 	const char *name = argv[1];
 	if (!strcmp(name, "--help") || !strcmp(name, "-h")) {
 		print_usage(stdout);
-		return CLI_OK;
+		return cli_finish_stdout(CLI_OK);
 	}
 	if (!strcmp(name, "--version")) {
 		printf("flightstand %s\n", FS_VERSION);
-		return CLI_OK;
+		return cli_finish_stdout(CLI_OK);
 	}
 	const cli_cmd *c = cli_command_find(name);
 	if (!c)
@@ -755,7 +755,7 @@ int cli_dispatch(int argc, char **argv)
 	else if (!rc)
 		rc = c->run(n, out, &co);
 	free(out);
-	return rc;
+	return cli_finish_stdout(rc);
 }
 
 /* ---- --plot ----------------------------------------------------------- */

@@ -49,13 +49,8 @@ int cli_close_out(FILE *fp)
 {
 	if (!fp)
 		return CLI_FAILURE;
-	if (fp == stdout) {
-		if (fflush(fp) == 0 && !ferror(fp))
-			return CLI_OK;
-		fprintf(stderr, "flightstand: standard output: cannot write: %s\n",
-			strerror(errno ? errno : EIO));
-		return CLI_FAILURE;
-	}
+	if (fp == stdout)
+		return cli_finish_stdout(CLI_OK);
 	for (int i = 0; i < CLI_MAX_OUT; i++) {
 		if (!open_out[i] || fs_safefile_stream(open_out[i]) != fp)
 			continue;
@@ -66,6 +61,21 @@ int cli_close_out(FILE *fp)
 		return CLI_FAILURE;
 	}
 	return CLI_FAILURE;
+}
+
+/* Set once the failed write to stdout has been said: one line, not two. */
+static bool stdout_said;
+
+int cli_finish_stdout(int rc)
+{
+	errno = 0;
+	if (fflush(stdout) == 0 && !ferror(stdout))
+		return rc;
+	if (!stdout_said)
+		fprintf(stderr, "flightstand: standard output: cannot write: %s\n",
+			errno ? strerror(errno) : "an earlier write failed");
+	stdout_said = true;
+	return rc == CLI_OK || rc == CLI_CHECK_FAIL ? CLI_FAILURE : rc;
 }
 
 void cli_abort_out(FILE *fp)
