@@ -30,6 +30,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "computer.h"
 #include "proto.h"
 #include "rt.h"
 
@@ -186,6 +187,21 @@ static fs_status handshake(udp *u, fs_error *err)
 						    u->peer_text,
 						    (unsigned long long)r.u.welcome.period_ns,
 						    (unsigned long long)u->period_ns);
+			if (r.u.welcome.mode != FS_MODE_FREE && r.u.welcome.mode != FS_MODE_LOCKSTEP)
+				return fs_error_set(err, FS_ERR_IO, "udp %s: the rig's WELCOME "
+						    "has mode %lu, which is neither 0 "
+						    "(free-running) nor 1 (lock-step): "
+						    "the rig speaks another protocol",
+						    u->peer_text,
+						    (unsigned long)r.u.welcome.mode);
+			if (r.u.welcome.delay_samples > FS_COMPUTER_MAX_DELAY)
+				return fs_error_set(err, FS_ERR_IO, "udp %s: the rig's WELCOME "
+						    "says a transport delay of %lu samples, "
+						    "beyond the computer's %d: lower the "
+						    "rig's delay or its rate",
+						    u->peer_text,
+						    (unsigned long)r.u.welcome.delay_samples,
+						    FS_COMPUTER_MAX_DELAY);
 			u->lockstep = r.u.welcome.mode == FS_MODE_LOCKSTEP;
 			u->delay = (long)r.u.welcome.delay_samples;
 			return FS_OK;
