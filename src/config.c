@@ -209,6 +209,11 @@ static fs_status at_mark(const fs_config *cfg, fs_status st, fs_error *err)
 	return fs_error_at(err, st, field, 0, 0, "%s: %s", file, msg);
 }
 
+fs_status fs_config_place_error(const fs_config *cfg, fs_status st, fs_error *err)
+{
+	return at_mark(cfg, st, err);
+}
+
 fs_status fs_config_finish(fs_config *cfg, fs_error *err)
 {
 	fs_deplete *d = &cfg->model.motor;

@@ -297,6 +297,11 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err);
  * "--set PATH=...: "); err->field, line and col say the same as data. */
 fs_status fs_config_finish(fs_config *c, fs_error *err);
 
+/* Places err's message (about the field err->field) where that field came
+ * from, as fs_config_finish does, for a check made later (a session's
+ * machine-dependent limits); returns st. */
+fs_status fs_config_place_error(const fs_config *c, fs_status st, fs_error *err);
+
 /* Records where the field at path came from: file 0 the preset, 1 the
  * model file, -1 a --set (line = col = 0).  Paths longer than a mark
  * holds, and marks past FS_MAX_MARKS, are not kept. */

@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "discrete.h"
 #include "livelog.h"
@@ -449,17 +450,20 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 	timing(&L->wcmp, &r->warm_compute_us);
 	if (L->w_fault)
 		return snprintf(why, sz, "sensors: the rig reported a fault in the "
-				"warm-up (%s)", L->ops->fault_text(L->rig)), false;
+				"warm-up (%s); clear it at the rig and arm again",
+				L->ops->fault_text(L->rig)), false;
 	if (L->w_new == 0 || L->w_stale_max >= l->stale_periods)
 		return snprintf(why, sz, "sensors not alive: %ld new samples in %ld "
 				"warm-up periods, %ld periods without a new sequence "
-				"number (live.stale_periods %ld)", L->w_new, L->n_warm,
+				"number (live.stale_periods %ld); check that the rig "
+				"is running and sending samples", L->w_new, L->n_warm,
 				L->w_stale_max, l->stale_periods), false;
 	if (L->w_nonfinite || L->w_range)
 		return snprintf(why, sz, "sensors out of range in the warm-up: %ld "
 				"non-finite, %ld beyond full scale or the limits (max "
-				"|F| %g, |xdd_m| %g)", L->w_nonfinite, L->w_range,
-				L->w_maxF, L->w_maxa), false;
+				"|F| %g, |xdd_m| %g); check the sensors and "
+				"live.force_range, live.accel_range and the limits",
+				L->w_nonfinite, L->w_range, L->w_maxF, L->w_maxa), false;
 	double F0 = 0, a0 = 0;
 	if (!L->ops->recorded_tare(L->rig, &F0, &a0)) {
 		long k = L->w_new;
@@ -467,18 +471,23 @@ static bool arm_checks(live *L, fs_live_result *r, fs_error *err, fs_status *st)
 		a0 = L->w_suma / (double)k;
 		if (fabs(F0) > l->tare_max_force || fabs(a0) > l->tare_max_accel)
 			return snprintf(why, sz, "tare: offsets F %g, xdd_m %g beyond "
-					"live.tare_max_force %g / live.tare_max_accel %g",
-					F0, a0, l->tare_max_force, l->tare_max_accel), false;
+					"live.tare_max_force %g / live.tare_max_accel %g; "
+					"unload the stand and zero the sensors, or raise "
+					"those limits", F0, a0, l->tare_max_force,
+					l->tare_max_accel), false;
 	}
 	L->tare_F = r->tare_F = F0;
 	L->tare_a = r->tare_xdd_m = a0;
 	if (!untimed(L) && L->o->check_timing) {
 		double used = r->warm_latency_us.p99 + r->warm_compute_us.p99;
 		if (L->w_overruns || used >= L->h * 1e6)
-			return snprintf(why, sz, "timing: the warm-up had %llu overruns "
-					"and p99 latency + compute %.1f us against a period "
-					"of %.1f us", (unsigned long long)L->w_overruns, used,
-					L->h * 1e6), false;
+			return snprintf(why, sz, "timing: %s (%llu overruns in the "
+					"warm-up; p99 latency + compute %.1f us against a "
+					"period of %.1f us); try --paced for a demonstration, "
+					"--rate N, or a machine with SCHED_FIFO",
+					L->w_overruns ? "the warm-up's overruns are the reason"
+					: "p99 latency + compute reach the period",
+					(unsigned long long)L->w_overruns, used, L->h * 1e6), false;
 	}
 	if (L->o->check_margins) {
 		bool ok = true;
@@ -501,6 +510,13 @@ static fs_status setup(live *L, const fs_config *cfg, const fs_live_opts *o,
 			   o->free_run || o->paced};
 	double rate = o->rate_hz > 0 ? o->rate_hz : cfg->live.rate_hz;
 	p.period_s = 1.0 / rate;
+	long ncpu = sysconf(_SC_NPROCESSORS_CONF); /* live.cpu is this machine's */
+	if (ncpu > 0 && cfg->live.cpu >= ncpu) {
+		fs_error_at(err, FS_ERR_INPUT, "live.cpu", 0, 0, "live.cpu: this machine "
+			    "has CPUs 0 to %ld (got %ld); give one of them, or -1 for "
+			    "any", ncpu - 1, (long)cfg->live.cpu);
+		return fs_config_place_error(cfg, FS_ERR_INPUT, err);
+	}
 	fs_status s = L->ops->open(&L->rig, &p, err);
 	if (s)
 		return s;
