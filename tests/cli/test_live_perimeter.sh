@@ -199,9 +199,13 @@ if [ -z "$why" ]; then pass "log: a forged end count of 2^63+1 lost: ignored, sa
 # ---- 5. readers that stream, resynchronise and never misread
 
 # ten flipped bits spread through a log, one in each of ten record blocks
-# (headers and payloads): `log` exits 1, names each gap by its cycles, and
-# recovers every record of every intact block, to the bit (the CSV rows of
-# the damaged log are exactly the intact log's, less the ten blocks')
+# (headers and payloads), drawn from every record block that has one after
+# it, the block that holds the arm record among them: `log` exits 1, names
+# each gap by its cycles, and recovers every record of every intact block,
+# to the bit (the CSV rows of the damaged log are exactly the intact log's,
+# less the ten blocks' cycles).  Blocks are contiguous: a block's cycles run
+# from its first to the next one's first - 1; the block at arming holds 127
+# cycles and the arm record (docs/live.md, "The log")
 run_t 30 live $P --backend sim --free-run --duration 0.5 --log "$TMP/ten.log"
 run_t 30 log "$TMP/ten.log" --csv "$TMP/ten.csv"
 python3 - "$TMP/ten.log" "$TMP/flip.log" "$TMP/lost.txt" <<'PY'
@@ -210,40 +214,53 @@ b = bytearray(open(sys.argv[1], 'rb').read())
 blocks, pos = [], 0
 while pos + 32 <= len(b):
     magic, typ, size, seq, first = struct.unpack_from('<IIIIQ', b, pos)
-    blocks.append((pos, typ, size, first))
+    if typ == 2:  # (pos, size, first, cycles, arm records)
+        kinds = [b[pos + 32 + i * 112 + 108] for i in range(size // 112)]
+        cyc = [struct.unpack_from('<Q', b, pos + 32 + i * 112)[0]
+               for i, k in enumerate(kinds) if k == 0]
+        blocks.append((pos, size, first, cyc, kinds.count(1)))
     pos += 32 + size
-rec = [x for x in blocks if x[1] == 2 and x[2] == 128 * 112]
-# blocks whose neighbours hold the cycles just before and after theirs:
-# one block of a session (at a phase change) overlaps its successor by a
-# cycle today, and a gap there is named up to the next block's first, one
-# short of the damaged block's last cycle (a known quirk of the writer,
-# noted for the next session; the test does not pick that block)
-rec = [rec[i] for i in range(1, len(rec) - 1)
-       if rec[i - 1][3] + 128 == rec[i][3] and rec[i][3] + 128 == rec[i + 1][3]]
-pick = [rec[i * (len(rec) - 1) // 10] for i in range(10)]
+# contiguous: each block's cycles are first .. the next block's first - 1
+for x, y in zip(blocks, blocks[1:]):
+    if x[3] != list(range(x[2], y[2])):
+        sys.exit('block at %d: cycles %d..%d, next block first %d' % (x[0], x[3][0], x[3][-1], y[2]))
+cand = blocks[:-1]
+arm = [i for i, x in enumerate(cand) if x[4]]
+# ten spread over them (never two neighbours: they would make one gap),
+# the drawn one nearest the arm block moved onto it
+idx = [i * (len(cand) - 1) // 9 for i in range(10)]
+near = min(range(10), key=lambda k: abs(idx[k] - arm[0]))
+idx[near] = arm[0]
+idx = sorted(set(idx))
+if len(idx) != 10 or any(y - x < 2 for x, y in zip(idx, idx[1:])):
+    sys.exit('cannot spread ten blocks over %d' % len(cand))
 lost = []
-for k, (pos, typ, size, first) in enumerate(pick):
+for k, i in enumerate(idx):
+    pos, size, first, cyc, narm = cand[i]
     off = pos + (k * 7 if k % 3 == 0 else 32 + (k * 997) % size)  # header or payload
     b[off] ^= 1 << (k % 8)
-    lost.append('%d..%d' % (first, first + 127))
+    lost.append('%d..%d %d' % (first, cyc[-1], len(cyc)))
 open(sys.argv[2], 'wb').write(b)
 open(sys.argv[3], 'w').write('\n'.join(lost) + '\n')
 PY
+[ $? -eq 0 ] || flunk "ten flipped bits: the intact log's blocks" "$(cat "$TMP/lost.txt" 2>/dev/null)"
 run_t 5 log "$TMP/flip.log" --csv "$TMP/flip.csv" --json "$TMP/j"
 why=""
 [ "$rc" -eq 1 ] || why="exit $rc: $(head -c 300 "$TMP/err")"
 got=$(grep -o "cycles [0-9]*\.\.[0-9]* lost" "$TMP/out" | sed 's/cycles //; s/ lost//')
-[ "$got" = "$(cat "$TMP/lost.txt")" ] || why="$why; gaps named: $(echo $got) want $(echo $(cat "$TMP/lost.txt"))"
+[ "$got" = "$(cut -d' ' -f1 "$TMP/lost.txt")" ] || why="$why; gaps named: $(echo $got) want $(echo $(cut -d' ' -f1 "$TMP/lost.txt"))"
 python3 - "$TMP/ten.csv" "$TMP/flip.csv" "$TMP/lost.txt" <<'PY' || why="$why; the recovered rows differ"
 import sys
 full = open(sys.argv[1]).read().splitlines()
 part = open(sys.argv[2]).read().splitlines()
-gaps = [tuple(map(int, g.split('..'))) for g in open(sys.argv[3]).read().split()]
+gaps = [l.split() for l in open(sys.argv[3]).read().splitlines()]
+n_lost = sum(int(g[1]) for g in gaps)
+gaps = [tuple(map(int, g[0].split('..'))) for g in gaps]
 want = [r for r in full[1:] if not any(a <= int(r.split(',')[0]) <= z for a, z in gaps)]
-sys.exit(0 if part[0] == full[0] and part[1:] == want and len(want) == len(full) - 1 - 1280 else 1)
+sys.exit(0 if part[0] == full[0] and part[1:] == want and len(want) == len(full) - 1 - n_lost else 1)
 PY
 grep -q "closed.: true" "$TMP/j" || why="$why; the end block after the gaps was not read"
-if [ -z "$why" ]; then pass "log with 10 flipped bits: exit 1, 10 gaps named by cycle range, every intact block's record recovered bit for bit (item 5)"; else flunk "ten flipped bits" "$why"; fi
+if [ -z "$why" ]; then pass "log with 10 flipped bits (the arm block's among them): exit 1, 10 gaps named by cycle range, every intact block's record recovered bit for bit (item 5)"; else flunk "ten flipped bits" "$why"; fi
 
 # D20: a log followed by a 2 GB sparse hole (a disk that kept the size and
 # lost the data): streamed in bounded memory, the hole reported as the
