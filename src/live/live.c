@@ -880,6 +880,7 @@ static fs_status make_config(const fs_config *cfg, const fs_live_opts *o, char *
 		fprintf(fp, "option: --rate %.17g\n", o->rate_hz);
 	if (o->duration_s > 0)
 		fprintf(fp, "option: --duration %.17g\n", o->duration_s);
+	fs_log_put_identified(fp, cfg);
 	fprintf(fp, "backend: %s\npreset_sha256: %s\n--- preset\n", o->rig ? o->rig : "sim",
 		sha);
 	fwrite(yaml, 1, yn, fp);

@@ -100,6 +100,25 @@ static int write_all(int fd, const void *p, size_t n)
 	return 0;
 }
 
+void fs_log_put_identified(FILE *fp, const fs_config *cfg)
+{
+	const fs_live_spec *l = &cfg->live;
+	if (!(l->identified > 0))
+		return;
+	char when[64] = "?";
+	struct tm tm;
+	time_t t = l->identified < 1e15 ? (time_t)l->identified : 0;
+	if (gmtime_r(&t, &tm))
+		strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S UTC", &tm);
+	fprintf(fp, "identified: %s (live.identified %.17g):", when, l->identified);
+	if (l->kom > 0)
+		fprintf(fp, " live.kom %.17g", l->kom);
+	if (cfg->actuator.kind == FS_ACT_SECOND_ORDER)
+		fprintf(fp, " actuator.bandwidth %.17g actuator.zeta %.17g",
+			cfg->actuator.bandwidth_hz, cfg->actuator.zeta);
+	fprintf(fp, " live.delay_samples %ld\n", l->delay_samples);
+}
+
 static void put_block(fs_log_writer *w, uint32_t type, uint64_t first,
 		      const void *payload, uint32_t size)
 {

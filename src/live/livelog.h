@@ -28,7 +28,9 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
+#include "config.h"
 #include "ring.h"
 #include "status.h"
 
@@ -106,6 +108,14 @@ typedef struct {
 uint32_t fs_crc32(const void *data, size_t n);
 
 /* ---- the writer ---- */
+
+/* The config block's "identified:" line (docs/live.md, "What ran") for
+ * cfg, onto fp: when flightstand identify measured the rig
+ * (live.identified > 0), that time in UTC and the rig parameters in force
+ * of those identify writes (live.kom, a second-order servo's
+ * actuator.bandwidth and actuator.zeta, live.delay_samples); nothing when
+ * the rig was never identified.  Write errors are fp's (ferror). */
+void fs_log_put_identified(FILE *fp, const fs_config *cfg);
 
 typedef struct fs_log_writer fs_log_writer;
 
