@@ -224,6 +224,55 @@ static fs_status continuous_stable(const fs_config *cfg, bool *stable, fs_error 
 	return FS_OK;
 }
 
+fs_status fs_sampledloop_band(const fs_config *cfg, double h_s, long delay,
+			      double *tu, double *tc, fs_error *err)
+{
+	*tu = *tc = 0;
+	fs_sampledloop r;
+	fs_status s = FS_OK;
+	double lowest = 0; /* the shortest unstable period on the grid */
+	/* the grid is 10^(i / STEPS) s, the same for every h_s, so that
+	   every rate finds the same bands and the same critical period */
+	const double n = FS_SAMPLEDLOOP_BAND_STEPS;
+	double i0 = ceil(n * log10(h_s)) - 1, i1 = n * log10(h_s / FS_SAMPLEDLOOP_BAND_SPAN);
+	for (double i = i0; !s && i > i1; i--) {
+		double t = pow(10, i / n);
+		if ((s = fs_sampledloop_eval(cfg, t, delay, &r, err)) || r.stable)
+			continue;
+		if (*tu == 0)
+			*tu = t;
+		lowest = t;
+	}
+	if (s || lowest == 0)
+		return s;
+	s = fs_sampledloop_critical(cfg, delay, lowest * pow(10, -1 / n), lowest,
+				    1e-3, tc, err);
+	if (s == FS_ERR_RANGE) /* unstable at the grid's foot as well */
+		*tc = 0, s = FS_OK;
+	return s;
+}
+
+/* The refusal of a loop stable at h_s only past a band of unstable
+ * shorter periods (tu the longest of them, tc the critical period). */
+static void band_refusal(const fs_config *cfg, double h_s, long delay, double tu,
+			 double tc, char *why, size_t n)
+{
+	int k = snprintf(why, n, "the sampled loop (%s computer, T = %g s, delay %ld "
+			 "samples) is stable at this period only past a band of "
+			 "unstable shorter ones (unstable at T = %.4g s): the stand's "
+			 "modes fall between the samples and its stability hangs on "
+			 "their exact frequencies, which no rig keeps; ",
+			 fs_live_computer_names[cfg->live.computer], h_s, delay, tu);
+	char *rest = why + (k > 0 && (size_t)k < n ? k : 0);
+	size_t left = k > 0 && (size_t)k < n ? n - (size_t)k : 0;
+	if (tc > 0)
+		snprintf(rest, left, "raise live.rate above %.0f Hz (critical period "
+			 "%.4g s)", 1.0 / tc, tc);
+	else
+		snprintf(rest, left, "no rate up to %g Hz is stable throughout: shorten "
+			 "the delay (live.delay_samples)", FS_SAMPLEDLOOP_BAND_SPAN / h_s);
+}
+
 fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double h_s,
 				long delay, fs_sampledloop *out, bool *ok, char *why,
 				size_t n, fs_error *err)
@@ -233,7 +282,18 @@ fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double
 	if (s)
 		return s;
 	*ok = out->stable;
-	if (*ok)
+	double tu = 0, tc = 0;
+	bool cont = true;
+	if (*ok && (s = fs_sampledloop_band(cfg, h_s, delay, &tu, &tc, err)))
+		return s;
+	if (*ok && tu > 0 && (s = continuous_stable(cfg, &cont, err)))
+		return s;
+	if (*ok && tu > 0 && cont) {
+		*ok = false;
+		band_refusal(cfg, h_s, delay, tu, tc, why, n);
+		return FS_OK;
+	}
+	if (*ok && tu == 0)
 		return FS_OK;
 	const char *name = fs_live_computer_names[cfg->live.computer];
 	int k = snprintf(why, n, "the sampled loop (%s computer, T = %g s, delay %ld "
@@ -241,10 +301,14 @@ fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double
 			 "%.4g Hz (`flightstand margins --preset %s --live --set "
 			 "live.rate=%g`); ", name, h_s, delay, out->rho, out->growth_per_s,
 			 out->pole_im / (2 * 3.14159265358979323846), preset, 1 / h_s);
+	if (*ok) /* stable here, unstable below, and the continuous loop too */
+		k = snprintf(why, n, "the sampled loop (%s computer, T = %g s) is "
+			     "stable at this period but not at shorter ones (T = %.4g s): ",
+			     name, h_s, tu);
+	*ok = false;
 	char *rest = why + (k > 0 && (size_t)k < n ? k : 0);
 	size_t left = k > 0 && (size_t)k < n ? n - (size_t)k : 0;
-	bool cont = true;
-	if ((s = continuous_stable(cfg, &cont, err)))
+	if (tu == 0 && (s = continuous_stable(cfg, &cont, err)))
 		return s;
 	if (!cont) {
 		snprintf(rest, left, "the continuous stand loop is unstable too "
@@ -264,7 +328,6 @@ fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double
 			return FS_OK;
 		}
 	}
-	double tc = 0;
 	s = fs_sampledloop_critical(cfg, delay, 1e-3 * h_s, h_s, 1e-3, &tc, err);
 	if (s == FS_ERR_RANGE)
 		snprintf(rest, left, "no rate up to %g Hz is stable with this delay: "

@@ -62,8 +62,25 @@ fs_status fs_sampledloop_critical(const fs_config *cfg, long delay, double lo_s,
 				  double hi_s, double rel_tol, double *tc /* OUT */,
 				  fs_error *err);
 
+/* A loop stable at a period can be unstable at shorter ones: past such a
+ * band its stability is an accident of where the stand's modes fall
+ * between the samples (aliasing).  The periods below h_s down to
+ * h_s / FS_SAMPLEDLOOP_BAND_SPAN are tried on the grid 10^(i / STEPS) s
+ * (FS_SAMPLEDLOOP_BAND_STEPS a decade, the same grid at every h_s, so a
+ * band narrower than a step, 10 %, may pass): *tu is the longest unstable one below h_s
+ * (0: none on the grid), *tc the critical period under the lowest band
+ * (the longest period below which every one is stable, by bisection; 0
+ * when the grid's foot is unstable too). */
+#define FS_SAMPLEDLOOP_BAND_SPAN 1000.0
+#define FS_SAMPLEDLOOP_BAND_STEPS 24
+fs_status fs_sampledloop_band(const fs_config *cfg, double h_s, long delay,
+			      double *tu /* OUT */, double *tc /* OUT */,
+			      fs_error *err);
+
 /* The arming verdict of live mode: the loop of cfg at h_s with delay
- * samples (out), and when it is unstable a refusal in why (n bytes) that
+ * samples (out), stable there and at every shorter period down to
+ * h_s / FS_SAMPLEDLOOP_BAND_SPAN (fs_sampledloop_band), and when it is
+ * not a refusal in why (n bytes) that
  * names the cause and the remedy that would work: the continuous stand
  * loop itself unstable (no rate helps: the actuator, the stabilizer), the
  * model computer (stable at this rate), or a rate above the critical one.

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cli_loop.h"
+#include "sampledloop.h"
 #include "standloop.h"
 
 #define MAX_COEF 513      /* degree 512, loop.c's limit     */
@@ -175,6 +176,48 @@ int cli_loop_build(const cli_loop_args *a, fs_loop **l)
 			       : cli_fail(err.status, err.msg);
 	}
 	return CLI_OK;
+}
+
+/* Whether l's closed-loop poles all lie inside the unit circle. */
+static bool sampled_stable(const fs_loop *l)
+{
+	double *p = NULL;
+	size_t n = 0;
+	fs_error err;
+	if (fs_loop_closed_loop_poles(l, &p, &n, &err))
+		return true;
+	bool ok = true;
+	for (size_t i = 0; i < n && ok; i++)
+		ok = hypot(p[2 * i], p[2 * i + 1]) < 1;
+	free(p);
+	return ok;
+}
+
+double cli_loop_band(const cli_loop_args *a, double *lowest)
+{
+	*lowest = 0;
+	if (!a->have_ts || !(a->ts > 0))
+		return 0;
+	const double n = FS_SAMPLEDLOOP_BAND_STEPS;
+	double i0 = ceil(n * log10(a->ts)) - 1;
+	double i1 = n * log10(a->ts / FS_SAMPLEDLOOP_BAND_SPAN);
+	fs_loop *l = NULL;
+	if (cli_loop_build(a, &l)) /* sampled at each period in turn below */
+		return 0;
+	double tu = 0;
+	for (double i = i0; i > i1; i--) {
+		double t = pow(10, i / n);
+		fs_error err;
+		if (a->delay > CLI_LOOP_BAND_MAX_LAG * t)
+			break; /* the lag's states would grow the loop past use */
+		if (fs_loop_set_sampling(l, t, a->hold, &err) || sampled_stable(l))
+			continue;
+		if (tu == 0)
+			tu = t;
+		*lowest = t;
+	}
+	fs_loop_free(&l);
+	return tu;
 }
 
 /* ---- the callbacks of the loop rows (cli_loop.h) --------------------- */

@@ -76,6 +76,18 @@ int cli_loop_parse(int argc, char **argv, const cli_common *co,
  * the caller frees it with fs_loop_free); returns a CLI exit code. */
 int cli_loop_build(const cli_loop_args *a, fs_loop **l);
 
+/* For a sampled loop (--ts T) stable at T: the longest shorter period, on
+ * the grid of the live arming's band check (sampledloop.h:
+ * FS_SAMPLEDLOOP_BAND_STEPS a decade, down to T / FS_SAMPLEDLOOP_BAND_SPAN)
+ * at which the same loop with the same lag is unstable by its closed-loop
+ * poles, or 0 when there is none (or the loop is continuous); *lowest
+ * (OUT) the shortest unstable one on the grid.  A loop stable past such a
+ * band is stable by aliasing.  Errors of the shorter periods' loops count
+ * as no band.  The grid stops where the lag is more than
+ * CLI_LOOP_BAND_MAX_LAG samples (each a state of the discrete loop). */
+#define CLI_LOOP_BAND_MAX_LAG 64
+double cli_loop_band(const cli_loop_args *a, double *lowest);
+
 /* "flightstand CMD: OPT: msg" on stderr; returns CLI_BAD_INPUT. */
 int cli_loop_bad(const cli_loop_args *a, const char *opt, const char *msg);
 

@@ -40,6 +40,10 @@ static void print_loop(const fs_loop *l)
 	printf("\n");
 }
 
+/* The longest and the shortest period below --ts at which the loop is
+ * unstable (cli_loop_band), 0 if none: a loop stable by aliasing. */
+static double band_tu, band_lo;
+
 static void print_margins(const fs_loop *l, const fs_margins *m)
 {
 	bool sampled = fs_loop_is_sampled(l);
@@ -74,7 +78,11 @@ static void print_margins(const fs_loop *l, const fs_margins *m)
 		       m->pm_w_rad_s);
 	else
 		printf("smallest phase margin: none (no gain crossover)\n");
-	if (isfinite(m->delay_margin_s) && sampled)
+	if (isfinite(m->delay_margin_s) && fs_loop_delay(l) > 0)
+		printf("delay margin: %.6g s more than the %g s lag given (%.6g s in "
+		       "all)\n", m->delay_margin_s, fs_loop_delay(l),
+		       m->delay_margin_s + fs_loop_delay(l));
+	else if (isfinite(m->delay_margin_s) && sampled)
 		printf("delay margin: %.6g s (%.4g samples)\n", m->delay_margin_s,
 		       m->delay_margin_samples);
 	else if (isfinite(m->delay_margin_s))
@@ -99,6 +107,13 @@ static void print_margins(const fs_loop *l, const fs_margins *m)
 			       : "in the right half plane");
 	if (m->note[0])
 		printf("note: %s\n", m->note);
+	if (band_tu > 0)
+		printf("note: stable at T = %g s only past a band of unstable shorter "
+		       "periods (unstable at T = %.4g s): the loop's modes fall between "
+		       "the samples, and these margins hang on their exact frequencies; "
+		       "%s %.4g s\n", fs_loop_sample_period(l), band_tu, fs_loop_delay(l) > 0
+		       ? "shorten the lag, or sample faster: unstable down to at least"
+		       : "sample faster than", band_lo);
 }
 
 static void write_margins_json(FILE *fp, const fs_loop *l, const fs_margins *m)
@@ -142,6 +157,7 @@ static void write_margins_json(FILE *fp, const fs_loop *l, const fs_margins *m)
 	json_bool(&w, "open_loop_unstable", m->open_loop_unstable);
 	json_int(&w, "open_loop_unstable_poles", m->open_loop_unstable_poles);
 	json_str(&w, "note", m->note);
+	json_num(&w, "unstable_shorter_ts", band_tu > 0 ? band_tu : NAN);
 	json_obj_close(&w);
 	json_end(&w);
 }
@@ -171,6 +187,8 @@ int margins_report(fs_loop *l, const char *json, int n_points)
 	fs_status s = fs_margins_compute(l, &o, &m, &err);
 	if (s)
 		return cli_fail(s, err.msg);
+	if (!m.closed_loop_stable)
+		band_tu = 0; /* only a stable loop can be stable by aliasing */
 	if (!json || strcmp(json, "-"))
 		print_margins(l, &m);
 	int rc = CLI_OK;
@@ -389,6 +407,7 @@ static int cmd_margins(int argc, char **argv, const cli_common *co)
 	if (rc)
 		return rc;
 	max_memory_mb = a.max_memory_mb;
+	band_tu = cli_loop_band(&a, &band_lo);
 	rc = margins_report(l, co->json, a.points);
 	fs_loop_free(&l);
 	return rc;
