@@ -120,6 +120,10 @@ shell_tests = {
   # live mode's perimeter: files never replaced, numbers from outside
   # checked, signals that end every wait, a log reader that resynchronises
   'cli-live-perimeter' : ['cli/test_live_perimeter.sh', 'cli', 300, []],
+  # the perimeter's messages: stdout checked, mc with no sample that ran,
+  # the rig's WELCOME and the correlations checked, aliasing refused,
+  # refusals and field errors that say what to do, the identified rig
+  'cli-perimeter' : ['cli/test_perimeter.sh', 'cli', 300, []],
   'live-rules' : ['cli/test_live_rules.sh', 'cli', 60, []],
   # docs/hacking.md's rig backend recipe, applied to a scratch copy of the
   # tree and built (a few minutes: the whole core and CLI)

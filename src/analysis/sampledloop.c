@@ -230,25 +230,29 @@ fs_status fs_sampledloop_band(const fs_config *cfg, double h_s, long delay,
 	*tu = *tc = 0;
 	fs_sampledloop r;
 	fs_status s = FS_OK;
-	double lowest = 0; /* the shortest unstable period on the grid */
-	/* the grid is 10^(i / STEPS) s, the same for every h_s, so that
-	   every rate finds the same bands and the same critical period */
+	/* the grid is 10^(i / STEPS) s, the same for every h_s, so that every
+	   rate finds the same band and the same critical period; upwards from
+	   its foot, to the first unstable period (a period's loop costs more
+	   the longer it is) */
 	const double n = FS_SAMPLEDLOOP_BAND_STEPS;
-	double i0 = ceil(n * log10(h_s)) - 1, i1 = n * log10(h_s / FS_SAMPLEDLOOP_BAND_SPAN);
-	for (double i = i0; !s && i > i1; i--) {
+	double i0 = floor(n * log10(h_s / FS_SAMPLEDLOOP_BAND_SPAN)) + 1;
+	double i1 = ceil(n * log10(h_s)) - 1, prev = 0;
+	for (double i = i0; !s && i <= i1; i++) {
 		double t = pow(10, i / n);
-		if ((s = fs_sampledloop_eval(cfg, t, delay, &r, err)) || r.stable)
+		if (!(t < h_s))
+			break;
+		if ((s = fs_sampledloop_eval(cfg, t, delay, &r, err)))
+			return s;
+		if (r.stable) {
+			prev = t;
 			continue;
-		if (*tu == 0)
-			*tu = t;
-		lowest = t;
+		}
+		*tu = t;
+		if (prev == 0) /* unstable at the grid's foot: no critical period */
+			return FS_OK;
+		s = fs_sampledloop_critical(cfg, delay, prev, t, 1e-3, tc, err);
+		return s == FS_ERR_RANGE ? FS_OK : s;
 	}
-	if (s || lowest == 0)
-		return s;
-	s = fs_sampledloop_critical(cfg, delay, lowest * pow(10, -1 / n), lowest,
-				    1e-3, tc, err);
-	if (s == FS_ERR_RANGE) /* unstable at the grid's foot as well */
-		*tc = 0, s = FS_OK;
 	return s;
 }
 

@@ -67,10 +67,10 @@ fs_status fs_sampledloop_critical(const fs_config *cfg, long delay, double lo_s,
  * between the samples (aliasing).  The periods below h_s down to
  * h_s / FS_SAMPLEDLOOP_BAND_SPAN are tried on the grid 10^(i / STEPS) s
  * (FS_SAMPLEDLOOP_BAND_STEPS a decade, the same grid at every h_s, so a
- * band narrower than a step, 10 %, may pass): *tu is the longest unstable one below h_s
- * (0: none on the grid), *tc the critical period under the lowest band
- * (the longest period below which every one is stable, by bisection; 0
- * when the grid's foot is unstable too). */
+ * band narrower than a step, 10 %, may pass), upwards from the foot:
+ * *tu is the shortest unstable one (0: none below h_s), *tc the critical
+ * period under it (the longest period below which every one is stable,
+ * by bisection; 0 when the grid's foot is unstable too). */
 #define FS_SAMPLEDLOOP_BAND_SPAN 1000.0
 #define FS_SAMPLEDLOOP_BAND_STEPS 24
 fs_status fs_sampledloop_band(const fs_config *cfg, double h_s, long delay,

@@ -68,7 +68,7 @@ firing() {
 		return
 	fi
 	"$FS" live $P --backend "udp:127.0.0.1:$PORT$WAIT" --free-run --duration 0.08 \
-		--set live.warmup=0.01 --json "$TMP/$name.json" --log "$TMP/$name.log" >"$TMP/$name.out" 2>"$TMP/$name.err"
+		--set live.warmup=0.01 $RIDE --json "$TMP/$name.json" --log "$TMP/$name.log" >"$TMP/$name.out" 2>"$TMP/$name.err"
 	rc=$?
 	wait_rig
 	"$FS" log "$TMP/$name.log" --csv "$TMP/$name.csv" --json "$TMP/$name.logj" >/dev/null 2>&1
@@ -138,6 +138,17 @@ why=$(json_py "$TMP/same.json" "'' if all(' 0 ' + k in ' ' + d['rig_report'] for
 if [ -z "$why" ]; then pass "udp: a clean lock-step run counts no anomaly"; else flunk "udp: clean counters" "$why"; fi
 
 # --- each injected fault --------------------------------------------------
+# The faults that are ridden through run with live.stale_periods 40 (RIDE):
+# in lock-step every drop, corrupted or reordered sample costs the computer
+# one stale period by construction (a held sample goes out only after the
+# next, which needs the computer's next command, so it first waits out
+# wait_us), and on a loaded machine the rig process (SCHED_FIFO one below
+# the loop, or a normal one) is now and then kept off both CPUs by other
+# sessions' loops catching up at priority 80: four waits of 20 ms in a row
+# then trip stale though nothing was lost.  Their subject is the counting;
+# the stale trip has its own cases below (a run of drops, a freeze, a
+# death), at the default of 4.
+RIDE="--set live.stale_periods=40"
 firing drop --drop 0.02
 why=""
 [ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/drop.err")"
@@ -145,7 +156,7 @@ why=""
 [ -z "$why" ] && why=$(ramp_ok drop)
 if [ -z "$why" ]; then pass "udp: 2 % drops ($inj in the rig's log) counted as lost ($got) and ridden through (held last value, the firing completes)"; else flunk "udp: 2 % drops" "$why"; fi
 
-firing run --drop-run 0.05:6
+RIDE="" firing run --drop-run 0.05:6
 why=""
 [ "$rc" -eq 4 ] || why="exit $rc, want 4"
 [ -z "$why" ] && why=$(trip_is run stale)
@@ -173,6 +184,7 @@ why=""
 [ -z "$why" ] && { inj=$(injected bad corrupt); got=$(( $(counter bad corrupt) + $(counter bad malformed) )); [ "$inj" -ge 10 ] && [ "$got" = "$inj" ] && [ "$(counter bad corrupt)" -gt 0 ] || why="corrupt+malformed $got, injected $inj"; }
 if [ -z "$why" ]; then pass "udp: corrupted samples ($inj, one bit flipped) fail the CRC-32 (or the header check) and are discarded, each counted"; else flunk "udp: corruption" "$why"; fi
 
+RIDE=""
 WAIT="" firing late --delay 300:200
 why=""
 [ "$rc" -eq 0 ] || why="exit $rc"
