@@ -256,9 +256,15 @@ static void *open_against(script *s, uint32_t mode, const char *opts)
 		print_error("%s\n", err.msg);
 	assert_int_equal(st, FS_OK);
 	assert_true(s->hello_period == 50000);
-	/* the HELLO carries the preset's name cut to its field (FS_PROTO_NAME
-	   bytes with the NUL): a checkout's absolute path may be longer */
-	assert_int_equal(strncmp(s->preset, cfg.path, FS_PROTO_NAME - 1), 0);
+	/* the HELLO carries the preset's name, or a longer path's last
+	   FS_PROTO_NAME - 4 bytes after "..." (a checkout's absolute path may
+	   be longer than the field): the file's name survives */
+	size_t plen = strlen(cfg.path);
+	if (plen < FS_PROTO_NAME)
+		assert_string_equal(s->preset, cfg.path);
+	else
+		assert_true(!strncmp(s->preset, "...", 3) &&
+			    !strcmp(s->preset + 3, cfg.path + plen - (FS_PROTO_NAME - 4)));
 	assert_int_equal(fs_rig_udp_ops.start(rig, &err), FS_OK);
 	return rig;
 }
@@ -411,6 +417,22 @@ static void test_backend_commands(void **state)
 	close_against(&s, rig);
 }
 
+/* A preset path longer than the HELLO's field: its end (the file's name)
+ * goes, after "..." (open_against checks the field). */
+static void test_hello_long_path(void **state)
+{
+	(void)state;
+	char keep[sizeof cfg.path];
+	memcpy(keep, cfg.path, sizeof keep);
+	snprintf(cfg.path, sizeof cfg.path, "/a/checkout/whose/path/is/rather/long/presets/%s",
+		 "kroeger-ch7-live.yaml");
+	script s;
+	void *rig = open_against(&s, FS_MODE_FREE, "");
+	assert_string_equal(s.preset + strlen(s.preset) - 21, "kroeger-ch7-live.yaml");
+	close_against(&s, rig);
+	memcpy(cfg.path, keep, sizeof keep);
+}
+
 /* Lock-step: a read with no answer waits at most wait_us, then NONE; the
  * backend says it is in lock-step; --bind moves the local address (to
  * another loopback address). */
@@ -470,6 +492,7 @@ int main(void)
 		cmocka_unit_test(test_backend_hostile_numbers),
 		cmocka_unit_test(test_backend_commands),
 		cmocka_unit_test(test_backend_lockstep_bind),
+		cmocka_unit_test(test_hello_long_path),
 		cmocka_unit_test(test_bad_specs),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);

@@ -162,7 +162,10 @@ static fs_status handshake(udp *u, fs_error *err)
 	memset(&m, 0, sizeof m);
 	m.type = FS_MSG_HELLO;
 	m.u.hello.period_ns = u->period_ns;
-	snprintf(m.u.hello.preset, sizeof m.u.hello.preset, "%s", u->preset);
+	/* a path longer than the field keeps its end (the file's name) */
+	size_t len = strlen(u->preset), room = sizeof m.u.hello.preset - 1;
+	snprintf(m.u.hello.preset, sizeof m.u.hello.preset, "%s%s", len > room ? "..." : "",
+		 len > room ? u->preset + len - (room - 3) : u->preset);
 	for (int i = 0; i < FS_UDP_HELLO_TRIES; i++) {
 		m.seq = ++u->ctl_seq;
 		send_msg(u, &m);

@@ -104,9 +104,30 @@ why=""
 if [ -z "$why" ]; then pass "log: a file that is not a log exits 2"; else flunk "log: not a log" "$why"; fi
 
 # --- SIGTERM during a firing: the operator's abort, exit 4
-"$FS" live $P --backend sim --free-run --duration 600 --json "$TMP/j" >"$TMP/out" 2>"$TMP/err" &
+# (the signal goes once the log holds the arm record: the arming checks
+# take their own time, longer on a loaded machine)
+"$FS" live $P --backend sim --free-run --duration 600 --json "$TMP/j" --log "$TMP/term.log" \
+	>"$TMP/out" 2>"$TMP/err" &
 pid=$!
-sleep 1
+for _ in $(seq 200); do
+	python3 - "$TMP/term.log" <<'PY' && break
+import struct, sys
+try:
+    b = open(sys.argv[1], 'rb').read()
+except OSError:
+    sys.exit(1)
+pos = 0
+while pos + 32 <= len(b):  # docs/live.md, "The log": records of type 2, kind at 108
+    typ, size = struct.unpack_from('<II', b, pos + 4)
+    if typ == 2 and any(b[pos + 32 + i * 112 + 108] == 1 for i in range(size // 112)
+                        if pos + 32 + i * 112 + 112 <= len(b)):
+        sys.exit(0)
+    pos += 32 + size
+sys.exit(1)
+PY
+	sleep 0.05
+done
+sleep 0.2
 kill -TERM $pid
 wait $pid
 rc=$?

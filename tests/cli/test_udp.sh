@@ -78,12 +78,15 @@ counter() {
 	json_py "$TMP/$1.json" "__import__('re').search(r'(\d+) $2', d['rig_report']).group(1)"
 }
 # injected NAME KIND: lines of that kind in the rig's injection log, less
-# those on the rig's last sample (its answer to the computer's last
-# command, which the computer never reads).
+# those on the rig's last two samples: the last is its answer to the
+# computer's last command, which the computer never reads, and a fault on
+# the one before is seen only through the last (a drop is a gap only when
+# a later sample comes; a reordered one goes after it; a duplicate that
+# misses the final read is never read).
 injected() {
 	local last
 	last=$(sed -n 's/.*; \([0-9]*\) samples sent.*/\1/p' "$TMP/$1.rig")
-	awk -v k="$2" -v last="$last" '$3 == k && $2 + 0 < last + 0 {n++} END {print n + 0}' "$TMP/$1.inj"
+	awk -v k="$2" -v last="$last" '$3 == k && $2 + 1 < last + 0 {n++} END {print n + 0}' "$TMP/$1.inj"
 }
 # ramp_ok NAME: every firing and ramp |dx0_cmd| within rate_limit * period
 # (10 in/s at 20 kHz), from the log's CSV.
