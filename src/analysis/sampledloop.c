@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "loop.h"
 #include "margins.h"
 #include "standloop.h"
 
@@ -224,18 +225,47 @@ static fs_status continuous_stable(const fs_config *cfg, bool *stable, fs_error 
 	return FS_OK;
 }
 
+/* The largest |pole| (rad/s) of the continuous stand loop, open and
+ * closed: its fastest mode. */
+static fs_status fastest_mode(const fs_config *cfg, double *w, fs_error *err)
+{
+	fs_loop *loop = NULL;
+	*w = 0;
+	fs_status s = fs_standloop_create(cfg, 0, &loop, err);
+	for (int k = 0; !s && k < 2; k++) {
+		double *p = NULL;
+		size_t n = 0;
+		s = k ? fs_loop_closed_loop_poles(loop, &p, &n, err)
+		      : fs_loop_open_loop_poles(loop, &p, &n, err);
+		for (size_t i = 0; !s && i < n; i++)
+			if (hypot(p[2 * i], p[2 * i + 1]) > *w)
+				*w = hypot(p[2 * i], p[2 * i + 1]);
+		free(p);
+	}
+	fs_loop_free(&loop);
+	return s;
+}
+
 fs_status fs_sampledloop_band(const fs_config *cfg, double h_s, long delay,
 			      double *tu, double *tc, fs_error *err)
 {
 	*tu = *tc = 0;
 	fs_sampledloop r;
-	fs_status s = FS_OK;
+	double w = 0;
+	fs_status s = fastest_mode(cfg, &w, err);
+	if (s)
+		return s;
+	/* aliasing needs a mode near the Nyquist frequency pi / T: below a
+	   tenth of the period at which the fastest reaches it, none can */
+	double foot = h_s / FS_SAMPLEDLOOP_BAND_SPAN;
+	if (w > 0 && FS_SAMPLEDLOOP_BAND_RESOLVED * 3.14159265358979323846 / w > foot)
+		foot = FS_SAMPLEDLOOP_BAND_RESOLVED * 3.14159265358979323846 / w;
 	/* the grid is 10^(i / STEPS) s, the same for every h_s, so that every
 	   rate finds the same band and the same critical period; upwards from
 	   its foot, to the first unstable period (a period's loop costs more
 	   the longer it is) */
 	const double n = FS_SAMPLEDLOOP_BAND_STEPS;
-	double i0 = floor(n * log10(h_s / FS_SAMPLEDLOOP_BAND_SPAN)) + 1;
+	double i0 = floor(n * log10(foot)) + 1;
 	double i1 = ceil(n * log10(h_s)) - 1, prev = 0;
 	for (double i = i0; !s && i <= i1; i++) {
 		double t = pow(10, i / n);

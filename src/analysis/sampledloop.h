@@ -65,13 +65,18 @@ fs_status fs_sampledloop_critical(const fs_config *cfg, long delay, double lo_s,
 /* A loop stable at a period can be unstable at shorter ones: past such a
  * band its stability is an accident of where the stand's modes fall
  * between the samples (aliasing).  The periods below h_s down to
- * h_s / FS_SAMPLEDLOOP_BAND_SPAN are tried on the grid 10^(i / STEPS) s
+ * h_s / FS_SAMPLEDLOOP_BAND_SPAN, and no further than
+ * FS_SAMPLEDLOOP_BAND_RESOLVED times pi / w (w the largest |pole| of the
+ * continuous stand loop, open or closed: below that every mode is
+ * sampled at twenty times its frequency or more, and none aliases), are
+ * tried on the grid 10^(i / STEPS) s
  * (FS_SAMPLEDLOOP_BAND_STEPS a decade, the same grid at every h_s, so a
  * band narrower than a step, 10 %, may pass), upwards from the foot:
  * *tu is the shortest unstable one (0: none below h_s), *tc the critical
  * period under it (the longest period below which every one is stable,
  * by bisection; 0 when the grid's foot is unstable too). */
 #define FS_SAMPLEDLOOP_BAND_SPAN 1000.0
+#define FS_SAMPLEDLOOP_BAND_RESOLVED 0.1
 #define FS_SAMPLEDLOOP_BAND_STEPS 24
 fs_status fs_sampledloop_band(const fs_config *cfg, double h_s, long delay,
 			      double *tu /* OUT */, double *tc /* OUT */,
