@@ -104,20 +104,17 @@ why=""
 if [ -z "$why" ]; then pass "log: a file that is not a log exits 2"; else flunk "log: not a log" "$why"; fi
 
 # --- SIGTERM during a firing: the operator's abort, exit 4
-# (the signal goes once the log holds the arm record: the arming checks
-# take their own time, longer on a loaded machine)
-"$FS" live $P --backend sim --free-run --duration 600 --json "$TMP/j" --log "$TMP/term.log" \
-	>"$TMP/out" 2>"$TMP/err" &
-pid=$!
-for _ in $(seq 200); do
-	python3 - "$TMP/term.log" <<'PY' && break
+# armed LOG: the log holds the arm record (docs/live.md, "The log":
+# records are blocks of type 2, each record's kind at byte 108 of 112)
+armed() {
+	python3 - "$1" <<'PY'
 import struct, sys
 try:
     b = open(sys.argv[1], 'rb').read()
 except OSError:
     sys.exit(1)
 pos = 0
-while pos + 32 <= len(b):  # docs/live.md, "The log": records of type 2, kind at 108
+while pos + 32 <= len(b):
     typ, size = struct.unpack_from('<II', b, pos + 4)
     if typ == 2 and any(b[pos + 32 + i * 112 + 108] == 1 for i in range(size // 112)
                         if pos + 32 + i * 112 + 112 <= len(b)):
@@ -125,6 +122,14 @@ while pos + 32 <= len(b):  # docs/live.md, "The log": records of type 2, kind at
     pos += 32 + size
 sys.exit(1)
 PY
+}
+# (the signal goes once the log holds the arm record: the arming checks
+# take their own time, longer on a loaded machine)
+"$FS" live $P --backend sim --free-run --duration 600 --json "$TMP/j" --log "$TMP/term.log" \
+	>"$TMP/out" 2>"$TMP/err" &
+pid=$!
+for _ in $(seq $((400 * ${FS_TIMEOUT_MULT:-1}))); do
+	armed "$TMP/term.log" && break
 	sleep 0.05
 done
 sleep 0.2
@@ -143,8 +148,11 @@ pid=$!
 # 112 bytes: the warm-up and some thousands of firing samples), not after
 # a fixed time: the arming checks take longer under a sanitizer on a
 # loaded machine, and a free-running firing writes 100 MB a second
+# (4 MB after the arm record: the wait for the arming checks is logged too)
+base=""
 for ((i = 0; i < 3000 * ${FS_TIMEOUT_MULT:-1}; i++)); do
-	[ "$(stat -c %s "$TMP/k.log" 2>/dev/null || echo 0)" -ge 4000000 ] && break
+	[ -z "$base" ] && armed "$TMP/k.log" && base=$(stat -c %s "$TMP/k.log")
+	[ -n "$base" ] && [ "$(stat -c %s "$TMP/k.log" 2>/dev/null || echo 0)" -ge $((base + 4000000)) ] && break
 	sleep 0.02
 done
 kill -KILL $pid
