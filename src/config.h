@@ -220,6 +220,7 @@ typedef struct {
 typedef struct {
 	int a, b;         /* indices into params                            */
 	double rho;       /* correlation of the normal scores               */
+	int line, col;    /* in the preset, for messages; 0 if unknown      */
 } fs_unc_corr;
 
 typedef struct {
@@ -298,6 +299,11 @@ fs_status fs_config_validate(const fs_config *c, fs_error *err);
  * placed where the field came from (its mark: "file:line:col: " or
  * "--set PATH=...: "); err->field, line and col say the same as data. */
 fs_status fs_config_finish(fs_config *c, fs_error *err);
+
+/* Places err's message (about the field err->field) where that field came
+ * from, as fs_config_finish does, for a check made later (a session's
+ * machine-dependent limits); returns st. */
+fs_status fs_config_place_error(const fs_config *c, fs_status st, fs_error *err);
 
 /* Records where the field at path came from: file 0 the preset, 1 the
  * model file, -1 a --set (line = col = 0).  Paths longer than a mark

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "loop.h"
 #include "margins.h"
 #include "standloop.h"
 
@@ -224,6 +225,88 @@ static fs_status continuous_stable(const fs_config *cfg, bool *stable, fs_error 
 	return FS_OK;
 }
 
+/* The largest |pole| (rad/s) of the continuous stand loop, open and
+ * closed: its fastest mode. */
+static fs_status fastest_mode(const fs_config *cfg, double *w, fs_error *err)
+{
+	fs_loop *loop = NULL;
+	*w = 0;
+	fs_status s = fs_standloop_create(cfg, 0, &loop, err);
+	for (int k = 0; !s && k < 2; k++) {
+		double *p = NULL;
+		size_t n = 0;
+		s = k ? fs_loop_closed_loop_poles(loop, &p, &n, err)
+		      : fs_loop_open_loop_poles(loop, &p, &n, err);
+		for (size_t i = 0; !s && i < n; i++)
+			if (hypot(p[2 * i], p[2 * i + 1]) > *w)
+				*w = hypot(p[2 * i], p[2 * i + 1]);
+		free(p);
+	}
+	fs_loop_free(&loop);
+	return s;
+}
+
+fs_status fs_sampledloop_band(const fs_config *cfg, double h_s, long delay,
+			      double *tu, double *tc, fs_error *err)
+{
+	*tu = *tc = 0;
+	fs_sampledloop r;
+	double w = 0;
+	fs_status s = fastest_mode(cfg, &w, err);
+	if (s)
+		return s;
+	/* aliasing needs a mode near the Nyquist frequency pi / T: below a
+	   tenth of the period at which the fastest reaches it, none can */
+	double foot = h_s / FS_SAMPLEDLOOP_BAND_SPAN;
+	if (w > 0 && FS_SAMPLEDLOOP_BAND_RESOLVED * 3.14159265358979323846 / w > foot)
+		foot = FS_SAMPLEDLOOP_BAND_RESOLVED * 3.14159265358979323846 / w;
+	/* the grid is 10^(i / STEPS) s, the same for every h_s, so that every
+	   rate finds the same band and the same critical period; upwards from
+	   its foot, to the first unstable period (a period's loop costs more
+	   the longer it is) */
+	const double n = FS_SAMPLEDLOOP_BAND_STEPS;
+	double i0 = floor(n * log10(foot)) + 1;
+	double i1 = ceil(n * log10(h_s)) - 1, prev = 0;
+	for (double i = i0; !s && i <= i1; i++) {
+		double t = pow(10, i / n);
+		if (!(t < h_s))
+			break;
+		if ((s = fs_sampledloop_eval(cfg, t, delay, &r, err)))
+			return s;
+		if (r.stable) {
+			prev = t;
+			continue;
+		}
+		*tu = t;
+		if (prev == 0) /* unstable at the grid's foot: no critical period */
+			return FS_OK;
+		s = fs_sampledloop_critical(cfg, delay, prev, t, 1e-3, tc, err);
+		return s == FS_ERR_RANGE ? FS_OK : s;
+	}
+	return s;
+}
+
+/* The refusal of a loop stable at h_s only past a band of unstable
+ * shorter periods (tu the longest of them, tc the critical period). */
+static void band_refusal(const fs_config *cfg, double h_s, long delay, double tu,
+			 double tc, char *why, size_t n)
+{
+	int k = snprintf(why, n, "the sampled loop (%s computer, T = %g s, delay %ld "
+			 "samples) is stable at this period only past a band of "
+			 "unstable shorter ones (unstable at T = %.4g s): the stand's "
+			 "modes fall between the samples and its stability hangs on "
+			 "their exact frequencies, which no rig keeps; ",
+			 fs_live_computer_names[cfg->live.computer], h_s, delay, tu);
+	char *rest = why + (k > 0 && (size_t)k < n ? k : 0);
+	size_t left = k > 0 && (size_t)k < n ? n - (size_t)k : 0;
+	if (tc > 0)
+		snprintf(rest, left, "raise live.rate above %.0f Hz (critical period "
+			 "%.4g s)", 1.0 / tc, tc);
+	else
+		snprintf(rest, left, "no rate up to %g Hz is stable throughout: shorten "
+			 "the delay (live.delay_samples)", FS_SAMPLEDLOOP_BAND_SPAN / h_s);
+}
+
 fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double h_s,
 				long delay, fs_sampledloop *out, bool *ok, char *why,
 				size_t n, fs_error *err)
@@ -233,7 +316,18 @@ fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double
 	if (s)
 		return s;
 	*ok = out->stable;
-	if (*ok)
+	double tu = 0, tc = 0;
+	bool cont = true;
+	if (*ok && (s = fs_sampledloop_band(cfg, h_s, delay, &tu, &tc, err)))
+		return s;
+	if (*ok && tu > 0 && (s = continuous_stable(cfg, &cont, err)))
+		return s;
+	if (*ok && tu > 0 && cont) {
+		*ok = false;
+		band_refusal(cfg, h_s, delay, tu, tc, why, n);
+		return FS_OK;
+	}
+	if (*ok && tu == 0)
 		return FS_OK;
 	const char *name = fs_live_computer_names[cfg->live.computer];
 	int k = snprintf(why, n, "the sampled loop (%s computer, T = %g s, delay %ld "
@@ -241,10 +335,14 @@ fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double
 			 "%.4g Hz (`flightstand margins --preset %s --live --set "
 			 "live.rate=%g`); ", name, h_s, delay, out->rho, out->growth_per_s,
 			 out->pole_im / (2 * 3.14159265358979323846), preset, 1 / h_s);
+	if (*ok) /* stable here, unstable below, and the continuous loop too */
+		k = snprintf(why, n, "the sampled loop (%s computer, T = %g s) is "
+			     "stable at this period but not at shorter ones (T = %.4g s): ",
+			     name, h_s, tu);
+	*ok = false;
 	char *rest = why + (k > 0 && (size_t)k < n ? k : 0);
 	size_t left = k > 0 && (size_t)k < n ? n - (size_t)k : 0;
-	bool cont = true;
-	if ((s = continuous_stable(cfg, &cont, err)))
+	if (tu == 0 && (s = continuous_stable(cfg, &cont, err)))
 		return s;
 	if (!cont) {
 		snprintf(rest, left, "the continuous stand loop is unstable too "
@@ -264,7 +362,6 @@ fs_status fs_sampledloop_arming(const fs_config *cfg, const char *preset, double
 			return FS_OK;
 		}
 	}
-	double tc = 0;
 	s = fs_sampledloop_critical(cfg, delay, 1e-3 * h_s, h_s, 1e-3, &tc, err);
 	if (s == FS_ERR_RANGE)
 		snprintf(rest, left, "no rate up to %g Hz is stable with this delay: "

@@ -30,6 +30,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "computer.h"
 #include "proto.h"
 #include "rt.h"
 
@@ -161,7 +162,10 @@ static fs_status handshake(udp *u, fs_error *err)
 	memset(&m, 0, sizeof m);
 	m.type = FS_MSG_HELLO;
 	m.u.hello.period_ns = u->period_ns;
-	snprintf(m.u.hello.preset, sizeof m.u.hello.preset, "%s", u->preset);
+	/* a path longer than the field keeps its end (the file's name) */
+	size_t len = strlen(u->preset), room = sizeof m.u.hello.preset - 1;
+	snprintf(m.u.hello.preset, sizeof m.u.hello.preset, "%s%s", len > room ? "..." : "",
+		 len > room ? u->preset + len - (room - 3) : u->preset);
 	for (int i = 0; i < FS_UDP_HELLO_TRIES; i++) {
 		m.seq = ++u->ctl_seq;
 		send_msg(u, &m);
@@ -186,6 +190,21 @@ static fs_status handshake(udp *u, fs_error *err)
 						    u->peer_text,
 						    (unsigned long long)r.u.welcome.period_ns,
 						    (unsigned long long)u->period_ns);
+			if (r.u.welcome.mode != FS_MODE_FREE && r.u.welcome.mode != FS_MODE_LOCKSTEP)
+				return fs_error_set(err, FS_ERR_IO, "udp %s: the rig's WELCOME "
+						    "has mode %lu, which is neither 0 "
+						    "(free-running) nor 1 (lock-step): "
+						    "the rig speaks another protocol",
+						    u->peer_text,
+						    (unsigned long)r.u.welcome.mode);
+			if (r.u.welcome.delay_samples > FS_COMPUTER_MAX_DELAY)
+				return fs_error_set(err, FS_ERR_IO, "udp %s: the rig's WELCOME "
+						    "says a transport delay of %lu samples, "
+						    "beyond the computer's %d: lower the "
+						    "rig's delay or its rate",
+						    u->peer_text,
+						    (unsigned long)r.u.welcome.delay_samples,
+						    FS_COMPUTER_MAX_DELAY);
 			u->lockstep = r.u.welcome.mode == FS_MODE_LOCKSTEP;
 			u->delay = (long)r.u.welcome.delay_samples;
 			return FS_OK;

@@ -68,7 +68,7 @@ firing() {
 		return
 	fi
 	"$FS" live $P --backend "udp:127.0.0.1:$PORT$WAIT" --free-run --duration 0.08 \
-		--set live.warmup=0.01 --json "$TMP/$name.json" --log "$TMP/$name.log" >"$TMP/$name.out" 2>"$TMP/$name.err"
+		--set live.warmup=0.01 $RIDE --json "$TMP/$name.json" --log "$TMP/$name.log" >"$TMP/$name.out" 2>"$TMP/$name.err"
 	rc=$?
 	wait_rig
 	"$FS" log "$TMP/$name.log" --csv "$TMP/$name.csv" --json "$TMP/$name.logj" >/dev/null 2>&1
@@ -78,12 +78,15 @@ counter() {
 	json_py "$TMP/$1.json" "__import__('re').search(r'(\d+) $2', d['rig_report']).group(1)"
 }
 # injected NAME KIND: lines of that kind in the rig's injection log, less
-# those on the rig's last sample (its answer to the computer's last
-# command, which the computer never reads).
+# those on the rig's last two samples: the last is its answer to the
+# computer's last command, which the computer never reads, and a fault on
+# the one before is seen only through the last (a drop is a gap only when
+# a later sample comes; a reordered one goes after it; a duplicate that
+# misses the final read is never read).
 injected() {
 	local last
 	last=$(sed -n 's/.*; \([0-9]*\) samples sent.*/\1/p' "$TMP/$1.rig")
-	awk -v k="$2" -v last="$last" '$3 == k && $2 + 0 < last + 0 {n++} END {print n + 0}' "$TMP/$1.inj"
+	awk -v k="$2" -v last="$last" '$3 == k && $2 + 1 < last + 0 {n++} END {print n + 0}' "$TMP/$1.inj"
 }
 # ramp_ok NAME: every firing and ramp |dx0_cmd| within rate_limit * period
 # (10 in/s at 20 kHz), from the log's CSV.
@@ -138,6 +141,17 @@ why=$(json_py "$TMP/same.json" "'' if all(' 0 ' + k in ' ' + d['rig_report'] for
 if [ -z "$why" ]; then pass "udp: a clean lock-step run counts no anomaly"; else flunk "udp: clean counters" "$why"; fi
 
 # --- each injected fault --------------------------------------------------
+# The faults that are ridden through run with live.stale_periods 40 (RIDE):
+# in lock-step every drop, corrupted or reordered sample costs the computer
+# one stale period by construction (a held sample goes out only after the
+# next, which needs the computer's next command, so it first waits out
+# wait_us), and on a loaded machine the rig process (SCHED_FIFO one below
+# the loop, or a normal one) is now and then kept off both CPUs by other
+# sessions' loops catching up at priority 80: four waits of 20 ms in a row
+# then trip stale though nothing was lost.  Their subject is the counting;
+# the stale trip has its own cases below (a run of drops, a freeze, a
+# death), at the default of 4.
+RIDE="--set live.stale_periods=40"
 firing drop --drop 0.02
 why=""
 [ "$rc" -eq 0 ] || why="exit $rc: $(head -c 300 "$TMP/drop.err")"
@@ -145,7 +159,7 @@ why=""
 [ -z "$why" ] && why=$(ramp_ok drop)
 if [ -z "$why" ]; then pass "udp: 2 % drops ($inj in the rig's log) counted as lost ($got) and ridden through (held last value, the firing completes)"; else flunk "udp: 2 % drops" "$why"; fi
 
-firing run --drop-run 0.05:6
+RIDE="" firing run --drop-run 0.05:6
 why=""
 [ "$rc" -eq 4 ] || why="exit $rc, want 4"
 [ -z "$why" ] && why=$(trip_is run stale)
@@ -173,6 +187,7 @@ why=""
 [ -z "$why" ] && { inj=$(injected bad corrupt); got=$(( $(counter bad corrupt) + $(counter bad malformed) )); [ "$inj" -ge 10 ] && [ "$got" = "$inj" ] && [ "$(counter bad corrupt)" -gt 0 ] || why="corrupt+malformed $got, injected $inj"; }
 if [ -z "$why" ]; then pass "udp: corrupted samples ($inj, one bit flipped) fail the CRC-32 (or the header check) and are discarded, each counted"; else flunk "udp: corruption" "$why"; fi
 
+RIDE=""
 WAIT="" firing late --delay 300:200
 why=""
 [ "$rc" -eq 0 ] || why="exit $rc"

@@ -281,7 +281,7 @@ static bool take(const fs_live_rec *r, void *ud)
 		csv_row(j->csv, r);
 	if (j->plot)
 		series_push(j->plot, r);
-	return true;
+	return !(j->csv && ferror(j->csv)); /* a full disk: stop streaming */
 }
 
 /* A line "KEY: value" of the embedded preset (the config block after its
@@ -410,6 +410,8 @@ static int cmd_log(int argc, char **argv, const cli_common *co)
 	if (s) {
 		fs_log_acc_free(&j.acc);
 		free(ps.v);
+		if (j.csv && ferror(j.csv)) /* the scan stopped on the CSV's write */
+			return cli_close_out(j.csv) ? CLI_FAILURE : cli_fail(s, err.msg);
 		if (j.csv)
 			cli_abort_out(j.csv); /* the old file stays */
 		return cli_fail(s, err.msg);
