@@ -36,6 +36,7 @@ fs_sources = files(
   'live/rt.c',
   'lint.c',
   'mc.c',
+  'metric.c',
   'model.c',
   'noise.c',
   'preset.c',

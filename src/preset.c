@@ -20,7 +20,7 @@
 #include <unistd.h>
 
 #include "field.h"
-#include "run.h"
+#include "metric.h"
 #include "safefile.h"
 #include "textfile.h"
 #include "yamlpos.h"
@@ -958,9 +958,8 @@ static fs_status read_uncertainty(const yctx *y, struct fy_node *root,
 	if (!s->n_params)
 		return yerr(y, u, "uncertainty: give params, a list of {path, dist, ...}");
 	for (int i = 0; i < s->n_metrics; i++) {
-		fs_summary dummy = {0};
-		double v;
-		if (!fs_summary_metric(&dummy, s->metrics[i], &v))
+		const fs_metric_info *mi = fs_metric_find(s->metrics[i]);
+		if (!mi || !mi->from_summary)
 			return yerr(y, u, "uncertainty.metrics: unknown metric '%s' "
 				    "(expected one of %s)", s->metrics[i],
 				    fs_summary_metric_names());

@@ -523,48 +523,8 @@ void fs_run_summary(const fs_run *r, fs_summary *out)
 	out->mass_step_tol = ds.step_tol;
 }
 
-/* The one list of metric names (run.h): name, unit class, what it is.
- * "stable" is the sweep's (modes, no run); the rest read the summary. */
-#define FS_SUMMARY_METRICS(X)                                                \
-	X(x0_pp, "length", "actuator position x0, peak to peak")              \
-	X(x0_pp_rec, "length", "x0 p-p as the run.record_filter recorder draws it") \
-	X(x0_max_abs, "length", "largest |x0|")                                 \
-	X(x0_final, "length", "x0 at the end")                                  \
-	X(x0_final_abs, "length", "|x0| at the end")                            \
-	X(drift_amplitude, "length", "low-frequency excursion of x0")          \
-	X(drift_signed, "length", "that excursion with its sign")               \
-	X(settle_time, "s", "time after which x0 stays within 5 % of its p-p")  \
-	X(F_max, "force", "largest strut force F")                              \
-	X(T_ind_err_max, "force", "largest |T_ind - T|")                        \
-	X(T_ind_err_rel, "", "T_ind_err_max / peak thrust")                     \
-	X(impulse, "force*s", "impulse of the thrust over the run")             \
-	X(xm_pp, "length", "motor position, peak to peak")                      \
-	X(duration, "s", "time simulated")                                      \
-	X(samples, "", "output samples")                                        \
-	X(wall_ms, "ms", "wall time of the integration")
-
-static const fs_metric_info metrics[] = {
-#define FS_METRIC_ROW(m, unit, what) {#m, unit, what, true},
-	FS_SUMMARY_METRICS(FS_METRIC_ROW)
-#undef FS_METRIC_ROW
-	{FS_METRIC_STABLE, "", "1 when every stand mode decays (sweep only)", false},
-};
-#define N_METRICS (sizeof metrics / sizeof metrics[0])
-
-const fs_metric_info *fs_metrics(size_t *n)
-{
-	*n = N_METRICS;
-	return metrics;
-}
-
-const fs_metric_info *fs_metric_find(const char *name)
-{
-	for (size_t i = 0; name && i < N_METRICS; i++)
-		if (!strcmp(name, metrics[i].name))
-			return &metrics[i];
-	return NULL;
-}
-
+/* A summary's metric by name: FS_SUMMARY_METRICS (metric.h) names the
+ * members of fs_summary it reads. */
 bool fs_summary_metric(const fs_summary *s, const char *name, double *value)
 {
 #define FS_METRIC_CASE(m, unit, what)                                         \
@@ -576,18 +536,6 @@ bool fs_summary_metric(const fs_summary *s, const char *name, double *value)
 #undef FS_METRIC_CASE
 	return false;
 }
-
-#define FS_METRIC_NAME(m, unit, what) #m " "
-const char *fs_summary_metric_names(void)
-{
-	return FS_SUMMARY_METRICS(FS_METRIC_NAME);
-}
-
-const char *fs_metric_names(void)
-{
-	return FS_SUMMARY_METRICS(FS_METRIC_NAME) FS_METRIC_STABLE;
-}
-#undef FS_METRIC_NAME
 
 fs_status fs_checks_eval(const fs_config *cfg, const fs_summary *s,
 			 fs_check_result *out, fs_error *err)

@@ -15,6 +15,7 @@
 
 #include "config.h"
 #include "integrate.h"
+#include "metric.h"
 #include "system.h"
 
 typedef struct {
@@ -143,31 +144,10 @@ void fs_reduce_row(fs_reduce *a, const double *row, const int ch[5]);
 void fs_trace_summary(const fs_trace *tr, const int ch[5], double dt_s,
 		      double thrust_peak, fs_summary *out /* OUT */);
 
-/* A metric: the one list of names that checks, sweeps, tuning, the CLI
- * and the TUI read (run.c). */
-typedef struct {
-	const char *name;
-	const char *unit;      /* unit class for fs_units_name, "s", "ms", "" */
-	const char *what;      /* one line                                 */
-	bool from_summary;     /* false: computed by the sweep ("stable")  */
-} fs_metric_info;
-
-/* Every metric, *n of them. */
-const fs_metric_info *fs_metrics(size_t *n /* OUT */);
-/* The metric named name, or NULL. */
-const fs_metric_info *fs_metric_find(const char *name);
-
-/* Value of a summary metric by name (fs_metrics with from_summary);
- * false when unknown or not a summary metric. */
+/* Value of a summary metric by name (metric.h's list, the rows with
+ * from_summary); false when unknown or not a summary metric. */
 bool fs_summary_metric(const fs_summary *s, const char *name,
 		       double *value /* OUT */);
-/* Space-separated names of the summary metrics (checks, tuning), and of
- * every metric (sweeps), for messages and completion. */
-const char *fs_summary_metric_names(void);
-const char *fs_metric_names(void);
-
-/* The sweep's stability metric (modes of the stand, no run). */
-#define FS_METRIC_STABLE "stable"
 
 /* Check results: passed[i] for cfg->checks[i], values[i] the metric. */
 typedef struct {

@@ -71,7 +71,7 @@ printf 'F9\n' >tests/tui/keys/hello.keys
 # ---- Adding a metric: the field in fs_summary, computed, X(name)
 edit src/run.h 's.replace("\tdouble x0_pp;", "\tdouble x0_pp;\n\tdouble x0_pp_twice; /* recipe test */", 1)'
 edit src/run.c 's.replace("\tout->x0_pp = a->x0_hi - a->x0_lo;\n", "\tout->x0_pp = a->x0_hi - a->x0_lo;\n\tout->x0_pp_twice = 2 * out->x0_pp;\n", 1)'
-edit src/run.c 's.replace("\tX(x0_max_abs,", "\tX(x0_pp_twice, \"length\", \"twice x0 p-p (recipe test)\") \\\n\tX(x0_max_abs,", 1)'
+edit src/metric.h 's.replace("\tX(x0_max_abs,", "\tX(x0_pp_twice, \"length\", \"twice x0 p-p (recipe test)\") \\\n\tX(x0_max_abs,", 1)'
 
 # ---- Adding a thrust-curve format: enum + row (format.[ch]), reader + row
 # (curvefile.c); the throwaway one reads CSV syntax under another name
