@@ -287,7 +287,8 @@ def ui_static_libs(s):
             j += 1
         call = s[m.start():j + 1]
         if 'include_directories' not in call:
-            k = re.search(r'\n(\s+)(c_args|dependencies)\s*:', call)
+            k = (re.search(r'\n(\s+)dependencies\s*:', call) or
+                 re.search(r'\n(\s+)c_args\s*:', call))
             if k:
                 call = (call[:k.start()] + '\n' + k.group(1) + 'include_directories : fs_ui_inc,' +
                         call[k.start():])
