@@ -71,7 +71,7 @@ MOVES = {
 
 FOLDERS = [l[0] for l in LAYERS]
 INCLUDE = re.compile(r'^(\s*#\s*include\s+")([^"/]+)(")', re.M)
-PATH = re.compile(r'(?<![\w./-])src/(' + '|'.join(sorted(MOVES, key=len, reverse=True)) +
+PATH = re.compile(r'(?<![\w.-])src/(' + '|'.join(sorted(MOVES, key=len, reverse=True)) +
                   r')(\.\[ch\]|\.c|\.h)(?![\w])')
 TEXT_EXT = ('.c', '.h', '.sh', '.md', '.py', '.build', '.txt', '.supp')
 
