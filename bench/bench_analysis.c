@@ -14,13 +14,13 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-#include "fourier.h"
-#include "loop.h"
-#include "margins.h"
-#include "modes.h"
-#include "preset.h"
-#include "routh.h"
-#include "tsti.h"
+#include "analysis/fourier.h"
+#include "analysis/loop.h"
+#include "analysis/margins.h"
+#include "analysis/modes.h"
+#include "model/preset.h"
+#include "analysis/routh.h"
+#include "analysis/tsti.h"
 
 static double now_ms(void)
 {

@@ -20,9 +20,9 @@
 
 extern char **environ;
 
-#include "discrete.h"
-#include "preset.h"
-#include "run.h"
+#include "sim/discrete.h"
+#include "model/preset.h"
+#include "sim/run.h"
 
 static double now_ms(void)
 {

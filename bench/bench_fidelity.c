@@ -11,8 +11,8 @@
 #include <sys/wait.h>
 #include <time.h>
 
-#include "fidelity.h"
-#include "preset.h"
+#include "engines/fidelity.h"
+#include "model/preset.h"
 
 extern char **environ;
 

@@ -21,9 +21,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "live.h"
-#include "preset.h"
-#include "rt.h"
+#include "live/live.h"
+#include "model/preset.h"
+#include "live/rt.h"
 
 typedef struct {
 	double seconds, rate;

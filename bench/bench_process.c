@@ -21,8 +21,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "preset.h"
-#include "run.h"
+#include "model/preset.h"
+#include "sim/run.h"
 
 extern char **environ;
 

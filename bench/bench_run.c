@@ -8,8 +8,8 @@
 #include <sys/resource.h>
 #include <time.h>
 
-#include "preset.h"
-#include "run.h"
+#include "model/preset.h"
+#include "sim/run.h"
 
 static double now_ms(void)
 {

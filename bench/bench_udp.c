@@ -28,11 +28,11 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "live.h"
-#include "preset.h"
-#include "rig_udp.h"
-#include "rigsrv.h"
-#include "rt.h"
+#include "live/live.h"
+#include "model/preset.h"
+#include "live/rig_udp.h"
+#include "live/rigsrv.h"
+#include "live/rt.h"
 
 typedef struct {
 	fs_rigsrv *srv;

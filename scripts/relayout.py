@@ -31,8 +31,9 @@ import sys
 # (folder, what it holds, the layers directly below, external dependencies)
 LAYERS = [
     ('base', 'the base utilities: status codes and errors, units, line '
-     'reading, whole files, the one safe write, SHA-256',
-     [], ['gsl_dep', 'threads_dep', 'm_dep']),
+     'reading, whole files, the one safe write, SHA-256, NLopt opened on '
+     'first use',
+     [], ['gsl_dep', 'nlopt_headers', 'dl_lib', 'threads_dep', 'm_dep']),
     ('files', 'files and formats: the file-format table, the one '
      'thrust-curve parser, its lint, a YAML node\'s position, the tour',
      ['base'], ['fyaml_dep']),
@@ -49,16 +50,16 @@ LAYERS = [
      ['sim'], ['gsl_dep', 'm_dep']),
     ('engines', 'the engines that run many firings: sweeps, tuning, Monte '
      'Carlo and its sampler, stand against flight',
-     ['analysis'], ['gsl_dep', 'nlopt_dep', 'threads_dep', 'm_dep']),
+     ['analysis'], ['gsl_dep', 'nlopt_headers', 'threads_dep', 'm_dep']),
     ('live', 'live mode: the real-time loop, the rig backends, the log, '
      'the monitor, the protocol, identification',
-     ['analysis'], ['nlopt_dep', 'zlib_dep', 'threads_dep', 'm_dep']),
+     ['analysis'], ['nlopt_headers', 'zlib_dep', 'threads_dep', 'm_dep']),
 ]
 
 # flat src/STEM.c and src/STEM.h -> src/FOLDER/
 MOVES = {
     'status': 'base', 'units': 'base', 'lines': 'base', 'textfile': 'base',
-    'safefile': 'base', 'sha256': 'base',
+    'safefile': 'base', 'sha256': 'base', 'nloptdl': 'base',
     'format': 'files', 'curvefile': 'files', 'lint': 'files',
     'yamlpos': 'files', 'tour': 'files',
     'model': 'model', 'thrust': 'model', 'stabilizer': 'model',

@@ -1,67 +1,15 @@
-# libflightstand: the shared core.  Never prints, never includes curses.
-fs_sources = files(
-  'analysis/fourier.c',
-  'analysis/loop.c',
-  'analysis/margins.c',
-  'analysis/modes.c',
-  'analysis/psd.c',
-  'analysis/rlocus.c',
-  'analysis/routh.c',
-  'analysis/sampledloop.c',
-  'analysis/standloop.c',
-  'analysis/tsti.c',
-  'computer.c',
-  'config.c',
-  'discrete.c',
-  'expm.c',
-  'curvefile.c',
-  'fastops.c',
-  'fidelity.c',
-  'field.c',
-  'format.c',
-  'integrate.c',
-  'lines.c',
-  'live/identify.c',
-  'live/interlock.c',
-  'live/live.c',
-  'live/livelog.c',
-  'live/monitor.c',
-  'live/proto.c',
-  'live/rig.c',
-  'live/rig_replay.c',
-  'live/rig_sim.c',
-  'live/rig_udp.c',
-  'live/rigsrv.c',
-  'live/ring.c',
-  'live/rt.c',
-  'lint.c',
-  'mc.c',
-  'metric.c',
-  'model.c',
-  'nloptdl.c',
-  'noise.c',
-  'preset.c',
-  'run.c',
-  'safefile.c',
-  'sha256.c',
-  'stabilizer.c',
-  'sweep.c',
-  'status.c',
-  'system.c',
-  'textfile.c',
-  'thrust.c',
-  'tour.c',
-  'yamlpos.c',
-  'tune.c',
-  'uncertainty.c',
-  'units.c',
-)
-# NLopt: its headers only; src/nloptdl.c opens libnlopt.so.0 on first use.
-nlopt_headers = nlopt_dep.partial_dependency(compile_args : true, includes : true)
-dl_lib = cc.find_library('dl', required : false)
-libflightstand = static_library('flightstand', fs_sources,
-  include_directories : include_directories('.', 'analysis', 'live'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_headers, threads_dep, zlib_dep, dl_lib, m_dep])
-flightstand_dep = declare_dependency(link_with : libflightstand,
-  include_directories : include_directories('.', 'analysis', 'live'),
-  dependencies : [gsl_dep, fyaml_dep, cvode_dep, nlopt_headers, threads_dep, zlib_dep, dl_lib, m_dep])
+# libflightstand, the core: never prints, never includes curses.  One
+# static library per layer, lowest first, each linking only the layers
+# below it (docs/hacking.md, Layout); a header is included by its
+# folder's name ("model/config.h") from this one include root.
+fs_src_inc = include_directories('.')
+fs_layers = {}
+subdir('base')
+subdir('files')
+subdir('model')
+subdir('sim')
+subdir('analysis')
+subdir('engines')
+subdir('live')
+# The whole core, for the front ends, the tests and the benchmarks.
+flightstand_dep = declare_dependency(dependencies : [fs_engines_dep, fs_live_dep])

@@ -1,6 +1,6 @@
 /*
  * field_doc.c - the field tables of docs/presets.md, generated from the
- * field table (src/field.c, fs_field_doc_markdown), so that the document
+ * field table (src/model/field.c, fs_field_doc_markdown), so that the document
  * cannot drift from the code.
  *
  *   field-doc                 prints the tables
@@ -16,11 +16,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "field.h"
-#include "safefile.h"
-#include "textfile.h"
+#include "model/field.h"
+#include "base/safefile.h"
+#include "base/textfile.h"
 
-#define BEGIN "<!-- fields: generated from src/field.c by tests/field_doc.c; do not edit -->\n"
+#define BEGIN "<!-- fields: generated from src/model/field.c by tests/field_doc.c; do not edit -->\n"
 #define END "<!-- end of the generated fields -->\n"
 
 /* The document with its generated part replaced by tables (malloc'ed), or
@@ -72,7 +72,7 @@ int main(int argc, char **argv)
 	char *want = with_tables(doc, tables, argv[2]);
 	int rc = want ? 0 : 2;
 	if (want && !strcmp(argv[1], "--check") && strcmp(want, doc)) {
-		fprintf(stderr, "%s: the field tables differ from src/field.c's; run "
+		fprintf(stderr, "%s: the field tables differ from src/model/field.c's; run "
 			"field-doc --update %s\n", argv[2], argv[2]);
 		rc = 1;
 	} else if (want && !strcmp(argv[1], "--update") &&

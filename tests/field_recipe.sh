@@ -1,7 +1,7 @@
 #!/bin/bash
 # field_recipe.sh SOURCE_ROOT - docs/hacking.md's "Adding a preset field",
 # done by a script: a scratch copy of the tree gets one new field,
-# run.probe (its member in src/config.h and its row in src/field.c, the
+# run.probe (its member in src/model/config.h and its row in src/model/field.c, the
 # recipe's two edits), its docs tables are regenerated, it is built, and
 # the new field is shown read from a preset, set by --set, refused out of
 # its range with the field named, saved by the TUI's Ctrl-S and read back,
@@ -23,14 +23,14 @@ tar -C "$SRC" --exclude='./build*' --exclude=./.git -cf - . | tar -C "$TMP/tree"
 T=$TMP/tree
 
 # --- the recipe: a member and a row -----------------------------------
-# 1. the member, in the section's struct (src/config.h)
-sed -i 's|^\tdouble record_filter_hz;$|&\n\tdouble probe_s;     /* the recipe test'"'"'s field, s */|' "$T/src/config.h"
-# 2. the row, where the field belongs in its section (src/field.c)
+# 1. the member, in the section's struct (src/model/config.h)
+sed -i 's|^\tdouble record_filter_hz;$|&\n\tdouble probe_s;     /* the recipe test'"'"'s field, s */|' "$T/src/model/config.h"
+# 2. the row, where the field belongs in its section (src/model/field.c)
 sed -i '/^\tROW("run.record_filter"/a\
 \tROW("run.probe", NONNEG, run.probe_s, 0.5, "s", "the recipe test'"'"'s field", .range = "[0, 2]"),' \
-	"$T/src/field.c"
+	"$T/src/model/field.c"
 changed=$(diff -rq "$SRC/src" "$T/src" | wc -l)
-check "the recipe edits two files (src/config.h, src/field.c): $changed" \
+check "the recipe edits two files (src/model/config.h, src/model/field.c): $changed" \
 	'[ "$changed" -eq 2 ] && diff -rq "$SRC/src" "$T/src" | grep -q config.h && diff -rq "$SRC/src" "$T/src" | grep -q field.c'
 check "nothing else of the tree differs (ui/, tests/, docs/)" \
 	'[ "$(diff -rq "$SRC/ui" "$T/ui" | wc -l)" -eq 0 ] && [ "$(diff -rq "$SRC/tests" "$T/tests" | wc -l)" -eq 0 ] && diff -q "$SRC/docs/presets.md" "$T/docs/presets.md" >/dev/null'

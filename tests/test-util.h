@@ -9,8 +9,8 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "preset.h"
-#include "thrust.h" /* FS_PATH_MAX */
+#include "model/preset.h"
+#include "model/thrust.h" /* FS_PATH_MAX */
 
 /* True when a and b agree to tol relative to the larger of the two. */
 static inline int fs_test_rel_close(double a, double b, double tol)

@@ -14,7 +14,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "preset.h"
+#include "model/preset.h"
 #include "test-config.h"
 #include "test-util.h"
 

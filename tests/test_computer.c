@@ -1,5 +1,5 @@
 /*
- * test_computer.c - the computer side (src/computer.h): the model computer
+ * test_computer.c - the computer side (src/sim/computer.h): the model computer
  * against the continuous analog of Figure 7-15 (Kroeger Chapter VII, the
  * 0.001 s ramp, presets/kroeger-ch7.yaml), offline (run.computer: sampled)
  * and live on the sim rig (free-running, so deterministic), with and
@@ -20,13 +20,13 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "computer.h"
-#include "live.h"
-#include "livelog.h"
-#include "preset.h"
-#include "run.h"
-#include "sampledloop.h"
-#include "system.h"
+#include "sim/computer.h"
+#include "live/live.h"
+#include "live/livelog.h"
+#include "model/preset.h"
+#include "sim/run.h"
+#include "analysis/sampledloop.h"
+#include "sim/system.h"
 #include "test-config.h"
 #include "test-util.h"
 

@@ -16,11 +16,11 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "discrete.h"
-#include "expm.h"
-#include "preset.h"
-#include "run.h"
-#include "sweep.h"
+#include "sim/discrete.h"
+#include "sim/expm.h"
+#include "model/preset.h"
+#include "sim/run.h"
+#include "engines/sweep.h"
 #include "test-config.h"
 #include "test-util.h"
 

@@ -24,10 +24,10 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "fidelity.h"
-#include "modes.h"
-#include "preset.h"
-#include "run.h"
+#include "engines/fidelity.h"
+#include "analysis/modes.h"
+#include "model/preset.h"
+#include "sim/run.h"
 #include "test-config.h"
 #include "test-util.h"
 

@@ -1,5 +1,5 @@
 /*
- * test_field.c - the field table (src/field.c) and everything it drives,
+ * test_field.c - the field table (src/model/field.c) and everything it drives,
  * row by row: every row's member has its type's size; its default is
  * what fs_config_init sets and inside its range; a preset section reads
  * it; --set sets it; a value outside its type or range is refused naming
@@ -21,8 +21,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "field.h"
-#include "preset.h"
+#include "model/field.h"
+#include "model/preset.h"
 #include "test-config.h"
 
 #define CH7 FS_PRESETS_DIR "/kroeger-ch7.yaml"

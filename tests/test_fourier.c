@@ -17,7 +17,7 @@
 #include "test-util.h"
 #include "test-config.h"
 
-#include "fourier.h"
+#include "analysis/fourier.h"
 
 #define PI 3.14159265358979323846
 

@@ -28,8 +28,8 @@
 
 #include "test-util.h"
 
-#include "loop.h"
-#include "margins.h"
+#include "analysis/loop.h"
+#include "analysis/margins.h"
 
 #define T 0.3
 

@@ -20,10 +20,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "identify.h"
-#include "live.h"
-#include "preset.h"
-#include "run.h"
+#include "live/identify.h"
+#include "live/live.h"
+#include "model/preset.h"
+#include "sim/run.h"
 #include "test-config.h"
 #include "test-util.h"
 

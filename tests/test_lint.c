@@ -10,7 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "lint.h"
+#include "files/lint.h"
 #include "test-config.h"
 #include "test-util.h"
 

@@ -22,15 +22,15 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "identify.h"
-#include "interlock.h"
-#include "live.h"
-#include "livelog.h"
-#include "sha256.h"
-#include "preset.h"
-#include "ring.h"
-#include "run.h"
-#include "standloop.h"
+#include "live/identify.h"
+#include "live/interlock.h"
+#include "live/live.h"
+#include "live/livelog.h"
+#include "base/sha256.h"
+#include "model/preset.h"
+#include "live/ring.h"
+#include "sim/run.h"
+#include "analysis/standloop.h"
 #include "test-config.h"
 #include "test-util.h"
 

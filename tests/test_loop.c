@@ -17,7 +17,7 @@
 
 #include "test-util.h"
 
-#include "loop.h"
+#include "analysis/loop.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -16,8 +16,8 @@
 
 #include "test-util.h"
 
-#include "loop.h"
-#include "margins.h"
+#include "analysis/loop.h"
+#include "analysis/margins.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

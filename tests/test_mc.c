@@ -14,12 +14,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "mc.h"
-#include "preset.h"
-#include "run.h"
+#include "engines/mc.h"
+#include "model/preset.h"
+#include "sim/run.h"
 #include "test-config.h"
 #include "test-util.h"
-#include "uncertainty.h"
+#include "engines/uncertainty.h"
 
 #define TWO_MASS FS_TESTDATA_DIR "/mc/two-mass-mc.yaml"
 

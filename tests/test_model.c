@@ -12,8 +12,8 @@
 
 #include "test-util.h"
 
-#include "model.h"
-#include "preset.h"
+#include "model/model.h"
+#include "model/preset.h"
 #include "test-config.h"
 
 

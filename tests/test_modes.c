@@ -11,9 +11,9 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "modes.h"
-#include "preset.h"
-#include "routh.h"
+#include "analysis/modes.h"
+#include "model/preset.h"
+#include "analysis/routh.h"
 #include "test-config.h"
 #include "test-util.h"
 

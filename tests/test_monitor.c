@@ -23,11 +23,11 @@
 #include <string.h>
 #include <time.h>
 
-#include "interlock.h"
-#include "live.h"
-#include "livelog.h"
-#include "monitor.h"
-#include "preset.h"
+#include "live/interlock.h"
+#include "live/live.h"
+#include "live/livelog.h"
+#include "live/monitor.h"
+#include "model/preset.h"
 #include "test-config.h"
 #include "test-util.h"
 

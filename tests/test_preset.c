@@ -1,5 +1,5 @@
 /*
- * test_preset.c - unit tests of src/preset.c: every bad-input class of
+ * test_preset.c - unit tests of src/model/preset.c: every bad-input class of
  * tests/preset/ is FS_ERR_INPUT with one line "file:line:col: field: ...",
  * every shipped preset loads with the Chapter VII / Appendix B numbers,
  * --set overrides by dotted path work and reject bad paths and values, and
@@ -19,7 +19,7 @@
 #include <unistd.h>
 
 #include "test-config.h"
-#include "preset.h"
+#include "model/preset.h"
 #include "test-util.h"
 
 #define FS_PRESET_TEST_DIR FS_SOURCE_ROOT "/tests/preset"

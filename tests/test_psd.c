@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <cmocka.h>
 
-#include "psd.h"
+#include "analysis/psd.h"
 #include "test-util.h"
 
 #ifndef M_PI

@@ -21,9 +21,9 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "preset.h"
-#include "run.h"
-#include "sweep.h"
+#include "model/preset.h"
+#include "sim/run.h"
+#include "engines/sweep.h"
 #include "test-config.h"
 #include "test-util.h"
 

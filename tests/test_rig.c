@@ -18,7 +18,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "rig.h"
+#include "live/rig.h"
 #include "test-util.h"
 
 static void rows_are_complete(void **state)

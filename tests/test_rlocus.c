@@ -13,10 +13,10 @@
 #include <stdlib.h>
 #include <cmocka.h>
 
-#include "modes.h"
-#include "preset.h"
-#include "rlocus.h"
-#include "standloop.h"
+#include "analysis/modes.h"
+#include "model/preset.h"
+#include "analysis/rlocus.h"
+#include "analysis/standloop.h"
 #include "test-config.h"
 #include "test-util.h"
 

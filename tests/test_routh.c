@@ -14,7 +14,7 @@
 
 #include "test-util.h"
 
-#include "routh.h"
+#include "analysis/routh.h"
 
 /* Appendix B properties (lb-sec^2/in, lb/in, lb-sec/in). */
 #define APPB_M1 (1800.0 / 386.0)

@@ -1,5 +1,5 @@
 /*
- * test_safefile.c - the one safe write (src/safefile.h): the target is
+ * test_safefile.c - the one safe write (src/base/safefile.h): the target is
  * replaced whole or not at all.  Write failures are real ones: /dev/full
  * (ENOSPC from the device, see null(4)/full(4)), a file-size limit
  * (RLIMIT_FSIZE makes write(2) fail with EFBIG, POSIX setrlimit), and a
@@ -21,7 +21,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "safefile.h"
+#include "base/safefile.h"
 
 static char dir[256];
 

@@ -18,7 +18,7 @@
 #include "test-util.h"
 #include "test-config.h"
 
-#include "stabilizer.h"
+#include "model/stabilizer.h"
 
 
 /* The seed prints five significant digits; its K and M_s follow from the

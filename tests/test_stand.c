@@ -15,8 +15,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "preset.h"
-#include "run.h"
+#include "model/preset.h"
+#include "sim/run.h"
 #include "test-config.h"
 #include "test-util.h"
 

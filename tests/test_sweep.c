@@ -12,8 +12,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "preset.h"
-#include "sweep.h"
+#include "model/preset.h"
+#include "engines/sweep.h"
 #include "test-config.h"
 #include "test-util.h"
 

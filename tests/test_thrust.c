@@ -1,5 +1,5 @@
 /*
- * test_thrust.c - unit tests of src/thrust.c: Kroeger Chapter VII Figure 7-4
+ * test_thrust.c - unit tests of src/model/thrust.c: Kroeger Chapter VII Figure 7-4
  * shapes, exact impulse, linear and Steffen tables, CSV and RASP .eng readers
  * with their error messages, eq. 7.14 mass depletion, clone and free.
  */
@@ -16,7 +16,7 @@
 #include <gsl/gsl_spline.h>
 
 #include "test-config.h"
-#include "thrust.h"
+#include "model/thrust.h"
 #include "test-util.h"
 
 /* ---- helpers ------------------------------------------------------------ */

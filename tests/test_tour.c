@@ -1,5 +1,5 @@
 /*
- * test_tour.c - the tour file (src/tour.c, docs/tour.md): the shipped
+ * test_tour.c - the tour file (src/files/tour.c, docs/tour.md): the shipped
  * tour/kroeger.yaml names every result the classroom tour promises (Figures
  * 7-11 to 7-17, Appendix B, Chapter VI, eq. 8.2, stand against flight, a
  * live firing), each with a preset that is there; a bad file is refused
@@ -16,7 +16,7 @@
 #include <cmocka.h>
 
 #include "test-config.h"
-#include "tour.h"
+#include "files/tour.h"
 
 static const char *const screens[] = {"Model", "Stabilizer", "Thrust", "Run",
 				      "Sweep", "Stability", "Live", NULL};

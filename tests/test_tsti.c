@@ -20,10 +20,10 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
-#include "preset.h"
+#include "model/preset.h"
 #include "test-config.h"
-#include "thrust.h"
-#include "tsti.h"
+#include "model/thrust.h"
+#include "analysis/tsti.h"
 #include "test-util.h"
 
 #define PI 3.14159265358979323846

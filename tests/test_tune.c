@@ -13,9 +13,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "preset.h"
-#include "run.h"
-#include "tune.h"
+#include "model/preset.h"
+#include "sim/run.h"
+#include "engines/tune.h"
 #include "test-config.h"
 #include "test-util.h"
 

@@ -29,11 +29,11 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "preset.h"
-#include "proto.h"
-#include "rig.h"
-#include "rig_udp.h"
-#include "rt.h"
+#include "model/preset.h"
+#include "live/proto.h"
+#include "live/rig.h"
+#include "live/rig_udp.h"
+#include "live/rt.h"
 #include "test-config.h"
 #include "test-util.h"
 

@@ -18,9 +18,9 @@
 #include "test-config.h"
 #include "test-util.h"
 
-#include "lint.h"
-#include "thrust.h"
-#include "units.h"
+#include "files/lint.h"
+#include "model/thrust.h"
+#include "base/units.h"
 
 static const char *eng(void)
 {

@@ -40,8 +40,8 @@
  * with direct sin/cos every FOURIER_RESEED terms so that rounding grows at
  * most over that many steps.
  */
-#include "fourier.h"
-#include "lines.h"
+#include "analysis/fourier.h"
+#include "base/lines.h"
 
 #include <errno.h>
 #include <math.h>

@@ -36,7 +36,7 @@
 
 #include <stddef.h>
 
-#include "status.h"
+#include "base/status.h"
 
 #define FS_FOURIER_MAX_TERMS 1000
 

@@ -37,8 +37,8 @@
  * at z = e^{jwT}; the delayed inputs become extra states only for the
  * closed-loop and open-loop poles.
  */
-#include "loop.h"
-#include "expm.h"
+#include "analysis/loop.h"
+#include "sim/expm.h"
 
 #include <complex.h>
 /* glibc defines CMPLX for GCC only; clang has the same builtin */

@@ -17,7 +17,7 @@
  * 0 < w < inf, an indentation to the right around q poles at s = 0
  * contributing -q pi.
  */
-#include "margins.h"
+#include "analysis/margins.h"
 
 #include <complex.h>
 #include <gsl/gsl_errno.h>

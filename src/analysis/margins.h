@@ -30,8 +30,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "loop.h"
-#include "status.h"
+#include "analysis/loop.h"
+#include "base/status.h"
 
 /* Grid and refinement settings. */
 typedef struct {

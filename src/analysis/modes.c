@@ -2,7 +2,7 @@
  * modes.c - eigen-analysis of the frozen system matrix (modes.h) with GSL's
  * real nonsymmetric eigensolver.
  */
-#include "modes.h"
+#include "analysis/modes.h"
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
@@ -12,8 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model.h"
-#include "system.h"
+#include "model/model.h"
+#include "sim/system.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

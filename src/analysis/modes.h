@@ -14,8 +14,8 @@
 
 #include <stddef.h>
 
-#include "config.h"
-#include "status.h"
+#include "model/config.h"
+#include "base/status.h"
 
 typedef enum {
 	FS_MODE_KIND_RIGID,       /* |lambda| ~ 0: neutral (drift) mode       */

@@ -1,7 +1,7 @@
 /*
  * psd.c - Welch PSD over gsl_fft_real (psd.h).
  */
-#include "psd.h"
+#include "analysis/psd.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fft_real.h>

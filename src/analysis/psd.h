@@ -11,7 +11,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "status.h"
+#include "base/status.h"
 
 typedef enum { FS_WIN_HANN, FS_WIN_RECT, FS_WIN_HAMMING, FS_WIN_BLACKMAN } fs_window;
 

@@ -3,7 +3,7 @@
  * copy of the loop whose gain is set for each point, so the caller's loop
  * is left as it was.
  */
-#include "rlocus.h"
+#include "analysis/rlocus.h"
 
 #include <math.h>
 #include <stdlib.h>

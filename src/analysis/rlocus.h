@@ -11,8 +11,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "loop.h"
-#include "status.h"
+#include "analysis/loop.h"
+#include "base/status.h"
 
 typedef struct {
 	double gain;

@@ -5,7 +5,7 @@
  * normalisation, cross-checked against the roots from gsl_poly_complex_solve.
  * See routh.h for the conventions.
  */
-#include "routh.h"
+#include "analysis/routh.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -34,7 +34,7 @@
 
 #include <stdbool.h>
 
-#include "status.h"
+#include "base/status.h"
 
 #define FS_ROUTH_MAX_DEGREE 512
 

@@ -4,17 +4,17 @@
  * solver (Francis QR), the worst over the burn's masses, and the critical
  * period by bisection.
  */
-#include "sampledloop.h"
-#include "computer.h"
+#include "analysis/sampledloop.h"
+#include "sim/computer.h"
 
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "loop.h"
-#include "margins.h"
-#include "standloop.h"
+#include "analysis/loop.h"
+#include "analysis/margins.h"
+#include "analysis/standloop.h"
 
 #include <stdio.h>
 

@@ -13,8 +13,8 @@
 
 #include <stdbool.h>
 
-#include "config.h"
-#include "status.h"
+#include "model/config.h"
+#include "base/status.h"
 
 /* Motor masses (uniform in 1/M from ignition to burnout) at which the loop
  * is evaluated; the worst is reported. */

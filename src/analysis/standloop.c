@@ -2,7 +2,7 @@
  * standloop.c - the stand's actuator loop as an fs_loop and the sample-period
  * study (standloop.h).
  */
-#include "standloop.h"
+#include "analysis/standloop.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -12,8 +12,8 @@
 #include <gsl/gsl_complex_math.h>
 #include <gsl/gsl_linalg.h>
 
-#include "integrate.h"
-#include "system.h"
+#include "sim/integrate.h"
+#include "sim/system.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

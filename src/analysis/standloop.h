@@ -12,9 +12,9 @@
 
 #include <stdbool.h>
 
-#include "config.h"
-#include "loop.h"
-#include "status.h"
+#include "model/config.h"
+#include "analysis/loop.h"
+#include "base/status.h"
 
 /* The continuous stand loop of cfg frozen at time t_s. */
 fs_status fs_standloop_create(const fs_config *cfg, double t_s,

@@ -46,7 +46,7 @@
  * Conditioning: a cubic piece much shorter than the natural period loses
  * about log10(1/(w h)^2) digits to the cancellation of q and u.
  */
-#include "tsti.h"
+#include "analysis/tsti.h"
 
 #include <math.h>
 #include <stdlib.h>

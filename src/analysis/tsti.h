@@ -31,8 +31,8 @@
 
 #include <stddef.h>
 
-#include "status.h"
-#include "thrust.h"
+#include "base/status.h"
+#include "model/thrust.h"
 
 #define FS_TSTI_BAND_LO_LEVEL 1.9 /* TSTI at the band's low-frequency edge  */
 #define FS_TSTI_BAND_HI_LEVEL 1.1 /* TSTI at the band's high-frequency edge */

@@ -11,7 +11,7 @@
  * ramps the command back to hold and ends the run without estimates.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "identify.h"
+#include "live/identify.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -21,9 +21,9 @@
 
 #include <nlopt.h>
 
-#include "expm.h"
-#include "preset.h"
-#include "rig.h"
+#include "sim/expm.h"
+#include "model/preset.h"
+#include "live/rig.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

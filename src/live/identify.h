@@ -25,9 +25,9 @@
 
 #include <stdbool.h>
 
-#include "config.h"
-#include "interlock.h"
-#include "status.h"
+#include "model/config.h"
+#include "live/interlock.h"
+#include "base/status.h"
 
 #define FS_IDENTIFY_MAX_DELAY 16 /* the delays tried: 0 .. this, samples */
 

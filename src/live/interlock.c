@@ -1,7 +1,7 @@
 /*
  * interlock.c - states and interlocks of the live loop (interlock.h).
  */
-#include "interlock.h"
+#include "live/interlock.h"
 
 #include <math.h>
 #include <string.h>

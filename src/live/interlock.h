@@ -18,8 +18,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "config.h"
-#include "rig.h"
+#include "model/config.h"
+#include "live/rig.h"
 
 /* X-macro: enum, name (logs, JSON), description. */
 #define FS_TRIP_LIST(X)                                                            \

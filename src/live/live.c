@@ -14,7 +14,7 @@
  * signal, and the writer's tick (tick) for what only atomics carry: the
  * loop's phase and a signal handler's abort.
  */
-#include "live.h"
+#include "live/live.h"
 
 #include <errno.h>
 #include <math.h>
@@ -28,16 +28,16 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "discrete.h"
-#include "expm.h"
-#include "identify.h"
-#include "livelog.h"
-#include "preset.h"
-#include "safefile.h"
-#include "sha256.h"
-#include "margins.h"
-#include "sampledloop.h"
-#include "thrust.h"
+#include "sim/discrete.h"
+#include "sim/expm.h"
+#include "live/identify.h"
+#include "live/livelog.h"
+#include "model/preset.h"
+#include "base/safefile.h"
+#include "base/sha256.h"
+#include "analysis/margins.h"
+#include "analysis/sampledloop.h"
+#include "model/thrust.h"
 
 enum { PH_WARM, PH_WAIT, PH_GO, PH_STOP };
 

@@ -50,13 +50,13 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "config.h"
-#include "interlock.h"
-#include "monitor.h"
-#include "rig.h"
-#include "rt.h"
-#include "run.h"
-#include "status.h"
+#include "model/config.h"
+#include "live/interlock.h"
+#include "live/monitor.h"
+#include "live/rig.h"
+#include "live/rt.h"
+#include "sim/run.h"
+#include "base/status.h"
 
 typedef struct {
 	const char *rig;           /* the backend's spec (rig.h): "sim" (also

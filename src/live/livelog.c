@@ -1,8 +1,8 @@
 /*
  * livelog.c - the block log: CRC-32, writer thread, reader (livelog.h).
  */
-#include "livelog.h"
-#include "safefile.h"
+#include "live/livelog.h"
+#include "base/safefile.h"
 
 #include <errno.h>
 #include <math.h>
@@ -16,7 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "rt.h"
+#include "live/rt.h"
 
 /* ------------------------------------------------------------- CRC-32 */
 

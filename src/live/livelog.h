@@ -30,9 +30,9 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "config.h"
-#include "ring.h"
-#include "status.h"
+#include "model/config.h"
+#include "live/ring.h"
+#include "base/status.h"
 
 #define FS_LOG_FLUSH_MS 5      /* the writer flushes at least this often */
 #define FS_LOG_BLOCK_RECORDS 128

@@ -3,7 +3,7 @@
  * every record the log writer takes, and one decimated sample at about
  * rate_hz of loop time into an SPSC ring (ring.h) for the front end.
  */
-#include "monitor.h"
+#include "live/monitor.h"
 
 #include <math.h>
 #include <stdatomic.h>
@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "interlock.h"
-#include "ring.h"
+#include "live/interlock.h"
+#include "live/ring.h"
 
 struct fs_monitor {
 	fs_ring *ring;

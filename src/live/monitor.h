@@ -28,8 +28,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "livelog.h"
-#include "status.h"
+#include "live/livelog.h"
+#include "base/status.h"
 
 /* The wake-latency histogram's bin edges, us: bin k holds latencies in
  * [edge[k-1], edge[k]) (bin 0 from 0, the last one up from its edge). */

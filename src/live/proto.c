@@ -3,7 +3,7 @@
  * docs/live-protocol.md).  Fields are written byte by byte, big-endian,
  * so the code is the same on any host; the CRC is zlib's crc32.
  */
-#include "proto.h"
+#include "live/proto.h"
 
 #include <string.h>
 #include <zlib.h>

@@ -8,7 +8,7 @@
  * and fs_rig_NAME_parse (its argument's checker); docs/hacking.md,
  * "Adding a rig backend", has the recipe.
  */
-#include "rig.h"
+#include "live/rig.h"
 
 #include <pthread.h>
 #include <stdio.h>

@@ -30,8 +30,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "config.h"
-#include "status.h"
+#include "model/config.h"
+#include "base/status.h"
 
 /* One sample of the sensors, as the rig reports it. */
 typedef struct {

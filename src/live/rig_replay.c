@@ -15,7 +15,7 @@
  * (the values are the computer's inputs as they are); the warm-up repeats
  * the first row.  Commands are accepted and dropped: there is no actuator.
  */
-#include "rig.h"
+#include "live/rig.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -23,9 +23,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "live.h"
-#include "lines.h"
-#include "livelog.h"
+#include "live/live.h"
+#include "base/lines.h"
+#include "live/livelog.h"
 
 typedef struct {
 	double t, F, a, T, xm;

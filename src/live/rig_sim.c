@@ -28,17 +28,17 @@
  * bit.  Time 0 of the thrust curve is the first sample after ignite.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "rig.h"
+#include "live/rig.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-#include "discrete.h"
-#include "noise.h"
-#include "system.h"
-#include "thrust.h"
+#include "sim/discrete.h"
+#include "sim/noise.h"
+#include "sim/system.h"
+#include "model/thrust.h"
 
 #define FS_SIM_MAX_DELAY 64
 

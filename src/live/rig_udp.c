@@ -17,7 +17,7 @@
  * bounded ppoll) are the only calls.
  */
 #define _GNU_SOURCE
-#include "rig_udp.h"
+#include "live/rig_udp.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -30,9 +30,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include "computer.h"
-#include "proto.h"
-#include "rt.h"
+#include "sim/computer.h"
+#include "live/proto.h"
+#include "live/rt.h"
 
 #define FS_UDP_DRAIN 256         /* datagrams one read handles at most    */
 #define FS_UDP_WINDOW 64         /* sequence numbers of duplicate memory  */

@@ -19,7 +19,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "rig.h"
+#include "live/rig.h"
 
 extern const fs_rig_ops fs_rig_udp_ops;
 

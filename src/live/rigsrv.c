@@ -12,8 +12,8 @@
  * of the log.
  */
 #define _GNU_SOURCE
-#include "rigsrv.h"
-#include "safefile.h"
+#include "live/rigsrv.h"
+#include "base/safefile.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -30,10 +30,10 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "proto.h"
-#include "rig.h"
-#include "rig_udp.h"
-#include "rt.h"
+#include "live/proto.h"
+#include "live/rig.h"
+#include "live/rig_udp.h"
+#include "live/rt.h"
 
 #define FS_RIGSRV_QUEUE 1024  /* delayed datagrams in flight at most      */
 #define FS_RIGSRV_RESYNC 1000 /* periods behind: stop catching up         */

@@ -4,7 +4,7 @@
  * acquire and publishes its own with release, so a record's bytes are
  * visible before the index that hands it over.
  */
-#include "ring.h"
+#include "live/ring.h"
 
 #include <stdalign.h>
 #include <stdatomic.h>

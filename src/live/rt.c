@@ -2,7 +2,7 @@
  * rt.c - clock, deadline sleep, loop thread and histograms (rt.h).
  */
 #define _GNU_SOURCE /* pthread_attr_setaffinity_np, CPU_SET */
-#include "rt.h"
+#include "live/rt.h"
 
 #include <errno.h>
 #include <math.h>

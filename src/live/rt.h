@@ -13,7 +13,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "status.h"
+#include "base/status.h"
 
 /* Nanoseconds on CLOCK_MONOTONIC. */
 int64_t fs_rt_now_ns(void);

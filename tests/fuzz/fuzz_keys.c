@@ -2,8 +2,8 @@
 #include <assert.h>
 
 #include "fuzz-util.h"
-#include "term.h"
-#include "tui.h"
+#include "tui/term.h"
+#include "tui/tui.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -3,7 +3,7 @@
 #include <assert.h>
 
 #include "fuzz-util.h"
-#include "lint.h"
+#include "files/lint.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

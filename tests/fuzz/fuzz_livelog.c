@@ -9,7 +9,7 @@
 #include <stddef.h>
 
 #include "fuzz-util.h"
-#include "livelog.h"
+#include "live/livelog.h"
 
 static void fix_crcs(uint8_t *b, size_t n)
 {

@@ -1,7 +1,7 @@
 /* fuzz_points.c - the x,y points reader of the Fourier fit. */
 #include <assert.h>
 
-#include "fourier.h"
+#include "analysis/fourier.h"
 #include "fuzz-util.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -6,7 +6,7 @@
 #include <assert.h>
 
 #include "fuzz-util.h"
-#include "cli_loop.h"
+#include "cli/cli_loop.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -4,7 +4,7 @@
 #include <assert.h>
 
 #include "fuzz-util.h"
-#include "preset.h"
+#include "model/preset.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -5,7 +5,7 @@
 #include <assert.h>
 
 #include "fuzz-util.h"
-#include "proto.h"
+#include "live/proto.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -3,7 +3,7 @@
 #include <assert.h>
 
 #include "fuzz-util.h"
-#include "preset.h"
+#include "model/preset.h"
 
 #ifndef FS_FUZZ_PRESET
 #define FS_FUZZ_PRESET "presets/kroeger-ch7.yaml"

@@ -4,7 +4,7 @@
 #include <math.h>
 
 #include "fuzz-util.h"
-#include "thrust.h"
+#include "model/thrust.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -5,7 +5,7 @@
  * and no motor acceleration, one new sample per read (lock-step), and
  * takes commands without moving anything.
  */
-#include "rig.h"
+#include "live/rig.h"
 
 #include <stdlib.h>
 

@@ -34,7 +34,7 @@ cat >ui/tui/screen_hello.c <<'C'
 /* screen_hello.c - a throwaway screen (tests/recipes). */
 #include <stdlib.h>
 
-#include "tui.h"
+#include "tui/tui.h"
 
 static const tui_binding hello_keys[] = {{0, ACT_NONE, NULL}};
 
@@ -69,15 +69,15 @@ edit ui/tui/meson.build "s.replace(\"'screen_live.c',\", \"'screen_live.c',\\n  
 printf 'F9\n' >tests/tui/keys/hello.keys
 
 # ---- Adding a metric: the field in fs_summary, computed, X(name)
-edit src/run.h 's.replace("\tdouble x0_pp;", "\tdouble x0_pp;\n\tdouble x0_pp_twice; /* recipe test */", 1)'
-edit src/run.c 's.replace("\tout->x0_pp = a->x0_hi - a->x0_lo;\n", "\tout->x0_pp = a->x0_hi - a->x0_lo;\n\tout->x0_pp_twice = 2 * out->x0_pp;\n", 1)'
-edit src/metric.h 's.replace("\tX(x0_max_abs,", "\tX(x0_pp_twice, \"length\", \"twice x0 p-p (recipe test)\") \\\n\tX(x0_max_abs,", 1)'
+edit src/sim/run.h 's.replace("\tdouble x0_pp;", "\tdouble x0_pp;\n\tdouble x0_pp_twice; /* recipe test */", 1)'
+edit src/sim/run.c 's.replace("\tout->x0_pp = a->x0_hi - a->x0_lo;\n", "\tout->x0_pp = a->x0_hi - a->x0_lo;\n\tout->x0_pp_twice = 2 * out->x0_pp;\n", 1)'
+edit src/model/metric.h 's.replace("\tX(x0_max_abs,", "\tX(x0_pp_twice, \"length\", \"twice x0 p-p (recipe test)\") \\\n\tX(x0_max_abs,", 1)'
 
 # ---- Adding a thrust-curve format: enum + row (format.[ch]), reader + row
 # (curvefile.c); the throwaway one reads CSV syntax under another name
-edit src/format.h 's.replace("\tFS_FORMAT_COUNT", "\tFS_FORMAT_THR,\n\tFS_FORMAT_COUNT", 1)'
-edit src/format.c 's.replace("\t[FS_FORMAT_YAML] =", "\t[FS_FORMAT_THR] = {FS_FORMAT_THR, \"thr\", {\".thr\", NULL}, \"recipe table, lbf\", 1, 0, \"lbf\"},\n\t[FS_FORMAT_YAML] =", 1)'
-edit src/curvefile.c 's.replace("\t{FS_FORMAT_ENG, read_eng},", "\t{FS_FORMAT_ENG, read_eng},\n\t{FS_FORMAT_THR, read_csv},", 1)'
+edit src/files/format.h 's.replace("\tFS_FORMAT_COUNT", "\tFS_FORMAT_THR,\n\tFS_FORMAT_COUNT", 1)'
+edit src/files/format.c 's.replace("\t[FS_FORMAT_YAML] =", "\t[FS_FORMAT_THR] = {FS_FORMAT_THR, \"thr\", {\".thr\", NULL}, \"recipe table, lbf\", 1, 0, \"lbf\"},\n\t[FS_FORMAT_YAML] =", 1)'
+edit src/files/curvefile.c 's.replace("\t{FS_FORMAT_ENG, read_eng},", "\t{FS_FORMAT_ENG, read_eng},\n\t{FS_FORMAT_THR, read_csv},", 1)'
 
 if ! { meson setup "$TMP/b" -Dtests=false >"$TMP/setup.log" 2>&1 &&
 	ninja -C "$TMP/b" >"$TMP/build.log" 2>&1; }; then

@@ -13,7 +13,7 @@
 
 #include <string.h>
 
-#include "rig.h"
+#include "live/rig.h"
 
 static void const_reads_its_force(void **state)
 {

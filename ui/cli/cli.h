@@ -9,10 +9,10 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "config.h"
-#include "loop.h"
-#include "plot.h"
-#include "status.h"
+#include "model/config.h"
+#include "analysis/loop.h"
+#include "plot/plot.h"
+#include "base/status.h"
 
 /* The exit codes: one row each, which `flightstand --help`, the man page's
  * EXIT STATUS and docs/cli.md print whole.  The first four are the core's

@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_loop.h"
-#include "sampledloop.h"
-#include "standloop.h"
+#include "cli/cli_loop.h"
+#include "analysis/sampledloop.h"
+#include "analysis/standloop.h"
 
 #define MAX_COEF 513      /* degree 512, loop.c's limit     */
 

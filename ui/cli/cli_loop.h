@@ -10,8 +10,8 @@
 
 #include <stdbool.h>
 
-#include "cli.h"
-#include "loop.h"
+#include "cli/cli.h"
+#include "analysis/loop.h"
 
 typedef struct {
 	const char *cmd, *num, *den, *zpk, *preset;

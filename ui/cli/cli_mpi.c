@@ -4,9 +4,9 @@
  * does the MPI calls.
  */
 #define _GNU_SOURCE /* RTLD_GLOBAL on every libc */
-#include "cli_mpi.h"
-#include "cli.h"
-#include "module.h"
+#include "cli/cli_mpi.h"
+#include "cli/cli.h"
+#include "module/module.h"
 
 #include <dlfcn.h>
 #include <stdio.h>

@@ -4,8 +4,8 @@
  * started the process, so that no other run maps Open MPI.  Block split,
  * pack, gather to rank 0 and unpack of mc and sweep results.
  */
-#include "cli_mpi.h"
-#include "module.h"
+#include "cli/cli_mpi.h"
+#include "module/module.h"
 
 #include <mpi.h>
 #include <stdio.h>

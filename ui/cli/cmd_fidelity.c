@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "fidelity.h"
-#include "json.h"
+#include "cli/cli.h"
+#include "engines/fidelity.h"
+#include "cli/json.h"
 
 typedef struct {
 	const char *preset;

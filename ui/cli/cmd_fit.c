@@ -11,9 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "fourier.h"
-#include "json.h"
+#include "cli/cli.h"
+#include "analysis/fourier.h"
+#include "cli/json.h"
 
 extern const cli_cmd cli_cmd_fit;
 

@@ -13,11 +13,11 @@
 #include <string.h>
 #include <time.h>
 
-#include "cli.h"
-#include "identify.h"
-#include "json.h"
-#include "preset.h"
-#include "rig.h"
+#include "cli/cli.h"
+#include "live/identify.h"
+#include "cli/json.h"
+#include "model/preset.h"
+#include "live/rig.h"
 
 typedef struct {
 	const cli_common *co;

@@ -14,13 +14,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "identify.h"
-#include "json.h"
-#include "live.h"
-#include "rig.h"
-#include "safefile.h"
-#include "preset.h"
+#include "cli/cli.h"
+#include "live/identify.h"
+#include "cli/json.h"
+#include "live/live.h"
+#include "live/rig.h"
+#include "base/safefile.h"
+#include "model/preset.h"
 
 typedef struct {
 	const cli_common *co;

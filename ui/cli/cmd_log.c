@@ -12,12 +12,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "interlock.h"
-#include "json.h"
-#include "livelog.h"
-#include "safefile.h"
-#include "sha256.h"
+#include "cli/cli.h"
+#include "live/interlock.h"
+#include "cli/json.h"
+#include "live/livelog.h"
+#include "base/safefile.h"
+#include "base/sha256.h"
 
 static void csv_header(FILE *fp)
 {

@@ -12,13 +12,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "json.h"
-#include "cli_loop.h"
-#include "loopfig.h"
-#include "margins.h"
-#include "sampledloop.h"
-#include "standloop.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "cli/cli_loop.h"
+#include "cli/loopfig.h"
+#include "analysis/margins.h"
+#include "analysis/sampledloop.h"
+#include "analysis/standloop.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

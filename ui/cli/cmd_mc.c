@@ -15,11 +15,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "json.h"
-#include "mc.h"
-#include "cli_mpi.h"
-#include "uncertainty.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "engines/mc.h"
+#include "cli/cli_mpi.h"
+#include "engines/uncertainty.h"
 
 typedef struct {
 	const char *preset, *csv, *json, *metric_list, *scheme;

@@ -10,9 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "json.h"
-#include "modes.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "analysis/modes.h"
 
 /* |lambda| below this fraction of the largest is a rigid (neutral) mode */
 #define RIGID_REL 1e-6

@@ -8,10 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "json.h"
-#include "psd.h"
-#include "run.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "analysis/psd.h"
+#include "sim/run.h"
 
 #define MAX_BANDS 32
 #define MAX_PEAKS 64

@@ -14,10 +14,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "cli_loop.h"
-#include "json.h"
-#include "loopfig.h"
+#include "cli/cli.h"
+#include "cli/cli_loop.h"
+#include "cli/json.h"
+#include "cli/loopfig.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

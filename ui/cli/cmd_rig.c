@@ -16,10 +16,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "rigsrv.h"
-#include "rt.h"
-#include "safefile.h"
+#include "cli/cli.h"
+#include "live/rigsrv.h"
+#include "live/rt.h"
+#include "base/safefile.h"
 
 extern const cli_cmd cli_cmd_rig;
 

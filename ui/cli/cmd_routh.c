@@ -11,10 +11,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "json.h"
-#include "modes.h"
-#include "routh.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "analysis/modes.h"
+#include "analysis/routh.h"
 
 /* Appendix B properties (lb-sec^2/in, lb/in, lb-sec/in). */
 #define APPB_M1 (1800.0 / 386.0)

@@ -12,12 +12,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "cli.h"
-#include "json.h"
-#include "report.h"
-#include "preset.h"
-#include "model.h"
-#include "run.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "cli/report.h"
+#include "model/preset.h"
+#include "model/model.h"
+#include "sim/run.h"
 
 typedef struct {
 	bool check, strict, no_timing;

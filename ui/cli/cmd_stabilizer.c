@@ -14,9 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "json.h"
-#include "stabilizer.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "model/stabilizer.h"
 
 extern const cli_cmd cli_cmd_stabilizer;
 

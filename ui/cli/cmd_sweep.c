@@ -10,12 +10,12 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "run.h"
-#include "units.h"
-#include "cli_mpi.h"
-#include "json.h"
-#include "sweep.h"
+#include "cli/cli.h"
+#include "sim/run.h"
+#include "base/units.h"
+#include "cli/cli_mpi.h"
+#include "cli/json.h"
+#include "engines/sweep.h"
 
 /* A sweep estimated to take longer is refused unless --max-time allows it. */
 #define SWEEP_MAX_TIME_S 3600.0

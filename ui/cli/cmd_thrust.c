@@ -10,10 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "json.h"
-#include "lint.h"
-#include "preset.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "files/lint.h"
+#include "model/preset.h"
 
 /* The curve's figures in its units; the file's own alongside. */
 static void print_figures(const fs_thrust *th, fs_units u)

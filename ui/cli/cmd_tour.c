@@ -9,10 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "overrides.h"
-#include "tour.h"
-#include "tui.h"
+#include "cli/cli.h"
+#include "common/overrides.h"
+#include "files/tour.h"
+#include "tui/tui.h"
 
 #define TOUR_DEFAULT "tour/kroeger.yaml"
 #define HANDOUT_WIDTH 76

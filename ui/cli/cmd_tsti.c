@@ -12,11 +12,11 @@
 #include <string.h>
 #include <strings.h>
 
-#include "cli.h"
-#include "json.h"
-#include "preset.h"
-#include "thrust.h"
-#include "tsti.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "model/preset.h"
+#include "model/thrust.h"
+#include "analysis/tsti.h"
 
 #define TWO_PI 6.28318530717958647692
 #define MAX_POINTS 100000

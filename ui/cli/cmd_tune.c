@@ -9,11 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "json.h"
-#include "preset.h"
-#include "tune.h"
-#include "uncertainty.h"
+#include "cli/cli.h"
+#include "cli/json.h"
+#include "model/preset.h"
+#include "engines/tune.h"
+#include "engines/uncertainty.h"
 
 typedef struct {
 	const char *preset, *vary, *objective, *json, *write, *robust, *scheme;

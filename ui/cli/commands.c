@@ -18,12 +18,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "plot.h"
-#include "preset.h"
-#include "run.h"
-#include "term.h"
-#include "tui.h"
+#include "cli/cli.h"
+#include "plot/plot.h"
+#include "model/preset.h"
+#include "sim/run.h"
+#include "tui/term.h"
+#include "tui/tui.h"
 
 #ifndef FS_VERSION
 #define FS_VERSION "unknown"

@@ -6,8 +6,8 @@
  */
 #include <stdlib.h>
 
-#include "cli.h"
-#include "preset.h"
+#include "cli/cli.h"
+#include "model/preset.h"
 
 fs_status cli_load_curve(const char *path, const char *motor, fs_interp interp,
 			 const cli_common *co, fs_units *units, fs_thrust **th,

@@ -3,7 +3,7 @@
  * json_t tree, json_end dumps it indented with JSON_REAL_PRECISION(17) so
  * that numbers round-trip exactly.
  */
-#include "json.h"
+#include "cli/json.h"
 
 #include <jansson.h>
 #include <math.h>

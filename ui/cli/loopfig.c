@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "loopfig.h"
+#include "cli/cli.h"
+#include "cli/loopfig.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -13,8 +13,8 @@
 
 #include <stddef.h>
 
-#include "cli_loop.h"
-#include "margins.h"
+#include "cli/cli_loop.h"
+#include "analysis/margins.h"
 
 /* The frequency response a figure draws (margins.h's adaptive sampler):
  * n points, w rad/s increasing, gain dB, phase deg unwrapped. */

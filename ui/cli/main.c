@@ -11,8 +11,8 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "tui.h"
+#include "cli/cli.h"
+#include "tui/tui.h"
 
 /* The heap in transparent huge pages where the kernel offers them (THP
  * "madvise" mode, Debian's default): a `run` touches about 1 MB of fresh

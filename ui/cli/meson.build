@@ -37,9 +37,10 @@ fs_cli_lib = static_library('fs_cli',
             '-DFS_DATA_DIR="' + fs_data_dir + '"',
             '-DFS_BINDIR="' + get_option('bindir') + '"',
             '-DFS_DATADIR_REL="' + get_option('datadir') / 'flightstand' + '"'],
+  include_directories : fs_ui_inc,
   dependencies : [flightstand_dep, fs_ui_common_dep, fs_tui_dep, fs_plot_dep, jansson_dep])
 fs_cli_dep = declare_dependency(link_with : fs_cli_lib,
-  include_directories : include_directories('.'),
+  include_directories : fs_ui_inc,
   dependencies : [flightstand_dep, fs_ui_common_dep, fs_tui_dep, fs_plot_dep, jansson_dep])
 flightstand_exe = executable('flightstand', 'main.c',
   dependencies : [fs_cli_dep],

@@ -1,5 +1,5 @@
 /* report.c - JUnit XML and TAP 14 for check (report.h). */
-#include "report.h"
+#include "cli/report.h"
 
 #include <math.h>
 #include <string.h>

@@ -12,9 +12,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "overrides.h"
-#include "safefile.h"
+#include "cli/cli.h"
+#include "common/overrides.h"
+#include "base/safefile.h"
 
 int cli_fail(fs_status s, const char *msg)
 {

@@ -4,8 +4,8 @@
  */
 #include <stdio.h>
 
-#include "overrides.h"
-#include "preset.h"
+#include "common/overrides.h"
+#include "model/preset.h"
 
 fs_status fs_overrides_load(const char *path, const fs_overrides *ov,
 			    fs_config *cfg, fs_error *err)

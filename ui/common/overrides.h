@@ -7,8 +7,8 @@
 #ifndef FS_UI_OVERRIDES_H
 #define FS_UI_OVERRIDES_H
 
-#include "config.h"
-#include "status.h"
+#include "model/config.h"
+#include "base/status.h"
 
 typedef struct {
 	const char *const *sets; /* "PATH=VALUE", applied in order          */

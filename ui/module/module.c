@@ -2,7 +2,7 @@
  * module.c - find, load and resolve a flightstand module (module.h).
  */
 #define _GNU_SOURCE /* RTLD_* on every libc */
-#include "module.h"
+#include "module/module.h"
 
 #include <dlfcn.h>
 #include <limits.h>

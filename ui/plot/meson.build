@@ -5,9 +5,10 @@
 # The module is built beside the flightstand binary (ui/cli/meson.build),
 # where module.c looks first.
 fs_plot_lib = static_library('fs_plot', 'plot.c',
+  include_directories : fs_ui_inc,
   dependencies : [fs_module_dep, flightstand_dep])
 fs_plot_dep = declare_dependency(link_with : fs_plot_lib,
-  include_directories : include_directories('.'),
+  include_directories : fs_ui_inc,
   dependencies : [fs_module_dep, flightstand_dep])
 fs_plot_render_src = files('plot_render.c')
-fs_plot_inc = include_directories('.')
+fs_plot_inc = fs_ui_inc

@@ -5,9 +5,9 @@
  * opens its output by name, so it draws into a scratch file and the bytes
  * reach the target through the one safe write (safefile.h).
  */
-#include "plot.h"
-#include "module.h"
-#include "safefile.h"
+#include "plot/plot.h"
+#include "module/module.h"
+#include "base/safefile.h"
 
 #include <dlfcn.h>
 #include <stdio.h>

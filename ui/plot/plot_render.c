@@ -7,8 +7,8 @@
  * distinct series colours), drawn into a scratch file that plot.c puts in
  * place through the one safe write (safefile.h).
  */
-#include "plot.h"
-#include "module.h"
+#include "plot/plot.h"
+#include "module/module.h"
 
 #include <math.h>
 #include <plplot.h>

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "preset.h"
-#include "tui.h"
+#include "model/preset.h"
+#include "tui/tui.h"
 
 /* ---- the undo history ----------------------------------------------- */
 

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tui.h"
+#include "tui/tui.h"
 
 #define LABEL_W 10 /* y label column: 9 characters and the axis */
 

@@ -12,8 +12,8 @@
 #include <string.h>
 #include <wchar.h>
 
-#include "preset.h"
-#include "tui.h"
+#include "model/preset.h"
+#include "tui/tui.h"
 
 static bool cut_ascii; /* the cut mark: '~' in --ascii mode, else U+2026 */
 

@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "tui.h"
+#include "tui/tui.h"
 
 void tui_edit_begin(tui_app *app, int tag, const char *initial,
 		    tui_complete_fn complete, const char *fmt, ...)

@@ -7,8 +7,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "preset.h"
-#include "tui.h"
+#include "model/preset.h"
+#include "tui/tui.h"
 
 /* Enum and boolean names come from the core's field table. */
 const char *const *tui_field_choices(const char *path)

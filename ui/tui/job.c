@@ -1,9 +1,9 @@
 /* job.c - a screen's background job on a thread of its own (job.h). */
-#include "job.h"
+#include "tui/job.h"
 
 #include <time.h>
 
-#include "tui.h"
+#include "tui/tui.h"
 
 void tui_job_init(tui_job *j)
 {

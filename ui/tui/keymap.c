@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "tui.h"
+#include "tui/tui.h"
 
 #define CTRL(c) ((c) & 0x1f)
 

@@ -23,7 +23,8 @@ fs_tui_lib = static_library('fs_tui',
   'screen_thrust.c',
   'sweep_mc.c',
   c_args : tui_args,
+  include_directories : fs_ui_inc,
   dependencies : [flightstand_dep, fs_ui_common_dep, fs_plot_dep, ncursesw_dep, threads_dep])
 fs_tui_dep = declare_dependency(link_with : fs_tui_lib,
-  include_directories : include_directories('.'),
+  include_directories : fs_ui_inc,
   dependencies : [flightstand_dep, fs_ui_common_dep, fs_plot_dep, ncursesw_dep, threads_dep])

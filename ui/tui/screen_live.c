@@ -26,10 +26,10 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "live.h"
-#include "monitor.h"
-#include "sampledloop.h"
-#include "tui.h"
+#include "live/live.h"
+#include "live/monitor.h"
+#include "analysis/sampledloop.h"
+#include "tui/tui.h"
 
 #define LEFT_W 40       /* rig, interlocks, computer, counters        */
 #define COMP_H 7        /* the Computer box: five lines               */

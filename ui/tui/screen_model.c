@@ -11,9 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model.h"
-#include "preset.h"
-#include "tui.h"
+#include "model/model.h"
+#include "model/preset.h"
+#include "tui/tui.h"
 
 enum { SEC_MASSES, SEC_LINKS, SEC_FIELDS, N_SEC };
 

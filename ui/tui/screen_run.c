@@ -16,9 +16,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "fidelity.h"
-#include "run.h"
-#include "tui.h"
+#include "engines/fidelity.h"
+#include "sim/run.h"
+#include "tui/tui.h"
 
 #define MAX_STRIPS 6
 #define SUMMARY_W 31

@@ -19,12 +19,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "margins.h"
-#include "modes.h"
-#include "routh.h"
-#include "sampledloop.h"
-#include "standloop.h"
-#include "tui.h"
+#include "analysis/margins.h"
+#include "analysis/modes.h"
+#include "analysis/routh.h"
+#include "analysis/sampledloop.h"
+#include "analysis/standloop.h"
+#include "tui/tui.h"
 
 #define RIGID_REL 1e-6   /* as `flightstand modes` and `routh --preset` */
 #define MAX_DEGREE 256

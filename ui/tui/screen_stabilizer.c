@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model.h"
-#include "stabilizer.h"
-#include "tui.h"
+#include "model/model.h"
+#include "model/stabilizer.h"
+#include "tui/tui.h"
 
 #define BETA_MAX 3.0  /* the range of Figures 6-6 to 6-8 */
 #define N_BETA 241

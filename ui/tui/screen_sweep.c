@@ -13,12 +13,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "job.h"
-#include "preset.h"
-#include "run.h"
-#include "sweep.h"
-#include "sweep_mc.h"
-#include "tui.h"
+#include "tui/job.h"
+#include "model/preset.h"
+#include "sim/run.h"
+#include "engines/sweep.h"
+#include "tui/sweep_mc.h"
+#include "tui/tui.h"
 
 #define FORM_W 46
 #define RANGE_MAX 128

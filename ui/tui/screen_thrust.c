@@ -9,10 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "preset.h"
-#include "thrust.h"
-#include "tui.h"
-#include "tsti.h"
+#include "model/preset.h"
+#include "model/thrust.h"
+#include "tui/tui.h"
+#include "analysis/tsti.h"
 
 #define LEFT_W 44
 #define N_CURVE 480

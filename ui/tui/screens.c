@@ -6,7 +6,7 @@
  * `const tui_screen_ops tui_screen_NAME` with its own key table, its
  * X(NAME) below and its file in meson.build.
  */
-#include "tui.h"
+#include "tui/tui.h"
 
 #define TUI_SCREEN_LIST(X) \
 	X(model) X(stabilizer) X(thrust) X(run) X(sweep) X(stability) \

@@ -4,17 +4,17 @@
  * thread of this mode, so the main loop keeps drawing its progress and can
  * cancel it; the samples that finished are kept.
  */
-#include "sweep_mc.h"
+#include "tui/sweep_mc.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "job.h"
-#include "mc.h"
-#include "run.h"
-#include "uncertainty.h"
+#include "tui/job.h"
+#include "engines/mc.h"
+#include "sim/run.h"
+#include "engines/uncertainty.h"
 
 enum { M_SAMPLES, M_SEED, M_SCHEME, M_METRIC, M_THREADS, N_MC_FIELDS };
 

@@ -9,7 +9,7 @@
 #ifndef FS_TUI_SWEEP_MC_H
 #define FS_TUI_SWEEP_MC_H
 
-#include "tui.h"
+#include "tui/tui.h"
 
 /* Editor tags of the mode's fields start here (the grid's are below). */
 #define TUI_MC_TAG0 100

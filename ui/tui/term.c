@@ -5,9 +5,9 @@
  * screen dump read back from stdscr with mvin_wch (never by scraping the
  * terminal's output).
  */
-#include "lines.h"
-#include "safefile.h"
-#include "term.h"
+#include "base/lines.h"
+#include "base/safefile.h"
+#include "tui/term.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -19,7 +19,7 @@
 #include <unistd.h>
 #include <wchar.h>
 
-#include "tui.h"
+#include "tui/tui.h"
 
 struct tui_term {
 	SCREEN *scr;

@@ -22,11 +22,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "overrides.h"
-#include "safefile.h"
-#include "preset.h"
-#include "term.h"
-#include "tui.h"
+#include "common/overrides.h"
+#include "base/safefile.h"
+#include "model/preset.h"
+#include "tui/term.h"
+#include "tui/tui.h"
 
 #define FS_TUI_TOUR_DEFAULT "tour/kroeger.yaml"
 #define TAG_SAVE (-1)

@@ -21,9 +21,9 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "config.h"
-#include "plot.h"
-#include "status.h"
+#include "model/config.h"
+#include "plot/plot.h"
+#include "base/status.h"
 
 /* The options of `flightstand tui` (the CLI's rows fill them). */
 #define FS_TUI_MAX_SETS 64

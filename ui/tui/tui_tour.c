@@ -9,8 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tour.h"
-#include "tui.h"
+#include "files/tour.h"
+#include "tui/tui.h"
 
 #define TOUR_PANEL_MIN 4     /* rows: the bar, keys and two of what to see */
 #define SCREEN_ROWS_MIN 18   /* rows the screen keeps beside the panel     */
