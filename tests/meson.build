@@ -54,6 +54,8 @@ foreach t : unit_tests
   test(t, exe, suite : 'unit', timeout : t == 'discrete' or t == 'live' ? 300 : 120)
 endforeach
 
+subdir('layers')
+
 # docs/presets.md's field tables are generated from src/model/field.c: the test
 # fails when they drift (`field-doc --update docs/presets.md` rewrites them)
 field_doc_exe = executable('field-doc', 'field_doc.c', dependencies : [flightstand_dep])

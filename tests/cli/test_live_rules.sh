@@ -34,7 +34,7 @@ check "src/live: a timed condition wait only in the log writer's drain tick" \
 check "src/live: no condition variable or lock on the loop's side (rt_main, cycle, push, fire_step)" \
 	'pthread_(mutex|cond)_' <(sed -n '/^\/\* -* the loop thread \*\//,/^\/\* -* the writer.s side \*\//p' src/live/live.c)
 
-front=$(ls src/*.c src/*/*.c ui/*/*.c | grep -v '^src/live/rig\.c$')
+front=$(ls src/*/*.c ui/*/*.c | grep -v '^src/live/rig\.c$')
 check "src and ui: no strcmp on a rig backend's name outside the registry (rig.c)" \
 	'str(n)?(case)?cmp[[:space:]]*\([^;]*"(sim|replay|udp)[:"]' $front
 check "src and ui: no backend's ops compared or named outside the registry's users" \

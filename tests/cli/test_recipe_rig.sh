@@ -3,7 +3,7 @@
 # in a scratch copy of the tree, a throwaway backend "const:F"
 # (tests/recipes/rig_const.c, a constant strut force, lock-step) is added
 # by the recipe and nothing else: its file, one row in the registry
-# (src/live/rig.c), its line in src/meson.build, its test
+# (src/live/rig.c), its line in src/live/meson.build, its test
 # (tests/recipes/test_rig_const.c) and that test's line in
 # tests/meson.build.  The scratch tree is built and the backend is run
 # through its own test and through `flightstand live --backend const:0`,
@@ -29,13 +29,13 @@ row = '\tX(const, "F", FS_RIG_LOCKSTEP, "a constant force (the recipe test)") \\
 open(p, "w").write(s.replace(anchor, row + anchor))
 PY
 # 3. its line in the core's sources
-sed -i "s|^  'live/rig.c',|  'live/rig.c',\n  'live/rig_const.c',|" "$T/src/meson.build"
+sed -i "s|^  'rig.c',|  'rig.c',\n  'rig_const.c',|" "$T/src/live/meson.build"
 # 4. its test and the test's line
 cp tests/recipes/test_rig_const.c "$T/tests/test_rig_const.c"
 sed -i "s|^  'rig',|  'rig',\n  'rig_const',|" "$T/tests/meson.build"
 
 why=""
-for f in src/live/rig.c src/meson.build tests/meson.build; do
+for f in src/live/rig.c src/live/meson.build tests/meson.build; do
 	d=$(diff "$ROOT/$f" "$T/$f" | grep -c '^[<>]')
 	[ "$d" -eq 1 ] || why="$why $f: $d lines changed, not 1;"
 done
