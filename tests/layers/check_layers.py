@@ -13,6 +13,7 @@ or a sibling room (neither below the other), it may not.
             ("model/config.h"), the header is the core's (src/FOLDER/),
             and FOLDER is the file's own layer or one below it;
   builds:   every .c of a layer's folder is in its meson list;
+  ui:       every #include "..." in ui/ names its header by folder too;
   symbols:  every symbol a layer's archive (BUILD_SRC_DIR/LAYER/libfs_LAYER.a)
             takes from another layer's archive is defined in a layer below.
 
@@ -133,6 +134,32 @@ def check_includes(src):
     return errs, n
 
 
+def check_ui(root):
+    """Every #include "..." of ui/ names its header by folder, the core's
+    (src/) or a front end's (ui/)."""
+    errs, n = [], 0
+    ui = os.path.join(root, 'ui')
+    for folder in sorted(os.listdir(ui)):
+        d = os.path.join(ui, folder)
+        if not os.path.isdir(d):
+            continue
+        for entry in sorted(os.listdir(d)):
+            if not entry.endswith(('.c', '.h')):
+                continue
+            for no, line in enumerate(read(os.path.join(d, entry)).splitlines(), 1):
+                m = INCLUDE.match(line)
+                if not m:
+                    continue
+                n += 1
+                inc = m.group(1)
+                if '/' not in inc or not any(os.path.isfile(os.path.join(root, top, inc))
+                                             for top in ('src', 'ui')):
+                    errs.append('ui/%s/%s:%d: #include "%s": a header is named by its folder, '
+                                'from src/ or ui/ ("model/config.h", "tui/tui.h")' %
+                                (folder, entry, no, inc))
+    return errs, n
+
+
 def symbols(build, nm, names):
     """layer -> (defined {sym: member}, undefined [(member, sym)])."""
     out = {}
@@ -191,6 +218,9 @@ def main():
     errs, n = check_includes(src)
     say(not errs, 'every #include of src/ names its folder and a layer at or below '
         'its own (%d includes, layers %s)' % (n, ' < '.join(names)), errs)
+
+    errs, n = check_ui(root)
+    say(not errs and n > 0, 'every #include of ui/ names its folder (%d includes)' % n, errs)
 
     tabs = symbols(build, nm, names)
     errs, n = check_symbols(tabs, below, names)
