@@ -171,8 +171,10 @@ expect "run output memory counts the channels (1.6e7 Hz x 3 s x 14 ch, a trace f
 expect "a summary-only run counts the x0 column it keeps (1.6e7 Hz x 3 s)" 2 \
 	"run: the output needs 384 MB (48000001 samples of x0 x 8 bytes, for the summary), over the limit of 100 MB" 10 \
 	run $P --set run.output_rate=1.6e7 --set run.max_memory=100
-expect "a 1e6-point sweep is refused with its time estimate" 2 "over the limit of 3600 s" 120 \
-	sweep $P --param reference.e=0.99:1.01:1000 --param reference.f=0.9:1:1000 --metric x0_pp
+# (1e7 points: at a few ms a firing, the estimate is hours on any machine;
+# 1e6 was 1500 s on a fast one, under the limit, and the sweep then ran)
+expect "a 1e7-point sweep is refused with its time estimate" 2 "over the limit of 3600 s" 120 \
+	sweep $P --param reference.e=0.99:1.01:10000 --param reference.f=0.9:1:1000 --metric x0_pp
 expect "--max-time is the sweep's override" 2 "over the limit of 0.001 s" 120 \
 	sweep $P --param reference.e=0.99:1.01:10 --metric x0_pp --max-time 0.001
 
