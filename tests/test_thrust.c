@@ -544,7 +544,7 @@ static void eng_unknown_motor_lists_available_names(void **state)
 					    FS_INTERP_LINEAR, &th, NULL, &err),
 			 FS_ERR_INPUT);
 	assert_null(th);
-	assert_contains(err.msg, "motors.eng:44: no motor named 'c6'");
+	assert_contains(err.msg, "motors.eng:44: no motor named c6 (thrust.motor");
 	assert_contains(err.msg, "C6, TEST-A, D21T");
 }
 
@@ -595,7 +595,7 @@ static void spec_table_applies_scale_and_time_scale(void **state)
 	expect_spec_error(&s, "thrust.scale:", "> 0");
 	s.scale = 1;
 	snprintf(s.motor, sizeof s.motor, "NOPE");
-	expect_spec_error(&s, "motors.eng:44: no motor named 'NOPE'", "C6");
+	expect_spec_error(&s, "motors.eng:44: no motor named NOPE (thrust.motor", "C6");
 }
 
 /* ---- mass depletion ----------------------------------------------------- */

@@ -411,8 +411,8 @@ static fs_status pick_motor(const fs_curvefile *cf, const char *path,
 			snprintf(names + len, sizeof names - len, ", ...");
 	}
 	return fs_error_at(err, FS_ERR_INPUT, NULL, (int)cf->lines, 0,
-			    "%s:%ld: no motor named '%s' up to "
-			    "the end of the file (available: %s)", path, cf->lines,
+			    "%s:%ld: no motor named %s (thrust.motor, --motor) up "
+			    "to the end of the file (available: %s)", path, cf->lines,
 			    want, names);
 }
 
@@ -482,6 +482,8 @@ static fs_status load_parsed(const fs_curvefile *cf, const char *path,
 		fs_units_time_parse(cf->time_unit, &ts);
 	src->factor = src->newtons / fs_units_newtons_per_force(o->system);
 	if (motors) {
+		src->n_motors = cf->n_motors;
+		src->motor_index = (int)(m - cf->motor);
 		src->eng = m->info;
 		src->prop_mass = fs_units_mass_from_kg(o->system, m->info.prop_mass_kg, o->g);
 		src->total_mass = fs_units_mass_from_kg(o->system, m->info.total_mass_kg, o->g);

@@ -111,6 +111,9 @@ typedef struct {
 	double newtons;     /* N per file force unit                          */
 	double factor;      /* model force units per file unit (1/4.448 N->lbf) */
 	fs_eng_info eng;    /* .eng header, in the file's units              */
+	int n_motors;       /* motors the file holds (0: a format without
+			       named motors); eng.name is the one read      */
+	int motor_index;    /* which of them, from 0                         */
 	double prop_mass, total_mass; /* .eng masses in the model's units    */
 } fs_thrust_source;
 

@@ -39,6 +39,27 @@ check "tsti: the C6 has 1.9822 lbf*s and the thrust burn time 1.83 s" '
 assert abs(d["total_impulse"] - 1.98219) < 5e-5, d
 assert abs(d["burn_time"] - 1.8302) < 1e-3 and d["impulse_unit"] == "lbf*s", d'
 
+# a file with three motors: run names the one it used, --motor picks
+# another (TEST-A's impulse: the trapezoids of its four points, 3.1 N*s,
+# / 4.4482216152605 N/lbf = 0.69691 lbf*s), and a name the file lacks is
+# refused with the names it has
+M="run presets/kroeger-ch7.yaml --set thrust.shape=table --set thrust.file=$ENG"
+# shellcheck disable=SC2086
+run_fs $M
+check "run: a three-motor .eng names the motor used (the first, C6) and how to pick another" '
+assert "thrust motor      C6, 1 of the 3 motors in" in txt and "--motor NAME picks another" in txt, txt'
+# shellcheck disable=SC2086
+run_fs $M --motor TEST-A
+check "run --motor TEST-A: the second motor, 0.69691 lbf*s" '
+assert "TEST-A, 2 of the 3 motors" in txt and "0.69691 lbf*s" in txt, txt'
+# shellcheck disable=SC2086
+run_fs $M --motor NOPE
+if [ "$rc" -eq 2 ] && grep -q "motors.eng:44: no motor named NOPE (thrust.motor, --motor) .*available: C6, TEST-A, D21T" "$TMP/err"; then
+	pass "run --motor NOPE: exit 2 at the file's end, naming the motors it has"
+else
+	flunk "run --motor NOPE" "exit $rc" "$(head -c 300 "$TMP/err")"
+fi
+
 # a run on the .eng, and on the same numbers in a CSV that does not say
 # its units (read as the model's lbf): every output scales by 1/4.44822
 RUN="run presets/kroeger-ch7.yaml --set thrust.shape=table --set run.duration=2

@@ -159,7 +159,8 @@ enum {
 	CLI_O_MODE = 1 << 3,    /* --mode stand|flight|analog                */
 	CLI_O_THREADS = 1 << 4, /* --threads N                               */
 	CLI_O_INTEGRATOR = 1 << 5, /* --integrator discrete|cvode            */
-	CLI_O_PLOT = 1 << 6        /* --plot FILE.svg|png|pdf                 */
+	CLI_O_PLOT = 1 << 6,       /* --plot FILE.svg|png|pdf                 */
+	CLI_O_MOTOR = 1 << 7       /* --motor NAME: --set thrust.motor=NAME   */
 };
 
 typedef struct {

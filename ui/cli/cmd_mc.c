@@ -547,6 +547,6 @@ const cli_cmd cli_cmd_mc = {
 	"mc", cmd_mc, "PRESET",
 	"Monte Carlo over the preset's uncertainty: statistics, P(fail) per "
 	"check, influence ranking (mpirun -n N splits it)",
-	mc_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
+	mc_options, CLI_O_SET | CLI_O_MODE | CLI_O_MOTOR | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
 	CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

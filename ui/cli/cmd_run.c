@@ -17,7 +17,9 @@
 #include "cli/report.h"
 #include "model/preset.h"
 #include "model/model.h"
+#include "model/thrust.h"
 #include "sim/run.h"
+#include "sim/system.h"
 
 typedef struct {
 	bool check, strict, no_timing;
@@ -85,6 +87,18 @@ static void write_csv(FILE *fp, const fs_run *run)
 static const char *unit_of(const fs_config *c, char kind)
 {
 	return fs_units_name(c->model.units, kind == 'L' ? "length" : "force");
+}
+
+/* The motor a firing used, when its thrust file holds several: which one
+ * and how to pick another. */
+static void print_motor(FILE *fp, const fs_config *c, const fs_run *run)
+{
+	const fs_thrust_source *src = run ? fs_thrust_source_of(
+		fs_system_thrust(fs_run_system(run))) : NULL;
+	if (src && src->n_motors > 1)
+		fprintf(fp, "  thrust motor      %s, %d of the %d motors in %s "
+			"(--motor NAME picks another)\n", src->eng.name,
+			src->motor_index + 1, src->n_motors, c->thrust.file);
 }
 
 static void print_summary(FILE *fp, const fs_config *c, const fs_summary *s,
@@ -577,6 +591,7 @@ static void run_one(const run_args *a, const char *path, fs_config *cfg,
 	FILE *fp = open_memstream(&o->text, &o->text_len);
 	FILE *text = fp ? fp : stdout;
 	print_summary(text, cfg, &sum, !a->no_timing);
+	print_motor(text, cfg, run);
 	if (sum.unstable) { /* a diverging run fails, its checks mean nothing */
 		o->rc = CLI_CHECK_FAIL;
 		report_case *k = add_case(o, "stable");
@@ -732,12 +747,12 @@ static const cli_opt check_options[] = {
 const cli_cmd cli_cmd_run = {
 	"run", cmd_run, "PRESET",
 	"simulate a firing and print its summary",
-	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
+	run_options, CLI_O_SET | CLI_O_MODE | CLI_O_MOTOR | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON |
 	CLI_O_PLOT, 0
 };
 
 const cli_cmd cli_cmd_check = {
 	"check", cmd_run, "PRESET...",
 	"run presets and evaluate their checks (exit 1 on a failure)",
-	check_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON, 0
+	check_options, CLI_O_SET | CLI_O_MODE | CLI_O_MOTOR | CLI_O_INTEGRATOR | CLI_O_CSV | CLI_O_JSON, 0
 };

@@ -417,6 +417,6 @@ static int cmd_sweep(int argc, char **argv, const cli_common *co)
 const cli_cmd cli_cmd_sweep = {
 	"sweep", cmd_sweep, "PRESET",
 	"a grid of runs on all cores (Ctrl-C keeps what finished)",
-	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
+	sweep_options, CLI_O_SET | CLI_O_MODE | CLI_O_MOTOR | CLI_O_INTEGRATOR | CLI_O_THREADS | CLI_O_CSV |
 	CLI_O_JSON | CLI_O_PLOT, CLI_C_USAGE_IN_ERRORS
 };

@@ -391,6 +391,6 @@ const cli_cmd cli_cmd_tune = {
 	"PRESET {--vary} {--objective} {--bounds}... [{--robust} [{--samples}] "
 	"[{--seed}] [{--scheme}]]",
 	"NLopt search for the balance that minimises a run metric",
-	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_INTEGRATOR | CLI_O_THREADS |
+	tune_options, CLI_O_SET | CLI_O_MODE | CLI_O_MOTOR | CLI_O_INTEGRATOR | CLI_O_THREADS |
 	CLI_O_JSON, CLI_C_USAGE_IN_ERRORS
 };

@@ -46,6 +46,7 @@ const cli_cmd *const cli_commands[] = { CLI_COMMAND_LIST(CLI_ROW) NULL };
 
 /* The shared options: one row each, for parsing, help and completion. */
 static int set_cb(void *co, const char *opt, const char *v);
+static int motor_cb(void *co, const char *opt, const char *v);
 static int mode_cb(void *co, const char *opt, const char *v);
 static int plot_cb(void *co, const char *opt, const char *v);
 static int plot_size_cb(void *co, const char *opt, const char *v);
@@ -58,6 +59,10 @@ static const cli_opt common_opts[] = {
 	  "strut.k=5e5 (repeatable)" },
 	CLI_CALLBACK("--mode", "stand|flight|analog", mode_cb, "the run mode "
 		     "(default: the preset's run.mode)"),
+	{ .name = "--motor", .type = CLI_T_CALLBACK, .arg = "NAME", .cb = motor_cb,
+	  .flags = CLI_F_ONCE, .help = "the motor of a multi-motor thrust file "
+	  "(.eng), as --set thrust.motor=NAME (default: the preset's, else the "
+	  "file's first)" },
 	CLI_INT("--threads", cli_common, threads, "N", 1, 256, CLI_F_QUOTE,
 		"expected a whole number from 1 to 256", "worker threads, 1 ... 256 "
 		"(default: one per core)"),
@@ -78,8 +83,8 @@ static const cli_opt common_opts[] = {
 	CLI_END
 };
 static const unsigned common_bits[] = {
-	CLI_O_SET, CLI_O_MODE, CLI_O_THREADS, CLI_O_INTEGRATOR, CLI_O_CSV, CLI_O_PLOT,
-	CLI_O_PLOT, CLI_O_PLOT, CLI_O_JSON
+	CLI_O_SET, CLI_O_MODE, CLI_O_MOTOR, CLI_O_THREADS, CLI_O_INTEGRATOR, CLI_O_CSV,
+	CLI_O_PLOT, CLI_O_PLOT, CLI_O_PLOT, CLI_O_JSON
 };
 #define N_COMMON (sizeof common_bits / sizeof common_bits[0])
 _Static_assert(N_COMMON + 1 == sizeof common_opts / sizeof common_opts[0],
@@ -583,6 +588,22 @@ static int set_cb(void *base, const char *o, const char *v)
 	if (co->sets.n == CLI_MAX_SETS)
 		return bad_opt(current, o, "more than %s overrides", "64");
 	co->sets.v[co->sets.n++] = v;
+	return CLI_OK;
+}
+
+/* --motor NAME: an override of thrust.motor, in the order of the --set
+ * overrides (the one text it needs lives here: --motor is given once). */
+static int motor_cb(void *base, const char *o, const char *v)
+{
+	static char set[FS_PATH_MAX];
+	cli_common *co = base;
+	if (!v[0])
+		return bad_opt(current, o, "'%s': expected a motor's name, as the "
+			       "thrust file's header line gives it", v);
+	if (co->sets.n == CLI_MAX_SETS)
+		return bad_opt(current, o, "more than %s overrides", "64");
+	snprintf(set, sizeof set, "thrust.motor=%s", v);
+	co->sets.v[co->sets.n++] = set;
 	return CLI_OK;
 }
 

@@ -181,6 +181,9 @@ static void draw_stats(tui_app *app, thrust_state *s, tui_rect r)
 		tui_print(in.y + 4, in.x, in.w, 0, "%-14s%zu", "breakpoints",
 			  fs_thrust_breakpoints(s->th, &bp));
 	}
+	if (src && src->n_motors > 1 && in.h > 5) /* which of the file's motors */
+		tui_print(in.y + 5, in.x, in.w - 1, 0, "%-14s%s, %d of %d (thrust.motor)",
+			  "motor", src->eng.name, src->motor_index + 1, src->n_motors);
 }
 
 static void draw_curve(tui_app *app, thrust_state *s, tui_rect r)
@@ -241,7 +244,12 @@ static void thrust_draw(tui_app *app, void *p, tui_rect r)
 	tui_rect form = {r.y, r.x, n + 2, LEFT_W};
 	tui_box(app, form, "Thrust");
 	tui_form_draw(app, tui_inner(form), vis, n, NULL, s->field, true);
-	draw_stats(app, s, (tui_rect){r.y + n + 2, r.x, 7, LEFT_W});
+	/* a row more for the motor used when the file holds several */
+	const fs_thrust_source *src = s->th ? fs_thrust_source_of(s->th) : NULL;
+	int sh = src && src->n_motors > 1 ? 8 : 7;
+	if (r.y + n + 2 + sh > r.y + r.h)
+		sh = 7;
+	draw_stats(app, s, (tui_rect){r.y + n + 2, r.x, sh, LEFT_W});
 	tui_rect right = {r.y, r.x + LEFT_W + 1, r.h, r.w - LEFT_W - 1};
 	int h = right.h / 2;
 	draw_curve(app, s, (tui_rect){right.y, right.x, h, right.w});
