@@ -162,6 +162,8 @@ shell_tests = {
   # no screen cuts a number: the goldens and every screen at sizes from 80x24
   'tui-cuts' : ['tui/test_scan_cuts.sh', 'tui', 600, []],
   'tui-workbench' : ['tui/test_workbench.sh', 'tui', 600, ['lsan']],
+  # the recent presets: kept newest first, Up and Down in the open prompt
+  'tui-recent' : ['tui/test_recent.sh', 'tui', 120, []],
   'tui-tmux' : ['tui/test_tmux.sh', 'tui', 120, ['serial']],
   'tui-live' : ['tui/test_tmux_live.sh', 'tui', 180, ['serial']],
   'tui-tour' : ['tui/test_tmux_tour.sh', 'tui', 300, ['serial']],

@@ -366,7 +366,14 @@ static int global_action(tui_app *app, tui_action a, int key)
 			slash[1] = '\0';
 		else
 			dir[0] = '\0';
-		tui_edit_begin(app, TAG_OPEN, dir, tui_complete_path, "open preset");
+		tui_recent_load(app);
+		/* the first Up goes past the preset on show */
+		char here[PATH_MAX];
+		app->recent_at = app->n_recent && realpath(app->path, here) &&
+				 !strcmp(here, app->recent[0]) ? 0 : -1;
+		tui_edit_begin(app, TAG_OPEN, dir, tui_complete_path, "%s",
+			       app->n_recent ? "open preset (Up Down: recent)"
+			       : "open preset");
 		return TUI_REDRAW;
 	}
 	default:
@@ -403,6 +410,20 @@ static int dispatch(tui_app *app, int key)
 			fn(app, app->confirm_st);
 		else
 			tui_msg(app, false, "cancelled");
+		return TUI_REDRAW;
+	}
+	if (app->edit.active && app->edit.tag == TAG_OPEN && app->n_recent &&
+	    (key == KEY_UP || key == KEY_DOWN)) { /* the recent presets */
+		int at = app->recent_at + (key == KEY_UP ? 1 : -1);
+		if (at >= app->n_recent)
+			at = app->n_recent - 1;
+		app->recent_at = at < -1 ? -1 : at;
+		tui_edit *e = &app->edit;
+		snprintf(e->buf, sizeof e->buf, "%s", app->recent_at >= 0
+			 ? app->recent[app->recent_at] : "");
+		e->len = e->cur = (int)strlen(e->buf);
+		tui_msg(app, false, app->recent_at >= 0 ? "recent %d of %d"
+			: "recent: none chosen", app->recent_at + 1, app->n_recent);
 		return TUI_REDRAW;
 	}
 	if (app->edit.active)
@@ -596,6 +617,9 @@ bool tui_load_preset(tui_app *app, const char *path, const char *const *sets,
 		return false;
 	}
 	tui_msg(app, false, "%s", app->cfg.name[0] ? app->cfg.name : path);
+	if (!save_as && !tui_recent_add(app, path, &err))
+		tui_msg(app, true, "%s (recent presets not kept: %s)",
+			app->cfg.name[0] ? app->cfg.name : path, err.msg);
 	return true;
 }
 
@@ -618,6 +642,8 @@ static int prepare(tui_app *app, const options *o, tui_script *script)
 	app->scripted = o->o.keys != NULL;
 	tui_msg(app, false, "%s%s", app->cfg.name[0] ? app->cfg.name : "preset loaded",
 		app->ascii && !o->o.ascii ? " (not a UTF-8 locale: ASCII charts)" : "");
+	if (!tui_recent_add(app, o->preset, &err))
+		tui_msg(app, true, "recent presets not kept: %s", err.msg);
 	if (!create_screens(app))
 		return fprintf(stderr, "flightstand: out of memory\n"), FS_EXIT_FAILURE;
 	if (o->o.tour && !tui_tour_start(app, o->o.tour, o->o.tour_step))

@@ -110,6 +110,7 @@ typedef void (*tui_complete_fn)(struct tui_app *app, void *st, char *buf,
 				size_t n);
 
 #define TUI_EDIT_MAX 256
+#define TUI_RECENT_MAX 8
 
 typedef struct {
 	bool active;
@@ -198,6 +199,10 @@ typedef struct tui_app {
 				       saved: an undo back to it is unmodified */
 	char save_ask[FS_PATH_MAX]; /* a save waiting for its y (a shipped
 				       preset it would replace)            */
+	/* the presets opened last, newest first (recent.c), for the open
+	   prompt's Up and Down; recent_at: the one in the editor, -1 none */
+	char recent[TUI_RECENT_MAX][FS_PATH_MAX];
+	int n_recent, recent_at;
 } tui_app;
 
 /* Colour pairs (used only when app->color). */
@@ -235,6 +240,13 @@ int tui_global_edit_done(tui_app *app, int tag, const char *text);
  * history cleared; the preset's saves go to save_as (NULL: path).  Refused
  * with a message while a screen has work running; on a bad preset the old
  * configuration stays.  True when loaded. */
+/* The recent presets (recent.c): load the list into app; put preset first
+ * (its absolute path) and write the list back, false with err when the
+ * write failed.  Nothing when there is no list to use (a scripted TUI
+ * without FS_RECENT_FILE). */
+void tui_recent_load(tui_app *app);
+bool tui_recent_add(tui_app *app, const char *preset, fs_error *err);
+
 bool tui_load_preset(tui_app *app, const char *path, const char *const *sets,
 		     int n, const char *save_as);
 /* The screen named name (a tab's label), or -1. */
