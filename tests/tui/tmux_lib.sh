@@ -3,6 +3,9 @@
 # "ok - NAME" / "not ok - NAME" lines, the pane as text, a bounded wait
 # for a line on it, and the pane quoted under a failure.
 # shellcheck shell=bash
+# the real TUI keeps its recent presets here, in the script's own $TMP
+# (set before this is sourced, removed by its trap), never in the user's
+export FS_RECENT_FILE="${TMP:?tmux_lib.sh: set TMP first}/recent"
 failed=0
 pass() { echo "ok - $1"; }
 flunk() {
