@@ -83,10 +83,14 @@ counter() {
 # the one before is seen only through the last (a drop is a gap only when
 # a later sample comes; a reordered one goes after it; a duplicate that
 # misses the final read is never read).
+# A corrupted datagram is seen as it arrives, so for corrupt only the last
+# sample is left out: one corrupted on the one before is read and counted
+# (that case made the counts differ by one, about one run in thirty).
 injected() {
-	local last
+	local last skip=1
+	[ "$2" = corrupt ] && skip=0
 	last=$(sed -n 's/.*; \([0-9]*\) samples sent.*/\1/p' "$TMP/$1.rig")
-	awk -v k="$2" -v last="$last" '$3 == k && $2 + 1 < last + 0 {n++} END {print n + 0}' "$TMP/$1.inj"
+	awk -v k="$2" -v last="$last" -v skip="$skip" '$3 == k && $2 + skip < last + 0 {n++} END {print n + 0}' "$TMP/$1.inj"
 }
 # ramp_ok NAME: every firing and ramp |dx0_cmd| within rate_limit * period
 # (10 in/s at 20 kHz), from the log's CSV.
