@@ -33,6 +33,7 @@ jansson_dep = fs_deps['jansson']
 nlopt_dep = dependency('nlopt')
 # NLopt's headers only: src/base/nloptdl.c opens libnlopt.so.0 on first use
 nlopt_headers = nlopt_dep.partial_dependency(compile_args : true, includes : true)
+# libdl (glibc >= 2.34 has it in libc): for nloptdl.c and ui/module
 dl_lib = cc.find_library('dl', required : false)
 threads_dep = dependency('threads')
 plplot_dep = dependency('plplot')
